@@ -16,3 +16,13 @@ slamming_coefficient: 0.02          # C_s, the reference study's; DNV-RP-H103 gi
 slam_depth_m: 0.1                   # d_slam: immersion over which slamming acts and damping ramps in
 roll_damping_ratio: 0.10            # ASSUMPTION: 10 % of critical for the floating roll stiffness
 capsize_heel_deg: 45.0              # heel from the local wave slope that ends a run as capsized
+# Added mass in the splash zone (MODEL.md §6, spec v4; default on since v4). The reference
+# study's own model neglected it; the commercial package it was checked against includes it.
+#   inertia:    a(d) = C_a ρ l b d on the mass matrix, relative to the water particle (default)
+#   momentum:   inertia plus the rate term -ȧ v_rel on entry, with a V-bottom a(d) (deadrise below)
+#   lagrangian: inertia plus -½ ȧ v_rel (the energy-consistent form of T = ½ a v²)
+#   none:       the reference study's model
+added_mass: inertia
+added_mass_coefficient_z: 1.36      # C_a,z (MODEL.md §4 craft table)
+added_mass_coefficient_y: 1.0       # C_a,y
+deadrise_deg: 20.0                  # ASSUMPTION: V-bottom deadrise of a fast rescue craft (momentum form only)

@@ -15,7 +15,7 @@ from pathlib import Path
 import numba
 
 _PACKAGE = Path(__file__).resolve().parent
-_COMPILED_SOURCES = ('waves.py', 'dynamics/layout.py', 'dynamics/forces.py',
+_COMPILED_SOURCES = ('dynamics/layout.py', 'dynamics/forces.py',
                      'dynamics/equations.py', 'dynamics/integrator.py')
 
 

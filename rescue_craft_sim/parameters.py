@@ -12,12 +12,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Mapping, Optional
 
-from .config_io import (ParameterError, choice, config_dir, flag, from_mapping, load_yaml, num)
+from .config_io import (ParameterError, choice, config_dir, flag, from_mapping, integer, load_yaml,
+                        num)
 from .fpso_motion import FpsoGeometry, load_fpso_geometry
 from .waves import WaveSettings, load_wave_settings
 
 DESIGNS = ('conventional', 'concept')
 WINCH_MODES = ('payout_then_brake', 'continuous', 'constant_tension')
+# splash-zone added mass (MODEL.md §6): the kernel reads the index of the mode
+ADDED_MASS_MODES = ('none', 'inertia', 'momentum', 'lagrangian')
 
 
 @dataclass(frozen=True)
@@ -37,6 +40,10 @@ class CraftParameters:
     slam_depth_m: float = num(0.1, 'm', 'MODEL.md §6', lo=1e-4)
     roll_damping_ratio: float = num(0.10, '-', 'assumption', lo=0.0, hi=2.0)
     capsize_heel_deg: float = num(45.0, 'deg', 'MODEL.md §6', lo=1.0, hi=89.0)
+    added_mass: str = choice('inertia', ADDED_MASS_MODES, 'MODEL.md §6 (spec v4: inertia by default)')
+    added_mass_coefficient_z: float = num(1.36, '-', 'MODEL.md §4', lo=0.0)
+    added_mass_coefficient_y: float = num(1.0, '-', 'MODEL.md §4', lo=0.0)
+    deadrise_deg: float = num(20.0, 'deg', 'assumption (momentum form only)', lo=1.0, hi=60.0)
 
 
 @dataclass(frozen=True)
@@ -81,15 +88,15 @@ class ConceptParameters:
     sheave_above_hinge_m: float = num(6.0, 'm', 'assumption', lo=0.1)
     boom_start_deg: float = num(10.0, 'deg', 'assumption', lo=0.5, hi=80.0)
     boom_max_deg: float = num(95.0, 'deg', 'MODEL.md §7', lo=1.0, hi=150.0)
-    luff_speed_m_s: float = num(0.8, 'm/s', 'reference study', lo=1e-3)
-    luff_accel_m_s2: float = num(0.1, 'm/s2', 'reference study', lo=1e-3)
+    tip_speed_m_s: float = num(0.8, 'm/s', 'reference study (boom lowering speed), MODEL.md §7', lo=1e-3)
+    tip_accel_m_s2: float = num(0.1, 'm/s2', 'reference study (boom lowering acceleration)', lo=1e-3)
+    luff_parts: int = integer(6, 'sized for the static load: see config/davit_concept.yaml', lo=1, hi=16)
     luff_base_stiffness_n_m: float = num(4e6, 'N/m', 'assumption', lo=1.0)
     luff_damping_ratio: float = num(0.05, '-', 'assumption', lo=0.0, hi=2.0)
     boom_settle_s: float = num(2.0, 's', 'assumption', lo=0.0)
     boom_rest_deg: float = num(10.0, 'deg', 'assumption: the boom rests against a stop at its start angle', lo=-10.0, hi=80.0)
     boom_rest_stiffness_n_m: float = num(5e6, 'N/m', 'assumption: at the tip', lo=1.0)
     boom_rest_damping_ratio: float = num(0.2, '-', 'assumption', lo=0.0, hi=2.0)
-    luff_speed_at_tip: bool = flag(False, 'MODEL.md §7 limits the luffing wire speed (false)')
 
 
 @dataclass(frozen=True)
@@ -110,7 +117,21 @@ class WinchParameters:
     constant_tension_fraction: float = num(0.5, '-', 'MODEL.md §5', lo=0.0, hi=2.0)
     constant_tension_speed_m_s: float = num(2.0, 'm/s', 'MODEL.md §5', lo=1e-3)
     constant_tension_accel_m_s2: float = num(2.0, 'm/s2', 'assumption', lo=1e-3)
-    constant_tension_band: float = num(0.5, '-', 'assumption', lo=1e-3)
+    constant_tension_bandwidth_rad_s: float = num(2.0, 'rad/s', 'assumption: below the drive (10 rad/s)', lo=1e-3, hi=50.0)
+    constant_tension_ramp_s: float = num(2.0, 's', 'MODEL.md §5', lo=1e-3)
+
+
+@dataclass(frozen=True)
+class RestraintParameters:
+    """Swing restraints the reference study names as missing (MODEL.md §5, v4): options,
+    off by default. Every value is an ASSUMPTION (config/restraints.yaml says why)."""
+
+    painter_line: bool = flag(False, 'MODEL.md §5 (option)')
+    painter_anchor_forward_m: float = num(20.0, 'm', 'assumption', lo=0.5)
+    painter_anchor_height_m: float = num(5.0, 'm', 'assumption: above the still waterline', lo=-30.0, hi=60.0)
+    painter_pretension_n: float = num(1000.0, 'N', 'assumption: tended by hand', lo=0.0)
+    painter_stiffness_n_m: float = num(1.0e4, 'N/m', 'assumption: EA ~2e5 N over ~20 m', lo=0.0)
+    davit_friction_damping_ratio: float = num(0.0, '-', 'assumption; 0 = off (MODEL.md §5)', lo=0.0, hi=2.0)
 
 
 @dataclass(frozen=True)
@@ -130,6 +151,9 @@ class SequenceParameters:
     release_timeout_s: float = num(30.0, 's', 'MODEL.md §5', lo=0.0)
     run_after_release_s: float = num(5.0, 's', 'MODEL.md §5', lo=0.0)
     max_duration_s: float = num(400.0, 's', 'assumption', lo=1.0)
+    hang_s: float = num(10.0, 's', 'MODEL.md §5 (v4)', lo=0.0)
+    sail_thrust_n: float = num(3000.0, 'N', 'assumption, MODEL.md §5 step 5', lo=0.0)
+    sail_build_up_s: float = num(1.0, 's', 'MODEL.md §5 step 5', lo=1e-3)
 
 
 @dataclass(frozen=True)
@@ -145,6 +169,7 @@ SECTIONS = {
     'davit': ('davit_conventional.yaml', DavitParameters),
     'concept': ('davit_concept.yaml', ConceptParameters),
     'fender': ('fender.yaml', FenderParameters),
+    'restraints': ('restraints.yaml', RestraintParameters),
     'winch': ('winch.yaml', WinchParameters),
     'environment': ('environment.yaml', EnvironmentParameters),
     'sequence': ('launch_sequence.yaml', SequenceParameters),
@@ -162,6 +187,7 @@ class LaunchConfig:
     davit: DavitParameters
     concept: ConceptParameters
     fender: FenderParameters
+    restraints: RestraintParameters
     winch: WinchParameters
     environment: EnvironmentParameters
     sequence: SequenceParameters

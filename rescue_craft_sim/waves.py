@@ -15,9 +15,6 @@ from typing import Optional
 
 import numpy as np
 
-from . import _numba_cache  # noqa: F401  (before any @njit: keys the cache by source)
-from numba import njit  # noqa: E402
-
 from .config_io import (ParameterError, choice, config_dir, from_mapping, integer, load_yaml,
                         num)
 from .sea_states import SeaState

@@ -15,10 +15,10 @@ from scipy.linalg import eigh
 from rescue_craft_sim.dynamics import layout as L
 from rescue_craft_sim.dynamics.integrator import advance, evaluate
 from rescue_craft_sim.fpso_motion import FpsoResponse, RigidMotion, body_point_kinematics
-from rescue_craft_sim.launch import (LaunchSession, initial_state, load_launch_config,
-                                     mechanical_energy_j, parameter_vector, simulate_ensemble,
-                                     simulate_launch, static_floating_draft_m,
-                                     static_hang_tension_n)
+from rescue_craft_sim.launch import (LaunchSession, LaunchTiming, initial_state, last_step,
+                                     launch_timing, load_launch_config, mechanical_energy_j,
+                                     parameter_vector, simulate_ensemble, simulate_launch,
+                                     static_floating_draft_m, static_hang_tension_n)
 from rescue_craft_sim.rao import load_rao_table
 from rescue_craft_sim.sea_states import SeaState, sea_state_by_number
 from rescue_craft_sim.waves import realise_waves
@@ -27,7 +27,8 @@ CALM = SeaState(hs_m=0.0, tp_s=8.0)
 NO_DISSIPATION = {'wire': {'wire_damping_ratio': 0.0, 'arm_damping_ratio': 0.0,
                            'swing_damping_ratio': 0.0, 'hook_joint_damping_ratio': 0.0},
                   'concept': {'luff_damping_ratio': 0.0, 'boom_rest_damping_ratio': 0.0}}
-HOLD = {'sequence': {'winch_start_s': 1.0e4, 'max_duration_s': 2.0e4, 'ramp_s': 0.0}}
+HOLD = {'sequence': {'max_duration_s': 2.0e4, 'ramp_s': 0.0}}
+NEVER = LaunchTiming(run_start_s=0.0, winch_start_s=1.0e9, ramp_on=False)   # the winch never starts
 
 
 def merge(*overrides: dict) -> dict:
@@ -44,7 +45,8 @@ class StillRun:
     def __init__(self, design: str, overrides: dict) -> None:
         self.config = load_launch_config(design, overrides=overrides)
         self.p = parameter_vector(self.config, 0.0)
-        self.x, self.ctl, self.peaks = initial_state(self.config, self.p)
+        self.x, self.ctl, self.peaks = initial_state(self.config, self.p, NEVER)
+        self.ctl[L.C_EQUILIBRATED] = 1.0     # keep the state a test sets up
         self.times = np.array([0.0, 1.0e5])
         self.still = np.zeros((3, 2))
         self.none = np.zeros(1)
@@ -55,7 +57,7 @@ class StillRun:
         if rate_hz:
             self.p[L.P_OUTPUT_INTERVAL] = 1.0 / rate_hz
         out = np.zeros((rows, 2 + L.N_DIAG))
-        filled = advance(self.x, self.ctl, self.peaks, t_end_s, self.p, self.times, self.still,
+        filled = advance(self.x, self.ctl, self.peaks, last_step(self.ctl, self.p, t_end_s), self.p, self.times, self.still,
                          self.still, self.still, self.none, self.none, self.none, self.none,
                          self.gusts, out, 0)
         return out[:filled]
@@ -267,11 +269,15 @@ def test_same_seed_is_bit_identical_and_a_live_session_fed_in_pieces_matches():
     assert a.peaks == b.peaks
     for name in a.series:
         assert np.array_equal(a.series[name], b.series[name])
+    # a live session started at t = 40 s in the running sea is the offline launch whose winch
+    # starts hang_s later: the same model, fed the same samples in pieces
+    start_s = 40.0
+    running = config.with_overrides({'sequence': {'winch_start_s': start_s + config.sequence.hang_s}})
     waves = realise_waves(sea, 7, config.waves)
     motion = FpsoResponse(waves, load_rao_table(config.fpso.rao_path())).motion(
-        np.arange(0.0, 150.0, 0.02))
-    offline = simulate_launch(config, sea, 7, base_motion=motion, output_rate_hz=20.0)
-    session = LaunchSession(config, sea, 7, 0.0)
+        np.arange(30.0, 200.0, 0.02))
+    offline = simulate_launch(running, sea, 7, base_motion=motion, output_rate_hz=20.0)
+    session = LaunchSession(config, sea, 7, start_s)
     samples = []
     for i in range(motion.time_s.size):
         session.push_motion(motion.time_s[i], motion.displacement[:, i], motion.velocity[:, i],
@@ -281,9 +287,16 @@ def test_same_seed_is_bit_identical_and_a_live_session_fed_in_pieces_matches():
         if session.finished:
             break
     samples += session.advance()
-    assert session.peaks() == offline.peaks
+    live_peaks, offline_peaks = session.peaks(), offline.peaks
+    assert live_peaks.status == offline_peaks.status == 'released'
+    assert live_peaks.winch_start_time_s == offline_peaks.winch_start_time_s
+    for name in ('splash_accel_z_up_max_g', 'launch_accel_y_max_g', 'wire_tension_max_n',
+                 'time_to_water_s', 'release_time_s'):
+        # time kept relative to the session's start: equal to rounding, not to the bit
+        assert getattr(live_peaks, name) == pytest.approx(getattr(offline_peaks, name), rel=1e-9, abs=1e-12)
     live = np.array([s['craft_az_m_s2'] for s in samples])
-    assert np.array_equal(live, offline.series['craft_az_m_s2'][:live.size])
+    np.testing.assert_allclose(live, offline.series['craft_az_m_s2'][:live.size], rtol=1e-7, atol=1e-9)
+    assert samples[0]['time_s'] == pytest.approx(start_s)
     kinds = [kind for _, kind, _ in session.events]
     assert 'water_contact' in kinds and 'release' in kinds and kinds[-1] == 'end'
     with pytest.raises(ValueError, match='not after'):

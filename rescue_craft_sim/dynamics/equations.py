@@ -28,9 +28,9 @@ import numpy as np
 from numba import njit
 
 from . import layout as L
-from .forces import (boom_stop_moment_n_m, fender_force_n, hull_shell_y_m, hull_shell_y_rate_m_s,
-                     hydrostatics_and_hydrodynamics, luff_tension_n, wind_force_y_n,
-                     wire_tension_n)
+from .forces import (added_mass_kg, boom_stop_moment_n_m, fender_force_n, hull_shell_y_m,
+                     hull_shell_y_rate_m_s, hydrostatics_and_hydrodynamics, luff_stiffness_n_m,
+                     luff_tension_n, painter_tension_n, wind_force_y_n, wire_tension_n)
 
 
 @njit(cache=True)
@@ -88,10 +88,13 @@ def interpolate_motion(t, times, disp, vel, acc, hint, out):
 
 
 @njit(cache=True)
-def fpso_motion_at(t, ramp_start, p, times, disp, vel, acc, hint, out):
-    """Ramped FPSO motion r(t)·η(t) with exact derivatives (MODEL.md §5 step 1)."""
+def fpso_motion_at(t, ramp_on, p, times, disp, vel, acc, hint, out):
+    """FPSO motion at t; from rest (``ramp_on``) it is r(t)·η(t) with exact derivatives
+    (MODEL.md §5 step 1), in a running sea (a launch at any time, v4) it is η(t)."""
     interpolate_motion(t, times, disp, vel, acc, hint, out)
-    r, dr, ddr = smooth_ramp(t - ramp_start, p[L.P_RAMP_S])
+    if ramp_on < 0.5:
+        return
+    r, dr, ddr = smooth_ramp(t + p[L.P_TIME_ORIGIN], p[L.P_RAMP_S])
     for j in range(3):
         x, v, a = out[j], out[3 + j], out[6 + j]
         out[j] = r * x
@@ -110,8 +113,8 @@ def wave_cache_size(n_components: int) -> int:
 
 @njit(cache=True)
 def wave_at(y, t, omega, k, amp, phase, cache, out):
-    """ζ, ∂ζ/∂t, ∂ζ/∂y, ∂²ζ/∂y∂t and the surface particle velocity v_y at (y, t), waves
-    travelling to -y: ζ = Σ a cos(ωt + ky + ε).
+    """ζ, ∂ζ/∂t, ∂ζ/∂y, ∂²ζ/∂y∂t, the surface particle velocity v_y, ∂²ζ/∂t² and ∂v_y/∂t
+    at (y, t) into out[0:7], waves travelling to -y: ζ = Σ a cos(ωt + ky + ε).
 
     The phasors a·exp(iψ) are evaluated exactly at the nearest point of a fixed (t, y)
     grid (20 ms, 5 cm) and carried to (y, t) by an 8th-order Taylor series of exp(iδ),
@@ -134,6 +137,8 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
     zeta_y = 0.0
     zeta_yt = 0.0
     v_y = 0.0
+    zeta_tt = 0.0
+    v_y_t = 0.0
     for i in range(n):
         d = omega[i] * dt + k[i] * dy
         d2 = d * d
@@ -148,7 +153,10 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
         zeta_y -= k[i] * im
         zeta_yt -= k[i] * omega[i] * re
         v_y -= omega[i] * re
+        zeta_tt -= omega[i] * omega[i] * re
+        v_y_t += omega[i] * omega[i] * im
     out[0], out[1], out[2], out[3], out[4] = zeta, zeta_t, zeta_y, zeta_yt, v_y
+    out[5], out[6] = zeta_tt, v_y_t
 
 
 @njit(cache=True)
@@ -186,6 +194,64 @@ def drive_accel(speed_cmd, speed, accel_limit, tau):
 
 
 @njit(cache=True)
+def tip_profile(p, tau):
+    """Prescribed boom-tip travel (MODEL.md §7, v4): distance s (m) along the tip's arc,
+    speed and acceleration at time tau (s) from the swing-out start, and the profile's
+    duration. Speed ramps follow 10x³-15x⁴+6x⁵ (zero acceleration and jerk-limited at both
+    ends) whose peak acceleration is the limit; a short travel lowers the peak speed."""
+    distance = p[L.P_BOOM_LENGTH] * (p[L.P_BOOM_MAX_RAD] - p[L.P_BETA0])
+    v_max, a_max = p[L.P_TIP_SPEED], p[L.P_TIP_ACCEL]
+    ramp = 1.875 * v_max / a_max          # peak of d/dt(v r(t/T)) is 1.875 v/T
+    if distance < v_max * ramp:
+        v_max = math.sqrt(distance * a_max / 1.875)
+        ramp = 1.875 * v_max / a_max
+    cruise = (distance - v_max * ramp) / v_max
+    total = 2.0 * ramp + cruise
+    if tau <= 0.0:
+        return 0.0, 0.0, 0.0, total
+    if tau >= total:
+        return distance, 0.0, 0.0, total
+    if tau < ramp:
+        x = tau / ramp
+        return (v_max * ramp * x**4 * (2.5 - 3.0 * x + x * x),
+                v_max * x**3 * (10.0 - 15.0 * x + 6.0 * x * x),
+                v_max / ramp * 30.0 * x * x * (1.0 - x)**2, total)
+    if tau <= ramp + cruise:
+        return 0.5 * v_max * ramp + v_max * (tau - ramp), v_max, 0.0, total
+    x = (total - tau) / ramp
+    return (distance - v_max * ramp * x**4 * (2.5 - 3.0 * x + x * x),
+            v_max * x**3 * (10.0 - 15.0 * x + 6.0 * x * x),
+            -v_max / ramp * 30.0 * x * x * (1.0 - x)**2, total)
+
+
+@njit(cache=True)
+def luff_unstretched_static_m(p, beta_rad):
+    """Unstretched luffing-tackle length that holds a still boom at β with the craft
+    hanging from its tip, FPSO upright (moment balance about the hinge; K depends on the
+    unstretched length: a few fixed-point steps converge to machine precision)."""
+    total = p[L.P_BOOM_MASS] + p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]
+    length, dlength = luff_geometry(p, beta_rad)
+    tension = total * p[L.P_GRAVITY] * p[L.P_BOOM_LENGTH] * math.sin(beta_rad) / dlength
+    unstretched = length
+    for _ in range(8):
+        unstretched = length - tension / luff_stiffness_n_m(p, unstretched)
+    return unstretched
+
+
+@njit(cache=True)
+def luff_unstretched_m(p, ctl, t):
+    """The prescribed luffing-tackle length and its rate: the static length for the boom
+    angle a rigid boom would have on the tip profile (MODEL.md §7, v4)."""
+    if ctl[L.C_SWING_ACTIVE] < 0.5:
+        return luff_unstretched_static_m(p, p[L.P_BETA0]), 0.0
+    s_tip, v_tip, _, _ = tip_profile(p, t - ctl[L.C_T_SWING])
+    beta = p[L.P_BETA0] + s_tip / p[L.P_BOOM_LENGTH]
+    h = 1e-5
+    slope = (luff_unstretched_static_m(p, beta + h) - luff_unstretched_static_m(p, beta - h)) / (2.0 * h)
+    return luff_unstretched_static_m(p, beta), slope * v_tip / p[L.P_BOOM_LENGTH]
+
+
+@njit(cache=True)
 def solve_small(a, b, n_skip, x):
     """Solve a x = b in place (4x4, SPD) by Gaussian elimination, skipping the first n_skip
     rows (the frozen boom angle of the conventional davit). ``a`` and ``b`` are overwritten."""
@@ -213,16 +279,18 @@ WORK_SIZE = 128   # scratch floats rhs needs (views, no allocation per call)
 @njit(cache=True)
 def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts,
         wave_cache, work, dx, diag):
-    """State derivative ``dx`` and diagnostics ``diag`` at time t (both written in place).
-    ``work`` (WORK_SIZE floats) and ``wave_cache`` are scratch owned by the caller."""
+    """State derivative ``dx`` and diagnostics ``diag`` at kernel time t (both written in
+    place; model time is t + time_origin). ``work`` (WORK_SIZE floats) and ``wave_cache``
+    are scratch owned by the caller."""
     g = p[L.P_GRAVITY]
     m_c, m_l = p[L.P_CRAFT_MASS], p[L.P_HOOK_MASS]
     l_rc = p[L.P_HOOK_TO_COG]
     concept = p[L.P_DESIGN_CONCEPT] > 0.5
     released = ctl[L.C_RELEASED] > 0.5
+    model_t = t + p[L.P_TIME_ORIGIN]
 
     fpso = work[0:9]
-    fpso_motion_at(t, ctl[L.C_RAMP_START], p, times, disp, vel, acc, hint, fpso)
+    fpso_motion_at(t, ctl[L.C_RAMP_ON], p, times, disp, vel, acc, hint, fpso)
 
     beta, u, phi, theta = x[L.X_BETA], x[L.X_U], x[L.X_PHI], x[L.X_THETA]
     beta_d, u_d, phi_d, theta_d = x[L.X_BETA_DOT], x[L.X_U_DOT], x[L.X_PHI_DOT], x[L.X_THETA_DOT]
@@ -250,8 +318,8 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         base[4] += -lb * fpso[8] * cg - lb * gamma_d**2 * sg
         base[5] += lb * fpso[8] * sg - lb * gamma_d**2 * cg
         luff_len, dluff = luff_geometry(p, beta)
-        luff_unstretched = x[L.X_SB]   # the luffing winch state is the unstretched length
-        luff_t = luff_tension_n(p, luff_len - luff_unstretched, dluff * beta_d - x[L.X_SB_DOT],
+        luff_unstretched, luff_rate = luff_unstretched_m(p, ctl, t)   # prescribed (v4)
+        luff_t = luff_tension_n(p, luff_len - luff_unstretched, dluff * beta_d - luff_rate,
                                 luff_unstretched)
         q_beta_luff = -luff_t * dluff + boom_stop_moment_n_m(p, beta, beta_d)
     else:
@@ -263,19 +331,8 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     tension = 0.0
     if not released:
         tension = wire_tension_n(p, u, u_d, unstretched)
-    # winch drive: s̈ from its speed command (or the constant-tension controller)
-    ct_saturated = 0.0
-    if ctl[L.C_TENSION_MODE] > 0.5:
-        cmd = (tension - p[L.P_CT_TENSION]) / (p[L.P_CT_BAND] * p[L.P_CT_TENSION]) * p[L.P_CT_SPEED]
-        if cmd > p[L.P_CT_SPEED]:
-            cmd = p[L.P_CT_SPEED]
-            ct_saturated = 1.0
-        elif cmd < -p[L.P_CT_SPEED]:
-            cmd = -p[L.P_CT_SPEED]
-            ct_saturated = 1.0
-        s_dd = drive_accel(cmd, s_d, p[L.P_CT_ACCEL], p[L.P_DRIVE_TAU])
-    else:
-        s_dd = drive_accel(ctl[L.C_FALL_SPEED_CMD], s_d, ctl[L.C_FALL_ACCEL_LIMIT], p[L.P_DRIVE_TAU])
+    # winch drive: s̈ from its speed command (the pay-out profile or the tension controller)
+    s_dd = drive_accel(ctl[L.C_FALL_SPEED_CMD], s_d, ctl[L.C_FALL_ACCEL_LIMIT], p[L.P_DRIVE_TAU])
     length_d = s_d + u_d
 
     e_phi_y, e_phi_z = math.sin(phi), -math.cos(phi)
@@ -314,30 +371,47 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
 
     # ---- external forces on the craft CoG ----------------------------------------------
     keel_z = craft_z - p[L.P_COG_ABOVE_KEEL]
-    wave = work[17:22]
-    for i in range(5):
+    wave = work[17:24]
+    for i in range(7):
         wave[i] = 0.0
     if keel_z < p[L.P_WAVE_BOUND] + 1e-6:
-        wave_at(craft_y, t, w_omega, w_k, w_amp, w_phase, wave_cache, wave)
+        wave_at(craft_y, model_t, w_omega, w_k, w_amp, w_phase, wave_cache, wave)
     zeta, zeta_t, slope, slope_t, water_vy = wave[0], wave[1], wave[2], wave[3], wave[4]
+    zeta_tt, water_ay = wave[5], wave[6]
     draft = zeta - keel_z
+    submerged = False
     if draft < 0.0:
         draft = 0.0
     elif draft > p[L.P_CRAFT_HEIGHT]:
         draft = p[L.P_CRAFT_HEIGHT]
+        submerged = True
     heel_rel = theta - math.atan(slope)
     heel_rel_rate = theta_d - slope_t / (1.0 + slope * slope)
+    v_normal = craft_vz - zeta_t
     hydro = work[40:45]
     for i in range(5):
         hydro[i] = 0.0
     if draft > 0.0:
-        hydrostatics_and_hydrodynamics(p, draft, craft_vz - zeta_t, craft_vy - water_vy,
+        hydrostatics_and_hydrodynamics(p, draft, v_normal, craft_vy - water_vy,
                                        heel_rel, heel_rel_rate, hydro)
+    # added mass (MODEL.md §6, v4): on the mass matrix, relative to the water particle
+    a_z, a_z_slope, a_y = added_mass_kg(p, draft)
+    if submerged:
+        a_z_slope = 0.0
+    f_rate = 0.0            # the rate-of-change term of the momentum / Lagrangian forms
+    mode = p[L.P_ADDED_MASS_MODE]
+    if a_z_slope > 0.0 and mode > 1.5:
+        a_z_rate = a_z_slope * (zeta_t + slope * craft_vy - craft_vz)   # ȧ = a'(d) ḋ
+        if mode < 2.5:
+            if a_z_rate > 0.0:   # momentum form: on entry only (a leaving body sheds no momentum here)
+                f_rate = -a_z_rate * v_normal
+        else:
+            f_rate = -0.5 * a_z_rate * v_normal
     exposed = (keel_z + p[L.P_CRAFT_HEIGHT] - zeta) / p[L.P_CRAFT_HEIGHT]
     exposed = min(max(exposed, 0.0), 1.0)
-    # wind: gusts at fixed intervals, linear interpolation, tapered like the FPSO motion
-    gi = (t - ctl[L.C_RAMP_START]) / p[L.P_GUST_INTERVAL]   # gusts are drawn from the launch start
-    i0 = int(gi)
+    # wind: gusts at fixed intervals of model time, linearly interpolated
+    gi = model_t / p[L.P_GUST_INTERVAL] - p[L.P_GUST_FIRST_INDEX]
+    i0 = int(math.floor(gi))
     if i0 >= gusts.size - 1:
         wind_speed = gusts[gusts.size - 1]
     elif i0 < 0:
@@ -345,37 +419,60 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     else:
         frac = gi - i0
         wind_speed = gusts[i0] * (1.0 - frac) + gusts[i0 + 1] * frac
-    wind_ramp, _, _ = smooth_ramp(t - ctl[L.C_RAMP_START], p[L.P_RAMP_S])
-    f_wind = wind_force_y_n(p, -wind_ramp * wind_speed, craft_vy, exposed)
-    # hull contact (conventional only: the boom keeps the concept clear, clearance reported)
+    if ctl[L.C_RAMP_ON] > 0.5:
+        wind_ramp, _, _ = smooth_ramp(model_t, p[L.P_RAMP_S])
+        wind_speed *= wind_ramp
+    f_wind = wind_force_y_n(p, -wind_speed, craft_vy, exposed)
+    # hull contact (both designs, MODEL.md §5, §7)
     shell_y = hull_shell_y_m(p, fpso[0], fpso[1], fpso[2], craft_z)
     clearance = craft_y - 0.5 * p[L.P_CRAFT_BEAM] - shell_y
     indentation = -clearance
     f_contact = 0.0
-    indentation_rate = 0.0
-    if not concept and indentation > 0.0:
+    if indentation > 0.0:
         shell_vy = hull_shell_y_rate_m_s(p, fpso[3], fpso[1], fpso[4], fpso[2], fpso[5],
                                          craft_z, craft_vz)
-        indentation_rate = shell_vy - craft_vy
-        f_contact = fender_force_n(p, indentation, indentation_rate)
+        f_contact = fender_force_n(p, indentation, shell_vy - craft_vy)
+    # painter line (option): its transverse component, until the hook is released
+    painter_t = 0.0
+    painter_len = 0.0
+    f_painter = 0.0
+    if p[L.P_PAINTER_ON] > 0.5:
+        anchor = work[72:78]
+        body_point(p[L.P_PAINTER_BY], p[L.P_PAINTER_BZ], p, fpso, anchor)
+        dy, dz = anchor[0] - craft_y, anchor[1] - craft_z
+        dxf = p[L.P_PAINTER_FORWARD] - 0.5 * p[L.P_CRAFT_LENGTH]   # bow to the anchor, along x
+        painter_len = math.sqrt(dxf * dxf + dy * dy + dz * dz)
+        if not released:
+            if math.isnan(ctl[L.C_PAINTER_LENGTH0]):
+                painter_t = p[L.P_PAINTER_PRETENSION]
+            else:
+                painter_t = painter_tension_n(p, painter_len, ctl[L.C_PAINTER_LENGTH0])
+            f_painter = painter_t * dy / painter_len
+    # sail-away after release (MODEL.md §5 step 5): thrust builds up over sail_build_up
+    f_sail = 0.0
+    if released:
+        f_sail = p[L.P_SAIL_THRUST] * min((t - ctl[L.C_T_RELEASE]) / p[L.P_SAIL_BUILD_UP], 1.0)
 
-    f_c_y = f_wind + f_contact + hydro[2]
-    f_c_z = -m_c * g + hydro[0] + hydro[1] + hydro[3]
+    f_c_y = f_wind + f_contact + hydro[2] + f_painter + f_sail + a_y * water_ay
+    f_c_z = -m_c * g + hydro[0] + hydro[1] + hydro[3] + f_rate + a_z * zeta_tt
 
     # ---- generalised forces and mass matrix --------------------------------------------
     m = work[48:64].reshape((4, 4))
     q = work[64:68]
+    m_cy = m_c + a_y
+    m_cz = m_c + a_z
     for i in range(4):
         q[i] = j_l[0, i] * (-m_l * ab_l_y) + j_l[1, i] * (-m_l * g - m_l * ab_l_z) \
-            + j_c[0, i] * (f_c_y - m_c * ab_c_y) + j_c[1, i] * (f_c_z - m_c * ab_c_z)
+            + j_c[0, i] * (f_c_y - m_cy * ab_c_y) + j_c[1, i] * (f_c_z - m_cz * ab_c_z)
         for k in range(4):
             m[i, k] = m_l * (j_l[0, i] * j_l[0, k] + j_l[1, i] * j_l[1, k]) \
-                + m_c * (j_c[0, i] * j_c[0, k] + j_c[1, i] * j_c[1, k])
+                + m_cy * j_c[0, i] * j_c[0, k] + m_cz * j_c[1, i] * j_c[1, k]
     m[3, 3] += p[L.P_CRAFT_ROLL_INERTIA]
     q[1] -= tension
-    if tension > 0.0:   # sheave friction on φ and hook-joint damping on θ̇ - φ̇: taut wire only
+    if tension > 0.0:   # sheave (and davit) friction on φ, hook-joint damping on θ̇ - φ̇: taut wire only
         total = m_c + m_l
-        c_phi = 2.0 * p[L.P_SWING_DAMPING_RATIO] * total * length**2 * math.sqrt(g / max(length, 1e-3))
+        c_phi = 2.0 * (p[L.P_SWING_DAMPING_RATIO] + p[L.P_DAVIT_FRICTION_RATIO]) * total \
+            * length**2 * math.sqrt(g / max(length, 1e-3))
         c_theta = 2.0 * p[L.P_JOINT_DAMPING_RATIO] * math.sqrt(
             m_c * g * l_rc * (p[L.P_CRAFT_ROLL_INERTIA] + m_c * l_rc**2))
         q[2] += -c_phi * phi_d + c_theta * (theta_d - phi_d)
@@ -394,19 +491,6 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     for i in range(4):
         dx[4 + i] = qdd[i]
     dx[L.X_S], dx[L.X_S_DOT] = s_d, s_dd
-    # luffing winch: position-controlled trapezoid to the target length
-    dx[L.X_SB] = x[L.X_SB_DOT]
-    luff_cmd = 0.0
-    if concept and ctl[L.C_LUFF_ACTIVE] > 0.5:
-        remaining = p[L.P_LUFF_TARGET] - x[L.X_SB]
-        if remaining > 0.0:
-            speed = p[L.P_LUFF_SPEED]
-            if p[L.P_LUFF_TIP_SPEED] > 0.5:   # the speed limit is the boom tip's, not the wire's
-                _, dluff_dbeta = luff_geometry(p, beta)
-                speed *= dluff_dbeta / p[L.P_BOOM_LENGTH]
-            luff_cmd = min(speed, math.sqrt(2.0 * p[L.P_LUFF_ACCEL] * remaining))
-    dx[L.X_SB_DOT] = drive_accel(luff_cmd, x[L.X_SB_DOT], p[L.P_LUFF_ACCEL], p[L.P_DRIVE_TAU]) \
-        if concept else 0.0
 
     # craft CoG inertial acceleration r̈_c = J_c q̈ + ā_c
     craft_ay = ab_c_y
@@ -441,6 +525,12 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     diag[L.D_WINCH_PAYOUT] = s
     diag[L.D_WINCH_SPEED] = s_d
     diag[L.D_WIRE_LENGTH] = length
-    diag[L.D_CT_SATURATED] = ct_saturated
+    diag[L.D_CT_SATURATED] = 1.0 if (ctl[L.C_TENSION_MODE] > 0.5
+                                     and abs(ctl[L.C_FALL_SPEED_CMD]) >= p[L.P_CT_SPEED]) else 0.0
     diag[L.D_THETA_DOT] = theta_d
     diag[L.D_WIRE_ANGLE] = phi
+    diag[L.D_ADDED_MASS_Z] = a_z
+    diag[L.D_ADDED_MASS_FORCE] = f_rate - a_z * (craft_az - zeta_tt)
+    diag[L.D_PAINTER_TENSION] = painter_t
+    diag[L.D_PAINTER_LENGTH] = painter_len
+    diag[L.D_SAIL_THRUST] = f_sail

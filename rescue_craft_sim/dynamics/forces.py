@@ -79,12 +79,18 @@ def wire_tension_n(p, elongation_m, elongation_rate_m_s, unstretched_length_m):
 
 
 @njit(cache=True)
+def luff_stiffness_n_m(p, unstretched_length_m):
+    """Luffing tackle: K = 1/(1/k_base + L/(n EA)), n parts of the fall rope in parallel."""
+    return 1.0 / (1.0 / p[L.P_LUFF_BASE_STIFFNESS]
+                  + max(unstretched_length_m, 1e-3) / (p[L.P_LUFF_PARTS] * p[L.P_AXIAL_STIFFNESS]))
+
+
+@njit(cache=True)
 def luff_tension_n(p, elongation_m, elongation_rate_m_s, unstretched_length_m):
-    """Luffing wire of the concept boom: tension-only spring-damper, K = 1/(1/k_base + L/EA)."""
+    """Luffing tackle of the concept boom: tension-only spring-damper (MODEL.md §7)."""
     if elongation_m <= 0.0:
         return 0.0
-    k = 1.0 / (1.0 / p[L.P_LUFF_BASE_STIFFNESS]
-               + max(unstretched_length_m, 1e-3) / p[L.P_AXIAL_STIFFNESS])
+    k = luff_stiffness_n_m(p, unstretched_length_m)
     total_mass = p[L.P_BOOM_MASS] + p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]
     c = p[L.P_LUFF_DAMPING_RATIO] * 2.0 * math.sqrt(k * total_mass)
     tension = k * elongation_m + c * elongation_rate_m_s
@@ -95,9 +101,52 @@ def luff_tension_n(p, elongation_m, elongation_rate_m_s, unstretched_length_m):
 def luff_elastic_energy_j(p, elongation_m, unstretched_length_m):
     if elongation_m <= 0.0:
         return 0.0
-    k = 1.0 / (1.0 / p[L.P_LUFF_BASE_STIFFNESS]
-               + max(unstretched_length_m, 1e-3) / p[L.P_AXIAL_STIFFNESS])
-    return 0.5 * k * elongation_m**2
+    return 0.5 * luff_stiffness_n_m(p, unstretched_length_m) * elongation_m**2
+
+
+@njit(cache=True)
+def static_elongation_m(p, tension_n, unstretched_length_m):
+    """The elongation at which the (monotonic, piecewise) fall-wire law carries
+    ``tension_n``: bisection to machine precision."""
+    low, high = 0.0, 1.0
+    while wire_elastic_force_n(p, high, unstretched_length_m) < tension_n:
+        high *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (low + high)
+        if wire_elastic_force_n(p, mid, unstretched_length_m) < tension_n:
+            low = mid
+        else:
+            high = mid
+    return 0.5 * (low + high)
+
+
+@njit(cache=True)
+def painter_tension_n(p, length_m, initial_length_m):
+    """Painter line: pretensioned, tension-only, linear about its length when set."""
+    tension = p[L.P_PAINTER_PRETENSION] + p[L.P_PAINTER_STIFFNESS] * (length_m - initial_length_m)
+    return tension if tension > 0.0 else 0.0
+
+
+@njit(cache=True)
+def added_mass_kg(p, draft_m):
+    """Heave added mass a_z, its slope da_z/dd and sway added mass a_y at draft d (MODEL §6).
+
+    Box law (modes inertia, lagrangian): a = C_a ρ l b d. Momentum mode: a V-bottom with
+    deadrise β (Wagner's wetted half-width c = π d / (2 tan β), 2D added mass ½ ρ π c²
+    per unit length) up to where it meets the box law, the box law above — so the
+    rate-of-change term starts from zero instead of as the flat box's step.
+    """
+    rho, length, beam = p[L.P_RHO_WATER], p[L.P_CRAFT_LENGTH], p[L.P_CRAFT_BEAM]
+    mode = p[L.P_ADDED_MASS_MODE]
+    if mode < 0.5 or draft_m <= 0.0:
+        return 0.0, 0.0, 0.0
+    box_slope = p[L.P_ADDED_MASS_COEF_Z] * rho * length * beam
+    a_y = p[L.P_ADDED_MASS_COEF_Y] * rho * length * beam * draft_m
+    if 1.5 < mode < 2.5:
+        wedge = 0.5 * rho * math.pi * length * (0.5 * math.pi / math.tan(p[L.P_DEADRISE_RAD]))**2
+        if wedge * draft_m < box_slope:      # a_wedge = wedge d² below the crossing d* = box/wedge
+            return wedge * draft_m**2, 2.0 * wedge * draft_m, a_y
+    return box_slope * draft_m, box_slope, a_y
 
 
 @njit(cache=True)

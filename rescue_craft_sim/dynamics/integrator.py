@@ -16,9 +16,10 @@ import numpy as np
 from numba import njit, prange
 
 from . import layout as L
-from .equations import WORK_SIZE, rhs
+from .equations import WORK_SIZE, rhs, tip_profile
+from .forces import series_stiffness_n_m, static_elongation_m
 
-RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT = 0, 1, 2, 3, 4
+RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT, FENDER_LIMIT = 0, 1, 2, 3, 4, 5
 PHASE_STOWED, PHASE_LOWERING, PHASE_SPLASH, PHASE_RELEASED = 0, 1, 2, 3
 
 
@@ -30,9 +31,25 @@ def _start_fall_winch(t, p, ctl):
 
 
 @njit(cache=True)
+def _hang_in_equilibrium(x, p, diag):
+    """The craft hangs still relative to the nock (q̇ = 0) along the effective gravity of
+    the nock's acceleration, the wire carrying it: the state a craft released from its
+    gripes settles to, so a launch in a running sea starts without a jolt (MODEL.md §5)."""
+    g = p[L.P_GRAVITY]
+    a_y, a_z = diag[L.D_NOCK_AY], diag[L.D_NOCK_AZ]
+    angle = math.atan2(-a_y, g + a_z)
+    x[L.X_PHI] = angle
+    x[L.X_THETA] = angle
+    for i in range(L.X_BETA_DOT, L.X_THETA_DOT + 1):
+        x[i] = 0.0
+    weight = (p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]) * math.sqrt(a_y * a_y + (g + a_z)**2)
+    x[L.X_U] = static_elongation_m(p, weight, p[L.P_INITIAL_LENGTH] + x[L.X_S])
+
+
+@njit(cache=True)
 def sequence_update(t, x, ctl, p, diag, peaks):
     """Launch sequence and fail-safe checks at the start of a step. Returns True when a
-    control changed (the caller then re-evaluates the right-hand side)."""
+    control or the state changed (the caller then re-evaluates the right-hand side)."""
     changed = False
     for i in range(x.size):
         if not math.isfinite(x[i]):
@@ -47,24 +64,34 @@ def sequence_update(t, x, ctl, p, diag, peaks):
     if diag[L.D_CRAFT_VY]**2 + diag[L.D_CRAFT_VZ]**2 > 50.0**2:
         ctl[L.C_STATUS], ctl[L.C_FAILURE] = DIVERGED, 6
         return False
-    if p[L.P_DESIGN_CONCEPT] < 0.5 and diag[L.D_INDENTATION] > p[L.P_FENDER_MAX_COMPRESSION]:
-        ctl[L.C_STATUS], ctl[L.C_FAILURE] = DIVERGED, 3
+    if diag[L.D_INDENTATION] > p[L.P_FENDER_MAX_COMPRESSION]:
+        # a real (judged) outcome, not a numerical failure: MODEL.md §8
+        ctl[L.C_STATUS], ctl[L.C_FAILURE] = FENDER_LIMIT, 3
         return False
-    elapsed = t - ctl[L.C_RAMP_START]
+    if ctl[L.C_EQUILIBRATED] < 0.5:
+        _hang_in_equilibrium(x, p, diag)
+        ctl[L.C_EQUILIBRATED] = 1.0
+        changed = True
+    if p[L.P_PAINTER_ON] > 0.5 and math.isnan(ctl[L.C_PAINTER_LENGTH0]):
+        ctl[L.C_PAINTER_LENGTH0] = diag[L.D_PAINTER_LENGTH]
+        changed = True
+    elapsed = t - ctl[L.C_RUN_START]
     phase = int(ctl[L.C_PHASE])
     concept = p[L.P_DESIGN_CONCEPT] > 0.5
-    if phase == PHASE_STOWED and elapsed >= p[L.P_WINCH_START] - 1e-9:
+    if phase == PHASE_STOWED and t >= ctl[L.C_WINCH_START] - 1e-9:
         ctl[L.C_PHASE] = PHASE_LOWERING
         phase = PHASE_LOWERING
         if concept:
-            ctl[L.C_LUFF_ACTIVE] = 1.0
+            ctl[L.C_SWING_ACTIVE] = 1.0
+            ctl[L.C_T_SWING] = t
         else:
             _start_fall_winch(t, p, ctl)
         changed = True
-    if concept and ctl[L.C_LUFF_ACTIVE] > 0.5:
-        if math.isnan(ctl[L.C_T_BOOM_REACHED]) and p[L.P_LUFF_TARGET] - x[L.X_SB] < 1e-4 \
-                and abs(x[L.X_SB_DOT]) < 1e-3:
-            ctl[L.C_T_BOOM_REACHED] = t
+    if concept and ctl[L.C_SWING_ACTIVE] > 0.5:
+        if math.isnan(ctl[L.C_T_BOOM_REACHED]):
+            _, _, _, duration = tip_profile(p, 0.0)
+            if t >= ctl[L.C_T_SWING] + duration - 1e-9:
+                ctl[L.C_T_BOOM_REACHED] = t
         if not math.isnan(ctl[L.C_T_BOOM_REACHED]) and math.isnan(ctl[L.C_T_CRAFT_WINCH]) \
                 and t >= ctl[L.C_T_BOOM_REACHED] + p[L.P_BOOM_SETTLE] - 1e-9:
             _start_fall_winch(t, p, ctl)
@@ -74,8 +101,11 @@ def sequence_update(t, x, ctl, p, diag, peaks):
         ctl[L.C_T_CONTACT] = t
         ctl[L.C_PHASE] = PHASE_SPLASH
         phase = PHASE_SPLASH
-        if p[L.P_WINCH_MODE] == 2:
+        if p[L.P_WINCH_MODE] == 2:   # the tension controller takes over bumplessly
             ctl[L.C_TENSION_MODE] = 1.0
+            ctl[L.C_CT_T0] = t
+            ctl[L.C_CT_TENSION0] = diag[L.D_WIRE_TENSION]
+            ctl[L.C_CT_INTEGRAL] = diag[L.D_WINCH_SPEED]
             changed = True
     if phase == PHASE_SPLASH:
         since_contact = t - ctl[L.C_T_CONTACT]
@@ -85,7 +115,9 @@ def sequence_update(t, x, ctl, p, diag, peaks):
             ctl[L.C_FALL_ACCEL_LIMIT] = p[L.P_STOP_DECEL]
             ctl[L.C_T_BRAKE] = t
             changed = True
-        waterborne = draft >= p[L.P_RELEASE_DRAFT] * p[L.P_STATIC_DRAFT]
+        # with a set tension on the wire the craft floats higher: compare with that draft
+        floating = p[L.P_STATIC_DRAFT_CT] if ctl[L.C_TENSION_MODE] > 0.5 else p[L.P_STATIC_DRAFT]
+        waterborne = draft >= p[L.P_RELEASE_DRAFT] * floating
         timed_out = since_contact >= p[L.P_RELEASE_TIMEOUT] - 1e-9
         if (since_contact >= p[L.P_RELEASE_AFTER_CONTACT] - 1e-9 and waterborne) or timed_out:
             ctl[L.C_RELEASED] = 1.0
@@ -110,13 +142,42 @@ def sequence_update(t, x, ctl, p, diag, peaks):
 
 
 @njit(cache=True)
+def tension_control(t, x, ctl, p, diag):
+    """The constant-tension winch (MODEL.md §5, v4): a PI law on the tension error whose
+    output is the pay-out speed command, within the winch's speed limit (the drive adds
+    its acceleration limit). Gains follow from the wire: K_p = ω_c / K(L), so the loop
+    crosses over at ω_c whatever the paid-out length; T_i = 4/ω_c. Bumpless: the integral
+    starts at the pay-out speed at hand-over and the set point ramps from the tension at
+    hand-over. Anti-windup: the integral stops while the command is at its limit and the
+    error would drive it further. Runs once per step (a digital controller at 1/dt)."""
+    tension = diag[L.D_WIRE_TENSION]
+    ramp = min((t - ctl[L.C_CT_T0]) / p[L.P_CT_RAMP], 1.0)
+    set_point = ctl[L.C_CT_TENSION0] + (p[L.P_CT_TENSION] - ctl[L.C_CT_TENSION0]) * ramp
+    error = tension - set_point       # too much tension -> pay out faster
+    stiffness = series_stiffness_n_m(p, p[L.P_INITIAL_LENGTH] + x[L.X_S],
+                                     tension > p[L.P_ABSORBER_PRELOAD])
+    kp = p[L.P_CT_BANDWIDTH] / stiffness
+    ki = kp * p[L.P_CT_BANDWIDTH] / 4.0
+    raw = ctl[L.C_CT_INTEGRAL] + kp * error
+    limit = p[L.P_CT_SPEED]
+    command = min(max(raw, -limit), limit)
+    if command == raw or (raw > limit and error < 0.0) or (raw < -limit and error > 0.0):
+        ctl[L.C_CT_INTEGRAL] += ki * error * p[L.P_DT]
+    ctl[L.C_FALL_SPEED_CMD] = command
+    ctl[L.C_FALL_ACCEL_LIMIT] = p[L.P_CT_ACCEL]
+
+
+@njit(cache=True)
 def record_peaks(ctl, p, diag, peaks):
-    """Per-phase peaks at the integration rate (MODEL.md §8)."""
+    """Per-phase peaks at the integration rate (MODEL.md §8). Everything from the moment
+    the craft hangs free is judged (the crew is aboard): the hang counts as launch phase."""
     phase = int(ctl[L.C_PHASE])
     g = p[L.P_GRAVITY]
     ay, az = diag[L.D_CRAFT_AY] / g, diag[L.D_CRAFT_AZ] / g
-    if phase == PHASE_LOWERING or phase == PHASE_SPLASH:
-        base = L.K_LAUNCH_ACCEL_Y_MAX if phase == PHASE_LOWERING else L.K_SPLASH_ACCEL_Y_MAX
+    if phase == PHASE_RELEASED:
+        peaks[L.K_RELEASED_ACCEL_Y_MAX] = max(peaks[L.K_RELEASED_ACCEL_Y_MAX], abs(ay))
+    else:
+        base = L.K_SPLASH_ACCEL_Y_MAX if phase == PHASE_SPLASH else L.K_LAUNCH_ACCEL_Y_MAX
         peaks[base] = max(peaks[base], abs(ay))
         peaks[base + 1] = max(peaks[base + 1], az)
         peaks[base + 2] = max(peaks[base + 2], -az)
@@ -128,23 +189,33 @@ def record_peaks(ctl, p, diag, peaks):
         ctl[L.C_WAS_TAUT] = 1.0 if taut else 0.0
     peaks[L.K_WIRE_TENSION_MAX] = max(peaks[L.K_WIRE_TENSION_MAX], diag[L.D_WIRE_TENSION])
     contact = diag[L.D_COLLISION_FORCE] > 0.0
+    if phase == PHASE_RELEASED:
+        count, force, depth = (L.K_RELEASED_COLLISION_COUNT, L.K_RELEASED_COLLISION_FORCE_MAX,
+                               L.K_RELEASED_INDENTATION_MAX)
+    else:
+        count, force, depth = L.K_COLLISION_COUNT, L.K_COLLISION_FORCE_MAX, L.K_INDENTATION_MAX
     if contact and ctl[L.C_WAS_CONTACT] < 0.5:
-        peaks[L.K_COLLISION_COUNT] += 1.0
+        peaks[count] += 1.0
     ctl[L.C_WAS_CONTACT] = 1.0 if contact else 0.0
-    peaks[L.K_COLLISION_FORCE_MAX] = max(peaks[L.K_COLLISION_FORCE_MAX], diag[L.D_COLLISION_FORCE])
-    peaks[L.K_INDENTATION_MAX] = max(peaks[L.K_INDENTATION_MAX], diag[L.D_INDENTATION])
+    peaks[force] = max(peaks[force], diag[L.D_COLLISION_FORCE])
+    peaks[depth] = max(peaks[depth], diag[L.D_INDENTATION])
     peaks[L.K_HULL_CLEARANCE_MIN] = min(peaks[L.K_HULL_CLEARANCE_MIN], diag[L.D_HULL_CLEARANCE])
     peaks[L.K_LUFF_TENSION_MAX] = max(peaks[L.K_LUFF_TENSION_MAX], diag[L.D_LUFF_TENSION])
+    peaks[L.K_PAINTER_TENSION_MAX] = max(peaks[L.K_PAINTER_TENSION_MAX], diag[L.D_PAINTER_TENSION])
     if diag[L.D_CT_SATURATED] > 0.5:
         peaks[L.K_CT_SATURATED_S] += p[L.P_DT]
 
 
 @njit(cache=True)
-def advance(x, ctl, peaks, t_end, p, times, disp, vel, acc, w_omega, w_k, w_amp, w_phase,
+def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp, w_phase,
             gusts, out, n_out):
-    """Integrate one run from its current step up to the last grid time <= t_end, or until
-    it ends. Times are ``ramp_start + k dt`` (k = steps taken), so a run fed in pieces is
-    bit-identical to the run done in one go. Returns the number of output rows filled."""
+    """Integrate one run from its current step k up to step ``k_end`` (an integer), or
+    until it ends. Kernel times are ``run_start + k dt`` with k the integer step count, so
+    a run fed in pieces is bit-identical to the run done in one go and the last step of a
+    piece is never lost to rounding, whatever the size of the time stamps (the caller turns
+    its time into a step count, :func:`rescue_craft_sim.launch.last_step`). A step's start
+    (sequence, peaks, output) is processed once, even when a piece ends on it.
+    Returns the number of output rows filled."""
     dt = p[L.P_DT]
     hint = np.zeros(1, dtype=np.int64)
     n = x.size
@@ -158,25 +229,32 @@ def advance(x, ctl, peaks, t_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
     work = np.zeros(WORK_SIZE)
     wave_cache = np.zeros(3 + 2 * w_omega.size)
     while ctl[L.C_STATUS] == RUNNING:
-        t = ctl[L.C_RAMP_START] + peaks[L.K_STEPS] * dt
-        if t > t_end + 1e-9:
+        k = peaks[L.K_STEPS]
+        if k > k_end:
             break
+        t = ctl[L.C_RUN_START] + k * dt
         rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k1, diag)
-        if sequence_update(t, x, ctl, p, diag, peaks):
-            rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k1, diag)
-        if ctl[L.C_STATUS] == DIVERGED:
-            break
-        record_peaks(ctl, p, diag, peaks)
-        if n_out < out.shape[0] and t >= ctl[L.C_NEXT_OUTPUT] - 1e-9:
-            out[n_out, 0] = t
-            out[n_out, 1] = ctl[L.C_PHASE]
-            for j in range(L.N_DIAG):
-                out[n_out, 2 + j] = diag[j]
-            n_out += 1
-            ctl[L.C_NEXT_OUTPUT] += p[L.P_OUTPUT_INTERVAL]
-        if ctl[L.C_STATUS] != RUNNING:
-            break
-        if t + dt > t_end + 1e-9:
+        if ctl[L.C_DONE_STEP] < k:
+            ctl[L.C_DONE_STEP] = k
+            changed = sequence_update(t, x, ctl, p, diag, peaks)
+            if ctl[L.C_TENSION_MODE] > 0.5 and ctl[L.C_STATUS] == RUNNING:
+                tension_control(t, x, ctl, p, diag)
+                changed = True
+            if changed:
+                rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k1, diag)
+            if ctl[L.C_STATUS] == DIVERGED:
+                break
+            record_peaks(ctl, p, diag, peaks)
+            if n_out < out.shape[0] and t >= ctl[L.C_NEXT_OUTPUT] - 1e-9:
+                out[n_out, 0] = t + p[L.P_TIME_ORIGIN]
+                out[n_out, 1] = ctl[L.C_PHASE]
+                for j in range(L.N_DIAG):
+                    out[n_out, 2 + j] = diag[j]
+                n_out += 1
+                ctl[L.C_NEXT_OUTPUT] += p[L.P_OUTPUT_INTERVAL]
+            if ctl[L.C_STATUS] != RUNNING:
+                break
+        if k >= k_end:
             break
         for i in range(n):
             xs[i] = x[i] + 0.5 * dt * k1[i]
@@ -194,13 +272,13 @@ def advance(x, ctl, peaks, t_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
 
 
 @njit(cache=True, parallel=True)
-def advance_ensemble(xs, ctls, peaks, t_end, p, times, disps, vels, accs, w_omega, w_k, w_amp,
+def advance_ensemble(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega, w_k, w_amp,
                      w_phase, gusts, outs):
     """:func:`advance` for many independent runs at once, one run per thread task."""
     n_runs = xs.shape[0]
     filled = np.zeros(n_runs, dtype=np.int64)
     for r in prange(n_runs):
-        filled[r] = advance(xs[r], ctls[r], peaks[r], t_end, p, times, disps[r], vels[r], accs[r],
+        filled[r] = advance(xs[r], ctls[r], peaks[r], k_ends[r], p, times, disps[r], vels[r], accs[r],
                             w_omega[r], w_k[r], w_amp[r], w_phase[r], gusts[r], outs[r], 0)
     return filled
 

@@ -1,64 +1,45 @@
-"""Indices shared by the compiled kernel and the Python wrapper.
+"""Indices shared by the compiled kernel and the Python wrapper (model spec v4).
 
 numba treats module-level integers as compile-time constants, so the kernel reads
-``p[P_CRAFT_MASS]`` at no cost while Python builds the same vector by name.
+``p[P_CRAFT_MASS]`` at no cost while Python builds the same vector by name. The constants
+are written out (not made through ``globals()``) so that linters and type checkers see
+them; ``test/test_dynamics.py`` checks that they match the name tuples.
 """
 from __future__ import annotations
 
-import re
-
-# ---- parameter vector ---------------------------------------------------------------
 PARAM_NAMES = (
-    'design_concept',            # 0 conventional, 1 concept
-    'gravity', 'rho_air', 'rho_water',
-    'craft_mass', 'craft_length', 'craft_beam', 'craft_height', 'craft_roll_inertia',
-    'cog_above_keel', 'drag_area_y', 'drag_coef_y', 'damping_y', 'damping_z',
-    'slam_area', 'slam_coef', 'slam_depth', 'roll_damping_ratio', 'capsize_heel_rad',
-    'hook_mass', 'hook_to_cog', 'initial_length', 'axial_stiffness', 'arm_stiffness',
-    'absorber_on', 'absorber_stiffness', 'absorber_preload', 'wire_damping_ratio',
-    'arm_damping_ratio', 'swing_damping_ratio', 'joint_damping_ratio',
-    'fender_stiffness', 'fender_damping', 'fender_max_compression',
-    'winch_mode',                # 0 payout_then_brake, 1 continuous, 2 constant_tension
-    'payout_speed', 'winch_accel', 'payout_after_contact', 'stop_decel', 'drive_tau',
-    'ct_tension', 'ct_speed', 'ct_accel', 'ct_band',
-    'ramp_s', 'winch_start', 'release_after_contact', 'release_draft', 'release_timeout',
-    'run_after_release', 'max_duration',
-    'cog_z', 'half_beam_fpso', 'nock_by', 'nock_bz', 'hinge_by', 'hinge_bz',
-    'boom_mass', 'boom_length', 'sheave_above_hinge', 'boom_max_rad', 'luff_speed',
-    'luff_accel', 'luff_base_stiffness', 'luff_damping_ratio', 'boom_settle', 'luff_target',
-    'dt', 'output_interval', 'wave_bound', 'gust_interval', 'static_draft', 'roll_damping',
-    'beta0', 'luff_tip_speed', 'boom_rest_rad', 'boom_stop_stiffness', 'boom_stop_damping',
+    'design_concept', 'gravity', 'rho_air', 'rho_water', 'craft_mass', 'craft_length',
+    'craft_beam', 'craft_height', 'craft_roll_inertia', 'cog_above_keel', 'drag_area_y',
+    'drag_coef_y', 'damping_y', 'damping_z', 'slam_area', 'slam_coef', 'slam_depth',
+    'roll_damping_ratio', 'capsize_heel_rad', 'added_mass_mode', 'added_mass_coef_z',
+    'added_mass_coef_y', 'deadrise_rad', 'hook_mass', 'hook_to_cog', 'initial_length',
+    'axial_stiffness', 'arm_stiffness', 'absorber_on', 'absorber_stiffness',
+    'absorber_preload', 'wire_damping_ratio', 'arm_damping_ratio', 'swing_damping_ratio',
+    'joint_damping_ratio', 'davit_friction_ratio', 'fender_stiffness', 'fender_damping',
+    'fender_max_compression', 'winch_mode', 'payout_speed', 'winch_accel',
+    'payout_after_contact', 'stop_decel', 'drive_tau', 'ct_tension', 'ct_speed', 'ct_accel',
+    'ct_bandwidth', 'ct_ramp', 'static_draft_ct', 'ramp_s', 'time_origin',
+    'release_after_contact', 'release_draft', 'release_timeout', 'run_after_release',
+    'max_duration', 'sail_thrust', 'sail_build_up', 'cog_z', 'half_beam_fpso', 'nock_by',
+    'nock_bz', 'hinge_by', 'hinge_bz', 'boom_mass', 'boom_length', 'sheave_above_hinge',
+    'boom_max_rad', 'tip_speed', 'tip_accel', 'luff_parts', 'luff_base_stiffness',
+    'luff_damping_ratio', 'boom_settle', 'dt', 'output_interval', 'wave_bound',
+    'gust_interval', 'gust_first_index', 'static_draft', 'roll_damping', 'beta0',
+    'boom_rest_rad', 'boom_stop_stiffness', 'boom_stop_damping', 'painter_on', 'painter_by',
+    'painter_bz', 'painter_forward', 'painter_pretension', 'painter_stiffness',
 )
-for _i, _name in enumerate(PARAM_NAMES):
-    globals()['P_' + _name.upper()] = _i
-N_PARAMS = len(PARAM_NAMES)
 
-# ---- state vector: q = [beta, u, phi, theta], their rates, fall winch s, s', luff winch ----
-X_BETA, X_U, X_PHI, X_THETA = 0, 1, 2, 3
-X_BETA_DOT, X_U_DOT, X_PHI_DOT, X_THETA_DOT = 4, 5, 6, 7
-X_S, X_S_DOT, X_SB, X_SB_DOT = 8, 9, 10, 11
-N_STATE = 12
+STATE_NAMES = ('beta', 'u', 'phi', 'theta', 'beta_dot', 'u_dot', 'phi_dot', 'theta_dot', 's',
+               's_dot')
 
-# ---- control / sequence memory (held constant within a step) ----------------------------
 CONTROL_NAMES = (
-    'fall_speed_cmd', 'fall_accel_limit', 'tension_mode', 'luff_active', 'released', 'phase',
+    'fall_speed_cmd', 'fall_accel_limit', 'tension_mode', 'swing_active', 'released', 'phase',
     't_contact', 't_release', 't_boom_reached', 't_craft_winch', 't_brake', 'was_taut',
-    'was_contact', 'next_output', 'status', 'failure', 'release_timed_out', 'ramp_start',
-    'in_water_prev',
+    'was_contact', 'next_output', 'status', 'failure', 'release_timed_out', 't_swing',
+    'in_water_prev', 'done_step', 'equilibrated', 'ct_integral', 'ct_t0', 'ct_tension0',
+    'painter_length0', 'run_start', 'winch_start', 'ramp_on',
 )
-for _i, _name in enumerate(CONTROL_NAMES):
-    globals()['C_' + _name.upper()] = _i
-N_CONTROL = len(CONTROL_NAMES)
 
-PHASES = ('stowed', 'lowering', 'splash_zone', 'released')
-STATUS_NAMES = ('running', 'released', 'capsized', 'diverged', 'no_water_contact')
-FAILURES = ('', 'state is not finite (NaN or inf)', 'wire angle beyond 90 deg',
-            'craft inside the hull deeper than the fender can compress',
-            'hook release timed out before the craft was waterborne',
-            'hook above the nock (negative wire length)',
-            'craft speed beyond 50 m/s')
-
-# ---- diagnostics computed with every right-hand side -----------------------------------
 DIAG_NAMES = (
     'nock_y_m', 'nock_z_m', 'nock_vy_m_s', 'nock_vz_m_s', 'nock_ay_m_s2', 'nock_az_m_s2',
     'craft_y_m', 'craft_z_m', 'craft_vy_m_s', 'craft_vz_m_s', 'craft_ay_m_s2', 'craft_az_m_s2',
@@ -66,20 +47,232 @@ DIAG_NAMES = (
     'buoyancy_n', 'damping_z_n', 'damping_y_n', 'wind_force_n', 'zeta_at_craft_m',
     'hull_clearance_m', 'draft_m', 'heel_from_slope_rad', 'beta_rad', 'luff_tension_n',
     'keel_above_water_m', 'winch_payout_m', 'winch_speed_m_s', 'wire_length_m', 'ct_saturated',
-    'theta_dot_rad_s', 'wire_angle_rad',
+    'theta_dot_rad_s', 'wire_angle_rad', 'added_mass_z_kg', 'added_mass_force_n',
+    'painter_tension_n', 'painter_length_m', 'sail_thrust_n',
 )
-for _i, _name in enumerate(DIAG_NAMES):   # D_<name without its unit suffix>
-    globals()['D_' + re.sub(r'_(m_s2|m_s|m|n|rad_s|rad)$', '', _name).upper()] = _i
-N_DIAG = len(DIAG_NAMES)
 
-# ---- peaks of one run -------------------------------------------------------------------
 PEAK_NAMES = (
     'launch_accel_y_max', 'launch_accel_z_up_max', 'launch_accel_z_down_max',
     'splash_accel_y_max', 'splash_accel_z_up_max', 'splash_accel_z_down_max',
-    'wire_tension_max', 'collision_force_max', 'indentation_max', 'hull_clearance_min',
-    'collision_count', 'slack_events', 'snap_events', 'ct_saturated_s', 'release_keel_height',
-    'luff_tension_max', 'steps',
+    'released_accel_y_max', 'wire_tension_max', 'collision_force_max', 'indentation_max',
+    'hull_clearance_min', 'collision_count', 'released_collision_force_max',
+    'released_indentation_max', 'released_collision_count', 'slack_events', 'snap_events',
+    'ct_saturated_s', 'release_keel_height', 'luff_tension_max', 'steps',
+    'painter_tension_max',
 )
-for _i, _name in enumerate(PEAK_NAMES):
-    globals()['K_' + _name.upper()] = _i
+
+PHASES = ('stowed', 'lowering', 'splash_zone', 'released')
+STATUS_NAMES = ('running', 'released', 'capsized', 'diverged', 'no_water_contact', 'fender_limit')
+FAILURES = ('', 'state is not finite (NaN or inf)', 'wire angle beyond 90 deg',
+            'fender compressed to its abort limit (fender.max_compression_m)',
+            'hook release timed out before the craft was waterborne',
+            'hook above the nock (negative wire length)',
+            'craft speed beyond 50 m/s')
+
+# parameter vector (PARAM_NAMES)
+P_DESIGN_CONCEPT = 0
+P_GRAVITY = 1
+P_RHO_AIR = 2
+P_RHO_WATER = 3
+P_CRAFT_MASS = 4
+P_CRAFT_LENGTH = 5
+P_CRAFT_BEAM = 6
+P_CRAFT_HEIGHT = 7
+P_CRAFT_ROLL_INERTIA = 8
+P_COG_ABOVE_KEEL = 9
+P_DRAG_AREA_Y = 10
+P_DRAG_COEF_Y = 11
+P_DAMPING_Y = 12
+P_DAMPING_Z = 13
+P_SLAM_AREA = 14
+P_SLAM_COEF = 15
+P_SLAM_DEPTH = 16
+P_ROLL_DAMPING_RATIO = 17
+P_CAPSIZE_HEEL_RAD = 18
+P_ADDED_MASS_MODE = 19
+P_ADDED_MASS_COEF_Z = 20
+P_ADDED_MASS_COEF_Y = 21
+P_DEADRISE_RAD = 22
+P_HOOK_MASS = 23
+P_HOOK_TO_COG = 24
+P_INITIAL_LENGTH = 25
+P_AXIAL_STIFFNESS = 26
+P_ARM_STIFFNESS = 27
+P_ABSORBER_ON = 28
+P_ABSORBER_STIFFNESS = 29
+P_ABSORBER_PRELOAD = 30
+P_WIRE_DAMPING_RATIO = 31
+P_ARM_DAMPING_RATIO = 32
+P_SWING_DAMPING_RATIO = 33
+P_JOINT_DAMPING_RATIO = 34
+P_DAVIT_FRICTION_RATIO = 35
+P_FENDER_STIFFNESS = 36
+P_FENDER_DAMPING = 37
+P_FENDER_MAX_COMPRESSION = 38
+P_WINCH_MODE = 39
+P_PAYOUT_SPEED = 40
+P_WINCH_ACCEL = 41
+P_PAYOUT_AFTER_CONTACT = 42
+P_STOP_DECEL = 43
+P_DRIVE_TAU = 44
+P_CT_TENSION = 45
+P_CT_SPEED = 46
+P_CT_ACCEL = 47
+P_CT_BANDWIDTH = 48
+P_CT_RAMP = 49
+P_STATIC_DRAFT_CT = 50
+P_RAMP_S = 51
+P_TIME_ORIGIN = 52
+P_RELEASE_AFTER_CONTACT = 53
+P_RELEASE_DRAFT = 54
+P_RELEASE_TIMEOUT = 55
+P_RUN_AFTER_RELEASE = 56
+P_MAX_DURATION = 57
+P_SAIL_THRUST = 58
+P_SAIL_BUILD_UP = 59
+P_COG_Z = 60
+P_HALF_BEAM_FPSO = 61
+P_NOCK_BY = 62
+P_NOCK_BZ = 63
+P_HINGE_BY = 64
+P_HINGE_BZ = 65
+P_BOOM_MASS = 66
+P_BOOM_LENGTH = 67
+P_SHEAVE_ABOVE_HINGE = 68
+P_BOOM_MAX_RAD = 69
+P_TIP_SPEED = 70
+P_TIP_ACCEL = 71
+P_LUFF_PARTS = 72
+P_LUFF_BASE_STIFFNESS = 73
+P_LUFF_DAMPING_RATIO = 74
+P_BOOM_SETTLE = 75
+P_DT = 76
+P_OUTPUT_INTERVAL = 77
+P_WAVE_BOUND = 78
+P_GUST_INTERVAL = 79
+P_GUST_FIRST_INDEX = 80
+P_STATIC_DRAFT = 81
+P_ROLL_DAMPING = 82
+P_BETA0 = 83
+P_BOOM_REST_RAD = 84
+P_BOOM_STOP_STIFFNESS = 85
+P_BOOM_STOP_DAMPING = 86
+P_PAINTER_ON = 87
+P_PAINTER_BY = 88
+P_PAINTER_BZ = 89
+P_PAINTER_FORWARD = 90
+P_PAINTER_PRETENSION = 91
+P_PAINTER_STIFFNESS = 92
+
+# state vector
+X_BETA = 0
+X_U = 1
+X_PHI = 2
+X_THETA = 3
+X_BETA_DOT = 4
+X_U_DOT = 5
+X_PHI_DOT = 6
+X_THETA_DOT = 7
+X_S = 8
+X_S_DOT = 9
+
+# control / sequence memory (CONTROL_NAMES)
+C_FALL_SPEED_CMD = 0
+C_FALL_ACCEL_LIMIT = 1
+C_TENSION_MODE = 2
+C_SWING_ACTIVE = 3
+C_RELEASED = 4
+C_PHASE = 5
+C_T_CONTACT = 6
+C_T_RELEASE = 7
+C_T_BOOM_REACHED = 8
+C_T_CRAFT_WINCH = 9
+C_T_BRAKE = 10
+C_WAS_TAUT = 11
+C_WAS_CONTACT = 12
+C_NEXT_OUTPUT = 13
+C_STATUS = 14
+C_FAILURE = 15
+C_RELEASE_TIMED_OUT = 16
+C_T_SWING = 17
+C_IN_WATER_PREV = 18
+C_DONE_STEP = 19
+C_EQUILIBRATED = 20
+C_CT_INTEGRAL = 21
+C_CT_T0 = 22
+C_CT_TENSION0 = 23
+C_PAINTER_LENGTH0 = 24
+C_RUN_START = 25
+C_WINCH_START = 26
+C_RAMP_ON = 27
+
+# diagnostics (DIAG_NAMES, unit suffix dropped)
+D_NOCK_Y = 0
+D_NOCK_Z = 1
+D_NOCK_VY = 2
+D_NOCK_VZ = 3
+D_NOCK_AY = 4
+D_NOCK_AZ = 5
+D_CRAFT_Y = 6
+D_CRAFT_Z = 7
+D_CRAFT_VY = 8
+D_CRAFT_VZ = 9
+D_CRAFT_AY = 10
+D_CRAFT_AZ = 11
+D_THETA = 12
+D_WIRE_TENSION = 13
+D_COLLISION_FORCE = 14
+D_INDENTATION = 15
+D_SLAM_FORCE = 16
+D_BUOYANCY = 17
+D_DAMPING_Z = 18
+D_DAMPING_Y = 19
+D_WIND_FORCE = 20
+D_ZETA_AT_CRAFT = 21
+D_HULL_CLEARANCE = 22
+D_DRAFT = 23
+D_HEEL_FROM_SLOPE = 24
+D_BETA = 25
+D_LUFF_TENSION = 26
+D_KEEL_ABOVE_WATER = 27
+D_WINCH_PAYOUT = 28
+D_WINCH_SPEED = 29
+D_WIRE_LENGTH = 30
+D_CT_SATURATED = 31
+D_THETA_DOT = 32
+D_WIRE_ANGLE = 33
+D_ADDED_MASS_Z = 34
+D_ADDED_MASS_FORCE = 35
+D_PAINTER_TENSION = 36
+D_PAINTER_LENGTH = 37
+D_SAIL_THRUST = 38
+
+# peaks (PEAK_NAMES)
+K_LAUNCH_ACCEL_Y_MAX = 0
+K_LAUNCH_ACCEL_Z_UP_MAX = 1
+K_LAUNCH_ACCEL_Z_DOWN_MAX = 2
+K_SPLASH_ACCEL_Y_MAX = 3
+K_SPLASH_ACCEL_Z_UP_MAX = 4
+K_SPLASH_ACCEL_Z_DOWN_MAX = 5
+K_RELEASED_ACCEL_Y_MAX = 6
+K_WIRE_TENSION_MAX = 7
+K_COLLISION_FORCE_MAX = 8
+K_INDENTATION_MAX = 9
+K_HULL_CLEARANCE_MIN = 10
+K_COLLISION_COUNT = 11
+K_RELEASED_COLLISION_FORCE_MAX = 12
+K_RELEASED_INDENTATION_MAX = 13
+K_RELEASED_COLLISION_COUNT = 14
+K_SLACK_EVENTS = 15
+K_SNAP_EVENTS = 16
+K_CT_SATURATED_S = 17
+K_RELEASE_KEEL_HEIGHT = 18
+K_LUFF_TENSION_MAX = 19
+K_STEPS = 20
+K_PAINTER_TENSION_MAX = 21
+
+N_PARAMS = len(PARAM_NAMES)
+N_STATE = len(STATE_NAMES)
+N_CONTROL = len(CONTROL_NAMES)
+N_DIAG = len(DIAG_NAMES)
 N_PEAKS = len(PEAK_NAMES)

@@ -117,7 +117,7 @@ class WinchParameters:
     constant_tension_fraction: float = num(0.5, '-', 'MODEL.md §5', lo=0.0, hi=2.0)
     constant_tension_speed_m_s: float = num(2.0, 'm/s', 'MODEL.md §5', lo=1e-3)
     constant_tension_accel_m_s2: float = num(2.0, 'm/s2', 'assumption', lo=1e-3)
-    constant_tension_bandwidth_rad_s: float = num(2.0, 'rad/s', 'assumption: below the drive (10 rad/s)', lo=1e-3, hi=50.0)
+    constant_tension_bandwidth_rad_s: float = num(5.0, 'rad/s', 'assumption: half the drive bandwidth (10 rad/s)', lo=1e-3, hi=50.0)
     constant_tension_ramp_s: float = num(2.0, 's', 'MODEL.md §5', lo=1e-3)
 
 

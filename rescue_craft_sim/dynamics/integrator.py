@@ -33,16 +33,20 @@ def _start_fall_winch(t, p, ctl):
 @njit(cache=True)
 def _hang_in_equilibrium(x, p, diag):
     """The craft hangs still relative to the nock (q̇ = 0) along the effective gravity of
-    the nock's acceleration, the wire carrying it: the state a craft released from its
-    gripes settles to, so a launch in a running sea starts without a jolt (MODEL.md §5)."""
+    the nock's acceleration and the wind on the craft, the wire carrying it: the state a
+    craft released from its gripes settles to, so a launch in a running sea starts without
+    a jolt (MODEL.md §5). (The wind acts on the craft only; spreading it over hook and
+    craft leaves a residual of a few mm/s² at gale force.)"""
     g = p[L.P_GRAVITY]
-    a_y, a_z = diag[L.D_NOCK_AY], diag[L.D_NOCK_AZ]
-    angle = math.atan2(-a_y, g + a_z)
+    total = p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]
+    lateral = diag[L.D_WIND_FORCE] / total - diag[L.D_NOCK_AY]
+    vertical = g + diag[L.D_NOCK_AZ]
+    angle = math.atan2(lateral, vertical)
     x[L.X_PHI] = angle
     x[L.X_THETA] = angle
     for i in range(L.X_BETA_DOT, L.X_THETA_DOT + 1):
         x[i] = 0.0
-    weight = (p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]) * math.sqrt(a_y * a_y + (g + a_z)**2)
+    weight = total * math.sqrt(lateral * lateral + vertical * vertical)
     x[L.X_U] = static_elongation_m(p, weight, p[L.P_INITIAL_LENGTH] + x[L.X_S])
 
 

@@ -302,7 +302,7 @@ def wind_gusts_m_s(sea: SeaState, seed: int, config: LaunchConfig, t_from_s: flo
     with np.errstate(over='ignore'):
         bits = _splitmix64(_splitmix64(index ^ key))
     uniform = ((bits >> np.uint64(11)).astype(float) + 0.5) * 2.0**-53
-    draws = sea.wind_mean_m_s + sea.wind_std_m_s * ndtri(uniform)
+    draws = sea.wind_mean_m_s + config.environment.gust_std_factor * sea.wind_std_m_s * ndtri(uniform)
     return first, np.maximum(draws, 0.0)
 
 

@@ -140,6 +140,7 @@ class EnvironmentParameters:
     air_density_kg_m3: float = num(1.225, 'kg/m3', 'MODEL.md §4', lo=0.0)
     water_density_kg_m3: float = num(1025.0, 'kg/m3', 'MODEL.md §4', lo=1.0)
     gust_interval_s: float = num(1.0, 's', 'MODEL.md §5', lo=0.01)
+    gust_std_factor: float = num(1.0, '-', 'MODEL.md §5 (1 = a quarter of the wind range); sensitivity', lo=0.0, hi=10.0)
 
 
 @dataclass(frozen=True)

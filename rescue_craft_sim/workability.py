@@ -35,7 +35,24 @@ from .limits import LimitPolicy
 from .prediction import summarise_ensemble
 from .sea_states import SeaState, load_sea_state_table
 
-STUDIES = ('baseline', 'shock_absorber', 'payout_speed', 'constant_tension')
+STUDIES = ('baseline', 'shock_absorber', 'payout_speed', 'constant_tension', 'sensitivity')
+
+# The sensitivity study (issue 9, README "Sensitivity"): each variant moves ONE uncertain
+# input from the shipped configuration, to the other end of its plausible range.
+SENSITIVITY_VARIANTS = (
+    ('added_mass_momentum', 'added mass: momentum form (V-bottom)', {'craft': {'added_mass': 'momentum'}}),
+    ('added_mass_none', 'added mass: none (reference study)', {'craft': {'added_mass': 'none'}}),
+    ('slam_coef_x10', 'slamming coefficient 0.2 (x10)', {'craft': {'slamming_coefficient': 0.2}}),
+    ('painter_on', 'painter line on', {'restraints': {'painter_line': True}}),
+    ('davit_friction', 'davit friction, swing damping +0.05', {'restraints': {'davit_friction_damping_ratio': 0.05}}),
+    ('gusts_x0', 'steady wind (no gusts)', {'environment': {'gust_std_factor': 0.0}}),
+    ('gusts_x2', 'gust std x2', {'environment': {'gust_std_factor': 2.0}}),
+    ('fender_soft', 'fender stiffness x0.5', {'fender': {'stiffness_n_m': 1.25e6}}),
+    ('fender_stiff', 'fender stiffness x2', {'fender': {'stiffness_n_m': 5.0e6}}),
+    ('release_1s', 'hook release 1 s after contact', {'sequence': {'release_after_contact_s': 1.0}}),
+    ('release_6s', 'hook release 6 s after contact', {'sequence': {'release_after_contact_s': 6.0}}),
+    ('rao_roll5pct', 'RAO table: roll damping 5 % (user file)', {'fpso': {'rao_file': 'rao/generic_fpso_beam_seas_roll5pct.rao'}}),
+)
 
 
 @dataclass(frozen=True)
@@ -68,6 +85,9 @@ def study_variants(study: str, constant_tension_speed_m_min: float = 120.0) -> L
         return [Variant('payout_then_brake', 'pay-out then brake', {'winch': {'mode': 'payout_then_brake'}}),
                 Variant('constant_tension', f'constant tension ({constant_tension_speed_m_min:g} m/min)',
                         {'winch': {'mode': 'constant_tension', 'constant_tension_speed_m_s': speed}})]
+    if study == 'sensitivity':
+        return [Variant('baseline', 'baseline (config/ as shipped)')] + [
+            Variant(name, label, overrides) for name, label, overrides in SENSITIVITY_VARIANTS]
     raise ParameterError(f'study {study!r} is not one of {STUDIES}')
 
 
@@ -261,7 +281,7 @@ def summarise(cells: Sequence[Cell], results: Mapping[Cell, List[Dict[str, Any]]
             'limiting_criterion': decision.limiting or '', 'reason': decision.reason,
             'nogo_probability': policy.nogo_probability,
         }
-        valid = [p for p in peaks if p.status in ('released', 'capsized')]
+        valid = [p for p in peaks if p.status in ('released', 'capsized', 'fender_limit')]
         for key in ('slack_events', 'snap_events', 'collision_count', 'constant_tension_saturated_s'):
             values = [float(getattr(p, key)) for p in valid if hasattr(p, key)]
             row[f'{key}.mean'] = sum(values) / len(values) if values else None  # what the appendix studies compare

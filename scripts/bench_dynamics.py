@@ -42,7 +42,8 @@ def solve_ivp_launch(config, sea, seed):
     motion = response.motion(np.arange(0.0, config.sequence.max_duration_s + 2 * dt_motion, dt_motion))
     p = parameter_vector(config, waves.max_elevation_bound_m)
     x, ctl, peaks = initial_state(config, p)
-    gusts = wind_gusts_m_s(sea, seed, config)
+    first_gust, gusts = wind_gusts_m_s(sea, seed, config)
+    p[L.P_GUST_FIRST_INDEX] = first_gust
     args = (p, motion.time_s, motion.displacement, motion.velocity, motion.acceleration,
             waves.omega_rad_s, waves.wavenumber_rad_m, waves.amplitude_m, waves.phase_rad, gusts)
     n_rhs = [0]

@@ -653,6 +653,9 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--load-coefficients", type=Path, default=None, metavar="NPZ",
                    help="skip the BEM and re-use coefficients stored by --save-coefficients "
                         "(to redo the tuning and the table only)")
+    p.add_argument("--roll-damping-ratio", type=float, default=TuningTargets.roll_damping_ratio,
+                   metavar="ZETA", help="total roll damping at the roll peak, fraction of critical "
+                                        "(default 0.10; the sensitivity study's alternative table uses 0.05)")
     p.add_argument("-v", "--verbose", action="store_true", help="log every frequency")
     return p.parse_args(argv)
 
@@ -668,7 +671,7 @@ def main(argv: list[str] | None = None) -> int:
     t_start = time.perf_counter()
 
     hull = HullParameters()
-    targets = TuningTargets()
+    targets = TuningTargets(roll_damping_ratio=args.roll_damping_ratio)
     settings = default_settings(args.quick)
     if args.no_lid:
         settings = RunSettings(settings.omegas_rad_s, settings.mesh_bands, use_lid=False,

@@ -28,6 +28,7 @@ NODES = {
     'limit_monitor': 'limit_monitor',
     'launch_advisor': 'launch_advisor',
     'bag_recorder': 'bag_recorder',
+    'bridge_display': 'bridge_display',
 }
 
 
@@ -39,15 +40,16 @@ setup(
     name=PACKAGE,
     version='0.1.0',
     packages=find_packages(exclude=['test']),
-    package_data={PACKAGE: ['py.typed']},
+    package_data={PACKAGE: ['py.typed', 'web/*']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
         *_config_files(),
         ('share/' + PACKAGE + '/bags', glob('bags/*.yaml')),
+        ('share/' + PACKAGE + '/launch', glob('launch/*.launch.py') + glob('launch/*.launch.xml')),
     ],
     install_requires=['setuptools'],
-    zip_safe=True,
+    zip_safe=False,  # the web page is read from the installed package folder
     maintainer='rescue_craft_sim maintainers',
     maintainer_email='rescue.craft.sim@example.com',
     description='Rescue craft launch decision support for FPSO davits (ROS 2 Jazzy).',

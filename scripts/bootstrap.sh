@@ -18,3 +18,5 @@ if [ ! -f "$STAMP" ] || [ "$(cat "$STAMP")" != "$WANT" ]; then
     "$VENV/bin/python" -m pip install -q --no-deps -e "$ROOT" >&2
     echo "$WANT" > "$STAMP"
 fi
+# The bridge display's browser test needs Debian's chromium + chromium-driver (a no-op when present).
+"$ROOT/scripts/install_browser.sh"

@@ -1,0 +1,11 @@
+# bridge_display node parameters (ROS 2 params-file format; "/**" matches any node name).
+# docs/bridge_display.md explains the page and its STALE rules.
+/**:
+  ros__parameters:
+    host: 127.0.0.1             # read-only; 127.0.0.1 serves this computer only (0.0.0.0: the bridge network)
+    port: 8080                  # read-only; TCP port of the page (0: any free port, logged)
+    heartbeat_timeout_s: 2.0    # s; STALE when no advisory arrived for longer (advisor beats at 1 Hz; 0: off)
+    history_s: 60.0             # s of craft acceleration on the rolling plot
+    update_rate_hz: 4.0         # Hz, page updates
+    design: conventional        # limits drawn until the advisory names its design
+    limits_file: limits.yaml    # limit policy, relative to config/ or absolute

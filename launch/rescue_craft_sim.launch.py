@@ -1,0 +1,92 @@
+"""The rescue_craft_sim node graph for ``ros2 launch`` on a full ROS 2 Jazzy install.
+
+    ros2 launch rescue_craft_sim rescue_craft_sim.launch.py [design:=concept] [sea_state:=6]
+        [seed:=1] [use_sim_time:=true] [record:=/path/to/new_bag] [display:=true]
+        [display_port:=8080] [discovery_range:=LOCALHOST] [log_level:=warn]
+
+The same nodes and params files as ``rescue-craft-sim graph`` (rescue_craft_sim/graph.py):
+fpso_motion, launch_dynamics, limit_monitor and launch_advisor, each with
+share/rescue_craft_sim/config/nodes/<node>.yaml, plus bag_recorder with ``record:=DIR``
+(the bag folder to create). ``display:=true`` adds the bridge display (web page on
+127.0.0.1:``display_port``). The safety nodes (limit_monitor, launch_advisor,
+bridge_display) are respawned ``RESPAWN_DELAY_S`` after they die. DDS stays on this
+computer by default (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, ROS_LOCALHOST_ONLY unset,
+the package's Fast DDS profile for quick discovery); ``discovery_range:=SUBNET`` spreads
+the graph over the ship's network.
+
+With ``use_sim_time:=true`` something must publish /clock (e.g. ``ros2 bag play --clock``);
+``rescue-craft-sim graph --sim-time`` brings its own clock (graph_driver), which is a
+session runner, not a node of this graph.
+
+The launch package is not installable from PyPI: test/test_launch_file.py checks this file
+with ``ast`` (node set, executables in lib/rescue_craft_sim, params files, arguments).
+"""
+from launch import LaunchDescription
+from launch.actions import DeclareLaunchArgument, SetEnvironmentVariable, UnsetEnvironmentVariable
+from launch.conditions import IfCondition
+from launch.substitutions import LaunchConfiguration, NotEqualsSubstitution, PathJoinSubstitution
+from launch_ros.actions import Node
+from launch_ros.parameter_descriptions import ParameterValue
+from launch_ros.substitutions import FindPackageShare
+
+PACKAGE = 'rescue_craft_sim'
+RESPAWN_DELAY_S = 2.0
+"""Seconds before a dead safety node is started again: quick, but no hot restart loop."""
+
+
+def _params(node: str):
+    """share/rescue_craft_sim/config/nodes/<node>.yaml"""
+    return PathJoinSubstitution([FindPackageShare(PACKAGE), 'config', 'nodes', node + '.yaml'])
+
+
+def generate_launch_description() -> LaunchDescription:
+    design = LaunchConfiguration('design')
+    sea_state = ParameterValue(LaunchConfiguration('sea_state'), value_type=str)  # "5", not 5
+    seed = ParameterValue(LaunchConfiguration('seed'), value_type=int)
+    use_sim_time = ParameterValue(LaunchConfiguration('use_sim_time'), value_type=bool)
+    record = LaunchConfiguration('record')
+    log_level = ['--log-level', LaunchConfiguration('log_level')]
+    return LaunchDescription([
+        DeclareLaunchArgument('design', default_value='conventional', choices=['conventional', 'concept'],
+                              description='davit design'),
+        DeclareLaunchArgument('sea_state', default_value='5',
+                              description='sea state 1-9 of config/sea_states.yaml'),
+        DeclareLaunchArgument('seed', default_value='1', description='wave realisation seed'),
+        DeclareLaunchArgument('use_sim_time', default_value='false', choices=['true', 'false'],
+                              description='run on /clock (something must publish it)'),
+        DeclareLaunchArgument('record', default_value='',
+                              description='bag folder to record into (created; empty: no recording)'),
+        DeclareLaunchArgument('display', default_value='false', choices=['true', 'false'],
+                              description='also start the bridge display (web page)'),
+        DeclareLaunchArgument('display_port', default_value='8080', description='TCP port of the bridge display'),
+        DeclareLaunchArgument('discovery_range', default_value='LOCALHOST',
+                              choices=['LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF'],
+                              description='ROS_AUTOMATIC_DISCOVERY_RANGE of the nodes'),
+        DeclareLaunchArgument('log_level', default_value='warn', description='log level of the nodes'),
+        UnsetEnvironmentVariable('ROS_LOCALHOST_ONLY'),
+        SetEnvironmentVariable('ROS_AUTOMATIC_DISCOVERY_RANGE', LaunchConfiguration('discovery_range')),
+        SetEnvironmentVariable('FASTRTPS_DEFAULT_PROFILES_FILE',
+                               PathJoinSubstitution([FindPackageShare(PACKAGE), 'config', 'fastdds_localhost.xml'])),
+        Node(package='rescue_craft_sim', executable='fpso_motion', name='fpso_motion', output='screen',
+             parameters=[_params('fpso_motion'),
+                         {'sea_state': sea_state, 'seed': seed, 'use_sim_time': use_sim_time}],
+             ros_arguments=log_level),
+        Node(package='rescue_craft_sim', executable='launch_dynamics', name='launch_dynamics', output='screen',
+             parameters=[_params('launch_dynamics'), {'design': design, 'seed': seed, 'use_sim_time': use_sim_time}],
+             ros_arguments=log_level),
+        Node(package='rescue_craft_sim', executable='limit_monitor', name='limit_monitor', output='screen',
+             parameters=[_params('limit_monitor'), {'design': design, 'use_sim_time': use_sim_time}],
+             ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
+        Node(package='rescue_craft_sim', executable='launch_advisor', name='launch_advisor', output='screen',
+             parameters=[_params('launch_advisor'), {'design': design, 'use_sim_time': use_sim_time}],
+             ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
+        Node(package='rescue_craft_sim', executable='bag_recorder', name='bag_recorder', output='screen',
+             parameters=[_params('bag_recorder'), {'output': ParameterValue(record, value_type=str), 'use_sim_time': use_sim_time}],
+             ros_arguments=log_level, condition=IfCondition(NotEqualsSubstitution(record, ''))),
+        Node(package='rescue_craft_sim', executable='bridge_display', name='bridge_display', output='screen',
+             parameters=[_params('bridge_display'),
+                         {'design': design, 'use_sim_time': use_sim_time,
+                          'port': ParameterValue(LaunchConfiguration('display_port'), value_type=int)}],
+             ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
+             condition=IfCondition(LaunchConfiguration('display'))),
+    ])

@@ -151,7 +151,7 @@ def browser():
     options = Options()
     options.binary_location = CHROMIUM
     for arg in ('--headless=new', '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage',
-                '--window-size=1280,1000', '--hide-scrollbars', '--no-first-run', '--disable-extensions'):
+                '--window-size=1280,1100', '--hide-scrollbars', '--no-first-run', '--disable-extensions'):
         options.add_argument(arg)
     driver = webdriver.Chrome(service=Service(executable_path=CHROMEDRIVER), options=options)
     driver.set_page_load_timeout(30)

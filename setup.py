@@ -29,6 +29,7 @@ NODES = {
     'launch_advisor': 'launch_advisor',
     'bag_recorder': 'bag_recorder',
     'bridge_display': 'bridge_display',
+    'mru_adapter': 'mru_adapter',
 }
 
 

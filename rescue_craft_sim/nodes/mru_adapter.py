@@ -1,0 +1,90 @@
+"""``mru_adapter`` node: a real FPSO's motion reference unit in, ``fpso/odom`` + ``fpso/accel`` out.
+
+Lets the graph run on the ship's own sensors instead of ``fpso_motion`` (start this node
+and not that one). Wraps :class:`rescue_craft_sim.mru.MruToFpso` (the kinematics and the
+pairing live there). Inputs, both **best effort** so that they match a driver publishing
+best effort (most IMU/MRU drivers) or reliable:
+
+- ``mru/imu`` (sensor_msgs/Imu): orientation (roll about +x), angular velocity x (roll
+  rate), linear acceleration = specific force in the MRU frame (gravity included);
+- ``mru/odom`` (nav_msgs/Odometry): the MRU point's heave and sway, i.e. its displacement
+  from its rest position (pose position y, z) and their rates (twist linear y, z), with
+  the same stamps as the IMU samples.
+
+Outputs (SENSOR QoS, as ``fpso_motion``): ``fpso/odom`` and ``fpso/accel`` of the CoG
+(docs/ros_interface.md), one MRU sample late (the roll acceleration is a central difference).
+Parameters: ``lever_arm_y_m``, ``lever_arm_z_m`` (MRU position from the CoG in body
+coordinates, m), ``cog_z_m`` (CoG height above the still waterline, config/fpso.yaml by
+default), ``max_gap_s``. A ``sea_state`` for the advisor and the dynamics must then come from
+elsewhere (a wave radar, or their parameters with ``sea_state_input: parameters``).
+"""
+from __future__ import annotations
+
+import sys
+from typing import Any, Dict, Optional, Sequence
+
+from geometry_msgs.msg import AccelStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import Imu
+
+from ..fpso_motion import load_fpso_geometry
+from ..mru import MruToFpso
+from . import conversions, qos
+from .runtime import ParamSpec, ValidatedParameters, in_range, run_node
+
+NAME = 'mru_adapter'
+INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=qos.SENSOR_DEPTH,
+                       reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
+
+PARAMETERS = (
+    ParamSpec('lever_arm_y_m', 0.0, 'm, MRU position from the CoG, body y (outboard)', in_range(-500.0, 500.0)),
+    ParamSpec('lever_arm_z_m', 0.0, 'm, MRU position from the CoG, body z (up)', in_range(-500.0, 500.0)),
+    ParamSpec('cog_z_m', float(load_fpso_geometry().cog_z_m), 'm, CoG height above the still waterline',
+              in_range(-100.0, 100.0)),
+    ParamSpec('max_gap_s', 1.0, 's, a longer gap between MRU samples restarts the roll-rate difference',
+              in_range(0.001, 60.0)),
+)
+
+
+class MruAdapterNode(Node):
+    def __init__(self) -> None:
+        super().__init__(NAME)
+        self._core: Optional[MruToFpso] = None
+        self.params = ValidatedParameters(self, PARAMETERS, self._apply)
+        self._pub_odom = self.create_publisher(Odometry, 'fpso/odom', qos.SENSOR)
+        self._pub_accel = self.create_publisher(AccelStamped, 'fpso/accel', qos.SENSOR)
+        self.create_subscription(Imu, 'mru/imu', self._on_imu, INPUT_QOS)
+        self.create_subscription(Odometry, 'mru/odom', self._on_odom, INPUT_QOS)
+
+    def _apply(self, values: Dict[str, Any], changed: set) -> None:
+        if changed & {'lever_arm_y_m', 'lever_arm_z_m', 'max_gap_s'}:
+            self._core = MruToFpso((values['lever_arm_y_m'], values['lever_arm_z_m']), values['max_gap_s'])
+
+    def _on_imu(self, msg: Imu) -> None:
+        o = msg.orientation
+        roll = conversions.roll_from_quaternion(o.x, o.y, o.z, o.w)
+        f = msg.linear_acceleration
+        self._emit(self._core.push_imu(conversions.stamp_to_ns(msg.header.stamp), roll,
+                                       msg.angular_velocity.x, (f.y, f.z)))
+
+    def _on_odom(self, msg: Odometry) -> None:
+        p, v = msg.pose.pose.position, msg.twist.twist.linear
+        self._emit(self._core.push_heave_sway(conversions.stamp_to_ns(msg.header.stamp), (p.y, p.z), (v.y, v.z)))
+
+    def _emit(self, sample) -> None:
+        if sample is None:
+            return
+        odom, accel = conversions.fpso_motion_to_messages(sample.t_ns, sample.displacement, sample.velocity,
+                                                          sample.acceleration, self.params['cog_z_m'])
+        self._pub_odom.publish(odom)
+        self._pub_accel.publish(accel)
+
+
+def main(args: Optional[Sequence[str]] = None) -> int:
+    return run_node(MruAdapterNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

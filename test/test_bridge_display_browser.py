@@ -228,13 +228,3 @@ def test_page_follows_the_advisory_and_turns_stale_without_it(browser, tmp_path,
         wait_for(lambda: 'display feed lost' in shown(browser)[1], 15, 'the page to notice the node is gone')
         assert shown(browser)[0] == 'STALE'
 
-
-def test_page_and_assets_are_all_local(repo_root):
-    """No CDN: nothing on the page refers to another host (a bridge has no internet)."""
-    web = repo_root / 'rescue_craft_sim' / 'web'
-    names = sorted(p.name for p in web.iterdir())
-    assert {'index.html', 'bridge.js', 'bridge.css'} <= set(names)
-    for path in web.iterdir():
-        text = path.read_text(encoding='utf-8')
-        for token in ('http://', 'https://', '//cdn', 'src="//', "href='//", 'href="//', '@import', 'url('):
-            assert token not in text, f'{path.name} refers to {token!r}'

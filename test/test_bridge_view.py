@@ -151,3 +151,14 @@ def test_bad_settings_are_refused(policy):
     for kwargs in ({'heartbeat_timeout_s': -1.0}, {'history_s': 0.0}, {'bin_s': math.nan}):
         with pytest.raises(ValueError):
             BridgeView(policy, **kwargs)
+
+
+def test_page_and_assets_are_all_local(repo_root):
+    """No CDN: nothing on the page refers to another host (a bridge has no internet)."""
+    web = repo_root / 'rescue_craft_sim' / 'web'
+    names = sorted(p.name for p in web.iterdir())
+    assert {'index.html', 'bridge.js', 'bridge.css'} <= set(names)
+    for path in web.iterdir():
+        text = path.read_text(encoding='utf-8')
+        for token in ('http://', 'https://', '//cdn', 'src="//', "href='//", 'href="//', '@import', 'url('):
+            assert token not in text, f'{path.name} refers to {token!r}'

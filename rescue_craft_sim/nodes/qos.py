@@ -10,10 +10,16 @@
 - ``EVENTS``: launch phase and events. Reliable, transient-local, depth 20, so a late
   recorder still sees the phase and the recent events.
 - ``DIAGNOSTICS``: ``/diagnostics`` as the ROS diagnostics tools expect (reliable, volatile).
+- :func:`advisory_qos`: the advisory's fail-safe contract (issue 14). ``LATCHED`` plus a
+  2 s deadline and AUTOMATIC liveliness with a 2 s lease, so a consumer learns from DDS
+  itself that the advisor is gone or silent, not from the absence of news. The advisor
+  re-publishes its advisory at 1 Hz (a heartbeat), so the deadline holds while it lives.
+  Publisher and bridge-side subscribers use the same profile (docs/ros_interface.md).
 """
 from __future__ import annotations
 
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.duration import Duration
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 
 SENSOR_DEPTH = 50
 
@@ -28,3 +34,28 @@ EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20,
 DIAGNOSTICS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
+
+ADVISORY_DEADLINE_S = 2.0
+"""Longest gap between two advisories (the heartbeat is 1 Hz: one may be late, not two)."""
+ADVISORY_LEASE_S = 2.0
+"""Liveliness lease: a killed advisor is declared not alive this long after its last sign."""
+
+
+def advisory_qos(deadline_s: float = ADVISORY_DEADLINE_S, lease_s: float = ADVISORY_LEASE_S) -> QoSProfile:
+    """QoS of ``advisory`` for its publisher and for bridge-side subscribers.
+
+    Reliable, transient-local, depth 1 (a late joiner gets the current advisory at once),
+    ``deadline_s`` deadline, AUTOMATIC liveliness with a ``lease_s`` lease. A subscriber
+    matches a publisher only if it requests a deadline and lease at least as long as the
+    publisher offers (DDS request/offer rule), so a consumer may loosen them, never tighten
+    them below the advisor's 2 s.
+    """
+    for name, value in (('deadline_s', deadline_s), ('lease_s', lease_s)):
+        if not (isinstance(value, (int, float)) and 0.0 < float(value) < float('inf')):
+            raise ValueError(f'advisory_qos: {name} must be a finite number > 0 s, got {value!r}')
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                      deadline=Duration(nanoseconds=int(round(float(deadline_s) * 1e9))),
+                      liveliness=LivelinessPolicy.AUTOMATIC,
+                      liveliness_lease_duration=Duration(nanoseconds=int(round(float(lease_s) * 1e9))))

@@ -94,15 +94,26 @@ def load_sea_state_table(path: Optional[Path | str] = None) -> Dict[str, SeaStat
     return table
 
 
+def sea_state_key(number: object) -> str:
+    """The table key a sea-state name stands for: ``5``, ``"5"`` and ``" 5 "`` alike give
+    ``'5'`` (a shell strips the quotes of ``-p sea_state:='5'``, and YAML then reads an
+    integer); ``0`` / ``"0-1"`` give ``'1'``, ``">8"`` gives ``'9'``. Booleans and other types
+    are a ParameterError (YAML reads ``yes`` as true)."""
+    if isinstance(number, bool) or not isinstance(number, (int, str)):
+        raise ParameterError(f'sea state must be a table number (5 or "5"), got {number!r}')
+    key = str(number).strip()
+    if key in ('0', '0-1'):
+        return '1'
+    if key == '>8':
+        return '9'
+    return key
+
+
 def sea_state_by_number(number: int | str, table_path: Optional[Path | str] = None,
                         spectrum: str = 'ittc', gamma: float = 3.3) -> SeaState:
     """The sea state named by its number in the table (1 = sea state 0-1, 9 = '>8')."""
     table = load_sea_state_table(table_path)
-    key = str(number).strip()
-    if key in ('0', '0-1'):
-        key = '1'
-    if key == '>8':
-        key = '9'
+    key = sea_state_key(number)
     if key not in table:
         raise ParameterError(f'unknown sea state {number!r}: known are {", ".join(table)}')
     return replace(table[key], spectrum=spectrum, gamma=gamma)

@@ -1,6 +1,7 @@
 """Sea-state parameters shared by the nodes that take a sea state (fpso_motion, launch_advisor)."""
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any, Dict, Optional
 
 from ..sea_states import SPECTRA, SeaState, sea_state_by_number
@@ -9,9 +10,22 @@ from .runtime import ParamSpec, at_least, greater_than, in_range, one_of
 CUSTOM_SEA = ('', 'custom')
 
 
+@dataclass(frozen=True)
+class SeaStateParamSpec(ParamSpec):
+    """``sea_state`` takes 5 and "5" alike (issue 14 item 6): restarting a node from its
+    ``ps`` line, the shell strips the quotes of ``-p sea_state:='5'`` and rcl's YAML parser
+    then gives an integer. Integers become their decimal string here, before any check, so
+    the node's value is always the string the rest of the code expects."""
+
+    def coerce(self, value: Any) -> Any:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return str(value)
+        return super().coerce(value)
+
+
 def _sea_state_name(value: Any) -> Optional[str]:
     if not isinstance(value, str):
-        return f'must be a string (a table number, or "custom"), got {value!r}'
+        return f'must be a table number (5 or "5") or "custom", got {value!r}'
     if value.strip().lower() in CUSTOM_SEA:
         return None
     try:
@@ -22,7 +36,7 @@ def _sea_state_name(value: Any) -> Optional[str]:
 
 
 SEA_PARAMETERS = (
-    ParamSpec('sea_state', '5', 'sea state number 1-9 of config/sea_states.yaml, or "custom" '
+    SeaStateParamSpec('sea_state', '5', 'sea state number 1-9 of config/sea_states.yaml (5 or "5"), or "custom" '
               'to use hs_m, tp_s, wind_mean_kn, wind_std_kn', _sea_state_name),
     ParamSpec('hs_m', 3.25, 'significant wave height, m (sea_state "custom")', at_least(0.0)),
     ParamSpec('tp_s', 9.7, 'peak period, s (sea_state "custom")', greater_than(0.0)),
@@ -36,7 +50,8 @@ SEA_PARAMETER_NAMES = tuple(spec.name for spec in SEA_PARAMETERS)
 
 def sea_from_parameters(values: Dict[str, Any]) -> SeaState:
     """The sea state the parameters name (a table number or the custom numbers)."""
-    name = values['sea_state'].strip()
+    raw = values['sea_state']
+    name = (str(raw) if isinstance(raw, int) and not isinstance(raw, bool) else raw).strip()
     if name.lower() in CUSTOM_SEA:
         return SeaState(hs_m=values['hs_m'], tp_s=values['tp_s'], wind_mean_kn=values['wind_mean_kn'],
                         wind_std_kn=values['wind_std_kn'], spectrum=values['spectrum'],

@@ -4,6 +4,13 @@ Starts each node as its own process with the shipped params files, the localhost
 environment and the graph's ROS_DOMAIN_ID; stops them cleanly, one PID at a time:
 SIGINT, then SIGTERM after a timeout, then SIGKILL. Used by ``rescue-craft-sim graph``,
 the graph tests and scripts/bench_graph.py.
+
+Supervision (issue 14 item 2): :class:`RespawnWatch` restarts a node that died from the
+command line it was started with (the argv list, so no shell strips its quotes), at most
+``RespawnPolicy.max_respawns`` times per node, after an exponential backoff; one death
+never tears the graph down. A node that exits with status 2 (its start-up refused a
+parameter) is not restarted: the same command would fail the same way. A node that has
+used up its respawns is reported as given up, and the caller ends the graph.
 """
 from __future__ import annotations
 
@@ -104,6 +111,10 @@ class ManagedProcess:
     name: str
     popen: subprocess.Popen
     command: List[str] = field(default_factory=list)
+    stdout: Optional[IO] = None
+    stderr: Optional[IO] = None
+    respawns: int = 0                 # how often this node was restarted so far
+    started_monotonic_s: float = field(default_factory=time.monotonic)
 
     @property
     def pid(self) -> int:
@@ -125,9 +136,21 @@ class Supervisor:
         # Own session: a terminal Ctrl-C reaches only the supervisor, which forwards it.
         popen = subprocess.Popen(list(command), env=self.env, stdout=stdout, stderr=stderr,
                                  start_new_session=True)
-        process = ManagedProcess(name, popen, list(command))
+        process = ManagedProcess(name, popen, list(command), stdout, stderr)
         self.processes.append(process)
         return process
+
+    def restart(self, process: ManagedProcess) -> ManagedProcess:
+        """Start ``process``'s recorded command again (same name, output streams and
+        environment) in its place; the old one must have exited."""
+        if process.running():
+            raise RuntimeError(f'{process.name} (pid {process.pid}) is still running')
+        popen = subprocess.Popen(list(process.command), env=self.env, stdout=process.stdout,
+                                 stderr=process.stderr, start_new_session=True)
+        fresh = ManagedProcess(process.name, popen, list(process.command), process.stdout, process.stderr,
+                               process.respawns + 1)
+        self.processes[self.processes.index(process)] = fresh
+        return fresh
 
     def find(self, name: str) -> ManagedProcess:
         for process in self.processes:
@@ -175,3 +198,117 @@ class Supervisor:
             statuses[process.name] = self.stop(process, 0.0, sigterm_timeout_s) \
                 if process.running() else process.popen.poll()
         return statuses
+
+
+# ----------------------------------------------------------------------------- supervision
+
+STARTUP_REFUSED_STATUS = 2
+"""A node's exit status when its start-up refused a parameter (nodes/runtime.py)."""
+
+
+@dataclass(frozen=True)
+class RespawnPolicy:
+    """How a dead node is restarted: at most ``max_respawns`` times per node (0: never),
+    the k-th restart (k = 0, 1, ...) after ``min(backoff_initial_s * backoff_factor**k,
+    backoff_max_s)`` seconds."""
+
+    max_respawns: int = 3
+    backoff_initial_s: float = 1.0
+    backoff_factor: float = 2.0
+    backoff_max_s: float = 16.0
+
+    def __post_init__(self) -> None:
+        if isinstance(self.max_respawns, bool) or not isinstance(self.max_respawns, int) \
+                or not 0 <= self.max_respawns <= 100:
+            raise ValueError(f'max respawns must be an integer in 0..100, got {self.max_respawns!r}')
+        for name in ('backoff_initial_s', 'backoff_max_s'):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float)) and 0.0 <= value <= 600.0):
+                raise ValueError(f'{name.replace("_", " ")} must be in [0, 600] s, got {value!r}')
+        if not (isinstance(self.backoff_factor, (int, float)) and 1.0 <= self.backoff_factor <= 10.0):
+            raise ValueError(f'backoff factor must be in [1, 10], got {self.backoff_factor!r}')
+
+    def delay_s(self, respawns_done: int) -> float:
+        return float(min(self.backoff_initial_s * self.backoff_factor ** respawns_done, self.backoff_max_s))
+
+
+def describe_exit(returncode: Optional[int]) -> str:
+    """'status 1' or 'killed by SIGKILL' (Popen gives -N for a signal N)."""
+    if returncode is None:
+        return 'running'
+    if returncode < 0:
+        try:
+            return f'killed by {signal.Signals(-returncode).name}'
+        except ValueError:
+            return f'killed by signal {-returncode}'
+    return f'status {returncode}'
+
+
+@dataclass(frozen=True)
+class WatchEvent:
+    """What :meth:`RespawnWatch.poll` saw: ``kind`` is 'died' (a restart is scheduled in
+    ``delay_s``), 'restarted' (``process`` is the new one), or 'gave_up' (no more restarts)."""
+
+    kind: str
+    name: str
+    pid: int
+    message: str
+    process: Optional[ManagedProcess] = None
+    delay_s: float = 0.0
+
+
+class RespawnWatch:
+    """Watches ``names`` of ``supervisor``: a dead one is restarted per ``policy``.
+
+    Call :meth:`poll` often (the graph command does, every 0.1 s); it never blocks: a
+    restart waits for its backoff between polls, so other deaths are seen meanwhile.
+    Processes not in ``names`` are not watched (the caller decides what their exit means).
+    """
+
+    def __init__(self, supervisor: Supervisor, names: Sequence[str], policy: RespawnPolicy,
+                 clock=time.monotonic) -> None:
+        self.supervisor = supervisor
+        self.names = set(names)
+        self.policy = policy
+        self._clock = clock
+        self._due: Dict[str, float] = {}          # name -> monotonic time of its restart
+        self._given_up: Dict[str, str] = {}       # name -> why
+        self.restarts: Dict[str, int] = {name: 0 for name in names}
+
+    @property
+    def given_up(self) -> Dict[str, str]:
+        return dict(self._given_up)
+
+    def poll(self) -> List[WatchEvent]:
+        events: List[WatchEvent] = []
+        now = self._clock()
+        for process in list(self.supervisor.processes):
+            name = process.name
+            if name not in self.names or name in self._given_up or process.running():
+                continue
+            how = describe_exit(process.popen.returncode)
+            if name not in self._due:
+                if process.popen.returncode == STARTUP_REFUSED_STATUS:
+                    why = (f'node {name} (pid {process.pid}) exited with {how}: its start-up refused a '
+                           'parameter; not restarted (the same command would fail again)')
+                elif process.respawns >= self.policy.max_respawns:
+                    why = (f'node {name} (pid {process.pid}) died ({how}) after {process.respawns} '
+                           f'respawn(s): respawns exhausted (max {self.policy.max_respawns})')
+                else:
+                    delay = self.policy.delay_s(process.respawns)
+                    self._due[name] = now + delay
+                    events.append(WatchEvent('died', name, process.pid,
+                                             f'node {name} (pid {process.pid}) died ({how}); restarting in '
+                                             f'{delay:g} s (respawn {process.respawns + 1} of '
+                                             f'{self.policy.max_respawns})', process, delay))
+                    continue
+                self._given_up[name] = why
+                events.append(WatchEvent('gave_up', name, process.pid, why, process))
+            elif now >= self._due[name]:
+                del self._due[name]
+                fresh = self.supervisor.restart(process)
+                self.restarts[name] = fresh.respawns
+                events.append(WatchEvent('restarted', name, fresh.pid,
+                                         f'restarted {name} (pid {fresh.pid}), respawn {fresh.respawns} of '
+                                         f'{self.policy.max_respawns}', fresh))
+        return events

@@ -6,6 +6,14 @@ with the Fast DDS profile config/fastdds_localhost.xml. The ``graph_driver`` nod
 session: the /clock (``--sim-time``), the launch trigger, the printing, the duration.
 Ctrl-C (or SIGTERM) is forwarded to every child by PID: SIGINT, then SIGTERM after a
 timeout, then SIGKILL.
+
+Supervision: a node that dies is restarted from its recorded command line, at most
+``--max-respawns`` times (default 3) after an exponential backoff (``--respawn-backoff``
+1 s, doubling, at most 16 s), and the graph says so on its output; the other nodes keep
+running (meanwhile the advisor's rules make the advisory STALE). A node that has used up
+its respawns, or whose start-up refused a parameter (status 2), ends the graph with a
+message naming it and status 1. graph_driver (the session clock) and bag_recorder (a
+restart would refuse the existing bag folder) are not restarted: their death ends the graph.
 """
 from __future__ import annotations
 
@@ -17,7 +25,8 @@ import time
 from pathlib import Path
 from typing import Dict, List
 
-from ..graph import GRAPH_NODES, Supervisor, graph_environment, node_command, node_module_exists
+from ..graph import (GRAPH_NODES, RespawnPolicy, RespawnWatch, Supervisor, graph_environment,
+                     node_command, node_module_exists)
 from ..sea_states import sea_state_by_number
 
 NAME = 'graph'
@@ -49,6 +58,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='log level of the nodes (default warn)')
     parser.add_argument('--node-param', action='append', default=[], metavar='NODE:NAME:=VALUE',
                         help='extra parameter for one node, e.g. launch_advisor:n_runs:=20 (repeatable)')
+    parser.add_argument('--max-respawns', type=int, default=3, metavar='N',
+                        help='restarts of a node that died, per node (default 3; 0: a death ends the graph)')
+    parser.add_argument('--respawn-backoff', type=float, default=1.0, metavar='S',
+                        help='wait before the first restart of a node, s; doubles per restart, at most '
+                             '16 s (default 1)')
 
 
 def _check(args: argparse.Namespace) -> None:
@@ -57,6 +71,7 @@ def _check(args: argparse.Namespace) -> None:
         value = getattr(args, name)
         if not (value > 0 and value < float('inf')):
             raise ValueError(f'--{name.replace("_", "-")} must be a finite number > 0, got {value}')
+    _respawn_policy(args)  # bad --max-respawns / --respawn-backoff: a clear error
     if args.seed < 0:
         raise ValueError(f'--seed must be >= 0, got {args.seed}')
     if args.runs is not None and args.runs < 1:
@@ -87,6 +102,18 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
     if args.record is not None:
         params['bag_recorder'].setdefault('output', str(Path(args.record).resolve()))
     return params
+
+
+def _respawn_policy(args: argparse.Namespace) -> RespawnPolicy:
+    try:
+        return RespawnPolicy(max_respawns=args.max_respawns, backoff_initial_s=args.respawn_backoff,
+                             backoff_max_s=max(16.0, args.respawn_backoff))
+    except ValueError as error:
+        raise ValueError(f'--max-respawns / --respawn-backoff: {error}') from error
+
+
+RESPAWNED = tuple(GRAPH_NODES)
+"""The nodes the graph restarts (not graph_driver, the clock, nor bag_recorder)."""
 
 
 def _yaml_scalar(text: str) -> object:
@@ -121,12 +148,23 @@ def run(args: argparse.Namespace) -> int:
         driver = supervisor.start('graph_driver', node_command(
             'graph_driver', driver_params, log_level=args.log_level, module_only=True))
         print(f'  started graph_driver (pid {driver.pid})', flush=True)
+        watch = RespawnWatch(supervisor, RESPAWNED, _respawn_policy(args))
         while driver.running():
-            crashed = [p for p in supervisor.exited() if p is not driver]
-            if crashed:
-                for process in crashed:
+            for event in watch.poll():
+                # On stdout with the advisories (what an operator watches), and on stderr.
+                print(f'rescue-craft-sim graph: {event.message}', flush=True)
+                if event.kind != 'restarted':
+                    print(f'rescue-craft-sim graph: {event.message}', file=sys.stderr, flush=True)
+            if watch.given_up:
+                for why in watch.given_up.values():
+                    print(f'rescue-craft-sim graph: {why}; stopping the graph', file=sys.stderr, flush=True)
+                status = 1
+                break
+            unwatched = [p for p in supervisor.exited() if p is not driver and p.name not in RESPAWNED]
+            if unwatched:
+                for process in unwatched:
                     print(f'rescue-craft-sim graph: node {process.name} exited with status '
-                          f'{process.popen.returncode}; stopping the graph', file=sys.stderr)
+                          f'{process.popen.returncode} (not restarted); stopping the graph', file=sys.stderr)
                 status = 1
                 break
             time.sleep(0.1)

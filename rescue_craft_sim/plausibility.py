@@ -57,6 +57,16 @@ class MotionBounds:
     def unit(self, name: str) -> str:
         return next(f.metadata['unit'] for f in dataclasses.fields(self) if f.name == name)
 
+    def violation(self, row: Sequence[float]) -> Optional[str]:
+        """None, or the reason of the first bound a ``(t_s, d3, v3, a3)`` row breaks (the
+        row layout of the advisor's motion window; uncounted: for a caller that counts)."""
+        for index, name in enumerate(BOUND_NAMES.values(), start=1):
+            value = float(row[index])
+            limit = getattr(self, name)
+            if not abs(value) <= limit:  # NaN breaks it too
+                return Violation(name, value, limit, self.unit(name)).reason
+        return None
+
 
 # (kind, dof) -> field name of MotionBounds, in the order a sample is checked.
 BOUND_NAMES: Dict[Tuple[str, str], str] = {

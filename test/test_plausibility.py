@@ -105,3 +105,12 @@ def test_non_positive_or_non_numeric_bound_is_rejected(tmp_path):
         with pytest.raises(ParameterError, match='heave_m'):
             load_motion_bounds(path)
     assert isinstance(load_motion_bounds(), MotionBounds)
+
+
+def test_row_form_for_the_motion_window():
+    """``MotionBounds.violation(row)`` takes the advisor window's (t, d3, v3, a3) rows."""
+    bounds = load_motion_bounds()
+    assert bounds.violation([12.5] + [0.0] * 9) is None
+    reason = bounds.violation([12.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -1.0])
+    assert reason is not None and 'roll_accel_rad_s2' in reason
+    assert 'sway_m' in bounds.violation([0.0, 1e6] + [0.0] * 8)

@@ -56,6 +56,8 @@ setup(
     entry_points={
         'console_scripts': [
             'rescue-craft-sim = rescue_craft_sim.cli:main',
+            # bridge-side example consumer of the advisory (docs/ros_interface.md)
+            'rescue-craft-sim-console = rescue_craft_sim.nodes.advisory_console:main',
             *_node_entry_points(),
         ],
     },

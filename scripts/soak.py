@@ -224,6 +224,19 @@ def main(argv: Optional[List[str]] = None) -> int:
             except subprocess.TimeoutExpired:
                 os.kill(graph.pid, signal.SIGKILL)
                 graph.wait()
+        # Never leave a node behind: whatever graph did not stop, stop here, by its PID.
+        for name, pid in pids.items():
+            for sig in (signal.SIGINT, signal.SIGKILL):
+                if rss_mb(pid) is None:
+                    break
+                print(f'soak: {name} (pid {pid}) outlived graph: sending {sig.name}', file=sys.stderr)
+                try:
+                    os.kill(pid, sig)
+                except ProcessLookupError:
+                    break
+                deadline = time.monotonic() + 10.0
+                while rss_mb(pid) is not None and time.monotonic() < deadline:
+                    time.sleep(0.1)
         reader.join(timeout=5)
     if args.csv is not None:
         args.csv.write_text('\n'.join(csv_rows) + '\n')

@@ -59,6 +59,7 @@ def test_a_node_restarts_from_its_ps_line_through_a_shell(tmp_path):
     rao = write_test_rao(tmp_path)
     with GraphUnderTest(DOMAIN_ID) as g:
         first = g.start('fpso_motion', {'rao_file': str(rao), 'sea_state': '4', 'rate_hz': 10.0})
+        g.wait_for_publisher('sea_state')  # up and running: its command line is final (after any re-exec)
         argv = _cmdline(first.pid)
         assert "sea_state:='4'" in argv, argv          # what ps shows, quotes and all
         g.supervisor.stop(first)

@@ -136,6 +136,9 @@ def run(args: argparse.Namespace) -> int:
         raise KeyboardInterrupt
 
     previous = signal.signal(signal.SIGTERM, _terminate)
+    # A shell starts background jobs with SIGINT ignored, and Python then keeps it ignored:
+    # the supervisor must still hear Ctrl-C / SIGINT, or its nodes outlive it.
+    previous_int = signal.signal(signal.SIGINT, signal.default_int_handler)
     status = 0
     try:
         for name in nodes:
@@ -175,6 +178,7 @@ def run(args: argparse.Namespace) -> int:
     finally:
         statuses = supervisor.stop_all()
         signal.signal(signal.SIGTERM, previous)
+        signal.signal(signal.SIGINT, previous_int)
     unclean = {name: code for name, code in statuses.items() if code not in (0, None)}
     if unclean:
         print(f'rescue-craft-sim graph: exit statuses {unclean}', file=sys.stderr)

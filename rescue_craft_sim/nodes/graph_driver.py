@@ -16,6 +16,7 @@ from typing import Optional, Sequence
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticStatus
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
@@ -45,7 +46,10 @@ class GraphDriver(Node):
         self.params = ValidatedParameters(self, PARAMETERS, lambda values, changed: None)
         self._clock_pub = self.create_publisher(Clock, '/clock', 10)
         self._trigger = self.create_client(Trigger, 'launch/start')
-        self.create_subscription(DiagnosticStatus, 'advisory', self._on_advisory, qos.LATCHED)
+        # LATCHED matches an advisor with or without the deadline/liveliness contract; the
+        # liveliness event still tells when no advisor is left (then the output says STALE).
+        self.create_subscription(DiagnosticStatus, 'advisory', self._on_advisory, qos.LATCHED,
+                                 event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness))
         self.create_subscription(String, 'launch/phase', self._on_phase, qos.EVENTS)
         self._wall_start: Optional[float] = None
         self._waiting_since = time.monotonic()
@@ -113,6 +117,12 @@ class GraphDriver(Node):
         if (level, reason) != self._last_advisory:
             self._last_advisory = (level, reason)
             print(f'[t = {self.graph_time_s():7.1f} s] ADVISORY {level:<7} {reason}', flush=True)
+
+    def _on_liveliness(self, info) -> None:
+        if info.alive_count == 0 and self._last_advisory is not None:
+            self._last_advisory = None  # the next advisory (a restarted advisor's) is printed
+            print(f'[t = {self.graph_time_s():7.1f} s] ADVISORY STALE   advisor gone: liveliness lost '
+                  '(no live publisher of advisory)', flush=True)
 
     def _on_phase(self, msg: String) -> None:
         if msg.data != self._last_phase:

@@ -20,8 +20,9 @@ The last advisory received stays visible underneath, marked as not valid now.
                              [--deadline-s S] [--lease-s S]
 
 ``--once`` prints the first advisory received and exits (status 0; 1 if none came within
-``--timeout``). On a terminal the view is redrawn every second; otherwise (a pipe, a log)
-a block is printed whenever what is shown changes. It needs this package (its QoS profile
+``--timeout``, or at once if the publisher's QoS is incompatible). On a terminal the view
+is redrawn every second; otherwise (a pipe, a log) a block is printed whenever what is
+shown changes. It needs this package (its QoS profile
 and message conversions); a bridge application can instead copy the ~20 lines of QoS and
 event handling below (docs/ros_interface.md has the contract).
 """
@@ -186,6 +187,10 @@ def main(argv: Optional[List[str]] = None) -> int:
             if args.once:
                 if node.latest is not None:
                     print(render(node.latest, node.now_s(), colour, node.link_problem()), flush=True)
+                    break
+                if node.incompatible is not None:  # nothing will ever arrive: say so now
+                    print(render(None, node.now_s(), colour, node.link_problem()), flush=True)
+                    status = 1
                     break
                 if time.monotonic() > deadline:
                     print(f'no advisory within {args.timeout:g} s', file=sys.stderr)

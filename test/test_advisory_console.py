@@ -101,6 +101,21 @@ def test_sigkill_of_the_advisor_shows_stale_within_3_s(graph):
     assert 'NOT VALID NOW): GO' in console.text()  # the last GO is shown as such, not as current
 
 
+def test_a_restarted_advisor_counts_only_from_its_first_advisory(graph):
+    """After liveliness lost, an advisor coming back is STALE until its own advisory arrives
+    (the last advisory is the dead one's); then its GO is shown again."""
+    standin = start_standin(graph)
+    console = Console(graph)
+    console.wait_for('LAUNCH ADVISORY: GO', 60.0)
+    os.kill(standin.pid, signal.SIGKILL)
+    lost_at = console.wait_for('liveliness lost', 10.0)
+    standin.popen.wait(timeout=10)
+    start_standin(graph)
+    back_at = console.wait_for('LAUNCH ADVISORY: GO', 60.0, after=lost_at)
+    between = [line for at, line in console.lines if lost_at <= at < back_at and line.startswith('LAUNCH')]
+    assert all('STALE' in line for line in between), console.text()
+
+
 def test_ctrl_c_of_the_advisor_shows_its_stale(graph):
     standin = start_standin(graph)
     console = Console(graph)

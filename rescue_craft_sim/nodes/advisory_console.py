@@ -111,6 +111,7 @@ class AdvisoryConsole(Node):
         self.alive_publishers: Optional[int] = None  # None: no liveliness news yet
         self.deadline_missed = False
         self.incompatible: Optional[str] = None
+        self.awaiting_fresh = False  # liveliness was lost: only an advisory sent after it counts
         events = SubscriptionEventCallbacks(deadline=self._on_deadline, liveliness=self._on_liveliness,
                                             incompatible_qos=self._on_incompatible)
         self.create_subscription(DiagnosticStatus, topic, self._on_advisory,
@@ -123,12 +124,17 @@ class AdvisoryConsole(Node):
         self.received += 1
         self.deadline_missed = False
         self.incompatible = None
+        self.awaiting_fresh = False
 
     def _on_deadline(self, info) -> None:
         self.deadline_missed = True
 
     def _on_liveliness(self, info) -> None:
         self.alive_publishers = int(info.alive_count)
+        if self.alive_publishers == 0:
+            # A returning (restarted) advisor is alive before its first advisory arrives:
+            # until then the last one is still the dead advisor's, not to be shown as valid.
+            self.awaiting_fresh = True
 
     def _on_incompatible(self, info) -> None:
         self.incompatible = qos_policy_name_from_kind(info.last_policy_kind)
@@ -142,6 +148,8 @@ class AdvisoryConsole(Node):
                     'nothing it sends reaches this console')
         if self.deadline_missed:
             return f'STALE: advisory deadline missed (nothing received for more than {self._deadline_s:g} s)'
+        if self.awaiting_fresh:
+            return 'STALE: advisor alive again; waiting for its first advisory'
         return None
 
     def shown(self) -> Tuple[str, str]:

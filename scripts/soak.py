@@ -17,7 +17,8 @@ verdict "levels off" when that slope is below ``--flat-mb-per-min``.
 ``--tracemalloc-dir DIR`` runs launch_advisor under tracemalloc (via a sitecustomize on
 the children's PYTHONPATH: the node's code is untouched) and writes the top allocation
 growth against the first snapshot to DIR/launch_advisor_<pid>.txt every
-``--tracemalloc-period-s``. It slows the advisor: use it to find what grows, not for figures.
+``--tracemalloc-period-s``. It slows the advisor (at x4 it lagged into STALE and window
+restarts): use it at ``--rate-factor 1`` to find what grows, not for RSS figures.
 
 Stops only what it started: SIGINT to the ``graph`` command (which stops its nodes by PID).
 """

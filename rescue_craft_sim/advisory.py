@@ -15,6 +15,9 @@ Decision rule (docs/decision.md has the truth table):
 4. The limiting criterion is the one with the worst outcome whose bound is largest relative
    to its trigger (first in the policy's order on a tie); for GO it is the criterion
    closest to its CAUTION (or NO-GO) trigger.
+5. Fewer valid runs than a GO needs at the policy's trigger and confidence (25 at 10 % /
+   95 %): never GO, and the reason says "ensemble too small" instead of naming a criterion
+   that no run reached.
 
 Every value in :attr:`Advisory.values` is a string (they go into diagnostic_msgs/KeyValue).
 The advisory never contains wall-clock figures, so the same inputs give the same advisory
@@ -33,7 +36,8 @@ import numpy as np
 from . import MODEL_VERSION
 from .config_io import choice, config_dir, flag, from_mapping, integer, load_yaml, num
 from .limits import OUTCOMES, LimitPolicy, format_value, load_limit_policy
-from .prediction import CriterionProbability, EnsemblePrediction, ensemble_seeds, predict_launch
+from .prediction import (CriterionProbability, EnsemblePrediction, ensemble_seeds, policy_minimum_runs_for_go,
+                         predict_launch, wilson_upper)
 from .sea_states import SeaState
 from .spectral_estimate import (CHANNELS, DEFAULT_STATIONARITY_FLOOR_STD, estimate_motion_spectrum,
                                 spectrum_summary, stationarity_ratio, synthesise_motions)
@@ -112,6 +116,8 @@ class Decision:
     level: str
     reason: str
     limiting: Optional[str]
+    ensemble_too_small: bool = False
+    """True when no GO was possible with this many valid runs (see :func:`decide`)."""
 
 
 def _pct(p: float) -> str:
@@ -127,22 +133,52 @@ def _risk(item: CriterionProbability, policy: LimitPolicy, outcome: str) -> floa
     return item.p_caution_upper / policy.caution_probability
 
 
+def _uses_caution(item: CriterionProbability, outcome: str) -> bool:
+    """Whether ``outcome`` of this criterion is about its CAUTION level (else its NO-GO level)."""
+    return outcome == 'CAUTION' or (outcome == 'GO' and item.caution_threshold is not None)
+
+
+def _exceedances(item: CriterionProbability, outcome: str) -> int:
+    """Runs that reached the level ``outcome`` is about (the evidence behind it)."""
+    return item.n_caution if _uses_caution(item, outcome) else item.n_exceed
+
+
 def _criterion_sentence(item: CriterionProbability, policy: LimitPolicy, outcome: str,
                         n_valid: int) -> str:
-    caution = outcome == 'CAUTION' or (outcome == 'GO' and item.caution_threshold is not None)
+    caution = _uses_caution(item, outcome)
     threshold = item.caution_threshold if caution else item.threshold
     count, p, upper = ((item.n_caution, item.p_caution, item.p_caution_upper) if caution
                        else (item.n_exceed, item.p_exceed, item.p_upper))
     trigger = policy.caution_probability if caution else policy.nogo_probability
-    relation = 'reaching' if item.name != 'hull_clearance' else 'at or below'
+    relation = 'at or below' if item.sense == 'below' else 'reaching'
     return (f'{item.name} ({item.description}) {relation} {format_value(threshold, item.unit)} in '
             f'{count} of {n_valid} runs: P = {_pct(p)}, upper bound {_pct(upper)} at '
             f'{100 * policy.confidence:.0f} % confidence '
             f'{">=" if upper >= trigger else "<"} {_pct(trigger)} trigger')
 
 
+def _binding_trigger(policy: LimitPolicy, design: Optional[str]) -> float:
+    """The trigger that sets :func:`policy_minimum_runs_for_go` (the smallest one in use)."""
+    used = [policy.caution_probability for c in policy.for_design(design) if c.caution_threshold is not None]
+    used += [policy.nogo_probability for c in policy.for_design(design) if c.nogo_threshold is not None]
+    return min(used, default=policy.nogo_probability)
+
+
+def _too_small_sentence(prediction: EnsemblePrediction, policy: LimitPolicy, n_min: int) -> str:
+    n = prediction.n_valid
+    trigger = _binding_trigger(policy, prediction.design)
+    return (f'ensemble too small: {n} valid runs, a GO needs at least {n_min} (0 exceedances in {n} '
+            f'runs still give an upper bound of {_pct(wilson_upper(0, n, policy.confidence))} at '
+            f'{100 * policy.confidence:.0f} % confidence >= {_pct(trigger)} trigger)')
+
+
 def decide(prediction: EnsemblePrediction, policy: LimitPolicy) -> Decision:
-    """GO / CAUTION / NO-GO for one completed (or failed) ensemble, with the reason."""
+    """GO / CAUTION / NO-GO for one completed (or failed) ensemble, with the reason.
+
+    When the ensemble holds fewer valid runs than :func:`policy_minimum_runs_for_go`, no GO is
+    possible whatever the runs show: the reason then says "ensemble too small" (with n and
+    the minimum), and names a criterion only if runs actually reached its level.
+    """
     if prediction.error is not None:
         return Decision('NO-GO', f'NO-GO: prediction failed ({prediction.error}); no valid result', None)
     if prediction.failures:
@@ -155,6 +191,16 @@ def decide(prediction: EnsemblePrediction, policy: LimitPolicy) -> Decision:
     items = list(prediction.criteria.values())
     level = max((item.outcome for item in items), key=OUTCOMES.index)
     ranked = [item for item in items if item.outcome == level]
+    n_min = policy_minimum_runs_for_go(policy, prediction.design)
+    if prediction.n_valid < n_min:
+        small = _too_small_sentence(prediction, policy, n_min)
+        level = 'NO-GO' if level == 'GO' else level  # fail safe; the bound makes it so anyway
+        evidence = [item for item in ranked if _exceedances(item, level) > 0]
+        if not evidence:  # 0 of n names nothing: the size of the ensemble drives the outcome
+            return Decision(level, f'{level}: {small}', None, True)
+        limiting = max(evidence, key=lambda item: _risk(item, policy, level))
+        sentence = _criterion_sentence(limiting, policy, level, prediction.n_valid)
+        return Decision(level, f'{level}: {sentence}; {small}', limiting.name, True)
     limiting = max(ranked, key=lambda item: _risk(item, policy, level))  # first wins ties
     sentence = _criterion_sentence(limiting, policy, level, prediction.n_valid)
     if level == 'GO':
@@ -172,6 +218,7 @@ def prediction_values(prediction: EnsemblePrediction, policy: LimitPolicy) -> Di
     """Machine-readable values of a prediction: every criterion's probabilities, bounds,
     thresholds and P50/P90, the ensemble and its inputs."""
     sea = prediction.sea
+    n_min = policy_minimum_runs_for_go(policy, prediction.design)
     values = {
         'design': prediction.design, 'model_version': MODEL_VERSION, 'source': prediction.source,
         'n_runs': str(prediction.n_runs), 'n_valid': str(prediction.n_valid),
@@ -182,6 +229,9 @@ def prediction_values(prediction: EnsemblePrediction, policy: LimitPolicy) -> Di
         'wind_std_kn': _number(sea.wind_std_kn), 'confidence': _number(policy.confidence),
         'caution_probability': _number(policy.caution_probability),
         'nogo_probability': _number(policy.nogo_probability),
+        'limit_policy': policy.name or policy.source,
+        'min_runs_for_go': str(n_min),
+        'ensemble_too_small': 'true' if prediction.n_valid < n_min else 'false',
     }
     if prediction.error is not None:
         values['error'] = prediction.error

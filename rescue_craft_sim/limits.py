@@ -11,6 +11,10 @@ Accelerations are the craft CoG's kinematic accelerations in g (no gravity: hang
 reads 0, free fall reads 1 g down). Upward and downward vertical peaks are judged
 separately; by default the downward peak is judged by its excess over free fall
 (``vertical_downward: excess_over_free_fall``), so a slack-wire fall is not an impact.
+
+Shipped policies (:data:`SHIPPED_POLICIES`): ``v4`` (config/limits.yaml, the default, MODEL.md
+§8 spec v4) and ``v3`` (config/limits_v3.yaml, the earlier reading). Every command and node
+names a policy through :func:`resolve_limit_policy_path` (a shipped name or a file).
 """
 from __future__ import annotations
 
@@ -26,7 +30,10 @@ from .config_io import ParameterError, config_dir, load_yaml
 GRAVITY_M_S2 = 9.81
 OUTCOMES = ('GO', 'CAUTION', 'NO-GO')
 """Outcomes in increasing severity."""
-PHASES = ('launch', 'splash', 'whole')
+PHASES = ('launch', 'splash', 'released', 'before_release', 'whole')
+"""Phases a quantity belongs to: launch (nock to first water contact), splash (first contact to
+hook release), released (release to the end of the run), before_release (launch + splash),
+whole (the whole run)."""
 DOWNWARD_MODES = ('excess_over_free_fall', 'magnitude')
 LAUNCH_PHASE_NAMES = ('stowed', 'lowering', 'launch')
 SPLASH_PHASE_NAMES = ('splash_zone', 'splash')
@@ -44,7 +51,15 @@ class Quantity:
 
 
 def _field(name: str) -> Callable[[Any], float]:
-    return lambda peaks: float(getattr(peaks, name))
+    def extract(peaks: Any) -> float:
+        try:
+            value = getattr(peaks, name)
+        except AttributeError:
+            # peaks from an older model version: judging them without the field would be a silent GO
+            raise AttributeError(f'{type(peaks).__name__} has no field {name!r}, which the limit policy '
+                                 f'judges (peaks from an older model version?)') from None
+        return float(value)
+    return extract
 
 
 QUANTITIES: Dict[str, Quantity] = {
@@ -60,10 +75,33 @@ QUANTITIES: Dict[str, Quantity] = {
                                         'splash zone', _field('splash_accel_z_up_max_g')),
     'splash_accel_z_down_max_g': Quantity('splash', 'accel_z_down', 'g', 'downward vertical '
                                           'acceleration, splash zone', _field('splash_accel_z_down_max_g')),
-    'wire_tension_max_n': Quantity('whole', 'wire_tension', 'N', 'peak wire tension',
+    'released_accel_y_max_g': Quantity('released', 'accel_y', 'g', 'horizontal acceleration, released '
+                                       '(hook release to the end of the run)',
+                                       _field('released_accel_y_max_g')),
+    'wire_tension_max_n': Quantity('whole', 'wire_tension', 'N', 'peak fall-wire tension',
                                    _field('wire_tension_max_n')),
-    'collision_force_max_n': Quantity('whole', 'collision_force', 'N', 'peak hull collision force',
-                                      _field('collision_force_max_n')),
+    'wire_tension_mbl_ratio': Quantity('whole', 'wire_tension_ratio', '-', 'peak fall-wire tension / '
+                                       'wire MBL', _field('wire_tension_mbl_ratio')),
+    'luff_tension_max_n': Quantity('whole', 'luff_tension', 'N', 'peak luffing-tackle tension (concept)',
+                                   _field('luff_tension_max_n')),
+    'luff_tension_mbl_ratio': Quantity('whole', 'luff_tension_ratio', '-', 'peak luffing-tackle tension '
+                                       '/ tackle MBL (concept)', _field('luff_tension_mbl_ratio')),
+    # Hull contact: the peaks split it at hook release (MODEL.md §8 v4 judges both parts alike).
+    'collision_count': Quantity('before_release', 'collision_count', '-', 'hull contacts before release',
+                                _field('collision_count')),
+    'collision_force_max_n': Quantity('before_release', 'collision_force', 'N', 'peak hull contact '
+                                      'force before release', _field('collision_force_max_n')),
+    'collision_indentation_max_m': Quantity('before_release', 'collision_indentation', 'm', 'peak fender '
+                                            'compression before release',
+                                            _field('collision_indentation_max_m')),
+    'released_collision_count': Quantity('released', 'collision_count', '-', 'hull contacts after release',
+                                         _field('released_collision_count')),
+    'released_collision_force_max_n': Quantity('released', 'collision_force', 'N', 'peak hull contact '
+                                               'force after release',
+                                               _field('released_collision_force_max_n')),
+    'released_indentation_max_m': Quantity('released', 'collision_indentation', 'm', 'peak fender '
+                                           'compression after release',
+                                           _field('released_indentation_max_m')),
     'hull_clearance_min_m': Quantity('whole', 'hull_clearance', 'm', 'minimum clearance to the hull',
                                      _field('hull_clearance_min_m')),
     'release_keel_height_m': Quantity('splash', 'release_drop', 'm', 'keel height above the water at '
@@ -194,6 +232,12 @@ class LimitPolicy:
     wire_safety_factor: float = 6.0
     vertical_downward: str = 'excess_over_free_fall'
     source: str = ''
+    name: str = ''
+    """The policy's name as its file gives it (e.g. 'v4'), reported with every advisory."""
+    fender_rated_compression_m: float = 0.25
+    """The fender's rated compression (level set ``fender_rated``): must not exceed the
+    dynamics' abort limit (config/fender.yaml max_compression_m), see
+    :func:`check_policy_against_fender`."""
 
     def criterion(self, name: str) -> Criterion:
         for item in self.criteria:
@@ -241,8 +285,9 @@ def _level_index(row: Mapping, key: str, n_levels: int, where: str) -> Optional[
 
 
 _CRITERION_KEYS = {'quantity', 'levels', 'caution_above_level', 'nogo_above_level', 'sense', 'designs'}
-_POLICY_KEYS = {'level_sets', 'wire_mbl_n', 'wire_safety_factor', 'vertical_downward',
-                'caution_probability', 'nogo_probability', 'confidence', 'criteria'}
+_POLICY_KEYS = {'name', 'level_sets', 'wire_mbl_n', 'wire_safety_factor', 'fender_rated_compression_m',
+                'vertical_downward', 'caution_probability', 'nogo_probability', 'confidence', 'criteria'}
+_DERIVED_LEVEL_SETS = ('wire', 'mbl_ratio', 'fender_rated')
 
 
 def _criterion_from(name: str, row: Any, level_sets: Mapping[str, Sequence[float]],
@@ -299,8 +344,18 @@ def limit_policy_from_mapping(data: Mapping, source: str = 'limit policy') -> Li
     downward = data.get('vertical_downward', 'excess_over_free_fall')
     if downward not in DOWNWARD_MODES:
         raise ParameterError(f'{source}: vertical_downward {downward!r} is not one of {DOWNWARD_MODES}')
+    rated_m = _positive(data, 'fender_rated_compression_m', 0.25, source)
+    name = data.get('name', '')
+    if not isinstance(name, str):
+        raise ParameterError(f'{source}: name must be a string, got {name!r}')
     level_sets = dict(data.get('level_sets') or {})
-    level_sets['wire'] = [mbl / safety_factor, mbl]
+    clash = sorted(set(level_sets) & set(_DERIVED_LEVEL_SETS))
+    if clash:
+        raise ParameterError(f'{source}: level_sets.{clash[0]} is derived from the wire and fender keys; '
+                             f'do not set it')
+    level_sets['wire'] = [mbl / safety_factor, mbl]          # N: MBL / safety factor, MBL
+    level_sets['mbl_ratio'] = [1.0 / safety_factor, 1.0]     # the same levels as fractions of an MBL
+    level_sets['fender_rated'] = [rated_m]                    # m of fender compression
     rows = data.get('criteria')
     if not isinstance(rows, Mapping) or not rows:
         raise ParameterError(f'{source}: needs a non-empty mapping "criteria"')
@@ -311,13 +366,57 @@ def limit_policy_from_mapping(data: Mapping, source: str = 'limit policy') -> Li
         caution_probability=_probability(data, 'caution_probability', 0.10, source),
         nogo_probability=_probability(data, 'nogo_probability', 0.10, source),
         confidence=_probability(data, 'confidence', 0.95, source, open_low=True),
-        wire_mbl_n=mbl, wire_safety_factor=safety_factor, vertical_downward=downward, source=source)
+        wire_mbl_n=mbl, wire_safety_factor=safety_factor, vertical_downward=downward, source=source,
+        name=name, fender_rated_compression_m=rated_m)
 
 
-def load_limit_policy(path: Optional[Path | str] = None) -> LimitPolicy:
-    """The limit policy of ``path`` (default config/limits.yaml)."""
-    path = Path(path) if path is not None else config_dir() / 'limits.yaml'
+SHIPPED_POLICIES: Dict[str, str] = {'v4': 'limits.yaml', 'v3': 'limits_v3.yaml'}
+"""Shipped limit policies by name: file in config/."""
+DEFAULT_POLICY = 'v4'
+
+
+def resolve_limit_policy_path(name_or_path: Optional[Path | str] = None) -> Path:
+    """The file of a limit policy: a shipped name (``v4`` default, ``v3``), or a path.
+
+    A relative path that does not exist as given is also looked up in config/ (so a node's
+    ``limits.yaml`` keeps working). None or '' gives the default policy. Raises
+    :class:`ParameterError` (one line, listing the shipped names) for anything else.
+    """
+    if name_or_path is None or str(name_or_path).strip() == '':
+        name_or_path = DEFAULT_POLICY
+    text = str(name_or_path).strip()
+    if text in SHIPPED_POLICIES:
+        return config_dir() / SHIPPED_POLICIES[text]
+    path = Path(text).expanduser()
+    if path.is_file():
+        return path
+    if not path.is_absolute() and (config_dir() / path).is_file():
+        return config_dir() / path
+    names = ', '.join(f'{n} ({f})' for n, f in SHIPPED_POLICIES.items())
+    raise ParameterError(f'limit policy {text!r} is neither a shipped policy name ({names}) nor a file')
+
+
+def load_limit_policy(name_or_path: Optional[Path | str] = None) -> LimitPolicy:
+    """The limit policy named by ``name_or_path`` (see :func:`resolve_limit_policy_path`;
+    default: the v4 policy, config/limits.yaml)."""
+    path = resolve_limit_policy_path(name_or_path)
     return limit_policy_from_mapping(load_yaml(path), str(path))
+
+
+INDENTATION_QUANTITIES = ('collision_indentation_max_m', 'released_indentation_max_m')
+
+
+def check_policy_against_fender(policy: LimitPolicy, abort_compression_m: float) -> None:
+    """Raise unless every fender-compression NO-GO level is at or below the dynamics' abort
+    limit: a run stopped there (status ``fender_limit``) must be NO-GO, never pass."""
+    for c in policy.criteria:
+        level = c.nogo_threshold
+        if c.quantity in INDENTATION_QUANTITIES and c.sense == 'above' and level is not None \
+                and level > abort_compression_m:
+            raise ParameterError(
+                f'{policy.source}: criteria.{c.name} NO-GO at {level:g} m of fender compression is beyond '
+                f'the fender abort limit {abort_compression_m:g} m (config/fender.yaml max_compression_m): '
+                f'a run stopped at the limit would not be NO-GO')
 
 
 # --------------------------------------------------------------------------- one launch
@@ -377,16 +476,25 @@ class CriterionStatus:
     unit: str = ''
 
 
-def _phase_group(phase: Optional[str]) -> Optional[str]:
-    """Map a launch phase name to the criteria phase ('launch' / 'splash'); None = not judged."""
+def _phase_group(phase: Optional[str]) -> str:
+    """Map a launch phase name to the criteria phase ('launch' / 'splash' / 'released')."""
     if phase in LAUNCH_PHASE_NAMES:
         return 'launch'
     if phase in SPLASH_PHASE_NAMES:
         return 'splash'
     if phase in ('released',):
-        return None
+        return 'released'
     raise ValueError(f'phase must be one of {LAUNCH_PHASE_NAMES + SPLASH_PHASE_NAMES + ("released",)}, '
                      f'got {phase!r}')
+
+
+def _phase_covers(criterion_phase: str, group: str) -> bool:
+    """True when a criterion of ``criterion_phase`` judges samples of phase ``group``."""
+    if criterion_phase == 'whole':
+        return True
+    if criterion_phase == 'before_release':
+        return group in ('launch', 'splash')
+    return criterion_phase == group
 
 
 def quaternion_rotate(orientation_xyzw: Sequence[float], vector_xyz: Sequence[float]) -> np.ndarray:
@@ -411,7 +519,8 @@ class LimitMonitor:
     stamps that do not increase are rejected and counted (``rejected``), never judged.
     The phase of IMU samples is the last one given (:meth:`set_phase`, or the phase of the
     last :meth:`update_acceleration`); it starts as 'lowering' (the launch phase).
-    Samples in the 'released' phase are not judged (MODEL.md §8: peaks end at release).
+    Samples in the 'released' phase are judged only by the criteria of that phase (v4: the
+    horizontal acceleration after release, MODEL.md §8); launch and splash peaks end at release.
     """
 
     LIVE_SIGNALS = ('accel_y', 'accel_z_up', 'accel_z_down', 'wire_tension')
@@ -446,9 +555,9 @@ class LimitMonitor:
         self.accepted += 1
         return True
 
-    def _record(self, t_s: float, signal: str, group: Optional[str], raw: float) -> None:
+    def _record(self, t_s: float, signal: str, group: str, raw: float) -> None:
         for c in self.criteria:
-            if c.info.signal != signal or (c.phase != 'whole' and c.phase != group):
+            if c.info.signal != signal or not _phase_covers(c.phase, group):
                 continue
             value = c.judged_value(raw)
             old = self._worst[c.name]
@@ -465,8 +574,6 @@ class LimitMonitor:
         if not self._accept('accel', t_s, (accel_y_m_s2, accel_z_m_s2)):
             return False
         group = _phase_group(self.phase)
-        if group is None:
-            return True
         ay_g, az_g = accel_y_m_s2 / GRAVITY_M_S2, accel_z_m_s2 / GRAVITY_M_S2
         self._record(t_s, 'accel_y', group, abs(ay_g))
         self._record(t_s, 'accel_z_up', group, max(az_g, 0.0))
@@ -502,7 +609,8 @@ class LimitMonitor:
         for c in self.criteria:
             value = self._worst[c.name]
             if math.isnan(value):
-                where = {'launch': 'in the launch phase ', 'splash': 'in the splash zone '}.get(c.phase, '')
+                where = {'launch': 'in the launch phase ', 'splash': 'in the splash zone ',
+                         'released': 'after release '}.get(c.phase, '')
                 out.append(CriterionStatus(c.name, 'STALE', value, c.caution_threshold or c.nogo_threshold,
                                            None, f'{c.description}: no sample {where}yet', 0, c.phase, c.unit))
                 continue

@@ -4,11 +4,15 @@ For each criterion of the :class:`~rescue_craft_sim.limits.LimitPolicy` the ense
 the fraction of runs that reach its NO-GO level and its CAUTION level, each with a
 one-sided Wilson score upper bound at the policy's confidence, so that a small ensemble
 cannot give a false GO: with 0 exceedances in ``n`` runs the bound is ``z²/(n + z²)``
-(0.213 for n = 10 at 95 %), and a 10 % trigger needs at least 25 clean runs.
+(0.213 for n = 10 at 95 %), and a 10 % trigger needs at least 25 clean runs
+(:func:`minimum_runs_for_go`; fewer, and the advisory says "ensemble too small").
 
-Runs whose status is not 'released' or 'capsized' (a diverged run, a launch that never
-reached the water) or whose required peaks are not finite are *failed*: they are counted
-and listed, never used, and the decision (:mod:`.advisory`) is then never GO.
+Runs whose status is not 'released', 'capsized' or 'fender_limit' (a diverged run, a
+launch that never reached the water) or whose required peaks are not finite are *failed*:
+they are counted and listed, never used, and the decision (:mod:`.advisory`) is then never
+GO. A run stopped at the fender's abort limit ('fender_limit', MODEL.md §9) is a *valid*
+run and a hazard outcome: its compression is at or beyond the limit, so the policy judges
+it NO-GO (:func:`~rescue_craft_sim.limits.check_policy_against_fender` makes sure).
 """
 from __future__ import annotations
 
@@ -21,13 +25,18 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .limits import Criterion, LimitPolicy
+from .limits import Criterion, LimitPolicy, check_policy_against_fender
 from .sea_states import SeaState
 
-VALID_STATUSES = ('released', 'capsized')
+VALID_STATUSES = ('released', 'capsized', 'fender_limit')
+"""Statuses whose peaks are judged (a capsize and a fender-limit stop are hazard outcomes)."""
 REQUIRED_PEAKS = ('launch_accel_y_max_g', 'launch_accel_z_up_max_g', 'launch_accel_z_down_max_g',
                   'wire_tension_max_n')
-REQUIRED_AFTER_SPLASH = ('splash_accel_y_max_g', 'splash_accel_z_up_max_g', 'splash_accel_z_down_max_g')
+REQUIRED_AFTER_SPLASH = ('splash_accel_y_max_g', 'splash_accel_z_up_max_g', 'splash_accel_z_down_max_g',
+                         'released_accel_y_max_g')
+"""Required of a 'released' run besides :data:`REQUIRED_PEAKS`."""
+REQUIRED_BY_DESIGN = {'concept': ('luff_tension_mbl_ratio',)}
+"""Required of every valid run of a design (a NaN luffing tension would read as 'never happened')."""
 SOURCES = ('sea_state', 'measured_window')
 
 
@@ -48,6 +57,38 @@ def wilson_upper(k: int, n: int, confidence: float) -> float:
     centre = p + 0.5 * z2n
     spread = z * math.sqrt(p * (1.0 - p) / n + 0.25 * z2n / n)
     return min(1.0, (centre + spread) / (1.0 + z2n))
+
+
+def minimum_runs_for_go(trigger: float, confidence: float) -> int:
+    """The fewest valid runs for which 0 exceedances can stay below ``trigger``.
+
+    A GO needs every bound < its trigger (a tie triggers); with 0 exceedances in ``n`` runs
+    the Wilson bound is ``z²/(n + z²)``, so ``n > z² (1 - p) / p``: 25 at 10 % and 95 %.
+    The closed form is checked against :func:`wilson_upper` itself (rounding at a tie).
+    """
+    if not 0.0 < trigger < 1.0:
+        raise ValueError(f'minimum_runs_for_go: trigger must be in (0, 1), got {trigger}')
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f'minimum_runs_for_go: confidence must be in (0, 1), got {confidence}')
+    z = NormalDist().inv_cdf(confidence)
+    n = max(1, int(math.floor(z * z * (1.0 - trigger) / trigger)) + 1)
+    while wilson_upper(0, n, confidence) >= trigger:
+        n += 1
+    while n > 1 and wilson_upper(0, n - 1, confidence) < trigger:
+        n -= 1
+    return n
+
+
+def policy_minimum_runs_for_go(policy: LimitPolicy, design: Optional[str] = None) -> int:
+    """The fewest valid runs with which ``policy`` can give ``design`` a GO at all: the largest
+    :func:`minimum_runs_for_go` over the triggers its criteria use (CAUTION and NO-GO)."""
+    triggers = set()
+    for criterion in policy.for_design(design):
+        if criterion.caution_threshold is not None:
+            triggers.add(policy.caution_probability)
+        if criterion.nogo_threshold is not None:
+            triggers.add(policy.nogo_probability)
+    return max((minimum_runs_for_go(p, policy.confidence) for p in triggers), default=1)
 
 
 @dataclass(frozen=True)
@@ -76,6 +117,8 @@ class CriterionProbability:
     p50: float
     p90: float
     outcome: str
+    sense: str = 'above'
+    """'above' (a value at or above a level reaches it) or 'below' (at or below)."""
 
 
 @dataclass(frozen=True)
@@ -120,9 +163,12 @@ def run_failure(peaks: Any) -> Optional[RunFailure]:
     if status not in VALID_STATUSES:
         reason = getattr(peaks, 'failure_reason', '') or status
         return RunFailure(seed, status, str(reason))
-    required = REQUIRED_PEAKS + (REQUIRED_AFTER_SPLASH if status == 'released' else ())
+    required = (REQUIRED_PEAKS + (REQUIRED_AFTER_SPLASH if status == 'released' else ())
+                + REQUIRED_BY_DESIGN.get(str(getattr(peaks, 'design', '')), ()))
     for name in required:
-        value = getattr(peaks, name, math.nan)
+        if not hasattr(peaks, name):
+            return RunFailure(seed, 'invalid', f'the peaks have no field {name} (older model version?)')
+        value = getattr(peaks, name)
         if not isinstance(value, (int, float, np.floating)) or not math.isfinite(float(value)):
             return RunFailure(seed, 'invalid', f'{name} is {value!r}')
     return None
@@ -151,7 +197,8 @@ def criterion_probability(criterion: Criterion, values: np.ndarray, policy: Limi
         p_exceed=k_nogo / n if n else math.nan, p_upper=upper,
         caution_threshold=criterion.caution_threshold, n_caution=k_caution,
         p_caution=k_caution / n if n else math.nan, p_caution_upper=upper_caution,
-        p50=_percentile(values, 50.0), p90=_percentile(values, 90.0), outcome=outcome)
+        p50=_percentile(values, 50.0), p90=_percentile(values, 90.0), outcome=outcome,
+        sense=criterion.sense)
 
 
 def summarise_ensemble(peaks: Sequence[Any], policy: LimitPolicy, design: str, sea: SeaState,
@@ -212,8 +259,13 @@ def predict_launch(config: Any, sea: SeaState, seeds: Sequence[int], policy: Lim
     ``simulate`` has the signature of :func:`rescue_craft_sim.launch.simulate_ensemble`
     (the default); tests pass a stand-in. Never raises for a failure of the simulation
     itself: an exception becomes a prediction with ``error`` set (the decision: NO-GO).
+    Raises :class:`~rescue_craft_sim.config_io.ParameterError` before running when the
+    policy's fender-compression NO-GO is beyond ``config.fender.max_compression_m``.
     """
     design = design or getattr(config, 'design', 'conventional')
+    fender = getattr(config, 'fender', None)
+    if fender is not None:  # a policy that could pass a run stopped at the fender limit is an input error
+        check_policy_against_fender(policy, float(fender.max_compression_m))
     started = time.perf_counter()
     try:
         if simulate is None:

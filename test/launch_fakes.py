@@ -22,9 +22,16 @@ class FakePeaks:
     splash_accel_z_up_max_g: float = 0.10
     splash_accel_z_down_max_g: float = 0.10
     wire_tension_max_n: float = 40000.0
-    collision_count: int = 0
+    wire_tension_mbl_ratio: float = 40000.0 / 298000.0
+    collision_count: int = 0                      # before release (spec v4 peaks)
     collision_force_max_n: float = 0.0
     collision_indentation_max_m: float = 0.0
+    released_collision_count: int = 0             # after release
+    released_collision_force_max_n: float = 0.0
+    released_indentation_max_m: float = 0.0
+    released_accel_y_max_g: float = 0.05
+    luff_tension_max_n: float = 150000.0          # concept: ~86 kN static on a 4 x 298 kN tackle
+    luff_tension_mbl_ratio: float = 150000.0 / (4 * 298000.0)
     hull_clearance_min_m: float = 0.5
     slack_events: int = 0
     constant_tension_saturated_s: float = 0.0

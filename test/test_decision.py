@@ -1,6 +1,6 @@
 """Decision logic: truth table, Wilson bound, fail-safe (STALE / NaN / failed never GO)."""
 import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 import pytest
@@ -10,7 +10,8 @@ from rescue_craft_sim import MODEL_VERSION
 from rescue_craft_sim.advisory import (Advisory, LaunchAdvisor, decide, advisory_from_prediction,
                                        load_advisor_settings)
 from rescue_craft_sim.limits import load_limit_policy
-from rescue_craft_sim.prediction import summarise_ensemble, wilson_upper
+from rescue_craft_sim.prediction import (minimum_runs_for_go, policy_minimum_runs_for_go, summarise_ensemble,
+                                         wilson_upper)
 from rescue_craft_sim.sea_states import SeaState, sea_state_by_number
 
 SEA = SeaState(hs_m=3.25, tp_s=9.7, wind_mean_kn=24.5, name='sea state 5')
@@ -32,22 +33,27 @@ def _change_for(criterion, outcome):
     level = criterion.nogo_threshold if outcome == 'NO-GO' else criterion.caution_threshold
     if criterion.quantity == 'capsized':
         return {'status': 'capsized'}
+    if criterion.quantity == 'collision_count':
+        return {criterion.quantity: int(level)}           # one contact: the count is an integer
     if criterion.judges_excess_over_free_fall:
         return {criterion.quantity: 1.0 + level}           # free fall plus the level: a tie
     return {criterion.quantity: level}                    # a tie reaches the level
 
 
-def _cases(policy):
-    for design in ('conventional', 'concept'):
-        for c in policy.for_design(design):
-            for outcome in ('CAUTION', 'NO-GO'):
-                level = c.nogo_threshold if outcome == 'NO-GO' else c.caution_threshold
-                if level is not None:
-                    yield design, c.name, outcome
+def _cases():
+    for policy_name in ('v4', 'v3'):
+        policy = load_limit_policy(policy_name)
+        for design in ('conventional', 'concept'):
+            for c in policy.for_design(design):
+                for outcome in ('CAUTION', 'NO-GO'):
+                    level = c.nogo_threshold if outcome == 'NO-GO' else c.caution_threshold
+                    if level is not None:
+                        yield policy_name, design, c.name, outcome
 
 
-@pytest.mark.parametrize('design, name, outcome', list(_cases(load_limit_policy())))
-def test_each_criterion_alone_drives_the_outcome(policy, design, name, outcome):
+@pytest.mark.parametrize('policy_name, design, name, outcome', list(_cases()))
+def test_each_criterion_alone_drives_the_outcome(policy_name, design, name, outcome):
+    policy = load_limit_policy(policy_name)
     criterion = policy.criterion(name)
     change = _change_for(criterion, outcome)
     n_bad = 20  # 10 % of 200: its upper bound is above the 10 % trigger
@@ -59,7 +65,7 @@ def test_each_criterion_alone_drives_the_outcome(policy, design, name, outcome):
     others = [c for c in prediction.criteria.values() if c.name != name]
     assert all(c.outcome == 'GO' for c in others)
     # just below the level, the same ensemble is GO (for the criterion that can be nudged)
-    if criterion.quantity != 'capsized':
+    if criterion.quantity not in ('capsized', 'collision_count'):
         value = change[criterion.quantity]
         below = value - 1e-6 if criterion.sense == 'above' else value + 1e-6
         runs = [replace(r, design=design) for r in ensemble(N, n_bad, **{criterion.quantity: below})]
@@ -103,9 +109,112 @@ def test_ten_runs_without_exceedance_are_not_go(policy):
     assert all(c.n_exceed == 0 for c in prediction.criteria.values())
     assert decision.level != 'GO'           # bound 21 % >= 10 % trigger
     assert decision.level == 'NO-GO'
+    assert decision.ensemble_too_small and decision.limiting is None
     # 25 clean runs bring the bound (9.8 %) under the trigger
     assert _decide(ensemble(25), policy)[0].level == 'GO'
     assert _decide(ensemble(24), policy)[0].level == 'NO-GO'
+
+
+def test_minimum_ensemble_for_a_go_follows_from_the_wilson_bound():
+    """0 exceedances in n runs bound P at z²/(n + z²): a GO needs that below the trigger."""
+    assert minimum_runs_for_go(0.10, 0.95) == 25
+    assert wilson_upper(0, 24, 0.95) >= 0.10 > wilson_upper(0, 25, 0.95)
+    assert wilson_upper(0, 50, 0.95) == pytest.approx(0.0513, abs=5e-5)   # docs/decision.md quotes it
+    for trigger in (0.01, 0.05, 0.10, 0.2, 0.5):
+        for confidence in (0.8, 0.9, 0.95, 0.99):
+            n = minimum_runs_for_go(trigger, confidence)
+            assert wilson_upper(0, n, confidence) < trigger, (trigger, confidence)
+            assert n == 1 or wilson_upper(0, n - 1, confidence) >= trigger, (trigger, confidence)
+    with pytest.raises(ValueError, match='trigger'):
+        minimum_runs_for_go(0.0, 0.95)
+
+
+def test_policy_minimum_uses_the_strictest_trigger_in_use(policy):
+    assert policy_minimum_runs_for_go(policy, 'conventional') == 25
+    strict = replace(policy, nogo_probability=0.05)
+    assert policy_minimum_runs_for_go(strict, 'conventional') == minimum_runs_for_go(0.05, 0.95) == 52
+
+
+@pytest.mark.parametrize('policy_name', ['v4', 'v3'])
+def test_too_small_an_ensemble_says_so_instead_of_naming_a_criterion(policy_name):
+    policy = load_limit_policy(policy_name)
+    decision, prediction = _decide(ensemble(20), policy)
+    assert prediction.n_valid == 20 and all(c.n_exceed == 0 and c.n_caution == 0
+                                            for c in prediction.criteria.values())
+    assert decision.level == 'NO-GO' and decision.ensemble_too_small and decision.limiting is None
+    reason = decision.reason
+    assert reason.startswith('NO-GO: ensemble too small: 20 valid runs, a GO needs at least 25')
+    assert '11.9 %' in reason and '10.0 % trigger' in reason      # the bound of 0 / 20 at 95 %
+    assert not any(name in reason for name in policy.names)       # no criterion with 0 exceedances
+    values = advisory_from_prediction(prediction, policy, 0.0).values
+    assert values['ensemble_too_small'] == 'true' and values['min_runs_for_go'] == '25'
+    assert values['limiting_criterion'] == 'none' and values['limit_policy'] == policy_name
+    # runs that DID reach a level are named, and the size is still said
+    decision, _ = _decide(ensemble(20, 4, launch_accel_y_max_g=0.40), policy)
+    assert (decision.level, decision.limiting) == ('NO-GO', 'accel_y_launch')
+    assert 'in 4 of 20 runs' in decision.reason and 'ensemble too small' in decision.reason
+    # 25 and 50 clean runs can give a GO
+    for n in (25, 50):
+        decision, prediction = _decide(ensemble(n), policy)
+        assert decision.level == 'GO' and not decision.ensemble_too_small, n
+        assert decision.reason.startswith('GO: highest risk') and 'too small' not in decision.reason
+        assert advisory_from_prediction(prediction, policy, 0.0).values['ensemble_too_small'] == 'false'
+
+
+def test_calm_water_ensemble_is_go_under_v4_and_caution_under_v3():
+    """50 flat-calm launches (water entry ~0.3 g up, MODEL.md §6; no hull contact, no wind):
+    every entry reaches Nordforsk level 1 (0.275 g), which v3 reads as CAUTION and v4, for an
+    RMS seakeeping level, does not. 0 of 50 reaching 0.65 g bounds P at 5.1 % < 10 %: GO."""
+    runs = ensemble(50, 50, splash_accel_z_up_max_g=0.30)
+    v4_decision, _ = _decide(runs, load_limit_policy('v4'))
+    v3_decision, _ = _decide(runs, load_limit_policy('v3'))
+    assert v4_decision.level == 'GO'
+    assert (v3_decision.level, v3_decision.limiting) == ('CAUTION', 'accel_z_up_splash')
+
+
+def test_fender_limit_runs_are_valid_and_judged_no_go(policy):
+    stopped = {'status': 'fender_limit', 'failure_reason': 'fender compressed beyond 0.5 m',
+               'collision_count': 1, 'collision_indentation_max_m': 0.5, 'collision_force_max_n': 1.25e6,
+               'splash_accel_y_max_g': math.nan, 'splash_accel_z_up_max_g': math.nan,
+               'splash_accel_z_down_max_g': math.nan, 'released_accel_y_max_g': math.nan}
+    decision, prediction = _decide(ensemble(N, 20, **stopped), policy)
+    assert prediction.ok and prediction.n_valid == N and not prediction.failures
+    assert (decision.level, decision.limiting) == ('NO-GO', 'hull_contact_compression')
+    assert prediction.criteria['hull_contact_compression'].n_exceed == 20
+
+
+def test_hull_contact_ensembles(policy):
+    # light contacts before release in 10 % of the runs: CAUTION (v3 made them NO-GO)
+    light = {'collision_count': 1, 'collision_force_max_n': 5000.0, 'collision_indentation_max_m': 0.002}
+    decision, _ = _decide(ensemble(N, 20, **light), policy)
+    assert (decision.level, decision.limiting) == ('CAUTION', 'hull_contact')
+    assert _decide(ensemble(N, 20, **light), load_limit_policy('v3'))[0].level == 'NO-GO'
+    # after release, the same
+    after = {'released_collision_count': 2, 'released_collision_force_max_n': 5000.0,
+             'released_indentation_max_m': 0.002}
+    assert _decide(ensemble(N, 20, **after), policy)[0].limiting == 'hull_contact_released'
+    # a contact that hits at the horizontal NO-GO level
+    decision, _ = _decide(ensemble(N, 20, **light, splash_accel_y_max_g=0.35), policy)
+    assert (decision.level, decision.limiting) == ('NO-GO', 'accel_y_splash')
+
+
+def test_old_peaks_without_the_v4_fields_are_never_go(policy):
+    @dataclass(frozen=True)
+    class OldPeaks:
+        seed: int
+        design: str = 'conventional'
+        status: str = 'released'
+        launch_accel_y_max_g: float = 0.05
+        launch_accel_z_up_max_g: float = 0.05
+        launch_accel_z_down_max_g: float = 0.05
+        splash_accel_y_max_g: float = 0.05
+        splash_accel_z_up_max_g: float = 0.1
+        splash_accel_z_down_max_g: float = 0.1
+        wire_tension_max_n: float = 40000.0
+    decision, prediction = _decide([OldPeaks(i) for i in range(N)], policy)
+    assert decision.level == 'NO-GO' and 'no field released_accel_y_max_g' in decision.reason
+    with pytest.raises(AttributeError, match='has no field'):   # a run judged without them: loud
+        summarise_ensemble([OldPeaks(0, status='capsized')], policy, 'conventional', SEA, [0])
 
 
 @pytest.mark.parametrize('bad', [
@@ -135,12 +244,13 @@ def test_advisory_values_are_strings_with_every_criterion(policy):
     assert all(isinstance(k, str) and isinstance(v, str) for k, v in advisory.values.items())
     v = advisory.values
     assert v['n_runs'] == '200' and v['model_version'] == MODEL_VERSION and v['design'] == 'conventional'
-    for name in policy.names:
-        if name == 'hull_clearance':
-            continue
+    assert v['limit_policy'] == 'v4' and v['min_runs_for_go'] == '25' and v['ensemble_too_small'] == 'false'
+    for name in (c.name for c in policy.for_design('conventional')):
         for key in ('p_exceed', 'p_upper', 'threshold', 'p50', 'p90'):
             assert f'{name}.{key}' in v
-    assert float(v['accel_z_up_splash.caution_p_exceed']) == pytest.approx(3 / 200)
+    assert 'luff_tension.p_exceed' not in v                     # the concept's tackle only
+    assert float(v['accel_z_up_splash.caution_p_exceed']) == pytest.approx(0.0)   # v4: 0.3 g < 0.65 g
+    assert float(v['accel_z_up_splash.p_exceed']) == pytest.approx(0.0)
     assert float(v['accel_z_up_splash.p90']) == pytest.approx(0.10)
     with pytest.raises(TypeError):
         Advisory('GO', 'x', {'n': 1}, 0.0)

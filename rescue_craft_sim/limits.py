@@ -373,6 +373,9 @@ def limit_policy_from_mapping(data: Mapping, source: str = 'limit policy') -> Li
 SHIPPED_POLICIES: Dict[str, str] = {'v4': 'limits.yaml', 'v3': 'limits_v3.yaml'}
 """Shipped limit policies by name: file in config/."""
 DEFAULT_POLICY = 'v4'
+POLICY_HELP = ('limit policy: a shipped name, v4 (default, config/limits.yaml) or v3 '
+               '(config/limits_v3.yaml), or a policy YAML file')
+"""The help text of every command's ``--limits`` option."""
 
 
 def resolve_limit_policy_path(name_or_path: Optional[Path | str] = None) -> Path:
@@ -392,8 +395,9 @@ def resolve_limit_policy_path(name_or_path: Optional[Path | str] = None) -> Path
         return path
     if not path.is_absolute() and (config_dir() / path).is_file():
         return config_dir() / path
-    names = ', '.join(f'{n} ({f})' for n, f in SHIPPED_POLICIES.items())
-    raise ParameterError(f'limit policy {text!r} is neither a shipped policy name ({names}) nor a file')
+    names = ', '.join(f'{n} = config/{f}' for n, f in SHIPPED_POLICIES.items())
+    raise ParameterError(f'limit policy {text!r} is neither a shipped policy name nor a file '
+                         f'(shipped: {names})')
 
 
 def load_limit_policy(name_or_path: Optional[Path | str] = None) -> LimitPolicy:
@@ -455,6 +459,27 @@ def evaluate_launch(peaks: Any, policy: LimitPolicy) -> List[CriterionResult]:
 def worst_outcome(outcomes: Sequence[str]) -> str:
     """The most severe of ``outcomes`` (GO for none)."""
     return max(outcomes, key=OUTCOMES.index, default='GO')
+
+
+JUDGED_STATUSES = ('released', 'capsized', 'fender_limit')
+"""Run statuses whose peaks are judged (as prediction.VALID_STATUSES)."""
+
+
+def judge_launch_summary(peaks: Any, policy: LimitPolicy) -> Dict[str, Any]:
+    """One launch judged against ``policy``, as a JSON-ready mapping: ``policy``, ``outcome``
+    (None when the run cannot be judged, with ``reason``) and per criterion its value,
+    outcome, threshold and margin (None for NaN: "never happened")."""
+    def finite(value: Optional[float]) -> Optional[float]:
+        return None if value is None or not math.isfinite(value) else float(value)
+    name = policy.name or policy.source
+    status = getattr(peaks, 'status', None)
+    if status not in JUDGED_STATUSES:
+        return {'policy': name, 'outcome': None, 'reason': f'not judged: the run ended {status}'}
+    results = evaluate_launch(peaks, policy)
+    return {'policy': name, 'outcome': worst_outcome([r.outcome for r in results]),
+            'criteria': {r.name: {'value': finite(r.value), 'unit': r.unit, 'outcome': r.outcome,
+                                  'threshold': finite(r.threshold), 'margin': finite(r.margin)}
+                         for r in results}}
 
 
 # --------------------------------------------------------------------------- live monitor

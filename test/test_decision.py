@@ -256,6 +256,46 @@ def test_advisory_values_are_strings_with_every_criterion(policy):
         Advisory('GO', 'x', {'n': 1}, 0.0)
 
 
+# --------------------------------------------------------------------------- --limits on the command line
+
+@pytest.mark.parametrize('argv', [
+    ['predict', '--sea-state', '3', '--runs', '30'],
+    ['workability', '--sea-states', '2', '--runs', '30', '--no-plots'],
+    ['simulate', '--sea-state', '3'],
+])
+def test_unknown_policy_name_is_a_one_line_error_with_exit_2(argv, capsys, tmp_path):
+    from rescue_craft_sim import cli
+    if argv[0] == 'workability':
+        argv = argv + ['--out', str(tmp_path / 'study')]
+    assert cli.main(argv + ['--limits', 'v9']) == 2
+    captured = capsys.readouterr()
+    lines = captured.err.strip().splitlines()
+    assert len(lines) == 1 and captured.out == '', captured.err
+    assert lines[0].startswith(f'rescue-craft-sim {argv[0]}: error:')
+    assert "'v9'" in lines[0] and 'v4 = config/limits.yaml' in lines[0] and 'v3 = config/limits_v3.yaml' in lines[0]
+
+
+def test_predict_selects_the_v3_policy_by_name(monkeypatch, capsys):
+    """`predict --limits v3` judges with config/limits_v3.yaml (the dynamics replaced by calm-water
+    stand-ins: 50 entries at 0.3 g up, no contact): CAUTION under v3, GO under the v4 default."""
+    import json
+    from rescue_craft_sim import cli
+    from rescue_craft_sim.commands import predict as command
+    used = []
+
+    def fake_predict(config, sea, seeds, policy, design=None, **_):
+        used.append(policy.name)
+        runs = ensemble(len(seeds), len(seeds), splash_accel_z_up_max_g=0.30)
+        return summarise_ensemble(runs, policy, design, sea, seeds)
+    monkeypatch.setattr(command, 'predict_launch', fake_predict)
+    for name, level in (('v3', 'CAUTION'), (None, 'GO')):
+        argv = ['predict', '--hs', '0', '--tp', '8', '--runs', '50', '--json']
+        assert cli.main(argv + (['--limits', name] if name else [])) == 0
+        out = json.loads(capsys.readouterr().out)
+        assert out['level'] == level and out['values']['limit_policy'] == (name or 'v4'), out['reason']
+    assert used == ['v3', 'v4']
+
+
 # --------------------------------------------------------------------------- live advisor
 
 class FakeSimulate:

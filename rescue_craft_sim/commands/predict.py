@@ -6,7 +6,7 @@ import math
 from typing import Any, Dict, Optional
 
 from ..advisory import advisory_from_prediction, load_advisor_settings
-from ..limits import format_value, load_limit_policy
+from ..limits import POLICY_HELP, format_value, load_limit_policy
 from ..parameters import DESIGNS, load_launch_config
 from ..prediction import EnsemblePrediction, ensemble_seeds, predict_launch
 from .common import add_sea_arguments, print_json, sea_from_args, sea_to_dict
@@ -22,7 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='ensemble size (default: n_runs of config/advisor.yaml, 200)')
     parser.add_argument('--seed', type=int, metavar='K',
                         help='first seed; runs use K .. K+N-1 (default: seed of config/advisor.yaml)')
-    parser.add_argument('--limits', metavar='FILE', help='limit policy (default config/limits.yaml)')
+    parser.add_argument('--limits', metavar='NAME|FILE', help=POLICY_HELP)
     parser.add_argument('--config', metavar='DIR', help='folder of the model parameter files (default config/)')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
 

@@ -8,6 +8,7 @@ import os
 
 from ..dynamics.layout import PHASES
 from ..launch import SERIES_COLUMNS, simulate_launch
+from ..limits import POLICY_HELP, format_value, judge_launch_summary, load_limit_policy
 from ..parameters import DESIGNS, load_launch_config
 from .common import add_sea_arguments, print_json, sea_from_args, sea_to_dict
 
@@ -25,6 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--rate', type=float, default=20.0, metavar='HZ', help='time-series rate for --out (default 20)')
     parser.add_argument('--set', action='append', default=[], metavar='SECTION.KEY=VALUE',
                         help='override a parameter, e.g. --set winch.payout_speed_m_s=0.5 (repeatable)')
+    parser.add_argument('--limits', metavar='NAME|FILE', help=POLICY_HELP + '; the launch is judged against it')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
 
 
@@ -80,6 +82,7 @@ def run(args: argparse.Namespace) -> int:
     sea = sea_from_args(args)
     if args.seed < 0:
         raise ValueError(f'--seed must be >= 0, got {args.seed}')
+    policy = load_limit_policy(args.limits)  # before the run: a bad name is a one-line error
     overrides = parse_overrides(args.set)
     if args.dt is not None:
         overrides.setdefault('numerics', {})['time_step_s'] = args.dt
@@ -89,6 +92,11 @@ def run(args: argparse.Namespace) -> int:
     result = simulate_launch(config, sea, args.seed, output_rate_hz=args.rate if args.out else None)
     summary = peaks_summary(result.peaks, result.wall_time_s)
     summary['sea_state'] = sea_to_dict(sea)
+    try:
+        summary['judgement'] = judge_launch_summary(result.peaks, policy)
+    except AttributeError as error:  # peaks without a field the policy judges: say so, never a GO
+        summary['judgement'] = {'policy': policy.name or policy.source, 'outcome': None,
+                                'reason': f'not judged: {error}'}
     if args.out:
         with open(args.out, 'w', newline='', encoding='utf-8') as stream:
             writer = csv.writer(stream)
@@ -120,5 +128,10 @@ def run(args: argparse.Namespace) -> int:
               f'slack {p.slack_events}, snaps {p.snap_events}')
         print(f'  collisions {p.collision_count}, max force {summary["collision_force_max_kn"]} kN, '
               f'min hull clearance {summary["hull_clearance_min_m"]} m')
+        judged = summary['judgement']
+        worse = [f'{n} {format_value(c["value"], c["unit"])}: {c["outcome"]}'
+                 for n, c in judged.get('criteria', {}).items() if c['outcome'] != 'GO']
+        print(f'  judged ({judged["policy"]} policy): {judged["outcome"] or judged["reason"]}'
+              + (f' ({"; ".join(worse)})' if worse else ''))
         print(f'  {p.simulated_s:.1f} s simulated in {result.wall_time_s:.2f} s')
     return 0 if result.peaks.valid else 3

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import List
 
 from ..config_io import ParameterError
-from ..limits import load_limit_policy
+from ..limits import POLICY_HELP, load_limit_policy
 from ..parameters import DESIGNS
 from ..prediction import ensemble_seeds
 from ..workability import (STUDIES, grid_sea_states, parse_sea_state_list, run_study,
@@ -54,7 +54,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--no-plots', action='store_true', help='skip the PNG plots')
     parser.add_argument('--plot-sea-state', metavar='KEY',
                         help='sea state of the sample-launch plot (default 5 if studied, else the last)')
-    parser.add_argument('--limits', metavar='FILE', help='limit policy (default config/limits.yaml)')
+    parser.add_argument('--limits', metavar='NAME|FILE', help=POLICY_HELP)
     parser.add_argument('--config', metavar='DIR', help='folder of the model parameter files (default config/)')
     parser.add_argument('--json', action='store_true', help='print a JSON summary on stdout')
 

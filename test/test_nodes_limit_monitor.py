@@ -1,7 +1,7 @@
 """limit_monitor over real DDS (ROS_DOMAIN_ID 44): this test plays the craft.
 
-A 0.4 g upward craft acceleration in the launch phase reaches Nordforsk level 1 (0.275 g)
-but not level 2 (0.65 g): CAUTION; 60 kN of wire tension is above MBL/6 (49.7 kN): NO-GO.
+A 0.7 g upward craft acceleration in the launch phase reaches Nordforsk level 2 (0.65 g)
+but not level 3 (1.0 g): CAUTION under the default (spec v4) policy; 60 kN of wire tension is above MBL/6 (49.7 kN): NO-GO.
 A craft IMU (specific force, gravity included) reading a craft hanging still at a heel is
 zero kinematic acceleration: no criterion moves. NaN samples are rejected and counted.
 """
@@ -64,12 +64,12 @@ def test_live_levels_from_acceleration_and_tension(graph):
     for k in range(5):
         graph.pubs['craft/accel'].publish(accel(10.0 + 0.02 * k, 0.01 * G, 0.1 * G))
     wait_level(graph, 'accel_z_up_launch', 'GO', '0.1 g up is GO')
-    graph.pubs['craft/accel'].publish(accel(10.2, 0.0, 0.4 * G))
-    wait_level(graph, 'accel_z_up_launch', 'CAUTION', '0.4 g up is CAUTION')
+    graph.pubs['craft/accel'].publish(accel(10.2, 0.0, 0.7 * G))
+    wait_level(graph, 'accel_z_up_launch', 'CAUTION', '0.7 g up is CAUTION')
     status = criteria(graph)['accel_z_up_launch']
     values = conversions.values_dict(status)
-    assert float(values['value']) == pytest.approx(0.4, rel=1e-4)
-    assert float(values['threshold']) == pytest.approx(0.65)  # the next worse level: NO-GO at 0.65 g
+    assert float(values['value']) == pytest.approx(0.7, rel=1e-4)
+    assert float(values['threshold']) == pytest.approx(1.0)  # the next worse level: NO-GO at 1.0 g
     assert status.level == DiagnosticStatus.WARN and isinstance(status.level, bytes)
     graph.pubs['wire/tension'].publish(conversions.tension_wrench_message(10.3, 60_000.0, 0.05))
     wait_level(graph, 'wire_tension', 'NO-GO', '60 kN is NO-GO')

@@ -27,6 +27,12 @@
 # - The concept's hull-clearance NO-GO is gone: the concept has the hull contact model now.
 name: v4
 
+# Peaks reported with every prediction (P50, P90 and max over the valid runs, in the
+# advisory's values as reported.<quantity>.p50 ...) but NOT judged: the contact force was a
+# NO-GO criterion in v3 (> 1 kN); v4 judges contact by its acceleration and compression.
+reported: [collision_force_max_n, released_collision_force_max_n, wire_tension_mbl_ratio,
+           luff_tension_max_n, hull_clearance_min_m]
+
 # Levels (fractions of g) that criteria refer to by name.
 level_sets:
   vertical_g: [0.275, 0.65, 1.0]      # Nordforsk 1987: at bridge, at forward perpendicular, maximum (RMS levels)

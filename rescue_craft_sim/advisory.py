@@ -249,6 +249,11 @@ def prediction_values(prediction: EnsemblePrediction, policy: LimitPolicy) -> Di
         values[f'{name}.p90'] = _number(item.p90)
         values[f'{name}.unit'] = item.unit
         values[f'{name}.outcome'] = item.outcome
+    for quantity, peak in prediction.reported.items():  # reported, not judged
+        values[f'reported.{quantity}.p50'] = _number(peak.p50)
+        values[f'reported.{quantity}.p90'] = _number(peak.p90)
+        values[f'reported.{quantity}.max'] = _number(peak.max)
+        values[f'reported.{quantity}.unit'] = peak.unit
     return values
 
 

@@ -234,6 +234,8 @@ class LimitPolicy:
     source: str = ''
     name: str = ''
     """The policy's name as its file gives it (e.g. 'v4'), reported with every advisory."""
+    reported: Tuple[str, ...] = ()
+    """Quantities reported (P50, P90, max over the ensemble) but not judged, e.g. contact force."""
     fender_rated_compression_m: float = 0.25
     """The fender's rated compression (level set ``fender_rated``): must not exceed the
     dynamics' abort limit (config/fender.yaml max_compression_m), see
@@ -285,7 +287,7 @@ def _level_index(row: Mapping, key: str, n_levels: int, where: str) -> Optional[
 
 
 _CRITERION_KEYS = {'quantity', 'levels', 'caution_above_level', 'nogo_above_level', 'sense', 'designs'}
-_POLICY_KEYS = {'name', 'level_sets', 'wire_mbl_n', 'wire_safety_factor', 'fender_rated_compression_m',
+_POLICY_KEYS = {'name', 'reported', 'level_sets', 'wire_mbl_n', 'wire_safety_factor', 'fender_rated_compression_m',
                 'vertical_downward', 'caution_probability', 'nogo_probability', 'confidence', 'criteria'}
 _DERIVED_LEVEL_SETS = ('wire', 'mbl_ratio', 'fender_rated')
 
@@ -348,6 +350,12 @@ def limit_policy_from_mapping(data: Mapping, source: str = 'limit policy') -> Li
     name = data.get('name', '')
     if not isinstance(name, str):
         raise ParameterError(f'{source}: name must be a string, got {name!r}')
+    reported = data.get('reported') or []
+    unknown_reported = ([reported] if not isinstance(reported, (list, tuple))
+                        else [q for q in reported if not (isinstance(q, str) and q in QUANTITIES)])
+    if unknown_reported:
+        bad = unknown_reported[0]
+        raise ParameterError(f'{source}: reported must list quantities of {", ".join(QUANTITIES)}; got {bad!r}')
     level_sets = dict(data.get('level_sets') or {})
     clash = sorted(set(level_sets) & set(_DERIVED_LEVEL_SETS))
     if clash:
@@ -367,7 +375,7 @@ def limit_policy_from_mapping(data: Mapping, source: str = 'limit policy') -> Li
         nogo_probability=_probability(data, 'nogo_probability', 0.10, source),
         confidence=_probability(data, 'confidence', 0.95, source, open_low=True),
         wire_mbl_n=mbl, wire_safety_factor=safety_factor, vertical_downward=downward, source=source,
-        name=name, fender_rated_compression_m=rated_m)
+        name=name, reported=tuple(reported), fender_rated_compression_m=rated_m)
 
 
 SHIPPED_POLICIES: Dict[str, str] = {'v4': 'limits.yaml', 'v3': 'limits_v3.yaml'}

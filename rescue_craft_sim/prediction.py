@@ -25,7 +25,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .limits import Criterion, LimitPolicy, check_policy_against_fender
+from .limits import QUANTITIES, Criterion, LimitPolicy, check_policy_against_fender
 from .sea_states import SeaState
 
 VALID_STATUSES = ('released', 'capsized', 'fender_limit')
@@ -122,6 +122,17 @@ class CriterionProbability:
 
 
 @dataclass(frozen=True)
+class ReportedPeak:
+    """A reported, unjudged quantity over the valid runs (NaN when no run had a value)."""
+
+    quantity: str
+    unit: str
+    p50: float
+    p90: float
+    max: float
+
+
+@dataclass(frozen=True)
 class RunFailure:
     seed: int
     status: str
@@ -144,6 +155,8 @@ class EnsemblePrediction:
     wall_time_s: float = 0.0
     error: Optional[str] = None
     """Set when the ensemble could not be run at all (exception text)."""
+    reported: Dict[str, ReportedPeak] = field(default_factory=dict)
+    """The policy's reported quantities (:attr:`LimitPolicy.reported`) over the valid runs."""
 
     @property
     def n_runs(self) -> int:
@@ -226,8 +239,15 @@ def summarise_ensemble(peaks: Sequence[Any], policy: LimitPolicy, design: str, s
     for criterion in policy.for_design(design):
         values = np.array([criterion.value_of(item) for item in valid], dtype=float)
         criteria[criterion.name] = criterion_probability(criterion, values, policy)
+    reported: Dict[str, ReportedPeak] = {}
+    for quantity in policy.reported:
+        values = np.array([QUANTITIES[quantity].extract(item) for item in valid], dtype=float)
+        finite = values[np.isfinite(values)]
+        reported[quantity] = ReportedPeak(quantity, QUANTITIES[quantity].unit, _percentile(values, 50.0),
+                                          _percentile(values, 90.0),
+                                          float(finite.max()) if finite.size else math.nan)
     return EnsemblePrediction(design, sea, source, seeds, len(valid), tuple(failures), criteria,
-                              policy.confidence, tuple(peaks), wall_time_s)
+                              policy.confidence, tuple(peaks), wall_time_s, reported=reported)
 
 
 def failed_prediction(design: str, sea: SeaState, seeds: Sequence[int], source: str,

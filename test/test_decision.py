@@ -249,6 +249,14 @@ def test_advisory_values_are_strings_with_every_criterion(policy):
         for key in ('p_exceed', 'p_upper', 'threshold', 'p50', 'p90'):
             assert f'{name}.{key}' in v
     assert 'luff_tension.p_exceed' not in v                     # the concept's tackle only
+    # the contact force is reported, not judged (v3 made any contact above 1 kN a NO-GO)
+    touching = summarise_ensemble(ensemble(N, 3, collision_count=1, collision_force_max_n=8000.0,
+                                           collision_indentation_max_m=0.003), policy, 'conventional',
+                                  SEA, range(N))
+    reported = advisory_from_prediction(touching, policy, 0.0).values
+    assert float(reported['reported.collision_force_max_n.max']) == 8000.0
+    assert reported['reported.collision_force_max_n.unit'] == 'N'
+    assert reported['level'] == 'GO' and not any(k.startswith('collision_force.') for k in reported)
     assert float(v['accel_z_up_splash.caution_p_exceed']) == pytest.approx(0.0)   # v4: 0.3 g < 0.65 g
     assert float(v['accel_z_up_splash.p_exceed']) == pytest.approx(0.0)
     assert float(v['accel_z_up_splash.p90']) == pytest.approx(0.10)

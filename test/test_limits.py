@@ -268,6 +268,7 @@ def test_rated_compression_beyond_the_abort_limit_is_refused(policy):
     (lambda d: d.update(wire_mbl_n=-1), 'wire_mbl_n'),
     (lambda d: d.update(fender_rated_compression_m=0.0), 'fender_rated_compression_m'),
     (lambda d: d.update(name=4), 'name must be a string'),
+    (lambda d: d.update(reported=['collision_force_max_n', 'bogus']), "reported must list .*'bogus'"),
     (lambda d: d['level_sets'].update(fender_rated=[0.1]), 'level_sets.fender_rated is derived'),
 ])
 def test_bad_policy_is_rejected_naming_the_key(change, message):

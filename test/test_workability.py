@@ -11,7 +11,7 @@ from rescue_craft_sim.config_io import load_yaml
 from rescue_craft_sim.launch import simulate_ensemble
 from rescue_craft_sim.limits import load_limit_policy
 from rescue_craft_sim.parameters import load_launch_config
-from rescue_craft_sim.prediction import summarise_ensemble
+from rescue_craft_sim.prediction import VALID_STATUSES, summarise_ensemble
 from rescue_craft_sim.sea_states import load_sea_state_table
 from rescue_craft_sim.workability import (build_cells, study_variants, table_sea_states, workability,
                                           STUDIES)
@@ -56,7 +56,7 @@ def test_numbers_come_from_the_simulations_it_ran(study, model_dir):
         direct = simulate_ensemble(config, table[number], SEEDS)
         row = rows[f'ss{number}']
         for criterion in policy.for_design('conventional'):
-            values = [criterion.value_of(p) for p in direct if p.status in ('released', 'capsized')]
+            values = [criterion.value_of(p) for p in direct if p.status in VALID_STATUSES]
             hits = sum(1 for v in values if criterion.reaches(v, criterion.nogo_threshold))
             expected = hits / len(values)
             assert float(row[f'{criterion.name}.p_exceed']) == pytest.approx(expected, abs=1e-6), criterion.name

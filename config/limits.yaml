@@ -95,10 +95,10 @@ criteria:
   # Hull contact before release: any contact is a CAUTION (the crew is told, the launch can
   # go on; ENGINEERING CHOICE); NO-GO when the fender reaches its rated compression.
   hull_contact:          {quantity: collision_count,           levels: [1],          caution_above_level: 1, nogo_above_level: null}
-  hull_contact_compression: {quantity: collision_indentation_max_m, levels: fender_rated, caution_above_level: null, nogo_above_level: 1}
+  fender_compression: {quantity: collision_indentation_max_m, levels: fender_rated, caution_above_level: null, nogo_above_level: 1}
   # Hull contact after release, judged the same way (the craft motors clear, so it is real).
   hull_contact_released: {quantity: released_collision_count,  levels: [1],          caution_above_level: 1, nogo_above_level: null}
-  hull_contact_compression_released: {quantity: released_indentation_max_m, levels: fender_rated, caution_above_level: null, nogo_above_level: 1}
+  fender_compression_released: {quantity: released_indentation_max_m, levels: fender_rated, caution_above_level: null, nogo_above_level: 1}
   # Keel height above the water at hook release (a timed-out release drops the craft):
   # CAUTION from 0.3 m, NO-GO from 1.0 m. ENGINEERING CHOICE, as in v3.
   release_drop:          {quantity: release_keel_height_m,     levels: [0.3, 1.0],   caution_above_level: 1, nogo_above_level: 2}

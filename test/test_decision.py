@@ -179,8 +179,8 @@ def test_fender_limit_runs_are_valid_and_judged_no_go(policy):
                'splash_accel_z_down_max_g': math.nan, 'released_accel_y_max_g': math.nan}
     decision, prediction = _decide(ensemble(N, 20, **stopped), policy)
     assert prediction.ok and prediction.n_valid == N and not prediction.failures
-    assert (decision.level, decision.limiting) == ('NO-GO', 'hull_contact_compression')
-    assert prediction.criteria['hull_contact_compression'].n_exceed == 20
+    assert (decision.level, decision.limiting) == ('NO-GO', 'fender_compression')
+    assert prediction.criteria['fender_compression'].n_exceed == 20
 
 
 def test_hull_contact_ensembles(policy):

@@ -55,10 +55,10 @@ def test_default_levels_are_those_of_model_md(policy):
     # hull contact: any contact CAUTION, NO-GO at the rated compression = half the abort limit
     contact = policy.criterion('hull_contact')
     assert (contact.quantity, contact.caution_threshold, contact.nogo_threshold) == ('collision_count', 1, None)
-    squeeze = policy.criterion('hull_contact_compression')
+    squeeze = policy.criterion('fender_compression')
     assert squeeze.quantity == 'collision_indentation_max_m'
     assert squeeze.nogo_threshold == pytest.approx(0.5 * FENDER['max_compression_m']) == 0.25
-    assert policy.criterion('hull_contact_compression_released').quantity == 'released_indentation_max_m'
+    assert policy.criterion('fender_compression_released').quantity == 'released_indentation_max_m'
     # the v3 criteria that v4 drops
     assert not {'collision_force', 'hull_clearance'} & set(policy.names)
     assert policy.nogo_probability == 0.10 and policy.confidence == 0.95
@@ -168,18 +168,18 @@ NOGO_DELTA_M = 0.35 * G * CRAFT_MASS_KG / FENDER['stiffness_n_m']
     ('contact at the horizontal NO-GO level (splash)', _before(NOGO_DELTA_M), 'NO-GO', 'accel_y_splash'),
     ('contact at the horizontal NO-GO level (launch)', _before(NOGO_DELTA_M, 'launch'), 'NO-GO', 'accel_y_launch'),
     ('fender at its rated compression', {**_before(0.002), 'collision_indentation_max_m': 0.25}, 'NO-GO',
-     'hull_contact_compression'),
+     'fender_compression'),
     ('fender just short of its rated compression', {**_before(0.002), 'collision_indentation_max_m': 0.2499},
      'CAUTION', 'hull_contact'),
     ('run stopped at the fender abort limit', {**_before(0.5), 'status': 'fender_limit',
                                                'splash_accel_y_max_g': math.nan}, 'NO-GO',
-     'hull_contact_compression'),
+     'fender_compression'),
     ('light contact after release', _after(0.002), 'CAUTION', 'hull_contact_released'),
     ('contact after release at the NO-GO level', _after(NOGO_DELTA_M), 'NO-GO', 'accel_y_released'),
     ('fender over-compressed after release', {**_after(0.002), 'released_indentation_max_m': 0.3}, 'NO-GO',
-     'hull_contact_compression_released'),
+     'fender_compression_released'),
     ('stopped at the fender limit after release', {**_after(0.5), 'status': 'fender_limit'}, 'NO-GO',
-     'hull_contact_compression_released'),
+     'fender_compression_released'),
 ])
 def test_hull_contact_truth_table(policy, v3, case, changes, v4_outcome, driver):
     peaks = benign(**changes)

@@ -64,7 +64,8 @@ def _print_text(prediction: EnsemblePrediction, advisory: Any) -> None:
     print(f'  {advisory.reason}')
     if not prediction.criteria:
         return
-    print(f'  {"criterion":<22}{"CAUTION at":>12}{"P":>8}{"bound":>8}{"NO-GO at":>12}{"P":>8}{"bound":>8}'
+    width = max([22] + [len(name) + 2 for name in prediction.criteria])
+    print(f'  {"criterion":<{width}}{"CAUTION at":>12}{"P":>8}{"bound":>8}{"NO-GO at":>12}{"P":>8}{"bound":>8}'
           f'{"P50":>11}{"P90":>11}  outcome')
     for item in prediction.criteria.values():
         def level(v):
@@ -72,7 +73,7 @@ def _print_text(prediction: EnsemblePrediction, advisory: Any) -> None:
 
         def pct(p, threshold):
             return '-' if threshold is None else f'{100 * p:.1f}%'
-        print(f'  {item.name:<22}{level(item.caution_threshold):>12}'
+        print(f'  {item.name:<{width}}{level(item.caution_threshold):>12}'
               f'{pct(item.p_caution, item.caution_threshold):>8}'
               f'{pct(item.p_caution_upper, item.caution_threshold):>8}{level(item.threshold):>12}'
               f'{pct(item.p_exceed, item.threshold):>8}{pct(item.p_upper, item.threshold):>8}'

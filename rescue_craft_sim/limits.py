@@ -287,8 +287,9 @@ def _level_index(row: Mapping, key: str, n_levels: int, where: str) -> Optional[
 
 
 _CRITERION_KEYS = {'quantity', 'levels', 'caution_above_level', 'nogo_above_level', 'sense', 'designs'}
-_POLICY_KEYS = {'name', 'reported', 'level_sets', 'wire_mbl_n', 'wire_safety_factor', 'fender_rated_compression_m',
-                'vertical_downward', 'caution_probability', 'nogo_probability', 'confidence', 'criteria'}
+_POLICY_KEYS = {'name', 'reported', 'level_sets', 'wire_mbl_n', 'wire_safety_factor',
+                'fender_rated_compression_m', 'vertical_downward', 'caution_probability', 'nogo_probability',
+                'confidence', 'criteria'}
 _DERIVED_LEVEL_SETS = ('wire', 'mbl_ratio', 'fender_rated')
 
 
@@ -470,7 +471,8 @@ def worst_outcome(outcomes: Sequence[str]) -> str:
 
 
 JUDGED_STATUSES = ('released', 'capsized', 'fender_limit')
-"""Run statuses whose peaks are judged (as prediction.VALID_STATUSES)."""
+"""Run statuses whose peaks are judged (prediction.VALID_STATUSES): a capsize and a stop at the
+fender's abort limit are hazard outcomes, not failures."""
 
 
 def judge_launch_summary(peaks: Any, policy: LimitPolicy) -> Dict[str, Any]:

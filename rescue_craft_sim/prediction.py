@@ -25,10 +25,10 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .limits import QUANTITIES, Criterion, LimitPolicy, check_policy_against_fender
+from .limits import JUDGED_STATUSES, QUANTITIES, Criterion, LimitPolicy, check_policy_against_fender
 from .sea_states import SeaState
 
-VALID_STATUSES = ('released', 'capsized', 'fender_limit')
+VALID_STATUSES = JUDGED_STATUSES
 """Statuses whose peaks are judged (a capsize and a fender-limit stop are hazard outcomes)."""
 REQUIRED_PEAKS = ('launch_accel_y_max_g', 'launch_accel_z_up_max_g', 'launch_accel_z_down_max_g',
                   'wire_tension_max_n')

@@ -26,7 +26,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--rate', type=float, default=20.0, metavar='HZ', help='time-series rate for --out (default 20)')
     parser.add_argument('--set', action='append', default=[], metavar='SECTION.KEY=VALUE',
                         help='override a parameter, e.g. --set winch.payout_speed_m_s=0.5 (repeatable)')
-    parser.add_argument('--limits', metavar='NAME|FILE', help=POLICY_HELP + '; the launch is judged against it')
+    parser.add_argument('--limits', metavar='NAME|FILE',
+                        help=POLICY_HELP + '; the launch is judged against it')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
 
 

@@ -183,6 +183,28 @@ def test_fender_limit_runs_are_valid_and_judged_no_go(policy):
     assert prediction.criteria['fender_compression'].n_exceed == 20
 
 
+def test_a_kernel_fender_limit_run_is_valid_and_no_go_through_the_compression_rule():
+    """The real dynamics with a 5 mm abort limit (sea state 5 then reaches it): the run stops as
+    'fender_limit' with its compression past the limit, so a policy whose rated compression is
+    half the limit judges it NO-GO; the shipped 0.25 m would not, and is refused for that fender."""
+    from rescue_craft_sim.config_io import ParameterError, config_dir, load_yaml
+    from rescue_craft_sim.launch import simulate_launch
+    from rescue_craft_sim.limits import check_policy_against_fender, evaluate_launch, limit_policy_from_mapping
+    from rescue_craft_sim.parameters import load_launch_config
+    from rescue_craft_sim.prediction import predict_launch, run_failure
+    config = load_launch_config('conventional', overrides={'fender': {'max_compression_m': 0.005}})
+    peaks = simulate_launch(config, sea_state_by_number(5), 1).peaks
+    assert peaks.status == 'fender_limit' and run_failure(peaks) is None
+    raw = load_yaml(config_dir() / 'limits.yaml')
+    raw['fender_rated_compression_m'] = 0.0025
+    small_fender = limit_policy_from_mapping(raw, 'limits.yaml')
+    check_policy_against_fender(small_fender, 0.005)
+    results = {r.name: r for r in evaluate_launch(peaks, small_fender)}
+    assert 'NO-GO' in (results['fender_compression'].outcome, results['fender_compression_released'].outcome)
+    with pytest.raises(ParameterError, match='beyond the fender abort limit'):
+        predict_launch(config, sea_state_by_number(5), [1], load_limit_policy())
+
+
 def test_hull_contact_ensembles(policy):
     # light contacts before release in 10 % of the runs: CAUTION (v3 made them NO-GO)
     light = {'collision_count': 1, 'collision_force_max_n': 5000.0, 'collision_indentation_max_m': 0.002}

@@ -12,6 +12,6 @@
                       peaks, fail-safe stops and the ensemble loop.
 
 The kernel is compiled with numba (``cache=True``: compiled once per machine, then loaded).
+Each module with compiled code imports :mod:`rescue_craft_sim._numba_cache` before numba, so
+importing this package (or :mod:`.layout`, pure Python) does not load numba.
 """
-
-from .. import _numba_cache  # noqa: F401,E402  (keys numba's cache by the sources)

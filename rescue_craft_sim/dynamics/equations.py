@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the sources)
 from numba import njit
 
 from . import layout as L
@@ -226,16 +227,15 @@ def tip_profile(p, tau):
 
 @njit(cache=True)
 def luff_unstretched_static_m(p, beta_rad):
-    """Unstretched luffing-tackle length that holds a still boom at β with the craft
-    hanging from its tip, FPSO upright (moment balance about the hinge; K depends on the
-    unstretched length: a few fixed-point steps converge to machine precision)."""
+    """Unstretched luffing-tackle length u that holds a still boom at β with the craft
+    hanging from its tip, FPSO upright: tension T from the moment balance about the hinge,
+    and u = L - T/K(u) with K(u) = 1/(1/k_base + u/(n EA)) solved in closed form,
+    u = (L - T/k_base) / (1 + T/(n EA))."""
     total = p[L.P_BOOM_MASS] + p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]
     length, dlength = luff_geometry(p, beta_rad)
     tension = total * p[L.P_GRAVITY] * p[L.P_BOOM_LENGTH] * math.sin(beta_rad) / dlength
-    unstretched = length
-    for _ in range(8):
-        unstretched = length - tension / luff_stiffness_n_m(p, unstretched)
-    return unstretched
+    return (length - tension / p[L.P_LUFF_BASE_STIFFNESS]) / (
+        1.0 + tension / (p[L.P_LUFF_PARTS] * p[L.P_AXIAL_STIFFNESS]))
 
 
 @njit(cache=True)

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 
+from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the sources)
 from numba import njit
 
 from . import layout as L

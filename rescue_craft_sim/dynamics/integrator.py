@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the sources)
 from numba import njit, prange
 
 from . import layout as L

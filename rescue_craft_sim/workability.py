@@ -72,9 +72,12 @@ def study_variants(study: str, constant_tension_speed_m_min: float = 120.0) -> L
     """
     if study == 'baseline':
         return [Variant('baseline', 'baseline (config/ as shipped)')]
-    if study == 'shock_absorber':
-        return [Variant('absorber_on', 'shock absorber on', {'wire': {'shock_absorber': True}}),
-                Variant('absorber_off', 'shock absorber off', {'wire': {'shock_absorber': False}})]
+    if study == 'shock_absorber':   # the reference study compared it at a 0.5 m/s pay-out
+        slow = {'winch': {'payout_speed_m_s': 0.5}}
+        return [Variant('absorber_on', 'shock absorber on, pay-out 0.5 m/s',
+                        {'wire': {'shock_absorber': True}, **slow}),
+                Variant('absorber_off', 'shock absorber off, pay-out 0.5 m/s',
+                        {'wire': {'shock_absorber': False}, **slow})]
     if study == 'payout_speed':
         return [Variant('payout_0.5', 'pay-out 0.5 m/s', {'winch': {'payout_speed_m_s': 0.5}}),
                 Variant('payout_0.8', 'pay-out 0.8 m/s', {'winch': {'payout_speed_m_s': 0.8}})]

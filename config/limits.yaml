@@ -104,3 +104,5 @@ criteria:
   release_drop:          {quantity: release_keel_height_m,     levels: [0.3, 1.0],   caution_above_level: 1, nogo_above_level: 2}
   # A craft in the water heeling more than 45° from the wave slope (MODEL.md §6): NO-GO.
   capsize:               {quantity: capsized,                  levels: [1.0],        caution_above_level: null, nogo_above_level: 1}
+  # A slack wire with the hook above the davit head: a wave threw the craft up to its davit.
+  hook_above_davit:      {quantity: hook_above_davit,          levels: [1.0],        caution_above_level: null, nogo_above_level: 1}

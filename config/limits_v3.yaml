@@ -66,3 +66,5 @@ criteria:
   # Keel height above the water at hook release (a timed-out release drops the craft).
   release_drop:          {quantity: release_keel_height_m,     levels: [0.3, 1.0],   caution_above_level: 1, nogo_above_level: 2}
   capsize:               {quantity: capsized,                  levels: [1.0],        caution_above_level: null, nogo_above_level: 1}
+  # A slack wire with the hook above the davit head: a wave threw the craft up to its davit.
+  hook_above_davit:      {quantity: hook_above_davit,          levels: [1.0],        caution_above_level: null, nogo_above_level: 1}

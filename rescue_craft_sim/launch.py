@@ -21,8 +21,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .dynamics import layout as L
-from .dynamics.integrator import (CAPSIZED, DIVERGED, FENDER_LIMIT, NO_WATER_CONTACT, RELEASED,
-                                  RUNNING, advance, advance_ensemble)
+from .dynamics.integrator import (CAPSIZED, DIVERGED, FENDER_LIMIT, HOOK_ABOVE_DAVIT,
+                                  NO_WATER_CONTACT, RELEASED, RUNNING, advance, advance_ensemble)
 from .fpso_motion import FpsoResponse, RigidMotion
 from .parameters import (ADDED_MASS_MODES, WINCH_MODES, LaunchConfig,  # noqa: F401  (re-exported)
                          load_launch_config)
@@ -310,7 +310,7 @@ def _peaks_from(config: LaunchConfig, seed: int, peaks: np.ndarray, ctl: np.ndar
                 time_origin_s: float = 0.0) -> LaunchPeaks:
     status = {RUNNING: 'incomplete', RELEASED: 'released', CAPSIZED: 'capsized',
               DIVERGED: 'diverged', NO_WATER_CONTACT: 'no_water_contact',
-              FENDER_LIMIT: 'fender_limit'}[int(ctl[L.C_STATUS])]
+              FENDER_LIMIT: 'fender_limit', HOOK_ABOVE_DAVIT: 'hook_above_davit'}[int(ctl[L.C_STATUS])]
     winch_start = ctl[L.C_WINCH_START]
     failure = L.FAILURES[int(ctl[L.C_FAILURE])]
     if status != 'diverged' and ctl[L.C_RELEASE_TIMED_OUT] > 0.5:

@@ -108,6 +108,9 @@ QUANTITIES: Dict[str, Quantity] = {
                                       'hook release', _field('release_keel_height_m')),
     'capsized': Quantity('splash', 'capsized', '-', 'craft capsized (1) or not (0)',
                          lambda peaks: 1.0 if peaks.status == 'capsized' else 0.0),
+    'hook_above_davit': Quantity('splash', 'hook_above_davit', '-',
+                                 'a wave threw the craft up to its davit head / boom tip (1) or not (0)',
+                                 lambda peaks: 1.0 if peaks.status == 'hook_above_davit' else 0.0),
 }
 
 
@@ -470,7 +473,7 @@ def worst_outcome(outcomes: Sequence[str]) -> str:
     return max(outcomes, key=OUTCOMES.index, default='GO')
 
 
-JUDGED_STATUSES = ('released', 'capsized', 'fender_limit')
+JUDGED_STATUSES = ('released', 'capsized', 'fender_limit', 'hook_above_davit')
 """Run statuses whose peaks are judged (prediction.VALID_STATUSES): a capsize and a stop at the
 fender's abort limit are hazard outcomes, not failures."""
 

@@ -7,7 +7,7 @@ cannot give a false GO: with 0 exceedances in ``n`` runs the bound is ``z²/(n +
 (0.213 for n = 10 at 95 %), and a 10 % trigger needs at least 25 clean runs
 (:func:`minimum_runs_for_go`; fewer, and the advisory says "ensemble too small").
 
-Runs whose status is not 'released', 'capsized' or 'fender_limit' (a diverged run, a
+Runs whose status is not judged (limits.JUDGED_STATUSES; a diverged run, a
 launch that never reached the water) or whose required peaks are not finite are *failed*:
 they are counted and listed, never used, and the decision (:mod:`.advisory`) is then never
 GO. A run stopped at the fender's abort limit ('fender_limit', MODEL.md §9) is a *valid*

@@ -31,7 +31,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 from . import MODEL_VERSION
 from .advisory import decide
 from .config_io import ParameterError
-from .limits import LimitPolicy
+from .limits import JUDGED_STATUSES, LimitPolicy
 from .prediction import summarise_ensemble
 from .sea_states import SeaState, load_sea_state_table
 
@@ -284,7 +284,7 @@ def summarise(cells: Sequence[Cell], results: Mapping[Cell, List[Dict[str, Any]]
             'limiting_criterion': decision.limiting or '', 'reason': decision.reason,
             'nogo_probability': policy.nogo_probability,
         }
-        valid = [p for p in peaks if p.status in ('released', 'capsized', 'fender_limit')]
+        valid = [p for p in peaks if p.status in JUDGED_STATUSES]
         for key in ('slack_events', 'snap_events', 'collision_count', 'constant_tension_saturated_s'):
             values = [float(getattr(p, key)) for p in valid if hasattr(p, key)]
             row[f'{key}.mean'] = sum(values) / len(values) if values else None  # what the appendix studies compare

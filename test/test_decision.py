@@ -31,8 +31,8 @@ def _decide(runs, policy, design='conventional'):
 def _change_for(criterion, outcome):
     """A FakePeaks change that puts ``criterion`` exactly AT the level of ``outcome``."""
     level = criterion.nogo_threshold if outcome == 'NO-GO' else criterion.caution_threshold
-    if criterion.quantity == 'capsized':
-        return {'status': 'capsized'}
+    if criterion.quantity in ('capsized', 'hook_above_davit'):   # status outcomes
+        return {'status': criterion.quantity}
     if criterion.quantity == 'collision_count':
         return {criterion.quantity: int(level)}           # one contact: the count is an integer
     if criterion.judges_excess_over_free_fall:
@@ -65,7 +65,7 @@ def test_each_criterion_alone_drives_the_outcome(policy_name, design, name, outc
     others = [c for c in prediction.criteria.values() if c.name != name]
     assert all(c.outcome == 'GO' for c in others)
     # just below the level, the same ensemble is GO (for the criterion that can be nudged)
-    if criterion.quantity not in ('capsized', 'collision_count'):
+    if criterion.quantity not in ('capsized', 'hook_above_davit', 'collision_count'):
         value = change[criterion.quantity]
         below = value - 1e-6 if criterion.sense == 'above' else value + 1e-6
         runs = [replace(r, design=design) for r in ensemble(N, n_bad, **{criterion.quantity: below})]

@@ -260,3 +260,14 @@ def test_painter_line_option_pulls_with_its_pretension():
     assert peaks.status == 'released'
     pretension = config.restraints.painter_pretension_n
     assert pretension <= peaks.painter_tension_max_n < 3.0 * pretension
+
+
+def test_a_craft_thrown_up_to_the_boom_tip_is_a_judged_hazard_not_a_failure():
+    """Sea state 6 near the FPSO's roll resonance swings the concept's boom tip (43 m from
+    the CoG) by ±10 m: seed 15's craft, on a slack wire, is thrown level with the tip."""
+    from rescue_craft_sim.limits import evaluate_launch, load_limit_policy
+    peaks = simulate_launch(load_launch_config('concept'), sea_state_by_number(6), 15).peaks
+    assert peaks.status == 'hook_above_davit'
+    assert peaks.valid
+    outcomes = {r.name: r.outcome for r in evaluate_launch(peaks, load_limit_policy())}
+    assert outcomes['hook_above_davit'] == 'NO-GO'

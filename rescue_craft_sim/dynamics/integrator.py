@@ -20,7 +20,7 @@ from . import layout as L
 from .equations import WORK_SIZE, rhs, tip_profile
 from .forces import series_stiffness_n_m, static_elongation_m
 
-RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT, FENDER_LIMIT = 0, 1, 2, 3, 4, 5
+RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT, FENDER_LIMIT, HOOK_ABOVE_DAVIT = 0, 1, 2, 3, 4, 5, 6
 PHASE_STOWED, PHASE_LOWERING, PHASE_SPLASH, PHASE_RELEASED = 0, 1, 2, 3
 
 
@@ -61,7 +61,13 @@ def sequence_update(t, x, ctl, p, diag, peaks):
             ctl[L.C_STATUS], ctl[L.C_FAILURE] = DIVERGED, 1
             return False
     if abs(x[L.X_PHI]) > 0.5 * math.pi:
-        ctl[L.C_STATUS], ctl[L.C_FAILURE] = DIVERGED, 2
+        if diag[L.D_WIRE_TENSION] <= 0.0:
+            # a slack wire with the hook above the davit head: a wave has thrown the craft up
+            # to its davit (the concept's boom tip swings within a few metres of the crests
+            # when the FPSO rolls): a hazard outcome, judged (NO-GO), not a numerical failure
+            ctl[L.C_STATUS], ctl[L.C_FAILURE] = HOOK_ABOVE_DAVIT, 7
+        else:   # a taut wire beyond 90° is outside the model
+            ctl[L.C_STATUS], ctl[L.C_FAILURE] = DIVERGED, 2
         return False
     if diag[L.D_WIRE_LENGTH] <= 0.0:
         ctl[L.C_STATUS], ctl[L.C_FAILURE] = DIVERGED, 5

@@ -62,12 +62,14 @@ PEAK_NAMES = (
 )
 
 PHASES = ('stowed', 'lowering', 'splash_zone', 'released')
-STATUS_NAMES = ('running', 'released', 'capsized', 'diverged', 'no_water_contact', 'fender_limit')
+STATUS_NAMES = ('running', 'released', 'capsized', 'diverged', 'no_water_contact', 'fender_limit',
+                'hook_above_davit')
 FAILURES = ('', 'state is not finite (NaN or inf)', 'wire angle beyond 90 deg',
             'fender compressed to its abort limit (fender.max_compression_m)',
             'hook release timed out before the craft was waterborne',
             'hook above the nock (negative wire length)',
-            'craft speed beyond 50 m/s')
+            'craft speed beyond 50 m/s',
+            'hook thrown above the davit head / boom tip on a slack wire: the craft reaches its davit')
 
 # parameter vector (PARAM_NAMES)
 P_DESIGN_CONCEPT = 0

@@ -1,0 +1,320 @@
+"""Deterministic wave prediction from radar scans (MODEL.md §11).
+
+Fit: the scans of the last ``history_s`` seconds over ``[r_min, R]`` are fitted by
+regularised (Tikhonov) least squares with linear deep-water components travelling towards
+-y, on a fixed frequency grid over the band of MODEL.md §2 capped at the radar grid's
+Nyquist (``k <= π / spacing``, so short waves cannot alias into long ones)::
+
+    ζ(y, t) = Σ_j A_j cos(ω_j (t - t_fit) + k_j y) - B_j sin(ω_j (t - t_fit) + k_j y),  k_j = ω_j²/g
+
+The fitted components are returned as a :class:`~rescue_craft_sim.waves.WaveField` with
+phases referred to absolute model time t = 0, exactly like a realisation: it can drive
+:class:`~rescue_craft_sim.fpso_motion.FpsoResponse` (the FPSO motion predicted through
+the RAOs) and the wave at the craft in :func:`~rescue_craft_sim.launch.simulate_ensemble`.
+
+Predictable zone: information travels at the group velocity ``c_g = g / (2ω)``. A component
+seen at ranges ``[r_min, R]`` over ``[t_fit - Δ, t_fit]`` is known at the FPSO (y = 0) for
+``2 r_min ω / g - Δ <= τ <= 2 R ω / g`` (τ = t - t_fit). For a predicted quantity the zone is
+``r_min / c_g,min - Δ <= τ <= R / c_g,max`` with ``c_g`` taken at the edges of the band
+holding the central ``zone_variance_fraction`` (90 %) of *that quantity's* variance,
+computed from the fitted components weighted by the quantity's transfer function:
+
+- ``wave``: the elevation at the FPSO CoG (transfer 1; the craft, ~31 m outboard, has the
+  same band);
+- ``roll``, ``heave``, ``sway``: the FPSO RAOs;
+- ``nock``: the davit nock's displacement linearised in roll, horizontal
+  ``H_sway - b_z H_roll`` and vertical ``H_heave + b_y H_roll``, variances summed.
+
+Outside the zone a prediction says so (``inside`` False) and falls back to statistics: the
+predicted value is the mean (0) and its uncertainty the quantity's standard deviation.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Dict, Optional, Sequence
+
+import numpy as np
+
+from .config_io import ParameterError, config_dir, from_mapping, load_yaml, num
+from .fpso_motion import FpsoGeometry, FpsoResponse, body_point_kinematics
+from .rao import RaoTable
+from .wave_radar import RadarScan, RadarSettings
+from .waves import GRAVITY_M_S2, WaveField, WaveSettings
+
+QUANTITIES = ('wave', 'sway', 'heave', 'roll', 'nock')
+
+
+@dataclass(frozen=True)
+class PredictionSettings:
+    """Fit settings (config/wave_prediction.yaml)."""
+
+    history_s: float = num(120.0, 's', 'MODEL.md §11 (Δ >= r_min / c_g,min)', lo=0.0)
+    omega_step_rad_s: float = num(0.01, 'rad/s', 'assumption', lo=1e-4, hi=0.5)
+    regularisation: float = num(1e-3, '-', 'assumption: λ / mean diag(AᵀA)', lo=0.0, hi=1.0)
+    zone_variance_fraction: float = num(0.90, '-', 'MODEL.md §11', lo=0.5, hi=0.999)
+
+
+def load_prediction_settings(path: Optional[Path | str] = None,
+                             overrides: Optional[dict] = None) -> PredictionSettings:
+    path = Path(path) if path is not None else config_dir() / 'wave_prediction.yaml'
+    settings = from_mapping(PredictionSettings, load_yaml(path), str(path))
+    if overrides:
+        settings = from_mapping(PredictionSettings, overrides, 'wave_prediction overrides',
+                                partial=True, base=settings)
+    return settings
+
+
+@dataclass(frozen=True)
+class PredictableZone:
+    """Where a prediction of ``quantity`` is trusted: ``start_s <= τ <= end_s`` (τ from the
+    fit time). ``omega_low/high_rad_s``: the band holding the central variance share."""
+
+    quantity: str
+    omega_low_rad_s: float
+    omega_high_rad_s: float
+    start_s: float
+    end_s: float
+
+    def contains(self, tau_s) -> np.ndarray:
+        tau = np.asarray(tau_s, dtype=float)
+        return (tau >= self.start_s - 1e-9) & (tau <= self.end_s + 1e-9)
+
+
+def shifted_field(waves: WaveField, shift_s: float) -> WaveField:
+    """The field seen ``shift_s`` later: evaluated at t it gives ``waves`` at t + shift_s."""
+    return WaveField(waves.omega_rad_s, waves.wavenumber_rad_m, waves.amplitude_m,
+                     np.mod(waves.phase_rad + waves.omega_rad_s * shift_s, 2.0 * math.pi),
+                     waves.bin_width_rad_s)
+
+
+def combine_fields(parts: Sequence[WaveField]) -> WaveField:
+    """One field holding every component of ``parts`` (bin width of the first)."""
+    parts = [p for p in parts if p.omega_rad_s.size]
+    if not parts:
+        return WaveField(np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), 0.0)
+    return WaveField(*(np.concatenate([getattr(p, name) for p in parts]) for name in
+                       ('omega_rad_s', 'wavenumber_rad_m', 'amplitude_m', 'phase_rad')),
+                     parts[0].bin_width_rad_s)
+
+
+def select_components(waves: WaveField, mask: np.ndarray) -> WaveField:
+    return WaveField(waves.omega_rad_s[mask], waves.wavenumber_rad_m[mask], waves.amplitude_m[mask],
+                     waves.phase_rad[mask], waves.bin_width_rad_s)
+
+
+def quantity_transfer(quantity: str, omega_rad_s: np.ndarray, rao: Optional[RaoTable] = None,
+                      geometry: Optional[FpsoGeometry] = None) -> np.ndarray:
+    """Squared magnitude of the transfer from the wave at the CoG to ``quantity`` (see module doc)."""
+    omega = np.asarray(omega_rad_s, dtype=float)
+    if quantity == 'wave':
+        return np.ones_like(omega)
+    if quantity not in QUANTITIES:
+        raise ValueError(f'quantity must be one of {QUANTITIES}, got {quantity!r}')
+    if rao is None:
+        raise ValueError(f'the {quantity} zone needs the RAO table')
+    h = rao.transfer(omega)
+    if quantity in ('sway', 'heave', 'roll'):
+        return np.abs(h[('sway', 'heave', 'roll').index(quantity)]) ** 2
+    b_y, b_z = (geometry or FpsoGeometry()).nock_body_m
+    return np.abs(h[0] - b_z * h[2]) ** 2 + np.abs(h[1] + b_y * h[2]) ** 2
+
+
+def variance_band(omega_rad_s: np.ndarray, variance: np.ndarray, fraction: float) -> tuple:
+    """Frequencies bounding the central ``fraction`` of ``variance`` (per component)."""
+    order = np.argsort(omega_rad_s)
+    w, v = omega_rad_s[order], np.clip(variance[order], 0.0, None)
+    total = float(np.sum(v))
+    if total <= 0.0:
+        return math.nan, math.nan
+    cumulative = np.cumsum(v) / total
+    tail = 0.5 * (1.0 - fraction)
+    low = w[int(np.searchsorted(cumulative, tail))]
+    high = w[min(int(np.searchsorted(cumulative, 1.0 - tail)), w.size - 1)]
+    return float(low), float(high)
+
+
+@dataclass(frozen=True)
+class WaveForecast:
+    """Fitted components and what they are good for.
+
+    ``field``: fitted (or, for a perfect forecast, the true) components, phases at t = 0.
+    ``fit_time_s``: the newest scan's stamp (τ = 0). ``r_min_m``, ``range_m``, ``history_s``:
+    the space-time window the fit saw; ``perfect`` marks a forecast that knows everything
+    (for tests and the oracle: no zone, no error). ``covariance_factor`` (2M, m): a factor
+    L of the covariance of (A, B) so that ``L z`` (z standard normal) samples the fit error.
+    """
+
+    field: WaveField
+    fit_time_s: float
+    r_min_m: float
+    range_m: float
+    history_s: float
+    zone_variance_fraction: float = 0.90
+    perfect: bool = False
+    covariance_factor: Optional[np.ndarray] = field(default=None, repr=False)
+    residual_rms_m: float = 0.0
+    n_scans: int = 0
+    omega_band_rad_s: tuple = (0.0, math.inf)
+
+    @classmethod
+    def perfect_from(cls, waves: WaveField, fit_time_s: float) -> 'WaveForecast':
+        """A forecast that is the truth (noise-free radar, every component resolved, forever)."""
+        return cls(waves, float(fit_time_s), 0.0, math.inf, math.inf, perfect=True,
+                   omega_band_rad_s=(0.0, math.inf))
+
+    # -- zones --------------------------------------------------------------------------
+    def component_zone(self, omega_rad_s) -> tuple:
+        """(start, end) τ of each component's own predictable interval at the FPSO."""
+        omega = np.asarray(omega_rad_s, dtype=float)
+        if self.perfect:
+            return np.full(omega.shape, -math.inf), np.full(omega.shape, math.inf)
+        return (2.0 * self.r_min_m * omega / GRAVITY_M_S2 - self.history_s,
+                2.0 * self.range_m * omega / GRAVITY_M_S2)
+
+    def zone(self, quantity: str = 'wave', rao: Optional[RaoTable] = None,
+             geometry: Optional[FpsoGeometry] = None) -> PredictableZone:
+        """The predictable zone of ``quantity`` (module doc)."""
+        w = self.field.omega_rad_s
+        if self.perfect:
+            return PredictableZone(quantity, float(np.min(w)), float(np.max(w)), -math.inf, math.inf)
+        variance = 0.5 * self.field.amplitude_m**2 * quantity_transfer(quantity, w, rao, geometry)
+        low, high = variance_band(w, variance, self.zone_variance_fraction)
+        if not math.isfinite(low):
+            return PredictableZone(quantity, low, high, math.inf, -math.inf)  # empty
+        start = 2.0 * self.r_min_m * high / GRAVITY_M_S2 - self.history_s
+        end = 2.0 * self.range_m * low / GRAVITY_M_S2
+        return PredictableZone(quantity, low, high, start, end)
+
+    def known_mask(self, tau_from_s: float, tau_to_s: float) -> np.ndarray:
+        """Components whose own zone covers all of [tau_from_s, tau_to_s]."""
+        start, end = self.component_zone(self.field.omega_rad_s)
+        return (start <= tau_from_s + 1e-9) & (end >= tau_to_s - 1e-9)
+
+    def known_band(self, tau_from_s: float, tau_to_s: float) -> tuple:
+        """(ω_low, ω_high) of the components known over [tau_from_s, tau_to_s]; empty if low > high."""
+        if self.perfect:
+            return 0.0, math.inf
+        low = max(self.omega_band_rad_s[0], GRAVITY_M_S2 * tau_to_s / (2.0 * self.range_m))
+        high = self.omega_band_rad_s[1]
+        if self.r_min_m > 0:
+            high = min(high, GRAVITY_M_S2 * (tau_from_s + self.history_s) / (2.0 * self.r_min_m))
+        return low, high
+
+    # -- predictions --------------------------------------------------------------------
+    def predict(self, quantity: str, t_s: np.ndarray, rao: Optional[RaoTable] = None,
+                geometry: Optional[FpsoGeometry] = None, y_m: float = 0.0) -> Dict[str, np.ndarray]:
+        """``value`` of ``quantity`` at absolute times ``t_s`` (elevation at ``y_m`` for 'wave';
+        the nock's vertical displacement from rest for 'nock'), ``inside`` its zone, and the
+        statistical ``std`` used outside (where ``value`` is the mean, 0)."""
+        t = np.atleast_1d(np.asarray(t_s, dtype=float))
+        zone = self.zone(quantity, rao, geometry)
+        inside = zone.contains(t - self.fit_time_s)
+        value = predicted_quantity(self.field, quantity, t, rao, geometry, y_m)
+        w = self.field.omega_rad_s
+        transfer = (_nock_z_transfer(w, rao, geometry) if quantity == 'nock'
+                    else quantity_transfer(quantity, w, rao, geometry))
+        variance = 0.5 * self.field.amplitude_m**2 * transfer
+        std = math.sqrt(float(np.sum(variance)))
+        return {'value': np.where(inside, value, 0.0), 'inside': inside,
+                'std': np.full(t.shape, std), 'zone': zone}
+
+    # -- sampling the error -------------------------------------------------------------
+    def perturbed(self, rng: np.random.Generator) -> WaveField:
+        """The fitted field with one draw of its estimated error (the field itself if none)."""
+        if self.covariance_factor is None:
+            return self.field
+        m = self.field.omega_rad_s.size
+        delta = self.covariance_factor @ rng.standard_normal(self.covariance_factor.shape[1])
+        # the error is estimated in the fit's frame (t - t_fit): rotate it to t = 0
+        d_c = (delta[:m] + 1j * delta[m:]) * np.exp(-1j * self.field.omega_rad_s * self.fit_time_s)
+        c = self.field.complex_amplitude + d_c
+        return WaveField(self.field.omega_rad_s, self.field.wavenumber_rad_m, np.abs(c),
+                         np.mod(np.angle(c), 2.0 * math.pi), self.field.bin_width_rad_s)
+
+
+def _nock_z_transfer(omega, rao, geometry) -> np.ndarray:
+    if rao is None:
+        raise ValueError('the nock prediction needs the RAO table')
+    h = rao.transfer(omega)
+    b_y, _ = (geometry or FpsoGeometry()).nock_body_m
+    return np.abs(h[1] + b_y * h[2]) ** 2
+
+
+def predicted_quantity(waves: WaveField, quantity: str, t_s: np.ndarray,
+                       rao: Optional[RaoTable] = None, geometry: Optional[FpsoGeometry] = None,
+                       y_m: float = 0.0) -> np.ndarray:
+    """``quantity`` of the sea ``waves`` at ``t_s``: the elevation at ``y_m``, an FPSO DoF,
+    or the nock's vertical displacement from its rest position (exact kinematics)."""
+    t = np.atleast_1d(np.asarray(t_s, dtype=float))
+    if quantity == 'wave':
+        return waves.elevation(y_m, t)
+    if rao is None:
+        raise ValueError(f'predicting {quantity} needs the RAO table')
+    motion = FpsoResponse(waves, rao).motion(t)
+    if quantity in ('sway', 'heave', 'roll'):
+        return motion.displacement[('sway', 'heave', 'roll').index(quantity)]
+    if quantity == 'nock':
+        geometry = geometry or FpsoGeometry()
+        nock = body_point_kinematics(motion, geometry.nock_body_m, geometry.cog_z_m)
+        return nock.position_m[1] - (geometry.cog_z_m + geometry.nock_body_m[1])
+    raise ValueError(f'quantity must be one of {QUANTITIES}, got {quantity!r}')
+
+
+def fit_band_rad_s(radar: RadarSettings, waves: Optional[WaveSettings] = None) -> tuple:
+    """The fitted band: MODEL.md §2's band capped at the radar's Nyquist frequency."""
+    waves = waves or WaveSettings()
+    high = min(waves.omega_max_rad_s, radar.nyquist_omega_rad_s)
+    if high <= waves.omega_min_rad_s:
+        raise ParameterError('wave prediction: the radar spacing leaves no band to fit')
+    return waves.omega_min_rad_s, high
+
+
+def fit_scans(scans: Sequence[RadarScan], radar: RadarSettings,
+              settings: Optional[PredictionSettings] = None,
+              waves: Optional[WaveSettings] = None, range_m: Optional[float] = None) -> WaveForecast:
+    """Fit the valid scans of ``scans`` (the caller passes the last Δ s of them) over
+    ``[r_min, range_m]`` (default the radar's range). Raises ValueError with no valid scan."""
+    settings = settings or PredictionSettings()
+    used = [s for s in scans if s.valid]
+    if not used:
+        raise ValueError('wave prediction: no valid radar scan to fit')
+    r_max = radar.range_m if range_m is None else float(range_m)
+    t_fit = max(s.stamp_s for s in used)
+    used = [s for s in used if s.stamp_s >= t_fit - settings.history_s - 1e-9]
+    low, high = fit_band_rad_s(radar, waves)
+    n_omega = max(int(round((high - low) / settings.omega_step_rad_s)), 1)
+    step = (high - low) / n_omega
+    omega = low + (np.arange(n_omega) + 0.5) * step
+    k = omega**2 / GRAVITY_M_S2
+    rows_t, rows_y, rows_z = [], [], []
+    for s in used:
+        keep = (s.range_m >= radar.r_min_m - 1e-9) & (s.range_m <= r_max + 1e-9)
+        rows_t.append(np.full(int(np.count_nonzero(keep)), s.stamp_s - t_fit))
+        rows_y.append(s.range_m[keep])
+        rows_z.append(s.elevation_m[keep])
+    t, y, z = (np.concatenate(v) for v in (rows_t, rows_y, rows_z))
+    phase = np.multiply.outer(t, omega) + np.multiply.outer(y, k)
+    design = np.concatenate([np.cos(phase), -np.sin(phase)], axis=1)   # unknowns (A, B)
+    del phase
+    normal = design.T @ design
+    rhs = design.T @ z
+    lam = settings.regularisation * float(np.mean(np.diag(normal)))
+    regularised = normal + lam * np.eye(normal.shape[0])
+    solution = np.linalg.solve(regularised, rhs)
+    residual = z - design @ solution
+    dof = max(z.size - normal.shape[0], 1)
+    sigma2 = float(residual @ residual) / dof
+    # covariance of the ridge estimate for white residuals: σ² R⁻¹ N R⁻¹ (R = N + λI)
+    inverse = np.linalg.inv(regularised)
+    covariance = sigma2 * inverse @ normal @ inverse
+    eigval, eigvec = np.linalg.eigh(0.5 * (covariance + covariance.T))
+    factor = eigvec * np.sqrt(np.clip(eigval, 0.0, None))
+    m = omega.size
+    c_abs = (solution[:m] + 1j * solution[m:]) * np.exp(-1j * omega * t_fit)   # refer to t = 0
+    fitted = WaveField(omega, k, np.abs(c_abs), np.mod(np.angle(c_abs), 2.0 * math.pi), step)
+    history = t_fit - min(s.stamp_s for s in used)
+    return WaveForecast(fitted, t_fit, radar.r_min_m, r_max, history,
+                        settings.zone_variance_fraction, False, factor,
+                        math.sqrt(float(np.mean(residual**2))), len(used), (low, high))

@@ -14,7 +14,8 @@ from typing import List, Optional
 
 from . import __version__
 
-SUBCOMMANDS = ('motion', 'simulate', 'predict', 'workability', 'graph', 'record', 'replay')
+SUBCOMMANDS = ('motion', 'simulate', 'predict', 'workability', 'graph', 'record', 'replay',
+               'window')
 
 
 def _available_commands() -> list:

@@ -1,0 +1,527 @@
+"""Deterministic launch windows (MODEL.md §11): "launch now", "wait N s", or no window.
+
+Search, for the sea seen at ``now_s``:
+
+1. Candidates: winch-start times ``now_s + k · candidate_step_s`` over ``horizon_s``.
+2. One **nominal run** per candidate on the predicted FPSO motion and wave at the craft
+   (the conditional mean: the components known over that launch's whole interval; with
+   the motion-only source one random realisation stands for the unknown splash zone).
+3. An **ensemble** (``ensemble_runs``, >= 25 for a GO under the §8 policy) for "now" and
+   the ``ensemble_candidates`` best nominal candidates: each member draws the fit error
+   (radar: the least-squares covariance; motion: the held-out error of the AR forecast)
+   and random phases (the sea-state spectrum) for everything outside the predictable
+   zone, and its own wind gusts. The §8 policy judges each ensemble.
+4. Best start: the ensemble candidate with the lowest probability of exceedance (any
+   criterion at its NO-GO level, failed runs included), then the better level, then the
+   earlier start.
+
+All runs of one stage go into one :func:`~rescue_craft_sim.launch.simulate_ensemble` call
+(parallel over the cores): they share one reference winch start ``T0`` (``now_s`` when the
+kernel supports a launch in a running sea, else the configured legacy start) and candidate
+``k`` sees the sea shifted by ``start_k - T0`` (motion record and wave phases). The kernel is
+time-invariant given its inputs, so this is the launch at ``start_k`` — except the gusts,
+which every run draws relative to ``T0``: all candidates meet the same gust sequence
+(common random numbers, so candidates differ only by the sea). A replay with
+``sequence.winch_start_s = start_k`` meets the gusts of the absolute time instead: it
+reproduces the nominal peaks exactly when the prediction is perfect and the gust std is 0
+(or for the candidate at ``T0``).
+
+Times in the result are absolute model time, the time base of ``sequence.winch_start_s``.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .config_io import config_dir, from_mapping, integer, load_yaml, num
+from .fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion
+from .limits import OUTCOMES, LimitPolicy
+from .motion_prediction import CHANNELS, MotionForecaster, blended_motion
+from .prediction import run_failure, summarise_ensemble, wilson_upper
+from .rao import RaoTable
+from .sea_states import SeaState
+from .wave_prediction import (WaveForecast, combine_fields, select_components, shifted_field)
+from .waves import WaveField, WaveSettings, realise_waves
+
+SOURCES = ('radar', 'motion', 'perfect')
+WINDOW_STREAM_KEY = 0x77696E646F77  # 'window': fit-error draws, apart from seeding.STREAMS
+
+
+@dataclass(frozen=True)
+class WindowSettings:
+    """Window search settings (config/launch_window.yaml)."""
+
+    horizon_s: float = num(90.0, 's', 'MODEL.md §11', lo=0.0)
+    candidate_step_s: float = num(5.0, 's', 'MODEL.md §11 (2-5 s)', lo=0.5, hi=60.0)
+    ensemble_runs: int = integer(25, 'MODEL.md §8: minimum for a GO', lo=1, hi=10_000)
+    ensemble_candidates: int = integer(3, 'best nominal candidates besides now', lo=0, hi=100)
+    ensemble_seed: int = integer(1_000_000, 'first seed of the ensembles (gusts, random phases)', lo=0)
+    launch_duration_s: float = num(60.0, 's', 'assumption: winch start to release + 5 s', lo=1.0)
+    record_after_start_s: float = num(130.0, 's', 'motion record after the winch start', lo=10.0)
+    blend_s: float = num(10.0, 's', 'assumption: motion forecast to statistics taper', lo=0.0)
+    start_grace_s: float = num(5.0, 's', 'assumption: a best start passed by more is stale', lo=0.0)
+    radar_stale_after_s: float = num(7.5, 's', 'assumption: three missed scans', lo=0.0,
+                                     lo_exclusive=True)
+    motion_stale_after_s: float = num(2.0, 's', 'ARCHITECTURE.md fail-safe', lo=0.0, lo_exclusive=True)
+
+
+def load_window_settings(path: Optional[Path | str] = None,
+                         overrides: Optional[dict] = None) -> WindowSettings:
+    path = Path(path) if path is not None else config_dir() / 'launch_window.yaml'
+    settings = from_mapping(WindowSettings, load_yaml(path), str(path))
+    if overrides:
+        settings = from_mapping(WindowSettings, overrides, 'launch_window overrides', partial=True,
+                                base=settings)
+    return settings
+
+
+# ----------------------------------------------------------------------------- forecasts
+
+class RadarForecast:
+    """Inputs of the launch runs from a :class:`WaveForecast` (radar fit or the truth)."""
+
+    source = 'radar'
+
+    def __init__(self, forecast: WaveForecast, rao: RaoTable, sea: SeaState,
+                 wave_settings: Optional[WaveSettings] = None,
+                 geometry: Optional[FpsoGeometry] = None) -> None:
+        self.forecast = forecast
+        self.rao = rao
+        self.sea = sea
+        self.wave_settings = wave_settings or WaveSettings()
+        self.geometry = geometry or FpsoGeometry()
+        if forecast.perfect:
+            self.source = 'perfect'
+
+    @property
+    def time_s(self) -> float:
+        return self.forecast.fit_time_s
+
+    def zones(self) -> Dict[str, Any]:
+        return {q: self.forecast.zone(q, self.rao, self.geometry) for q in ('wave', 'roll', 'nock')}
+
+    def predictable_s(self, now_s: float) -> float:
+        """How far beyond ``now_s`` the wave at the craft and the nock motion are both
+        trusted (0 when "now" itself is outside either zone)."""
+        zones = self.zones()
+        tau_now = now_s - self.forecast.fit_time_s
+        if any(not zones[q].contains(tau_now) for q in ('wave', 'nock')):
+            return 0.0
+        return max(0.0, min(zones['wave'].end_s, zones['nock'].end_s) - tau_now)
+
+    def _known(self, from_s: float, to_s: float) -> Tuple[WaveField, Tuple[float, float]]:
+        f = self.forecast
+        mask = f.known_mask(from_s - f.fit_time_s, to_s - f.fit_time_s)
+        known = select_components(f.field, mask)
+        if not np.any(mask):
+            return known, (math.inf, -math.inf)
+        half = 0.5 * f.field.bin_width_rad_s
+        return known, (float(np.min(known.omega_rad_s)) - half, float(np.max(known.omega_rad_s)) + half)
+
+    def inputs(self, grid_s: np.ndarray, shift_s: float, from_s: float, to_s: float,
+               seed: Optional[int]) -> Tuple[RigidMotion, WaveField, bool]:
+        """(motion on ``grid_s``, waves, all-known) for a launch over absolute [from_s, to_s]
+        seen shifted by ``shift_s``. ``seed`` None: the nominal (conditional mean)."""
+        known, (low, high) = self._known(from_s, to_s)
+        all_known = self.forecast.perfect or bool(
+            known.omega_rad_s.size and low <= self.forecast.omega_band_rad_s[0] + 1e-9
+            and high >= self.forecast.omega_band_rad_s[1] - 1e-9)
+        if seed is None:
+            field_abs = known
+        else:
+            rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence(
+                int(seed), spawn_key=(WINDOW_STREAM_KEY,))))
+            mask = self.forecast.known_mask(from_s - self.forecast.fit_time_s,
+                                            to_s - self.forecast.fit_time_s)
+            perturbed = select_components(self.forecast.perturbed(rng), mask)
+            if self.forecast.perfect:
+                field_abs = perturbed
+            else:
+                statistical = realise_waves(self.sea, int(seed), self.wave_settings)
+                outside = (statistical.omega_rad_s < low) | (statistical.omega_rad_s > high)
+                field_abs = combine_fields([perturbed, select_components(statistical, outside)])
+        waves = shifted_field(field_abs, shift_s)
+        return FpsoResponse(waves, self.rao).motion(grid_s), waves, all_known
+
+
+class MotionForecast:
+    """Inputs of the launch runs from AR forecasts of the measured FPSO motion.
+
+    Each channel follows its forecast up to its own held-out horizon and tapers into a
+    random-phase realisation of the sea state after it; the wave at the craft is that
+    realisation throughout (motion cannot forecast it). A member adds the forecast's
+    held-out RMS error per lead, as an independent stretch of the same random process.
+    """
+
+    source = 'motion'
+
+    def __init__(self, forecaster: MotionForecaster, rao: RaoTable, sea: SeaState,
+                 wave_settings: Optional[WaveSettings] = None, blend_s: float = 10.0) -> None:
+        self.forecaster = forecaster
+        self.rao = rao
+        self.sea = sea
+        self.wave_settings = wave_settings or WaveSettings()
+        self.blend_s = blend_s
+        self._mean_cache: Dict[int, np.ndarray] = {}
+
+    @property
+    def time_s(self) -> float:
+        return self.forecaster.now_s
+
+    def zones(self) -> Dict[str, Any]:
+        return {f'{name}_horizon_s': h for name, h in self.forecaster.horizons_s.items()}
+
+    def predictable_s(self, now_s: float) -> float:
+        return max(0.0, self.forecaster.horizon_s - (now_s - self.forecaster.now_s))
+
+    def _mean(self, n_steps: int) -> np.ndarray:
+        if n_steps not in self._mean_cache:
+            self._mean_cache[n_steps] = self.forecaster.forecast(n_steps)
+        return self._mean_cache[n_steps]
+
+    def inputs(self, grid_s: np.ndarray, shift_s: float, from_s: float, to_s: float,
+               seed: Optional[int], statistical_seed: int = 0) -> Tuple[RigidMotion, WaveField, bool]:
+        fc = self.forecaster
+        step = fc.settings.step_s
+        abs_t = grid_s + shift_s
+        n_steps = max(int(math.ceil((abs_t[-1] - fc.now_s) / step)) + 2, 1)
+        future_t = fc.now_s + step * np.arange(1, n_steps + 1)
+        forecast = self._mean(n_steps).copy()
+        statistical_seed = statistical_seed if seed is None else int(seed)
+        statistical = realise_waves(self.sea, statistical_seed, self.wave_settings)
+        response = FpsoResponse(statistical, self.rao)
+        if seed is not None:   # the held-out error, as an independent stretch of the process
+            other = response.motion(future_t + 1.0e4).displacement
+            std = np.std(fc.history, axis=1)
+            for j, name in enumerate(CHANNELS):
+                skill = fc.skill[name]
+                nrmse = np.interp(future_t - fc.now_s, skill['lead_s'], skill['nrmse']) \
+                    if skill['lead_s'].size else np.ones(n_steps)
+                scale = np.std(other[j]) or 1.0
+                forecast[j] += nrmse * std[j] * other[j] / scale
+        samples_t = np.concatenate([fc.time_s, future_t])
+        samples = np.concatenate([fc.history, forecast], axis=1)
+        stat_motion = response.motion(abs_t)
+        parts = []
+        for j, name in enumerate(CHANNELS):
+            blended = blended_motion(abs_t, samples_t, samples, stat_motion, fc.now_s,
+                                     fc.horizons_s[name], self.blend_s)
+            parts.append((blended.displacement[j], blended.velocity[j], blended.acceleration[j]))
+        motion = RigidMotion(np.asarray(grid_s, dtype=float), np.array([p[0] for p in parts]),
+                             np.array([p[1] for p in parts]), np.array([p[2] for p in parts]))
+        return motion, shifted_field(statistical, shift_s), False
+
+
+# ----------------------------------------------------------------------------- judging
+
+def run_exceeds(peaks: Any, policy: LimitPolicy, design: str) -> bool:
+    """True when one run reaches any NO-GO level of the policy, or cannot be used."""
+    if run_failure(peaks) is not None:
+        return True
+    for criterion in policy.for_design(design):
+        if criterion.reaches(criterion.value_of(peaks), criterion.nogo_threshold):
+            return True
+    return False
+
+
+def run_level(peaks: Any, policy: LimitPolicy, design: str) -> str:
+    """GO / CAUTION / NO-GO of one run judged criterion by criterion (failed: NO-GO)."""
+    if run_failure(peaks) is not None:
+        return 'NO-GO'
+    outcomes = [c.judge(c.value_of(peaks)).outcome for c in policy.for_design(design)]
+    return max(outcomes, key=OUTCOMES.index) if outcomes else 'GO'
+
+
+def run_severity(peaks: Any, policy: LimitPolicy, design: str) -> float:
+    """The largest ratio of a judged value to its NO-GO level (>= 1: NO-GO); a continuous
+    score to rank nominal candidates. Failed runs: infinity."""
+    if run_failure(peaks) is not None:
+        return math.inf
+    worst = 0.0
+    for c in policy.for_design(design):
+        threshold = c.nogo_threshold
+        value = c.value_of(peaks)
+        if threshold is None or not math.isfinite(value):
+            continue
+        if c.sense == 'above':
+            ratio = value / threshold if threshold > 0 else (math.inf if value > 0 else 0.0)
+        else:
+            ratio = threshold / value if value > 0 else math.inf
+        worst = max(worst, ratio)
+    return worst
+
+
+# ----------------------------------------------------------------------------- result
+
+@dataclass(frozen=True)
+class Candidate:
+    start_s: float
+    nominal: Any                     # LaunchPeaks of the nominal run
+    nominal_level: str
+    nominal_severity: float
+    inside_zone: bool                # the whole launch inside the predictable zone
+    p_exceed: Optional[float] = None   # ensemble candidates only
+    p_upper: Optional[float] = None
+    level: Optional[str] = None        # the §8 policy's decision on the ensemble
+    reason: str = ''
+    n_runs: int = 0
+
+
+@dataclass(frozen=True)
+class LaunchWindow:
+    """One window search. Times absolute (model time); ``valid_until_s`` is when it goes STALE."""
+
+    stamp_s: float
+    source: str
+    design: str
+    best_start_s: Optional[float]
+    p_exceed_best: float
+    p_exceed_now: float
+    level_best: str
+    level_now: str
+    predictable_s: float
+    candidates: Tuple[Candidate, ...]
+    valid_until_s: float
+    message: str
+    zones: Dict[str, Any] = field(default_factory=dict)
+    wall_time_s: float = field(default=0.0, compare=False)
+
+    @property
+    def best_start_in_s(self) -> Optional[float]:
+        return None if self.best_start_s is None else self.best_start_s - self.stamp_s
+
+    def to_dict(self) -> dict:
+        def number(v):
+            return None if v is None or not math.isfinite(v) else round(float(v), 6)
+        zones = {}
+        for name, z in self.zones.items():
+            zones[name] = ({'start_s': number(z.start_s), 'end_s': number(z.end_s),
+                            'omega_low_rad_s': number(z.omega_low_rad_s),
+                            'omega_high_rad_s': number(z.omega_high_rad_s)}
+                           if hasattr(z, 'start_s') else number(z))
+        return {
+            'stamp_s': self.stamp_s, 'source': self.source, 'design': self.design,
+            'best_start_s': number(self.best_start_s), 'best_start_in_s': number(self.best_start_in_s),
+            'p_exceed_best': number(self.p_exceed_best), 'p_exceed_now': number(self.p_exceed_now),
+            'level_best': self.level_best, 'level_now': self.level_now,
+            'predictable_s': number(self.predictable_s), 'valid_until_s': number(self.valid_until_s),
+            'message': self.message, 'zones': zones,
+            'candidates': [{
+                'start_s': number(c.start_s), 'p_exceed': number(c.p_exceed),
+                'p_upper': number(c.p_upper), 'level': c.level or c.nominal_level,
+                'ensemble': c.p_exceed is not None, 'n_runs': c.n_runs,
+                'inside_zone': c.inside_zone, 'nominal_level': c.nominal_level,
+                'nominal_severity': number(c.nominal_severity),
+                'nominal': nominal_peaks_dict(c.nominal)} for c in self.candidates],
+            'wall_time_s': round(self.wall_time_s, 3),
+        }
+
+
+NOMINAL_KEYS = ('status', 'time_to_water_s', 'launch_accel_y_max_g', 'launch_accel_z_up_max_g',
+                'splash_accel_y_max_g', 'splash_accel_z_up_max_g', 'splash_accel_z_down_max_g',
+                'wire_tension_max_n', 'collision_count', 'collision_force_max_n',
+                'hull_clearance_min_m', 'slack_events', 'snap_events')
+
+
+def nominal_peaks_dict(peaks: Any) -> dict:
+    out = {}
+    for key in NOMINAL_KEYS:
+        v = getattr(peaks, key)
+        out[key] = (None if isinstance(v, float) and not math.isfinite(v)
+                    else (round(v, 6) if isinstance(v, float) else v))
+    return out
+
+
+# ----------------------------------------------------------------------------- search
+
+def supports_running_sea(config: Any) -> bool:
+    """True when the kernel can start a launch in a running sea (sequence.hang_s exists)."""
+    return hasattr(config.sequence, 'hang_s')
+
+
+def reference_start_s(config: Any, now_s: float) -> float:
+    """T0, the winch start every run of a search is simulated at (module doc)."""
+    if supports_running_sea(config) and now_s > config.sequence.ramp_s:
+        return float(now_s)
+    return float(config.sequence.winch_start_s)
+
+
+def motion_grid_s(config: Any, t0_s: float, after_s: float) -> np.ndarray:
+    """The record's time grid for a launch at T0: multiples of the motion sample interval
+    from ``T0 - hang_s - 2`` (legacy kernel: from 0) to ``T0 + after_s``."""
+    dt = config.numerics.motion_sample_interval_s
+    if supports_running_sea(config) and t0_s > config.sequence.ramp_s:
+        first = math.floor((t0_s - config.sequence.hang_s - 2.0) / dt)
+    else:
+        first = 0
+    last = math.ceil((t0_s + after_s) / dt)
+    return np.arange(first, last + 1) * dt
+
+
+def _hang_s(config: Any) -> float:
+    return float(getattr(config.sequence, 'hang_s', config.sequence.winch_start_s))
+
+
+def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, policy: LimitPolicy, *,
+                  settings: Optional[WindowSettings] = None, nominal_seed: int = 1,
+                  simulate: Optional[Callable[..., Sequence[Any]]] = None,
+                  ensemble_starts: Optional[Sequence[float]] = None) -> LaunchWindow:
+    """The launch window at ``now_s`` (module doc). ``nominal_seed`` seeds the nominal runs'
+    gusts (and, motion source, the random splash zone); ``ensemble_starts`` forces which
+    candidates get an ensemble (default: now and the best nominal ones)."""
+    started = time.perf_counter()
+    settings = settings or WindowSettings()
+    if simulate is None:
+        from .launch import simulate_ensemble as simulate
+    design = config.design
+    t0 = reference_start_s(config, now_s)
+    ref_config = config.with_overrides({'sequence': {'winch_start_s': t0}}) \
+        if t0 != config.sequence.winch_start_s else config
+    grid = motion_grid_s(ref_config, t0, settings.record_after_start_s)
+    hang = _hang_s(config)
+    n_cand = int(math.floor(settings.horizon_s / settings.candidate_step_s + 1e-9)) + 1
+    starts = [now_s + k * settings.candidate_step_s for k in range(n_cand)]
+    predictable = forecast.predictable_s(now_s)
+
+    def build(start: float, seed: Optional[int]):
+        shift = start - t0
+        # the nominal's random splash zone (motion source): a seed no scenario or member uses
+        kwargs = ({'statistical_seed': settings.ensemble_seed + settings.ensemble_runs}
+                  if isinstance(forecast, MotionForecast) else {})
+        return forecast.inputs(grid, shift, start - hang - 1.0, start + settings.launch_duration_s,
+                               seed, **kwargs)
+
+    # stage 1: nominal runs, all candidates in one call
+    motions, fields, inside = [], [], []
+    for start in starts:
+        m, w, _ = build(start, None)
+        motions.append(m)
+        fields.append(w)
+        inside.append(start + settings.launch_duration_s - now_s <= predictable + 1e-9
+                      and predictable > 0.0)
+    nominal = simulate(ref_config, sea, [nominal_seed] * len(starts), base_motions=motions, waves=fields)
+    severity = [run_severity(p, policy, design) for p in nominal]
+    # stage 2: ensembles for now and the best nominal candidates
+    if ensemble_starts is None:
+        order = sorted(range(1, len(starts)), key=lambda i: (severity[i], i))
+        chosen = [0] + order[:settings.ensemble_candidates]
+    else:
+        chosen = [int(np.argmin(np.abs(np.array(starts) - s))) for s in ensemble_starts]
+        chosen = sorted(set(chosen) | {0})
+    seeds = list(range(settings.ensemble_seed, settings.ensemble_seed + settings.ensemble_runs))
+    motions, fields, all_seeds = [], [], []
+    for i in chosen:
+        for s in seeds:
+            m, w, _ = build(starts[i], s)
+            motions.append(m)
+            fields.append(w)
+            all_seeds.append(s)
+    members = simulate(ref_config, sea, all_seeds, base_motions=motions, waves=fields) if motions else []
+    results: Dict[int, tuple] = {}
+    n = len(seeds)
+    from .advisory import decide
+    for slot, i in enumerate(chosen):
+        peaks = members[slot * n:(slot + 1) * n]
+        k = sum(run_exceeds(p, policy, design) for p in peaks)
+        summary = summarise_ensemble(peaks, policy, design, sea, seeds)
+        decision = decide(summary, policy)
+        results[i] = (k / n, wilson_upper(k, n, policy.confidence), decision.level, decision.reason)
+    candidates = []
+    for i, start in enumerate(starts):
+        p, upper, level, reason = results.get(i, (None, None, None, ''))
+        candidates.append(Candidate(float(start), nominal[i], run_level(nominal[i], policy, design),
+                                    severity[i], inside[i], p, upper, level, reason,
+                                    n if i in results else 0))
+    ranked = sorted(results, key=lambda i: (results[i][0], OUTCOMES.index(results[i][2]), i))
+    best = ranked[0]
+    p_best, _, level_best, _ = results[best]
+    p_now, _, level_now, _ = results[0]
+    best_start = starts[best]
+    valid_until = min(best_start + settings.start_grace_s, now_s + predictable) \
+        if predictable > 0 else now_s
+    message = window_message(best_start - now_s, level_best, settings.horizon_s)
+    return LaunchWindow(float(now_s), forecast.source, design, float(best_start), p_best, p_now,
+                        level_best, level_now, predictable, tuple(candidates), float(valid_until),
+                        message, forecast.zones(), time.perf_counter() - started)
+
+
+def window_message(wait_s: float, level: str, horizon_s: float) -> str:
+    """One line: 'launch now' / 'wait N s' / 'no window in the next N s'."""
+    if level == 'NO-GO':
+        return f'no window in the next {horizon_s:.0f} s'
+    if wait_s < 0.5:
+        return 'launch now' + (' (CAUTION)' if level == 'CAUTION' else '')
+    return f'wait {wait_s:.0f} s' + (' (CAUTION)' if level == 'CAUTION' else '')
+
+
+# ----------------------------------------------------------------------------- staleness
+
+@dataclass(frozen=True)
+class WindowStatus:
+    stale: bool
+    reason: str
+    message: str
+
+
+def window_status(window: Optional[LaunchWindow], now_s: float, last_valid_input_s: Optional[float],
+                  input_stale_after_s: float, start_grace_s: float = 5.0) -> WindowStatus:
+    """Is ``window`` still good at ``now_s``? STALE when there is none, when its inputs are
+    stale (no valid radar scan / motion sample for ``input_stale_after_s``; NaN scans are not
+    valid), when its best start has passed by more than ``start_grace_s``, or when it has
+    aged past its predictable zone. Never a stale "launch now"."""
+    if window is None:
+        return WindowStatus(True, 'STALE: no launch window computed yet', 'no window')
+    if last_valid_input_s is None or not math.isfinite(now_s):
+        return WindowStatus(True, 'STALE: no valid input received', 'no window')
+    age = now_s - last_valid_input_s
+    if age > input_stale_after_s:
+        return WindowStatus(True, f'STALE: last valid {window.source} input is {age:.1f} s old '
+                            f'(limit {input_stale_after_s:g} s)', 'no window')
+    if window.predictable_s <= 0.0:
+        return WindowStatus(True, 'STALE: "now" is outside the predictable zone (statistics only)',
+                            'no window')
+    if now_s > window.stamp_s + window.predictable_s:
+        return WindowStatus(True, f'STALE: window of {window.stamp_s:.1f} s aged past its '
+                            f'predictable zone ({window.predictable_s:.0f} s)', 'no window')
+    if window.best_start_s is not None and now_s > window.best_start_s + start_grace_s:
+        return WindowStatus(True, f'STALE: best start {window.best_start_s:.1f} s has passed',
+                            'no window')
+    return WindowStatus(False, '', window_message((window.best_start_s or now_s) - now_s,
+                                                  window.level_best, window.predictable_s))
+
+
+class WindowKeeper:
+    """The current window and its inputs' freshness, with an injected clock (a node wraps
+    this): :meth:`note_input` per scan / motion sample, :meth:`set_window` per search,
+    :meth:`status` on a timer."""
+
+    def __init__(self, clock: Callable[[], float], input_stale_after_s: float,
+                 start_grace_s: float = 5.0) -> None:
+        self.clock = clock
+        self.input_stale_after_s = float(input_stale_after_s)
+        self.start_grace_s = float(start_grace_s)
+        self.window: Optional[LaunchWindow] = None
+        self.last_valid_input_s: Optional[float] = None
+        self.rejected_inputs = 0
+
+    def note_input(self, stamp_s: float, values: Optional[np.ndarray] = None) -> bool:
+        """A scan or sample stamped ``stamp_s``; False (and not counted fresh) if non-finite."""
+        ok = math.isfinite(stamp_s) and (values is None or bool(np.all(np.isfinite(values))))
+        if not ok:
+            self.rejected_inputs += 1
+            return False
+        if self.last_valid_input_s is None or stamp_s > self.last_valid_input_s:
+            self.last_valid_input_s = float(stamp_s)
+        return True
+
+    def set_window(self, window: LaunchWindow) -> None:
+        self.window = window
+
+    def status(self) -> WindowStatus:
+        return window_status(self.window, self.clock(), self.last_valid_input_s,
+                             self.input_stale_after_s, self.start_grace_s)

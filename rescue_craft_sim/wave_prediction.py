@@ -26,7 +26,9 @@ computed from the fitted components weighted by the quantity's transfer function
   ``H_sway - b_z H_roll`` and vertical ``H_heave + b_y H_roll``, variances summed.
 
 Outside the zone a prediction says so (``inside`` False) and falls back to statistics: the
-predicted value is the mean (0) and its uncertainty the quantity's standard deviation.
+predicted value is the mean (0) and its uncertainty the quantity's standard deviation
+(estimated as the RMS of the prediction over its zone; the window search draws random
+phases from the sea-state spectrum instead).
 """
 from __future__ import annotations
 
@@ -212,13 +214,22 @@ class WaveForecast:
         zone = self.zone(quantity, rao, geometry)
         inside = zone.contains(t - self.fit_time_s)
         value = predicted_quantity(self.field, quantity, t, rao, geometry, y_m)
-        w = self.field.omega_rad_s
-        transfer = (_nock_z_transfer(w, rao, geometry) if quantity == 'nock'
-                    else quantity_transfer(quantity, w, rao, geometry))
-        variance = 0.5 * self.field.amplitude_m**2 * transfer
-        std = math.sqrt(float(np.sum(variance)))
+        std = self.statistical_std(quantity, rao, geometry, y_m)
         return {'value': np.where(inside, value, 0.0), 'inside': inside,
                 'std': np.full(t.shape, std), 'zone': zone}
+
+    def statistical_std(self, quantity: str, rao: Optional[RaoTable] = None,
+                        geometry: Optional[FpsoGeometry] = None, y_m: float = 0.0) -> float:
+        """The quantity's standard deviation for the fallback: the RMS of the prediction over
+        its own zone (at most ±300 s). Not the variance of the fitted components: a wave
+        that the fine frequency grid shares between neighbouring bins is right inside the
+        observed window but its bins' powers sum to less than its own (coherent) power."""
+        zone = self.zone(quantity, rao, geometry)
+        low, high = max(zone.start_s, -300.0), min(zone.end_s, 300.0)
+        if not high > low:
+            return math.nan
+        t = self.fit_time_s + np.arange(low, high, 0.5)
+        return float(np.sqrt(np.mean(predicted_quantity(self.field, quantity, t, rao, geometry, y_m) ** 2)))
 
     # -- sampling the error -------------------------------------------------------------
     def perturbed(self, rng: np.random.Generator) -> WaveField:
@@ -232,14 +243,6 @@ class WaveForecast:
         c = self.field.complex_amplitude + d_c
         return WaveField(self.field.omega_rad_s, self.field.wavenumber_rad_m, np.abs(c),
                          np.mod(np.angle(c), 2.0 * math.pi), self.field.bin_width_rad_s)
-
-
-def _nock_z_transfer(omega, rao, geometry) -> np.ndarray:
-    if rao is None:
-        raise ValueError('the nock prediction needs the RAO table')
-    h = rao.transfer(omega)
-    b_y, _ = (geometry or FpsoGeometry()).nock_body_m
-    return np.abs(h[1] + b_y * h[2]) ** 2
 
 
 def predicted_quantity(waves: WaveField, quantity: str, t_s: np.ndarray,

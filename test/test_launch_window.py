@@ -1,0 +1,161 @@
+"""Launch-window search and its fail-safe rules (MODEL.md §11)."""
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from rescue_craft_sim import cli
+from rescue_craft_sim.launch import load_launch_config, simulate_launch
+from rescue_craft_sim.launch_window import (LaunchWindow, RadarForecast, WindowKeeper,
+                                            WindowSettings, load_window_settings,
+                                            reference_start_s, search_window,
+                                            supports_running_sea, window_message, window_status)
+from rescue_craft_sim.limits import load_limit_policy
+from rescue_craft_sim.rao import load_rao_table
+from rescue_craft_sim.sea_states import sea_state_by_number
+from rescue_craft_sim.wave_prediction import WaveForecast
+from rescue_craft_sim.wave_radar import RadarScan, RadarSettings, WaveRadar
+from rescue_craft_sim.waves import realise_waves
+
+PEAK_FIELDS = ('time_to_water_s', 'launch_accel_y_max_g', 'launch_accel_z_up_max_g',
+               'splash_accel_y_max_g', 'splash_accel_z_up_max_g', 'splash_accel_z_down_max_g',
+               'wire_tension_max_n', 'collision_force_max_n', 'hull_clearance_min_m')
+
+
+def test_shipped_settings():
+    assert load_window_settings() == WindowSettings()
+
+
+def test_advised_launch_replayed_has_the_predicted_nominal_peaks_when_the_prediction_is_perfect():
+    # perfect prediction: the true WaveField as the "fit", no zone limit, no fit error; a
+    # gust std of 0 so the shifted nominal runs meet the gusts of the replay (module doc)
+    sea = sea_state_by_number(3).with_changes(wind_std_kn=0.0)
+    seed = 4
+    config = load_launch_config('conventional')
+    rao = load_rao_table(config.fpso.rao_path())
+    truth = realise_waves(sea, seed, config.waves)
+    running = supports_running_sea(config)
+    now = 100.0 if running else config.sequence.winch_start_s   # legacy kernel: launch from rest at 10 s
+    forecast = RadarForecast(WaveForecast.perfect_from(truth, now), rao, sea, config.waves, config.fpso)
+    settings = WindowSettings(horizon_s=10.0, candidate_step_s=5.0, ensemble_runs=3,
+                              ensemble_candidates=1)
+    window = search_window(config, sea, forecast, now, load_limit_policy(), settings=settings,
+                           nominal_seed=seed)
+    assert [c.start_s for c in window.candidates] == [now, now + 5.0, now + 10.0]
+    assert window.best_start_s in [c.start_s for c in window.candidates]
+    # the legacy kernel always hangs from rest from t = 0: only the reference start replays
+    replayed = window.candidates if running else [window.candidates[0]]
+    for candidate in replayed:
+        replay = simulate_launch(config.with_overrides({'sequence': {'winch_start_s': candidate.start_s}}),
+                                 sea, seed).peaks
+        assert replay.status == candidate.nominal.status
+        for name in PEAK_FIELDS:
+            assert getattr(replay, name) == pytest.approx(getattr(candidate.nominal, name),
+                                                          rel=1e-6, abs=1e-9), name
+    # a perfect prediction's ensemble differs only by the gusts (std 0 here): all alike
+    now_candidate = window.candidates[0]
+    assert now_candidate.n_runs == 3 and now_candidate.p_exceed in (0.0, 1.0)
+
+
+@pytest.fixture(scope='module')
+def radar_window():
+    sea = sea_state_by_number(3)
+    config = load_launch_config('conventional')
+    rao = load_rao_table(config.fpso.rao_path())
+    truth = realise_waves(sea, 3, config.waves)
+    radar = WaveRadar(truth, RadarSettings(), seed=3)
+    from rescue_craft_sim.wave_prediction import fit_scans
+    fit = fit_scans(radar.history(300.0, 120.0), radar.settings)
+    settings = WindowSettings(horizon_s=20.0, candidate_step_s=5.0, ensemble_runs=4,
+                              ensemble_candidates=2)
+    forecast = RadarForecast(fit, rao, sea, config.waves, config.fpso)
+    return search_window(config, sea, forecast, 301.0, load_limit_policy(), settings=settings,
+                         nominal_seed=99), fit
+
+
+def test_radar_window_result(radar_window):
+    window, fit = radar_window
+    assert window.source == 'radar' and window.stamp_s == 301.0
+    starts = [c.start_s for c in window.candidates]
+    assert starts == [301.0, 306.0, 311.0, 316.0, 321.0]
+    ensembles = [c for c in window.candidates if c.p_exceed is not None]
+    assert len(ensembles) == 3 and window.candidates[0].p_exceed is not None   # now + 2 best
+    best = min(ensembles, key=lambda c: (c.p_exceed, c.start_s))
+    assert window.p_exceed_best == best.p_exceed <= window.p_exceed_now
+    assert window.best_start_s in starts
+    zone = fit.zone('wave')
+    assert 0.0 < window.predictable_s <= zone.end_s - (301.0 - fit.fit_time_s) + 1e-9
+    d = window.to_dict()
+    for key in ('best_start_s', 'p_exceed_best', 'p_exceed_now', 'predictable_s', 'candidates'):
+        assert key in d
+    assert {'start_s', 'p_exceed', 'level', 'nominal'} <= set(d['candidates'][0])
+    json.dumps(d, allow_nan=False)
+
+
+def fake_window(stamp_s=100.0, best_start_s=120.0, predictable_s=60.0, level='GO') -> LaunchWindow:
+    return LaunchWindow(stamp_s, 'radar', 'conventional', best_start_s, 0.0, 0.5, level, 'NO-GO',
+                        predictable_s, (), min(best_start_s + 5.0, stamp_s + predictable_s),
+                        window_message(best_start_s - stamp_s, level, 90.0))
+
+
+def test_stale_rules():
+    window = fake_window()
+    fresh = window_status(window, 101.0, 100.0, 7.5)
+    assert not fresh.stale and fresh.message == 'wait 19 s'
+    assert window_status(None, 101.0, 100.0, 7.5).stale                      # none yet
+    assert 'old' in window_status(window, 110.0, 100.0, 7.5).reason           # radar stopped
+    assert 'has passed' in window_status(window, 126.0, 125.0, 7.5).reason    # best start passed
+    aged = fake_window(best_start_s=100.0, predictable_s=20.0)
+    assert not window_status(aged, 104.0, 104.0, 7.5).stale                   # "launch now" holds ...
+    assert window_status(aged, 106.0, 105.0, 7.5).stale                       # ... only its grace
+    long_wait = fake_window(best_start_s=150.0, predictable_s=30.0)
+    assert 'predictable zone' in window_status(long_wait, 131.0, 130.0, 7.5).reason   # aged past its zone
+    assert window_status(fake_window(predictable_s=0.0), 100.0, 100.0, 7.5).stale     # statistics only
+    assert window_message(0.0, 'GO', 90.0) == 'launch now'
+    assert window_message(10.0, 'NO-GO', 90.0) == 'no window in the next 90 s'
+
+
+def test_window_keeper_goes_stale_on_nan_scans_and_a_stopped_radar():
+    clock = {'t': 100.0}
+    keeper = WindowKeeper(lambda: clock['t'], input_stale_after_s=7.5)
+    assert keeper.status().stale                                              # nothing yet
+    scan = RadarScan(100.0, np.array([200.0, 207.5]), np.array([0.1, 0.2]))
+    assert keeper.note_input(scan.stamp_s, scan.elevation_m)
+    keeper.set_window(fake_window())
+    assert not keeper.status().stale
+    for k in range(1, 5):                                                     # NaN scans only
+        clock['t'] = 100.0 + 2.5 * k
+        assert not keeper.note_input(clock['t'], np.array([np.nan, 0.2]))
+    assert keeper.rejected_inputs == 4
+    status = keeper.status()
+    assert status.stale and 'old' in status.reason
+    clock['t'] = 111.0
+    assert keeper.note_input(111.0, np.array([0.0, 0.1]))
+    assert not keeper.status().stale
+    clock['t'] = 119.0                                                        # radar stopped
+    assert keeper.status().stale
+
+
+def test_reference_start():
+    config = load_launch_config('conventional')
+    expected = 600.0 if supports_running_sea(config) else config.sequence.winch_start_s
+    assert reference_start_s(config, 600.0) == expected
+
+
+def test_window_command_json(capsys):
+    code = cli.main(['window', '--sea-state', '3', '--seed', '2', '--at', '150', '--horizon', '5',
+                     '--runs', '2', '--json'])
+    assert code == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ('best_start_s', 'p_exceed_best', 'p_exceed_now', 'predictable_s', 'candidates'):
+        assert key in out
+    assert [c['start_s'] for c in out['candidates']] == [150.0, 155.0]
+    assert 'sequence.winch_start_s=' in out['replay']
+
+
+def test_window_command_rejects_bad_input(capsys):
+    assert cli.main(['window', '--sea-state', '3', '--at', 'nan']) == 2
+    assert 'at' in capsys.readouterr().err

@@ -32,12 +32,13 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from .advisory import decide
 from .config_io import config_dir, from_mapping, integer, load_yaml, num
 from .fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion
 from .limits import OUTCOMES, LimitPolicy
@@ -290,6 +291,7 @@ class LaunchWindow:
     message: str
     zones: Dict[str, Any] = field(default_factory=dict)
     wall_time_s: float = field(default=0.0, compare=False)
+    timings: Dict[str, float] = field(default_factory=dict, compare=False)
 
     @property
     def best_start_in_s(self) -> Optional[float]:
@@ -367,6 +369,40 @@ def _hang_s(config: Any) -> float:
     return float(getattr(config.sequence, 'hang_s', config.sequence.winch_start_s))
 
 
+def _run_builder(config: Any, forecast: Any, now_s: float, settings: WindowSettings) -> tuple:
+    """(reference config, T0, record grid, build(start, seed) -> (motion, waves, all-known))."""
+    t0 = reference_start_s(config, now_s)
+    ref_config = config.with_overrides({'sequence': {'winch_start_s': t0}}) \
+        if t0 != config.sequence.winch_start_s else config
+    grid = motion_grid_s(ref_config, t0, settings.record_after_start_s)
+    hang = _hang_s(config)
+    # the nominal's random splash zone (motion source): a seed no scenario or member uses
+    kwargs = ({'statistical_seed': settings.ensemble_seed + settings.ensemble_runs}
+              if isinstance(forecast, MotionForecast) else {})
+
+    def build(start: float, seed: Optional[int]):
+        return forecast.inputs(grid, start - t0, start - hang - 1.0,
+                               start + settings.launch_duration_s, seed, **kwargs)
+    return ref_config, t0, grid, build
+
+
+def nominal_runs(config: Any, sea: SeaState, forecast: Any, now_s: float, starts: Sequence[float],
+                 seed: int, settings: Optional[WindowSettings] = None,
+                 simulate: Optional[Callable[..., Sequence[Any]]] = None) -> List[Any]:
+    """One run per winch start in ``starts`` on ``forecast``'s nominal inputs, gusts of
+    ``seed``, all in one ensemble call. With a perfect forecast these are the true outcomes."""
+    settings = settings or WindowSettings()
+    if simulate is None:
+        from .launch import simulate_ensemble as simulate
+    ref_config, _, _, build = _run_builder(config, forecast, now_s, settings)
+    motions, fields = [], []
+    for start in starts:
+        m, w, _ = build(start, None)
+        motions.append(m)
+        fields.append(w)
+    return list(simulate(ref_config, sea, [int(seed)] * len(starts), base_motions=motions, waves=fields))
+
+
 def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, policy: LimitPolicy, *,
                   settings: Optional[WindowSettings] = None, nominal_seed: int = 1,
                   simulate: Optional[Callable[..., Sequence[Any]]] = None,
@@ -376,36 +412,19 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     candidates get an ensemble (default: now and the best nominal ones)."""
     started = time.perf_counter()
     settings = settings or WindowSettings()
-    if simulate is None:
-        from .launch import simulate_ensemble as simulate
     design = config.design
-    t0 = reference_start_s(config, now_s)
-    ref_config = config.with_overrides({'sequence': {'winch_start_s': t0}}) \
-        if t0 != config.sequence.winch_start_s else config
-    grid = motion_grid_s(ref_config, t0, settings.record_after_start_s)
-    hang = _hang_s(config)
     n_cand = int(math.floor(settings.horizon_s / settings.candidate_step_s + 1e-9)) + 1
     starts = [now_s + k * settings.candidate_step_s for k in range(n_cand)]
     predictable = forecast.predictable_s(now_s)
-
-    def build(start: float, seed: Optional[int]):
-        shift = start - t0
-        # the nominal's random splash zone (motion source): a seed no scenario or member uses
-        kwargs = ({'statistical_seed': settings.ensemble_seed + settings.ensemble_runs}
-                  if isinstance(forecast, MotionForecast) else {})
-        return forecast.inputs(grid, shift, start - hang - 1.0, start + settings.launch_duration_s,
-                               seed, **kwargs)
-
+    inside = [predictable > 0.0 and start + settings.launch_duration_s - now_s <= predictable + 1e-9
+              for start in starts]
     # stage 1: nominal runs, all candidates in one call
-    motions, fields, inside = [], [], []
-    for start in starts:
-        m, w, _ = build(start, None)
-        motions.append(m)
-        fields.append(w)
-        inside.append(start + settings.launch_duration_s - now_s <= predictable + 1e-9
-                      and predictable > 0.0)
-    nominal = simulate(ref_config, sea, [nominal_seed] * len(starts), base_motions=motions, waves=fields)
+    nominal = nominal_runs(config, sea, forecast, now_s, starts, nominal_seed, settings, simulate)
+    t_nominal = time.perf_counter() - started
     severity = [run_severity(p, policy, design) for p in nominal]
+    ref_config, t0, grid, build = _run_builder(config, forecast, now_s, settings)
+    if simulate is None:
+        from .launch import simulate_ensemble as simulate
     # stage 2: ensembles for now and the best nominal candidates
     if ensemble_starts is None:
         order = sorted(range(1, len(starts)), key=lambda i: (severity[i], i))
@@ -422,9 +441,9 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
             fields.append(w)
             all_seeds.append(s)
     members = simulate(ref_config, sea, all_seeds, base_motions=motions, waves=fields) if motions else []
+    t_ensemble = time.perf_counter() - started - t_nominal
     results: Dict[int, tuple] = {}
     n = len(seeds)
-    from .advisory import decide
     for slot, i in enumerate(chosen):
         peaks = members[slot * n:(slot + 1) * n]
         k = sum(run_exceeds(p, policy, design) for p in peaks)
@@ -447,7 +466,9 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     message = window_message(best_start - now_s, level_best, settings.horizon_s)
     return LaunchWindow(float(now_s), forecast.source, design, float(best_start), p_best, p_now,
                         level_best, level_now, predictable, tuple(candidates), float(valid_until),
-                        message, forecast.zones(), time.perf_counter() - started)
+                        message, forecast.zones(), time.perf_counter() - started,
+                        {'nominal_s': t_nominal, 'ensemble_s': t_ensemble,
+                         'nominal_runs': len(starts), 'ensemble_runs': len(all_seeds)})
 
 
 def window_message(wait_s: float, level: str, horizon_s: float) -> str:

@@ -2,7 +2,6 @@
 prediction (MODEL.md §11)."""
 from __future__ import annotations
 
-import math
 
 import numpy as np
 import pytest

@@ -1,0 +1,196 @@
+#!/usr/bin/env python3
+"""Validation of the launch windows (MODEL.md §11) on simulated seas where the truth is known.
+
+Part A — prediction error against the lead time τ (from "now" = --at): correlation and
+normalised RMS error (RMS error / std of the truth) of the wave at the FPSO, the FPSO roll
+and the nock's vertical motion, for the radar fit and the motion-only AR forecast, pooled
+over --error-seeds seeds.
+
+Part B — over --seeds seeds (default sea state 3, conventional davit, where random starts
+exceed 20-80 % of the time), the rate of NO-GO exceedance of the TRUE launch started at
+the advised time, "now", a random candidate time (the mean over the candidates), and the
+oracle (the best candidate of the true outcomes). The truth runs are the nominal runs on
+the true sea with the scenario's gusts; the window's nominal runs use other gusts (seed +
+500000), so the advice knows nothing of the true wind. Calibration: predicted P(exceed) of
+every ensemble candidate against the realised frequency.
+
+Smoke run:   .venv/bin/python scripts/window_validation.py --seeds 2 --error-seeds 2
+Full run:    .venv/bin/python scripts/window_validation.py --seeds 100 --json out.json
+Prints only; asserts nothing.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import sys
+import time
+
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
+
+import numpy as np  # noqa: E402
+
+from rescue_craft_sim.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion  # noqa: E402
+from rescue_craft_sim.launch import load_launch_config  # noqa: E402
+from rescue_craft_sim.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
+                                            nominal_runs, run_exceeds, search_window)
+from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
+from rescue_craft_sim.motion_prediction import CHANNELS, fit_motion_forecaster  # noqa: E402
+from rescue_craft_sim.rao import load_rao_table  # noqa: E402
+from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.wave_prediction import WaveForecast, fit_scans, predicted_quantity  # noqa: E402
+from rescue_craft_sim.wave_radar import RadarSettings, WaveRadar  # noqa: E402
+from rescue_craft_sim.waves import realise_waves  # noqa: E402
+
+LEAD_BINS_S = [(0, 10), (10, 20), (20, 30), (30, 45), (45, 60), (60, 90), (90, 120), (120, 150)]
+CAL_BINS = [(0.0, 0.1), (0.1, 0.3), (0.3, 0.6), (0.6, 0.9), (0.9, 1.0001)]
+
+
+def measured_motion(truth, rao, at_s: float, history_s: float, dt: float) -> RigidMotion:
+    first = max(0.0, at_s - history_s)
+    return FpsoResponse(truth, rao).motion(np.arange(math.ceil(first / dt), math.floor(at_s / dt) + 1) * dt)
+
+
+def nock_z(displacement: np.ndarray, geometry: FpsoGeometry) -> np.ndarray:
+    b_y, b_z = geometry.nock_body_m
+    roll = displacement[2]
+    return displacement[1] + np.sin(roll) * b_y + np.cos(roll) * b_z - b_z
+
+
+def prediction_errors(args, sea, config, rao) -> dict:
+    geometry = config.fpso
+    pooled = {}   # (source, quantity, bin) -> (pred list, truth list)
+
+    def add(source, quantity, tau, pred, truth):
+        for a, b in LEAD_BINS_S:
+            m = (tau >= a) & (tau < b)
+            if np.any(m):
+                key = (source, quantity, f'{a}-{b}')
+                p, t = pooled.setdefault(key, ([], []))
+                p.append(pred[m])
+                t.append(truth[m])
+
+    tau = np.arange(0.0, 150.0, 0.5)
+    for seed in range(args.first_seed, args.first_seed + args.error_seeds):
+        truth = realise_waves(sea, seed, config.waves)
+        t = args.at + tau
+        true = {q: predicted_quantity(truth, q, t, rao, geometry) for q in ('wave', 'roll', 'nock')}
+        radar = WaveRadar(truth, RadarSettings(), seed=seed)
+        fit = fit_scans(radar.history(args.at, 120.0), radar.settings, waves=config.waves)
+        for q in ('wave', 'roll', 'nock'):
+            add('radar', q, tau, predicted_quantity(fit.field, q, t, rao, geometry), true[q])
+        fc = fit_motion_forecaster(measured_motion(truth, rao, args.at, 600.0,
+                                                   config.numerics.motion_sample_interval_s), args.at)
+        steps = int(tau[-1] / fc.settings.step_s) + 1
+        ft = fc.now_s + fc.settings.step_s * np.arange(1, steps + 1)
+        mean = fc.forecast(steps)
+        pred = {'roll': np.interp(t, ft, mean[2]), 'nock': np.interp(t, ft, nock_z(mean, geometry))}
+        for q in ('roll', 'nock'):
+            add('motion', q, tau, pred[q], true[q])
+    table = {}
+    for (source, quantity, span), (p, tr) in pooled.items():
+        p, tr = np.concatenate(p), np.concatenate(tr)
+        table.setdefault(source, {}).setdefault(quantity, {})[span] = {
+            'correlation': float(np.corrcoef(p, tr)[0, 1]),
+            'nrmse': float(np.sqrt(np.mean((p - tr) ** 2)) / np.std(tr))}
+    return table
+
+
+def window_outcomes(args, sea, config, rao, policy, source: str) -> dict:
+    settings = WindowSettings(horizon_s=args.horizon, ensemble_runs=args.runs)
+    rows, calibration = [], []
+    started = time.perf_counter()
+    for seed in range(args.first_seed, args.first_seed + args.seeds):
+        truth = realise_waves(sea, seed, config.waves)
+        if source == 'radar':
+            radar = WaveRadar(truth, RadarSettings(), seed=seed)
+            fit = fit_scans(radar.history(args.at, 120.0), radar.settings, waves=config.waves)
+            forecast = RadarForecast(fit, rao, sea, config.waves, config.fpso)
+        else:
+            fc = fit_motion_forecaster(measured_motion(truth, rao, args.at, 600.0,
+                                                       config.numerics.motion_sample_interval_s), args.at)
+            forecast = MotionForecast(fc, rao, sea, config.waves, settings.blend_s)
+        window = search_window(config, sea, forecast, args.at, policy, settings=settings,
+                               nominal_seed=seed + 500_000)
+        starts = [c.start_s for c in window.candidates]
+        oracle_forecast = RadarForecast(WaveForecast.perfect_from(truth, args.at), rao, sea,
+                                        config.waves, config.fpso)
+        true_peaks = nominal_runs(config, sea, oracle_forecast, args.at, starts, seed, settings)
+        exceed = np.array([run_exceeds(p, policy, config.design) for p in true_peaks], dtype=float)
+        best = starts.index(window.best_start_s)
+        rows.append({'seed': seed, 'advised': exceed[best], 'now': exceed[0], 'random': float(np.mean(exceed)),
+                     'oracle': float(np.min(exceed)), 'best_start_in_s': window.best_start_s - args.at,
+                     'p_exceed_best': window.p_exceed_best, 'p_exceed_now': window.p_exceed_now,
+                     'predictable_s': window.predictable_s, 'wall_time_s': window.wall_time_s})
+        for i, c in enumerate(window.candidates):
+            if c.p_exceed is not None:
+                calibration.append((c.p_exceed, exceed[i]))
+        print(f'  {source} seed {seed}: advised +{window.best_start_s - args.at:.0f} s '
+              f'p={window.p_exceed_best:.2f} -> {int(exceed[best])}, now p={window.p_exceed_now:.2f} '
+              f'-> {int(exceed[0])}, random {np.mean(exceed):.2f}, oracle {int(np.min(exceed))} '
+              f'({window.wall_time_s:.1f} s)', flush=True)
+    n = len(rows)
+    summary = {k: float(np.mean([r[k] for r in rows])) for k in ('advised', 'now', 'random', 'oracle')}
+    summary['n_seeds'] = n
+    summary['wall_time_s'] = time.perf_counter() - started
+    cal = []
+    pairs = np.array(calibration) if calibration else np.zeros((0, 2))
+    for a, b in CAL_BINS:
+        m = (pairs[:, 0] >= a) & (pairs[:, 0] < b) if pairs.size else np.zeros(0, bool)
+        if np.any(m):
+            cal.append({'bin': f'{a:.1f}-{min(b, 1.0):.1f}', 'n': int(np.count_nonzero(m)),
+                        'predicted': float(np.mean(pairs[m, 0])), 'realised': float(np.mean(pairs[m, 1]))})
+    return {'summary': summary, 'calibration': cal, 'rows': rows}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('--sea-state', default='3')
+    parser.add_argument('--design', default='conventional', choices=('conventional', 'concept'))
+    parser.add_argument('--seeds', type=int, default=100, help='seeds for the launch outcomes (part B)')
+    parser.add_argument('--error-seeds', type=int, default=10, help='seeds for the prediction error (part A)')
+    parser.add_argument('--first-seed', type=int, default=1)
+    parser.add_argument('--at', type=float, default=600.0)
+    parser.add_argument('--horizon', type=float, default=90.0)
+    parser.add_argument('--runs', type=int, default=25)
+    parser.add_argument('--source', choices=('radar', 'motion', 'both'), default='radar',
+                        help='forecast(s) judged in part B (part A always shows both)')
+    parser.add_argument('--json', metavar='FILE', help='write every figure here')
+    args = parser.parse_args()
+    sea = sea_state_by_number(args.sea_state)
+    config = load_launch_config(args.design)
+    rao = load_rao_table(config.fpso.rao_path())
+    policy = load_limit_policy()
+    out = {'args': vars(args)}
+    started = time.perf_counter()
+    if args.error_seeds > 0:
+        table = prediction_errors(args, sea, config, rao)
+        out['prediction_error'] = table
+        print(f'prediction error against lead, {sea.name}, {args.error_seeds} seeds (corr / nRMSE):')
+        for source, quantities in table.items():
+            for quantity, spans in quantities.items():
+                cells = '  '.join(f'{span}s {v["correlation"]:.2f}/{v["nrmse"]:.2f}' for span, v in spans.items())
+                print(f'  {source:<6} {quantity:<5} {cells}')
+    sources = ('radar', 'motion') if args.source == 'both' else (args.source,)
+    for source in sources:
+        if args.seeds <= 0:
+            break
+        result = window_outcomes(args, sea, config, rao, policy, source)
+        out[f'outcomes_{source}'] = result
+        s = result['summary']
+        print(f'{source}: exceedance rate of the true launch over {s["n_seeds"]} seeds, {sea.name}, '
+              f'{args.design}: advised {s["advised"]:.2f}, now {s["now"]:.2f}, random {s["random"]:.2f}, '
+              f'oracle {s["oracle"]:.2f} ({s["wall_time_s"]:.0f} s)')
+        for row in result['calibration']:
+            print(f'  calibration {row["bin"]}: predicted {row["predicted"]:.2f}, realised '
+                  f'{row["realised"]:.2f} (n = {row["n"]})')
+    print(f'total wall time {time.perf_counter() - started:.0f} s')
+    if args.json:
+        with open(args.json, 'w', encoding='utf-8') as stream:
+            json.dump(out, stream, indent=1, default=float)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -6,6 +6,7 @@ ensemble_runs: 25             # per ensemble candidate: the §8 policy's minimum
 ensemble_candidates: 3        # ensembles for "now" and the 3 best nominal candidates (100 runs)
 ensemble_seed: 1000000        # first seed of the ensemble members (gusts, random phases); same every search
 launch_duration_s: 60.0       # ASSUMPTION: winch start to release + 5 s (water ~33 s, release <= 30 s after); the known band must cover it
+concept_launch_duration_s: 100.0  # ASSUMPTION: concept, swing-out start to release + 5 s (swing-out ~35 s, then as above)
 record_after_start_s: 130.0   # FPSO motion record after the winch start (a run ends ~50-70 s after it)
 blend_s: 10.0                 # motion source: taper from the AR forecast into statistics past its horizon
 start_grace_s: 5.0            # ASSUMPTION: a window whose best start passed more than this ago is STALE

@@ -16,15 +16,12 @@ Search, for the sea seen at ``now_s``:
    earlier start.
 
 All runs of one stage go into one :func:`~rescue_craft_sim.launch.simulate_ensemble` call
-(parallel over the cores): they share one reference winch start ``T0`` (``now_s`` when the
-kernel supports a launch in a running sea, else the configured legacy start) and candidate
-``k`` sees the sea shifted by ``start_k - T0`` (motion record and wave phases). The kernel is
-time-invariant given its inputs, so this is the launch at ``start_k`` — except the gusts,
-which every run draws relative to ``T0``: all candidates meet the same gust sequence
-(common random numbers, so candidates differ only by the sea). A replay with
-``sequence.winch_start_s = start_k`` meets the gusts of the absolute time instead: it
-reproduces the nominal peaks exactly when the prediction is perfect and the gust std is 0
-(or for the candidate at ``T0``).
+(parallel over the cores), each with its own winch start (``winch_starts_s``) on one
+absolute time grid: the FPSO motion record and the wave components are functions of
+absolute model time, and so are the kernel's wind gusts. A candidate's nominal run is
+therefore exactly the launch ``simulate --set sequence.winch_start_s=<start>`` makes of
+the same inputs: with a perfect prediction (the true sea) and the scenario's seed, the
+replay has the nominal peaks.
 
 Times in the result are absolute model time, the time base of ``sequence.winch_start_s``.
 """
@@ -63,6 +60,8 @@ class WindowSettings:
     ensemble_candidates: int = integer(3, 'best nominal candidates besides now', lo=0, hi=100)
     ensemble_seed: int = integer(1_000_000, 'first seed of the ensembles (gusts, random phases)', lo=0)
     launch_duration_s: float = num(60.0, 's', 'assumption: winch start to release + 5 s', lo=1.0)
+    concept_launch_duration_s: float = num(100.0, 's', 'assumption: swing-out start to release + 5 s',
+                                           lo=1.0)
     record_after_start_s: float = num(130.0, 's', 'motion record after the winch start', lo=10.0)
     blend_s: float = num(10.0, 's', 'assumption: motion forecast to statistics taper', lo=0.0)
     start_grace_s: float = num(5.0, 's', 'assumption: a best start passed by more is stale', lo=0.0)
@@ -346,44 +345,41 @@ def supports_running_sea(config: Any) -> bool:
     return hasattr(config.sequence, 'hang_s')
 
 
-def reference_start_s(config: Any, now_s: float) -> float:
-    """T0, the winch start every run of a search is simulated at (module doc)."""
-    if supports_running_sea(config) and now_s > config.sequence.ramp_s:
-        return float(now_s)
-    return float(config.sequence.winch_start_s)
+def launch_interval_s(config: Any, start_s: float, settings: WindowSettings) -> Tuple[float, float]:
+    """Absolute [from, to] a launch with winch start ``start_s`` depends on the sea: from
+    1 s before its run starts (the conventional craft hangs free ``hang_s`` before; the
+    concept's run starts with the swing-out) to the end of its judged duration."""
+    if config.design == 'concept':
+        return start_s - 1.0, start_s + settings.concept_launch_duration_s
+    return start_s - config.sequence.hang_s - 1.0, start_s + settings.launch_duration_s
 
 
-def motion_grid_s(config: Any, t0_s: float, after_s: float) -> np.ndarray:
-    """The record's time grid for a launch at T0: multiples of the motion sample interval
-    from ``T0 - hang_s - 2`` (legacy kernel: from 0) to ``T0 + after_s``."""
+def record_grid_s(config: Any, starts_s: Sequence[float], settings: WindowSettings) -> np.ndarray:
+    """One absolute time grid (multiples of the motion sample interval, as the kernel's own
+    record) covering every run of ``starts_s``: from 2 s before the earliest run start to
+    ``record_after_start_s`` after the latest winch start."""
     dt = config.numerics.motion_sample_interval_s
-    if supports_running_sea(config) and t0_s > config.sequence.ramp_s:
-        first = math.floor((t0_s - config.sequence.hang_s - 2.0) / dt)
-    else:
-        first = 0
-    last = math.ceil((t0_s + after_s) / dt)
-    return np.arange(first, last + 1) * dt
+    first = min(launch_interval_s(config, s, settings)[0] for s in starts_s) - 1.0
+    last = max(starts_s) + settings.record_after_start_s
+    return np.arange(math.floor(first / dt), math.ceil(last / dt) + 1) * dt
 
 
-def _hang_s(config: Any) -> float:
-    return float(getattr(config.sequence, 'hang_s', config.sequence.winch_start_s))
+def _check_running_sea(config: Any, now_s: float) -> None:
+    if not supports_running_sea(config):
+        raise ValueError('launch windows need a kernel that launches in a running sea (sequence.hang_s)')
+    if not now_s > config.sequence.ramp_s + config.sequence.hang_s:
+        raise ValueError(f'a launch window needs a running sea: now = {now_s:g} s must exceed '
+                         f'sequence.ramp_s + sequence.hang_s = '
+                         f'{config.sequence.ramp_s + config.sequence.hang_s:g} s')
 
 
-def _run_builder(config: Any, forecast: Any, now_s: float, settings: WindowSettings) -> tuple:
-    """(reference config, T0, record grid, build(start, seed) -> (motion, waves, all-known))."""
-    t0 = reference_start_s(config, now_s)
-    ref_config = config.with_overrides({'sequence': {'winch_start_s': t0}}) \
-        if t0 != config.sequence.winch_start_s else config
-    grid = motion_grid_s(ref_config, t0, settings.record_after_start_s)
-    hang = _hang_s(config)
+def _inputs(config: Any, forecast: Any, grid: np.ndarray, start_s: float, seed: Optional[int],
+            settings: WindowSettings):
     # the nominal's random splash zone (motion source): a seed no scenario or member uses
     kwargs = ({'statistical_seed': settings.ensemble_seed + settings.ensemble_runs}
               if isinstance(forecast, MotionForecast) else {})
-
-    def build(start: float, seed: Optional[int]):
-        return forecast.inputs(grid, start - t0, start - hang - 1.0,
-                               start + settings.launch_duration_s, seed, **kwargs)
-    return ref_config, t0, grid, build
+    low, high = launch_interval_s(config, start_s, settings)
+    return forecast.inputs(grid, 0.0, low, high, seed, **kwargs)
 
 
 def nominal_runs(config: Any, sea: SeaState, forecast: Any, now_s: float, starts: Sequence[float],
@@ -392,15 +388,17 @@ def nominal_runs(config: Any, sea: SeaState, forecast: Any, now_s: float, starts
     """One run per winch start in ``starts`` on ``forecast``'s nominal inputs, gusts of
     ``seed``, all in one ensemble call. With a perfect forecast these are the true outcomes."""
     settings = settings or WindowSettings()
+    _check_running_sea(config, now_s)
     if simulate is None:
         from .launch import simulate_ensemble as simulate
-    ref_config, _, _, build = _run_builder(config, forecast, now_s, settings)
+    grid = record_grid_s(config, starts, settings)
     motions, fields = [], []
     for start in starts:
-        m, w, _ = build(start, None)
+        m, w, _ = _inputs(config, forecast, grid, start, None, settings)
         motions.append(m)
         fields.append(w)
-    return list(simulate(ref_config, sea, [int(seed)] * len(starts), base_motions=motions, waves=fields))
+    return list(simulate(config, sea, [int(seed)] * len(starts), base_motions=motions, waves=fields,
+                         winch_starts_s=list(starts)))
 
 
 def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, policy: LimitPolicy, *,
@@ -422,7 +420,7 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     nominal = nominal_runs(config, sea, forecast, now_s, starts, nominal_seed, settings, simulate)
     t_nominal = time.perf_counter() - started
     severity = [run_severity(p, policy, design) for p in nominal]
-    ref_config, t0, grid, build = _run_builder(config, forecast, now_s, settings)
+    grid = record_grid_s(config, starts, settings)
     if simulate is None:
         from .launch import simulate_ensemble as simulate
     # stage 2: ensembles for now and the best nominal candidates
@@ -433,14 +431,16 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
         chosen = [int(np.argmin(np.abs(np.array(starts) - s))) for s in ensemble_starts]
         chosen = sorted(set(chosen) | {0})
     seeds = list(range(settings.ensemble_seed, settings.ensemble_seed + settings.ensemble_runs))
-    motions, fields, all_seeds = [], [], []
+    motions, fields, all_seeds, member_starts = [], [], [], []
     for i in chosen:
         for s in seeds:
-            m, w, _ = build(starts[i], s)
+            m, w, _ = _inputs(config, forecast, grid, starts[i], s, settings)
             motions.append(m)
             fields.append(w)
             all_seeds.append(s)
-    members = simulate(ref_config, sea, all_seeds, base_motions=motions, waves=fields) if motions else []
+            member_starts.append(starts[i])
+    members = simulate(config, sea, all_seeds, base_motions=motions, waves=fields,
+                       winch_starts_s=member_starts) if motions else []
     t_ensemble = time.perf_counter() - started - t_nominal
     results: Dict[int, tuple] = {}
     n = len(seeds)

@@ -10,8 +10,7 @@ from rescue_craft_sim import cli
 from rescue_craft_sim.launch import load_launch_config, simulate_launch
 from rescue_craft_sim.launch_window import (LaunchWindow, RadarForecast, WindowKeeper,
                                             WindowSettings, load_window_settings,
-                                            reference_start_s, search_window,
-                                            supports_running_sea, window_message, window_status)
+                                            search_window, window_message, window_status)
 from rescue_craft_sim.limits import load_limit_policy
 from rescue_craft_sim.rao import load_rao_table
 from rescue_craft_sim.sea_states import sea_state_by_number
@@ -28,16 +27,16 @@ def test_shipped_settings():
     assert load_window_settings() == WindowSettings()
 
 
-def test_advised_launch_replayed_has_the_predicted_nominal_peaks_when_the_prediction_is_perfect():
-    # perfect prediction: the true WaveField as the "fit", no zone limit, no fit error; a
-    # gust std of 0 so the shifted nominal runs meet the gusts of the replay (module doc)
-    sea = sea_state_by_number(3).with_changes(wind_std_kn=0.0)
+@pytest.mark.parametrize('design', ['conventional', 'concept'])
+def test_advised_launch_replayed_has_the_predicted_nominal_peaks_when_the_prediction_is_perfect(design):
+    # perfect prediction: the true WaveField as the "fit", no zone limit, no fit error; the
+    # nominal runs use the scenario's seed, so the gusts (absolute time) are the replay's
+    sea = sea_state_by_number(3)
     seed = 4
-    config = load_launch_config('conventional')
+    config = load_launch_config(design)
     rao = load_rao_table(config.fpso.rao_path())
     truth = realise_waves(sea, seed, config.waves)
-    running = supports_running_sea(config)
-    now = 100.0 if running else config.sequence.winch_start_s   # legacy kernel: launch from rest at 10 s
+    now = 100.0
     forecast = RadarForecast(WaveForecast.perfect_from(truth, now), rao, sea, config.waves, config.fpso)
     settings = WindowSettings(horizon_s=10.0, candidate_step_s=5.0, ensemble_runs=3,
                               ensemble_candidates=1)
@@ -45,8 +44,9 @@ def test_advised_launch_replayed_has_the_predicted_nominal_peaks_when_the_predic
                            nominal_seed=seed)
     assert [c.start_s for c in window.candidates] == [now, now + 5.0, now + 10.0]
     assert window.best_start_s in [c.start_s for c in window.candidates]
-    # the legacy kernel always hangs from rest from t = 0: only the reference start replays
-    replayed = window.candidates if running else [window.candidates[0]]
+    replayed = [c for c in window.candidates if c.start_s == window.best_start_s]
+    if design == 'conventional':
+        replayed = window.candidates          # every candidate, not only the advised one
     for candidate in replayed:
         replay = simulate_launch(config.with_overrides({'sequence': {'winch_start_s': candidate.start_s}}),
                                  sea, seed).peaks
@@ -54,9 +54,17 @@ def test_advised_launch_replayed_has_the_predicted_nominal_peaks_when_the_predic
         for name in PEAK_FIELDS:
             assert getattr(replay, name) == pytest.approx(getattr(candidate.nominal, name),
                                                           rel=1e-6, abs=1e-9), name
-    # a perfect prediction's ensemble differs only by the gusts (std 0 here): all alike
-    now_candidate = window.candidates[0]
-    assert now_candidate.n_runs == 3 and now_candidate.p_exceed in (0.0, 1.0)
+    # a perfect prediction's ensemble differs from the truth only by the gusts
+    assert window.candidates[0].n_runs == 3
+
+
+def test_window_needs_a_running_sea():
+    config = load_launch_config('conventional')
+    sea = sea_state_by_number(3)
+    forecast = RadarForecast(WaveForecast.perfect_from(realise_waves(sea, 1), 5.0), load_rao_table(),
+                             sea)
+    with pytest.raises(ValueError, match='running sea'):
+        search_window(config, sea, forecast, 15.0, load_limit_policy())
 
 
 @pytest.fixture(scope='module')
@@ -136,12 +144,6 @@ def test_window_keeper_goes_stale_on_nan_scans_and_a_stopped_radar():
     assert not keeper.status().stale
     clock['t'] = 119.0                                                        # radar stopped
     assert keeper.status().stale
-
-
-def test_reference_start():
-    config = load_launch_config('conventional')
-    expected = 600.0 if supports_running_sea(config) else config.sequence.winch_start_s
-    assert reference_start_s(config, 600.0) == expected
 
 
 def test_window_command_json(capsys):

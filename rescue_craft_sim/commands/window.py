@@ -24,9 +24,8 @@ HELP = ('find the best winch-start time over the next minutes from a simulated w
 EPILOG = ('Start times are absolute model time, the time base of sequence.winch_start_s: '
           '"rescue-craft-sim simulate --design D --sea-state N --seed K '
           '--set sequence.winch_start_s=<best_start_s>" replays the advised launch in the same sea '
-          '(its peaks equal the nominal ones when the prediction is perfect; the gusts of the '
-          'nominal runs are drawn relative to --at, so they match the replay for the "now" candidate '
-          'or a gust std of 0).')
+          'and wind (the nominal runs use the gusts of --seed); its peaks equal the predicted '
+          'nominal peaks when the prediction is perfect.')
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,7 +34,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_sea_arguments(parser)
     parser.add_argument('--seed', type=int, default=1, metavar='K', help='the sea realisation (and radar noise)')
     parser.add_argument('--at', type=float, default=600.0, metavar='S',
-                        help='model time of "now", s (default 600: after the radar and motion warm-up)')
+                        help='model time of "now", s (default 600: after the radar and motion '
+                             'warm-up; at least 120 s for the radar history)')
     parser.add_argument('--horizon', type=float, metavar='S', help='candidate starts over the next S s (default 90)')
     parser.add_argument('--step', type=float, metavar='S', help='candidate spacing, s (default 5)')
     parser.add_argument('--source', choices=('radar', 'motion'), default='radar')

@@ -160,3 +160,32 @@ def test_window_command_json(capsys):
 def test_window_command_rejects_bad_input(capsys):
     assert cli.main(['window', '--sea-state', '3', '--at', 'nan']) == 2
     assert 'at' in capsys.readouterr().err
+
+
+def test_motion_source_follows_the_measured_motion_then_statistics():
+    from rescue_craft_sim.fpso_motion import FpsoResponse
+    from rescue_craft_sim.launch_window import MotionForecast, record_grid_s
+    from rescue_craft_sim.motion_prediction import fit_motion_forecaster
+    sea = sea_state_by_number(3)
+    config = load_launch_config('conventional')
+    rao = load_rao_table(config.fpso.rao_path())
+    truth = realise_waves(sea, 6, config.waves)
+    response = FpsoResponse(truth, rao)
+    now = 600.0
+    measured = response.motion(np.arange(0, 12001) * 0.05)
+    forecast = MotionForecast(fit_motion_forecaster(measured, now), rao, sea, config.waves)
+    settings = WindowSettings(horizon_s=5.0, ensemble_runs=2, ensemble_candidates=1)
+    grid = record_grid_s(config, [now, now + 5.0], settings)
+    motion, waves, known = forecast.inputs(grid, 0.0, now - 11.0, now + 60.0, None, 12345)
+    assert not known and motion.time_s[0] < now - 11.0 and motion.time_s[-1] >= now + 135.0
+    true = response.motion(grid)
+    near = (grid >= now - 10.0) & (grid <= now + 3.0)     # the past and the first seconds
+    roll_std = np.std(measured.displacement[2])
+    assert np.max(np.abs(motion.displacement[2, near] - true.displacement[2, near])) < 0.1 * roll_std
+    far = grid > now + forecast.forecaster.horizons_s['roll'] + settings.blend_s
+    statistical = FpsoResponse(realise_waves(sea, 12345, config.waves), rao).motion(grid[far])
+    np.testing.assert_allclose(motion.displacement[2, far], statistical.displacement[2], atol=1e-12)
+    window = search_window(config, sea, forecast, now, load_limit_policy(), settings=settings,
+                           nominal_seed=6)
+    assert window.source == 'motion' and 0.0 < window.predictable_s < 60.0
+    assert window.candidates[0].n_runs == 2

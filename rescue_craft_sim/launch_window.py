@@ -289,6 +289,7 @@ class LaunchWindow:
     valid_until_s: float
     message: str
     zones: Dict[str, Any] = field(default_factory=dict)
+    horizon_s: float = 90.0
     wall_time_s: float = field(default=0.0, compare=False)
     timings: Dict[str, float] = field(default_factory=dict, compare=False)
 
@@ -311,7 +312,7 @@ class LaunchWindow:
             'p_exceed_best': number(self.p_exceed_best), 'p_exceed_now': number(self.p_exceed_now),
             'level_best': self.level_best, 'level_now': self.level_now,
             'predictable_s': number(self.predictable_s), 'valid_until_s': number(self.valid_until_s),
-            'message': self.message, 'zones': zones,
+            'message': self.message, 'horizon_s': self.horizon_s, 'zones': zones,
             'candidates': [{
                 'start_s': number(c.start_s), 'p_exceed': number(c.p_exceed),
                 'p_upper': number(c.p_upper), 'level': c.level or c.nominal_level,
@@ -414,8 +415,8 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     n_cand = int(math.floor(settings.horizon_s / settings.candidate_step_s + 1e-9)) + 1
     starts = [now_s + k * settings.candidate_step_s for k in range(n_cand)]
     predictable = forecast.predictable_s(now_s)
-    inside = [predictable > 0.0 and start + settings.launch_duration_s - now_s <= predictable + 1e-9
-              for start in starts]
+    inside = [predictable > 0.0 and launch_interval_s(config, start, settings)[1] - now_s
+              <= predictable + 1e-9 for start in starts]
     # stage 1: nominal runs, all candidates in one call
     nominal = nominal_runs(config, sea, forecast, now_s, starts, nominal_seed, settings, simulate)
     t_nominal = time.perf_counter() - started
@@ -466,7 +467,7 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     message = window_message(best_start - now_s, level_best, settings.horizon_s)
     return LaunchWindow(float(now_s), forecast.source, design, float(best_start), p_best, p_now,
                         level_best, level_now, predictable, tuple(candidates), float(valid_until),
-                        message, forecast.zones(), time.perf_counter() - started,
+                        message, forecast.zones(), settings.horizon_s, time.perf_counter() - started,
                         {'nominal_s': t_nominal, 'ensemble_s': t_ensemble,
                          'nominal_runs': len(starts), 'ensemble_runs': len(all_seeds)})
 
@@ -513,7 +514,7 @@ def window_status(window: Optional[LaunchWindow], now_s: float, last_valid_input
         return WindowStatus(True, f'STALE: best start {window.best_start_s:.1f} s has passed',
                             'no window')
     return WindowStatus(False, '', window_message((window.best_start_s or now_s) - now_s,
-                                                  window.level_best, window.predictable_s))
+                                                  window.level_best, window.horizon_s))
 
 
 class WindowKeeper:

@@ -28,6 +28,7 @@ NODES = {
     'limit_monitor': 'limit_monitor',
     'launch_advisor': 'launch_advisor',
     'bag_recorder': 'bag_recorder',
+    'wave_radar': 'wave_radar',
 }
 
 

@@ -398,3 +398,39 @@ def optional_float(text: Optional[str]) -> float:
         return float(text) if text is not None else math.nan
     except ValueError:
         return math.nan
+
+
+# ----------------------------------------------------------------------------- wave radar scans
+
+RADAR_FIELDS = ('y', 'z')   # range along the incoming-wave line (= inertial y, m), elevation (m)
+
+
+def radar_scan_to_cloud(stamp_s: float, range_m: Sequence[float], elevation_m: Sequence[float],
+                        frame_id: str = 'world'):
+    """A wave-radar scan as ``sensor_msgs/PointCloud2``: one point per range cell, float64
+    fields ``y`` (range upwind from the FPSO CoG, m) and ``z`` (sea-surface elevation, m,
+    NaN = no return), stamped in model time (MODEL.md §11)."""
+    from sensor_msgs.msg import PointCloud2, PointField
+    data = np.ascontiguousarray(np.stack([np.asarray(range_m, dtype='<f8'),
+                                          np.asarray(elevation_m, dtype='<f8')], axis=1))
+    msg = PointCloud2()
+    msg.header.stamp = as_stamp(stamp_s)
+    msg.header.frame_id = frame_id
+    msg.height, msg.width = 1, int(data.shape[0])
+    msg.fields = [PointField(name=name, offset=8 * i, datatype=PointField.FLOAT64, count=1)
+                  for i, name in enumerate(RADAR_FIELDS)]
+    msg.is_bigendian = False
+    msg.point_step = 16
+    msg.row_step = 16 * msg.width
+    msg.data = data.tobytes()
+    msg.is_dense = bool(np.all(np.isfinite(data)))
+    return msg
+
+
+def cloud_to_radar_scan(msg) -> Tuple[float, np.ndarray, np.ndarray]:
+    """Inverse of :func:`radar_scan_to_cloud`: (stamp s, range m, elevation m)."""
+    names = [f.name for f in msg.fields]
+    if tuple(names[:2]) != RADAR_FIELDS or msg.point_step != 16 or msg.is_bigendian:
+        raise ConversionError(f'wave radar scan: expected float64 fields {RADAR_FIELDS}, got {names}')
+    data = np.frombuffer(bytes(msg.data), dtype='<f8').reshape(-1, 2)
+    return stamp_to_s(msg.header.stamp), data[:, 0].copy(), data[:, 1].copy()

@@ -1,0 +1,82 @@
+"""``wave_radar`` node: simulated X-band wave-radar scans (MODEL.md §11).
+
+Wraps :class:`rescue_craft_sim.wave_radar.WaveRadar`, driven by the same realisation as
+``fpso_motion`` (same sea-state parameters and ``seed``). Publishes each scan ``k`` once its
+stamp ``k · scan_period_s`` (ROS time, so ``use_sim_time`` works) has been reached, on
+``wave_radar/scan`` as ``sensor_msgs/PointCloud2`` (float64 fields ``y`` = range upwind from
+the FPSO CoG, m, and ``z`` = elevation, m; frame ``world``), SENSOR QoS. A parameter change
+rebuilds the radar from the next scan on.
+"""
+from __future__ import annotations
+
+import sys
+from typing import Any, Dict, Optional, Sequence
+
+from rclpy.node import Node
+from sensor_msgs.msg import PointCloud2
+
+from ..config_io import from_mapping
+from ..wave_radar import RadarSettings, WaveRadar, load_radar_settings
+from ..waves import load_wave_settings, realise_waves
+from . import conversions, qos
+from .runtime import ParamSpec, ValidatedParameters, greater_than, in_range, integer_at_least, run_node
+from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
+
+MAX_BATCH = 8   # at most this many scans per tick after a clock jump (20 s of scans)
+_BASE = load_radar_settings()
+RADAR_KEYS = ('scan_period_s', 'range_m', 'r_min_m', 'spacing_m', 'noise_fraction')
+PARAMETERS = SEA_PARAMETERS + (
+    ParamSpec('seed', 1, 'wave realisation seed (the same as fpso_motion)', integer_at_least(0)),
+    ParamSpec('scan_period_s', _BASE.scan_period_s, 'scan period, s (config/wave_radar.yaml)',
+              in_range(0.1, 60.0)),
+    ParamSpec('range_m', _BASE.range_m, 'outer range R, m', greater_than(0.0)),
+    ParamSpec('r_min_m', _BASE.r_min_m, 'inner range (hull shadow), m', in_range(0.0, 1e5)),
+    ParamSpec('spacing_m', _BASE.spacing_m, 'range-cell spacing, m', greater_than(0.0)),
+    ParamSpec('noise_fraction', _BASE.noise_fraction, 'noise std / elevation std', in_range(0.0, 10.0)),
+)
+
+
+class WaveRadarNode(Node):
+    def __init__(self) -> None:
+        super().__init__('wave_radar')
+        self._wave_settings = load_wave_settings()
+        self._radar: Optional[WaveRadar] = None
+        self._next_k: Optional[int] = None
+        self._timer = None
+        self._pub = self.create_publisher(PointCloud2, 'wave_radar/scan', qos.SENSOR)
+        self.params = ValidatedParameters(self, PARAMETERS, self._apply)
+
+    def _apply(self, values: Dict[str, Any], changed: set) -> None:
+        settings = from_mapping(RadarSettings, {k: values[k] for k in RADAR_KEYS}, 'wave_radar parameters')
+        sea = sea_from_parameters(values)
+        self._radar = WaveRadar(realise_waves(sea, values['seed'], self._wave_settings), settings,
+                                seed=values['seed'])
+        self._period_ns = int(round(settings.scan_period_s * 1e9))
+        self._next_k = None
+        if self._timer is not None:
+            self.destroy_timer(self._timer)
+        self._timer = self.create_timer(settings.scan_period_s / 4.0, self._tick)
+        self.get_logger().info(f'radar on {sea.name}, seed {values["seed"]}: '
+                               f'{settings.ranges_m.size} cells {settings.r_min_m:g}-{settings.range_m:g} m '
+                               f'every {settings.scan_period_s:g} s')
+
+    def _tick(self) -> None:
+        now_ns = self.get_clock().now().nanoseconds
+        if now_ns <= 0:   # sim time before the first /clock message
+            return
+        last_k = now_ns // self._period_ns
+        if self._next_k is None or last_k < self._next_k - 1:
+            self._next_k = last_k
+        for k in range(max(self._next_k, last_k - MAX_BATCH + 1), last_k + 1):
+            scan = self._radar.scan(k)
+            self._pub.publish(conversions.radar_scan_to_cloud(k * self._period_ns, scan.range_m,
+                                                              scan.elevation_m))
+        self._next_k = last_k + 1
+
+
+def main(args: Optional[Sequence[str]] = None) -> int:
+    return run_node(WaveRadarNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -189,3 +189,31 @@ def test_motion_source_follows_the_measured_motion_then_statistics():
                            nominal_seed=6)
     assert window.source == 'motion' and 0.0 < window.predictable_s < 60.0
     assert window.candidates[0].n_runs == 2
+
+
+def test_planner_plans_from_scans_and_goes_stale_when_the_radar_stops():
+    from rescue_craft_sim.launch_window import WindowPlanner
+    sea = sea_state_by_number(3)
+    config = load_launch_config('conventional')
+    truth = realise_waves(sea, 8, config.waves)
+    radar = WaveRadar(truth, RadarSettings(), seed=8)
+    clock = {'t': 0.0}
+    planner = WindowPlanner(config, sea, lambda: clock['t'],
+                            settings=WindowSettings(horizon_s=5.0, ensemble_runs=2, ensemble_candidates=1))
+    for scan in radar.scans_between(0.0, 150.0):
+        clock['t'] = scan.stamp_s
+        assert planner.add_scan(scan)
+    assert len(planner.scans) == 49                                  # the last 120 s
+    bad = RadarScan(152.5, planner.scans[-1].range_m, np.full(planner.scans[-1].range_m.size, np.nan))
+    assert not planner.add_scan(bad)
+    window = planner.plan(150.0)
+    planner.set_window(window)
+    assert window.stamp_s == 150.0 and window.source == 'radar'
+    clock['t'] = 151.0
+    assert not planner.status().stale
+    clock['t'] = 158.0                                               # 8 s without a valid scan
+    assert planner.status().stale
+    import pickle
+    from rescue_craft_sim.launch_window import plan_window
+    snapshot = pickle.loads(pickle.dumps(planner.snapshot()))       # a snapshot can go to a worker
+    assert plan_window(snapshot, 150.0).best_start_s == window.best_start_s

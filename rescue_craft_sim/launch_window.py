@@ -698,30 +698,16 @@ class WindowPlanner:
         return True
 
     # outputs ----------------------------------------------------------------------
-    def forecast(self) -> Any:
-        from .motion_prediction import fit_motion_forecaster
-        from .rao import load_rao_table
-        from .wave_prediction import fit_scans
-        rao = load_rao_table(self.config.fpso.rao_path())
-        if self.source == 'radar':
-            fit = fit_scans(self.scans, self.radar_settings, self.prediction_settings, self.config.waves)
-            return RadarForecast(fit, rao, self.sea, self.config.waves, self.config.fpso)
-        data = np.array(self.motion)
-        if data.shape[0] < 2:
-            raise ValueError('motion prediction: no motion history')
-        motion = RigidMotion(data[:, 0], data[:, 1:4].T.copy(), data[:, 4:7].T.copy(), data[:, 7:10].T.copy())
-        return MotionForecast(fit_motion_forecaster(motion, settings=self.motion_settings), rao,
-                              self.sea, self.config.waves, self.settings.blend_s)
+    def snapshot(self) -> 'PlanInputs':
+        """Everything a search needs, as plain picklable data (for a worker process)."""
+        return PlanInputs(self.config, self.sea, self.source, self.settings, self.radar_settings,
+                          self.prediction_settings, self.motion_settings, self.policy,
+                          self.nominal_seed, list(self.scans), [row.copy() for row in self.motion])
 
     def plan(self, now_s: Optional[float] = None) -> LaunchWindow:
         """Search the window at ``now_s`` (default the clock) on the inputs held; raises
         ValueError when they cannot support one (no valid scan, too short a history)."""
-        from .limits import load_limit_policy
-        now = self.clock() if now_s is None else float(now_s)
-        window = search_window(self.config, self.sea, self.forecast(), now,
-                               self.policy or load_limit_policy(), settings=self.settings,
-                               nominal_seed=self.nominal_seed)
-        return window
+        return plan_window(self.snapshot(), self.clock() if now_s is None else float(now_s))
 
     def set_window(self, window: LaunchWindow) -> None:
         self.keeper.set_window(window)
@@ -732,6 +718,49 @@ class WindowPlanner:
 
 @dataclass(frozen=True)
 class PlanInputs:
+    config: Any
+    sea: SeaState
+    source: str
+    settings: WindowSettings
+    radar_settings: Any
+    prediction_settings: Any
+    motion_settings: Any
+    policy: Optional[LimitPolicy]
+    nominal_seed: int
+    scans: List[Any]
+    motion: List[np.ndarray]
+
+
+def forecast_from(inputs: PlanInputs) -> Any:
+    """The forecast of ``inputs.source`` from the inputs held."""
+    from .motion_prediction import fit_motion_forecaster
+    from .rao import load_rao_table
+    from .wave_prediction import fit_scans
+    rao = load_rao_table(inputs.config.fpso.rao_path())
+    if inputs.source == 'radar':
+        fit = fit_scans(inputs.scans, inputs.radar_settings, inputs.prediction_settings,
+                        inputs.config.waves)
+        return RadarForecast(fit, rao, inputs.sea, inputs.config.waves, inputs.config.fpso)
+    data = np.array(inputs.motion)
+    if data.shape[0] < 2:
+        raise ValueError('motion prediction: no motion history')
+    motion = RigidMotion(data[:, 0], data[:, 1:4].T.copy(), data[:, 4:7].T.copy(), data[:, 7:10].T.copy())
+    return MotionForecast(fit_motion_forecaster(motion, settings=inputs.motion_settings), rao,
+                          inputs.sea, inputs.config.waves, inputs.settings.blend_s)
+
+
+def plan_window(inputs: PlanInputs, now_s: float) -> LaunchWindow:
+    """One window search at ``now_s`` on a planner's snapshot (runs in a worker process)."""
+    from .limits import load_limit_policy
+    return search_window(inputs.config, inputs.sea, forecast_from(inputs), now_s,
+                         inputs.policy or load_limit_policy(), settings=inputs.settings,
+                         nominal_seed=inputs.nominal_seed)
+
+
+@dataclass(frozen=True)
+class PlanInputs:
+    """A planner's inputs as plain data (see :meth:`WindowPlanner.snapshot`)."""
+
     config: Any
     sea: SeaState
     source: str

@@ -557,92 +557,7 @@ class WindowPlanner:
 
     :meth:`add_scan` per radar scan, :meth:`add_motion` per FPSO CoG sample (both reject
     non-finite input and count it), :meth:`plan` (blocking; a node runs it in a worker
-    process on a snapshot), :meth:`status` often. Picklable (plain data), so a snapshot can
-    be sent to a worker.
-    """
-
-    def __init__(self, config: Any, sea: SeaState, clock: Callable[[], float], source: str = 'radar',
-                 settings: Optional[WindowSettings] = None, radar_settings: Any = None,
-                 prediction_settings: Any = None, motion_settings: Any = None,
-                 policy: Optional[LimitPolicy] = None, nominal_seed: int = 1) -> None:
-        from .motion_prediction import MotionPredictionSettings
-        from .wave_prediction import PredictionSettings
-        from .wave_radar import RadarSettings
-        if source not in ('radar', 'motion'):
-            raise ValueError(f'source must be radar or motion, got {source!r}')
-        self.config = config
-        self.sea = sea
-        self.clock = clock
-        self.source = source
-        self.settings = settings or WindowSettings()
-        self.radar_settings = radar_settings or RadarSettings()
-        self.prediction_settings = prediction_settings or PredictionSettings()
-        self.motion_settings = motion_settings or MotionPredictionSettings()
-        self.policy = policy
-        self.nominal_seed = int(nominal_seed)
-        self.scans: List[Any] = []
-        self.motion: List[np.ndarray] = []           # rows (t, 3 disp, 3 vel, 3 acc)
-        stale = (self.settings.radar_stale_after_s if source == 'radar'
-                 else self.settings.motion_stale_after_s)
-        self.keeper = WindowKeeper(clock, stale, self.settings.start_grace_s)
-
-    # inputs -----------------------------------------------------------------------
-    def add_scan(self, scan: Any) -> bool:
-        """One radar scan (a :class:`~rescue_craft_sim.wave_radar.RadarScan`); NaN scans are
-        rejected (and do not keep the input fresh)."""
-        ok = scan.valid and math.isfinite(scan.stamp_s)
-        if self.source == 'radar':
-            ok = self.keeper.note_input(scan.stamp_s, scan.elevation_m if ok else np.array([math.nan]))
-        if not ok:
-            return False
-        self.scans.append(scan)
-        keep = scan.stamp_s - self.prediction_settings.history_s - 1e-9
-        self.scans = [s for s in self.scans if s.stamp_s >= keep]
-        return True
-
-    def add_motion(self, t_s: float, displacement, velocity, acceleration) -> bool:
-        row = np.concatenate([[t_s], np.ravel(displacement), np.ravel(velocity), np.ravel(acceleration)])
-        ok = row.size == 10 and bool(np.all(np.isfinite(row))) and (
-            not self.motion or t_s > self.motion[-1][0])
-        if self.source == 'motion':
-            ok = self.keeper.note_input(t_s, row if ok else np.array([math.nan])) and ok
-        if not ok:
-            return False
-        self.motion.append(row)
-        while self.motion and t_s - self.motion[0][0] > self.motion_settings.history_s:
-            self.motion.pop(0)
-        return True
-
-    # outputs ----------------------------------------------------------------------
-    def snapshot(self) -> 'PlanInputs':
-        """Everything a search needs, as plain picklable data (for a worker process)."""
-        return PlanInputs(self.config, self.sea, self.source, self.settings, self.radar_settings,
-                          self.prediction_settings, self.motion_settings, self.policy,
-                          self.nominal_seed, list(self.scans), [row.copy() for row in self.motion])
-
-    def plan(self, now_s: Optional[float] = None) -> LaunchWindow:
-        """Search the window at ``now_s`` (default the clock) on the inputs held; raises
-        ValueError when they cannot support one (no valid scan, too short a history)."""
-        return plan_window(self.snapshot(), self.clock() if now_s is None else float(now_s))
-
-    def set_window(self, window: LaunchWindow) -> None:
-        self.window = window
-
-    def status(self) -> WindowStatus:
-        return window_status(self.window, self.clock(), self.last_valid_input_s,
-                             self.input_stale_after_s, self.start_grace_s)
-
-
-# ----------------------------------------------------------------------------- live planner
-
-class WindowPlanner:
-    """What a ``launch_window`` node wraps: the recent radar scans and FPSO motion, a window
-    search on demand, and the fail-safe status with an injected clock.
-
-    :meth:`add_scan` per radar scan, :meth:`add_motion` per FPSO CoG sample (both reject
-    non-finite input and count it), :meth:`plan` (blocking; a node runs it in a worker
-    process on a snapshot), :meth:`status` often. Picklable (plain data), so a snapshot can
-    be sent to a worker.
+    process on :meth:`snapshot`, plain picklable data), :meth:`status` often.
     """
 
     def __init__(self, config: Any, sea: SeaState, clock: Callable[[], float], source: str = 'radar',
@@ -714,47 +629,6 @@ class WindowPlanner:
 
     def status(self) -> WindowStatus:
         return self.keeper.status()
-
-
-@dataclass(frozen=True)
-class PlanInputs:
-    config: Any
-    sea: SeaState
-    source: str
-    settings: WindowSettings
-    radar_settings: Any
-    prediction_settings: Any
-    motion_settings: Any
-    policy: Optional[LimitPolicy]
-    nominal_seed: int
-    scans: List[Any]
-    motion: List[np.ndarray]
-
-
-def forecast_from(inputs: PlanInputs) -> Any:
-    """The forecast of ``inputs.source`` from the inputs held."""
-    from .motion_prediction import fit_motion_forecaster
-    from .rao import load_rao_table
-    from .wave_prediction import fit_scans
-    rao = load_rao_table(inputs.config.fpso.rao_path())
-    if inputs.source == 'radar':
-        fit = fit_scans(inputs.scans, inputs.radar_settings, inputs.prediction_settings,
-                        inputs.config.waves)
-        return RadarForecast(fit, rao, inputs.sea, inputs.config.waves, inputs.config.fpso)
-    data = np.array(inputs.motion)
-    if data.shape[0] < 2:
-        raise ValueError('motion prediction: no motion history')
-    motion = RigidMotion(data[:, 0], data[:, 1:4].T.copy(), data[:, 4:7].T.copy(), data[:, 7:10].T.copy())
-    return MotionForecast(fit_motion_forecaster(motion, settings=inputs.motion_settings), rao,
-                          inputs.sea, inputs.config.waves, inputs.settings.blend_s)
-
-
-def plan_window(inputs: PlanInputs, now_s: float) -> LaunchWindow:
-    """One window search at ``now_s`` on a planner's snapshot (runs in a worker process)."""
-    from .limits import load_limit_policy
-    return search_window(inputs.config, inputs.sea, forecast_from(inputs), now_s,
-                         inputs.policy or load_limit_policy(), settings=inputs.settings,
-                         nominal_seed=inputs.nominal_seed)
 
 
 @dataclass(frozen=True)

@@ -29,6 +29,7 @@ NODES = {
     'launch_advisor': 'launch_advisor',
     'bag_recorder': 'bag_recorder',
     'wave_radar': 'wave_radar',
+    'launch_window': 'launch_window',
 }
 
 

@@ -1,7 +1,7 @@
 """rclpy nodes: thin wrappers over the pure core (the only rclpy users in the package).
 
 One module per node (``fpso_motion``, ``launch_dynamics``, ``limit_monitor``,
-``launch_advisor``, ``wave_radar``; ``graph_driver`` runs a ``rescue-craft-sim graph`` session), plus
+``launch_advisor``, ``wave_radar``, ``launch_window``; ``graph_driver`` runs a ``rescue-craft-sim graph`` session), plus
 :mod:`.conversions` (the one place messages meet the core), :mod:`.qos`, :mod:`.runtime`
 (start-up, shutdown, validated parameters) and :mod:`.testing` (graph tests and benchmarks).
 Topics, types, QoS, frames, units, services and parameters: docs/ros_interface.md.
@@ -12,7 +12,7 @@ import signal as _signal
 import sys as _sys
 
 _ENTRY_POINTS = ('fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor', 'graph_driver',
-                 'bag_recorder', 'wave_radar')
+                 'bag_recorder', 'wave_radar', 'launch_window')
 
 
 def _started_as_node() -> bool:

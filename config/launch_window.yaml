@@ -4,7 +4,7 @@ horizon_s: 90.0               # candidate winch starts over the next 90 s (MODEL
 candidate_step_s: 5.0         # every 5 s (MODEL.md §11: 2-5 s) -> 19 nominal runs
 ensemble_runs: 25             # per ensemble candidate: the §8 policy's minimum for a GO at 10 % / 95 %
 ensemble_candidates: 3        # ensembles for "now" and the 3 best nominal candidates (100 runs)
-ensemble_seed: 1000000        # first seed of the ensemble members (gusts, random phases); same every search
+ensemble_seed: 1000000        # base of the ensemble members' seeds (gusts, random phases, fit error): one per member and candidate start, the same every search
 launch_duration_s: 60.0       # ASSUMPTION: winch start to release + 5 s (water ~33 s, release <= 30 s after); the known band must cover it
 concept_launch_duration_s: 100.0  # ASSUMPTION: concept, swing-out start to release + 5 s (swing-out ~35 s, then as above)
 record_after_start_s: 130.0   # FPSO motion record after the winch start (a run ends ~50-70 s after it)

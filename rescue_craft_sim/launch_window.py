@@ -10,7 +10,8 @@ Search, for the sea seen at ``now_s``:
    the ``ensemble_candidates`` best nominal candidates: each member draws the fit error
    (radar: the least-squares covariance; motion: the held-out error of the AR forecast)
    and random phases (the sea-state spectrum) for everything outside the predictable
-   zone, and its own wind gusts. The §8 policy judges each ensemble.
+   zone, and its own wind gusts, all from a seed of its own per candidate
+   (:func:`member_seeds`). The §8 policy judges each ensemble.
 4. Best start: the ensemble candidate with the lowest probability of exceedance (any
    criterion at its NO-GO level, failed runs included), then the better level, then the
    earlier start.
@@ -376,8 +377,9 @@ def _check_running_sea(config: Any, now_s: float) -> None:
 
 def _inputs(config: Any, forecast: Any, grid: np.ndarray, start_s: float, seed: Optional[int],
             settings: WindowSettings):
-    # the nominal's random splash zone (motion source): a seed no scenario or member uses
-    kwargs = ({'statistical_seed': settings.ensemble_seed + settings.ensemble_runs}
+    # the nominal's random splash zone and motion past the horizon (motion source): a seed
+    # of its own per start, like the members' (member_seeds)
+    kwargs = ({'statistical_seed': _derived_seed(settings.ensemble_seed + settings.ensemble_runs, start_s)}
               if isinstance(forecast, MotionForecast) else {})
     low, high = launch_interval_s(config, start_s, settings)
     return forecast.inputs(grid, 0.0, low, high, seed, **kwargs)
@@ -400,6 +402,24 @@ def nominal_runs(config: Any, sea: SeaState, forecast: Any, now_s: float, starts
         fields.append(w)
     return list(simulate(config, sea, [int(seed)] * len(starts), base_motions=motions, waves=fields,
                          winch_starts_s=list(starts)))
+
+
+def member_seeds(settings: WindowSettings, start_s: float) -> List[int]:
+    """The ensemble members' seeds for the candidate starting at ``start_s`` (absolute).
+
+    Each member's gusts, random phases and fit-error draw come from one seed, derived from
+    (``ensemble_seed + m``, the start in ms): the same start gives the same members in every
+    search (a window does not flicker on Monte-Carlo noise), but different candidates get
+    independent draws of what is unknown. (Shared draws — one frozen random sea in absolute
+    time for every candidate — made the search pick whichever start that fake sea happened
+    to be calm at, the same start in every scenario.)"""
+    return [_derived_seed(settings.ensemble_seed + m, start_s) for m in range(settings.ensemble_runs)]
+
+
+def _derived_seed(base: int, start_s: float) -> int:
+    start_ms = int(round(start_s * 1000.0)) & 0xFFFFFFFFFFFF
+    state = np.random.SeedSequence([int(base), start_ms]).generate_state(1, dtype=np.uint64)[0]
+    return int(state >> np.uint64(1))
 
 
 def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, policy: LimitPolicy, *,
@@ -431,10 +451,10 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     else:
         chosen = [int(np.argmin(np.abs(np.array(starts) - s))) for s in ensemble_starts]
         chosen = sorted(set(chosen) | {0})
-    seeds = list(range(settings.ensemble_seed, settings.ensemble_seed + settings.ensemble_runs))
+    n = settings.ensemble_runs
     motions, fields, all_seeds, member_starts = [], [], [], []
     for i in chosen:
-        for s in seeds:
+        for s in member_seeds(settings, starts[i]):
             m, w, _ = _inputs(config, forecast, grid, starts[i], s, settings)
             motions.append(m)
             fields.append(w)
@@ -444,11 +464,10 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
                        winch_starts_s=member_starts) if motions else []
     t_ensemble = time.perf_counter() - started - t_nominal
     results: Dict[int, tuple] = {}
-    n = len(seeds)
     for slot, i in enumerate(chosen):
         peaks = members[slot * n:(slot + 1) * n]
         k = sum(run_exceeds(p, policy, design) for p in peaks)
-        summary = summarise_ensemble(peaks, policy, design, sea, seeds)
+        summary = summarise_ensemble(peaks, policy, design, sea, all_seeds[slot * n:(slot + 1) * n])
         decision = decide(summary, policy)
         results[i] = (k / n, wilson_upper(k, n, policy.confidence), decision.level, decision.reason)
     candidates = []

@@ -11,8 +11,9 @@ exceed 20-80 % of the time), the rate of NO-GO exceedance of the TRUE launch sta
 the advised time, "now", a random candidate time (the mean over the candidates), and the
 oracle (the best candidate of the true outcomes). The truth runs are the nominal runs on
 the true sea with the scenario's gusts; the window's nominal runs use other gusts (seed +
-500000), so the advice knows nothing of the true wind. Calibration: predicted P(exceed) of
-every ensemble candidate against the realised frequency.
+500000), so the advice knows nothing of the true wind, and the ensemble members' seeds
+differ per scenario (all scenarios are looked at the same --at). Calibration: predicted
+P(exceed) of every ensemble candidate against the realised frequency.
 
 Smoke run:   .venv/bin/python scripts/window_validation.py --seeds 2 --error-seeds 2
 Full run:    .venv/bin/python scripts/window_validation.py --seeds 100 --json out.json
@@ -98,10 +99,13 @@ def prediction_errors(args, sea, config, rao) -> dict:
 
 
 def window_outcomes(args, sea, config, rao, policy, source: str) -> dict:
-    settings = WindowSettings(horizon_s=args.horizon, ensemble_runs=args.runs)
     rows, calibration = [], []
     started = time.perf_counter()
     for seed in range(args.first_seed, args.first_seed + args.seeds):
+        # every scenario is looked at the same --at: members' seeds of their own per scenario,
+        # or the unknown part (beyond the zone / AR horizon) would be the same draw in all
+        settings = WindowSettings(horizon_s=args.horizon, ensemble_runs=args.runs,
+                                  ensemble_seed=1_000_000 + 1000 * seed)
         truth = realise_waves(sea, seed, config.waves)
         if source == 'radar':
             radar = WaveRadar(truth, RadarSettings(), seed=seed)

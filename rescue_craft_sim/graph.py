@@ -30,6 +30,9 @@ from .config_io import config_dir
 GRAPH_NODES = ('fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor')
 """The node set, in start order (motion first: the others wait for it)."""
 
+WINDOW_NODES = ('wave_radar', 'launch_window')
+"""Launch windows (MODEL.md §11), with ``graph --windows``."""
+
 FASTDDS_PROFILE = 'fastdds_localhost.xml'
 
 

@@ -25,7 +25,7 @@ import time
 from pathlib import Path
 from typing import Dict, List
 
-from ..graph import (GRAPH_NODES, RespawnPolicy, RespawnWatch, Supervisor, graph_environment,
+from ..graph import (GRAPH_NODES, WINDOW_NODES, RespawnPolicy, RespawnWatch, Supervisor, graph_environment,
                      node_command, node_module_exists)
 from ..sea_states import sea_state_by_number
 
@@ -58,6 +58,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='log level of the nodes (default warn)')
     parser.add_argument('--node-param', action='append', default=[], metavar='NODE:NAME:=VALUE',
                         help='extra parameter for one node, e.g. launch_advisor:n_runs:=20 (repeatable)')
+    parser.add_argument('--windows', action='store_true',
+                        help='also run wave_radar and launch_window (launch windows, MODEL.md §11; a '
+                             'window needs 120 s of radar scans before its first search)')
     parser.add_argument('--max-respawns', type=int, default=3, metavar='N',
                         help='restarts of a node that died, per node (default 3; 0: a death ends the graph)')
     parser.add_argument('--respawn-backoff', type=float, default=1.0, metavar='S',
@@ -91,6 +94,8 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
         'limit_monitor': {'design': args.design},
         'launch_advisor': {'design': args.design, **({'n_runs': args.runs} if args.runs else {})},
         'bag_recorder': {},
+        'wave_radar': {'sea_state': str(args.sea_state), 'seed': args.seed},
+        'launch_window': {'sea_state': str(args.sea_state), 'design': args.design, 'seed': args.seed},
     }
     for item in args.node_param:
         node, sep, assignment = item.partition(':')
@@ -112,7 +117,7 @@ def _respawn_policy(args: argparse.Namespace) -> RespawnPolicy:
         raise ValueError(f'--max-respawns / --respawn-backoff: {error}') from error
 
 
-RESPAWNED = tuple(GRAPH_NODES)
+RESPAWNED = tuple(GRAPH_NODES) + tuple(WINDOW_NODES)
 """The nodes the graph restarts (not graph_driver, the clock, nor bag_recorder)."""
 
 
@@ -126,7 +131,8 @@ def run(args: argparse.Namespace) -> int:
     domain_id = args.domain_id if args.domain_id is not None else int(os.environ.get('ROS_DOMAIN_ID', '0'))
     env = graph_environment(domain_id)
     params = _node_params(args)
-    nodes: List[str] = list(GRAPH_NODES) + (['bag_recorder'] if args.record else [])
+    nodes: List[str] = list(GRAPH_NODES) + (list(WINDOW_NODES) if args.windows else []) \
+        + (['bag_recorder'] if args.record else [])
     trigger_at = args.trigger_at if args.trigger_at is not None else args.duration / 3.0
     supervisor = Supervisor(env)
     print(f'rescue-craft-sim graph: {args.design} design, sea state {args.sea_state}, seed {args.seed}, '

@@ -4,7 +4,7 @@ One small node (run as ``python -m rescue_craft_sim.nodes.graph_driver``) that
 - with ``sim_time``: publishes ``/clock`` (rosgraph_msgs/Clock) running ``rate_factor``
   times faster than the wall clock, once every node with ``use_sim_time`` subscribes to it;
 - triggers the launch (``launch/start``, std_srvs/Trigger) at ``trigger_at_s`` of graph time;
-- prints each advisory when its level or reason changes, and each launch phase;
+- prints each advisory (and launch window) when its level or reason changes, and each launch phase;
 - exits (status 0) after ``duration_s`` of graph (simulated or wall) time.
 It never uses ``use_sim_time`` itself: it is the clock.
 """
@@ -51,6 +51,9 @@ class GraphDriver(Node):
         self.create_subscription(DiagnosticStatus, 'advisory', self._on_advisory, qos.LATCHED,
                                  event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness))
         self.create_subscription(String, 'launch/phase', self._on_phase, qos.EVENTS)
+        # the launch window (graph --windows), printed like the advisory
+        self.create_subscription(DiagnosticStatus, 'launch_window', self._on_window, qos.LATCHED)
+        self._last_window = None
         self._wall_start: Optional[float] = None
         self._waiting_since = time.monotonic()
         self._triggered = False
@@ -117,6 +120,12 @@ class GraphDriver(Node):
         if (level, reason) != self._last_advisory:
             self._last_advisory = (level, reason)
             print(f'[t = {self.graph_time_s():7.1f} s] ADVISORY {level:<7} {reason}', flush=True)
+
+    def _on_window(self, msg: DiagnosticStatus) -> None:
+        level, reason, _values = conversions.status_to_advisory_fields(msg)
+        if (level, reason) != self._last_window:
+            self._last_window = (level, reason)
+            print(f'[t = {self.graph_time_s():7.1f} s] WINDOW   {level:<7} {reason}', flush=True)
 
     def _on_liveliness(self, info) -> None:
         if info.alive_count == 0 and self._last_advisory is not None:

@@ -1,15 +1,17 @@
 """The rescue_craft_sim node graph for ``ros2 launch`` on a full ROS 2 Jazzy install.
 
     ros2 launch rescue_craft_sim rescue_craft_sim.launch.py [design:=concept] [sea_state:=6]
-        [seed:=1] [use_sim_time:=true] [record:=/path/to/new_bag] [display:=true]
+        [seed:=1] [use_sim_time:=true] [record:=/path/to/new_bag] [windows:=true] [display:=true]
         [display_port:=8080] [discovery_range:=LOCALHOST] [log_level:=warn]
 
 The same nodes and params files as ``rescue-craft-sim graph`` (rescue_craft_sim/graph.py):
 fpso_motion, launch_dynamics, limit_monitor and launch_advisor, each with
-share/rescue_craft_sim/config/nodes/<node>.yaml, plus bag_recorder with ``record:=DIR``
-(the bag folder to create). ``display:=true`` adds the bridge display (web page on
-127.0.0.1:``display_port``). The safety nodes (limit_monitor, launch_advisor,
-bridge_display) are respawned ``RESPAWN_DELAY_S`` after they die. DDS stays on this
+share/rescue_craft_sim/config/nodes/<node>.yaml, plus wave_radar and launch_window with
+``windows:=true`` (``graph --windows``) and bag_recorder with ``record:=DIR`` (the bag folder
+to create). ``display:=true`` adds the bridge display (web page on 127.0.0.1:``display_port``).
+The nodes that ``graph`` restarts (all but bag_recorder) and the bridge display are respawned
+``RESPAWN_DELAY_S`` after they die (ros2 launch has a fixed delay and no restart limit; the
+graph backs off from 1 s to 16 s and gives up after 3). DDS stays on this
 computer by default (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, ROS_LOCALHOST_ONLY unset,
 the package's Fast DDS profile for quick discovery); ``discovery_range:=SUBNET`` spreads
 the graph over the ship's network.
@@ -56,6 +58,8 @@ def generate_launch_description() -> LaunchDescription:
                               description='run on /clock (something must publish it)'),
         DeclareLaunchArgument('record', default_value='',
                               description='bag folder to record into (created; empty: no recording)'),
+        DeclareLaunchArgument('windows', default_value='false', choices=['true', 'false'],
+                              description='also run wave_radar and launch_window (launch windows)'),
         DeclareLaunchArgument('display', default_value='false', choices=['true', 'false'],
                               description='also start the bridge display (web page)'),
         DeclareLaunchArgument('display_port', default_value='8080', description='TCP port of the bridge display'),
@@ -70,16 +74,24 @@ def generate_launch_description() -> LaunchDescription:
         Node(package='rescue_craft_sim', executable='fpso_motion', name='fpso_motion', output='screen',
              parameters=[_params('fpso_motion'),
                          {'sea_state': sea_state, 'seed': seed, 'use_sim_time': use_sim_time}],
-             ros_arguments=log_level),
+             ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
         Node(package='rescue_craft_sim', executable='launch_dynamics', name='launch_dynamics', output='screen',
              parameters=[_params('launch_dynamics'), {'design': design, 'seed': seed, 'use_sim_time': use_sim_time}],
-             ros_arguments=log_level),
+             ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
         Node(package='rescue_craft_sim', executable='limit_monitor', name='limit_monitor', output='screen',
              parameters=[_params('limit_monitor'), {'design': design, 'use_sim_time': use_sim_time}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
         Node(package='rescue_craft_sim', executable='launch_advisor', name='launch_advisor', output='screen',
              parameters=[_params('launch_advisor'), {'design': design, 'use_sim_time': use_sim_time}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
+        Node(package='rescue_craft_sim', executable='wave_radar', name='wave_radar', output='screen',
+             parameters=[{'sea_state': sea_state, 'seed': seed, 'use_sim_time': use_sim_time}],
+             ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
+             condition=IfCondition(LaunchConfiguration('windows'))),
+        Node(package='rescue_craft_sim', executable='launch_window', name='launch_window', output='screen',
+             parameters=[{'sea_state': sea_state, 'design': design, 'seed': seed, 'use_sim_time': use_sim_time}],
+             ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
+             condition=IfCondition(LaunchConfiguration('windows'))),
         Node(package='rescue_craft_sim', executable='bag_recorder', name='bag_recorder', output='screen',
              parameters=[_params('bag_recorder'), {'output': ParameterValue(record, value_type=str), 'use_sim_time': use_sim_time}],
              ros_arguments=log_level, condition=IfCondition(NotEqualsSubstitution(record, ''))),

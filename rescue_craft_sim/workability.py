@@ -31,7 +31,7 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 from . import MODEL_VERSION
 from .advisory import decide
 from .config_io import ParameterError
-from .limits import LimitPolicy
+from .limits import JUDGED_STATUSES, LimitPolicy
 from .prediction import summarise_ensemble
 from .sea_states import SeaState, load_sea_state_table
 
@@ -72,9 +72,12 @@ def study_variants(study: str, constant_tension_speed_m_min: float = 120.0) -> L
     """
     if study == 'baseline':
         return [Variant('baseline', 'baseline (config/ as shipped)')]
-    if study == 'shock_absorber':
-        return [Variant('absorber_on', 'shock absorber on', {'wire': {'shock_absorber': True}}),
-                Variant('absorber_off', 'shock absorber off', {'wire': {'shock_absorber': False}})]
+    if study == 'shock_absorber':   # the reference study compared it at a 0.5 m/s pay-out
+        slow = {'winch': {'payout_speed_m_s': 0.5}}
+        return [Variant('absorber_on', 'shock absorber on, pay-out 0.5 m/s',
+                        {'wire': {'shock_absorber': True}, **slow}),
+                Variant('absorber_off', 'shock absorber off, pay-out 0.5 m/s',
+                        {'wire': {'shock_absorber': False}, **slow})]
     if study == 'payout_speed':
         return [Variant('payout_0.5', 'pay-out 0.5 m/s', {'winch': {'payout_speed_m_s': 0.5}}),
                 Variant('payout_0.8', 'pay-out 0.8 m/s', {'winch': {'payout_speed_m_s': 0.8}})]
@@ -281,7 +284,7 @@ def summarise(cells: Sequence[Cell], results: Mapping[Cell, List[Dict[str, Any]]
             'limiting_criterion': decision.limiting or '', 'reason': decision.reason,
             'nogo_probability': policy.nogo_probability,
         }
-        valid = [p for p in peaks if p.status in ('released', 'capsized', 'fender_limit')]
+        valid = [p for p in peaks if p.status in JUDGED_STATUSES]
         for key in ('slack_events', 'snap_events', 'collision_count', 'constant_tension_saturated_s'):
             values = [float(getattr(p, key)) for p in valid if hasattr(p, key)]
             row[f'{key}.mean'] = sum(values) / len(values) if values else None  # what the appendix studies compare

@@ -161,8 +161,8 @@ def test_pure_core_never_imports_rclpy(repo_root):
 # ----------------------------------------------------------------------------- launch file
 
 LAUNCH_FILE = Path('launch') / 'rescue_craft_sim.launch.py'
-SAFETY_NODES = {'limit_monitor', 'launch_advisor', 'bridge_display'}
-OPTIONAL_NODES = {'bag_recorder', 'bridge_display'}  # started on a launch argument (record, display)
+OPTIONAL_NODES = {'wave_radar', 'launch_window', 'bag_recorder', 'bridge_display'}
+"""Started on a launch argument (windows, record, display)."""
 LAUNCH_API = {
     'launch': {'LaunchDescription'},
     'launch.actions': {'DeclareLaunchArgument', 'SetEnvironmentVariable', 'UnsetEnvironmentVariable',
@@ -219,8 +219,8 @@ def parse_launch_file(repo_root: Path) -> dict:
 
 
 def test_launch_file_starts_the_graphs_nodes_with_their_params_files(repo_root):
-    from rescue_craft_sim.commands.graph import DESIGNS
-    from rescue_craft_sim.graph import GRAPH_NODES
+    from rescue_craft_sim.commands.graph import DESIGNS, RESPAWNED
+    from rescue_craft_sim.graph import GRAPH_NODES, WINDOW_NODES
     launch = parse_launch_file(repo_root)
     nodes = {n['executable']: n for n in launch['nodes']}
     assert len(nodes) == len(launch['nodes']), 'an executable is started twice'
@@ -228,19 +228,23 @@ def test_launch_file_starts_the_graphs_nodes_with_their_params_files(repo_root):
     always = {exe for exe, n in nodes.items() if not n['conditional']}
     assert always == set(GRAPH_NODES), f'unconditional nodes {sorted(always)} != graph {sorted(GRAPH_NODES)}'
     assert {exe for exe, n in nodes.items() if n['conditional']} == OPTIONAL_NODES
+    assert set(WINDOW_NODES) <= OPTIONAL_NODES
     for exe, node in nodes.items():
         assert node['name'] == exe
-        # the same params file as `rescue-craft-sim graph` (graph.node_params_file)
-        assert node['params_files'] == [exe], f'{exe}: params files {node["params_files"]}'
-        assert (repo_root / 'config' / 'nodes' / f'{exe}.yaml').is_file()
-    for exe in SAFETY_NODES:
-        assert nodes[exe]['respawn'] is True, f'{exe} is a safety node: respawn=True'
+        # the same params file as `rescue-craft-sim graph` (graph.node_params_file: config/nodes/<node>.yaml
+        # when there is one)
+        expected = [exe] if (repo_root / 'config' / 'nodes' / f'{exe}.yaml').is_file() else []
+        assert node['params_files'] == expected, f'{exe}: params files {node["params_files"]} != {expected}'
+    respawned = set(RESPAWNED) | {'bridge_display'}  # what the graph restarts, and the display
+    assert {'limit_monitor', 'launch_advisor'} <= respawned
+    for exe in respawned:
+        assert nodes[exe]['respawn'] is True, f'{exe}: respawn=True (the graph restarts it)'
         delay = nodes[exe]['respawn_delay']
         assert isinstance(delay, (int, float)) and 0.5 <= delay <= 10.0, f'{exe}: respawn_delay {delay}'
-    for exe in set(nodes) - SAFETY_NODES:
-        assert nodes[exe]['respawn'] is False, f'{exe}: only the safety nodes respawn'
+    for exe in set(nodes) - respawned:
+        assert nodes[exe]['respawn'] is False, f'{exe}: the graph does not restart it'
     arguments = launch['arguments']
-    assert {'design', 'sea_state', 'use_sim_time', 'record'} <= set(arguments)
+    assert {'design', 'sea_state', 'use_sim_time', 'record', 'windows', 'display'} <= set(arguments)
     assert tuple(arguments['design']['choices']) == tuple(DESIGNS)
     assert arguments['design']['default_value'] == 'conventional'
     assert arguments['sea_state']['default_value'] == '5'

@@ -35,7 +35,7 @@ from collections import deque
 from dataclasses import dataclass, field
 from typing import Callable, Deque, Dict, List, Mapping, Optional, Tuple
 
-from .limits import LAUNCH_PHASE_NAMES, SPLASH_PHASE_NAMES, LimitPolicy
+from .limits import SPLASH_PHASE_NAMES, LimitPolicy
 
 G = 9.81
 LEVELS = ('GO', 'CAUTION', 'NO-GO', 'STALE')
@@ -75,7 +75,7 @@ def acceleration_limit_lines(policy: LimitPolicy, design: Optional[str], phase: 
     otherwise), as lines on the y and z plots. Horizontal levels are drawn at ±level (the
     criterion judges the magnitude); upward at +level; downward at -(1 + level) when the
     policy judges the excess over free fall, else at -level."""
-    wanted = 'splash' if phase in SPLASH_PHASE_NAMES else 'launch'
+    wanted = 'released' if phase == 'released' else 'splash' if phase in SPLASH_PHASE_NAMES else 'launch'
     lines: List[LimitLine] = []
     for criterion in policy.for_design(design):
         signal = criterion.info.signal
@@ -272,4 +272,4 @@ class BridgeView:
 
 
 __all__ = ['BridgeView', 'LimitLine', 'acceleration_limit_lines', 'limiting_probability', 'LEVELS',
-           'DEFAULT_HEARTBEAT_TIMEOUT_S', 'G', 'LAUNCH_PHASE_NAMES']
+           'DEFAULT_HEARTBEAT_TIMEOUT_S', 'G']

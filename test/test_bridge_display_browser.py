@@ -43,6 +43,7 @@ from selenium.webdriver.chrome.service import Service  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
+from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
 from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
 from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
 
@@ -54,19 +55,24 @@ ADVISOR_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=R
                          liveliness=LivelinessPolicy.AUTOMATIC, liveliness_lease_duration=Duration(seconds=2))
 
 
+CRITERION = load_limit_policy().criterion('accel_z_up_splash')
+CAUTION_LEVEL_G = CRITERION.levels[CRITERION.caution_above_level - 1]
+NOGO_LEVEL_G = CRITERION.levels[CRITERION.nogo_above_level - 1]
+
+
 def caution_values(stamp_s: float) -> dict:
     """What the advisor's values look like for a CAUTION on the upward splash acceleration."""
-    name = 'accel_z_up_splash'
+    name = CRITERION.name
     return {'level': 'CAUTION', 'stamp_s': f'{stamp_s:.6f}', 'design': 'conventional', 'source': 'sea_state',
             'sea_state': 'sea state 5', 'n_runs': '200', 'n_valid': '200', 'limiting_criterion': name,
             'confidence': '0.95', 'caution_probability': '0.1', 'nogo_probability': '0.1',
-            f'{name}.p_exceed': '0.0100', f'{name}.p_upper': '0.0308', f'{name}.threshold': '0.65',
+            f'{name}.p_exceed': '0.0100', f'{name}.p_upper': '0.0308', f'{name}.threshold': f'{NOGO_LEVEL_G:g}',
             f'{name}.caution_p_exceed': '0.0800', f'{name}.caution_p_upper': '0.1184',
-            f'{name}.caution_threshold': '0.275', f'{name}.unit': 'g', f'{name}.outcome': 'CAUTION'}
+            f'{name}.caution_threshold': f'{CAUTION_LEVEL_G:g}', f'{name}.unit': 'g', f'{name}.outcome': 'CAUTION'}
 
 
-CAUTION_REASON = ('CAUTION: accel_z_up_splash (upward vertical acceleration, splash zone) reaching 0.275 g '
-                  'in 16 of 200 runs: P = 8.0 %, upper bound 11.8 % at 95 % confidence >= 10.0 % trigger')
+CAUTION_REASON = (f'CAUTION: accel_z_up_splash (upward vertical acceleration, splash zone) reaching '
+                  f'{CAUTION_LEVEL_G:g} g in 16 of 200 runs: P = 8.0 %, upper bound 11.8 % at 95 % confidence >= 10.0 % trigger')
 
 
 class StandInAdvisor:

@@ -107,15 +107,26 @@ def test_limiting_probability_is_the_bound_the_decision_compares_with_the_trigge
 
 
 def test_acceleration_limits_follow_the_policy_and_phase(policy):
+    def levels(name):
+        c = policy.criterion(name)
+        return [(c.levels[i - 1], o) for o, i in (('CAUTION', c.caution_above_level),
+                                                   ('NO-GO', c.nogo_above_level)) if i is not None]
+
     launch = acceleration_limit_lines(policy, 'conventional', 'lowering')
-    y = sorted((l.value_g, l.outcome) for l in launch if l.channel == 'y')
-    assert y == [(-0.35, 'NO-GO'), (-0.2, 'CAUTION'), (0.2, 'CAUTION'), (0.35, 'NO-GO')]
-    z = sorted((round(l.value_g, 6), l.outcome) for l in launch if l.channel == 'z')
-    # up: the Nordforsk levels; down: beyond free fall (1 g + level), as the policy judges them
-    assert z == [(-1.65, 'NO-GO'), (-1.275, 'CAUTION'), (0.275, 'CAUTION'), (0.65, 'NO-GO')]
+    y = sorted((round(l.value_g, 9), l.outcome) for l in launch if l.channel == 'y')
+    assert y == sorted([(round(s * v, 9), o) for v, o in levels('accel_y_launch') for s in (1, -1)])
+    z = sorted((round(l.value_g, 9), l.outcome) for l in launch if l.channel == 'z')
+    # up: the level itself; down: beyond free fall (1 g + level), as the policy judges it
+    expected = [(round(v, 9), o) for v, o in levels('accel_z_up_launch')]
+    expected += [(round(-(1.0 + v), 9), o) for v, o in levels('accel_z_down_launch')]
+    assert z == sorted(expected)
+    assert ('CAUTION' in {o for _, o in y}) and ('NO-GO' in {o for _, o in z})
     assert {l.criterion for l in launch} == {'accel_y_launch', 'accel_z_up_launch', 'accel_z_down_launch'}
     splash = acceleration_limit_lines(policy, 'conventional', 'splash_zone')
     assert {l.criterion for l in splash} == {'accel_y_splash', 'accel_z_up_splash', 'accel_z_down_splash'}
+    released = acceleration_limit_lines(policy, 'conventional', 'released')
+    assert {l.criterion for l in released} == {c.name for c in policy.for_design('conventional')
+                                               if c.phase == 'released' and c.info.signal.startswith('accel')}
 
 
 def test_acceleration_envelope_keeps_every_peak_and_drops_old_and_bad_samples(policy):

@@ -95,7 +95,7 @@
       ctx.beginPath(); ctx.moveTo(x0, Y(l.value_g)); ctx.lineTo(x0 + w, Y(l.value_g)); ctx.stroke();
       ctx.setLineDash([]);
       ctx.fillStyle = COLOURS[l.outcome] || '#fff'; ctx.font = '12px sans-serif';
-      ctx.fillText(l.value_g.toFixed(3) + ' g', x0 + w - 64, Y(l.value_g) + (l.value_g >= 0 ? -4 : 13));
+      ctx.fillText(l.value_g.toFixed(3) + ' g', x0 + w - (l.outcome === 'NO-GO' ? 64 : 134), Y(l.value_g) + (l.value_g >= 0 ? -4 : 13));
     });
     if (t.length > 0) {
       ctx.fillStyle = 'rgba(120, 190, 255, 0.35)';

@@ -14,7 +14,7 @@ from typing import List, Optional
 
 from . import __version__
 
-SUBCOMMANDS = ('motion', 'simulate', 'predict', 'workability', 'graph', 'record', 'replay')
+SUBCOMMANDS = ('motion', 'simulate', 'predict', 'workability', 'graph', 'record', 'replay', 'bag_verify')
 
 
 def _available_commands() -> list:

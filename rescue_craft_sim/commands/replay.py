@@ -46,6 +46,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--hold', type=float, default=0.0, metavar='S',
                         help='keep publishing /clock for S simulated seconds after the last message')
     parser.add_argument('--domain-id', type=int, metavar='N', help='ROS_DOMAIN_ID (default: environment)')
+    parser.add_argument('--verify', action=argparse.BooleanOptionalAction, default=True,
+                        help='refuse a bag that fails bag-verify (CRCs, records, counts; default on); '
+                             '--no-verify replays it anyway')
     offline = parser.add_argument_group('offline (no ROS): the replay harness drives the core objects')
     offline.add_argument('--offline', action='store_true',
                          help='replay through the offline harness and compare with the recorded advisories')
@@ -140,7 +143,20 @@ def _offline(args: argparse.Namespace) -> int:
     return 0
 
 
+def _verify(bag: str) -> None:
+    """Raise BagVerificationError (one line: the first problem) unless the bag is sound."""
+    from ..bag_common import BagVerificationError
+    from ..bag_verify import verify_bag
+    report = verify_bag(bag)
+    if not report.ok:
+        more = f' (and {len(report.damage) - 1} more)' if len(report.damage) > 1 else ''
+        raise BagVerificationError(bag, f'fails verification: {report.damage[0].line()}{more}; '
+                                   'see rescue-craft-sim bag-verify, or replay it anyway with --no-verify')
+
+
 def run(args: argparse.Namespace) -> int:
+    if getattr(args, 'verify', True):
+        _verify(args.bag)
     if args.offline:
         return _offline(args)
     _check(args)

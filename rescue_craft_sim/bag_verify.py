@@ -62,6 +62,7 @@ class FileReport:
     chunks: int = 0
     chunks_without_crc: int = 0
     crcs_checked: int = 0
+    complete: bool = True  # False: some messages could not be read, so they were not counted
 
     @property
     def messages(self) -> int:
@@ -146,6 +147,8 @@ class _McapChecker:
                       and struct.unpack_from('<Q', data, footer_at + 1)[0] == 20)
         end = footer_at if has_footer else size
         summary_start = struct.unpack_from('<Q', data, footer_at + 9)[0] if has_footer else 0
+        if summary_start:
+            self._summary_channels(summary_start, footer_at)  # a damaged first chunk must not hide the rest
         data_end = self._scan_data(8, summary_start or end, has_footer)
         if not has_footer:
             self.bad(f'offset {data_end}', f'no MCAP footer: the file is cut short or its writer died while '
@@ -192,6 +195,8 @@ class _McapChecker:
                 chunk_label = f'offset {pos} (chunk {self.report.chunks})'
                 chunk_start, indexed = pos, Counter()
                 chunk_messages, chunk_counts = self._check_chunk(chunk_label, pos, body, body_end)
+                if chunk_messages is None:
+                    self.report.complete = False
             elif opcode == OP_MESSAGE_INDEX and chunk_messages is not None:
                 self._check_message_index(pos, body, body_end, chunk_label, chunk_start, chunk_messages, indexed)
             elif opcode == OP_CHANNEL:
@@ -206,7 +211,7 @@ class _McapChecker:
                 if crc:
                     self.report.crcs_checked += 1
                     actual = zlib.crc32(data[:pos])
-                    if actual != crc:
+                    if actual != crc and not self.damage:  # else: the damage found explains it
                         self.bad(f'offset {pos} (data end)', f'data section CRC mismatch (stored 0x{crc:08x}, '
                                  f'computed 0x{actual:08x}): bytes outside the chunks changed')
                 return body_end
@@ -217,6 +222,16 @@ class _McapChecker:
         if has_footer:
             self.bad(f'offset {pos}', 'the data section has no data end record')
         return pos
+
+    def _summary_channels(self, pos: int, limit: int) -> None:
+        while pos + 9 <= limit:
+            opcode = self.data[pos]
+            (length,) = struct.unpack_from('<Q', self.data, pos + 1)
+            if pos + 9 + length > limit:
+                return
+            if opcode == OP_CHANNEL:
+                self._channel(pos + 9)
+            pos += 9 + length
 
     def _channel(self, body: int) -> None:
         data = self.data
@@ -267,6 +282,7 @@ class _McapChecker:
                        ) -> Tuple[Dict[Tuple[int, int], Tuple[int, int]], Counter]:
         messages: Dict[Tuple[int, int], Tuple[int, int]] = {}
         counts: Counter = Counter()
+        unknown: Counter = Counter()
         pos = 0
         while pos < len(raw):
             if pos + 9 > len(raw):
@@ -283,7 +299,7 @@ class _McapChecker:
             elif opcode == OP_MESSAGE:
                 cid, _seq, log_time = struct.unpack_from('<HIQ', raw, body)
                 if cid not in self.channels:
-                    self.bad(label, f'message at {pos} inside the chunk is on unknown channel {cid}')
+                    unknown[cid] += 1
                 elif not t0 <= log_time <= t1:
                     self.bad(label, f'message at {pos} inside the chunk has log time {log_time} outside '
                              f'the chunk\'s [{t0}, {t1}]')
@@ -293,6 +309,8 @@ class _McapChecker:
             elif opcode not in (OP_SCHEMA,):
                 self.bad(label, f'unexpected record opcode 0x{opcode:02x} at {pos} inside the chunk')
             pos = end
+        for cid, n in sorted(unknown.items()):
+            self.bad(label, f'{n} message(s) on channel {cid}, which the file does not define')
         return messages, counts
 
     def _channel_from(self, raw: bytes, body: int) -> None:
@@ -343,7 +361,7 @@ class _McapChecker:
                     self.bad(f'offset {pos} (chunk index)', f'points at a chunk at offset {start} of {length} bytes, '
                              'which the data section does not hold')
                 indexed_chunks.add(start)
-            elif opcode == OP_STATISTICS:
+            elif opcode == OP_STATISTICS and self.report.complete:
                 (count,) = struct.unpack_from('<Q', data, body)
                 if count != sum(self.channel_counts.values()):
                     self.bad(f'offset {pos} (statistics)', f'says {count} messages, the chunks hold '
@@ -460,6 +478,8 @@ def _check_counts(report: VerifyReport, info: dict) -> None:
     """metadata.yaml's counts against the files (only where the files could be read)."""
     if any(d.file != 'metadata.yaml' and 'missing' in d.what for d in report.damage):
         return
+    if not all(f.complete for f in report.files):
+        return  # a chunk that cannot be read is reported already; its messages cannot be counted
     actual: Counter = Counter()
     for file_report in report.files:
         actual.update(file_report.topic_counts)

@@ -53,7 +53,7 @@ except BaseException:
 
 
 def ros_env(domain_id: int) -> dict:
-    assert 60 <= domain_id <= 79, 'the bag tests own ROS_DOMAIN_ID 60-79'
+    assert 60 <= domain_id <= 89, 'the bag tests own ROS_DOMAIN_ID 60-79 and 80-89'
     env = dict(os.environ)
     env.pop('ROS_LOCALHOST_ONLY', None)
     env['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'

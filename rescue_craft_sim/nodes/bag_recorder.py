@@ -19,15 +19,27 @@ bag timestamp is the receive time on the node's clock (``use_sim_time`` gives si
 rosbag2 does). The QoS every publisher offers (``get_publishers_info_by_topic``) is stored
 as the topic's ``offered_qos_profiles``; the subscription adapts to it (transient-local
 when all publishers are, so a latched ``advisory`` published before the recorder started
-is still recorded). SIGINT / SIGTERM close the bag cleanly.
+is still recorded). SIGINT / SIGTERM close the bag cleanly, after recording what DDS had
+already delivered (a recorder that lags under load no longer loses its backlog at the end).
+
+Throughput: the node spins in :class:`RecorderExecutor`, rclpy's EventsExecutor stepped by
+``spin_once``, with the checkpoint and the discovery run between steps on the steady
+clock (no ROS timer: in rclpy 7.1.6 the EventsExecutor runs none, and a subscription
+created from another thread while it spins dead-locks). rclpy's SingleThreadedExecutor
+tops out near 2-3k messages/s here; ``graph --sim-time`` at x10 publishes about 5k/s, so
+the recorder fell behind and the publishers' reliable keep-last queues (depth 50)
+overwrote samples it had not received yet (docs/bags.md, "Recording at x10").
 """
 from __future__ import annotations
 
 import importlib
-from typing import Any, Dict, List, Optional, Sequence
+import os
+import signal
+import time
+from typing import Any, Callable, Dict, List, Optional, Sequence
 
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.clock import Clock, ClockType
+from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -36,7 +48,9 @@ from .runtime import StartupError, run_node
 
 DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', '/clock']
 MAX_FLUSH_PERIOD_S = 1.0
-SUBSCRIPTION_DEPTH = 200  # a burst under sim time must not be dropped by the recorder
+SUBSCRIPTION_DEPTH = 1000  # 0.2 s of the whole x10 graph: a burst must not be dropped by the recorder
+SPIN_STEP_S = 0.02  # longest wait of one executor step: the periodic work runs at least this often
+DRAIN_STEP_S, DRAIN_QUIET_S, DRAIN_MAX_S = 0.01, 0.3, 3.0  # after SIGINT / SIGTERM (graph escalates after 5 s)
 
 
 def _duration_ns(duration: Any) -> int:
@@ -98,9 +112,11 @@ class BagRecorderNode(Node):
             raise StartupError(str(error)) from None
         self._recording: Dict[str, Any] = {}
         self._skipped: set = set()
-        steady = Clock(clock_type=ClockType.STEADY_TIME)
-        self.create_timer(flush_s, self._checkpoint, clock=steady)
-        self.create_timer(discovery_s, self._discover, clock=steady)
+        self.received = 0
+        now = time.monotonic()
+        # (period, next due time, work) on the steady clock, run by RecorderExecutor between steps
+        self._periodic: List[List[Any]] = [[flush_s, now + flush_s, self._checkpoint],
+                                           [discovery_s, now + discovery_s, self._discover]]
         self.get_logger().info(f'recording to {output} ({storage}); topics: '
                                f'{", ".join(sorted(self._wanted)) or "all published"}')
         self._discover()
@@ -137,6 +153,7 @@ class BagRecorderNode(Node):
         self.get_logger().info(f'recording {topic} ({type_name})')
 
     def _record(self, topic: str, data: bytes) -> None:
+        self.received += 1
         if self._writer is not None:
             self._writer.write(topic, self.get_clock().now().nanoseconds, data)
 
@@ -145,6 +162,14 @@ class BagRecorderNode(Node):
             self._writer.checkpoint()
             # the SIGKILL test reads these lines: a logged count is on disk
             self.get_logger().debug(f'checkpoint: {self._writer.message_count} messages')
+
+    def run_periodic(self, now: float) -> None:
+        """The checkpoint and the discovery, each when its steady-clock period is due."""
+        for entry in self._periodic:
+            period, due, work = entry
+            if now >= due:
+                entry[1] = max(due + period, now)  # a late step does not cause a catch-up burst
+                work()
 
     @property
     def recorded_topics(self) -> List[str]:
@@ -158,8 +183,77 @@ class BagRecorderNode(Node):
             self.get_logger().info(f'closed {writer.path}: {writer.message_count} messages')
 
 
+class RecorderExecutor:
+    """rclpy's EventsExecutor (SingleThreadedExecutor if absent) stepped by ``spin_once``; between
+    steps, in the same thread, every node's ``run_periodic(time.monotonic())``."""
+
+    def __init__(self, factory: Optional[Callable[[], Any]] = None) -> None:
+        self._executor = (factory or _events_executor)()
+        self._nodes: List[Node] = []
+
+    def add_node(self, node: Node) -> None:
+        self._executor.add_node(node)
+        self._nodes.append(node)
+
+    def remove_node(self, node: Node) -> None:
+        self._executor.remove_node(node)
+        self._nodes.remove(node)
+
+    def spin(self) -> None:
+        """Spin until SIGINT / SIGTERM (or an rclpy shutdown); then drain what DDS has already
+        delivered (until :data:`DRAIN_QUIET_S` without a message, at most :data:`DRAIN_MAX_S`)
+        and return, so the node closes a bag that holds everything received. A second signal
+        ends the drain at once."""
+        signals: List[int] = []
+        previous = {sig: signal.signal(sig, lambda number, _frame: signals.append(number))
+                    for sig in (signal.SIGINT, signal.SIGTERM)}
+        try:
+            while not signals and self._ok():
+                self._step(SPIN_STEP_S)
+            deadline, quiet_since = time.monotonic() + DRAIN_MAX_S, time.monotonic()
+            while len(signals) < 2 and self._ok() and time.monotonic() < deadline:
+                before = self._received()
+                self._step(DRAIN_STEP_S)
+                if self._received() != before:
+                    quiet_since = time.monotonic()
+                elif time.monotonic() - quiet_since >= DRAIN_QUIET_S:
+                    break
+        finally:
+            for sig, handler in previous.items():
+                signal.signal(sig, handler)
+
+    def _ok(self) -> bool:
+        return all(node.context.ok() for node in self._nodes)
+
+    def _received(self) -> int:
+        return sum(int(getattr(node, 'received', 0)) for node in self._nodes)
+
+    def _step(self, timeout_s: float) -> None:
+        self._executor.spin_once(timeout_sec=timeout_s)
+        now = time.monotonic()
+        for node in self._nodes:
+            periodic = getattr(node, 'run_periodic', None)
+            if periodic is not None:
+                periodic(now)
+
+    def shutdown(self, timeout_sec: Optional[float] = None) -> Any:
+        return self._executor.shutdown(timeout_sec)
+
+
+def _events_executor() -> Any:
+    """EventsExecutor; ``RESCUE_CRAFT_SIM_RECORDER_EXECUTOR=single`` forces the SingleThreadedExecutor
+    (for comparisons: it loses samples at x10, docs/bags.md)."""
+    if os.environ.get('RESCUE_CRAFT_SIM_RECORDER_EXECUTOR', 'events') == 'single':
+        return SingleThreadedExecutor()
+    try:
+        from rclpy.experimental import EventsExecutor
+    except ImportError:
+        return SingleThreadedExecutor()
+    return EventsExecutor()
+
+
 def main(args: Optional[Sequence[str]] = None) -> int:
-    return run_node(BagRecorderNode, args)
+    return run_node(BagRecorderNode, args, executor_factory=RecorderExecutor)
 
 
 if __name__ == '__main__':

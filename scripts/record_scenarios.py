@@ -46,7 +46,8 @@ sys.path.insert(0, str(REPO))
 
 from rclpy.serialization import serialize_message  # noqa: E402
 
-from rescue_craft_sim.bag_io import BagWriter, jazzy_typestore, open_bag  # noqa: E402
+from rescue_craft_sim.bag_io import jazzy_typestore, open_bag  # noqa: E402
+from rescue_craft_sim.bag_writer import BagWriter  # noqa: E402  (MCAP chunk, data and summary CRCs)
 from rescue_craft_sim.fpso_motion import load_fpso_geometry  # noqa: E402
 from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
 from rescue_craft_sim.nodes.bag_recorder import offered_qos  # noqa: E402

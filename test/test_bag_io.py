@@ -206,3 +206,28 @@ def test_compressed_mcap_reads_with_both_readers(tmp_path):
     assert [m.message.accel.linear.y for m in read_messages(tmp_path / 'z')] == [float(i) for i in range(300)]
     with open(next((tmp_path / 'z').glob('*.mcap')), 'rb') as stream:
         assert sum(1 for _ in make_reader(stream).iter_messages()) == 300
+
+
+def test_the_writer_refuses_untested_library_versions(tmp_path, monkeypatch):
+    from rescue_craft_sim import bag_writer
+    from rescue_craft_sim.bag_io import BagDependencyError
+    monkeypatch.setitem(bag_writer.SUPPORTED_VERSIONS, 'rosbags', ('0.10.0',))
+    with pytest.raises(BagDependencyError, match=r'the bag writer supports rosbags 0.10.0, found 0.11.9 '
+                                                 r'\(install the pins of requirements.txt\)'):
+        BagWriter(tmp_path / 'b')
+    assert not (tmp_path / 'b').exists()
+
+
+def test_mcap_channels_carry_qos_and_jazzy_type_hashes(tmp_path):
+    write_bag(tmp_path / 'b', 3)
+    with open(next((tmp_path / 'b').glob('*.mcap')), 'rb') as stream:
+        reader = make_reader(stream, validate_crcs=True)
+        summary = reader.get_summary()
+        assert reader.get_header().profile == 'ros2'
+    channel = next(iter(summary.channels.values()))
+    assert channel.message_encoding == 'cdr'
+    # Jazzy's RIHS01 hash of geometry_msgs/msg/AccelStamped (rosidl type description)
+    assert channel.metadata['topic_type_hash'] == jazzy_typestore().hash_rihs01(TYPE)
+    assert channel.metadata['topic_type_hash'].startswith('RIHS01_')
+    assert 'durability: transient_local' in channel.metadata['offered_qos_profiles']
+    assert summary.schemas[channel.schema_id].encoding == 'ros2msg'

@@ -14,6 +14,7 @@ from mcap_ros2.decoder import DecoderFactory
 
 from bag_helpers import recorder_command, start, start_publisher, stop, wait_for_text
 from rescue_craft_sim.bag_io import BagReader, open_bag
+from rescue_craft_sim.bag_verify import verify_bag
 
 ACCEL = '/bagtest/accel'
 LATCHED = '/bagtest/latched'
@@ -95,9 +96,13 @@ def test_sigkill_keeps_every_message_up_to_the_last_checkpoint(tmp_path):
     assert len(messages) in _checkpoints(_log_after(tmp_path))
     accel_y = [m.message.accel.linear.y for m in messages if m.topic == ACCEL]
     assert accel_y == [accel_y[0] + k for k in range(len(accel_y))]
-    # and the independent reader agrees
+    # and the independent reader agrees, CRCs checked
     with open(next(bag.glob('*.mcap')), 'rb') as stream:
-        assert sum(1 for _ in make_reader(stream).iter_messages()) == len(messages)
+        assert sum(1 for _ in make_reader(stream, validate_crcs=True).iter_messages()) == len(messages)
+    # bag-verify: every CRC and count of the killed recording holds (or it says what is incomplete)
+    report = verify_bag(bag)
+    assert report.ok or all(d.file == 'metadata.yaml' for d in report.damage), [d.line() for d in report.damage]
+    assert report.messages == len(messages)
 
 
 def _log_after(tmp_path) -> str:

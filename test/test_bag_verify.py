@@ -199,3 +199,17 @@ def test_a_killed_writer_leaves_a_bag_that_verifies(tmp_path, storage):
                     storage], check=False)
     report = verify_bag(tmp_path / 'b')
     assert report.ok and report.messages == 80, [d.line() for d in report.damage]
+
+
+def test_re_made_scenario_bags_will_carry_crcs(tmp_path, monkeypatch):
+    """scripts/record_scenarios.py writes with this writer: a re-made library verifies with CRCs."""
+    sys.path.insert(0, str(REPO / 'scripts'))
+    import record_scenarios
+    from rescue_craft_sim import bag_writer
+    assert record_scenarios.BagWriter is bag_writer.BagWriter
+    monkeypatch.setattr(record_scenarios, 'ADVISOR_OVERRIDES', {'n_runs': 2, 'period_s': 600.0, 'workers': 1})
+    scenario = record_scenarios.Scenario(sea_state='4', design='conventional', seed=7, duration_s=12.0,
+                                         rate_hz=10.0)
+    record_scenarios.make_scenario(scenario, tmp_path)
+    report = verify_bag(tmp_path / scenario.name)
+    assert report.ok and not report.notes and sum(f.crcs_checked for f in report.files) >= 3

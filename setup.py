@@ -28,6 +28,8 @@ NODES = {
     'limit_monitor': 'limit_monitor',
     'launch_advisor': 'launch_advisor',
     'bag_recorder': 'bag_recorder',
+    'wave_radar': 'wave_radar',
+    'launch_window': 'launch_window',
 }
 
 
@@ -56,6 +58,8 @@ setup(
     entry_points={
         'console_scripts': [
             'rescue-craft-sim = rescue_craft_sim.cli:main',
+            # bridge-side example consumer of the advisory (docs/ros_interface.md)
+            'rescue-craft-sim-console = rescue_craft_sim.nodes.advisory_console:main',
             *_node_entry_points(),
         ],
     },

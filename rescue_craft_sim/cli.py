@@ -14,7 +14,8 @@ from typing import List, Optional
 
 from . import __version__
 
-SUBCOMMANDS = ('motion', 'simulate', 'predict', 'workability', 'graph', 'record', 'replay', 'bag_verify')
+SUBCOMMANDS = ('motion', 'simulate', 'predict', 'workability', 'graph', 'record', 'replay',
+               'window', 'bag_verify')
 
 
 def _available_commands() -> list:

@@ -6,7 +6,7 @@ import math
 from typing import Any, Dict, Optional
 
 from ..advisory import advisory_from_prediction, load_advisor_settings
-from ..limits import format_value, load_limit_policy
+from ..limits import POLICY_HELP, format_value, load_limit_policy
 from ..parameters import DESIGNS, load_launch_config
 from ..prediction import EnsemblePrediction, ensemble_seeds, predict_launch
 from .common import add_sea_arguments, print_json, sea_from_args, sea_to_dict
@@ -22,7 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='ensemble size (default: n_runs of config/advisor.yaml, 200)')
     parser.add_argument('--seed', type=int, metavar='K',
                         help='first seed; runs use K .. K+N-1 (default: seed of config/advisor.yaml)')
-    parser.add_argument('--limits', metavar='FILE', help='limit policy (default config/limits.yaml)')
+    parser.add_argument('--limits', metavar='NAME|FILE', help=POLICY_HELP)
     parser.add_argument('--config', metavar='DIR', help='folder of the model parameter files (default config/)')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
 
@@ -64,7 +64,8 @@ def _print_text(prediction: EnsemblePrediction, advisory: Any) -> None:
     print(f'  {advisory.reason}')
     if not prediction.criteria:
         return
-    print(f'  {"criterion":<22}{"CAUTION at":>12}{"P":>8}{"bound":>8}{"NO-GO at":>12}{"P":>8}{"bound":>8}'
+    width = max([22] + [len(name) + 2 for name in prediction.criteria])
+    print(f'  {"criterion":<{width}}{"CAUTION at":>12}{"P":>8}{"bound":>8}{"NO-GO at":>12}{"P":>8}{"bound":>8}'
           f'{"P50":>11}{"P90":>11}  outcome')
     for item in prediction.criteria.values():
         def level(v):
@@ -72,7 +73,7 @@ def _print_text(prediction: EnsemblePrediction, advisory: Any) -> None:
 
         def pct(p, threshold):
             return '-' if threshold is None else f'{100 * p:.1f}%'
-        print(f'  {item.name:<22}{level(item.caution_threshold):>12}'
+        print(f'  {item.name:<{width}}{level(item.caution_threshold):>12}'
               f'{pct(item.p_caution, item.caution_threshold):>8}'
               f'{pct(item.p_caution_upper, item.caution_threshold):>8}{level(item.threshold):>12}'
               f'{pct(item.p_exceed, item.threshold):>8}{pct(item.p_upper, item.threshold):>8}'

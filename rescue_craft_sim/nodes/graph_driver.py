@@ -4,7 +4,7 @@ One small node (run as ``python -m rescue_craft_sim.nodes.graph_driver``) that
 - with ``sim_time``: publishes ``/clock`` (rosgraph_msgs/Clock) running ``rate_factor``
   times faster than the wall clock, once every node with ``use_sim_time`` subscribes to it;
 - triggers the launch (``launch/start``, std_srvs/Trigger) at ``trigger_at_s`` of graph time;
-- prints each advisory when its level or reason changes, and each launch phase;
+- prints each advisory (and launch window) when its level or reason changes, and each launch phase;
 - exits (status 0) after ``duration_s`` of graph (simulated or wall) time.
 It never uses ``use_sim_time`` itself: it is the clock.
 """
@@ -16,6 +16,7 @@ from typing import Optional, Sequence
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticStatus
+from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import String
@@ -45,8 +46,14 @@ class GraphDriver(Node):
         self.params = ValidatedParameters(self, PARAMETERS, lambda values, changed: None)
         self._clock_pub = self.create_publisher(Clock, '/clock', 10)
         self._trigger = self.create_client(Trigger, 'launch/start')
-        self.create_subscription(DiagnosticStatus, 'advisory', self._on_advisory, qos.LATCHED)
+        # LATCHED matches an advisor with or without the deadline/liveliness contract; the
+        # liveliness event still tells when no advisor is left (then the output says STALE).
+        self.create_subscription(DiagnosticStatus, 'advisory', self._on_advisory, qos.LATCHED,
+                                 event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness))
         self.create_subscription(String, 'launch/phase', self._on_phase, qos.EVENTS)
+        # the launch window (graph --windows), printed like the advisory
+        self.create_subscription(DiagnosticStatus, 'launch_window', self._on_window, qos.LATCHED)
+        self._last_window = None
         self._wall_start: Optional[float] = None
         self._waiting_since = time.monotonic()
         self._triggered = False
@@ -113,6 +120,18 @@ class GraphDriver(Node):
         if (level, reason) != self._last_advisory:
             self._last_advisory = (level, reason)
             print(f'[t = {self.graph_time_s():7.1f} s] ADVISORY {level:<7} {reason}', flush=True)
+
+    def _on_window(self, msg: DiagnosticStatus) -> None:
+        level, reason, _values = conversions.status_to_advisory_fields(msg)
+        if (level, reason) != self._last_window:
+            self._last_window = (level, reason)
+            print(f'[t = {self.graph_time_s():7.1f} s] WINDOW   {level:<7} {reason}', flush=True)
+
+    def _on_liveliness(self, info) -> None:
+        if info.alive_count == 0 and self._last_advisory is not None:
+            self._last_advisory = None  # the next advisory (a restarted advisor's) is printed
+            print(f'[t = {self.graph_time_s():7.1f} s] ADVISORY STALE   advisor gone: liveliness lost '
+                  '(no live publisher of advisory)', flush=True)
 
     def _on_phase(self, msg: String) -> None:
         if msg.data != self._last_phase:

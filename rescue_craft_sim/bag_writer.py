@@ -39,7 +39,7 @@ import os
 import sqlite3
 import struct
 import zlib
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 from io import StringIO
 from pathlib import Path

@@ -220,7 +220,8 @@ class RecorderExecutor:
                     break
         finally:
             for sig, handler in previous.items():
-                signal.signal(sig, handler)
+                if handler is not None:  # None: a handler installed outside Python, left to rclpy
+                    signal.signal(sig, handler)
 
     def _ok(self) -> bool:
         return all(node.context.ok() for node in self._nodes)

@@ -15,7 +15,7 @@ from typing import List, Optional
 from . import __version__
 
 SUBCOMMANDS = ('motion', 'simulate', 'predict', 'workability', 'graph', 'record', 'replay',
-               'window')
+               'window', 'bag_verify')
 
 
 def _available_commands() -> list:

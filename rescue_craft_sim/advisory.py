@@ -23,7 +23,7 @@ The advisory never contains wall-clock figures, so the same inputs give the same
 from __future__ import annotations
 
 import math
-from collections import deque
+import copy
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Dict, Optional, Sequence, Tuple
@@ -32,6 +32,7 @@ import numpy as np
 
 from . import MODEL_VERSION
 from .config_io import choice, config_dir, flag, from_mapping, integer, load_yaml, num
+from .motion_window import MotionBounds, MotionWindow
 from .limits import OUTCOMES, LimitPolicy, format_value, load_limit_policy
 from .prediction import CriterionProbability, EnsemblePrediction, ensemble_seeds, predict_launch
 from .sea_states import SeaState
@@ -39,6 +40,7 @@ from .spectral_estimate import (CHANNELS, DEFAULT_STATIONARITY_FLOOR_STD, estima
                                 spectrum_summary, stationarity_ratio, synthesise_motions)
 
 LEVELS = ('GO', 'CAUTION', 'NO-GO', 'STALE')
+FAIL_SAFE_S = 2.0   # ARCHITECTURE.md: STALE within 2 s of the last valid sample
 SOURCE_CHOICES = ('auto', 'sea_state', 'measured')
 
 
@@ -76,7 +78,12 @@ class AdvisorSettings:
     min_window_s: float = num(1200.0, 's', '20 min for a sound spectral estimate', lo=0.0,
                               lo_exclusive=True)
     max_window_s: float = num(1800.0, 's', 'rolling window kept', lo=0.0, lo_exclusive=True)
-    stale_after_s: float = num(2.0, 's', 'ARCHITECTURE.md fail-safe', lo=0.0, lo_exclusive=True)
+    stale_after_s: float = num(1.8, 's', 'STALE when the newest valid sample is older (fail-safe: '
+                               'stale_after_s + check_period_s <= 2 s)', lo=0.0, lo_exclusive=True,
+                               hi=FAIL_SAFE_S, read_only=True)
+    check_period_s: float = num(0.1, 's', 'staleness check period', lo=0.01, hi=1.0, read_only=True)
+    future_tolerance_s: float = num(1.0, 's', 'a sample stamped further ahead of the clock is rejected',
+                                    lo=0.0, hi=5.0, read_only=True)
     max_gap_s: float = num(1.0, 's', 'a longer gap restarts the window', lo=0.0, lo_exclusive=True)
     stationarity_factor: float = num(2.0, '-', 'variance ratio of the halves', lo=1.0,
                                      lo_exclusive=True)
@@ -86,9 +93,26 @@ class AdvisorSettings:
     band_max_hz: float = num(0.5, 'Hz', 'FPSO first-order band', lo=0.0, lo_exclusive=True)
     keep_mean_offset: bool = flag(True, 'add the window mean (static heel) to the synthesis')
     workers: int = integer(0, '0 = all cores', lo=0, hi=1024)
+    # plausibility of FPSO CoG motion (motion_window.MotionBounds): far beyond any sea state
+    max_displacement_m: float = num(30.0, 'm', 'bound on |sway|, |heave|', lo=0.0, lo_exclusive=True,
+                                    hi=1000.0, read_only=True)
+    max_velocity_m_s: float = num(15.0, 'm/s', 'bound on |sway rate|, |heave rate|', lo=0.0,
+                                  lo_exclusive=True, hi=1000.0, read_only=True)
+    max_acceleration_m_s2: float = num(15.0, 'm/s2', 'bound on |sway, heave acceleration|', lo=0.0,
+                                       lo_exclusive=True, hi=1000.0, read_only=True)
+    max_roll_rad: float = num(0.6, 'rad', 'bound on |roll|', lo=0.0, lo_exclusive=True, hi=3.2,
+                              read_only=True)
+    max_roll_rate_rad_s: float = num(1.0, 'rad/s', 'bound on |roll rate|', lo=0.0, lo_exclusive=True,
+                                     hi=100.0, read_only=True)
+    max_roll_acc_rad_s2: float = num(2.0, 'rad/s2', 'bound on |roll acceleration|', lo=0.0,
+                                     lo_exclusive=True, hi=100.0, read_only=True)
 
     def __post_init__(self) -> None:
         from .config_io import ParameterError
+        if self.stale_after_s + self.check_period_s > FAIL_SAFE_S + 1e-9:
+            raise ParameterError(f'advisor: stale_after_s + check_period_s = '
+                                 f'{self.stale_after_s + self.check_period_s:g} s must be <= {FAIL_SAFE_S:g} s '
+                                 '(STALE within 2 s of the last valid sample)')
         if self.max_window_s < self.min_window_s:
             raise ParameterError('advisor: max_window_s must be >= min_window_s')
         if self.band_max_hz <= self.band_min_hz or self.band_max_hz > 0.5 * self.resample_rate_hz:
@@ -214,31 +238,54 @@ def advisory_from_prediction(prediction: EnsemblePrediction, policy: LimitPolicy
 
 # --------------------------------------------------------------------------- live advisor
 
-class LaunchAdvisor:
-    """Rolling window of FPSO CoG motion → periodic Monte-Carlo prediction → advisory.
+def motion_window_for(settings: 'AdvisorSettings') -> MotionWindow:
+    window = MotionWindow(settings.max_window_s, settings.max_gap_s, settings.stale_after_s)
+    configure_motion_window(window, settings)
+    return window
 
-    The ROS node wraps exactly this: :meth:`add_motion` per sample, :meth:`check_stale`
-    often, :meth:`predict` on its timer or a service call (blocking).
+
+def configure_motion_window(window: MotionWindow, settings: 'AdvisorSettings') -> None:
+    window.max_window_s = settings.max_window_s
+    window.max_gap_s = settings.max_gap_s
+    window.stale_after_s = settings.stale_after_s
+    window.future_tolerance_s = settings.future_tolerance_s
+    window.bounds = MotionBounds(settings.max_displacement_m, settings.max_velocity_m_s,
+                                 settings.max_acceleration_m_s2, settings.max_roll_rad,
+                                 settings.max_roll_rate_rad_s, settings.max_roll_acc_rad_s2)
+
+
+class LaunchAdvisor:
+    """Orchestration: a :class:`MotionWindow` of FPSO CoG motion → Monte-Carlo prediction
+    (measured-window spectrum or sea state) → advisory.
+
+    The ROS node and the replay harness wrap exactly this (with
+    :class:`rescue_craft_sim.stages.AdvisoryPublication` deciding what is published):
+    :meth:`add_motion` per sample, :meth:`check_stale` often, :meth:`predict` on a timer.
     """
 
     def __init__(self, settings: Optional[AdvisorSettings], sea: SeaState, design: str,
                  launch_config: Any = None, policy: Optional[LimitPolicy] = None,
                  simulate: Optional[Callable[..., Sequence[Any]]] = None) -> None:
         self.simulate = simulate  # None: rescue_craft_sim.launch.simulate_ensemble (tests pass a stand-in)
-        self.settings = settings or load_advisor_settings()
+        self._settings = settings or load_advisor_settings()
         self.design = design
         self.policy = policy or load_limit_policy()
         self._launch_config = launch_config
         self.sea = sea
-        self._samples: deque = deque()
-        self.accepted = 0
-        self.rejected_non_finite = 0
-        self.rejected_out_of_order = 0
-        self.window_restarts = 0
-        self.last_valid_stamp_s: Optional[float] = None
+        self.motion = motion_window_for(self._settings)
         self.last_advisory: Optional[Advisory] = None
 
     # inputs -----------------------------------------------------------------
+    @property
+    def settings(self) -> AdvisorSettings:
+        return self._settings
+
+    @settings.setter
+    def settings(self, settings: AdvisorSettings) -> None:
+        """New settings; the window keeps its samples and counters."""
+        self._settings = settings
+        configure_motion_window(self.motion, settings)
+
     @property
     def launch_config(self) -> Any:
         if self._launch_config is None:
@@ -252,58 +299,49 @@ class LaunchAdvisor:
             raise TypeError(f'set_sea_state needs a SeaState, got {type(sea).__name__}')
         self.sea = sea
 
+    # the window's counters, read by the nodes, the harness and the tests
+    accepted = property(lambda self: self.motion.accepted)
+    rejected_non_finite = property(lambda self: self.motion.rejected['non_finite'])
+    rejected_out_of_order = property(lambda self: self.motion.rejected['out_of_order'])
+    window_restarts = property(lambda self: self.motion.window_restarts)
+    last_valid_stamp_s = property(lambda self: self.motion.last_valid_stamp_s)
+    window_s = property(lambda self: self.motion.window_s)
+
     @property
     def rejected(self) -> Dict[str, int]:
-        return {'non_finite': self.rejected_non_finite, 'out_of_order': self.rejected_out_of_order}
+        return dict(self.motion.rejected)
 
     def add_motion(self, t_s: float, displacement: Sequence[float], velocity: Sequence[float],
-                   acceleration: Sequence[float]) -> bool:
-        """One FPSO CoG sample (sway m, heave m, roll rad and their rates). Returns False (and
-        counts it) for a non-finite value or a stamp not after the last accepted one."""
-        try:
-            row = np.concatenate([[float(t_s)], np.asarray(displacement, dtype=float).reshape(3),
-                                  np.asarray(velocity, dtype=float).reshape(3),
-                                  np.asarray(acceleration, dtype=float).reshape(3)])
-        except (TypeError, ValueError):
-            self.rejected_non_finite += 1
-            return False
-        if not np.all(np.isfinite(row)):
-            self.rejected_non_finite += 1
-            return False
-        t = row[0]
-        if self.last_valid_stamp_s is not None:
-            if t <= self.last_valid_stamp_s:
-                self.rejected_out_of_order += 1
-                return False
-            if t - self.last_valid_stamp_s > self.settings.max_gap_s:
-                self._samples.clear()  # a gap breaks the record: start a new window
-                self.window_restarts += 1
-        self._samples.append(row)
-        self.last_valid_stamp_s = t
-        while self._samples and t - self._samples[0][0] > self.settings.max_window_s:
-            self._samples.popleft()
-        self.accepted += 1
-        return True
-
-    @property
-    def window_s(self) -> float:
-        """Length of the contiguous window held (s)."""
-        return float(self._samples[-1][0] - self._samples[0][0]) if len(self._samples) > 1 else 0.0
+                   acceleration: Sequence[float], now_s: Optional[float] = None) -> bool:
+        """One FPSO CoG sample (sway m, heave m, roll rad and their rates); ``now_s`` the
+        receiving clock. False (counted) when the window rejects it (:class:`MotionWindow`)."""
+        return self.motion.add(t_s, displacement, velocity, acceleration, now_s)
 
     def window(self) -> Tuple[np.ndarray, np.ndarray]:
         """(time_s (n,), displacement (3, n)) of the window held."""
-        data = np.array(self._samples) if self._samples else np.empty((0, 10))
-        return data[:, 0], data[:, 1:4].T
+        return self.motion.arrays()
+
+    def snapshot(self) -> 'LaunchAdvisor':
+        """A copy whose window later samples cannot change (a prediction in another process)."""
+        clone = copy.copy(self)
+        clone.motion = self.motion.snapshot()
+        return clone
 
     # outputs ----------------------------------------------------------------
-    def _input_values(self, now_s: float) -> Dict[str, str]:
-        age = math.nan if self.last_valid_stamp_s is None else now_s - self.last_valid_stamp_s
-        return {'input_age_s': _number(age, '.3f'), 'window_s': f'{self.window_s:.1f}',
-                'min_window_s': _number(self.settings.min_window_s), 'samples_accepted': str(self.accepted),
-                'rejected_non_finite': str(self.rejected_non_finite),
-                'rejected_out_of_order': str(self.rejected_out_of_order),
-                'window_restarts': str(self.window_restarts), 'design': self.design,
-                'model_version': MODEL_VERSION, 'sea_state': self.sea.name}
+    def input_values(self, now_s: float) -> Dict[str, str]:
+        """The values of every advisory this advisor makes: the input counters and context."""
+        values = self.motion.input_values(now_s, {'min_window_s': _number(self.settings.min_window_s)})
+        values.update({'design': self.design, 'model_version': MODEL_VERSION, 'sea_state': self.sea.name})
+        return values
+
+    def placeholder_values(self, now_s: float) -> Dict[str, str]:
+        """The values of an advisory the publication policy makes (placeholder, shutdown)."""
+        values = {'level': 'STALE'}
+        values.update(self.motion.input_values(now_s))
+        values.update({'design': self.design, 'sea_state': self.sea.name})
+        return values
+
+    _input_values = input_values
 
     def _advisory(self, level: str, reason: str, now_s: float, extra: Optional[Dict[str, str]] = None) -> Advisory:
         values = self._input_values(now_s)
@@ -315,13 +353,8 @@ class LaunchAdvisor:
 
     def check_stale(self, now_s: float) -> Optional[Advisory]:
         """A STALE advisory when there is no fresh valid motion sample at ``now_s``, else None."""
-        if self.last_valid_stamp_s is None:
-            return self._advisory('STALE', 'STALE: no valid FPSO motion received yet', now_s)
-        age = now_s - self.last_valid_stamp_s
-        if not math.isfinite(now_s) or abs(age) > self.settings.stale_after_s:
-            return self._advisory('STALE', f'STALE: last valid FPSO motion sample is {age:.1f} s old '
-                                  f'(limit {self.settings.stale_after_s:g} s)', now_s)
-        return None
+        reason = self.motion.stale_reason(now_s)
+        return None if reason is None else self._advisory('STALE', reason, now_s)
 
     def choose_source(self, source: Optional[str] = None) -> str:
         """'sea_state' or 'measured_window' for the next prediction (see the class doc)."""

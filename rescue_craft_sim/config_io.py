@@ -8,10 +8,11 @@ out-of-range values with a :class:`ParameterError` that names the file and the k
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 import os
 from pathlib import Path
-from typing import Any, Mapping, Optional, Type, TypeVar
+from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Tuple, Type, TypeVar
 
 import yaml
 
@@ -142,30 +143,115 @@ def from_mapping(cls: Type[T], mapping: Mapping[str, Any], source: str,
 
 
 def num(default: float, unit: str, source: str = '', *, lo: Optional[float] = None,
-        hi: Optional[float] = None, lo_exclusive: bool = False):
-    """A float field with unit, range and source (for the dataclass definitions)."""
+        hi: Optional[float] = None, lo_exclusive: bool = False, read_only: bool = False) -> Any:
+    """A float field with unit, range and source (for the dataclass definitions).
+    ``read_only``: a live node takes it at start-up only (changing it at run time could
+    weaken a fail-safe, or needs a restart)."""
     return dataclasses.field(default=default, metadata={
         'kind': 'float', 'unit': unit, 'source': source, 'min': lo, 'max': hi,
-        'min_exclusive': lo_exclusive})
+        'min_exclusive': lo_exclusive, 'read_only': read_only})
 
 
 def integer(default: int, source: str = '', *, lo: Optional[int] = None,
-            hi: Optional[int] = None):
+            hi: Optional[int] = None, read_only: bool = False) -> Any:
     return dataclasses.field(default=default, metadata={
-        'kind': 'int', 'unit': '-', 'source': source, 'min': lo, 'max': hi})
+        'kind': 'int', 'unit': '-', 'source': source, 'min': lo, 'max': hi, 'read_only': read_only})
 
 
-def flag(default: bool, source: str = ''):
-    return dataclasses.field(default=default, metadata={'kind': 'bool', 'source': source})
+def flag(default: bool, source: str = '', *, read_only: bool = False) -> Any:
+    return dataclasses.field(default=default, metadata={'kind': 'bool', 'source': source,
+                                                        'read_only': read_only})
 
 
-def choice(default: str, choices: tuple, source: str = ''):
+def choice(default: str, choices: tuple, source: str = '', *, read_only: bool = False) -> Any:
     return dataclasses.field(default=default, metadata={
-        'kind': 'choice', 'choices': choices, 'source': source})
+        'kind': 'choice', 'choices': choices, 'source': source, 'read_only': read_only})
 
 
-def text(default: str, source: str = ''):
-    return dataclasses.field(default=default, metadata={'kind': 'str', 'source': source})
+def text(default: str, source: str = '', *, read_only: bool = False) -> Any:
+    return dataclasses.field(default=default, metadata={'kind': 'str', 'source': source,
+                                                        'read_only': read_only})
+
+
+# ----------------------------------------------------------------------------- schema view
+
+@dataclasses.dataclass(frozen=True)
+class SettingSchema:
+    """One setting as the schema states it: what ROS parameter descriptors, the command
+    line and the docs are generated from (no second list of ranges anywhere)."""
+    name: str
+    kind: str                       # float | int | bool | choice | str | float_or_none
+    default: Any
+    description: str
+    minimum: Optional[float] = None
+    maximum: Optional[float] = None
+    min_exclusive: bool = False
+    choices: tuple = ()
+    read_only: bool = False
+
+
+def schema(cls: type) -> Tuple[SettingSchema, ...]:
+    """The settings of dataclass ``cls`` (fields made with :func:`num`, :func:`integer` ...)."""
+    items = []
+    for fld in dataclasses.fields(cls):
+        meta = fld.metadata
+        unit = meta.get('unit', '')
+        words = [meta.get('source', '')]
+        if unit and unit != '-':
+            words.append(unit)
+        low, high = meta.get('min'), meta.get('max')
+        if low is not None or high is not None:
+            words.append(f'range {"(" if meta.get("min_exclusive") else "["}'
+                         f'{"-inf" if low is None else low}, {"inf" if high is None else high}]')
+        if meta.get('read_only'):
+            words.append('read-only at run time')
+        items.append(SettingSchema(
+            fld.name, meta.get('kind', 'float'), fld.default, ', '.join(w for w in words if w),
+            low, high, bool(meta.get('min_exclusive')), tuple(meta.get('choices', ())),
+            bool(meta.get('read_only'))))
+    return tuple(items)
+
+
+def parse_assignments(items: Sequence[str], option: str) -> Dict[str, Any]:
+    """``KEY=VALUE`` command-line items -> dict (values read as YAML scalars); a malformed
+    item is a :class:`ParameterError` naming it. Validate the result with :func:`from_mapping`."""
+    result: Dict[str, Any] = {}
+    for item in items:
+        key, sep, raw = item.partition('=')
+        if not sep or not key.strip():
+            raise ParameterError(f'{option} {item!r}: expected KEY=VALUE')
+        try:
+            result[key.strip()] = yaml.safe_load(raw)
+        except yaml.YAMLError as error:
+            raise ParameterError(f'{option} {item!r}: value is not a YAML scalar ({error})') from error
+    return result
+
+
+# ----------------------------------------------------------------------------- params files
+
+def params_file_parameters(path: Path | str, node_name: str) -> Dict[str, Any]:
+    """The ``ros__parameters`` a ROS 2 params file gives node ``node_name`` (its ``/**``
+    section, then its own name's), checked for shape; errors name the file."""
+    data = load_yaml(path)
+    merged: Dict[str, Any] = {}
+    for section_name in ('/**', node_name, '/' + node_name):
+        section = data.get(section_name)
+        if section is None:
+            continue
+        if not isinstance(section, Mapping) or not isinstance(section.get('ros__parameters', {}), Mapping):
+            raise ParameterError(f'{path}: {section_name}: expected a mapping with ros__parameters')
+        merged.update(section.get('ros__parameters') or {})
+    return merged
+
+
+def check_known_keys(mapping: Mapping[str, Any], known: Iterable[str], source: str) -> None:
+    """An unknown key (a typo) is a :class:`ParameterError` naming ``source`` and the key."""
+    names = set(known)
+    unknown = sorted(set(mapping) - names)
+    if unknown:
+        close = difflib.get_close_matches(unknown[0], sorted(names), n=1)
+        hint = f' (did you mean {close[0]!r}?)' if close else ''
+        raise ParameterError(f'{source}: unknown key {unknown[0]!r}{hint}')
 
 
 def to_mapping(obj: Any) -> dict:

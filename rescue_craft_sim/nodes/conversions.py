@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Dict, Iterable, Mapping, Optional, Sequence, Tuple
+from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -21,10 +21,14 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Imu
 from std_msgs.msg import String
 
+from ..message_fields import (LEVEL_ALIASES, SEA_STATE_KEYS, ConversionError, roll_from_quaternion,  # noqa: F401
+                              level_name, stamp_to_ns, stamp_to_s, status_to_sea_state, values_dict)
+from ..message_fields import fpso_motion as messages_to_fpso_motion  # noqa: F401
+from ..message_fields import status_fields as status_to_advisory_fields  # noqa: F401
 from ..sea_states import SeaState
+from ..stages import CraftOutput, DynamicsOutput, EventOutput, LimitSummary, PhaseOutput, craft_output
 
 WORLD_FRAME = 'world'
-GRAVITY_M_S2 = 9.81
 
 # Advisory / criterion level names <-> DiagnosticStatus level constants (bytes in rclpy).
 LEVEL_BYTES: Dict[str, bytes] = {
@@ -34,26 +38,14 @@ LEVEL_BYTES: Dict[str, bytes] = {
     'STALE': DiagnosticStatus.STALE,
 }
 LEVEL_NAMES: Dict[bytes, str] = {value: name for name, value in LEVEL_BYTES.items()}
-# Names the limit monitor's criteria may use for the same three severities.
-_LEVEL_ALIASES = {'OK': 'GO', 'WARN': 'CAUTION', 'WARNING': 'CAUTION', 'ERROR': 'NO-GO',
-                  'NOGO': 'NO-GO', 'NO_GO': 'NO-GO'}
+_LEVEL_ALIASES = LEVEL_ALIASES
 
 Vector3 = Tuple[float, float, float]
 
 
-class ConversionError(ValueError):
-    """A message cannot be turned into a core input (names the field)."""
 
 
 # ----------------------------------------------------------------------------- time
-
-def stamp_to_s(stamp: Time) -> float:
-    return float(stamp.sec) + 1e-9 * float(stamp.nanosec)
-
-
-def stamp_to_ns(stamp: Time) -> int:
-    return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
-
 
 def s_to_stamp(t_s: float) -> Time:
     """ROS stamp of model time ``t_s`` (rounded to the nanosecond; t_s >= 0)."""
@@ -91,27 +83,12 @@ def level_bytes(level_name: str) -> bytes:
                               f'(known: {", ".join(LEVEL_BYTES)})') from error
 
 
-def level_name(level: bytes | int) -> str:
-    """GO / CAUTION / NO-GO / STALE of a DiagnosticStatus level (bytes from rclpy, int from bags)."""
-    if isinstance(level, int):
-        level = bytes([level])
-    try:
-        return LEVEL_NAMES[bytes(level)]
-    except KeyError as error:
-        raise ConversionError(f'level: unknown DiagnosticStatus level {level!r}') from error
-
-
 # ----------------------------------------------------------------------------- rotations
 
 def roll_quaternion(roll_rad: float) -> Tuple[float, float, float, float]:
     """Quaternion (x, y, z, w) of a rotation ``roll_rad`` about +x."""
     half = 0.5 * roll_rad
     return (math.sin(half), 0.0, 0.0, math.cos(half))
-
-
-def roll_from_quaternion(x: float, y: float, z: float, w: float) -> float:
-    """Rotation about +x of quaternion (x, y, z, w) (its roll angle; planar motion assumed)."""
-    return math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
 
 
 def _set_xyz(target, values: Sequence[float]) -> None:
@@ -174,35 +151,17 @@ def fpso_motion_to_messages(t_s: 'float | int | Time', displacement: Sequence[fl
                                     d[2], v[2], a[2], child_frame)
 
 
-def messages_to_fpso_motion(odom: Odometry, accel: AccelStamped, cog_z_m: float
-                            ) -> Tuple[float, np.ndarray, np.ndarray, np.ndarray]:
-    """Odometry + AccelStamped of the FPSO CoG -> (t_s, displacement, velocity, acceleration).
-
-    Arrays are (sway, heave, roll) and rates. NaN is passed through (the core rejects and
-    counts it); a stamp mismatch is a :class:`ConversionError`.
-    """
-    if stamp_to_ns(odom.header.stamp) != stamp_to_ns(accel.header.stamp):
-        raise ConversionError('fpso motion: odom and accel stamps differ')
-    p, o = odom.pose.pose.position, odom.pose.pose.orientation
-    roll = roll_from_quaternion(o.x, o.y, o.z, o.w)
-    tw, ac = odom.twist.twist, accel.accel
-    displacement = np.array([p.y, p.z - cog_z_m, roll], dtype=float)
-    velocity = np.array([tw.linear.y, tw.linear.z, tw.angular.x], dtype=float)
-    acceleration = np.array([ac.linear.y, ac.linear.z, ac.angular.x], dtype=float)
-    return stamp_to_s(odom.header.stamp), displacement, velocity, acceleration
-
-
 # ----------------------------------------------------------------------------- craft
 
 def craft_imu_message(t_s: float, angle_rad: float, rate_rad_s: float,
-                      acceleration_yz: Sequence[float], frame: str = 'craft_imu') -> Imu:
+                      acceleration_yz: Sequence[float], gravity_m_s2: float, frame: str = 'craft_imu') -> Imu:
     """A simulated craft IMU at the CoG, as a real one reads it (gravity included).
 
     Specific force ``f = a - g`` (``g`` = (0, 0, -9.81) in ``world``), expressed in the
     craft frame, which is rotated by ``angle_rad`` about +x: a craft hanging still reads
     +9.81 m/s² along its z axis, a free fall reads 0.
     """
-    f_world = np.array([0.0, float(acceleration_yz[0]), float(acceleration_yz[1]) + GRAVITY_M_S2])
+    f_world = np.array([0.0, float(acceleration_yz[0]), float(acceleration_yz[1]) + gravity_m_s2])
     c, s = math.cos(angle_rad), math.sin(angle_rad)
     f_body = np.array([f_world[0], c * f_world[1] + s * f_world[2], -s * f_world[1] + c * f_world[2]])
     imu = Imu()
@@ -245,39 +204,54 @@ def accel_to_yz(accel: AccelStamped) -> Tuple[float, float, float]:
     return stamp_to_s(accel.header.stamp), float(accel.accel.linear.y), float(accel.accel.linear.z)
 
 
-def craft_sample_to_messages(sample: Mapping[str, object], hook_to_cog_m: float = 2.0,
+def craft_output_to_messages(out: CraftOutput, imu_frame: str = 'craft_imu'
+                             ) -> Tuple[Odometry, AccelStamped, Imu, WrenchStamped]:
+    """One core :class:`~rescue_craft_sim.stages.CraftOutput` -> craft Odometry, AccelStamped,
+    Imu (specific force, as a real IMU reads) and the wire WrenchStamped, all with its stamp.
+    Every number comes from the core; the angular acceleration is published as 0."""
+    odom, accel = planar_state_to_messages(out.t_s, out.position_yz, out.velocity_yz, out.acceleration_yz,
+                                           out.angle_rad, out.rate_rad_s, 0.0, 'craft_cog')
+    imu = Imu()
+    imu.header.stamp = s_to_stamp(out.t_s)
+    imu.header.frame_id = imu_frame
+    o = imu.orientation
+    o.x, o.y, o.z, o.w = roll_quaternion(float(out.angle_rad))
+    imu.angular_velocity.x = float(out.rate_rad_s)
+    _set_xyz(imu.linear_acceleration, out.specific_force_body)
+    # Exact simulated values: covariances zero ("known"), per sensor_msgs/Imu.
+    wrench = WrenchStamped()
+    wrench.header.stamp = s_to_stamp(out.t_s)
+    wrench.header.frame_id = WORLD_FRAME
+    wrench.wrench.force.y = float(out.force_yz[0])
+    wrench.wrench.force.z = float(out.force_yz[1])
+    return odom, accel, imu, wrench
+
+
+def craft_sample_to_messages(sample: Mapping[str, object], hook_to_cog_m: float, gravity_m_s2: float,
                              previous: Optional[Mapping[str, object]] = None
                              ) -> Tuple[Odometry, AccelStamped, Imu, WrenchStamped]:
-    """One ``rescue_craft_sim.launch.CraftSample`` -> craft Odometry, AccelStamped, Imu and the
-    wire WrenchStamped, all with the sample's stamp.
+    """A ``CraftSample`` straight to messages (through the core's :func:`craft_output`)."""
+    return craft_output_to_messages(craft_output(sample, previous, hook_to_cog_m, gravity_m_s2))
 
-    The craft angle rate is the sample's ``theta_dot_rad_s`` when the core gives it, else the
-    backward difference to ``previous`` (0 for the first sample); the angular acceleration
-    is not given by the core and is published as 0. The wire force acts on the hook, which
-    sits ``hook_to_cog_m`` from the craft CoG along the craft's axis, towards the nock.
-    """
-    t_s = float(sample['time_s'])
-    theta = float(sample['theta_rad'])
-    if 'theta_dot_rad_s' in sample:
-        rate = float(sample['theta_dot_rad_s'])
-    elif previous is not None and float(sample['time_s']) > float(previous['time_s']):
-        rate = (theta - float(previous['theta_rad'])) / (t_s - float(previous['time_s']))
-    else:
-        rate = 0.0
-    position = (float(sample['craft_y_m']), float(sample['craft_z_m']))
-    acceleration = (float(sample['craft_ay_m_s2']), float(sample['craft_az_m_s2']))
-    odom, accel = planar_state_to_messages(
-        t_s, position, (float(sample['craft_vy_m_s']), float(sample['craft_vz_m_s'])), acceleration,
-        theta, rate, 0.0, 'craft_cog')
-    imu = craft_imu_message(t_s, theta, rate, acceleration)
-    if 'wire_angle_rad' in sample:
-        wire_angle = float(sample['wire_angle_rad'])
-    else:  # φ from the vertical, from the geometry
-        hook = (position[0] - hook_to_cog_m * math.sin(theta), position[1] + hook_to_cog_m * math.cos(theta))
-        wire = (float(sample['nock_y_m']) - hook[0], float(sample['nock_z_m']) - hook[1])
-        wire_angle = math.atan2(-wire[0], wire[1]) if (wire[0] or wire[1]) else 0.0
-    wrench = tension_wrench_message(t_s, float(sample['wire_tension_n']), wire_angle)
-    return odom, accel, imu, wrench
+
+def limit_summary_to_array(summary: LimitSummary, name: str) -> DiagnosticArray:
+    """limit_monitor's DiagnosticArray: the summary first, then one status per criterion."""
+    statuses = [criterion_to_status(c, name) for c in summary.criteria]
+    statuses.insert(0, diagnostic_status(name, summary.level, summary.message, summary.counters))
+    return diagnostic_array(max(summary.t_s, 0.0), statuses)
+
+
+def dynamics_output_messages(output: DynamicsOutput) -> List[Tuple[str, object]]:
+    """(topic, message) pairs a launch_dynamics output is published as, in order."""
+    if isinstance(output, CraftOutput):
+        odom, accel, imu, wrench = craft_output_to_messages(output)
+        # craft/accel first: the latency the benchmark measures ends there
+        return [('craft/accel', accel), ('craft/odom', odom), ('craft/imu', imu), ('wire/tension', wrench)]
+    if isinstance(output, EventOutput):
+        return [('launch/events', event_message(output.t_s, output.kind, output.detail))]
+    if isinstance(output, PhaseOutput):
+        return [('launch/phase', string_message(output.phase))]
+    raise TypeError(f'not a launch_dynamics output: {type(output).__name__}')
 
 
 def string_message(text: str) -> String:
@@ -316,10 +290,6 @@ def key_values(values: Mapping[str, object]) -> list:
     return [KeyValue(key=str(key), value=format_value(value)) for key, value in values.items()]
 
 
-def values_dict(status: DiagnosticStatus) -> Dict[str, str]:
-    return {kv.key: kv.value for kv in status.values}
-
-
 def diagnostic_status(name: str, level: str, message: str, values: Mapping[str, object],
                       hardware_id: str = '') -> DiagnosticStatus:
     """A DiagnosticStatus with ``level`` given by name (GO/CAUTION/NO-GO/STALE or OK/WARN/ERROR)."""
@@ -346,11 +316,6 @@ def advisory_to_status(advisory, name: str, hardware_id: str = '') -> Diagnostic
     return diagnostic_status(name, advisory.level, advisory.reason, values, hardware_id)
 
 
-def status_to_advisory_fields(status: DiagnosticStatus) -> Tuple[str, str, Dict[str, str]]:
-    """DiagnosticStatus -> (level name, reason, values) (what a bridge consumer reads)."""
-    return level_name(status.level), status.message, values_dict(status)
-
-
 def criterion_to_status(criterion, prefix: str) -> DiagnosticStatus:
     """Core ``CriterionStatus`` (name, level, value, threshold, margin, message) -> DiagnosticStatus."""
     values = {'value': criterion.value, 'threshold': criterion.threshold, 'margin': criterion.margin,
@@ -360,7 +325,6 @@ def criterion_to_status(criterion, prefix: str) -> DiagnosticStatus:
 
 # ----------------------------------------------------------------------------- sea state
 
-SEA_STATE_KEYS = ('hs_m', 'tp_s', 'gamma', 'spectrum', 'wind_mean_kn', 'wind_std_kn', 'seed')
 
 
 def sea_state_to_status(sea: SeaState, seed: int, name: str = 'fpso_motion/sea_state'
@@ -373,23 +337,6 @@ def sea_state_to_status(sea: SeaState, seed: int, name: str = 'fpso_motion/sea_s
               'sea_name': sea.name}
     return DiagnosticStatus(level=DiagnosticStatus.OK, name=name, message=sea.name,
                             hardware_id='', values=key_values(values))
-
-
-def status_to_sea_state(status: DiagnosticStatus) -> Tuple[SeaState, int]:
-    """Inverse of :func:`sea_state_to_status`; a missing or bad key names the key."""
-    values = values_dict(status)
-    missing = [key for key in SEA_STATE_KEYS if key not in values]
-    if missing:
-        raise ConversionError(f'sea_state: missing key {missing[0]!r}')
-    try:
-        numbers = {key: float(values[key]) for key in ('hs_m', 'tp_s', 'gamma',
-                                                       'wind_mean_kn', 'wind_std_kn')}
-        seed = int(values['seed'])
-    except ValueError as error:
-        raise ConversionError(f'sea_state: malformed number: {error}') from error
-    sea = SeaState(spectrum=values['spectrum'], name=values.get('sea_name', status.message or 'custom'),
-                   **numbers)
-    return sea, seed
 
 
 def optional_float(text: Optional[str]) -> float:

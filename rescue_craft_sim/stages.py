@@ -1,0 +1,387 @@
+"""What the nodes and the offline replay harness share, beyond the models (pure core).
+
+Each class holds the logic a node runs *around* its core model, with time injected, so
+the live node and :mod:`rescue_craft_sim.replay_harness` run the very same code:
+
+- :class:`MotionPairer`: ``fpso/odom`` + ``fpso/accel`` paired by exact stamp
+  (``nodes/motion_input.py``);
+- :class:`DynamicsStage`: a :class:`~rescue_craft_sim.launch.LaunchSession` started,
+  fed and read out (``nodes/launch_dynamics.py``);
+- :class:`LimitReport`: a :class:`~rescue_craft_sim.limits.LimitMonitor`'s phase handling
+  and its summary (``nodes/limit_monitor.py``);
+- :class:`AdvisoryPublication`: *when* an advisory is published, the placeholder when data
+  turn fresh, STALE (on stale data, an outage, a shutdown), the 1 Hz heartbeat, and which
+  finished prediction may be published (``nodes/launch_advisor.py``).
+
+Outputs are core objects (:class:`CraftOutput`, :class:`EventOutput`, :class:`PhaseOutput`,
+:class:`LimitSummary`, :class:`~rescue_craft_sim.advisory.Advisory`); ``nodes/`` turns
+them into messages.
+"""
+from __future__ import annotations
+
+import math
+from collections import OrderedDict
+from dataclasses import dataclass, field, replace
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, Union
+
+import numpy as np
+
+from .advisory import Advisory
+from .message_fields import ACCEL, ODOM
+
+Clock = Callable[[], float]   # seconds; the node's steady clock, or the harness's simulated time
+
+HEARTBEAT_PERIOD_S = 1.0      # the advisory is re-published at least this often, with its age
+REPUBLISH_PERIOD_S = 1.0      # a changed reason of the same level, at most this often
+FRESH_REASON = 'STALE: FPSO motion is fresh; prediction running'
+SHUTDOWN_REASON = 'STALE: launch_advisor is shutting down; no advisory until it restarts'
+
+
+# ----------------------------------------------------------------------------- motion pairing
+
+class MotionPairer:
+    """Pairs the two halves (Odometry, AccelStamped) of each FPSO motion sample by exact
+    stamp. A half that never finds its partner is dropped after ``max_pending`` newer
+    halves of its kind and counted in ``unpaired``."""
+
+    def __init__(self, max_pending: int = 100) -> None:
+        self.max_pending = max_pending
+        self._pending: Dict[str, 'OrderedDict[int, Any]'] = {ODOM: OrderedDict(), ACCEL: OrderedDict()}
+        self.paired = 0
+        self.unpaired = 0
+
+    def add(self, kind: str, stamp_ns: int, half: Any) -> Optional[Tuple[Any, Any]]:
+        """One half; (odom, accel) when it completes a sample, else None."""
+        other = ACCEL if kind == ODOM else ODOM
+        partner = self._pending[other].pop(stamp_ns, None)
+        if partner is None:
+            mine = self._pending[kind]
+            mine[stamp_ns] = half
+            while len(mine) > self.max_pending:
+                mine.popitem(last=False)
+                self.unpaired += 1
+            return None
+        self.paired += 1
+        return (half, partner) if kind == ODOM else (partner, half)
+
+
+# ----------------------------------------------------------------------------- dynamics
+
+@dataclass(frozen=True)
+class CraftOutput:
+    """One craft sample as the node publishes it (craft/odom, craft/accel, craft/imu,
+    wire/tension), every derived number worked out here, in the core:
+
+    - the angle rate: the sample's ``theta_dot_rad_s`` if the model gives it, else the
+      backward difference to the previous sample of the launch (0 for the first);
+    - the wire angle φ from the vertical: the sample's ``wire_angle_rad``, else from the
+      geometry (the hook sits ``hook_to_cog_m`` from the CoG along the craft's axis);
+    - the wire force on the hook in ``world``, (0, -T sin φ, T cos φ), and its magnitude
+      (what a load cell, and limit_monitor, reads);
+    - the IMU's specific force ``a - g`` in the craft frame (``gravity_m_s2`` of the config).
+    """
+    t_s: float
+    position_yz: Tuple[float, float]
+    velocity_yz: Tuple[float, float]
+    acceleration_yz: Tuple[float, float]
+    angle_rad: float
+    rate_rad_s: float
+    force_yz: Tuple[float, float]
+    specific_force_body: Tuple[float, float, float]
+
+    @property
+    def tension_n(self) -> float:
+        return float(np.linalg.norm(np.array([0.0, self.force_yz[0], self.force_yz[1]], dtype=float)))
+
+
+def craft_output(sample: Mapping[str, Any], previous: Optional[Mapping[str, Any]], hook_to_cog_m: float,
+                 gravity_m_s2: float) -> CraftOutput:
+    """The :class:`CraftOutput` of a ``rescue_craft_sim.launch.CraftSample``."""
+    t_s = float(sample['time_s'])
+    theta = float(sample['theta_rad'])
+    if 'theta_dot_rad_s' in sample:
+        rate = float(sample['theta_dot_rad_s'])
+    elif previous is not None and t_s > float(previous['time_s']):
+        rate = (theta - float(previous['theta_rad'])) / (t_s - float(previous['time_s']))
+    else:
+        rate = 0.0
+    position = (float(sample['craft_y_m']), float(sample['craft_z_m']))
+    acceleration = (float(sample['craft_ay_m_s2']), float(sample['craft_az_m_s2']))
+    if 'wire_angle_rad' in sample:
+        wire_angle = float(sample['wire_angle_rad'])
+    else:
+        hook = (position[0] - hook_to_cog_m * math.sin(theta), position[1] + hook_to_cog_m * math.cos(theta))
+        wire = (float(sample['nock_y_m']) - hook[0], float(sample['nock_z_m']) - hook[1])
+        wire_angle = math.atan2(-wire[0], wire[1]) if (wire[0] or wire[1]) else 0.0
+    tension = float(sample['wire_tension_n'])
+    force = (-tension * math.sin(wire_angle), tension * math.cos(wire_angle))
+    f_world = np.array([0.0, acceleration[0], acceleration[1] + gravity_m_s2])
+    c, s = math.cos(theta), math.sin(theta)
+    f_body = (float(f_world[0]), float(c * f_world[1] + s * f_world[2]), float(-s * f_world[1] + c * f_world[2]))
+    return CraftOutput(t_s, position, (float(sample['craft_vy_m_s']), float(sample['craft_vz_m_s'])),
+                       acceleration, theta, rate, force, f_body)
+
+
+@dataclass(frozen=True)
+class EventOutput:
+    t_s: float
+    kind: str
+    detail: Any
+
+
+@dataclass(frozen=True)
+class PhaseOutput:
+    t_s: float
+    phase: str
+
+
+DynamicsOutput = Union[CraftOutput, EventOutput, PhaseOutput]
+
+
+class DynamicsStage:
+    """A launch integrated on incoming FPSO motion: ``start`` at the newest motion stamp,
+    ``motion`` per sample (returns what to publish, in order), the phase and events once."""
+
+    def __init__(self, config: Any) -> None:
+        self.config = config            # rescue_craft_sim.parameters.LaunchConfig for the next launch
+        self._session_config = config
+        self.session: Any = None
+        self.last_motion_s: Optional[float] = None
+        self.phase: Optional[str] = None
+        self.events_sent = 0
+        self.launches = 0
+        self.rejected_samples = 0
+        self.last_rejection: Optional[str] = None
+        self._previous: Optional[Mapping[str, Any]] = None
+
+    @property
+    def running(self) -> bool:
+        return self.session is not None and not self.session.finished
+
+    def start(self, sea: Any, seed: int) -> Tuple[bool, str]:
+        """``launch/start``: (started, why not / what started)."""
+        from .launch import LaunchSession
+        if self.running:
+            return False, f'a launch is running (phase {self.session.phase})'
+        if self.last_motion_s is None:
+            return False, 'no FPSO motion received yet: cannot start a launch'
+        self.session = LaunchSession(self.config, sea, seed, self.last_motion_s)
+        self._session_config = self.config
+        self.events_sent = 0
+        self._previous = None
+        self.launches += 1
+        return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s'
+
+    def set_phase(self, phase: str, t_s: float) -> List[DynamicsOutput]:
+        if phase == self.phase:
+            return []
+        self.phase = phase
+        return [PhaseOutput(t_s, phase)]
+
+    def motion(self, t_s: float, displacement: Any, velocity: Any, acceleration: Any) -> List[DynamicsOutput]:
+        """One FPSO CoG sample; what it makes the node publish (in publication order)."""
+        session = self.session
+        if session is None or session.finished:
+            self.last_motion_s = max(t_s, self.last_motion_s if self.last_motion_s is not None else t_s)
+            return []
+        try:
+            session.push_motion(t_s, displacement, velocity, acceleration)
+        except ValueError as error:   # NaN or out of order: the core refuses it, we count it
+            self.rejected_samples += 1
+            self.last_rejection = str(error)
+            return []
+        self.last_motion_s = t_s
+        outputs: List[DynamicsOutput] = []
+        config = self._session_config
+        for sample in session.advance():
+            outputs.append(craft_output(sample, self._previous, config.wire.hook_to_cog_m,
+                                        config.environment.gravity_m_s2))
+            self._previous = sample
+        for event_t, kind, detail in session.events[self.events_sent:]:
+            outputs.append(EventOutput(event_t, kind, detail))
+        self.events_sent = len(session.events)
+        outputs += self.set_phase(session.phase, t_s)
+        if session.finished:
+            outputs.append(EventOutput(t_s, 'finished', session.peaks().to_dict()))
+        return outputs
+
+    def status(self) -> Tuple[str, str, Dict[str, Any]]:
+        """(level, message, values) of the node's /diagnostics."""
+        values: Dict[str, Any] = {'launches': self.launches, 'phase': self.phase,
+                                  'rejected_samples': self.rejected_samples,
+                                  'last_motion_s': 'none' if self.last_motion_s is None
+                                  else f'{self.last_motion_s:.3f}'}
+        session = self.session
+        level, message = 'OK', 'idle' if session is None else f'launch {self.launches}: {self.phase}'
+        if session is not None and session.finished:
+            status = session.peaks().status
+            values['status'] = status
+            if status == 'diverged':
+                level, message = 'ERROR', f'launch {self.launches} diverged: its results must not be used'
+        return level, message, values
+
+
+# ----------------------------------------------------------------------------- limit report
+
+@dataclass(frozen=True)
+class LimitSummary:
+    """What limit_monitor publishes once: a summary (level, message, counters) and the criteria."""
+    t_s: float
+    level: str
+    message: str
+    counters: Dict[str, Any]
+    criteria: List[Any]          # rescue_craft_sim.limits.CriterionStatus
+
+
+class LimitReport:
+    """A LimitMonitor's phase handling (a new launch clears the last one's peaks) and summary."""
+
+    def __init__(self, monitor: Any, design: str, acceleration_source: str = 'accel') -> None:
+        self.monitor = monitor
+        self.design = design
+        self.acceleration_source = acceleration_source
+        self.phase: Optional[str] = None
+
+    def replace_monitor(self, monitor: Any, design: str) -> None:
+        self.monitor = monitor
+        self.design = design
+        if self.phase is not None:
+            monitor.set_phase(self.phase)
+
+    def set_phase(self, phase: str) -> None:
+        """``launch/phase``; a ValueError (an unknown phase) leaves everything as it was."""
+        if self.phase == 'released' and phase in ('stowed', 'lowering'):
+            self.monitor.reset()   # a new launch: forget the last one's peaks
+        self.monitor.set_phase(phase)
+        self.phase = phase
+
+    def summary(self, t_s: float) -> LimitSummary:
+        from .limits import worst_outcome
+        criteria = list(self.monitor.status())
+        judged = [c.level for c in criteria if c.level != 'STALE']
+        level = worst_outcome(judged) if judged else 'STALE'
+        counters = {'accepted_samples': self.monitor.accepted,
+                    'rejected_non_finite': self.monitor.rejected['non_finite'],
+                    'rejected_out_of_order': self.monitor.rejected['out_of_order'],
+                    'phase': self.monitor.phase, 'design': self.design,
+                    'acceleration_source': self.acceleration_source}
+        worst = [c for c in criteria if c.level == level]
+        message = worst[0].message if worst and level != 'GO' else (
+            'all live criteria within limits' if level == 'GO' else 'no samples yet')
+        return LimitSummary(t_s, level, message, counters, criteria)
+
+
+# ----------------------------------------------------------------------------- advisory publication
+
+@dataclass
+class CheckResult:
+    """What one staleness check asks of its wrapper: advisories to publish, in order, and
+    whether to start a prediction now."""
+    publish: List[Advisory] = field(default_factory=list)
+    predict: bool = False
+
+
+class AdvisoryPublication:
+    """When the advisor publishes, and what (the fail-safe contract, docs/ros_interface.md).
+
+    - Published: a new prediction, a change of level, a changed reason of the same level
+      at most once per ``republish_period_s`` (a STALE advisory's age grows), a heartbeat
+      (the current advisory again, with ``age_s``) when nothing went out for
+      ``heartbeat_period_s``.
+    - Stale data → STALE; and a running or finished prediction no longer counts (it rests
+      on pre-outage data). When the data turn fresh: a STALE placeholder (``FRESH_REASON``)
+      and a new prediction; the advisory stays STALE until a prediction made after the
+      data turned fresh completes (never the pre-outage GO again).
+    - A prediction is published only if it was started for the current inputs (its
+      generation) and the data are still fresh when it finishes.
+    - :meth:`shutdown` gives the STALE advisory to publish on an orderly shutdown.
+
+    ``clock`` (seconds) paces republishing and the heartbeat: the node's steady clock, the
+    harness's simulated time.
+    """
+
+    def __init__(self, clock: Clock, republish_period_s: float = REPUBLISH_PERIOD_S,
+                 heartbeat_period_s: float = HEARTBEAT_PERIOD_S) -> None:
+        self.clock = clock
+        self.republish_period_s = republish_period_s
+        self.heartbeat_period_s = heartbeat_period_s
+        self.generation = 0                 # bumped whenever a prediction in flight stops counting
+        self.current: Optional[Advisory] = None
+        self.completed: Optional[Advisory] = None   # the last prediction for the current inputs
+        self.was_stale = True
+        self.published = 0
+        self.heartbeats = 0
+        self._key: Optional[Tuple[str, str]] = None
+        self._published_at = -float('inf')
+
+    # -------------------------------------------------------------------- the rule
+    def offer(self, advisory: Advisory, new_prediction: bool = False, force: bool = False) -> bool:
+        """True (and it becomes the current advisory) when ``advisory`` is to be published."""
+        key = (advisory.level, advisory.reason)
+        previous_level = self._key[0] if self._key else None
+        due = self.clock() - self._published_at >= self.republish_period_s
+        if not (new_prediction or force or advisory.level != previous_level or (key != self._key and due)):
+            return False
+        self._key = key
+        self._published_at = self.clock()
+        self.current = advisory
+        self.published += 1
+        return True
+
+    def invalidate(self) -> None:
+        """The prediction inputs changed (sea state, design, an outage): what was predicted
+        before no longer stands."""
+        self.completed = None
+        self.generation += 1
+
+    # -------------------------------------------------------------------- events
+    def check(self, stale: Optional[Advisory], placeholder: Callable[[], Advisory]) -> CheckResult:
+        """A staleness check: ``stale`` the STALE advisory if the data are stale, else None;
+        ``placeholder`` makes the advisory shown while the fresh data's prediction runs."""
+        result = CheckResult()
+        if stale is not None:
+            if not self.was_stale:
+                self.invalidate()    # an outage: nothing predicted before it may be published after
+            self.was_stale = True
+            if self.offer(stale):
+                result.publish.append(stale)
+            return result
+        if self.was_stale:
+            self.was_stale = False
+            advisory = placeholder()
+            self.offer(advisory, force=True)
+            result.publish.append(advisory)
+            result.predict = True
+        return result
+
+    def heartbeat(self, now_s: float) -> Optional[Advisory]:
+        """The current advisory again, with its age at ``now_s``, if nothing went out for a
+        heartbeat period (a consumer tells a quiet advisor from a dead one)."""
+        current = self.current
+        if current is None or self.clock() - self._published_at < self.heartbeat_period_s - 1e-9:
+            return None
+        values = dict(current.values)
+        values.setdefault('stamp_s', f'{float(current.stamp_s):.6f}')
+        values['heartbeat_s'] = f'{now_s:.6f}'
+        values['age_s'] = f'{now_s - current.stamp_s:.3f}'
+        beat = replace(current, values=values)
+        self._published_at = self.clock()
+        self.heartbeats += 1
+        return beat
+
+    def prediction_done(self, advisory: Advisory, generation: int, stale: Optional[Advisory]) -> Optional[Advisory]:
+        """A finished prediction started at ``generation``: what to publish (None: nothing),
+        given ``stale``, the data's state now."""
+        if generation != self.generation:
+            return None       # made for inputs that have changed since; a new one is queued
+        if advisory.level != 'STALE':
+            self.completed = advisory
+        chosen = stale if stale is not None else advisory   # never a GO on data gone stale meanwhile
+        return chosen if self.offer(chosen, new_prediction=True) else None
+
+    def shutdown(self, values: Dict[str, str], now_s: float) -> Advisory:
+        """The STALE advisory an orderly shutdown publishes last."""
+        self.invalidate()
+        advisory = Advisory('STALE', SHUTDOWN_REASON, dict(values), now_s)
+        self.offer(advisory, force=True)
+        return advisory

@@ -39,36 +39,39 @@ from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tupl
 
 from .advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
 from .bag_io import BagError, open_bag
+from .config_io import check_known_keys, config_dir, from_mapping, params_file_parameters
 from .fpso_motion import load_fpso_geometry
 from .limits import LimitPolicy, load_limit_policy
+from .message_fields import (ACCEL, ODOM, fpso_motion, header_stamp_ns, status_fields,
+                             status_to_sea_state)
+from .parameters import DESIGNS
 from .sea_states import SeaState, sea_state_by_number
+from .stages import (FRESH_REASON, AdvisoryPublication, CraftOutput, DynamicsStage, LimitReport,
+                     MotionPairer, heartbeat_advisory)
 
 SCHEDULES = ('auto', 'recorded', 'timer')
-DESIGNS = ('conventional', 'concept')
 ADVISOR_NAME = 'launch_advisor'
-REPUBLISH_PERIOD_S = 1.0  # launch_advisor republishes an unchanged non-GO advisory at most this often
-CHECK_PERIOD_S = 0.1      # launch_advisor's default check_period_s
-FRESH_REASON = 'STALE: FPSO motion is fresh; prediction running'
+CHECK_PERIOD_S = AdvisorSettings.check_period_s   # launch_advisor's default check_period_s
 
 # Topics (default names, docs/ros_interface.md)
-FPSO_ODOM, FPSO_ACCEL, SEA_STATE, ADVISORY = 'fpso/odom', 'fpso/accel', 'sea_state', 'advisory'
+FPSO_ODOM, FPSO_ACCEL, SEA_STATE, ADVISORY = ODOM, ACCEL, 'sea_state', 'advisory'
 INPUT_TOPICS = (FPSO_ODOM, FPSO_ACCEL, SEA_STATE)
-
-
-_CONVERSIONS = None
-
-
-def _conversions():
-    """The node conversions module (imported on first use: it loads the ROS message packages)."""
-    global _CONVERSIONS
-    if _CONVERSIONS is None:
-        from .nodes import conversions
-        _CONVERSIONS = conversions
-    return _CONVERSIONS
+CRAFT_TOPICS = ('craft/accel', 'craft/odom', 'craft/imu', 'wire/tension')   # one CraftOutput each
 
 
 def bag_topic(name: str) -> str:
     return name if name.startswith('/') else '/' + name
+
+
+def stamp_ns_of(t_s: float) -> int:
+    """The ns a message stamped at model time ``t_s`` carries (as the nodes round it)."""
+    return int(round(t_s * 1e9))
+
+
+def stamp_s_of(t_s: float) -> float:
+    """``t_s`` as a receiver reads it back from the stamp (sec + 1e-9 nanosec)."""
+    ns = stamp_ns_of(t_s)
+    return float(ns // 1_000_000_000) + 1e-9 * float(ns % 1_000_000_000)
 
 
 # ----------------------------------------------------------------------------- options/results
@@ -79,12 +82,12 @@ class HarnessOptions:
     design: Optional[str] = None
     schedule: str = 'auto'
     advisor_settings: Optional[AdvisorSettings] = None
-    advisor_overrides: Dict[str, Any] = field(default_factory=dict)
+    advisor_overrides: Dict[str, Any] = field(default_factory=dict)   # validated by the schema
     launch_config: Any = None            # rescue_craft_sim.parameters.LaunchConfig (a changed model)
     launch_overrides: Optional[Dict[str, Any]] = None   # load_launch_config overrides
     policy: Optional[LimitPolicy] = None
     sea: Optional[SeaState] = None       # the operator's sea state before a sea_state message
-    check_period_s: float = CHECK_PERIOD_S
+    check_period_s: Optional[float] = None   # None: the settings' check_period_s
     monitor_rate_hz: float = 2.0         # limit_monitor's publish_rate_hz
     launch_start_s: Optional[float] = None   # launch/start time (else the bag's custom data)
     dynamics: bool = True                # run LaunchSession + LimitMonitor when a launch start is known
@@ -97,16 +100,18 @@ class HarnessOptions:
             raise ValueError(f'schedule must be one of {SCHEDULES}, got {self.schedule!r}')
         if self.design is not None and self.design not in DESIGNS:
             raise ValueError(f'design must be one of {DESIGNS}, got {self.design!r}')
-        if not self.check_period_s > 0:
+        if self.check_period_s is not None and not self.check_period_s > 0:
             raise ValueError(f'check_period_s must be > 0, got {self.check_period_s}')
 
 
 @dataclass(frozen=True)
 class HarnessOutput:
-    """One message a node would have published: topic, stamp (ns) and the message."""
+    """One output a node would have published: topic, stamp (ns) and the core object
+    (Advisory, CraftOutput, EventOutput, PhaseOutput, LimitSummary); the nodes' conversions
+    (``rescue_craft_sim.nodes.conversions.harness_output_message``) make it the message."""
     topic: str
     stamp_ns: int
-    message: Any
+    payload: Any
 
 
 @dataclass(frozen=True)
@@ -128,6 +133,11 @@ class AdvisoryRecord:
         return float(text) if text is not None else self.stamp_ns * 1e-9
 
     @property
+    def heartbeat_s(self) -> Optional[float]:
+        text = self.values.get('heartbeat_s')
+        return float(text) if text is not None else None
+
+    @property
     def last_sample_ns(self) -> Optional[int]:
         """Stamp of the newest motion sample the advisor held (stamp_s - input_age_s, to
         0.5 ms); -1 when it held none; None when the advisory does not say."""
@@ -145,8 +155,8 @@ class AdvisoryRecord:
 
 @dataclass
 class HarnessResult:
-    advisories: List[Advisory]
-    outputs: List[HarnessOutput]
+    advisories: List[Advisory]           # what the advisor decided (heartbeats not repeated)
+    outputs: List[HarnessOutput]         # everything published, heartbeats included
     recorded_advisories: List[AdvisoryRecord]
     schedule: str
     settings: AdvisorSettings
@@ -159,9 +169,16 @@ class HarnessResult:
         return [record_of(o) for o in self.outputs if o.topic == ADVISORY]
 
 
+def advisory_record(advisory: Advisory, stamp_ns: int) -> AdvisoryRecord:
+    """What a bridge reads of ``advisory`` (the values the node's status carries)."""
+    values = dict(advisory.values)
+    values.setdefault('level', advisory.level)
+    values.setdefault('stamp_s', f'{float(advisory.stamp_s):.6f}')
+    return AdvisoryRecord(stamp_ns, advisory.level, advisory.reason, values)
+
+
 def record_of(output: HarnessOutput) -> AdvisoryRecord:
-    level, reason, values = _conversions().status_to_advisory_fields(output.message)
-    return AdvisoryRecord(output.stamp_ns, level, reason, values)
+    return advisory_record(output.payload, output.stamp_ns)
 
 
 # ----------------------------------------------------------------------------- input stream
@@ -179,9 +196,7 @@ class StreamMessage:
     stamp_ns: int = field(init=False)
 
     def __post_init__(self) -> None:
-        header = getattr(self.message, 'header', None)
-        stamp = self.bag_ns if header is None else _conversions().stamp_to_ns(header.stamp)
-        object.__setattr__(self, 'stamp_ns', int(stamp))
+        object.__setattr__(self, 'stamp_ns', int(header_stamp_ns(self.message, self.bag_ns)))
 
 
 def _stamp_order(messages: Iterable[StreamMessage]) -> List[StreamMessage]:
@@ -189,209 +204,121 @@ def _stamp_order(messages: Iterable[StreamMessage]) -> List[StreamMessage]:
     return sorted(messages, key=lambda m: m.stamp_ns)
 
 
-class _MotionPairs:
-    """fpso/odom + fpso/accel paired by exact stamp, as nodes/motion_input.py does."""
-
-    def __init__(self, cog_z_m: float) -> None:
-        self.cog_z_m = cog_z_m
-        self._odom: Dict[int, Any] = {}
-        self._accel: Dict[int, Any] = {}
-
-    def add(self, message: StreamMessage) -> Optional[tuple]:
-        key = message.stamp_ns
-        mine, theirs = (self._odom, self._accel) if message.topic == FPSO_ODOM else (self._accel, self._odom)
-        partner = theirs.pop(key, None)
-        if partner is None:
-            mine[key] = message.message
-            return None
-        odom, accel = (message.message, partner) if message.topic == FPSO_ODOM else (partner, message.message)
-        return _conversions().messages_to_fpso_motion(odom, accel, self.cog_z_m)
-
-
 # ----------------------------------------------------------------------------- the advisor stage
 
 class _AdvisorStage:
-    """LaunchAdvisor + what the launch_advisor node does around it (publication rule)."""
+    """LaunchAdvisor + the shared publication policy, on simulated time (what launch_advisor
+    runs, with its worker process replaced by a blocking call)."""
 
     def __init__(self, settings: AdvisorSettings, sea: SeaState, design: str, options: HarnessOptions,
                  launch_config: Any) -> None:
         self.advisor = LaunchAdvisor(settings, sea, design, launch_config=launch_config,
                                      policy=options.policy, simulate=options.simulate)
-        self.design = design
+        self.now_s = 0.0
+        self.policy = AdvisoryPublication(clock=lambda: self.now_s)
         self.advisories: List[Advisory] = []
         self.outputs: List[HarnessOutput] = []
-        self._published: Optional[Tuple[str, str]] = None
-        self._published_s = -math.inf
-        self._was_stale = True
-        self.completed: Optional[Advisory] = None   # the last prediction for the current inputs
 
-    def publish(self, advisory: Advisory, new_prediction: bool, force: bool = False) -> None:
-        """launch_advisor's rule: a new prediction, a level change, or a changed reason once a second."""
-        key = (advisory.level, advisory.reason)
-        previous_level = self._published[0] if self._published else None
-        due = advisory.stamp_s - self._published_s >= REPUBLISH_PERIOD_S
-        if not (new_prediction or force or advisory.level != previous_level
-                or (key != self._published and due)):
-            return
-        self._published = key
-        self._published_s = advisory.stamp_s
-        self.advisories.append(advisory)
-        status = _conversions().advisory_to_status(advisory, ADVISOR_NAME, advisory.values.get('design', ''))
-        self.outputs.append(HarnessOutput(ADVISORY, int(round(advisory.stamp_s * 1e9)), status))
+    def emit(self, advisory: Advisory, stamp_ns: Optional[int] = None, heartbeat: bool = False) -> None:
+        if not heartbeat:
+            self.advisories.append(advisory)
+        self.outputs.append(HarnessOutput(ADVISORY, stamp_ns_of(self.now_s) if stamp_ns is None else stamp_ns,
+                                          advisory))
 
     def predict(self, now_s: float) -> None:
         """``request_prediction``: nothing is predicted from stale data (the node waits for fresh)."""
+        self.now_s = now_s
         if self.advisor.check_stale(now_s) is not None:
             return
+        generation = self.policy.generation
         advisory = self.advisor.predict(now_s)
-        if advisory.level != 'STALE':
-            self.completed = advisory
-        self.publish(advisory, new_prediction=True)
+        chosen = self.policy.prediction_done(advisory, generation, self.advisor.check_stale(now_s))
+        if chosen is not None:
+            self.emit(chosen)
 
     def invalidate(self) -> None:
         """The prediction inputs changed (sea state): the last prediction no longer stands."""
-        self.completed = None
+        self.policy.invalidate()
 
     def check(self, now_s: float) -> None:
-        stale = self.advisor.check_stale(now_s)
-        if stale is not None:
-            self._was_stale = True
-            self.publish(stale, new_prediction=False)
-        elif self._was_stale:
-            self._was_stale = False
-            recent = self.completed
-            if recent is not None and now_s - recent.stamp_s <= self.advisor.settings.period_s:
-                self.publish(recent, new_prediction=True)   # a short loss of input: it still stands
-            else:
-                self.publish(fresh_placeholder(self.advisor, now_s), new_prediction=False, force=True)
-                self.predict(now_s)
-
-
-def node_input_values(advisor: LaunchAdvisor, now_s: float) -> Dict[str, str]:
-    """launch_advisor's ``_input_values``: the input counters of an advisory the node makes itself."""
-    age = math.nan if advisor.last_valid_stamp_s is None else now_s - advisor.last_valid_stamp_s
-    return {'level': 'STALE', 'input_age_s': f'{age:.3f}', 'window_s': f'{advisor.window_s:.1f}',
-            'samples_accepted': str(advisor.accepted), 'rejected_non_finite': str(advisor.rejected_non_finite),
-            'rejected_out_of_order': str(advisor.rejected_out_of_order),
-            'window_restarts': str(advisor.window_restarts), 'design': advisor.design,
-            'sea_state': advisor.sea.name}
+        self.now_s = now_s
+        result = self.policy.check(self.advisor.check_stale(now_s),
+                                   lambda: fresh_placeholder(self.advisor, now_s))
+        for advisory in result.publish:
+            self.emit(advisory)
+        if result.predict:
+            self.predict(now_s)
+        beat = self.policy.heartbeat(now_s)
+        if beat is not None:
+            self.emit(beat, heartbeat=True)
 
 
 def fresh_placeholder(advisor: LaunchAdvisor, now_s: float) -> Advisory:
     """What launch_advisor publishes when data turn fresh, until that prediction is done."""
-    return Advisory('STALE', FRESH_REASON, node_input_values(advisor, now_s), now_s)
+    return Advisory('STALE', FRESH_REASON, advisor.placeholder_values(now_s), now_s)
 
 
 # ----------------------------------------------------------------------------- dynamics + monitor
 
 class _DynamicsStage:
-    """LaunchSession + what the launch_dynamics node does around it (docs: nodes/launch_dynamics.py)."""
+    """The shared DynamicsStage; its outputs become harness outputs (and the monitor's inputs)."""
 
-    def __init__(self, config: Any, design: str) -> None:
-        self.config = config
-        self.design = design
-        self.session = None
+    def __init__(self, config: Any) -> None:
+        self.stage = DynamicsStage(config)
         self.sea_and_seed: Optional[Tuple[SeaState, int]] = None
-        self.last_motion_s: Optional[float] = None
-        self.phase: Optional[str] = None
-        self.events_sent = 0
-        self.rejected_samples = 0
         self.outputs: List[HarnessOutput] = []
         self.craft_outputs: List[HarnessOutput] = []   # the monitor's inputs, in order
 
     def start(self, fallback_sea: SeaState, fallback_seed: int) -> bool:
-        """``launch/start``: a new session at the newest motion stamp (False if it cannot start)."""
-        if (self.session is not None and not self.session.finished) or self.last_motion_s is None:
-            return False
-        from .launch import LaunchSession
         sea, seed = self.sea_and_seed or (fallback_sea, fallback_seed)
-        self.session = LaunchSession(self.config, sea, seed, self.last_motion_s)
-        self.events_sent = 0
-        return True
+        return self.stage.start(sea, seed)[0]
 
-    def _emit(self, topic: str, t_s: float, message: Any, craft: bool = False) -> None:
-        output = HarnessOutput(topic, int(round(t_s * 1e9)), message)
-        self.outputs.append(output)
-        if craft:
-            self.craft_outputs.append(output)
+    def _emit(self, outputs: Sequence[Any], t_s: float) -> None:
+        for out in outputs:
+            if isinstance(out, CraftOutput):
+                ns = stamp_ns_of(stamp_s_of(out.t_s))
+                for topic in CRAFT_TOPICS:
+                    output = HarnessOutput(topic, ns, out)
+                    self.outputs.append(output)
+                    if topic in ('craft/accel', 'wire/tension'):
+                        self.craft_outputs.append(output)
+            else:
+                topic = 'launch/phase' if hasattr(out, 'phase') else 'launch/events'
+                output = HarnessOutput(topic, stamp_ns_of(t_s), out)
+                self.outputs.append(output)
+                if topic == 'launch/phase':
+                    self.craft_outputs.append(output)
 
     def set_phase(self, phase: str, t_s: float) -> None:
-        if phase != self.phase:
-            self.phase = phase
-            self._emit('launch/phase', t_s, _conversions().string_message(phase), craft=True)
+        self._emit(self.stage.set_phase(phase, t_s), t_s)
 
-    def motion(self, t_s: float, displacement, velocity, acceleration) -> None:
-        conv = _conversions()
-        session = self.session
-        if session is None or session.finished:
-            self.last_motion_s = max(t_s, self.last_motion_s if self.last_motion_s is not None else t_s)
-            return
-        try:
-            session.push_motion(t_s, displacement, velocity, acceleration)
-        except ValueError:
-            self.rejected_samples += 1
-            return
-        self.last_motion_s = t_s
-        for sample in session.advance():
-            odom, accel, imu, wrench = conv.craft_sample_to_messages(sample)
-            stamp_s = conv.stamp_to_s(accel.header.stamp)
-            self._emit('craft/accel', stamp_s, accel, craft=True)
-            self._emit('craft/odom', stamp_s, odom)
-            self._emit('craft/imu', stamp_s, imu)
-            self._emit('wire/tension', stamp_s, wrench, craft=True)
-        for event_t, kind, detail in session.events[self.events_sent:]:
-            self._emit('launch/events', t_s, conv.event_message(event_t, kind, detail))
-        self.events_sent = len(session.events)
-        self.set_phase(session.phase, t_s)
-        if session.finished:
-            peaks = session.peaks()
-            detail = peaks.to_dict() if hasattr(peaks, 'to_dict') else vars(peaks)
-            self._emit('launch/events', t_s, conv.event_message(t_s, 'finished', detail))
+    def motion(self, t_s: float, displacement: Any, velocity: Any, acceleration: Any) -> None:
+        self._emit(self.stage.motion(t_s, displacement, velocity, acceleration), t_s)
 
 
 class _MonitorStage:
-    """LimitMonitor + the limit_monitor node's callbacks and publication timer."""
+    """LimitMonitor + the shared LimitReport, fed what limit_monitor receives."""
 
     def __init__(self, policy: Optional[LimitPolicy], design: str) -> None:
-        from .limits import LimitMonitor, worst_outcome
-        self.monitor = LimitMonitor(policy or load_limit_policy(), design)
-        self.design = design
-        self._worst = worst_outcome
-        self.phase: Optional[str] = None
+        from .limits import LimitMonitor
+        self.report = LimitReport(LimitMonitor(policy or load_limit_policy(), design), design)
         self.outputs: List[HarnessOutput] = []
 
     def take(self, output: HarnessOutput) -> None:
-        conv = _conversions()
+        monitor = self.report.monitor
         if output.topic == 'craft/accel':
-            self.monitor.update_acceleration(*conv.accel_to_yz(output.message))
+            out = output.payload
+            monitor.update_acceleration(stamp_s_of(out.t_s), out.acceleration_yz[0], out.acceleration_yz[1])
         elif output.topic == 'wire/tension':
-            self.monitor.update_tension(*conv.wrench_to_tension(output.message))
+            monitor.update_tension(stamp_s_of(output.payload.t_s), output.payload.tension_n)
         elif output.topic == 'launch/phase':
-            phase = output.message.data
             try:
-                if self.phase == 'released' and phase in ('stowed', 'lowering'):
-                    self.monitor.reset()
-                self.monitor.set_phase(phase)
-                self.phase = phase
+                self.report.set_phase(output.payload.phase)
             except ValueError:
                 pass
 
     def publish(self, now_s: float) -> None:
-        conv = _conversions()
-        criteria = self.monitor.status()
-        statuses = [conv.criterion_to_status(c, 'limit_monitor') for c in criteria]
-        judged = [c.level for c in criteria if c.level != 'STALE']
-        summary_level = self._worst(judged) if judged else 'STALE'
-        counters = {'accepted_samples': self.monitor.accepted,
-                    'rejected_non_finite': self.monitor.rejected['non_finite'],
-                    'rejected_out_of_order': self.monitor.rejected['out_of_order'],
-                    'phase': self.monitor.phase, 'design': self.design, 'acceleration_source': 'accel'}
-        worst = [c for c in criteria if c.level == summary_level]
-        message = worst[0].message if worst and summary_level != 'GO' else (
-            'all live criteria within limits' if summary_level == 'GO' else 'no samples yet')
-        statuses.insert(0, conv.diagnostic_status('limit_monitor', summary_level, message, counters))
-        self.outputs.append(HarnessOutput('limit_status', int(round(now_s * 1e9)),
-                                          conv.diagnostic_array(max(now_s, 0.0), statuses)))
+        self.outputs.append(HarnessOutput('limit_status', stamp_ns_of(now_s), self.report.summary(now_s)))
 
 
 # ----------------------------------------------------------------------------- running
@@ -422,15 +349,13 @@ class _Timers:
 
 
 def node_advisor_parameters() -> Dict[str, Any]:
-    """The AdvisorSettings values the launch_advisor node starts with: its params file
-    (config/nodes/launch_advisor.yaml), which may differ from config/advisor.yaml."""
-    import dataclasses
-    from .config_io import config_dir, load_yaml
+    """The AdvisorSettings values the launch_advisor node's params file
+    (config/nodes/launch_advisor.yaml) sets over config/advisor.yaml (validated by the schema)."""
     path = config_dir() / 'nodes' / 'launch_advisor.yaml'
     if not path.exists():
         return {}
-    params = (load_yaml(path).get('/**') or {}).get('ros__parameters') or {}
-    names = {f.name for f in dataclasses.fields(AdvisorSettings)}
+    params = params_file_parameters(path, ADVISOR_NAME)
+    names = set(AdvisorSettings.__dataclass_fields__)
     return {key: value for key, value in params.items() if key in names}
 
 
@@ -440,14 +365,17 @@ def _settings_for(options: HarnessOptions, custom: Dict[str, str]) -> AdvisorSet
     else:
         overrides = node_advisor_parameters()
         if custom.get('advisor_settings'):
-            overrides.update(json.loads(custom['advisor_settings']))
+            recorded = json.loads(custom['advisor_settings'])
+            check_known_keys(recorded, AdvisorSettings.__dataclass_fields__, 'bag advisor_settings')
+            overrides.update(recorded)
         settings = load_advisor_settings(overrides=overrides or None)
     if options.advisor_overrides:
-        settings = replace(settings, **options.advisor_overrides)
+        settings = from_mapping(AdvisorSettings, options.advisor_overrides, 'advisor override',
+                                partial=True, base=settings)
     return settings
 
 
-def _launch_config_for(options: HarnessOptions, design: str):
+def _launch_config_for(options: HarnessOptions, design: str) -> Any:
     if options.launch_config is not None:
         return options.launch_config
     from .parameters import load_launch_config
@@ -475,20 +403,21 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
     launch_start_s = options.launch_start_s
     if launch_start_s is None and custom.get('launch_start_s'):
         launch_start_s = float(custom['launch_start_s'])
-    dynamics = _DynamicsStage(launch_config, design) if options.dynamics and launch_start_s is not None else None
+    dynamics = _DynamicsStage(launch_config) if options.dynamics and launch_start_s is not None else None
     monitor = _MonitorStage(options.policy, design) if dynamics is not None else None
     monitor_fed = 0
-    pairs = _MotionPairs(load_fpso_geometry().cog_z_m)
-    conv = _conversions()
+    pairs = MotionPairer()
+    cog_z_m = load_fpso_geometry().cog_z_m
     timers = _Timers()
     samples = 0
     last_s = 0.0
     topic_sea: List[Optional[SeaState]] = [None]
     deferred_seas: List[SeaState] = []
+    check_period_s = options.check_period_s or settings.check_period_s
 
     def feed_monitor() -> None:
         nonlocal monitor_fed
-        if monitor is None:
+        if monitor is None or dynamics is None:
             return
         for output in dynamics.craft_outputs[monitor_fed:]:
             monitor.take(output)
@@ -501,7 +430,7 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
             if not options.advisor and dynamics is None:
                 return False
             # as the nodes do: a sea_state message that differs from the last one received
-            new_sea, new_seed = conv.status_to_sea_state(message.message)
+            new_sea, new_seed = status_to_sea_state(message.message)
             if dynamics is not None:
                 dynamics.sea_and_seed = (new_sea, new_seed)
             if new_sea == topic_sea[0]:
@@ -513,10 +442,12 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
             advisor.advisor.set_sea_state(new_sea)
             advisor.invalidate()
             return True
-        sample = pairs.add(message)
-        if sample is not None:
+        pair = pairs.add(message.topic, message.stamp_ns, message.message)
+        if pair is not None:
+            sample = fpso_motion(pair[0], pair[1], cog_z_m)
             if options.advisor:
-                advisor.advisor.add_motion(*sample)
+                # the receiving clock: the bag's time (the recorder's clock, as the node's)
+                advisor.advisor.add_motion(*sample, now_s=message.bag_ns * 1e-9)
             if dynamics is not None:
                 dynamics.motion(*sample)
                 feed_monitor()
@@ -526,7 +457,7 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
 
     if stream:
         start_s = stream[0].stamp_ns / 1e9
-        if dynamics is not None:
+        if dynamics is not None and monitor is not None and launch_start_s is not None:
             dynamics.set_phase('stowed', start_s)   # launch_dynamics publishes it at start-up
             if options.launch_every_s:
                 timers.add(launch_start_s - options.launch_every_s, options.launch_every_s,
@@ -536,7 +467,7 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
             timers.add(start_s, 1.0 / options.monitor_rate_hz, monitor.publish)
         if schedule == 'timer' and options.advisor:
             advisor.check(0.0)   # the node's first check, at start-up, before any /clock: ROS time 0
-            timers.add(start_s, options.check_period_s, advisor.check)
+            timers.add(start_s, check_period_s, advisor.check)
             timers.add(start_s, settings.period_s, advisor.predict)
     pending = list(recorded) if schedule == 'recorded' and options.advisor else []
 
@@ -595,29 +526,31 @@ def _due(record: AdvisoryRecord, accepted: int, message: StreamMessage) -> bool:
 
 def _remake(stage: _AdvisorStage, record: AdvisoryRecord) -> None:
     """Make a recorded advisory again at its time: a prediction (STALE ones come out of
-    predict too), the node's "prediction running" placeholder, or a republished earlier one."""
+    predict too), the node's "prediction running" placeholder, or a republished earlier one
+    (a heartbeat, at the time the record names)."""
     earlier = next((a for a in reversed(stage.advisories)
                     if (a.level, a.reason) == (record.level, record.reason)
                     and a.values.get('stamp_s', _stamp_text(a.stamp_s)) == record.values.get('stamp_s')
                     and abs(a.stamp_s - record.stamp_s) < 1e-6), None)
+    beat_s = record.heartbeat_s
+    if beat_s is not None and earlier is not None:
+        stage.emit(heartbeat_advisory(earlier, beat_s), record.stamp_ns, heartbeat=True)
+        return
     if earlier is not None and earlier.level != 'STALE':
-        advisory = earlier   # "the last prediction still stands": the node published it again
+        advisory = earlier   # the node published it again
     elif record.reason == FRESH_REASON:
         advisory = fresh_placeholder(stage.advisor, record.stamp_s)
     else:
         advisory = stage.advisor.predict(record.stamp_s)
-    stage.advisories.append(advisory)
-    status = _conversions().advisory_to_status(advisory, ADVISOR_NAME, advisory.values.get('design', ''))
-    stage.outputs.append(HarnessOutput(ADVISORY, record.stamp_ns, status))
+    stage.emit(advisory, record.stamp_ns)
 
 
 def _initial_sea(custom: Dict[str, str]) -> SeaState:
     """The advisor's sea state before a sea_state message: the bag's, else the node's parameter."""
     if custom.get('sea_state'):
         return sea_state_by_number(custom['sea_state'])
-    from .config_io import config_dir, load_yaml
     path = config_dir() / 'nodes' / 'launch_advisor.yaml'
-    params = ((load_yaml(path).get('/**') or {}).get('ros__parameters') or {}) if path.exists() else {}
+    params = params_file_parameters(path, ADVISOR_NAME) if path.exists() else {}
     number = str(params.get('sea_state', '5'))
     return sea_state_by_number(number if number.lower() not in ('', 'custom') else '5')
 
@@ -626,7 +559,6 @@ def _initial_sea(custom: Dict[str, str]) -> SeaState:
 
 def bag_stream(path: Path | str) -> Tuple[List[StreamMessage], List[AdvisoryRecord], Dict[str, str]]:
     """(input messages, recorded advisories, custom data) of a bag; a missing input is a BagError."""
-    conv = _conversions()
     with open_bag(path, require_topics=[bag_topic(FPSO_ODOM), bag_topic(FPSO_ACCEL)]) as reader:
         custom = reader.custom_data
         topics = [bag_topic(t) for t in INPUT_TOPICS + (ADVISORY,) if bag_topic(t) in reader.topics]
@@ -634,7 +566,7 @@ def bag_stream(path: Path | str) -> Tuple[List[StreamMessage], List[AdvisoryReco
         for m in reader.messages(topics):
             name = m.topic.lstrip('/')
             if name == ADVISORY:
-                level, reason, values = conv.status_to_advisory_fields(m.message)
+                level, reason, values = status_fields(m.message)   # decoded here, at the edge
                 recorded.append(AdvisoryRecord(m.timestamp_ns, level, reason, values))
             else:
                 inputs.append(StreamMessage(name, m.timestamp_ns, m.message))

@@ -281,6 +281,16 @@ class CheckResult:
     predict: bool = False
 
 
+def heartbeat_advisory(advisory: Advisory, now_s: float) -> Advisory:
+    """``advisory`` re-published at ``now_s``: the same level, reason and values, plus
+    ``heartbeat_s`` (when) and ``age_s`` (how old the advisory is then)."""
+    values = dict(advisory.values)
+    values.setdefault('stamp_s', f'{float(advisory.stamp_s):.6f}')
+    values['heartbeat_s'] = f'{now_s:.6f}'
+    values['age_s'] = f'{now_s - advisory.stamp_s:.3f}'
+    return replace(advisory, values=values)
+
+
 class AdvisoryPublication:
     """When the advisor publishes, and what (the fail-safe contract, docs/ros_interface.md).
 
@@ -360,11 +370,7 @@ class AdvisoryPublication:
         current = self.current
         if current is None or self.clock() - self._published_at < self.heartbeat_period_s - 1e-9:
             return None
-        values = dict(current.values)
-        values.setdefault('stamp_s', f'{float(current.stamp_s):.6f}')
-        values['heartbeat_s'] = f'{now_s:.6f}'
-        values['age_s'] = f'{now_s - current.stamp_s:.3f}'
-        beat = replace(current, values=values)
+        beat = heartbeat_advisory(current, now_s)
         self._published_at = self.clock()
         self.heartbeats += 1
         return beat

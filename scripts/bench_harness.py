@@ -74,7 +74,7 @@ def main() -> int:
         path_options = HarnessOptions(schedule='timer', advisor=False, launch_every_s=60.0)
         result, dyn_wall = timed('motion + dynamics + monitor (a launch every 60 s)', duration_s,
                                  lambda: run_harness(inputs, path_options, custom))
-        launches = sum(1 for o in result.outputs if o.topic == 'launch/events' and '"finished"' in o.message.data)
+        launches = sum(1 for o in result.outputs if o.topic == 'launch/events' and o.payload.kind == 'finished')
         print(f'  {launches} launches, {len(result.outputs)} outputs; with reading: '
               f'{duration_s / (dyn_wall + read_wall):.1f}x; 1 h would take {3600 * dyn_wall / duration_s:.0f} s '
               f'(+ {3600 * read_wall / duration_s:.0f} s reading)')

@@ -48,6 +48,7 @@ from rclpy.serialization import serialize_message  # noqa: E402
 
 from rescue_craft_sim.bag_io import BagWriter, jazzy_typestore, open_bag  # noqa: E402
 from rescue_craft_sim.fpso_motion import load_fpso_geometry  # noqa: E402
+from rescue_craft_sim.nodes.conversions import harness_output_message  # noqa: E402
 from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
 from rescue_craft_sim.nodes.bag_recorder import offered_qos  # noqa: E402
 from rescue_craft_sim.nodes.fpso_motion import FpsoMotionNode, resolve_rao_path  # noqa: E402
@@ -159,7 +160,7 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
     stream = [StreamMessage(topic, stamp_ns, message) for topic, stamp_ns, message in inputs]
     result = run_harness(stream, HarnessOptions(schedule='timer', simulate=simulate), custom,
                          end_s=float(custom['end_s']))
-    records = [(o.topic, o.stamp_ns, o.message) for o in result.outputs]
+    records = [(o.topic, o.stamp_ns, harness_output_message(o)) for o in result.outputs]
     everything = sorted(inputs + records, key=lambda item: item[1])  # stable: publish order kept
     path = out_dir / scenario.name
     with BagWriter(path, compress=True, custom_data=custom) as writer:
@@ -174,8 +175,8 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
                    'limiting_criterion': a.values.get('limiting_criterion', 'none'),
                    'source': a.values.get('source', 'none')} for a in result.advisories]
     final = next((a for a in reversed(advisories) if a['level'] != 'STALE'), advisories[-1])
-    finished = [json.loads(o.message.data) for o in result.outputs
-                if o.topic == 'launch/events' and '"finished"' in o.message.data]
+    finished = [json.loads(harness_output_message(o).data) for o in result.outputs
+                if o.topic == 'launch/events' and o.payload.kind == 'finished']
     launch = None
     if finished:
         peaks = finished[-1]['detail']

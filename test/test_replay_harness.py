@@ -13,6 +13,7 @@ import yaml
 
 from launch_fakes import benign
 from rescue_craft_sim.bag_io import BagTopicError, BagWriter, open_bag
+from rescue_craft_sim.nodes.conversions import harness_output_message
 from rescue_craft_sim.replay_harness import (HarnessOptions, StreamMessage, compare_advisories, replay_bag,
                                              rerun_bag, run_harness)
 
@@ -78,7 +79,7 @@ def test_each_scenario_bag_replays_to_its_recorded_advisories_exactly(entry):
         for topic in DYNAMICS_TOPICS:
             recorded = [m.raw for m in reader.messages(['/' + topic], decode=False)] \
                 if '/' + topic in reader.topics else []
-            replayed = [record_scenarios.canonical_cdr(o.message) for o in result.outputs if o.topic == topic]
+            replayed = [record_scenarios.canonical_cdr(harness_output_message(o)) for o in result.outputs if o.topic == topic]
             assert replayed == recorded, f'{topic}: {MODEL_CHANGED}'
             assert len(recorded) > 0 or entry['launch'] is None, topic
 
@@ -88,7 +89,13 @@ def test_the_timer_schedule_reproduces_a_scenario_bag_too():
     """Scheduling as the node does, from the bag's inputs alone, gives the recorded advisories."""
     entry = ENTRIES[0]
     result = replay_bag(BAGS / entry['path'], HarnessOptions(schedule='timer'))
-    assert compare_advisories(result.recorded_advisories, result.advisory_records) == []
+    replayed = result.advisory_records
+    if not any(r.heartbeat_s is not None for r in result.recorded_advisories):
+        # a bag made before the 1 Hz heartbeat (issue 14): compare what it has
+        beats = [r for r in replayed if r.heartbeat_s is not None]
+        assert beats and all(r.values['age_s'] for r in beats)
+        replayed = [r for r in replayed if r.heartbeat_s is None]
+    assert compare_advisories(result.recorded_advisories, replayed) == []
 
 
 # ----------------------------------------------------------------------------- generation
@@ -171,8 +178,11 @@ def test_rerun_with_a_rougher_sea_model_changes_the_advisory(tmp_path, monkeypat
         return [benign(seed, splash_accel_z_up_max_g=5.0) for seed in seeds]
     report = rerun_bag(bag, HarnessOptions(simulate=harsher))
     changed = [d for d in report.differences if d.level[0] != d.level[1]]
-    assert [r.level for r in same.recorded] == ['STALE', 'STALE', 'GO']
-    assert [d.level for d in changed] == [('GO', 'NO-GO')]
+    decided = [r for r in same.recorded if r.heartbeat_s is None]     # the heartbeats repeat the GO
+    assert [r.level for r in decided] == ['STALE', 'STALE', 'GO']
+    beats = [r for r in same.recorded if r.heartbeat_s is not None]
+    assert beats and {r.level for r in beats} == {'GO'}
+    assert [d.level for d in changed] == [('GO', 'NO-GO')] * (1 + len(beats))
     assert 'change level' in report.summary()
 
 

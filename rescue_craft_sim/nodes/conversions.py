@@ -345,3 +345,19 @@ def optional_float(text: Optional[str]) -> float:
         return float(text) if text is not None else math.nan
     except ValueError:
         return math.nan
+
+
+# ----------------------------------------------------------------------------- harness outputs
+
+def harness_output_message(output) -> object:
+    """The message a node publishes for one :class:`rescue_craft_sim.replay_harness.HarnessOutput`
+    (the harness itself stays free of message packages)."""
+    payload = output.payload
+    if output.topic == 'advisory':
+        return advisory_to_status(payload, 'launch_advisor', payload.values.get('design', ''))
+    if output.topic == 'limit_status':
+        return limit_summary_to_array(payload, 'limit_monitor')
+    for topic, message in dynamics_output_messages(payload):
+        if topic == output.topic:
+            return message
+    raise ValueError(f'{output.topic}: not a harness output topic')

@@ -86,6 +86,43 @@ def _check_number(value: Any, key: str, source: str, meta: Mapping) -> float:
     return value
 
 
+def _check_field(fld: 'dataclasses.Field[Any]', raw: Any, key: str, source: str) -> Any:
+    """The one check of one value against its field's kind and range (every path uses it)."""
+    kind = fld.metadata.get('kind', 'float')
+    if kind == 'float':
+        return _check_number(raw, key, source, fld.metadata)
+    if kind == 'int':
+        if isinstance(raw, bool) or not isinstance(raw, int):
+            raise ParameterError(f'{source}: {key} must be an integer, got {raw!r}')
+        _check_number(raw, key, source, fld.metadata)
+        return int(raw)
+    if kind == 'bool':
+        if not isinstance(raw, bool):
+            raise ParameterError(f'{source}: {key} must be true or false, got {raw!r}')
+        return raw
+    if kind == 'choice':
+        choices = fld.metadata['choices']
+        if raw not in choices:
+            raise ParameterError(f'{source}: {key} = {raw!r} is not one of {list(choices)}')
+        return raw
+    if kind == 'str':
+        if not isinstance(raw, str):
+            raise ParameterError(f'{source}: {key} must be a string, got {raw!r}')
+        return raw
+    if kind == 'float_or_none':
+        return None if raw is None else _check_number(raw, key, source, fld.metadata)
+    raise TypeError(f'unknown field kind {kind!r} for {key}')  # pragma: no cover - a definition error
+
+
+def check_setting(cls: type, name: str, value: Any, source: str) -> Any:
+    """``value`` checked as setting ``name`` of dataclass ``cls`` (kind, range); returns it
+    as the field holds it. Cross-field rules are checked when the whole object is built."""
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    if name not in fields:
+        check_known_keys({name: value}, fields, source)
+    return _check_field(fields[name], value, name, source)
+
+
 def from_mapping(cls: Type[T], mapping: Mapping[str, Any], source: str,
                  partial: bool = False, base: Optional[T] = None) -> T:
     """Build dataclass ``cls`` from ``mapping``.
@@ -96,10 +133,7 @@ def from_mapping(cls: Type[T], mapping: Mapping[str, Any], source: str,
     if not isinstance(mapping, Mapping):
         raise ParameterError(f'{source}: expected a mapping, got {type(mapping).__name__}')
     fields = {f.name: f for f in dataclasses.fields(cls)}
-    unknown = sorted(set(mapping) - set(fields))
-    if unknown:
-        raise ParameterError(f'{source}: unknown key {unknown[0]!r} '
-                             f'(known keys: {", ".join(sorted(fields))})')
+    check_known_keys(mapping, fields, source)
     values = {}
     for name, fld in fields.items():
         key = f'{name}'
@@ -114,31 +148,7 @@ def from_mapping(cls: Type[T], mapping: Mapping[str, Any], source: str,
             continue
         else:
             raise ParameterError(f'{source}: missing key {key!r}')
-        kind = fld.metadata.get('kind', 'float')
-        if kind == 'float':
-            values[name] = _check_number(raw, key, source, fld.metadata)
-        elif kind == 'int':
-            if isinstance(raw, bool) or not isinstance(raw, int):
-                raise ParameterError(f'{source}: {key} must be an integer, got {raw!r}')
-            _check_number(raw, key, source, fld.metadata)
-            values[name] = int(raw)
-        elif kind == 'bool':
-            if not isinstance(raw, bool):
-                raise ParameterError(f'{source}: {key} must be true or false, got {raw!r}')
-            values[name] = raw
-        elif kind == 'choice':
-            choices = fld.metadata['choices']
-            if raw not in choices:
-                raise ParameterError(f'{source}: {key} = {raw!r} is not one of {list(choices)}')
-            values[name] = raw
-        elif kind == 'str':
-            if not isinstance(raw, str):
-                raise ParameterError(f'{source}: {key} must be a string, got {raw!r}')
-            values[name] = raw
-        elif kind == 'float_or_none':
-            values[name] = None if raw is None else _check_number(raw, key, source, fld.metadata)
-        else:  # pragma: no cover - programming error in a dataclass definition
-            raise TypeError(f'unknown field kind {kind!r} for {cls.__name__}.{name}')
+        values[name] = _check_field(fld, raw, key, source)
     return cls(**values)
 
 

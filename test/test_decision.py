@@ -185,8 +185,8 @@ def test_advisor_is_stale_without_fresh_data():
     assert advisor.check_stale(0.0).level == 'STALE'
     assert advisor.predict(0.0).level == 'STALE'
     last = _feed(advisor, 0.0, 10.0)
-    assert advisor.check_stale(last + 1.9) is None
-    stale = advisor.check_stale(last + 2.1)
+    assert advisor.check_stale(last + 1.7) is None    # stale_after_s 1.8 s (config/advisor.yaml)
+    stale = advisor.check_stale(last + 1.9)
     assert stale.level == 'STALE' and 'old' in stale.reason
     assert advisor.predict(last + 5.0).level == 'STALE'
 
@@ -199,7 +199,7 @@ def test_advisor_rejects_and_counts_bad_samples():
     assert not advisor.add_motion(1.0, [0, 0, 0], [0, 0, 0], [0, 0, 0])      # duplicate
     assert not advisor.add_motion(0.5, [0, 0, 0], [0, 0, 0], [0, 0, 0])      # out of order
     assert not advisor.add_motion(4.0, [0, 0], [0, 0, 0], [0, 0, 0])         # wrong shape
-    assert advisor.rejected == {'non_finite': 3, 'out_of_order': 2}
+    assert advisor.rejected == {'non_finite': 3, 'out_of_order': 2, 'future_stamp': 0, 'implausible': 0}
     # NaN samples do not keep the advisory fresh
     assert advisor.check_stale(5.0).level == 'STALE'
     advisory = advisor.predict(1.5)

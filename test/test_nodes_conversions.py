@@ -57,11 +57,11 @@ def test_fpso_motion_round_trip_and_nock_kinematics():
 
 
 def test_imu_reads_specific_force_gravity_included():
-    still = c.craft_imu_message(1.0, 0.0, 0.0, (0.0, 0.0))
+    still = c.craft_imu_message(1.0, 0.0, 0.0, (0.0, 0.0), 9.81)
     assert still.linear_acceleration.z == pytest.approx(9.81)
-    falling = c.craft_imu_message(1.0, 0.4, 0.0, (0.0, -9.81))
+    falling = c.craft_imu_message(1.0, 0.4, 0.0, (0.0, -9.81), 9.81)
     assert math.hypot(falling.linear_acceleration.y, falling.linear_acceleration.z) == pytest.approx(0.0, abs=1e-12)
-    heeled = c.craft_imu_message(1.0, 0.3, 0.0, (0.0, 0.0))
+    heeled = c.craft_imu_message(1.0, 0.3, 0.0, (0.0, 0.0), 9.81)
     assert heeled.linear_acceleration.y == pytest.approx(9.81 * math.sin(0.3))
     assert heeled.linear_acceleration.z == pytest.approx(9.81 * math.cos(0.3))
 
@@ -76,7 +76,7 @@ def test_craft_sample_wire_force_points_from_hook_to_nock():
               'craft_vy_m_s': 0.0, 'craft_vz_m_s': 0.0, 'craft_ay_m_s2': 0.0, 'craft_az_m_s2': 0.0,
               'nock_y_m': nock[0], 'nock_z_m': nock[1], 'wire_tension_n': 40_000.0}
     previous = dict(sample, time_s=4.98, theta_rad=phi - 0.002)
-    odom, accel, imu, wrench = c.craft_sample_to_messages(sample, hook_to_cog, previous)
+    odom, accel, imu, wrench = c.craft_sample_to_messages(sample, hook_to_cog, 9.81, previous)
     force = np.array([wrench.wrench.force.y, wrench.wrench.force.z])
     assert np.linalg.norm(force) == pytest.approx(40_000.0)
     np.testing.assert_allclose(force / 40_000.0, [-math.sin(phi), math.cos(phi)], atol=1e-12)

@@ -87,7 +87,7 @@ def test_imu_input_removes_gravity(graph):
     wait_level(graph, 'accel_z_up_launch', 'STALE', 'peaks cleared')
     heel = 0.3
     for k in range(5):  # hanging still at 0.3 rad heel: reads +g along the craft's up axis
-        imu = conversions.craft_imu_message(20.0 + 0.02 * k, heel, 0.0, (0.0, 0.0))
+        imu = conversions.craft_imu_message(20.0 + 0.02 * k, heel, 0.0, (0.0, 0.0), 9.81)
         assert imu.linear_acceleration.z == pytest.approx(G * math.cos(heel))
         graph.pubs['craft/imu'].publish(imu)
     wait_level(graph, 'accel_z_up_launch', 'GO', 'IMU samples judged')

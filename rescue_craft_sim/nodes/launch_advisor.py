@@ -1,64 +1,55 @@
 """``launch_advisor`` node: the go / no-go launch advisory.
 
-Wraps :class:`rescue_craft_sim.advisory.LaunchAdvisor`. Keeps the rolling window of FPSO
-CoG motion (``fpso/odom`` + ``fpso/accel``); periodically (``period_s``), on a sea-state
-change and on request (``~/predict``, std_srvs/Trigger) runs the Monte-Carlo prediction
-in a worker process, so motion callbacks keep flowing; publishes the advisory as a
-DiagnosticStatus on ``advisory`` (reliable, transient-local, depth 1) and, with the input
-counters, in a DiagnosticArray on ``/diagnostics``.
+Wraps :class:`rescue_craft_sim.advisory.LaunchAdvisor` (its :class:`MotionWindow` of FPSO
+CoG motion, ``fpso/odom`` + ``fpso/accel``) and the shared publication policy
+:class:`rescue_craft_sim.stages.AdvisoryPublication`, the very objects the replay harness
+runs. Periodically (``period_s``), on a sea-state change and on request (``~/predict``,
+std_srvs/Trigger) the Monte-Carlo prediction runs in a worker process, so motion callbacks
+keep flowing; the staleness timer (``check_period_s``) polls it. The advisory is a
+DiagnosticStatus on ``advisory`` (reliable, transient-local, depth 1), re-published at
+1 Hz with its age (a heartbeat), and, with the input counters, in a DiagnosticArray on
+``/diagnostics``.
 
-Fail safe (ARCHITECTURE.md): STALE as soon as the newest valid motion sample is older
-than ``stale_after_s`` (checked every ``check_period_s``, by ROS time and, so that a
-stopped /clock cannot freeze an advisory, by the steady clock too); a prediction that
-finishes after its data went stale is not published as GO; NaN and out-of-order samples
-are rejected and counted by the core, and the counts are published.
+Fail safe (ARCHITECTURE.md, docs/ros_interface.md): STALE as soon as the newest valid
+motion sample is older than ``stale_after_s`` (checked every ``check_period_s``, both
+read-only and bounded so that STALE comes within 2 s; by ROS time and, so that a stopped
+/clock cannot freeze an advisory, by the steady clock too); after an outage, STALE until a
+prediction on the fresh data completes; a prediction that finishes after its data went
+stale is not published; NaN, implausible, far-future and out-of-order samples are
+rejected and counted by the core; more than one publisher on a motion topic is an input
+fault (STALE, WARN on /diagnostics); an orderly shutdown publishes STALE last.
 """
 from __future__ import annotations
 
-import copy
-import dataclasses
 import multiprocessing
 import os
 import signal
 import sys
 import threading
 import time
-from collections import deque
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any, Dict, Optional, Sequence
+from typing import Any, Dict, Optional, Sequence, Set
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
-from ..advisory import SOURCE_CHOICES, Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
+from ..advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
 from ..config_io import from_mapping
 from ..fpso_motion import load_fpso_geometry
+from ..parameters import DESIGNS
+from ..stages import FRESH_REASON, AdvisoryPublication
 from . import conversions, qos
 from .motion_input import FpsoMotionInput
-from .runtime import ParamSpec, ValidatedParameters, boolean, in_range, one_of, run_node
+from .runtime import (ParamSpec, ValidatedParameters, boolean, one_of, run_node,
+                      specs_from_schema)
 from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, sea_from_parameters
 
 NAME = 'launch_advisor'
-DESIGNS = ('conventional', 'concept')
-REPUBLISH_PERIOD_S = 1.0  # /diagnostics and an unchanged STALE advisory, at most this often
+PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
 
-
-def _settings_specs() -> tuple:
-    """One ROS parameter per AdvisorSettings field, defaults from config/advisor.yaml."""
-    base = load_advisor_settings()
-    specs = []
-    for field in dataclasses.fields(AdvisorSettings):
-        meta = field.metadata
-        unit = meta.get('unit', '')
-        text = f'{meta.get("source", "")}{", " + unit if unit and unit != "-" else ""} (config/advisor.yaml)'
-        check = one_of(SOURCE_CHOICES) if field.name == 'source' else None
-        specs.append(ParamSpec(field.name, getattr(base, field.name), text, check))
-    return tuple(specs)
-
-
-SETTINGS_PARAMETERS = _settings_specs()
+SETTINGS_PARAMETERS = specs_from_schema(AdvisorSettings, load_advisor_settings(), 'config/advisor.yaml')
 SETTINGS_NAMES = tuple(spec.name for spec in SETTINGS_PARAMETERS)
 PARAMETERS = SETTINGS_PARAMETERS + SEA_PARAMETERS + (
     ParamSpec('design', 'conventional', 'davit design predicted: conventional | concept', one_of(DESIGNS)),
@@ -66,15 +57,7 @@ PARAMETERS = SETTINGS_PARAMETERS + SEA_PARAMETERS + (
               'fpso_motion), the parameters until it speaks; parameters: the parameters only',
               one_of(('topic', 'parameters'))),
     ParamSpec('predict_on_sea_state_change', True, 'predict at once when the sea state changes', boolean),
-    ParamSpec('check_period_s', 0.1, 'staleness check period, s', in_range(0.01, 1.0)),
 )
-
-
-def _prediction_pool() -> ProcessPoolExecutor:
-    """One worker process: the Monte-Carlo ensemble runs there, so it never holds this
-    node's GIL and motion callbacks keep flowing (a thread would starve them for seconds).
-    'spawn': the worker starts clean, without this process's DDS threads."""
-    return ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context('spawn'))
 
 
 WORKER_NICENESS = 10  # the ensemble yields the CPU to the motion chain (real-time first)
@@ -92,7 +75,7 @@ def _die_with_parent() -> None:
 
 def warm_up_worker() -> int:
     """In the worker, before the first prediction: tie its life to the node's, lower its
-    priority, load the core and the compiled kernels."""
+    priority, load the core and the compiled kernels. Returns the worker's pid."""
     _die_with_parent()
     try:
         os.nice(WORKER_NICENESS)
@@ -107,97 +90,113 @@ def predict_in_worker(advisor: LaunchAdvisor, now_s: float) -> Advisory:
     return advisor.predict(now_s)
 
 
-def _snapshot(advisor: LaunchAdvisor) -> LaunchAdvisor:
-    """A copy whose window the motion callbacks cannot change while it predicts."""
-    clone = copy.copy(advisor)
-    for key, value in vars(advisor).items():
-        if isinstance(value, (deque, list, dict)):
-            setattr(clone, key, copy.copy(value))
-    return clone
+class PredictionWorker:
+    """One worker process: the Monte-Carlo ensemble runs there, so it never holds this
+    node's GIL and motion callbacks keep flowing (a thread would starve them for seconds).
+    'spawn': the worker starts clean, without this process's DDS threads. The worker's pid
+    comes from its own warm-up call (no private pool attributes)."""
+
+    def __init__(self) -> None:
+        self._pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context('spawn'))
+        self._pid: Future = self._pool.submit(warm_up_worker)  # import the core and the kernels now
+
+    def submit(self, advisor: LaunchAdvisor, now_s: float) -> Future:
+        return self._pool.submit(predict_in_worker, advisor, now_s)
+
+    def kill(self) -> None:
+        """End the worker at once (it holds no state worth keeping) and let the pool tidy up
+        (left running, its thread trips over closed pipes at exit), never waiting long."""
+        if self._pid.done() and not self._pid.cancelled() and self._pid.exception() is None:
+            try:
+                os.kill(self._pid.result(), signal.SIGKILL)
+            except ProcessLookupError:
+                pass
+        closer = threading.Thread(target=self._pool.shutdown, kwargs={'wait': True, 'cancel_futures': True},
+                                  daemon=True)
+        closer.start()
+        closer.join(timeout=2.0)
 
 
 class LaunchAdvisorNode(Node):
     def __init__(self) -> None:
         super().__init__(NAME)
-        self._lock = threading.RLock()
-        self._advisor: Optional[LaunchAdvisor] = None
         self._closing = False
-        self._completed: Optional[Advisory] = None  # the last prediction for the current inputs
-        self._generation = 0                         # bumped when the prediction inputs change
-        self._pool = _prediction_pool()
-        self._pool.submit(warm_up_worker)  # import the core and load the compiled kernels now
-        self._pending: Optional[Future] = None
-        self._again = False
-        self._predict_timer = None
-        self._check_timer = None
-        self._topic_sea = None
+        self._topic_sea: Any = None
         self._last_valid_steady: Optional[float] = None
-        self._published: Optional[tuple] = None
-        self._published_steady = 0.0
-        self._current: Optional[Advisory] = None
-        self._was_stale = True
+        self._publication = AdvisoryPublication(clock=time.monotonic)
+        self._worker = PredictionWorker()
+        self._running: Dict[Future, int] = {}        # prediction in flight -> its generation
+        self._again = False
+        self._predict_timer: Any = None
+        self._check_timer: Any = None
+        self._publishers_checked = -float('inf')
         self.predictions = 0
         self.last_prediction_wall_s = float('nan')
         self._cog_z_m = load_fpso_geometry().cog_z_m
         self._pub_advisory = self.create_publisher(DiagnosticStatus, 'advisory', qos.LATCHED)
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
-        self.params = ValidatedParameters(self, PARAMETERS, self._apply)
+        self.publisher_counts: Dict[str, int] = {}
+        self._last_level: Optional[str] = None
+        self._advisor: LaunchAdvisor   # made by _apply, at start-up
+        self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self.create_service(Trigger, '~/predict', self._on_predict_request)
         self._check()
 
     # parameters ----------------------------------------------------------------------
-    def _apply(self, values: Dict[str, Any], changed: set) -> None:
-        settings = from_mapping(AdvisorSettings, {k: values[k] for k in SETTINGS_NAMES},
-                                'launch_advisor parameters')
+    def _make_advisor(self, values: Dict[str, Any]) -> LaunchAdvisor:
+        advisor = LaunchAdvisor(self._settings_of(values), self._sea_of(values), values['design'])
+        _ = advisor.launch_config  # load the launch model once, here, not per prediction
+        return advisor
+
+    @staticmethod
+    def _settings_of(values: Dict[str, Any]) -> AdvisorSettings:
+        return from_mapping(AdvisorSettings, {k: values[k] for k in SETTINGS_NAMES}, 'launch_advisor parameters')
+
+    def _sea_of(self, values: Dict[str, Any]) -> Any:
         use_topic = values['sea_state_input'] == 'topic' and self._topic_sea is not None
-        sea = self._topic_sea if use_topic else sea_from_parameters(values)
-        with self._lock:
-            self._invalidate()
-            if self._advisor is None or 'design' in changed:
-                advisor = LaunchAdvisor(settings, sea, values['design'])
-                _ = advisor.launch_config  # load the launch model once, here, not per prediction
-                if self._advisor is not None:
-                    self.get_logger().info('design changed: the motion window starts again')
-                self._advisor = advisor
-            else:
-                self._advisor.settings = settings
-                self._advisor.set_sea_state(sea)
+        return self._topic_sea if use_topic else sea_from_parameters(values)
+
+    def _validate(self, values: Dict[str, Any], changed: Set[str]) -> None:
+        """add_on_set_parameters_callback: the whole candidate set, through the schema."""
+        self._settings_of(values)
+        sea_from_parameters(values)
+
+    def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
+        """add_post_set_parameters_callback (and once at start-up): the side effects."""
+        starting = len(changed) == len(values)
+        self._publication.invalidate()
+        if starting or 'design' in changed:
+            if not starting:
+                self.get_logger().info('design changed: the motion window starts again')
+            self._advisor = self._make_advisor(values)
+        else:
+            self._advisor.settings = self._settings_of(values)
+            self._advisor.set_sea_state(self._sea_of(values))
         if 'period_s' in changed:
             if self._predict_timer is not None:
                 self.destroy_timer(self._predict_timer)
-            self._predict_timer = self.create_timer(settings.period_s, self.request_prediction)
-        if 'check_period_s' in changed:
-            if self._check_timer is not None:
-                self.destroy_timer(self._check_timer)
+            self._predict_timer = self.create_timer(values['period_s'], self.request_prediction)
+        if 'check_period_s' in changed:   # read-only: at start-up only
             self._check_timer = self.create_timer(values['check_period_s'], self._check)
-        if self._advisor is not None and changed & (set(SEA_PARAMETER_NAMES) | {'design', 'n_runs', 'source'}) \
-                and len(changed) < len(values):
+        if not starting and changed & (set(SEA_PARAMETER_NAMES) | {'design', 'n_runs', 'source'}):
             self.request_prediction()
 
-    def _input_values(self, now_s: float) -> Dict[str, str]:
-        """The advisor's input counters as advisory values (strings), for node-made advisories."""
-        a = self._advisor
-        age = float('nan') if a.last_valid_stamp_s is None else now_s - a.last_valid_stamp_s
-        return {'level': 'STALE', 'input_age_s': f'{age:.3f}', 'window_s': f'{a.window_s:.1f}',
-                'samples_accepted': str(a.accepted), 'rejected_non_finite': str(a.rejected_non_finite),
-                'rejected_out_of_order': str(a.rejected_out_of_order),
-                'window_restarts': str(a.window_restarts), 'design': a.design, 'sea_state': a.sea.name}
-
-    def _invalidate(self) -> None:
-        """The prediction inputs changed: a running or finished prediction no longer counts."""
-        self._completed = None
-        self._generation += 1
+    @property
+    def advisor(self) -> LaunchAdvisor:
+        return self._advisor
 
     # inputs -------------------------------------------------------------------------
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
-    def _on_motion(self, t_s: float, displacement, velocity, acceleration) -> None:
-        with self._lock:
-            if self._advisor.add_motion(t_s, displacement, velocity, acceleration):
-                self._last_valid_steady = time.monotonic()
+    def _on_motion(self, t_s: float, displacement: Any, velocity: Any, acceleration: Any) -> None:
+        now_ns = self.get_clock().now().nanoseconds
+        # no clock to compare with before the first /clock message (sim time at 0)
+        if self._advisor.add_motion(t_s, displacement, velocity, acceleration,
+                                    now_s=now_ns * 1e-9 if now_ns > 0 else None):
+            self._last_valid_steady = time.monotonic()
 
     def _on_sea_state(self, msg: DiagnosticStatus) -> None:
         try:
@@ -210,22 +209,36 @@ class LaunchAdvisorNode(Node):
         self._topic_sea = sea
         if self.params['sea_state_input'] != 'topic':
             return
-        with self._lock:
-            self._advisor.set_sea_state(sea)
-            self._invalidate()
+        self._advisor.set_sea_state(sea)
+        self._publication.invalidate()
         self.get_logger().info(f'sea state from the sea_state topic: {sea.name} (Hs {sea.hs_m} m)')
         if self.params['predict_on_sea_state_change']:
             self.request_prediction()
 
-    def _on_predict_request(self, _request, response):
+    def _on_predict_request(self, _request: Any, response: Any) -> Any:
         started = self.request_prediction()
-        with self._lock:
-            stale = self._advisor.check_stale(self._staleness_time_s())
+        stale = self._advisor.check_stale(self._staleness_time_s())
         response.success = started or stale is None
         response.message = ('prediction started' if started else
                             'a prediction is running: another follows it' if stale is None else
                             f'no prediction: {stale.reason}')
         return response
+
+    def _check_publishers(self) -> None:
+        """More than one publisher on a motion topic: an input fault (STALE, WARN)."""
+        if time.monotonic() - self._publishers_checked < PUBLISHER_CHECK_PERIOD_S:
+            return
+        self._publishers_checked = time.monotonic()
+        self.publisher_counts = self._motion.publisher_counts()
+        crowded = [(topic, n) for topic, n in self.publisher_counts.items() if n > 1]
+        fault = None if not crowded else (
+            f'{crowded[0][1]} publishers on {crowded[0][0]}: the FPSO motion source is ambiguous')
+        if fault != self._advisor.motion.input_fault:
+            if fault is not None:
+                self.get_logger().warning(f'input fault: {fault}')
+            else:
+                self.get_logger().info('input fault cleared: one publisher per motion topic')
+            self._advisor.motion.input_fault = fault
 
     # staleness -----------------------------------------------------------------------
     def _staleness_time_s(self) -> float:
@@ -238,142 +251,125 @@ class LaunchAdvisorNode(Node):
         return now_s
 
     def _check(self) -> None:
-        with self._lock:
-            stale = self._advisor.check_stale(self._staleness_time_s())
-        if stale is not None:
-            self._was_stale = True
-            self._publish(stale)
-            return
-        if self._was_stale:
-            self._was_stale = False
-            recent = self._completed
-            if recent is not None and self._now_s() - recent.stamp_s <= self._advisor.settings.period_s:
-                # A short loss of input (e.g. CPU starvation under fast sim time): the last
-                # prediction, made on fresh data for the same inputs, still stands.
-                self._publish(recent, new_prediction=True)
-            else:
-                # Predict now, and until that prediction is done say so (STALE: an advisory
-                # never rests on data older than the prediction it reports).
-                now_s = self._now_s()
-                self._publish(Advisory('STALE', 'STALE: FPSO motion is fresh; prediction running',
-                                       self._input_values(now_s), now_s), force=True)
-                self.request_prediction()
-        if time.monotonic() - self._published_steady >= REPUBLISH_PERIOD_S and self._current is not None:
-            self._publish_diagnostics(self._current)
-            self._published_steady = time.monotonic()
+        """The check timer: input faults, staleness, finished predictions, the heartbeat."""
+        self._check_publishers()
+        advisor = self._advisor
+        ros_now = self._now_s()
+        result = self._publication.check(
+            advisor.check_stale(self._staleness_time_s()),
+            lambda: Advisory('STALE', FRESH_REASON, advisor.placeholder_values(ros_now), ros_now))
+        for advisory in result.publish:
+            self._send(advisory)
+        if result.predict:
+            self.request_prediction()
+        self._poll_predictions()
+        beat = self._publication.heartbeat(self._now_s())
+        if beat is not None:
+            self._send(beat)
 
     # prediction ----------------------------------------------------------------------
     def request_prediction(self) -> bool:
         """Start a prediction in the worker process (or queue one after the running one)."""
-        with self._lock:
-            if self._closing:
-                return False
-            if self._pending is not None and not self._pending.done():
-                self._again = True
-                return False
-            self._again = False
-            now_s = self._staleness_time_s()
-            if self._advisor.check_stale(now_s) is not None:
-                return False  # nothing fresh to predict from; the fresh transition asks again
-            snapshot = _snapshot(self._advisor)
-            try:
-                self._pending = self._pool.submit(predict_in_worker, snapshot, now_s)
-            except BrokenProcessPool:
-                self._pool = _prediction_pool()
-                self._pending = self._pool.submit(predict_in_worker, snapshot, now_s)
-            self._pending.generation = self._generation
-            self._pending.add_done_callback(self._on_prediction_done)
-            return True
+        if self._closing:
+            return False
+        if self._running:
+            self._again = True
+            return False
+        self._again = False
+        now_s = self._staleness_time_s()
+        if self._advisor.check_stale(now_s) is not None:
+            return False  # nothing fresh to predict from; the fresh transition asks again
+        snapshot = self._advisor.snapshot()
+        try:
+            future = self._worker.submit(snapshot, now_s)
+        except BrokenProcessPool:
+            self._worker = PredictionWorker()
+            future = self._worker.submit(snapshot, now_s)
+        self._running[future] = self._publication.generation
+        return True
 
-    def _on_prediction_done(self, future: Future) -> None:
-        if self._closing or future.cancelled():
-            return
-        error = future.exception()
-        if error is not None:  # fail safe: say so, never keep a silent GO
-            self.get_logger().error(f'prediction crashed: {type(error).__name__}: {error}')
-            advisory = Advisory('NO-GO', f'NO-GO: prediction crashed ({type(error).__name__}: {error})',
-                                {'error': str(error), 'level': 'NO-GO'}, self._now_s())
-            if isinstance(error, BrokenProcessPool):
-                self._pool = _prediction_pool()
-        else:
+    def _poll_predictions(self) -> None:
+        """Publish what finished (in the executor's thread, never the pool's)."""
+        for future, generation in list(self._running.items()):
+            if not future.done():
+                continue
+            del self._running[future]
+            if future.cancelled():
+                continue
+            error = future.exception()
+            if error is not None:  # fail safe: say so, never keep a silent GO
+                self.get_logger().error(f'prediction crashed: {type(error).__name__}: {error}')
+                crashed = Advisory('NO-GO', f'NO-GO: prediction crashed ({type(error).__name__}: {error})',
+                                   {'error': str(error), 'level': 'NO-GO'}, self._now_s())
+                if isinstance(error, BrokenProcessPool):
+                    self._worker = PredictionWorker()
+                if self._publication.offer(crashed, new_prediction=True):
+                    self._send(crashed)
+                continue
             advisory = future.result()
-            with self._lock:
-                self.predictions += 1
-                self.last_prediction_wall_s = advisory.wall_time_s
-                current = future.generation == self._generation
-                if current and advisory.level != 'STALE':
-                    self._completed = advisory
-                stale = self._advisor.check_stale(self._staleness_time_s())
-                if stale is None and current:
-                    self._advisor.last_advisory = advisory
-            if stale is not None:
-                advisory = stale  # the data went stale while predicting: never publish its GO
-            if not current:
-                advisory = None   # made for inputs that have changed since; a new one is queued
-        if advisory is not None:
-            self._publish(advisory, new_prediction=True)
-        with self._lock:
-            again = self._again
-        if again:
+            self.predictions += 1
+            self.last_prediction_wall_s = advisory.wall_time_s
+            stale = self._advisor.check_stale(self._staleness_time_s())
+            chosen = self._publication.prediction_done(advisory, generation, stale)
+            if chosen is advisory:
+                self._advisor.last_advisory = advisory
+            if chosen is not None:
+                self._send(chosen)
+        if self._again and not self._running:
             self.request_prediction()
 
     # outputs -------------------------------------------------------------------------
-    def _publish(self, advisory: Advisory, new_prediction: bool = False, force: bool = False) -> None:
-        """Publish on a new prediction, a change of level, or (at most once a second) a
-        changed reason of the same level (a STALE advisory's age grows)."""
-        with self._lock:
-            key = (advisory.level, advisory.reason)
-            previous_level = self._published[0] if self._published else None
-            due = time.monotonic() - self._published_steady >= REPUBLISH_PERIOD_S
-            if not (new_prediction or force or advisory.level != previous_level
-                    or (key != self._published and due)):
-                return
-            self._published = key
-            self._published_steady = time.monotonic()
-            self._current = advisory
-            self._pub_advisory.publish(conversions.advisory_to_status(advisory, NAME, advisory.values.get(
-                'design', '')))
-            self._publish_diagnostics(advisory)
-        if advisory.level != previous_level:
+    def _send(self, advisory: Advisory) -> None:
+        """Publish an advisory the publication policy passed, and /diagnostics with it."""
+        previous = self._last_level
+        self._pub_advisory.publish(conversions.advisory_to_status(advisory, NAME, advisory.values.get('design', '')))
+        self._publish_diagnostics(advisory)
+        self._last_level = advisory.level
+        if advisory.level != previous:
             self.get_logger().info(f'advisory {advisory.level}: {advisory.reason}')
 
     def _publish_diagnostics(self, advisory: Advisory) -> None:
-        with self._lock:
-            a = self._advisor
-            counters = {'samples_accepted': a.accepted, 'rejected_non_finite': a.rejected_non_finite,
-                        'rejected_out_of_order': a.rejected_out_of_order,
-                        'window_restarts': a.window_restarts, 'window_s': a.window_s,
-                        'unpaired_messages': self._motion.unpaired if hasattr(self, '_motion') else 0,
-                        'predictions': self.predictions,
-                        'last_prediction_wall_s': self.last_prediction_wall_s,
-                        'rejected_parameter_changes': self.params.rejected_count
-                        if hasattr(self, 'params') else 0,
-                        'sea_state': a.sea.name, 'design': a.design}
-        inputs_level = 'STALE' if advisory.level == 'STALE' else (
-            'WARN' if a.rejected_non_finite or a.rejected_out_of_order else 'OK')
-        inputs = conversions.diagnostic_status(f'{NAME}/inputs', inputs_level,
-                                               'FPSO motion input counters', counters)
+        a = self._advisor
+        window = a.motion
+        counters: Dict[str, Any] = {
+            'samples_accepted': window.accepted, 'rejected_non_finite': window.rejected['non_finite'],
+            'rejected_out_of_order': window.rejected['out_of_order'],
+            'rejected_future_stamp': window.rejected['future_stamp'],
+            'rejected_implausible': window.rejected['implausible'],
+            'window_restarts': window.window_restarts, 'window_s': window.window_s,
+            'unpaired_messages': self._motion.unpaired, 'predictions': self.predictions,
+            'last_prediction_wall_s': self.last_prediction_wall_s,
+            'rejected_parameter_changes': self.params.rejected_count,
+            'heartbeats': self._publication.heartbeats,
+            'sea_state': a.sea.name, 'design': a.design}
+        for topic, count in self.publisher_counts.items():
+            counters[f'publishers {topic}'] = count
+        rejected = sum(window.rejected.values())
+        if window.input_fault is not None:
+            inputs_level, message = 'WARN', f'input fault: {window.input_fault}'
+        else:
+            inputs_level = 'STALE' if advisory.level == 'STALE' else ('WARN' if rejected else 'OK')
+            message = 'FPSO motion input counters'
+        inputs = conversions.diagnostic_status(f'{NAME}/inputs', inputs_level, message, counters)
         status = conversions.advisory_to_status(advisory, NAME, advisory.values.get('design', ''))
         self._pub_diagnostics.publish(conversions.diagnostic_array(max(self._now_s(), 0.0), [status, inputs]))
 
     def close(self) -> None:
-        """Stop the prediction worker process at once (it holds no state worth keeping)."""
+        """Orderly shutdown: publish STALE (a bridge must not keep showing the last GO), then
+        stop the prediction worker at once."""
         self._closing = True
-        for pid in list(getattr(self._pool, '_processes', None) or {}):
+        if self.context.ok():
+            now_s = self._now_s()
+            advisory = self._publication.shutdown(self._advisor.placeholder_values(now_s), now_s)
             try:
-                os.kill(pid, signal.SIGKILL)
-            except ProcessLookupError:
-                pass
-        # Let the pool's own thread see the worker gone and tidy up (left running, it trips
-        # over closed pipes at interpreter exit), but never wait long for it.
-        closer = threading.Thread(target=self._pool.shutdown, kwargs={'wait': True, 'cancel_futures': True},
-                                  daemon=True)
-        closer.start()
-        closer.join(timeout=2.0)
+                self._send(advisory)
+            except Exception as error:  # noqa: BLE001 - shutting down: say it, do not mask the exit
+                self.get_logger().warning(f'STALE on shutdown not published: {error}')
+        self._worker.kill()
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:
-    return run_node(LaunchAdvisorNode, args)
+    return run_node(LaunchAdvisorNode, args, signals_after_close=True)
 
 
 if __name__ == '__main__':

@@ -1,55 +1,62 @@
 """FPSO CoG motion input shared by launch_dynamics and launch_advisor.
 
-Subscribes ``fpso/odom`` + ``fpso/accel``, pairs the two halves of each sample by their
-exact stamp and hands ``(t_s, displacement, velocity, acceleration)`` to the core (which
-rejects and counts NaN and out-of-order samples itself). A half that never finds its
-partner is dropped after ``max_pending`` newer halves and counted as ``unpaired``.
+Subscribes ``fpso/odom`` + ``fpso/accel`` and hands each half to the core's
+:class:`~rescue_craft_sim.stages.MotionPairer` (the harness pairs bags with the same
+object); a completed pair becomes ``(t_s, displacement, velocity, acceleration)`` for the
+core (which rejects and counts NaN, implausible and out-of-order samples itself).
+:meth:`FpsoMotionInput.publisher_counts` tells how many publishers each topic has (more
+than one is an input fault for the advisor).
 """
 from __future__ import annotations
 
-from collections import OrderedDict
-from typing import Callable
+from typing import Any, Callable, Dict
 
 from geometry_msgs.msg import AccelStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 
+from ..message_fields import ACCEL, ODOM
+from ..stages import MotionPairer
 from . import conversions, qos
 
-MotionCallback = Callable[[float, object, object, object], None]
+MotionCallback = Callable[[float, Any, Any, Any], None]
 
 
 class FpsoMotionInput:
     """Pairs Odometry and AccelStamped of the FPSO CoG by stamp; calls ``on_sample``."""
 
     def __init__(self, node: Node, cog_z_m: float, on_sample: MotionCallback,
-                 max_pending: int = 2 * qos.SENSOR_DEPTH, callback_group=None) -> None:
+                 max_pending: int = 2 * qos.SENSOR_DEPTH, callback_group: Any = None) -> None:
+        self._node = node
         self._cog_z_m = cog_z_m
         self._on_sample = on_sample
-        self._max_pending = max_pending
-        self._odom: 'OrderedDict[int, Odometry]' = OrderedDict()
-        self._accel: 'OrderedDict[int, AccelStamped]' = OrderedDict()
-        self.paired = 0
-        self.unpaired = 0
-        node.create_subscription(Odometry, 'fpso/odom', self._on_odom, qos.SENSOR,
-                                 callback_group=callback_group)
-        node.create_subscription(AccelStamped, 'fpso/accel', self._on_accel, qos.SENSOR,
-                                 callback_group=callback_group)
+        self.pairer = MotionPairer(max_pending)
+        self._subscriptions = {
+            ODOM: node.create_subscription(Odometry, ODOM, self._on_odom, qos.SENSOR,
+                                           callback_group=callback_group),
+            ACCEL: node.create_subscription(AccelStamped, ACCEL, self._on_accel, qos.SENSOR,
+                                            callback_group=callback_group)}
+
+    @property
+    def paired(self) -> int:
+        return self.pairer.paired
+
+    @property
+    def unpaired(self) -> int:
+        return self.pairer.unpaired
+
+    def publisher_counts(self) -> Dict[str, int]:
+        """{resolved topic name: publishers} of both motion topics (remaps applied)."""
+        return {sub.topic_name: self._node.count_publishers(sub.topic_name)
+                for sub in self._subscriptions.values()}
 
     def _on_odom(self, msg: Odometry) -> None:
-        self._match(conversions.stamp_to_ns(msg.header.stamp), msg, self._odom, self._accel, odom_first=True)
+        self._take(ODOM, msg)
 
     def _on_accel(self, msg: AccelStamped) -> None:
-        self._match(conversions.stamp_to_ns(msg.header.stamp), msg, self._accel, self._odom, odom_first=False)
+        self._take(ACCEL, msg)
 
-    def _match(self, key: int, msg, mine: OrderedDict, theirs: OrderedDict, odom_first: bool) -> None:
-        partner = theirs.pop(key, None)
-        if partner is None:
-            mine[key] = msg
-            while len(mine) > self._max_pending:
-                mine.popitem(last=False)
-                self.unpaired += 1
-            return
-        odom, accel = (msg, partner) if odom_first else (partner, msg)
-        self.paired += 1
-        self._on_sample(*conversions.messages_to_fpso_motion(odom, accel, self._cog_z_m))
+    def _take(self, kind: str, msg: Any) -> None:
+        pair = self.pairer.add(kind, conversions.stamp_to_ns(msg.header.stamp), msg)
+        if pair is not None:
+            self._on_sample(*conversions.messages_to_fpso_motion(pair[0], pair[1], self._cog_z_m))

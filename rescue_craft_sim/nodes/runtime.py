@@ -10,18 +10,23 @@
 """
 from __future__ import annotations
 
+import difflib
 import math
 import os
 import signal
 import sys
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Set, Tuple
 
 import rclpy
-from rcl_interfaces.msg import ParameterDescriptor, SetParametersResult
+import yaml
+from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
 from rclpy.signals import SignalHandlerOptions
+
+from ..config_io import ParameterError, check_setting, load_yaml, params_file_parameters, schema
 
 Check = Callable[[Any], Optional[str]]
 
@@ -85,19 +90,30 @@ def boolean(value: Any) -> Optional[str]:
 
 # ----------------------------------------------------------------------------- parameters
 
+ROS_OWNED = ('use_sim_time', 'start_type_description_service')   # rclpy declares these itself
+
+
 @dataclass(frozen=True)
 class ParamSpec:
-    """One node parameter: name, default (its type is the parameter's type), unit/meaning, check."""
+    """One node parameter: name, default (its type is the parameter's type), unit/meaning,
+    check; ``read_only``: set at start-up only; ``minimum``/``maximum``: the range the
+    descriptor shows (the check enforces it)."""
 
     name: str
     default: Any
     description: str
     check: Optional[Check] = None
+    read_only: bool = False
+    minimum: Optional[float] = None
+    maximum: Optional[float] = None
 
     def coerce(self, value: Any) -> Any:
-        """Params files write ``3`` for ``3.0``: accept an integer for a float parameter."""
+        """Params files write ``3`` for ``3.0``: accept an integer for a float parameter; and
+        a shell strips the quotes of ``-p sea_state:='5'``: accept 5 for a text parameter."""
         if isinstance(self.default, float) and isinstance(value, int) and not isinstance(value, bool):
             return float(value)
+        if isinstance(self.default, str) and isinstance(value, int) and not isinstance(value, bool):
+            return str(value)
         return value
 
     def problem(self, value: Any) -> Optional[str]:
@@ -119,41 +135,150 @@ class ParamSpec:
                 return bad
         return self.check(value) if self.check else None
 
+    def descriptor(self) -> ParameterDescriptor:
+        descriptor = ParameterDescriptor(description=self.description, dynamic_typing=True,
+                                         read_only=self.read_only)
+        if self.minimum is not None or self.maximum is not None:
+            low = -sys.float_info.max if self.minimum is None else float(self.minimum)
+            high = sys.float_info.max if self.maximum is None else float(self.maximum)
+            if isinstance(self.default, float):
+                descriptor.floating_point_range = [FloatingPointRange(from_value=low, to_value=high, step=0.0)]
+            elif isinstance(self.default, int) and not isinstance(self.default, bool):
+                descriptor.integer_range = [IntegerRange(from_value=int(max(low, -2**63)),
+                                                         to_value=int(min(high, 2**63 - 1)), step=0)]
+        return descriptor
+
+
+def specs_from_schema(cls: type, base: Any, source: str) -> Tuple[ParamSpec, ...]:
+    """One ParamSpec per setting of dataclass ``cls`` (config_io schema), defaults from
+    ``base``: the checks, ranges, read-only flags and descriptions are the schema's own."""
+    specs = []
+    for item in schema(cls):
+        def check(value: Any, name: str = item.name) -> Optional[str]:
+            try:
+                check_setting(cls, name, value, source)
+            except ParameterError as error:
+                return f'rejected: {error}'
+            return None
+        specs.append(ParamSpec(item.name, getattr(base, item.name), f'{item.description} ({source})', check,
+                               item.read_only, item.minimum, item.maximum))
+    return tuple(specs)
+
+
+def _check_params_files(argv: Sequence[str]) -> None:
+    """A missing or unreadable params file: one line naming it (rcl would raise)."""
+    items = list(argv)
+    for k, arg in enumerate(items[:-1]):
+        if arg == '--params-file':
+            try:
+                load_yaml(items[k + 1])
+            except ParameterError as error:
+                raise StartupError(str(error)) from error
+
+
+# the node process's arguments (run_node sets them; a node made in a test reads sys.argv)
+_PROCESS_ARGS: Optional[List[str]] = None
+
+
+def ros_argument_parameters(args: Sequence[str], node_name: str) -> List[Tuple[str, Dict[str, Any]]]:
+    """(source, {name: value}) of every params file and ``-p`` of the ``--ros-args`` in
+    ``args`` that applies to ``node_name``, in order; a missing or malformed file is a
+    :class:`StartupError` naming it."""
+    found: List[Tuple[str, Dict[str, Any]]] = []
+    in_ros = False
+    items = list(args)
+    k = 0
+    while k < len(items):
+        arg = items[k]
+        if arg == '--ros-args':
+            in_ros = True
+        elif arg == '--':
+            in_ros = False
+        elif in_ros and arg == '--params-file' and k + 1 < len(items):
+            path = items[k + 1]
+            k += 1
+            try:
+                found.append((path, params_file_parameters(path, node_name)))
+            except ParameterError as error:
+                raise StartupError(str(error)) from error
+        elif in_ros and arg in ('-p', '--param') and k + 1 < len(items):
+            assignment = items[k + 1]
+            k += 1
+            name, sep, text = assignment.partition(':=')
+            if sep:
+                node, colon, short = name.rpartition(':')
+                if colon and node not in (node_name, '/' + node_name):
+                    k += 1
+                    continue
+                try:
+                    value = yaml.safe_load(text)
+                except yaml.YAMLError:
+                    value = text
+                found.append((f'-p {assignment}', {short if colon else name: value}))
+        k += 1
+    return found
+
 
 class ValidatedParameters:
-    """Declares ``specs`` on ``node`` and keeps ``values`` = the last set that ``apply`` accepted.
+    """Declares ``specs`` on ``node`` and keeps ``values`` = the last set that passed.
 
-    ``apply(values, changed)`` builds the node's core object(s) from a complete candidate
-    set; it raises ``ValueError`` (e.g. ``ParameterError``) to reject the change, whose text
-    becomes the rejection reason. It runs once at start-up with every name in ``changed``.
+    At start-up every params file and ``-p`` given to this node is checked first: an
+    unknown key (a typo), a wrong type or a value out of range is a :class:`StartupError`
+    naming the file (or ``-p``) and the key. At run time ``add_on_set_parameters_callback``
+    checks a change (types, ranges, then ``validate(candidate, changed)``, which raises
+    ``ValueError`` to reject it: the node keeps its last good values) and
+    ``add_post_set_parameters_callback`` applies it (``apply(values, changed)``: the side
+    effects). Without ``validate``, ``apply`` runs in the check (it must then raise before
+    changing anything). Both run once at start-up with every name in ``changed``.
     """
 
     def __init__(self, node: Node, specs: Iterable[ParamSpec],
-                 apply: Callable[[Dict[str, Any], set], None]) -> None:
+                 apply: Callable[[Dict[str, Any], Set[str]], None],
+                 validate: Optional[Callable[[Dict[str, Any], Set[str]], None]] = None) -> None:
         self._node = node
         self._specs = {spec.name: spec for spec in specs}
         self._apply = apply
+        self._validate = validate
+        self._pending: Optional[Tuple[Dict[str, Any], Set[str]]] = None
         self.rejected_count = 0
+        self._check_arguments(node.get_name())
         values = {}
         for spec in self._specs.values():
-            descriptor = ParameterDescriptor(description=spec.description, dynamic_typing=True)
-            value = node.declare_parameter(spec.name, spec.default, descriptor).value
+            value = node.declare_parameter(spec.name, spec.default, spec.descriptor()).value
             values[spec.name] = spec.coerce(value)
         for name, value in values.items():
             reason = self._specs[name].problem(value)
             if reason:
                 raise StartupError(f'parameter {name} {reason}')
         try:
+            if self._validate is not None:
+                self._validate(dict(values), set(values))
             apply(dict(values), set(values))
         except ValueError as error:
             raise StartupError(f'parameters rejected: {error}') from error
         self.values: Dict[str, Any] = values
         node.add_on_set_parameters_callback(self._on_set)
+        node.add_post_set_parameters_callback(self._on_post_set)
+
+    def _check_arguments(self, node_name: str) -> None:
+        args = _PROCESS_ARGS if _PROCESS_ARGS is not None else sys.argv
+        for source, params in ros_argument_parameters(args, node_name):
+            for name, raw in params.items():
+                if name in ROS_OWNED or name.startswith('qos_overrides.'):
+                    continue
+                spec = self._specs.get(name)
+                if spec is None:
+                    close = difflib.get_close_matches(name, list(self._specs), n=1)
+                    hint = f' (did you mean {close[0]!r}?)' if close else ''
+                    raise StartupError(f'{source}: unknown parameter {name!r} for {node_name}{hint}')
+                reason = spec.problem(spec.coerce(raw))
+                if reason:
+                    raise StartupError(f'{source}: parameter {name} {reason}')
 
     def __getitem__(self, name: str) -> Any:
         return self.values[name]
 
-    def _on_set(self, parameters: List[rclpy.parameter.Parameter]) -> SetParametersResult:
+    def _on_set(self, parameters: List[Parameter]) -> SetParametersResult:
         candidate = dict(self.values)
         changed = set()
         for parameter in parameters:
@@ -170,13 +295,25 @@ class ValidatedParameters:
         if not changed:
             return SetParametersResult(successful=True)
         try:
-            self._apply(candidate, changed)
+            if self._validate is not None:
+                self._validate(candidate, changed)
+            else:
+                self._apply(candidate, changed)
         except ValueError as error:
             return self._reject(f'parameters {", ".join(sorted(changed))} rejected: {error}')
+        self._pending = (candidate, changed)
+        return SetParametersResult(successful=True)
+
+    def _on_post_set(self, _parameters: List[Parameter]) -> None:
+        if self._pending is None:
+            return
+        candidate, changed = self._pending
+        self._pending = None
         self.values = candidate
+        if self._validate is not None:
+            self._apply(candidate, changed)
         self._node.get_logger().info(
             'parameters changed: ' + ', '.join(f'{name}={candidate[name]!r}' for name in sorted(changed)))
-        return SetParametersResult(successful=True)
 
     def _reject(self, reason: str) -> SetParametersResult:
         self.rejected_count += 1
@@ -199,25 +336,47 @@ def default_executor() -> Any:
     return SingleThreadedExecutor()
 
 
+class _Terminated(Exception):
+    """SIGTERM, when the node handles the signals itself (``signals_after_close``)."""
+
+
+def _raise_terminated(_signum: int, _frame: Any) -> None:
+    raise _Terminated()
+
+
 def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None,
-             executor_factory: Callable[[], Any] = default_executor) -> int:
+             executor_factory: Callable[[], Any] = default_executor,
+             signals_after_close: bool = False) -> int:
     """Initialise rclpy with ``args`` (default ``sys.argv``), spin ``make_node()`` until
-    Ctrl-C, SIGINT or SIGTERM, shut down cleanly. Returns the process exit status."""
+    Ctrl-C, SIGINT or SIGTERM, shut down cleanly. Returns the process exit status.
+
+    ``signals_after_close``: SIGINT / SIGTERM end the spin in Python, so the node's
+    ``close()`` still has a live context to publish a last message (the advisor's STALE);
+    rclpy's own handlers would shut the context down first. The node needs a timer that
+    wakes the executor (the advisor's staleness check) for the signal to be seen at once."""
+    global _PROCESS_ARGS
     argv = list(sys.argv if args is None else args)
+    _PROCESS_ARGS = argv
     node = None
     executor = None
     status = 0
     try:
-        # rclpy's own handlers (SIGINT and SIGTERM) wake the executor's wait and shut the
-        # context down; spin then ends with KeyboardInterrupt or ExternalShutdownException.
         signal.signal(signal.SIGINT, signal.default_int_handler)  # undo nodes/__init__'s start-up handler
-        signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        rclpy.init(args=argv, signal_handler_options=SignalHandlerOptions.ALL)
+        if signals_after_close:
+            signal.signal(signal.SIGTERM, _raise_terminated)
+            options = SignalHandlerOptions.NO
+        else:
+            # rclpy's own handlers (SIGINT and SIGTERM) wake the executor's wait and shut the
+            # context down; spin then ends with KeyboardInterrupt or ExternalShutdownException.
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+            options = SignalHandlerOptions.ALL
+        _check_params_files(argv)
+        rclpy.init(args=argv, signal_handler_options=options)
         node = make_node()
         executor = executor_factory()
         executor.add_node(node)
         executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
+    except (KeyboardInterrupt, ExternalShutdownException, _Terminated):
         pass
     except StartupError as error:
         print(f'{argv[0] if argv else "node"}: error: {error}', file=sys.stderr)

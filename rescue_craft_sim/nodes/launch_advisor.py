@@ -229,10 +229,12 @@ class LaunchAdvisorNode(Node):
         if time.monotonic() - self._publishers_checked < PUBLISHER_CHECK_PERIOD_S:
             return
         self._publishers_checked = time.monotonic()
-        self.publisher_counts = self._motion.publisher_counts()
-        crowded = [(topic, n) for topic, n in self.publisher_counts.items() if n > 1]
+        publishers = self._motion.publishers()
+        self.publisher_counts = {topic: len(nodes) for topic, nodes in publishers.items()}
+        crowded = [(topic, nodes) for topic, nodes in publishers.items() if len(nodes) > 1]
         fault = None if not crowded else (
-            f'{crowded[0][1]} publishers on {crowded[0][0]}: the FPSO motion source is ambiguous')
+            f'{len(crowded[0][1])} publishers on {crowded[0][0]} ({", ".join(sorted(crowded[0][1]))}): '
+            'the FPSO motion source is ambiguous')
         if fault != self._advisor.motion.input_fault:
             if fault is not None:
                 self.get_logger().warning(f'input fault: {fault}')

@@ -57,7 +57,7 @@ class LaunchDynamicsNode(Node):
         self._stage: Optional[DynamicsStage] = None
         self._topic_sea: Optional[Tuple[SeaState, int]] = None
         self._diag_timer: Any = None
-        self._publishers = {
+        self._output_publishers = {
             'craft/odom': self.create_publisher(Odometry, 'craft/odom', qos.SENSOR),
             'craft/accel': self.create_publisher(AccelStamped, 'craft/accel', qos.SENSOR),
             'craft/imu': self.create_publisher(Imu, 'craft/imu', qos.SENSOR),
@@ -144,7 +144,7 @@ class LaunchDynamicsNode(Node):
     def _publish_outputs(self, outputs: Sequence[DynamicsOutput]) -> None:
         for output in outputs:
             for topic, message in conversions.dynamics_output_messages(output):
-                self._publishers[topic].publish(message)
+                self._output_publishers[topic].publish(message)
             if isinstance(output, EventOutput) and output.kind == 'finished':
                 self.get_logger().info(f'launch {self.launches} finished: {output.detail.get("status", "?")}')
 

@@ -4,12 +4,12 @@ Subscribes ``fpso/odom`` + ``fpso/accel`` and hands each half to the core's
 :class:`~rescue_craft_sim.stages.MotionPairer` (the harness pairs bags with the same
 object); a completed pair becomes ``(t_s, displacement, velocity, acceleration)`` for the
 core (which rejects and counts NaN, implausible and out-of-order samples itself).
-:meth:`FpsoMotionInput.publisher_counts` tells how many publishers each topic has (more
+`FpsoMotionInput.publishers` tells which nodes publish each topic (more
 than one is an input fault for the advisor).
 """
 from __future__ import annotations
 
-from typing import Any, Callable, Dict
+from typing import Any, Callable, Dict, List
 
 from geometry_msgs.msg import AccelStamped
 from nav_msgs.msg import Odometry
@@ -45,9 +45,10 @@ class FpsoMotionInput:
     def unpaired(self) -> int:
         return self.pairer.unpaired
 
-    def publisher_counts(self) -> Dict[str, int]:
-        """{resolved topic name: publishers} of both motion topics (remaps applied)."""
-        return {sub.topic_name: self._node.count_publishers(sub.topic_name)
+    def publishers(self) -> Dict[str, List[str]]:
+        """{resolved topic name: the publishing nodes} of both motion topics (remaps applied)."""
+        return {sub.topic_name: [f'{info.node_namespace.rstrip("/")}/{info.node_name}'
+                                 for info in self._node.get_publishers_info_by_topic(sub.topic_name)]
                 for sub in self._subscriptions.values()}
 
     def _on_odom(self, msg: Odometry) -> None:

@@ -28,4 +28,4 @@ def _cache_dir() -> Path:
 
 
 if 'NUMBA_CACHE_DIR' not in os.environ:
-    numba.config.CACHE_DIR = str(_cache_dir())
+    numba.config.CACHE_DIR = str(_cache_dir())  # type: ignore[attr-defined]  # set at run time by numba

@@ -311,8 +311,9 @@ class LaunchAdvisor:
     def rejected(self) -> Dict[str, int]:
         return dict(self.motion.rejected)
 
-    def add_motion(self, t_s: float, displacement: Sequence[float], velocity: Sequence[float],
-                   acceleration: Sequence[float], now_s: Optional[float] = None) -> bool:
+    def add_motion(self, t_s: float, displacement: 'Sequence[float] | np.ndarray',
+                   velocity: 'Sequence[float] | np.ndarray', acceleration: 'Sequence[float] | np.ndarray',
+                   now_s: Optional[float] = None) -> bool:
         """One FPSO CoG sample (sway m, heave m, roll rad and their rates); ``now_s`` the
         receiving clock. False (counted) when the window rejects it (:class:`MotionWindow`)."""
         return self.motion.add(t_s, displacement, velocity, acceleration, now_s)

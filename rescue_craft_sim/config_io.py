@@ -132,7 +132,7 @@ def from_mapping(cls: Type[T], mapping: Mapping[str, Any], source: str,
     """
     if not isinstance(mapping, Mapping):
         raise ParameterError(f'{source}: expected a mapping, got {type(mapping).__name__}')
-    fields = {f.name: f for f in dataclasses.fields(cls)}
+    fields = {f.name: f for f in dataclasses.fields(cls)}  # type: ignore[arg-type]  # cls is a dataclass
     check_known_keys(mapping, fields, source)
     values = {}
     for name, fld in fields.items():

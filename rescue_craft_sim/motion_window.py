@@ -75,8 +75,8 @@ class MotionWindow:
         self.last_rejection = why
         return False
 
-    def add(self, t_s: float, displacement: Sequence[float], velocity: Sequence[float],
-            acceleration: Sequence[float], now_s: Optional[float] = None) -> bool:
+    def add(self, t_s: float, displacement: 'Sequence[float] | np.ndarray', velocity: 'Sequence[float] | np.ndarray',
+            acceleration: 'Sequence[float] | np.ndarray', now_s: Optional[float] = None) -> bool:
         """One sample; ``now_s`` the receiving clock (None: no clock to compare with yet).
         False (counted by cause) when it is rejected."""
         try:

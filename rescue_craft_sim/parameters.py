@@ -10,7 +10,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, Optional
+from typing import Any, Dict, Mapping, Optional
 
 from .config_io import (ParameterError, choice, config_dir, flag, from_mapping, load_yaml, num)
 from .fpso_motion import FpsoGeometry, load_fpso_geometry
@@ -86,7 +86,8 @@ class ConceptParameters:
     luff_base_stiffness_n_m: float = num(4e6, 'N/m', 'assumption', lo=1.0)
     luff_damping_ratio: float = num(0.05, '-', 'assumption', lo=0.0, hi=2.0)
     boom_settle_s: float = num(2.0, 's', 'assumption', lo=0.0)
-    boom_rest_deg: float = num(10.0, 'deg', 'assumption: the boom rests against a stop at its start angle', lo=-10.0, hi=80.0)
+    boom_rest_deg: float = num(10.0, 'deg', 'assumption: the boom rests against a stop at its start angle',
+                               lo=-10.0, hi=80.0)
     boom_rest_stiffness_n_m: float = num(5e6, 'N/m', 'assumption: at the tip', lo=1.0)
     boom_rest_damping_ratio: float = num(0.2, '-', 'assumption', lo=0.0, hi=2.0)
     luff_speed_at_tip: bool = flag(False, 'MODEL.md §7 limits the luffing wire speed (false)')
@@ -182,7 +183,7 @@ class LaunchConfig:
             current = getattr(self, section)
             changes[section] = from_mapping(type(current), values, f'override {section}',
                                             partial=True, base=current)
-        config = dataclasses.replace(self, **changes)
+        config = dataclasses.replace(self, **changes)  # type: ignore[arg-type]  # each value is its section's type
         _validate(config)
         return config
 
@@ -202,7 +203,7 @@ def load_launch_config(design: str = 'conventional', config_path: Optional[Path 
                        overrides: Optional[Mapping[str, Mapping]] = None) -> LaunchConfig:
     """Read every parameter file from ``config_path`` (default: the shipped config/)."""
     folder = Path(config_path) if config_path is not None else config_dir()
-    sections = {}
+    sections: Dict[str, Any] = {}
     for name, (filename, cls) in SECTIONS.items():
         path = folder / filename
         sections[name] = from_mapping(cls, load_yaml(path), str(path))

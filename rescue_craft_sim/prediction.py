@@ -213,15 +213,18 @@ def predict_launch(config: Any, sea: SeaState, seeds: Sequence[int], policy: Lim
     (the default); tests pass a stand-in. Never raises for a failure of the simulation
     itself: an exception becomes a prediction with ``error`` set (the decision: NO-GO).
     """
-    design = design or getattr(config, 'design', 'conventional')
+    design = str(design or getattr(config, 'design', 'conventional'))
     started = time.perf_counter()
     try:
         if simulate is None:
-            from .launch import simulate_ensemble as simulate
+            from .launch import simulate_ensemble
+            run: Callable[..., Sequence[Any]] = simulate_ensemble
+        else:
+            run = simulate
         kwargs: Dict[str, Any] = {'base_motions': base_motions}
-        if workers is not None and 'workers' in inspect.signature(simulate).parameters:
+        if workers is not None and 'workers' in inspect.signature(run).parameters:
             kwargs['workers'] = workers  # the numba ensemble kernel uses every core by itself
-        peaks = simulate(config, sea, list(seeds), **kwargs)
+        peaks = run(config, sea, list(seeds), **kwargs)
     except Exception as error:  # noqa: BLE001 - fail safe: any crash is a failed prediction
         return failed_prediction(design, sea, seeds, source, policy,
                                  f'{type(error).__name__}: {error}', time.perf_counter() - started)

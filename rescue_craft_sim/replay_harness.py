@@ -330,7 +330,7 @@ class _Timers:
     def __init__(self) -> None:
         self._timers: List[list] = []   # [next_ns, k, start_ns, period_ns, callback, once]
 
-    def add(self, start_s: float, period_s: float, callback: Callable[[float], None], once: bool = False) -> None:
+    def add(self, start_s: float, period_s: float, callback: Callable[[float], object], once: bool = False) -> None:
         start_ns, period_ns = int(round(start_s * 1e9)), int(round(period_s * 1e9))
         self._timers.append([start_ns if once else start_ns + period_ns, 1, start_ns, period_ns, callback, once])
 
@@ -616,8 +616,9 @@ def compare_advisories(before: Sequence[AdvisoryRecord], after: Sequence[Advisor
         values = {k: v for k, v in values.items() if v[0] != v[1]}
         level = (a.level if a else None, b.level if b else None)
         reason = (a.reason if a else None, b.reason if b else None)
-        if values or level[0] != level[1] or reason[0] != reason[1]:
-            differences.append(AdvisoryDifference(index, (a or b).stamp_s, level, reason, values))
+        either = a if a is not None else b
+        if either is not None and (values or level[0] != level[1] or reason[0] != reason[1]):
+            differences.append(AdvisoryDifference(index, either.stamp_s, level, reason, values))
     return differences
 
 

@@ -5,6 +5,7 @@ import argparse
 import csv
 import math
 import os
+from typing import Optional
 
 from ..dynamics.layout import PHASES
 from ..launch import SERIES_COLUMNS, simulate_launch
@@ -22,7 +23,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--dt', type=float, metavar='S', help='integration step, s (default config/numerics.yaml)')
     parser.add_argument('--config', metavar='DIR', help='config folder (default: the shipped config/)')
     parser.add_argument('--out', metavar='RUN.csv', help='write the time series (CSV) here')
-    parser.add_argument('--rate', type=float, default=20.0, metavar='HZ', help='time-series rate for --out (default 20)')
+    parser.add_argument('--rate', type=float, default=20.0, metavar='HZ',
+                        help='time-series rate for --out (default 20)')
     parser.add_argument('--set', action='append', default=[], metavar='SECTION.KEY=VALUE',
                         help='override a parameter, e.g. --set winch.payout_speed_m_s=0.5 (repeatable)')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
@@ -41,7 +43,7 @@ def parse_overrides(items: list) -> dict:
     return overrides
 
 
-def _g(value: float) -> float:
+def _g(value: float) -> Optional[float]:
     return round(value, 4) if math.isfinite(value) else None
 
 
@@ -90,6 +92,7 @@ def run(args: argparse.Namespace) -> int:
     summary = peaks_summary(result.peaks, result.wall_time_s)
     summary['sea_state'] = sea_to_dict(sea)
     if args.out:
+        assert result.series is not None  # asked for with output_rate_hz
         with open(args.out, 'w', newline='', encoding='utf-8') as stream:
             writer = csv.writer(stream)
             names = SERIES_COLUMNS + ('slack',)

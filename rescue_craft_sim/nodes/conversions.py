@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import json
 import math
-from typing import Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 from builtin_interfaces.msg import Time
@@ -72,14 +72,14 @@ def as_stamp(t: 'float | int | Time') -> Time:
 
 # ----------------------------------------------------------------------------- levels
 
-def level_bytes(level_name: str) -> bytes:
+def level_bytes(name: str) -> bytes:
     """The DiagnosticStatus level constant for GO / CAUTION / NO-GO / STALE (or OK/WARN/ERROR)."""
-    key = str(level_name).strip().upper()
+    key = str(name).strip().upper()
     key = _LEVEL_ALIASES.get(key, key)
     try:
         return LEVEL_BYTES[key]
     except KeyError as error:
-        raise ConversionError(f'level: unknown level name {level_name!r} '
+        raise ConversionError(f'level: unknown level name {name!r} '
                               f'(known: {", ".join(LEVEL_BYTES)})') from error
 
 
@@ -91,7 +91,7 @@ def roll_quaternion(roll_rad: float) -> Tuple[float, float, float, float]:
     return (math.sin(half), 0.0, 0.0, math.cos(half))
 
 
-def _set_xyz(target, values: Sequence[float]) -> None:
+def _set_xyz(target: Any, values: 'Sequence[float] | np.ndarray') -> None:
     target.x, target.y, target.z = float(values[0]), float(values[1]), float(values[2])
 
 

@@ -55,7 +55,7 @@ class FpsoMotionNode(Node):
         self._source: Optional[MotionSource] = None
         self._sea: Optional[SeaState] = None
         self._next_index: Optional[int] = None  # next sample k (t = k / rate)
-        self._timer = None
+        self._timer: Any = None
         self._pub_fpso_odom = self.create_publisher(Odometry, 'fpso/odom', qos.SENSOR)
         self._pub_fpso_accel = self.create_publisher(AccelStamped, 'fpso/accel', qos.SENSOR)
         self._pub_nock_odom = self.create_publisher(Odometry, 'nock/odom', qos.SENSOR)
@@ -110,6 +110,7 @@ class FpsoMotionNode(Node):
         stamps_ns = [k * self._period.numerator * 1_000_000_000 // self._period.denominator
                      for k in range(first, last_index + 1)]
         self._next_index = last_index + 1
+        assert self._source is not None  # made by the parameters at start-up
         sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
         self.publish_sample(stamps_ns, sample)
 

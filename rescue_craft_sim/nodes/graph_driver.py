@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import sys
 import time
-from typing import Optional, Sequence
+from typing import Any, Optional, Sequence, Tuple
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -50,7 +50,7 @@ class GraphDriver(Node):
         self._wall_start: Optional[float] = None
         self._waiting_since = time.monotonic()
         self._triggered = False
-        self._last_advisory = None
+        self._last_advisory: Optional[Tuple[str, str]] = None
         self._last_phase = None
         self.finished = False
         self.create_timer(1.0 / self.params['clock_hz'], self._tick,
@@ -134,7 +134,7 @@ class _FiniteExecutor:
     """Executor stand-in for :func:`run_node`: spins until the driver says it is done."""
 
     def __init__(self) -> None:
-        self._node = None
+        self._node: Any = None
 
     def add_node(self, node) -> None:
         self._node = node
@@ -143,6 +143,7 @@ class _FiniteExecutor:
         self._node = None
 
     def spin(self) -> None:
+        assert self._node is not None, 'add_node first'
         _spin_until_finished(self._node)
 
     def shutdown(self, timeout_sec: float = 0.0) -> None:

@@ -12,6 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+from typing import Union
+
 import numpy as np
 
 from ..fpso_motion import (FpsoGeometry, FpsoResponse, PointKinematics, RigidMotion,
@@ -62,7 +64,7 @@ class MotionSource:
 
     def __init__(self, response: FpsoResponse, geometry: FpsoGeometry) -> None:
         self.geometry = geometry
-        self._active = response
+        self._active: Union[FpsoResponse, _Blend] = response
 
     def switch(self, response: FpsoResponse, t_change_s: float, transition_s: float) -> None:
         """From ``t_change_s`` fade to ``response`` over ``transition_s`` (0 = at once)."""

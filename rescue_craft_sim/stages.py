@@ -115,11 +115,18 @@ def craft_output(sample: Mapping[str, Any], previous: Optional[Mapping[str, Any]
         wire_angle = math.atan2(-wire[0], wire[1]) if (wire[0] or wire[1]) else 0.0
     tension = float(sample['wire_tension_n'])
     force = (-tension * math.sin(wire_angle), tension * math.cos(wire_angle))
-    f_world = np.array([0.0, acceleration[0], acceleration[1] + gravity_m_s2])
-    c, s = math.cos(theta), math.sin(theta)
-    f_body = (float(f_world[0]), float(c * f_world[1] + s * f_world[2]), float(-s * f_world[1] + c * f_world[2]))
     return CraftOutput(t_s, position, (float(sample['craft_vy_m_s']), float(sample['craft_vz_m_s'])),
-                       acceleration, theta, rate, force, f_body)
+                       acceleration, theta, rate, force, specific_force_body(theta, acceleration, gravity_m_s2))
+
+
+def specific_force_body(angle_rad: float, acceleration_yz: Tuple[float, float],
+                        gravity_m_s2: float) -> Tuple[float, float, float]:
+    """What an IMU on the craft reads: specific force ``f = a - g`` (``g`` = (0, 0, -g) in
+    ``world``) in the craft frame, rotated by ``angle_rad`` about +x: a craft hanging still
+    reads +g along its z axis, a free fall reads 0."""
+    f_world = np.array([0.0, acceleration_yz[0], acceleration_yz[1] + gravity_m_s2])
+    c, s = math.cos(angle_rad), math.sin(angle_rad)
+    return (float(f_world[0]), float(c * f_world[1] + s * f_world[2]), float(-s * f_world[1] + c * f_world[2]))
 
 
 @dataclass(frozen=True)

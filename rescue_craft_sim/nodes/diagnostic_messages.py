@@ -1,0 +1,111 @@
+"""diagnostic_msgs (DiagnosticStatus, DiagnosticArray, KeyValue) <-> core values: levels,
+advisories, limit criteria and summaries, the sea state.
+
+``DiagnosticStatus.level`` is ``bytes`` in rclpy: levels are only ever made from the
+message constants here (:data:`LEVEL_BYTES`), never from ASCII digits; reading them back
+(bytes from rclpy, int from bags) is :func:`rescue_craft_sim.message_fields.level_name`.
+"""
+from __future__ import annotations
+
+import math
+from typing import Dict, Iterable, Mapping, Optional
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+
+from ..message_fields import LEVEL_ALIASES, ConversionError
+from ..sea_states import SeaState
+from ..stages import LimitSummary
+from .motion_messages import s_to_stamp
+
+# Advisory / criterion level names <-> DiagnosticStatus level constants (bytes in rclpy).
+LEVEL_BYTES: Dict[str, bytes] = {
+    'GO': DiagnosticStatus.OK,
+    'CAUTION': DiagnosticStatus.WARN,
+    'NO-GO': DiagnosticStatus.ERROR,
+    'STALE': DiagnosticStatus.STALE,
+}
+LEVEL_NAMES: Dict[bytes, str] = {value: name for name, value in LEVEL_BYTES.items()}
+_LEVEL_ALIASES = LEVEL_ALIASES
+
+
+def level_bytes(name: str) -> bytes:
+    """The DiagnosticStatus level constant for GO / CAUTION / NO-GO / STALE (or OK/WARN/ERROR)."""
+    key = str(name).strip().upper()
+    key = _LEVEL_ALIASES.get(key, key)
+    try:
+        return LEVEL_BYTES[key]
+    except KeyError as error:
+        raise ConversionError(f'level: unknown level name {name!r} '
+                              f'(known: {", ".join(LEVEL_BYTES)})') from error
+
+
+def format_value(value: object) -> str:
+    """A KeyValue value: floats with 6 significant digits, the rest as text."""
+    if isinstance(value, (float, np.floating)):
+        return f'{float(value):.6g}'
+    return str(value)
+
+
+def key_values(values: Mapping[str, object]) -> list:
+    return [KeyValue(key=str(key), value=format_value(value)) for key, value in values.items()]
+
+
+def diagnostic_status(name: str, level: str, message: str, values: Mapping[str, object],
+                      hardware_id: str = '') -> DiagnosticStatus:
+    """A DiagnosticStatus with ``level`` given by name (GO/CAUTION/NO-GO/STALE or OK/WARN/ERROR)."""
+    return DiagnosticStatus(level=level_bytes(level), name=name, message=str(message),
+                            hardware_id=hardware_id, values=key_values(values))
+
+
+def diagnostic_array(t_s: float, statuses: Iterable[DiagnosticStatus]) -> DiagnosticArray:
+    array = DiagnosticArray()
+    array.header.stamp = s_to_stamp(t_s)
+    array.status = list(statuses)
+    return array
+
+
+def advisory_to_status(advisory, name: str, hardware_id: str = '') -> DiagnosticStatus:
+    """Core ``Advisory`` (level, reason, values, stamp_s) -> DiagnosticStatus.
+
+    ``values`` keep the core's strings, plus ``level`` and ``stamp_s`` so a consumer that
+    only reads key/values has everything.
+    """
+    values = dict(advisory.values)
+    values.setdefault('level', advisory.level)
+    values.setdefault('stamp_s', f'{float(advisory.stamp_s):.6f}')  # full precision: a ROS time
+    return diagnostic_status(name, advisory.level, advisory.reason, values, hardware_id)
+
+
+def criterion_to_status(criterion, prefix: str) -> DiagnosticStatus:
+    """Core ``CriterionStatus`` (name, level, value, threshold, margin, message) -> DiagnosticStatus."""
+    values = {'value': criterion.value, 'threshold': criterion.threshold, 'margin': criterion.margin,
+              'level': criterion.level}
+    return diagnostic_status(f'{prefix}/{criterion.name}', criterion.level, criterion.message, values)
+
+
+def limit_summary_to_array(summary: LimitSummary, name: str) -> DiagnosticArray:
+    """limit_monitor's DiagnosticArray: the summary first, then one status per criterion."""
+    statuses = [criterion_to_status(c, name) for c in summary.criteria]
+    statuses.insert(0, diagnostic_status(name, summary.level, summary.message, summary.counters))
+    return diagnostic_array(max(summary.t_s, 0.0), statuses)
+
+
+def sea_state_to_status(sea: SeaState, seed: int, name: str = 'fpso_motion/sea_state'
+                        ) -> DiagnosticStatus:
+    """The running sea state as a DiagnosticStatus (level OK) with KeyValues of SEA_STATE_KEYS."""
+    values = {'hs_m': repr(float(sea.hs_m)), 'tp_s': repr(float(sea.tp_s)),
+              'gamma': repr(float(sea.gamma)), 'spectrum': sea.spectrum,
+              'wind_mean_kn': repr(float(sea.wind_mean_kn)),
+              'wind_std_kn': repr(float(sea.wind_std_kn)), 'seed': str(int(seed)),
+              'sea_name': sea.name}
+    return DiagnosticStatus(level=DiagnosticStatus.OK, name=name, message=sea.name,
+                            hardware_id='', values=key_values(values))
+
+
+def optional_float(text: Optional[str]) -> float:
+    """A KeyValue value as float (NaN when absent or not a number)."""
+    try:
+        return float(text) if text is not None else math.nan
+    except ValueError:
+        return math.nan

@@ -22,13 +22,11 @@ def _config_files() -> list:
     return entries
 
 
-NODES = {
-    'fpso_motion': 'fpso_motion',
-    'launch_dynamics': 'launch_dynamics',
-    'limit_monitor': 'limit_monitor',
-    'launch_advisor': 'launch_advisor',
-    'bag_recorder': 'bag_recorder',
-}
+# the node list has one home, rescue_craft_sim/node_names.py (read as a file: no package import here)
+_NAMES: dict = {}
+exec(open(os.path.join(os.path.dirname(os.path.abspath(__file__)), PACKAGE, 'node_names.py'),
+          encoding='utf-8').read(), _NAMES)
+NODES = {name: name for name in _NAMES['NODE_EXECUTABLES']}
 
 
 def _node_entry_points() -> list:

@@ -20,7 +20,7 @@ from typing import Dict, IO, List, Mapping, Optional, Sequence
 
 from .config_io import config_dir
 
-GRAPH_NODES = ('fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor')
+from .node_names import GRAPH_NODES  # noqa: F401 - the list lives in node_names
 """The node set, in start order (motion first: the others wait for it)."""
 
 FASTDDS_PROFILE = 'fastdds_localhost.xml'

@@ -58,7 +58,7 @@ from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
 from rescue_craft_sim.waves import load_wave_settings  # noqa: E402
 
 SEA_STATES = ('2', '3', '4', '5', '6', '7', '8')
-DESIGNS = ('conventional', 'concept')
+from rescue_craft_sim.parameters import DESIGNS  # noqa: E402,F401 - one home
 CLOCK_START_S = 1.0          # sim time starts here (graph_driver's CLOCK_START_S)
 RATE_HZ = 10.0               # fpso_motion rate_hz: low, to keep bags/ small
 DURATION_S = 60.0

@@ -22,7 +22,7 @@ from ..sea_states import sea_state_by_number
 
 NAME = 'graph'
 HELP = 'run the ROS 2 node graph (motion, dynamics, limits, advisor) and print the advisory'
-DESIGNS = ('conventional', 'concept')
+from ..parameters import DESIGNS  # noqa: E402 - one home
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -11,8 +11,7 @@ import os as _os
 import signal as _signal
 import sys as _sys
 
-_ENTRY_POINTS = ('fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor', 'graph_driver',
-                 'bag_recorder')
+from ..node_names import NODE_PROCESSES as _ENTRY_POINTS
 
 
 def _started_as_node() -> bool:

@@ -1,0 +1,11 @@
+"""The node list, in one place (pure core; no imports, so setup.py can read it as a file).
+
+- :data:`GRAPH_NODES`: the node set ``rescue-craft-sim graph`` starts, in start order
+  (motion first: the others wait for it);
+- :data:`NODE_EXECUTABLES`: what ``ros2 run rescue_craft_sim <node>`` finds (setup.py);
+- :data:`NODE_PROCESSES`: every module of ``rescue_craft_sim.nodes`` that runs as a node process.
+"""
+
+GRAPH_NODES = ('fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor')
+NODE_EXECUTABLES = GRAPH_NODES + ('bag_recorder',)
+NODE_PROCESSES = NODE_EXECUTABLES + ('graph_driver',)

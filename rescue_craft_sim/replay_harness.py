@@ -1,18 +1,22 @@
 """Offline replay harness: a bag drives the very core objects the nodes use, with no middleware.
 
-Pure core (no rclpy). Messages are decoded through :mod:`rescue_craft_sim.nodes.conversions`
-(the one place messages meet the core; its decoders read ``rosbags`` message objects as
-well as rclpy ones) and fed, in stamp order, to
+Pure core: no rclpy and no message package. A bag's messages are decoded at the edge by
+:mod:`rescue_craft_sim.message_fields` (attribute access: rosbags objects and rclpy
+messages alike) and fed, in stamp order, to the objects the nodes wrap:
 
-- :class:`~rescue_craft_sim.advisory.LaunchAdvisor` (what ``launch_advisor`` wraps):
-  ``fpso/odom`` + ``fpso/accel`` paired by stamp, the latched ``sea_state``;
-- :class:`~rescue_craft_sim.launch.LaunchSession` (``launch_dynamics``): the same FPSO CoG
+- :class:`~rescue_craft_sim.stages.MotionPairer`: ``fpso/odom`` + ``fpso/accel`` by stamp;
+- :class:`~rescue_craft_sim.advisory.LaunchAdvisor` and
+  :class:`~rescue_craft_sim.stages.AdvisoryPublication` (what ``launch_advisor`` wraps,
+  with the bag's time as the clock), the latched ``sea_state``;
+- :class:`~rescue_craft_sim.stages.DynamicsStage` (``launch_dynamics``): the same FPSO CoG
   motion, started at the launch start (bag custom data ``launch_start_s`` or an option);
-- :class:`~rescue_craft_sim.limits.LimitMonitor` (``limit_monitor``): the craft
-  acceleration, wire tension and launch phase the session produces.
+- :class:`~rescue_craft_sim.stages.LimitReport` (``limit_monitor``): the craft
+  acceleration, wire tension and launch phase the stage produces.
 
-It returns everything those nodes would publish (:class:`HarnessResult.outputs`: topic,
-stamp, message built by the same conversions) and the advisories as core objects.
+It returns everything those nodes would publish as core objects
+(:class:`HarnessResult.outputs`: topic, stamp, payload; the nodes' conversions make the
+messages: ``rescue_craft_sim.nodes.conversions.harness_output_message``) and the
+advisories.
 
 When advisories are predicted (the ``schedule``):
 

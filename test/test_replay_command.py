@@ -96,13 +96,18 @@ def test_offline_replay_reports_reproduction_and_a_changed_setting(tmp_path, cap
     scenario = record_scenarios.Scenario('3', 'concept', 31, duration_s=8.0)
     record_scenarios.make_scenario(scenario, tmp_path)
     bag = str(tmp_path / scenario.name)
+    from rescue_craft_sim.replay_harness import bag_stream
+    _inputs, recorded, _custom = bag_stream(bag)
+    decided = [r for r in recorded if r.heartbeat_s is None]          # the rest: 1 Hz heartbeats
+    assert [r.level == 'STALE' for r in decided] == [True, True, False, False]   # 2 STALE, 2 predictions
     assert cli_main(['replay', bag, '--offline']) == 0
     out = capsys.readouterr().out
-    assert 'recorded advisories: 4, reproduced exactly' in out   # 2 STALE, 2 predictions
+    assert f'recorded advisories: {len(recorded)}, reproduced exactly' in out
     assert cli_main(['replay', bag, '--offline', '--advisor', 'n_runs=3', '--json']) == 0
     import json
     report = json.loads(capsys.readouterr().out)
-    assert report['recorded'] == 4 and len(report['differences']) == 2   # the two predictions
+    predicted = [r for r in recorded if r.level != 'STALE']            # the predictions and their heartbeats
+    assert report['recorded'] == len(recorded) and len(report['differences']) == len(predicted)
     assert all(d['values']['n_runs'] == ['2', '3'] for d in report['differences'])
     assert cli_main(['replay', bag, '--offline', '--set', 'winch']) == 2
 

@@ -61,14 +61,21 @@ class FpsoMotionNode(Node):
         self._pub_nock_odom = self.create_publisher(Odometry, 'nock/odom', qos.SENSOR)
         self._pub_nock_accel = self.create_publisher(AccelStamped, 'nock/accel', qos.SENSOR)
         self._pub_sea = self.create_publisher(DiagnosticStatus, 'sea_state', qos.LATCHED)
-        self.params = ValidatedParameters(self, PARAMETERS, self._apply)
+        self._prepared: Any = None   # (sea, RAO path, response) a checked change brings
+        self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
 
     # Parameters ------------------------------------------------------------------
-    def _apply(self, values: Dict[str, Any], changed: set) -> None:
+    def _validate(self, values: Dict[str, Any], changed: set) -> None:
+        """add_on_set_parameters_callback: the sea state, the RAO file and the response."""
         if changed & set(SEA_KEYS) or self._source is None:
             sea = sea_from_parameters(values)
             rao_path = resolve_rao_path(values['rao_file'])
-            response = make_response(sea, values['seed'], rao_path, self._wave_settings)
+            self._prepared = (sea, rao_path, make_response(sea, values['seed'], rao_path, self._wave_settings))
+
+    def _apply(self, values: Dict[str, Any], changed: set) -> None:
+        """add_post_set_parameters_callback (and at start-up): the side effects."""
+        if self._prepared is not None:
+            (sea, rao_path, response), self._prepared = self._prepared, None
             now_s = self._now_s()
             if self._source is None:
                 self._source = MotionSource(response, self._geometry)

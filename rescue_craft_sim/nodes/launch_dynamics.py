@@ -65,7 +65,8 @@ class LaunchDynamicsNode(Node):
             'launch/phase': self.create_publisher(String, 'launch/phase', qos.EVENTS),
             'launch/events': self.create_publisher(String, 'launch/events', qos.EVENTS)}
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
-        self.params = ValidatedParameters(self, PARAMETERS, self._apply)
+        self._prepared: Any = None   # the launch config a checked change brings
+        self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self._motion = FpsoMotionInput(self, load_fpso_geometry().cog_z_m, self._on_motion)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self._warm_up()
@@ -96,11 +97,17 @@ class LaunchDynamicsNode(Node):
             session.push_motion(0.02 * k, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
         session.advance()
 
-    def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
-        sea_from_parameters(values)  # validates the sea-state parameters as a whole
+    def _validate(self, values: Dict[str, Any], changed: Set[str]) -> None:
+        """add_on_set_parameters_callback: the sea state as a whole, the launch model."""
+        sea_from_parameters(values)
         if changed & {'design', 'output_rate_hz'}:
-            config = load_launch_config(values['design'], overrides={
+            self._prepared = load_launch_config(values['design'], overrides={
                 'numerics': {'output_rate_hz': values['output_rate_hz']}})
+
+    def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
+        """add_post_set_parameters_callback (and at start-up): the side effects."""
+        if changed & {'design', 'output_rate_hz'} and self._prepared is not None:
+            config, self._prepared = self._prepared, None
             if self._stage is None:
                 self._stage = DynamicsStage(config)
             else:

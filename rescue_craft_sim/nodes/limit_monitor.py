@@ -48,18 +48,25 @@ class LimitMonitorNode(Node):
         self._timer: Any = None
         self._pub_status = self.create_publisher(DiagnosticArray, 'limit_status', qos.DIAGNOSTICS)
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
-        self.params = ValidatedParameters(self, PARAMETERS, self._apply)
+        self._prepared: Optional[LimitMonitor] = None
+        self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self.create_subscription(AccelStamped, 'craft/accel', self._on_accel, qos.SENSOR)
         self.create_subscription(Imu, 'craft/imu', self._on_imu, qos.SENSOR)
         self.create_subscription(WrenchStamped, 'wire/tension', self._on_tension, qos.SENSOR)
         self.create_subscription(String, 'launch/phase', self._on_phase, qos.EVENTS)
         self.create_service(Trigger, '~/reset', self._on_reset)
 
-    def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
+    def _validate(self, values: Dict[str, Any], changed: Set[str]) -> None:
+        """add_on_set_parameters_callback: a limits file that does not load is rejected."""
         if changed & {'design', 'limits_file'}:
             path = Path(values['limits_file'])
             policy = load_limit_policy(path if path.is_absolute() else config_dir() / path)
-            monitor = LimitMonitor(policy, values['design'])
+            self._prepared = LimitMonitor(policy, values['design'])
+
+    def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
+        """add_post_set_parameters_callback (and at start-up): the side effects."""
+        if changed & {'design', 'limits_file'} and self._prepared is not None:
+            monitor, self._prepared = self._prepared, None
             if self._report is None:
                 self._report = LimitReport(monitor, values['design'], values['acceleration_source'])
             else:

@@ -17,10 +17,3 @@ band_min_hz: 0.02           # spectral bins kept: FPSO first-order motions (0.13
 band_max_hz: 0.5
 keep_mean_offset: true      # add the window's mean (e.g. a static heel) to the synthesised motions
 workers: 0                  # processes for the ensemble (0 = all cores)
-# Plausibility of FPSO CoG motion (far beyond any sea state, far below the absurd; read-only in the node)
-max_displacement_m: 30.0    # |sway|, |heave|
-max_velocity_m_s: 15.0      # |sway rate|, |heave rate|
-max_acceleration_m_s2: 15.0
-max_roll_rad: 0.6
-max_roll_rate_rad_s: 1.0
-max_roll_acc_rad_s2: 2.0

@@ -35,7 +35,8 @@ import numpy as np
 
 from . import MODEL_VERSION
 from .config_io import choice, config_dir, flag, from_mapping, integer, load_yaml, num
-from .motion_window import MotionBounds, MotionWindow
+from .motion_window import MotionWindow
+from .plausibility import MotionBounds
 from .limits import OUTCOMES, LimitPolicy, format_value, load_limit_policy
 from .prediction import (CriterionProbability, EnsemblePrediction, ensemble_seeds, policy_minimum_runs_for_go,
                          predict_launch, wilson_upper)
@@ -97,19 +98,6 @@ class AdvisorSettings:
     band_max_hz: float = num(0.5, 'Hz', 'FPSO first-order band', lo=0.0, lo_exclusive=True)
     keep_mean_offset: bool = flag(True, 'add the window mean (static heel) to the synthesis')
     workers: int = integer(0, '0 = all cores', lo=0, hi=1024)
-    # plausibility of FPSO CoG motion (motion_window.MotionBounds): far beyond any sea state
-    max_displacement_m: float = num(30.0, 'm', 'bound on |sway|, |heave|', lo=0.0, lo_exclusive=True,
-                                    hi=1000.0, read_only=True)
-    max_velocity_m_s: float = num(15.0, 'm/s', 'bound on |sway rate|, |heave rate|', lo=0.0,
-                                  lo_exclusive=True, hi=1000.0, read_only=True)
-    max_acceleration_m_s2: float = num(15.0, 'm/s2', 'bound on |sway, heave acceleration|', lo=0.0,
-                                       lo_exclusive=True, hi=1000.0, read_only=True)
-    max_roll_rad: float = num(0.6, 'rad', 'bound on |roll|', lo=0.0, lo_exclusive=True, hi=3.2,
-                              read_only=True)
-    max_roll_rate_rad_s: float = num(1.0, 'rad/s', 'bound on |roll rate|', lo=0.0, lo_exclusive=True,
-                                     hi=100.0, read_only=True)
-    max_roll_acc_rad_s2: float = num(2.0, 'rad/s2', 'bound on |roll acceleration|', lo=0.0,
-                                     lo_exclusive=True, hi=100.0, read_only=True)
 
     def __post_init__(self) -> None:
         from .config_io import ParameterError
@@ -293,8 +281,9 @@ def advisory_from_prediction(prediction: EnsemblePrediction, policy: LimitPolicy
 
 # --------------------------------------------------------------------------- live advisor
 
-def motion_window_for(settings: 'AdvisorSettings') -> MotionWindow:
-    window = MotionWindow(settings.max_window_s, settings.max_gap_s, settings.stale_after_s)
+def motion_window_for(settings: 'AdvisorSettings', bounds: Optional[MotionBounds] = None) -> MotionWindow:
+    """The window ``settings`` describe; ``bounds`` default to config/plausibility.yaml."""
+    window = MotionWindow(settings.max_window_s, settings.max_gap_s, settings.stale_after_s, bounds=bounds)
     configure_motion_window(window, settings)
     return window
 
@@ -304,9 +293,6 @@ def configure_motion_window(window: MotionWindow, settings: 'AdvisorSettings') -
     window.max_gap_s = settings.max_gap_s
     window.stale_after_s = settings.stale_after_s
     window.future_tolerance_s = settings.future_tolerance_s
-    window.bounds = MotionBounds(settings.max_displacement_m, settings.max_velocity_m_s,
-                                 settings.max_acceleration_m_s2, settings.max_roll_rad,
-                                 settings.max_roll_rate_rad_s, settings.max_roll_acc_rad_s2)
 
 
 class LaunchAdvisor:
@@ -320,14 +306,15 @@ class LaunchAdvisor:
 
     def __init__(self, settings: Optional[AdvisorSettings], sea: SeaState, design: str,
                  launch_config: Any = None, policy: Optional[LimitPolicy] = None,
-                 simulate: Optional[Callable[..., Sequence[Any]]] = None) -> None:
+                 simulate: Optional[Callable[..., Sequence[Any]]] = None,
+                 bounds: Optional[MotionBounds] = None) -> None:
         self.simulate = simulate  # None: rescue_craft_sim.launch.simulate_ensemble (tests pass a stand-in)
         self._settings = settings or load_advisor_settings()
         self.design = design
         self.policy = policy or load_limit_policy()
         self._launch_config = launch_config
         self.sea = sea
-        self.motion = motion_window_for(self._settings)
+        self.motion = motion_window_for(self._settings, bounds)
         self.last_advisory: Optional[Advisory] = None
 
     # inputs -----------------------------------------------------------------

@@ -1,8 +1,9 @@
 """The advisor's rolling window of FPSO CoG motion: buffer, validity, staleness, gaps (pure core).
 
 :class:`MotionWindow` accepts a sample only when it is finite, physically plausible
-(:class:`MotionBounds`), not ahead of the receiving clock by more than
-``future_tolerance_s`` and after the last accepted one; everything else is rejected and
+(:class:`rescue_craft_sim.plausibility.MotionBounds`: config/plausibility.yaml), not ahead
+of the receiving clock by more than ``future_tolerance_s`` and after the last accepted one;
+everything else is rejected and
 counted by cause. A gap longer than ``max_gap_s`` restarts the window. Staleness
 (:meth:`MotionWindow.stale_reason`) is judged against ``stale_after_s`` and an input
 fault the wrapper reports (e.g. a second publisher on a motion topic).
@@ -15,39 +16,13 @@ from __future__ import annotations
 import copy
 import math
 from collections import deque
-from dataclasses import dataclass
 from typing import Deque, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
+from .plausibility import MotionBounds, load_motion_bounds
+
 REJECTION_CAUSES = ('non_finite', 'out_of_order', 'future_stamp', 'implausible')
-
-
-@dataclass(frozen=True)
-class MotionBounds:
-    """Physical bounds on FPSO CoG motion (sway, heave, roll and their rates): far beyond
-    any sea state an FPSO operates in (MODEL.md), far below the absurd (a spoofed 1e6 m)."""
-    max_displacement_m: float = 30.0
-    max_velocity_m_s: float = 15.0
-    max_acceleration_m_s2: float = 15.0
-    max_roll_rad: float = 0.6
-    max_roll_rate_rad_s: float = 1.0
-    max_roll_acc_rad_s2: float = 2.0
-
-    def violation(self, row: np.ndarray) -> Optional[str]:
-        """None, or which value of a (t, d3, v3, a3) row is out of bounds."""
-        checks = (
-            ('sway', row[1], self.max_displacement_m, 'm'), ('heave', row[2], self.max_displacement_m, 'm'),
-            ('roll', row[3], self.max_roll_rad, 'rad'),
-            ('sway rate', row[4], self.max_velocity_m_s, 'm/s'), ('heave rate', row[5], self.max_velocity_m_s, 'm/s'),
-            ('roll rate', row[6], self.max_roll_rate_rad_s, 'rad/s'),
-            ('sway acceleration', row[7], self.max_acceleration_m_s2, 'm/s2'),
-            ('heave acceleration', row[8], self.max_acceleration_m_s2, 'm/s2'),
-            ('roll acceleration', row[9], self.max_roll_acc_rad_s2, 'rad/s2'))
-        for name, value, limit, unit in checks:
-            if abs(value) > limit:
-                return f'{name} {value:.6g} {unit} beyond +-{limit:g} {unit}'
-        return None
 
 
 class MotionWindow:
@@ -59,7 +34,7 @@ class MotionWindow:
         self.max_gap_s = max_gap_s
         self.stale_after_s = stale_after_s
         self.future_tolerance_s = future_tolerance_s
-        self.bounds = bounds or MotionBounds()
+        self.bounds = bounds if bounds is not None else load_motion_bounds()
         self._samples: Deque[np.ndarray] = deque()
         self.accepted = 0
         self.rejected: Dict[str, int] = {cause: 0 for cause in REJECTION_CAUSES}
@@ -91,7 +66,7 @@ class MotionWindow:
         if now_s is not None and t - now_s > self.future_tolerance_s:
             return self._reject('future_stamp', f'stamped {t - now_s:.1f} s ahead of the clock '
                                 f'(tolerance {self.future_tolerance_s:g} s)')
-        implausible = self.bounds.violation(row)
+        implausible = self.bounds.violation(row.tolist())
         if implausible is not None:
             return self._reject('implausible', f'implausible: {implausible}')
         if self.last_valid_stamp_s is not None:

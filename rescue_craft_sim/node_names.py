@@ -7,5 +7,5 @@
 """
 
 GRAPH_NODES = ('fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor')
-NODE_EXECUTABLES = GRAPH_NODES + ('bag_recorder',)
+NODE_EXECUTABLES = GRAPH_NODES + ('bag_recorder', 'wave_radar', 'launch_window')
 NODE_PROCESSES = NODE_EXECUTABLES + ('graph_driver',)

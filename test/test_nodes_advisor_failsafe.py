@@ -103,7 +103,7 @@ def inputs_of(diagnostics):
 def test_sea_state_accepts_an_integer_and_fail_safe_settings_are_read_only(graph):
     assert graph.supervisor.find('launch_advisor').running()
     assert graph.get_parameters('launch_advisor', ['sea_state']) == [1]
-    for name, value in {'stale_after_s': 3600.0, 'check_period_s': 0.5, 'max_displacement_m': 1e6}.items():
+    for name, value in {'stale_after_s': 3600.0, 'check_period_s': 0.5, 'sway_m': 1e6}.items():
         (result,) = graph.set_parameters('launch_advisor', {name: value})
         assert not result.successful and name in result.reason, result.reason
     (result,) = graph.set_parameters('launch_advisor', {'n_runs': 2.5})

@@ -4,7 +4,8 @@ One module per message family, re-exported here so a node imports one name:
 
 - :mod:`.motion_messages`: stamps, Odometry / AccelStamped / WrenchStamped / Imu;
 - :mod:`.diagnostic_messages`: levels, advisories, limit criteria and summaries, sea state;
-- :mod:`.string_messages`: launch phase and events.
+- :mod:`.string_messages`: launch phase and events;
+- :mod:`.radar_messages`: wave-radar scans (PointCloud2).
 
 Reading messages (stamps, FPSO motion, levels, advisories, the sea state) is the pure
 core's :mod:`rescue_craft_sim.message_fields` (it takes rclpy and rosbags messages alike,
@@ -26,6 +27,7 @@ from .motion_messages import (WORLD_FRAME, Vector3, accel_to_yz, as_stamp, craft
                               craft_output_to_messages, craft_sample_to_messages, fpso_motion_to_messages,
                               imu_to_core, ns_to_stamp, planar_state_to_messages, roll_quaternion, s_to_stamp,
                               tension_wrench_message, wrench_to_tension)
+from .radar_messages import RADAR_FIELDS, cloud_to_radar_scan, radar_scan_to_cloud  # noqa: F401
 from .string_messages import event_message, string_message  # noqa: F401
 
 

@@ -21,6 +21,7 @@ fault (STALE, WARN on /diagnostics); an orderly shutdown publishes STALE last.
 """
 from __future__ import annotations
 
+import dataclasses
 import multiprocessing
 import os
 import signal
@@ -29,7 +30,7 @@ import threading
 import time
 from concurrent.futures import Future, ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
-from typing import Any, Dict, Optional, Sequence, Set
+from typing import Any, Callable, Dict, Optional, Sequence, Set
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
@@ -39,6 +40,7 @@ from ..advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_se
 from ..config_io import from_mapping
 from ..fpso_motion import load_fpso_geometry
 from ..parameters import DESIGNS
+from ..plausibility import MotionBounds, load_motion_bounds
 from ..stages import FRESH_REASON, AdvisoryPublication
 from . import conversions, qos
 from .motion_input import FpsoMotionInput
@@ -51,7 +53,11 @@ PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are c
 
 SETTINGS_PARAMETERS = specs_from_schema(AdvisorSettings, load_advisor_settings(), 'config/advisor.yaml')
 SETTINGS_NAMES = tuple(spec.name for spec in SETTINGS_PARAMETERS)
-PARAMETERS = SETTINGS_PARAMETERS + SEA_PARAMETERS + (
+# plausibility bounds: read-only (a wider bound at run time would weaken the fail-safe)
+BOUNDS_PARAMETERS = tuple(dataclasses.replace(spec, read_only=True) for spec in specs_from_schema(
+    MotionBounds, load_motion_bounds(), 'config/plausibility.yaml'))
+BOUNDS_NAMES = tuple(spec.name for spec in BOUNDS_PARAMETERS)
+PARAMETERS = SETTINGS_PARAMETERS + BOUNDS_PARAMETERS + SEA_PARAMETERS + (
     ParamSpec('design', 'conventional', 'davit design predicted: conventional | concept', one_of(DESIGNS)),
     ParamSpec('sea_state_input', 'topic', 'topic: follow the sea_state topic (a wave radar, or '
               'fpso_motion), the parameters until it speaks; parameters: the parameters only',
@@ -100,8 +106,9 @@ class PredictionWorker:
         self._pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context('spawn'))
         self._pid: Future = self._pool.submit(warm_up_worker)  # import the core and the kernels now
 
-    def submit(self, advisor: LaunchAdvisor, now_s: float) -> Future:
-        return self._pool.submit(predict_in_worker, advisor, now_s)
+    def submit(self, fn: Callable[..., Any], *args: Any) -> Future:
+        """Run ``fn(*args)`` in the worker (a prediction, a window search)."""
+        return self._pool.submit(fn, *args)
 
     def kill(self) -> None:
         """End the worker at once (it holds no state worth keeping) and let the pool tidy up
@@ -146,13 +153,18 @@ class LaunchAdvisorNode(Node):
 
     # parameters ----------------------------------------------------------------------
     def _make_advisor(self, values: Dict[str, Any]) -> LaunchAdvisor:
-        advisor = LaunchAdvisor(self._settings_of(values), self._sea_of(values), values['design'])
+        advisor = LaunchAdvisor(self._settings_of(values), self._sea_of(values), values['design'],
+                                bounds=self._bounds_of(values))
         _ = advisor.launch_config  # load the launch model once, here, not per prediction
         return advisor
 
     @staticmethod
     def _settings_of(values: Dict[str, Any]) -> AdvisorSettings:
         return from_mapping(AdvisorSettings, {k: values[k] for k in SETTINGS_NAMES}, 'launch_advisor parameters')
+
+    @staticmethod
+    def _bounds_of(values: Dict[str, Any]) -> MotionBounds:
+        return from_mapping(MotionBounds, {k: values[k] for k in BOUNDS_NAMES}, 'launch_advisor parameters')
 
     def _sea_of(self, values: Dict[str, Any]) -> Any:
         use_topic = values['sea_state_input'] == 'topic' and self._topic_sea is not None
@@ -161,6 +173,7 @@ class LaunchAdvisorNode(Node):
     def _validate(self, values: Dict[str, Any], changed: Set[str]) -> None:
         """add_on_set_parameters_callback: the whole candidate set, through the schema."""
         self._settings_of(values)
+        self._bounds_of(values)
         sea_from_parameters(values)
 
     def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
@@ -283,10 +296,10 @@ class LaunchAdvisorNode(Node):
             return False  # nothing fresh to predict from; the fresh transition asks again
         snapshot = self._advisor.snapshot()
         try:
-            future = self._worker.submit(snapshot, now_s)
+            future = self._worker.submit(predict_in_worker, snapshot, now_s)
         except BrokenProcessPool:
             self._worker = PredictionWorker()
-            future = self._worker.submit(snapshot, now_s)
+            future = self._worker.submit(predict_in_worker, snapshot, now_s)
         self._running[future] = self._publication.generation
         return True
 

@@ -6,7 +6,8 @@ CoG motion, ``fpso/odom`` + ``fpso/accel``) and the shared publication policy
 runs. Periodically (``period_s``), on a sea-state change and on request (``~/predict``,
 std_srvs/Trigger) the Monte-Carlo prediction runs in a worker process, so motion callbacks
 keep flowing; the staleness timer (``check_period_s``) polls it. The advisory is a
-DiagnosticStatus on ``advisory`` (reliable, transient-local, depth 1), re-published at
+DiagnosticStatus on ``advisory`` (``qos.advisory_qos()``: reliable, transient-local, depth 1,
+2 s deadline and liveliness lease), re-published at
 1 Hz with its age (a heartbeat), and, with the input counters, in a DiagnosticArray on
 ``/diagnostics``.
 
@@ -140,7 +141,7 @@ class LaunchAdvisorNode(Node):
         self.predictions = 0
         self.last_prediction_wall_s = float('nan')
         self._cog_z_m = load_fpso_geometry().cog_z_m
-        self._pub_advisory = self.create_publisher(DiagnosticStatus, 'advisory', qos.LATCHED)
+        self._pub_advisory = self.create_publisher(DiagnosticStatus, 'advisory', qos.advisory_qos())
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
         self.publisher_counts: Dict[str, int] = {}
         self._last_level: Optional[str] = None

@@ -8,7 +8,6 @@ invalid one (e.g. maintainer e-mail ``a@b.c``) as a plain Python package without
 """
 from __future__ import annotations
 
-import ast
 import os
 import re
 import shutil
@@ -25,12 +24,12 @@ MESSAGE_PACKAGE = re.compile(r'^\s*(?:from|import)\s+(\w+_(?:msgs|srvs))\b', re.
 
 
 def node_executables(repo_root: Path) -> list:
-    """The keys of setup.py's NODES dict, read without running setup.py."""
-    tree = ast.parse((repo_root / 'setup.py').read_text())
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Assign) and any(getattr(t, 'id', None) == 'NODES' for t in node.targets):
-            return list(ast.literal_eval(node.value))
-    raise AssertionError('setup.py has no NODES dict')
+    """The node executables setup.py installs: rescue_craft_sim/node_names.py, the list's
+    one home (setup.py reads that file; checked here without running setup.py)."""
+    assert "'node_names.py'" in (repo_root / 'setup.py').read_text()
+    names: dict = {}
+    exec((repo_root / 'rescue_craft_sim' / 'node_names.py').read_text(), names)
+    return list(names['NODE_EXECUTABLES'])
 
 
 @pytest.fixture(scope='module')

@@ -27,11 +27,8 @@ from typing import Dict, IO, List, Mapping, Optional, Sequence
 
 from .config_io import config_dir
 
-from .node_names import GRAPH_NODES  # noqa: F401 - the list lives in node_names
-"""The node set, in start order (motion first: the others wait for it)."""
-
-WINDOW_NODES = ('wave_radar', 'launch_window')
-"""Launch windows (MODEL.md §11), with ``graph --windows``."""
+from .node_names import GRAPH_NODES, WINDOW_NODES  # noqa: F401 - the lists live in node_names
+# GRAPH_NODES: the node set, in start order; WINDOW_NODES: launch windows (graph --windows)
 
 FASTDDS_PROFILE = 'fastdds_localhost.xml'
 

@@ -2,10 +2,12 @@
 
 - :data:`GRAPH_NODES`: the node set ``rescue-craft-sim graph`` starts, in start order
   (motion first: the others wait for it);
+- :data:`WINDOW_NODES`: the launch-window nodes ``graph --windows`` adds;
 - :data:`NODE_EXECUTABLES`: what ``ros2 run rescue_craft_sim <node>`` finds (setup.py);
 - :data:`NODE_PROCESSES`: every module of ``rescue_craft_sim.nodes`` that runs as a node process.
 """
 
 GRAPH_NODES = ('fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor')
-NODE_EXECUTABLES = GRAPH_NODES + ('bag_recorder', 'wave_radar', 'launch_window')
+WINDOW_NODES = ('wave_radar', 'launch_window')   # ``graph --windows`` adds them
+NODE_EXECUTABLES = GRAPH_NODES + ('bag_recorder',) + WINDOW_NODES
 NODE_PROCESSES = NODE_EXECUTABLES + ('graph_driver',)

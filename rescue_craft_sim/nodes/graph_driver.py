@@ -53,7 +53,7 @@ class GraphDriver(Node):
         self.create_subscription(String, 'launch/phase', self._on_phase, qos.EVENTS)
         # the launch window (graph --windows), printed like the advisory
         self.create_subscription(DiagnosticStatus, 'launch_window', self._on_window, qos.LATCHED)
-        self._last_window = None
+        self._last_window: Optional[Tuple[str, str]] = None
         self._wall_start: Optional[float] = None
         self._waiting_since = time.monotonic()
         self._triggered = False

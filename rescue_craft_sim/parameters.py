@@ -10,7 +10,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Mapping, Optional
+from typing import Any, Dict, Mapping, Optional
 
 from .config_io import (ParameterError, choice, config_dir, flag, from_mapping, integer, load_yaml,
                         num)
@@ -94,7 +94,8 @@ class ConceptParameters:
     luff_base_stiffness_n_m: float = num(4e6, 'N/m', 'assumption', lo=1.0)
     luff_damping_ratio: float = num(0.05, '-', 'assumption', lo=0.0, hi=2.0)
     boom_settle_s: float = num(2.0, 's', 'assumption', lo=0.0)
-    boom_rest_deg: float = num(10.0, 'deg', 'assumption: the boom rests against a stop at its start angle', lo=-10.0, hi=80.0)
+    boom_rest_deg: float = num(10.0, 'deg', 'assumption: the boom rests against a stop at its start angle',
+                               lo=-10.0, hi=80.0)
     boom_rest_stiffness_n_m: float = num(5e6, 'N/m', 'assumption: at the tip', lo=1.0)
     boom_rest_damping_ratio: float = num(0.2, '-', 'assumption', lo=0.0, hi=2.0)
 
@@ -117,7 +118,8 @@ class WinchParameters:
     constant_tension_fraction: float = num(0.5, '-', 'MODEL.md §5', lo=0.0, hi=2.0)
     constant_tension_speed_m_s: float = num(2.0, 'm/s', 'MODEL.md §5', lo=1e-3)
     constant_tension_accel_m_s2: float = num(2.0, 'm/s2', 'assumption', lo=1e-3)
-    constant_tension_bandwidth_rad_s: float = num(5.0, 'rad/s', 'assumption: half the drive bandwidth (10 rad/s)', lo=1e-3, hi=50.0)
+    constant_tension_bandwidth_rad_s: float = num(5.0, 'rad/s', 'assumption: half the drive bandwidth (10 rad/s)',
+                                                  lo=1e-3, hi=50.0)
     constant_tension_ramp_s: float = num(2.0, 's', 'MODEL.md §5', lo=1e-3)
 
 
@@ -140,7 +142,8 @@ class EnvironmentParameters:
     air_density_kg_m3: float = num(1.225, 'kg/m3', 'MODEL.md §4', lo=0.0)
     water_density_kg_m3: float = num(1025.0, 'kg/m3', 'MODEL.md §4', lo=1.0)
     gust_interval_s: float = num(1.0, 's', 'MODEL.md §5', lo=0.01)
-    gust_std_factor: float = num(1.0, '-', 'MODEL.md §5 (1 = a quarter of the wind range); sensitivity', lo=0.0, hi=10.0)
+    gust_std_factor: float = num(1.0, '-', 'MODEL.md §5 (1 = a quarter of the wind range); sensitivity',
+                                 lo=0.0, hi=10.0)
 
 
 @dataclass(frozen=True)
@@ -209,7 +212,7 @@ class LaunchConfig:
             current = getattr(self, section)
             changes[section] = from_mapping(type(current), values, f'override {section}',
                                             partial=True, base=current)
-        config = dataclasses.replace(self, **changes)
+        config = dataclasses.replace(self, **changes)  # type: ignore[arg-type]  # each value is its section's type
         _validate(config)
         return config
 
@@ -229,7 +232,7 @@ def load_launch_config(design: str = 'conventional', config_path: Optional[Path 
                        overrides: Optional[Mapping[str, Mapping]] = None) -> LaunchConfig:
     """Read every parameter file from ``config_path`` (default: the shipped config/)."""
     folder = Path(config_path) if config_path is not None else config_dir()
-    sections = {}
+    sections: Dict[str, Any] = {}
     for name, (filename, cls) in SECTIONS.items():
         path = folder / filename
         sections[name] = from_mapping(cls, load_yaml(path), str(path))

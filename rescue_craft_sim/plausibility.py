@@ -106,7 +106,8 @@ class Violation:
     def reason(self) -> str:
         if not math.isfinite(self.value):
             return f'{self.bound} is not finite ({self.value})'
-        return f'|{self.bound}| = {self.value:.6g} {self.unit} exceeds the plausibility bound {self.limit:g} {self.unit}'
+        return (f'|{self.bound}| = {self.value:.6g} {self.unit} exceeds the plausibility bound '
+                f'{self.limit:g} {self.unit}')
 
 
 class MotionPlausibility:

@@ -51,7 +51,8 @@ SENSITIVITY_VARIANTS = (
     ('fender_stiff', 'fender stiffness x2', {'fender': {'stiffness_n_m': 5.0e6}}),
     ('release_1s', 'hook release 1 s after contact', {'sequence': {'release_after_contact_s': 1.0}}),
     ('release_6s', 'hook release 6 s after contact', {'sequence': {'release_after_contact_s': 6.0}}),
-    ('rao_roll5pct', 'RAO table: roll damping 5 % (user file)', {'fpso': {'rao_file': 'rao/generic_fpso_beam_seas_roll5pct.rao'}}),
+    ('rao_roll5pct', 'RAO table: roll damping 5 % (user file)',
+     {'fpso': {'rao_file': 'rao/generic_fpso_beam_seas_roll5pct.rao'}}),
 )
 
 

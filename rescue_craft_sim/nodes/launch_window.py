@@ -30,10 +30,10 @@ from ..launch_window import LaunchWindow, WindowPlanner, WindowSettings, load_wi
 from ..parameters import load_launch_config
 from ..wave_radar import RadarScan, RadarSettings
 from . import conversions, qos
-from .launch_advisor import _prediction_pool, warm_up_worker
+from .launch_advisor import PredictionWorker
 from .motion_input import FpsoMotionInput
 from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node
-from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, sea_from_parameters
+from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
 
 NAME = 'launch_window'
 _BASE = load_window_settings()
@@ -80,8 +80,7 @@ class LaunchWindowNode(Node):
     def __init__(self) -> None:
         super().__init__(NAME)
         self._planner: Optional[WindowPlanner] = None
-        self._pool = _prediction_pool()
-        self._pool.submit(warm_up_worker)
+        self._pool = PredictionWorker()   # the advisor's worker: warmed up, dies with this node
         self._pending: Optional[Future] = None
         self._error = ''
         self._published: Optional[tuple] = None
@@ -182,10 +181,8 @@ class LaunchWindowNode(Node):
             self._pub.publish(message)
 
     def close(self) -> None:
-        from .launch_advisor import LaunchAdvisorNode
-        LaunchAdvisorNode.close(self)   # the same worker-pool teardown
-
-    _closing = False
+        """Stop the worker process at once (the advisor's teardown)."""
+        self._pool.kill()
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:

@@ -174,7 +174,8 @@ class _McapChecker:
         # (chunk-relative offset, channel) -> (channel, log time); None: the chunk is unreadable
         chunk_messages: Optional[Dict[Tuple[int, int], Tuple[int, int]]] = {}
         chunk_counts: Optional[Counter] = Counter()
-        chunk_label, chunk_start, indexed = '', -1, Counter()
+        chunk_label, chunk_start = '', -1
+        indexed: Counter = Counter()
 
         def close_indexes() -> None:
             if chunk_start >= 0 and chunk_counts is not None and indexed != chunk_counts:

@@ -196,11 +196,13 @@ class WebServer:
         return ws
 
     async def _push(self, ws: web.WebSocketResponse) -> None:
+        stop = self._stop
+        assert stop is not None    # set by start() before any page is served
         try:
-            while not ws.closed and not self._stop.is_set():
+            while not ws.closed and not stop.is_set():
                 await ws.send_str(self._state_text())
                 try:
-                    await asyncio.wait_for(self._stop.wait(), timeout=self._period_s())
+                    await asyncio.wait_for(stop.wait(), timeout=self._period_s())
                 except asyncio.TimeoutError:
                     pass
         except (ConnectionError, RuntimeError):  # the page went away mid-send
@@ -244,11 +246,16 @@ class BridgeDisplayNode(Node):
                     view._window, view._accel = self._view._window, self._view._accel
                 self._view = view
 
+    def _current_view(self) -> BridgeView:
+        """The view (made by the first parameter callback, before any subscription)."""
+        assert self._view is not None
+        return self._view
+
     # callbacks -----------------------------------------------------------------------
     def _on_advisory(self, msg: DiagnosticStatus) -> None:
         level, reason, values = conversions.status_to_advisory_fields(msg)
         with self._lock:
-            self._view.on_advisory(level, reason, values)
+            self._current_view().on_advisory(level, reason, values)
 
     def _on_liveliness(self, info) -> None:
         alive = info.alive_count > 0
@@ -258,7 +265,7 @@ class BridgeDisplayNode(Node):
         else:
             self.get_logger().warning(text)
         with self._lock:
-            self._view.on_advisor_liveliness(alive)
+            self._current_view().on_advisor_liveliness(alive)
 
     def _on_matched(self, info) -> None:
         text = f'advisory writers matched: {info.current_count}'
@@ -267,7 +274,7 @@ class BridgeDisplayNode(Node):
         else:
             self.get_logger().warning(text)
         with self._lock:
-            self._view.on_advisor_matched(info.current_count)
+            self._current_view().on_advisor_matched(info.current_count)
 
     def _on_incompatible_qos(self, info) -> None:
         self.get_logger().error(f'an advisory publisher offers a QoS this display cannot match '
@@ -276,21 +283,21 @@ class BridgeDisplayNode(Node):
     def _on_window(self, msg: DiagnosticStatus) -> None:
         level, message, values = conversions.status_to_advisory_fields(msg)
         with self._lock:
-            self._view.on_launch_window(level, message, values)
+            self._current_view().on_launch_window(level, message, values)
 
     def _on_phase(self, msg: String) -> None:
         with self._lock:
-            self._view.on_phase(msg.data)
+            self._current_view().on_phase(msg.data)
 
     def _on_accel(self, msg: AccelStamped) -> None:
         t_s, a_y, a_z = conversions.accel_to_yz(msg)
         with self._lock:
-            self._view.on_craft_accel(t_s, a_y, a_z)
+            self._current_view().on_craft_accel(t_s, a_y, a_z)
 
     def _snapshot(self) -> Dict[str, Any]:
         ros_now_s = self.get_clock().now().nanoseconds * 1e-9
         with self._lock:
-            state = self._view.snapshot(ros_now_s)
+            state = self._current_view().snapshot(ros_now_s)
         state['display'] = {'node': self.get_fully_qualified_name(), 'served_at_s': time.time(),
                             'update_period_s': 1.0 / self.params['update_rate_hz']}
         return state

@@ -62,16 +62,20 @@ class MruAdapterNode(Node):
         if changed & {'lever_arm_y_m', 'lever_arm_z_m', 'max_gap_s'}:
             self._core = MruToFpso((values['lever_arm_y_m'], values['lever_arm_z_m']), values['max_gap_s'])
 
+    def _converter(self) -> MruToFpso:
+        assert self._core is not None   # made by the first parameter callback
+        return self._core
+
     def _on_imu(self, msg: Imu) -> None:
         o = msg.orientation
         roll = conversions.roll_from_quaternion(o.x, o.y, o.z, o.w)
         f = msg.linear_acceleration
-        self._emit(self._core.push_imu(conversions.stamp_to_ns(msg.header.stamp), roll,
+        self._emit(self._converter().push_imu(conversions.stamp_to_ns(msg.header.stamp), roll,
                                        msg.angular_velocity.x, (f.y, f.z)))
 
     def _on_odom(self, msg: Odometry) -> None:
         p, v = msg.pose.pose.position, msg.twist.twist.linear
-        self._emit(self._core.push_heave_sway(conversions.stamp_to_ns(msg.header.stamp), (p.y, p.z), (v.y, v.z)))
+        self._emit(self._converter().push_heave_sway(conversions.stamp_to_ns(msg.header.stamp), (p.y, p.z), (v.y, v.z)))
 
     def _emit(self, sample) -> None:
         if sample is None:

@@ -17,15 +17,16 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6387
+  messages: 6446
   advisory:
-    level: NO-GO
-    reason: 'NO-GO: collision_force (peak hull collision force) reaching 1.0 kN in
-      1 of 20 runs: P = 5.0 %, upper bound 19.6 % at 95 % confidence >= 10.0 % trigger'
-    limiting_criterion: collision_force
+    level: CAUTION
+    reason: 'CAUTION: accel_y_splash (horizontal acceleration, splash zone) reaching
+      0.200 g in 1 of 25 runs: P = 4.0 %, upper bound 16.1 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_splash
     source: sea_state
   advisories:
   - stamp_s: 0.0
@@ -39,19 +40,20 @@ scenarios:
     limiting_criterion: none
     source: none
   - stamp_s: 1.1
-    level: NO-GO
-    reason: 'NO-GO: collision_force (peak hull collision force) reaching 1.0 kN in
-      1 of 20 runs: P = 5.0 %, upper bound 19.6 % at 95 % confidence >= 10.0 % trigger'
-    limiting_criterion: collision_force
+    level: CAUTION
+    reason: 'CAUTION: accel_y_splash (horizontal acceleration, splash zone) reaching
+      0.200 g in 1 of 25 runs: P = 4.0 %, upper bound 16.1 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_splash
     source: sea_state
   launch:
     status: released
     time_to_water_s: 30.075000000000003
-    launch_accel_y_max_g: 0.006068050035057286
-    splash_accel_z_up_max_g: 0.3986200329593233
-    wire_tension_max_n: 36900.22048748807
+    launch_accel_y_max_g: 0.006608432809521466
+    splash_accel_z_up_max_g: 0.2751255183373373
+    wire_tension_max_n: 36900.18516058199
     collision_count: 0
-    hull_clearance_min_m: 0.15787378910465932
+    hull_clearance_min_m: 0.3426297526951778
     slack_events: 1
 - name: ss2_concept
   path: ss2_concept
@@ -67,16 +69,16 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6392
+  messages: 6997
   advisory:
-    level: NO-GO
-    reason: 'NO-GO: accel_z_up_splash (upward vertical acceleration, splash zone)
-      reaching 0.650 g in 1 of 20 runs: P = 5.0 %, upper bound 19.6 % at 95 % confidence
-      >= 10.0 % trigger'
-    limiting_criterion: accel_z_up_splash
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
   advisories:
   - stamp_s: 0.0
@@ -90,21 +92,13 @@ scenarios:
     limiting_criterion: none
     source: none
   - stamp_s: 1.1
-    level: NO-GO
-    reason: 'NO-GO: accel_z_up_splash (upward vertical acceleration, splash zone)
-      reaching 0.650 g in 1 of 20 runs: P = 5.0 %, upper bound 19.6 % at 95 % confidence
-      >= 10.0 % trigger'
-    limiting_criterion: accel_z_up_splash
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
-  launch:
-    status: released
-    time_to_water_s: 30.125
-    launch_accel_y_max_g: 0.19732049428994544
-    splash_accel_z_up_max_g: 0.622462172293483
-    wire_tension_max_n: 41103.962054918404
-    collision_count: 0
-    hull_clearance_min_m: 1.0388245495171127
-    slack_events: 1
+  launch: null
 - name: ss3_conventional
   path: ss3_conventional
   design: conventional
@@ -119,15 +113,16 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6421
+  messages: 6479
   advisory:
     level: NO-GO
-    reason: 'NO-GO: collision_force (peak hull collision force) reaching 1.0 kN in
-      12 of 20 runs: P = 60.0 %, upper bound 75.8 % at 95 % confidence >= 10.0 % trigger'
-    limiting_criterion: collision_force
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 4 of 25 runs: P = 16.0 %, upper bound 31.2 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
   advisories:
   - stamp_s: 0.0
@@ -142,18 +137,19 @@ scenarios:
     source: none
   - stamp_s: 1.1
     level: NO-GO
-    reason: 'NO-GO: collision_force (peak hull collision force) reaching 1.0 kN in
-      12 of 20 runs: P = 60.0 %, upper bound 75.8 % at 95 % confidence >= 10.0 % trigger'
-    limiting_criterion: collision_force
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 4 of 25 runs: P = 16.0 %, upper bound 31.2 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
   launch:
     status: released
     time_to_water_s: 30.47
-    launch_accel_y_max_g: 0.01496196893132908
-    splash_accel_z_up_max_g: 0.52146898340705
-    wire_tension_max_n: 36985.1079371326
-    collision_count: 2
-    hull_clearance_min_m: -0.006606722612396254
+    launch_accel_y_max_g: 0.01612511416709988
+    splash_accel_z_up_max_g: 0.3433176895383613
+    wire_tension_max_n: 36986.1860147381
+    collision_count: 1
+    hull_clearance_min_m: -0.023751562908458368
     slack_events: 1
 - name: ss3_concept
   path: ss3_concept
@@ -169,16 +165,16 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6376
+  messages: 6995
   advisory:
-    level: NO-GO
-    reason: 'NO-GO: accel_z_up_splash (upward vertical acceleration, splash zone)
-      reaching 0.650 g in 6 of 20 runs: P = 30.0 %, upper bound 48.4 % at 95 % confidence
-      >= 10.0 % trigger'
-    limiting_criterion: accel_z_up_splash
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
   advisories:
   - stamp_s: 0.0
@@ -192,21 +188,13 @@ scenarios:
     limiting_criterion: none
     source: none
   - stamp_s: 1.1
-    level: NO-GO
-    reason: 'NO-GO: accel_z_up_splash (upward vertical acceleration, splash zone)
-      reaching 0.650 g in 6 of 20 runs: P = 30.0 %, upper bound 48.4 % at 95 % confidence
-      >= 10.0 % trigger'
-    limiting_criterion: accel_z_up_splash
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
-  launch:
-    status: released
-    time_to_water_s: 29.9
-    launch_accel_y_max_g: 0.19636688875529457
-    splash_accel_z_up_max_g: 0.4246196227326729
-    wire_tension_max_n: 41122.48183493757
-    collision_count: 0
-    hull_clearance_min_m: 0.9027274436421635
-    slack_events: 1
+  launch: null
 - name: ss4_conventional
   path: ss4_conventional
   design: conventional
@@ -221,16 +209,16 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6472
+  messages: 6531
   advisory:
     level: NO-GO
-    reason: 'NO-GO: collision_force (peak hull collision force) reaching 1.0 kN in
-      20 of 20 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence >= 10.0 %
-      trigger'
-    limiting_criterion: collision_force
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 22 of 25 runs: P = 88.0 %, upper bound 95.1 % at 95 % confidence
+      >= 10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
   advisories:
   - stamp_s: 0.0
@@ -245,19 +233,19 @@ scenarios:
     source: none
   - stamp_s: 1.1
     level: NO-GO
-    reason: 'NO-GO: collision_force (peak hull collision force) reaching 1.0 kN in
-      20 of 20 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence >= 10.0 %
-      trigger'
-    limiting_criterion: collision_force
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 22 of 25 runs: P = 88.0 %, upper bound 95.1 % at 95 % confidence
+      >= 10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
   launch:
     status: released
     time_to_water_s: 31.119999999999997
-    launch_accel_y_max_g: 1.942398608512452
-    splash_accel_z_up_max_g: 0.521469602359368
-    wire_tension_max_n: 37257.71379002506
+    launch_accel_y_max_g: 1.926287948448388
+    splash_accel_z_up_max_g: 0.3525775922181153
+    wire_tension_max_n: 37250.981956423595
     collision_count: 1
-    hull_clearance_min_m: -0.027867899862965118
+    hull_clearance_min_m: -0.027549494124649243
     slack_events: 1
 - name: ss4_concept
   path: ss4_concept
@@ -273,16 +261,16 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6374
+  messages: 6997
   advisory:
-    level: NO-GO
-    reason: 'NO-GO: accel_z_up_splash (upward vertical acceleration, splash zone)
-      reaching 0.650 g in 9 of 20 runs: P = 45.0 %, upper bound 62.8 % at 95 % confidence
-      >= 10.0 % trigger'
-    limiting_criterion: accel_z_up_splash
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
   advisories:
   - stamp_s: 0.0
@@ -296,21 +284,13 @@ scenarios:
     limiting_criterion: none
     source: none
   - stamp_s: 1.1
-    level: NO-GO
-    reason: 'NO-GO: accel_z_up_splash (upward vertical acceleration, splash zone)
-      reaching 0.650 g in 9 of 20 runs: P = 45.0 %, upper bound 62.8 % at 95 % confidence
-      >= 10.0 % trigger'
-    limiting_criterion: accel_z_up_splash
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
-  launch:
-    status: released
-    time_to_water_s: 29.85
-    launch_accel_y_max_g: 0.3017766875272549
-    splash_accel_z_up_max_g: 0.47607689714545137
-    wire_tension_max_n: 45276.263712577354
-    collision_count: 0
-    hull_clearance_min_m: 0.5308025401840233
-    slack_events: 2
+  launch: null
 - name: ss5_conventional
   path: ss5_conventional
   design: conventional
@@ -325,14 +305,14 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6283
+  messages: 6341
   advisory:
     level: NO-GO
     reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 20 of 20 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
+      0.350 g in 24 of 25 runs: P = 96.0 %, upper bound 99.1 % at 95 % confidence
       >= 10.0 % trigger'
     limiting_criterion: accel_y_launch
     source: sea_state
@@ -350,18 +330,18 @@ scenarios:
   - stamp_s: 1.1
     level: NO-GO
     reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 20 of 20 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
+      0.350 g in 24 of 25 runs: P = 96.0 %, upper bound 99.1 % at 95 % confidence
       >= 10.0 % trigger'
     limiting_criterion: accel_y_launch
     source: sea_state
   launch:
     status: released
     time_to_water_s: 28.71
-    launch_accel_y_max_g: 2.0779381847947787
-    splash_accel_z_up_max_g: 0.7903026852397729
-    wire_tension_max_n: 38077.48314765114
-    collision_count: 4
-    hull_clearance_min_m: -0.030489780978253833
+    launch_accel_y_max_g: 2.077412868889333
+    splash_accel_z_up_max_g: 0.38954639024840787
+    wire_tension_max_n: 38060.87641092475
+    collision_count: 3
+    hull_clearance_min_m: -0.029784675053466714
     slack_events: 1
 - name: ss5_concept
   path: ss5_concept
@@ -377,16 +357,16 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6176
+  messages: 6995
   advisory:
-    level: NO-GO
-    reason: 'NO-GO: accel_z_up_splash (upward vertical acceleration, splash zone)
-      reaching 0.650 g in 16 of 20 runs: P = 80.0 %, upper bound 90.7 % at 95 % confidence
-      >= 10.0 % trigger'
-    limiting_criterion: accel_z_up_splash
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
   advisories:
   - stamp_s: 0.0
@@ -400,21 +380,13 @@ scenarios:
     limiting_criterion: none
     source: none
   - stamp_s: 1.1
-    level: NO-GO
-    reason: 'NO-GO: accel_z_up_splash (upward vertical acceleration, splash zone)
-      reaching 0.650 g in 16 of 20 runs: P = 80.0 %, upper bound 90.7 % at 95 % confidence
-      >= 10.0 % trigger'
-    limiting_criterion: accel_z_up_splash
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
-  launch:
-    status: released
-    time_to_water_s: 27.4
-    launch_accel_y_max_g: 0.11126188731653935
-    splash_accel_z_up_max_g: 0.9684613361752623
-    wire_tension_max_n: 39902.06992603864
-    collision_count: 0
-    hull_clearance_min_m: 0.8165448596924954
-    slack_events: 1
+  launch: null
 - name: ss6_conventional
   path: ss6_conventional
   design: conventional
@@ -429,14 +401,14 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6527
+  messages: 6584
   advisory:
     level: NO-GO
     reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 20 of 20 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
+      0.350 g in 25 of 25 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
       >= 10.0 % trigger'
     limiting_criterion: accel_y_launch
     source: sea_state
@@ -454,18 +426,18 @@ scenarios:
   - stamp_s: 1.1
     level: NO-GO
     reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 20 of 20 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
+      0.350 g in 25 of 25 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
       >= 10.0 % trigger'
     limiting_criterion: accel_y_launch
     source: sea_state
   launch:
     status: released
-    time_to_water_s: 31.744999999999997
-    launch_accel_y_max_g: 2.7742876646973964
-    splash_accel_z_up_max_g: 0.7765223585423244
-    wire_tension_max_n: 39169.94867031736
-    collision_count: 8
-    hull_clearance_min_m: -0.04004529345786878
+    time_to_water_s: 31.740000000000002
+    launch_accel_y_max_g: 2.5860298892459816
+    splash_accel_z_up_max_g: 0.44198186685495433
+    wire_tension_max_n: 39310.51032758555
+    collision_count: 6
+    hull_clearance_min_m: -0.03766600729404246
     slack_events: 1
 - name: ss6_concept
   path: ss6_concept
@@ -481,16 +453,16 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6475
+  messages: 6995
   advisory:
     level: NO-GO
-    reason: 'NO-GO: accel_z_up_splash (upward vertical acceleration, splash zone)
-      reaching 0.650 g in 19 of 20 runs: P = 95.0 %, upper bound 98.9 % at 95 % confidence
-      >= 10.0 % trigger'
-    limiting_criterion: accel_z_up_splash
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 1 of 25 runs: P = 4.0 %, upper bound 16.1 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
   advisories:
   - stamp_s: 0.0
@@ -505,20 +477,12 @@ scenarios:
     source: none
   - stamp_s: 1.1
     level: NO-GO
-    reason: 'NO-GO: accel_z_up_splash (upward vertical acceleration, splash zone)
-      reaching 0.650 g in 19 of 20 runs: P = 95.0 %, upper bound 98.9 % at 95 % confidence
-      >= 10.0 % trigger'
-    limiting_criterion: accel_z_up_splash
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 1 of 25 runs: P = 4.0 %, upper bound 16.1 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_launch
     source: sea_state
-  launch:
-    status: released
-    time_to_water_s: 23.055
-    launch_accel_y_max_g: 0.22664922087796152
-    splash_accel_z_up_max_g: 1.9123638019708886
-    wire_tension_max_n: 55243.09552345304
-    collision_count: 0
-    hull_clearance_min_m: 0.16349758125073066
-    slack_events: 2
+  launch: null
 - name: ss7_conventional
   path: ss7_conventional
   design: conventional
@@ -533,14 +497,14 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6196
+  messages: 6227
   advisory:
     level: NO-GO
     reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 20 of 20 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
+      0.350 g in 25 of 25 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
       >= 10.0 % trigger'
     limiting_criterion: accel_y_launch
     source: sea_state
@@ -558,18 +522,18 @@ scenarios:
   - stamp_s: 1.1
     level: NO-GO
     reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 20 of 20 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
+      0.350 g in 25 of 25 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
       >= 10.0 % trigger'
     limiting_criterion: accel_y_launch
     source: sea_state
   launch:
     status: released
     time_to_water_s: 27.075000000000003
-    launch_accel_y_max_g: 1.8195369317060945
-    splash_accel_z_up_max_g: 1.8524454836408917
-    wire_tension_max_n: 40338.82570554898
-    collision_count: 25
-    hull_clearance_min_m: -0.0263092579442592
+    launch_accel_y_max_g: 1.712987778332425
+    splash_accel_z_up_max_g: 0.6821070118878867
+    wire_tension_max_n: 40115.34083651739
+    collision_count: 21
+    hull_clearance_min_m: -0.05113668810547267
     slack_events: 1
 - name: ss7_concept
   path: ss7_concept
@@ -585,15 +549,15 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6328
+  messages: 6998
   advisory:
     level: NO-GO
-    reason: 'NO-GO: 1 of 20 runs failed (seed 15: diverged, wire angle beyond 90 deg);
-      prediction not valid'
-    limiting_criterion: none
+    reason: 'NO-GO: wire_tension (peak fall-wire tension) reaching 49.7 kN in 8 of
+      25 runs: P = 32.0 %, upper bound 48.4 % at 95 % confidence >= 10.0 % trigger'
+    limiting_criterion: wire_tension
     source: sea_state
   advisories:
   - stamp_s: 0.0
@@ -608,19 +572,11 @@ scenarios:
     source: none
   - stamp_s: 1.1
     level: NO-GO
-    reason: 'NO-GO: 1 of 20 runs failed (seed 15: diverged, wire angle beyond 90 deg);
-      prediction not valid'
-    limiting_criterion: none
+    reason: 'NO-GO: wire_tension (peak fall-wire tension) reaching 49.7 kN in 8 of
+      25 runs: P = 32.0 %, upper bound 48.4 % at 95 % confidence >= 10.0 % trigger'
+    limiting_criterion: wire_tension
     source: sea_state
-  launch:
-    status: released
-    time_to_water_s: 29.340000000000003
-    launch_accel_y_max_g: 0.40756613967631256
-    splash_accel_z_up_max_g: 1.1089060417817178
-    wire_tension_max_n: 54153.96677683044
-    collision_count: 0
-    hull_clearance_min_m: -0.8704338560089759
-    slack_events: 1
+  launch: null
 - name: ss8_conventional
   path: ss8_conventional
   design: conventional
@@ -635,14 +591,14 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6384
+  messages: 5997
   advisory:
     level: NO-GO
     reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 20 of 20 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
+      0.350 g in 25 of 25 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
       >= 10.0 % trigger'
     limiting_criterion: accel_y_launch
     source: sea_state
@@ -660,18 +616,18 @@ scenarios:
   - stamp_s: 1.1
     level: NO-GO
     reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 20 of 20 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
+      0.350 g in 25 of 25 runs: P = 100.0 %, upper bound 100.0 % at 95 % confidence
       >= 10.0 % trigger'
     limiting_criterion: accel_y_launch
     source: sea_state
   launch:
-    status: released
+    status: capsized
     time_to_water_s: 29.785000000000004
-    launch_accel_y_max_g: 4.665385524758966
-    splash_accel_z_up_max_g: 2.988593204813571
-    wire_tension_max_n: 44935.36118592627
-    collision_count: 21
-    hull_clearance_min_m: -0.06993886143111538
+    launch_accel_y_max_g: 4.663814605003354
+    splash_accel_z_up_max_g: 0.93520240494297
+    wire_tension_max_n: 44913.12905589869
+    collision_count: 18
+    hull_clearance_min_m: -0.19716854592720523
     slack_events: 1
 - name: ss8_concept
   path: ss8_concept
@@ -687,15 +643,16 @@ scenarios:
   rate_hz: 10.0
   launch_start_s: 6.0
   advisor:
-    n_runs: 20
+    n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6423
+  messages: 7010
   advisory:
     level: NO-GO
-    reason: 'NO-GO: 8 of 20 runs failed (seed 2: diverged, wire angle beyond 90 deg);
-      prediction not valid'
-    limiting_criterion: none
+    reason: 'NO-GO: hook_above_davit (a wave threw the craft up to its davit head
+      / boom tip (1) or not (0)) reaching 1 in 14 of 25 runs: P = 56.0 %, upper bound
+      70.9 % at 95 % confidence >= 10.0 % trigger'
+    limiting_criterion: hook_above_davit
     source: sea_state
   advisories:
   - stamp_s: 0.0
@@ -710,16 +667,9 @@ scenarios:
     source: none
   - stamp_s: 1.1
     level: NO-GO
-    reason: 'NO-GO: 8 of 20 runs failed (seed 2: diverged, wire angle beyond 90 deg);
-      prediction not valid'
-    limiting_criterion: none
+    reason: 'NO-GO: hook_above_davit (a wave threw the craft up to its davit head
+      / boom tip (1) or not (0)) reaching 1 in 14 of 25 runs: P = 56.0 %, upper bound
+      70.9 % at 95 % confidence >= 10.0 % trigger'
+    limiting_criterion: hook_above_davit
     source: sea_state
-  launch:
-    status: released
-    time_to_water_s: 23.9
-    launch_accel_y_max_g: 0.2406362935290175
-    splash_accel_z_up_max_g: 1.25508030851638
-    wire_tension_max_n: 60207.40891792495
-    collision_count: 0
-    hull_clearance_min_m: -1.1744182633818028
-    slack_events: 2
+  launch: null

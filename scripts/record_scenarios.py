@@ -63,10 +63,12 @@ from rescue_craft_sim.parameters import DESIGNS  # noqa: E402,F401 - one home
 CLOCK_START_S = 1.0          # sim time starts here (graph_driver's CLOCK_START_S)
 RATE_HZ = 10.0               # fpso_motion rate_hz: low, to keep bags/ small
 DURATION_S = 60.0
-# Advisor settings of the library (overrides of config/advisor.yaml): a 20-run ensemble
-# so that replaying all 14 bags stays quick in the test suite; one prediction per bag
-# (period longer than the bag), from the sea state (the window is far below min_window_s).
-ADVISOR_OVERRIDES = {'n_runs': 20, 'period_s': 600.0, 'workers': 1}
+# Advisor settings of the library (overrides of config/advisor.yaml): a 25-run ensemble,
+# the smallest that can give a GO at the 10 % trigger and 95 % confidence (fewer would make
+# every advisory "ensemble too small"), so that replaying all 14 bags stays quick in the
+# test suite; one prediction per bag (period longer than the bag), from the sea state (the
+# window is far below min_window_s).
+ADVISOR_OVERRIDES = {'n_runs': 25, 'period_s': 600.0, 'workers': 1}
 RAO_FILE = 'rao/generic_fpso_beam_seas.rao'
 
 # QoS each topic is published with (nodes/qos.py): what a recorder stores as offered.

@@ -17,13 +17,14 @@ from pathlib import Path
 import pytest
 from mcap.reader import make_reader
 
-from rescue_craft_sim.bag_io import BagWriter, open_bag
+from rescue_craft_sim.bag_io import BagWriter, open_bag, read_messages
 from rescue_craft_sim.bag_verify import verify_bag
 from rescue_craft_sim.cli import main as cli_main
 from test_bag_io import KILLED_WRITER, write_bag
 
 REPO = Path(__file__).resolve().parents[1]
 SCENARIO = REPO / 'bags' / 'ss5_concept'
+SCENARIO_MESSAGES = sum(1 for _ in read_messages(SCENARIO))   # what the rewritten bags must hold
 
 
 def _rewrite(source: Path, target: Path, compress: bool) -> None:
@@ -85,7 +86,7 @@ def test_the_writer_writes_chunk_data_and_summary_crcs(crc_bags):
     data = path.read_bytes()
     with open(path, 'rb') as stream:
         reader = make_reader(stream, validate_crcs=True)  # the mcap library checks them too
-        assert sum(1 for _ in reader.iter_messages()) == 6176
+        assert sum(1 for _ in reader.iter_messages()) == SCENARIO_MESSAGES
         chunks = reader.get_summary().chunk_indexes
     for chunk in chunks:
         (crc,) = struct.unpack_from('<I', data, chunk.chunk_start_offset + 9 + 24)
@@ -96,10 +97,10 @@ def test_the_writer_writes_chunk_data_and_summary_crcs(crc_bags):
 def test_intact_bags_verify(crc_bags, tmp_path, capsys):
     for name in ('zstd', 'plain'):
         report = verify_bag(crc_bags / name)
-        assert report.ok and report.messages == 6176 and not report.notes, report.damage
+        assert report.ok and report.messages == SCENARIO_MESSAGES and not report.notes, report.damage
         assert sum(f.crcs_checked for f in report.files) >= 3
     assert cli_main(['bag-verify', str(crc_bags / 'zstd')]) == 0
-    assert 'sound: 6176 messages' in capsys.readouterr().out
+    assert f'sound: {SCENARIO_MESSAGES} messages' in capsys.readouterr().out
     write_bag(tmp_path / 'split', 50, max_file_duration_s=1.0)
     assert verify_bag(tmp_path / 'split').ok
     write_bag(tmp_path / 'db', 50, 'sqlite3')
@@ -108,11 +109,12 @@ def test_intact_bags_verify(crc_bags, tmp_path, capsys):
     assert 'integrity_check and the message counts only' in report.notes[0]
 
 
-def test_checked_in_scenario_bags_verify_and_say_they_carry_no_crcs():
+def test_checked_in_scenario_bags_verify_with_their_crcs():
     for bag in sorted((REPO / 'bags').glob('ss*')):
         report = verify_bag(bag)
         assert report.ok, [d.line() for d in report.damage]
-        assert report.notes and 'carry no CRC' in report.notes[0]
+        assert not report.notes, report.notes                  # re-made with the CRC writer
+        assert all(f.chunks_without_crc == 0 and f.crcs_checked >= 3 for f in report.files)
 
 
 @pytest.mark.parametrize('where', ['compressed chunk data', 'message record'])

@@ -71,7 +71,9 @@ def test_the_library_covers_sea_states_2_to_8_for_both_designs_and_stays_small()
 def test_each_scenario_bag_replays_to_its_recorded_advisories_exactly(entry):
     result = replay_bag(BAGS / entry['path'])
     assert result.schedule == 'recorded'
-    assert len(result.recorded_advisories) == len(entry['advisories']) >= 2
+    decisions = [a for a in result.recorded_advisories if a.heartbeat_s is None]   # not the 1 Hz heartbeats
+    assert len(decisions) == len(entry['advisories']) >= 2
+    assert len(result.recorded_advisories) > len(decisions)      # the heartbeats are recorded too
     assert compare_advisories(result.recorded_advisories, result.advisory_records) == [], MODEL_CHANGED
     assert [a.level for a in result.advisories] == [a['level'] for a in entry['advisories']]
     # and what launch_dynamics and limit_monitor published, message for message

@@ -2,7 +2,7 @@ rosbag2_bagfile_information:
   compression_format: ''
   compression_mode: ''
   custom_data:
-    advisor_settings: '{"n_runs": 20, "period_s": 600.0, "workers": 1}'
+    advisor_settings: '{"n_runs": 25, "period_s": 600.0, "workers": 1}'
     design: concept
     duration_s: '60.0'
     end_s: '61.0'
@@ -17,11 +17,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 61000000000
-    message_count: 6376
+    message_count: 6995
     path: ss3_concept_0.mcap
     starting_time:
       nanoseconds_since_epoch: 0
-  message_count: 6376
+  message_count: 6995
   relative_file_paths:
   - ss3_concept_0.mcap
   ros_distro: jazzy
@@ -29,7 +29,7 @@ rosbag2_bagfile_information:
     nanoseconds_since_epoch: 0
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 3
+  - message_count: 62
     topic_metadata:
       name: /advisory
       offered_qos_profiles:
@@ -167,7 +167,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/AccelStamped
       type_description_hash: 
         RIHS01_ef1df9eabae0a708cc049a061ebcddc4e2a5f745730100ba680e086a9698b165
-  - message_count: 4
+  - message_count: 2
     topic_metadata:
       name: /launch/phase
       offered_qos_profiles:
@@ -213,7 +213,7 @@ rosbag2_bagfile_information:
       type: diagnostic_msgs/msg/DiagnosticArray
       type_description_hash: 
         RIHS01_5a8a36efb05fb25070fa0fb3810290c0e6cd4862b54a8fb975a1ee8dc55a333e
-  - message_count: 959
+  - message_count: 1101
     topic_metadata:
       name: /craft/accel
       offered_qos_profiles:
@@ -236,7 +236,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/AccelStamped
       type_description_hash: 
         RIHS01_ef1df9eabae0a708cc049a061ebcddc4e2a5f745730100ba680e086a9698b165
-  - message_count: 959
+  - message_count: 1101
     topic_metadata:
       name: /craft/odom
       offered_qos_profiles:
@@ -259,7 +259,7 @@ rosbag2_bagfile_information:
       type: nav_msgs/msg/Odometry
       type_description_hash: 
         RIHS01_3cc97dc7fb7502f8714462c526d369e35b603cfc34d946e3f2eda2766dfec6e0
-  - message_count: 959
+  - message_count: 1101
     topic_metadata:
       name: /craft/imu
       offered_qos_profiles:
@@ -282,7 +282,7 @@ rosbag2_bagfile_information:
       type: sensor_msgs/msg/Imu
       type_description_hash: 
         RIHS01_7d9a00ff131080897a5ec7e26e315954b8eae3353c3f995c55faf71574000b5b
-  - message_count: 959
+  - message_count: 1101
     topic_metadata:
       name: /wire/tension
       offered_qos_profiles:
@@ -305,7 +305,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/WrenchStamped
       type_description_hash: 
         RIHS01_8dc3deaf06b2ab281f9f9a742a8961c328ca7cec16e3fd6586d3a5c83fa78f77
-  - message_count: 8
+  - message_count: 2
     topic_metadata:
       name: /launch/events
       offered_qos_profiles:

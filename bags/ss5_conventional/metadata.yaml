@@ -2,7 +2,7 @@ rosbag2_bagfile_information:
   compression_format: ''
   compression_mode: ''
   custom_data:
-    advisor_settings: '{"n_runs": 20, "period_s": 600.0, "workers": 1}'
+    advisor_settings: '{"n_runs": 25, "period_s": 600.0, "workers": 1}'
     design: conventional
     duration_s: '60.0'
     end_s: '61.0'
@@ -17,11 +17,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 61000000000
-    message_count: 6283
+    message_count: 6341
     path: ss5_conventional_0.mcap
     starting_time:
       nanoseconds_since_epoch: 0
-  message_count: 6283
+  message_count: 6341
   relative_file_paths:
   - ss5_conventional_0.mcap
   ros_distro: jazzy
@@ -29,7 +29,7 @@ rosbag2_bagfile_information:
     nanoseconds_since_epoch: 0
   storage_identifier: mcap
   topics_with_message_count:
-  - message_count: 3
+  - message_count: 62
     topic_metadata:
       name: /advisory
       offered_qos_profiles:
@@ -305,7 +305,7 @@ rosbag2_bagfile_information:
       type: geometry_msgs/msg/WrenchStamped
       type_description_hash: 
         RIHS01_8dc3deaf06b2ab281f9f9a742a8961c328ca7cec16e3fd6586d3a5c83fa78f77
-  - message_count: 11
+  - message_count: 10
     topic_metadata:
       name: /launch/events
       offered_qos_profiles:

@@ -89,18 +89,28 @@ def plot(table, labels, criteria, path: Path) -> None:
     fig, axes = plt.subplots(1, len(cells), figsize=(4.2 * len(cells), 6.0), sharey=True)
     variants = sorted({v for _, cell in cells for v in cell if v != 'baseline'})
     for ax, ((design, sea_state), cell) in zip(axes, cells):
-        criterion = limiting(cell, criteria)[0]
-        base = cell['baseline'][criterion]
-        deltas = [100 * (cell[v][criterion] - base) if v in cell else 0.0 for v in variants]
+        base = cell['baseline']
+        deltas, names = [], []
+        for v in variants:   # the criterion this input moves most, and by how much
+            moves = [(100 * (cell[v][c] - base[c]), c) for c in criteria
+                     if v in cell and cell[v].get(c) == cell[v].get(c) and base.get(c) == base.get(c)]
+            delta, name = max(moves, key=lambda m: abs(m[0])) if moves else (0.0, '')
+            deltas.append(delta)
+            names.append(name if abs(delta) >= 0.5 else '')
         colours = ['tab:red' if d > 0 else 'tab:blue' for d in deltas]
         ax.barh(range(len(variants)), deltas, color=colours)
+        for y, (d, name) in enumerate(zip(deltas, names)):
+            if name:
+                ax.annotate(name, (d, y), xytext=(3 if d > 0 else -3, 0), textcoords='offset points',
+                            ha='left' if d > 0 else 'right', va='center', fontsize=7)
         ax.axvline(0.0, color='black', linewidth=0.8)
-        ax.set_title(f'{design}, sea state {sea_state}\n{criterion}: baseline {100 * base:.0f} %', fontsize=10)
-        ax.set_xlabel('change in P(reaching NO-GO level), points')
+        ax.set_xlim(-75, 75)
+        ax.set_title(f'{design}, sea state {sea_state} (baseline {base["__decision__"]})', fontsize=10)
+        ax.set_xlabel('largest change in P(reaching a NO-GO level), points')
         ax.grid(axis='x', alpha=0.3)
     axes[0].set_yticks(range(len(variants)))
     axes[0].set_yticklabels([labels[v] for v in variants], fontsize=9)
-    fig.suptitle('Sensitivity of the limiting criterion to each uncertain input (one at a time)')
+    fig.suptitle('Sensitivity: how far each uncertain input (one at a time) moves a NO-GO probability; bar label = the criterion moved most')
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

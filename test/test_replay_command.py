@@ -102,7 +102,7 @@ def test_offline_replay_reports_reproduction_and_a_changed_setting(tmp_path, cap
     assert [r.level == 'STALE' for r in decided] == [True, True, False, False]   # 2 STALE, 2 predictions
     assert cli_main(['replay', bag, '--offline']) == 0
     out = capsys.readouterr().out
-    assert f'recorded advisories: {len(recorded)}, reproduced exactly' in out
+    assert f'recorded advisories (heartbeats included): {len(recorded)}, reproduced exactly' in out
     assert cli_main(['replay', bag, '--offline', '--advisor', 'n_runs=3', '--json']) == 0
     import json
     report = json.loads(capsys.readouterr().out)

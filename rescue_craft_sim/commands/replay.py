@@ -133,11 +133,17 @@ def _offline(args: argparse.Namespace) -> int:
         return 0
     print(f'{args.bag}: {result.motion_samples} FPSO motion samples, {len(result.outputs)} outputs, '
           f'schedule {result.schedule}, design {result.design}')
+    beats = 0
     for record in replayed:
+        if record.heartbeat_s is not None:   # the 1 Hz re-publication of the same advisory
+            beats += 1
+            continue
         print(f'  {record.stamp_s:10.3f} s  {record.level:8s} {record.reason}')
+    if beats:
+        print(f'  (and {beats} heartbeats re-publishing them at 1 Hz)')
     if result.recorded_advisories:
         same = 'reproduced exactly' if not differences else f'{len(differences)} differ'
-        print(f'recorded advisories: {len(result.recorded_advisories)}, {same}')
+        print(f'recorded advisories (heartbeats included): {len(result.recorded_advisories)}, {same}')
         for difference in differences[:20]:
             print('  ' + difference.describe())
     return 0

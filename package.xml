@@ -34,7 +34,9 @@
        pip: rosbags      (bag_io.py: rosbag2 bags without rosbag2)
        pip: numba        (compiled dynamics kernels)
        pip: aiohttp      (bridge_display web server)
-       test, pip: mcap, mcap-ros2-support (independent bag reader), selenium (browser test,
+       pip: mcap         (bag_writer.py: the crash-safe MCAP writer with CRCs)
+       pip: zstandard, lz4 (bag_verify.py: decompress chunks to check their CRCs)
+       test, pip: mcap-ros2-support (independent bag reader), selenium (browser test,
        against Debian's chromium and chromium-driver: scripts/install_browser.sh) -->
 
   <test_depend>python3-pytest</test_depend>

@@ -14,6 +14,7 @@ file and the tests: a missing declaration and a declaration nothing imports both
 """
 from __future__ import annotations
 
+import ast
 import os
 import re
 import shutil
@@ -283,6 +284,7 @@ ROSDEP_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'pyth
 ROS_PACKAGES = {'rclpy', 'ament_index_python', 'launch', 'launch_ros'}
 ROS_INTERFACES = re.compile(r'^\w+_(?:msgs|srvs|interfaces)$')
 PIP_ONLY = {'rosbags': 'rosbags', 'numba': 'numba', 'aiohttp': 'aiohttp', 'mcap': 'mcap',
+            'zstandard': 'zstandard', 'lz4': 'lz4',
             'mcap_ros2': 'mcap-ros2-support', 'selenium': 'selenium'}
 """Modules without a rosdep key: the pip distribution that package.xml's comment must name."""
 

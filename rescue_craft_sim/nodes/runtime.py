@@ -21,6 +21,7 @@ from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Set,
 import rclpy
 import yaml
 from rcl_interfaces.msg import FloatingPointRange, IntegerRange, ParameterDescriptor, SetParametersResult
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -352,8 +353,10 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
 
     ``signals_after_close``: SIGINT / SIGTERM end the spin in Python, so the node's
     ``close()`` still has a live context to publish a last message (the advisor's STALE);
-    rclpy's own handlers would shut the context down first. The node needs a timer that
-    wakes the executor (the advisor's staleness check) for the signal to be seen at once."""
+    rclpy's own handlers would shut the context down first. A Python signal handler runs
+    only when the executor's wait returns, so a steady-clock timer wakes it every 0.2 s: a
+    timer on ROS time would not (under ``use_sim_time`` with /clock gone, e.g. the graph's
+    driver stopped first, the node would wait until the supervisor's SIGKILL)."""
     global _PROCESS_ARGS
     argv = list(sys.argv if args is None else args)
     _PROCESS_ARGS = argv
@@ -373,6 +376,8 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
         _check_params_files(argv)
         rclpy.init(args=argv, signal_handler_options=options)
         node = make_node()
+        if signals_after_close:
+            node.create_timer(0.2, lambda: None, clock=Clock(clock_type=ClockType.STEADY_TIME))
         executor = executor_factory()
         executor.add_node(node)
         executor.spin()

@@ -9,6 +9,8 @@ Prints wall times (target <= 15 s per design on the 2-core machine) for
 after a small warm-up ensemble so numba's one-off compilation is reported apart.
 
     .venv/bin/python scripts/bench_prediction.py [--runs 200] [--sea-state 5] [--config DIR]
+                                                 [--added-mass none|inertia|momentum|lagrangian]
+                                                 [--no-measured]
 """
 from __future__ import annotations
 
@@ -21,7 +23,7 @@ import numpy as np
 from rescue_craft_sim.advisory import LaunchAdvisor, advisory_from_prediction, load_advisor_settings
 from rescue_craft_sim.fpso_motion import fpso_response
 from rescue_craft_sim.limits import load_limit_policy
-from rescue_craft_sim.parameters import load_launch_config
+from rescue_craft_sim.parameters import ADDED_MASS_MODES, load_launch_config
 from rescue_craft_sim.prediction import ensemble_seeds, predict_launch
 from rescue_craft_sim.rao import load_rao_table
 from rescue_craft_sim.sea_states import sea_state_by_number
@@ -34,7 +36,11 @@ def main() -> int:
     parser.add_argument('--sea-state', default='5')
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--config', help='model parameter folder (default config/)')
+    parser.add_argument('--added-mass', choices=ADDED_MASS_MODES,
+                        help='splash-zone added-mass form (default: config/craft.yaml, inertia)')
+    parser.add_argument('--no-measured', action='store_true', help='skip the measured-window route')
     args = parser.parse_args()
+    overrides = {'craft': {'added_mass': args.added_mass}} if args.added_mass else None
     sea = sea_state_by_number(args.sea_state)
     policy = load_limit_policy()
     seeds = ensemble_seeds(args.seed, args.runs)
@@ -42,7 +48,7 @@ def main() -> int:
           f'{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f} (other load inflates wall '
           f'times; CPU time / cores is the wall time the machine would take idle)')
     for design in ('conventional', 'concept'):
-        config = load_launch_config(design, args.config)
+        config = load_launch_config(design, args.config, overrides=overrides)
         started = time.perf_counter()
         predict_launch(config, sea, ensemble_seeds(10_000, 2), policy)
         warm = time.perf_counter() - started
@@ -54,6 +60,8 @@ def main() -> int:
               f'({args.runs / wall:5.1f} launches/s; warm-up/compile {warm:.1f} s)  -> {advisory.level}, '
               f'{prediction.n_valid} valid, {len(prediction.failures)} failed; target <= 15 s: '
               f'{"met" if wall <= 15 else "MISSED"}')
+        if args.no_measured:
+            continue
         # measured window: 20 min of FPSO motion at 4 Hz from the RAO response of another seed
         settings = load_advisor_settings(overrides={'n_runs': args.runs, 'seed': args.seed, 'source': 'measured'})
         advisor = LaunchAdvisor(settings, sea, design, launch_config=config, policy=policy)

@@ -308,7 +308,7 @@ class LaunchAdvisor:
                  launch_config: Any = None, policy: Optional[LimitPolicy] = None,
                  simulate: Optional[Callable[..., Sequence[Any]]] = None,
                  bounds: Optional[MotionBounds] = None) -> None:
-        self.simulate = simulate  # None: rescue_craft_sim.launch.simulate_ensemble (tests pass a stand-in)
+        self.simulate = simulate  # None: rescue_craft_sim.simulation.simulate_ensemble (tests pass a stand-in)
         self._settings = settings or load_advisor_settings()
         self.design = design
         self.policy = policy or load_limit_policy()

@@ -16,7 +16,7 @@ Search, for the sea seen at ``now_s``:
    criterion at its NO-GO level, failed runs included), then the better level, then the
    earlier start.
 
-All runs of one stage go into one :func:`~rescue_craft_sim.launch.simulate_ensemble` call
+All runs of one stage go into one :func:`~rescue_craft_sim.simulation.simulate_ensemble` call
 (parallel over the cores), each with its own winch start (``winch_starts_s``) on one
 absolute time grid: the FPSO motion record and the wave components are functions of
 absolute model time, and so are the kernel's wind gusts. A candidate's nominal run is
@@ -393,7 +393,7 @@ def nominal_runs(config: Any, sea: SeaState, forecast: Any, now_s: float, starts
     settings = settings or WindowSettings()
     _check_running_sea(config, now_s)
     if simulate is None:
-        from .launch import simulate_ensemble as simulate
+        from .simulation import simulate_ensemble as simulate
     grid = record_grid_s(config, starts, settings)
     motions, fields = [], []
     for start in starts:
@@ -443,7 +443,7 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     severity = [run_severity(p, policy, design) for p in nominal]
     grid = record_grid_s(config, starts, settings)
     if simulate is None:
-        from .launch import simulate_ensemble as simulate
+        from .simulation import simulate_ensemble as simulate
     # stage 2: ensembles for now and the best nominal candidates
     if ensemble_starts is None:
         order = sorted(range(1, len(starts)), key=lambda i: (severity[i], i))

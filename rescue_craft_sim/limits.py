@@ -1,7 +1,7 @@
 """Operational limits (MODEL.md §8): the policy, judging one launch, and a live monitor.
 
 A :class:`LimitPolicy` (config/limits.yaml) is a list of :class:`Criterion` objects. Each
-judges one *quantity* of a launch (a peak of :class:`~rescue_craft_sim.launch.LaunchPeaks`,
+judges one *quantity* of a launch (a peak of :class:`~rescue_craft_sim.simulation.LaunchPeaks`,
 or a live signal) against ordered *levels*. The level reached is the number of levels the
 value has reached (a value AT a level reaches it: ties go to the worse side);
 ``caution_above_level`` / ``nogo_above_level`` say which level reached makes CAUTION /

@@ -44,7 +44,7 @@ def plot_sample_launches(launches: Mapping[str, Mapping[str, np.ndarray]], polic
     """One column per launch (e.g. per design): horizontal acceleration in the launch phase
     against the HSC levels, vertical acceleration in the splash zone against the Nordforsk
     levels, and wire tension against MBL/6 and MBL. ``launches``: label → time series of
-    :func:`rescue_craft_sim.launch.simulate_launch` (``output_rate_hz`` set)."""
+    :func:`rescue_craft_sim.simulation.simulate_launch` (``output_rate_hz`` set)."""
     plt = _pyplot()
     horizontal = policy.criterion('accel_y_launch').levels
     vertical = policy.criterion('accel_z_up_splash').levels

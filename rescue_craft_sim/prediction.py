@@ -276,7 +276,7 @@ def predict_launch(config: Any, sea: SeaState, seeds: Sequence[int], policy: Lim
                    simulate: Optional[Callable[..., Sequence[Any]]] = None) -> EnsemblePrediction:
     """Run the ensemble and summarise it.
 
-    ``simulate`` has the signature of :func:`rescue_craft_sim.launch.simulate_ensemble`
+    ``simulate`` has the signature of :func:`rescue_craft_sim.simulation.simulate_ensemble`
     (the default); tests pass a stand-in. Never raises for a failure of the simulation
     itself: an exception becomes a prediction with ``error`` set (the decision: NO-GO).
     Raises :class:`~rescue_craft_sim.config_io.ParameterError` before running when the
@@ -289,7 +289,7 @@ def predict_launch(config: Any, sea: SeaState, seeds: Sequence[int], policy: Lim
     started = time.perf_counter()
     try:
         if simulate is None:
-            from .launch import simulate_ensemble
+            from .simulation import simulate_ensemble
             run: Callable[..., Sequence[Any]] = simulate_ensemble
         else:
             run = simulate

@@ -5,7 +5,7 @@ the live node and :mod:`rescue_craft_sim.replay_harness` run the very same code:
 
 - :class:`MotionPairer`: ``fpso/odom`` + ``fpso/accel`` paired by exact stamp
   (``nodes/motion_input.py``);
-- :class:`DynamicsStage`: a :class:`~rescue_craft_sim.launch.LaunchSession` started,
+- :class:`DynamicsStage`: a :class:`~rescue_craft_sim.simulation.LaunchSession` started,
   fed and read out (``nodes/launch_dynamics.py``);
 - :class:`LimitReport`: a :class:`~rescue_craft_sim.limits.LimitMonitor`'s phase handling
   and its summary (``nodes/limit_monitor.py``);
@@ -96,7 +96,7 @@ class CraftOutput:
 
 def craft_output(sample: Mapping[str, Any], previous: Optional[Mapping[str, Any]], hook_to_cog_m: float,
                  gravity_m_s2: float) -> CraftOutput:
-    """The :class:`CraftOutput` of a ``rescue_craft_sim.launch.CraftSample``."""
+    """The :class:`CraftOutput` of a ``rescue_craft_sim.simulation.CraftSample``."""
     t_s = float(sample['time_s'])
     theta = float(sample['theta_rad'])
     if 'theta_dot_rad_s' in sample:
@@ -167,7 +167,7 @@ class DynamicsStage:
 
     def start(self, sea: Any, seed: int) -> Tuple[bool, str]:
         """``launch/start``: (started, why not / what started)."""
-        from .launch import LaunchSession
+        from .simulation import LaunchSession
         if self.running:
             return False, f'a launch is running (phase {self.session.phase})'
         if self.last_motion_s is None:

@@ -10,7 +10,7 @@ Nyquist (``k <= π / spacing``, so short waves cannot alias into long ones)::
 The fitted components are returned as a :class:`~rescue_craft_sim.waves.WaveField` with
 phases referred to absolute model time t = 0, exactly like a realisation: it can drive
 :class:`~rescue_craft_sim.fpso_motion.FpsoResponse` (the FPSO motion predicted through
-the RAOs) and the wave at the craft in :func:`~rescue_craft_sim.launch.simulate_ensemble`.
+the RAOs) and the wave at the craft in :func:`~rescue_craft_sim.simulation.simulate_ensemble`.
 
 Predictable zone: information travels at the group velocity ``c_g = g / (2ω)``. A component
 seen at ranges ``[r_min, R]`` over ``[t_fit - Δ, t_fit]`` is known at the FPSO (y = 0) for

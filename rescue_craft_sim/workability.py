@@ -2,7 +2,7 @@
 the workability weighted by the sea-state probabilities (MODEL.md §2, §8).
 
 A *cell* is one (study variant, design, sea state). Each cell runs one ensemble with the
-same seeds (:func:`rescue_craft_sim.launch.simulate_ensemble`); its peaks are cached as JSON
+same seeds (:func:`rescue_craft_sim.simulation.simulate_ensemble`); its peaks are cached as JSON
 in ``<out>/cells/`` under a key made of everything that determines them (design, sea state,
 overrides, seeds, model version), so an interrupted study resumes where it stopped and a
 changed input is never served from a stale cache. Cells run in parallel processes (one
@@ -188,7 +188,7 @@ def _init_worker() -> None:
 def run_cell(task: Tuple[Cell, Tuple[int, ...], Optional[str]]) -> Tuple[Cell, List[Dict[str, Any]], float]:
     """Simulate one cell (in a worker process). Returns the peaks as plain dicts."""
     cell, seeds, config_dir = task
-    from .launch import simulate_ensemble
+    from .simulation import simulate_ensemble
     from .parameters import load_launch_config
     started = time.perf_counter()
     config = load_launch_config(cell.design, config_dir, overrides=dict(cell.variant.overrides) or None)
@@ -447,7 +447,7 @@ def run_study(variants: Sequence[Variant], designs: Sequence[str], seas: Sequenc
 def sample_launch_series(variant: Variant, design: str, sea: SeaState, seed: int,
                          config_dir: Optional[str] = None, output_rate_hz: float = 20.0) -> Dict[str, Any]:
     """Time series of one launch of a cell (for the report plots)."""
-    from .launch import simulate_launch
+    from .simulation import simulate_launch
     from .parameters import load_launch_config
     config = load_launch_config(design, config_dir, overrides=dict(variant.overrides) or None)
     result = simulate_launch(config, sea, int(seed), output_rate_hz=output_rate_hz)

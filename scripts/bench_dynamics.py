@@ -22,7 +22,7 @@ from scipy.integrate import RK45
 from rescue_craft_sim.dynamics import layout as L
 from rescue_craft_sim.dynamics.integrator import RUNNING, evaluate, record_peaks, sequence_update
 from rescue_craft_sim.fpso_motion import FpsoResponse
-from rescue_craft_sim.launch import (_peaks_from, initial_state, load_launch_config,
+from rescue_craft_sim.simulation import (_peaks_from, initial_state, load_launch_config,
                                      parameter_vector, simulate_ensemble, simulate_launch,
                                      wind_gusts_m_s)
 from rescue_craft_sim.rao import load_rao_table

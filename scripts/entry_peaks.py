@@ -6,7 +6,7 @@ design and form; docs/dynamics.md quotes this table. Usage: scripts/entry_peaks.
 """
 from __future__ import annotations
 
-from rescue_craft_sim.launch import load_launch_config, simulate_launch
+from rescue_craft_sim.simulation import load_launch_config, simulate_launch
 from rescue_craft_sim.parameters import ADDED_MASS_MODES, DESIGNS
 from rescue_craft_sim.sea_states import SeaState
 

@@ -33,7 +33,7 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 import numpy as np  # noqa: E402
 
 from rescue_craft_sim.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion  # noqa: E402
-from rescue_craft_sim.launch import load_launch_config  # noqa: E402
+from rescue_craft_sim.simulation import load_launch_config  # noqa: E402
 from rescue_craft_sim.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
                                             nominal_runs, run_exceeds, search_window)
 from rescue_craft_sim.limits import load_limit_policy  # noqa: E402

@@ -1,4 +1,4 @@
-"""Stand-ins for rescue_craft_sim.launch.LaunchPeaks (the fields of docs/DESIGN.md), so the
+"""Stand-ins for rescue_craft_sim.simulation.LaunchPeaks (the fields of docs/DESIGN.md), so the
 limit, prediction and decision logic can be tested without running the dynamics."""
 from __future__ import annotations
 

@@ -188,7 +188,7 @@ def test_a_kernel_fender_limit_run_is_valid_and_no_go_through_the_compression_ru
     'fender_limit' with its compression past the limit, so a policy whose rated compression is
     half the limit judges it NO-GO; the shipped 0.25 m would not, and is refused for that fender."""
     from rescue_craft_sim.config_io import ParameterError, config_dir, load_yaml
-    from rescue_craft_sim.launch import simulate_launch
+    from rescue_craft_sim.simulation import simulate_launch
     from rescue_craft_sim.limits import check_policy_against_fender, evaluate_launch, limit_policy_from_mapping
     from rescue_craft_sim.parameters import load_launch_config
     from rescue_craft_sim.prediction import predict_launch, run_failure

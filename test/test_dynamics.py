@@ -15,7 +15,7 @@ from scipy.linalg import eigh
 from rescue_craft_sim.dynamics import layout as L
 from rescue_craft_sim.dynamics.integrator import advance, evaluate
 from rescue_craft_sim.fpso_motion import FpsoResponse, RigidMotion, body_point_kinematics
-from rescue_craft_sim.launch import (LaunchSession, LaunchTiming, initial_state, last_step,
+from rescue_craft_sim.simulation import (LaunchSession, LaunchTiming, initial_state, last_step,
                                      launch_timing, load_launch_config, mechanical_energy_j,
                                      parameter_vector, simulate_ensemble, simulate_launch,
                                      static_floating_draft_m, static_hang_tension_n)
@@ -102,7 +102,7 @@ def linearised_double_pendulum(config, length_m: float) -> tuple:
 def test_small_swings_have_the_linearised_double_pendulum_frequency(paid_out_m, mode):
     run = StillRun('conventional', merge(HOLD, NO_DISSIPATION))
     run.x[L.X_S] = paid_out_m                        # a longer wire, no winch motion
-    from rescue_craft_sim.launch import _static_elongation
+    from rescue_craft_sim.simulation import _static_elongation
     run.x[L.X_U] = _static_elongation(run.p, static_hang_tension_n(run.config),
                                       run.config.wire.initial_length_m + paid_out_m)
     length = run.config.wire.initial_length_m + paid_out_m + run.x[L.X_U]
@@ -254,7 +254,7 @@ def test_absurd_stiffness_diverges_with_a_reason_and_no_valid_numbers():
                                                         'youngs_modulus_pa': 1e16}}))
     run.x[L.X_U] = -0.5                                    # drop onto a rigid wire
     run.run(5.0)
-    from rescue_craft_sim.launch import _peaks_from
+    from rescue_craft_sim.simulation import _peaks_from
     peaks = _peaks_from(run.config, 1, run.peaks, run.ctl)
     assert peaks.status == 'diverged'
     assert peaks.failure_reason

@@ -14,7 +14,7 @@ import pytest
 
 from rescue_craft_sim.dynamics import layout as L
 from rescue_craft_sim.dynamics.integrator import advance
-from rescue_craft_sim.launch import (LaunchSession, LaunchTiming, initial_state, last_step,
+from rescue_craft_sim.simulation import (LaunchSession, LaunchTiming, initial_state, last_step,
                                      load_launch_config, parameter_vector, simulate_launch,
                                      static_floating_draft_m, wind_gusts_m_s)
 from rescue_craft_sim.sea_states import SeaState, sea_state_by_number
@@ -271,3 +271,9 @@ def test_a_craft_thrown_up_to_the_boom_tip_is_a_judged_hazard_not_a_failure():
     assert peaks.valid
     outcomes = {r.name: r.outcome for r in evaluate_launch(peaks, load_limit_policy())}
     assert outcomes['hook_above_davit'] == 'NO-GO'
+
+
+def test_the_former_module_name_is_the_same_module():
+    import rescue_craft_sim.launch as former
+    import rescue_craft_sim.simulation as simulation
+    assert former is simulation and former.LaunchSession is simulation.LaunchSession

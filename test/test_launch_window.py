@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from rescue_craft_sim import cli
-from rescue_craft_sim.launch import load_launch_config, simulate_launch
+from rescue_craft_sim.simulation import load_launch_config, simulate_launch
 from rescue_craft_sim.launch_window import (LaunchWindow, RadarForecast, WindowKeeper,
                                             WindowSettings, load_window_settings,
                                             search_window, window_message, window_status)

@@ -9,7 +9,7 @@ from launch_fakes import write_test_model_dir
 from rescue_craft_sim import cli
 from rescue_craft_sim.advisory import LaunchAdvisor, load_advisor_settings
 from rescue_craft_sim.fpso_motion import fpso_response
-from rescue_craft_sim.launch import simulate_ensemble
+from rescue_craft_sim.simulation import simulate_ensemble
 from rescue_craft_sim.limits import load_limit_policy
 from rescue_craft_sim.parameters import load_launch_config
 from rescue_craft_sim.prediction import ensemble_seeds, predict_launch

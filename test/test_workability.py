@@ -8,7 +8,7 @@ from launch_fakes import write_test_model_dir
 from rescue_craft_sim import cli
 from rescue_craft_sim.advisory import decide
 from rescue_craft_sim.config_io import load_yaml
-from rescue_craft_sim.launch import simulate_ensemble
+from rescue_craft_sim.simulation import simulate_ensemble
 from rescue_craft_sim.limits import load_limit_policy
 from rescue_craft_sim.parameters import load_launch_config
 from rescue_craft_sim.prediction import VALID_STATUSES, summarise_ensemble

@@ -8,7 +8,7 @@ import os
 from typing import Optional
 
 from ..dynamics.layout import PHASES
-from ..launch import SERIES_COLUMNS, simulate_launch
+from ..simulation import SERIES_COLUMNS, simulate_launch
 from ..limits import POLICY_HELP, format_value, judge_launch_summary, load_limit_policy
 from ..parameters import DESIGNS, load_launch_config
 from .common import add_sea_arguments, print_json, sea_from_args, sea_to_dict

@@ -224,7 +224,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
     until it ends. Kernel times are ``run_start + k dt`` with k the integer step count, so
     a run fed in pieces is bit-identical to the run done in one go and the last step of a
     piece is never lost to rounding, whatever the size of the time stamps (the caller turns
-    its time into a step count, :func:`rescue_craft_sim.launch.last_step`). A step's start
+    its time into a step count, :func:`rescue_craft_sim.simulation.last_step`). A step's start
     (sequence, peaks, output) is processed once, even when a piece ends on it.
     Returns the number of output rows filled."""
     dt = p[L.P_DT]

@@ -1,6 +1,6 @@
 """``launch_dynamics`` node: a launch integrated live on the incoming FPSO motion.
 
-Wraps :class:`rescue_craft_sim.launch.LaunchSession`. ``launch/start`` (std_srvs/Trigger)
+Wraps :class:`rescue_craft_sim.simulation.LaunchSession`. ``launch/start`` (std_srvs/Trigger)
 starts a launch at the newest FPSO motion stamp; every FPSO CoG sample (``fpso/odom`` +
 ``fpso/accel``, paired by stamp) is pushed into the session, which integrates up to it
 (interpolating between samples) and returns craft samples; each is published as
@@ -26,7 +26,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from ..fpso_motion import load_fpso_geometry
-from ..launch import LaunchSession
+from ..simulation import LaunchSession
 from ..parameters import DESIGNS, load_launch_config
 from ..sea_states import SeaState
 from ..stages import DynamicsOutput, DynamicsStage, EventOutput

@@ -1,0 +1,706 @@
+"""Public entry to the launch dynamics: one launch, an ensemble, or a live session.
+
+>>> config = load_launch_config('conventional')
+>>> result = simulate_launch(config, sea_state_by_number(5), seed=1, output_rate_hz=20)
+>>> result.peaks.splash_accel_z_up_max_g
+
+Times reported in :class:`LaunchPeaks` (``time_to_water_s``, ``release_time_s``) are from
+winch start (MODEL.md §5); ``winch_start_time_s`` and the time series carry model time
+(the time base of ``sequence.winch_start_s`` offline, the motion stamps live).
+
+Spec v4 (MODEL.md header): added mass, the concept's prescribed tip motion, sail-away,
+the PI constant-tension winch, swing restraints, and launches at any time of a running sea.
+"""
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import asdict, dataclass, replace
+from typing import Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from .dynamics import layout as L
+from .dynamics.integrator import (CAPSIZED, DIVERGED, FENDER_LIMIT, HOOK_ABOVE_DAVIT,
+                                  NO_WATER_CONTACT, RELEASED, RUNNING, advance, advance_ensemble)
+from .fpso_motion import FpsoResponse, RigidMotion
+from .parameters import (ADDED_MASS_MODES, WINCH_MODES, LaunchConfig,  # noqa: F401  (re-exported)
+                         load_launch_config)
+from .rao import RaoTable, load_rao_table
+from .sea_states import SeaState
+from .seeding import rng_streams
+from .waves import WaveField, realise_waves
+from .dynamics.equations import luff_geometry, luff_unstretched_static_m
+from .dynamics.forces import static_elongation_m
+
+SERIES_COLUMNS = ('time_s', 'phase') + L.DIAG_NAMES
+_HORIZON_CHUNK_S = 80.0    # FPSO motion is synthesised in chunks until every run has ended
+
+
+class DivergedError(RuntimeError):
+    """A run produced NaN/inf or left physical bounds; its numbers must not be used."""
+
+
+@dataclass(frozen=True)
+class LaunchPeaks:
+    """Peaks of one launch (MODEL.md §8). Accelerations are magnitudes in g of the craft
+    CoG's inertial acceleration; NaN means "never happened" (e.g. no water contact)."""
+
+    design: str
+    seed: int
+    status: str
+    failure_reason: str
+    time_to_water_s: float
+    release_time_s: float
+    release_keel_height_m: float
+    release_timed_out: bool
+    launch_accel_y_max_g: float
+    launch_accel_z_up_max_g: float
+    launch_accel_z_down_max_g: float
+    splash_accel_y_max_g: float
+    splash_accel_z_up_max_g: float
+    splash_accel_z_down_max_g: float
+    wire_tension_max_n: float
+    wire_tension_mbl_ratio: float
+    collision_count: int                 # hull contacts before release ...
+    collision_force_max_n: float
+    collision_indentation_max_m: float
+    released_accel_y_max_g: float        # ... and after release (the craft motors clear, v4)
+    released_collision_count: int
+    released_collision_force_max_n: float
+    released_indentation_max_m: float
+    hull_clearance_min_m: float
+    slack_events: int
+    snap_events: int
+    constant_tension_saturated_s: float
+    boom_reached_time_s: float
+    craft_winch_start_s: float
+    luff_tension_max_n: float
+    luff_tension_mbl_ratio: float        # peak over the luffing tackle's MBL (parts × rope MBL)
+    painter_tension_max_n: float
+    winch_start_time_s: float            # model time of the winch start (the swing-out for the concept)
+    simulated_s: float
+
+    @property
+    def valid(self) -> bool:
+        """False when the numbers must not be used (a diverged or unfinished run). A run
+        stopped at the fender's abort limit ('fender_limit') is valid: a judged outcome."""
+        return self.status not in ('diverged', 'incomplete')
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass
+class LaunchResult:
+    peaks: LaunchPeaks
+    series: Optional[Dict[str, np.ndarray]] = None
+    wall_time_s: float = 0.0
+
+
+# ---------------------------------------------------------------------------------------
+# parameter vector and initial state
+# ---------------------------------------------------------------------------------------
+
+def static_hang_tension_n(config: LaunchConfig) -> float:
+    return (config.craft.mass_kg + config.wire.hook_mass_kg) * config.environment.gravity_m_s2
+
+
+def static_floating_draft_m(config: LaunchConfig) -> float:
+    """(M_rc + M_lock)/(ρ l b): the hook rides on the craft until release."""
+    c = config.craft
+    return (c.mass_kg + config.wire.hook_mass_kg) / (
+        config.environment.water_density_kg_m3 * c.length_m * c.beam_m)
+
+
+def _static_elongation(p: np.ndarray, tension_n: float, unstretched_m: float) -> float:
+    """Invert the piecewise wire law (the kernel's own bisection)."""
+    return float(static_elongation_m(p, tension_n, unstretched_m))
+
+
+def static_draft_with_set_tension_m(config: LaunchConfig) -> float:
+    """Floating draft while the constant-tension winch holds its set tension."""
+    c, env = config.craft, config.environment
+    carried = config.winch.constant_tension_fraction * c.mass_kg
+    return max(c.mass_kg + config.wire.hook_mass_kg - carried, 0.0) / (
+        env.water_density_kg_m3 * c.length_m * c.beam_m)
+
+
+def tackle_mbl_n(config: LaunchConfig) -> float:
+    """The concept's luffing tackle: n parts of the fall rope (MODEL.md §7)."""
+    return config.concept.luff_parts * config.wire.mbl_n
+
+
+def parameter_vector(config: LaunchConfig, wave_bound_m: float) -> np.ndarray:
+    """The flat parameter vector the compiled kernel reads (indices in dynamics.layout)."""
+    c, w, f, wi, env, seq, num, con, fp = (config.craft, config.wire, config.fender,
+                                          config.winch, config.environment, config.sequence,
+                                          config.numerics, config.concept, config.fpso)
+    g = env.gravity_m_s2
+    static_draft = static_floating_draft_m(config)
+    metacentric = c.beam_m**2 / (12 * static_draft) + 0.5 * static_draft - c.cog_above_keel_m
+    roll_stiffness = env.water_density_kg_m3 * g * c.length_m * c.beam_m * static_draft * metacentric
+    re = config.restraints
+    hinge_bz = fp.hinge_body_m[1]
+    values = {
+        'design_concept': 1.0 if config.design == 'concept' else 0.0,
+        'gravity': g, 'rho_air': env.air_density_kg_m3, 'rho_water': env.water_density_kg_m3,
+        'craft_mass': c.mass_kg, 'craft_length': c.length_m, 'craft_beam': c.beam_m,
+        'craft_height': c.height_m, 'craft_roll_inertia': c.roll_inertia_kg_m2,
+        'cog_above_keel': c.cog_above_keel_m, 'drag_area_y': c.drag_area_y_m2,
+        'drag_coef_y': c.drag_coefficient_y, 'damping_y': c.linear_damping_y_n_s_m,
+        'damping_z': c.linear_damping_z_n_s_m, 'slam_area': c.slamming_area_m2,
+        'slam_coef': c.slamming_coefficient, 'slam_depth': c.slam_depth_m,
+        'roll_damping_ratio': c.roll_damping_ratio,
+        'capsize_heel_rad': math.radians(c.capsize_heel_deg),
+        'added_mass_mode': float(ADDED_MASS_MODES.index(c.added_mass)),
+        'added_mass_coef_z': c.added_mass_coefficient_z, 'added_mass_coef_y': c.added_mass_coefficient_y,
+        'deadrise_rad': math.radians(c.deadrise_deg),
+        'hook_mass': w.hook_mass_kg, 'hook_to_cog': w.hook_to_cog_m,
+        'initial_length': w.initial_length_m, 'axial_stiffness': w.axial_stiffness_n,
+        'arm_stiffness': w.arm_stiffness_n_m, 'absorber_on': 1.0 if w.shock_absorber else 0.0,
+        'absorber_stiffness': w.absorber_stiffness_n_m,
+        'absorber_preload': c.mass_kg * g if w.absorber_preload_n is None else w.absorber_preload_n,
+        'wire_damping_ratio': w.wire_damping_ratio, 'arm_damping_ratio': w.arm_damping_ratio,
+        'swing_damping_ratio': w.swing_damping_ratio,
+        'joint_damping_ratio': w.hook_joint_damping_ratio,
+        'davit_friction_ratio': re.davit_friction_damping_ratio,
+        'fender_stiffness': f.stiffness_n_m,
+        'fender_damping': f.damping_ratio * 2.0 * math.sqrt(f.stiffness_n_m * c.mass_kg),
+        'fender_max_compression': f.max_compression_m,
+        'winch_mode': float(WINCH_MODES.index(wi.mode)),
+        'payout_speed': wi.payout_speed_m_s, 'winch_accel': wi.accel_m_s2,
+        'payout_after_contact': wi.payout_after_contact_s, 'stop_decel': wi.stop_decel_m_s2,
+        'drive_tau': wi.drive_time_constant_s,
+        'ct_tension': wi.constant_tension_fraction * c.mass_kg * g,
+        'ct_speed': wi.constant_tension_speed_m_s, 'ct_accel': wi.constant_tension_accel_m_s2,
+        'ct_bandwidth': wi.constant_tension_bandwidth_rad_s, 'ct_ramp': wi.constant_tension_ramp_s,
+        'static_draft_ct': static_draft_with_set_tension_m(config),
+        'ramp_s': seq.ramp_s, 'time_origin': 0.0,
+        'release_after_contact': seq.release_after_contact_s,
+        'release_draft': seq.release_draft_fraction, 'release_timeout': seq.release_timeout_s,
+        'run_after_release': seq.run_after_release_s, 'max_duration': seq.max_duration_s,
+        'sail_thrust': seq.sail_thrust_n, 'sail_build_up': seq.sail_build_up_s,
+        'cog_z': fp.cog_z_m, 'half_beam_fpso': 0.5 * fp.beam_m,
+        'nock_by': fp.nock_body_m[0], 'nock_bz': fp.nock_body_m[1],
+        'hinge_by': fp.hinge_body_m[0], 'hinge_bz': hinge_bz,
+        'boom_mass': con.boom_mass_kg, 'boom_length': con.boom_length_m,
+        'sheave_above_hinge': con.sheave_above_hinge_m,
+        'boom_max_rad': math.radians(con.boom_max_deg), 'tip_speed': con.tip_speed_m_s,
+        'tip_accel': con.tip_accel_m_s2, 'luff_parts': float(con.luff_parts),
+        'luff_base_stiffness': con.luff_base_stiffness_n_m,
+        'luff_damping_ratio': con.luff_damping_ratio, 'boom_settle': con.boom_settle_s,
+        'dt': num.time_step_s, 'output_interval': 1.0 / num.output_rate_hz,
+        'wave_bound': wave_bound_m, 'gust_interval': env.gust_interval_s, 'gust_first_index': 0.0,
+        'static_draft': static_draft,
+        'roll_damping': c.roll_damping_ratio * 2.0 * math.sqrt(max(roll_stiffness, 0.0)
+                                                               * c.roll_inertia_kg_m2),
+        'beta0': math.radians(con.boom_start_deg),
+        'boom_rest_rad': math.radians(con.boom_rest_deg),
+        'boom_stop_stiffness': con.boom_rest_stiffness_n_m * con.boom_length_m**2,
+        'boom_stop_damping': con.boom_rest_damping_ratio * 2.0 * con.boom_length_m**2 * math.sqrt(
+            con.boom_rest_stiffness_n_m * (con.boom_mass_kg + c.mass_kg + w.hook_mass_kg)),
+        'painter_on': 1.0 if re.painter_line else 0.0,
+        'painter_by': 0.5 * fp.beam_m, 'painter_bz': re.painter_anchor_height_m - fp.cog_z_m,
+        'painter_forward': re.painter_anchor_forward_m,
+        'painter_pretension': re.painter_pretension_n, 'painter_stiffness': re.painter_stiffness_n_m,
+    }
+    missing = set(L.PARAM_NAMES) - set(values)
+    if missing:  # pragma: no cover - a layout/wrapper mismatch is a programming error
+        raise RuntimeError(f'parameter vector lacks {sorted(missing)}')
+    return np.array([values[name] for name in L.PARAM_NAMES], dtype=float)
+
+
+@dataclass(frozen=True)
+class LaunchTiming:
+    """When a run starts, when its winch (the concept: its swing-out) starts, and whether
+    the FPSO motion and wind ramp in from rest (model time, s; MODEL.md §5 step 2)."""
+
+    run_start_s: float
+    winch_start_s: float
+    ramp_on: bool
+
+
+def launch_timing(config: LaunchConfig, winch_start_s: Optional[float] = None) -> LaunchTiming:
+    """``winch_start_s`` (default ``sequence.winch_start_s``) <= ramp_s: a launch from rest
+    (the reference study's set-up). Beyond the ramp: a launch in the running sea, no ramp,
+    the conventional craft hanging free from ``hang_s`` before, the concept's craft secured
+    to its boom until the swing-out starts (so its run starts then)."""
+    seq = config.sequence
+    start = seq.winch_start_s if winch_start_s is None else float(winch_start_s)
+    ramp_on = start <= seq.ramp_s + 1e-9
+    if config.design == 'concept':
+        run_start = start
+    else:
+        run_start = start - seq.hang_s
+        if ramp_on:
+            run_start = max(run_start, 0.0)
+    return LaunchTiming(run_start, start, ramp_on)
+
+
+def initial_state(config: LaunchConfig, p: np.ndarray, timing: Optional[LaunchTiming] = None) -> tuple:
+    """The state at the run's start: hanging at ``l0`` below the nock (or the boom tip at
+    its start angle). The kernel settles it into the equilibrium with the nock's motion at
+    its first step."""
+    timing = timing or launch_timing(config)
+    x = np.zeros(L.N_STATE)
+    x[L.X_U] = _static_elongation(p, static_hang_tension_n(config), config.wire.initial_length_m)
+    if config.design == 'concept':
+        x[L.X_BETA] = p[L.P_BETA0]
+    ctl = np.zeros(L.N_CONTROL)
+    for name in ('t_contact', 't_release', 't_boom_reached', 't_craft_winch', 't_brake', 't_swing',
+                 'painter_length0', 'ct_t0'):
+        ctl[L.CONTROL_NAMES.index(name)] = math.nan
+    ctl[L.C_WAS_TAUT] = 1.0
+    ctl[L.C_DONE_STEP] = -1.0
+    ctl[L.C_RUN_START] = timing.run_start_s
+    ctl[L.C_WINCH_START] = timing.winch_start_s
+    ctl[L.C_RAMP_ON] = 1.0 if timing.ramp_on else 0.0
+    ctl[L.C_NEXT_OUTPUT] = timing.run_start_s
+    ctl[L.C_FALL_ACCEL_LIMIT] = config.winch.accel_m_s2
+    peaks = np.zeros(L.N_PEAKS)
+    peaks[L.K_HULL_CLEARANCE_MIN] = math.inf
+    peaks[L.K_RELEASE_KEEL_HEIGHT] = math.nan
+    return x, ctl, peaks
+
+
+def last_step(ctl: np.ndarray, p: np.ndarray, t_end_s: float) -> int:
+    """The integer step count k of the last grid time run_start + k dt <= t_end_s. A time
+    within a thousandth of a step of a grid time counts as on it, so stamps carrying float
+    rounding (about 0.24 µs at wall-clock magnitudes) never lose their last step."""
+    return int(math.floor((t_end_s - ctl[L.C_RUN_START]) / p[L.P_DT] + 1e-3))
+
+
+_SPLITMIX_GAMMA = np.uint64(0x9E3779B97F4A7C15)
+
+
+def _splitmix64(values: np.ndarray) -> np.ndarray:
+    z = values + _SPLITMIX_GAMMA
+    z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    return z ^ (z >> np.uint64(31))
+
+
+def wind_gusts_m_s(sea: SeaState, seed: int, config: LaunchConfig, t_from_s: float = 0.0,
+                   t_to_s: Optional[float] = None) -> Tuple[int, np.ndarray]:
+    """Gust speeds (m/s) at the model times i·gust_interval_s covering [t_from_s, t_to_s]
+    (default: the run's max duration): ``(first index i0, speeds)``.
+
+    Each gust is a normal draw (mean, std of the sea state; negative draws clipped to calm)
+    that is a function of the seed and of its absolute index i alone (a counter-based
+    generator: splitmix64 of a key from the seed's 'wind' stream, then the inverse normal
+    CDF), so one realisation has the same wind whenever a launch starts (MODEL.md §5, v4)
+    and a live session at wall-clock times needs no draws from t = 0.
+    """
+    from scipy.special import ndtri
+    interval = config.environment.gust_interval_s
+    t_to = t_from_s + config.sequence.max_duration_s if t_to_s is None else t_to_s
+    first = int(math.floor(t_from_s / interval)) - 1
+    count = int(math.ceil((t_to - t_from_s) / interval)) + 4
+    key = np.uint64(rng_streams(seed)['wind'].integers(0, 2**63, dtype=np.uint64))
+    index = (np.arange(count, dtype=np.int64) + first).astype(np.uint64)
+    with np.errstate(over='ignore'):
+        bits = _splitmix64(_splitmix64(index ^ key))
+    uniform = ((bits >> np.uint64(11)).astype(float) + 0.5) * 2.0**-53
+    draws = sea.wind_mean_m_s + config.environment.gust_std_factor * sea.wind_std_m_s * ndtri(uniform)
+    return first, np.maximum(draws, 0.0)
+
+
+def _peaks_from(config: LaunchConfig, seed: int, peaks: np.ndarray, ctl: np.ndarray,
+                time_origin_s: float = 0.0) -> LaunchPeaks:
+    status = {RUNNING: 'incomplete', RELEASED: 'released', CAPSIZED: 'capsized',
+              DIVERGED: 'diverged', NO_WATER_CONTACT: 'no_water_contact',
+              FENDER_LIMIT: 'fender_limit', HOOK_ABOVE_DAVIT: 'hook_above_davit'}[int(ctl[L.C_STATUS])]
+    winch_start = ctl[L.C_WINCH_START]
+    failure = L.FAILURES[int(ctl[L.C_FAILURE])]
+    if status != 'diverged' and ctl[L.C_RELEASE_TIMED_OUT] > 0.5:
+        failure = L.FAILURES[4]
+    if status == 'incomplete':
+        failure = 'the FPSO motion record ended before the launch did'
+
+    def k(name):
+        return float(peaks[L.PEAK_NAMES.index(name)])
+
+    def since_winch(value):
+        return float(value - winch_start) if math.isfinite(value) else math.nan
+
+    return LaunchPeaks(
+        design=config.design, seed=int(seed), status=status, failure_reason=failure,
+        time_to_water_s=since_winch(ctl[L.C_T_CONTACT]),
+        release_time_s=since_winch(ctl[L.C_T_RELEASE]),
+        release_keel_height_m=k('release_keel_height'),
+        release_timed_out=bool(ctl[L.C_RELEASE_TIMED_OUT] > 0.5),
+        launch_accel_y_max_g=k('launch_accel_y_max'),
+        launch_accel_z_up_max_g=k('launch_accel_z_up_max'),
+        launch_accel_z_down_max_g=k('launch_accel_z_down_max'),
+        splash_accel_y_max_g=k('splash_accel_y_max'),
+        splash_accel_z_up_max_g=k('splash_accel_z_up_max'),
+        splash_accel_z_down_max_g=k('splash_accel_z_down_max'),
+        wire_tension_max_n=k('wire_tension_max'),
+        wire_tension_mbl_ratio=k('wire_tension_max') / config.wire.mbl_n,
+        collision_count=int(k('collision_count')), collision_force_max_n=k('collision_force_max'),
+        collision_indentation_max_m=k('indentation_max'),
+        released_accel_y_max_g=k('released_accel_y_max'),
+        released_collision_count=int(k('released_collision_count')),
+        released_collision_force_max_n=k('released_collision_force_max'),
+        released_indentation_max_m=k('released_indentation_max'),
+        hull_clearance_min_m=k('hull_clearance_min'),
+        slack_events=int(k('slack_events')), snap_events=int(k('snap_events')),
+        constant_tension_saturated_s=k('ct_saturated_s'),
+        boom_reached_time_s=since_winch(ctl[L.C_T_BOOM_REACHED]),
+        craft_winch_start_s=since_winch(ctl[L.C_T_CRAFT_WINCH]),
+        luff_tension_max_n=k('luff_tension_max'),
+        luff_tension_mbl_ratio=k('luff_tension_max') / tackle_mbl_n(config),
+        painter_tension_max_n=k('painter_tension_max'),
+        winch_start_time_s=float(winch_start + time_origin_s),
+        simulated_s=k('steps') * config.numerics.time_step_s,
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# offline runs
+# ---------------------------------------------------------------------------------------
+
+def _default_inputs(config: LaunchConfig, sea: SeaState, seed: int, waves: Optional[WaveField],
+                    rao: RaoTable):
+    waves = waves if waves is not None else realise_waves(sea, seed, config.waves)
+    return waves, FpsoResponse(waves, rao)
+
+
+def _motion_samples(config: LaunchConfig, response: Optional[FpsoResponse],
+                    base_motion: Optional[RigidMotion], t_from: float, t_to: float) -> RigidMotion:
+    if base_motion is not None:
+        return base_motion
+    dt = config.numerics.motion_sample_interval_s
+    t = np.arange(t_from, t_to + 0.5 * dt, dt)
+    return response.motion(t)
+
+
+def _wave_arrays(waves_list: Sequence[WaveField]) -> tuple:
+    n = max(w.omega_rad_s.size for w in waves_list)
+
+    def pad(values):
+        out = np.zeros((len(waves_list), n))
+        for r, v in enumerate(values):
+            out[r, :v.size] = v
+        return out
+    return (pad([w.omega_rad_s for w in waves_list]), pad([w.wavenumber_rad_m for w in waves_list]),
+            pad([w.amplitude_m for w in waves_list]), pad([w.phase_rad for w in waves_list]))
+
+
+def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int], *,
+                      base_motions: Optional[Sequence[RigidMotion]] = None,
+                      waves: Optional[Sequence[WaveField]] = None,
+                      output_rate_hz: Optional[float] = None,
+                      return_series: bool = False,
+                      winch_starts_s: Optional[Sequence[float]] = None) -> List:
+    """Run one launch per seed (in parallel over the cores). Returns a list of
+    :class:`LaunchPeaks`, or of :class:`LaunchResult` when ``return_series``.
+
+    ``base_motions`` (one per seed, same absolute time grid) drive the FPSO instead of the
+    RAO response; ``waves`` set the wave at the craft (default: each seed's realisation).
+    ``winch_starts_s`` (one per seed, model time) start each run's winch at its own time
+    (default ``sequence.winch_start_s``): a window search runs its candidates in one call.
+    """
+    started = time.perf_counter()
+    seeds = [int(s) for s in seeds]
+    if not seeds:
+        return []
+    if output_rate_hz is not None:
+        config = replace(config, numerics=replace(config.numerics, output_rate_hz=output_rate_hz))
+    n_runs = len(seeds)
+    starts = [None] * n_runs if winch_starts_s is None else list(winch_starts_s)
+    if len(starts) != n_runs:
+        raise ValueError(f'winch_starts_s has {len(starts)} entries for {n_runs} seeds')
+    timings = [launch_timing(config, start) for start in starts]
+    field_list, responses = [], []
+    rao = load_rao_table(config.fpso.rao_path())   # once per ensemble, not per run
+    for r, seed in enumerate(seeds):
+        w, resp = _default_inputs(config, sea, seed, None if waves is None else waves[r], rao)
+        field_list.append(w)
+        responses.append(resp)
+    wave_bound = max(w.max_elevation_bound_m for w in field_list)
+    p = parameter_vector(config, wave_bound)
+    xs = np.zeros((n_runs, L.N_STATE))
+    ctls = np.zeros((n_runs, L.N_CONTROL))
+    peaks = np.zeros((n_runs, L.N_PEAKS))
+    for r in range(n_runs):
+        xs[r], ctls[r], peaks[r] = initial_state(config, p, timings[r])
+    first_start = min(t.run_start_s for t in timings)
+    last_end = max(t.run_start_s for t in timings) + config.sequence.max_duration_s
+    gust_sets = [wind_gusts_m_s(sea, s, config, first_start, last_end) for s in seeds]
+    p[L.P_GUST_FIRST_INDEX] = gust_sets[0][0]
+    gusts = np.stack([values for _, values in gust_sets])
+    w_omega, w_k, w_amp, w_phase = _wave_arrays(field_list)
+    max_t = config.sequence.max_duration_s
+    rows = int(max_t * config.numerics.output_rate_hz) + 2 if output_rate_hz else 0
+    outs = np.zeros((n_runs, rows, 2 + L.N_DIAG))
+    filled = np.zeros(n_runs, dtype=np.int64)
+    dt_motion = config.numerics.motion_sample_interval_s
+    # the FPSO motion record on the fixed absolute grid j·dt_motion, from just before the
+    # earliest run start, extended in chunks until every run has ended
+    j_first = int(math.floor(first_start / dt_motion)) - 2
+    j_next = j_first
+    t_end = first_start
+    disps = vels = accs = times = None
+    while t_end < last_end and np.any(ctls[:, L.C_STATUS] == RUNNING):
+        t_next = min(t_end + _HORIZON_CHUNK_S, last_end)
+        if base_motions is not None:   # a given record: run to its end, no further
+            t_next = min(last_end, float(base_motions[0].time_s[-1]))
+            times = base_motions[0].time_s
+            disps = np.stack([m.displacement for m in base_motions])
+            vels = np.stack([m.velocity for m in base_motions])
+            accs = np.stack([m.acceleration for m in base_motions])
+        else:
+            j_new = int(math.ceil(t_next / dt_motion)) + 2    # two samples past t_next
+            grid = np.arange(j_next, j_new) * dt_motion
+            segments = [resp.motion(grid) for resp in responses]
+            parts = [np.stack([m.displacement for m in segments]),
+                     np.stack([m.velocity for m in segments]),
+                     np.stack([m.acceleration for m in segments])]
+            if times is not None:
+                times = np.concatenate([times, grid])
+                disps, vels, accs = (np.concatenate([old, new], axis=2)
+                                     for old, new in zip((disps, vels, accs), parts))
+            else:
+                times, (disps, vels, accs) = grid, parts
+            j_next = j_new
+        running = np.flatnonzero(ctls[:, L.C_STATUS] == RUNNING)
+        k_ends = np.array([last_step(ctls[r], p, t_next) for r in running], dtype=np.int64)
+        sub_out = np.zeros((running.size, rows, 2 + L.N_DIAG))
+        sub_x, sub_ctl, sub_peaks = xs[running].copy(), ctls[running].copy(), peaks[running].copy()
+        # continue each run's output where it stopped
+        for i, r in enumerate(running):
+            sub_out[i] = outs[r]
+        got = _advance_many(sub_x, sub_ctl, sub_peaks, k_ends, p, times, disps[running],
+                            vels[running], accs[running], w_omega[running], w_k[running],
+                            w_amp[running], w_phase[running], gusts[running], sub_out, filled[running])
+        xs[running], ctls[running], peaks[running] = sub_x, sub_ctl, sub_peaks
+        for i, r in enumerate(running):
+            outs[r] = sub_out[i]
+            filled[r] = got[i]
+        t_end = t_next
+        if base_motions is not None:   # a given record is used once, to its end
+            break
+    wall = time.perf_counter() - started
+    results = []
+    for r, seed in enumerate(seeds):
+        peak = _peaks_from(config, seed, peaks[r], ctls[r])
+        if return_series:
+            series = {name: outs[r, :filled[r], j].copy() for j, name in enumerate(SERIES_COLUMNS)}
+            series['slack'] = (series['wire_tension_n'] <= 0.0) & (series['phase'] < 3)
+            results.append(LaunchResult(peak, series, wall / n_runs))
+        else:
+            results.append(peak)
+    return results
+
+
+def _advance_many(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega, w_k, w_amp,
+                  w_phase, gusts, outs, filled):
+    """Advance every run to its step k_end, keeping each run's output rows (``filled`` already used)."""
+    if outs.shape[1] == 0:
+        return advance_ensemble(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega,
+                                w_k, w_amp, w_phase, gusts, outs)
+    got = np.zeros(xs.shape[0], dtype=np.int64)
+    for r in range(xs.shape[0]):   # runs with time series: few, keep it simple
+        got[r] = advance(xs[r], ctls[r], peaks[r], int(k_ends[r]), p, times, disps[r], vels[r], accs[r],
+                         w_omega[r], w_k[r], w_amp[r], w_phase[r], gusts[r], outs[r], filled[r])
+    return got
+
+
+def simulate_launch(config: LaunchConfig, sea: SeaState, seed: int, *,
+                    base_motion: Optional[RigidMotion] = None, waves: Optional[WaveField] = None,
+                    output_rate_hz: Optional[float] = None) -> LaunchResult:
+    """One launch from stowed to 5 s after release. ``output_rate_hz`` adds time series."""
+    started = time.perf_counter()
+    results = simulate_ensemble(config, sea, [seed],
+                                base_motions=None if base_motion is None else [base_motion],
+                                waves=None if waves is None else [waves],
+                                output_rate_hz=output_rate_hz, return_series=True)
+    result = results[0]
+    if output_rate_hz is None:
+        result.series = None
+    result.wall_time_s = time.perf_counter() - started
+    return result
+
+
+def mechanical_energy_j(config: LaunchConfig, p: np.ndarray, x: np.ndarray) -> float:
+    """Kinetic + gravitational + elastic energy of a state with the FPSO at rest (for the
+    energy-conservation check of MODEL.md §10; written independently of the kernel's
+    Jacobians, from positions and velocities only)."""
+    from .dynamics.forces import luff_elastic_energy_j, wire_elastic_energy_j
+    g = config.environment.gravity_m_s2
+    beta, u, phi, theta = x[L.X_BETA], x[L.X_U], x[L.X_PHI], x[L.X_THETA]
+    beta_d, u_d, phi_d, theta_d = x[L.X_BETA_DOT], x[L.X_U_DOT], x[L.X_PHI_DOT], x[L.X_THETA_DOT]
+    s, s_d = x[L.X_S], x[L.X_S_DOT]
+    fp = config.fpso
+    energy = 0.0
+    if config.design == 'concept':
+        lb = config.concept.boom_length_m
+        hinge_y, hinge_z = fp.hinge_body_m[0], fp.hinge_body_m[1] + fp.cog_z_m
+        base = np.array([hinge_y + lb * math.sin(beta), hinge_z + lb * math.cos(beta)])
+        base_v = lb * beta_d * np.array([math.cos(beta), -math.sin(beta)])
+        m_b = config.concept.boom_mass_kg
+        energy += 0.5 * m_b * base_v @ base_v + m_b * g * base[1]
+        luff_len, _ = luff_geometry(p, beta)
+        luff_unstretched = luff_unstretched_static_m(p, p[L.P_BETA0])   # the swing-out not started
+        energy += luff_elastic_energy_j(p, luff_len - luff_unstretched, luff_unstretched)
+        overlap = max(p[L.P_BOOM_REST_RAD] - beta, 0.0)          # the boom rest's spring
+        energy += 0.5 * p[L.P_BOOM_STOP_STIFFNESS] * overlap**2
+    else:
+        base = np.array([fp.nock_body_m[0], fp.nock_body_m[1] + fp.cog_z_m])
+        base_v = np.zeros(2)
+    unstretched = config.wire.initial_length_m + s
+    length = unstretched + u
+    e_phi = np.array([math.sin(phi), -math.cos(phi)])
+    n_phi = np.array([math.cos(phi), math.sin(phi)])
+    hook = base + length * e_phi
+    hook_v = base_v + (s_d + u_d) * e_phi + length * phi_d * n_phi
+    l_rc = config.wire.hook_to_cog_m
+    craft = hook + l_rc * np.array([math.sin(theta), -math.cos(theta)])
+    craft_v = hook_v + l_rc * theta_d * np.array([math.cos(theta), math.sin(theta)])
+    m_l, m_c = config.wire.hook_mass_kg, config.craft.mass_kg
+    energy += 0.5 * m_l * hook_v @ hook_v + 0.5 * m_c * craft_v @ craft_v \
+        + 0.5 * config.craft.roll_inertia_kg_m2 * theta_d**2
+    energy += g * (m_l * hook[1] + m_c * craft[1])
+    energy += wire_elastic_energy_j(p, u, unstretched)
+    return float(energy)
+
+
+# ---------------------------------------------------------------------------------------
+# live stepping (the launch_dynamics node and the replay harness)
+# ---------------------------------------------------------------------------------------
+
+class CraftSample(dict):
+    """One output sample: ``time_s``, ``phase`` (a name from PHASES) and every diagnostic of
+    :data:`rescue_craft_sim.dynamics.layout.DIAG_NAMES` (SI units, names carry them);
+    ``slack`` is True while the wire is slack before release. Keys are also attributes."""
+
+    __getattr__ = dict.__getitem__
+
+
+EVENT_KINDS = ('winch_start', 'boom_reached', 'craft_winch_start', 'water_contact', 'brake',
+               'release', 'collision', 'slack', 'snap', 'end')
+
+
+class LaunchSession:
+    """A launch integrated as FPSO CoG motion samples arrive (stamp order).
+
+    The same kernel, parameters and fixed time grid as :func:`simulate_launch`: fed the same
+    samples, in one piece or many, it gives bit-identical results. A live launch starts in
+    the running sea (MODEL.md §5, v4: no ramp): the craft hangs free from ``start_time_s``
+    and the winch starts ``sequence.hang_s`` later (the concept: its swing-out starts at
+    ``start_time_s``). Waves at the craft come from ``sea`` and ``seed`` with their phases
+    referred to t = 0 of the clock the samples are stamped with, and so do the wind gusts.
+
+    Inside, time is kept relative to ``start_time_s`` (the kernel's time origin) and the
+    integrator counts integer steps, so wall-clock stamps (~1.8e9 s, resolved to ~0.24 µs
+    in float64) never lose a step to rounding: every sample is answered by the craft
+    sample at its own stamp.
+    """
+
+    def __init__(self, config: LaunchConfig, sea: SeaState, seed: int, start_time_s: float,
+                 waves: Optional[WaveField] = None) -> None:
+        self.config = config
+        self.sea = sea
+        self.seed = int(seed)
+        self.start_time_s = float(start_time_s)
+        self.waves = waves if waves is not None else realise_waves(sea, seed, config.waves)
+        self._p = parameter_vector(config, self.waves.max_elevation_bound_m)
+        self._p[L.P_TIME_ORIGIN] = self.start_time_s
+        hang = 0.0 if config.design == 'concept' else config.sequence.hang_s
+        timing = LaunchTiming(run_start_s=0.0, winch_start_s=hang, ramp_on=False)
+        self._x, self._ctl, self._peaks = initial_state(config, self._p, timing)
+        first, self._gusts = wind_gusts_m_s(sea, seed, config, self.start_time_s)
+        self._p[L.P_GUST_FIRST_INDEX] = first
+        self._times = np.empty(1024)            # relative to start_time_s
+        self._motion = np.empty((3, 3, 1024))   # (displacement/velocity/acceleration, dof, sample)
+        self._n = 0
+        self.events: List[tuple] = []
+        self.rejected_samples = 0
+
+    # -- input --------------------------------------------------------------------------
+    def push_motion(self, t_s: float, displacement, velocity, acceleration) -> None:
+        """Add one FPSO CoG sample: (sway m, heave m, roll rad) and its two derivatives.
+        Raises ValueError for a non-finite value or a stamp not after the previous one."""
+        values = np.array([displacement, velocity, acceleration], dtype=float).reshape(3, 3)
+        if not (math.isfinite(t_s) and np.all(np.isfinite(values))):
+            self.rejected_samples += 1
+            raise ValueError(f'motion sample at t = {t_s}: not finite')
+        relative = float(t_s) - self.start_time_s
+        if self._n and relative <= self._times[self._n - 1]:
+            self.rejected_samples += 1
+            raise ValueError(f'motion sample at t = {t_s} s is not after the previous one '
+                             f'({self._times[self._n - 1] + self.start_time_s} s)')
+        if self._n == self._times.size:
+            self._times = np.concatenate([self._times, np.empty(self._times.size)])
+            self._motion = np.concatenate([self._motion, np.empty_like(self._motion)], axis=2)
+        self._times[self._n] = relative
+        self._motion[:, :, self._n] = values
+        self._n += 1
+
+    # -- stepping -----------------------------------------------------------------------
+    @property
+    def time_s(self) -> float:
+        return self.start_time_s + self._peaks[L.K_STEPS] * self.config.numerics.time_step_s
+
+    @property
+    def phase(self) -> str:
+        return L.PHASES[int(self._ctl[L.C_PHASE])]
+
+    @property
+    def finished(self) -> bool:
+        return int(self._ctl[L.C_STATUS]) != RUNNING
+
+    @property
+    def diverged(self) -> bool:
+        return int(self._ctl[L.C_STATUS]) == DIVERGED
+
+    def advance(self) -> List[CraftSample]:
+        """Integrate up to the newest motion sample; return the output samples produced
+        (at numerics.output_rate_hz, ``time_s`` in the samples' clock) and append any new
+        events to :attr:`events`."""
+        if self._n == 0 or self.finished:
+            return []
+        k_end = last_step(self._ctl, self._p, self._times[self._n - 1])
+        now = self._peaks[L.K_STEPS] * self.config.numerics.time_step_s
+        # only the samples around the current time are needed by the interpolation
+        first = max(int(np.searchsorted(self._times[:self._n], now, side='right')) - 2, 0)
+        times = self._times[first:self._n]
+        motion = self._motion[:, :, first:self._n]
+        rows = int((k_end - self._peaks[L.K_STEPS] + 1) * self.config.numerics.time_step_s
+                   * self.config.numerics.output_rate_hz) + 2
+        out = np.zeros((max(rows, 1), 2 + L.N_DIAG))
+        before_ctl, before_peaks = self._ctl.copy(), self._peaks.copy()
+        filled = advance(self._x, self._ctl, self._peaks, k_end, self._p, times,
+                         np.ascontiguousarray(motion[0]), np.ascontiguousarray(motion[1]),
+                         np.ascontiguousarray(motion[2]), self.waves.omega_rad_s,
+                         self.waves.wavenumber_rad_m, self.waves.amplitude_m, self.waves.phase_rad,
+                         self._gusts, out, 0)
+        self._record_events(before_ctl, before_peaks)
+        samples = []
+        for row in out[:filled]:
+            sample = CraftSample(zip(SERIES_COLUMNS, row.tolist()))
+            sample['phase'] = L.PHASES[int(row[1])]
+            sample['slack'] = bool(sample['wire_tension_n'] <= 0.0 and sample['phase'] != 'released')
+            samples.append(sample)
+        return samples
+
+    def _record_events(self, before_ctl: np.ndarray, before_peaks: np.ndarray) -> None:
+        now = self.time_s
+        for kind, index in (('winch_start', L.C_T_CRAFT_WINCH), ('boom_reached', L.C_T_BOOM_REACHED),
+                            ('water_contact', L.C_T_CONTACT), ('brake', L.C_T_BRAKE),
+                            ('release', L.C_T_RELEASE)):
+            if math.isnan(before_ctl[index]) and not math.isnan(self._ctl[index]):
+                self.events.append((float(self._ctl[index]) + self.start_time_s, kind, ''))
+        for kind, index in (('collision', L.K_COLLISION_COUNT), ('slack', L.K_SLACK_EVENTS),
+                            ('snap', L.K_SNAP_EVENTS)):
+            new = int(self._peaks[index] - before_peaks[index])
+            if new > 0:
+                self.events.append((now, kind, f'{new} new, {int(self._peaks[index])} in all'))
+        if before_ctl[L.C_STATUS] == RUNNING and self.finished:
+            peaks = self.peaks()
+            self.events.append((now, 'end', f'{peaks.status} {peaks.failure_reason}'.strip()))
+
+    def peaks(self) -> LaunchPeaks:
+        return _peaks_from(self.config, self.seed, self._peaks, self._ctl, self.start_time_s)

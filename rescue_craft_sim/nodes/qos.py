@@ -2,8 +2,8 @@
 
 - ``SENSOR``: motion, craft state, tension, IMU. Reliable (a lost sample is a gap in the
   input of an integrator and of a spectral window, which must not happen silently on
-  loopback), volatile (an old motion sample is useless to a late joiner), depth 50
-  (1 s of 50 Hz motion: absorbs a scheduling hiccup or a burst under sim time without
+  loopback), volatile (an old motion sample is useless to a late joiner), depth 500
+  (10 s of 50 Hz motion: absorbs a publisher's backlog burst under sim time without
   dropping samples).
 - ``LATCHED``: the advisory and the running sea state. Reliable, transient-local, depth 1:
   a bridge display (or the advisor) that starts late gets the current value at once.
@@ -21,7 +21,10 @@ from __future__ import annotations
 from rclpy.duration import Duration
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy
 
-SENSOR_DEPTH = 50
+# 500: a publisher that fell behind (under sim time at x10 on two busy cores) sends its
+# backlog at once, up to 250 samples; a depth of 50 let older ones be overwritten before
+# delivery, and a x10 recording lost 7 motion and 14-19 craft samples (docs/bags.md).
+SENSOR_DEPTH = 500
 
 SENSOR = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=SENSOR_DEPTH,
                     reliability=ReliabilityPolicy.RELIABLE, durability=DurabilityPolicy.VOLATILE)

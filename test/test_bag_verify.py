@@ -140,7 +140,7 @@ def test_a_flipped_bit_is_detected_and_replay_refuses_the_bag(crc_bags, tmp_path
 
 def test_offline_replay_of_an_intact_crc_bag_still_runs(crc_bags, capsys):
     assert cli_main(['replay', str(crc_bags / 'zstd'), '--offline']) == 0
-    assert 'recorded advisories: ' in capsys.readouterr().out  # verified, then replayed (matching the
+    assert 'recorded advisories (heartbeats included): ' in capsys.readouterr().out  # verified, then replayed (matching the
     # recorded advisories is test_replay_harness's business: main's model change needs re-made bags)
 
 

@@ -151,8 +151,10 @@ def test_a_second_publisher_gives_stale_with_that_reason_and_a_warning(graph):
         graph.spin_until(lambda: any(conversions.level_name(a.level) == 'STALE'
                                      and '2 publishers on /fpso/odom' in a.message for a in advisories),
                          10.0, 'STALE naming the second publisher')
-        status = inputs_of(diagnostics)
-        assert status is not None and status.level == DiagnosticStatus.WARN and 'publishers' in status.message
+        def warned() -> bool:   # a WARN naming the publishers, in any inputs status since the intruder
+            return any(status.name == 'launch_advisor/inputs' and status.level == DiagnosticStatus.WARN
+                       and 'publishers' in status.message for array in diagnostics for status in array.status)
+        graph.spin_until(warned, 10.0, 'a WARN in /diagnostics naming the publishers')
         assert not any(conversions.level_name(a.level) == 'GO' for a in advisories
                        if '2 publishers' in a.message or a is advisories[-1])
     finally:

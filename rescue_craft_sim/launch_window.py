@@ -393,7 +393,8 @@ def nominal_runs(config: Any, sea: SeaState, forecast: Any, now_s: float, starts
     settings = settings or WindowSettings()
     _check_running_sea(config, now_s)
     if simulate is None:
-        from .simulation import simulate_ensemble as simulate
+        from .simulation import simulate_ensemble
+        simulate = simulate_ensemble
     grid = record_grid_s(config, starts, settings)
     motions, fields = [], []
     for start in starts:
@@ -443,7 +444,8 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     severity = [run_severity(p, policy, design) for p in nominal]
     grid = record_grid_s(config, starts, settings)
     if simulate is None:
-        from .simulation import simulate_ensemble as simulate
+        from .simulation import simulate_ensemble
+        simulate = simulate_ensemble
     # stage 2: ensembles for now and the best nominal candidates
     if ensemble_starts is None:
         order = sorted(range(1, len(starts)), key=lambda i: (severity[i], i))

@@ -106,6 +106,7 @@ def fit_ar(x: np.ndarray, step_s: float, max_order: int) -> ArModel:
         aic = n * math.log(sigma2) + 2.0 * order
         if best is None or aic < best.aic:
             best = ArModel(phi, mean, math.sqrt(sigma2), step_s, aic)
+    assert best is not None, 'max_order >= 1, so at least one order was fitted'
     return best
 
 
@@ -207,6 +208,7 @@ def fit_motion_forecaster(motion: RigidMotion, now_s: Optional[float] = None,
         horizons[name] = horizon_from_skill(skill[name], settings.min_correlation)
         models[name] = fit_ar(x, settings.step_s, settings.max_order)
         rows.append(x)
+    assert t is not None, 'CHANNELS is not empty'
     return MotionForecaster(models, horizons, skill, t, np.array(rows), settings)
 
 

@@ -33,9 +33,10 @@ phases from the sea-state spectrum instead).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+import dataclasses
+from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, Optional, Sequence
+from typing import Optional, Sequence, TypedDict
 
 import numpy as np
 
@@ -84,6 +85,15 @@ class PredictableZone:
         return (tau >= self.start_s - 1e-9) & (tau <= self.end_s + 1e-9)
 
 
+class ZonePrediction(TypedDict):
+    """What :meth:`WaveForecast.predict` returns."""
+
+    value: np.ndarray
+    inside: np.ndarray
+    std: np.ndarray
+    zone: PredictableZone
+
+
 def shifted_field(waves: WaveField, shift_s: float) -> WaveField:
     """The field seen ``shift_s`` later: evaluated at t it gives ``waves`` at t + shift_s."""
     return WaveField(waves.omega_rad_s, waves.wavenumber_rad_m, waves.amplitude_m,
@@ -96,8 +106,10 @@ def combine_fields(parts: Sequence[WaveField]) -> WaveField:
     parts = [p for p in parts if p.omega_rad_s.size]
     if not parts:
         return WaveField(np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), 0.0)
-    return WaveField(*(np.concatenate([getattr(p, name) for p in parts]) for name in
-                       ('omega_rad_s', 'wavenumber_rad_m', 'amplitude_m', 'phase_rad')),
+    return WaveField(np.concatenate([p.omega_rad_s for p in parts]),
+                     np.concatenate([p.wavenumber_rad_m for p in parts]),
+                     np.concatenate([p.amplitude_m for p in parts]),
+                     np.concatenate([p.phase_rad for p in parts]),
                      parts[0].bin_width_rad_s)
 
 
@@ -155,7 +167,7 @@ class WaveForecast:
     history_s: float
     zone_variance_fraction: float = 0.90
     perfect: bool = False
-    covariance_factor: Optional[np.ndarray] = field(default=None, repr=False)
+    covariance_factor: Optional[np.ndarray] = dataclasses.field(default=None, repr=False)
     residual_rms_m: float = 0.0
     n_scans: int = 0
     omega_band_rad_s: tuple = (0.0, math.inf)
@@ -206,7 +218,7 @@ class WaveForecast:
 
     # -- predictions --------------------------------------------------------------------
     def predict(self, quantity: str, t_s: np.ndarray, rao: Optional[RaoTable] = None,
-                geometry: Optional[FpsoGeometry] = None, y_m: float = 0.0) -> Dict[str, np.ndarray]:
+                geometry: Optional[FpsoGeometry] = None, y_m: float = 0.0) -> ZonePrediction:
         """``value`` of ``quantity`` at absolute times ``t_s`` (elevation at ``y_m`` for 'wave';
         the nock's vertical displacement from rest for 'nock'), ``inside`` its zone, and the
         statistical ``std`` used outside (where ``value`` is the mean, 0)."""

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Any, Tuple
+from typing import Any, Dict, Tuple
 
 import numpy as np
 
@@ -54,8 +54,8 @@ def build_forecast(args: Any, sea, config, rao) -> Tuple[Any, dict]:
         radar = WaveRadar(truth, radar_settings, seed=args.seed)
         fit = fit_scans(radar.history(args.at, prediction.history_s), radar_settings, prediction,
                         config.waves)
-        info = {'n_scans': fit.n_scans, 'history_s': fit.history_s,
-                'residual_rms_m': round(fit.residual_rms_m, 4), 'fit_time_s': fit.fit_time_s}
+        info: Dict[str, object] = {'n_scans': fit.n_scans, 'history_s': fit.history_s,
+                                   'residual_rms_m': round(fit.residual_rms_m, 4), 'fit_time_s': fit.fit_time_s}
         return RadarForecast(fit, rao, sea, config.waves, config.fpso), info
     settings = load_motion_prediction_settings()
     dt = config.numerics.motion_sample_interval_s

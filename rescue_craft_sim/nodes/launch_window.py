@@ -24,10 +24,12 @@ from typing import Any, Dict, Optional, Sequence
 
 from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.node import Node
+from rclpy.timer import Timer
 from sensor_msgs.msg import PointCloud2
 
 from ..launch_window import LaunchWindow, WindowPlanner, WindowSettings, load_window_settings, plan_window
 from ..parameters import load_launch_config
+from ..sea_states import SeaState
 from ..wave_radar import RadarScan, RadarSettings
 from . import conversions, qos
 from .launch_advisor import PredictionWorker
@@ -60,6 +62,7 @@ def window_to_status(window: Optional[LaunchWindow], stale_reason: str, now_s: f
     if window is None or stale_reason:
         return conversions.diagnostic_status(NAME, 'STALE', stale_reason or 'STALE: no window',
                                              {'level': 'STALE', 'source': source, 'stamp_s': now_s})
+    assert window.best_start_s is not None, 'plan_window always sets a best start'
     values = window.to_dict()
     candidates = [{'start_s': c['start_s'], 'p_exceed': c['p_exceed'], 'level': c['level']}
                   for c in values['candidates']]
@@ -73,6 +76,7 @@ def window_to_status(window: Optional[LaunchWindow], stale_reason: str, now_s: f
 
 def window_message_now(window: LaunchWindow, now_s: float) -> str:
     from ..launch_window import window_message
+    assert window.best_start_s is not None, 'plan_window always sets a best start'
     return window_message(window.best_start_s - now_s, window.level_best, window.horizon_s)
 
 
@@ -84,9 +88,9 @@ class LaunchWindowNode(Node):
         self._pending: Optional[Future] = None
         self._error = ''
         self._published: Optional[tuple] = None
-        self._timer = None
-        self._check_timer = None
-        self._topic_sea = None
+        self._timer: Optional[Timer] = None
+        self._check_timer: Optional[Timer] = None
+        self._topic_sea: Optional[SeaState] = None
         self._pub = self.create_publisher(DiagnosticStatus, 'launch_window', qos.LATCHED)
         self.params = ValidatedParameters(self, PARAMETERS, self._apply)
         self._config = load_launch_config(self.params['design'])
@@ -94,6 +98,11 @@ class LaunchWindowNode(Node):
         self.create_subscription(PointCloud2, 'wave_radar/scan', self._on_scan, qos.SENSOR)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self._check()
+
+    def _active_planner(self) -> WindowPlanner:
+        """The planner, set by ValidatedParameters' first ``_apply`` in ``__init__``."""
+        assert self._planner is not None, 'the parameters are applied in __init__'
+        return self._planner
 
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -130,7 +139,7 @@ class LaunchWindowNode(Node):
         except conversions.ConversionError as error:
             self.get_logger().warning(str(error))
             return
-        planner = self._planner
+        planner = self._active_planner()
         if ranges.size > 2 and planner.radar_settings.ranges_m.size != ranges.size \
                 or ranges.size > 2 and planner.radar_settings.r_min_m != ranges[0]:
             spacing = float(ranges[1] - ranges[0])
@@ -139,7 +148,7 @@ class LaunchWindowNode(Node):
         planner.add_scan(RadarScan(stamp, ranges, elevation))
 
     def _on_motion(self, t_s: float, displacement, velocity, acceleration) -> None:
-        self._planner.add_motion(t_s, displacement, velocity, acceleration)
+        self._active_planner().add_motion(t_s, displacement, velocity, acceleration)
 
     def _on_sea_state(self, msg: DiagnosticStatus) -> None:
         try:
@@ -149,18 +158,19 @@ class LaunchWindowNode(Node):
             return
         self._topic_sea = sea
         if self.params['sea_state_input'] == 'topic':
-            self._planner.sea = sea
+            self._active_planner().sea = sea
 
     # search and publication -----------------------------------------------------
     def _search(self) -> None:
         if self._pending is not None and not self._pending.done():
             return
-        if self._planner.status().stale and self._planner.keeper.last_valid_input_s is None:
+        planner = self._active_planner()
+        if planner.status().stale and planner.keeper.last_valid_input_s is None:
             return
-        self._pending = self._pool.submit(plan_window, self._planner.snapshot(), self._now_s())
+        self._pending = self._pool.submit(plan_window, planner.snapshot(), self._now_s())
 
     def _check(self) -> None:
-        planner = self._planner
+        planner = self._active_planner()
         if self._pending is not None and self._pending.done():
             future, self._pending = self._pending, None
             error = future.exception()

@@ -12,8 +12,8 @@ from .motion_messages import as_stamp
 RADAR_FIELDS = ('y', 'z')   # range along the incoming-wave line (= inertial y, m), elevation (m)
 
 
-def radar_scan_to_cloud(stamp_s: float, range_m: Sequence[float], elevation_m: Sequence[float],
-                        frame_id: str = 'world') -> PointCloud2:
+def radar_scan_to_cloud(stamp_s: float, range_m: 'Sequence[float] | np.ndarray',
+                        elevation_m: 'Sequence[float] | np.ndarray', frame_id: str = 'world') -> PointCloud2:
     """A wave-radar scan as ``sensor_msgs/PointCloud2``: one point per range cell, float64
     fields ``y`` (range upwind from the FPSO CoG, m) and ``z`` (sea-surface elevation, m,
     NaN = no return), stamped in model time (MODEL.md §11)."""

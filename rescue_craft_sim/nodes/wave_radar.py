@@ -13,6 +13,7 @@ import sys
 from typing import Any, Dict, Optional, Sequence
 
 from rclpy.node import Node
+from rclpy.timer import Timer
 from sensor_msgs.msg import PointCloud2
 
 from ..config_io import from_mapping
@@ -42,7 +43,7 @@ class WaveRadarNode(Node):
         self._wave_settings = load_wave_settings()
         self._radar: Optional[WaveRadar] = None
         self._next_k: Optional[int] = None
-        self._timer = None
+        self._timer: Optional[Timer] = None
         self._pub = self.create_publisher(PointCloud2, 'wave_radar/scan', qos.SENSOR)
         self.params = ValidatedParameters(self, PARAMETERS, self._apply)
 
@@ -64,6 +65,7 @@ class WaveRadarNode(Node):
         now_ns = self.get_clock().now().nanoseconds
         if now_ns <= 0:   # sim time before the first /clock message
             return
+        assert self._radar is not None, 'the timer is created by _apply, after the radar'
         last_k = now_ns // self._period_ns
         if self._next_k is None or last_k < self._next_k - 1:
             self._next_k = last_k

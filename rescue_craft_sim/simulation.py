@@ -373,6 +373,7 @@ def _motion_samples(config: LaunchConfig, response: Optional[FpsoResponse],
         return base_motion
     dt = config.numerics.motion_sample_interval_s
     t = np.arange(t_from, t_to + 0.5 * dt, dt)
+    assert response is not None, 'a response is needed when no base motion is given'
     return response.motion(t)
 
 
@@ -470,24 +471,25 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
         sub_out = np.zeros((running.size, rows, 2 + L.N_DIAG))
         sub_x, sub_ctl, sub_peaks = xs[running].copy(), ctls[running].copy(), peaks[running].copy()
         # continue each run's output where it stopped
-        for i, r in enumerate(running):
-            sub_out[i] = outs[r]
+        for i, run in enumerate(running):
+            sub_out[i] = outs[run]
         got = _advance_many(sub_x, sub_ctl, sub_peaks, k_ends, p, times, disps[running],
                             vels[running], accs[running], w_omega[running], w_k[running],
                             w_amp[running], w_phase[running], gusts[running], sub_out, filled[running])
         xs[running], ctls[running], peaks[running] = sub_x, sub_ctl, sub_peaks
-        for i, r in enumerate(running):
-            outs[r] = sub_out[i]
-            filled[r] = got[i]
+        for i, run in enumerate(running):
+            outs[run] = sub_out[i]
+            filled[run] = got[i]
         t_end = t_next
         if base_motions is not None:   # a given record is used once, to its end
             break
     wall = time.perf_counter() - started
-    results = []
+    results: List[LaunchPeaks | LaunchResult] = []
     for r, seed in enumerate(seeds):
         peak = _peaks_from(config, seed, peaks[r], ctls[r])
         if return_series:
-            series = {name: outs[r, :filled[r], j].copy() for j, name in enumerate(SERIES_COLUMNS)}
+            series: Dict[str, np.ndarray] = {name: outs[r, :filled[r], j].copy()
+                                             for j, name in enumerate(SERIES_COLUMNS)}
             series['slack'] = (series['wire_tension_n'] <= 0.0) & (series['phase'] < 3)
             results.append(LaunchResult(peak, series, wall / n_runs))
         else:

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Any, Dict, Iterator, List, Optional, Sequence
 
 from rosbags.highlevel import AnyReader, AnyReaderError
-from rosbags.interfaces import Qos
+from rosbags.interfaces import ConnectionExtRosbag2, Qos
 from rosbags.rosbag2 import ReaderError
 from rosbags.serde import SerdeError
 from rosbags.typesys.base import TypesysError
@@ -156,31 +156,37 @@ class BagReader:
         if self.path.is_dir():
             read_metadata(self.path)  # a garbage metadata.yaml: one line, not rosbags' traceback text
         try:
-            self._reader = AnyReader([self.path], default_typestore=jazzy_typestore())
+            self._reader: Optional[AnyReader] = AnyReader([self.path], default_typestore=jazzy_typestore())
             self._reader.open()
         except _DAMAGE_ERRORS as error:
             raise _classify(self.path, error) from None
         self.topics: Dict[str, TopicInfo] = {}
         for connection in self._reader.connections:
+            # rosbag2 only: a folder with metadata.yaml, or a .mcap / .db3 file (checked above)
+            assert isinstance(connection.ext, ConnectionExtRosbag2)
             info = self.topics.setdefault(connection.topic, TopicInfo(
                 connection.topic, connection.msgtype, 0, list(connection.ext.offered_qos_profiles)))
             info.count += connection.msgcount
         self._check_types()
 
+    def _opened(self) -> AnyReader:
+        assert self._reader is not None, 'the bag is closed'
+        return self._reader
+
     def _check_types(self) -> None:
         for info in self.topics.values():
-            if info.msgtype not in self._reader.typestore.fielddefs:
+            if info.msgtype not in self._opened().typestore.fielddefs:
                 raise BagTypeError(self.path, f'topic {info.name!r} has message type {info.msgtype!r}, '
                                    'which neither the bag nor the ROS 2 Jazzy typestore defines')
 
     @property
     def message_count(self) -> int:
-        return int(self._reader.message_count)
+        return int(self._opened().message_count)
 
     @property
     def custom_data(self) -> Dict[str, str]:
         """metadata.yaml's custom_data (strings); empty for a bare storage file."""
-        storage = getattr(self._reader.readers[0], 'storage', None)
+        storage = getattr(self._opened().readers[0], 'storage', None)
         metadata = getattr(storage, 'metadata', None)
         return dict(getattr(metadata, 'custom', None) or {})
 
@@ -196,12 +202,12 @@ class BagReader:
         if topics is not None:
             self.require_topics(topics)
         wanted = set(topics) if topics is not None else None
-        connections = [c for c in self._reader.connections if wanted is None or c.topic in wanted]
+        connections = [c for c in self._opened().connections if wanted is None or c.topic in wanted]
         if not connections:
             return
         try:
-            for connection, timestamp, raw in self._reader.messages(connections=connections):
-                message = self._reader.deserialize(raw, connection.msgtype) if decode else None
+            for connection, timestamp, raw in self._opened().messages(connections=connections):
+                message = self._opened().deserialize(raw, connection.msgtype) if decode else None
                 yield BagMessage(connection.topic, connection.msgtype, int(timestamp), bytes(raw), message)
         except _DAMAGE_ERRORS as error:
             raise _classify(self.path, error) from None

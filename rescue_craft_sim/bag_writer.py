@@ -43,7 +43,7 @@ from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
 from io import StringIO
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+from typing import IO, Any, Dict, List, Mapping, Optional, Sequence, Tuple, Type, Union, cast
 
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
@@ -174,7 +174,8 @@ class _McapFile:
         self._fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o644)
         self._stream = _PendingBytes()
         self._writer = McapLibraryWriter(
-            self._stream, chunk_size=CHUNK_SIZE_BYTES,
+            # mcap types its output as a file, but calls only write(), tell() and flush()
+            cast(IO[bytes], self._stream), chunk_size=CHUNK_SIZE_BYTES,
             compression=CompressionType.ZSTD if compress else CompressionType.NONE,
             index_types=IndexType.ALL, use_chunking=True, enable_crcs=True, enable_data_crcs=True)
         self._writer.start(profile='ros2', library=f'rescue_craft_sim bag_writer, mcap {installed_version("mcap")}')
@@ -336,7 +337,7 @@ class _Sqlite3File:
         self._conn.close()
 
 
-_STORAGE_CLASSES = {'mcap': _McapFile, 'sqlite3': _Sqlite3File}
+_STORAGE_CLASSES: Dict[str, Union[Type[_McapFile], Type[_Sqlite3File]]] = {'mcap': _McapFile, 'sqlite3': _Sqlite3File}
 
 
 # ----------------------------------------------------------------------------- the bag
@@ -381,7 +382,7 @@ class BagWriter:
         self.typestore = jazzy_typestore()
         self.topics: Dict[str, TopicSpec] = {}
         self.files: List[_FileStats] = []
-        self._file: Optional[Any] = None
+        self._file: Optional[Union[_McapFile, _Sqlite3File]] = None
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self.path.mkdir()
@@ -412,7 +413,7 @@ class BagWriter:
         self._file.add_topic(spec)
         self._write_metadata()
 
-    def write(self, topic: str, timestamp_ns: int, data: bytes) -> None:
+    def write(self, topic: str, timestamp_ns: int, data: Union[bytes, memoryview]) -> None:
         """Write one CDR-serialised message received at ``timestamp_ns`` (ns since epoch)."""
         spec = self.topics.get(topic)
         if spec is None:

@@ -159,6 +159,8 @@ def _criterion_sentence(item: CriterionProbability, policy: LimitPolicy, outcome
                         n_valid: int) -> str:
     caution = _uses_caution(item, outcome)
     threshold = item.caution_threshold if caution else item.threshold
+    # the limiting criterion of an outcome has that outcome's level (formatting None would raise)
+    assert threshold is not None, f'{item.name} has no {"CAUTION" if caution else "NO-GO"} threshold'
     count, p, upper = ((item.n_caution, item.p_caution, item.p_caution_upper) if caution
                        else (item.n_exceed, item.p_exceed, item.p_upper))
     trigger = policy.caution_probability if caution else policy.nogo_probability

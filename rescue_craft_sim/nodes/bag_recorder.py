@@ -32,6 +32,7 @@ overwrote samples it had not received yet (docs/bags.md, "Recording at x10").
 """
 from __future__ import annotations
 
+import functools
 import importlib
 import os
 import signal
@@ -142,13 +143,16 @@ class BagRecorderNode(Node):
     def _subscribe(self, topic: str, type_name: str, offered: List[QoSProfile]) -> None:
         try:
             cls = message_class(type_name)
-            self._writer.add_topic(topic, type_name, [offered_qos(p) for p in offered])
+            writer = self._writer
+            if writer is None:   # closed by run_node's shutdown during this discovery round
+                raise AttributeError('the bag is closed')
+            writer.add_topic(topic, type_name, [offered_qos(p) for p in offered])
         except (BagError, ImportError, AttributeError, ValueError) as error:
             self._skipped.add(topic)
             self.get_logger().warning(f'not recording {topic} ({type_name}): {error}')
             return
         self._recording[topic] = self.create_subscription(
-            cls, topic, lambda data, name=topic: self._record(name, data), subscription_qos(offered),
+            cls, topic, functools.partial(self._record, topic), subscription_qos(offered),
             raw=True)
         self.get_logger().info(f'recording {topic} ({type_name})')
 

@@ -79,11 +79,14 @@ def test_still_fpso_static_hang_then_lowering(graph):
     first = tension[0]
     force = np.array([first.wrench.force.y, first.wrench.force.z])
     assert np.linalg.norm(force) == pytest.approx(weight_n, rel=0.01)
-    assert abs(force[0]) < 1e-3 * weight_n              # plumb: the wire is vertical
+    # the craft starts hanging in equilibrium with the wind of that moment (spec v4: gusts are
+    # a function of absolute time, sea state 1: a few knots, < 0.5 % of the weight), so the
+    # wire leans by F_wind / W and the craft sits off plumb by the hang times that ratio
+    assert abs(force[0]) < 5e-3 * weight_n
     nock_y, nock_z = GEOMETRY.nock_body_m[0], GEOMETRY.davit_nock_height_m
     craft = odom[0].pose.pose.position
-    assert craft.y == pytest.approx(nock_y, abs=1e-3)
     hang_m = nock_z - craft.z                            # wire + hook-to-CoG, a few metres
+    assert abs(craft.y - nock_y) == pytest.approx(hang_m * abs(force[0] / force[1]), abs=2e-4)
     assert config.wire.hook_to_cog_m + config.wire.initial_length_m == pytest.approx(hang_m, abs=0.05)
     assert math.hypot(accel[0].accel.linear.y, accel[0].accel.linear.z) < 1e-3
     assert imu[0].linear_acceleration.z == pytest.approx(9.81, abs=1e-3)

@@ -383,6 +383,13 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException, _Terminated):
         pass
+    except RuntimeError:
+        # rclpy's SIGINT handler shuts the context down from another thread; an executor
+        # taking a message at that instant raises RuntimeError ("Unable to convert call
+        # argument") instead of ExternalShutdownException. With the context down that is the
+        # shutdown itself; otherwise it is a real error.
+        if rclpy.ok():
+            raise
     except StartupError as error:
         print(f'{argv[0] if argv else "node"}: error: {error}', file=sys.stderr)
         status = 2

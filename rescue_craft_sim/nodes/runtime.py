@@ -341,7 +341,19 @@ class _Terminated(Exception):
     """SIGTERM, when the node handles the signals itself (``signals_after_close``)."""
 
 
+_SIGNALLED = False
+"""Set by this module's signal handlers: a shutdown by signal is under way."""
+
+
+def _raise_interrupted(_signum: int, _frame: Any) -> None:
+    global _SIGNALLED
+    _SIGNALLED = True
+    raise KeyboardInterrupt
+
+
 def _raise_terminated(_signum: int, _frame: Any) -> None:
+    global _SIGNALLED
+    _SIGNALLED = True
     raise _Terminated()
 
 
@@ -364,7 +376,7 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
     executor = None
     status = 0
     try:
-        signal.signal(signal.SIGINT, signal.default_int_handler)  # undo nodes/__init__'s start-up handler
+        signal.signal(signal.SIGINT, _raise_interrupted)  # undo nodes/__init__'s start-up handler
         if signals_after_close:
             signal.signal(signal.SIGTERM, _raise_terminated)
             options = SignalHandlerOptions.NO
@@ -383,16 +395,17 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException, _Terminated):
         pass
-    except RuntimeError:
-        # rclpy's SIGINT handler shuts the context down from another thread; an executor
-        # taking a message at that instant raises RuntimeError ("Unable to convert call
-        # argument") instead of ExternalShutdownException. With the context down that is the
-        # shutdown itself; otherwise it is a real error.
-        if rclpy.ok():
-            raise
     except StartupError as error:
         print(f'{argv[0] if argv else "node"}: error: {error}', file=sys.stderr)
         status = 2
+    except RuntimeError:   # after StartupError, which is one
+        # A signal during rclpy's take_message surfaces as RuntimeError ("Unable to convert
+        # call argument"), not as KeyboardInterrupt / ExternalShutdownException: pybind11
+        # turns the Python exception raised in its argument conversion into one, or rclpy's
+        # own handler has just shut the context down. Then it is the shutdown itself;
+        # otherwise it is a real error.
+        if rclpy.ok() and not _SIGNALLED:
+            raise
     finally:
         # Ignore a second Ctrl-C while tidying up: the supervisor escalates if this hangs.
         signal.signal(signal.SIGINT, signal.SIG_IGN)

@@ -13,7 +13,7 @@ from typing import Dict, Iterable, Mapping, Optional
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
-from ..message_fields import LEVEL_ALIASES, ConversionError
+from ..message_fields import ConversionError, level_code  # noqa: F401 - ConversionError re-exported
 from ..sea_states import SeaState
 from ..stages import LimitSummary
 from .motion_messages import s_to_stamp
@@ -26,18 +26,12 @@ LEVEL_BYTES: Dict[str, bytes] = {
     'STALE': DiagnosticStatus.STALE,
 }
 LEVEL_NAMES: Dict[bytes, str] = {value: name for name, value in LEVEL_BYTES.items()}
-_LEVEL_ALIASES = LEVEL_ALIASES
 
 
 def level_bytes(name: str) -> bytes:
-    """The DiagnosticStatus level constant for GO / CAUTION / NO-GO / STALE (or OK/WARN/ERROR)."""
-    key = str(name).strip().upper()
-    key = _LEVEL_ALIASES.get(key, key)
-    try:
-        return LEVEL_BYTES[key]
-    except KeyError as error:
-        raise ConversionError(f'level: unknown level name {name!r} '
-                              f'(known: {", ".join(LEVEL_BYTES)})') from error
+    """The DiagnosticStatus level constant for GO / CAUTION / NO-GO / STALE (or OK/WARN/ERROR):
+    the byte of the core's level code (one table, message_fields.LEVEL_CODES)."""
+    return bytes([level_code(name)])
 
 
 def format_value(value: object) -> str:

@@ -152,6 +152,19 @@ def from_mapping(cls: Type[T], mapping: Mapping[str, Any], source: str,
     return cls(**values)
 
 
+
+def load_settings(cls: Type[T], filename: str, path: Optional[Path | str] = None,
+                  overrides: Optional[Mapping[str, Any]] = None) -> T:
+    """``cls`` from ``path`` (default ``config/<filename>``), then ``overrides`` applied on
+    top through the same schema (errors name the file or "<stem> overrides" and the key)."""
+    path = Path(path) if path is not None else config_dir() / filename
+    settings = from_mapping(cls, load_yaml(path), str(path))
+    if overrides:
+        settings = from_mapping(cls, overrides, f'{Path(filename).stem} overrides', partial=True,
+                                base=settings)
+    return settings
+
+
 def num(default: float, unit: str, source: str = '', *, lo: Optional[float] = None,
         hi: Optional[float] = None, lo_exclusive: bool = False, read_only: bool = False) -> Any:
     """A float field with unit, range and source (for the dataclass definitions).

@@ -37,7 +37,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .advisory import decide
-from .config_io import config_dir, from_mapping, integer, load_yaml, num
+from .config_io import load_settings, integer, num
 from .fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion
 from .limits import OUTCOMES, LimitPolicy
 from .motion_prediction import CHANNELS, MotionForecaster, blended_motion
@@ -73,12 +73,7 @@ class WindowSettings:
 
 def load_window_settings(path: Optional[Path | str] = None,
                          overrides: Optional[dict] = None) -> WindowSettings:
-    path = Path(path) if path is not None else config_dir() / 'launch_window.yaml'
-    settings = from_mapping(WindowSettings, load_yaml(path), str(path))
-    if overrides:
-        settings = from_mapping(WindowSettings, overrides, 'launch_window overrides', partial=True,
-                                base=settings)
-    return settings
+    return load_settings(WindowSettings, 'launch_window.yaml', path, overrides)
 
 
 # ----------------------------------------------------------------------------- forecasts

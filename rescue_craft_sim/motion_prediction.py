@@ -25,7 +25,7 @@ from typing import Dict, List, Optional
 
 import numpy as np
 
-from .config_io import config_dir, from_mapping, integer, load_yaml, num
+from .config_io import load_settings, integer, num
 from .fpso_motion import RigidMotion
 
 CHANNELS = ('sway', 'heave', 'roll')
@@ -46,12 +46,7 @@ class MotionPredictionSettings:
 
 def load_motion_prediction_settings(path: Optional[Path | str] = None,
                                     overrides: Optional[dict] = None) -> MotionPredictionSettings:
-    path = Path(path) if path is not None else config_dir() / 'motion_prediction.yaml'
-    settings = from_mapping(MotionPredictionSettings, load_yaml(path), str(path))
-    if overrides:
-        settings = from_mapping(MotionPredictionSettings, overrides, 'motion_prediction overrides',
-                                partial=True, base=settings)
-    return settings
+    return load_settings(MotionPredictionSettings, 'motion_prediction.yaml', path, overrides)
 
 
 @dataclass(frozen=True)

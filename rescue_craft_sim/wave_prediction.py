@@ -40,7 +40,7 @@ from typing import Optional, Sequence, TypedDict
 
 import numpy as np
 
-from .config_io import ParameterError, config_dir, from_mapping, load_yaml, num
+from .config_io import load_settings, ParameterError, num
 from .fpso_motion import FpsoGeometry, FpsoResponse, body_point_kinematics
 from .rao import RaoTable
 from .wave_radar import RadarScan, RadarSettings
@@ -61,12 +61,7 @@ class PredictionSettings:
 
 def load_prediction_settings(path: Optional[Path | str] = None,
                              overrides: Optional[dict] = None) -> PredictionSettings:
-    path = Path(path) if path is not None else config_dir() / 'wave_prediction.yaml'
-    settings = from_mapping(PredictionSettings, load_yaml(path), str(path))
-    if overrides:
-        settings = from_mapping(PredictionSettings, overrides, 'wave_prediction overrides',
-                                partial=True, base=settings)
-    return settings
+    return load_settings(PredictionSettings, 'wave_prediction.yaml', path, overrides)
 
 
 @dataclass(frozen=True)

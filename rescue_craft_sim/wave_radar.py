@@ -19,7 +19,7 @@ from typing import Iterator, List, Optional
 
 import numpy as np
 
-from .config_io import ParameterError, config_dir, from_mapping, load_yaml, num
+from .config_io import load_settings, ParameterError, num
 from .waves import GRAVITY_M_S2, WaveField
 
 RADAR_STREAM_KEY = 0x7261646172  # 'radar': its own SeedSequence spawn key (seeding.STREAMS use 0..n)
@@ -58,12 +58,7 @@ class RadarSettings:
 
 def load_radar_settings(path: Optional[Path | str] = None,
                         overrides: Optional[dict] = None) -> RadarSettings:
-    path = Path(path) if path is not None else config_dir() / 'wave_radar.yaml'
-    settings = from_mapping(RadarSettings, load_yaml(path), str(path))
-    if overrides:
-        settings = from_mapping(RadarSettings, overrides, 'wave_radar overrides', partial=True,
-                                base=settings)
-    return settings
+    return load_settings(RadarSettings, 'wave_radar.yaml', path, overrides)
 
 
 @dataclass(frozen=True)

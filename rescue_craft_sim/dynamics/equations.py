@@ -275,6 +275,76 @@ def solve_small(a, b, n_skip, x):
 
 WORK_SIZE = 128   # scratch floats rhs needs (views, no allocation per call)
 
+# The wave gate's memory inside ``work`` (see :func:`wave_may_reach`). ``work`` starts as
+# zeros, which means: gate off, sums not yet taken, no anchor.
+W_GATE_ON = 80          # 1: rhs may skip the wave sum where the wave provably cannot reach the keel
+W_SUMS_READY = 81
+W_SUM_A = 82            # Σ|a_i| (m)
+W_SUM_AK = 83           # Σ|a_i| k_i (the steepest possible slope)
+W_SUM_AW = 84           # Σ|a_i| ω_i (m/s, the fastest possible rise)
+W_SUM_AWW = 85          # Σ|a_i| ω_i² (m/s²)
+W_SUM_AKW = 86          # Σ|a_i| k_i ω_i (1/s)
+W_SUM_AKK = 87          # Σ|a_i| k_i² (1/m)
+W_ANCHOR_SET = 88       # 1 once the wave has been evaluated at the anchor below
+W_ANCHOR_Y = 89         # m
+W_ANCHOR_T = 90         # s, model time
+W_ANCHOR_ZETA = 91      # ζ, ∂ζ/∂t and ∂ζ/∂y at the anchor
+W_ANCHOR_ZETA_T = 92
+W_ANCHOR_ZETA_Y = 93
+
+
+@njit(cache=True)
+def wave_may_reach(keel_z, y, t, omega, k, amp, work):
+    """False only when the wave surface is provably below ``keel_z`` at (y, t), so that the
+    wave sum can be skipped without changing any force (the craft is dry either way).
+
+    The proof is a bound on ζ(y, t) = Σ a_i cos(ψ_i + δ_i), δ_i = ω_i τ + k_i η, from the
+    last point where the wave was evaluated (the anchor: ζ_a, ζ_t, ζ_y at (y_a, t_a);
+    τ = t - t_a, η = y - y_a). Each term differs from its anchor value by at most |a_i||δ_i|
+    (first order) and from its tangent by at most |a_i| δ_i²/2 (cos'' is bounded by 1), so
+
+        ζ ≤ ζ_a + Σ|a| ω |τ| + Σ|a| k |η|
+        ζ ≤ ζ_a + ζ_t τ + ζ_y η + ½ (Σ|a|ω² τ² + 2 Σ|a|kω |τ||η| + Σ|a|k² η²)
+        ζ ≤ Σ|a|
+
+    and the smallest of the three is used. The margin covers the rounding of the evaluated
+    sums, including the phase ω t at wall-clock times (~1e-6 rad at t ~ 1e9 s). The
+    anchor depends on the call history; the answer (the forces) does not, because a skip
+    happens only where the evaluated wave would give a dry craft too."""
+    if work[W_SUMS_READY] < 0.5:
+        s_a = s_ak = s_aw = s_aww = s_akw = s_akk = 0.0
+        for i in range(omega.size):
+            a = abs(amp[i])
+            s_a += a
+            s_ak += a * k[i]
+            s_aw += a * omega[i]
+            s_aww += a * omega[i] * omega[i]
+            s_akw += a * k[i] * omega[i]
+            s_akk += a * k[i] * k[i]
+        work[W_SUM_A], work[W_SUM_AK], work[W_SUM_AW] = s_a, s_ak, s_aw
+        work[W_SUM_AWW], work[W_SUM_AKW], work[W_SUM_AKK] = s_aww, s_akw, s_akk
+        work[W_SUMS_READY] = 1.0
+    margin = 1e-6 + 1e-14 * (work[W_SUM_AW] * abs(t) + work[W_SUM_AK] * abs(y) + 10.0 * work[W_SUM_A])
+    bound = work[W_SUM_A]
+    if work[W_ANCHOR_SET] > 0.5:
+        tau = t - work[W_ANCHOR_T]
+        eta = y - work[W_ANCHOR_Y]
+        at, ay = abs(tau), abs(eta)
+        first = work[W_ANCHOR_ZETA] + work[W_SUM_AW] * at + work[W_SUM_AK] * ay
+        second = work[W_ANCHOR_ZETA] + work[W_ANCHOR_ZETA_T] * tau + work[W_ANCHOR_ZETA_Y] * eta \
+            + 0.5 * (work[W_SUM_AWW] * at * at + 2.0 * work[W_SUM_AKW] * at * ay
+                     + work[W_SUM_AKK] * ay * ay)
+        bound = min(bound, first, second)
+    return keel_z < bound + margin
+
+
+@njit(cache=True)
+def anchor_wave(y, t, wave, work):
+    """Remember the wave just evaluated at (y, t) as the gate's anchor."""
+    work[W_ANCHOR_Y], work[W_ANCHOR_T] = y, t
+    work[W_ANCHOR_ZETA], work[W_ANCHOR_ZETA_T], work[W_ANCHOR_ZETA_Y] = wave[0], wave[1], wave[2]
+    work[W_ANCHOR_SET] = 1.0
+
 
 @njit(cache=True)
 def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts,
@@ -374,17 +444,27 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     wave = work[17:24]
     for i in range(7):
         wave[i] = 0.0
+    # The wave at the craft only where it can touch it: above P_WAVE_BOUND it is never
+    # evaluated (the diagnostics then report ζ = 0), and with the gate on (the integrator's
+    # stages that feed no output) not where wave_may_reach proves the keel clear of it.
+    # Either way a skipped wave means a dry craft, exactly as the evaluated one would give.
+    wet_possible = False
     if keel_z < p[L.P_WAVE_BOUND] + 1e-6:
-        wave_at(craft_y, model_t, w_omega, w_k, w_amp, w_phase, wave_cache, wave)
+        if work[W_GATE_ON] < 0.5 or wave_may_reach(keel_z, craft_y, model_t, w_omega, w_k, w_amp, work):
+            wave_at(craft_y, model_t, w_omega, w_k, w_amp, w_phase, wave_cache, wave)
+            anchor_wave(craft_y, model_t, wave, work)
+            wet_possible = True
     zeta, zeta_t, slope, slope_t, water_vy = wave[0], wave[1], wave[2], wave[3], wave[4]
     zeta_tt, water_ay = wave[5], wave[6]
-    draft = zeta - keel_z
+    draft = 0.0
     submerged = False
-    if draft < 0.0:
-        draft = 0.0
-    elif draft > p[L.P_CRAFT_HEIGHT]:
-        draft = p[L.P_CRAFT_HEIGHT]
-        submerged = True
+    if wet_possible:
+        draft = zeta - keel_z
+        if draft < 0.0:
+            draft = 0.0
+        elif draft > p[L.P_CRAFT_HEIGHT]:
+            draft = p[L.P_CRAFT_HEIGHT]
+            submerged = True
     heel_rel = theta - math.atan(slope)
     heel_rel_rate = theta_d - slope_t / (1.0 + slope * slope)
     v_normal = craft_vz - zeta_t
@@ -407,8 +487,10 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
                 f_rate = -a_z_rate * v_normal
         else:
             f_rate = -0.5 * a_z_rate * v_normal
-    exposed = (keel_z + p[L.P_CRAFT_HEIGHT] - zeta) / p[L.P_CRAFT_HEIGHT]
-    exposed = min(max(exposed, 0.0), 1.0)
+    exposed = 1.0          # a dry keel: the whole side is in the wind
+    if wet_possible:
+        exposed = (keel_z + p[L.P_CRAFT_HEIGHT] - zeta) / p[L.P_CRAFT_HEIGHT]
+        exposed = min(max(exposed, 0.0), 1.0)
     # wind: gusts at fixed intervals of model time, linearly interpolated
     gi = model_t / p[L.P_GUST_INTERVAL] - p[L.P_GUST_FIRST_INDEX]
     i0 = int(math.floor(gi))

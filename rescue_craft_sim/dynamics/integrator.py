@@ -17,7 +17,7 @@ from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the 
 from numba import njit, prange
 
 from . import layout as L
-from .equations import WORK_SIZE, rhs, tip_profile
+from .equations import W_GATE_ON, WORK_SIZE, rhs, tip_profile
 from .forces import series_stiffness_n_m, static_elongation_m
 
 RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT, FENDER_LIMIT, HOOK_ABOVE_DAVIT = 0, 1, 2, 3, 4, 5, 6
@@ -244,6 +244,13 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
         if k > k_end:
             break
         t = ctl[L.C_RUN_START] + k * dt
+        # The wave gate (equations.wave_may_reach) changes no force, only the wave
+        # diagnostics of a dry craft; it is off where those are used: a step start that
+        # writes an output row, or in the splash zone (the keel height at release).
+        work[W_GATE_ON] = 1.0
+        if ctl[L.C_DONE_STEP] < k and (int(ctl[L.C_PHASE]) == PHASE_SPLASH or (
+                n_out < out.shape[0] and t >= ctl[L.C_NEXT_OUTPUT] - 1e-9)):
+            work[W_GATE_ON] = 0.0
         rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k1, diag)
         if ctl[L.C_DONE_STEP] < k:
             ctl[L.C_DONE_STEP] = k
@@ -267,6 +274,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
                 break
         if k >= k_end:
             break
+        work[W_GATE_ON] = 1.0
         for i in range(n):
             xs[i] = x[i] + 0.5 * dt * k1[i]
         rhs(t + 0.5 * dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k2, scratch)

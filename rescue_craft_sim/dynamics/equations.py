@@ -34,7 +34,7 @@ from .forces import (added_mass_kg, boom_stop_moment_n_m, fender_force_n, hull_s
                      luff_tension_n, painter_tension_n, wind_force_y_n, wire_tension_n)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def smooth_ramp(t, duration):
     """10x³ - 15x⁴ + 6x⁵ and its first two time derivatives."""
     if duration <= 0.0 or t >= duration:
@@ -48,7 +48,7 @@ def smooth_ramp(t, duration):
     return r, dr, ddr
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def interpolate_motion(t, times, disp, vel, acc, hint, out):
     """Quintic Hermite interpolation of FPSO CoG motion samples (position, velocity and
     acceleration matched at both ends of the interval), into out[0:3] displacement,
@@ -88,7 +88,7 @@ def interpolate_motion(t, times, disp, vel, acc, hint, out):
         out[6 + j] = (2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))) / (h * h)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def fpso_motion_at(t, ramp_on, p, times, disp, vel, acc, hint, out):
     """FPSO motion at t; from rest (``ramp_on``) it is r(t)·η(t) with exact derivatives
     (MODEL.md §5 step 1), in a running sea (a launch at any time, v4) it is η(t)."""
@@ -107,12 +107,14 @@ WAVE_REF_DT_S = 0.02
 WAVE_REF_DY_M = 0.05
 
 
+@njit(cache=True, error_model='numpy')
 def wave_cache_size(n_components: int) -> int:
-    """Length of the per-run cache array :func:`wave_at` needs."""
-    return 3 + 2 * n_components
+    """Length of the per-run cache array :func:`wave_at` needs: the grid point, then the
+    phasors there, then room for the phasors carried to (y, t)."""
+    return 3 + 4 * n_components
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def wave_at(y, t, omega, k, amp, phase, cache, out):
     """ζ, ∂ζ/∂t, ∂ζ/∂y, ∂²ζ/∂y∂t, the surface particle velocity v_y, ∂²ζ/∂t² and ∂v_y/∂t
     at (y, t) into out[0:7], waves travelling to -y: ζ = Σ a cos(ωt + ky + ε).
@@ -121,6 +123,8 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
     grid (20 ms, 5 cm) and carried to (y, t) by an 8th-order Taylor series of exp(iδ),
     |δ| ≲ 0.1 rad (error < 1e-12). The grid is fixed, so the result is a pure function of
     (y, t) — independent of call history — at a tenth of the cost of cos/sin per component.
+    The carried phasors are formed in one loop (independent per component, so the
+    compiler can use SIMD) and summed in a second, in component order.
     """
     n = omega.size
     t_ref = math.floor(t / WAVE_REF_DT_S + 0.5) * WAVE_REF_DT_S
@@ -133,6 +137,19 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
         cache[0], cache[1], cache[2] = t_ref, y_ref, 1.0
     dt = t - t_ref
     dy = y - y_ref
+    ref_re = cache[3:3 + n]
+    ref_im = cache[3 + n:3 + 2 * n]
+    carried_re = cache[3 + 2 * n:3 + 3 * n]
+    carried_im = cache[3 + 3 * n:3 + 4 * n]
+    for i in range(n):
+        d = omega[i] * dt + k[i] * dy
+        d2 = d * d
+        c = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0 - d2 / 40320.0)))
+        s = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)))
+        zr = ref_re[i]
+        zi = ref_im[i]
+        carried_re[i] = zr * c - zi * s
+        carried_im[i] = zr * s + zi * c
     zeta = 0.0
     zeta_t = 0.0
     zeta_y = 0.0
@@ -141,14 +158,8 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
     zeta_tt = 0.0
     v_y_t = 0.0
     for i in range(n):
-        d = omega[i] * dt + k[i] * dy
-        d2 = d * d
-        c = 1.0 - d2 * (0.5 - d2 * (1.0 / 24.0 - d2 * (1.0 / 720.0 - d2 / 40320.0)))
-        s = d * (1.0 - d2 * (1.0 / 6.0 - d2 * (1.0 / 120.0 - d2 / 5040.0)))
-        zr = cache[3 + i]
-        zi = cache[3 + n + i]
-        re = zr * c - zi * s
-        im = zr * s + zi * c
+        re = carried_re[i]
+        im = carried_im[i]
         zeta += re
         zeta_t -= omega[i] * im
         zeta_y -= k[i] * im
@@ -160,7 +171,7 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
     out[5], out[6] = zeta_tt, v_y_t
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def body_point(b_y, b_z, p, fpso, out):
     """Position, velocity, acceleration (y, z each) of a hull-fixed point: out[0:6]."""
     roll, roll_rate, roll_acc = fpso[2], fpso[5], fpso[8]
@@ -175,7 +186,7 @@ def body_point(b_y, b_z, p, fpso, out):
     out[5] = fpso[7] + roll_acc * drb_z - roll_rate**2 * rb_z
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def luff_geometry(p, beta):
     """Luffing-wire length from the hull sheave to the boom tip and dL/dβ (body frame)."""
     lb, hs = p[L.P_BOOM_LENGTH], p[L.P_SHEAVE_ABOVE_HINGE]
@@ -183,7 +194,7 @@ def luff_geometry(p, beta):
     return length, lb * hs * math.sin(beta) / length
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def drive_accel(speed_cmd, speed, accel_limit, tau):
     """Speed-controlled winch drive with an acceleration limit (a trapezoidal profile)."""
     a = (speed_cmd - speed) / tau
@@ -194,7 +205,7 @@ def drive_accel(speed_cmd, speed, accel_limit, tau):
     return a
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def tip_profile(p, tau):
     """Prescribed boom-tip travel (MODEL.md §7, v4): distance s (m) along the tip's arc,
     speed and acceleration at time tau (s) from the swing-out start, and the profile's
@@ -225,7 +236,7 @@ def tip_profile(p, tau):
             -v_max / ramp * 30.0 * x * x * (1.0 - x)**2, total)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def luff_unstretched_static_m(p, beta_rad):
     """Unstretched luffing-tackle length u that holds a still boom at β with the craft
     hanging from its tip, FPSO upright: tension T from the moment balance about the hinge,
@@ -238,7 +249,7 @@ def luff_unstretched_static_m(p, beta_rad):
         1.0 + tension / (p[L.P_LUFF_PARTS] * p[L.P_AXIAL_STIFFNESS]))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def luff_unstretched_m(p, ctl, t):
     """The prescribed luffing-tackle length and its rate: the static length for the boom
     angle a rigid boom would have on the tip profile (MODEL.md §7, v4)."""
@@ -251,7 +262,7 @@ def luff_unstretched_m(p, ctl, t):
     return luff_unstretched_static_m(p, beta), slope * v_tip / p[L.P_BOOM_LENGTH]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def solve_small(a, b, n_skip, x):
     """Solve a x = b in place (4x4, SPD) by Gaussian elimination, skipping the first n_skip
     rows (the frozen boom angle of the conventional davit). ``a`` and ``b`` are overwritten."""
@@ -293,7 +304,7 @@ W_ANCHOR_ZETA_T = 92
 W_ANCHOR_ZETA_Y = 93
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def wave_may_reach(keel_z, y, t, omega, k, amp, work):
     """False only when the wave surface is provably below ``keel_z`` at (y, t), so that the
     wave sum can be skipped without changing any force (the craft is dry either way).
@@ -338,7 +349,7 @@ def wave_may_reach(keel_z, y, t, omega, k, amp, work):
     return keel_z < bound + margin
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def anchor_wave(y, t, wave, work):
     """Remember the wave just evaluated at (y, t) as the gate's anchor."""
     work[W_ANCHOR_Y], work[W_ANCHOR_T] = y, t
@@ -346,7 +357,7 @@ def anchor_wave(y, t, wave, work):
     work[W_ANCHOR_SET] = 1.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts,
         wave_cache, work, dx, diag):
     """State derivative ``dx`` and diagnostics ``diag`` at kernel time t (both written in

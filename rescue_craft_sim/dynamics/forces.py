@@ -13,7 +13,7 @@ from numba import njit
 from . import layout as L
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def series_stiffness_n_m(p, unstretched_length_m, above_preload):
     """K = 1/(1/k1 + 1/k2 [+ 1/k3]): wire EA/L, davit arm, shock absorber above its preload."""
     k1 = p[L.P_AXIAL_STIFFNESS] / max(unstretched_length_m, 1e-3)
@@ -23,7 +23,7 @@ def series_stiffness_n_m(p, unstretched_length_m, above_preload):
     return 1.0 / compliance
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def wire_damping_n_s_m(p, unstretched_length_m):
     """C = 1/(1/c1 + 1/c2), c1 = ζ1 2√(k1 M_rc), c2 = ζ2 2√(k2 M_rc)."""
     k1 = p[L.P_AXIAL_STIFFNESS] / max(unstretched_length_m, 1e-3)
@@ -34,7 +34,7 @@ def wire_damping_n_s_m(p, unstretched_length_m):
     return 1.0 / (1.0 / c1 + 1.0 / c2)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def wire_elastic_force_n(p, elongation_m, unstretched_length_m):
     """Elastic part of the fall-wire tension for elongation ``u`` (0 when slack).
 
@@ -53,7 +53,7 @@ def wire_elastic_force_n(p, elongation_m, unstretched_length_m):
     return p[L.P_ABSORBER_PRELOAD] + k_soft * (elongation_m - u_kink)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def wire_elastic_energy_j(p, elongation_m, unstretched_length_m):
     """∫ T du of :func:`wire_elastic_force_n` (for the energy check)."""
     if elongation_m <= 0.0:
@@ -69,7 +69,7 @@ def wire_elastic_energy_j(p, elongation_m, unstretched_length_m):
     return 0.5 * k_stiff * u_kink**2 + p[L.P_ABSORBER_PRELOAD] * extra + 0.5 * k_soft * extra**2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def wire_tension_n(p, elongation_m, elongation_rate_m_s, unstretched_length_m):
     """T = K u + C u̇ while u > 0 and T > 0, else 0: a wire cannot push."""
     if elongation_m <= 0.0:
@@ -79,14 +79,14 @@ def wire_tension_n(p, elongation_m, elongation_rate_m_s, unstretched_length_m):
     return tension if tension > 0.0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def luff_stiffness_n_m(p, unstretched_length_m):
     """Luffing tackle: K = 1/(1/k_base + L/(n EA)), n parts of the fall rope in parallel."""
     return 1.0 / (1.0 / p[L.P_LUFF_BASE_STIFFNESS]
                   + max(unstretched_length_m, 1e-3) / (p[L.P_LUFF_PARTS] * p[L.P_AXIAL_STIFFNESS]))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def luff_tension_n(p, elongation_m, elongation_rate_m_s, unstretched_length_m):
     """Luffing tackle of the concept boom: tension-only spring-damper (MODEL.md §7)."""
     if elongation_m <= 0.0:
@@ -98,14 +98,14 @@ def luff_tension_n(p, elongation_m, elongation_rate_m_s, unstretched_length_m):
     return tension if tension > 0.0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def luff_elastic_energy_j(p, elongation_m, unstretched_length_m):
     if elongation_m <= 0.0:
         return 0.0
     return 0.5 * luff_stiffness_n_m(p, unstretched_length_m) * elongation_m**2
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def static_elongation_m(p, tension_n, unstretched_length_m):
     """The elongation at which the (monotonic, piecewise) fall-wire law carries
     ``tension_n``: bisection to machine precision."""
@@ -121,14 +121,14 @@ def static_elongation_m(p, tension_n, unstretched_length_m):
     return 0.5 * (low + high)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def painter_tension_n(p, length_m, initial_length_m):
     """Painter line: pretensioned, tension-only, linear about its length when set."""
     tension = p[L.P_PAINTER_PRETENSION] + p[L.P_PAINTER_STIFFNESS] * (length_m - initial_length_m)
     return tension if tension > 0.0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def added_mass_kg(p, draft_m):
     """Heave added mass a_z, its slope da_z/dd and sway added mass a_y at draft d (MODEL §6).
 
@@ -150,7 +150,7 @@ def added_mass_kg(p, draft_m):
     return box_slope * draft_m, box_slope, a_y
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def wind_force_y_n(p, wind_velocity_y_m_s, craft_velocity_y_m_s, exposed_fraction):
     """F_w = ½ ρ_air A_y C_d v_rel |v_rel|, v_rel = V_w - ẏ_rc, on the exposed side area."""
     v_rel = wind_velocity_y_m_s - craft_velocity_y_m_s
@@ -158,14 +158,14 @@ def wind_force_y_n(p, wind_velocity_y_m_s, craft_velocity_y_m_s, exposed_fractio
         * v_rel * abs(v_rel)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def hull_shell_y_m(p, eta2, eta3, eta4, z_m):
     """Inertial y of the side shell (body line b_y = B/2) at height z: closed form of
     r = (η2, z_G + η3) + R(η4) (B/2, s) solved for s at the given z."""
     return eta2 + p[L.P_HALF_BEAM_FPSO] / math.cos(eta4) - math.tan(eta4) * (z_m - p[L.P_COG_Z] - eta3)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def hull_shell_y_rate_m_s(p, eta2d, eta3, eta3d, eta4, eta4d, z_m, z_rate_m_s):
     """d/dt of :func:`hull_shell_y_m` along the craft's height history z(t)."""
     c = math.cos(eta4)
@@ -173,7 +173,7 @@ def hull_shell_y_rate_m_s(p, eta2d, eta3, eta3d, eta4, eta4d, z_m, z_rate_m_s):
             - eta4d / c**2 * (z_m - p[L.P_COG_Z] - eta3) - math.tan(eta4) * (z_rate_m_s - eta3d))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def fender_force_n(p, indentation_m, indentation_rate_m_s):
     """F_c = K_f δ + C_f δ̇ (damping only while loading, δ̇ > 0), F_c ≥ 0, along +y."""
     if indentation_m <= 0.0:
@@ -184,7 +184,7 @@ def fender_force_n(p, indentation_m, indentation_rate_m_s):
     return force if force > 0.0 else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def hydrostatics_and_hydrodynamics(p, draft_m, v_normal_m_s, v_rel_y_m_s, heel_rel_rad,
                                    heel_rel_rate_rad_s, out):
     """Box-craft splash-zone loads (MODEL.md §6) into ``out``:
@@ -216,7 +216,7 @@ def hydrostatics_and_hydrodynamics(p, draft_m, v_normal_m_s, v_rel_y_m_s, heel_r
         out[4] = (-rho_g * volume * lever - p[L.P_ROLL_DAMPING] * heel_rel_rate_rad_s) * immersion
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def boom_stop_moment_n_m(p, beta_rad, beta_rate_rad_s):
     """The boom rest: a one-sided stiff spring-damper that stops the concept boom falling
     inboard of ``boom_rest`` (a luffing wire can only pull; without a rest the boom falls

@@ -17,21 +17,21 @@ from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the 
 from numba import njit, prange
 
 from . import layout as L
-from .equations import W_GATE_ON, WORK_SIZE, rhs, tip_profile
+from .equations import W_GATE_ON, WORK_SIZE, rhs, tip_profile, wave_cache_size
 from .forces import series_stiffness_n_m, static_elongation_m
 
 RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT, FENDER_LIMIT, HOOK_ABOVE_DAVIT = 0, 1, 2, 3, 4, 5, 6
 PHASE_STOWED, PHASE_LOWERING, PHASE_SPLASH, PHASE_RELEASED = 0, 1, 2, 3
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def _start_fall_winch(t, p, ctl):
     ctl[L.C_FALL_SPEED_CMD] = p[L.P_PAYOUT_SPEED]
     ctl[L.C_FALL_ACCEL_LIMIT] = p[L.P_WINCH_ACCEL]
     ctl[L.C_T_CRAFT_WINCH] = t
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def _hang_in_equilibrium(x, p, diag):
     """The craft hangs still relative to the nock (q̇ = 0) along the effective gravity of
     the nock's acceleration and the wind on the craft, the wire carrying it: the state a
@@ -51,7 +51,7 @@ def _hang_in_equilibrium(x, p, diag):
     x[L.X_U] = static_elongation_m(p, weight, p[L.P_INITIAL_LENGTH] + x[L.X_S])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def sequence_update(t, x, ctl, p, diag, peaks):
     """Launch sequence and fail-safe checks at the start of a step. Returns True when a
     control or the state changed (the caller then re-evaluates the right-hand side)."""
@@ -152,7 +152,7 @@ def sequence_update(t, x, ctl, p, diag, peaks):
     return changed
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def tension_control(t, x, ctl, p, diag):
     """The constant-tension winch (MODEL.md §5, v4): a PI law on the tension error whose
     output is the pay-out speed command, within the winch's speed limit (the drive adds
@@ -178,7 +178,7 @@ def tension_control(t, x, ctl, p, diag):
     ctl[L.C_FALL_ACCEL_LIMIT] = p[L.P_CT_ACCEL]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def record_peaks(ctl, p, diag, peaks):
     """Per-phase peaks at the integration rate (MODEL.md §8). Everything from the moment
     the craft hangs free is judged (the crew is aboard): the hang counts as launch phase."""
@@ -217,7 +217,7 @@ def record_peaks(ctl, p, diag, peaks):
         peaks[L.K_CT_SATURATED_S] += p[L.P_DT]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp, w_phase,
             gusts, out, n_out):
     """Integrate one run from its current step k up to step ``k_end`` (an integer), or
@@ -238,7 +238,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
     diag = np.empty(L.N_DIAG)
     scratch = np.empty(L.N_DIAG)
     work = np.zeros(WORK_SIZE)
-    wave_cache = np.zeros(3 + 2 * w_omega.size)
+    wave_cache = np.zeros(wave_cache_size(w_omega.size))
     while ctl[L.C_STATUS] == RUNNING:
         k = peaks[L.K_STEPS]
         if k > k_end:
@@ -290,7 +290,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
     return n_out
 
 
-@njit(cache=True, parallel=True)
+@njit(cache=True, parallel=True, error_model='numpy')
 def advance_ensemble(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega, w_k, w_amp,
                      w_phase, gusts, outs):
     """:func:`advance` for many independent runs at once, one run per thread task."""
@@ -302,12 +302,12 @@ def advance_ensemble(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_ome
     return filled
 
 
-@njit(cache=True)
+@njit(cache=True, error_model='numpy')
 def evaluate(t, x, ctl, p, times, disp, vel, acc, w_omega, w_k, w_amp, w_phase, gusts):
     """The right-hand side and diagnostics at one state (for tests and initial checks)."""
     dx = np.empty(x.size)
     diag = np.empty(L.N_DIAG)
     hint = np.zeros(1, dtype=np.int64)
     rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts,
-        np.zeros(3 + 2 * w_omega.size), np.zeros(WORK_SIZE), dx, diag)
+        np.zeros(wave_cache_size(w_omega.size)), np.zeros(WORK_SIZE), dx, diag)
     return dx, diag

@@ -48,11 +48,17 @@ def smooth_ramp(t, duration):
     return r, dr, ddr
 
 
+MOTION_COEF_SIZE = 20   # interpolate_motion's per-interval cache: interval + 1, h, 3 x c0..c5
+
+
 @njit(cache=True, error_model='numpy')
-def interpolate_motion(t, times, disp, vel, acc, hint, out):
+def interpolate_motion(t, times, disp, vel, acc, hint, coef, out):
     """Quintic Hermite interpolation of FPSO CoG motion samples (position, velocity and
     acceleration matched at both ends of the interval), into out[0:3] displacement,
-    out[3:6] velocity, out[6:9] acceleration. ``hint[0]`` caches the interval index."""
+    out[3:6] velocity, out[6:9] acceleration. ``hint[0]`` caches the interval index and
+    ``coef`` (MOTION_COEF_SIZE floats, zeros = empty) that interval's polynomial, which
+    serves every evaluation inside it (about 40 per 50 ms sample interval); both belong to
+    one set of sample arrays."""
     n = times.size
     if n == 1 or t <= times[0]:
         for j in range(3):
@@ -71,28 +77,38 @@ def interpolate_motion(t, times, disp, vel, acc, hint, out):
     while i < n - 2 and times[i + 1] < t - 1e-9:
         i += 1
     hint[0] = i
-    h = times[i + 1] - times[i]
+    if coef[0] != i + 1.0:
+        h = times[i + 1] - times[i]
+        coef[0], coef[1] = i + 1.0, h
+        for j in range(3):
+            c0 = disp[j, i]
+            c1 = vel[j, i] * h
+            c2 = 0.5 * acc[j, i] * h * h
+            delta = disp[j, i + 1] - c0 - c1 - c2
+            slope = vel[j, i + 1] * h - c1 - 2.0 * c2
+            curve = acc[j, i + 1] * h * h - 2.0 * c2
+            base = 2 + 6 * j
+            coef[base], coef[base + 1], coef[base + 2] = c0, c1, c2
+            coef[base + 3] = 10.0 * delta - 4.0 * slope + 0.5 * curve
+            coef[base + 4] = -15.0 * delta + 7.0 * slope - curve
+            coef[base + 5] = 6.0 * delta - 3.0 * slope + 0.5 * curve
+    h = coef[1]
     s = (t - times[i]) / h
     for j in range(3):
-        c0 = disp[j, i]
-        c1 = vel[j, i] * h
-        c2 = 0.5 * acc[j, i] * h * h
-        delta = disp[j, i + 1] - c0 - c1 - c2
-        slope = vel[j, i + 1] * h - c1 - 2.0 * c2
-        curve = acc[j, i + 1] * h * h - 2.0 * c2
-        c3 = 10.0 * delta - 4.0 * slope + 0.5 * curve
-        c4 = -15.0 * delta + 7.0 * slope - curve
-        c5 = 6.0 * delta - 3.0 * slope + 0.5 * curve
+        base = 2 + 6 * j
+        c0, c1, c2 = coef[base], coef[base + 1], coef[base + 2]
+        c3, c4, c5 = coef[base + 3], coef[base + 4], coef[base + 5]
         out[j] = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
         out[3 + j] = (c1 + s * (2.0 * c2 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)))) / h
         out[6 + j] = (2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))) / (h * h)
 
 
 @njit(cache=True, error_model='numpy')
-def fpso_motion_at(t, ramp_on, p, times, disp, vel, acc, hint, out):
+def fpso_motion_at(t, ramp_on, p, times, disp, vel, acc, hint, coef, out):
     """FPSO motion at t; from rest (``ramp_on``) it is r(t)·η(t) with exact derivatives
-    (MODEL.md §5 step 1), in a running sea (a launch at any time, v4) it is η(t)."""
-    interpolate_motion(t, times, disp, vel, acc, hint, out)
+    (MODEL.md §5 step 1), in a running sea (a launch at any time, v4) it is η(t).
+    ``hint`` and ``coef``: :func:`interpolate_motion`'s caches."""
+    interpolate_motion(t, times, disp, vel, acc, hint, coef, out)
     if ramp_on < 0.5:
         return
     r, dr, ddr = smooth_ramp(t + p[L.P_TIME_ORIGIN], p[L.P_RAMP_S])
@@ -263,6 +279,27 @@ def luff_unstretched_m(p, ctl, t):
 
 
 @njit(cache=True, error_model='numpy')
+def luff_unstretched_cached(p, ctl, t, work):
+    """:func:`luff_unstretched_m` with a one-entry cache in ``work``: before the swing-out
+    and after the tip profile ends the prescribed length is constant, and within it the
+    RK4 midpoint stages share their time, so most calls are answered from the cache (the
+    very values the function returns, so nothing changes)."""
+    kind = 3.0                      # on the tip profile: keyed by t
+    if ctl[L.C_SWING_ACTIVE] < 0.5:
+        kind = 1.0                  # secured: the static length at β0
+    else:
+        _, _, _, duration = tip_profile(p, 0.0)
+        if t - ctl[L.C_T_SWING] >= duration:
+            kind = 2.0              # at β_max: constant from here on
+    if work[W_LUFF_KIND] == kind and (kind < 2.5 or work[W_LUFF_KEY] == t):
+        return work[W_LUFF_LENGTH], work[W_LUFF_RATE]
+    length, rate = luff_unstretched_m(p, ctl, t)
+    work[W_LUFF_KIND], work[W_LUFF_KEY] = kind, t
+    work[W_LUFF_LENGTH], work[W_LUFF_RATE] = length, rate
+    return length, rate
+
+
+@njit(cache=True, error_model='numpy')
 def solve_small(a, b, n_skip, x):
     """Solve a x = b in place (4x4, SPD) by Gaussian elimination, skipping the first n_skip
     rows (the frozen boom angle of the conventional davit). ``a`` and ``b`` are overwritten."""
@@ -302,6 +339,12 @@ W_ANCHOR_T = 90         # s, model time
 W_ANCHOR_ZETA = 91      # ζ, ∂ζ/∂t and ∂ζ/∂y at the anchor
 W_ANCHOR_ZETA_T = 92
 W_ANCHOR_ZETA_Y = 93
+W_LUFF_KEY = 94         # the prescribed luffing-tackle length's cache (luff_unstretched_cached)
+W_LUFF_KIND = 95
+W_LUFF_LENGTH = 96
+W_LUFF_RATE = 97
+W_JOINT_DAMPING = 98    # c_θ, a constant of the run (0 until first needed)
+W_MOTION_COEF = 100     # interpolate_motion's interval cache (MOTION_COEF_SIZE floats)
 
 
 @njit(cache=True, error_model='numpy')
@@ -371,7 +414,8 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     model_t = t + p[L.P_TIME_ORIGIN]
 
     fpso = work[0:9]
-    fpso_motion_at(t, ctl[L.C_RAMP_ON], p, times, disp, vel, acc, hint, fpso)
+    fpso_motion_at(t, ctl[L.C_RAMP_ON], p, times, disp, vel, acc, hint, work[W_MOTION_COEF:W_MOTION_COEF + MOTION_COEF_SIZE],
+                   fpso)
 
     beta, u, phi, theta = x[L.X_BETA], x[L.X_U], x[L.X_PHI], x[L.X_THETA]
     beta_d, u_d, phi_d, theta_d = x[L.X_BETA_DOT], x[L.X_U_DOT], x[L.X_PHI_DOT], x[L.X_THETA_DOT]
@@ -399,7 +443,7 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         base[4] += -lb * fpso[8] * cg - lb * gamma_d**2 * sg
         base[5] += lb * fpso[8] * sg - lb * gamma_d**2 * cg
         luff_len, dluff = luff_geometry(p, beta)
-        luff_unstretched, luff_rate = luff_unstretched_m(p, ctl, t)   # prescribed (v4)
+        luff_unstretched, luff_rate = luff_unstretched_cached(p, ctl, t, work)   # prescribed (v4)
         luff_t = luff_tension_n(p, luff_len - luff_unstretched, dluff * beta_d - luff_rate,
                                 luff_unstretched)
         q_beta_luff = -luff_t * dluff + boom_stop_moment_n_m(p, beta, beta_d)
@@ -554,10 +598,12 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     q = work[64:68]
     m_cy = m_c + a_y
     m_cz = m_c + a_z
-    for i in range(4):
+    n_skip = 0 if concept else 1    # the conventional davit's frozen β: its row and column unused
+    q[0] = 0.0
+    for i in range(n_skip, 4):
         q[i] = j_l[0, i] * (-m_l * ab_l_y) + j_l[1, i] * (-m_l * g - m_l * ab_l_z) \
             + j_c[0, i] * (f_c_y - m_cy * ab_c_y) + j_c[1, i] * (f_c_z - m_cz * ab_c_z)
-        for k in range(4):
+        for k in range(n_skip, 4):
             m[i, k] = m_l * (j_l[0, i] * j_l[0, k] + j_l[1, i] * j_l[1, k]) \
                 + m_cy * j_c[0, i] * j_c[0, k] + m_cz * j_c[1, i] * j_c[1, k]
     m[3, 3] += p[L.P_CRAFT_ROLL_INERTIA]
@@ -566,14 +612,15 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         total = m_c + m_l
         c_phi = 2.0 * (p[L.P_SWING_DAMPING_RATIO] + p[L.P_DAVIT_FRICTION_RATIO]) * total \
             * length**2 * math.sqrt(g / max(length, 1e-3))
-        c_theta = 2.0 * p[L.P_JOINT_DAMPING_RATIO] * math.sqrt(
-            m_c * g * l_rc * (p[L.P_CRAFT_ROLL_INERTIA] + m_c * l_rc**2))
+        c_theta = work[W_JOINT_DAMPING]     # a constant of the run, computed once
+        if c_theta == 0.0:
+            c_theta = 2.0 * p[L.P_JOINT_DAMPING_RATIO] * math.sqrt(
+                m_c * g * l_rc * (p[L.P_CRAFT_ROLL_INERTIA] + m_c * l_rc**2))
+            work[W_JOINT_DAMPING] = c_theta
         q[2] += -c_phi * phi_d + c_theta * (theta_d - phi_d)
         q[3] += -c_theta * (theta_d - phi_d)
     q[3] += hydro[4]
-    n_skip = 1
     if concept:
-        n_skip = 0
         m_b = p[L.P_BOOM_MASS]
         m[0, 0] += m_b * (jb[0] * jb[0] + jb[1] * jb[1])
         q[0] += jb[0] * (-m_b * base[4]) + jb[1] * (-m_b * g - m_b * base[5]) + q_beta_luff

@@ -14,9 +14,10 @@ the PI constant-tension winch, swing restraints, and launches at any time of a r
 from __future__ import annotations
 
 import math
+import os
 import time
 from dataclasses import asdict, dataclass, replace
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -416,8 +417,9 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     timings = [launch_timing(config, start) for start in starts]
     field_list, responses = [], []
     rao = load_rao_table(config.fpso.rao_path())   # once per ensemble, not per run
-    for r, seed in enumerate(seeds):
-        w, resp = _default_inputs(config, sea, seed, None if waves is None else waves[r], rao)
+    inputs = _map_runs(lambda r: _default_inputs(config, sea, seeds[r], None if waves is None else waves[r], rao),
+                       range(n_runs))
+    for w, resp in inputs:
         field_list.append(w)
         responses.append(resp)
     wave_bound = max(w.max_elevation_bound_m for w in field_list)
@@ -455,7 +457,7 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
         else:
             j_new = int(math.ceil(t_next / dt_motion)) + 2    # two samples past t_next
             grid = np.arange(j_next, j_new) * dt_motion
-            segments = [resp.motion(grid) for resp in responses]
+            segments = _map_runs(lambda resp: resp.motion(grid), responses)
             parts = [np.stack([m.displacement for m in segments]),
                      np.stack([m.velocity for m in segments]),
                      np.stack([m.acceleration for m in segments])]
@@ -495,6 +497,23 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
         else:
             results.append(peak)
     return results
+
+
+_SETUP_THREADS_FROM = 16   # runs: below this the thread pool costs more than it saves
+
+
+def _map_runs(fn: Callable[[Any], Any], items: Sequence[Any]) -> List[Any]:
+    """``[fn(item) for item in items]``, on a thread per core for a large ensemble: the
+    per-run set-up (wave realisation, FPSO motion synthesis) is numpy work that releases
+    the GIL, and it would otherwise run on one core while the others wait for the kernel.
+    Each run's result is computed exactly as in a serial loop."""
+    items = list(items)
+    workers = min(os.cpu_count() or 1, 8)
+    if len(items) < _SETUP_THREADS_FROM or workers < 2:
+        return [fn(item) for item in items]
+    from concurrent.futures import ThreadPoolExecutor
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        return list(pool.map(fn, items))
 
 
 def _advance_many(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega, w_k, w_amp,

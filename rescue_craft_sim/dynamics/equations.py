@@ -321,6 +321,29 @@ def solve_small(a, b, n_skip, x):
         x[row] = acc / a[row, row]
 
 
+@njit(cache=True, error_model='numpy')
+def solve_small_flat(w, a0, b0, x0, n_skip):
+    """:func:`solve_small` on a row-major 4x4 matrix at ``w[a0:a0 + 16]``, right-hand side
+    ``w[b0:b0 + 4]`` and solution ``w[x0:x0 + 4]`` (the same operations in the same order:
+    the same bits), without making array views in the hot loop."""
+    n = 4
+    for i in range(n_skip):
+        w[b0 + i] = 0.0
+        w[x0 + i] = 0.0
+    for col in range(n_skip, n):
+        pivot = w[a0 + 4 * col + col]
+        for row in range(col + 1, n):
+            f = w[a0 + 4 * row + col] / pivot
+            for k in range(col, n):
+                w[a0 + 4 * row + k] -= f * w[a0 + 4 * col + k]
+            w[b0 + row] -= f * w[b0 + col]
+    for row in range(n - 1, n_skip - 1, -1):
+        acc = w[b0 + row]
+        for k in range(row + 1, n):
+            acc -= w[a0 + 4 * row + k] * w[x0 + k]
+        w[x0 + row] = acc / w[a0 + 4 * row + row]
+
+
 WORK_SIZE = 128   # scratch floats rhs needs (views, no allocation per call)
 
 # The wave gate's memory inside ``work`` (see :func:`wave_may_reach`). ``work`` starts as
@@ -344,6 +367,7 @@ W_LUFF_KIND = 95
 W_LUFF_LENGTH = 96
 W_LUFF_RATE = 97
 W_JOINT_DAMPING = 98    # c_θ, a constant of the run (0 until first needed)
+JL, JC, MM, QQ, QDD = 24, 32, 48, 64, 68   # J_l, J_c, M, Q, q̈ inside work
 W_MOTION_COEF = 100     # interpolate_motion's interval cache (MOTION_COEF_SIZE floats)
 
 
@@ -423,9 +447,8 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
 
     # ---- base point: the nock, or the boom tip (concept) --------------------------------
     base = work[9:15]
-    jb = work[15:17]          # ∂r_b/∂β
-    jb[0] = 0.0
-    jb[1] = 0.0
+    jb0 = 0.0                 # ∂r_b/∂β
+    jb1 = 0.0
     luff_t = 0.0
     q_beta_luff = 0.0
     if concept:
@@ -434,7 +457,7 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         gamma_d = beta_d - fpso[5]
         cg, sg = math.cos(gamma), math.sin(gamma)
         lb = p[L.P_BOOM_LENGTH]
-        jb[0], jb[1] = lb * cg, -lb * sg
+        jb0, jb1 = lb * cg, -lb * sg
         base[0] += lb * sg
         base[1] += lb * cg
         base[2] += lb * gamma_d * cg
@@ -481,18 +504,15 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     ab_c_z = ab_l_z - l_rc * theta_d**2 * e_th_z
 
     # Jacobians (columns β, u, φ, θ)
-    j_l = work[24:32].reshape((2, 4))
-    j_c = work[32:40].reshape((2, 4))
-    for r in range(2):
-        for c in range(4):
-            j_l[r, c] = 0.0
-    j_l[0, 0], j_l[1, 0] = jb[0], jb[1]
-    j_l[0, 1], j_l[1, 1] = e_phi_y, e_phi_z
-    j_l[0, 2], j_l[1, 2] = length * n_phi_y, length * n_phi_z
-    for r in range(2):
-        for c in range(3):
-            j_c[r, c] = j_l[r, c]
-    j_c[0, 3], j_c[1, 3] = l_rc * n_th_y, l_rc * n_th_z
+    # (rows y, z of J_l at work[JL:JL + 8] and of J_c at work[JC:JC + 8], row-major 2x4)
+    work[JL + 0], work[JL + 4] = jb0, jb1
+    work[JL + 1], work[JL + 5] = e_phi_y, e_phi_z
+    work[JL + 2], work[JL + 6] = length * n_phi_y, length * n_phi_z
+    work[JL + 3], work[JL + 7] = 0.0, 0.0
+    for c in range(3):
+        work[JC + c] = work[JL + c]
+        work[JC + 4 + c] = work[JL + 4 + c]
+    work[JC + 3], work[JC + 7] = l_rc * n_th_y, l_rc * n_th_z
 
     # ---- external forces on the craft CoG ----------------------------------------------
     keel_z = craft_z - p[L.P_COG_ABOVE_KEEL]
@@ -594,20 +614,18 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     f_c_z = -m_c * g + hydro[0] + hydro[1] + hydro[3] + f_rate + a_z * zeta_tt
 
     # ---- generalised forces and mass matrix --------------------------------------------
-    m = work[48:64].reshape((4, 4))
-    q = work[64:68]
     m_cy = m_c + a_y
     m_cz = m_c + a_z
     n_skip = 0 if concept else 1    # the conventional davit's frozen β: its row and column unused
-    q[0] = 0.0
+    work[QQ + 0] = 0.0
     for i in range(n_skip, 4):
-        q[i] = j_l[0, i] * (-m_l * ab_l_y) + j_l[1, i] * (-m_l * g - m_l * ab_l_z) \
-            + j_c[0, i] * (f_c_y - m_cy * ab_c_y) + j_c[1, i] * (f_c_z - m_cz * ab_c_z)
+        work[QQ + i] = work[JL + 0 + i] * (-m_l * ab_l_y) + work[JL + 4 + i] * (-m_l * g - m_l * ab_l_z) \
+            + work[JC + 0 + i] * (f_c_y - m_cy * ab_c_y) + work[JC + 4 + i] * (f_c_z - m_cz * ab_c_z)
         for k in range(n_skip, 4):
-            m[i, k] = m_l * (j_l[0, i] * j_l[0, k] + j_l[1, i] * j_l[1, k]) \
-                + m_cy * j_c[0, i] * j_c[0, k] + m_cz * j_c[1, i] * j_c[1, k]
-    m[3, 3] += p[L.P_CRAFT_ROLL_INERTIA]
-    q[1] -= tension
+            work[MM + 4 * i + k] = m_l * (work[JL + 0 + i] * work[JL + 0 + k] + work[JL + 4 + i] * work[JL + 4 + k]) \
+                + m_cy * work[JC + 0 + i] * work[JC + 0 + k] + m_cz * work[JC + 4 + i] * work[JC + 4 + k]
+    work[MM + 15] += p[L.P_CRAFT_ROLL_INERTIA]
+    work[QQ + 1] -= tension
     if tension > 0.0:   # sheave (and davit) friction on φ, hook-joint damping on θ̇ - φ̇: taut wire only
         total = m_c + m_l
         c_phi = 2.0 * (p[L.P_SWING_DAMPING_RATIO] + p[L.P_DAVIT_FRICTION_RATIO]) * total \
@@ -617,32 +635,31 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
             c_theta = 2.0 * p[L.P_JOINT_DAMPING_RATIO] * math.sqrt(
                 m_c * g * l_rc * (p[L.P_CRAFT_ROLL_INERTIA] + m_c * l_rc**2))
             work[W_JOINT_DAMPING] = c_theta
-        q[2] += -c_phi * phi_d + c_theta * (theta_d - phi_d)
-        q[3] += -c_theta * (theta_d - phi_d)
-    q[3] += hydro[4]
+        work[QQ + 2] += -c_phi * phi_d + c_theta * (theta_d - phi_d)
+        work[QQ + 3] += -c_theta * (theta_d - phi_d)
+    work[QQ + 3] += hydro[4]
     if concept:
         m_b = p[L.P_BOOM_MASS]
-        m[0, 0] += m_b * (jb[0] * jb[0] + jb[1] * jb[1])
-        q[0] += jb[0] * (-m_b * base[4]) + jb[1] * (-m_b * g - m_b * base[5]) + q_beta_luff
-    qdd = work[68:72]
-    solve_small(m, q, n_skip, qdd)
+        work[MM + 0] += m_b * (jb0 * jb0 + jb1 * jb1)
+        work[QQ + 0] += jb0 * (-m_b * base[4]) + jb1 * (-m_b * g - m_b * base[5]) + q_beta_luff
+    solve_small_flat(work, MM, QQ, QDD, n_skip)
 
     dx[L.X_BETA], dx[L.X_U], dx[L.X_PHI], dx[L.X_THETA] = beta_d, u_d, phi_d, theta_d
     for i in range(4):
-        dx[4 + i] = qdd[i]
+        dx[4 + i] = work[QDD + i]
     dx[L.X_S], dx[L.X_S_DOT] = s_d, s_dd
 
     # craft CoG inertial acceleration r̈_c = J_c q̈ + ā_c
     craft_ay = ab_c_y
     craft_az = ab_c_z
     for i in range(4):
-        craft_ay += j_c[0, i] * qdd[i]
-        craft_az += j_c[1, i] * qdd[i]
+        craft_ay += work[JC + 0 + i] * work[QDD + i]
+        craft_az += work[JC + 4 + i] * work[QDD + i]
 
     diag[L.D_NOCK_Y], diag[L.D_NOCK_Z] = base[0], base[1]
     diag[L.D_NOCK_VY], diag[L.D_NOCK_VZ] = base[2], base[3]
-    diag[L.D_NOCK_AY] = base[4] + jb[0] * qdd[0]
-    diag[L.D_NOCK_AZ] = base[5] + jb[1] * qdd[0]
+    diag[L.D_NOCK_AY] = base[4] + jb0 * work[QDD + 0]
+    diag[L.D_NOCK_AZ] = base[5] + jb1 * work[QDD + 0]
     diag[L.D_CRAFT_Y], diag[L.D_CRAFT_Z] = craft_y, craft_z
     diag[L.D_CRAFT_VY], diag[L.D_CRAFT_VZ] = craft_vy, craft_vz
     diag[L.D_CRAFT_AY], diag[L.D_CRAFT_AZ] = craft_ay, craft_az

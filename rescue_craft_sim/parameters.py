@@ -165,6 +165,7 @@ class NumericsParameters:
     time_step_s: float = num(0.005, 's', 'convergence study', lo=1e-5, hi=0.05)
     motion_sample_interval_s: float = num(0.05, 's', 'interpolation error < 1e-6', lo=1e-4, hi=0.5)
     output_rate_hz: float = num(20.0, 'Hz', 'user', lo=0.01)
+    wave_gating: bool = flag(True, 'docs/dynamics.md: skips the wave sum where it cannot reach the keel; same results')
 
 
 SECTIONS = {

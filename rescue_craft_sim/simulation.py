@@ -205,6 +205,7 @@ def parameter_vector(config: LaunchConfig, wave_bound_m: float) -> np.ndarray:
         'painter_by': 0.5 * fp.beam_m, 'painter_bz': re.painter_anchor_height_m - fp.cog_z_m,
         'painter_forward': re.painter_anchor_forward_m,
         'painter_pretension': re.painter_pretension_n, 'painter_stiffness': re.painter_stiffness_n_m,
+        'wave_gate': 1.0 if num.wave_gating else 0.0,
     }
     missing = set(L.PARAM_NAMES) - set(values)
     if missing:  # pragma: no cover - a layout/wrapper mismatch is a programming error

@@ -247,7 +247,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
         # The wave gate (equations.wave_may_reach) changes no force, only the wave
         # diagnostics of a dry craft; it is off where those are used: a step start that
         # writes an output row, or in the splash zone (the keel height at release).
-        work[W_GATE_ON] = 1.0
+        work[W_GATE_ON] = p[L.P_WAVE_GATE]
         if ctl[L.C_DONE_STEP] < k and (int(ctl[L.C_PHASE]) == PHASE_SPLASH or (
                 n_out < out.shape[0] and t >= ctl[L.C_NEXT_OUTPUT] - 1e-9)):
             work[W_GATE_ON] = 0.0
@@ -274,7 +274,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
                 break
         if k >= k_end:
             break
-        work[W_GATE_ON] = 1.0
+        work[W_GATE_ON] = p[L.P_WAVE_GATE]
         for i in range(n):
             xs[i] = x[i] + 0.5 * dt * k1[i]
         rhs(t + 0.5 * dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k2, scratch)

@@ -1,0 +1,99 @@
+"""The wave gate of the launch kernel (docs/dynamics.md, "Wave at the craft only where it
+can matter") changes no result: the same peaks and time series, bit for bit, with the
+gate on and off; and its bound on the wave is never below the wave itself.
+
+The wave sum at the craft (256 components at every right-hand-side evaluation) was most of
+the kernel's time; the gate skips it while the keel is provably above the surface, so a
+skip must mean a dry craft exactly as the evaluated wave would give it.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from rescue_craft_sim.dynamics.equations import (W_GATE_ON, WORK_SIZE, anchor_wave,
+                                                 wave_at, wave_cache_size, wave_may_reach)
+from rescue_craft_sim.simulation import load_launch_config, simulate_ensemble, simulate_launch
+from rescue_craft_sim.sea_states import sea_state_by_number
+from rescue_craft_sim.waves import realise_waves
+
+SEEDS = list(range(20))
+OFF = {'numerics': {'wave_gating': False}}
+
+
+def _same(a: object, b: object) -> bool:
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a):
+        return math.isnan(b)
+    return a == b
+
+
+@pytest.mark.parametrize('design', ['conventional', 'concept'])
+def test_gate_gives_the_same_peaks_bit_for_bit_in_sea_state_5(design: str) -> None:
+    sea = sea_state_by_number(5)
+    gated = simulate_ensemble(load_launch_config(design), sea, SEEDS)
+    reference = simulate_ensemble(load_launch_config(design, overrides=OFF), sea, SEEDS)
+    assert {p.status for p in gated} <= {'released', 'capsized', 'fender_limit', 'hook_above_davit'}
+    for a, b in zip(gated, reference):
+        da, db = a.to_dict(), b.to_dict()
+        differing = [name for name in da if not _same(da[name], db[name])]
+        assert not differing, f'seed {a.seed}: {differing}'
+
+
+@pytest.mark.parametrize('design', ['conventional', 'concept'])
+def test_gate_gives_the_same_time_series(design: str) -> None:
+    """The series report the wave at the craft (elevation, keel height, heel from the slope):
+    the gate is off at the steps that write them, so they do not change either."""
+    sea = sea_state_by_number(6)
+    gated = simulate_launch(load_launch_config(design), sea, 3, output_rate_hz=20.0)
+    reference = simulate_launch(load_launch_config(design, overrides=OFF), sea, 3, output_rate_hz=20.0)
+    assert gated.series is not None and reference.series is not None
+    assert np.any(gated.series['zeta_at_craft_m'] != 0.0)   # the wave is in the series
+    for name, values in reference.series.items():
+        np.testing.assert_array_equal(gated.series[name], values, err_msg=name)
+
+
+def _bound_check(y0: float, t0: float, points: np.ndarray) -> None:
+    """At every (y, t) near an anchor, a keel exactly at the evaluated wave (or below it)
+    must make the gate evaluate the wave: no false skip."""
+    waves = realise_waves(sea_state_by_number(7), 11)
+    args = (waves.omega_rad_s, waves.wavenumber_rad_m, waves.amplitude_m, waves.phase_rad)
+    work = np.zeros(WORK_SIZE)
+    work[W_GATE_ON] = 1.0
+    cache = np.zeros(wave_cache_size(waves.omega_rad_s.size))
+    out = np.zeros(7)
+    wave_at(y0, t0, *args, cache, out)
+    anchor_wave(y0, t0, out, work)
+    skipped_above = 0
+    for dy, dt in points:
+        y, t = y0 + dy, t0 + dt
+        wave_at(y, t, *args, cache, out)
+        assert wave_may_reach(out[0], y, t, *args[:3], work), (dy, dt, out[0])
+        assert wave_may_reach(out[0] - 0.5, y, t, *args[:3], work)
+        skipped_above += not wave_may_reach(out[0] + 10.0, y, t, *args[:3], work)
+    assert skipped_above > 0.5 * len(points)   # and it does skip a keel well clear of the crest
+
+
+def test_bound_never_below_the_wave() -> None:
+    rng = np.random.default_rng(5)
+    points = np.column_stack([rng.uniform(-3.0, 3.0, 400), rng.uniform(-2.0, 2.0, 400)])
+    points[:100] *= 1e-3      # the stages of one step: the second-order bound is tight there
+    _bound_check(31.0, 123.4, points)
+
+
+def test_bound_holds_at_wall_clock_times() -> None:
+    """Live sessions run at stamps ~1.8e9 s, where ω t carries ~1e-6 rad of rounding."""
+    rng = np.random.default_rng(6)
+    points = np.column_stack([rng.uniform(-1.0, 1.0, 200), rng.uniform(-0.5, 0.5, 200)])
+    _bound_check(30.0, 1.8e9 + 0.37, points)
+
+
+def test_far_above_the_sea_the_gate_skips_at_once() -> None:
+    """With no anchor yet, only the hard bound Σ|a_i| applies."""
+    waves = realise_waves(sea_state_by_number(5), 1)
+    work = np.zeros(WORK_SIZE)
+    total = float(np.sum(np.abs(waves.amplitude_m)))
+    args = (waves.omega_rad_s, waves.wavenumber_rad_m, waves.amplitude_m)
+    assert not wave_may_reach(total + 0.01, 31.0, 50.0, *args, work)
+    assert wave_may_reach(total - 0.01, 31.0, 50.0, *args, work)

@@ -1,19 +1,28 @@
 #!/usr/bin/env python3
-"""Benchmark of the launch dynamics (issue 3). Prints figures; asserts nothing.
+"""Benchmark of the launch dynamics (issues 3 and 13). Prints figures; asserts nothing.
 
-(a) one conventional sea-state-5 launch with the package's fixed-step RK4 kernel;
+(a) one conventional sea-state-5 launch with the package's fixed-step RK4 kernel
+    (in-process, warm: ``wall_time_s``);
 (b) a 200-seed ensemble of each design at sea state 5 (all cores);
 (c) the same launch as (a) integrated by scipy's RK45 (rtol 1e-6, max_step 0.01 s) on the
-    very same right-hand side and launch sequence, peaks taken from its dense output on the
-    kernel's 5 ms grid, with the ratio (c)/(a) and the difference in peaks.
+    compiled right-hand side and launch sequence, peaks taken from its dense output on the
+    kernel's 5 ms grid;
+(d) the same as (c) with the model in plain Python/NumPy, not calling compiled code: the
+    kernel's own source run with NUMBA_DISABLE_JIT=1 in a subprocess, the wave sum at the
+    craft as a vectorised NumPy sum of exact cos/sin (the model's definition) in place of
+    the compiled Taylor-grid loop. The ratio (d)/(a) is the kernel's speed-up over a
+    straightforward solve_ivp of the same model; the peaks of all three are printed.
 
-Run: .venv/bin/python scripts/bench_dynamics.py [--runs 200] [--seed 1]
+Run: .venv/bin/python scripts/bench_dynamics.py [--runs 200] [--seed 1] [--skip-plain]
 """
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import os
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -79,11 +88,46 @@ def solve_ivp_launch(config, sea, seed):
     return _peaks_from(config, seed, peaks, ctl), n_rhs[0]
 
 
+def numpy_wave_at(y, t, omega, k, amp, phase, cache, out):
+    """The wave at the craft as the model defines it, ζ = Σ a cos(ωt + ky + ε) and the
+    derivatives equations.wave_at returns, as vectorised NumPy sums (no Taylor grid)."""
+    psi = omega * t + k * y + phase
+    re, im = amp * np.cos(psi), amp * np.sin(psi)
+    out[0] = re.sum()
+    out[1] = -(omega * im).sum()
+    out[2] = -(k * im).sum()
+    out[3] = -(k * omega * re).sum()
+    out[4] = -(omega * re).sum()
+    out[5] = -(omega * omega * re).sum()
+    out[6] = (omega * omega * im).sum()
+
+
+def plain_worker(seed: int) -> None:
+    """(d), run in a subprocess with NUMBA_DISABLE_JIT=1: prints one JSON line."""
+    from numba import config as numba_config
+    if not numba_config.DISABLE_JIT:
+        raise SystemExit('--plain-worker needs NUMBA_DISABLE_JIT=1')
+    from rescue_craft_sim.dynamics import equations
+    equations.wave_at = numpy_wave_at       # rhs looks it up at call time when not compiled
+    sea = sea_state_by_number(5)
+    config = load_launch_config('conventional')
+    started, cpu_started = time.perf_counter(), time.process_time()
+    peaks, n_rhs = solve_ivp_launch(config, sea, seed)
+    wall, cpu = time.perf_counter() - started, time.process_time() - cpu_started
+    print(json.dumps({'wall_s': wall, 'cpu_s': cpu, 'n_rhs': n_rhs, 'peaks': peaks.to_dict()}))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--runs', type=int, default=200)
     parser.add_argument('--seed', type=int, default=1)
+    parser.add_argument('--skip-plain', action='store_true', help='skip (d), the plain-NumPy solve_ivp')
+    parser.add_argument('--plain-worker', action='store_true', help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.plain_worker:
+        plain_worker(args.seed)
+        return
+    print(f'load average {os.getloadavg()[0]:.1f} (2 cores shared: wall times inflate with it)')
     sea = sea_state_by_number(5)
     config = load_launch_config('conventional')
     print(f'machine: {os.cpu_count()} cores; numba threads: {os.environ.get("NUMBA_NUM_THREADS", "all")}')
@@ -92,15 +136,17 @@ def main() -> None:
     simulate_ensemble(load_launch_config('concept'), sea, [0, 1])
     print(f'first call (compile or load the cached kernel): {time.perf_counter() - started:.1f} s')
 
-    times = []
+    times, cpus = [], []
     for _ in range(5):
+        cpu_started = time.process_time()
         result = simulate_launch(config, sea, args.seed)
+        cpus.append(time.process_time() - cpu_started)
         times.append(result.wall_time_s)
-    single = float(np.median(times))
+    single, single_cpu = float(np.median(times)), float(np.median(cpus))
     a = result.peaks
-    print(f'(a) one conventional SS5 launch: {single:.3f} s wall for {a.simulated_s:.1f} s simulated '
-          f'= {a.simulated_s / single:.0f} simulated s per s (median of 5); status {a.status}, '
-          f'{a.collision_count} collisions')
+    print(f'(a) one conventional SS5 launch: {single:.3f} s wall ({single_cpu:.3f} s CPU) for '
+          f'{a.simulated_s:.1f} s simulated = {a.simulated_s / single:.0f} simulated s per s '
+          f'(median of 5); status {a.status}, {a.collision_count} collisions')
     for design in ('conventional', 'concept'):
         cfg = load_launch_config(design)
         started = time.perf_counter()
@@ -115,11 +161,24 @@ def main() -> None:
     ivp = time.perf_counter() - started
     print(f'(c) solve_ivp RK45 (rtol 1e-6, max_step 0.01 s) of the same launch: {ivp:.2f} s wall, '
           f'{n_rhs} right-hand sides; ratio (c)/(a) = {ivp / single:.0f}')
-    print('    peak                          kernel RK4     RK45      difference')
+    plain = None
+    if not args.skip_plain:
+        env = dict(os.environ, NUMBA_DISABLE_JIT='1')
+        done = subprocess.run([sys.executable, __file__, '--plain-worker', '--seed', str(args.seed)],
+                              env=env, capture_output=True, text=True, check=True)
+        plain = json.loads(done.stdout.strip().splitlines()[-1])
+        print(f'(d) solve_ivp RK45 (rtol 1e-6, max_step 0.01 s), plain Python/NumPy model (no compiled '
+              f'code): {plain["wall_s"]:.2f} s wall ({plain["cpu_s"]:.2f} s CPU), {plain["n_rhs"]} '
+              f'right-hand sides; ratio (d)/(a) = {plain["wall_s"] / single:.0f} wall, '
+              f'{plain["cpu_s"] / single_cpu:.0f} CPU')
+    print('    peak                          kernel RK4   RK45 (c)    diff    RK45 (d)    diff')
     for name in PEAKS:
         va, vc = getattr(a, name), getattr(c, name)
-        diff = (vc - va) / abs(va) * 100 if va and math.isfinite(va) else float('nan')
-        print(f'    {name:28s} {va:12.4g} {vc:10.4g} {diff:+9.2f} %')
+        vd = plain['peaks'][name] if plain else float('nan')
+
+        def rel(v: float) -> float:
+            return (v - va) / abs(va) * 100 if va and math.isfinite(va) else float('nan')
+        print(f'    {name:28s} {va:12.4g} {vc:10.4g} {rel(vc):+7.2f} % {vd:10.4g} {rel(vd):+7.2f} %')
 
 
 if __name__ == '__main__':

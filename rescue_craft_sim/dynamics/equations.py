@@ -34,7 +34,7 @@ from .forces import (added_mass_kg, boom_stop_moment_n_m, fender_force_n, hull_s
                      luff_tension_n, painter_tension_n, wind_force_y_n, wire_tension_n)
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def smooth_ramp(t, duration):
     """10x³ - 15x⁴ + 6x⁵ and its first two time derivatives."""
     if duration <= 0.0 or t >= duration:
@@ -51,7 +51,7 @@ def smooth_ramp(t, duration):
 MOTION_COEF_SIZE = 20   # interpolate_motion's per-interval cache: interval + 1, h, 3 x c0..c5
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def interpolate_motion(t, times, disp, vel, acc, hint, coef, out):
     """Quintic Hermite interpolation of FPSO CoG motion samples (position, velocity and
     acceleration matched at both ends of the interval), into out[0:3] displacement,
@@ -103,7 +103,7 @@ def interpolate_motion(t, times, disp, vel, acc, hint, coef, out):
         out[6 + j] = (2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))) / (h * h)
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def fpso_motion_at(t, ramp_on, p, times, disp, vel, acc, hint, coef, out):
     """FPSO motion at t; from rest (``ramp_on``) it is r(t)·η(t) with exact derivatives
     (MODEL.md §5 step 1), in a running sea (a launch at any time, v4) it is η(t).
@@ -187,7 +187,7 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
     out[5], out[6] = zeta_tt, v_y_t
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def body_point(b_y, b_z, p, fpso, out):
     """Position, velocity, acceleration (y, z each) of a hull-fixed point: out[0:6]."""
     roll, roll_rate, roll_acc = fpso[2], fpso[5], fpso[8]
@@ -210,7 +210,7 @@ def luff_geometry(p, beta):
     return length, lb * hs * math.sin(beta) / length
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def drive_accel(speed_cmd, speed, accel_limit, tau):
     """Speed-controlled winch drive with an acceleration limit (a trapezoidal profile)."""
     a = (speed_cmd - speed) / tau
@@ -278,7 +278,7 @@ def luff_unstretched_m(p, ctl, t):
     return luff_unstretched_static_m(p, beta), slope * v_tip / p[L.P_BOOM_LENGTH]
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def luff_unstretched_cached(p, ctl, t, work):
     """:func:`luff_unstretched_m` with a one-entry cache in ``work``: before the swing-out
     and after the tip profile ends the prescribed length is constant, and within it the
@@ -321,7 +321,7 @@ def solve_small(a, b, n_skip, x):
         x[row] = acc / a[row, row]
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def solve_small_flat(w, a0, b0, x0, n_skip):
     """:func:`solve_small` on a row-major 4x4 matrix at ``w[a0:a0 + 16]``, right-hand side
     ``w[b0:b0 + 4]`` and solution ``w[x0:x0 + 4]`` (the same operations in the same order:
@@ -371,7 +371,7 @@ JL, JC, MM, QQ, QDD = 24, 32, 48, 64, 68   # J_l, J_c, M, Q, q̈ inside work
 W_MOTION_COEF = 100     # interpolate_motion's interval cache (MOTION_COEF_SIZE floats)
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def wave_may_reach(keel_z, y, t, omega, k, amp, work):
     """False only when the wave surface is provably below ``keel_z`` at (y, t), so that the
     wave sum can be skipped without changing any force (the craft is dry either way).
@@ -416,7 +416,7 @@ def wave_may_reach(keel_z, y, t, omega, k, amp, work):
     return keel_z < bound + margin
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def anchor_wave(y, t, wave, work):
     """Remember the wave just evaluated at (y, t) as the gate's anchor."""
     work[W_ANCHOR_Y], work[W_ANCHOR_T] = y, t

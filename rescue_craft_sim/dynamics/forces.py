@@ -13,7 +13,7 @@ from numba import njit
 from . import layout as L
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def series_stiffness_n_m(p, unstretched_length_m, above_preload):
     """K = 1/(1/k1 + 1/k2 [+ 1/k3]): wire EA/L, davit arm, shock absorber above its preload."""
     k1 = p[L.P_AXIAL_STIFFNESS] / max(unstretched_length_m, 1e-3)
@@ -23,7 +23,7 @@ def series_stiffness_n_m(p, unstretched_length_m, above_preload):
     return 1.0 / compliance
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def wire_damping_n_s_m(p, unstretched_length_m):
     """C = 1/(1/c1 + 1/c2), c1 = ζ1 2√(k1 M_rc), c2 = ζ2 2√(k2 M_rc)."""
     k1 = p[L.P_AXIAL_STIFFNESS] / max(unstretched_length_m, 1e-3)
@@ -34,7 +34,7 @@ def wire_damping_n_s_m(p, unstretched_length_m):
     return 1.0 / (1.0 / c1 + 1.0 / c2)
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def wire_elastic_force_n(p, elongation_m, unstretched_length_m):
     """Elastic part of the fall-wire tension for elongation ``u`` (0 when slack).
 
@@ -69,7 +69,7 @@ def wire_elastic_energy_j(p, elongation_m, unstretched_length_m):
     return 0.5 * k_stiff * u_kink**2 + p[L.P_ABSORBER_PRELOAD] * extra + 0.5 * k_soft * extra**2
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def wire_tension_n(p, elongation_m, elongation_rate_m_s, unstretched_length_m):
     """T = K u + C u̇ while u > 0 and T > 0, else 0: a wire cannot push."""
     if elongation_m <= 0.0:
@@ -128,7 +128,7 @@ def painter_tension_n(p, length_m, initial_length_m):
     return tension if tension > 0.0 else 0.0
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def added_mass_kg(p, draft_m):
     """Heave added mass a_z, its slope da_z/dd and sway added mass a_y at draft d (MODEL §6).
 
@@ -150,7 +150,7 @@ def added_mass_kg(p, draft_m):
     return box_slope * draft_m, box_slope, a_y
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def wind_force_y_n(p, wind_velocity_y_m_s, craft_velocity_y_m_s, exposed_fraction):
     """F_w = ½ ρ_air A_y C_d v_rel |v_rel|, v_rel = V_w - ẏ_rc, on the exposed side area."""
     v_rel = wind_velocity_y_m_s - craft_velocity_y_m_s
@@ -158,7 +158,7 @@ def wind_force_y_n(p, wind_velocity_y_m_s, craft_velocity_y_m_s, exposed_fractio
         * v_rel * abs(v_rel)
 
 
-@njit(cache=True, error_model='numpy')
+@njit(cache=True, error_model='numpy', inline='always')
 def hull_shell_y_m(p, eta2, eta3, eta4, z_m):
     """Inertial y of the side shell (body line b_y = B/2) at height z: closed form of
     r = (η2, z_G + η3) + R(η4) (B/2, s) solved for s at the given z."""

@@ -52,21 +52,22 @@ MOTION_COEF_SIZE = 20   # interpolate_motion's per-interval cache: interval + 1,
 
 
 @njit(cache=True, error_model='numpy', inline='always')
-def interpolate_motion(t, times, disp, vel, acc, hint, coef, out):
+def interpolate_motion(t, times, disp, vel, acc, hint, w, c, o):
     """Quintic Hermite interpolation of FPSO CoG motion samples (position, velocity and
-    acceleration matched at both ends of the interval), into out[0:3] displacement,
-    out[3:6] velocity, out[6:9] acceleration. ``hint[0]`` caches the interval index and
-    ``coef`` (MOTION_COEF_SIZE floats, zeros = empty) that interval's polynomial, which
+    acceleration matched at both ends of the interval), into w[o:o + 3] displacement,
+    w[o + 3:o + 6] velocity, w[o + 6:o + 9] acceleration. ``hint[0]`` caches the interval
+    index and w[c:c + MOTION_COEF_SIZE] (zeros = empty) that interval's polynomial, which
     serves every evaluation inside it (about 40 per 50 ms sample interval); both belong to
-    one set of sample arrays."""
+    one set of sample arrays. (Offsets into one scratch array, not views: no reference
+    counting per call.)"""
     n = times.size
     if n == 1 or t <= times[0]:
         for j in range(3):
-            out[j], out[3 + j], out[6 + j] = disp[j, 0], vel[j, 0], acc[j, 0]
+            w[o + j], w[o + 3 + j], w[o + 6 + j] = disp[j, 0], vel[j, 0], acc[j, 0]
         return
     if t > times[n - 1] + 1e-9:   # beyond the newest sample: hold it (the integrator never asks)
         for j in range(3):
-            out[j], out[3 + j], out[6 + j] = disp[j, n - 1], vel[j, n - 1], acc[j, n - 1]
+            w[o + j], w[o + 3 + j], w[o + 6 + j] = disp[j, n - 1], vel[j, n - 1], acc[j, n - 1]
         return
     # A time on (or within 1 ns of) a sample is evaluated from the interval that ENDS there,
     # never from the sample itself or the next interval: a record that ends at that sample
@@ -77,9 +78,9 @@ def interpolate_motion(t, times, disp, vel, acc, hint, coef, out):
     while i < n - 2 and times[i + 1] < t - 1e-9:
         i += 1
     hint[0] = i
-    if coef[0] != i + 1.0:
+    if w[c + 0] != i + 1.0:
         h = times[i + 1] - times[i]
-        coef[0], coef[1] = i + 1.0, h
+        w[c + 0], w[c + 1] = i + 1.0, h
         for j in range(3):
             c0 = disp[j, i]
             c1 = vel[j, i] * h
@@ -88,35 +89,35 @@ def interpolate_motion(t, times, disp, vel, acc, hint, coef, out):
             slope = vel[j, i + 1] * h - c1 - 2.0 * c2
             curve = acc[j, i + 1] * h * h - 2.0 * c2
             base = 2 + 6 * j
-            coef[base], coef[base + 1], coef[base + 2] = c0, c1, c2
-            coef[base + 3] = 10.0 * delta - 4.0 * slope + 0.5 * curve
-            coef[base + 4] = -15.0 * delta + 7.0 * slope - curve
-            coef[base + 5] = 6.0 * delta - 3.0 * slope + 0.5 * curve
-    h = coef[1]
+            w[c + base], w[c + base + 1], w[c + base + 2] = c0, c1, c2
+            w[c + base + 3] = 10.0 * delta - 4.0 * slope + 0.5 * curve
+            w[c + base + 4] = -15.0 * delta + 7.0 * slope - curve
+            w[c + base + 5] = 6.0 * delta - 3.0 * slope + 0.5 * curve
+    h = w[c + 1]
     s = (t - times[i]) / h
     for j in range(3):
         base = 2 + 6 * j
-        c0, c1, c2 = coef[base], coef[base + 1], coef[base + 2]
-        c3, c4, c5 = coef[base + 3], coef[base + 4], coef[base + 5]
-        out[j] = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
-        out[3 + j] = (c1 + s * (2.0 * c2 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)))) / h
-        out[6 + j] = (2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))) / (h * h)
+        c0, c1, c2 = w[c + base], w[c + base + 1], w[c + base + 2]
+        c3, c4, c5 = w[c + base + 3], w[c + base + 4], w[c + base + 5]
+        w[o + j] = c0 + s * (c1 + s * (c2 + s * (c3 + s * (c4 + s * c5))))
+        w[o + 3 + j] = (c1 + s * (2.0 * c2 + s * (3.0 * c3 + s * (4.0 * c4 + s * 5.0 * c5)))) / h
+        w[o + 6 + j] = (2.0 * c2 + s * (6.0 * c3 + s * (12.0 * c4 + s * 20.0 * c5))) / (h * h)
 
 
 @njit(cache=True, error_model='numpy', inline='always')
-def fpso_motion_at(t, ramp_on, p, times, disp, vel, acc, hint, coef, out):
+def fpso_motion_at(t, ramp_on, p, times, disp, vel, acc, hint, w, c, o):
     """FPSO motion at t; from rest (``ramp_on``) it is r(t)·η(t) with exact derivatives
     (MODEL.md §5 step 1), in a running sea (a launch at any time, v4) it is η(t).
-    ``hint`` and ``coef``: :func:`interpolate_motion`'s caches."""
-    interpolate_motion(t, times, disp, vel, acc, hint, coef, out)
+    Into w[o:o + 9]; ``hint`` and w[c:]: :func:`interpolate_motion`'s caches."""
+    interpolate_motion(t, times, disp, vel, acc, hint, w, c, o)
     if ramp_on < 0.5:
         return
     r, dr, ddr = smooth_ramp(t + p[L.P_TIME_ORIGIN], p[L.P_RAMP_S])
     for j in range(3):
-        x, v, a = out[j], out[3 + j], out[6 + j]
-        out[j] = r * x
-        out[3 + j] = dr * x + r * v
-        out[6 + j] = ddr * x + 2.0 * dr * v + r * a
+        x, v, a = w[o + j], w[o + 3 + j], w[o + 6 + j]
+        w[o + j] = r * x
+        w[o + 3 + j] = dr * x + r * v
+        w[o + 6 + j] = ddr * x + 2.0 * dr * v + r * a
 
 
 WAVE_REF_DT_S = 0.02
@@ -188,18 +189,19 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
 
 
 @njit(cache=True, error_model='numpy', inline='always')
-def body_point(b_y, b_z, p, fpso, out):
-    """Position, velocity, acceleration (y, z each) of a hull-fixed point: out[0:6]."""
-    roll, roll_rate, roll_acc = fpso[2], fpso[5], fpso[8]
+def body_point(b_y, b_z, p, w, f, o):
+    """Position, velocity, acceleration (y, z each) of a hull-fixed point into w[o:o + 6],
+    from the FPSO motion at w[f:f + 9]."""
+    roll, roll_rate, roll_acc = w[f + 2], w[f + 5], w[f + 8]
     c, s = math.cos(roll), math.sin(roll)
     rb_y, rb_z = c * b_y - s * b_z, s * b_y + c * b_z
     drb_y, drb_z = -s * b_y - c * b_z, c * b_y - s * b_z
-    out[0] = fpso[0] + rb_y
-    out[1] = p[L.P_COG_Z] + fpso[1] + rb_z
-    out[2] = fpso[3] + roll_rate * drb_y
-    out[3] = fpso[4] + roll_rate * drb_z
-    out[4] = fpso[6] + roll_acc * drb_y - roll_rate**2 * rb_y
-    out[5] = fpso[7] + roll_acc * drb_z - roll_rate**2 * rb_z
+    w[o + 0] = w[f + 0] + rb_y
+    w[o + 1] = p[L.P_COG_Z] + w[f + 1] + rb_z
+    w[o + 2] = w[f + 3] + roll_rate * drb_y
+    w[o + 3] = w[f + 4] + roll_rate * drb_z
+    w[o + 4] = w[f + 6] + roll_acc * drb_y - roll_rate**2 * rb_y
+    w[o + 5] = w[f + 7] + roll_acc * drb_z - roll_rate**2 * rb_z
 
 
 @njit(cache=True, error_model='numpy')
@@ -367,6 +369,7 @@ W_LUFF_KIND = 95
 W_LUFF_LENGTH = 96
 W_LUFF_RATE = 97
 W_JOINT_DAMPING = 98    # c_θ, a constant of the run (0 until first needed)
+FP, BS, PA = 0, 9, 72                    # FPSO motion, base point, painter anchor inside work
 JL, JC, MM, QQ, QDD = 24, 32, 48, 64, 68   # J_l, J_c, M, Q, q̈ inside work
 W_MOTION_COEF = 100     # interpolate_motion's interval cache (MOTION_COEF_SIZE floats)
 
@@ -437,41 +440,38 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     released = ctl[L.C_RELEASED] > 0.5
     model_t = t + p[L.P_TIME_ORIGIN]
 
-    fpso = work[0:9]
-    fpso_motion_at(t, ctl[L.C_RAMP_ON], p, times, disp, vel, acc, hint, work[W_MOTION_COEF:W_MOTION_COEF + MOTION_COEF_SIZE],
-                   fpso)
+    fpso_motion_at(t, ctl[L.C_RAMP_ON], p, times, disp, vel, acc, hint, work, W_MOTION_COEF, FP)
 
     beta, u, phi, theta = x[L.X_BETA], x[L.X_U], x[L.X_PHI], x[L.X_THETA]
     beta_d, u_d, phi_d, theta_d = x[L.X_BETA_DOT], x[L.X_U_DOT], x[L.X_PHI_DOT], x[L.X_THETA_DOT]
     s, s_d = x[L.X_S], x[L.X_S_DOT]
 
     # ---- base point: the nock, or the boom tip (concept) --------------------------------
-    base = work[9:15]
     jb0 = 0.0                 # ∂r_b/∂β
     jb1 = 0.0
     luff_t = 0.0
     q_beta_luff = 0.0
     if concept:
-        body_point(p[L.P_HINGE_BY], p[L.P_HINGE_BZ], p, fpso, base)
-        gamma = beta - fpso[2]
-        gamma_d = beta_d - fpso[5]
+        body_point(p[L.P_HINGE_BY], p[L.P_HINGE_BZ], p, work, FP, BS)
+        gamma = beta - work[FP + 2]
+        gamma_d = beta_d - work[FP + 5]
         cg, sg = math.cos(gamma), math.sin(gamma)
         lb = p[L.P_BOOM_LENGTH]
         jb0, jb1 = lb * cg, -lb * sg
-        base[0] += lb * sg
-        base[1] += lb * cg
-        base[2] += lb * gamma_d * cg
-        base[3] += -lb * gamma_d * sg
+        work[BS + 0] += lb * sg
+        work[BS + 1] += lb * cg
+        work[BS + 2] += lb * gamma_d * cg
+        work[BS + 3] += -lb * gamma_d * sg
         # ā_b: the hinge acceleration, -l_b η̈4 (cos γ, -sin γ), centripetal -l_b γ̇² (sin γ, cos γ)
-        base[4] += -lb * fpso[8] * cg - lb * gamma_d**2 * sg
-        base[5] += lb * fpso[8] * sg - lb * gamma_d**2 * cg
+        work[BS + 4] += -lb * work[FP + 8] * cg - lb * gamma_d**2 * sg
+        work[BS + 5] += lb * work[FP + 8] * sg - lb * gamma_d**2 * cg
         luff_len, dluff = luff_geometry(p, beta)
         luff_unstretched, luff_rate = luff_unstretched_cached(p, ctl, t, work)   # prescribed (v4)
         luff_t = luff_tension_n(p, luff_len - luff_unstretched, dluff * beta_d - luff_rate,
                                 luff_unstretched)
         q_beta_luff = -luff_t * dluff + boom_stop_moment_n_m(p, beta, beta_d)
     else:
-        body_point(p[L.P_NOCK_BY], p[L.P_NOCK_BZ], p, fpso, base)
+        body_point(p[L.P_NOCK_BY], p[L.P_NOCK_BZ], p, work, FP, BS)
 
     # ---- fall wire ----------------------------------------------------------------------
     unstretched = p[L.P_INITIAL_LENGTH] + s
@@ -489,12 +489,12 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     n_th_y, n_th_z = math.cos(theta), math.sin(theta)
 
     # hook: r_l = r_b + L e(φ)
-    hook_y = base[0] + length * e_phi_y
-    hook_z = base[1] + length * e_phi_z
-    hook_vy = base[2] + length_d * e_phi_y + length * phi_d * n_phi_y
-    hook_vz = base[3] + length_d * e_phi_z + length * phi_d * n_phi_z
-    ab_l_y = base[4] + s_dd * e_phi_y + 2.0 * length_d * phi_d * n_phi_y - length * phi_d**2 * e_phi_y
-    ab_l_z = base[5] + s_dd * e_phi_z + 2.0 * length_d * phi_d * n_phi_z - length * phi_d**2 * e_phi_z
+    hook_y = work[BS + 0] + length * e_phi_y
+    hook_z = work[BS + 1] + length * e_phi_z
+    hook_vy = work[BS + 2] + length_d * e_phi_y + length * phi_d * n_phi_y
+    hook_vz = work[BS + 3] + length_d * e_phi_z + length * phi_d * n_phi_z
+    ab_l_y = work[BS + 4] + s_dd * e_phi_y + 2.0 * length_d * phi_d * n_phi_y - length * phi_d**2 * e_phi_y
+    ab_l_z = work[BS + 5] + s_dd * e_phi_z + 2.0 * length_d * phi_d * n_phi_z - length * phi_d**2 * e_phi_z
     # craft CoG: r_c = r_l + l_rc e(θ)
     craft_y = hook_y + l_rc * e_th_y
     craft_z = hook_z + l_rc * e_th_z
@@ -516,9 +516,7 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
 
     # ---- external forces on the craft CoG ----------------------------------------------
     keel_z = craft_z - p[L.P_COG_ABOVE_KEEL]
-    wave = work[17:24]
-    for i in range(7):
-        wave[i] = 0.0
+    zeta = zeta_t = slope = slope_t = water_vy = zeta_tt = water_ay = 0.0
     # The wave at the craft only where it can touch it: above P_WAVE_BOUND it is never
     # evaluated (the diagnostics then report ζ = 0), and with the gate on (the integrator's
     # stages that feed no output) not where wave_may_reach proves the keel clear of it.
@@ -526,11 +524,12 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     wet_possible = False
     if keel_z < p[L.P_WAVE_BOUND] + 1e-6:
         if work[W_GATE_ON] < 0.5 or wave_may_reach(keel_z, craft_y, model_t, w_omega, w_k, w_amp, work):
+            wave = work[17:24]      # (a view only here: a dry step makes none)
             wave_at(craft_y, model_t, w_omega, w_k, w_amp, w_phase, wave_cache, wave)
             anchor_wave(craft_y, model_t, wave, work)
             wet_possible = True
-    zeta, zeta_t, slope, slope_t, water_vy = wave[0], wave[1], wave[2], wave[3], wave[4]
-    zeta_tt, water_ay = wave[5], wave[6]
+            zeta, zeta_t, slope, slope_t, water_vy = wave[0], wave[1], wave[2], wave[3], wave[4]
+            zeta_tt, water_ay = wave[5], wave[6]
     draft = 0.0
     submerged = False
     if wet_possible:
@@ -543,12 +542,14 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     heel_rel = theta - math.atan(slope)
     heel_rel_rate = theta_d - slope_t / (1.0 + slope * slope)
     v_normal = craft_vz - zeta_t
-    hydro = work[40:45]
-    for i in range(5):
-        hydro[i] = 0.0
+    hydro0 = hydro1 = hydro2 = hydro3 = hydro4 = 0.0
     if draft > 0.0:
+        hydro = work[40:45]
+        for i in range(5):
+            hydro[i] = 0.0
         hydrostatics_and_hydrodynamics(p, draft, v_normal, craft_vy - water_vy,
                                        heel_rel, heel_rel_rate, hydro)
+        hydro0, hydro1, hydro2, hydro3, hydro4 = hydro[0], hydro[1], hydro[2], hydro[3], hydro[4]
     # added mass (MODEL.md §6, v4): on the mass matrix, relative to the water particle
     a_z, a_z_slope, a_y = added_mass_kg(p, draft)
     if submerged:
@@ -581,12 +582,12 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         wind_speed *= wind_ramp
     f_wind = wind_force_y_n(p, -wind_speed, craft_vy, exposed)
     # hull contact (both designs, MODEL.md §5, §7)
-    shell_y = hull_shell_y_m(p, fpso[0], fpso[1], fpso[2], craft_z)
+    shell_y = hull_shell_y_m(p, work[FP + 0], work[FP + 1], work[FP + 2], craft_z)
     clearance = craft_y - 0.5 * p[L.P_CRAFT_BEAM] - shell_y
     indentation = -clearance
     f_contact = 0.0
     if indentation > 0.0:
-        shell_vy = hull_shell_y_rate_m_s(p, fpso[3], fpso[1], fpso[4], fpso[2], fpso[5],
+        shell_vy = hull_shell_y_rate_m_s(p, work[FP + 3], work[FP + 1], work[FP + 4], work[FP + 2], work[FP + 5],
                                          craft_z, craft_vz)
         f_contact = fender_force_n(p, indentation, shell_vy - craft_vy)
     # painter line (option): its transverse component, until the hook is released
@@ -594,9 +595,8 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     painter_len = 0.0
     f_painter = 0.0
     if p[L.P_PAINTER_ON] > 0.5:
-        anchor = work[72:78]
-        body_point(p[L.P_PAINTER_BY], p[L.P_PAINTER_BZ], p, fpso, anchor)
-        dy, dz = anchor[0] - craft_y, anchor[1] - craft_z
+        body_point(p[L.P_PAINTER_BY], p[L.P_PAINTER_BZ], p, work, FP, PA)
+        dy, dz = work[PA + 0] - craft_y, work[PA + 1] - craft_z
         dxf = p[L.P_PAINTER_FORWARD] - 0.5 * p[L.P_CRAFT_LENGTH]   # bow to the anchor, along x
         painter_len = math.sqrt(dxf * dxf + dy * dy + dz * dz)
         if not released:
@@ -610,8 +610,8 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     if released:
         f_sail = p[L.P_SAIL_THRUST] * min((t - ctl[L.C_T_RELEASE]) / p[L.P_SAIL_BUILD_UP], 1.0)
 
-    f_c_y = f_wind + f_contact + hydro[2] + f_painter + f_sail + a_y * water_ay
-    f_c_z = -m_c * g + hydro[0] + hydro[1] + hydro[3] + f_rate + a_z * zeta_tt
+    f_c_y = f_wind + f_contact + hydro2 + f_painter + f_sail + a_y * water_ay
+    f_c_z = -m_c * g + hydro0 + hydro1 + hydro3 + f_rate + a_z * zeta_tt
 
     # ---- generalised forces and mass matrix --------------------------------------------
     m_cy = m_c + a_y
@@ -637,11 +637,11 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
             work[W_JOINT_DAMPING] = c_theta
         work[QQ + 2] += -c_phi * phi_d + c_theta * (theta_d - phi_d)
         work[QQ + 3] += -c_theta * (theta_d - phi_d)
-    work[QQ + 3] += hydro[4]
+    work[QQ + 3] += hydro4
     if concept:
         m_b = p[L.P_BOOM_MASS]
         work[MM + 0] += m_b * (jb0 * jb0 + jb1 * jb1)
-        work[QQ + 0] += jb0 * (-m_b * base[4]) + jb1 * (-m_b * g - m_b * base[5]) + q_beta_luff
+        work[QQ + 0] += jb0 * (-m_b * work[BS + 4]) + jb1 * (-m_b * g - m_b * work[BS + 5]) + q_beta_luff
     solve_small_flat(work, MM, QQ, QDD, n_skip)
 
     dx[L.X_BETA], dx[L.X_U], dx[L.X_PHI], dx[L.X_THETA] = beta_d, u_d, phi_d, theta_d
@@ -656,10 +656,10 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         craft_ay += work[JC + 0 + i] * work[QDD + i]
         craft_az += work[JC + 4 + i] * work[QDD + i]
 
-    diag[L.D_NOCK_Y], diag[L.D_NOCK_Z] = base[0], base[1]
-    diag[L.D_NOCK_VY], diag[L.D_NOCK_VZ] = base[2], base[3]
-    diag[L.D_NOCK_AY] = base[4] + jb0 * work[QDD + 0]
-    diag[L.D_NOCK_AZ] = base[5] + jb1 * work[QDD + 0]
+    diag[L.D_NOCK_Y], diag[L.D_NOCK_Z] = work[BS + 0], work[BS + 1]
+    diag[L.D_NOCK_VY], diag[L.D_NOCK_VZ] = work[BS + 2], work[BS + 3]
+    diag[L.D_NOCK_AY] = work[BS + 4] + jb0 * work[QDD + 0]
+    diag[L.D_NOCK_AZ] = work[BS + 5] + jb1 * work[QDD + 0]
     diag[L.D_CRAFT_Y], diag[L.D_CRAFT_Z] = craft_y, craft_z
     diag[L.D_CRAFT_VY], diag[L.D_CRAFT_VZ] = craft_vy, craft_vz
     diag[L.D_CRAFT_AY], diag[L.D_CRAFT_AZ] = craft_ay, craft_az
@@ -667,10 +667,10 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     diag[L.D_WIRE_TENSION] = tension
     diag[L.D_COLLISION_FORCE] = f_contact
     diag[L.D_INDENTATION] = indentation if indentation > 0.0 else 0.0
-    diag[L.D_SLAM_FORCE] = hydro[3]
-    diag[L.D_BUOYANCY] = hydro[0]
-    diag[L.D_DAMPING_Z] = hydro[1]
-    diag[L.D_DAMPING_Y] = hydro[2]
+    diag[L.D_SLAM_FORCE] = hydro3
+    diag[L.D_BUOYANCY] = hydro0
+    diag[L.D_DAMPING_Z] = hydro1
+    diag[L.D_DAMPING_Y] = hydro2
     diag[L.D_WIND_FORCE] = f_wind
     diag[L.D_ZETA_AT_CRAFT] = zeta
     diag[L.D_HULL_CLEARANCE] = clearance

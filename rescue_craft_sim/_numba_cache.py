@@ -29,3 +29,24 @@ def _cache_dir() -> Path:
 
 if 'NUMBA_CACHE_DIR' not in os.environ:
     numba.config.CACHE_DIR = str(_cache_dir())  # type: ignore[attr-defined]  # set at run time by numba
+
+
+def kernel_cache_folder() -> Path:
+    """The folder numba writes the compiled dynamics kernels to (under ``CACHE_DIR``, one
+    sub-folder per source folder: numba's own naming, so another checkout does not count)."""
+    source = str(_PACKAGE / 'dynamics' / 'integrator.py')
+    root = Path(numba.config.CACHE_DIR)  # type: ignore[attr-defined]
+    try:
+        from numba.core.caching import _CacheLocator
+        return root / _CacheLocator.get_suitable_cache_subpath(source)
+    except (ImportError, AttributeError):  # a numba without that helper: its naming, by hand
+        folder = os.path.dirname(source)
+        return root / f'{os.path.basename(folder)}_{hashlib.sha1(folder.encode()).hexdigest()}'
+
+
+def kernel_cache_empty() -> bool:
+    """True when no dynamics kernel is compiled for these sources yet: the next launch
+    compiles them (a one-off ~20 s on this 2-core machine), so a command can say so first."""
+    if numba.config.DISABLE_JIT:  # type: ignore[attr-defined]  # nothing is compiled at all
+        return False
+    return not any(kernel_cache_folder().glob('integrator.*.nbi'))

@@ -25,6 +25,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
+from .choices import DEFAULT_POLICY, POLICY_HELP, SHIPPED_POLICIES  # noqa: F401 - re-exported from their home
 from .config_io import ParameterError, config_dir, load_yaml
 
 GRAVITY_M_S2 = 9.81
@@ -380,14 +381,6 @@ def limit_policy_from_mapping(data: Mapping, source: str = 'limit policy') -> Li
         confidence=_probability(data, 'confidence', 0.95, source, open_low=True),
         wire_mbl_n=mbl, wire_safety_factor=safety_factor, vertical_downward=downward, source=source,
         name=name, reported=tuple(reported), fender_rated_compression_m=rated_m)
-
-
-SHIPPED_POLICIES: Dict[str, str] = {'v4': 'limits.yaml', 'v3': 'limits_v3.yaml'}
-"""Shipped limit policies by name: file in config/."""
-DEFAULT_POLICY = 'v4'
-POLICY_HELP = ('limit policy: a shipped name, v4 (default, config/limits.yaml) or v3 '
-               '(config/limits_v3.yaml), or a policy YAML file')
-"""The help text of every command's ``--limits`` option."""
 
 
 def resolve_limit_policy_path(name_or_path: Optional[Path | str] = None) -> Path:

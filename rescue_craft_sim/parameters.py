@@ -12,12 +12,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Dict, Mapping, Optional
 
+from .choices import DESIGNS  # noqa: F401 - re-exported; its home is the light choices module
 from .config_io import (ParameterError, choice, config_dir, flag, from_mapping, integer, load_yaml,
                         num)
 from .fpso_motion import FpsoGeometry, load_fpso_geometry
 from .waves import WaveSettings, load_wave_settings
 
-DESIGNS = ('conventional', 'concept')
 WINCH_MODES = ('payout_then_brake', 'continuous', 'constant_tension')
 # splash-zone added mass (MODEL.md §6): the kernel reads the index of the mode
 ADDED_MASS_MODES = ('none', 'inertia', 'momentum', 'lagrangian')

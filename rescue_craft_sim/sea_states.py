@@ -115,5 +115,6 @@ def sea_state_by_number(number: int | str, table_path: Optional[Path | str] = No
     table = load_sea_state_table(table_path)
     key = sea_state_key(number)
     if key not in table:
-        raise ParameterError(f'unknown sea state {number!r}: known are {", ".join(table)}')
+        aliases = ' (0 and "0-1" name 1, ">8" names 9)' if {'1', '9'} <= set(table) else ''
+        raise ParameterError(f'unknown sea state {number!r}: known are {", ".join(table)}{aliases}')
     return replace(table[key], spectrum=spectrum, gamma=gamma)

@@ -30,12 +30,11 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 from . import MODEL_VERSION
 from .advisory import decide
+from .choices import STUDIES  # its home is the light choices module (the CLI's parser)
 from .config_io import ParameterError
 from .limits import JUDGED_STATUSES, LimitPolicy
 from .prediction import summarise_ensemble
-from .sea_states import SeaState, load_sea_state_table
-
-STUDIES = ('baseline', 'shock_absorber', 'payout_speed', 'constant_tension', 'sensitivity')
+from .sea_states import SeaState, load_sea_state_table, sea_state_key
 
 # The sensitivity study (issue 9, README "Sensitivity"): each variant moves ONE uncertain
 # input from the shipped configuration, to the other end of its plausible range.
@@ -144,11 +143,14 @@ def parse_sea_state_list(text: str) -> List[str]:
 def table_sea_states(numbers: Sequence[str], table_path: Optional[Path] = None,
                      spectrum: str = 'ittc', gamma: float = 3.3) -> List[Tuple[str, SeaState]]:
     table = load_sea_state_table(table_path)
-    out = []
+    out: List[Tuple[str, SeaState]] = []
     for n in numbers:
-        if n not in table:
-            raise ParameterError(f'--sea-states: unknown sea state {n!r} (known: {", ".join(table)})')
-        out.append((f'ss{n}', table[n].with_changes(spectrum=spectrum, gamma=gamma)))
+        key = sea_state_key(n)   # 0 names row "0-1", table key 1 (as --sea-state does)
+        if key not in table:
+            raise ParameterError(f'--sea-states: unknown sea state {n!r} (known: {", ".join(table)}; '
+                                 '0 names 1)')
+        if f'ss{key}' not in dict(out):   # "0-1" reads as 0 and 1: one row, studied once
+            out.append((f'ss{key}', table[key].with_changes(spectrum=spectrum, gamma=gamma)))
     return out
 
 

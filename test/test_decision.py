@@ -310,14 +310,14 @@ def test_predict_selects_the_v3_policy_by_name(monkeypatch, capsys):
     stand-ins: 50 entries at 0.3 g up, no contact): CAUTION under v3, GO under the v4 default."""
     import json
     from rescue_craft_sim import cli
-    from rescue_craft_sim.commands import predict as command
+    from rescue_craft_sim import prediction   # the command imports it when it runs
     used = []
 
     def fake_predict(config, sea, seeds, policy, design=None, **_):
         used.append(policy.name)
         runs = ensemble(len(seeds), len(seeds), splash_accel_z_up_max_g=0.30)
         return summarise_ensemble(runs, policy, design, sea, seeds)
-    monkeypatch.setattr(command, 'predict_launch', fake_predict)
+    monkeypatch.setattr(prediction, 'predict_launch', fake_predict)
     for name, level in (('v3', 'CAUTION'), (None, 'GO')):
         argv = ['predict', '--hs', '0', '--tp', '8', '--runs', '50', '--json']
         assert cli.main(argv + (['--limits', name] if name else [])) == 0

@@ -8,8 +8,6 @@ from __future__ import annotations
 
 import argparse
 
-from ..bag_verify import verify_bag
-
 NAME = 'bag-verify'
 HELP = ('check a bag: every MCAP chunk, data and summary CRC, every record, and the metadata.yaml '
         'counts against the messages in the files (exit 0 sound, 1 damaged, 2 not a bag)')
@@ -21,6 +19,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..bag_verify import verify_bag  # rosbags: only once the command runs (issue 13: start-up)
     report = verify_bag(args.bag)   # BagError (nothing to verify): one line, exit status 2
     if report.ok:
         if not args.quiet:

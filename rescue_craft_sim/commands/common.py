@@ -1,21 +1,27 @@
-"""Arguments shared by several subcommands: the sea state and the config folder."""
+"""Arguments shared by several subcommands: the sea state and the config folder.
+
+Light at import (no numpy): every command's parser is built from it, ``--help`` included.
+"""
 from __future__ import annotations
 
 import argparse
 import json
 import math
+import os
 import sys
 from typing import Any
 
 from ..config_io import ParameterError
 from ..sea_states import SeaState, sea_state_by_number
-from ..waves import load_wave_settings
+
+
+SEA_STATE_HELP = ('sea state number 1-9 from config/sea_states.yaml: 1 is the table\'s row "0-1" '
+                  '(0 and 0-1 name it too: a calm, Hs 0.05 m), 9 its row ">8"')
 
 
 def add_sea_arguments(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group('sea state (a table number, or Hs and Tp)')
-    group.add_argument('--sea-state', metavar='N', help='sea state number 1-9 from config/sea_states.yaml '
-                       '(1 = sea state 0-1, 9 = ">8")')
+    group.add_argument('--sea-state', metavar='N', help=SEA_STATE_HELP)
     group.add_argument('--hs', type=float, metavar='M', help='significant wave height, m')
     group.add_argument('--tp', type=float, metavar='S', help='peak period, s')
     group.add_argument('--gamma', type=float, metavar='G',
@@ -30,6 +36,7 @@ def add_sea_arguments(parser: argparse.ArgumentParser) -> None:
 
 def sea_from_args(args: argparse.Namespace) -> SeaState:
     """The sea state the arguments name; errors name the argument."""
+    from ..waves import load_wave_settings  # numpy: only once a command runs
     settings = load_wave_settings()
     spectrum = 'jonswap' if args.gamma is not None else settings.spectrum
     gamma = args.gamma if args.gamma is not None else settings.gamma
@@ -62,6 +69,20 @@ def sea_from_args(args: argparse.Namespace) -> SeaState:
             raise ParameterError(f'--wind-std-kn must be >= 0, got {args.wind_std_kn}')
         changes['wind_std_kn'] = args.wind_std_kn
     return sea.with_changes(**changes) if changes else sea
+
+
+def check_new_file(path: str, option: str) -> None:
+    """Raise ValueError (one line naming ``option``) unless ``path`` can be created as a new
+    file: not there yet, its folder existing and writable. Checked before a long run, so
+    that the run's results are not lost to a typo in the path."""
+    if os.path.lexists(path):
+        raise ValueError(f'{option} {path} exists: refusing to overwrite it')
+    folder = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(folder):
+        missing = 'is not a folder' if os.path.exists(folder) else 'does not exist'
+        raise ValueError(f'{option} {path}: {folder} {missing}')
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise ValueError(f'{option} {path}: folder {folder} is not writable')
 
 
 def sea_to_dict(sea: SeaState) -> dict:

@@ -25,18 +25,20 @@ import time
 from pathlib import Path
 from typing import Dict, List
 
+from ..choices import DESIGNS
 from ..graph import (GRAPH_NODES, WINDOW_NODES, RespawnPolicy, RespawnWatch, Supervisor, graph_environment,
                      node_command, node_module_exists)
 from ..sea_states import sea_state_by_number
+from .common import SEA_STATE_HELP
 
 NAME = 'graph'
 HELP = 'run the ROS 2 node graph (motion, dynamics, limits, advisor) and print the advisory'
-from ..parameters import DESIGNS  # noqa: E402 - one home
+KERNELS = True  # its nodes compile the kernel on an empty cache: cli.py says so first
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--sea-state', default='5', metavar='N',
-                        help='sea state number 1-9 of config/sea_states.yaml (default 5)')
+                        help=SEA_STATE_HELP + ' (default 5)')
     parser.add_argument('--design', choices=DESIGNS, default='conventional', help='davit design')
     parser.add_argument('--duration', type=float, default=120.0, metavar='S',
                         help='graph time to run, s (simulated with --sim-time; default 120)')

@@ -4,13 +4,8 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from typing import Any, Tuple
 
-import numpy as np
-from scipy.signal import welch
-
-from ..fpso_motion import body_point_kinematics, fpso_response, load_fpso_geometry
-from ..rao import load_rao_table
-from ..waves import load_wave_settings, realise_waves
 from .common import add_sea_arguments, print_json, sea_from_args, sea_to_dict
 
 NAME = 'motion'
@@ -28,8 +23,35 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--json', action='store_true', help='print one JSON object')
 
 
+def welch_psd(x: Any, rate_hz: float, nperseg: int) -> Tuple[Any, Any]:
+    """``(frequency_hz, psd)``: the Welch estimate of the one-sided power spectral density
+    (unit²/Hz) of ``x``, a record at ``rate_hz``: periodic Hann segments of ``nperseg``
+    samples, 50 % overlap, each segment's mean removed — what ``scipy.signal.welch`` gives
+    with its defaults (a test compares them). numpy alone: importing scipy.signal costs
+    ~1 s, more than the whole short ``motion`` command (issue 13)."""
+    import numpy as np
+    x = np.asarray(x, dtype=float)
+    nperseg = min(int(nperseg), x.size)
+    step = nperseg - nperseg // 2
+    n_segments = (x.size - nperseg) // step + 1
+    window = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(nperseg) / nperseg)   # periodic Hann
+    starts = np.arange(n_segments) * step
+    segments = x[starts[:, None] + np.arange(nperseg)]
+    segments = segments - segments.mean(axis=1, keepdims=True)
+    spectrum = np.abs(np.fft.rfft(segments * window, axis=1)) ** 2
+    psd = spectrum.mean(axis=0) / (rate_hz * np.sum(window ** 2))
+    psd[1:-1 if nperseg % 2 == 0 else None] *= 2.0   # one-sided: all but DC (and Nyquist)
+    return np.fft.rfftfreq(nperseg, 1.0 / rate_hz), psd
+
+
 def motion_statistics(sea, seed: int, duration_s: float, rate_hz: float, rao_path=None) -> dict:
     """Statistics of one synthesised record (the numbers the command prints)."""
+    # numpy loads here, not with the parser (issue 13: start-up)
+    import numpy as np
+
+    from ..fpso_motion import body_point_kinematics, fpso_response, load_fpso_geometry
+    from ..rao import load_rao_table
+    from ..waves import load_wave_settings, realise_waves
     if not (duration_s > 0 and math.isfinite(duration_s)):
         raise ValueError(f'--duration must be > 0, got {duration_s}')
     if not (rate_hz > 0 and math.isfinite(rate_hz)):
@@ -48,7 +70,7 @@ def motion_statistics(sea, seed: int, duration_s: float, rate_hz: float, rao_pat
     elapsed = time.perf_counter() - started
     tp = None  # a calm record has no peak period
     if np.std(zeta) > 0:
-        freq, psd = welch(zeta, fs=rate_hz, nperseg=min(t.size, int(round(rate_hz * 256))))
+        freq, psd = welch_psd(zeta, rate_hz, min(t.size, int(round(rate_hz * 256))))
         tp = float(1.0 / freq[1:][np.argmax(psd[1:])])
 
     def xyz(values, fn):

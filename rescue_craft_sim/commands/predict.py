@@ -3,16 +3,17 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Any, Dict, Optional
+from typing import TYPE_CHECKING, Any, Dict, Optional
 
-from ..advisory import advisory_from_prediction, load_advisor_settings
-from ..limits import POLICY_HELP, format_value, load_limit_policy
-from ..parameters import DESIGNS, load_launch_config
-from ..prediction import EnsemblePrediction, ensemble_seeds, predict_launch
+from ..choices import DESIGNS, POLICY_HELP
 from .common import add_sea_arguments, print_json, sea_from_args, sea_to_dict
+
+if TYPE_CHECKING:  # the numerics load when the command runs, not with the parser
+    from ..prediction import EnsemblePrediction
 
 NAME = 'predict'
 HELP = 'predict a launch now (Monte-Carlo ensemble) and print GO / CAUTION / NO-GO with the reason'
+KERNELS = True  # the launch kernel: cli.py says so when it must be compiled first
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -56,12 +57,15 @@ def prediction_to_json(prediction: EnsemblePrediction, advisory: Any) -> Dict[st
 
 
 def _print_text(prediction: EnsemblePrediction, advisory: Any) -> None:
+    from ..limits import format_value
     sea = prediction.sea
     print(f'{prediction.design} davit, {sea.name} (Hs {sea.hs_m:g} m, Tp {sea.tp_s:g} s, '
-          f'wind {sea.wind_mean_kn:g} kn), {prediction.n_runs} runs, seeds '
-          f'{prediction.seeds[0]}..{prediction.seeds[-1]}, {prediction.wall_time_s:.1f} s')
-    print(f'  {advisory.level}')
-    print(f'  {advisory.reason}')
+          f'wind {sea.wind_mean_kn:g} kn), {prediction.n_runs} runs (seeds '
+          f'{prediction.seeds[0]}..{prediction.seeds[-1]}) in {prediction.wall_time_s:.1f} s wall time')
+    # the level once: the reason starts with it ("NO-GO: ...")
+    reason = advisory.reason if advisory.reason.startswith(advisory.level) else \
+        f'{advisory.level}: {advisory.reason}'
+    print(f'  {reason}')
     if not prediction.criteria:
         return
     width = max([22] + [len(name) + 2 for name in prediction.criteria])
@@ -82,6 +86,10 @@ def _print_text(prediction: EnsemblePrediction, advisory: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..advisory import advisory_from_prediction, load_advisor_settings
+    from ..limits import load_limit_policy
+    from ..parameters import load_launch_config
+    from ..prediction import ensemble_seeds, predict_launch
     sea = sea_from_args(args)
     settings = load_advisor_settings()
     runs = settings.n_runs if args.runs is None else args.runs

@@ -16,14 +16,23 @@ from __future__ import annotations
 import argparse
 import os
 from dataclasses import dataclass
-from typing import Any, Dict, Sequence
+from typing import TYPE_CHECKING, Any, Dict, Sequence
 
-from ..bag_io import Qos, open_bag, qos_is_latched
+if TYPE_CHECKING:  # rosbags loads when the command runs, not with the parser (issue 13)
+    from ..bag_io import Qos
 
 NAME = 'replay'
 HELP = 'publish a recorded bag into ROS with its original QoS and a /clock at a chosen rate'
 VOLATILE_DEPTH = 100
 CLOCK_TOPIC = '/clock'
+
+
+def _needs_kernels(args: argparse.Namespace) -> bool:
+    """``--offline`` runs the launch kernel (the harness): cli.py says so when it must be compiled first."""
+    return bool(args.offline)
+
+
+KERNELS = _needs_kernels
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -73,6 +82,8 @@ class ReplayQos:
 def replay_qos(offered: Sequence[Qos]) -> ReplayQos:
     """The publisher QoS that reproduces what the recorded publishers offered."""
     from rosbags.interfaces import QosHistory, QosReliability
+
+    from ..bag_io import qos_is_latched
     latched = qos_is_latched(offered)
     reliable = not offered or all(p.reliability == QosReliability.RELIABLE for p in offered)
     depths = [p.depth for p in offered if p.history == QosHistory.KEEP_LAST and p.depth > 0]
@@ -166,6 +177,7 @@ def run(args: argparse.Namespace) -> int:
     if args.offline:
         return _offline(args)
     _check(args)
+    from ..bag_io import open_bag
     reader = open_bag(args.bag, require_topics=args.topics or ())
     with reader:
         topics = [t for t in (args.topics or sorted(reader.topics))

@@ -5,22 +5,13 @@ import argparse
 import math
 from typing import Any, Dict, Tuple
 
-import numpy as np
-
-from ..fpso_motion import FpsoResponse
-from ..launch_window import (MotionForecast, RadarForecast, load_window_settings, search_window)
-from ..limits import load_limit_policy
-from ..motion_prediction import fit_motion_forecaster, load_motion_prediction_settings
-from ..parameters import DESIGNS, load_launch_config
-from ..rao import load_rao_table
-from ..wave_prediction import fit_scans, load_prediction_settings
-from ..wave_radar import WaveRadar, load_radar_settings
-from ..waves import realise_waves
+from ..choices import DESIGNS
 from .common import add_sea_arguments, print_json, sea_from_args, sea_to_dict
 
 NAME = 'window'
 HELP = ('find the best winch-start time over the next minutes from a simulated wave radar '
         '(or the FPSO motion alone) in the sea of --seed at time --at (MODEL.md §11)')
+KERNELS = True  # the launch kernel: cli.py says so when it must be compiled first
 EPILOG = ('Start times are absolute model time, the time base of sequence.winch_start_s: '
           '"rescue-craft-sim simulate --design D --sea-state N --seed K '
           '--set sequence.winch_start_s=<best_start_s>" replays the advised launch in the same sea '
@@ -46,6 +37,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def build_forecast(args: Any, sea, config, rao) -> Tuple[Any, dict]:
     """The forecast of the chosen source for the sea of ``args.seed`` at ``args.at``."""
+    # the numerics load here, not with the parser (issue 13: start-up)
+    import numpy as np
+
+    from ..fpso_motion import FpsoResponse
+    from ..launch_window import MotionForecast, RadarForecast
+    from ..motion_prediction import fit_motion_forecaster, load_motion_prediction_settings
+    from ..wave_prediction import fit_scans, load_prediction_settings
+    from ..wave_radar import WaveRadar, load_radar_settings
+    from ..waves import realise_waves
     truth = realise_waves(sea, args.seed, config.waves)
     if args.source == 'radar':
         overrides = {'range_m': args.range} if args.range is not None else None
@@ -80,6 +80,10 @@ def _sea_part(args: argparse.Namespace) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..launch_window import load_window_settings, search_window
+    from ..limits import load_limit_policy
+    from ..parameters import load_launch_config
+    from ..rao import load_rao_table
     sea = sea_from_args(args)
     if args.seed < 0:
         raise ValueError(f'--seed must be >= 0, got {args.seed}')

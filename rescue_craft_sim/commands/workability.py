@@ -7,17 +7,14 @@ import sys
 from pathlib import Path
 from typing import List
 
+from ..choices import DESIGNS, POLICY_HELP, STUDIES
 from ..config_io import ParameterError
-from ..limits import POLICY_HELP, load_limit_policy
-from ..parameters import DESIGNS
-from ..prediction import ensemble_seeds
-from ..workability import (STUDIES, grid_sea_states, parse_sea_state_list, run_study,
-                           sample_launch_series, study_variants, table_sea_states)
 from .common import print_json
 
 NAME = 'workability'
 HELP = ('workability study: sea states 1-8 (or an Hs-Tp grid) x designs x seeds -> exceedance '
         'table (CSV, Markdown), workability %, PNG plots; resumable, parallel')
+KERNELS = True  # the launch kernel: cli.py says so when it must be compiled first
 
 
 def _floats(text: str, flag: str) -> List[float]:
@@ -60,6 +57,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # the numerics load here, not with the parser (issue 13: start-up)
+    from ..limits import load_limit_policy
+    from ..prediction import ensemble_seeds
+    from ..workability import (grid_sea_states, parse_sea_state_list, run_study, sample_launch_series,
+                               study_variants, table_sea_states)
     if args.runs < 1:
         raise ParameterError(f'--runs must be >= 1, got {args.runs}')
     if args.workers < 1:

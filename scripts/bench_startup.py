@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""Benchmark: whole-process start-up of the ``rescue-craft-sim`` command line (issue 13).
+
+Runs each command as its own process ``--runs`` times (default 7, round-robin so that a
+change of machine load hits every command alike, after one untimed warm-up run of each that
+fills the bytecode and numba caches) and prints per command the median and minimum wall time,
+the median CPU time of the process (user + sys: less sensitive to other sessions on the
+cores) and the target (issue 13) beside the median. Figures only, nothing asserted; run it
+on a quiet machine:
+
+    nice -n 10 .venv/bin/python scripts/bench_startup.py [--runs 7] [--save now.json]
+    nice -n 10 .venv/bin/python scripts/bench_startup.py --checkout /tmp/old --save before.json
+    nice -n 10 .venv/bin/python scripts/bench_startup.py --baseline before.json
+
+``--checkout DIR`` times another source tree of the package (e.g. ``git archive REV | tar -x
+-C DIR``) with this venv; ``--baseline FILE`` prints a saved run beside this one.
+PYTHONDONTWRITEBYTECODE is removed from the children's environment: a normal install keeps
+its bytecode cache (``--no-bytecode-cache`` keeps the variable, if set, as it is).
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Dict, List, Optional
+
+COMMANDS = (
+    ('--help', ['--help'], 0.3),
+    ('predict --help', ['predict', '--help'], 0.3),
+    ('motion --sea-state 5 --duration 60 --json', ['motion', '--sea-state', '5', '--duration', '60', '--json'], 0.3),
+    ('simulate --sea-state 5 --seed 1 --json', ['simulate', '--sea-state', '5', '--seed', '1', '--json'], 0.5),
+)
+"""(label, arguments, target whole-process wall time in s) of every timed command."""
+
+
+def run_once(command: List[str], env: Dict[str, str]) -> tuple:
+    """(wall s, CPU s) of one whole process; raises on a non-zero exit status."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    started = time.perf_counter()
+    done = subprocess.run(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    wall = time.perf_counter() - started
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if done.returncode != 0:
+        raise SystemExit(f'{" ".join(command)}: exit status {done.returncode}: {done.stderr.strip()}')
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def measure(runs: int, env: Dict[str, str], executable: str) -> Dict[str, dict]:
+    samples: Dict[str, List[tuple]] = {label: [] for label, _, _ in COMMANDS}
+    for label, argv, _ in COMMANDS:   # warm-up: bytecode, numba cache (a compile, if empty)
+        run_once([executable, *argv], env)
+    for _ in range(runs):
+        for label, argv, _ in COMMANDS:
+            samples[label].append(run_once([executable, *argv], env))
+    return {label: {'wall_median_s': statistics.median(w for w, _ in values),
+                    'wall_min_s': min(w for w, _ in values),
+                    'cpu_median_s': statistics.median(c for _, c in values), 'runs': len(values)}
+            for label, values in samples.items()}
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--runs', type=int, default=7, help='timed runs per command (default 7)')
+    parser.add_argument('--checkout', metavar='DIR', help='time the package in DIR instead of this one')
+    parser.add_argument('--save', metavar='FILE', help='write the figures as JSON')
+    parser.add_argument('--baseline', metavar='FILE', help='a saved run to print beside this one')
+    parser.add_argument('--no-bytecode-cache', action='store_true',
+                        help='leave PYTHONDONTWRITEBYTECODE as it is in the environment')
+    args = parser.parse_args()
+    if args.runs < 1:
+        parser.error(f'--runs must be >= 1, got {args.runs}')
+    executable = str(Path(sys.executable).with_name('rescue-craft-sim'))
+    env = dict(os.environ)
+    if not args.no_bytecode_cache:
+        env.pop('PYTHONDONTWRITEBYTECODE', None)
+    if args.checkout:
+        env['PYTHONPATH'] = os.pathsep.join([str(Path(args.checkout).resolve())]
+                                            + ([env['PYTHONPATH']] if env.get('PYTHONPATH') else []))
+    baseline: Optional[dict] = json.loads(Path(args.baseline).read_text()) if args.baseline else None
+    load_before = os.getloadavg()[0]
+    figures = measure(args.runs, env, executable)
+    load_after = os.getloadavg()[0]
+    source = args.checkout or 'this checkout'
+    print(f'rescue-craft-sim whole-process start-up ({source}), {args.runs} runs per command, '
+          f'load average {load_before:.1f} -> {load_after:.1f} on {os.cpu_count()} cores, '
+          f'OPENBLAS_NUM_THREADS={env.get("OPENBLAS_NUM_THREADS", "unset")}, bytecode cache '
+          f'{"off" if env.get("PYTHONDONTWRITEBYTECODE") else "on"}')
+    header = f'  {"command":<44}{"wall median":>12}{"wall min":>10}{"CPU median":>12}{"target":>9}{"":8}'
+    if baseline:
+        header += f'{"before: wall median":>20}{"CPU median":>12}'
+    print(header)
+    for label, _, target in COMMANDS:
+        f = figures[label]
+        line = (f'  {label:<44}{f["wall_median_s"]:>10.2f} s{f["wall_min_s"]:>8.2f} s'
+                f'{f["cpu_median_s"]:>10.2f} s{target:>7.2f} s  '
+                f'{"met" if f["wall_median_s"] <= target else "missed":<6}')
+        if baseline and label in baseline['figures']:
+            b = baseline['figures'][label]
+            line += f'{b["wall_median_s"]:>18.2f} s{b["cpu_median_s"]:>10.2f} s'
+        print(line)
+    if args.save:
+        Path(args.save).write_text(json.dumps({'source': source, 'runs': args.runs,
+                                               'load_average': [load_before, load_after],
+                                               'figures': figures}, indent=2) + '\n')
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -26,7 +26,6 @@ from dataclasses import dataclass
 from typing import List, Optional, Sequence
 
 import numpy as np
-from scipy.signal import csd, welch
 
 from .fpso_motion import RigidMotion
 from .seeding import rng_streams
@@ -116,6 +115,9 @@ def estimate_motion_spectrum(time_s: np.ndarray, displacement: np.ndarray, *,
     if not 0 <= low_hz < high_hz <= 0.5 * sample_rate_hz:
         raise ValueError(f'motion window: band {band_hz} Hz must lie within (0, Nyquist = '
                          f'{0.5 * sample_rate_hz} Hz)')
+    # imported here: scipy.signal takes ~1 s to load, and the commands that only predict from a
+    # sea state (predict, workability, window) never estimate a measured window (issue 13)
+    from scipy.signal import csd, welch
     t, x = uniform_window(time_s, x_raw, sample_rate_hz)
     nperseg = int(min(round(segment_s * sample_rate_hz), x.shape[1]))
     if nperseg < 16:

@@ -81,12 +81,16 @@ def test_help_loads_no_numerics(argv):
         assert name not in report['modules'], name
 
 
-def test_simulate_and_motion_load_no_ros_plots_or_scipy_signal(tmp_path):
-    report = loaded_after('from rescue_craft_sim import cli\n'
-                          'assert cli.main(["simulate", "--hs", "0", "--tp", "8", "--json"]) == 0')
+@pytest.mark.parametrize('argv', [['simulate', '--hs', '0', '--tp', '8', '--json'],
+                                  ['predict', '--sea-state', '3', '--runs', '2', '--json']])
+def test_simulate_and_predict_load_no_ros_plots_or_scipy_signal(argv):
+    report = loaded_after(f'from rescue_craft_sim import cli\nassert cli.main({argv!r}) == 0')
     assert 'numba' in report['modules']   # it did run the kernel
     for name in ('scipy.signal', 'rclpy', 'matplotlib'):
         assert name not in report['modules'], name
+
+
+def test_motion_loads_neither_numba_nor_scipy_signal():
     report = loaded_after('from rescue_craft_sim import cli\n'
                           'assert cli.main(["motion", "--sea-state", "5", "--duration", "60", "--json"]) == 0')
     for name in HEAVY:

@@ -10,8 +10,9 @@ on a quiet machine:
 
     nice -n 10 .venv/bin/python scripts/bench_startup.py [--runs 7] [--save now.json]
     nice -n 10 .venv/bin/python scripts/bench_startup.py --checkout /tmp/old --save before.json
-    nice -n 10 .venv/bin/python scripts/bench_startup.py --baseline before.json
+    nice -n 10 .venv/bin/python scripts/bench_startup.py --baseline before.json [--phases]
 
+``--phases`` adds the simulate command's steps one by one (where its time goes).
 ``--checkout DIR`` times another source tree of the package (e.g. ``git archive REV | tar -x
 -C DIR``) with this venv; ``--baseline FILE`` prints a saved run beside this one.
 PYTHONDONTWRITEBYTECODE is removed from the children's environment: a normal install keeps
@@ -37,6 +38,39 @@ COMMANDS = (
     ('simulate --sea-state 5 --seed 1 --json', ['simulate', '--sea-state', '5', '--seed', '1', '--json'], 0.5),
 )
 """(label, arguments, target whole-process wall time in s) of every timed command."""
+
+PHASES_CODE = '''
+import json, os, time
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')   # as rescue-craft-sim sets it
+marks = [('interpreter start-up', time.process_time())]
+def mark(name):
+    marks.append((name, time.process_time()))
+import numpy
+mark('import numpy')
+import numba
+mark('import numba')
+from rescue_craft_sim import limits, parameters, simulation
+from rescue_craft_sim.sea_states import sea_state_by_number
+mark('import the package modules')
+config = parameters.load_launch_config('conventional')
+sea = sea_state_by_number(5)
+policy = limits.load_limit_policy()
+mark('read config/')
+from numba.core.registry import cpu_target
+cpu_target.target_context.refresh()
+mark('numba target initialisation')
+from scipy.special import ndtri
+mark('import scipy.special (gusts)')
+from rescue_craft_sim.dynamics import forces, integrator
+for kernel in (forces.static_elongation_m, integrator.advance_ensemble):
+    for key in kernel._cache._cache_file._load_index():
+        kernel.compile(key[0])
+mark('load 2 kernels from the cache')
+simulation.simulate_launch(config, sea, 1)
+mark('the launch (waves, FPSO motion, kernel)')
+print(json.dumps([[name, t - marks[i - 1][1] if i else t] for i, (name, t) in enumerate(marks)]))
+'''
+"""The steps of ``simulate --sea-state 5 --seed 1`` one by one, CPU time each (``--phases``)."""
 
 
 def run_once(command: List[str], env: Dict[str, str]) -> tuple:
@@ -64,12 +98,25 @@ def measure(runs: int, env: Dict[str, str], executable: str) -> Dict[str, dict]:
             for label, values in samples.items()}
 
 
+def phases(runs: int, env: Dict[str, str]) -> List[tuple]:
+    """(step, median CPU s) of the simulate command's steps, each run in a fresh interpreter."""
+    samples: Dict[str, List[float]] = {}
+    for _ in range(runs + 1):   # the first fills the caches, untimed
+        done = subprocess.run([sys.executable, '-c', PHASES_CODE], env=env, capture_output=True, text=True,
+                              check=True)
+        for name, cpu_s in json.loads(done.stdout.strip().splitlines()[-1]):
+            samples.setdefault(name, []).append(cpu_s)
+    return [(name, statistics.median(values[1:])) for name, values in samples.items()]
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--runs', type=int, default=7, help='timed runs per command (default 7)')
     parser.add_argument('--checkout', metavar='DIR', help='time the package in DIR instead of this one')
     parser.add_argument('--save', metavar='FILE', help='write the figures as JSON')
     parser.add_argument('--baseline', metavar='FILE', help='a saved run to print beside this one')
+    parser.add_argument('--phases', action='store_true',
+                        help='also time the steps of the simulate command one by one (CPU)')
     parser.add_argument('--no-bytecode-cache', action='store_true',
                         help='leave PYTHONDONTWRITEBYTECODE as it is in the environment')
     args = parser.parse_args()
@@ -104,6 +151,12 @@ def main() -> int:
             b = baseline['figures'][label]
             line += f'{b["wall_median_s"]:>18.2f} s{b["cpu_median_s"]:>10.2f} s'
         print(line)
+    if args.phases:
+        steps = phases(args.runs, env)
+        print(f'simulate --sea-state 5 --seed 1, step by step (median CPU of {args.runs} fresh interpreters):')
+        for name, cpu_s in steps:
+            print(f'  {name:<44}{cpu_s:>10.3f} s')
+        print(f'  {"sum":<44}{sum(c for _, c in steps):>10.3f} s')
     if args.save:
         Path(args.save).write_text(json.dumps({'source': source, 'runs': args.runs,
                                                'load_average': [load_before, load_after],

@@ -42,6 +42,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from std_msgs.msg import String
 
 from ..bridge_view import DEFAULT_HEARTBEAT_TIMEOUT_S, BridgeView
+from ..choices import DESIGNS
 from ..config_io import config_dir
 from ..limits import load_limit_policy
 from . import conversions, qos
@@ -49,7 +50,6 @@ from .runtime import (ParamSpec, StartupError, ValidatedParameters, any_string, 
                       run_node)
 
 NAME = 'bridge_display'
-DESIGNS = ('conventional', 'concept')
 WEB_DIR = Path(__file__).resolve().parent.parent / 'web'
 
 ADVISORY_QOS = qos.LATCHED

@@ -114,7 +114,10 @@ def _write_series(path: str, series: dict) -> None:
     names = SERIES_COLUMNS + ('slack',)
     folder = os.path.dirname(os.path.abspath(path))
     fd, partial = tempfile.mkstemp(dir=folder, prefix='.rescue-craft-sim-', suffix='.csv.partial')
+    umask = os.umask(0)
+    os.umask(umask)
     try:
+        os.fchmod(fd, 0o666 & ~umask)   # the mode open() would give, not mkstemp's private 0600
         with os.fdopen(fd, 'w', newline='', encoding='utf-8') as stream:
             writer = csv.writer(stream)
             writer.writerow(names)

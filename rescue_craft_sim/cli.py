@@ -81,7 +81,7 @@ def _announce_compilation(args: argparse.Namespace) -> None:
     kernels = args._kernels(args) if callable(args._kernels) else args._kernels
     if not kernels:
         return
-    from ._numba_cache import kernel_cache_empty  # numba: the command loads it anyway
+    from .kernel_cache import kernel_cache_empty  # light: no numba before the command needs it
     if kernel_cache_empty():
         print(f'rescue-craft-sim {args.command}: {COMPILING_NOTICE}', file=sys.stderr, flush=True)
 

@@ -123,22 +123,35 @@ def test_numpy_welch_matches_scipy_signal():
 
 def test_empty_kernel_cache_is_detected(tmp_path):
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
-    done = subprocess.run([sys.executable, '-c', 'from rescue_craft_sim import _numba_cache as c; '
-                           'print(c.kernel_cache_empty(), c.kernel_cache_folder())'],
-                          capture_output=True, text=True, env=env, timeout=60)
+    probe = ('from rescue_craft_sim import kernel_cache as c\n'
+             'print(c.kernel_cache_empty(), c.kernel_cache_folder())')
+    report = loaded_after(probe, env)
+    assert 'numba' not in report['modules']   # the check itself loads no numba
+    done = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True, env=env, timeout=60)
     empty, folder = done.stdout.split()
     assert empty == 'True' and folder.startswith(str(tmp_path)), done.stderr
-    (tmp_path / os.path.basename(folder)).mkdir()
+    os.makedirs(folder)
     (tmp_path / os.path.basename(folder) / 'integrator.advance-54.py311.nbi').write_bytes(b'')
-    done = subprocess.run([sys.executable, '-c', 'from rescue_craft_sim import _numba_cache as c; '
-                           'print(c.kernel_cache_empty())'], capture_output=True, text=True, env=env, timeout=60)
-    assert done.stdout.strip() == 'False', done.stderr
+    done = subprocess.run([sys.executable, '-c', probe], capture_output=True, text=True, env=env, timeout=60)
+    assert done.stdout.split()[0] == 'False', done.stderr
+
+
+def test_kernel_cache_folder_is_where_numba_writes():
+    """The folder named without numba is the one numba uses (its CACHE_DIR and its
+    per-source-folder naming), so the notice cannot drift from the real cache."""
+    import numba
+    from numba.core.caching import _CacheLocator
+
+    from rescue_craft_sim import _numba_cache, kernel_cache  # noqa: F401 - sets numba's CACHE_DIR
+    assert numba.config.CACHE_DIR == str(kernel_cache.numba_cache_dir())
+    assert kernel_cache.kernel_cache_folder() == kernel_cache.numba_cache_dir() / \
+        _CacheLocator.get_suitable_cache_subpath(str(kernel_cache.KERNEL_SOURCE))
 
 
 @pytest.mark.parametrize('empty', [True, False])
 def test_compile_notice_only_on_an_empty_cache(empty, monkeypatch, capsys):
-    from rescue_craft_sim import _numba_cache
-    monkeypatch.setattr(_numba_cache, 'kernel_cache_empty', lambda: empty)
+    from rescue_craft_sim import kernel_cache
+    monkeypatch.setattr(kernel_cache, 'kernel_cache_empty', lambda: empty)
     status, out, err = run_cli(['simulate', *CALM, '--json'], capsys)
     assert status == 0
     notices = [line for line in err.splitlines() if cli.COMPILING_NOTICE in line]

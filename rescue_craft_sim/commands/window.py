@@ -120,6 +120,8 @@ def run(args: argparse.Namespace) -> int:
         p = '' if c.p_exceed is None else f'{c.p_exceed:.2f} ({c.n_runs} runs)'
         print(f'  {c.start_s:7.1f}  {c.nominal_level:<8}  {c.nominal_severity:8.3f}  {p:<18}  '
               f'{(c.level or ""):<7}  {"yes" if c.inside_zone else "no"}')
+    print('  (severity: the nominal launch\'s largest value / NO-GO level, >= 1 is NO-GO; P(exceed): '
+          'the share of ensemble runs reaching a NO-GO level or failing)')
     print(f'  replay: {summary["replay"]}')
     print(f'  {window.wall_time_s:.1f} s wall time')
     return 0

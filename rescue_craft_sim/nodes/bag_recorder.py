@@ -36,6 +36,7 @@ import functools
 import importlib
 import os
 import signal
+import struct
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence
 
@@ -46,8 +47,9 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 
 from ..bag_io import BagError, BagWriter, Qos, qos_from_dict
 from .runtime import StartupError, run_node
+from .sim_progress import REPORT_PERIOD_S, SIM_PROGRESS_TOPIC, SimProgressReporter
 
-DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', '/clock']
+DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', '/clock', SIM_PROGRESS_TOPIC]
 MAX_FLUSH_PERIOD_S = 1.0
 SUBSCRIPTION_DEPTH = 1000  # 0.2 s of the whole x10 graph: a burst must not be dropped by the recorder
 SPIN_STEP_S = 0.02  # longest wait of one executor step: the periodic work runs at least this often
@@ -112,12 +114,18 @@ class BagRecorderNode(Node):
         except BagError as error:
             raise StartupError(str(error)) from None
         self._recording: Dict[str, Any] = {}
+        self._stamped: set = set()   # topics whose messages begin with a std_msgs/Header
+        # Under sim time the recorder holds the graph's clock too (nodes/sim_progress.py):
+        # its progress is the newest header stamp it has written.
+        self.progress = SimProgressReporter(self, own_timer=False)
         self._skipped: set = set()
         self.received = 0
         now = time.monotonic()
         # (period, next due time, work) on the steady clock, run by RecorderExecutor between steps
         self._periodic: List[List[Any]] = [[flush_s, now + flush_s, self._checkpoint],
                                            [discovery_s, now + discovery_s, self._discover]]
+        if self.progress.enabled:
+            self._periodic.append([REPORT_PERIOD_S, now + REPORT_PERIOD_S, self.progress.publish])
         self.get_logger().info(f'recording to {output} ({storage}); topics: '
                                f'{", ".join(sorted(self._wanted)) or "all published"}')
         self._discover()
@@ -151,6 +159,8 @@ class BagRecorderNode(Node):
             self._skipped.add(topic)
             self.get_logger().warning(f'not recording {topic} ({type_name}): {error}')
             return
+        if starts_with_header(cls):
+            self._stamped.add(topic)
         self._recording[topic] = self.create_subscription(
             cls, topic, functools.partial(self._record, topic), subscription_qos(offered),
             raw=True)
@@ -160,6 +170,10 @@ class BagRecorderNode(Node):
         self.received += 1
         if self._writer is not None:
             self._writer.write(topic, self.get_clock().now().nanoseconds, data)
+            if self.progress.enabled and topic in self._stamped:
+                stamp_ns = header_stamp_ns(data)
+                if stamp_ns is not None:
+                    self.progress.note(stamp_ns)
 
     def _checkpoint(self) -> None:
         if self._writer is not None:
@@ -185,6 +199,25 @@ class BagRecorderNode(Node):
         if writer is not None:
             writer.close()
             self.get_logger().info(f'closed {writer.path}: {writer.message_count} messages')
+
+
+def starts_with_header(cls: Any) -> bool:
+    """Whether messages of ``cls`` begin with a ``std_msgs/Header`` (stamp first in the CDR)."""
+    fields = iter(cls.get_fields_and_field_types().items())
+    first = next(fields, None)
+    return first is not None and first[1] == 'std_msgs/Header'
+
+
+def header_stamp_ns(cdr: bytes) -> Optional[int]:
+    """The header stamp of a raw CDR message that begins with a std_msgs/Header, in ns.
+
+    After the 4-byte encapsulation header come ``stamp.sec`` (int32) and ``stamp.nanosec``
+    (uint32), in the byte order the encapsulation names (0x0001: little endian)."""
+    if len(cdr) < 12:
+        return None
+    order = '<' if cdr[1] & 1 else '>'
+    sec, nanosec = struct.unpack_from(order + 'iI', cdr, 4)
+    return sec * 1_000_000_000 + nanosec
 
 
 class RecorderExecutor:

@@ -27,6 +27,7 @@ from . import conversions, qos
 from .motion_source import MotionSource, make_response
 from .runtime import ParamSpec, ValidatedParameters, any_string, in_range, integer_at_least, run_node
 from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, sea_from_parameters
+from .sim_progress import SimProgressReporter
 
 MAX_BATCH_S = 5.0  # at most this much motion is published per tick after a clock jump
 TICKS_PER_SAMPLE = 4
@@ -63,6 +64,7 @@ class FpsoMotionNode(Node):
         self._pub_sea = self.create_publisher(DiagnosticStatus, 'sea_state', qos.LATCHED)
         self._prepared: Any = None   # (sea, RAO path, response) a checked change brings
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
+        self.progress = SimProgressReporter(self)
 
     # Parameters ------------------------------------------------------------------
     def _validate(self, values: Dict[str, Any], changed: set) -> None:
@@ -112,6 +114,7 @@ class FpsoMotionNode(Node):
             self._next_index = last_index
         first = max(self._next_index, last_index - int(MAX_BATCH_S * self._rate_hz))
         if last_index < first:
+            self.progress.note_now()
             return
         # Exact integer-ns stamps on the grid; the model time is the same instant in s.
         stamps_ns = [k * self._period.numerator * 1_000_000_000 // self._period.denominator
@@ -120,6 +123,7 @@ class FpsoMotionNode(Node):
         assert self._source is not None  # made by the parameters at start-up
         sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
         self.publish_sample(stamps_ns, sample)
+        self.progress.note_now()
 
     def publish_sample(self, stamps_ns: Sequence[int], sample) -> None:
         cog, nock = sample.cog, sample.nock

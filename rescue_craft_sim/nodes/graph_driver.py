@@ -1,8 +1,11 @@
 """``graph_driver``: the session clock and script of ``rescue-craft-sim graph``.
 
 One small node (run as ``python -m rescue_craft_sim.nodes.graph_driver``) that
-- with ``sim_time``: publishes ``/clock`` (rosgraph_msgs/Clock) running ``rate_factor``
-  times faster than the wall clock, once every node with ``use_sim_time`` subscribes to it;
+- with ``sim_time``: publishes ``/clock`` (rosgraph_msgs/Clock) running up to ``rate_factor``
+  times faster than the wall clock, once every node with ``use_sim_time`` subscribes to it,
+  and never more than ``max_lead_s`` ahead of the slowest node's ``/sim_progress``
+  (:mod:`rescue_craft_sim.sim_clock`: on a loaded machine the run slows down rather than
+  losing samples); at the end it prints the rate achieved and which nodes held the clock;
 - triggers the launch (``launch/start``, std_srvs/Trigger) at ``trigger_at_s`` of graph time;
 - prints each advisory (and launch window) when its level or reason changes, and each launch phase;
 - exits (status 0) after ``duration_s`` of graph (simulated or wall) time.
@@ -19,10 +22,12 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
-from std_msgs.msg import String
+from std_msgs.msg import Header, String
 from std_srvs.srv import Trigger
 
+from ..sim_clock import DEFAULT_MAX_LEAD_S, DEFAULT_REPORT_TIMEOUT_S, ClockGovernor
 from . import conversions, qos
+from .sim_progress import SIM_PROGRESS_TOPIC
 from .runtime import (ParamSpec, ValidatedParameters, at_least, boolean, greater_than, in_range,
                       integer_at_least, run_node)
 
@@ -36,6 +41,10 @@ PARAMETERS = (
     ParamSpec('trigger_at_s', 20.0, 'graph time of the launch trigger, s (< 0: never)'),
     ParamSpec('expected_clock_subscribers', 4, 'nodes to wait for on /clock before starting it',
               integer_at_least(0)),
+    ParamSpec('max_lead_s', DEFAULT_MAX_LEAD_S, 'sim time: most simulated seconds the clock may run '
+              'ahead of the slowest node (sim_clock.py)', in_range(0.05, 60.0)),
+    ParamSpec('progress_timeout_s', DEFAULT_REPORT_TIMEOUT_S, 'sim time: wall seconds after its last '
+              'progress report that a node stops holding the clock', in_range(0.1, 60.0)),
     ParamSpec('start_timeout_s', 60.0, 'longest wait for the graph to come up, wall s', at_least(0.0)),
 )
 
@@ -45,6 +54,9 @@ class GraphDriver(Node):
         super().__init__('graph_driver')
         self.params = ValidatedParameters(self, PARAMETERS, lambda values, changed: None)
         self._clock_pub = self.create_publisher(Clock, '/clock', 10)
+        self.governor = ClockGovernor(self.params['rate_factor'], self.params['max_lead_s'],
+                                      self.params['progress_timeout_s'])
+        self.create_subscription(Header, SIM_PROGRESS_TOPIC, self._on_progress, qos.PROGRESS)
         self._trigger = self.create_client(Trigger, 'launch/start')
         # LATCHED matches an advisor with or without the deadline/liveliness contract; the
         # liveliness event still tells when no advisor is left (then the output says STALE).
@@ -67,8 +79,10 @@ class GraphDriver(Node):
         """Graph time since the start: simulated (sim_time) or wall seconds."""
         if self._wall_start is None:
             return 0.0
-        elapsed = time.monotonic() - self._wall_start
-        return elapsed * self.params['rate_factor'] if self.params['sim_time'] else elapsed
+        return self.governor.clock_s if self.params['sim_time'] else time.monotonic() - self._wall_start
+
+    def _on_progress(self, msg: Header) -> None:
+        self.governor.report(msg.frame_id, conversions.stamp_to_s(msg.stamp) - CLOCK_START_S, time.monotonic())
 
     def _ready_to_start(self) -> bool:
         wanted = self.params['expected_clock_subscribers'] if self.params['sim_time'] else 0
@@ -92,9 +106,12 @@ class GraphDriver(Node):
             if not self._ready_to_start():
                 return
             self._wall_start = time.monotonic()
+            self.governor.step(self._wall_start)
             mode = (f'simulated time x{self.params["rate_factor"]:g}' if self.params['sim_time']
                     else 'wall time')
             print(f'graph started ({mode}), running {self.params["duration_s"]:g} s', flush=True)
+        if self.params['sim_time']:
+            self.governor.step(time.monotonic())
         t = self.graph_time_s()
         if self.params['sim_time']:
             self._clock_pub.publish(Clock(clock=conversions.s_to_stamp(CLOCK_START_S + t)))
@@ -109,6 +126,18 @@ class GraphDriver(Node):
         if t >= self.params['duration_s']:
             self.finished = True
             print(f'[t = {t:7.1f} s] duration reached', flush=True)
+            if self.params['sim_time']:
+                print(self.pace_summary(), flush=True)
+
+    def pace_summary(self) -> str:
+        """One line: the simulated rate achieved and which nodes held the clock back."""
+        assert self._wall_start is not None
+        wall_s = max(time.monotonic() - self._wall_start, 1e-9)
+        held = ', '.join(f'{name} {seconds:.1f} s' for name, seconds in
+                         sorted(self.governor.held_by.items(), key=lambda item: -item[1]))
+        return (f'simulated {self.governor.clock_s:.1f} s in {wall_s:.1f} s of wall time '
+                f'(x{self.governor.clock_s / wall_s:.1f}, asked x{self.params["rate_factor"]:g}); '
+                f'clock held back by: {held or "nobody"}')
 
     def _on_triggered(self, future) -> None:
         reply = future.result()

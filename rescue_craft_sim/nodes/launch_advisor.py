@@ -48,6 +48,7 @@ from .motion_input import FpsoMotionInput
 from .runtime import (ParamSpec, ValidatedParameters, boolean, one_of, run_node,
                       specs_from_schema)
 from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, sea_from_parameters
+from .sim_progress import SimProgressReporter
 
 NAME = 'launch_advisor'
 PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
@@ -147,7 +148,8 @@ class LaunchAdvisorNode(Node):
         self._last_level: Optional[str] = None
         self._advisor: LaunchAdvisor   # made by _apply, at start-up
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
-        self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion)
+        self.progress = SimProgressReporter(self)
+        self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion, progress=self.progress)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self.create_service(Trigger, '~/predict', self._on_predict_request)
         self._check()

@@ -34,6 +34,7 @@ from . import conversions, qos
 from .motion_input import FpsoMotionInput
 from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node
 from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
+from .sim_progress import SimProgressReporter
 
 NAME = 'launch_dynamics'
 
@@ -67,7 +68,9 @@ class LaunchDynamicsNode(Node):
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
         self._prepared: Any = None   # the launch config a checked change brings
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
-        self._motion = FpsoMotionInput(self, load_fpso_geometry().cog_z_m, self._on_motion)
+        self.progress = SimProgressReporter(self)
+        self._motion = FpsoMotionInput(self, load_fpso_geometry().cog_z_m, self._on_motion,
+                                       progress=self.progress)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self._warm_up()
         self.create_service(Trigger, 'launch/start', self._on_start)

@@ -36,6 +36,7 @@ from .launch_advisor import PredictionWorker
 from .motion_input import FpsoMotionInput
 from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node
 from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
+from .sim_progress import SimProgressReporter
 
 NAME = 'launch_window'
 _BASE = load_window_settings()
@@ -94,7 +95,9 @@ class LaunchWindowNode(Node):
         self._pub = self.create_publisher(DiagnosticStatus, 'launch_window', qos.LATCHED)
         self.params = ValidatedParameters(self, PARAMETERS, self._apply)
         self._config = load_launch_config(self.params['design'])
-        self._motion = FpsoMotionInput(self, self._config.fpso.cog_z_m, self._on_motion)
+        self.progress = SimProgressReporter(self)
+        self._motion = FpsoMotionInput(self, self._config.fpso.cog_z_m, self._on_motion,
+                                       progress=self.progress)
         self.create_subscription(PointCloud2, 'wave_radar/scan', self._on_scan, qos.SENSOR)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self._check()
@@ -146,6 +149,7 @@ class LaunchWindowNode(Node):
             planner.radar_settings = RadarSettings(planner.radar_settings.scan_period_s,
                                                    float(ranges[-1]), float(ranges[0]), spacing, 0.0)
         planner.add_scan(RadarScan(stamp, ranges, elevation))
+        self.progress.note(int(round(stamp * 1e9)))
 
     def _on_motion(self, t_s: float, displacement, velocity, acceleration) -> None:
         self._active_planner().add_motion(t_s, displacement, velocity, acceleration)

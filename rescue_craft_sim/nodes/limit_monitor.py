@@ -25,6 +25,7 @@ from ..limits import LimitMonitor, load_limit_policy
 from ..parameters import DESIGNS
 from ..stages import LimitReport
 from . import conversions, qos
+from .sim_progress import SimProgressReporter
 from .runtime import ParamSpec, ValidatedParameters, any_string, in_range, one_of, run_node
 
 NAME = 'limit_monitor'
@@ -50,6 +51,7 @@ class LimitMonitorNode(Node):
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
         self._prepared: Optional[LimitMonitor] = None
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
+        self.progress = SimProgressReporter(self)
         self.create_subscription(AccelStamped, 'craft/accel', self._on_accel, qos.SENSOR)
         self.create_subscription(Imu, 'craft/imu', self._on_imu, qos.SENSOR)
         self.create_subscription(WrenchStamped, 'wire/tension', self._on_tension, qos.SENSOR)
@@ -90,11 +92,13 @@ class LimitMonitorNode(Node):
         if self._uses('accel'):
             t_s, a_y, a_z = conversions.accel_to_yz(msg)
             self.report.monitor.update_acceleration(t_s, a_y, a_z)
+            self.progress.note(conversions.stamp_to_ns(msg.header.stamp))
 
     def _on_imu(self, msg: Imu) -> None:
         if self._uses('imu'):
             t_s, orientation, force = conversions.imu_to_core(msg)
             self.report.monitor.update_imu(t_s, orientation, force)
+            self.progress.note(conversions.stamp_to_ns(msg.header.stamp))
 
     def _on_tension(self, msg: WrenchStamped) -> None:
         self.report.monitor.update_tension(*conversions.wrench_to_tension(msg))

@@ -9,7 +9,7 @@ than one is an input fault for the advisor).
 """
 from __future__ import annotations
 
-from typing import Any, Callable, Dict, List
+from typing import Any, Callable, Dict, List, Optional
 
 from geometry_msgs.msg import AccelStamped
 from nav_msgs.msg import Odometry
@@ -18,6 +18,7 @@ from rclpy.node import Node
 from ..message_fields import ACCEL, ODOM
 from ..stages import MotionPairer
 from . import conversions, qos
+from .sim_progress import SimProgressReporter
 
 MotionCallback = Callable[[float, Any, Any, Any], None]
 
@@ -26,8 +27,10 @@ class FpsoMotionInput:
     """Pairs Odometry and AccelStamped of the FPSO CoG by stamp; calls ``on_sample``."""
 
     def __init__(self, node: Node, cog_z_m: float, on_sample: MotionCallback,
-                 max_pending: int = 2 * qos.SENSOR_DEPTH, callback_group: Any = None) -> None:
+                 max_pending: int = 2 * qos.SENSOR_DEPTH, callback_group: Any = None,
+                 progress: Optional[SimProgressReporter] = None) -> None:
         self._node = node
+        self._progress = progress   # notes each sample once the node has processed it
         self._cog_z_m = cog_z_m
         self._on_sample = on_sample
         self.pairer = MotionPairer(max_pending)
@@ -61,3 +64,5 @@ class FpsoMotionInput:
         pair = self.pairer.add(kind, conversions.stamp_to_ns(msg.header.stamp), msg)
         if pair is not None:
             self._on_sample(*conversions.messages_to_fpso_motion(pair[0], pair[1], self._cog_z_m))
+            if self._progress is not None:
+                self._progress.note(conversions.stamp_to_ns(msg.header.stamp))

@@ -10,6 +10,8 @@
 - ``EVENTS``: launch phase and events. Reliable, transient-local, depth 20, so a late
   recorder still sees the phase and the recent events.
 - ``DIAGNOSTICS``: ``/diagnostics`` as the ROS diagnostics tools expect (reliable, volatile).
+- ``PROGRESS``: ``/sim_progress`` under sim time (nodes/sim_progress.py). Best effort,
+  volatile, depth 1: only the newest report matters, and a lost one is replaced 0.1 s later.
 - :func:`advisory_qos`: the advisory's fail-safe contract (issue 14). ``LATCHED`` plus a
   2 s deadline and AUTOMATIC liveliness with a 2 s lease, so a consumer learns from DDS
   itself that the advisor is gone or silent, not from the absence of news. The advisor
@@ -37,6 +39,9 @@ EVENTS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=20,
 DIAGNOSTICS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10,
                          reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.VOLATILE)
+PROGRESS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1,
+                      reliability=ReliabilityPolicy.BEST_EFFORT,
+                      durability=DurabilityPolicy.VOLATILE)
 
 ADVISORY_DEADLINE_S = 2.0
 """Longest gap between two advisories (the heartbeat is 1 Hz: one may be late, not two)."""

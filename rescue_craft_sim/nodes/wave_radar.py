@@ -22,6 +22,7 @@ from ..waves import load_wave_settings, realise_waves
 from . import conversions, qos
 from .runtime import ParamSpec, ValidatedParameters, greater_than, in_range, integer_at_least, run_node
 from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
+from .sim_progress import SimProgressReporter
 
 MAX_BATCH = 8   # at most this many scans per tick after a clock jump (20 s of scans)
 _BASE = load_radar_settings()
@@ -46,6 +47,7 @@ class WaveRadarNode(Node):
         self._timer: Optional[Timer] = None
         self._pub = self.create_publisher(PointCloud2, 'wave_radar/scan', qos.SENSOR)
         self.params = ValidatedParameters(self, PARAMETERS, self._apply)
+        self.progress = SimProgressReporter(self)
 
     def _apply(self, values: Dict[str, Any], changed: set) -> None:
         settings = from_mapping(RadarSettings, {k: values[k] for k in RADAR_KEYS}, 'wave_radar parameters')
@@ -74,6 +76,7 @@ class WaveRadarNode(Node):
             self._pub.publish(conversions.radar_scan_to_cloud(k * self._period_ns, scan.range_m,
                                                               scan.elevation_m))
         self._next_k = last_k + 1
+        self.progress.note(now_ns)
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:

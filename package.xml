@@ -36,6 +36,7 @@
        pip: aiohttp      (bridge_display web server)
        pip: mcap         (bag_writer.py: the crash-safe MCAP writer with CRCs)
        pip: zstandard, lz4 (bag_verify.py: decompress chunks to check their CRCs)
+       pip: distributed  (cluster.py: workability / predict on Dask, - -scheduler)
        test, pip: mcap-ros2-support (independent bag reader), selenium (browser test,
        against Debian's chromium and chromium-driver: scripts/install_browser.sh) -->
 

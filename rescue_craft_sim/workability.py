@@ -220,8 +220,12 @@ class Progress:
 
 def run_cells(cells: Sequence[Cell], seeds: Sequence[int], out_dir: Path, *,
               workers: int = 1, config_dir: Optional[str] = None,
-              progress: Optional[Progress] = None) -> Dict[Cell, List[Dict[str, Any]]]:
-    """Peaks of every cell: from the cache where present, simulated otherwise (in parallel)."""
+              progress: Optional[Progress] = None,
+              scheduler: Optional[str] = None) -> Dict[Cell, List[Dict[str, Any]]]:
+    """Peaks of every cell: from the cache where present, simulated otherwise (in parallel:
+    a local process pool of ``workers``, or on Dask with ``scheduler`` 'local' or
+    'tcp://host:port', see :mod:`rescue_craft_sim.cluster`). A cell is cached as soon as it
+    finishes, so an interrupted study resumes where it stopped."""
     cache = Path(out_dir) / 'cells'
     cache.mkdir(parents=True, exist_ok=True)
     seeds = tuple(int(s) for s in seeds)
@@ -252,7 +256,12 @@ def run_cells(cells: Sequence[Cell], seeds: Sequence[int], out_dir: Path, *,
         if progress:
             progress.step(f'{cell.variant.name} {cell.design} {cell.sea_key}')
 
-    if workers <= 1 or len(todo) <= 1:
+    if scheduler is not None and todo:
+        from .cluster import dask_client, map_on_cluster
+        with dask_client(scheduler, workers) as client:
+            map_on_cluster(client, run_cell, todo, on_result=lambda _index, result: store(*result),
+                           label=lambda i: todo[i][0].sea_key, progress_lines=progress is None)
+    elif workers <= 1 or len(todo) <= 1:
         for task in todo:
             store(*run_cell(task))
     else:
@@ -423,13 +432,14 @@ def build_cells(variants: Sequence[Variant], designs: Sequence[str],
 def run_study(variants: Sequence[Variant], designs: Sequence[str], seas: Sequence[Tuple[str, SeaState]],
               seeds: Sequence[int], policy: LimitPolicy, out_dir: Path, *, workers: int = 1,
               config_dir: Optional[str] = None, progress_stream=None,
-              command: str = '') -> Dict[str, Any]:
+              command: str = '', scheduler: Optional[str] = None) -> Dict[str, Any]:
     """Run (or resume) the study and write ``workability.csv`` and ``workability.md``."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     cells = build_cells(variants, designs, seas, config_dir)
     progress = Progress(len(cells), progress_stream)
-    results = run_cells(cells, seeds, out_dir, workers=workers, config_dir=config_dir, progress=progress)
+    results = run_cells(cells, seeds, out_dir, workers=workers, config_dir=config_dir, progress=progress,
+                        scheduler=scheduler)
     rows = summarise(cells, results, policy, seeds)
     csv_path = write_csv(rows, out_dir / 'workability.csv')
     md_path = out_dir / 'workability.md'

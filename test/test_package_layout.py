@@ -284,7 +284,7 @@ ROSDEP_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'pyth
 ROS_PACKAGES = {'rclpy', 'ament_index_python', 'launch', 'launch_ros'}
 ROS_INTERFACES = re.compile(r'^\w+_(?:msgs|srvs|interfaces)$')
 PIP_ONLY = {'rosbags': 'rosbags', 'numba': 'numba', 'aiohttp': 'aiohttp', 'mcap': 'mcap',
-            'zstandard': 'zstandard', 'lz4': 'lz4',
+            'zstandard': 'zstandard', 'lz4': 'lz4', 'distributed': 'distributed',
             'mcap_ros2': 'mcap-ros2-support', 'selenium': 'selenium'}
 """Modules without a rosdep key: the pip distribution that package.xml's comment must name."""
 

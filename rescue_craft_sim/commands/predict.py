@@ -3,9 +3,11 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 from typing import Any, Dict, Optional
 
 from ..advisory import advisory_from_prediction, load_advisor_settings
+from ..cluster import SCHEDULER_HELP, cluster_ensemble, dask_client, parse_scheduler
 from ..limits import POLICY_HELP, format_value, load_limit_policy
 from ..parameters import DESIGNS, load_launch_config
 from ..prediction import EnsemblePrediction, ensemble_seeds, predict_launch
@@ -25,6 +27,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--limits', metavar='NAME|FILE', help=POLICY_HELP)
     parser.add_argument('--config', metavar='DIR', help='folder of the model parameter files (default config/)')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
+    parser.add_argument('--scheduler', metavar='local|tcp://HOST:PORT', help=SCHEDULER_HELP)
+    parser.add_argument('--workers', type=int, default=None, metavar='N',
+                        help='with --scheduler local: worker processes (default: the number of cores)')
 
 
 def _finite_or_none(value: Optional[float]) -> Optional[float]:
@@ -93,7 +98,16 @@ def run(args: argparse.Namespace) -> int:
     policy = load_limit_policy(args.limits)
     config = load_launch_config(args.design, args.config)
     seeds = ensemble_seeds(seed, runs)
-    prediction = predict_launch(config, sea, seeds, policy, design=args.design)
+    scheduler = parse_scheduler(args.scheduler)
+    if scheduler is None:
+        prediction = predict_launch(config, sea, seeds, policy, design=args.design)
+    else:
+        workers = (os.cpu_count() or 1) if args.workers is None else args.workers
+        if workers < 1:
+            raise ValueError(f'--workers must be >= 1, got {workers}')
+        with dask_client(scheduler, workers) as client:
+            prediction = predict_launch(config, sea, seeds, policy, design=args.design,
+                                        simulate=cluster_ensemble(client))
     advisory = advisory_from_prediction(prediction, policy, 0.0, {'sea_state': sea.name})
     if args.json:
         print_json(prediction_to_json(prediction, advisory))

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import List
 
+from ..cluster import SCHEDULER_HELP, parse_scheduler
 from ..config_io import ParameterError
 from ..limits import POLICY_HELP, load_limit_policy
 from ..parameters import DESIGNS
@@ -51,6 +52,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--workers', type=int, default=1, metavar='N',
                         help='processes running cells side by side (default 1: each ensemble already '
                              'runs its launches in parallel on every core, numba threads)')
+    parser.add_argument('--scheduler', metavar='local|tcp://HOST:PORT', help=SCHEDULER_HELP)
     parser.add_argument('--no-plots', action='store_true', help='skip the PNG plots')
     parser.add_argument('--plot-sea-state', metavar='KEY',
                         help='sea state of the sample-launch plot (default 5 if studied, else the last)')
@@ -64,6 +66,7 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError(f'--runs must be >= 1, got {args.runs}')
     if args.workers < 1:
         raise ParameterError(f'--workers must be >= 1, got {args.workers}')
+    scheduler = parse_scheduler(args.scheduler)
     designs = [d.strip() for d in args.designs.split(',') if d.strip()]
     for d in designs:
         if d not in DESIGNS:
@@ -85,7 +88,7 @@ def run(args: argparse.Namespace) -> int:
     command = 'rescue-craft-sim workability ' + ' '.join(shlex.quote(a) for a in sys.argv[2:]) \
         if len(sys.argv) > 1 and sys.argv[1] == NAME else ''
     study = run_study(variants, designs, seas, seeds, policy, out, workers=args.workers,
-                      config_dir=args.config, command=command)
+                      config_dir=args.config, command=command, scheduler=scheduler)
     plots = []
     if not args.no_plots:
         from ..plots import plot_exceedance, plot_sample_launches

@@ -324,14 +324,49 @@ class ValidatedParameters:
 
 # ----------------------------------------------------------------------------- running
 
+class SteppedEventsExecutor:
+    """rclpy's experimental EventsExecutor, spun by ``spin_once`` steps.
+
+    In rclpy 7.1.6 here, ``EventsExecutor.spin()`` runs no timer callback at all and does
+    not return after ``rclpy.shutdown()`` (so fpso_motion, a timer-driven node, published
+    nothing and ignored SIGINT), while ``spin_once`` runs timers, subscriptions and
+    services normally (``scripts/events_executor_repro.py``: 0 vs ~390 callbacks of a
+    200 Hz timer in 2 s). Stepping it keeps its lower per-message cost and makes the node's
+    timers and Ctrl-C work: the loop ends when rclpy's signal handler shuts the context
+    down (the step's timeout bounds how long that takes)."""
+
+    STEP_S = 0.1
+
+    def __init__(self) -> None:
+        from rclpy.experimental import EventsExecutor
+        self._executor = EventsExecutor()
+        self._context = rclpy.get_default_context()
+
+    def add_node(self, node: Node) -> Any:
+        return self._executor.add_node(node)
+
+    def remove_node(self, node: Node) -> None:
+        self._executor.remove_node(node)
+
+    def spin(self) -> None:
+        while self._context.ok():
+            self._executor.spin_once(timeout_sec=self.STEP_S)
+
+    def spin_once(self, timeout_sec: Optional[float] = None) -> None:
+        self._executor.spin_once(timeout_sec=timeout_sec)
+
+    def shutdown(self, timeout_sec: Optional[float] = None) -> Any:
+        return self._executor.shutdown(timeout_sec)
+
+
 def default_executor() -> Any:
     """The SingleThreadedExecutor; ``RESCUE_CRAFT_SIM_EXECUTOR=events`` picks rclpy's
-    experimental EventsExecutor instead (faster, but in rclpy 7.1.6 here, under
-    use_sim_time, its timers did not run and SIGINT did not stop it: not the default)."""
+    experimental EventsExecutor instead, stepped (:class:`SteppedEventsExecutor`: its own
+    ``spin()`` runs no timers in rclpy 7.1.6). Not the default: it saves ~0.5 ms per round
+    trip (docs/ros_interface.md) and is experimental upstream."""
     if os.environ.get('RESCUE_CRAFT_SIM_EXECUTOR', 'single') == 'events':
         try:
-            from rclpy.experimental import EventsExecutor
-            return EventsExecutor()
+            return SteppedEventsExecutor()
         except ImportError:
             pass
     return SingleThreadedExecutor()

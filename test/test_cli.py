@@ -64,7 +64,7 @@ def test_building_the_parser_loads_no_numerics():
     report = loaded_after('from rescue_craft_sim import cli\n'
                           'parser = cli.build_parser()\n'
                           'parser.parse_args(["simulate", "--sea-state", "5", "--json"])')
-    for name in HEAVY + ('numpy', 'scipy', 'rosbags'):
+    for name in HEAVY + ('numpy', 'scipy', 'rosbags', 'dask', 'distributed'):
         assert name not in report['modules'], name
 
 
@@ -77,7 +77,7 @@ def test_help_loads_no_numerics(argv):
                           f'    cli.main({argv!r})\n'
                           'except SystemExit as stop:\n'
                           '    assert stop.code == 0\n')
-    for name in HEAVY + ('numpy', 'rosbags'):
+    for name in HEAVY + ('numpy', 'rosbags', 'dask', 'distributed'):
         assert name not in report['modules'], name
 
 

@@ -3,10 +3,11 @@
 Each module in :mod:`rescue_craft_sim.commands` provides ``NAME``, ``HELP``,
 ``add_arguments(parser)`` and ``run(args) -> int``, and optionally ``KERNELS`` (True, or a
 function of the parsed arguments): whether the command runs the compiled dynamics kernels.
-The modules are light at import — stdlib, yaml and the names of :mod:`rescue_craft_sim.choices`
-only — and import numpy, numba, scipy or rclpy inside ``run``: building the parser (``--help``,
-a typo, every command's start) costs ~0.1 s, not the ~1.3 s of loading the numerics
-(issue 13; test/test_cli.py checks that it stays so).
+The modules are light at import — stdlib, yaml, the names of :mod:`rescue_craft_sim.choices`
+and other numpy-free modules — and import numpy, numba, scipy, rosbags or rclpy inside ``run``:
+building the parser (``--help``, a typo, every command's start) takes 0.10 s of CPU, where the
+old one, importing every command's numerics, took 1.65 s (README "Benchmarks"; issue 13;
+test/test_cli.py checks that it stays light).
 
 Errors in the user's input (:class:`~rescue_craft_sim.config_io.ParameterError` and other
 ``ValueError``) print one clear line and exit with status 2; an OSError (a file that cannot be

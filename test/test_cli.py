@@ -165,12 +165,13 @@ def test_compile_notice_only_on_an_empty_cache(empty, monkeypatch, capsys):
 
 def test_simulate_calm_sea_is_a_released_go_launch(capsys):
     """A flat calm (README findings): released, the water entry at 0.8 m/s decelerates the
-    conventional craft by ~0.28 g (upward, splash zone), no contact: judged GO, exit 0."""
+    conventional craft by 0.276 g (upward, splash zone; MODEL.md's independent figure for the
+    inertia form of added mass), no contact: judged GO, exit 0."""
     status, out, err = run_cli(['simulate', *CALM, '--json'], capsys)
     assert status == simulate_command.EXIT_JUDGED == 0, err
     summary = json.loads(out)
     assert summary['status'] == 'released' and summary['valid'] is True
-    assert 0.2 < summary['splash']['accel_z_up_max_g'] < 0.35
+    assert summary['splash']['accel_z_up_max_g'] == pytest.approx(0.276, abs=0.005)
     assert summary['launch']['max_abs_accel_y_g'] < 0.01 and summary['collisions'] == 0
     assert summary['judgement']['outcome'] == 'GO'
 

@@ -36,8 +36,9 @@ COMMANDS = (
     ('predict --help', ['predict', '--help'], 0.3),
     ('motion --sea-state 5 --duration 60 --json', ['motion', '--sea-state', '5', '--duration', '60', '--json'], 0.3),
     ('simulate --sea-state 5 --seed 1 --json', ['simulate', '--sea-state', '5', '--seed', '1', '--json'], 0.5),
+    ('predict --sea-state 3 --runs 25 --json', ['predict', '--sea-state', '3', '--runs', '25', '--json'], None),
 )
-"""(label, arguments, target whole-process wall time in s) of every timed command."""
+"""(label, arguments, target whole-process wall time in s or None) of every timed command."""
 
 PHASES_CODE = '''
 import json, os, time
@@ -144,9 +145,10 @@ def main() -> int:
     print(header)
     for label, _, target in COMMANDS:
         f = figures[label]
+        verdict = '' if target is None else ('met' if f['wall_median_s'] <= target else 'missed')
         line = (f'  {label:<44}{f["wall_median_s"]:>10.2f} s{f["wall_min_s"]:>8.2f} s'
-                f'{f["cpu_median_s"]:>10.2f} s{target:>7.2f} s  '
-                f'{"met" if f["wall_median_s"] <= target else "missed":<6}')
+                f'{f["cpu_median_s"]:>10.2f} s' + ('{:>9}'.format('-') if target is None else f'{target:>7.2f} s')
+                + f'  {verdict:<6}')
         if baseline and label in baseline['figures']:
             b = baseline['figures'][label]
             line += f'{b["wall_median_s"]:>18.2f} s{b["cpu_median_s"]:>10.2f} s'

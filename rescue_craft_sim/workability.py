@@ -30,12 +30,11 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 from . import MODEL_VERSION
 from .advisory import decide
+from .choices import STUDIES  # its home is the light choices module (the CLI's parser)
 from .config_io import ParameterError
 from .limits import JUDGED_STATUSES, LimitPolicy
 from .prediction import summarise_ensemble
-from .sea_states import SeaState, load_sea_state_table
-
-STUDIES = ('baseline', 'shock_absorber', 'payout_speed', 'constant_tension', 'sensitivity')
+from .sea_states import SeaState, load_sea_state_table, sea_state_key
 
 # The sensitivity study (issue 9, README "Sensitivity"): each variant moves ONE uncertain
 # input from the shipped configuration, to the other end of its plausible range.
@@ -144,11 +143,14 @@ def parse_sea_state_list(text: str) -> List[str]:
 def table_sea_states(numbers: Sequence[str], table_path: Optional[Path] = None,
                      spectrum: str = 'ittc', gamma: float = 3.3) -> List[Tuple[str, SeaState]]:
     table = load_sea_state_table(table_path)
-    out = []
+    out: List[Tuple[str, SeaState]] = []
     for n in numbers:
-        if n not in table:
-            raise ParameterError(f'--sea-states: unknown sea state {n!r} (known: {", ".join(table)})')
-        out.append((f'ss{n}', table[n].with_changes(spectrum=spectrum, gamma=gamma)))
+        key = sea_state_key(n)   # 0 names row "0-1", table key 1 (as --sea-state does)
+        if key not in table:
+            raise ParameterError(f'--sea-states: unknown sea state {n!r} (known: {", ".join(table)}; '
+                                 '0 names 1)')
+        if f'ss{key}' not in dict(out):   # "0-1" reads as 0 and 1: one row, studied once
+            out.append((f'ss{key}', table[key].with_changes(spectrum=spectrum, gamma=gamma)))
     return out
 
 
@@ -220,8 +222,12 @@ class Progress:
 
 def run_cells(cells: Sequence[Cell], seeds: Sequence[int], out_dir: Path, *,
               workers: int = 1, config_dir: Optional[str] = None,
-              progress: Optional[Progress] = None) -> Dict[Cell, List[Dict[str, Any]]]:
-    """Peaks of every cell: from the cache where present, simulated otherwise (in parallel)."""
+              progress: Optional[Progress] = None,
+              scheduler: Optional[str] = None) -> Dict[Cell, List[Dict[str, Any]]]:
+    """Peaks of every cell: from the cache where present, simulated otherwise (in parallel:
+    a local process pool of ``workers``, or on Dask with ``scheduler`` 'local' or
+    'tcp://host:port', see :mod:`rescue_craft_sim.cluster`). A cell is cached as soon as it
+    finishes, so an interrupted study resumes where it stopped."""
     cache = Path(out_dir) / 'cells'
     cache.mkdir(parents=True, exist_ok=True)
     seeds = tuple(int(s) for s in seeds)
@@ -252,7 +258,12 @@ def run_cells(cells: Sequence[Cell], seeds: Sequence[int], out_dir: Path, *,
         if progress:
             progress.step(f'{cell.variant.name} {cell.design} {cell.sea_key}')
 
-    if workers <= 1 or len(todo) <= 1:
+    if scheduler is not None and todo:
+        from .cluster import dask_client, map_on_cluster
+        with dask_client(scheduler, workers) as client:
+            map_on_cluster(client, run_cell, todo, on_result=lambda _index, result: store(*result),
+                           label=lambda i: todo[i][0].sea_key, progress_lines=progress is None)
+    elif workers <= 1 or len(todo) <= 1:
         for task in todo:
             store(*run_cell(task))
     else:
@@ -423,13 +434,14 @@ def build_cells(variants: Sequence[Variant], designs: Sequence[str],
 def run_study(variants: Sequence[Variant], designs: Sequence[str], seas: Sequence[Tuple[str, SeaState]],
               seeds: Sequence[int], policy: LimitPolicy, out_dir: Path, *, workers: int = 1,
               config_dir: Optional[str] = None, progress_stream=None,
-              command: str = '') -> Dict[str, Any]:
+              command: str = '', scheduler: Optional[str] = None) -> Dict[str, Any]:
     """Run (or resume) the study and write ``workability.csv`` and ``workability.md``."""
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     cells = build_cells(variants, designs, seas, config_dir)
     progress = Progress(len(cells), progress_stream)
-    results = run_cells(cells, seeds, out_dir, workers=workers, config_dir=config_dir, progress=progress)
+    results = run_cells(cells, seeds, out_dir, workers=workers, config_dir=config_dir, progress=progress,
+                        scheduler=scheduler)
     rows = summarise(cells, results, policy, seeds)
     csv_path = write_csv(rows, out_dir / 'workability.csv')
     md_path = out_dir / 'workability.md'

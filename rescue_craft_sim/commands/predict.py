@@ -3,16 +3,19 @@ from __future__ import annotations
 
 import argparse
 import math
-from typing import Any, Dict, Optional
+import os
+from typing import TYPE_CHECKING, Any, Dict, Optional
 
-from ..advisory import advisory_from_prediction, load_advisor_settings
-from ..limits import POLICY_HELP, format_value, load_limit_policy
-from ..parameters import DESIGNS, load_launch_config
-from ..prediction import EnsemblePrediction, ensemble_seeds, predict_launch
+from ..choices import DESIGNS, POLICY_HELP
+from ..cluster import SCHEDULER_HELP   # light: distributed loads only when a scheduler is asked for
 from .common import add_sea_arguments, print_json, sea_from_args, sea_to_dict
+
+if TYPE_CHECKING:  # the numerics load when the command runs, not with the parser
+    from ..prediction import EnsemblePrediction
 
 NAME = 'predict'
 HELP = 'predict a launch now (Monte-Carlo ensemble) and print GO / CAUTION / NO-GO with the reason'
+KERNELS = True  # the launch kernel: cli.py says so when it must be compiled first
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -25,6 +28,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--limits', metavar='NAME|FILE', help=POLICY_HELP)
     parser.add_argument('--config', metavar='DIR', help='folder of the model parameter files (default config/)')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
+    parser.add_argument('--scheduler', metavar='local|tcp://HOST:PORT', help=SCHEDULER_HELP)
+    parser.add_argument('--workers', type=int, default=None, metavar='N',
+                        help='with --scheduler local: worker processes (default: the number of cores)')
 
 
 def _finite_or_none(value: Optional[float]) -> Optional[float]:
@@ -56,12 +62,15 @@ def prediction_to_json(prediction: EnsemblePrediction, advisory: Any) -> Dict[st
 
 
 def _print_text(prediction: EnsemblePrediction, advisory: Any) -> None:
+    from ..limits import format_value
     sea = prediction.sea
     print(f'{prediction.design} davit, {sea.name} (Hs {sea.hs_m:g} m, Tp {sea.tp_s:g} s, '
-          f'wind {sea.wind_mean_kn:g} kn), {prediction.n_runs} runs, seeds '
-          f'{prediction.seeds[0]}..{prediction.seeds[-1]}, {prediction.wall_time_s:.1f} s')
-    print(f'  {advisory.level}')
-    print(f'  {advisory.reason}')
+          f'wind {sea.wind_mean_kn:g} kn), {prediction.n_runs} runs (seeds '
+          f'{prediction.seeds[0]}..{prediction.seeds[-1]}) in {prediction.wall_time_s:.1f} s wall time')
+    # the level once: the reason starts with it ("NO-GO: ...")
+    reason = advisory.reason if advisory.reason.startswith(advisory.level) else \
+        f'{advisory.level}: {advisory.reason}'
+    print(f'  {reason}')
     if not prediction.criteria:
         return
     width = max([22] + [len(name) + 2 for name in prediction.criteria])
@@ -82,6 +91,11 @@ def _print_text(prediction: EnsemblePrediction, advisory: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    from ..advisory import advisory_from_prediction, load_advisor_settings
+    from ..cluster import cluster_ensemble, dask_client, parse_scheduler
+    from ..limits import load_limit_policy
+    from ..parameters import load_launch_config
+    from ..prediction import ensemble_seeds, predict_launch
     sea = sea_from_args(args)
     settings = load_advisor_settings()
     runs = settings.n_runs if args.runs is None else args.runs
@@ -93,7 +107,16 @@ def run(args: argparse.Namespace) -> int:
     policy = load_limit_policy(args.limits)
     config = load_launch_config(args.design, args.config)
     seeds = ensemble_seeds(seed, runs)
-    prediction = predict_launch(config, sea, seeds, policy, design=args.design)
+    scheduler = parse_scheduler(args.scheduler)
+    if scheduler is None:
+        prediction = predict_launch(config, sea, seeds, policy, design=args.design)
+    else:
+        workers = (os.cpu_count() or 1) if args.workers is None else args.workers
+        if workers < 1:
+            raise ValueError(f'--workers must be >= 1, got {workers}')
+        with dask_client(scheduler, workers) as client:
+            prediction = predict_launch(config, sea, seeds, policy, design=args.design,
+                                        simulate=cluster_ensemble(client))
     advisory = advisory_from_prediction(prediction, policy, 0.0, {'sea_state': sea.name})
     if args.json:
         print_json(prediction_to_json(prediction, advisory))

@@ -7,17 +7,15 @@ import sys
 from pathlib import Path
 from typing import List
 
+from ..choices import DESIGNS, POLICY_HELP, STUDIES
+from ..cluster import SCHEDULER_HELP, parse_scheduler   # light: distributed loads only when asked for
 from ..config_io import ParameterError
-from ..limits import POLICY_HELP, load_limit_policy
-from ..parameters import DESIGNS
-from ..prediction import ensemble_seeds
-from ..workability import (STUDIES, grid_sea_states, parse_sea_state_list, run_study,
-                           sample_launch_series, study_variants, table_sea_states)
 from .common import print_json
 
 NAME = 'workability'
 HELP = ('workability study: sea states 1-8 (or an Hs-Tp grid) x designs x seeds -> exceedance '
         'table (CSV, Markdown), workability %, PNG plots; resumable, parallel')
+KERNELS = True  # the launch kernel: cli.py says so when it must be compiled first
 
 
 def _floats(text: str, flag: str) -> List[float]:
@@ -51,6 +49,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--workers', type=int, default=1, metavar='N',
                         help='processes running cells side by side (default 1: each ensemble already '
                              'runs its launches in parallel on every core, numba threads)')
+    parser.add_argument('--scheduler', metavar='local|tcp://HOST:PORT', help=SCHEDULER_HELP)
     parser.add_argument('--no-plots', action='store_true', help='skip the PNG plots')
     parser.add_argument('--plot-sea-state', metavar='KEY',
                         help='sea state of the sample-launch plot (default 5 if studied, else the last)')
@@ -60,10 +59,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    # the numerics load here, not with the parser (issue 13: start-up)
+    from ..limits import load_limit_policy
+    from ..prediction import ensemble_seeds
+    from ..workability import (grid_sea_states, parse_sea_state_list, run_study, sample_launch_series,
+                               study_variants, table_sea_states)
     if args.runs < 1:
         raise ParameterError(f'--runs must be >= 1, got {args.runs}')
     if args.workers < 1:
         raise ParameterError(f'--workers must be >= 1, got {args.workers}')
+    scheduler = parse_scheduler(args.scheduler)
     designs = [d.strip() for d in args.designs.split(',') if d.strip()]
     for d in designs:
         if d not in DESIGNS:
@@ -85,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
     command = 'rescue-craft-sim workability ' + ' '.join(shlex.quote(a) for a in sys.argv[2:]) \
         if len(sys.argv) > 1 and sys.argv[1] == NAME else ''
     study = run_study(variants, designs, seas, seeds, policy, out, workers=args.workers,
-                      config_dir=args.config, command=command)
+                      config_dir=args.config, command=command, scheduler=scheduler)
     plots = []
     if not args.no_plots:
         from ..plots import plot_exceedance, plot_sample_launches

@@ -97,3 +97,35 @@ def test_far_above_the_sea_the_gate_skips_at_once() -> None:
     args = (waves.omega_rad_s, waves.wavenumber_rad_m, waves.amplitude_m)
     assert not wave_may_reach(total + 0.01, 31.0, 50.0, *args, work)
     assert wave_may_reach(total - 0.01, 31.0, 50.0, *args, work)
+
+
+def test_gate_leaves_a_live_session_at_wall_clock_stamps_unchanged() -> None:
+    """A live session (the launch_dynamics node) advances in pieces, each with fresh scratch
+    and no anchor, at stamps ~1.8e9 s: the same craft samples and peaks with the gate on
+    and off."""
+    from rescue_craft_sim.fpso_motion import FpsoResponse
+    from rescue_craft_sim.rao import load_rao_table
+    from rescue_craft_sim.simulation import LaunchSession
+    sea, start_s = sea_state_by_number(6), 1.8e9 + 3.3
+    config = load_launch_config('conventional')
+    waves = realise_waves(sea, 7, config.waves)
+    motion = FpsoResponse(waves, load_rao_table(config.fpso.rao_path())).motion(
+        start_s - 1.0 + np.arange(0.0, 90.0, 0.05))
+    runs = []
+    for cfg in (config, load_launch_config('conventional', overrides=OFF)):
+        session = LaunchSession(cfg, sea, 7, start_s, waves=waves)
+        samples = []
+        for i in range(motion.time_s.size):
+            session.push_motion(motion.time_s[i], motion.displacement[:, i], motion.velocity[:, i],
+                                motion.acceleration[:, i])
+            if i % 7 == 0:
+                samples += session.advance()
+            if session.finished:
+                break
+        samples += session.advance()
+        runs.append((session.peaks().to_dict(), samples))
+    (gated_peaks, gated), (reference_peaks, reference) = runs
+    assert reference_peaks['status'] == 'released'
+    assert [k for k in gated_peaks if not _same(gated_peaks[k], reference_peaks[k])] == []
+    assert len(gated) == len(reference) > 900     # 20 Hz through the whole launch
+    assert gated == reference

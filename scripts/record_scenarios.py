@@ -22,7 +22,9 @@ from the core, through the very code paths the nodes publish with:
 
 A live recording depends on scheduling (which sample a prediction saw, DDS delivery
 order), so "same seed -> same messages" would hold for contents at best; generated bags
-are identical byte for byte on every run, take seconds instead of minutes, and still carry
+are identical byte for byte on every run on one machine (on another CPU the floating-point
+last digits differ, so ``--check`` and the replay tests compare numbers to 1e-6 relative:
+``rescue_craft_sim/bag_compare.py``), take seconds instead of minutes, and still carry
 exactly what the graph publishes. A live recording is what ``rescue-craft-sim graph
 --record`` is for; the harness's ``recorded`` schedule replays those too.
 """
@@ -46,6 +48,7 @@ sys.path.insert(0, str(REPO))
 
 from rclpy.serialization import serialize_message  # noqa: E402
 
+from rescue_craft_sim.bag_compare import differing_topics  # noqa: E402
 from rescue_craft_sim.bag_io import jazzy_typestore, open_bag  # noqa: E402
 from rescue_craft_sim.bag_writer import BagWriter  # noqa: E402  (MCAP chunk, data and summary CRCs)
 from rescue_craft_sim.fpso_motion import load_fpso_geometry  # noqa: E402
@@ -215,7 +218,24 @@ def _type_name(message) -> str:
 
 def bag_messages(path: Path) -> List[tuple]:
     with open_bag(path) as reader:
-        return [(m.topic, m.timestamp_ns, m.raw) for m in reader.messages(decode=False)]
+        return [(m.topic, m.timestamp_ns, m.raw, m.msgtype) for m in reader.messages(decode=False)]
+
+
+def library_difference(kept: List[tuple], fresh: List[tuple]) -> Optional[str]:
+    """Where a checked-in bag differs from a fresh one: the same topics, bag timestamps and
+    message count exactly, the numbers to 1e-6 relative (``bag_compare``: the last digits
+    differ from CPU to CPU), or None."""
+    if [(t, ns, ty) for t, ns, _, ty in kept] != [(t, ns, ty) for t, ns, _, ty in fresh]:
+        return 'different topics, types, timestamps or message counts'
+    by_topic: Dict[str, List[List[bytes]]] = {}
+    types: Dict[str, str] = {}
+    for (topic, _, old, type_name), (_, _, new, _) in zip(kept, fresh):
+        pair = by_topic.setdefault(topic, [[], []])
+        pair[0].append(old)
+        pair[1].append(new)
+        types[topic] = type_name
+    problems = differing_topics((topic, types[topic], old, new) for topic, (old, new) in by_topic.items())
+    return '; '.join(problems) if problems else None
 
 
 def check(scenarios: Sequence[Scenario], library_dir: Path) -> int:
@@ -227,8 +247,9 @@ def check(scenarios: Sequence[Scenario], library_dir: Path) -> int:
             fresh = bag_messages(Path(tmp) / scenario.name)
             target = library_dir / scenario.name
             kept = bag_messages(target) if target.exists() else []
-            same = fresh == kept
-            print(f'{scenario.name}: {"current" if same else "OUT OF DATE"}', flush=True)
+            problem = library_difference(kept, fresh)
+            same = problem is None
+            print(f'{scenario.name}: {"current" if same else "OUT OF DATE (" + str(problem) + ")"}', flush=True)
             if not same:
                 stale.append(scenario.name)
     if stale:

@@ -12,6 +12,7 @@ import pytest
 import yaml
 
 from launch_fakes import benign
+from rescue_craft_sim.bag_compare import first_difference
 from rescue_craft_sim.bag_io import BagTopicError, BagWriter, open_bag
 from rescue_craft_sim.nodes.conversions import harness_output_message
 from rescue_craft_sim.replay_harness import (HarnessOptions, StreamMessage, compare_advisories, replay_bag,
@@ -76,13 +77,18 @@ def test_each_scenario_bag_replays_to_its_recorded_advisories_exactly(entry):
     assert len(result.recorded_advisories) > len(decisions)      # the heartbeats are recorded too
     assert compare_advisories(result.recorded_advisories, result.advisory_records) == [], MODEL_CHANGED
     assert [a.level for a in result.advisories] == [a['level'] for a in entry['advisories']]
-    # and what launch_dynamics and limit_monitor published, message for message
+    # and what launch_dynamics and limit_monitor published, message for message (numbers to
+    # 1e-6 relative: on another CPU the last digits differ, see rescue_craft_sim/bag_compare.py)
     with open_bag(BAGS / entry['path']) as reader:
         for topic in DYNAMICS_TOPICS:
-            recorded = [m.raw for m in reader.messages(['/' + topic], decode=False)] \
-                if '/' + topic in reader.topics else []
+            present = '/' + topic in reader.topics
+            recorded = [m.raw for m in reader.messages(['/' + topic], decode=False)] if present else []
             replayed = [record_scenarios.canonical_cdr(harness_output_message(o)) for o in result.outputs if o.topic == topic]
-            assert replayed == recorded, f'{topic}: {MODEL_CHANGED}'
+            if present:
+                found = first_difference(recorded, replayed, reader.topics['/' + topic].msgtype)
+                assert found is None, f'{topic}: {found}: {MODEL_CHANGED}'
+            else:
+                assert replayed == [], topic
             assert len(recorded) > 0 or entry['launch'] is None, topic
 
 

@@ -10,3 +10,6 @@ davit_outreach_m: 2.0
 davit_nock_height_m: 26.0
 # Concept boom hinge on the side shell, height above the still waterline (MODEL.md §7).
 boom_hinge_height_m: 12.0
+# The davit's side, port or starboard. Frames stay REP-103 (x forward, y to port, z up); the
+# model plane (y outboard) is mirrored onto them for a starboard davit (docs/ros_interface.md).
+launch_side: port

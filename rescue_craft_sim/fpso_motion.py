@@ -14,8 +14,9 @@ from typing import Optional
 
 import numpy as np
 
-from .config_io import config_dir, from_mapping, load_yaml, num, text
+from .config_io import choice, config_dir, from_mapping, load_yaml, num, text
 from .rao import RaoTable, load_rao_table
+from .ship_frame import LAUNCH_SIDES, outboard_sign
 from .waves import WaveField, harmonic_sum
 
 
@@ -30,6 +31,14 @@ class FpsoGeometry:
     davit_outreach_m: float = num(2.0, 'm', 'davit datasheet outreach', lo=0.0)
     davit_nock_height_m: float = num(26.0, 'm', 'MODEL.md §3 (max lowering height 31 m)', lo=0.0)
     boom_hinge_height_m: float = num(12.0, 'm', 'MODEL.md §7', lo=0.0)
+    # The model plane is always the launch side's (y outboard); the side only decides how it
+    # maps onto REP-103's y-to-port at the message boundary (rescue_craft_sim.ship_frame).
+    launch_side: str = choice('port', LAUNCH_SIDES, 'the davit\'s side: port or starboard (REP-103 frames)')
+
+    @property
+    def outboard_sign(self) -> float:
+        """+1 port, -1 starboard: REP-103 y (to port) = sign x model y (outboard)."""
+        return outboard_sign(self.launch_side)
 
     @property
     def nock_body_m(self) -> tuple:

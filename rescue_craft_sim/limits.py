@@ -568,7 +568,8 @@ class LimitMonitor:
         self.criteria = tuple(c for c in self.policy.for_design(design)
                               if c.info.signal in self.LIVE_SIGNALS)
         self.phase = 'lowering'
-        self.rejected: Dict[str, int] = {'non_finite': 0, 'out_of_order': 0}
+        # no_estimate: an IMU sample whose covariance flags a missing estimate (-1), counted by the node
+        self.rejected: Dict[str, int] = {'non_finite': 0, 'out_of_order': 0, 'no_estimate': 0}
         self.accepted = 0
         self.reset()
 

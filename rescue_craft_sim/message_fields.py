@@ -18,6 +18,7 @@ from typing import Any, Dict, Optional, Tuple
 import numpy as np
 
 from .sea_states import SeaState
+from .ship_frame import body_to_world_yz, outboard_sign
 
 # DiagnosticStatus levels (the message's constants OK/WARN/ERROR/STALE are 0/1/2/3).
 LEVEL_CODES: Dict[str, int] = {'GO': 0, 'CAUTION': 1, 'NO-GO': 2, 'STALE': 3}
@@ -66,20 +67,67 @@ def roll_from_quaternion(x: float, y: float, z: float, w: float) -> float:
     return math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
 
 
-def fpso_motion(odom: Any, accel: Any, cog_z_m: float) -> MotionSample:
+TWIST_FRAMES = ('child', 'world')
+"""How an Odometry's twist is read: ``child`` (nav_msgs/Odometry's definition, what every node
+publishes since the bags' ``odom_twist_frame: child``) or ``world`` (bags recorded before it)."""
+
+
+def planar_twist(odom: Any, twist_frame: str = 'child') -> Tuple[float, float, float]:
+    """(v_y, v_z, angular rate about +x) of an Odometry in its header frame (``world``, REP-103).
+
+    The twist is in the child frame (the body, rolled by the pose's angle about +x), so its
+    linear part is rotated back into ``world``; ``twist_frame='world'`` reads a twist that was
+    published in the header frame (bags recorded before the child-frame convention).
+    """
+    tw = odom.twist.twist
+    if twist_frame == 'world':
+        return float(tw.linear.y), float(tw.linear.z), float(tw.angular.x)
+    if twist_frame != 'child':
+        raise ConversionError(f'odometry: twist_frame must be one of {TWIST_FRAMES}, got {twist_frame!r}')
+    o = odom.pose.pose.orientation
+    v_y, v_z = body_to_world_yz(roll_from_quaternion(o.x, o.y, o.z, o.w), tw.linear.y, tw.linear.z)
+    return v_y, v_z, float(tw.angular.x)
+
+
+LAUNCH_SIDE_KEY, TWIST_FRAME_KEY = 'launch_side', 'odom_twist_frame'
+"""Bag metadata (custom data) keys: the davit's side and how the bag's Odometry twists are expressed."""
+
+
+LEGACY_CONVENTIONS = {LAUNCH_SIDE_KEY: 'port', TWIST_FRAME_KEY: 'world'}
+"""What a bag recorded before these keys existed holds: a port davit, twists in ``world``."""
+
+
+def bag_conventions(custom_data: Dict[str, str]) -> Tuple[str, str]:
+    """(launch side, twist frame) of a message stream from its custom data; missing keys
+    mean today's conventions (port, child frame). A bag read from disk without the keys
+    gets :data:`LEGACY_CONVENTIONS` first (``replay_harness.bag_stream``)."""
+    side = custom_data.get(LAUNCH_SIDE_KEY, 'port')
+    outboard_sign(side)   # a bad value: ValueError naming it
+    frame = custom_data.get(TWIST_FRAME_KEY, 'child')
+    if frame not in TWIST_FRAMES:
+        raise ConversionError(f'bag {TWIST_FRAME_KEY}: {frame!r} is not one of {TWIST_FRAMES}')
+    return side, frame
+
+
+def fpso_motion(odom: Any, accel: Any, cog_z_m: float, launch_side: str = 'port',
+                twist_frame: str = 'child') -> MotionSample:
     """Odometry + AccelStamped of the FPSO CoG -> (t_s, displacement, velocity, acceleration).
 
-    Arrays are (sway, heave, roll) and rates. NaN is passed through (the core rejects and
-    counts it); a stamp mismatch is a :class:`ConversionError`.
+    Arrays are (sway, heave, roll) and rates in the model plane (y outboard): REP-103's y and
+    rotations about +x are mirrored for a starboard davit (:mod:`rescue_craft_sim.ship_frame`).
+    NaN is passed through (the core rejects and counts it); a stamp mismatch is a
+    :class:`ConversionError`.
     """
     if stamp_to_ns(odom.header.stamp) != stamp_to_ns(accel.header.stamp):
         raise ConversionError('fpso motion: odom and accel stamps differ')
+    side = outboard_sign(launch_side)
     p, o = odom.pose.pose.position, odom.pose.pose.orientation
     roll = roll_from_quaternion(o.x, o.y, o.z, o.w)
-    tw, ac = odom.twist.twist, accel.accel
-    displacement = np.array([p.y, p.z - cog_z_m, roll], dtype=float)
-    velocity = np.array([tw.linear.y, tw.linear.z, tw.angular.x], dtype=float)
-    acceleration = np.array([ac.linear.y, ac.linear.z, ac.angular.x], dtype=float)
+    v_y, v_z, rate = planar_twist(odom, twist_frame)
+    ac = accel.accel
+    displacement = np.array([side * p.y, p.z - cog_z_m, side * roll], dtype=float)
+    velocity = np.array([side * v_y, v_z, side * rate], dtype=float)
+    acceleration = np.array([side * ac.linear.y, ac.linear.z, side * ac.angular.x], dtype=float)
     return stamp_to_s(odom.header.stamp), displacement, velocity, acceleration
 
 

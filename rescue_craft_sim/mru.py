@@ -62,7 +62,7 @@ class MruToFpso:
     max_gap_s: float = 1.0
     max_pending: int = 100
     rejected: Dict[str, int] = field(default_factory=lambda: {'non_finite': 0, 'out_of_order': 0,
-                                                             'unpaired': 0, 'gaps': 0})
+                                                             'unpaired': 0, 'gaps': 0, 'no_estimate': 0})
     _imu: 'OrderedDict[int, tuple]' = field(default_factory=OrderedDict)
     _position: 'OrderedDict[int, tuple]' = field(default_factory=OrderedDict)
     _previous: Optional[_Paired] = None

@@ -46,8 +46,8 @@ from .bag_io import BagError, open_bag
 from .config_io import check_known_keys, config_dir, from_mapping, params_file_parameters
 from .fpso_motion import load_fpso_geometry
 from .limits import LimitPolicy, load_limit_policy
-from .message_fields import (ACCEL, ODOM, fpso_motion, header_stamp_ns, status_fields,
-                             status_to_sea_state)
+from .message_fields import (ACCEL, LEGACY_CONVENTIONS, ODOM, bag_conventions, fpso_motion, header_stamp_ns,
+                             status_fields, status_to_sea_state)
 from .parameters import DESIGNS
 from .sea_states import SeaState, sea_state_by_number
 from .stages import (FRESH_REASON, AdvisoryPublication, CraftOutput, DynamicsStage, LimitReport,
@@ -167,6 +167,8 @@ class HarnessResult:
     design: str
     motion_samples: int
     simulated_s: float
+    launch_side: str = 'port'     # the bag's (custom data): how its messages map onto the model plane
+    twist_frame: str = 'child'    # how its Odometry twists were read ('world': a bag from before)
 
     @property
     def advisory_records(self) -> List[AdvisoryRecord]:
@@ -412,6 +414,7 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
     monitor_fed = 0
     pairs = MotionPairer()
     cog_z_m = load_fpso_geometry().cog_z_m
+    launch_side, twist_frame = bag_conventions(custom)
     timers = _Timers()
     samples = 0
     last_s = 0.0
@@ -448,7 +451,7 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
             return True
         pair = pairs.add(message.topic, message.stamp_ns, message.message)
         if pair is not None:
-            sample = fpso_motion(pair[0], pair[1], cog_z_m)
+            sample = fpso_motion(pair[0], pair[1], cog_z_m, launch_side, twist_frame)
             if options.advisor:
                 # the receiving clock: the bag's time (the recorder's clock, as the node's)
                 advisor.advisor.add_motion(*sample, now_s=message.bag_ns * 1e-9)
@@ -492,7 +495,7 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
     outputs = sorted(advisor.outputs + (dynamics.outputs if dynamics else []) +
                      (monitor.outputs if monitor else []), key=lambda o: o.stamp_ns)
     return HarnessResult(advisor.advisories, outputs, list(recorded), schedule, settings, design,
-                         samples, last_s)
+                         samples, last_s, launch_side, twist_frame)
 
 
 def _apply_seas(stage: _AdvisorStage, deferred: List[SeaState], record: AdvisoryRecord) -> None:
@@ -564,7 +567,8 @@ def _initial_sea(custom: Dict[str, str]) -> SeaState:
 def bag_stream(path: Path | str) -> Tuple[List[StreamMessage], List[AdvisoryRecord], Dict[str, str]]:
     """(input messages, recorded advisories, custom data) of a bag; a missing input is a BagError."""
     with open_bag(path, require_topics=[bag_topic(FPSO_ODOM), bag_topic(FPSO_ACCEL)]) as reader:
-        custom = reader.custom_data
+        # a bag recorded before the side and twist-frame keys: what it was recorded with
+        custom = {**LEGACY_CONVENTIONS, **reader.custom_data}
         topics = [bag_topic(t) for t in INPUT_TOPICS + (ADVISORY,) if bag_topic(t) in reader.topics]
         inputs, recorded = [], []
         for m in reader.messages(topics):

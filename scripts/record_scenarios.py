@@ -49,6 +49,7 @@ from rclpy.serialization import serialize_message  # noqa: E402
 from rescue_craft_sim.bag_io import jazzy_typestore, open_bag  # noqa: E402
 from rescue_craft_sim.bag_writer import BagWriter  # noqa: E402  (MCAP chunk, data and summary CRCs)
 from rescue_craft_sim.fpso_motion import load_fpso_geometry  # noqa: E402
+from rescue_craft_sim.message_fields import LAUNCH_SIDE_KEY, TWIST_FRAME_KEY  # noqa: E402
 from rescue_craft_sim.nodes.conversions import harness_output_message  # noqa: E402
 from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
 from rescue_craft_sim.nodes.bag_recorder import offered_qos  # noqa: E402
@@ -118,6 +119,7 @@ class _MotionNodeOutputs:
 
     def __init__(self, sink: list) -> None:
         self._geometry = load_fpso_geometry()
+        self.launch_side = 'port'   # the scenario library is recorded for a port davit
         self._pub_nock_odom = _Collector('nock/odom', sink)
         self._pub_nock_accel = _Collector('nock/accel', sink)
         self._pub_fpso_odom = _Collector('fpso/odom', sink)
@@ -148,7 +150,9 @@ def custom_data(scenario: Scenario) -> Dict[str, str]:
             'design': scenario.design, 'sea_state': scenario.sea_state, 'seed': str(scenario.seed),
             'rate_hz': repr(scenario.rate_hz), 'duration_s': repr(scenario.duration_s),
             'end_s': repr(CLOCK_START_S + scenario.duration_s),
-            'advisor_settings': json.dumps(ADVISOR_OVERRIDES, sort_keys=True)}
+            'advisor_settings': json.dumps(ADVISOR_OVERRIDES, sort_keys=True),
+            # message conventions (rescue_craft_sim.message_fields.bag_conventions)
+            LAUNCH_SIDE_KEY: 'port', TWIST_FRAME_KEY: 'child'}
     if scenario.launch_start_s is not None:
         data['launch_start_s'] = repr(CLOCK_START_S + scenario.launch_start_s)
     return data

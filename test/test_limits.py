@@ -326,7 +326,7 @@ def test_monitor_rejects_nan_and_out_of_order_and_counts_them(policy):
     assert not m.update_acceleration(1.0, 9 * G, 0.0)   # duplicate stamp
     assert not m.update_acceleration(0.5, 9 * G, 0.0)   # out of order
     assert not m.update_tension(3.0, math.inf)
-    assert m.rejected == {'non_finite': 2, 'out_of_order': 2}
+    assert m.rejected == {'non_finite': 2, 'out_of_order': 2, 'no_estimate': 0}
     assert _status(m)['accel_y_launch'].level == 'GO'
 
 

@@ -62,7 +62,7 @@ def test_synthetic_mru_stream_gives_back_the_cog_motion():
     assert roll_acc_err < 2e-3 * scale, (roll_acc_err, scale)      # central difference at 50 Hz
     lever = math.hypot(*LEVER_ARM)
     assert acc_err < 2e-3 * scale * lever + 1e-9, acc_err          # only through η̈4 × lever arm
-    assert core.rejected == {'non_finite': 0, 'out_of_order': 0, 'unpaired': 0, 'gaps': 0}
+    assert core.rejected == {'non_finite': 0, 'out_of_order': 0, 'unpaired': 0, 'gaps': 0, 'no_estimate': 0}
 
 
 def test_bad_samples_are_rejected_and_a_gap_restarts():

@@ -45,6 +45,9 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from ..bag_io import BagError, BagWriter, Qos, qos_from_dict
+from ..fpso_motion import load_fpso_geometry
+from ..message_fields import LAUNCH_SIDE_KEY, TWIST_FRAME_KEY
+from ..ship_frame import LAUNCH_SIDES
 from .runtime import StartupError, run_node
 
 DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', '/clock']
@@ -97,6 +100,10 @@ class BagRecorderNode(Node):
         duration_s = float(declare('max_file_duration_s', 0.0))
         flush_s = float(declare('flush_period_s', 0.5))
         discovery_s = float(declare('discovery_period_s', 0.5))
+        # the graph's side, written into the bag so that a replay maps its messages back
+        launch_side = str(declare('launch_side', load_fpso_geometry().launch_side))
+        if launch_side not in LAUNCH_SIDES:
+            raise StartupError(f'parameter launch_side = {launch_side!r} must be one of {", ".join(LAUNCH_SIDES)}')
         if not output:
             raise StartupError('parameter output must name the bag folder to create')
         if not 0.0 < flush_s <= MAX_FLUSH_PERIOD_S:
@@ -108,7 +115,8 @@ class BagRecorderNode(Node):
         try:
             self._writer: Optional[BagWriter] = BagWriter(
                 output, storage, max_file_size_bytes=int(size_mb * 1e6), max_file_duration_s=duration_s,
-                custom_data={'recorder': 'rescue_craft_sim bag_recorder'})
+                custom_data={'recorder': 'rescue_craft_sim bag_recorder', LAUNCH_SIDE_KEY: launch_side,
+                             TWIST_FRAME_KEY: 'child'})
         except BagError as error:
             raise StartupError(str(error)) from None
         self._recording: Dict[str, Any] = {}

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 from typing import List, Tuple
 
-from ..message_fields import (LEVEL_ALIASES, SEA_STATE_KEYS, ConversionError, level_name,  # noqa: F401
+from ..message_fields import (LEVEL_ALIASES, SEA_STATE_KEYS, ConversionError, level_name, planar_twist,  # noqa: F401
                               roll_from_quaternion, stamp_to_ns, stamp_to_s, status_to_sea_state, values_dict)
 from ..message_fields import fpso_motion as messages_to_fpso_motion  # noqa: F401
 from ..message_fields import status_fields as status_to_advisory_fields  # noqa: F401
@@ -23,18 +23,20 @@ from ..stages import CraftOutput, DynamicsOutput, EventOutput, PhaseOutput
 from .diagnostic_messages import (LEVEL_BYTES, LEVEL_NAMES, advisory_to_status, criterion_to_status,  # noqa: F401
                                   diagnostic_array, diagnostic_status, format_value, key_values,
                                   level_bytes, limit_summary_to_array, optional_float, sea_state_to_status)
-from .motion_messages import (WORLD_FRAME, Vector3, accel_to_yz, as_stamp, craft_imu_message,  # noqa: F401
-                              craft_output_to_messages, craft_sample_to_messages, fpso_motion_to_messages,
-                              imu_to_core, ns_to_stamp, planar_state_to_messages, roll_quaternion, s_to_stamp,
-                              tension_wrench_message, wrench_to_tension)
+from .motion_messages import (IMU_COVARIANCE_NOTE, WORLD_FRAME, Vector3, accel_to_yz, as_stamp,  # noqa: F401
+                              covariance_unavailable, craft_imu_message, craft_output_to_messages,
+                              craft_sample_to_messages, fpso_motion_to_messages, imu_to_core, ns_to_stamp,
+                              planar_state_to_messages, roll_quaternion, s_to_stamp, tension_wrench_message,
+                              wrench_to_tension)
 from .radar_messages import RADAR_FIELDS, cloud_to_radar_scan, radar_scan_to_cloud  # noqa: F401
 from .string_messages import event_message, string_message  # noqa: F401
 
 
-def dynamics_output_messages(output: DynamicsOutput) -> List[Tuple[str, object]]:
-    """(topic, message) pairs a launch_dynamics output is published as, in order."""
+def dynamics_output_messages(output: DynamicsOutput, launch_side: str = 'port') -> List[Tuple[str, object]]:
+    """(topic, message) pairs a launch_dynamics output is published as, in order (craft
+    messages mirrored onto REP-103 for ``launch_side``)."""
     if isinstance(output, CraftOutput):
-        odom, accel, imu, wrench = craft_output_to_messages(output)
+        odom, accel, imu, wrench = craft_output_to_messages(output, launch_side=launch_side)
         # craft/accel first: the latency the benchmark measures ends there
         return [('craft/accel', accel), ('craft/odom', odom), ('craft/imu', imu), ('wire/tension', wrench)]
     if isinstance(output, EventOutput):
@@ -44,15 +46,15 @@ def dynamics_output_messages(output: DynamicsOutput) -> List[Tuple[str, object]]
     raise TypeError(f'not a launch_dynamics output: {type(output).__name__}')
 
 
-def harness_output_message(output) -> object:
+def harness_output_message(output, launch_side: str = 'port') -> object:
     """The message a node publishes for one :class:`rescue_craft_sim.replay_harness.HarnessOutput`
-    (the harness itself stays free of message packages)."""
+    (the harness itself stays free of message packages); ``launch_side`` as the bag's."""
     payload = output.payload
     if output.topic == 'advisory':
         return advisory_to_status(payload, 'launch_advisor', payload.values.get('design', ''))
     if output.topic == 'limit_status':
         return limit_summary_to_array(payload, 'limit_monitor')
-    for topic, message in dynamics_output_messages(payload):
+    for topic, message in dynamics_output_messages(payload, launch_side):
         if topic == output.topic:
             return message
     raise ValueError(f'{output.topic}: not a harness output topic')

@@ -26,7 +26,7 @@ from ..waves import load_wave_settings
 from . import conversions, qos
 from .motion_source import MotionSource, make_response
 from .runtime import ParamSpec, ValidatedParameters, any_string, in_range, integer_at_least, run_node
-from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, sea_from_parameters
+from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 
 MAX_BATCH_S = 5.0  # at most this much motion is published per tick after a clock jump
 TICKS_PER_SAMPLE = 4
@@ -38,6 +38,7 @@ PARAMETERS = SEA_PARAMETERS + (
               'RAO table, relative to config/ or absolute (format: docs/rao.md)', any_string),
     ParamSpec('rate_hz', 50.0, 'sample rate, Hz', in_range(0.1, 1000.0)),
     ParamSpec('transition_s', 10.0, 'cross-fade time of a sea-state change, s', in_range(0.0, 600.0)),
+    launch_side_parameter(),
 )
 SEA_KEYS = SEA_PARAMETER_NAMES + ('seed', 'rao_file')
 
@@ -99,6 +100,10 @@ class FpsoMotionNode(Node):
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
 
+    @property
+    def launch_side(self) -> str:
+        return str(self.params['launch_side'])
+
     # Publishing --------------------------------------------------------------------
     def _tick(self) -> None:
         now_s = self._now_s()
@@ -124,12 +129,15 @@ class FpsoMotionNode(Node):
     def publish_sample(self, stamps_ns: Sequence[int], sample) -> None:
         cog, nock = sample.cog, sample.nock
         cog_z = self._geometry.cog_z_m
+        side = self.launch_side   # the model plane (launch side outboard) mirrored onto REP-103
         for i, t_ns in enumerate(stamps_ns):
             odom, accel = conversions.fpso_motion_to_messages(
-                t_ns, cog.displacement[:, i], cog.velocity[:, i], cog.acceleration[:, i], cog_z)
+                t_ns, cog.displacement[:, i], cog.velocity[:, i], cog.acceleration[:, i], cog_z,
+                launch_side=side)
             n_odom, n_accel = conversions.planar_state_to_messages(
                 t_ns, nock.position_m[:, i], nock.velocity_m_s[:, i], nock.acceleration_m_s2[:, i],
-                cog.displacement[2, i], cog.velocity[2, i], cog.acceleration[2, i], 'davit_nock')
+                cog.displacement[2, i], cog.velocity[2, i], cog.acceleration[2, i], 'davit_nock',
+                launch_side=side)
             # CoG first: it is what launch_dynamics and launch_advisor integrate.
             self._pub_fpso_odom.publish(odom)
             self._pub_fpso_accel.publish(accel)

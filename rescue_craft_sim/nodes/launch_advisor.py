@@ -46,8 +46,8 @@ from ..stages import FRESH_REASON, AdvisoryPublication
 from . import conversions, qos
 from .motion_input import FpsoMotionInput
 from .runtime import (ParamSpec, ValidatedParameters, boolean, one_of, run_node,
-                      specs_from_schema)
-from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, sea_from_parameters
+                      specs_from_schema, status_name)
+from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 
 NAME = 'launch_advisor'
 PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
@@ -64,6 +64,7 @@ PARAMETERS = SETTINGS_PARAMETERS + BOUNDS_PARAMETERS + SEA_PARAMETERS + (
               'fpso_motion), the parameters until it speaks; parameters: the parameters only',
               one_of(('topic', 'parameters'))),
     ParamSpec('predict_on_sea_state_change', True, 'predict at once when the sea state changes', boolean),
+    launch_side_parameter(),
 )
 
 
@@ -147,7 +148,7 @@ class LaunchAdvisorNode(Node):
         self._last_level: Optional[str] = None
         self._advisor: LaunchAdvisor   # made by _apply, at start-up
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
-        self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion)
+        self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion, launch_side=self.params['launch_side'])
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self.create_service(Trigger, '~/predict', self._on_predict_request)
         self._check()
@@ -338,7 +339,8 @@ class LaunchAdvisorNode(Node):
     def _send(self, advisory: Advisory) -> None:
         """Publish an advisory the publication policy passed, and /diagnostics with it."""
         previous = self._last_level
-        self._pub_advisory.publish(conversions.advisory_to_status(advisory, NAME, advisory.values.get('design', '')))
+        self._pub_advisory.publish(conversions.advisory_to_status(advisory, status_name(self),
+                                                                  advisory.values.get('design', '')))
         self._publish_diagnostics(advisory)
         self._last_level = advisory.level
         if advisory.level != previous:
@@ -366,8 +368,8 @@ class LaunchAdvisorNode(Node):
         else:
             inputs_level = 'STALE' if advisory.level == 'STALE' else ('WARN' if rejected else 'OK')
             message = 'FPSO motion input counters'
-        inputs = conversions.diagnostic_status(f'{NAME}/inputs', inputs_level, message, counters)
-        status = conversions.advisory_to_status(advisory, NAME, advisory.values.get('design', ''))
+        inputs = conversions.diagnostic_status(f'{status_name(self)}/inputs', inputs_level, message, counters)
+        status = conversions.advisory_to_status(advisory, status_name(self), advisory.values.get('design', ''))
         self._pub_diagnostics.publish(conversions.diagnostic_array(max(self._now_s(), 0.0), [status, inputs]))
 
     def close(self) -> None:

@@ -32,8 +32,8 @@ from ..sea_states import SeaState
 from ..stages import DynamicsOutput, DynamicsStage, EventOutput
 from . import conversions, qos
 from .motion_input import FpsoMotionInput
-from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node
-from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
+from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node, status_name
+from .sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 
 NAME = 'launch_dynamics'
 
@@ -46,6 +46,7 @@ PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('output_rate_hz', 50.0, 'craft sample rate, Hz (the motion rate gives one craft sample '
               'per motion sample)', in_range(0.1, 1000.0)),
     ParamSpec('diagnostics_period_s', 1.0, '/diagnostics period, s', in_range(0.05, 60.0)),
+    launch_side_parameter(),
 )
 
 
@@ -67,7 +68,8 @@ class LaunchDynamicsNode(Node):
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
         self._prepared: Any = None   # the launch config a checked change brings
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
-        self._motion = FpsoMotionInput(self, load_fpso_geometry().cog_z_m, self._on_motion)
+        self._motion = FpsoMotionInput(self, load_fpso_geometry().cog_z_m, self._on_motion,
+                                       launch_side=self.params['launch_side'])
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self._warm_up()
         self.create_service(Trigger, 'launch/start', self._on_start)
@@ -150,7 +152,7 @@ class LaunchDynamicsNode(Node):
 
     def _publish_outputs(self, outputs: Sequence[DynamicsOutput]) -> None:
         for output in outputs:
-            for topic, message in conversions.dynamics_output_messages(output):
+            for topic, message in conversions.dynamics_output_messages(output, self.params['launch_side']):
                 self._output_publishers[topic].publish(message)
             if isinstance(output, EventOutput) and output.kind == 'finished':
                 self.get_logger().info(f'launch {self.launches} finished: {output.detail.get("status", "?")}')
@@ -160,7 +162,7 @@ class LaunchDynamicsNode(Node):
         values.update({'design': self.params['design'], 'unpaired_messages': self._motion.unpaired})
         t_s = max(self._now_s(), 0.0)
         self._pub_diagnostics.publish(conversions.diagnostic_array(
-            t_s, [conversions.diagnostic_status(NAME, level, message, values)]))
+            t_s, [conversions.diagnostic_status(status_name(self), level, message, values)]))
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:

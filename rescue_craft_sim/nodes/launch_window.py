@@ -34,8 +34,8 @@ from ..wave_radar import RadarScan, RadarSettings
 from . import conversions, qos
 from .launch_advisor import PredictionWorker
 from .motion_input import FpsoMotionInput
-from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node
-from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
+from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node, status_name
+from .sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 
 NAME = 'launch_window'
 _BASE = load_window_settings()
@@ -53,20 +53,22 @@ PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('candidate_step_s', _BASE.candidate_step_s, 'candidate spacing, s', in_range(0.5, 60.0)),
     ParamSpec('ensemble_runs', _BASE.ensemble_runs, 'runs per ensemble candidate', integer_at_least(1)),
     ParamSpec('ensemble_candidates', _BASE.ensemble_candidates, 'ensembles besides now', integer_at_least(0)),
+    launch_side_parameter(),
 )
 
 
 def window_to_status(window: Optional[LaunchWindow], stale_reason: str, now_s: float,
-                     source: str) -> DiagnosticStatus:
-    """The ``launch_window`` message: the window, or STALE with its reason."""
+                     source: str, name: str = NAME) -> DiagnosticStatus:
+    """The ``launch_window`` message: the window, or STALE with its reason (``name``: the
+    node's status name)."""
     if window is None or stale_reason:
-        return conversions.diagnostic_status(NAME, 'STALE', stale_reason or 'STALE: no window',
+        return conversions.diagnostic_status(name, 'STALE', stale_reason or 'STALE: no window',
                                              {'level': 'STALE', 'source': source, 'stamp_s': now_s})
     assert window.best_start_s is not None, 'plan_window always sets a best start'
     values = window.to_dict()
     candidates = [{'start_s': c['start_s'], 'p_exceed': c['p_exceed'], 'level': c['level']}
                   for c in values['candidates']]
-    return conversions.diagnostic_status(NAME, window.level_best, window_message_now(window, now_s), {
+    return conversions.diagnostic_status(name, window.level_best, window_message_now(window, now_s), {
         'level': window.level_best, 'source': window.source, 'stamp_s': window.stamp_s,
         'best_start_s': window.best_start_s, 'best_start_in_s': window.best_start_s - now_s,
         'p_exceed_best': window.p_exceed_best, 'p_exceed_now': window.p_exceed_now,
@@ -94,7 +96,8 @@ class LaunchWindowNode(Node):
         self._pub = self.create_publisher(DiagnosticStatus, 'launch_window', qos.LATCHED)
         self.params = ValidatedParameters(self, PARAMETERS, self._apply)
         self._config = load_launch_config(self.params['design'])
-        self._motion = FpsoMotionInput(self, self._config.fpso.cog_z_m, self._on_motion)
+        self._motion = FpsoMotionInput(self, self._config.fpso.cog_z_m, self._on_motion,
+                                       launch_side=self.params['launch_side'])
         self.create_subscription(PointCloud2, 'wave_radar/scan', self._on_scan, qos.SENSOR)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self._check()
@@ -184,7 +187,7 @@ class LaunchWindowNode(Node):
         reason = self._error or (status.reason if status.stale else '')
         window = planner.keeper.window
         now = self._now_s()
-        message = window_to_status(window, reason, now, planner.source)
+        message = window_to_status(window, reason, now, planner.source, status_name(self))
         key = (message.level, message.message)
         if key != self._published:
             self._published = key

@@ -25,7 +25,7 @@ from ..limits import LimitMonitor, load_limit_policy
 from ..parameters import DESIGNS
 from ..stages import LimitReport
 from . import conversions, qos
-from .runtime import ParamSpec, ValidatedParameters, any_string, in_range, one_of, run_node
+from .runtime import ParamSpec, ValidatedParameters, any_string, in_range, one_of, run_node, status_name
 
 NAME = 'limit_monitor'
 
@@ -93,7 +93,12 @@ class LimitMonitorNode(Node):
 
     def _on_imu(self, msg: Imu) -> None:
         if self._uses('imu'):
-            t_s, orientation, force = conversions.imu_to_core(msg)
+            try:
+                t_s, orientation, force = conversions.imu_to_core(msg)
+            except conversions.ConversionError as error:   # an estimate flagged -1: disregarded
+                self.report.monitor.rejected['no_estimate'] += 1
+                self.get_logger().warning(f'craft/imu sample ignored: {error}', throttle_duration_sec=5.0)
+                return
             self.report.monitor.update_imu(t_s, orientation, force)
 
     def _on_tension(self, msg: WrenchStamped) -> None:
@@ -113,7 +118,7 @@ class LimitMonitorNode(Node):
 
     def _publish(self) -> None:
         t_s = self.get_clock().now().nanoseconds * 1e-9
-        array = conversions.limit_summary_to_array(self.report.summary(t_s), NAME)
+        array = conversions.limit_summary_to_array(self.report.summary(t_s), status_name(self))
         self._pub_status.publish(array)
         self._pub_diagnostics.publish(array)
 

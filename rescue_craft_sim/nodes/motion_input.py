@@ -26,9 +26,11 @@ class FpsoMotionInput:
     """Pairs Odometry and AccelStamped of the FPSO CoG by stamp; calls ``on_sample``."""
 
     def __init__(self, node: Node, cog_z_m: float, on_sample: MotionCallback,
-                 max_pending: int = 2 * qos.SENSOR_DEPTH, callback_group: Any = None) -> None:
+                 max_pending: int = 2 * qos.SENSOR_DEPTH, callback_group: Any = None,
+                 launch_side: str = 'port') -> None:
         self._node = node
         self._cog_z_m = cog_z_m
+        self._launch_side = launch_side   # REP-103 messages -> the model plane (ship_frame)
         self._on_sample = on_sample
         self.pairer = MotionPairer(max_pending)
         self._subscriptions = {
@@ -60,4 +62,5 @@ class FpsoMotionInput:
     def _take(self, kind: str, msg: Any) -> None:
         pair = self.pairer.add(kind, conversions.stamp_to_ns(msg.header.stamp), msg)
         if pair is not None:
-            self._on_sample(*conversions.messages_to_fpso_motion(pair[0], pair[1], self._cog_z_m))
+            self._on_sample(*conversions.messages_to_fpso_motion(pair[0], pair[1], self._cog_z_m,
+                                                                 self._launch_side))

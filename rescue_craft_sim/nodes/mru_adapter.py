@@ -6,15 +6,23 @@ pairing live there). Inputs, both **best effort** so that they match a driver pu
 best effort (most IMU/MRU drivers) or reliable:
 
 - ``mru/imu`` (sensor_msgs/Imu): orientation (roll about +x), angular velocity x (roll
-  rate), linear acceleration = specific force in the MRU frame (gravity included);
+  rate), linear acceleration = specific force in the MRU frame (gravity included). A sample
+  whose orientation, angular-velocity or linear-acceleration covariance has -1 in element 0
+  ("no estimate", per the message definition) is disregarded and counted (``rejected``);
 - ``mru/odom`` (nav_msgs/Odometry): the MRU point's heave and sway, i.e. its displacement
-  from its rest position (pose position y, z) and their rates (twist linear y, z), with
-  the same stamps as the IMU samples.
+  from its rest position (pose position y, z) and their rates (twist linear y, z, in the
+  message's child frame as nav_msgs/Odometry defines it: rotated back by the pose's roll;
+  a driver that leaves the orientation at identity gives them in ``world``), with the same
+  stamps as the IMU samples.
+
+Everything is in REP-103 (x forward, y to port, z up) whatever the davit's side: the
+output is the CoG motion in the ship's frame, and the nodes that read it mirror it for a
+starboard davit (their ``launch_side``), so this node has no side of its own.
 
 Outputs (SENSOR QoS, as ``fpso_motion``): ``fpso/odom`` and ``fpso/accel`` of the CoG
 (docs/ros_interface.md), one MRU sample late (the roll acceleration is a central difference).
 Parameters: ``lever_arm_y_m``, ``lever_arm_z_m`` (MRU position from the CoG in body
-coordinates, m), ``cog_z_m`` (CoG height above the still waterline, config/fpso.yaml by
+coordinates, m; y to port), ``cog_z_m`` (CoG height above the still waterline, config/fpso.yaml by
 default), ``max_gap_s``. A ``sea_state`` for the advisor and the dynamics must then come from
 elsewhere (a wave radar, or their parameters with ``sea_state_input: parameters``).
 """
@@ -39,7 +47,7 @@ INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=qos.SENSOR_DEPTH,
                        reliability=ReliabilityPolicy.BEST_EFFORT, durability=DurabilityPolicy.VOLATILE)
 
 PARAMETERS = (
-    ParamSpec('lever_arm_y_m', 0.0, 'm, MRU position from the CoG, body y (outboard)', in_range(-500.0, 500.0)),
+    ParamSpec('lever_arm_y_m', 0.0, 'm, MRU position from the CoG, body y (to port, REP-103)', in_range(-500.0, 500.0)),
     ParamSpec('lever_arm_z_m', 0.0, 'm, MRU position from the CoG, body z (up)', in_range(-500.0, 500.0)),
     ParamSpec('cog_z_m', float(load_fpso_geometry().cog_z_m), 'm, CoG height above the still waterline',
               in_range(-100.0, 100.0)),
@@ -67,6 +75,13 @@ class MruAdapterNode(Node):
         return self._core
 
     def _on_imu(self, msg: Imu) -> None:
+        missing = [name for name in ('orientation', 'angular_velocity', 'linear_acceleration')
+                   if conversions.covariance_unavailable(getattr(msg, f'{name}_covariance'))]
+        if missing:   # the CoG motion needs all three estimates
+            self._converter().rejected['no_estimate'] += 1
+            self.get_logger().warning(f'mru/imu sample ignored: no {", ".join(missing)} estimate '
+                                      '(covariance element 0 is -1)', throttle_duration_sec=5.0)
+            return
         o = msg.orientation
         roll = conversions.roll_from_quaternion(o.x, o.y, o.z, o.w)
         f = msg.linear_acceleration
@@ -74,8 +89,10 @@ class MruAdapterNode(Node):
                                        msg.angular_velocity.x, (f.y, f.z)))
 
     def _on_odom(self, msg: Odometry) -> None:
-        p, v = msg.pose.pose.position, msg.twist.twist.linear
-        self._emit(self._converter().push_heave_sway(conversions.stamp_to_ns(msg.header.stamp), (p.y, p.z), (v.y, v.z)))
+        p = msg.pose.pose.position
+        v_y, v_z, _rate = conversions.planar_twist(msg)   # the twist is in the child frame
+        self._emit(self._converter().push_heave_sway(conversions.stamp_to_ns(msg.header.stamp), (p.y, p.z),
+                                                     (v_y, v_z)))
 
     def _emit(self, sample) -> None:
         if sample is None:

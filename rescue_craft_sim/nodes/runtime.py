@@ -421,3 +421,10 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
             executor.shutdown(timeout_sec=1.0)
         rclpy.try_shutdown()
     return status
+
+
+def status_name(node: Node) -> str:
+    """A node's DiagnosticStatus name: its fully qualified name without the leading slash
+    (``launch_advisor``; ``port/launch_advisor`` under ``--ros-args -r __ns:=/port``), so the
+    statuses of two graphs in two namespaces on the one ``/diagnostics`` never collide."""
+    return node.get_fully_qualified_name().lstrip('/')

@@ -1,10 +1,13 @@
-"""Sea-state parameters shared by the nodes that take a sea state (fpso_motion, launch_advisor)."""
+"""Parameters shared by several nodes: the sea state (fpso_motion, launch_advisor, ...) and the
+davit's side (every node that publishes or reads FPSO or craft motion)."""
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Any, Dict, Optional
 
+from ..fpso_motion import load_fpso_geometry
 from ..sea_states import SPECTRA, SeaState, sea_state_by_number
+from ..ship_frame import LAUNCH_SIDES
 from .runtime import ParamSpec, at_least, greater_than, in_range, one_of
 
 CUSTOM_SEA = ('', 'custom')
@@ -57,3 +60,12 @@ def sea_from_parameters(values: Dict[str, Any]) -> SeaState:
                         wind_std_kn=values['wind_std_kn'], spectrum=values['spectrum'],
                         gamma=values['gamma'], name=f'Hs {values["hs_m"]} m Tp {values["tp_s"]} s')
     return sea_state_by_number(name, spectrum=values['spectrum'], gamma=values['gamma'])
+
+
+def launch_side_parameter() -> ParamSpec:
+    """``launch_side`` (port | starboard; default config/fpso.yaml's): how the model plane (y
+    outboard) maps onto REP-103 (y to port) in the messages. Read-only: a launch cannot change
+    sides, and the nodes of one graph must agree (``rescue-craft-sim graph --launch-side``)."""
+    return ParamSpec('launch_side', load_fpso_geometry().launch_side,
+                     "the davit's side, port | starboard: REP-103 frames either way, the model plane "
+                     'mirrored for starboard', one_of(LAUNCH_SIDES), read_only=True)

@@ -3,6 +3,7 @@
     ros2 launch rescue_craft_sim rescue_craft_sim.launch.py [design:=concept] [sea_state:=6]
         [seed:=1] [use_sim_time:=true] [record:=/path/to/new_bag] [windows:=true] [display:=true]
         [display_port:=8080] [discovery_range:=LOCALHOST] [log_level:=warn]
+        [launch_side:=starboard] [namespace:=starboard]
 
 The same nodes and params files as ``rescue-craft-sim graph`` (rescue_craft_sim/graph.py):
 fpso_motion, launch_dynamics, limit_monitor and launch_advisor, each with
@@ -15,6 +16,13 @@ graph backs off from 1 s to 16 s and gives up after 3). DDS stays on this
 computer by default (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, ROS_LOCALHOST_ONLY unset,
 the package's Fast DDS profile for quick discovery); ``discovery_range:=SUBNET`` spreads
 the graph over the ship's network.
+
+``launch_side`` (port | starboard, default port) is the davit's side: frames stay REP-103
+(x forward, y to port), and the nodes that build or read motion messages mirror the model
+plane for starboard. ``namespace`` puts every node under ``/<namespace>`` (topics and the
+diagnostic status names, which come from the fully qualified node names); ``/diagnostics``
+and ``/clock`` stay global, so two namespaced graphs share one clock here (``rescue-craft-sim
+graph --namespace`` gives each its own).
 
 With ``use_sim_time:=true`` something must publish /clock (e.g. ``ros2 bag play --clock``);
 ``rescue-craft-sim graph --sim-time`` brings its own clock (graph_driver), which is a
@@ -48,6 +56,8 @@ def generate_launch_description() -> LaunchDescription:
     use_sim_time = ParameterValue(LaunchConfiguration('use_sim_time'), value_type=bool)
     record = LaunchConfiguration('record')
     log_level = ['--log-level', LaunchConfiguration('log_level')]
+    side = LaunchConfiguration('launch_side')
+    namespace = LaunchConfiguration('namespace')
     return LaunchDescription([
         DeclareLaunchArgument('design', default_value='conventional', choices=['conventional', 'concept'],
                               description='davit design'),
@@ -67,35 +77,50 @@ def generate_launch_description() -> LaunchDescription:
                               choices=['LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF'],
                               description='ROS_AUTOMATIC_DISCOVERY_RANGE of the nodes'),
         DeclareLaunchArgument('log_level', default_value='warn', description='log level of the nodes'),
+        DeclareLaunchArgument('launch_side', default_value='port', choices=['port', 'starboard'],
+                              description="the davit's side (frames stay REP-103: y to port)"),
+        DeclareLaunchArgument('namespace', default_value='',
+                              description='ROS namespace of every node (empty: none)'),
         UnsetEnvironmentVariable('ROS_LOCALHOST_ONLY'),
         SetEnvironmentVariable('ROS_AUTOMATIC_DISCOVERY_RANGE', LaunchConfiguration('discovery_range')),
         SetEnvironmentVariable('FASTRTPS_DEFAULT_PROFILES_FILE',
                                PathJoinSubstitution([FindPackageShare(PACKAGE), 'config', 'fastdds_localhost.xml'])),
         Node(package='rescue_craft_sim', executable='fpso_motion', name='fpso_motion', output='screen',
+             namespace=namespace,
              parameters=[_params('fpso_motion'),
-                         {'sea_state': sea_state, 'seed': seed, 'use_sim_time': use_sim_time}],
+                         {'sea_state': sea_state, 'seed': seed, 'use_sim_time': use_sim_time, 'launch_side': side}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
         Node(package='rescue_craft_sim', executable='launch_dynamics', name='launch_dynamics', output='screen',
-             parameters=[_params('launch_dynamics'), {'design': design, 'seed': seed, 'use_sim_time': use_sim_time}],
+             namespace=namespace,
+             parameters=[_params('launch_dynamics'), {'design': design, 'seed': seed, 'use_sim_time': use_sim_time,
+                                                       'launch_side': side}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
         Node(package='rescue_craft_sim', executable='limit_monitor', name='limit_monitor', output='screen',
+             namespace=namespace,
              parameters=[_params('limit_monitor'), {'design': design, 'use_sim_time': use_sim_time}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
         Node(package='rescue_craft_sim', executable='launch_advisor', name='launch_advisor', output='screen',
-             parameters=[_params('launch_advisor'), {'design': design, 'use_sim_time': use_sim_time}],
+             namespace=namespace,
+             parameters=[_params('launch_advisor'), {'design': design, 'use_sim_time': use_sim_time, 'launch_side': side}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
         Node(package='rescue_craft_sim', executable='wave_radar', name='wave_radar', output='screen',
+             namespace=namespace,
              parameters=[{'sea_state': sea_state, 'seed': seed, 'use_sim_time': use_sim_time}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
              condition=IfCondition(LaunchConfiguration('windows'))),
         Node(package='rescue_craft_sim', executable='launch_window', name='launch_window', output='screen',
-             parameters=[{'sea_state': sea_state, 'design': design, 'seed': seed, 'use_sim_time': use_sim_time}],
+             namespace=namespace,
+             parameters=[{'sea_state': sea_state, 'design': design, 'seed': seed, 'use_sim_time': use_sim_time,
+                          'launch_side': side}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
              condition=IfCondition(LaunchConfiguration('windows'))),
         Node(package='rescue_craft_sim', executable='bag_recorder', name='bag_recorder', output='screen',
-             parameters=[_params('bag_recorder'), {'output': ParameterValue(record, value_type=str), 'use_sim_time': use_sim_time}],
+             namespace=namespace,
+             parameters=[_params('bag_recorder'), {'output': ParameterValue(record, value_type=str), 'use_sim_time': use_sim_time,
+                                                    'launch_side': side}],
              ros_arguments=log_level, condition=IfCondition(NotEqualsSubstitution(record, ''))),
         Node(package='rescue_craft_sim', executable='bridge_display', name='bridge_display', output='screen',
+             namespace=namespace,
              parameters=[_params('bridge_display'),
                          {'design': design, 'use_sim_time': use_sim_time,
                           'port': ParameterValue(LaunchConfiguration('display_port'), value_type=int)}],

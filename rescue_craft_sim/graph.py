@@ -94,6 +94,21 @@ def node_command(name: str, parameters: Optional[Mapping[str, object]] = None,
     return command + (['--ros-args'] + ros_args if ros_args else [])
 
 
+def namespace_args(namespace: str) -> List[str]:
+    """``--ros-args`` that put a node into ``namespace`` (empty: none): ``-r __ns:=/NS``, and
+    ``/clock`` remapped to ``/NS/clock`` so that two graphs on simulated time in one domain
+    each keep their own clock (``/diagnostics`` stays shared; the status names differ)."""
+    name = namespace.strip().strip('/')
+    if not name:
+        return []
+    parts = name.split('/')
+    if not all(part and (part[0].isalpha() or part[0] == '_') and all(c.isalnum() or c == '_' for c in part)
+               for part in parts):
+        raise ValueError(f'--namespace {namespace!r}: each part must start with a letter or _ and hold only '
+                         'letters, digits and _')
+    return ['-r', f'__ns:=/{name}', '-r', f'/clock:=/{name}/clock']
+
+
 def ros_parameter_text(value: object) -> str:
     """A value as ``-p name:=value`` wants it (YAML): booleans lower case, strings quoted."""
     if isinstance(value, bool):

@@ -26,7 +26,8 @@ from pathlib import Path
 from typing import Dict, List
 
 from ..graph import (GRAPH_NODES, WINDOW_NODES, RespawnPolicy, RespawnWatch, Supervisor, graph_environment,
-                     node_command, node_module_exists)
+                     namespace_args, node_command, node_module_exists)
+from ..ship_frame import LAUNCH_SIDES
 from ..sea_states import sea_state_by_number
 
 NAME = 'graph'
@@ -63,6 +64,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              'window needs 120 s of radar scans before its first search)')
     parser.add_argument('--max-respawns', type=int, default=3, metavar='N',
                         help='restarts of a node that died, per node (default 3; 0: a death ends the graph)')
+    parser.add_argument('--launch-side', choices=LAUNCH_SIDES, default=None,
+                        help="the davit's side (default: config/fpso.yaml, port); frames stay REP-103")
+    parser.add_argument('--namespace', default='', metavar='NS',
+                        help='ROS namespace of every node of the graph, e.g. port (topics /NS/..., '
+                             'status names NS/<node>, its own /NS/clock); default: none')
     parser.add_argument('--respawn-backoff', type=float, default=1.0, metavar='S',
                         help='wait before the first restart of a node, s; doubles per restart, at most '
                              '16 s (default 1)')
@@ -77,6 +83,7 @@ def _check(args: argparse.Namespace) -> None:
     _respawn_policy(args)  # bad --max-respawns / --respawn-backoff: a clear error
     if args.seed < 0:
         raise ValueError(f'--seed must be >= 0, got {args.seed}')
+    namespace_args(args.namespace)   # a bad name: a clear error
     if args.runs is not None and args.runs < 1:
         raise ValueError(f'--runs must be >= 1, got {args.runs}')
     if args.record is not None:
@@ -97,6 +104,9 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
         'wave_radar': {'sea_state': str(args.sea_state), 'seed': args.seed},
         'launch_window': {'sea_state': str(args.sea_state), 'design': args.design, 'seed': args.seed},
     }
+    if args.launch_side is not None:   # every node that maps motion messages onto the model plane
+        for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor', 'launch_window', 'bag_recorder'):
+            params[node]['launch_side'] = args.launch_side
     for item in args.node_param:
         node, sep, assignment = item.partition(':')
         name, sep2, value = assignment.partition(':=')
@@ -135,6 +145,7 @@ def run(args: argparse.Namespace) -> int:
         + (['bag_recorder'] if args.record else [])
     trigger_at = args.trigger_at if args.trigger_at is not None else args.duration / 3.0
     supervisor = Supervisor(env)
+    ns_args = namespace_args(args.namespace)
     print(f'rescue-craft-sim graph: {args.design} design, sea state {args.sea_state}, seed {args.seed}, '
           f'ROS_DOMAIN_ID {domain_id}, {len(nodes)} nodes', flush=True)
 
@@ -149,13 +160,13 @@ def run(args: argparse.Namespace) -> int:
     try:
         for name in nodes:
             process = supervisor.start(name, node_command(name, params[name], use_sim_time=args.sim_time,
-                                                          log_level=args.log_level))
+                                                          log_level=args.log_level, extra_ros_args=ns_args))
             print(f'  started {name} (pid {process.pid})', flush=True)
         driver_params = {'sim_time': bool(args.sim_time), 'rate_factor': float(args.rate_factor),
                          'duration_s': float(args.duration), 'trigger_at_s': float(trigger_at),
                          'expected_clock_subscribers': len(nodes)}
         driver = supervisor.start('graph_driver', node_command(
-            'graph_driver', driver_params, log_level=args.log_level, module_only=True))
+            'graph_driver', driver_params, log_level=args.log_level, module_only=True, extra_ros_args=ns_args))
         print(f'  started graph_driver (pid {driver.pid})', flush=True)
         watch = RespawnWatch(supervisor, RESPAWNED, _respawn_policy(args))
         while driver.running():

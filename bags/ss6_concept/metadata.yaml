@@ -7,7 +7,9 @@ rosbag2_bagfile_information:
     duration_s: '60.0'
     end_s: '61.0'
     generator: scripts/record_scenarios.py
+    launch_side: port
     launch_start_s: '6.0'
+    odom_twist_frame: child
     rate_hz: '10.0'
     scenario: ss6_concept
     sea_state: '6'
@@ -83,7 +85,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -106,7 +108,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -129,7 +131,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -152,7 +154,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -221,7 +223,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -244,7 +246,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -267,7 +269,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -290,7 +292,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:

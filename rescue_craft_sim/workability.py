@@ -445,10 +445,12 @@ def run_study(variants: Sequence[Variant], designs: Sequence[str], seas: Sequenc
 
 
 def sample_launch_series(variant: Variant, design: str, sea: SeaState, seed: int,
-                         config_dir: Optional[str] = None, output_rate_hz: float = 20.0) -> Dict[str, Any]:
-    """Time series of one launch of a cell (for the report plots)."""
+                         config_dir: Optional[str] = None, output_rate_hz: Optional[float] = None) -> Dict[str, Any]:
+    """Time series of one launch of a cell (for the report plots): by default at the
+    integration rate (``1 / time_step_s``), so that the plotted peaks are the judged ones."""
     from .simulation import simulate_launch
     from .parameters import load_launch_config
     config = load_launch_config(design, config_dir, overrides=dict(variant.overrides) or None)
-    result = simulate_launch(config, sea, int(seed), output_rate_hz=output_rate_hz)
-    return {'series': result.series, 'peaks': result.peaks}
+    integration_hz = 1.0 / config.numerics.time_step_s
+    result = simulate_launch(config, sea, int(seed), output_rate_hz=output_rate_hz or integration_hz)
+    return {'series': result.series, 'peaks': result.peaks, 'integration_rate_hz': integration_hz}

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import sys
 from collections import defaultdict
 from pathlib import Path
 from typing import Dict, List, Tuple
@@ -82,37 +83,47 @@ def markdown(table, labels, criteria, command: str) -> str:
 
 
 def plot(table, labels, criteria, path: Path) -> None:
+    """One panel per (design, sea state): per input, the change of the NO-GO probability of the
+    criterion it moves most, the bar in that criterion's colour (rescue_craft_sim.plots, the
+    same colour as in every study plot) and one legend for all panels."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
+    from matplotlib.patches import Patch
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    from rescue_craft_sim.plots import LEGEND_PT, criterion_label, criterion_style
     cells = sorted(table.items())
-    fig, axes = plt.subplots(1, len(cells), figsize=(4.2 * len(cells), 6.0), sharey=True)
+    fig, axes = plt.subplots(1, len(cells), figsize=(4.4 * len(cells), 6.6), sharey=True)
     variants = sorted({v for _, cell in cells for v in cell if v != 'baseline'})
+    moved = []
     for ax, ((design, sea_state), cell) in zip(axes, cells):
         base = cell['baseline']
-        deltas, names = [], []
-        for v in variants:   # the criterion this input moves most, and by how much
+        for y, v in enumerate(variants):   # the criterion this input moves most, and by how much
             moves = [(100 * (cell[v][c] - base[c]), c) for c in criteria
                      if v in cell and cell[v].get(c) == cell[v].get(c) and base.get(c) == base.get(c)]
             delta, name = max(moves, key=lambda m: abs(m[0])) if moves else (0.0, '')
-            deltas.append(delta)
-            names.append(name if abs(delta) >= 0.5 else '')
-        colours = ['tab:red' if d > 0 else 'tab:blue' for d in deltas]
-        ax.barh(range(len(variants)), deltas, color=colours)
-        for y, (d, name) in enumerate(zip(deltas, names)):
-            if name:
-                ax.annotate(name, (d, y), xytext=(3 if d > 0 else -3, 0), textcoords='offset points',
-                            ha='left' if d > 0 else 'right', va='center', fontsize=7)
+            if abs(delta) < 0.5:
+                continue   # no bar: the input moves nothing by half a point
+            ax.barh(y, delta, color=criterion_style(name, criteria)['color'])
+            text = f'{delta:+.1f}' if abs(delta) < 1 else f'{delta:+.0f}'
+            ax.annotate(text, (delta, y), xytext=(3 if delta > 0 else -3, 0), textcoords='offset points',
+                        ha='left' if delta > 0 else 'right', va='center', fontsize=LEGEND_PT)
+            if name not in moved:
+                moved.append(name)
         ax.axvline(0.0, color='black', linewidth=0.8)
         ax.set_xlim(-75, 75)
-        ax.set_title(f'{design}, sea state {sea_state} (baseline {base["__decision__"]})', fontsize=10)
-        ax.set_xlabel('largest change in P(reaching a NO-GO level), points')
+        ax.set_title(f'{design}, sea state {sea_state}\n(baseline {base["__decision__"]})', fontsize=10)
+        ax.set_xlabel('change in P(reaching the NO-GO level),\npercentage points', fontsize=9)
         ax.grid(axis='x', alpha=0.3)
     axes[0].set_yticks(range(len(variants)))
     axes[0].set_yticklabels([labels[v] for v in variants], fontsize=9)
-    fig.suptitle('Sensitivity: how far each uncertain input (one at a time) moves a NO-GO probability; bar label = the criterion moved most')
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    handles = [Patch(color=criterion_style(name, criteria)['color'], label=criterion_label(name)) for name in moved]
+    fig.legend(handles=handles, loc='lower center', ncol=4, fontsize=LEGEND_PT, frameon=False,
+               title='criterion moved most (bar colour)', title_fontsize=LEGEND_PT)
+    fig.suptitle('Sensitivity: how far each uncertain input (one at a time) moves a NO-GO probability '
+                 '(200 runs per cell)', fontsize=11)
+    fig.tight_layout(rect=(0.0, 0.06 + 0.03 * ((len(handles) + 3) // 4), 1.0, 1.0))
+    fig.savefig(path, dpi=120)
     plt.close(fig)
 
 

@@ -95,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
             table = all(r['sea_state'] for r in rows)
             plots.append(plot_exceedance(
                 rows, names, out / f'exceedance_{variant.name}.png',
-                f'P(reaching NO-GO level) vs sea state, {variant.label}, {len(seeds)} runs per cell',
+                f'P(reaching NO-GO level) vs Hs, {variant.label}, {len(seeds)} runs per cell',
                 x_key='sea_state' if table else 'hs_m', x_label='sea state' if table else 'Hs (m)'))
         keys = [key for key, _ in seas]
         wanted = args.plot_sea_state
@@ -110,7 +110,7 @@ def run(args: argparse.Namespace) -> int:
             launches = {}
             for design in designs:
                 sample = sample_launch_series(variant, design, sea, seeds[0], args.config)
-                launches[f'{design}, {sea.name}, seed {seeds[0]} ({sample["peaks"].status})'] = sample['series']
+                launches[f'{design}, {sea.name}, seed {seeds[0]} ({sample["peaks"].status})'] = sample
             plots.append(plot_sample_launches(launches, policy, out / f'sample_launch_{variant.name}_{key}.png',
                                               f'Sample launches, {variant.label}'))
     summary = {'csv': str(study['csv']), 'markdown': str(study['markdown']),

@@ -60,7 +60,8 @@ def test_nock_motion_is_the_exact_kinematics_of_the_published_cog_motion(graph):
     assert roll_activity > 1e-3, 'sea state 6 must roll the FPSO'
     nock = body_point_kinematics(motion, geometry.nock_body_m, geometry.cog_z_m)
     got_position = np.array([[no[k].pose.pose.position.y, no[k].pose.pose.position.z] for k in common]).T
-    got_velocity = np.array([[no[k].twist.twist.linear.y, no[k].twist.twist.linear.z] for k in common]).T
+    # the twist is in the child frame (nav_msgs/Odometry): rotated back into world by the nock's roll
+    got_velocity = np.array([conversions.planar_twist(no[k])[:2] for k in common]).T
     got_accel = np.array([[na[k].accel.linear.y, na[k].accel.linear.z] for k in common]).T
     np.testing.assert_allclose(got_position, nock.position_m, atol=1e-9)
     np.testing.assert_allclose(got_velocity, nock.velocity_m_s, atol=1e-9)

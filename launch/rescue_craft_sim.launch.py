@@ -105,7 +105,7 @@ def generate_launch_description() -> LaunchDescription:
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
         Node(package='rescue_craft_sim', executable='wave_radar', name='wave_radar', output='screen',
              namespace=namespace,
-             parameters=[{'sea_state': sea_state, 'seed': seed, 'use_sim_time': use_sim_time}],
+             parameters=[{'sea_state': sea_state, 'seed': seed, 'use_sim_time': use_sim_time, 'launch_side': side}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
              condition=IfCondition(LaunchConfiguration('windows'))),
         Node(package='rescue_craft_sim', executable='launch_window', name='launch_window', output='screen',

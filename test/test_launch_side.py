@@ -178,3 +178,13 @@ def test_an_imu_without_an_orientation_estimate_is_refused_by_name():
     imu.orientation_covariance[0] = -1.0
     with pytest.raises(ConversionError, match='orientation_covariance'):
         c.imu_to_core(imu)
+
+
+def test_a_starboard_radar_scan_lies_at_negative_y_and_reads_back_as_ranges():
+    port = c.radar_scan_to_cloud(12.5, [200.0, 207.5], [0.25, -0.1])
+    starboard = c.radar_scan_to_cloud(12.5, [200.0, 207.5], [0.25, -0.1], launch_side='starboard')
+    y = np.frombuffer(bytes(starboard.data), dtype='<f8').reshape(-1, 2)[:, 0]
+    assert y.tolist() == [-200.0, -207.5] and bytes(port.data) != bytes(starboard.data)
+    for message, side in ((port, 'port'), (starboard, 'starboard')):
+        _stamp, ranges, elevation = c.cloud_to_radar_scan(message, side)
+        assert ranges.tolist() == [200.0, 207.5] and elevation.tolist() == [0.25, -0.1]

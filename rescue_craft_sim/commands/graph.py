@@ -105,7 +105,8 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
         'launch_window': {'sea_state': str(args.sea_state), 'design': args.design, 'seed': args.seed},
     }
     if args.launch_side is not None:   # every node that maps motion messages onto the model plane
-        for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor', 'launch_window', 'bag_recorder'):
+        for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor', 'wave_radar', 'launch_window',
+                     'bag_recorder'):
             params[node]['launch_side'] = args.launch_side
     for item in args.node_param:
         node, sep, assignment = item.partition(':')

@@ -138,7 +138,7 @@ class LaunchWindowNode(Node):
     # inputs ---------------------------------------------------------------------
     def _on_scan(self, msg: PointCloud2) -> None:
         try:
-            stamp, ranges, elevation = conversions.cloud_to_radar_scan(msg)
+            stamp, ranges, elevation = conversions.cloud_to_radar_scan(msg, self.params['launch_side'])
         except conversions.ConversionError as error:
             self.get_logger().warning(str(error))
             return

@@ -7,17 +7,21 @@ import numpy as np
 from sensor_msgs.msg import PointCloud2, PointField
 
 from ..message_fields import ConversionError, stamp_to_s
+from ..ship_frame import outboard_sign
 from .motion_messages import as_stamp
 
-RADAR_FIELDS = ('y', 'z')   # range along the incoming-wave line (= inertial y, m), elevation (m)
+RADAR_FIELDS = ('y', 'z')   # the scan line's inertial y (= ±range, REP-103), elevation (m)
 
 
 def radar_scan_to_cloud(stamp_s: float, range_m: 'Sequence[float] | np.ndarray',
-                        elevation_m: 'Sequence[float] | np.ndarray', frame_id: str = 'world') -> PointCloud2:
+                        elevation_m: 'Sequence[float] | np.ndarray', frame_id: str = 'world',
+                        launch_side: str = 'port') -> PointCloud2:
     """A wave-radar scan as ``sensor_msgs/PointCloud2``: one point per range cell, float64
-    fields ``y`` (range upwind from the FPSO CoG, m) and ``z`` (sea-surface elevation, m,
-    NaN = no return), stamped in model time (MODEL.md §11)."""
-    data = np.ascontiguousarray(np.stack([np.asarray(range_m, dtype='<f8'),
+    fields ``y`` (the cell's y in ``world``: the range upwind from the FPSO CoG, m, on the
+    launch side, so negative for a starboard davit, REP-103) and ``z`` (sea-surface
+    elevation, m, NaN = no return), stamped in model time (MODEL.md §11)."""
+    side = outboard_sign(launch_side)
+    data = np.ascontiguousarray(np.stack([side * np.asarray(range_m, dtype='<f8'),
                                           np.asarray(elevation_m, dtype='<f8')], axis=1))
     msg = PointCloud2()
     msg.header.stamp = as_stamp(stamp_s)
@@ -33,10 +37,10 @@ def radar_scan_to_cloud(stamp_s: float, range_m: 'Sequence[float] | np.ndarray',
     return msg
 
 
-def cloud_to_radar_scan(msg: PointCloud2) -> Tuple[float, np.ndarray, np.ndarray]:
+def cloud_to_radar_scan(msg: PointCloud2, launch_side: str = 'port') -> Tuple[float, np.ndarray, np.ndarray]:
     """Inverse of :func:`radar_scan_to_cloud`: (stamp s, range m, elevation m)."""
     names = [f.name for f in msg.fields]
     if tuple(names[:2]) != RADAR_FIELDS or msg.point_step != 16 or msg.is_bigendian:
         raise ConversionError(f'wave radar scan: expected float64 fields {RADAR_FIELDS}, got {names}')
     data = np.frombuffer(bytes(msg.data), dtype='<f8').reshape(-1, 2)
-    return stamp_to_s(msg.header.stamp), data[:, 0].copy(), data[:, 1].copy()
+    return stamp_to_s(msg.header.stamp), outboard_sign(launch_side) * data[:, 0], data[:, 1].copy()

@@ -21,7 +21,7 @@ from ..wave_radar import RadarSettings, WaveRadar, load_radar_settings
 from ..waves import load_wave_settings, realise_waves
 from . import conversions, qos
 from .runtime import ParamSpec, ValidatedParameters, greater_than, in_range, integer_at_least, run_node
-from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
+from .sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 
 MAX_BATCH = 8   # at most this many scans per tick after a clock jump (20 s of scans)
 _BASE = load_radar_settings()
@@ -34,6 +34,7 @@ PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('r_min_m', _BASE.r_min_m, 'inner range (hull shadow), m', in_range(0.0, 1e5)),
     ParamSpec('spacing_m', _BASE.spacing_m, 'range-cell spacing, m', greater_than(0.0)),
     ParamSpec('noise_fraction', _BASE.noise_fraction, 'noise std / elevation std', in_range(0.0, 10.0)),
+    launch_side_parameter(),   # the scan line lies on the launch side: -y for starboard (REP-103)
 )
 
 
@@ -72,7 +73,8 @@ class WaveRadarNode(Node):
         for k in range(max(self._next_k, last_k - MAX_BATCH + 1), last_k + 1):
             scan = self._radar.scan(k)
             self._pub.publish(conversions.radar_scan_to_cloud(k * self._period_ns, scan.range_m,
-                                                              scan.elevation_m))
+                                                              scan.elevation_m,
+                                                              launch_side=self.params['launch_side']))
         self._next_k = last_k + 1
 
 

@@ -96,8 +96,9 @@ def node_command(name: str, parameters: Optional[Mapping[str, object]] = None,
 
 def namespace_args(namespace: str) -> List[str]:
     """``--ros-args`` that put a node into ``namespace`` (empty: none): ``-r __ns:=/NS``, and
-    ``/clock`` remapped to ``/NS/clock`` so that two graphs on simulated time in one domain
-    each keep their own clock (``/diagnostics`` stays shared; the status names differ)."""
+    the session's absolute topics ``/clock`` and ``/sim_progress`` remapped under ``/NS/`` so
+    that two graphs on simulated time in one domain each keep their own governed clock
+    (``/diagnostics`` stays shared; the status names differ)."""
     name = namespace.strip().strip('/')
     if not name:
         return []
@@ -106,7 +107,7 @@ def namespace_args(namespace: str) -> List[str]:
                for part in parts):
         raise ValueError(f'--namespace {namespace!r}: each part must start with a letter or _ and hold only '
                          'letters, digits and _')
-    return ['-r', f'__ns:=/{name}', '-r', f'/clock:=/{name}/clock']
+    return ['-r', f'__ns:=/{name}', '-r', f'/clock:=/{name}/clock', '-r', f'/sim_progress:=/{name}/sim_progress']
 
 
 def ros_parameter_text(value: object) -> str:

@@ -42,7 +42,8 @@ def start_graph(namespace: str, design: str, env) -> subprocess.Popen:
 
 def test_namespace_arguments_and_bad_names():
     assert namespace_args('') == [] and namespace_args('/') == []
-    assert namespace_args('/port/') == ['-r', '__ns:=/port', '-r', '/clock:=/port/clock']
+    assert namespace_args('/port/') == ['-r', '__ns:=/port', '-r', '/clock:=/port/clock',
+                                        '-r', '/sim_progress:=/port/sim_progress']
     with pytest.raises(ValueError, match='--namespace'):
         namespace_args('9lives')
     with pytest.raises(ValueError, match='--namespace'):
@@ -79,9 +80,10 @@ def test_two_graphs_in_two_namespaces_do_not_collide():
         out, err = outputs[ns]
         assert 'Traceback' not in err, err
         assert 'all nodes stopped' in out, out + err
-        for topic in ('fpso/odom', 'craft/accel', 'advisory', 'sea_state', 'clock'):
+        for topic in ('fpso/odom', 'craft/accel', 'advisory', 'sea_state', 'clock', 'sim_progress'):
             assert f'/{ns}/{topic}' in topics, (ns, topic, sorted(topics))
-    assert not {'/fpso/odom', '/advisory', '/clock'} & topics, sorted(topics)   # nothing outside the namespaces
+    # nothing outside the namespaces
+    assert not {'/fpso/odom', '/advisory', '/clock', '/sim_progress'} & topics, sorted(topics)
     # status names: distinct per graph, nothing un-namespaced
     assert not {n for n in names() if n.split('/')[0] in NODES}, sorted(names())
     # each advisory from its own graph's advisor (its design, its status name)

@@ -48,6 +48,7 @@ from .motion_input import FpsoMotionInput
 from .runtime import (ParamSpec, ValidatedParameters, boolean, one_of, run_node,
                       specs_from_schema, status_name)
 from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
+from .sim_progress import SimProgressReporter
 
 NAME = 'launch_advisor'
 PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
@@ -148,7 +149,9 @@ class LaunchAdvisorNode(Node):
         self._last_level: Optional[str] = None
         self._advisor: LaunchAdvisor   # made by _apply, at start-up
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
-        self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion, launch_side=self.params['launch_side'])
+        self.progress = SimProgressReporter(self)
+        self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion, progress=self.progress,
+                                       launch_side=self.params['launch_side'])
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self.create_service(Trigger, '~/predict', self._on_predict_request)
         self._check()

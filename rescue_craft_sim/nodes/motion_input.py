@@ -9,7 +9,7 @@ than one is an input fault for the advisor).
 """
 from __future__ import annotations
 
-from typing import Any, Callable, Dict, List
+from typing import Any, Callable, Dict, List, Optional
 
 from geometry_msgs.msg import AccelStamped
 from nav_msgs.msg import Odometry
@@ -18,6 +18,7 @@ from rclpy.node import Node
 from ..message_fields import ACCEL, ODOM
 from ..stages import MotionPairer
 from . import conversions, qos
+from .sim_progress import SimProgressReporter
 
 MotionCallback = Callable[[float, Any, Any, Any], None]
 
@@ -27,8 +28,9 @@ class FpsoMotionInput:
 
     def __init__(self, node: Node, cog_z_m: float, on_sample: MotionCallback,
                  max_pending: int = 2 * qos.SENSOR_DEPTH, callback_group: Any = None,
-                 launch_side: str = 'port') -> None:
+                 progress: Optional[SimProgressReporter] = None, launch_side: str = 'port') -> None:
         self._node = node
+        self._progress = progress   # notes each sample once the node has processed it
         self._cog_z_m = cog_z_m
         self._launch_side = launch_side   # REP-103 messages -> the model plane (ship_frame)
         self._on_sample = on_sample
@@ -64,3 +66,5 @@ class FpsoMotionInput:
         if pair is not None:
             self._on_sample(*conversions.messages_to_fpso_motion(pair[0], pair[1], self._cog_z_m,
                                                                  self._launch_side))
+            if self._progress is not None:
+                self._progress.note(conversions.stamp_to_ns(msg.header.stamp))

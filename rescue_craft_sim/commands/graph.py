@@ -148,7 +148,9 @@ def run(args: argparse.Namespace) -> int:
     supervisor = Supervisor(env)
     ns_args = namespace_args(args.namespace)
     print(f'rescue-craft-sim graph: {args.design} design, sea state {args.sea_state}, seed {args.seed}, '
-          f'ROS_DOMAIN_ID {domain_id}, {len(nodes)} nodes', flush=True)
+          f'ROS_DOMAIN_ID {domain_id}, {len(nodes)} nodes'
+          + (f', namespace /{args.namespace.strip("/")}' if ns_args else '')
+          + (f', {args.launch_side} davit' if args.launch_side else ''), flush=True)
 
     def _terminate(_signum, _frame):
         raise KeyboardInterrupt

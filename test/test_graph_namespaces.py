@@ -2,10 +2,10 @@
 
 ``rescue-craft-sim graph --namespace port --launch-side port`` and ``--namespace starboard
 --launch-side starboard`` (different designs, so that every advisory tells which graph it
-came from) run side by side on simulated time, each with its own ``/NS/clock``: their topics
+came from) run side by side on simulated time, each launching at 5 s, each with its own ``/NS/clock``: their topics
 are distinct, the status names on the shared ``/diagnostics`` are distinct (the nodes' fully
 qualified names), each ``advisory`` comes from its own graph's advisor, and the starboard
-davit's nock is published at negative y (REP-103: y to port) while the port one is at +y.
+davit's nock and craft are published at negative y (REP-103: y to port), the port ones at +y.
 """
 from __future__ import annotations
 
@@ -34,7 +34,7 @@ SMALL_ADVISOR = ['--node-param', 'launch_advisor:n_runs:=4', '--node-param', 'la
 def start_graph(namespace: str, design: str, env) -> subprocess.Popen:
     command = [sys.executable, '-m', 'rescue_craft_sim.cli', 'graph', '--namespace', namespace,
                '--launch-side', namespace, '--design', design, '--sea-state', '3', '--sim-time',
-               '--rate-factor', '2', '--duration', '60', '--trigger-at', '-1', '--domain-id',
+               '--rate-factor', '2', '--duration', '60', '--trigger-at', '5', '--domain-id',
                str(DOMAIN_ID)] + SMALL_ADVISOR
     return subprocess.Popen(command, env=env, text=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                             start_new_session=True)
@@ -57,13 +57,15 @@ def test_two_graphs_in_two_namespaces_do_not_collide():
                                    lambda m: statuses.extend(m.status), qos.DIAGNOSTICS)
         advisories = {ns: g.collect(DiagnosticStatus, f'/{ns}/advisory', qos.LATCHED) for ns in GRAPHS}
         nocks = {ns: g.collect(Odometry, f'/{ns}/nock/odom', qos.SENSOR) for ns in GRAPHS}
+        crafts = {ns: g.collect(Odometry, f'/{ns}/craft/odom', qos.SENSOR) for ns in GRAPHS}
         processes = {ns: start_graph(ns, design, g.env) for ns, design in GRAPHS.items()}
         try:
             names = lambda: {s.name for s in statuses}  # noqa: E731
             wanted = {f'{ns}/{node}' for ns in GRAPHS for node in ('launch_dynamics', 'limit_monitor',
                                                                    'launch_advisor')}
             g.spin_until(lambda: wanted <= names() and all(advisories.values()) and all(
-                len(n) > 20 for n in nocks.values()), 180.0, f'status names {sorted(wanted)}')
+                len(n) > 20 for n in nocks.values()) and all(len(c) > 20 for c in crafts.values()),
+                180.0, f'status names {sorted(wanted)}, motion and craft samples')
             topics = {name for name, _types in g.node.get_topic_names_and_types()}
         finally:
             for process in processes.values():
@@ -80,6 +82,7 @@ def test_two_graphs_in_two_namespaces_do_not_collide():
         out, err = outputs[ns]
         assert 'Traceback' not in err, err
         assert 'all nodes stopped' in out, out + err
+        assert f'namespace /{ns}, {ns} davit' in out.splitlines()[0], out
         for topic in ('fpso/odom', 'craft/accel', 'advisory', 'sea_state', 'clock', 'sim_progress'):
             assert f'/{ns}/{topic}' in topics, (ns, topic, sorted(topics))
     # nothing outside the namespaces
@@ -94,3 +97,6 @@ def test_two_graphs_in_two_namespaces_do_not_collide():
     # REP-103 on both sides: the port nock at +y (to port), the starboard nock at -y
     assert all(m.pose.pose.position.y > 30.0 for m in nocks['port'])
     assert all(m.pose.pose.position.y < -30.0 for m in nocks['starboard'])
+    # and each graph's launch_dynamics maps its craft the same way (hanging below its nock)
+    assert all(m.pose.pose.position.y > 25.0 for m in crafts['port'])
+    assert all(m.pose.pose.position.y < -25.0 for m in crafts['starboard'])

@@ -188,3 +188,17 @@ def test_a_starboard_radar_scan_lies_at_negative_y_and_reads_back_as_ranges():
     for message, side in ((port, 'port'), (starboard, 'starboard')):
         _stamp, ranges, elevation = c.cloud_to_radar_scan(message, side)
         assert ranges.tolist() == [200.0, 207.5] and elevation.tolist() == [0.25, -0.1]
+
+
+def test_a_bag_from_before_the_child_frame_twist_is_converted_for_a_live_replay():
+    """replay (live) of a bag without odom_twist_frame: bag_player re-expresses its Odometry
+    twists in the child frame, so the nodes read the velocities that were recorded."""
+    from rclpy.serialization import deserialize_message, serialize_message
+    from nav_msgs.msg import Odometry
+    from rescue_craft_sim.nodes.bag_player import world_twist_to_child_frame
+    now, _accel = c.fpso_motion_to_messages(3.0, (0.5, 0.2, 0.12), (0.7, -0.4, 0.03), (0.0, 0.0, 0.0), COG_Z)
+    legacy = deserialize_message(serialize_message(now), Odometry)    # the same sample as recorded before:
+    legacy.twist.twist.linear.y, legacy.twist.twist.linear.z = 0.7, -0.4   # twist in world
+    converted = deserialize_message(world_twist_to_child_frame(serialize_message(legacy)), Odometry)
+    assert c.planar_twist(converted) == pytest.approx(c.planar_twist(now), abs=1e-15)
+    assert c.planar_twist(converted)[:2] == pytest.approx((0.7, -0.4), abs=1e-15)

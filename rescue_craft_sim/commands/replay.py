@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import Any, Dict, Sequence
 
 from ..bag_io import Qos, open_bag, qos_is_latched
+from ..message_fields import LEGACY_CONVENTIONS, bag_conventions
 
 NAME = 'replay'
 HELP = 'publish a recorded bag into ROS with its original QoS and a /clock at a chosen rate'
@@ -172,10 +173,11 @@ def run(args: argparse.Namespace) -> int:
                   if t not in set(args.exclude_topics) and t != CLOCK_TOPIC]
         plan = {t: (reader.topics[t].msgtype, replay_qos(reader.topics[t].qos)) for t in topics}
         messages = list(reader.messages(topics, decode=False)) if topics else []
+        _side, twist_frame = bag_conventions({**LEGACY_CONVENTIONS, **reader.custom_data})
     if not messages:
         raise ValueError(f'bag {args.bag}: no messages to replay on the chosen topics')
     if args.domain_id is not None:
         os.environ['ROS_DOMAIN_ID'] = str(args.domain_id)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     from ..nodes.bag_player import publish_bag   # rclpy lives in nodes/ only
-    return publish_bag(args, plan, messages, CLOCK_TOPIC)
+    return publish_bag(args, plan, messages, CLOCK_TOPIC, twist_frame)

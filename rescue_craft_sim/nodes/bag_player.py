@@ -15,13 +15,41 @@ from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 
 from ..bag_io import BagMessage
+from ..message_fields import planar_twist, roll_from_quaternion
+from ..ship_frame import world_to_body_yz
 from .bag_recorder import message_class
 
 
+ODOMETRY = 'nav_msgs/msg/Odometry'
+
+
+def world_twist_to_child_frame(raw: bytes) -> bytes:
+    """An Odometry (CDR) whose twist was recorded in ``world`` (bags from before the child-frame
+    convention) re-expressed in its child frame, rotated by the pose's roll, so that today's
+    nodes read it right."""
+    from nav_msgs.msg import Odometry
+    from rclpy.serialization import deserialize_message, serialize_message
+    odom = deserialize_message(raw, Odometry)
+    o = odom.pose.pose.orientation
+    v_y, v_z, _rate = planar_twist(odom, 'world')
+    odom.twist.twist.linear.y, odom.twist.twist.linear.z = world_to_body_yz(
+        roll_from_quaternion(o.x, o.y, o.z, o.w), v_y, v_z)
+    return serialize_message(odom)
+
+
 def publish_bag(args: argparse.Namespace, plan: Dict[str, Any], messages: List[BagMessage],
-                clock_topic: str = '/clock') -> int:
+                clock_topic: str = '/clock', twist_frame: str = 'child') -> int:
     """Publish ``messages`` (raw CDR, stamp order) on their topics with the planned QoS, and a
-    /clock at ``args.rate`` times real time; ``args`` are the replay command's options."""
+    /clock at ``args.rate`` times real time; ``args`` are the replay command's options.
+    ``twist_frame`` 'world' (a bag from before the child-frame convention): its Odometry
+    twists are converted to the child frame before they are published."""
+    if twist_frame == 'world':
+        odometry = {topic for topic, (type_name, _q) in plan.items() if type_name == ODOMETRY}
+        messages = [BagMessage(m.topic, m.msgtype, m.timestamp_ns, world_twist_to_child_frame(m.raw), None)
+                    if m.topic in odometry else m for m in messages]
+        if odometry:
+            print(f'replay: Odometry twists of {", ".join(sorted(odometry))} recorded in world (a bag from '
+                  'before the child-frame convention): converted to the child frame', flush=True)
     rclpy.init(signal_handler_options=SignalHandlerOptions.NO)  # Ctrl-C: plain KeyboardInterrupt
     node = rclpy.create_node('bag_replay')
     try:

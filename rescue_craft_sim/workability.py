@@ -411,7 +411,10 @@ def config_digest(design: str, variant: Variant, config_dir: Optional[str]) -> s
     import dataclasses
     from .parameters import load_launch_config
     config = load_launch_config(design, config_dir, overrides=dict(variant.overrides) or None)
-    text = json.dumps(dataclasses.asdict(config), sort_keys=True, default=str)
+    data = dataclasses.asdict(config)
+    # the davit's side only mirrors the messages (ship_frame): same physics, same cached cells
+    data['fpso'].pop('launch_side', None)
+    text = json.dumps(data, sort_keys=True, default=str)
     digest = hashlib.sha256(text.encode())
     rao = config.fpso.rao_path()
     if rao.is_file():

@@ -23,7 +23,7 @@ from ..stages import CraftOutput, DynamicsOutput, EventOutput, PhaseOutput
 from .diagnostic_messages import (LEVEL_BYTES, LEVEL_NAMES, advisory_to_status, criterion_to_status,  # noqa: F401
                                   diagnostic_array, diagnostic_status, format_value, key_values,
                                   level_bytes, limit_summary_to_array, optional_float, sea_state_to_status)
-from .motion_messages import (IMU_COVARIANCE_NOTE, WORLD_FRAME, Vector3, accel_to_yz, as_stamp,  # noqa: F401
+from .motion_messages import (WORLD_FRAME, Vector3, accel_to_yz, as_stamp,  # noqa: F401
                               covariance_unavailable, craft_imu_message, craft_output_to_messages,
                               craft_sample_to_messages, fpso_motion_to_messages, imu_to_core, ns_to_stamp,
                               planar_state_to_messages, roll_quaternion, s_to_stamp, tension_wrench_message,

@@ -123,11 +123,6 @@ def fpso_motion_to_messages(t_s: 'float | int | Time', displacement: Sequence[fl
                                     d[2], v[2], a[2], child_frame, launch_side=launch_side)
 
 
-IMU_COVARIANCE_NOTE = ('covariances all zero: "covariance unknown" (sensor_msgs/Imu; the simulated IMU has '
-                       'no noise model); all three estimates are given, so no element 0 is -1')
-"""What the published Imu's covariances mean (docs/ros_interface.md)."""
-
-
 def _imu_message(t_s: float, angle_rad: float, rate_rad_s: float, specific_force_body_xyz: Sequence[float],
                  frame: str, side: float) -> Imu:
     """A craft IMU sample in REP-103 (``side`` from :func:`~rescue_craft_sim.ship_frame.outboard_sign`)."""

@@ -122,7 +122,7 @@ def generate_launch_description() -> LaunchDescription:
         Node(package='rescue_craft_sim', executable='bridge_display', name='bridge_display', output='screen',
              namespace=namespace,
              parameters=[_params('bridge_display'),
-                         {'design': design, 'use_sim_time': use_sim_time,
+                         {'design': design, 'use_sim_time': use_sim_time, 'launch_side': side,
                           'port': ParameterValue(LaunchConfiguration('display_port'), value_type=int)}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
              condition=IfCondition(LaunchConfiguration('display'))),

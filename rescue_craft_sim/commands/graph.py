@@ -106,7 +106,7 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
     }
     if args.launch_side is not None:   # every node that maps motion messages onto the model plane
         for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor', 'wave_radar', 'launch_window',
-                     'bag_recorder'):
+                     'bag_recorder'):   # (bridge_display is not a graph node: give it the side yourself)
             params[node]['launch_side'] = args.launch_side
     for item in args.node_param:
         node, sep, assignment = item.partition(':')

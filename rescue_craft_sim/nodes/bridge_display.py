@@ -47,6 +47,7 @@ from ..limits import load_limit_policy
 from . import conversions, qos
 from .runtime import (ParamSpec, StartupError, ValidatedParameters, any_string, in_range, one_of,
                       run_node)
+from .sea_parameters import launch_side_parameter
 
 NAME = 'bridge_display'
 DESIGNS = ('conventional', 'concept')
@@ -80,6 +81,7 @@ PARAMETERS = (
     ParamSpec('design', 'conventional', 'design whose acceleration limits are drawn until the advisory '
               'names one', one_of(DESIGNS)),
     ParamSpec('limits_file', 'limits.yaml', 'limit policy, relative to config/ or absolute', any_string),
+    launch_side_parameter(),   # the plot's a_y is outboard-positive: REP-103 y mirrored for starboard
 )
 
 
@@ -290,7 +292,7 @@ class BridgeDisplayNode(Node):
             self._current_view().on_phase(msg.data)
 
     def _on_accel(self, msg: AccelStamped) -> None:
-        t_s, a_y, a_z = conversions.accel_to_yz(msg)
+        t_s, a_y, a_z = conversions.accel_to_yz(msg, self.params['launch_side'])
         with self._lock:
             self._current_view().on_craft_accel(t_s, a_y, a_z)
 

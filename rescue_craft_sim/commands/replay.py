@@ -178,16 +178,18 @@ def run(args: argparse.Namespace) -> int:
         return _offline(args)
     _check(args)
     from ..bag_io import open_bag
+    from ..message_fields import LEGACY_CONVENTIONS, bag_conventions
     reader = open_bag(args.bag, require_topics=args.topics or ())
     with reader:
         topics = [t for t in (args.topics or sorted(reader.topics))
                   if t not in set(args.exclude_topics) and t != CLOCK_TOPIC]
         plan = {t: (reader.topics[t].msgtype, replay_qos(reader.topics[t].qos)) for t in topics}
         messages = list(reader.messages(topics, decode=False)) if topics else []
+        _side, twist_frame = bag_conventions({**LEGACY_CONVENTIONS, **reader.custom_data})
     if not messages:
         raise ValueError(f'bag {args.bag}: no messages to replay on the chosen topics')
     if args.domain_id is not None:
         os.environ['ROS_DOMAIN_ID'] = str(args.domain_id)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     from ..nodes.bag_player import publish_bag   # rclpy lives in nodes/ only
-    return publish_bag(args, plan, messages, CLOCK_TOPIC)
+    return publish_bag(args, plan, messages, CLOCK_TOPIC, twist_frame)

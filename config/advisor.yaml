@@ -1,7 +1,7 @@
 # Launch advisor: Monte-Carlo prediction settings (rescue_craft_sim/advisory.py AdvisorSettings;
 # docs/decision.md). Plain YAML (the launch_advisor node maps its ROS parameters onto these).
-n_runs: 400                 # ensemble size (launches per prediction): the most that finish within half of period_s
-                            # on the cores a real-time graph leaves free (docs/decision.md §4: 44 ms CPU per run, worst case)
+n_runs: 200                 # ensemble size (launches per prediction): bounded by the 15 s freshness budget after a
+                            # sea-state change, measured in the live graph (docs/decision.md §4), not by period_s
 seed: 1                     # first seed of the ensemble: seeds seed .. seed + n_runs - 1, the same every cycle
 period_s: 30.0              # how often the node re-predicts
 source: auto                # auto: measured window once it holds min_window_s, sea state before | sea_state | measured

@@ -22,7 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--design', choices=DESIGNS, default='conventional', help='davit design')
     add_sea_arguments(parser)
     parser.add_argument('--runs', type=int, metavar='N',
-                        help='ensemble size (default: n_runs of config/advisor.yaml, 400)')
+                        help='ensemble size (default: n_runs of config/advisor.yaml, 200)')
     parser.add_argument('--seed', type=int, metavar='K',
                         help='first seed; runs use K .. K+N-1 (default: seed of config/advisor.yaml)')
     parser.add_argument('--limits', metavar='NAME|FILE', help=POLICY_HELP)

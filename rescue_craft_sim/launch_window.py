@@ -124,6 +124,14 @@ class RadarForecast:
         """(motion on ``grid_s``, waves, all-known) for a launch over absolute [from_s, to_s]
         seen shifted by ``shift_s``. ``seed`` None: the nominal (conditional mean)."""
         known, (low, high) = self._known(from_s, to_s)
+        if seed is None and not known.omega_rad_s.size and not self.forecast.perfect:
+            # the nominal would be a flat calm: say why instead (MODEL.md §11: Δ >= r_min / c_g,min)
+            from .wave_prediction import RadarHistoryError
+            f = self.forecast
+            raise RadarHistoryError(
+                f'no fitted wave component is predictable over the whole launch from {from_s:.1f} s '
+                f'to {to_s:.1f} s: a {f.history_s:g} s radar history over {f.r_min_m:g}-{f.range_m:g} m '
+                f'is too short or too near')
         all_known = self.forecast.perfect or bool(
             known.omega_rad_s.size and low <= self.forecast.omega_band_rad_s[0] + 1e-9
             and high >= self.forecast.omega_band_rad_s[1] - 1e-9)
@@ -643,8 +651,26 @@ class WindowPlanner:
     def set_window(self, window: LaunchWindow) -> None:
         self.keeper.set_window(window)
 
+    def history_shortfall(self) -> str:
+        """'' when the inputs held can support a search, else why not (radar: too few scans
+        for the fit's history, e.g. in the first 120 s after the radar starts)."""
+        if self.source != 'radar':
+            return ''
+        from .wave_prediction import RadarHistoryError, check_radar_history
+        try:
+            check_radar_history(self.scans, self.radar_settings.scan_period_s,
+                                self.prediction_settings.history_s)
+        except RadarHistoryError as error:
+            return str(error)
+        return ''
+
     def status(self) -> WindowStatus:
-        return self.keeper.status()
+        status = self.keeper.status()
+        if self.keeper.window is None and status.stale:
+            shortfall = self.history_shortfall()
+            if shortfall and self.keeper.last_valid_input_s is not None:
+                return WindowStatus(True, f'STALE: {shortfall}', 'no window')
+        return status
 
 
 @dataclass(frozen=True)
@@ -668,9 +694,11 @@ def forecast_from(inputs: PlanInputs) -> Any:
     """The forecast of ``inputs.source`` from the inputs held."""
     from .motion_prediction import fit_motion_forecaster
     from .rao import load_rao_table
-    from .wave_prediction import fit_scans
+    from .wave_prediction import check_radar_history, fit_scans
     rao = load_rao_table(inputs.config.fpso.rao_path())
     if inputs.source == 'radar':
+        check_radar_history(inputs.scans, inputs.radar_settings.scan_period_s,
+                            inputs.prediction_settings.history_s)
         fit = fit_scans(inputs.scans, inputs.radar_settings, inputs.prediction_settings,
                         inputs.config.waves)
         return RadarForecast(fit, rao, inputs.sea, inputs.config.waves, inputs.config.fpso)

@@ -272,6 +272,30 @@ def predicted_quantity(waves: WaveField, quantity: str, t_s: np.ndarray,
     raise ValueError(f'quantity must be one of {QUANTITIES}, got {quantity!r}')
 
 
+class RadarHistoryError(ValueError):
+    """Too little radar history for a window search (a plain reason, not a numpy error)."""
+
+
+def required_scans(scan_period_s: float, history_s: float) -> int:
+    """Scans a full ``history_s`` holds at one every ``scan_period_s``: both ends included."""
+    return int(math.floor(history_s / scan_period_s + 1e-9)) + 1
+
+
+def check_radar_history(scans: Sequence[RadarScan], scan_period_s: float, history_s: float) -> None:
+    """Raise :class:`RadarHistoryError` unless the valid ``scans`` span the whole fit history.
+
+    Why: with a shorter history the predictable zone starts after "now" (Δ < r_min / c_g,min,
+    MODEL.md §11), and with a few scans no fitted component is known over a launch at all,
+    so a search would have nothing to stand on. A missing (NaN) scan inside a full span is
+    no reason to refuse: the fit only has fewer samples."""
+    valid = [s.stamp_s for s in scans if s.valid]
+    need = required_scans(scan_period_s, history_s)
+    span = (max(valid) - min(valid)) if valid else 0.0
+    if not valid or span < history_s - 1e-6:
+        raise RadarHistoryError(f'not enough radar scans: have {len(valid)}, need {need} for a '
+                                f'{history_s:g} s history (one every {scan_period_s:g} s)')
+
+
 def fit_band_rad_s(radar: RadarSettings, waves: Optional[WaveSettings] = None) -> tuple:
     """The fitted band: MODEL.md §2's band capped at the radar's Nyquist frequency."""
     waves = waves or WaveSettings()

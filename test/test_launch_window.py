@@ -217,3 +217,37 @@ def test_planner_plans_from_scans_and_goes_stale_when_the_radar_stops():
     from rescue_craft_sim.launch_window import plan_window
     snapshot = pickle.loads(pickle.dumps(planner.snapshot()))       # a snapshot can go to a worker
     assert plan_window(snapshot, 150.0).best_start_s == window.best_start_s
+
+
+def test_an_early_search_says_how_many_radar_scans_it_lacks():
+    # a planner that has seen 30 s of scans (the radar just started): a plain reason, not a
+    # numpy reshape error from a fit with no component known over any launch
+    from rescue_craft_sim.launch_window import WindowPlanner
+    from rescue_craft_sim.wave_prediction import RadarHistoryError
+    sea = sea_state_by_number(3)
+    config = load_launch_config('conventional')
+    radar = WaveRadar(realise_waves(sea, 2, config.waves), RadarSettings(), seed=2)
+    clock = {'t': 0.0}
+    planner = WindowPlanner(config, sea, lambda: clock['t'],
+                            settings=WindowSettings(horizon_s=5.0, ensemble_runs=2, ensemble_candidates=0))
+    assert planner.status().reason == 'STALE: no launch window computed yet'   # no scan yet
+    for scan in radar.scans_between(100.0, 130.0):
+        clock['t'] = scan.stamp_s
+        planner.add_scan(scan)
+    reason = 'not enough radar scans: have 13, need 49 for a 120 s history (one every 2.5 s)'
+    assert planner.history_shortfall() == reason
+    status = planner.status()
+    assert status.stale and status.reason == f'STALE: {reason}'
+    with pytest.raises(RadarHistoryError, match=r'^not enough radar scans: have 13, need 49'):
+        planner.plan(130.0)
+    for scan in radar.scans_between(132.5, 220.0):     # the history fills: 49 scans over 120 s
+        planner.add_scan(scan)
+    assert planner.history_shortfall() == ''
+    # a NaN scan inside a full span is no reason to refuse; a gap at the old end is
+    from rescue_craft_sim.wave_prediction import check_radar_history
+    scans = list(planner.scans)
+    holed = scans[:10] + [RadarScan(scans[10].stamp_s, scans[10].range_m,
+                                    np.full(scans[10].range_m.size, np.nan))] + scans[11:]
+    check_radar_history(holed, 2.5, 120.0)
+    with pytest.raises(RadarHistoryError, match='have 48, need 49'):
+        check_radar_history(scans[1:], 2.5, 120.0)

@@ -13,7 +13,7 @@ from ..limits import load_limit_policy
 from ..motion_prediction import fit_motion_forecaster, load_motion_prediction_settings
 from ..parameters import DESIGNS, load_launch_config
 from ..rao import load_rao_table
-from ..wave_prediction import fit_scans, load_prediction_settings
+from ..wave_prediction import check_radar_history, fit_scans, load_prediction_settings
 from ..wave_radar import WaveRadar, load_radar_settings
 from ..waves import realise_waves
 from .common import add_sea_arguments, print_json, sea_from_args, sea_to_dict
@@ -52,8 +52,9 @@ def build_forecast(args: Any, sea, config, rao) -> Tuple[Any, dict]:
         radar_settings = load_radar_settings(overrides=overrides)
         prediction = load_prediction_settings()
         radar = WaveRadar(truth, radar_settings, seed=args.seed)
-        fit = fit_scans(radar.history(args.at, prediction.history_s), radar_settings, prediction,
-                        config.waves)
+        scans = radar.history(args.at, prediction.history_s)
+        check_radar_history(scans, radar_settings.scan_period_s, prediction.history_s)
+        fit = fit_scans(scans, radar_settings, prediction, config.waves)
         info: Dict[str, object] = {'n_scans': fit.n_scans, 'history_s': fit.history_s,
                                    'residual_rms_m': round(fit.residual_rms_m, 4), 'fit_time_s': fit.fit_time_s}
         return RadarForecast(fit, rao, sea, config.waves, config.fpso), info

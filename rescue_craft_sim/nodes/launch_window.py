@@ -17,11 +17,13 @@ scans themselves.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 from concurrent.futures import Future
 from typing import Any, Dict, Optional, Sequence
 
+import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.node import Node
 from rclpy.timer import Timer
@@ -30,6 +32,7 @@ from sensor_msgs.msg import PointCloud2
 from ..launch_window import LaunchWindow, WindowPlanner, WindowSettings, load_window_settings, plan_window
 from ..parameters import load_launch_config
 from ..sea_states import SeaState
+from ..wave_prediction import RadarHistoryError, load_prediction_settings
 from ..wave_radar import RadarScan, RadarSettings
 from . import conversions, qos
 from .launch_advisor import PredictionWorker
@@ -39,6 +42,7 @@ from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
 
 NAME = 'launch_window'
 _BASE = load_window_settings()
+_PREDICTION = load_prediction_settings()
 WINDOW_KEYS = ('horizon_s', 'candidate_step_s', 'ensemble_runs', 'ensemble_candidates')
 PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('seed', 1, 'seed of the nominal runs\' gusts', integer_at_least(0)),
@@ -53,6 +57,8 @@ PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('candidate_step_s', _BASE.candidate_step_s, 'candidate spacing, s', in_range(0.5, 60.0)),
     ParamSpec('ensemble_runs', _BASE.ensemble_runs, 'runs per ensemble candidate', integer_at_least(1)),
     ParamSpec('ensemble_candidates', _BASE.ensemble_candidates, 'ensembles besides now', integer_at_least(0)),
+    ParamSpec('history_s', _PREDICTION.history_s, 'radar scans fitted: the last ... s (a search '
+              'waits until the scans span it)', in_range(0.0, 3600.0)),
 )
 
 
@@ -115,8 +121,9 @@ class LaunchWindowNode(Node):
             else sea_from_parameters(values)
         settings = WindowSettings(**{**{f: getattr(_BASE, f) for f in WindowSettings.__dataclass_fields__},
                                      **{k: values[k] for k in WINDOW_KEYS}})
+        prediction = dataclasses.replace(_PREDICTION, history_s=values['history_s'])
         planner = WindowPlanner(config, sea, self._now_s, values['source'], settings,
-                                nominal_seed=values['seed'])
+                                prediction_settings=prediction, nominal_seed=values['seed'])
         if base is not None and base.source == planner.source:   # keep the inputs held
             planner.scans, planner.motion = base.scans, base.motion
             planner.radar_settings = base.radar_settings
@@ -146,6 +153,14 @@ class LaunchWindowNode(Node):
             planner.radar_settings = RadarSettings(planner.radar_settings.scan_period_s,
                                                    float(ranges[-1]), float(ranges[0]), spacing, 0.0)
         planner.add_scan(RadarScan(stamp, ranges, elevation))
+        # the scan period is not in a scan: the shortest interval between the scans held
+        # (what "need N scans" counts; a dropped scan only lengthens one interval)
+        stamps = np.array([s.stamp_s for s in planner.scans])
+        steps = np.diff(stamps)
+        steps = steps[steps > 1e-6]
+        if steps.size and abs(float(np.min(steps)) - planner.radar_settings.scan_period_s) > 1e-6:
+            planner.radar_settings = dataclasses.replace(planner.radar_settings,
+                                                         scan_period_s=float(np.min(steps)))
 
     def _on_motion(self, t_s: float, displacement, velocity, acceleration) -> None:
         self._active_planner().add_motion(t_s, displacement, velocity, acceleration)
@@ -167,6 +182,8 @@ class LaunchWindowNode(Node):
         planner = self._active_planner()
         if planner.status().stale and planner.keeper.last_valid_input_s is None:
             return
+        if planner.keeper.window is None and planner.history_shortfall():
+            return   # STALE with that reason (planner.status): a search could not stand on it
         self._pending = self._pool.submit(plan_window, planner.snapshot(), self._now_s())
 
     def _check(self) -> None:
@@ -177,6 +194,9 @@ class LaunchWindowNode(Node):
             if error is None:
                 planner.set_window(future.result())
                 self._error = ''
+            elif isinstance(error, RadarHistoryError):   # an expected state, said plainly
+                planner.keeper.window = None
+                self._error = f'STALE: {error}'
             else:
                 planner.keeper.window = None
                 self._error = f'STALE: window search failed ({type(error).__name__}: {error})'

@@ -35,7 +35,7 @@ import numpy as np  # noqa: E402
 from rescue_craft_sim.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion  # noqa: E402
 from rescue_craft_sim.simulation import load_launch_config  # noqa: E402
 from rescue_craft_sim.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
-                                            nominal_runs, run_exceeds, search_window)
+                                            nominal_runs, run_exceeds, run_level, search_window)
 from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
 from rescue_craft_sim.motion_prediction import CHANNELS, fit_motion_forecaster  # noqa: E402
 from rescue_craft_sim.rao import load_rao_table  # noqa: E402
@@ -122,9 +122,14 @@ def window_outcomes(args, sea, config, rao, policy, source: str) -> dict:
                                         config.waves, config.fpso)
         true_peaks = nominal_runs(config, sea, oracle_forecast, args.at, starts, seed, settings)
         exceed = np.array([run_exceeds(p, policy, config.design) for p in true_peaks], dtype=float)
+        # strict GO (no criterion even at its CAUTION level) of the true launches, for the
+        # workability weighting (scripts/window_report.py)
+        go = np.array([run_level(p, policy, config.design) == 'GO' for p in true_peaks], dtype=float)
         best = starts.index(window.best_start_s)
         rows.append({'seed': seed, 'advised': exceed[best], 'now': exceed[0], 'random': float(np.mean(exceed)),
-                     'oracle': float(np.min(exceed)), 'best_start_in_s': window.best_start_s - args.at,
+                     'oracle': float(np.min(exceed)), 'advised_go': go[best], 'now_go': go[0],
+                     'random_go': float(np.mean(go)), 'oracle_go': float(np.max(go)),
+                     'best_start_in_s': window.best_start_s - args.at,
                      'p_exceed_best': window.p_exceed_best, 'p_exceed_now': window.p_exceed_now,
                      'predictable_s': window.predictable_s, 'wall_time_s': window.wall_time_s})
         for i, c in enumerate(window.candidates):
@@ -135,7 +140,8 @@ def window_outcomes(args, sea, config, rao, policy, source: str) -> dict:
               f'-> {int(exceed[0])}, random {np.mean(exceed):.2f}, oracle {int(np.min(exceed))} '
               f'({window.wall_time_s:.1f} s)', flush=True)
     n = len(rows)
-    summary = {k: float(np.mean([r[k] for r in rows])) for k in ('advised', 'now', 'random', 'oracle')}
+    summary = {k: float(np.mean([r[k] for r in rows])) for k in ('advised', 'now', 'random', 'oracle', 'advised_go',
+                                                                 'now_go', 'random_go', 'oracle_go')}
     summary['n_seeds'] = n
     summary['wall_time_s'] = time.perf_counter() - started
     cal = []

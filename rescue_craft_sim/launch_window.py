@@ -28,6 +28,7 @@ Times in the result are absolute model time, the time base of ``sequence.winch_s
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -37,7 +38,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .advisory import decide
-from .config_io import load_settings, integer, num
+from .config_io import flag, load_settings, integer, num
 from .fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion
 from .limits import OUTCOMES, LimitPolicy
 from .motion_prediction import CHANNELS, MotionForecaster, blended_motion
@@ -69,6 +70,9 @@ class WindowSettings:
     radar_stale_after_s: float = num(7.5, 's', 'assumption: three missed scans', lo=0.0,
                                      lo_exclusive=True)
     motion_stale_after_s: float = num(2.0, 's', 'ARCHITECTURE.md fail-safe', lo=0.0, lo_exclusive=True)
+    timed_entry: bool = flag(False, 'MODEL.md §11 (option): the winch starts now, the candidates are '
+                             'water-entry times after a hold (rescue_craft_sim/timed_entry.py)')
+    entry_duration_s: float = num(20.0, 's', 'assumption: water entry to release + 5 s', lo=1.0)
 
 
 def load_window_settings(path: Optional[Path | str] = None,
@@ -274,6 +278,7 @@ class Candidate:
     level: Optional[str] = None        # the §8 policy's decision on the ensemble
     reason: str = ''
     n_runs: int = 0
+    entry_s: Optional[float] = None    # timed entry: the water-entry time this candidate holds for
 
 
 @dataclass(frozen=True)
@@ -296,6 +301,8 @@ class LaunchWindow:
     horizon_s: float = 90.0
     wall_time_s: float = field(default=0.0, compare=False)
     timings: Dict[str, float] = field(default_factory=dict, compare=False)
+    best_entry_s: Optional[float] = None   # timed entry: when the keel is to reach the water
+    hold_height_m: Optional[float] = None  # timed entry: the keel's hold above the still waterline
 
     @property
     def best_start_in_s(self) -> Optional[float]:
@@ -316,9 +323,11 @@ class LaunchWindow:
             'p_exceed_best': number(self.p_exceed_best), 'p_exceed_now': number(self.p_exceed_now),
             'level_best': self.level_best, 'level_now': self.level_now,
             'predictable_s': number(self.predictable_s), 'valid_until_s': number(self.valid_until_s),
+            'timed_entry': self.best_entry_s is not None, 'best_entry_s': number(self.best_entry_s),
+            'hold_height_m': number(self.hold_height_m),
             'message': self.message, 'horizon_s': self.horizon_s, 'zones': zones,
             'candidates': [{
-                'start_s': number(c.start_s), 'p_exceed': number(c.p_exceed),
+                'start_s': number(c.start_s), 'entry_s': number(c.entry_s), 'p_exceed': number(c.p_exceed),
                 'p_upper': number(c.p_upper), 'level': c.level or c.nominal_level,
                 'ensemble': c.p_exceed is not None, 'n_runs': c.n_runs,
                 'inside_zone': c.inside_zone, 'nominal_level': c.nominal_level,
@@ -350,22 +359,31 @@ def supports_running_sea(config: Any) -> bool:
     return hasattr(config.sequence, 'hang_s')
 
 
-def launch_interval_s(config: Any, start_s: float, settings: WindowSettings) -> Tuple[float, float]:
+def launch_interval_s(config: Any, start_s: float, settings: WindowSettings,
+                      entry_s: Optional[float] = None) -> Tuple[float, float]:
     """Absolute [from, to] a launch with winch start ``start_s`` depends on the sea: from
     1 s before its run starts (the conventional craft hangs free ``hang_s`` before; the
-    concept's run starts with the swing-out) to the end of its judged duration."""
+    concept's run starts with the swing-out) to the end of its judged duration (timed
+    entry: ``entry_duration_s`` after the water entry ``entry_s``)."""
+    first = start_s - 1.0 if config.design == 'concept' else start_s - config.sequence.hang_s - 1.0
+    if entry_s is not None:
+        return first, entry_s + settings.entry_duration_s
     if config.design == 'concept':
-        return start_s - 1.0, start_s + settings.concept_launch_duration_s
-    return start_s - config.sequence.hang_s - 1.0, start_s + settings.launch_duration_s
+        return first, start_s + settings.concept_launch_duration_s
+    return first, start_s + settings.launch_duration_s
 
 
-def record_grid_s(config: Any, starts_s: Sequence[float], settings: WindowSettings) -> np.ndarray:
+def record_grid_s(config: Any, starts_s: Sequence[float], settings: WindowSettings,
+                  entries_s: Optional[Sequence[float]] = None) -> np.ndarray:
     """One absolute time grid (multiples of the motion sample interval, as the kernel's own
     record) covering every run of ``starts_s``: from 2 s before the earliest run start to
-    ``record_after_start_s`` after the latest winch start."""
+    ``record_after_start_s`` after the latest winch start (timed entry: after the latest
+    water entry, if later)."""
     dt = config.numerics.motion_sample_interval_s
     first = min(launch_interval_s(config, s, settings)[0] for s in starts_s) - 1.0
     last = max(starts_s) + settings.record_after_start_s
+    if entries_s:
+        last = max(last, max(entries_s) + settings.record_after_start_s)
     return np.arange(math.floor(first / dt), math.ceil(last / dt) + 1) * dt
 
 
@@ -379,33 +397,38 @@ def _check_running_sea(config: Any, now_s: float) -> None:
 
 
 def _inputs(config: Any, forecast: Any, grid: np.ndarray, start_s: float, seed: Optional[int],
-            settings: WindowSettings):
+            settings: WindowSettings, entry_s: Optional[float] = None):
     # the nominal's random splash zone and motion past the horizon (motion source): a seed
-    # of its own per start, like the members' (member_seeds)
-    kwargs = ({'statistical_seed': _derived_seed(settings.ensemble_seed + settings.ensemble_runs, start_s)}
+    # of its own per candidate, like the members' (member_seeds)
+    key = start_s if entry_s is None else entry_s
+    kwargs = ({'statistical_seed': _derived_seed(settings.ensemble_seed + settings.ensemble_runs, key)}
               if isinstance(forecast, MotionForecast) else {})
-    low, high = launch_interval_s(config, start_s, settings)
+    low, high = launch_interval_s(config, start_s, settings, entry_s)
     return forecast.inputs(grid, 0.0, low, high, seed, **kwargs)
 
 
 def nominal_runs(config: Any, sea: SeaState, forecast: Any, now_s: float, starts: Sequence[float],
                  seed: int, settings: Optional[WindowSettings] = None,
-                 simulate: Optional[Callable[..., Sequence[Any]]] = None) -> List[Any]:
+                 simulate: Optional[Callable[..., Sequence[Any]]] = None,
+                 entries: Optional[Sequence[float]] = None) -> List[Any]:
     """One run per winch start in ``starts`` on ``forecast``'s nominal inputs, gusts of
-    ``seed``, all in one ensemble call. With a perfect forecast these are the true outcomes."""
+    ``seed``, all in one ensemble call (timed entry: ``entries``, one water-entry time per
+    run, with ``sequence.timed_entry``). With a perfect forecast these are the true outcomes."""
     settings = settings or WindowSettings()
     _check_running_sea(config, now_s)
     if simulate is None:
         from .simulation import simulate_ensemble
         simulate = simulate_ensemble
-    grid = record_grid_s(config, starts, settings)
+    grid = record_grid_s(config, starts, settings, entries)
     motions, fields = [], []
-    for start in starts:
-        m, w, _ = _inputs(config, forecast, grid, start, None, settings)
+    for i, start in enumerate(starts):
+        m, w, _ = _inputs(config, forecast, grid, start, None, settings,
+                          None if entries is None else entries[i])
         motions.append(m)
         fields.append(w)
+    extra: Dict[str, Any] = {} if entries is None else {'entry_times_s': list(entries)}
     return list(simulate(config, sea, [int(seed)] * len(starts), base_motions=motions, waves=fields,
-                         winch_starts_s=list(starts)))
+                         winch_starts_s=list(starts), **extra))
 
 
 def member_seeds(settings: WindowSettings, start_s: float) -> List[int]:
@@ -437,15 +460,33 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     settings = settings or WindowSettings()
     design = config.design
     n_cand = int(math.floor(settings.horizon_s / settings.candidate_step_s + 1e-9)) + 1
-    starts = [now_s + k * settings.candidate_step_s for k in range(n_cand)]
+    entries: Optional[List[float]] = None
+    hold_height: Optional[float] = None
+    if settings.timed_entry:
+        # the winch starts now; the candidates are the water-entry times from the earliest a
+        # hold allows (no hold) on: what is timed is the splash zone (MODEL.md §11)
+        from .timed_entry import earliest_entry_s, hold_height_m
+        config = config.with_overrides({'sequence': {'timed_entry': True}})
+        rao = getattr(forecast, 'rao', None)
+        first_entry = earliest_entry_s(config, sea, now_s, rao)
+        hold_height = hold_height_m(config, sea, rao)
+        entries = [first_entry + k * settings.candidate_step_s for k in range(n_cand)]
+        starts = [now_s] * n_cand
+    else:
+        starts = [now_s + k * settings.candidate_step_s for k in range(n_cand)]
+    keys = starts if entries is None else entries   # what tells candidates apart
+
+    def entry_of(i: int) -> Optional[float]:
+        return None if entries is None else entries[i]
+
     predictable = forecast.predictable_s(now_s)
-    inside = [predictable > 0.0 and launch_interval_s(config, start, settings)[1] - now_s
-              <= predictable + 1e-9 for start in starts]
+    inside = [predictable > 0.0 and launch_interval_s(config, start, settings, entry_of(i))[1] - now_s
+              <= predictable + 1e-9 for i, start in enumerate(starts)]
     # stage 1: nominal runs, all candidates in one call
-    nominal = nominal_runs(config, sea, forecast, now_s, starts, nominal_seed, settings, simulate)
+    nominal = nominal_runs(config, sea, forecast, now_s, starts, nominal_seed, settings, simulate, entries)
     t_nominal = time.perf_counter() - started
     severity = [run_severity(p, policy, design) for p in nominal]
-    grid = record_grid_s(config, starts, settings)
+    grid = record_grid_s(config, starts, settings, entries)
     if simulate is None:
         from .simulation import simulate_ensemble
         simulate = simulate_ensemble
@@ -454,19 +495,21 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
         order = sorted(range(1, len(starts)), key=lambda i: (severity[i], i))
         chosen = [0] + order[:settings.ensemble_candidates]
     else:
-        chosen = [int(np.argmin(np.abs(np.array(starts) - s))) for s in ensemble_starts]
+        chosen = [int(np.argmin(np.abs(np.array(keys) - s))) for s in ensemble_starts]
         chosen = sorted(set(chosen) | {0})
     n = settings.ensemble_runs
-    motions, fields, all_seeds, member_starts = [], [], [], []
+    motions, fields, all_seeds, member_starts, member_entries = [], [], [], [], []
     for i in chosen:
-        for s in member_seeds(settings, starts[i]):
-            m, w, _ = _inputs(config, forecast, grid, starts[i], s, settings)
+        for s in member_seeds(settings, keys[i]):
+            m, w, _ = _inputs(config, forecast, grid, starts[i], s, settings, entry_of(i))
             motions.append(m)
             fields.append(w)
             all_seeds.append(s)
             member_starts.append(starts[i])
+            member_entries.append(entry_of(i))
+    extra: Dict[str, Any] = {} if entries is None else {'entry_times_s': member_entries}
     members = simulate(config, sea, all_seeds, base_motions=motions, waves=fields,
-                       winch_starts_s=member_starts) if motions else []
+                       winch_starts_s=member_starts, **extra) if motions else []
     t_ensemble = time.perf_counter() - started - t_nominal
     results: Dict[int, tuple] = {}
     for slot, i in enumerate(chosen):
@@ -480,7 +523,7 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
         p, upper, level, reason = results.get(i, (None, None, None, ''))
         candidates.append(Candidate(float(start), nominal[i], run_level(nominal[i], policy, design),
                                     severity[i], inside[i], p, upper, level, reason,
-                                    n if i in results else 0))
+                                    n if i in results else 0, entry_of(i)))
     ranked = sorted(results, key=lambda i: (results[i][0], OUTCOMES.index(results[i][2]), i))
     best = ranked[0]
     p_best, _, level_best, _ = results[best]
@@ -488,21 +531,28 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     best_start = starts[best]
     valid_until = min(best_start + settings.start_grace_s, now_s + predictable) \
         if predictable > 0 else now_s
-    message = window_message(best_start - now_s, level_best, settings.horizon_s)
+    best_entry = entry_of(best)
+    message = window_message(best_start - now_s, level_best, settings.horizon_s,
+                             None if best_entry is None else best_entry - now_s)
     return LaunchWindow(float(now_s), forecast.source, design, float(best_start), p_best, p_now,
                         level_best, level_now, predictable, tuple(candidates), float(valid_until),
                         message, forecast.zones(), settings.horizon_s, time.perf_counter() - started,
                         {'nominal_s': t_nominal, 'ensemble_s': t_ensemble,
-                         'nominal_runs': len(starts), 'ensemble_runs': len(all_seeds)})
+                         'nominal_runs': len(starts), 'ensemble_runs': len(all_seeds)},
+                        best_entry, hold_height)
 
 
-def window_message(wait_s: float, level: str, horizon_s: float) -> str:
-    """One line: 'launch now' / 'wait N s' / 'no window in the next N s'."""
+def window_message(wait_s: float, level: str, horizon_s: float, entry_in_s: Optional[float] = None) -> str:
+    """One line: 'launch now' / 'wait N s' / 'no window in the next N s' (timed entry:
+    'launch now, hold, enter the water in N s')."""
     if level == 'NO-GO':
         return f'no window in the next {horizon_s:.0f} s'
+    caution = ' (CAUTION)' if level == 'CAUTION' else ''
+    if entry_in_s is not None:
+        return f'launch now, hold, enter the water in {entry_in_s:.0f} s' + caution
     if wait_s < 0.5:
-        return 'launch now' + (' (CAUTION)' if level == 'CAUTION' else '')
-    return f'wait {wait_s:.0f} s' + (' (CAUTION)' if level == 'CAUTION' else '')
+        return 'launch now' + caution
+    return f'wait {wait_s:.0f} s' + caution
 
 
 # ----------------------------------------------------------------------------- staleness
@@ -623,6 +673,25 @@ class WindowPlanner:
         self.scans = [s for s in self.scans if s.stamp_s >= keep]
         return True
 
+    def adopt_scan(self, scan: Any) -> bool:
+        """:meth:`add_scan` for a receiver that knows the radar only by its scans (a node, the
+        replay harness): the geometry (r_min, range, spacing) is read from the scan, the scan
+        period from the shortest interval between the scans held (a dropped scan only
+        lengthens one interval), so "need N scans" counts what this radar sends."""
+        from .wave_radar import RadarSettings
+        ranges = scan.range_m
+        settings = self.radar_settings
+        if ranges.size > 2 and (settings.ranges_m.size != ranges.size or settings.r_min_m != ranges[0]):
+            settings = RadarSettings(settings.scan_period_s, float(ranges[-1]), float(ranges[0]),
+                                     float(ranges[1] - ranges[0]), 0.0)
+        ok = self.add_scan(scan)
+        steps = np.diff([s.stamp_s for s in self.scans])
+        steps = steps[steps > 1e-6]
+        if steps.size and abs(float(np.min(steps)) - settings.scan_period_s) > 1e-6:
+            settings = dataclasses.replace(settings, scan_period_s=float(np.min(steps)))
+        self.radar_settings = settings
+        return ok
+
     def add_motion(self, t_s: float, displacement, velocity, acceleration) -> bool:
         row = np.concatenate([[t_s], np.ravel(displacement), np.ravel(velocity), np.ravel(acceleration)])
         ok = row.size == 10 and bool(np.all(np.isfinite(row))) and (
@@ -671,6 +740,24 @@ class WindowPlanner:
             if shortfall and self.keeper.last_valid_input_s is not None:
                 return WindowStatus(True, f'STALE: {shortfall}', 'no window')
         return status
+
+
+NODE_WINDOW_KEYS = ('horizon_s', 'candidate_step_s', 'ensemble_runs', 'ensemble_candidates')
+
+
+def node_planner(config: Any, sea: SeaState, clock: Callable[[], float], source: str, seed: int,
+                 values: Optional[Dict[str, Any]] = None, history_s: Optional[float] = None) -> WindowPlanner:
+    """The planner the ``launch_window`` node runs (and the replay harness, from a bag's
+    ``window_settings``): config/launch_window.yaml with the node's window parameters
+    (``values``, keys :data:`NODE_WINDOW_KEYS`) and fit history ``history_s``."""
+    from .wave_prediction import load_prediction_settings
+    overrides = {k: v for k, v in (values or {}).items() if k in NODE_WINDOW_KEYS}
+    settings = load_window_settings(overrides=overrides or None)
+    prediction = load_prediction_settings()
+    if history_s is not None:
+        prediction = dataclasses.replace(prediction, history_s=float(history_s))
+    return WindowPlanner(config, sea, clock, source, settings, prediction_settings=prediction,
+                         nominal_seed=int(seed))
 
 
 @dataclass(frozen=True)

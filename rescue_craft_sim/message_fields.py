@@ -145,6 +145,18 @@ def decode_input(topic: str, message: Any) -> Any:
     raise ConversionError(f'{topic}: not an input topic')
 
 
+RADAR_FIELDS = ('y', 'z')   # range along the incoming-wave line (= inertial y, m), elevation (m)
+
+
+def radar_scan_fields(cloud: Any) -> Tuple[float, np.ndarray, np.ndarray]:
+    """A wave-radar PointCloud2 (float64 fields ``y``, ``z``) -> (stamp s, range m, elevation m)."""
+    names = [f.name for f in cloud.fields]
+    if tuple(names[:2]) != RADAR_FIELDS or int(cloud.point_step) != 16 or bool(cloud.is_bigendian):
+        raise ConversionError(f'wave radar scan: expected float64 fields {RADAR_FIELDS}, got {names}')
+    data = np.frombuffer(bytes(cloud.data), dtype='<f8').reshape(-1, 2)
+    return stamp_to_s(cloud.header.stamp), data[:, 0].copy(), data[:, 1].copy()
+
+
 def header_stamp_ns(message: Any, default_ns: int) -> int:
     header = getattr(message, 'header', None)
     return default_ns if header is None else stamp_to_ns(header.stamp)

@@ -11,7 +11,15 @@ messages alike) and fed, in stamp order, to the objects the nodes wrap:
 - :class:`~rescue_craft_sim.stages.DynamicsStage` (``launch_dynamics``): the same FPSO CoG
   motion, started at the launch start (bag custom data ``launch_start_s`` or an option);
 - :class:`~rescue_craft_sim.stages.LimitReport` (``limit_monitor``): the craft
-  acceleration, wire tension and launch phase the stage produces.
+  acceleration, wire tension and launch phase the stage produces;
+- :class:`~rescue_craft_sim.launch_window.WindowPlanner` and
+  :class:`~rescue_craft_sim.stages.WindowPublication` (``launch_window``), fed the
+  ``wave_radar/scan`` messages (and the FPSO motion), when the bag's custom data carry
+  ``window_settings`` (JSON: the node's parameters) or ``HarnessOptions.windows`` asks:
+  a search every ``period_s`` (inline, on the scans held then), a check every
+  ``check_period_s`` that publishes when level or message change — the node's timers
+  under ideal simulated time (the node's worker process makes a live window appear at
+  the first check after its search ends, a live recording's timing can differ).
 
 It returns everything those nodes would publish as core objects
 (:class:`HarnessResult.outputs`: topic, stamp, payload; the nodes' conversions make the
@@ -46,8 +54,8 @@ from .bag_io import BagError, open_bag
 from .config_io import check_known_keys, config_dir, from_mapping, params_file_parameters
 from .fpso_motion import load_fpso_geometry
 from .limits import LimitPolicy, load_limit_policy
-from .message_fields import (ACCEL, ODOM, fpso_motion, header_stamp_ns, status_fields,
-                             status_to_sea_state)
+from .message_fields import (ACCEL, ODOM, fpso_motion, header_stamp_ns, radar_scan_fields,
+                             status_fields, status_to_sea_state)
 from .parameters import DESIGNS
 from .sea_states import SeaState, sea_state_by_number
 from .stages import (FRESH_REASON, AdvisoryPublication, CraftOutput, DynamicsStage, LimitReport,
@@ -59,7 +67,9 @@ CHECK_PERIOD_S = AdvisorSettings.check_period_s   # launch_advisor's default che
 
 # Topics (default names, docs/ros_interface.md)
 FPSO_ODOM, FPSO_ACCEL, SEA_STATE, ADVISORY = ODOM, ACCEL, 'sea_state', 'advisory'
-INPUT_TOPICS = (FPSO_ODOM, FPSO_ACCEL, SEA_STATE)
+RADAR_SCAN, LAUNCH_WINDOW = 'wave_radar/scan', 'launch_window'
+INPUT_TOPICS = (FPSO_ODOM, FPSO_ACCEL, SEA_STATE, RADAR_SCAN)
+WINDOW_DEFAULTS = {'source': 'radar', 'period_s': 10.0, 'check_period_s': 0.5, 'seed': 1}   # the node's
 CRAFT_TOPICS = ('craft/accel', 'craft/odom', 'craft/imu', 'wire/tension')   # one CraftOutput each
 
 
@@ -98,6 +108,8 @@ class HarnessOptions:
     advisor: bool = True                 # run the LaunchAdvisor (False: motion + dynamics + monitor only)
     launch_every_s: Optional[float] = None   # start a new launch this often (benchmarks, long bags)
     simulate: Optional[Callable[..., Sequence[Any]]] = None   # ensemble stand-in (tests)
+    windows: Optional[bool] = None       # run the launch_window stage (None: if the bag has window_settings)
+    window_settings: Optional[Dict[str, Any]] = None   # the node's parameters (else the bag's)
 
     def __post_init__(self) -> None:
         if self.schedule not in SCHEDULES:
@@ -167,6 +179,7 @@ class HarnessResult:
     design: str
     motion_samples: int
     simulated_s: float
+    radar_scans: int = 0
 
     @property
     def advisory_records(self) -> List[AdvisoryRecord]:
@@ -325,6 +338,61 @@ class _MonitorStage:
         self.outputs.append(HarnessOutput('limit_status', stamp_ns_of(now_s), self.report.summary(now_s)))
 
 
+class _WindowStage:
+    """WindowPlanner + the shared WindowPublication on simulated time (what launch_window
+    runs, its worker process replaced by a blocking search)."""
+
+    def __init__(self, values: Dict[str, Any], sea: SeaState, design: str, launch_config: Any) -> None:
+        from .launch_window import node_planner
+        from .stages import WindowPublication
+        self.values = values
+        self.now_s = 0.0
+        self.follow_topic = values.get('sea_state_input', 'topic') == 'topic'
+        self.planner = node_planner(launch_config, sea, lambda: self.now_s, values['source'],
+                                    values['seed'], values, values.get('history_s'))
+        self.publication = WindowPublication(self.planner)
+        self.outputs: List[HarnessOutput] = []
+        self.scans = 0
+
+    def scan(self, message: StreamMessage) -> None:
+        from .wave_radar import RadarScan
+        stamp, ranges, elevation = radar_scan_fields(message.message)
+        self.now_s = message.bag_ns * 1e-9
+        self.planner.adopt_scan(RadarScan(stamp, ranges, elevation))
+        self.scans += 1
+
+    def search(self, now_s: float) -> None:
+        from .launch_window import plan_window
+        self.now_s = now_s
+        if not self.publication.wants_search():
+            return
+        try:
+            window = plan_window(self.planner.snapshot(), now_s)
+        except Exception as error:   # noqa: BLE001 - the node reports whatever its worker raised
+            self.publication.search_done(None, error)
+            return
+        self.publication.search_done(window, None)
+
+    def check(self, now_s: float) -> None:
+        self.now_s = now_s
+        output = self.publication.check(now_s)
+        if output is not None:
+            self.outputs.append(HarnessOutput(LAUNCH_WINDOW, stamp_ns_of(now_s), output))
+
+
+def window_values(options: HarnessOptions, custom: Dict[str, str], design: str) -> Optional[Dict[str, Any]]:
+    """The launch_window node's parameters for this replay, or None (no window stage)."""
+    recorded = json.loads(custom['window_settings']) if custom.get('window_settings') else None
+    wanted = options.windows if options.windows is not None else \
+        (recorded is not None or options.window_settings is not None)
+    if not wanted:
+        return None
+    values = {**WINDOW_DEFAULTS, 'seed': int(custom.get('seed', 1)), **(recorded or {}),
+              **(options.window_settings or {})}
+    values['design'] = design
+    return values
+
+
 # ----------------------------------------------------------------------------- running
 
 class _Timers:
@@ -407,6 +475,8 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
     launch_start_s = options.launch_start_s
     if launch_start_s is None and custom.get('launch_start_s'):
         launch_start_s = float(custom['launch_start_s'])
+    values = window_values(options, custom, design)
+    windows = _WindowStage(values, sea, design, launch_config) if values is not None else None
     dynamics = _DynamicsStage(launch_config) if options.dynamics and launch_start_s is not None else None
     monitor = _MonitorStage(options.policy, design) if dynamics is not None else None
     monitor_fed = 0
@@ -430,7 +500,13 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
     def take(message: StreamMessage) -> bool:
         """Feed one input; True when it changed the advisor's sea state."""
         nonlocal samples, last_s
+        if message.topic == RADAR_SCAN:
+            if windows is not None:
+                windows.scan(message)
+            return False
         if message.topic == SEA_STATE:
+            if windows is not None and windows.follow_topic:
+                windows.planner.sea = status_to_sea_state(message.message)[0]
             if not options.advisor and dynamics is None:
                 return False
             # as the nodes do: a sea_state message that differs from the last one received
@@ -449,6 +525,8 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
         pair = pairs.add(message.topic, message.stamp_ns, message.message)
         if pair is not None:
             sample = fpso_motion(pair[0], pair[1], cog_z_m)
+            if windows is not None:
+                windows.planner.add_motion(*sample)
             if options.advisor:
                 # the receiving clock: the bag's time (the recorder's clock, as the node's)
                 advisor.advisor.add_motion(*sample, now_s=message.bag_ns * 1e-9)
@@ -469,6 +547,10 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
             else:
                 timers.add(launch_start_s, 0.0, lambda now: dynamics.start(sea, seed), once=True)
             timers.add(start_s, 1.0 / options.monitor_rate_hz, monitor.publish)
+        if windows is not None:   # launch_window: a check at start-up (ROS time 0), then its timers
+            windows.check(0.0)
+            timers.add(start_s, float(windows.values['period_s']), windows.search)
+            timers.add(start_s, float(windows.values['check_period_s']), windows.check)
         if schedule == 'timer' and options.advisor:
             advisor.check(0.0)   # the node's first check, at start-up, before any /clock: ROS time 0
             timers.add(start_s, check_period_s, advisor.check)
@@ -490,9 +572,10 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
         _apply_seas(advisor, deferred_seas, pending[0])
         _remake(advisor, pending.pop(0))
     outputs = sorted(advisor.outputs + (dynamics.outputs if dynamics else []) +
-                     (monitor.outputs if monitor else []), key=lambda o: o.stamp_ns)
+                     (monitor.outputs if monitor else []) + (windows.outputs if windows else []),
+                     key=lambda o: o.stamp_ns)
     return HarnessResult(advisor.advisories, outputs, list(recorded), schedule, settings, design,
-                         samples, last_s)
+                         samples, last_s, windows.scans if windows else 0)
 
 
 def _apply_seas(stage: _AdvisorStage, deferred: List[SeaState], record: AdvisoryRecord) -> None:
@@ -577,6 +660,15 @@ def bag_stream(path: Path | str) -> Tuple[List[StreamMessage], List[AdvisoryReco
     if not any(m.topic == FPSO_ODOM for m in inputs):
         raise BagError(path, 'holds no fpso/odom messages to replay')
     return inputs, recorded, custom
+
+
+def bag_windows(path: Path | str) -> List[AdvisoryRecord]:
+    """The ``launch_window`` messages recorded in a bag (level, message, values; bag time)."""
+    with open_bag(path) as reader:
+        if bag_topic(LAUNCH_WINDOW) not in reader.topics:
+            return []
+        return [AdvisoryRecord(m.timestamp_ns, *status_fields(m.message))
+                for m in reader.messages([bag_topic(LAUNCH_WINDOW)])]
 
 
 def replay_bag(path: Path | str, options: Optional[HarnessOptions] = None) -> HarnessResult:

@@ -11,7 +11,9 @@ the live node and :mod:`rescue_craft_sim.replay_harness` run the very same code:
   and its summary (``nodes/limit_monitor.py``);
 - :class:`AdvisoryPublication`: *when* an advisory is published, the placeholder when data
   turn fresh, STALE (on stale data, an outage, a shutdown), the 1 Hz heartbeat, and which
-  finished prediction may be published (``nodes/launch_advisor.py``).
+  finished prediction may be published (``nodes/launch_advisor.py``);
+- :class:`WindowPublication`: when a launch-window search starts and what ``launch_window``
+  publishes (:class:`WindowOutput`: the window, or STALE with its reason).
 
 Outputs are core objects (:class:`CraftOutput`, :class:`EventOutput`, :class:`PhaseOutput`,
 :class:`LimitSummary`, :class:`~rescue_craft_sim.advisory.Advisory`); ``nodes/`` turns
@@ -19,6 +21,7 @@ them into messages.
 """
 from __future__ import annotations
 
+import json
 import math
 from collections import OrderedDict
 from dataclasses import dataclass, field, replace
@@ -398,3 +401,87 @@ class AdvisoryPublication:
         advisory = Advisory('STALE', SHUTDOWN_REASON, dict(values), now_s)
         self.offer(advisory, force=True)
         return advisory
+
+
+# ----------------------------------------------------------------------------- launch window
+
+@dataclass(frozen=True)
+class WindowOutput:
+    """One ``launch_window`` publication: the window (None: none to show) or the STALE
+    reason, at ``now_s`` (``best_start_in_s`` is counted from it), the planner's source."""
+    window: Any                 # launch_window.LaunchWindow or None
+    reason: str                 # '' unless STALE
+    now_s: float
+    source: str
+
+    @property
+    def level(self) -> str:
+        return 'STALE' if self.window is None or self.reason else str(self.window.level_best)
+
+    @property
+    def message(self) -> str:
+        if self.window is None or self.reason:
+            return self.reason or 'STALE: no window'
+        from .launch_window import window_message
+        return window_message(self.window.best_start_s - self.now_s, self.window.level_best,
+                              self.window.horizon_s)
+
+    def values(self) -> Dict[str, Any]:
+        """The message's key/values: the window's figures (``best_start_in_s`` from ``now_s``;
+        ``candidates`` as JSON: start, ensemble P(exceed), level), or level, source, stamp."""
+        window = self.window
+        if self.level == 'STALE':
+            return {'level': 'STALE', 'source': self.source, 'stamp_s': self.now_s}
+        candidates = [{'start_s': c['start_s'], 'p_exceed': c['p_exceed'], 'level': c['level']}
+                      for c in window.to_dict()['candidates']]
+        return {'level': window.level_best, 'source': window.source, 'stamp_s': window.stamp_s,
+                'best_start_s': window.best_start_s, 'best_start_in_s': window.best_start_s - self.now_s,
+                'p_exceed_best': window.p_exceed_best, 'p_exceed_now': window.p_exceed_now,
+                'level_now': window.level_now, 'predictable_s': window.predictable_s,
+                'valid_until_s': window.valid_until_s, 'candidates': json.dumps(candidates)}
+
+
+class WindowPublication:
+    """What ``launch_window`` runs around its :class:`~rescue_craft_sim.launch_window.WindowPlanner`
+    (the node, with a worker process; the harness, inline): whether a search is worth
+    starting, a finished search (a window, or the error that stops it), and the check that
+    publishes the window or its STALE reason when level or message change."""
+
+    def __init__(self, planner: Any) -> None:
+        self.planner = planner
+        self.error = ''
+        self._published: Optional[Tuple[str, str]] = None
+
+    def wants_search(self) -> bool:
+        """No search without valid input, nor on a radar history too short to fit (the STALE
+        reason says how many scans are missing)."""
+        planner = self.planner
+        if planner.status().stale and planner.keeper.last_valid_input_s is None:
+            return False
+        return not (planner.keeper.window is None and planner.history_shortfall())
+
+    def search_done(self, window: Any = None, error: Optional[BaseException] = None) -> None:
+        from .wave_prediction import RadarHistoryError
+        if error is None:
+            self.planner.set_window(window)
+            self.error = ''
+        else:
+            self.planner.keeper.window = None
+            self.error = (f'STALE: {error}' if isinstance(error, RadarHistoryError)   # said plainly
+                          else f'STALE: window search failed ({type(error).__name__}: {error})')
+
+    def reset(self, planner: Any) -> None:
+        """A new planner (changed parameters): publish its state whatever was out before."""
+        self.planner = planner
+        self._published = None
+
+    def check(self, now_s: float) -> Optional[WindowOutput]:
+        """The output to publish at ``now_s``, or None when level and message are unchanged."""
+        status = self.planner.status()
+        reason = self.error or (status.reason if status.stale else '')
+        output = WindowOutput(self.planner.keeper.window, reason, now_s, self.planner.source)
+        key = (output.level, output.message)
+        if key == self._published:
+            return None
+        self._published = key
+        return output

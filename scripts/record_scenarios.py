@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""Make the scenario library in bags/: sea states 2-8 x both designs, fixed seeds, + bags/index.yaml.
+"""Make the scenario library in bags/: sea states 2-8 x both designs, fixed seeds, + bags/index.yaml;
+and two launch-window scenarios (radar scans + launch_window, 160 s), see WINDOW_SCENARIOS.
 
     .venv/bin/python scripts/record_scenarios.py            # all 14 (refuses to replace a bag)
     .venv/bin/python scripts/record_scenarios.py --force    # re-make them (same seed -> same bytes)
@@ -13,9 +14,12 @@ from the core, through the very code paths the nodes publish with:
   sample grid, turned into messages by ``FpsoMotionNode.publish_sample`` itself (called on
   a collector instead of publishers) and ``conversions``;
 - the sea state, latched: ``conversions.sea_state_to_status``, as ``fpso_motion`` publishes it;
+- wave radar scans (window scenarios): ``wave_radar.scan_messages``, what the
+  ``wave_radar`` node publishes, scan k stamped k x 2.5 s from k = 0;
 - advisories (and, once a launch is in the scenario, craft motion, tension, phase, events
-  and limit status): the offline replay harness, i.e. the core objects the nodes wrap,
-  on the node's timers in simulated time, converted by ``conversions``;
+  and limit status; in a window scenario the ``launch_window`` output): the offline replay
+  harness, i.e. the core objects the nodes wrap, on the node's timers in simulated time,
+  converted by ``conversions``;
 - serialised by ``rclpy.serialization`` (the CDR the DDS layer carries; its alignment
   padding zeroed, see :func:`canonical_cdr`), timestamped with the message stamp (what the
   recorder writes under sim time with no latency).
@@ -56,7 +60,9 @@ from rescue_craft_sim.nodes.fpso_motion import FpsoMotionNode, resolve_rao_path 
 from rescue_craft_sim.nodes.motion_source import MotionSource, make_response  # noqa: E402
 from rescue_craft_sim.replay_harness import HarnessOptions, StreamMessage, run_harness  # noqa: E402
 from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
-from rescue_craft_sim.waves import load_wave_settings  # noqa: E402
+from rescue_craft_sim.nodes.wave_radar import scan_messages  # noqa: E402
+from rescue_craft_sim.wave_radar import WaveRadar, load_radar_settings  # noqa: E402
+from rescue_craft_sim.waves import load_wave_settings, realise_waves  # noqa: E402
 
 SEA_STATES = ('2', '3', '4', '5', '6', '7', '8')
 from rescue_craft_sim.parameters import DESIGNS  # noqa: E402,F401 - one home
@@ -77,7 +83,17 @@ TOPIC_QOS = {
     'craft/odom': qos.SENSOR, 'craft/accel': qos.SENSOR, 'craft/imu': qos.SENSOR,
     'wire/tension': qos.SENSOR, 'sea_state': qos.LATCHED, 'advisory': qos.LATCHED,
     'launch/phase': qos.EVENTS, 'launch/events': qos.EVENTS, 'limit_status': qos.DIAGNOSTICS,
+    'wave_radar/scan': qos.SENSOR, 'launch_window': qos.LATCHED,
 }
+# Window scenarios: the radar's first scan after the clock start is at 2.5 s, its full 120 s
+# history there from 122.5 s, so 160 s of sea; the launch_window node's parameters
+# (docs/bags.md): a search every 20 s (the first with enough scans at 141 s, then 161 s),
+# a 30 s horizon and one ensemble candidate besides "now" (25 runs each), so that replaying
+# them in the test suite stays within a minute or two; no launch (no craft messages).
+WINDOW_DURATION_S = 160.0
+WINDOW_SETTINGS = {'source': 'radar', 'period_s': 20.0, 'check_period_s': 0.5, 'horizon_s': 30.0,
+                   'candidate_step_s': 5.0, 'ensemble_runs': 25, 'ensemble_candidates': 1}
+WINDOW_SCENARIOS = (('3', 'conventional'), ('6', 'concept'))   # where timing helps (docs/studies/)
 
 
 @dataclass(frozen=True)
@@ -88,19 +104,23 @@ class Scenario:
     duration_s: float = DURATION_S
     rate_hz: float = RATE_HZ
     launch_start_s: Optional[float] = None   # None: no launch in the bag (advisory path only)
+    windows: bool = False                     # radar scans and the launch_window output
 
     @property
     def name(self) -> str:
-        return f'ss{self.sea_state}_{self.design}'
+        return f'ss{self.sea_state}_{self.design}' + ('_window' if self.windows else '')
 
 
 LAUNCH_AT_S = 5.0            # the launch/start call, s after the clock start (graph_driver's trigger)
 
 
 def library(launch_start_s: Optional[float] = LAUNCH_AT_S) -> List[Scenario]:
-    """The 14 scenarios; seed = 100 * sea state + design index (fixed)."""
+    """The 14 scenarios (seed = 100 * sea state + design index, fixed) and the window ones
+    (the same seeds, 160 s, no launch)."""
     return [Scenario(ss, design, 100 * int(ss) + i, launch_start_s=launch_start_s)
-            for ss in SEA_STATES for i, design in enumerate(DESIGNS)]
+            for ss in SEA_STATES for i, design in enumerate(DESIGNS)] + \
+        [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), duration_s=WINDOW_DURATION_S,
+                  windows=True) for ss, design in WINDOW_SCENARIOS]
 
 
 class _Collector:
@@ -140,7 +160,23 @@ def motion_messages(scenario: Scenario) -> List[tuple]:
     out = [(collected[0][0], stamps_ns[0], collected[0][1])]
     for topic, message in collected[1:]:
         out.append((topic, conversions.stamp_to_ns(message.header.stamp), message))
+    if scenario.windows:
+        out += radar_messages(scenario, sea)
     return out
+
+
+def radar_messages(scenario: Scenario, sea) -> List[tuple]:
+    """('wave_radar/scan', stamp_ns, message) of the wave_radar node (default settings) on the
+    scenario's sea: every scan stamped from the clock start to the end (the node, started
+    with the graph, scans from then on)."""
+    settings = load_radar_settings()
+    radar = WaveRadar(realise_waves(sea, scenario.seed, load_wave_settings()), settings, seed=scenario.seed)
+    period_ns = int(round(settings.scan_period_s * 1e9))
+    start_ns = int(round(CLOCK_START_S * 1e9))
+    first_k = -(-start_ns // period_ns)
+    last_k = int(round((CLOCK_START_S + scenario.duration_s) * 1e9)) // period_ns
+    return [('wave_radar/scan', stamp_ns, message)
+            for stamp_ns, message in scan_messages(radar, range(first_k, last_k + 1), period_ns)]
 
 
 def custom_data(scenario: Scenario) -> Dict[str, str]:
@@ -151,6 +187,8 @@ def custom_data(scenario: Scenario) -> Dict[str, str]:
             'advisor_settings': json.dumps(ADVISOR_OVERRIDES, sort_keys=True)}
     if scenario.launch_start_s is not None:
         data['launch_start_s'] = repr(CLOCK_START_S + scenario.launch_start_s)
+    if scenario.windows:
+        data['window_settings'] = json.dumps({**WINDOW_SETTINGS, 'seed': scenario.seed}, sort_keys=True)
     return data
 
 
@@ -186,6 +224,17 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
         launch = {key: peaks.get(key) for key in (
             'status', 'time_to_water_s', 'launch_accel_y_max_g', 'splash_accel_z_up_max_g',
             'wire_tension_max_n', 'collision_count', 'hull_clearance_min_m', 'slack_events')}
+    # the window messages, but the radar's warm-up ("not enough radar scans: have N ...",
+    # one per scan) only as its count and end
+    published = [(round(o.stamp_ns * 1e-9, 6), o.payload.level, o.payload.message)
+                 for o in result.outputs if o.topic == 'launch_window']
+    warm_up = [p for p in published if p[2].startswith('STALE: not enough radar scans')]
+    extra = {'windows': {
+        'published': len(published), 'radar_warm_up': {'messages': len(warm_up),
+                                                       'last_s': warm_up[-1][0] if warm_up else None},
+        'messages': [{'stamp_s': t, 'level': level, 'message': message}
+                     for t, level, message in published if (t, level, message) not in warm_up]}} \
+        if scenario.windows else {}
     return {'name': scenario.name, 'path': scenario.name, 'design': scenario.design,
             'sea_state': scenario.sea_state, 'hs_m': sea.hs_m, 'tp_s': sea.tp_s,
             'wind_mean_kn': sea.wind_mean_kn, 'wind_std_kn': sea.wind_std_kn, 'spectrum': sea.spectrum,
@@ -194,7 +243,7 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
             'advisor': dict(ADVISOR_OVERRIDES), 'messages': len(everything),
             'advisory': {'level': final['level'], 'reason': final['reason'],
                          'limiting_criterion': final['limiting_criterion'], 'source': final['source']},
-            'advisories': advisories, 'launch': launch,
+            'advisories': advisories, 'launch': launch, **extra,
             '_wall_s': round(time.perf_counter() - started, 2)}
 
 

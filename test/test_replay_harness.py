@@ -14,8 +14,9 @@ import yaml
 from launch_fakes import benign
 from rescue_craft_sim.bag_io import BagTopicError, BagWriter, open_bag
 from rescue_craft_sim.nodes.conversions import harness_output_message
-from rescue_craft_sim.replay_harness import (HarnessOptions, StreamMessage, compare_advisories, replay_bag,
-                                             rerun_bag, run_harness)
+from rescue_craft_sim.message_fields import status_fields
+from rescue_craft_sim.replay_harness import (HarnessOptions, StreamMessage, bag_windows, compare_advisories,
+                                             replay_bag, rerun_bag, run_harness)
 
 REPO = Path(__file__).resolve().parents[1]
 BAGS = REPO / 'bags'
@@ -84,6 +85,34 @@ def test_each_scenario_bag_replays_to_its_recorded_advisories_exactly(entry):
             replayed = [record_scenarios.canonical_cdr(harness_output_message(o)) for o in result.outputs if o.topic == topic]
             assert replayed == recorded, f'{topic}: {MODEL_CHANGED}'
             assert len(recorded) > 0 or entry['launch'] is None, topic
+        scans = reader.topics['/wave_radar/scan'].count if '/wave_radar/scan' in reader.topics else 0
+    # and the launch windows (window scenarios): every message, its level, text and values
+    recorded_windows = [(r.stamp_ns, r.level, r.reason, r.values) for r in bag_windows(BAGS / entry['path'])]
+    replayed_windows = [(o.stamp_ns, *status_fields(harness_output_message(o)))
+                        for o in result.outputs if o.topic == 'launch_window']
+    assert replayed_windows == recorded_windows, f'launch_window: {MODEL_CHANGED}'
+    assert result.radar_scans == scans
+    assert bool(recorded_windows) == ('windows' in entry)
+
+
+WINDOW_ENTRIES = [e for e in ENTRIES if 'windows' in e]
+
+
+@needs_library
+def test_the_window_scenarios_hold_the_radar_warm_up_then_windows():
+    assert {(e['sea_state'], e['design']) for e in WINDOW_ENTRIES} == {('3', 'conventional'), ('6', 'concept')}
+    for entry in WINDOW_ENTRIES:
+        windows = bag_windows(BAGS / entry['path'])
+        # STALE while the radar history fills (the reason names the scans), never a window before
+        warm = [w for w in windows if w.reason.startswith('STALE: not enough radar scans')]
+        assert len(warm) == entry['windows']['radar_warm_up']['messages'] >= 40
+        assert warm[0].reason.startswith('STALE: not enough radar scans: have 1, need 49 for a 120 s history')
+        first = next(i for i, w in enumerate(windows) if w.level != 'STALE')
+        assert all(w.level == 'STALE' for w in windows[:first])
+        assert windows[first].stamp_ns * 1e-9 >= 122.5            # the 49th scan after the clock start
+        good = [w for w in windows if w.level != 'STALE']
+        assert good and all(w.reason.startswith(('launch now', 'wait', 'no window')) for w in good)
+        assert all(w.values['source'] == 'radar' and float(w.values['predictable_s']) > 0 for w in good)
 
 
 @needs_library

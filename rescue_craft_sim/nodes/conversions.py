@@ -22,7 +22,8 @@ from ..message_fields import status_fields as status_to_advisory_fields  # noqa:
 from ..stages import CraftOutput, DynamicsOutput, EventOutput, PhaseOutput
 from .diagnostic_messages import (LEVEL_BYTES, LEVEL_NAMES, advisory_to_status, criterion_to_status,  # noqa: F401
                                   diagnostic_array, diagnostic_status, format_value, key_values,
-                                  level_bytes, limit_summary_to_array, optional_float, sea_state_to_status)
+                                  level_bytes, limit_summary_to_array, optional_float, sea_state_to_status,
+                                  window_to_status)
 from .motion_messages import (WORLD_FRAME, Vector3, accel_to_yz, as_stamp, craft_imu_message,  # noqa: F401
                               craft_output_to_messages, craft_sample_to_messages, fpso_motion_to_messages,
                               imu_to_core, ns_to_stamp, planar_state_to_messages, roll_quaternion, s_to_stamp,
@@ -52,6 +53,8 @@ def harness_output_message(output) -> object:
         return advisory_to_status(payload, 'launch_advisor', payload.values.get('design', ''))
     if output.topic == 'limit_status':
         return limit_summary_to_array(payload, 'limit_monitor')
+    if output.topic == 'launch_window':
+        return window_to_status(payload)
     for topic, message in dynamics_output_messages(payload):
         if topic == output.topic:
             return message

@@ -8,7 +8,7 @@ message constants here (:data:`LEVEL_BYTES`), never from ASCII digits; reading t
 from __future__ import annotations
 
 import math
-from typing import Dict, Iterable, Mapping, Optional
+from typing import Any, Dict, Iterable, Mapping, Optional
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
@@ -103,3 +103,11 @@ def optional_float(text: Optional[str]) -> float:
         return float(text) if text is not None else math.nan
     except ValueError:
         return math.nan
+
+
+def window_to_status(output: Any, name: str = 'launch_window') -> DiagnosticStatus:
+    """A :class:`rescue_craft_sim.stages.WindowOutput` -> the ``launch_window`` message: the
+    window (level of its best start, "launch now" / "wait N s" / "no window ..."), or STALE
+    with its reason; values from ``output.values()``."""
+    design = output.window.design if output.level != 'STALE' else ''
+    return diagnostic_status(name, output.level, output.message, output.values(), design)

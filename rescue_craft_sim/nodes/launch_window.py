@@ -17,23 +17,21 @@ scans themselves.
 """
 from __future__ import annotations
 
-import dataclasses
-import json
 import sys
 from concurrent.futures import Future
 from typing import Any, Dict, Optional, Sequence
 
-import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus
 from rclpy.node import Node
 from rclpy.timer import Timer
 from sensor_msgs.msg import PointCloud2
 
-from ..launch_window import LaunchWindow, WindowPlanner, WindowSettings, load_window_settings, plan_window
+from ..launch_window import NODE_WINDOW_KEYS, WindowPlanner, load_window_settings, node_planner, plan_window
 from ..parameters import load_launch_config
 from ..sea_states import SeaState
-from ..wave_prediction import RadarHistoryError, load_prediction_settings
-from ..wave_radar import RadarScan, RadarSettings
+from ..stages import WindowPublication
+from ..wave_prediction import load_prediction_settings
+from ..wave_radar import RadarScan
 from . import conversions, qos
 from .launch_advisor import PredictionWorker
 from .motion_input import FpsoMotionInput
@@ -43,7 +41,7 @@ from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
 NAME = 'launch_window'
 _BASE = load_window_settings()
 _PREDICTION = load_prediction_settings()
-WINDOW_KEYS = ('horizon_s', 'candidate_step_s', 'ensemble_runs', 'ensemble_candidates')
+WINDOW_KEYS = NODE_WINDOW_KEYS
 PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('seed', 1, 'seed of the nominal runs\' gusts', integer_at_least(0)),
     ParamSpec('design', 'conventional', 'conventional | concept', one_of(('conventional', 'concept'))),
@@ -62,38 +60,13 @@ PARAMETERS = SEA_PARAMETERS + (
 )
 
 
-def window_to_status(window: Optional[LaunchWindow], stale_reason: str, now_s: float,
-                     source: str) -> DiagnosticStatus:
-    """The ``launch_window`` message: the window, or STALE with its reason."""
-    if window is None or stale_reason:
-        return conversions.diagnostic_status(NAME, 'STALE', stale_reason or 'STALE: no window',
-                                             {'level': 'STALE', 'source': source, 'stamp_s': now_s})
-    assert window.best_start_s is not None, 'plan_window always sets a best start'
-    values = window.to_dict()
-    candidates = [{'start_s': c['start_s'], 'p_exceed': c['p_exceed'], 'level': c['level']}
-                  for c in values['candidates']]
-    return conversions.diagnostic_status(NAME, window.level_best, window_message_now(window, now_s), {
-        'level': window.level_best, 'source': window.source, 'stamp_s': window.stamp_s,
-        'best_start_s': window.best_start_s, 'best_start_in_s': window.best_start_s - now_s,
-        'p_exceed_best': window.p_exceed_best, 'p_exceed_now': window.p_exceed_now,
-        'level_now': window.level_now, 'predictable_s': window.predictable_s,
-        'valid_until_s': window.valid_until_s, 'candidates': json.dumps(candidates)}, window.design)
-
-
-def window_message_now(window: LaunchWindow, now_s: float) -> str:
-    from ..launch_window import window_message
-    assert window.best_start_s is not None, 'plan_window always sets a best start'
-    return window_message(window.best_start_s - now_s, window.level_best, window.horizon_s)
-
-
 class LaunchWindowNode(Node):
     def __init__(self) -> None:
         super().__init__(NAME)
         self._planner: Optional[WindowPlanner] = None
         self._pool = PredictionWorker()   # the advisor's worker: warmed up, dies with this node
         self._pending: Optional[Future] = None
-        self._error = ''
-        self._published: Optional[tuple] = None
+        self._publication: Optional[WindowPublication] = None
         self._timer: Optional[Timer] = None
         self._check_timer: Optional[Timer] = None
         self._topic_sea: Optional[SeaState] = None
@@ -119,17 +92,17 @@ class LaunchWindowNode(Node):
         base = self._planner
         sea = self._topic_sea if (values['sea_state_input'] == 'topic' and self._topic_sea) \
             else sea_from_parameters(values)
-        settings = WindowSettings(**{**{f: getattr(_BASE, f) for f in WindowSettings.__dataclass_fields__},
-                                     **{k: values[k] for k in WINDOW_KEYS}})
-        prediction = dataclasses.replace(_PREDICTION, history_s=values['history_s'])
-        planner = WindowPlanner(config, sea, self._now_s, values['source'], settings,
-                                prediction_settings=prediction, nominal_seed=values['seed'])
+        planner = node_planner(config, sea, self._now_s, values['source'], values['seed'],
+                               values, values['history_s'])
         if base is not None and base.source == planner.source:   # keep the inputs held
             planner.scans, planner.motion = base.scans, base.motion
             planner.radar_settings = base.radar_settings
             planner.keeper.last_valid_input_s = base.keeper.last_valid_input_s
         self._planner = planner
-        self._published = None
+        if self._publication is None:
+            self._publication = WindowPublication(planner)
+        else:
+            self._publication.reset(planner)
         if 'period_s' in changed:
             if self._timer is not None:
                 self.destroy_timer(self._timer)
@@ -146,21 +119,7 @@ class LaunchWindowNode(Node):
         except conversions.ConversionError as error:
             self.get_logger().warning(str(error))
             return
-        planner = self._active_planner()
-        if ranges.size > 2 and planner.radar_settings.ranges_m.size != ranges.size \
-                or ranges.size > 2 and planner.radar_settings.r_min_m != ranges[0]:
-            spacing = float(ranges[1] - ranges[0])
-            planner.radar_settings = RadarSettings(planner.radar_settings.scan_period_s,
-                                                   float(ranges[-1]), float(ranges[0]), spacing, 0.0)
-        planner.add_scan(RadarScan(stamp, ranges, elevation))
-        # the scan period is not in a scan: the shortest interval between the scans held
-        # (what "need N scans" counts; a dropped scan only lengthens one interval)
-        stamps = np.array([s.stamp_s for s in planner.scans])
-        steps = np.diff(stamps)
-        steps = steps[steps > 1e-6]
-        if steps.size and abs(float(np.min(steps)) - planner.radar_settings.scan_period_s) > 1e-6:
-            planner.radar_settings = dataclasses.replace(planner.radar_settings,
-                                                         scan_period_s=float(np.min(steps)))
+        self._active_planner().adopt_scan(RadarScan(stamp, ranges, elevation))
 
     def _on_motion(self, t_s: float, displacement, velocity, acceleration) -> None:
         self._active_planner().add_motion(t_s, displacement, velocity, acceleration)
@@ -175,40 +134,25 @@ class LaunchWindowNode(Node):
         if self.params['sea_state_input'] == 'topic':
             self._active_planner().sea = sea
 
-    # search and publication -----------------------------------------------------
+    # search and publication (the rules: stages.WindowPublication, shared with the harness)
     def _search(self) -> None:
         if self._pending is not None and not self._pending.done():
             return
-        planner = self._active_planner()
-        if planner.status().stale and planner.keeper.last_valid_input_s is None:
+        assert self._publication is not None, 'set by the first _apply, in __init__'
+        if not self._publication.wants_search():
             return
-        if planner.keeper.window is None and planner.history_shortfall():
-            return   # STALE with that reason (planner.status): a search could not stand on it
-        self._pending = self._pool.submit(plan_window, planner.snapshot(), self._now_s())
+        self._pending = self._pool.submit(plan_window, self._active_planner().snapshot(), self._now_s())
 
     def _check(self) -> None:
-        planner = self._active_planner()
         if self._pending is not None and self._pending.done():
             future, self._pending = self._pending, None
             error = future.exception()
-            if error is None:
-                planner.set_window(future.result())
-                self._error = ''
-            elif isinstance(error, RadarHistoryError):   # an expected state, said plainly
-                planner.keeper.window = None
-                self._error = f'STALE: {error}'
-            else:
-                planner.keeper.window = None
-                self._error = f'STALE: window search failed ({type(error).__name__}: {error})'
-        status = planner.status()
-        reason = self._error or (status.reason if status.stale else '')
-        window = planner.keeper.window
-        now = self._now_s()
-        message = window_to_status(window, reason, now, planner.source)
-        key = (message.level, message.message)
-        if key != self._published:
-            self._published = key
-            self._pub.publish(message)
+            assert self._publication is not None, 'set by the first _apply, in __init__'
+            self._publication.search_done(None if error is not None else future.result(), error)
+        assert self._publication is not None, 'set by the first _apply, in __init__'
+        output = self._publication.check(self._now_s())
+        if output is not None:
+            self._pub.publish(conversions.window_to_status(output, NAME))
 
     def close(self) -> None:
         """Stop the worker process at once (the advisor's teardown)."""

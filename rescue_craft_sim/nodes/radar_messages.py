@@ -1,15 +1,14 @@
 """sensor_msgs/PointCloud2 <-> wave-radar scans (MODEL.md §11)."""
 from __future__ import annotations
 
-from typing import Sequence, Tuple
+from typing import Sequence
 
 import numpy as np
 from sensor_msgs.msg import PointCloud2, PointField
 
-from ..message_fields import ConversionError, stamp_to_s
+from ..message_fields import RADAR_FIELDS  # noqa: F401 - re-exported
+from ..message_fields import radar_scan_fields as cloud_to_radar_scan  # noqa: F401 - one decoder
 from .motion_messages import as_stamp
-
-RADAR_FIELDS = ('y', 'z')   # range along the incoming-wave line (= inertial y, m), elevation (m)
 
 
 def radar_scan_to_cloud(stamp_s: float, range_m: 'Sequence[float] | np.ndarray',
@@ -31,12 +30,3 @@ def radar_scan_to_cloud(stamp_s: float, range_m: 'Sequence[float] | np.ndarray',
     msg.data = data.tobytes()
     msg.is_dense = bool(np.all(np.isfinite(data)))
     return msg
-
-
-def cloud_to_radar_scan(msg: PointCloud2) -> Tuple[float, np.ndarray, np.ndarray]:
-    """Inverse of :func:`radar_scan_to_cloud`: (stamp s, range m, elevation m)."""
-    names = [f.name for f in msg.fields]
-    if tuple(names[:2]) != RADAR_FIELDS or msg.point_step != 16 or msg.is_bigendian:
-        raise ConversionError(f'wave radar scan: expected float64 fields {RADAR_FIELDS}, got {names}')
-    data = np.frombuffer(bytes(msg.data), dtype='<f8').reshape(-1, 2)
-    return stamp_to_s(msg.header.stamp), data[:, 0].copy(), data[:, 1].copy()

@@ -10,7 +10,7 @@ rebuilds the radar from the next scan on.
 from __future__ import annotations
 
 import sys
-from typing import Any, Dict, Optional, Sequence
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 
 from rclpy.node import Node
 from rclpy.timer import Timer
@@ -69,11 +69,20 @@ class WaveRadarNode(Node):
         last_k = now_ns // self._period_ns
         if self._next_k is None or last_k < self._next_k - 1:
             self._next_k = last_k
-        for k in range(max(self._next_k, last_k - MAX_BATCH + 1), last_k + 1):
-            scan = self._radar.scan(k)
-            self._pub.publish(conversions.radar_scan_to_cloud(k * self._period_ns, scan.range_m,
-                                                              scan.elevation_m))
+        for _stamp_ns, message in scan_messages(self._radar, range(max(self._next_k, last_k - MAX_BATCH + 1),
+                                                                    last_k + 1), self._period_ns):
+            self._pub.publish(message)
         self._next_k = last_k + 1
+
+
+def scan_messages(radar: WaveRadar, indices: Iterable[int], period_ns: int) -> List[Tuple[int, PointCloud2]]:
+    """(stamp ns, message) of scans ``indices``, scan k stamped k x ``period_ns`` (what the node
+    publishes; scripts/record_scenarios.py writes the window bags with it)."""
+    out = []
+    for k in indices:
+        scan = radar.scan(k)
+        out.append((k * period_ns, conversions.radar_scan_to_cloud(k * period_ns, scan.range_m, scan.elevation_m)))
+    return out
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:

@@ -11,3 +11,11 @@ run_after_release_s: 5.0
 max_duration_s: 400.0               # a run that never reaches the water stops here ('no_water_contact')
 sail_thrust_n: 3000.0               # after release the coxswain motors clear (v4): outboard thrust, ASSUMPTION (well below bollard pull)
 sail_build_up_s: 1.0                # the thrust builds up linearly over this time from the release
+# Timed water entry (MODEL.md §11, an option, off by default; rescue_craft_sim/timed_entry.py):
+# lower to a hold height above the water, hold, pay out again so that the keel reaches the
+# still waterline at entry_time_s (model time; the window command's --timed-entry picks it)
+timed_entry: false
+hold_height_m: 0.0                  # keel above the still waterline; 0: hold_sigma_factor x sigma of the keel's motion relative to the wave surface (spectrum + RAOs)
+hold_sigma_factor: 3.0              # MODEL.md §11: the hold must clear the waves by >= 3 sigma
+entry_time_s: 0.0                   # 0: hold hold_s, then enter
+hold_s: 10.0                        # ASSUMPTION

@@ -158,6 +158,13 @@ class SequenceParameters:
     hang_s: float = num(10.0, 's', 'MODEL.md §5 (v4)', lo=0.0)
     sail_thrust_n: float = num(3000.0, 'N', 'assumption, MODEL.md §5 step 5', lo=0.0)
     sail_build_up_s: float = num(1.0, 's', 'MODEL.md §5 step 5', lo=1e-3)
+    # timed water entry (MODEL.md §11, option; rescue_craft_sim/timed_entry.py)
+    timed_entry: bool = flag(False, 'MODEL.md §11 (option): lower to a hold height, hold, enter at entry_time_s')
+    hold_height_m: float = num(0.0, 'm', 'keel above the still waterline; 0: hold_sigma_factor x sigma of '
+                               'the keel relative to the waves', lo=0.0, hi=30.0)
+    hold_sigma_factor: float = num(3.0, '-', 'MODEL.md §11 (>= 3 sigma)', lo=0.0, hi=10.0)
+    entry_time_s: float = num(0.0, 's', 'model time the keel is to reach the water; 0: after hold_s', lo=0.0)
+    hold_s: float = num(10.0, 's', 'hold when no entry_time_s is given, ASSUMPTION', lo=0.0)
 
 
 @dataclass(frozen=True)

@@ -249,7 +249,7 @@ def initial_state(config: LaunchConfig, p: np.ndarray, timing: Optional[LaunchTi
         x[L.X_BETA] = p[L.P_BETA0]
     ctl = np.zeros(L.N_CONTROL)
     for name in ('t_contact', 't_release', 't_boom_reached', 't_craft_winch', 't_brake', 't_swing',
-                 'painter_length0', 'ct_t0'):
+                 'painter_length0', 'ct_t0', 'hold_payout', 'hold_resume', 't_hold', 't_resume'):
         ctl[L.CONTROL_NAMES.index(name)] = math.nan
     ctl[L.C_WAS_TAUT] = 1.0
     ctl[L.C_DONE_STEP] = -1.0
@@ -394,7 +394,8 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
                       waves: Optional[Sequence[WaveField]] = None,
                       output_rate_hz: Optional[float] = None,
                       return_series: bool = False,
-                      winch_starts_s: Optional[Sequence[float]] = None) -> List:
+                      winch_starts_s: Optional[Sequence[float]] = None,
+                      entry_times_s: Optional[Sequence[float]] = None) -> List:
     """Run one launch per seed (in parallel over the cores). Returns a list of
     :class:`LaunchPeaks`, or of :class:`LaunchResult` when ``return_series``.
 
@@ -402,6 +403,8 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     RAO response; ``waves`` set the wave at the craft (default: each seed's realisation).
     ``winch_starts_s`` (one per seed, model time) start each run's winch at its own time
     (default ``sequence.winch_start_s``): a window search runs its candidates in one call.
+    ``entry_times_s`` (one per seed, model time; needs ``sequence.timed_entry``): each run's
+    timed water entry (default ``sequence.entry_time_s``; rescue_craft_sim/timed_entry.py).
     """
     started = time.perf_counter()
     seeds = [int(s) for s in seeds]
@@ -427,6 +430,18 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     peaks = np.zeros((n_runs, L.N_PEAKS))
     for r in range(n_runs):
         xs[r], ctls[r], peaks[r] = initial_state(config, p, timings[r])
+    if entry_times_s is not None and not config.sequence.timed_entry:
+        raise ValueError('entry_times_s needs sequence.timed_entry')
+    if config.sequence.timed_entry:   # off (the default): the hold controls stay NaN
+        from .timed_entry import entry_plan, hold_height_m
+        height = hold_height_m(config, sea, rao)
+        entries = [None] * n_runs if entry_times_s is None else list(entry_times_s)
+        if len(entries) != n_runs:
+            raise ValueError(f'entry_times_s has {len(entries)} entries for {n_runs} seeds')
+        for r in range(n_runs):
+            plan = entry_plan(config, sea, timings[r].winch_start_s, entries[r], rao, height)
+            ctls[r, L.C_HOLD_PAYOUT] = plan.hold_payout_m
+            ctls[r, L.C_HOLD_RESUME] = plan.resume_s
     first_start = min(t.run_start_s for t in timings)
     last_end = max(t.run_start_s for t in timings) + config.sequence.max_duration_s
     gust_sets = [wind_gusts_m_s(sea, s, config, first_start, last_end) for s in seeds]

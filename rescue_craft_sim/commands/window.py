@@ -41,6 +41,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--source', choices=('radar', 'motion'), default='radar')
     parser.add_argument('--runs', type=int, metavar='N', help='ensemble runs per ensemble candidate (default 25)')
     parser.add_argument('--range', type=float, metavar='M', help='radar range R used by the fit, m (default 1500)')
+    parser.add_argument('--timed-entry', action='store_true',
+                        help='timed water entry (MODEL.md §11): the winch starts now, the craft holds '
+                             'at 3 sigma of its motion relative to the waves above the water, and the '
+                             'candidates are the water-entry times after the hold')
     parser.add_argument('--json', action='store_true', help='print one JSON object')
 
 
@@ -93,6 +97,8 @@ def run(args: argparse.Namespace) -> int:
         overrides['candidate_step_s'] = args.step
     if args.runs is not None:
         overrides['ensemble_runs'] = args.runs
+    if args.timed_entry:
+        overrides['timed_entry'] = True
     settings = load_window_settings(overrides=overrides or None)
     config = load_launch_config(args.design)
     rao = load_rao_table(config.fpso.rao_path())
@@ -101,21 +107,28 @@ def run(args: argparse.Namespace) -> int:
     window = search_window(config, sea, forecast, args.at, policy, settings=settings,
                            nominal_seed=args.seed)
     summary = window.to_dict()
+    timed = '' if window.best_entry_s is None else \
+        f' --set sequence.timed_entry=true --set sequence.entry_time_s={window.best_entry_s:.6g}'
     summary.update({'seed': args.seed, 'sea_state': sea_to_dict(sea), 'forecast': info,
                     'replay': f'rescue-craft-sim simulate --design {args.design} {_sea_part(args)} '
-                              f'--seed {args.seed} --set sequence.winch_start_s={window.best_start_s:g}'})
+                              f'--seed {args.seed} --set sequence.winch_start_s={window.best_start_s:g}'
+                              + timed})
     if args.json:
         print_json(summary)
         return 0
     print(f'{window.design} launch window, {sea.name}, seed {args.seed}, now = {args.at:g} s, '
           f'source {window.source}: {window.message}')
-    print(f'  best winch start {window.best_start_s:g} s: P(exceed) {window.p_exceed_best:.2f} '
+    what = 'winch start' if window.best_entry_s is None else \
+        f'water entry {window.best_entry_s:.1f} s after a hold at {window.hold_height_m:.2f} m, winch start'
+    print(f'  best {what} {window.best_start_s:g} s: P(exceed) {window.p_exceed_best:.2f} '
           f'({window.level_best}); now: {window.p_exceed_now:.2f} ({window.level_now}); '
           f'predictable {window.predictable_s:.0f} s; valid until {window.valid_until_s:.1f} s')
-    print('  start_s  nominal   severity  ensemble P(exceed)  level    in zone')
+    column = 'start_s' if window.best_entry_s is None else 'entry_s'
+    print(f'  {column}  nominal   severity  ensemble P(exceed)  level    in zone')
     for c in window.candidates:
         p = '' if c.p_exceed is None else f'{c.p_exceed:.2f} ({c.n_runs} runs)'
-        print(f'  {c.start_s:7.1f}  {c.nominal_level:<8}  {c.nominal_severity:8.3f}  {p:<18}  '
+        at = c.start_s if c.entry_s is None else c.entry_s
+        print(f'  {at:7.1f}  {c.nominal_level:<8}  {c.nominal_severity:8.3f}  {p:<18}  '
               f'{(c.level or ""):<7}  {"yes" if c.inside_zone else "no"}')
     print(f'  replay: {summary["replay"]}')
     print(f'  {window.wall_time_s:.1f} s wall time')

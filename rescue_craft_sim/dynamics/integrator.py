@@ -52,6 +52,29 @@ def _hang_in_equilibrium(x, p, diag):
 
 
 @njit(cache=True)
+def _timed_entry(t, x, ctl, p):
+    """Timed water entry (MODEL.md §11, an option): brake the fall winch so that it stops
+    at the hold pay-out (braking at ``stop_decel`` from its speed: s + v²/2a reaches the
+    mark), hold, and pay out again at ``hold_resume``. Off (NaN hold pay-out) the sequence
+    is untouched. A craft that touches the water during the hold goes on as any first
+    contact does (the splash-zone sequence); it then never resumes."""
+    if math.isnan(ctl[L.C_T_HOLD]):
+        speed = x[L.X_S_DOT]
+        if x[L.X_S] + 0.5 * speed * speed / p[L.P_STOP_DECEL] >= ctl[L.C_HOLD_PAYOUT] - 1e-9:
+            ctl[L.C_FALL_SPEED_CMD] = 0.0
+            ctl[L.C_FALL_ACCEL_LIMIT] = p[L.P_STOP_DECEL]
+            ctl[L.C_T_HOLD] = t
+            return True
+        return False
+    if math.isnan(ctl[L.C_T_RESUME]) and t >= ctl[L.C_HOLD_RESUME] - 1e-9:
+        ctl[L.C_FALL_SPEED_CMD] = p[L.P_PAYOUT_SPEED]
+        ctl[L.C_FALL_ACCEL_LIMIT] = p[L.P_WINCH_ACCEL]
+        ctl[L.C_T_RESUME] = t
+        return True
+    return False
+
+
+@njit(cache=True)
 def sequence_update(t, x, ctl, p, diag, peaks):
     """Launch sequence and fail-safe checks at the start of a step. Returns True when a
     control or the state changed (the caller then re-evaluates the right-hand side)."""
@@ -107,6 +130,9 @@ def sequence_update(t, x, ctl, p, diag, peaks):
                 and t >= ctl[L.C_T_BOOM_REACHED] + p[L.P_BOOM_SETTLE] - 1e-9:
             _start_fall_winch(t, p, ctl)
             changed = True
+    if phase == PHASE_LOWERING and not math.isnan(ctl[L.C_HOLD_PAYOUT]) \
+            and not math.isnan(ctl[L.C_T_CRAFT_WINCH]):
+        changed = _timed_entry(t, x, ctl, p) or changed
     draft = diag[L.D_DRAFT]
     if phase == PHASE_LOWERING and draft > 0.0:
         ctl[L.C_T_CONTACT] = t

@@ -37,7 +37,8 @@ CONTROL_NAMES = (
     't_contact', 't_release', 't_boom_reached', 't_craft_winch', 't_brake', 'was_taut',
     'was_contact', 'next_output', 'status', 'failure', 'release_timed_out', 't_swing',
     'in_water_prev', 'done_step', 'equilibrated', 'ct_integral', 'ct_t0', 'ct_tension0',
-    'painter_length0', 'run_start', 'winch_start', 'ramp_on',
+    'painter_length0', 'run_start', 'winch_start', 'ramp_on', 'hold_payout', 'hold_resume',
+    't_hold', 't_resume',
 )
 
 DIAG_NAMES = (
@@ -207,6 +208,10 @@ C_PAINTER_LENGTH0 = 24
 C_RUN_START = 25
 C_WINCH_START = 26
 C_RAMP_ON = 27
+C_HOLD_PAYOUT = 28     # timed water entry: pay-out (m) to hold at; NaN = off (the default)
+C_HOLD_RESUME = 29     # model time to pay out again from the hold
+C_T_HOLD = 30          # when the winch was braked for the hold (NaN: not yet)
+C_T_RESUME = 31        # when it paid out again (NaN: not yet)
 
 # diagnostics (DIAG_NAMES, unit suffix dropped)
 D_NOCK_Y = 0

@@ -49,8 +49,8 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 30.075000000000003
-    launch_accel_y_max_g: 0.006608432809521466
-    splash_accel_z_up_max_g: 0.2751255183373373
+    launch_accel_y_max_g: 0.006608432809521475
+    splash_accel_z_up_max_g: 0.275125518337337
     wire_tension_max_n: 36900.18516058199
     collision_count: 0
     hull_clearance_min_m: 0.3426297526951778
@@ -145,8 +145,8 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 30.47
-    launch_accel_y_max_g: 0.01612511416709988
-    splash_accel_z_up_max_g: 0.3433176895383613
+    launch_accel_y_max_g: 0.016125114167099885
+    splash_accel_z_up_max_g: 0.34331768953836134
     wire_tension_max_n: 36986.1860147381
     collision_count: 1
     hull_clearance_min_m: -0.023751562908458368
@@ -241,8 +241,8 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 31.119999999999997
-    launch_accel_y_max_g: 1.926287948448388
-    splash_accel_z_up_max_g: 0.3525775922181153
+    launch_accel_y_max_g: 1.9262879484483968
+    splash_accel_z_up_max_g: 0.3525775922181157
     wire_tension_max_n: 37250.981956423595
     collision_count: 1
     hull_clearance_min_m: -0.027549494124649243
@@ -337,11 +337,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 28.71
-    launch_accel_y_max_g: 2.077412868889333
-    splash_accel_z_up_max_g: 0.38954639024840787
-    wire_tension_max_n: 38060.87641092475
+    launch_accel_y_max_g: 2.0774128688897746
+    splash_accel_z_up_max_g: 0.3895463902484173
+    wire_tension_max_n: 38060.876410924735
     collision_count: 3
-    hull_clearance_min_m: -0.029784675053466714
+    hull_clearance_min_m: -0.029784675053470266
     slack_events: 1
 - name: ss5_concept
   path: ss5_concept
@@ -433,11 +433,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 31.740000000000002
-    launch_accel_y_max_g: 2.5860298892459816
-    splash_accel_z_up_max_g: 0.44198186685495433
-    wire_tension_max_n: 39310.51032758555
+    launch_accel_y_max_g: 2.5860298892465843
+    splash_accel_z_up_max_g: 0.441981866854935
+    wire_tension_max_n: 39310.5103275855
     collision_count: 6
-    hull_clearance_min_m: -0.03766600729404246
+    hull_clearance_min_m: -0.03766600729404601
     slack_events: 1
 - name: ss6_concept
   path: ss6_concept
@@ -529,11 +529,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 27.075000000000003
-    launch_accel_y_max_g: 1.712987778332425
-    splash_accel_z_up_max_g: 0.6821070118878867
+    launch_accel_y_max_g: 1.7129877783327607
+    splash_accel_z_up_max_g: 0.6821070118880483
     wire_tension_max_n: 40115.34083651739
     collision_count: 21
-    hull_clearance_min_m: -0.05113668810547267
+    hull_clearance_min_m: -0.051136688105749784
     slack_events: 1
 - name: ss7_concept
   path: ss7_concept
@@ -623,11 +623,11 @@ scenarios:
   launch:
     status: capsized
     time_to_water_s: 29.785000000000004
-    launch_accel_y_max_g: 4.663814605003354
-    splash_accel_z_up_max_g: 0.93520240494297
-    wire_tension_max_n: 44913.12905589869
+    launch_accel_y_max_g: 4.663814605003411
+    splash_accel_z_up_max_g: 0.9352024049605764
+    wire_tension_max_n: 44913.12905589887
     collision_count: 18
-    hull_clearance_min_m: -0.19716854592720523
+    hull_clearance_min_m: -0.1971685459279513
     slack_events: 1
 - name: ss8_concept
   path: ss8_concept

@@ -83,7 +83,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -106,7 +106,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -129,7 +129,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -152,7 +152,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -221,7 +221,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -244,7 +244,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -267,7 +267,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:
@@ -290,7 +290,7 @@ rosbag2_bagfile_information:
         deadline:
           nsec: 0
           sec: 0
-        depth: 50
+        depth: 500
         durability: volatile
         history: keep_last
         lifespan:

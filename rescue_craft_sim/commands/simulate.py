@@ -95,6 +95,12 @@ def run(args: argparse.Namespace) -> int:
     result = simulate_launch(config, sea, args.seed, output_rate_hz=args.rate if args.out else None)
     summary = peaks_summary(result.peaks, result.wall_time_s)
     summary['sea_state'] = sea_to_dict(sea)
+    if config.sequence.timed_entry:   # what the hold was (the run's peaks do not say)
+        from ..timed_entry import entry_plan
+        plan = entry_plan(config, sea, config.sequence.winch_start_s)
+        summary['timed_entry'] = {'hold_height_m': round(plan.hold_height_m, 4),
+                                  'hold_reached_s': round(plan.hold_reached_s, 3),
+                                  'resume_s': round(plan.resume_s, 3), 'entry_s': round(plan.entry_s, 3)}
     try:
         summary['judgement'] = judge_launch_summary(result.peaks, policy)
     except AttributeError as error:  # peaks without a field the policy judges: say so, never a GO
@@ -121,6 +127,10 @@ def run(args: argparse.Namespace) -> int:
         if p.status == 'diverged':
             print('  the run left physical bounds: its numbers are not valid')
         fmt = lambda v, unit: 'never' if v is None else f'{v:.2f} {unit}'  # noqa: E731
+        if 'timed_entry' in summary:
+            te = summary['timed_entry']
+            print(f'  timed entry: hold {te["hold_height_m"]:.2f} m above the water from {te["hold_reached_s"]:.1f} s, '
+                  f'pay out at {te["resume_s"]:.1f} s to enter at {te["entry_s"]:.1f} s (model time)')
         print(f'  water contact {fmt(summary["time_to_water_s"], "s")} after winch start, release at '
               f'{fmt(summary["release_time_s"], "s")}, keel {fmt(summary["release_keel_height_m"], "m")} '
               f'above the water at release')

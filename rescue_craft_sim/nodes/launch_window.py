@@ -37,6 +37,7 @@ from .launch_advisor import PredictionWorker
 from .motion_input import FpsoMotionInput
 from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node
 from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
+from .sim_progress import SimProgressReporter
 
 NAME = 'launch_window'
 _BASE = load_window_settings()
@@ -73,7 +74,9 @@ class LaunchWindowNode(Node):
         self._pub = self.create_publisher(DiagnosticStatus, 'launch_window', qos.LATCHED)
         self.params = ValidatedParameters(self, PARAMETERS, self._apply)
         self._config = load_launch_config(self.params['design'])
-        self._motion = FpsoMotionInput(self, self._config.fpso.cog_z_m, self._on_motion)
+        self.progress = SimProgressReporter(self)
+        self._motion = FpsoMotionInput(self, self._config.fpso.cog_z_m, self._on_motion,
+                                       progress=self.progress)
         self.create_subscription(PointCloud2, 'wave_radar/scan', self._on_scan, qos.SENSOR)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self._check()
@@ -120,6 +123,7 @@ class LaunchWindowNode(Node):
             self.get_logger().warning(str(error))
             return
         self._active_planner().adopt_scan(RadarScan(stamp, ranges, elevation))
+        self.progress.note(int(round(stamp * 1e9)))
 
     def _on_motion(self, t_s: float, displacement, velocity, acceleration) -> None:
         self._active_planner().add_motion(t_s, displacement, velocity, acceleration)

@@ -64,6 +64,22 @@ def rows_from_log(path: Path) -> List[dict]:
     return rows
 
 
+ERROR_LINE = re.compile(r'^\s+(radar|motion)\s+(\w+)\s+(.*)$')
+ERROR_CELL = re.compile(r'(\d+-\d+)s (-?[\d.]+)/([\d.]+)')
+
+
+def errors_from_log(path: Path) -> dict:
+    """The prediction-error table (part A) from a run's printed lines."""
+    table: dict = {}
+    for line in path.read_text().splitlines():
+        m = ERROR_LINE.match(line)
+        if m and 'seed' not in line:
+            for span, corr, nrmse in ERROR_CELL.findall(m[3]):
+                table.setdefault(m[1], {}).setdefault(m[2], {})[span] = {
+                    'correlation': float(corr), 'nrmse': float(nrmse)}
+    return table
+
+
 def merged(data: dict, log_rows: List[dict]) -> dict:
     """``data`` (a window_validation JSON) with the seeds of ``log_rows`` it lacks added to
     its summary; calibration stays the JSON's own (the log does not list every candidate)."""
@@ -89,7 +105,10 @@ def load_validations(paths: List[Path], logs: List[Path]) -> Dict[Tuple[str, str
         m = re.search(r'ss(\d+)_(conventional|concept)', log.name)
         if m is None or (m[2], m[1]) not in out:
             raise SystemExit(f'{log}: name it ..._ss<N>_<design>..., with a --validation JSON of the same')
-        out[(m[2], m[1])] = merged(out[(m[2], m[1])], rows_from_log(log))
+        key = (m[2], m[1])
+        out[key] = merged(out[key], rows_from_log(log))
+        if not out[key].get('prediction_error'):
+            out[key]['prediction_error'] = errors_from_log(log)
     return out
 
 
@@ -114,6 +133,8 @@ def gain_table(design: str, probabilities: Dict[str, float], validations: Dict[T
             room = row['oracle_go'] - row['random_go']
             row['bound'] = room
             row['gain'] = 0.0 if room <= SAME else None
+        elif p == 0.0:
+            row.update(source='P(SS) = 0', gain=0.0, bound=0.0)
         rows.append(row)
     measured = sum(r['p_ss'] * r['gain'] for r in rows if r['gain'] is not None)
     upper = sum(r['p_ss'] * (r['bound'] if r['bound'] is not None else 1.0) for r in rows)
@@ -127,7 +148,11 @@ def pct(v) -> str:
 
 
 def markdown(tables: Dict[str, Tuple[List[dict], dict]], validations, commands: str) -> str:
-    lines = ['# Launch windows: validation and workability gained (MODEL.md §11)', '', commands, '']
+    lines = ['# Launch windows: validation and workability gained (MODEL.md §11)', '', commands, '',
+             '"GO share": the share of true launches that reach no NO-GO level (GO or CAUTION), the '
+             'complement of the exceedance the validation counts. Random start: the mean over the 19 '
+             'candidate starts (every 5 s over 90 s from 600 s) of each sea; advised: the window\'s best '
+             'start; oracle: the best true start of each sea.', '']
     for (design, ss), data in sorted(validations.items()):
         s = data['outcomes_radar']['summary']
         cal_note = '' if s.get('calibration_seeds', s['n_seeds']) == s['n_seeds'] else \
@@ -137,6 +162,17 @@ def markdown(tables: Dict[str, Tuple[List[dict], dict]], validations, commands: 
         for key in ('advised', 'now', 'random', 'oracle'):
             go = s.get(f'{key}_go')
             lines.append(f'| {key} | {100 * s[key]:.0f} % | {"–" if go is None else f"{100 * go:.0f} %"} |')
+        errors = data.get('prediction_error', {})
+        if errors:
+            spans = list(next(iter(next(iter(errors.values())).values())))
+            lines += ['', 'Prediction error against lead (correlation / RMS error ÷ std of the truth):', '',
+                      '| source, quantity | ' + ' | '.join(f'{span} s' for span in spans) + ' |',
+                      '|---|' + '---|' * len(spans)]
+            for source, quantities in errors.items():
+                for quantity, cells in quantities.items():
+                    lines.append(f'| {source}, {quantity} | ' + ' | '.join(
+                        f'{cells[span]["correlation"]:.2f} / {cells[span]["nrmse"]:.2f}' if span in cells else '–'
+                        for span in spans) + ' |')
         lines += ['', 'Calibration (ensemble candidates: predicted P(exceed) → realised):', '',
                   '| bin | n | predicted | realised |', '|---|---|---|---|']
         for c in data['outcomes_radar']['calibration']:
@@ -203,7 +239,7 @@ def plots(validations, tables, out: Path) -> List[Path]:
         fig.savefig(path, dpi=110)
         plt.close(fig)
         written.append(path)
-    fig, axes = plt.subplots(1, len(tables), figsize=(6.5 * len(tables), 4.5), squeeze=False)
+    fig, axes = plt.subplots(1, len(tables), figsize=(6.5 * len(tables), 5.0), squeeze=False)
     for ax, (design, (rows, total)) in zip(axes[0], tables.items()):
         x = np.arange(len(rows))
         random = [100 * (r['random_go'] or 0) for r in rows]
@@ -219,7 +255,7 @@ def plots(validations, tables, out: Path) -> List[Path]:
         ax.set_ylabel('launches reaching no NO-GO level (%)')
         ax.set_ylim(0, 110)
         ax.set_title(f'{design}: weighted gain {100 * total["gain"]:+.1f} points')
-        ax.legend(fontsize=8, loc='lower left')
+        ax.legend(fontsize=8, loc='upper center', bbox_to_anchor=(0.5, -0.14), ncol=3)
     fig.tight_layout()
     path = out / 'window_workability_gain.png'
     fig.savefig(path, dpi=110)

@@ -49,8 +49,8 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 30.075000000000003
-    launch_accel_y_max_g: 0.006608432809521475
-    splash_accel_z_up_max_g: 0.275125518337337
+    launch_accel_y_max_g: 0.006608432809521479
+    splash_accel_z_up_max_g: 0.2751255183373371
     wire_tension_max_n: 36900.18516058199
     collision_count: 0
     hull_clearance_min_m: 0.3426297526951778
@@ -145,8 +145,8 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 30.47
-    launch_accel_y_max_g: 0.016125114167099885
-    splash_accel_z_up_max_g: 0.34331768953836134
+    launch_accel_y_max_g: 0.0161251141670999
+    splash_accel_z_up_max_g: 0.34331768953836117
     wire_tension_max_n: 36986.1860147381
     collision_count: 1
     hull_clearance_min_m: -0.023751562908458368
@@ -241,8 +241,8 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 31.119999999999997
-    launch_accel_y_max_g: 1.9262879484483968
-    splash_accel_z_up_max_g: 0.3525775922181157
+    launch_accel_y_max_g: 1.9262879484483966
+    splash_accel_z_up_max_g: 0.3525775922181153
     wire_tension_max_n: 37250.981956423595
     collision_count: 1
     hull_clearance_min_m: -0.027549494124649243
@@ -337,8 +337,8 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 28.71
-    launch_accel_y_max_g: 2.0774128688897746
-    splash_accel_z_up_max_g: 0.3895463902484173
+    launch_accel_y_max_g: 2.077412868889757
+    splash_accel_z_up_max_g: 0.389546390248417
     wire_tension_max_n: 38060.876410924735
     collision_count: 3
     hull_clearance_min_m: -0.029784675053470266
@@ -433,8 +433,8 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 31.740000000000002
-    launch_accel_y_max_g: 2.5860298892465843
-    splash_accel_z_up_max_g: 0.441981866854935
+    launch_accel_y_max_g: 2.5860298892465545
+    splash_accel_z_up_max_g: 0.4419818668549363
     wire_tension_max_n: 39310.5103275855
     collision_count: 6
     hull_clearance_min_m: -0.03766600729404601
@@ -529,11 +529,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 27.075000000000003
-    launch_accel_y_max_g: 1.7129877783327607
-    splash_accel_z_up_max_g: 0.6821070118880483
-    wire_tension_max_n: 40115.34083651739
+    launch_accel_y_max_g: 1.7129877783328877
+    splash_accel_z_up_max_g: 0.6821070118880965
+    wire_tension_max_n: 40115.340836517404
     collision_count: 21
-    hull_clearance_min_m: -0.051136688105749784
+    hull_clearance_min_m: -0.051136688105831496
     slack_events: 1
 - name: ss7_concept
   path: ss7_concept
@@ -623,11 +623,11 @@ scenarios:
   launch:
     status: capsized
     time_to_water_s: 29.785000000000004
-    launch_accel_y_max_g: 4.663814605003411
-    splash_accel_z_up_max_g: 0.9352024049605764
-    wire_tension_max_n: 44913.12905589887
+    launch_accel_y_max_g: 4.663814605003184
+    splash_accel_z_up_max_g: 0.9352024049497395
+    wire_tension_max_n: 44913.12905589857
     collision_count: 18
-    hull_clearance_min_m: -0.1971685459279513
+    hull_clearance_min_m: -0.197168545927493
     slack_events: 1
 - name: ss8_concept
   path: ss8_concept
@@ -673,190 +673,3 @@ scenarios:
     limiting_criterion: hook_above_davit
     source: sea_state
   launch: null
-- name: ss3_conventional_window
-  path: ss3_conventional_window
-  design: conventional
-  sea_state: '3'
-  hs_m: 0.88
-  tp_s: 7.5
-  wind_mean_kn: 13.5
-  wind_std_kn: 1.25
-  spectrum: ittc
-  seed: 300
-  duration_s: 160.0
-  rate_hz: 10.0
-  launch_start_s: null
-  advisor:
-    n_runs: 25
-    period_s: 600.0
-    workers: 1
-  messages: 6684
-  advisory:
-    level: NO-GO
-    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 4 of 25 runs: P = 16.0 %, upper bound 31.2 % at 95 % confidence >=
-      10.0 % trigger'
-    limiting_criterion: accel_y_launch
-    source: sea_state
-  advisories:
-  - stamp_s: 0.0
-    level: STALE
-    reason: 'STALE: no valid FPSO motion received yet'
-    limiting_criterion: none
-    source: none
-  - stamp_s: 1.1
-    level: STALE
-    reason: 'STALE: FPSO motion is fresh; prediction running'
-    limiting_criterion: none
-    source: none
-  - stamp_s: 1.1
-    level: NO-GO
-    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 4 of 25 runs: P = 16.0 %, upper bound 31.2 % at 95 % confidence >=
-      10.0 % trigger'
-    limiting_criterion: accel_y_launch
-    source: sea_state
-  launch: null
-  windows:
-    published: 53
-    radar_warm_up:
-      messages: 48
-      last_s: 120.0
-    messages:
-    - stamp_s: 0.0
-      level: STALE
-      message: 'STALE: no launch window computed yet'
-    - stamp_s: 122.5
-      level: STALE
-      message: 'STALE: no launch window computed yet'
-    - stamp_s: 141.0
-      level: GO
-      message: launch now
-    - stamp_s: 146.5
-      level: STALE
-      message: 'STALE: best start 141.0 s has passed'
-    - stamp_s: 161.0
-      level: NO-GO
-      message: no window in the next 30 s
-- name: ss6_concept_window
-  path: ss6_concept_window
-  design: concept
-  sea_state: '6'
-  hs_m: 5.0
-  tp_s: 12.4
-  wind_mean_kn: 37.5
-  wind_std_kn: 4.75
-  spectrum: ittc
-  seed: 601
-  duration_s: 160.0
-  rate_hz: 10.0
-  launch_start_s: null
-  advisor:
-    n_runs: 25
-    period_s: 600.0
-    workers: 1
-  messages: 6703
-  advisory:
-    level: NO-GO
-    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 1 of 25 runs: P = 4.0 %, upper bound 16.1 % at 95 % confidence >=
-      10.0 % trigger'
-    limiting_criterion: accel_y_launch
-    source: sea_state
-  advisories:
-  - stamp_s: 0.0
-    level: STALE
-    reason: 'STALE: no valid FPSO motion received yet'
-    limiting_criterion: none
-    source: none
-  - stamp_s: 1.1
-    level: STALE
-    reason: 'STALE: FPSO motion is fresh; prediction running'
-    limiting_criterion: none
-    source: none
-  - stamp_s: 1.1
-    level: NO-GO
-    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
-      0.350 g in 1 of 25 runs: P = 4.0 %, upper bound 16.1 % at 95 % confidence >=
-      10.0 % trigger'
-    limiting_criterion: accel_y_launch
-    source: sea_state
-  launch: null
-  windows:
-    published: 72
-    radar_warm_up:
-      messages: 48
-      last_s: 120.0
-    messages:
-    - stamp_s: 0.0
-      level: STALE
-      message: 'STALE: no launch window computed yet'
-    - stamp_s: 122.5
-      level: STALE
-      message: 'STALE: no launch window computed yet'
-    - stamp_s: 141.0
-      level: GO
-      message: wait 30 s
-    - stamp_s: 142.0
-      level: GO
-      message: wait 29 s
-    - stamp_s: 142.5
-      level: GO
-      message: wait 28 s
-    - stamp_s: 144.0
-      level: GO
-      message: wait 27 s
-    - stamp_s: 144.5
-      level: GO
-      message: wait 26 s
-    - stamp_s: 146.0
-      level: GO
-      message: wait 25 s
-    - stamp_s: 146.5
-      level: GO
-      message: wait 24 s
-    - stamp_s: 148.0
-      level: GO
-      message: wait 23 s
-    - stamp_s: 148.5
-      level: GO
-      message: wait 22 s
-    - stamp_s: 150.0
-      level: GO
-      message: wait 21 s
-    - stamp_s: 150.5
-      level: GO
-      message: wait 20 s
-    - stamp_s: 152.0
-      level: GO
-      message: wait 19 s
-    - stamp_s: 152.5
-      level: GO
-      message: wait 18 s
-    - stamp_s: 154.0
-      level: GO
-      message: wait 17 s
-    - stamp_s: 154.5
-      level: GO
-      message: wait 16 s
-    - stamp_s: 156.0
-      level: GO
-      message: wait 15 s
-    - stamp_s: 156.5
-      level: GO
-      message: wait 14 s
-    - stamp_s: 158.0
-      level: GO
-      message: wait 13 s
-    - stamp_s: 158.5
-      level: GO
-      message: wait 12 s
-    - stamp_s: 160.0
-      level: GO
-      message: wait 11 s
-    - stamp_s: 160.5
-      level: GO
-      message: wait 10 s
-    - stamp_s: 161.0
-      level: GO
-      message: launch now

@@ -25,6 +25,7 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
+from .choices import DEFAULT_POLICY, POLICY_HELP, SHIPPED_POLICIES  # noqa: F401 - re-exported from their home
 from .config_io import ParameterError, config_dir, load_yaml
 
 GRAVITY_M_S2 = 9.81
@@ -382,14 +383,6 @@ def limit_policy_from_mapping(data: Mapping, source: str = 'limit policy') -> Li
         name=name, reported=tuple(reported), fender_rated_compression_m=rated_m)
 
 
-SHIPPED_POLICIES: Dict[str, str] = {'v4': 'limits.yaml', 'v3': 'limits_v3.yaml'}
-"""Shipped limit policies by name: file in config/."""
-DEFAULT_POLICY = 'v4'
-POLICY_HELP = ('limit policy: a shipped name, v4 (default, config/limits.yaml) or v3 '
-               '(config/limits_v3.yaml), or a policy YAML file')
-"""The help text of every command's ``--limits`` option."""
-
-
 def resolve_limit_policy_path(name_or_path: Optional[Path | str] = None) -> Path:
     """The file of a limit policy: a shipped name (``v4`` default, ``v3``), or a path.
 
@@ -568,7 +561,8 @@ class LimitMonitor:
         self.criteria = tuple(c for c in self.policy.for_design(design)
                               if c.info.signal in self.LIVE_SIGNALS)
         self.phase = 'lowering'
-        self.rejected: Dict[str, int] = {'non_finite': 0, 'out_of_order': 0}
+        # no_estimate: an IMU sample whose covariance flags a missing estimate (-1), counted by the node
+        self.rejected: Dict[str, int] = {'non_finite': 0, 'out_of_order': 0, 'no_estimate': 0}
         self.accepted = 0
         self.reset()
 

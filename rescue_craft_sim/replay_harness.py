@@ -54,7 +54,8 @@ from .bag_io import BagError, open_bag
 from .config_io import check_known_keys, config_dir, from_mapping, params_file_parameters
 from .fpso_motion import load_fpso_geometry
 from .limits import LimitPolicy, load_limit_policy
-from .message_fields import (ACCEL, ODOM, fpso_motion, header_stamp_ns, radar_scan_fields,
+from .message_fields import (ACCEL, LEGACY_CONVENTIONS, ODOM, bag_conventions, fpso_motion, header_stamp_ns,
+                             radar_scan_fields,
                              status_fields, status_to_sea_state)
 from .parameters import DESIGNS
 from .sea_states import SeaState, sea_state_by_number
@@ -180,6 +181,8 @@ class HarnessResult:
     motion_samples: int
     simulated_s: float
     radar_scans: int = 0
+    launch_side: str = 'port'     # the bag's (custom data): how its messages map onto the model plane
+    twist_frame: str = 'child'    # how its Odometry twists were read ('world': a bag from before)
 
     @property
     def advisory_records(self) -> List[AdvisoryRecord]:
@@ -342,10 +345,12 @@ class _WindowStage:
     """WindowPlanner + the shared WindowPublication on simulated time (what launch_window
     runs, its worker process replaced by a blocking search)."""
 
-    def __init__(self, values: Dict[str, Any], sea: SeaState, design: str, launch_config: Any) -> None:
+    def __init__(self, values: Dict[str, Any], sea: SeaState, design: str, launch_config: Any,
+                 launch_side: str = 'port') -> None:
         from .launch_window import node_planner
         from .stages import WindowPublication
         self.values = values
+        self.launch_side = launch_side
         self.now_s = 0.0
         self.follow_topic = values.get('sea_state_input', 'topic') == 'topic'
         self.planner = node_planner(launch_config, sea, lambda: self.now_s, values['source'],
@@ -356,7 +361,7 @@ class _WindowStage:
 
     def scan(self, message: StreamMessage) -> None:
         from .wave_radar import RadarScan
-        stamp, ranges, elevation = radar_scan_fields(message.message)
+        stamp, ranges, elevation = radar_scan_fields(message.message, self.launch_side)
         self.now_s = message.bag_ns * 1e-9
         self.planner.adopt_scan(RadarScan(stamp, ranges, elevation))
         self.scans += 1
@@ -475,13 +480,14 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
     launch_start_s = options.launch_start_s
     if launch_start_s is None and custom.get('launch_start_s'):
         launch_start_s = float(custom['launch_start_s'])
-    values = window_values(options, custom, design)
-    windows = _WindowStage(values, sea, design, launch_config) if values is not None else None
     dynamics = _DynamicsStage(launch_config) if options.dynamics and launch_start_s is not None else None
     monitor = _MonitorStage(options.policy, design) if dynamics is not None else None
     monitor_fed = 0
     pairs = MotionPairer()
     cog_z_m = load_fpso_geometry().cog_z_m
+    launch_side, twist_frame = bag_conventions(custom)
+    values = window_values(options, custom, design)
+    windows = _WindowStage(values, sea, design, launch_config, launch_side) if values is not None else None
     timers = _Timers()
     samples = 0
     last_s = 0.0
@@ -524,7 +530,7 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
             return True
         pair = pairs.add(message.topic, message.stamp_ns, message.message)
         if pair is not None:
-            sample = fpso_motion(pair[0], pair[1], cog_z_m)
+            sample = fpso_motion(pair[0], pair[1], cog_z_m, launch_side, twist_frame)
             if windows is not None:
                 windows.planner.add_motion(*sample)
             if options.advisor:
@@ -575,7 +581,8 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
                      (monitor.outputs if monitor else []) + (windows.outputs if windows else []),
                      key=lambda o: o.stamp_ns)
     return HarnessResult(advisor.advisories, outputs, list(recorded), schedule, settings, design,
-                         samples, last_s, windows.scans if windows else 0)
+                         samples, last_s, radar_scans=windows.scans if windows else 0,
+                         launch_side=launch_side, twist_frame=twist_frame)
 
 
 def _apply_seas(stage: _AdvisorStage, deferred: List[SeaState], record: AdvisoryRecord) -> None:
@@ -647,7 +654,8 @@ def _initial_sea(custom: Dict[str, str]) -> SeaState:
 def bag_stream(path: Path | str) -> Tuple[List[StreamMessage], List[AdvisoryRecord], Dict[str, str]]:
     """(input messages, recorded advisories, custom data) of a bag; a missing input is a BagError."""
     with open_bag(path, require_topics=[bag_topic(FPSO_ODOM), bag_topic(FPSO_ACCEL)]) as reader:
-        custom = reader.custom_data
+        # a bag recorded before the side and twist-frame keys: what it was recorded with
+        custom = {**LEGACY_CONVENTIONS, **reader.custom_data}
         topics = [bag_topic(t) for t in INPUT_TOPICS + (ADVISORY,) if bag_topic(t) in reader.topics]
         inputs, recorded = [], []
         for m in reader.messages(topics):

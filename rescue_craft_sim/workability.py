@@ -30,12 +30,11 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 
 from . import MODEL_VERSION
 from .advisory import decide
+from .choices import STUDIES  # its home is the light choices module (the CLI's parser)
 from .config_io import ParameterError
 from .limits import JUDGED_STATUSES, LimitPolicy
 from .prediction import summarise_ensemble
-from .sea_states import SeaState, load_sea_state_table
-
-STUDIES = ('baseline', 'shock_absorber', 'payout_speed', 'constant_tension', 'sensitivity')
+from .sea_states import SeaState, load_sea_state_table, sea_state_key
 
 # The sensitivity study (issue 9, README "Sensitivity"): each variant moves ONE uncertain
 # input from the shipped configuration, to the other end of its plausible range.
@@ -144,11 +143,14 @@ def parse_sea_state_list(text: str) -> List[str]:
 def table_sea_states(numbers: Sequence[str], table_path: Optional[Path] = None,
                      spectrum: str = 'ittc', gamma: float = 3.3) -> List[Tuple[str, SeaState]]:
     table = load_sea_state_table(table_path)
-    out = []
+    out: List[Tuple[str, SeaState]] = []
     for n in numbers:
-        if n not in table:
-            raise ParameterError(f'--sea-states: unknown sea state {n!r} (known: {", ".join(table)})')
-        out.append((f'ss{n}', table[n].with_changes(spectrum=spectrum, gamma=gamma)))
+        key = sea_state_key(n)   # 0 names row "0-1", table key 1 (as --sea-state does)
+        if key not in table:
+            raise ParameterError(f'--sea-states: unknown sea state {n!r} (known: {", ".join(table)}; '
+                                 '0 names 1)')
+        if f'ss{key}' not in dict(out):   # "0-1" reads as 0 and 1: one row, studied once
+            out.append((f'ss{key}', table[key].with_changes(spectrum=spectrum, gamma=gamma)))
     return out
 
 
@@ -411,7 +413,10 @@ def config_digest(design: str, variant: Variant, config_dir: Optional[str]) -> s
     import dataclasses
     from .parameters import load_launch_config
     config = load_launch_config(design, config_dir, overrides=dict(variant.overrides) or None)
-    text = json.dumps(dataclasses.asdict(config), sort_keys=True, default=str)
+    data = dataclasses.asdict(config)
+    # the davit's side only mirrors the messages (ship_frame): same physics, same cached cells
+    data['fpso'].pop('launch_side', None)
+    text = json.dumps(data, sort_keys=True, default=str)
     digest = hashlib.sha256(text.encode())
     rao = config.fpso.rao_path()
     if rao.is_file():
@@ -455,10 +460,12 @@ def run_study(variants: Sequence[Variant], designs: Sequence[str], seas: Sequenc
 
 
 def sample_launch_series(variant: Variant, design: str, sea: SeaState, seed: int,
-                         config_dir: Optional[str] = None, output_rate_hz: float = 20.0) -> Dict[str, Any]:
-    """Time series of one launch of a cell (for the report plots)."""
+                         config_dir: Optional[str] = None, output_rate_hz: Optional[float] = None) -> Dict[str, Any]:
+    """Time series of one launch of a cell (for the report plots): by default at the
+    integration rate (``1 / time_step_s``), so that the plotted peaks are the judged ones."""
     from .simulation import simulate_launch
     from .parameters import load_launch_config
     config = load_launch_config(design, config_dir, overrides=dict(variant.overrides) or None)
-    result = simulate_launch(config, sea, int(seed), output_rate_hz=output_rate_hz)
-    return {'series': result.series, 'peaks': result.peaks}
+    integration_hz = 1.0 / config.numerics.time_step_s
+    result = simulate_launch(config, sea, int(seed), output_rate_hz=output_rate_hz or integration_hz)
+    return {'series': result.series, 'peaks': result.peaks, 'integration_rate_hz': integration_hz}

@@ -7,7 +7,9 @@ rosbag2_bagfile_information:
     duration_s: '60.0'
     end_s: '61.0'
     generator: scripts/record_scenarios.py
+    launch_side: port
     launch_start_s: '6.0'
+    odom_twist_frame: child
     rate_hz: '10.0'
     scenario: ss3_concept
     sea_state: '3'

@@ -16,14 +16,23 @@ from __future__ import annotations
 import argparse
 import os
 from dataclasses import dataclass
-from typing import Any, Dict, Sequence
+from typing import TYPE_CHECKING, Any, Dict, Sequence
 
-from ..bag_io import Qos, open_bag, qos_is_latched
+if TYPE_CHECKING:  # rosbags loads when the command runs, not with the parser (issue 13)
+    from ..bag_io import Qos
 
 NAME = 'replay'
 HELP = 'publish a recorded bag into ROS with its original QoS and a /clock at a chosen rate'
 VOLATILE_DEPTH = 100
 CLOCK_TOPIC = '/clock'
+
+
+def _needs_kernels(args: argparse.Namespace) -> bool:
+    """``--offline`` runs the launch kernel (the harness): cli.py says so when it must be compiled first."""
+    return bool(args.offline)
+
+
+KERNELS = _needs_kernels
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -73,6 +82,8 @@ class ReplayQos:
 def replay_qos(offered: Sequence[Qos]) -> ReplayQos:
     """The publisher QoS that reproduces what the recorded publishers offered."""
     from rosbags.interfaces import QosHistory, QosReliability
+
+    from ..bag_io import qos_is_latched
     latched = qos_is_latched(offered)
     reliable = not offered or all(p.reliability == QosReliability.RELIABLE for p in offered)
     depths = [p.depth for p in offered if p.history == QosHistory.KEEP_LAST and p.depth > 0]
@@ -166,16 +177,19 @@ def run(args: argparse.Namespace) -> int:
     if args.offline:
         return _offline(args)
     _check(args)
+    from ..bag_io import open_bag
+    from ..message_fields import LEGACY_CONVENTIONS, bag_conventions
     reader = open_bag(args.bag, require_topics=args.topics or ())
     with reader:
         topics = [t for t in (args.topics or sorted(reader.topics))
                   if t not in set(args.exclude_topics) and t != CLOCK_TOPIC]
         plan = {t: (reader.topics[t].msgtype, replay_qos(reader.topics[t].qos)) for t in topics}
         messages = list(reader.messages(topics, decode=False)) if topics else []
+        _side, twist_frame = bag_conventions({**LEGACY_CONVENTIONS, **reader.custom_data})
     if not messages:
         raise ValueError(f'bag {args.bag}: no messages to replay on the chosen topics')
     if args.domain_id is not None:
         os.environ['ROS_DOMAIN_ID'] = str(args.domain_id)
     os.environ.setdefault('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
     from ..nodes.bag_player import publish_bag   # rclpy lives in nodes/ only
-    return publish_bag(args, plan, messages, CLOCK_TOPIC)
+    return publish_bag(args, plan, messages, CLOCK_TOPIC, twist_frame)

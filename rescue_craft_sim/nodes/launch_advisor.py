@@ -46,8 +46,8 @@ from ..stages import FRESH_REASON, AdvisoryPublication
 from . import conversions, qos
 from .motion_input import FpsoMotionInput
 from .runtime import (ParamSpec, ValidatedParameters, boolean, one_of, run_node,
-                      specs_from_schema)
-from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, sea_from_parameters
+                      specs_from_schema, status_name)
+from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 from .sim_progress import SimProgressReporter
 
 NAME = 'launch_advisor'
@@ -65,6 +65,7 @@ PARAMETERS = SETTINGS_PARAMETERS + BOUNDS_PARAMETERS + SEA_PARAMETERS + (
               'fpso_motion), the parameters until it speaks; parameters: the parameters only',
               one_of(('topic', 'parameters'))),
     ParamSpec('predict_on_sea_state_change', True, 'predict at once when the sea state changes', boolean),
+    launch_side_parameter(),
 )
 
 
@@ -149,7 +150,8 @@ class LaunchAdvisorNode(Node):
         self._advisor: LaunchAdvisor   # made by _apply, at start-up
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self.progress = SimProgressReporter(self)
-        self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion, progress=self.progress)
+        self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion, progress=self.progress,
+                                       launch_side=self.params['launch_side'])
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self.create_service(Trigger, '~/predict', self._on_predict_request)
         self._check()
@@ -340,7 +342,8 @@ class LaunchAdvisorNode(Node):
     def _send(self, advisory: Advisory) -> None:
         """Publish an advisory the publication policy passed, and /diagnostics with it."""
         previous = self._last_level
-        self._pub_advisory.publish(conversions.advisory_to_status(advisory, NAME, advisory.values.get('design', '')))
+        self._pub_advisory.publish(conversions.advisory_to_status(advisory, status_name(self),
+                                                                  advisory.values.get('design', '')))
         self._publish_diagnostics(advisory)
         self._last_level = advisory.level
         if advisory.level != previous:
@@ -368,8 +371,8 @@ class LaunchAdvisorNode(Node):
         else:
             inputs_level = 'STALE' if advisory.level == 'STALE' else ('WARN' if rejected else 'OK')
             message = 'FPSO motion input counters'
-        inputs = conversions.diagnostic_status(f'{NAME}/inputs', inputs_level, message, counters)
-        status = conversions.advisory_to_status(advisory, NAME, advisory.values.get('design', ''))
+        inputs = conversions.diagnostic_status(f'{status_name(self)}/inputs', inputs_level, message, counters)
+        status = conversions.advisory_to_status(advisory, status_name(self), advisory.values.get('design', ''))
         self._pub_diagnostics.publish(conversions.diagnostic_array(max(self._now_s(), 0.0), [status, inputs]))
 
     def close(self) -> None:

@@ -35,8 +35,8 @@ from ..wave_radar import RadarScan
 from . import conversions, qos
 from .launch_advisor import PredictionWorker
 from .motion_input import FpsoMotionInput
-from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node
-from .sea_parameters import SEA_PARAMETERS, sea_from_parameters
+from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node, status_name
+from .sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 from .sim_progress import SimProgressReporter
 
 NAME = 'launch_window'
@@ -58,6 +58,7 @@ PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('ensemble_candidates', _BASE.ensemble_candidates, 'ensembles besides now', integer_at_least(0)),
     ParamSpec('history_s', _PREDICTION.history_s, 'radar scans fitted: the last ... s (a search '
               'waits until the scans span it)', in_range(0.0, 3600.0)),
+    launch_side_parameter(),
 )
 
 
@@ -76,7 +77,7 @@ class LaunchWindowNode(Node):
         self._config = load_launch_config(self.params['design'])
         self.progress = SimProgressReporter(self)
         self._motion = FpsoMotionInput(self, self._config.fpso.cog_z_m, self._on_motion,
-                                       progress=self.progress)
+                                       progress=self.progress, launch_side=self.params['launch_side'])
         self.create_subscription(PointCloud2, 'wave_radar/scan', self._on_scan, qos.SENSOR)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self._check()
@@ -118,7 +119,7 @@ class LaunchWindowNode(Node):
     # inputs ---------------------------------------------------------------------
     def _on_scan(self, msg: PointCloud2) -> None:
         try:
-            stamp, ranges, elevation = conversions.cloud_to_radar_scan(msg)
+            stamp, ranges, elevation = conversions.cloud_to_radar_scan(msg, self.params['launch_side'])
         except conversions.ConversionError as error:
             self.get_logger().warning(str(error))
             return
@@ -156,7 +157,7 @@ class LaunchWindowNode(Node):
         assert self._publication is not None, 'set by the first _apply, in __init__'
         output = self._publication.check(self._now_s())
         if output is not None:
-            self._pub.publish(conversions.window_to_status(output, NAME))
+            self._pub.publish(conversions.window_to_status(output, status_name(self)))
 
     def close(self) -> None:
         """Stop the worker process at once (the advisor's teardown)."""

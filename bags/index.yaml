@@ -673,3 +673,190 @@ scenarios:
     limiting_criterion: hook_above_davit
     source: sea_state
   launch: null
+- name: ss3_conventional_window
+  path: ss3_conventional_window
+  design: conventional
+  sea_state: '3'
+  hs_m: 0.88
+  tp_s: 7.5
+  wind_mean_kn: 13.5
+  wind_std_kn: 1.25
+  spectrum: ittc
+  seed: 300
+  duration_s: 160.0
+  rate_hz: 10.0
+  launch_start_s: null
+  advisor:
+    n_runs: 25
+    period_s: 600.0
+    workers: 1
+  messages: 6684
+  advisory:
+    level: NO-GO
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 4 of 25 runs: P = 16.0 %, upper bound 31.2 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  advisories:
+  - stamp_s: 0.0
+    level: STALE
+    reason: 'STALE: no valid FPSO motion received yet'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: STALE
+    reason: 'STALE: FPSO motion is fresh; prediction running'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: NO-GO
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 4 of 25 runs: P = 16.0 %, upper bound 31.2 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  launch: null
+  windows:
+    published: 53
+    radar_warm_up:
+      messages: 48
+      last_s: 120.0
+    messages:
+    - stamp_s: 0.0
+      level: STALE
+      message: 'STALE: no launch window computed yet'
+    - stamp_s: 122.5
+      level: STALE
+      message: 'STALE: no launch window computed yet'
+    - stamp_s: 141.0
+      level: GO
+      message: launch now
+    - stamp_s: 146.5
+      level: STALE
+      message: 'STALE: best start 141.0 s has passed'
+    - stamp_s: 161.0
+      level: NO-GO
+      message: no window in the next 30 s
+- name: ss6_concept_window
+  path: ss6_concept_window
+  design: concept
+  sea_state: '6'
+  hs_m: 5.0
+  tp_s: 12.4
+  wind_mean_kn: 37.5
+  wind_std_kn: 4.75
+  spectrum: ittc
+  seed: 601
+  duration_s: 160.0
+  rate_hz: 10.0
+  launch_start_s: null
+  advisor:
+    n_runs: 25
+    period_s: 600.0
+    workers: 1
+  messages: 6703
+  advisory:
+    level: NO-GO
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 1 of 25 runs: P = 4.0 %, upper bound 16.1 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  advisories:
+  - stamp_s: 0.0
+    level: STALE
+    reason: 'STALE: no valid FPSO motion received yet'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: STALE
+    reason: 'STALE: FPSO motion is fresh; prediction running'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: NO-GO
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 1 of 25 runs: P = 4.0 %, upper bound 16.1 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  launch: null
+  windows:
+    published: 72
+    radar_warm_up:
+      messages: 48
+      last_s: 120.0
+    messages:
+    - stamp_s: 0.0
+      level: STALE
+      message: 'STALE: no launch window computed yet'
+    - stamp_s: 122.5
+      level: STALE
+      message: 'STALE: no launch window computed yet'
+    - stamp_s: 141.0
+      level: GO
+      message: wait 30 s
+    - stamp_s: 142.0
+      level: GO
+      message: wait 29 s
+    - stamp_s: 142.5
+      level: GO
+      message: wait 28 s
+    - stamp_s: 144.0
+      level: GO
+      message: wait 27 s
+    - stamp_s: 144.5
+      level: GO
+      message: wait 26 s
+    - stamp_s: 146.0
+      level: GO
+      message: wait 25 s
+    - stamp_s: 146.5
+      level: GO
+      message: wait 24 s
+    - stamp_s: 148.0
+      level: GO
+      message: wait 23 s
+    - stamp_s: 148.5
+      level: GO
+      message: wait 22 s
+    - stamp_s: 150.0
+      level: GO
+      message: wait 21 s
+    - stamp_s: 150.5
+      level: GO
+      message: wait 20 s
+    - stamp_s: 152.0
+      level: GO
+      message: wait 19 s
+    - stamp_s: 152.5
+      level: GO
+      message: wait 18 s
+    - stamp_s: 154.0
+      level: GO
+      message: wait 17 s
+    - stamp_s: 154.5
+      level: GO
+      message: wait 16 s
+    - stamp_s: 156.0
+      level: GO
+      message: wait 15 s
+    - stamp_s: 156.5
+      level: GO
+      message: wait 14 s
+    - stamp_s: 158.0
+      level: GO
+      message: wait 13 s
+    - stamp_s: 158.5
+      level: GO
+      message: wait 12 s
+    - stamp_s: 160.0
+      level: GO
+      message: wait 11 s
+    - stamp_s: 160.5
+      level: GO
+      message: wait 10 s
+    - stamp_s: 161.0
+      level: GO
+      message: launch now

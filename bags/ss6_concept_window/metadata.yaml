@@ -7,6 +7,8 @@ rosbag2_bagfile_information:
     duration_s: '160.0'
     end_s: '161.0'
     generator: scripts/record_scenarios.py
+    launch_side: port
+    odom_twist_frame: child
     rate_hz: '10.0'
     scenario: ss6_concept_window
     sea_state: '6'

@@ -193,6 +193,19 @@ def decode_input(topic: str, message: Any) -> Any:
     raise ConversionError(f'{topic}: not an input topic')
 
 
+RADAR_FIELDS = ('y', 'z')   # the scan line's inertial y (= ±range, REP-103), elevation (m)
+
+
+def radar_scan_fields(cloud: Any, launch_side: str = 'port') -> Tuple[float, np.ndarray, np.ndarray]:
+    """A wave-radar PointCloud2 (float64 fields ``y``, ``z``; ``y`` negative for a starboard
+    davit) -> (stamp s, range m, elevation m)."""
+    names = [f.name for f in cloud.fields]
+    if tuple(names[:2]) != RADAR_FIELDS or int(cloud.point_step) != 16 or bool(cloud.is_bigendian):
+        raise ConversionError(f'wave radar scan: expected float64 fields {RADAR_FIELDS}, got {names}')
+    data = np.frombuffer(bytes(cloud.data), dtype='<f8').reshape(-1, 2)
+    return stamp_to_s(cloud.header.stamp), outboard_sign(launch_side) * data[:, 0], data[:, 1].copy()
+
+
 def header_stamp_ns(message: Any, default_ns: int) -> int:
     header = getattr(message, 'header', None)
     return default_ns if header is None else stamp_to_ns(header.stamp)

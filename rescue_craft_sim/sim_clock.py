@@ -45,8 +45,6 @@ class ClockGovernor:
     report_timeout_s: float = DEFAULT_REPORT_TIMEOUT_S
     clock_s: float = 0.0
     """Simulated time since the start of the run, s (what the driver adds to its start offset)."""
-    held_wall_s: float = 0.0
-    """Wall time during which a node held the clock below the rate factor, s."""
     _progress: Dict[str, Tuple[float, float]] = field(default_factory=dict)  # node -> (sim s, wall s)
     _last_wall_s: Optional[float] = None
     holder: Optional[str] = None
@@ -59,6 +57,11 @@ class ClockGovernor:
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and 0.0 < float(value) < float('inf')):
                 raise ValueError(f'ClockGovernor: {name} must be a finite number > 0, got {value!r}')
+
+    @property
+    def held_wall_s(self) -> float:
+        """Wall time during which a node held the clock below the rate factor, s."""
+        return sum(self.held_by.values())
 
     def report(self, node: str, progress_s: float, wall_s: float) -> None:
         """Node ``node`` has done its work up to simulated time ``progress_s`` (run time, s)."""
@@ -89,7 +92,6 @@ class ClockGovernor:
             if bound < free:
                 target = bound
                 self.holder = slowest
-                self.held_wall_s += dt_wall
                 self.held_by[slowest] = self.held_by.get(slowest, 0.0) + dt_wall
         self.clock_s = max(self.clock_s, target)
         return self.clock_s

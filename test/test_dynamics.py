@@ -22,6 +22,7 @@ from rescue_craft_sim.simulation import (LaunchSession, LaunchTiming, initial_st
 from rescue_craft_sim.rao import load_rao_table
 from rescue_craft_sim.sea_states import SeaState, sea_state_by_number
 from rescue_craft_sim.waves import realise_waves
+from session_feed import feed_in_pieces
 
 CALM = SeaState(hs_m=0.0, tp_s=8.0)
 NO_DISSIPATION = {'wire': {'wire_damping_ratio': 0.0, 'arm_damping_ratio': 0.0,
@@ -278,15 +279,7 @@ def test_same_seed_is_bit_identical_and_a_live_session_fed_in_pieces_matches():
         np.arange(30.0, 200.0, 0.02))
     offline = simulate_launch(running, sea, 7, base_motion=motion, output_rate_hz=20.0)
     session = LaunchSession(config, sea, 7, start_s)
-    samples = []
-    for i in range(motion.time_s.size):
-        session.push_motion(motion.time_s[i], motion.displacement[:, i], motion.velocity[:, i],
-                            motion.acceleration[:, i])
-        if i % 5 == 0:
-            samples += session.advance()
-        if session.finished:
-            break
-    samples += session.advance()
+    samples = feed_in_pieces(session, motion, advance_every=5)
     live_peaks, offline_peaks = session.peaks(), offline.peaks
     assert live_peaks.status == offline_peaks.status == 'released'
     assert live_peaks.winch_start_time_s == offline_peaks.winch_start_time_s

@@ -18,6 +18,7 @@ from rescue_craft_sim.dynamics.equations import (W_GATE_ON, WORK_SIZE, anchor_wa
 from rescue_craft_sim.simulation import load_launch_config, simulate_ensemble, simulate_launch
 from rescue_craft_sim.sea_states import sea_state_by_number
 from rescue_craft_sim.waves import realise_waves
+from session_feed import feed_in_pieces
 
 SEEDS = list(range(20))
 OFF = {'numerics': {'wave_gating': False}}
@@ -114,15 +115,7 @@ def test_gate_leaves_a_live_session_at_wall_clock_stamps_unchanged() -> None:
     runs = []
     for cfg in (config, load_launch_config('conventional', overrides=OFF)):
         session = LaunchSession(cfg, sea, 7, start_s, waves=waves)
-        samples = []
-        for i in range(motion.time_s.size):
-            session.push_motion(motion.time_s[i], motion.displacement[:, i], motion.velocity[:, i],
-                                motion.acceleration[:, i])
-            if i % 7 == 0:
-                samples += session.advance()
-            if session.finished:
-                break
-        samples += session.advance()
+        samples = feed_in_pieces(session, motion, advance_every=7)
         runs.append((session.peaks().to_dict(), samples))
     (gated_peaks, gated), (reference_peaks, reference) = runs
     assert reference_peaks['status'] == 'released'

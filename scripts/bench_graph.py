@@ -3,13 +3,18 @@
 
 1. Real time, 50 Hz motion, one launch: latency from a nock sample's stamp to the
    arrival (here, in a probe process) of the craft acceleration the dynamics produced for
-   that stamp: p50 / p99 / max; and, to separate the parts, the nock sample's own
-   stamp-to-arrival delay. CPU per node from /proc/<pid>/stat over the same window.
+   that stamp: p50 / p99 / max; and, to separate the hops, the stamp-to-arrival delay of
+   the FPSO CoG acceleration (the second message of the pair launch_dynamics integrates,
+   published after fpso/odom) and of the nock sample. CPU per node from /proc/<pid>/stat
+   over the same window; the load average before and after.
 2. Simulated time: the graph under use_sim_time with graph_driver's /clock at a requested
    rate factor; the achieved real-time factor = simulated time covered by the craft
    samples (the end of the chain) per wall second, and whether the chain kept up.
 
     .venv/bin/python scripts/bench_graph.py [--domain-id 59] [--seconds 30] [--rate-factors 10 20 40]
+        [--settle-s 5] [--dump FILE.npz]
+
+``--rate-factors`` with no value skips part 2; ``--dump`` saves the (stamp, arrival) pairs.
 """
 from __future__ import annotations
 
@@ -17,7 +22,7 @@ import argparse
 import os
 import sys
 import time
-from typing import Dict, List
+from typing import Any, Dict, List
 
 import numpy as np
 
@@ -49,38 +54,53 @@ def start_graph(g: GraphUnderTest, sea_state: str, use_sim_time: bool) -> None:
     g.start('launch_advisor', ADVISOR, use_sim_time=use_sim_time)
 
 
-def latency_run(domain_id: int, seconds: float, sea_state: str) -> Dict[str, object]:
+STREAMS = (('craft', AccelStamped, 'craft/accel'), ('fpso_accel', AccelStamped, 'fpso/accel'),
+           ('nock', Odometry, 'nock/odom'))
+
+
+def latency_ms(pairs: List[tuple]) -> np.ndarray:
+    """Arrival - stamp of (stamp ns, arrival ns) pairs, ms. Real time: a stamp is the ROS
+    (system) time of the sample, so arrival - stamp is the latency."""
+    array = np.array(pairs, dtype=float).reshape(-1, 2)
+    return (array[:, 1] - array[:, 0]) * 1e-6
+
+
+def latency_run(domain_id: int, seconds: float, sea_state: str, settle_s: float = 0.0) -> Dict[str, Any]:
     with GraphUnderTest(domain_id) as g:
         start_graph(g, sea_state, use_sim_time=False)
-        arrivals: Dict[str, List[tuple]] = {'nock': [], 'craft': []}
+        arrivals: Dict[str, List[tuple]] = {name: [] for name, _type, _topic in STREAMS}
 
         def stamp_and_now(kind):
             def callback(msg):
                 arrivals[kind].append((conversions.stamp_to_ns(msg.header.stamp), time.time_ns()))
             return callback
-        g.node.create_subscription(Odometry, 'nock/odom', stamp_and_now('nock'), qos.SENSOR)
-        g.node.create_subscription(AccelStamped, 'craft/accel', stamp_and_now('craft'), qos.SENSOR)
+        for name, msg_type, topic in STREAMS:
+            g.node.create_subscription(msg_type, topic, stamp_and_now(name), qos.SENSOR)
         g.wait_for_publisher('craft/accel', timeout_s=60.0)
         g.spin_until(lambda: len(arrivals['nock']) > 50, 60.0, 'motion flowing')
         reply = g.call(Trigger, 'launch/start', timeout_s=60.0)
         print(f'launch/start: {reply.message}')
         g.spin_until(lambda: len(arrivals['craft']) > 0, 60.0, 'first craft sample')
+        # The first seconds of a launch hold one-off costs (the advisor's first prediction
+        # starting its worker process beside the chain): --settle-s leaves them out.
+        g.spin_for(settle_s)
         for stream in arrivals.values():
             stream.clear()
         pids = {p.name: p.pid for p in g.supervisor.processes}
         cpu0 = {name: cpu_seconds(pid) for name, pid in pids.items()}
+        load0 = os.getloadavg()[0]
         wall0 = time.monotonic()
         g.spin_for(seconds)
         wall = time.monotonic() - wall0
         cpu = {name: 100.0 * (cpu_seconds(pid) - cpu0[name]) / wall for name, pid in pids.items()}
-    craft = np.array(arrivals['craft'], dtype=float)
-    nock = np.array(arrivals['nock'], dtype=float)
-    # Real time: a stamp is the ROS (system) time of the sample, so arrival - stamp is the latency.
-    craft_ms = (craft[:, 1] - craft[:, 0]) * 1e-6
-    nock_ms = (nock[:, 1] - nock[:, 0]) * 1e-6
-    return {'window_s': wall, 'craft_samples': len(craft), 'nock_samples': len(nock),
-            'craft_latency_ms': np.percentile(craft_ms, [50, 99, 100]),
-            'nock_latency_ms': np.percentile(nock_ms, [50, 99, 100]), 'cpu_pct': cpu}
+    result: Dict[str, Any] = {'window_s': wall, 'cpu_pct': cpu, 'load': (load0, os.getloadavg()[0]),
+                              'arrivals': {k: np.array(v, dtype=np.int64).reshape(-1, 2) for k, v in arrivals.items()}}
+    for name, pairs in arrivals.items():
+        ms = latency_ms(pairs)
+        result[f'{name}_samples'] = len(ms)
+        result[f'{name}_latency_ms'] = np.percentile(ms, [50, 99, 100]) if len(ms) else np.full(3, np.nan)
+        result[f'{name}_over_20ms'] = float(np.mean(ms > 20.0)) if len(ms) else float('nan')
+    return result
 
 
 def sim_time_run(domain_id: int, rate_factor: float, sim_seconds: float, sea_state: str) -> Dict[str, float]:
@@ -118,19 +138,28 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--domain-id', type=int, default=59)
     parser.add_argument('--seconds', type=float, default=30.0, help='latency window, wall s')
+    parser.add_argument('--settle-s', type=float, default=0.0,
+                        help='wall s after the first craft sample before the latency window opens')
     parser.add_argument('--sim-seconds', type=float, default=40.0, help='simulated s per rate factor')
-    parser.add_argument('--rate-factors', type=float, nargs='+', default=[10.0, 20.0, 40.0])
+    parser.add_argument('--rate-factors', type=float, nargs='*', default=[10.0, 20.0, 40.0])
     parser.add_argument('--sea-state', default='5')
+    parser.add_argument('--dump', help='save the (stamp ns, arrival ns) pairs of each stream to this .npz')
     args = parser.parse_args(argv)
     print(f'bench_graph: sea state {args.sea_state}, 50 Hz motion, ROS_DOMAIN_ID {args.domain_id}, '
-          f'{os.cpu_count()} cores')
-    result = latency_run(args.domain_id, args.seconds, args.sea_state)
-    p50, p99, pmax = result['craft_latency_ms']
-    n50, n99, nmax = result['nock_latency_ms']
-    print(f'real time, {result["window_s"]:.1f} s window during a launch: {result["craft_samples"]} craft samples')
-    print(f'  nock stamp -> craft acceleration received: p50 {p50:.2f} ms, p99 {p99:.2f} ms, max {pmax:.2f} ms')
-    print(f'  (nock stamp -> nock sample received:       p50 {n50:.2f} ms, p99 {n99:.2f} ms, max {nmax:.2f} ms)')
+          f'{os.cpu_count()} cores, nice {os.nice(0)}')
+    result = latency_run(args.domain_id, args.seconds, args.sea_state, args.settle_s)
+    print(f'real time, {result["window_s"]:.1f} s window during a launch ({args.settle_s:g} s after its first '
+          f'craft sample), load average {result["load"][0]:.2f} -> {result["load"][1]:.2f}: '
+          f'{result["craft_samples"]} craft samples')
+    for name, label in (('craft', 'nock stamp -> craft acceleration received'),
+                        ('fpso_accel', '  hop: stamp -> fpso/accel received'),
+                        ('nock', '  hop: stamp -> nock/odom received')):
+        p50, p99, pmax = result[f'{name}_latency_ms']
+        print(f'  {label + ":":<44} p50 {p50:.2f} ms, p99 {p99:.2f} ms, max {pmax:.2f} ms, '
+              f'{100 * result[f"{name}_over_20ms"]:.1f} % over 20 ms')
     print('  CPU per node (% of one core): ' + ', '.join(f'{k} {v:.1f}' for k, v in result['cpu_pct'].items()))
+    if args.dump:
+        np.savez(args.dump, **result['arrivals'])
     for factor in args.rate_factors:
         r = sim_time_run(args.domain_id, factor, args.sim_seconds, args.sea_state)
         print(f'sim time x{factor:g}: /clock ran x{r.get("clock_factor", float("nan")):.1f}, craft samples '

@@ -2,8 +2,9 @@
 
 Publishes (docs/ros_interface.md): ``fpso/odom`` + ``fpso/accel`` (CoG), ``nock/odom`` +
 ``nock/accel`` (the davit nock), each pair with the same stamp, on the sample grid
-``k / rate_hz`` of the node's clock (ROS time, so ``use_sim_time`` works); and the running
-sea state, latched, on ``sea_state``. A change of the sea-state parameters, the seed or the
+``k / rate_hz`` of the node's clock (ROS time, so ``use_sim_time`` works), each sample when
+the clock reaches its stamp (:class:`~rescue_craft_sim.nodes.grid_timer.GridTimer`); and the
+running sea state, latched, on ``sea_state``. A change of the sea-state parameters, the seed or the
 RAO file takes effect without restart, cross-faded over ``transition_s``.
 """
 from __future__ import annotations
@@ -24,14 +25,13 @@ from ..fpso_motion import load_fpso_geometry
 from ..sea_states import SeaState
 from ..waves import load_wave_settings
 from . import conversions, qos
+from .grid_timer import GridTimer, grid_due_ns, grid_index, grid_stamp_ns
 from .motion_source import MotionSource, make_response
 from .runtime import ParamSpec, ValidatedParameters, any_string, in_range, integer_at_least, run_node
 from .sea_parameters import SEA_PARAMETER_NAMES, SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 from .sim_progress import SimProgressReporter
 
 MAX_BATCH_S = 5.0  # at most this much motion is published per tick after a clock jump
-TICKS_PER_SAMPLE = 4
-MAX_TICK_HZ = 400.0
 
 PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('seed', 1, 'wave realisation seed', integer_at_least(0)),
@@ -57,7 +57,7 @@ class FpsoMotionNode(Node):
         self._source: Optional[MotionSource] = None
         self._sea: Optional[SeaState] = None
         self._next_index: Optional[int] = None  # next sample k (t = k / rate)
-        self._timer: Any = None
+        self._timer: Optional[GridTimer] = None
         self._pub_fpso_odom = self.create_publisher(Odometry, 'fpso/odom', qos.SENSOR)
         self._pub_fpso_accel = self.create_publisher(AccelStamped, 'fpso/accel', qos.SENSOR)
         self._pub_nock_odom = self.create_publisher(Odometry, 'nock/odom', qos.SENSOR)
@@ -90,14 +90,13 @@ class FpsoMotionNode(Node):
                                    f'seed {values["seed"]}, RAO {rao_path}')
         if 'rate_hz' in changed:
             if self._timer is not None:
-                self.destroy_timer(self._timer)
+                self._timer.destroy()
             self._rate_hz = float(values['rate_hz'])
             self._period = Fraction(1.0 / self._rate_hz).limit_denominator(10_000)
             self._next_index = None
-            # Tick faster than the sample rate: a sample goes out within a quarter period of
-            # its grid time (the timer's phase is arbitrary), which is latency for the craft.
-            self._timer = self.create_timer(1.0 / min(TICKS_PER_SAMPLE * self._rate_hz, MAX_TICK_HZ),
-                                            self._tick)
+            # Sample k goes out when the clock reaches its stamp k / rate: no phase between
+            # the grid and a free-running timer (latency for the craft), no idle ticks.
+            self._timer = GridTimer(self, self._period, self._tick)
 
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -108,27 +107,25 @@ class FpsoMotionNode(Node):
 
     # Publishing --------------------------------------------------------------------
     def _tick(self) -> None:
-        now_s = self._now_s()
-        if now_s <= 0.0:  # sim time before the first /clock message
+        now_ns = self.get_clock().now().nanoseconds
+        if now_ns <= 0:  # sim time before the first /clock message
             return
-        last_index = self.get_clock().now().nanoseconds * self._period.denominator \
-            // (self._period.numerator * 1_000_000_000)
+        last_index = grid_index(now_ns, self._period)
         if self._next_index is None or last_index < self._next_index - 1:
             if self._next_index is not None:
                 self.get_logger().warning('clock went backwards: restarting the sample grid')
             self._next_index = last_index
         first = max(self._next_index, last_index - int(MAX_BATCH_S * self._rate_hz))
-        if last_index < first:
-            self.progress.note_now()
-            return
-        # Exact integer-ns stamps on the grid; the model time is the same instant in s.
-        stamps_ns = [k * self._period.numerator * 1_000_000_000 // self._period.denominator
-                     for k in range(first, last_index + 1)]
-        self._next_index = last_index + 1
-        assert self._source is not None  # made by the parameters at start-up
-        sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
-        self.publish_sample(stamps_ns, sample)
-        self.progress.note_now()
+        if last_index >= first:
+            # Exact integer-ns stamps on the grid; the model time is the same instant in s.
+            stamps_ns = [grid_stamp_ns(k, self._period) for k in range(first, last_index + 1)]
+            self._next_index = last_index + 1
+            assert self._source is not None  # made by the parameters at start-up
+            sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
+            self.publish_sample(stamps_ns, sample)
+        # Everything due before the next grid point is out (the sim-time clock's governor
+        # may run up to it without waiting for this node).
+        self.progress.note(grid_due_ns(self._next_index, self._period) - 1)
 
     def publish_sample(self, stamps_ns: Sequence[int], sample) -> None:
         cog, nock = sample.cog, sample.nock

@@ -1,8 +1,9 @@
 """``wave_radar`` node: simulated X-band wave-radar scans (MODEL.md §11).
 
 Wraps :class:`rescue_craft_sim.wave_radar.WaveRadar`, driven by the same realisation as
-``fpso_motion`` (same sea-state parameters and ``seed``). Publishes each scan ``k`` once its
-stamp ``k · scan_period_s`` (ROS time, so ``use_sim_time`` works) has been reached, on
+``fpso_motion`` (same sea-state parameters and ``seed``). Publishes each scan ``k`` when the
+clock reaches its stamp ``k · scan_period_s`` (ROS time, so ``use_sim_time`` works;
+:class:`~rescue_craft_sim.nodes.grid_timer.GridTimer`), on
 ``wave_radar/scan`` as ``sensor_msgs/PointCloud2`` (float64 fields ``y`` = range upwind from
 the FPSO CoG, m, and ``z`` = elevation, m; frame ``world``), SENSOR QoS. A parameter change
 rebuilds the radar from the next scan on.
@@ -10,16 +11,17 @@ rebuilds the radar from the next scan on.
 from __future__ import annotations
 
 import sys
+from fractions import Fraction
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 
 from rclpy.node import Node
-from rclpy.timer import Timer
 from sensor_msgs.msg import PointCloud2
 
 from ..config_io import from_mapping
 from ..wave_radar import RadarSettings, WaveRadar, load_radar_settings
 from ..waves import load_wave_settings, realise_waves
 from . import conversions, qos
+from .grid_timer import NS_PER_S, GridTimer
 from .runtime import ParamSpec, ValidatedParameters, greater_than, in_range, integer_at_least, run_node
 from .sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 from .sim_progress import SimProgressReporter
@@ -45,7 +47,7 @@ class WaveRadarNode(Node):
         self._wave_settings = load_wave_settings()
         self._radar: Optional[WaveRadar] = None
         self._next_k: Optional[int] = None
-        self._timer: Optional[Timer] = None
+        self._timer: Optional[GridTimer] = None
         self._pub = self.create_publisher(PointCloud2, 'wave_radar/scan', qos.SENSOR)
         self.params = ValidatedParameters(self, PARAMETERS, self._apply)
         self.progress = SimProgressReporter(self)
@@ -58,8 +60,10 @@ class WaveRadarNode(Node):
         self._period_ns = int(round(settings.scan_period_s * 1e9))
         self._next_k = None
         if self._timer is not None:
-            self.destroy_timer(self._timer)
-        self._timer = self.create_timer(settings.scan_period_s / 4.0, self._tick)
+            self._timer.destroy()
+        # scan k when the clock reaches k x period (a quarter-period tick delayed each scan
+        # by up to 0.6 s and ticked idle three times in four)
+        self._timer = GridTimer(self, Fraction(self._period_ns, NS_PER_S), self._tick)
         self.get_logger().info(f'radar on {sea.name}, seed {values["seed"]}: '
                                f'{settings.ranges_m.size} cells {settings.r_min_m:g}-{settings.range_m:g} m '
                                f'every {settings.scan_period_s:g} s')
@@ -77,7 +81,9 @@ class WaveRadarNode(Node):
                                                 self.params['launch_side']):
             self._pub.publish(message)
         self._next_k = last_k + 1
-        self.progress.note(now_ns)
+        # every scan due before the next one is out: the governed sim-time clock need not
+        # wait for this node until the next scan's stamp
+        self.progress.note(self._next_k * self._period_ns - 1)
 
 
 def scan_messages(radar: WaveRadar, indices: Iterable[int], period_ns: int,

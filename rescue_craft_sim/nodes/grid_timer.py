@@ -15,10 +15,13 @@ point (``timer_period_ns = left; reset()`` sets the next call to now + left) and
 given the grid period: it fires on the grid from then on, each call a few microseconds
 after its grid time (the clock read inside rcl comes after ours), never before it.
 
-It is re-armed only when that no longer holds: after a backward clock jump (rcl then
-restarts the timer at now + P) or a period that is not a whole number of nanoseconds
-drifting past ``ALIGN_TOLERANCE_NS``. A call that comes before its grid point re-arms
-without running the callback. Under ``use_sim_time`` the clock is the governed /clock,
+It is re-armed when that no longer holds: a period that is not a whole number of
+nanoseconds drifting past ``ALIGN_TOLERANCE_NS`` (a call that comes before its grid point
+re-arms without running the callback); and on a backward jump of the clock or a switch
+between wall and simulated time (a jump callback, registered after the timer so that it
+runs after rcl's own, which restarts the timer at now + P), when it calls at once: the
+node restarts its grid at the clock's new reading, as the first tick of the old
+free-running timer did. Under ``use_sim_time`` the clock is the governed /clock,
 the timer fires on the /clock message that reaches its grid time (rcl triggers it on the
 forward jump), and a run of grid points passed at once is one call: the callback
 publishes every sample due up to the clock (its batch logic), as with the old tick.
@@ -26,8 +29,10 @@ publishes every sample due up to the clock (its batch logic), as with the old ti
 from __future__ import annotations
 
 from fractions import Fraction
-from typing import Callable, Optional
+from typing import Callable
 
+from rclpy.clock import ClockChange, JumpThreshold, TimeJump
+from rclpy.duration import Duration
 from rclpy.node import Node
 
 NS_PER_S = 1_000_000_000
@@ -71,7 +76,6 @@ class GridTimer:
         self._period_ns = max(1, -(-self._period_s.numerator * NS_PER_S // self._period_s.denominator))
         self._callback = callback
         self._due_ns = 0
-        self._last_now_ns: Optional[int] = None
         self.calls = 0
         self.rearms = 0
         now_ns = self._now_ns()
@@ -79,6 +83,9 @@ class GridTimer:
         # Created with the time left to the first grid point, then given the grid period.
         self._timer = node.create_timer(max(self._due_ns - now_ns, 0) / NS_PER_S, self._fire)
         self._timer.timer_period_ns = self._period_ns
+        self._jump_handle = self._clock.create_jump_callback(
+            JumpThreshold(min_forward=None, min_backward=Duration(nanoseconds=-1), on_clock_change=True),
+            post_callback=self._on_jump)
 
     @property
     def period_s(self) -> Fraction:
@@ -89,20 +96,28 @@ class GridTimer:
 
     def _fire(self) -> None:
         now_ns = self._now_ns()
-        backwards = self._last_now_ns is not None and now_ns < self._last_now_ns
-        if now_ns >= self._due_ns or backwards:
-            self._last_now_ns = now_ns
-            self.calls += 1
-            self._callback()
-            now_ns = self._now_ns()   # the callback took time: arm from the clock after it
-            self._due_ns = grid_due_ns(grid_index(now_ns, self._period_s) + 1, self._period_s)
-        # Is rcl's next call on the grid point? (its own clock read comes after ours, so the
-        # estimate can only be early, by microseconds.)
+        if now_ns < self._due_ns:   # early (a drifted period): wait for the grid point itself
+            self._arm(now_ns)
+            return
+        self.calls += 1
+        self._callback()
+        now_ns = self._now_ns()   # the callback took time: arm from the clock after it
+        self._due_ns = grid_due_ns(grid_index(now_ns, self._period_s) + 1, self._period_s)
+        # Is rcl's next call on that grid point? (its own clock read comes after ours, so
+        # the estimate is early by the microseconds between the two.)
         remaining_ns = self._timer.time_until_next_call()
         if remaining_ns is None:   # cancelled
             return
         next_call_ns = now_ns + remaining_ns
         if not (self._due_ns - ALIGN_TOLERANCE_NS <= next_call_ns <= self._due_ns + ALIGN_TOLERANCE_NS):
+            self._arm(now_ns)
+
+    def _on_jump(self, jump: TimeJump) -> None:
+        """Backwards, or wall <-> simulated time: call at once (the grid restarts there)."""
+        if jump.clock_change in (ClockChange.ROS_TIME_ACTIVATED, ClockChange.ROS_TIME_DEACTIVATED) \
+                or jump.delta.nanoseconds < 0:
+            now_ns = self._now_ns()
+            self._due_ns = now_ns
             self._arm(now_ns)
 
     def _arm(self, now_ns: int) -> None:
@@ -113,4 +128,5 @@ class GridTimer:
         self._timer.timer_period_ns = self._period_ns
 
     def destroy(self) -> None:
+        self._jump_handle.unregister()
         self._node.destroy_timer(self._timer)

@@ -8,6 +8,18 @@ compilation is reported apart. Target: <= 10 s per search on the 2-core machine,
 window is fresh well inside its predictable zone. Prints only; asserts nothing.
 
     .venv/bin/python scripts/bench_window.py [--sea-state 3] [--design conventional] [--seed 1] [--at 600]
+
+``--graph``: issue 11's "radar-to-window latency in the graph". Runs ``rescue-craft-sim graph
+--windows`` in real time (its own ROS domain) with a probe that records, in wall time, each
+radar scan's arrival, each finished search (``launch_window/search`` on /diagnostics: the
+newest scan it used, ``radar_scan_stamp_s``, and its wall time) and each ``launch_window``
+message; a window message is matched to its search by ``stamp_s``. Prints, over the
+``--minutes`` after the first window: the search wall time, the scan stamp -> window
+message received latency (only windows whose level or text changed are published), and
+its parts: the scan's age when the search started (the 10 s search period's phase) and
+search start -> window received.
+
+    .venv/bin/python scripts/bench_window.py --graph [--minutes 3] [--domain-id 182] [--sea-state 3]
 """
 from __future__ import annotations
 
@@ -32,13 +44,86 @@ from rescue_craft_sim.wave_radar import RadarSettings, WaveRadar  # noqa: E402
 from rescue_craft_sim.waves import realise_waves  # noqa: E402
 
 
+def graph_latency(args: argparse.Namespace) -> int:
+    """``--graph``: the live graph's radar-to-window latency (module doc)."""
+    import sys
+
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from sensor_msgs.msg import PointCloud2
+
+    from rescue_craft_sim.nodes import conversions, qos
+    from rescue_craft_sim.nodes.testing import GraphUnderTest
+
+    def values(status) -> dict:
+        return {kv.key: kv.value for kv in status.values}
+
+    scans, searches, windows = [], [], []   # (stamp s, wall s) / (values, wall s) / (values, message, wall s)
+    duration_s = 130.0 + 60.0 * args.minutes + 60.0
+    with GraphUnderTest(args.domain_id) as g:
+        g.node.create_subscription(PointCloud2, 'wave_radar/scan', lambda m: scans.append(
+            (conversions.stamp_to_s(m.header.stamp), time.time())), qos.SENSOR)
+        g.node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: searches.extend(
+            (values(st), time.time()) for st in m.status if st.name.endswith('launch_window/search')),
+            qos.DIAGNOSTICS)
+        g.node.create_subscription(DiagnosticStatus, 'launch_window', lambda m: windows.append(
+            (values(m), m.message, time.time())), qos.LATCHED)
+        command = [sys.executable, '-m', 'rescue_craft_sim.cli', 'graph', '--windows', '--sea-state', args.sea_state,
+                   '--design', args.design, '--seed', str(args.seed), '--duration', f'{duration_s:g}',
+                   '--trigger-at', '-1', '--domain-id', str(args.domain_id)]
+        graph = g.supervisor.start('graph', command, stdout=open(g.log_dir / 'graph.log', 'w'))
+        g.spin_until(lambda: any(w[0].get('level') not in (None, 'STALE') for w in windows),
+                     300.0, 'the first launch window')
+        load0 = os.getloadavg()[0]
+        first_wall = time.time()
+        g.spin_until(lambda: time.time() - first_wall > 60.0 * args.minutes or not graph.running(),
+                     60.0 * args.minutes + 30.0, 'the measured minutes')
+    load1 = os.getloadavg()[0]
+    done = [(v, wall) for v, wall in searches if wall >= first_wall and 'radar_scan_stamp_s' in v]
+    # every search: scan stamp -> its result out of the node (the report is sent with the window)
+    results = np.array([(wall - float(v['radar_scan_stamp_s']), float(v['stamp_s']) - float(v['radar_scan_stamp_s']),
+                         wall - float(v['stamp_s']), float(v['search_wall_s'])) for v, wall in done]).reshape(-1, 4)
+    # the windows published: the launch_window message received with its search's report
+    arrivals = np.array([wall for v, _message, wall in windows if v.get('level') not in (None, 'STALE')])
+    published = []
+    for v, wall in done:
+        if v.get('published') == 'True' and arrivals.size:
+            nearest = arrivals[np.argmin(np.abs(arrivals - wall))]
+            if abs(nearest - wall) < 0.5:
+                published.append(nearest - float(v['radar_scan_stamp_s']))
+    scan_delay = [wall - stamp for stamp, wall in scans]
+    print(f'bench_window --graph: sea state {args.sea_state}, {args.design}, real time, '
+          f'{args.minutes:g} min after the first window, load average {load0:.2f} -> {load1:.2f}, '
+          f'{os.cpu_count()} cores, nice {os.nice(0)}')
+    print(f'  radar scans: {len(scans)}, scan stamp -> scan received p50 {1e3 * np.median(scan_delay):.1f} ms, '
+          f'max {1e3 * np.max(scan_delay):.1f} ms')
+    if not len(results):
+        print('  no search finished in the measured minutes')
+        return 1
+    print(f'  searches finished: {len(results)}')
+    for col, label in ((0, 'newest scan stamp -> search result out'),
+                       (1, '  of which: scan age at the search start'),
+                       (2, '  of which: search start -> result out'),
+                       (3, '  (search wall time in the worker)')):
+        print(f'  {label + ":":<46} p50 {np.median(results[:, col]):.2f} s, max {np.max(results[:, col]):.2f} s')
+    if published:
+        print(f'  newest scan stamp -> launch_window received:  p50 {np.median(published):.2f} s, '
+              f'max {np.max(published):.2f} s ({len(published)} windows published: only a change of level '
+              'or text is)')
+    return 0
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument('--sea-state', default='3')
     parser.add_argument('--design', default='conventional')
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--at', type=float, default=600.0)
+    parser.add_argument('--graph', action='store_true', help='radar-to-window latency in the live graph')
+    parser.add_argument('--minutes', type=float, default=3.0, help='--graph: minutes measured after the first window')
+    parser.add_argument('--domain-id', type=int, default=182, help='--graph: ROS_DOMAIN_ID')
     args = parser.parse_args()
+    if args.graph:
+        return graph_latency(args)
     sea = sea_state_by_number(args.sea_state)
     config = load_launch_config(args.design)
     rao = load_rao_table(config.fpso.rao_path())

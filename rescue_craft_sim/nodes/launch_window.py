@@ -14,14 +14,22 @@ clock) when the input stopped or holds only NaN, when "now" is outside the predi
 zone, when the window aged past its zone or its best start passed, or when a search failed
 — never a stale "launch now". The radar geometry (r_min, range, spacing) is read from the
 scans themselves.
+
+Each finished search is also reported on ``/diagnostics`` (status ``launch_window/search``:
+the search's ``stamp_s``, the newest input it used, ``radar_scan_stamp_s`` and
+``motion_stamp_s``, ``search_wall_s``, and ``published``: whether it changed the window
+message, sent just before), so the latency from a radar scan to the window
+resting on it can be measured in the live graph (scripts/bench_window.py ``--graph``)
+without changing the ``launch_window`` message the replay harness reproduces.
 """
 from __future__ import annotations
 
 import sys
+import time
 from concurrent.futures import Future
-from typing import Any, Dict, Optional, Sequence
+from typing import Any, Dict, Optional, Sequence, Tuple
 
-from diagnostic_msgs.msg import DiagnosticStatus
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 from rclpy.timer import Timer
 from sensor_msgs.msg import PointCloud2
@@ -68,11 +76,14 @@ class LaunchWindowNode(Node):
         self._planner: Optional[WindowPlanner] = None
         self._pool = PredictionWorker()   # the advisor's worker: warmed up, dies with this node
         self._pending: Optional[Future] = None
+        self._pending_inputs: Tuple[float, Dict[str, float], float] = (0.0, {}, 0.0)  # now, newest input, wall
+        self.searches = 0
         self._publication: Optional[WindowPublication] = None
         self._timer: Optional[Timer] = None
         self._check_timer: Optional[Timer] = None
         self._topic_sea: Optional[SeaState] = None
         self._pub = self.create_publisher(DiagnosticStatus, 'launch_window', qos.LATCHED)
+        self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
         self.params = ValidatedParameters(self, PARAMETERS, self._apply)
         self._config = load_launch_config(self.params['design'])
         self.progress = SimProgressReporter(self)
@@ -146,7 +157,9 @@ class LaunchWindowNode(Node):
         assert self._publication is not None, 'set by the first _apply, in __init__'
         if not self._publication.wants_search():
             return
-        self._pending = self._pool.submit(plan_window, self._active_planner().snapshot(), self._now_s())
+        snapshot, now_s = self._active_planner().snapshot(), self._now_s()
+        self._pending_inputs = (now_s, newest_inputs(snapshot), time.monotonic())
+        self._pending = self._pool.submit(plan_window, snapshot, now_s)
 
     def _check(self) -> None:
         if self._pending is not None and self._pending.done():
@@ -154,14 +167,46 @@ class LaunchWindowNode(Node):
             error = future.exception()
             assert self._publication is not None, 'set by the first _apply, in __init__'
             self._publication.search_done(None if error is not None else future.result(), error)
+            finished: Optional[Tuple[Optional[BaseException]]] = (error,)
+        else:
+            finished = None
         assert self._publication is not None, 'set by the first _apply, in __init__'
         output = self._publication.check(self._now_s())
         if output is not None:
             self._pub.publish(conversions.window_to_status(output, status_name(self)))
+        if finished is not None:
+            self._report_search(finished[0], published=output is not None)
+
+    def _report_search(self, error: Optional[BaseException], published: bool) -> None:
+        """``launch_window/search`` on /diagnostics: what the search just finished rested on,
+        and whether it changed the ``launch_window`` message (published with this report).
+        Stamps to the microsecond: a wall-clock stamp (~1.8e9 s) in the 6 digits of the
+        usual values would lose whole hours."""
+        self.searches += 1
+        stamp_s, newest, started = self._pending_inputs
+        values: Dict[str, Any] = {key: f'{value:.6f}' for key, value in {'stamp_s': stamp_s, **newest}.items()}
+        values.update({'search_wall_s': round(time.monotonic() - started, 3), 'published': published,
+                       'searches': self.searches, 'source': self.params['source']})
+        status = conversions.diagnostic_status(
+            f'{status_name(self)}/search', 'ERROR' if error is not None else 'OK',
+            f'search failed: {type(error).__name__}' if error is not None else 'search done', values)
+        self._pub_diagnostics.publish(conversions.diagnostic_array(max(self._now_s(), 0.0), [status]))
 
     def close(self) -> None:
         """Stop the worker process at once (the advisor's teardown)."""
         self._pool.kill()
+
+
+def newest_inputs(snapshot: Any) -> Dict[str, float]:
+    """The stamps (s, model time) of the newest valid radar scan and motion sample a search
+    snapshot holds (``radar_scan_stamp_s``, ``motion_stamp_s``; absent when it holds none)."""
+    newest: Dict[str, float] = {}
+    scans = [scan.stamp_s for scan in snapshot.scans if scan.valid]
+    if scans:
+        newest['radar_scan_stamp_s'] = float(max(scans))
+    if snapshot.motion:
+        newest['motion_stamp_s'] = float(snapshot.motion[-1][0])
+    return newest
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:

@@ -28,8 +28,9 @@ DEFAULT_MAX_LEAD_S = 1.0
 """Simulated seconds the clock may lead the slowest active node. A node's lag behind the
 clock is then at most this (its reports can only understate its progress), which keeps it
 below the advisor's 1.8 s stale limit, so a slow machine slows the run down instead of
-making the advisory STALE. It exceeds the longest producer tick (the wave radar's, a
-quarter of its 2.5 s scan period), which reports progress only when it runs.
+making the advisory STALE. A producer publishing on a grid (fpso_motion every 20 ms, the
+wave radar every 2.5 s: ``nodes/grid_timer.py``) reports progress up to its next grid
+point, so its period does not hold the clock.
 """
 
 DEFAULT_REPORT_TIMEOUT_S = 1.0

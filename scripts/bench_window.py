@@ -14,10 +14,11 @@ window is fresh well inside its predictable zone. Prints only; asserts nothing.
 radar scan's arrival, each finished search (``launch_window/search`` on /diagnostics: the
 newest scan it used, ``radar_scan_stamp_s``, and its wall time) and each ``launch_window``
 message; a window message is matched to its search by ``stamp_s``. Prints, over the
-``--minutes`` after the first window: the search wall time, the scan stamp -> window
-message received latency (only windows whose level or text changed are published), and
-its parts: the scan's age when the search started (the 10 s search period's phase) and
-search start -> window received.
+``--minutes`` after the first search: the newest scan's stamp -> the search's result out of
+the node (its report, sent with the window), and its parts: the scan's age when the search
+started (the 10 s search period's phase) and search start -> result out; and the scan stamp
+-> ``launch_window`` received for the searches that changed the window (only a change of
+level or text is published; a search that outlasts its best start gives a STALE window).
 
     .venv/bin/python scripts/bench_window.py --graph [--minutes 3] [--domain-id 182] [--sea-state 3]
 """
@@ -71,8 +72,7 @@ def graph_latency(args: argparse.Namespace) -> int:
                    '--design', args.design, '--seed', str(args.seed), '--duration', f'{duration_s:g}',
                    '--trigger-at', '-1', '--domain-id', str(args.domain_id)]
         graph = g.supervisor.start('graph', command, stdout=open(g.log_dir / 'graph.log', 'w'))
-        g.spin_until(lambda: any(w[0].get('level') not in (None, 'STALE') for w in windows),
-                     300.0, 'the first launch window')
+        g.spin_until(lambda: any('radar_scan_stamp_s' in v for v, _wall in searches), 600.0, 'the first search')
         load0 = os.getloadavg()[0]
         first_wall = time.time()
         g.spin_until(lambda: time.time() - first_wall > 60.0 * args.minutes or not graph.running(),
@@ -83,16 +83,18 @@ def graph_latency(args: argparse.Namespace) -> int:
     results = np.array([(wall - float(v['radar_scan_stamp_s']), float(v['stamp_s']) - float(v['radar_scan_stamp_s']),
                          wall - float(v['stamp_s']), float(v['search_wall_s'])) for v, wall in done]).reshape(-1, 4)
     # the windows published: the launch_window message received with its search's report
-    arrivals = np.array([wall for v, _message, wall in windows if v.get('level') not in (None, 'STALE')])
-    published = []
+    arrivals = np.array([wall for _v, _message, wall in windows])
+    published, levels = [], []
     for v, wall in done:
         if v.get('published') == 'True' and arrivals.size:
-            nearest = arrivals[np.argmin(np.abs(arrivals - wall))]
-            if abs(nearest - wall) < 0.5:
-                published.append(nearest - float(v['radar_scan_stamp_s']))
+            nearest = int(np.argmin(np.abs(arrivals - wall)))
+            if abs(arrivals[nearest] - wall) < 0.5:
+                published.append(arrivals[nearest] - float(v['radar_scan_stamp_s']))
+                levels.append(windows[nearest][1] if windows[nearest][0].get('level') == 'STALE'
+                              else windows[nearest][0].get('level', '?'))
     scan_delay = [wall - stamp for stamp, wall in scans]
     print(f'bench_window --graph: sea state {args.sea_state}, {args.design}, real time, '
-          f'{args.minutes:g} min after the first window, load average {load0:.2f} -> {load1:.2f}, '
+          f'{args.minutes:g} min after the first search, load average {load0:.2f} -> {load1:.2f}, '
           f'{os.cpu_count()} cores, nice {os.nice(0)}')
     print(f'  radar scans: {len(scans)}, scan stamp -> scan received p50 {1e3 * np.median(scan_delay):.1f} ms, '
           f'max {1e3 * np.max(scan_delay):.1f} ms')
@@ -109,6 +111,8 @@ def graph_latency(args: argparse.Namespace) -> int:
         print(f'  newest scan stamp -> launch_window received:  p50 {np.median(published):.2f} s, '
               f'max {np.max(published):.2f} s ({len(published)} windows published: only a change of level '
               'or text is)')
+        kinds = {level: levels.count(level) for level in sorted(set(levels))}
+        print('  published: ' + ', '.join(f'{n} x {level}' for level, n in kinds.items()))
     return 0
 
 

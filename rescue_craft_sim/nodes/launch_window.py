@@ -91,6 +91,9 @@ class LaunchWindowNode(Node):
                                        progress=self.progress, launch_side=self.params['launch_side'])
         self.create_subscription(PointCloud2, 'wave_radar/scan', self._on_scan, qos.SENSOR)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
+        # A finished search is checked (and its window published) at once, in the executor's
+        # thread, not at the next check_period_s tick (0.25 s later on average).
+        self._search_finished = self.create_guard_condition(self._check)
         self._check()
 
     def _active_planner(self) -> WindowPlanner:
@@ -160,6 +163,14 @@ class LaunchWindowNode(Node):
         snapshot, now_s = self._active_planner().snapshot(), self._now_s()
         self._pending_inputs = (now_s, newest_inputs(snapshot), time.monotonic())
         self._pending = self._pool.submit(plan_window, snapshot, now_s)
+        self._pending.add_done_callback(self._wake)
+
+    def _wake(self, _future: Future) -> None:
+        """In the worker pool's thread: wake the executor to publish the search's window."""
+        try:
+            self._search_finished.trigger()
+        except Exception:   # noqa: BLE001 - the node is shutting down; its timers check anyway
+            pass
 
     def _check(self) -> None:
         if self._pending is not None and self._pending.done():

@@ -2,8 +2,9 @@
 
 Under ``use_sim_time`` a node publishes, twenty times per wall second, a ``std_msgs/Header``
 on ``/sim_progress``: ``frame_id`` its fully qualified name, ``stamp`` the simulated time
-up to which it has done its work (a producer: the clock reading of its last tick, all that
-was due then published; a consumer: the stamp of the newest sample it processed).
+up to which it has done its work (a producer on a time grid: just before its next grid
+point, everything due before it published; a consumer: the stamp of the newest sample it
+processed).
 ``graph_driver`` holds ``/clock`` to at most ``max_lead_s`` ahead of the slowest node
 (:class:`rescue_craft_sim.sim_clock.ClockGovernor`), so a x10 graph on a loaded machine
 slows down instead of losing samples. A node that has noted nothing for ``idle_after_s``
@@ -54,7 +55,7 @@ class SimProgressReporter:
             self._noted_wall_s = time.monotonic()
 
     def note_now(self) -> None:
-        """A producer's tick: everything due up to the clock's reading is published."""
+        """Everything due up to the clock's reading is done."""
         if self.enabled:
             self.note(self._node.get_clock().now().nanoseconds)
 

@@ -12,9 +12,10 @@
    samples (the end of the chain) per wall second, and whether the chain kept up.
 
     .venv/bin/python scripts/bench_graph.py [--domain-id 59] [--seconds 30] [--rate-factors 10 20 40]
-        [--settle-s 5] [--dump FILE.npz]
+        [--settle-s 5] [--dump FILE.npz] [--work]
 
-``--rate-factors`` with no value skips part 2; ``--dump`` saves the (stamp, arrival) pairs.
+``--rate-factors`` with no value skips part 2; ``--dump`` saves the (stamp, arrival) pairs;
+``--work`` first times the two nodes' own work per sample in this process (no DDS).
 """
 from __future__ import annotations
 
@@ -56,6 +57,50 @@ def start_graph(g: GraphUnderTest, sea_state: str, use_sim_time: bool) -> None:
 
 STREAMS = (('craft', AccelStamped, 'craft/accel'), ('fpso_accel', AccelStamped, 'fpso/accel'),
            ('nock', Odometry, 'nock/odom'))
+
+
+def node_work_ms(samples: int = 1500, sea_state: str = '5') -> Dict[str, float]:
+    """Median per-sample work of the two nodes on the latency path, in this process (no DDS,
+    no executor): fpso_motion's synthesis and its four messages; launch_dynamics' pairing
+    input conversion, the session's push and advance, and its output messages."""
+    from rescue_craft_sim.fpso_motion import load_fpso_geometry
+    from rescue_craft_sim.nodes.fpso_motion import resolve_rao_path
+    from rescue_craft_sim.nodes.motion_source import MotionSource, make_response
+    from rescue_craft_sim.parameters import load_launch_config
+    from rescue_craft_sim.sea_states import sea_state_by_number
+    from rescue_craft_sim.stages import DynamicsStage
+    from rescue_craft_sim.waves import load_wave_settings
+    geometry = load_fpso_geometry()
+    sea = sea_state_by_number(sea_state)
+    source = MotionSource(make_response(sea, 1, resolve_rao_path('rao/generic_fpso_beam_seas.rao'),
+                                        load_wave_settings()), geometry)
+    stage = DynamicsStage(load_launch_config('conventional'))
+    t0_ns = time.time_ns() // 20_000_000 * 20_000_000
+    synth, build, dynamics = [], [], []
+    for k in range(samples + 1):
+        t_ns = t0_ns + k * 20_000_000
+        a = time.perf_counter()
+        motion = source.sample(np.array([t_ns * 1e-9]))
+        b = time.perf_counter()
+        cog, nock = motion.cog, motion.nock
+        odom, accel = conversions.fpso_motion_to_messages(t_ns, cog.displacement[:, 0], cog.velocity[:, 0],
+                                                          cog.acceleration[:, 0], geometry.cog_z_m)
+        conversions.planar_state_to_messages(t_ns, nock.position_m[:, 0], nock.velocity_m_s[:, 0],
+                                             nock.acceleration_m_s2[:, 0], cog.displacement[2, 0],
+                                             cog.velocity[2, 0], cog.acceleration[2, 0], 'davit_nock')
+        c = time.perf_counter()
+        outputs = stage.motion(*conversions.messages_to_fpso_motion(odom, accel, geometry.cog_z_m))
+        for output in outputs:
+            conversions.dynamics_output_messages(output)
+        d = time.perf_counter()
+        if k == 0:
+            stage.start(sea, 1)   # the launch starts at the first sample (the kernels load here)
+            continue
+        synth.append(b - a)
+        build.append(c - b)
+        dynamics.append(d - c)
+    return {name: 1e3 * float(np.median(v)) for name, v in
+            (('synthesis', synth), ('messages', build), ('dynamics', dynamics))}
 
 
 def latency_ms(pairs: List[tuple]) -> np.ndarray:
@@ -144,9 +189,16 @@ def main(argv=None) -> int:
     parser.add_argument('--rate-factors', type=float, nargs='*', default=[10.0, 20.0, 40.0])
     parser.add_argument('--sea-state', default='5')
     parser.add_argument('--dump', help='save the (stamp ns, arrival ns) pairs of each stream to this .npz')
+    parser.add_argument('--work', action='store_true',
+                        help='first time the nodes\' own work per sample in this process (no DDS)')
     args = parser.parse_args(argv)
     print(f'bench_graph: sea state {args.sea_state}, 50 Hz motion, ROS_DOMAIN_ID {args.domain_id}, '
           f'{os.cpu_count()} cores, nice {os.nice(0)}')
+    if args.work:
+        work = node_work_ms(sea_state=args.sea_state)
+        print(f'own work per sample, medians (load average {os.getloadavg()[0]:.2f}): fpso_motion synthesis '
+              f'{work["synthesis"]:.3f} ms + 4 messages {work["messages"]:.3f} ms; launch_dynamics (input '
+              f'conversion, push, advance, output messages) {work["dynamics"]:.3f} ms')
     result = latency_run(args.domain_id, args.seconds, args.sea_state, args.settle_s)
     print(f'real time, {result["window_s"]:.1f} s window during a launch ({args.settle_s:g} s after its first '
           f'craft sample), load average {result["load"][0]:.2f} -> {result["load"][1]:.2f}: '

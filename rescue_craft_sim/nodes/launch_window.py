@@ -173,20 +173,19 @@ class LaunchWindowNode(Node):
             pass
 
     def _check(self) -> None:
+        finished, error = False, None
         if self._pending is not None and self._pending.done():
             future, self._pending = self._pending, None
             error = future.exception()
             assert self._publication is not None, 'set by the first _apply, in __init__'
             self._publication.search_done(None if error is not None else future.result(), error)
-            finished: Optional[Tuple[Optional[BaseException]]] = (error,)
-        else:
-            finished = None
+            finished = True
         assert self._publication is not None, 'set by the first _apply, in __init__'
         output = self._publication.check(self._now_s())
         if output is not None:
             self._pub.publish(conversions.window_to_status(output, status_name(self)))
-        if finished is not None:
-            self._report_search(finished[0], published=output is not None)
+        if finished:
+            self._report_search(error, published=output is not None)
 
     def _report_search(self, error: Optional[BaseException], published: bool) -> None:
         """``launch_window/search`` on /diagnostics: what the search just finished rested on,

@@ -12,10 +12,12 @@
    samples (the end of the chain) per wall second, and whether the chain kept up.
 
     .venv/bin/python scripts/bench_graph.py [--domain-id 59] [--seconds 30] [--rate-factors 10 20 40]
-        [--settle-s 5] [--dump FILE.npz] [--work]
+        [--settle-s 5] [--dump FILE.npz] [--work] [--compose]
 
 ``--rate-factors`` with no value skips part 2; ``--dump`` saves the (stamp, arrival) pairs;
-``--work`` first times the two nodes' own work per sample in this process (no DDS).
+``--work`` first times the two nodes' own work per sample in this process (no DDS);
+``--compose`` runs launch_dynamics and limit_monitor in one process on one executor (an
+experiment for issue 13: docs/ros_interface.md says what it measured).
 """
 from __future__ import annotations
 
@@ -48,11 +50,41 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / CLK_TCK
 
 
-def start_graph(g: GraphUnderTest, sea_state: str, use_sim_time: bool) -> None:
+def start_graph(g: GraphUnderTest, sea_state: str, use_sim_time: bool, compose: bool = False) -> None:
     g.start('fpso_motion', {'sea_state': sea_state, 'rate_hz': 50.0}, use_sim_time=use_sim_time)
-    g.start('launch_dynamics', {}, use_sim_time=use_sim_time)
-    g.start('limit_monitor', {}, use_sim_time=use_sim_time)
+    if compose:   # the experiment of --compose: both nodes in one process (this script, below)
+        out = open(g.log_dir / 'dynamics_and_monitor.log', 'w')
+        g.supervisor.start('dynamics+monitor', [sys.executable, __file__, '--composed-process', '--ros-args',
+                                                '-p', f'use_sim_time:={str(use_sim_time).lower()}'],
+                           stdout=out, stderr=out)
+    else:
+        g.start('launch_dynamics', {}, use_sim_time=use_sim_time)
+        g.start('limit_monitor', {}, use_sim_time=use_sim_time)
     g.start('launch_advisor', ADVISOR, use_sim_time=use_sim_time)
+
+
+def composed_process(ros_args: List[str]) -> int:
+    """launch_dynamics and limit_monitor in one process on one SingleThreadedExecutor
+    (``--compose``: an experiment, not a shipped entry point; their default parameters)."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+
+    from rescue_craft_sim.nodes.launch_dynamics import LaunchDynamicsNode
+    from rescue_craft_sim.nodes.limit_monitor import LimitMonitorNode
+    rclpy.init(args=[sys.argv[0]] + ros_args)
+    nodes = [LaunchDynamicsNode(), LimitMonitorNode()]
+    executor = SingleThreadedExecutor()
+    for node in nodes:
+        executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        for node in nodes:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
 
 
 STREAMS = (('craft', AccelStamped, 'craft/accel'), ('fpso_accel', AccelStamped, 'fpso/accel'),
@@ -83,10 +115,11 @@ def node_work_ms(samples: int = 1500, sea_state: str = '5') -> Dict[str, float]:
         motion = source.sample(np.array([t_ns * 1e-9]))
         b = time.perf_counter()
         cog, nock = motion.cog, motion.nock
-        odom, accel = conversions.fpso_motion_to_messages(t_ns, cog.displacement[:, 0], cog.velocity[:, 0],
-                                                          cog.acceleration[:, 0], geometry.cog_z_m)
-        conversions.planar_state_to_messages(t_ns, nock.position_m[:, 0], nock.velocity_m_s[:, 0],
-                                             nock.acceleration_m_s2[:, 0], cog.displacement[2, 0],
+        odom, accel = conversions.fpso_motion_to_messages(t_ns, cog.displacement[:, 0].tolist(),
+                                                          cog.velocity[:, 0].tolist(),
+                                                          cog.acceleration[:, 0].tolist(), geometry.cog_z_m)
+        conversions.planar_state_to_messages(t_ns, nock.position_m[:, 0].tolist(), nock.velocity_m_s[:, 0].tolist(),
+                                             nock.acceleration_m_s2[:, 0].tolist(), cog.displacement[2, 0],
                                              cog.velocity[2, 0], cog.acceleration[2, 0], 'davit_nock')
         c = time.perf_counter()
         outputs = stage.motion(*conversions.messages_to_fpso_motion(odom, accel, geometry.cog_z_m))
@@ -110,9 +143,10 @@ def latency_ms(pairs: List[tuple]) -> np.ndarray:
     return (array[:, 1] - array[:, 0]) * 1e-6
 
 
-def latency_run(domain_id: int, seconds: float, sea_state: str, settle_s: float = 0.0) -> Dict[str, Any]:
+def latency_run(domain_id: int, seconds: float, sea_state: str, settle_s: float = 0.0,
+                compose: bool = False) -> Dict[str, Any]:
     with GraphUnderTest(domain_id) as g:
-        start_graph(g, sea_state, use_sim_time=False)
+        start_graph(g, sea_state, use_sim_time=False, compose=compose)
         arrivals: Dict[str, List[tuple]] = {name: [] for name, _type, _topic in STREAMS}
 
         def stamp_and_now(kind):
@@ -180,6 +214,9 @@ def sim_time_run(domain_id: int, rate_factor: float, sim_seconds: float, sea_sta
 
 
 def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ['--composed-process']:
+        return composed_process(argv[2:] if argv[1:2] == ['--ros-args'] else argv[1:])
     parser = argparse.ArgumentParser(description=__doc__.split('\n\n')[0])
     parser.add_argument('--domain-id', type=int, default=59)
     parser.add_argument('--seconds', type=float, default=30.0, help='latency window, wall s')
@@ -189,6 +226,8 @@ def main(argv=None) -> int:
     parser.add_argument('--rate-factors', type=float, nargs='*', default=[10.0, 20.0, 40.0])
     parser.add_argument('--sea-state', default='5')
     parser.add_argument('--dump', help='save the (stamp ns, arrival ns) pairs of each stream to this .npz')
+    parser.add_argument('--compose', action='store_true',
+                        help='run launch_dynamics and limit_monitor composed in one process (experiment)')
     parser.add_argument('--work', action='store_true',
                         help='first time the nodes\' own work per sample in this process (no DDS)')
     args = parser.parse_args(argv)
@@ -199,7 +238,7 @@ def main(argv=None) -> int:
         print(f'own work per sample, medians (load average {os.getloadavg()[0]:.2f}): fpso_motion synthesis '
               f'{work["synthesis"]:.3f} ms + 4 messages {work["messages"]:.3f} ms; launch_dynamics (input '
               f'conversion, push, advance, output messages) {work["dynamics"]:.3f} ms')
-    result = latency_run(args.domain_id, args.seconds, args.sea_state, args.settle_s)
+    result = latency_run(args.domain_id, args.seconds, args.sea_state, args.settle_s, args.compose)
     print(f'real time, {result["window_s"]:.1f} s window during a launch ({args.settle_s:g} s after its first '
           f'craft sample), load average {result["load"][0]:.2f} -> {result["load"][1]:.2f}: '
           f'{result["craft_samples"]} craft samples')

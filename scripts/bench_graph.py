@@ -53,7 +53,7 @@ def cpu_seconds(pid: int) -> float:
 def start_graph(g: GraphUnderTest, sea_state: str, use_sim_time: bool, compose: bool = False) -> None:
     g.start('fpso_motion', {'sea_state': sea_state, 'rate_hz': 50.0}, use_sim_time=use_sim_time)
     if compose:   # the experiment of --compose: both nodes in one process (this script, below)
-        out = open(g.log_dir / 'dynamics_and_monitor.log', 'w')
+        out = open(g.log_dir / 'dynamics+monitor.log', 'w')   # GraphUnderTest.log(name) reads it
         g.supervisor.start('dynamics+monitor', [sys.executable, __file__, '--composed-process', '--ros-args',
                                                 '-p', f'use_sim_time:={str(use_sim_time).lower()}'],
                            stdout=out, stderr=out)

@@ -31,6 +31,9 @@ from .sim_progress import SIM_PROGRESS_TOPIC
 from .runtime import (ParamSpec, ValidatedParameters, at_least, boolean, greater_than, in_range,
                       integer_at_least, run_node)
 
+WALL_TICK_HZ = 20.0
+"""Ticks per second on wall time: the launch trigger and the end of the session are due
+within 50 ms of their time (``clock_hz`` is the /clock rate under sim time)."""
 CLOCK_START_S = 1.0  # sim time starts here (0 means "no clock yet" to an rclpy node)
 
 PARAMETERS = (
@@ -72,7 +75,10 @@ class GraphDriver(Node):
         self._last_advisory: Optional[Tuple[str, str]] = None
         self._last_phase = None
         self.finished = False
-        self.create_timer(1.0 / self.params['clock_hz'], self._tick,
+        # On wall time nothing is published per tick (only the trigger and the end are due):
+        # 200 ticks a second cost 13 % of a core there (docs/ros_interface.md), 20 do as well.
+        tick_hz = self.params['clock_hz'] if self.params['sim_time'] else min(self.params['clock_hz'], WALL_TICK_HZ)
+        self.create_timer(1.0 / tick_hz, self._tick,
                           clock=rclpy.clock.Clock(clock_type=rclpy.clock.ClockType.STEADY_TIME))
 
     def graph_time_s(self) -> float:

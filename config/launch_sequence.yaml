@@ -19,3 +19,8 @@ hold_height_m: 0.0                  # keel above the still waterline; 0: hold_si
 hold_sigma_factor: 3.0              # MODEL.md §11: the hold must clear the waves by >= 3 sigma
 entry_time_s: 0.0                   # 0: hold hold_s, then enter
 hold_s: 10.0                        # ASSUMPTION
+max_hold_s: 120.0                   # live graph (launch_dynamics): the longest hold without a fresh launch window before
+                                    # the craft enters anyway, untimed, reported "entered without a fresh launch window".
+                                    # ASSUMPTION: the window horizon (90 s, config/launch_window.yaml) plus ~30 s for the
+                                    # next search: a hold this long means the windows stopped coming, and every second
+                                    # beside the hull costs (docs/studies/windows/timed_entry.md)

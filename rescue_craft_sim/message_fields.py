@@ -19,6 +19,7 @@ import numpy as np
 
 from .sea_states import SeaState
 from .ship_frame import body_to_world_yz, outboard_sign
+from .timed_entry import EntryWindow
 
 # DiagnosticStatus levels (the message's constants OK/WARN/ERROR/STALE are 0/1/2/3).
 LEVEL_CODES: Dict[str, int] = {'GO': 0, 'CAUTION': 1, 'NO-GO': 2, 'STALE': 3}
@@ -158,6 +159,21 @@ def sea_state_from_values(values: Dict[str, str], message: str = '') -> Tuple[Se
 
 def status_to_sea_state(status: Any) -> Tuple[SeaState, int]:
     return sea_state_from_values(values_dict(status), status.message)
+
+
+def entry_window(status: Any) -> EntryWindow:
+    """A ``launch_window`` status -> :class:`~rescue_craft_sim.timed_entry.EntryWindow`: STALE,
+    or a window without ``best_entry_s`` (not a timed-entry search), gives no entry; a
+    malformed number raises ConversionError."""
+    values = values_dict(status)
+    fresh = level_name(status.level) != 'STALE'
+    try:
+        entry = float(values['best_entry_s']) if fresh and 'best_entry_s' in values else None
+        valid_until = float(values.get('valid_until_s', 'nan')) if fresh else math.nan
+        stamp = float(values.get('stamp_s', 'nan'))
+    except ValueError as error:
+        raise ConversionError(f'launch_window: malformed number: {error}') from error
+    return EntryWindow(fresh and entry is not None, entry, valid_until, stamp)
 
 
 # ----------------------------------------------------------------------------- bag edge

@@ -165,6 +165,9 @@ class SequenceParameters:
     hold_sigma_factor: float = num(3.0, '-', 'MODEL.md §11 (>= 3 sigma)', lo=0.0, hi=10.0)
     entry_time_s: float = num(0.0, 's', 'model time the keel is to reach the water; 0: after hold_s', lo=0.0)
     hold_s: float = num(10.0, 's', 'hold when no entry_time_s is given, ASSUMPTION', lo=0.0)
+    max_hold_s: float = num(120.0, 's', 'live timed entry: the longest hold without a fresh launch window '
+                            'before the craft enters anyway; ASSUMPTION: a window horizon (90 s) plus '
+                            'one search (~30 s)', lo=0.0, hi=3600.0)
 
 
 @dataclass(frozen=True)

@@ -266,6 +266,22 @@ def initial_state(config: LaunchConfig, p: np.ndarray, timing: Optional[LaunchTi
     return x, ctl, peaks
 
 
+def set_hold_controls(ctl: np.ndarray, config: LaunchConfig, sea: SeaState, winch_start_s: float,
+                      entry_time_s: Optional[float], height_m: float, time_origin_s: float = 0.0) -> Any:
+    """The timed water entry's controls of one run (sequence.timed_entry; rescue_craft_sim/timed_entry.py):
+    the hold pay-out and the resume time (kernel time: model time − ``time_origin_s``) of the
+    launch whose winch starts at ``winch_start_s`` (model time) and whose keel is to reach the
+    water at ``entry_time_s`` (None: ``sequence.entry_time_s``; ``inf``: hold until told).
+    The one place both :func:`simulate_ensemble` and :class:`LaunchSession` set them, so an
+    offline run and a live session hold and resume alike. Returns the
+    :class:`~rescue_craft_sim.timed_entry.EntryPlan`."""
+    from .timed_entry import entry_plan
+    plan = entry_plan(config, sea, winch_start_s, entry_time_s, height_m=height_m)
+    ctl[L.C_HOLD_PAYOUT] = plan.hold_payout_m
+    ctl[L.C_HOLD_RESUME] = plan.resume_s - time_origin_s
+    return plan
+
+
 def last_step(ctl: np.ndarray, p: np.ndarray, t_end_s: float) -> int:
     """The integer step count k of the last grid time run_start + k dt <= t_end_s. A time
     within a thousandth of a step of a grid time counts as on it, so stamps carrying float
@@ -436,15 +452,13 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     if entry_times_s is not None and not config.sequence.timed_entry:
         raise ValueError('entry_times_s needs sequence.timed_entry')
     if config.sequence.timed_entry:   # off (the default): the hold controls stay NaN
-        from .timed_entry import entry_plan, hold_height_m
+        from .timed_entry import hold_height_m
         height = hold_height_m(config, sea, rao)
         entries = [None] * n_runs if entry_times_s is None else list(entry_times_s)
         if len(entries) != n_runs:
             raise ValueError(f'entry_times_s has {len(entries)} entries for {n_runs} seeds')
         for r in range(n_runs):
-            plan = entry_plan(config, sea, timings[r].winch_start_s, entries[r], rao, height)
-            ctls[r, L.C_HOLD_PAYOUT] = plan.hold_payout_m
-            ctls[r, L.C_HOLD_RESUME] = plan.resume_s
+            set_hold_controls(ctls[r], config, sea, timings[r].winch_start_s, entries[r], height)
     first_start = min(t.run_start_s for t in timings)
     last_end = max(t.run_start_s for t in timings) + config.sequence.max_duration_s
     gust_sets = [wind_gusts_m_s(sea, s, config, first_start, last_end) for s in seeds]
@@ -616,8 +630,8 @@ class CraftSample(dict):
     __getattr__ = dict.__getitem__
 
 
-EVENT_KINDS = ('winch_start', 'boom_reached', 'craft_winch_start', 'water_contact', 'brake',
-               'release', 'collision', 'slack', 'snap', 'end')
+EVENT_KINDS = ('winch_start', 'boom_reached', 'craft_winch_start', 'hold', 'resume', 'water_contact',
+               'brake', 'release', 'collision', 'slack', 'snap', 'end')
 
 
 class LaunchSession:
@@ -634,10 +648,17 @@ class LaunchSession:
     integrator counts integer steps, so wall-clock stamps (~1.8e9 s, resolved to ~0.24 µs
     in float64) never lose a step to rounding: every sample is answered by the craft
     sample at its own stamp.
+
+    With ``sequence.timed_entry`` the session holds and resumes as :func:`simulate_ensemble`
+    does (:func:`set_hold_controls`): the keel is to reach the water at ``entry_time_s``
+    (None: ``sequence.entry_time_s``; ``math.inf``: hold until :meth:`set_entry_time` says
+    when). The entry can be changed until the winch pays out again from the hold (a live
+    graph takes it from the newest fresh launch window); set before the session's time
+    reaches the new resume time, the run is the one set up front, bit for bit.
     """
 
     def __init__(self, config: LaunchConfig, sea: SeaState, seed: int, start_time_s: float,
-                 waves: Optional[WaveField] = None) -> None:
+                 waves: Optional[WaveField] = None, entry_time_s: Optional[float] = None) -> None:
         self.config = config
         self.sea = sea
         self.seed = int(seed)
@@ -648,6 +669,14 @@ class LaunchSession:
         hang = 0.0 if config.design == 'concept' else config.sequence.hang_s
         timing = LaunchTiming(run_start_s=0.0, winch_start_s=hang, ramp_on=False)
         self._x, self._ctl, self._peaks = initial_state(config, self._p, timing)
+        self.entry_plan: Any = None      # timed_entry.EntryPlan (model time) with sequence.timed_entry
+        if entry_time_s is not None and not config.sequence.timed_entry:
+            raise ValueError('entry_time_s needs sequence.timed_entry')
+        if config.sequence.timed_entry:
+            from .timed_entry import hold_height_m
+            self._hold_height_m = hold_height_m(config, sea)
+            self.entry_plan = set_hold_controls(self._ctl, config, sea, self.start_time_s + hang, entry_time_s,
+                                                self._hold_height_m, self.start_time_s)
         first, self._gusts = wind_gusts_m_s(sea, seed, config, self.start_time_s)
         self._p[L.P_GUST_FIRST_INDEX] = first
         self._times = np.empty(1024)            # relative to start_time_s
@@ -675,6 +704,43 @@ class LaunchSession:
         self._times[self._n] = relative
         self._motion[:, :, self._n] = values
         self._n += 1
+
+    # -- timed water entry --------------------------------------------------------------
+    def set_entry_time(self, entry_time_s: float) -> Any:
+        """Change when the keel is to reach the water (model time; ``math.inf``: hold until told
+        again); returns the new :class:`~rescue_craft_sim.timed_entry.EntryPlan`. An entry the
+        hold no longer allows resumes at the next step. ValueError without a timed entry, once
+        the winch has paid out again from the hold (the entry is committed), or for NaN."""
+        if self.entry_plan is None:
+            raise ValueError('set_entry_time: this launch has no timed entry (sequence.timed_entry is false)')
+        if math.isnan(entry_time_s):
+            raise ValueError('set_entry_time: the entry time is NaN')
+        if self.resumed:
+            raise ValueError(f'set_entry_time: too late, the winch paid out again from the hold at '
+                             f't = {self._ctl[L.C_T_RESUME] + self.start_time_s:.3f} s')
+        hang = 0.0 if self.config.design == 'concept' else self.config.sequence.hang_s
+        self.entry_plan = set_hold_controls(self._ctl, self.config, self.sea, self.start_time_s + hang,
+                                            float(entry_time_s), self._hold_height_m, self.start_time_s)
+        return self.entry_plan
+
+    @property
+    def hold_reached_s(self) -> Optional[float]:
+        """Model time the winch was braked for the hold (None: not yet, or no timed entry)."""
+        t = self._ctl[L.C_T_HOLD]
+        return None if math.isnan(t) else float(t) + self.start_time_s
+
+    @property
+    def resumed(self) -> bool:
+        """True once the winch paid out again from the hold (the timed entry is committed)."""
+        return not math.isnan(self._ctl[L.C_T_RESUME])
+
+    @property
+    def descent_s(self) -> float:
+        """Nominal time from the hold to the keel at the still waterline (0 without a timed entry)."""
+        if self.entry_plan is None:
+            return 0.0
+        from .timed_entry import descent_time_s
+        return descent_time_s(self.config, self.entry_plan.hold_height_m)
 
     # -- stepping -----------------------------------------------------------------------
     @property
@@ -726,6 +792,7 @@ class LaunchSession:
     def _record_events(self, before_ctl: np.ndarray, before_peaks: np.ndarray) -> None:
         now = self.time_s
         for kind, index in (('winch_start', L.C_T_CRAFT_WINCH), ('boom_reached', L.C_T_BOOM_REACHED),
+                            ('hold', L.C_T_HOLD), ('resume', L.C_T_RESUME),   # NaN unless timed entry
                             ('water_contact', L.C_T_CONTACT), ('brake', L.C_T_BRAKE),
                             ('release', L.C_T_RELEASE)):
             if math.isnan(before_ctl[index]) and not math.isnan(self._ctl[index]):

@@ -148,9 +148,24 @@ class PhaseOutput:
 DynamicsOutput = Union[CraftOutput, EventOutput, PhaseOutput]
 
 
+ENTERED_WITHOUT_WINDOW = 'entered without a fresh launch window'
+
+
 class DynamicsStage:
     """A launch integrated on incoming FPSO motion: ``start`` at the newest motion stamp,
-    ``motion`` per sample (returns what to publish, in order), the phase and events once."""
+    ``motion`` per sample (returns what to publish, in order), the phase and events once.
+
+    Timed water entry (``sequence.timed_entry`` of the config; docs/launch_windows.md §6):
+    :meth:`window` hands in each ``launch_window`` message
+    (:class:`~rescue_craft_sim.timed_entry.EntryWindow`). Before every sample is integrated,
+    until the winch pays out again from the hold, the entry is the newest window's best
+    entry while that window is usable (not STALE, within its ``valid_until_s``); otherwise
+    the craft holds (entry ∞): a STALE or absent window never lowers the craft into the
+    water. A hold of ``sequence.max_hold_s`` ends it all the same: the craft enters at once,
+    and without a usable window the event and the diagnostics say
+    :data:`ENTERED_WITHOUT_WINDOW`. The rule runs on the motion stamps, so it is one sample
+    (20-50 Hz) from the kernel's own step.
+    """
 
     def __init__(self, config: Any) -> None:
         self.config = config            # rescue_craft_sim.parameters.LaunchConfig for the next launch
@@ -163,6 +178,10 @@ class DynamicsStage:
         self.rejected_samples = 0
         self.last_rejection: Optional[str] = None
         self._previous: Optional[Mapping[str, Any]] = None
+        self.entry_window: Any = None       # timed_entry.EntryWindow: the newest launch_window message
+        self.entry_source = ''              # timed entry: 'window' | 'max_hold' | '' (holding)
+        self.entered_without_window = False
+        self._requested_entry_s = math.inf
 
     @property
     def running(self) -> bool:
@@ -175,12 +194,55 @@ class DynamicsStage:
             return False, f'a launch is running (phase {self.session.phase})'
         if self.last_motion_s is None:
             return False, 'no FPSO motion received yet: cannot start a launch'
-        self.session = LaunchSession(self.config, sea, seed, self.last_motion_s)
+        timed = bool(self.config.sequence.timed_entry)
+        self.entry_source, self.entered_without_window = '', False
+        self._requested_entry_s = math.inf
+        if timed and self.entry_window is not None and self.entry_window.usable_at(self.last_motion_s):
+            self._requested_entry_s, self.entry_source = float(self.entry_window.best_entry_s), 'window'
+        try:
+            self.session = LaunchSession(self.config, sea, seed, self.last_motion_s,
+                                         entry_time_s=self._requested_entry_s if timed else None)
+        except ValueError as error:   # e.g. a hold height above the keel at the start of the lowering
+            return False, f'cannot start the launch: {error}'
         self._session_config = self.config
         self.events_sent = 0
         self._previous = None
         self.launches += 1
-        return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s'
+        entry = ''
+        if timed:
+            entry = (f'; timed entry at t = {self._requested_entry_s:.3f} s (launch window)'
+                     if self.entry_source == 'window' else '; timed entry: holding until a fresh launch window')
+        return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}'
+
+    def window(self, entry_window: Any) -> None:
+        """The newest ``launch_window`` message (:class:`~rescue_craft_sim.timed_entry.EntryWindow`)."""
+        self.entry_window = entry_window
+
+    def _time_entry(self, t_s: float) -> List['DynamicsOutput']:
+        """The timed entry's rule at ``t_s`` (class doc), before the session integrates to it."""
+        session = self.session
+        if session.entry_plan is None or session.resumed or self.entry_source == 'max_hold':
+            return []   # untimed, committed, or already entering after the longest hold
+        max_hold = float(self._session_config.sequence.max_hold_s)
+        window = self.entry_window
+        usable = window is not None and window.usable_at(t_s)
+        held = session.hold_reached_s
+        if held is not None and t_s - held >= max_hold - 1e-9:
+            entry, source = t_s + session.descent_s, 'max_hold'   # resume now
+            self.entered_without_window = not usable
+            detail = (f'held {t_s - held:.1f} s (sequence.max_hold_s {max_hold:g} s): entering now'
+                      + ('' if usable else f', {ENTERED_WITHOUT_WINDOW}'))
+        elif usable:
+            entry, source = float(window.best_entry_s), 'window'
+            detail = f'entry at t = {entry:.3f} s (launch window of t = {window.stamp_s:.3f} s)'
+        else:
+            entry, source = math.inf, ''
+            detail = 'holding: no fresh launch window (STALE or none); not lowering into the water on stale data'
+        if entry == self._requested_entry_s:
+            return []
+        session.set_entry_time(entry)
+        self._requested_entry_s, self.entry_source = entry, source
+        return [EventOutput(t_s, 'entry_time', detail)]
 
     def set_phase(self, phase: str, t_s: float) -> List[DynamicsOutput]:
         if phase == self.phase:
@@ -201,7 +263,7 @@ class DynamicsStage:
             self.last_rejection = str(error)
             return []
         self.last_motion_s = t_s
-        outputs: List[DynamicsOutput] = []
+        outputs: List[DynamicsOutput] = self._time_entry(t_s)
         config = self._session_config
         for sample in session.advance():
             outputs.append(craft_output(sample, self._previous, config.wire.hook_to_cog_m,
@@ -223,6 +285,15 @@ class DynamicsStage:
                                   else f'{self.last_motion_s:.3f}'}
         session = self.session
         level, message = 'OK', 'idle' if session is None else f'launch {self.launches}: {self.phase}'
+        if session is not None and session.entry_plan is not None:
+            held = session.hold_reached_s
+            values.update({'timed_entry': True, 'entry_source': self.entry_source or 'holding',
+                           'entry_time_s': f'{self._requested_entry_s:.6f}',
+                           'hold_height_m': f'{session.entry_plan.hold_height_m:.3f}',
+                           'hold_reached_s': 'none' if held is None else f'{held:.3f}'})
+            if self.entered_without_window:
+                level, message = 'WARN', f'{message}: {ENTERED_WITHOUT_WINDOW} (held the longest hold, ' \
+                                         f'{self._session_config.sequence.max_hold_s:g} s)'
         if session is not None and session.finished:
             status = session.peaks().status
             values['status'] = status

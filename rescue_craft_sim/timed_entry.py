@@ -24,6 +24,11 @@ with ``timed_entry``).
 
 With ``sequence.timed_entry`` false nothing here runs and the kernel's hold controls stay
 NaN, so every result is bit-identical to the kernel without the option.
+
+Live (``launch_dynamics``, :class:`rescue_craft_sim.stages.DynamicsStage`): the entry comes
+from the newest launch window that is not STALE (:class:`EntryWindow`); without one the
+craft holds, up to ``sequence.max_hold_s``, then enters anyway and says so
+(docs/launch_windows.md §6).
 """
 from __future__ import annotations
 
@@ -166,3 +171,22 @@ def earliest_entry_s(config: Any, sea: SeaState, winch_start_s: float, rao: Opti
     """The earliest entry a hold allows (no hold time) for a winch start at ``winch_start_s``."""
     plan = entry_plan(config, sea, winch_start_s, winch_start_s + 1e-3, rao)
     return plan.hold_reached_s + descent_time_s(config, plan.hold_height_m)
+
+
+@dataclass(frozen=True)
+class EntryWindow:
+    """What a live launch knows of the newest ``launch_window`` message: whether it was a
+    window (not STALE), its best water entry (None: not a timed-entry window) and until when
+    it holds, ``valid_until_s``, and its stamp (model time, s)."""
+
+    fresh: bool
+    best_entry_s: Optional[float]
+    valid_until_s: float
+    stamp_s: float
+
+    def usable_at(self, t_s: float) -> bool:
+        """True when the craft may be lowered into the water on this window at ``t_s``: a
+        fresh timed-entry window whose validity has not run out (a window node that died
+        leaves its last message latched: ``valid_until_s`` still ends it)."""
+        return (self.fresh and self.best_entry_s is not None and math.isfinite(self.best_entry_s)
+                and t_s <= self.valid_until_s)

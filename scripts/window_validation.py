@@ -15,8 +15,20 @@ the true sea with the scenario's gusts; the window's nominal runs use other gust
 differ per scenario (all scenarios are looked at the same --at). Calibration: predicted
 P(exceed) of every ensemble candidate against the realised frequency.
 
+Part C (``--timed-entry``, radar) — the timed water entry (MODEL.md §11's option,
+rescue_craft_sim/timed_entry.py) against untimed launches, over the same seeds: per sea, one
+untimed and one timed window search at --at; the TRUE launches of every candidate of both
+(untimed: winch starts every 5 s; timed: the winch starts at --at, water entries every 5 s
+from the earliest a hold allows). Rates of NO-GO exceedance of the timed launch at the
+advised entry, at the earliest entry (no hold), at a random entry, the timed oracle, and of
+the untimed launch at the advised start, now, a random start and the untimed oracle; and
+per criterion, how often it reached its NO-GO level in each case (which criteria changed).
+``--hold-sigma`` overrides ``sequence.hold_sigma_factor`` (3 σ is higher than the concept's
+craft hangs at the start of the lowering in sea state 6).
+
 Smoke run:   .venv/bin/python scripts/window_validation.py --seeds 2 --error-seeds 2
 Full run:    .venv/bin/python scripts/window_validation.py --seeds 100 --json out.json
+Timed entry: .venv/bin/python scripts/window_validation.py --timed-entry --seeds 100 --error-seeds 0 --json t.json
 Prints only; asserts nothing.
 """
 from __future__ import annotations
@@ -34,9 +46,10 @@ import numpy as np  # noqa: E402
 
 from rescue_craft_sim.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion  # noqa: E402
 from rescue_craft_sim.simulation import load_launch_config  # noqa: E402
+from rescue_craft_sim.timed_entry import earliest_entry_s, hold_height_m  # noqa: E402
 from rescue_craft_sim.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
                                             nominal_runs, run_exceeds, run_level, search_window)
-from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
+from rescue_craft_sim.limits import evaluate_launch, load_limit_policy  # noqa: E402
 from rescue_craft_sim.motion_prediction import CHANNELS, fit_motion_forecaster  # noqa: E402
 from rescue_craft_sim.rao import load_rao_table  # noqa: E402
 from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
@@ -98,29 +111,43 @@ def prediction_errors(args, sea, config, rao) -> dict:
     return table
 
 
+def scenario_settings(args, seed: int, **changes) -> WindowSettings:
+    # every scenario is looked at the same --at: members' seeds of their own per scenario,
+    # or the unknown part (beyond the zone / AR horizon) would be the same draw in all
+    return WindowSettings(horizon_s=args.horizon, ensemble_runs=args.runs,
+                          ensemble_seed=1_000_000 + 1000 * seed, **changes)
+
+
+def scenario_forecast(args, truth, sea, config, rao, source: str, seed: int, settings: WindowSettings):
+    """What the window of scenario ``seed`` is searched on: the radar fit of its scans, or
+    the AR forecast of its measured motion, at --at."""
+    if source == 'radar':
+        radar = WaveRadar(truth, RadarSettings(), seed=seed)
+        fit = fit_scans(radar.history(args.at, 120.0), radar.settings, waves=config.waves)
+        return RadarForecast(fit, rao, sea, config.waves, config.fpso)
+    fc = fit_motion_forecaster(measured_motion(truth, rao, args.at, 600.0,
+                                               config.numerics.motion_sample_interval_s), args.at)
+    return MotionForecast(fc, rao, sea, config.waves, settings.blend_s)
+
+
+def true_launches(args, truth, sea, config, rao, seed: int, settings: WindowSettings, starts, entries=None):
+    """The TRUE launches (perfect prediction, the scenario's own gusts) of the candidates:
+    winch starts ``starts`` (timed entry: and water entries ``entries``)."""
+    perfect = RadarForecast(WaveForecast.perfect_from(truth, args.at), rao, sea, config.waves, config.fpso)
+    return nominal_runs(config, sea, perfect, args.at, starts, seed, settings, entries=entries)
+
+
 def window_outcomes(args, sea, config, rao, policy, source: str) -> dict:
     rows, calibration = [], []
     started = time.perf_counter()
     for seed in range(args.first_seed, args.first_seed + args.seeds):
-        # every scenario is looked at the same --at: members' seeds of their own per scenario,
-        # or the unknown part (beyond the zone / AR horizon) would be the same draw in all
-        settings = WindowSettings(horizon_s=args.horizon, ensemble_runs=args.runs,
-                                  ensemble_seed=1_000_000 + 1000 * seed)
+        settings = scenario_settings(args, seed)
         truth = realise_waves(sea, seed, config.waves)
-        if source == 'radar':
-            radar = WaveRadar(truth, RadarSettings(), seed=seed)
-            fit = fit_scans(radar.history(args.at, 120.0), radar.settings, waves=config.waves)
-            forecast = RadarForecast(fit, rao, sea, config.waves, config.fpso)
-        else:
-            fc = fit_motion_forecaster(measured_motion(truth, rao, args.at, 600.0,
-                                                       config.numerics.motion_sample_interval_s), args.at)
-            forecast = MotionForecast(fc, rao, sea, config.waves, settings.blend_s)
+        forecast = scenario_forecast(args, truth, sea, config, rao, source, seed, settings)
         window = search_window(config, sea, forecast, args.at, policy, settings=settings,
                                nominal_seed=seed + 500_000)
         starts = [c.start_s for c in window.candidates]
-        oracle_forecast = RadarForecast(WaveForecast.perfect_from(truth, args.at), rao, sea,
-                                        config.waves, config.fpso)
-        true_peaks = nominal_runs(config, sea, oracle_forecast, args.at, starts, seed, settings)
+        true_peaks = true_launches(args, truth, sea, config, rao, seed, settings, starts)
         exceed = np.array([run_exceeds(p, policy, config.design) for p in true_peaks], dtype=float)
         # strict GO (no criterion even at its CAUTION level) of the true launches, for the
         # workability weighting (scripts/window_report.py)
@@ -144,6 +171,11 @@ def window_outcomes(args, sea, config, rao, policy, source: str) -> dict:
                                                                  'now_go', 'random_go', 'oracle_go')}
     summary['n_seeds'] = n
     summary['wall_time_s'] = time.perf_counter() - started
+    return {'summary': summary, 'calibration': calibration_table(calibration), 'rows': rows}
+
+
+def calibration_table(calibration) -> list:
+    """(predicted P(exceed), realised 0/1) pairs binned by CAL_BINS."""
     cal = []
     pairs = np.array(calibration) if calibration else np.zeros((0, 2))
     for a, b in CAL_BINS:
@@ -151,7 +183,91 @@ def window_outcomes(args, sea, config, rao, policy, source: str) -> dict:
         if np.any(m):
             cal.append({'bin': f'{a:.1f}-{min(b, 1.0):.1f}', 'n': int(np.count_nonzero(m)),
                         'predicted': float(np.mean(pairs[m, 0])), 'realised': float(np.mean(pairs[m, 1]))})
-    return {'summary': summary, 'calibration': cal, 'rows': rows}
+    return cal
+
+
+def nogo_criteria(peaks, policy) -> list:
+    """Names of the criteria one true launch reaches the NO-GO level of (a run that cannot be
+    judged: 'failed: <status>')."""
+    if not peaks.valid:
+        return [f'failed: {peaks.status}']
+    return [r.name for r in evaluate_launch(peaks, policy) if r.outcome == 'NO-GO']
+
+
+TIMED_KEYS = ('timed_advised', 'timed_earliest', 'timed_random', 'timed_oracle',
+              'untimed_advised', 'untimed_now', 'untimed_random', 'untimed_oracle')
+
+
+def timed_entry_outcomes(args, sea, config, rao, policy) -> dict:
+    """Part C (module doc): the timed entry at the advised entry against untimed launches."""
+    timed_config = config.with_overrides({'sequence': {'timed_entry': True, **(
+        {} if args.hold_sigma is None else {'hold_sigma_factor': args.hold_sigma})}})
+    height = hold_height_m(timed_config, sea, rao)
+    first_entry = earliest_entry_s(timed_config, sea, args.at, rao)   # raises if the hold is too high
+    rows, calibration = [], []
+    criteria = {key: {} for key in ('timed_advised', 'untimed_advised', 'timed_all', 'untimed_all')}
+
+    def count(key, peaks_list):
+        for peaks in peaks_list:
+            for name in nogo_criteria(peaks, policy):
+                criteria[key][name] = criteria[key].get(name, 0) + 1
+
+    started = time.perf_counter()
+    for seed in range(args.first_seed, args.first_seed + args.seeds):
+        truth = realise_waves(sea, seed, config.waves)
+        untimed_settings = scenario_settings(args, seed)
+        timed_settings = scenario_settings(args, seed, timed_entry=True)
+        forecast = scenario_forecast(args, truth, sea, config, rao, 'radar', seed, untimed_settings)
+        untimed = search_window(config, sea, forecast, args.at, policy, settings=untimed_settings,
+                                nominal_seed=seed + 500_000)
+        timed = search_window(timed_config, sea, forecast, args.at, policy, settings=timed_settings,
+                              nominal_seed=seed + 500_000)
+        starts = [c.start_s for c in untimed.candidates]
+        entries = [c.entry_s for c in timed.candidates]
+        true_untimed = true_launches(args, truth, sea, config, rao, seed, untimed_settings, starts)
+        true_timed = true_launches(args, truth, sea, timed_config, rao, seed, timed_settings,
+                                   [c.start_s for c in timed.candidates], entries)
+        ex_u = np.array([run_exceeds(p, policy, config.design) for p in true_untimed], dtype=float)
+        ex_t = np.array([run_exceeds(p, policy, config.design) for p in true_timed], dtype=float)
+        best_u, best_t = starts.index(untimed.best_start_s), entries.index(timed.best_entry_s)
+        count('untimed_advised', [true_untimed[best_u]])
+        count('timed_advised', [true_timed[best_t]])
+        count('untimed_all', true_untimed)
+        count('timed_all', true_timed)
+        for i, c in enumerate(timed.candidates):
+            if c.p_exceed is not None:
+                calibration.append((c.p_exceed, ex_t[i]))
+        rows.append({'seed': seed, 'timed_advised': ex_t[best_t], 'timed_earliest': ex_t[0],
+                     'timed_random': float(np.mean(ex_t)), 'timed_oracle': float(np.min(ex_t)),
+                     'untimed_advised': ex_u[best_u], 'untimed_now': ex_u[0],
+                     'untimed_random': float(np.mean(ex_u)), 'untimed_oracle': float(np.min(ex_u)),
+                     'entry_in_s': timed.best_entry_s - args.at, 'hold_s': timed.best_entry_s - entries[0],
+                     'start_in_s': untimed.best_start_s - args.at,
+                     'p_exceed_timed': timed.p_exceed_best, 'p_exceed_untimed': untimed.p_exceed_best,
+                     'timed_by_hold': ex_t.tolist(),
+                     'criteria_timed_advised': nogo_criteria(true_timed[best_t], policy),
+                     'criteria_untimed_advised': nogo_criteria(true_untimed[best_u], policy)})
+        r = rows[-1]
+        print(f'  timed seed {seed}: entry +{r["entry_in_s"]:.0f} s (hold {r["hold_s"]:.0f} s) '
+              f'p={timed.p_exceed_best:.2f} -> {int(r["timed_advised"])}; untimed +{r["start_in_s"]:.0f} s '
+              f'p={untimed.p_exceed_best:.2f} -> {int(r["untimed_advised"])}; random timed '
+              f'{r["timed_random"]:.2f} untimed {r["untimed_random"]:.2f}; oracle timed '
+              f'{int(r["timed_oracle"])} untimed {int(r["untimed_oracle"])} '
+              f'({untimed.wall_time_s + timed.wall_time_s:.1f} s)', flush=True)
+    n = len(rows)
+    summary = {k: float(np.mean([r[k] for r in rows])) for k in TIMED_KEYS}
+    summary.update(n_seeds=n, wall_time_s=time.perf_counter() - started, hold_height_m=height,
+                   hold_sigma_factor=timed_config.sequence.hold_sigma_factor,
+                   earliest_entry_in_s=first_entry - args.at,
+                   mean_advised_hold_s=float(np.mean([r['hold_s'] for r in rows])))
+    # exceedance against the hold time (the timed candidates, pooled over the seeds)
+    by_hold = np.mean([r['timed_by_hold'] for r in rows], axis=0)
+    rates = {key: {name: k / (n if key.endswith('advised') else n * len(by_hold))
+                   for name, k in sorted(found.items(), key=lambda kv: -kv[1])}
+             for key, found in criteria.items()}
+    return {'summary': summary, 'criteria': rates, 'by_hold_s': {
+        f'{5.0 * k:g}': float(v) for k, v in enumerate(by_hold)},
+        'calibration': calibration_table(calibration), 'rows': rows}
 
 
 def main() -> int:
@@ -167,6 +283,10 @@ def main() -> int:
     parser.add_argument('--source', choices=('radar', 'motion', 'both'), default='radar',
                         help='forecast(s) judged in part B (part A always shows both)')
     parser.add_argument('--json', metavar='FILE', help='write every figure here')
+    parser.add_argument('--timed-entry', action='store_true',
+                        help='part C: timed water entry against untimed launches (radar), instead of part B')
+    parser.add_argument('--hold-sigma', type=float, default=None,
+                        help='part C: sequence.hold_sigma_factor (default: config/launch_sequence.yaml)')
     args = parser.parse_args()
     sea = sea_state_by_number(args.sea_state)
     config = load_launch_config(args.design)
@@ -183,6 +303,18 @@ def main() -> int:
                 cells = '  '.join(f'{span}s {v["correlation"]:.2f}/{v["nrmse"]:.2f}' for span, v in spans.items())
                 print(f'  {source:<6} {quantity:<5} {cells}')
     sources = ('radar', 'motion') if args.source == 'both' else (args.source,)
+    if args.timed_entry and args.seeds > 0:
+        sources = ()
+        result = timed_entry_outcomes(args, sea, config, rao, policy)
+        out['timed_entry'] = result
+        s = result['summary']
+        print(f'timed entry, {sea.name}, {args.design}, {s["n_seeds"]} seeds, hold {s["hold_height_m"]:.2f} m '
+              f'({s["hold_sigma_factor"]:g} sigma): exceedance of the true launch: '
+              + ', '.join(f'{k} {s[k]:.2f}' for k in TIMED_KEYS) + f' ({s["wall_time_s"]:.0f} s)')
+        for key, rates in result['criteria'].items():
+            print(f'  NO-GO criteria, {key}: ' + ', '.join(f'{name} {v:.2f}' for name, v in rates.items()))
+        print('  timed exceedance against hold: ' + ', '.join(
+            f'{h} s {v:.2f}' for h, v in result['by_hold_s'].items()))
     for source in sources:
         if args.seeds <= 0:
             break

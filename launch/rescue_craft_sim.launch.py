@@ -1,15 +1,18 @@
 """The rescue_craft_sim node graph for ``ros2 launch`` on a full ROS 2 Jazzy install.
 
     ros2 launch rescue_craft_sim rescue_craft_sim.launch.py [design:=concept] [sea_state:=6]
-        [seed:=1] [use_sim_time:=true] [record:=/path/to/new_bag] [windows:=true] [display:=true]
+        [seed:=1] [use_sim_time:=true] [record:=/path/to/new_bag] [windows:=true] [timed_entry:=true]
+        [display:=true]
         [display_port:=8080] [discovery_range:=LOCALHOST] [log_level:=warn]
         [launch_side:=starboard] [namespace:=starboard]
 
 The same nodes and params files as ``rescue-craft-sim graph`` (rescue_craft_sim/graph.py):
 fpso_motion, launch_dynamics, limit_monitor and launch_advisor, each with
 share/rescue_craft_sim/config/nodes/<node>.yaml, plus wave_radar and launch_window with
-``windows:=true`` (``graph --windows``) and bag_recorder with ``record:=DIR`` (the bag folder
-to create). ``display:=true`` adds the bridge display (web page on 127.0.0.1:``display_port``).
+``windows:=true`` (``graph --windows``; ``timed_entry:=true`` is ``graph --timed-entry``:
+the timed water entry, passed to launch_window and launch_dynamics) and bag_recorder with
+``record:=DIR`` (the bag folder to create). ``display:=true`` adds the bridge display (web
+page on 127.0.0.1:``display_port``).
 The nodes that ``graph`` restarts (all but bag_recorder) and the bridge display are respawned
 ``RESPAWN_DELAY_S`` after they die (ros2 launch has a fixed delay and no restart limit; the
 graph backs off from 1 s to 16 s and gives up after 3). DDS stays on this
@@ -55,6 +58,7 @@ def generate_launch_description() -> LaunchDescription:
     seed = ParameterValue(LaunchConfiguration('seed'), value_type=int)
     use_sim_time = ParameterValue(LaunchConfiguration('use_sim_time'), value_type=bool)
     record = LaunchConfiguration('record')
+    timed_entry = ParameterValue(LaunchConfiguration('timed_entry'), value_type=bool)
     log_level = ['--log-level', LaunchConfiguration('log_level')]
     side = LaunchConfiguration('launch_side')
     namespace = LaunchConfiguration('namespace')
@@ -70,6 +74,9 @@ def generate_launch_description() -> LaunchDescription:
                               description='bag folder to record into (created; empty: no recording)'),
         DeclareLaunchArgument('windows', default_value='false', choices=['true', 'false'],
                               description='also run wave_radar and launch_window (launch windows)'),
+        DeclareLaunchArgument('timed_entry', default_value='false', choices=['true', 'false'],
+                              description='timed water entry (with windows): launch_window searches entry times, '
+                                          'launch_dynamics holds and enters at the best one'),
         DeclareLaunchArgument('display', default_value='false', choices=['true', 'false'],
                               description='also start the bridge display (web page)'),
         DeclareLaunchArgument('display_port', default_value='8080', description='TCP port of the bridge display'),
@@ -93,7 +100,7 @@ def generate_launch_description() -> LaunchDescription:
         Node(package='rescue_craft_sim', executable='launch_dynamics', name='launch_dynamics', output='screen',
              namespace=namespace,
              parameters=[_params('launch_dynamics'), {'design': design, 'seed': seed, 'use_sim_time': use_sim_time,
-                                                       'launch_side': side}],
+                                                       'launch_side': side, 'timed_entry': timed_entry}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S),
         Node(package='rescue_craft_sim', executable='limit_monitor', name='limit_monitor', output='screen',
              namespace=namespace,
@@ -111,7 +118,7 @@ def generate_launch_description() -> LaunchDescription:
         Node(package='rescue_craft_sim', executable='launch_window', name='launch_window', output='screen',
              namespace=namespace,
              parameters=[{'sea_state': sea_state, 'design': design, 'seed': seed, 'use_sim_time': use_sim_time,
-                          'launch_side': side}],
+                          'launch_side': side, 'timed_entry': timed_entry}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
              condition=IfCondition(LaunchConfiguration('windows'))),
         Node(package='rescue_craft_sim', executable='bag_recorder', name='bag_recorder', output='screen',

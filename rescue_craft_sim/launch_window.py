@@ -529,9 +529,12 @@ def search_window(config: Any, sea: SeaState, forecast: Any, now_s: float, polic
     p_best, _, level_best, _ = results[best]
     p_now, _, level_now, _ = results[0]
     best_start = starts[best]
-    valid_until = min(best_start + settings.start_grace_s, now_s + predictable) \
-        if predictable > 0 else now_s
     best_entry = entry_of(best)
+    # what must not pass: the best start, or with a timed entry (the winch starts now) the
+    # best water entry, which a live launch holding at its hold height waits for
+    passing = best_start if best_entry is None else best_entry
+    valid_until = min(passing + settings.start_grace_s, now_s + predictable) \
+        if predictable > 0 else now_s
     message = window_message(best_start - now_s, level_best, settings.horizon_s,
                              None if best_entry is None else best_entry - now_s)
     return LaunchWindow(float(now_s), forecast.source, design, float(best_start), p_best, p_now,
@@ -584,11 +587,21 @@ def window_status(window: Optional[LaunchWindow], now_s: float, last_valid_input
     if now_s > window.stamp_s + window.predictable_s:
         return WindowStatus(True, f'STALE: window of {window.stamp_s:.1f} s aged past its '
                             f'predictable zone ({window.predictable_s:.0f} s)', 'no window')
-    if window.best_start_s is not None and now_s > window.best_start_s + start_grace_s:
+    if window.best_entry_s is not None:   # timed entry: the winch starts now, the entry must not pass
+        if now_s > window.best_entry_s + start_grace_s:
+            return WindowStatus(True, f'STALE: best water entry {window.best_entry_s:.1f} s has passed',
+                                'no window')
+    elif window.best_start_s is not None and now_s > window.best_start_s + start_grace_s:
         return WindowStatus(True, f'STALE: best start {window.best_start_s:.1f} s has passed',
                             'no window')
-    return WindowStatus(False, '', window_message((window.best_start_s or now_s) - now_s,
-                                                  window.level_best, window.horizon_s))
+    return WindowStatus(False, '', current_message(window, now_s))
+
+
+def current_message(window: LaunchWindow, now_s: float) -> str:
+    """:func:`window_message` of ``window`` counted from ``now_s`` (timed entry: the entry too)."""
+    entry_in = None if window.best_entry_s is None else window.best_entry_s - now_s
+    return window_message((window.best_start_s if window.best_start_s is not None else now_s) - now_s,
+                          window.level_best, window.horizon_s, entry_in)
 
 
 class WindowKeeper:
@@ -742,7 +755,7 @@ class WindowPlanner:
         return status
 
 
-NODE_WINDOW_KEYS = ('horizon_s', 'candidate_step_s', 'ensemble_runs', 'ensemble_candidates')
+NODE_WINDOW_KEYS = ('horizon_s', 'candidate_step_s', 'ensemble_runs', 'ensemble_candidates', 'timed_entry')
 
 
 def node_planner(config: Any, sea: SeaState, clock: Callable[[], float], source: str, seed: int,

@@ -171,9 +171,10 @@ def entry_window(status: Any) -> EntryWindow:
         entry = float(values['best_entry_s']) if fresh and 'best_entry_s' in values else None
         valid_until = float(values.get('valid_until_s', 'nan')) if fresh else math.nan
         stamp = float(values.get('stamp_s', 'nan'))
+        first = float(values['first_entry_s']) if entry is not None and 'first_entry_s' in values else None
     except ValueError as error:
         raise ConversionError(f'launch_window: malformed number: {error}') from error
-    return EntryWindow(fresh and entry is not None, entry, valid_until, stamp)
+    return EntryWindow(fresh and entry is not None, entry, valid_until, stamp, first)
 
 
 # ----------------------------------------------------------------------------- bag edge

@@ -161,10 +161,14 @@ class DynamicsStage:
     until the winch pays out again from the hold, the entry is the newest window's best
     entry while that window is usable (not STALE, within its ``valid_until_s``); otherwise
     the craft holds (entry ∞): a STALE or absent window never lowers the craft into the
-    water. A hold of ``sequence.max_hold_s`` ends it all the same: the craft enters at once,
-    and without a usable window the event and the diagnostics say
-    :data:`ENTERED_WITHOUT_WINDOW`. The rule runs on the motion stamps, so it is one sample
-    (20-50 Hz) from the kernel's own step.
+    water. One exception keeps the entry from running away: a timed-entry search starts its
+    candidates a whole lowering after its own stamp (the winch starting then), so a newer
+    window whose earliest candidate (``first_entry_s``) is later than the entry in force
+    could not judge it; that entry stays while the window that set it is still usable.
+    A hold of ``sequence.max_hold_s`` ends it all the same: the craft enters at once, and
+    without a usable window the event and the diagnostics say :data:`ENTERED_WITHOUT_WINDOW`.
+    The rule runs on the motion stamps, so it is one sample (20-50 Hz) from the kernel's
+    own step.
     """
 
     def __init__(self, config: Any) -> None:
@@ -182,6 +186,7 @@ class DynamicsStage:
         self.entry_source = ''              # timed entry: 'window' | 'max_hold' | '' (holding)
         self.entered_without_window = False
         self._requested_entry_s = math.inf
+        self._entry_from: Any = None        # the EntryWindow whose entry is in force
 
     @property
     def running(self) -> bool:
@@ -197,8 +202,10 @@ class DynamicsStage:
         timed = bool(self.config.sequence.timed_entry)
         self.entry_source, self.entered_without_window = '', False
         self._requested_entry_s = math.inf
+        self._entry_from = None
         if timed and self.entry_window is not None and self.entry_window.usable_at(self.last_motion_s):
             self._requested_entry_s, self.entry_source = float(self.entry_window.best_entry_s), 'window'
+            self._entry_from = self.entry_window
         try:
             self.session = LaunchSession(self.config, sea, seed, self.last_motion_s,
                                          entry_time_s=self._requested_entry_s if timed else None)
@@ -233,10 +240,16 @@ class DynamicsStage:
             detail = (f'held {t_s - held:.1f} s (sequence.max_hold_s {max_hold:g} s): entering now'
                       + ('' if usable else f', {ENTERED_WITHOUT_WINDOW}'))
         elif usable:
+            kept = self._entry_from
+            if kept is not None and kept is not window and kept.usable_at(t_s) \
+                    and window.first_entry_s is not None and window.first_entry_s > self._requested_entry_s:
+                return []   # the newest window starts after the entry in force: it cannot judge it
             entry, source = float(window.best_entry_s), 'window'
+            self._entry_from = window
             detail = f'entry at t = {entry:.3f} s (launch window of t = {window.stamp_s:.3f} s)'
         else:
             entry, source = math.inf, ''
+            self._entry_from = None
             detail = 'holding: no fresh launch window (STALE or none); not lowering into the water on stale data'
         if entry == self._requested_entry_s:
             return []
@@ -493,23 +506,35 @@ class WindowOutput:
     def message(self) -> str:
         if self.window is None or self.reason:
             return self.reason or 'STALE: no window'
-        from .launch_window import window_message
-        return window_message(self.window.best_start_s - self.now_s, self.window.level_best,
-                              self.window.horizon_s)
+        from .launch_window import current_message
+        return current_message(self.window, self.now_s)
 
     def values(self) -> Dict[str, Any]:
         """The message's key/values: the window's figures (``best_start_in_s`` from ``now_s``;
-        ``candidates`` as JSON: start, ensemble P(exceed), level), or level, source, stamp."""
+        ``candidates`` as JSON: start, ensemble P(exceed), level), or level, source, stamp.
+        A timed-entry window adds ``timed_entry``, ``best_entry_s``, ``first_entry_s`` (its
+        earliest candidate), ``best_entry_in_s``, ``hold_height_m``, each candidate's
+        ``entry_s``, and gives ``best_entry_s``, ``first_entry_s`` and ``valid_until_s`` at
+        full precision (ROS times: launch_dynamics enters the water on them)."""
         window = self.window
         if self.level == 'STALE':
             return {'level': 'STALE', 'source': self.source, 'stamp_s': self.now_s}
-        candidates = [{'start_s': c['start_s'], 'p_exceed': c['p_exceed'], 'level': c['level']}
+        timed = window.best_entry_s is not None
+        candidates = [{'start_s': c['start_s'], 'p_exceed': c['p_exceed'], 'level': c['level'],
+                       **({'entry_s': c['entry_s']} if timed else {})}
                       for c in window.to_dict()['candidates']]
-        return {'level': window.level_best, 'source': window.source, 'stamp_s': window.stamp_s,
-                'best_start_s': window.best_start_s, 'best_start_in_s': window.best_start_s - self.now_s,
-                'p_exceed_best': window.p_exceed_best, 'p_exceed_now': window.p_exceed_now,
-                'level_now': window.level_now, 'predictable_s': window.predictable_s,
-                'valid_until_s': window.valid_until_s, 'candidates': json.dumps(candidates)}
+        values = {'level': window.level_best, 'source': window.source, 'stamp_s': window.stamp_s,
+                  'best_start_s': window.best_start_s, 'best_start_in_s': window.best_start_s - self.now_s,
+                  'p_exceed_best': window.p_exceed_best, 'p_exceed_now': window.p_exceed_now,
+                  'level_now': window.level_now, 'predictable_s': window.predictable_s,
+                  'valid_until_s': window.valid_until_s, 'candidates': json.dumps(candidates)}
+        if timed:
+            values.update({'timed_entry': 'true', 'best_entry_s': f'{window.best_entry_s:.6f}',
+                           'first_entry_s': f'{window.candidates[0].entry_s:.6f}',
+                           'best_entry_in_s': window.best_entry_s - self.now_s,
+                           'hold_height_m': window.hold_height_m,
+                           'valid_until_s': f'{window.valid_until_s:.6f}'})
+        return values
 
 
 class WindowPublication:

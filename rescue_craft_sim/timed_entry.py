@@ -176,13 +176,14 @@ def earliest_entry_s(config: Any, sea: SeaState, winch_start_s: float, rao: Opti
 @dataclass(frozen=True)
 class EntryWindow:
     """What a live launch knows of the newest ``launch_window`` message: whether it was a
-    window (not STALE), its best water entry (None: not a timed-entry window) and until when
-    it holds, ``valid_until_s``, and its stamp (model time, s)."""
+    window (not STALE), its best water entry (None: not a timed-entry window), until when it
+    holds (``valid_until_s``), its stamp, and its earliest candidate entry (model time, s)."""
 
     fresh: bool
     best_entry_s: Optional[float]
     valid_until_s: float
     stamp_s: float
+    first_entry_s: Optional[float] = None   # its earliest candidate entry: it judged no entry before it
 
     def usable_at(self, t_s: float) -> bool:
         """True when the craft may be lowered into the water on this window at ``t_s``: a

@@ -5,7 +5,9 @@ Physics and fail safe, without middleware:
   does (the same helper sets the hold controls): fed in pieces, it gives the offline run;
 - the entry time set late (during the hold) gives the run set up front, bit for bit;
 - DynamicsStage (what the node wraps): a fresh window's entry lowers the craft into the water
-  after it; a window that goes STALE before its entry never does — the craft holds at the
+  after it; a newer window moves it only if its candidates reach back to it (a timed search's
+  start a lowering after its stamp: otherwise every new window would push the entry later);
+  a window that goes STALE before its entry never does — the craft holds at the
   hold height until the longest hold (``sequence.max_hold_s``), then enters and says
   "entered without a fresh launch window"; a window whose validity ran out counts as STALE.
 """
@@ -136,8 +138,11 @@ def run_stage(config, motion, windows):
     return stage, events
 
 
-def window(stamp_s, entry_s, fresh=True, valid_for_s=60.0):
-    return EntryWindow(fresh, entry_s if fresh else None, stamp_s + valid_for_s if fresh else math.nan, stamp_s)
+def window(stamp_s, entry_s, fresh=True, valid_for_s=60.0, first_entry_s=None):
+    """A launch_window message as launch_dynamics reads it; a timed search's candidates start
+    a lowering (~31 s here) after its stamp."""
+    return EntryWindow(fresh, entry_s if fresh else None, stamp_s + valid_for_s if fresh else math.nan, stamp_s,
+                       (stamp_s + 31.0 if first_entry_s is None else first_entry_s) if fresh else None)
 
 
 def contact_time(stage):
@@ -186,3 +191,17 @@ def test_no_window_at_all_holds_and_a_window_past_its_validity_counts_as_none():
     none_stage, _ = run_stage(config, motion, {})
     assert contact_time(none_stage) == pytest.approx(contact_time(stage), abs=1e-9)
     assert none_stage.session.peaks().status == 'released'
+
+
+def test_a_newer_window_moves_the_entry_only_if_its_candidates_reach_back_to_it():
+    config = timed_config()
+    motion = motion_record(config, START_S)
+    # the window of 120 s starts its candidates at 151 s: it could not judge 140 s, which stays
+    kept, _ = run_stage(config, motion, {100.0: window(100.0, ENTRY_S), 120.0: window(120.0, 160.0)})
+    assert abs(contact_time(kept) - ENTRY_S) < 2.0
+    # one whose candidates start at 135 s judged 140 s and prefers 150 s: the entry moves
+    moved, events = run_stage(config, motion, {100.0: window(100.0, ENTRY_S),
+                                               120.0: window(120.0, 150.0, first_entry_s=135.0)})
+    assert abs(contact_time(moved) - 150.0) < 2.0
+    assert [e.detail.split(' (')[0] for e in events if e.kind == 'entry_time'] == \
+        ['entry at t = 140.000 s', 'entry at t = 150.000 s']

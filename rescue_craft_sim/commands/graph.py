@@ -64,6 +64,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--windows', action='store_true',
                         help='also run wave_radar and launch_window (launch windows, MODEL.md §11; a '
                              'window needs 120 s of radar scans before its first search)')
+    parser.add_argument('--timed-entry', action='store_true',
+                        help='with --windows: the timed water entry (MODEL.md §11): launch_window searches '
+                             'water-entry times, launch_dynamics holds the craft at its hold height and enters '
+                             'at the newest fresh window\'s best entry (timed_entry:=true on both nodes)')
     parser.add_argument('--max-respawns', type=int, default=3, metavar='N',
                         help='restarts of a node that died, per node (default 3; 0: a death ends the graph)')
     parser.add_argument('--launch-side', choices=LAUNCH_SIDES, default=None,
@@ -86,6 +90,8 @@ def _check(args: argparse.Namespace) -> None:
     if args.seed < 0:
         raise ValueError(f'--seed must be >= 0, got {args.seed}')
     namespace_args(args.namespace)   # a bad name: a clear error
+    if args.timed_entry and not args.windows:
+        raise ValueError('--timed-entry needs --windows (the entry time comes from the launch_window node)')
     if args.runs is not None and args.runs < 1:
         raise ValueError(f'--runs must be >= 1, got {args.runs}')
     if args.record is not None:
@@ -106,6 +112,9 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
         'wave_radar': {'sea_state': str(args.sea_state), 'seed': args.seed},
         'launch_window': {'sea_state': str(args.sea_state), 'design': args.design, 'seed': args.seed},
     }
+    if args.timed_entry:   # both ends: the window searches entries, the dynamics holds for them
+        params['launch_window']['timed_entry'] = True
+        params['launch_dynamics']['timed_entry'] = True
     if args.launch_side is not None:   # every node that maps motion messages onto the model plane
         for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor', 'wave_radar', 'launch_window',
                      'bag_recorder'):   # (bridge_display is not a graph node: give it the side yourself)

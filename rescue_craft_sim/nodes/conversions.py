@@ -15,8 +15,9 @@ from __future__ import annotations
 
 from typing import List, Tuple
 
-from ..message_fields import (LEVEL_ALIASES, SEA_STATE_KEYS, ConversionError, level_name, planar_twist,  # noqa: F401
-                              roll_from_quaternion, stamp_to_ns, stamp_to_s, status_to_sea_state, values_dict)
+from ..message_fields import (LEVEL_ALIASES, SEA_STATE_KEYS, ConversionError, entry_window,  # noqa: F401
+                              level_name, planar_twist, roll_from_quaternion, stamp_to_ns, stamp_to_s,
+                              status_to_sea_state, values_dict)
 from ..message_fields import fpso_motion as messages_to_fpso_motion  # noqa: F401
 from ..message_fields import status_fields as status_to_advisory_fields  # noqa: F401
 from ..stages import CraftOutput, DynamicsOutput, EventOutput, PhaseOutput

@@ -7,12 +7,14 @@ One small node (run as ``python -m rescue_craft_sim.nodes.graph_driver``) that
   (:mod:`rescue_craft_sim.sim_clock`: on a loaded machine the run slows down rather than
   losing samples); at the end it prints the rate achieved and which nodes held the clock;
 - triggers the launch (``launch/start``, std_srvs/Trigger) at ``trigger_at_s`` of graph time;
-- prints each advisory (and launch window) when its level or reason changes, and each launch phase;
+- prints each advisory (and launch window) when its level or reason changes, each launch phase,
+  and the timed water entry's events (hold, entry time, resume);
 - exits (status 0) after ``duration_s`` of graph (simulated or wall) time.
 It never uses ``use_sim_time`` itself: it is the clock.
 """
 from __future__ import annotations
 
+import json
 import sys
 import time
 from typing import Any, Optional, Sequence, Tuple
@@ -31,6 +33,7 @@ from .sim_progress import SIM_PROGRESS_TOPIC
 from .runtime import (ParamSpec, ValidatedParameters, at_least, boolean, greater_than, in_range,
                       integer_at_least, run_node)
 
+TIMED_ENTRY_EVENTS = ('hold', 'entry_time', 'resume')   # launch events printed (graph --timed-entry)
 CLOCK_START_S = 1.0  # sim time starts here (0 means "no clock yet" to an rclpy node)
 
 PARAMETERS = (
@@ -63,6 +66,8 @@ class GraphDriver(Node):
         self.create_subscription(DiagnosticStatus, 'advisory', self._on_advisory, qos.LATCHED,
                                  event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness))
         self.create_subscription(String, 'launch/phase', self._on_phase, qos.EVENTS)
+        # the timed water entry's events (graph --timed-entry): hold, entry time, resume
+        self.create_subscription(String, 'launch/events', self._on_event, qos.EVENTS)
         # the launch window (graph --windows), printed like the advisory
         self.create_subscription(DiagnosticStatus, 'launch_window', self._on_window, qos.LATCHED)
         self._last_window: Optional[Tuple[str, str]] = None
@@ -161,6 +166,13 @@ class GraphDriver(Node):
             self._last_advisory = None  # the next advisory (a restarted advisor's) is printed
             print(f'[t = {self.graph_time_s():7.1f} s] ADVISORY STALE   advisor gone: liveliness lost '
                   '(no live publisher of advisory)', flush=True)
+
+    def _on_event(self, msg: String) -> None:
+        event = json.loads(msg.data)
+        if event.get('kind') in TIMED_ENTRY_EVENTS:
+            detail = f': {event["detail"]}' if event.get('detail') else ''
+            print(f'[t = {self.graph_time_s():7.1f} s] launch event {event["kind"]} at t = '
+                  f'{float(event["t_s"]):.3f} s{detail}', flush=True)
 
     def _on_phase(self, msg: String) -> None:
         if msg.data != self._last_phase:

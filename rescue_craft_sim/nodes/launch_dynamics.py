@@ -11,6 +11,14 @@ slack/snap, release, the final peaks) to ``launch/events``, both latched.
 The wave at the craft comes from the sea state and seed of the ``sea_state`` topic (the
 ones fpso_motion runs on), so craft and FPSO see the same sea; the parameters stand in
 until the topic speaks (``sea_state_input: parameters`` to use only them).
+
+``timed_entry: true`` (MODEL.md §11's timed water entry; the launch_window node with
+``timed_entry`` too): the craft is lowered to its hold height and held; the water entry is
+the ``best_entry_s`` of the newest ``launch_window`` message that is not STALE and within its
+``valid_until_s``, until the winch pays out again. A STALE or absent window never lowers the
+craft into the water: it holds, up to ``max_hold_s``, then enters anyway, and the
+diagnostics and ``launch/events`` say "entered without a fresh launch window"
+(stages.DynamicsStage; docs/ros_interface.md).
 """
 from __future__ import annotations
 
@@ -32,11 +40,13 @@ from ..sea_states import SeaState
 from ..stages import DynamicsOutput, DynamicsStage, EventOutput
 from . import conversions, qos
 from .motion_input import FpsoMotionInput
-from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node, status_name
+from .runtime import (ParamSpec, ValidatedParameters, boolean, in_range, integer_at_least, one_of, run_node,
+                      status_name)
 from .sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 from .sim_progress import SimProgressReporter
 
 NAME = 'launch_dynamics'
+_SEQUENCE = load_launch_config('conventional').sequence   # the timed-entry defaults
 
 PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('design', 'conventional', 'davit design: conventional | concept', one_of(DESIGNS)),
@@ -47,8 +57,13 @@ PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('output_rate_hz', 50.0, 'craft sample rate, Hz (the motion rate gives one craft sample '
               'per motion sample)', in_range(0.1, 1000.0)),
     ParamSpec('diagnostics_period_s', 1.0, '/diagnostics period, s', in_range(0.05, 60.0)),
+    ParamSpec('timed_entry', _SEQUENCE.timed_entry, 'timed water entry: hold at the hold height, enter at the '
+              'newest fresh launch_window best_entry_s (config/launch_sequence.yaml)', boolean),
+    ParamSpec('max_hold_s', _SEQUENCE.max_hold_s, 'timed entry: the longest hold without a fresh launch window '
+              'before the craft enters anyway, s (config/launch_sequence.yaml)', in_range(0.0, 3600.0)),
     launch_side_parameter(),
 )
+LAUNCH_KEYS = {'design', 'output_rate_hz', 'timed_entry', 'max_hold_s'}   # a change makes the next launch's config
 
 
 class LaunchDynamicsNode(Node):
@@ -73,6 +88,7 @@ class LaunchDynamicsNode(Node):
         self._motion = FpsoMotionInput(self, load_fpso_geometry().cog_z_m, self._on_motion,
                                        progress=self.progress, launch_side=self.params['launch_side'])
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
+        self.create_subscription(DiagnosticStatus, 'launch_window', self._on_window, qos.LATCHED)
         self._warm_up()
         self.create_service(Trigger, 'launch/start', self._on_start)
         self._publish_outputs(self.stage.set_phase('stowed', self._now_s()))
@@ -104,13 +120,14 @@ class LaunchDynamicsNode(Node):
     def _validate(self, values: Dict[str, Any], changed: Set[str]) -> None:
         """add_on_set_parameters_callback: the sea state as a whole, the launch model."""
         sea_from_parameters(values)
-        if changed & {'design', 'output_rate_hz'}:
+        if changed & LAUNCH_KEYS:
             self._prepared = load_launch_config(values['design'], overrides={
-                'numerics': {'output_rate_hz': values['output_rate_hz']}})
+                'numerics': {'output_rate_hz': values['output_rate_hz']},
+                'sequence': {'timed_entry': bool(values['timed_entry']), 'max_hold_s': values['max_hold_s']}})
 
     def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
         """add_post_set_parameters_callback (and at start-up): the side effects."""
-        if changed & {'design', 'output_rate_hz'} and self._prepared is not None:
+        if changed & LAUNCH_KEYS and self._prepared is not None:
             config, self._prepared = self._prepared, None
             if self._stage is None:
                 self._stage = DynamicsStage(config)
@@ -131,6 +148,14 @@ class LaunchDynamicsNode(Node):
             self._topic_sea = conversions.status_to_sea_state(msg)
         except ValueError as error:
             self.get_logger().warning(f'sea_state ignored: {error}')
+
+    def _on_window(self, msg: DiagnosticStatus) -> None:
+        """The newest launch window (its entry is used only with timed_entry, while fresh)."""
+        try:
+            self.stage.window(conversions.entry_window(msg))
+        except ValueError as error:   # a malformed window is no window: the craft holds
+            self.stage.window(None)
+            self.get_logger().warning(f'launch_window ignored: {error}', throttle_duration_sec=5.0)
 
     # service -------------------------------------------------------------------------
     def _on_start(self, _request: Any, response: Any) -> Any:

@@ -7,7 +7,10 @@ callbacks keep flowing) on a snapshot, and publishes the window on ``launch_wind
 (DiagnosticStatus, latched): level OK / WARN / ERROR for a best start that is GO / CAUTION /
 NO-GO, message "launch now" / "wait N s" / "no window in the next 90 s"; values
 ``best_start_in_s``, ``best_start_s``, ``p_exceed_best``, ``p_exceed_now``,
-``predictable_s``, ``source``, ``valid_until_s``, ``candidates`` (JSON).
+``predictable_s``, ``source``, ``valid_until_s``, ``candidates`` (JSON). With
+``timed_entry`` (the timed water entry): "launch now, hold, enter the water in N s", plus
+``best_entry_s``, ``best_entry_in_s``, ``hold_height_m`` and each candidate's ``entry_s``;
+launch_dynamics (``timed_entry`` too) enters the water on the newest such window.
 
 Fail safe: STALE (checked every ``check_period_s`` by the core's rules with the node's
 clock) when the input stopped or holds only NaN, when "now" is outside the predictable
@@ -35,7 +38,8 @@ from ..wave_radar import RadarScan
 from . import conversions, qos
 from .launch_advisor import PredictionWorker
 from .motion_input import FpsoMotionInput
-from .runtime import ParamSpec, ValidatedParameters, in_range, integer_at_least, one_of, run_node, status_name
+from .runtime import (ParamSpec, ValidatedParameters, boolean, in_range, integer_at_least, one_of, run_node,
+                      status_name)
 from .sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 from .sim_progress import SimProgressReporter
 
@@ -56,6 +60,8 @@ PARAMETERS = SEA_PARAMETERS + (
     ParamSpec('candidate_step_s', _BASE.candidate_step_s, 'candidate spacing, s', in_range(0.5, 60.0)),
     ParamSpec('ensemble_runs', _BASE.ensemble_runs, 'runs per ensemble candidate', integer_at_least(1)),
     ParamSpec('ensemble_candidates', _BASE.ensemble_candidates, 'ensembles besides now', integer_at_least(0)),
+    ParamSpec('timed_entry', _BASE.timed_entry, 'timed water entry (MODEL.md §11 option): the winch starts now, '
+              'the candidates are water-entry times after a hold; publishes best_entry_s', boolean),
     ParamSpec('history_s', _PREDICTION.history_s, 'radar scans fitted: the last ... s (a search '
               'waits until the scans span it)', in_range(0.0, 3600.0)),
     launch_side_parameter(),

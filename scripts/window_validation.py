@@ -22,7 +22,8 @@ untimed and one timed window search at --at; the TRUE launches of every candidat
 from the earliest a hold allows). Rates of NO-GO exceedance of the timed launch at the
 advised entry, at the earliest entry (no hold), at a random entry, the timed oracle, and of
 the untimed launch at the advised start, now, a random start and the untimed oracle; and
-per criterion, how often it reached its NO-GO level in each case (which criteria changed).
+per criterion, how often it reached its NO-GO level in each case (which criteria changed);
+and how often a wave reached the keel during the hold (before the winch paid out again).
 ``--hold-sigma`` overrides ``sequence.hold_sigma_factor`` (3 σ is higher than the concept's
 craft hangs at the start of the lowering in sea state 6).
 
@@ -46,7 +47,7 @@ import numpy as np  # noqa: E402
 
 from rescue_craft_sim.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion  # noqa: E402
 from rescue_craft_sim.simulation import load_launch_config  # noqa: E402
-from rescue_craft_sim.timed_entry import earliest_entry_s, hold_height_m  # noqa: E402
+from rescue_craft_sim.timed_entry import earliest_entry_s, entry_plan, hold_height_m  # noqa: E402
 from rescue_craft_sim.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
                                             nominal_runs, run_exceeds, run_level, search_window)
 from rescue_craft_sim.limits import evaluate_launch, load_limit_policy  # noqa: E402
@@ -227,6 +228,10 @@ def timed_entry_outcomes(args, sea, config, rao, policy) -> dict:
         true_untimed = true_launches(args, truth, sea, config, rao, seed, untimed_settings, starts)
         true_timed = true_launches(args, truth, sea, timed_config, rao, seed, timed_settings,
                                    [c.start_s for c in timed.candidates], entries)
+        # a wave that reaches the keel before the winch pays out again: contact during the hold
+        resumes = [entry_plan(timed_config, sea, args.at, e, rao, height).resume_s for e in entries]
+        wet_holds = [p.winch_start_time_s + p.time_to_water_s < r - 1e-6
+                     for p, r, e in zip(true_timed, resumes, entries) if e > entries[0] + 1e-6]
         ex_u = np.array([run_exceeds(p, policy, config.design) for p in true_untimed], dtype=float)
         ex_t = np.array([run_exceeds(p, policy, config.design) for p in true_timed], dtype=float)
         best_u, best_t = starts.index(untimed.best_start_s), entries.index(timed.best_entry_s)
@@ -244,7 +249,7 @@ def timed_entry_outcomes(args, sea, config, rao, policy) -> dict:
                      'entry_in_s': timed.best_entry_s - args.at, 'hold_s': timed.best_entry_s - entries[0],
                      'start_in_s': untimed.best_start_s - args.at,
                      'p_exceed_timed': timed.p_exceed_best, 'p_exceed_untimed': untimed.p_exceed_best,
-                     'timed_by_hold': ex_t.tolist(),
+                     'timed_by_hold': ex_t.tolist(), 'wet_holds': int(sum(wet_holds)), 'holds': len(wet_holds),
                      'criteria_timed_advised': nogo_criteria(true_timed[best_t], policy),
                      'criteria_untimed_advised': nogo_criteria(true_untimed[best_u], policy)})
         r = rows[-1]
@@ -259,7 +264,8 @@ def timed_entry_outcomes(args, sea, config, rao, policy) -> dict:
     summary.update(n_seeds=n, wall_time_s=time.perf_counter() - started, hold_height_m=height,
                    hold_sigma_factor=timed_config.sequence.hold_sigma_factor,
                    earliest_entry_in_s=first_entry - args.at,
-                   mean_advised_hold_s=float(np.mean([r['hold_s'] for r in rows])))
+                   mean_advised_hold_s=float(np.mean([r['hold_s'] for r in rows])),
+                   wet_hold_share=sum(r['wet_holds'] for r in rows) / max(sum(r['holds'] for r in rows), 1))
     # exceedance against the hold time (the timed candidates, pooled over the seeds)
     by_hold = np.mean([r['timed_by_hold'] for r in rows], axis=0)
     rates = {key: {name: k / (n if key.endswith('advised') else n * len(by_hold))
@@ -313,6 +319,8 @@ def main() -> int:
               + ', '.join(f'{k} {s[k]:.2f}' for k in TIMED_KEYS) + f' ({s["wall_time_s"]:.0f} s)')
         for key, rates in result['criteria'].items():
             print(f'  NO-GO criteria, {key}: ' + ', '.join(f'{name} {v:.2f}' for name, v in rates.items()))
+        print(f'  timed candidates with a hold: the keel touched the water during the hold in '
+              f'{100 * s["wet_hold_share"]:.0f} %')
         print('  timed exceedance against hold: ' + ', '.join(
             f'{h} s {v:.2f}' for h, v in result['by_hold_s'].items()))
     for source in sources:

@@ -51,7 +51,7 @@ from rescue_craft_sim.timed_entry import earliest_entry_s, entry_plan, hold_heig
 from rescue_craft_sim.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
                                             nominal_runs, run_exceeds, run_level, search_window)
 from rescue_craft_sim.limits import evaluate_launch, load_limit_policy  # noqa: E402
-from rescue_craft_sim.motion_prediction import CHANNELS, fit_motion_forecaster  # noqa: E402
+from rescue_craft_sim.motion_prediction import fit_motion_forecaster  # noqa: E402
 from rescue_craft_sim.rao import load_rao_table  # noqa: E402
 from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
 from rescue_craft_sim.wave_prediction import WaveForecast, fit_scans, predicted_quantity  # noqa: E402

@@ -114,7 +114,8 @@ def test_the_live_graph_holds_the_craft_and_enters_at_the_windows_best_entry():
                 process.wait()
     assert process.returncode == 0, out
     times = {e['kind']: float(e['t_s']) for e in reversed(events)}   # the first of each kind
-    assert {'hold', 'entry_time', 'resume', 'water_contact'} <= set(times), '\n'.join([json.dumps(e) for e in events] + [out])
+    assert {'hold', 'entry_time', 'resume', 'water_contact'} <= set(times), \
+        '\n'.join([json.dumps(e) for e in events] + [out])
     entry_events = [e for e in events if e['kind'] == 'entry_time']
     entry_s = float(re.search(r'entry at t = ([\d.]+) s', entry_events[-1]['detail']).group(1))
     # the entry is a fresh window's best entry, published at full precision

@@ -100,25 +100,36 @@ def test_far_above_the_sea_the_gate_skips_at_once() -> None:
     assert wave_may_reach(total - 0.01, 31.0, 50.0, *args, work)
 
 
-def test_gate_leaves_a_live_session_at_wall_clock_stamps_unchanged() -> None:
-    """A live session (the launch_dynamics node) advances in pieces, each with fresh scratch
-    and no anchor, at stamps ~1.8e9 s: the same craft samples and peaks with the gate on
-    and off."""
+def _live_gated_and_not(sequence: dict, entry_in_s: float | None, record_s: float) -> tuple:
+    """A live session at stamps ~1.8e9 s fed in pieces, gate on and off: (peaks, samples) each."""
     from rescue_craft_sim.fpso_motion import FpsoResponse
     from rescue_craft_sim.rao import load_rao_table
     from rescue_craft_sim.simulation import LaunchSession
     sea, start_s = sea_state_by_number(6), 1.8e9 + 3.3
-    config = load_launch_config('conventional')
+    config = load_launch_config('conventional', overrides={'sequence': sequence})
     waves = realise_waves(sea, 7, config.waves)
     motion = FpsoResponse(waves, load_rao_table(config.fpso.rao_path())).motion(
-        start_s - 1.0 + np.arange(0.0, 90.0, 0.05))
+        start_s - 1.0 + np.arange(0.0, record_s, 0.05))
     runs = []
-    for cfg in (config, load_launch_config('conventional', overrides=OFF)):
-        session = LaunchSession(cfg, sea, 7, start_s, waves=waves)
+    for cfg in (config, load_launch_config('conventional', overrides={**OFF, 'sequence': sequence})):
+        session = LaunchSession(cfg, sea, 7, start_s, waves=waves,
+                                entry_time_s=None if entry_in_s is None else start_s + entry_in_s)
         samples = feed_in_pieces(session, motion, advance_every=7)
-        runs.append((session.peaks().to_dict(), samples))
-    (gated_peaks, gated), (reference_peaks, reference) = runs
+        runs.append((session.peaks().to_dict(), samples, [kind for _, kind, _ in session.events]))
+    return runs
+
+
+@pytest.mark.parametrize('timed', [False, True], ids=['untimed', 'timed_entry'])
+def test_gate_leaves_a_live_session_at_wall_clock_stamps_unchanged(timed: bool) -> None:
+    """A live session (the launch_dynamics node) advances in pieces, each with fresh scratch
+    and no anchor, at stamps ~1.8e9 s: the same craft samples and peaks with the gate on
+    and off; with the timed entry too (a hold 6.5 m, 3 σ, above the water, entering 80 s
+    after the start), where the gate skips the wave through the whole hold."""
+    runs = _live_gated_and_not({'timed_entry': True} if timed else {}, 80.0 if timed else None,
+                               120.0 if timed else 90.0)
+    (gated_peaks, gated, kinds), (reference_peaks, reference, _) = runs
     assert reference_peaks['status'] == 'released'
+    assert ('hold' in kinds and 'resume' in kinds) == timed
     assert [k for k in gated_peaks if not _same(gated_peaks[k], reference_peaks[k])] == []
     assert len(gated) == len(reference) > 900     # 20 Hz through the whole launch
     assert gated == reference

@@ -205,3 +205,12 @@ def test_a_newer_window_moves_the_entry_only_if_its_candidates_reach_back_to_it(
     assert abs(contact_time(moved) - 150.0) < 2.0
     assert [e.detail.split(' (')[0] for e in events if e.kind == 'entry_time'] == \
         ['entry at t = 140.000 s', 'entry at t = 150.000 s']
+
+
+def test_a_hold_higher_than_the_craft_hangs_refuses_the_launch_with_its_reason():
+    # the concept in sea state 6: 3 σ = 7.64 m, above the keel at the start of the lowering
+    stage = DynamicsStage(load_launch_config('concept', overrides={'sequence': {'timed_entry': True}}))
+    stage.motion(100.0, np.zeros(3), np.zeros(3), np.zeros(3))
+    started, message = stage.start(sea_state_by_number(6), 1)
+    assert not started and stage.session is None
+    assert message.startswith('cannot start the launch: timed entry: a hold height of 7.64 m')

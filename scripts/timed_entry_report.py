@@ -9,7 +9,8 @@ For each JSON (one design and sea state): the exceedance rate of the TRUE launch
 level reached) with the timed entry at the advised entry, at the earliest entry (no hold), at
 a random entry and the timed oracle, against the untimed launch at the advised start, now, a
 random start and the untimed oracle; how often each criterion reached NO-GO; exceedance
-against the hold time. Writes ``timed_entry.md`` and ``timed_entry_ss<N>_<design>.png``.
+against the hold time. Writes ``timed_entry.md`` and ``timed_entry_ss<N>_<design>.png`` (a
+smaller run of the same design and sea state: ``..._<n>seas.png``).
 """
 from __future__ import annotations
 
@@ -34,8 +35,9 @@ def title(data: dict) -> str:
             f'{s["hold_height_m"]:.2f} m ({s["hold_sigma_factor"]:g} σ)')
 
 
-def markdown(datasets: List[dict], commands: str) -> str:
+def markdown(datasets: List[dict], commands: str, summary: str = '') -> str:
     lines = ['# Timed water entry: validation over many seas (MODEL.md §11)', '', commands, '',
+             *([summary, ''] if summary else []),
              'True launch: the nominal run on the true sea with the scenario\'s own gusts. Untimed: the '
              'winch starts at a candidate time every 5 s over 90 s from 600 s (the window search of '
              'docs/launch_windows.md §4). Timed: the winch starts at 600 s, the craft holds at its hold '
@@ -75,7 +77,7 @@ def markdown(datasets: List[dict], commands: str) -> str:
     return '\n'.join(lines)
 
 
-def plot(data: dict, out: Path) -> Path:
+def plot(data: dict, out: Path, suffix: str = '') -> Path:
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
@@ -120,7 +122,7 @@ def plot(data: dict, out: Path) -> Path:
     ax3.legend(fontsize=8, loc='best')
     fig.tight_layout()
     a = data['args']
-    path = out / f'timed_entry_ss{a["sea_state"]}_{a["design"]}.png'
+    path = out / f'timed_entry_ss{a["sea_state"]}_{a["design"]}{suffix}.png'
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -131,6 +133,7 @@ def main() -> int:
     parser.add_argument('results', nargs='+', type=Path, help='window_validation.py --timed-entry JSON files')
     parser.add_argument('--out', type=Path, required=True)
     parser.add_argument('--commands', default='', help='text put under the title (the commands that made it)')
+    parser.add_argument('--summary', default='', help='text put under the commands (what the numbers say)')
     args = parser.parse_args()
     datasets = []
     for path in args.results:
@@ -139,11 +142,17 @@ def main() -> int:
             raise SystemExit(f'{path}: not a window_validation.py --timed-entry result (no "timed_entry")')
         datasets.append(data)
     args.out.mkdir(parents=True, exist_ok=True)
-    text = markdown(datasets, args.commands)
+    text = markdown(datasets, args.commands, args.summary)
     (args.out / 'timed_entry.md').write_text(text + '\n', encoding='utf-8')
     print(text)
+    largest: dict = {}   # per design and sea state: the run with the most seas has the plain name
     for data in datasets:
-        print(f'wrote {plot(data, args.out)}')
+        key = (data['args']['design'], str(data['args']['sea_state']))
+        largest[key] = max(largest.get(key, 0), data['timed_entry']['summary']['n_seeds'])
+    for data in datasets:
+        n = data['timed_entry']['summary']['n_seeds']
+        key = (data['args']['design'], str(data['args']['sea_state']))
+        print(f'wrote {plot(data, args.out, "" if n == largest[key] else f"_{n}seas")}')
     return 0
 
 

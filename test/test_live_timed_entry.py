@@ -214,3 +214,50 @@ def test_a_hold_higher_than_the_craft_hangs_refuses_the_launch_with_its_reason()
     started, message = stage.start(sea_state_by_number(6), 1)
     assert not started and stage.session is None
     assert message.startswith('cannot start the launch: timed entry: a hold height of 7.64 m')
+
+
+# ----------------------------------------------------------------------------- the window's side
+
+def timed_window(stamp_s=1.8e9 + 0.25, first_in_s=33.4, best_in_s=48.4, predictable_s=120.0):
+    """A timed-entry LaunchWindow as search_window makes it (the winch starts at its stamp),
+    at wall-clock magnitude: its entries must survive the message at full precision."""
+    from types import SimpleNamespace
+
+    from rescue_craft_sim.launch_window import NOMINAL_KEYS, Candidate, LaunchWindow
+    nominal = SimpleNamespace(**{**{key: 0.0 for key in NOMINAL_KEYS}, 'status': 'released'})
+    entries = [stamp_s + first_in_s + 5.0 * k for k in range(4)]
+    candidates = tuple(Candidate(stamp_s, nominal, 'GO', 0.5, True, entry_s=e) for e in entries)
+    best = stamp_s + best_in_s
+    return LaunchWindow(stamp_s, 'radar', 'conventional', stamp_s, 0.0, 0.4, 'GO', 'NO-GO', predictable_s,
+                        candidates, min(best + 5.0, stamp_s + predictable_s), 'launch now, hold, ...',
+                        best_entry_s=best, hold_height_m=0.72)
+
+
+def test_a_timed_window_is_stale_once_its_entry_passed_and_reads_back_at_full_precision():
+    from types import SimpleNamespace
+
+    from rescue_craft_sim.launch_window import window_status
+    from rescue_craft_sim.message_fields import entry_window
+    from rescue_craft_sim.stages import WindowOutput
+    window = timed_window()
+    stamp, best = window.stamp_s, window.best_entry_s
+    # its start is its stamp, "now": it stays a window until the entry (not 5 s after the start)
+    status = window_status(window, stamp + 30.0, stamp + 29.0, 7.5)
+    assert not status.stale and status.message == 'launch now, hold, enter the water in 18 s'
+    assert window_status(window, best + 4.9, best + 4.0, 7.5).stale is False
+    passed = window_status(window, best + 5.1, best + 5.0, 7.5)
+    assert passed.stale and 'best water entry' in passed.reason
+    # the published values carry the entry, the first candidate and the validity to the µs
+    output = WindowOutput(window, '', stamp + 30.0, 'radar')
+    assert output.message == 'launch now, hold, enter the water in 18 s'
+    values = output.values()
+    message = SimpleNamespace(level=0, values=[SimpleNamespace(key=k, value=str(v)) for k, v in values.items()])
+    read = entry_window(message)
+    assert read.fresh and read.best_entry_s == pytest.approx(best, abs=1e-6)
+    assert read.first_entry_s == pytest.approx(window.candidates[0].entry_s, abs=1e-6)
+    assert read.valid_until_s == pytest.approx(window.valid_until_s, abs=1e-6)
+    assert read.usable_at(best) and not read.usable_at(window.valid_until_s + 0.01)
+    stale = SimpleNamespace(level=3, values=[SimpleNamespace(key='level', value='STALE')])
+    assert not entry_window(stale).fresh and entry_window(stale).best_entry_s is None
+    untimed = SimpleNamespace(level=0, values=[SimpleNamespace(key='best_start_s', value='620')])
+    assert not entry_window(untimed).usable_at(0.0)   # an untimed window gives no entry

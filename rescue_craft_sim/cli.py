@@ -25,7 +25,7 @@ from typing import List, NoReturn, Optional
 from . import __version__
 
 SUBCOMMANDS = ('motion', 'simulate', 'predict', 'workability', 'graph', 'record', 'replay',
-               'window', 'bag_verify')
+               'window', 'bag_verify', 'worker')
 
 COMPILING_NOTICE = 'compiling numerical kernels (one-off, ~20 s)'
 """Said on stderr before a command runs the kernels on an empty numba cache."""
@@ -87,8 +87,15 @@ def _announce_compilation(args: argparse.Namespace) -> None:
         print(f'rescue-craft-sim {args.command}: {COMPILING_NOTICE}', file=sys.stderr, flush=True)
 
 
-def main(argv: Optional[List[str]] = None) -> int:
+def main(argv: Optional[List[str]] = None, use_worker: bool = True) -> int:
+    """Run one command; ``use_worker`` lets a running warm worker run ``simulate`` and
+    ``motion`` (:mod:`rescue_craft_sim.warm_worker`; the same output, faster)."""
     limit_blas_threads()
+    if use_worker:
+        from .warm_worker import run_in_worker   # stdlib only: costs ~1 ms when no worker runs
+        status = run_in_worker(list(sys.argv[1:] if argv is None else argv))
+        if status is not None:
+            return status
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -13,6 +13,9 @@ on a quiet machine:
     nice -n 10 .venv/bin/python scripts/bench_startup.py --baseline before.json [--phases]
 
 ``--phases`` adds the simulate command's steps one by one (where its time goes).
+``--worker`` adds ``simulate`` and ``motion`` served by a warm worker (``rescue-craft-sim worker
+start``, in a private temporary folder; its CPU is the caller's plus the worker's forked child's,
+read from the worker's /proc counters). The other rows run with ``RESCUE_CRAFT_SIM_WORKER=off``.
 ``--checkout DIR`` times another source tree of the package (e.g. ``git archive REV | tar -x
 -C DIR``) with this venv; ``--baseline FILE`` prints a saved run beside this one.
 PYTHONDONTWRITEBYTECODE is removed from the children's environment: a normal install keeps
@@ -74,29 +77,62 @@ print(json.dumps([[name, t - marks[i - 1][1] if i else t] for i, (name, t) in en
 """The steps of ``simulate --sea-state 5 --seed 1`` one by one, CPU time each (``--phases``)."""
 
 
-def run_once(command: List[str], env: Dict[str, str]) -> tuple:
-    """(wall s, CPU s) of one whole process; raises on a non-zero exit status."""
+WORKER_COMMANDS = tuple((f'{label} (warm worker)', argv, target) for label, argv, target in COMMANDS
+                        if argv[0] in ('simulate', 'motion'))
+"""The rows of ``--worker``: the commands a running worker serves."""
+CLK_TCK = os.sysconf('SC_CLK_TCK')
+
+
+def reaped_cpu_s(pid: Optional[int]) -> float:
+    """CPU of the reaped children of process ``pid`` (cutime + cstime, /proc/<pid>/stat), s."""
+    if pid is None:
+        return 0.0
+    fields = Path(f'/proc/{pid}/stat').read_text().rsplit(')', 1)[1].split()
+    return (int(fields[13]) + int(fields[14])) / CLK_TCK
+
+
+def run_once(command: List[str], env: Dict[str, str], worker_pid: Optional[int] = None) -> tuple:
+    """(wall s, CPU s) of one whole process (and of the worker's child that served it, if
+    ``worker_pid``); raises on a non-zero exit status."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    served_before = reaped_cpu_s(worker_pid)
     started = time.perf_counter()
     done = subprocess.run(command, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     wall = time.perf_counter() - started
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode != 0:
         raise SystemExit(f'{" ".join(command)}: exit status {done.returncode}: {done.stderr.strip()}')
-    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    served = reaped_cpu_s(worker_pid) - served_before
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime) + served
 
 
-def measure(runs: int, env: Dict[str, str], executable: str) -> Dict[str, dict]:
-    samples: Dict[str, List[tuple]] = {label: [] for label, _, _ in COMMANDS}
-    for label, argv, _ in COMMANDS:   # warm-up: bytecode, numba cache (a compile, if empty)
-        run_once([executable, *argv], env)
+def measure(runs: int, env: Dict[str, str], executable: str, commands: tuple = COMMANDS,
+            worker_pid: Optional[int] = None) -> Dict[str, dict]:
+    samples: Dict[str, List[tuple]] = {label: [] for label, _, _ in commands}
+    for label, argv, _ in commands:   # warm-up: bytecode, numba cache (a compile, if empty)
+        run_once([executable, *argv], env, worker_pid)
     for _ in range(runs):
-        for label, argv, _ in COMMANDS:
-            samples[label].append(run_once([executable, *argv], env))
+        for label, argv, _ in commands:
+            samples[label].append(run_once([executable, *argv], env, worker_pid))
     return {label: {'wall_median_s': statistics.median(w for w, _ in values),
                     'wall_min_s': min(w for w, _ in values),
                     'cpu_median_s': statistics.median(c for _, c in values), 'runs': len(values)}
             for label, values in samples.items()}
+
+
+def measure_worker(runs: int, env: Dict[str, str], executable: str) -> Dict[str, dict]:
+    """The forwarded commands with a warm worker of their own (started and stopped here)."""
+    import tempfile
+    with tempfile.TemporaryDirectory() as folder:
+        worker_env = dict(env, RESCUE_CRAFT_SIM_WORKER='auto',
+                          RESCUE_CRAFT_SIM_WORKER_DIR=str(Path(folder) / 'sockets'))
+        started = subprocess.run([executable, 'worker', 'start', '--json', '--idle-timeout', '600'],
+                                 env=worker_env, capture_output=True, text=True, check=True)
+        pid = int(json.loads(started.stdout)['pid'])
+        try:
+            return measure(runs, worker_env, executable, WORKER_COMMANDS, pid)
+        finally:
+            subprocess.run([executable, 'worker', 'stop'], env=worker_env, capture_output=True)
 
 
 def phases(runs: int, env: Dict[str, str]) -> List[tuple]:
@@ -118,13 +154,15 @@ def main() -> int:
     parser.add_argument('--baseline', metavar='FILE', help='a saved run to print beside this one')
     parser.add_argument('--phases', action='store_true',
                         help='also time the steps of the simulate command one by one (CPU)')
+    parser.add_argument('--worker', action='store_true',
+                        help='also time simulate and motion served by a warm worker')
     parser.add_argument('--no-bytecode-cache', action='store_true',
                         help='leave PYTHONDONTWRITEBYTECODE as it is in the environment')
     args = parser.parse_args()
     if args.runs < 1:
         parser.error(f'--runs must be >= 1, got {args.runs}')
     executable = str(Path(sys.executable).with_name('rescue-craft-sim'))
-    env = dict(os.environ)
+    env = dict(os.environ, RESCUE_CRAFT_SIM_WORKER='off')
     if not args.no_bytecode_cache:
         env.pop('PYTHONDONTWRITEBYTECODE', None)
     if args.checkout:
@@ -133,20 +171,24 @@ def main() -> int:
     baseline: Optional[dict] = json.loads(Path(args.baseline).read_text()) if args.baseline else None
     load_before = os.getloadavg()[0]
     figures = measure(args.runs, env, executable)
+    rows = COMMANDS
+    if args.worker:
+        figures.update(measure_worker(args.runs, env, executable))
+        rows = COMMANDS + WORKER_COMMANDS
     load_after = os.getloadavg()[0]
     source = args.checkout or 'this checkout'
     print(f'rescue-craft-sim whole-process start-up ({source}), {args.runs} runs per command, '
           f'load average {load_before:.1f} -> {load_after:.1f} on {os.cpu_count()} cores, '
           f'OPENBLAS_NUM_THREADS={env.get("OPENBLAS_NUM_THREADS", "unset")}, bytecode cache '
           f'{"off" if env.get("PYTHONDONTWRITEBYTECODE") else "on"}')
-    header = f'  {"command":<44}{"wall median":>12}{"wall min":>10}{"CPU median":>12}{"target":>9}{"":8}'
+    header = f'  {"command":<58}{"wall median":>12}{"wall min":>10}{"CPU median":>12}{"target":>9}{"":8}'
     if baseline:
         header += f'{"before: wall median":>20}{"CPU median":>12}'
     print(header)
-    for label, _, target in COMMANDS:
+    for label, _, target in rows:
         f = figures[label]
         verdict = '' if target is None else ('met' if f['wall_median_s'] <= target else 'missed')
-        line = (f'  {label:<44}{f["wall_median_s"]:>10.2f} s{f["wall_min_s"]:>8.2f} s'
+        line = (f'  {label:<58}{f["wall_median_s"]:>10.2f} s{f["wall_min_s"]:>8.2f} s'
                 f'{f["cpu_median_s"]:>10.2f} s' + ('{:>9}'.format('-') if target is None else f'{target:>7.2f} s')
                 + f'  {verdict:<6}')
         if baseline and label in baseline['figures']:

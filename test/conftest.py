@@ -1,6 +1,7 @@
 """Shared fixtures. Keep this file small: put helpers that only one test file needs there."""
 from __future__ import annotations
 
+import os
 import sys
 from pathlib import Path
 from typing import Callable, Sequence
@@ -10,6 +11,10 @@ import pytest
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 VENV_BIN = Path(sys.executable).parent  # the interpreter running pytest is the venv's
+
+# A warm worker the user left running must not serve the commands the tests start: they test
+# the command's own process (test/test_warm_worker.py turns it on where it is the subject).
+os.environ['RESCUE_CRAFT_SIM_WORKER'] = 'off'
 
 RAO_HEADER = ('omega_rad_s', 'sway_amp_m_per_m', 'sway_phase_deg', 'heave_amp_m_per_m',
               'heave_phase_deg', 'roll_amp_deg_per_m', 'roll_phase_deg')

@@ -6,7 +6,8 @@ A ``rescue-craft-sim simulate`` process spends ~0.5 s importing and initialising
 that once; while it runs, ``simulate`` and ``motion`` hand their arguments, working folder,
 environment and standard streams to it over a Unix socket, and the worker forks a child that
 runs the command exactly as the process would have run it (same code path, the user's
-terminal or pipes as its stdin/stdout/stderr, same exit status). When no worker is running
+terminal or pipes as its stdin/stdout/stderr, the caller's umask and niceness, same exit
+status). When no worker is running
 -- the default -- or the worker is from another version of the sources, the command runs in
 its own process as before: the worker only ever changes how fast, never what.
 
@@ -150,8 +151,11 @@ def run_in_worker(argv: List[str]) -> Optional[int]:
         return None
     with conn:
         try:
+            umask = os.umask(0o022)
+            os.umask(umask)
             _send(conn, {'op': 'run', 'key': worker_key(), 'argv': list(argv), 'cwd': os.getcwd(),
-                         'env': dict(os.environ)}, [0, 1, 2])
+                         'env': dict(os.environ), 'umask': umask,
+                         'niceness': os.getpriority(os.PRIO_PROCESS, 0)}, [0, 1, 2])
             reply = conn.recv(1)
         except OSError:
             return None
@@ -283,6 +287,10 @@ def _run_child(request_: Dict[str, Any], fds: List[int]) -> None:
     code = 1
     try:
         os.chdir(request_['cwd'])
+        os.umask(int(request_['umask']))     # files written as the caller would write them
+        niceness = int(request_['niceness'])  # `nice rescue-craft-sim ...` is honoured (a child
+        if niceness > os.getpriority(os.PRIO_PROCESS, 0):   # can only lower its priority)
+            os.setpriority(os.PRIO_PROCESS, 0, niceness)
         os.environ.clear()
         os.environ.update(request_['env'])
         from . import cli

@@ -108,6 +108,16 @@ def test_files_are_written_relative_to_the_callers_folder(worker_env, tmp_path):
     assert (tmp_path / 'warm' / 'series.csv').read_bytes() == (tmp_path / 'cold' / 'series.csv').read_bytes()
 
 
+def test_the_callers_umask_and_niceness_apply(worker_env, tmp_path):
+    env = dict(worker_env, RESCUE_CRAFT_SIM_WORKER='auto')
+    served = status(worker_env)['served']
+    shell = f'umask 077 && exec nice -n 7 {" ".join(CLI)} ' + ' '.join(SIMULATE + ['--out', 'series.csv'])
+    done = subprocess.run(['sh', '-c', shell], env=env, cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert status(worker_env)['served'] == served + 1
+    assert (tmp_path / 'series.csv').stat().st_mode & 0o777 == 0o600
+
+
 def test_ctrl_c_stops_the_command_as_it_stops_a_process(worker_env):
     env = dict(worker_env, RESCUE_CRAFT_SIM_WORKER='auto')
     process = subprocess.Popen(CLI + SLOW_SIMULATE, env=env, stdout=subprocess.PIPE,

@@ -50,7 +50,7 @@ from pathlib import Path
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Tuple
 
 from .advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
-from .bag_io import BagError, open_bag
+from .bag_io import BagError, BagTopicError, open_bag
 from .config_io import check_known_keys, config_dir, from_mapping, params_file_parameters
 from .fpso_motion import load_fpso_geometry
 from .limits import LimitPolicy, load_limit_policy
@@ -108,6 +108,7 @@ class HarnessOptions:
     dynamics: bool = True                # run LaunchSession + LimitMonitor when a launch start is known
     advisor: bool = True                 # run the LaunchAdvisor (False: motion + dynamics + monitor only)
     launch_every_s: Optional[float] = None   # start a new launch this often (benchmarks, long bags)
+    namespace: Optional[str] = None      # the graph's namespace in the bag (None: found, see bag_namespace)
     simulate: Optional[Callable[..., Sequence[Any]]] = None   # ensemble stand-in (tests)
     windows: Optional[bool] = None       # run the launch_window stage (None: if the bag has window_settings)
     window_settings: Optional[Dict[str, Any]] = None   # the node's parameters (else the bag's)
@@ -651,15 +652,40 @@ def _initial_sea(custom: Dict[str, str]) -> SeaState:
 
 # ----------------------------------------------------------------------------- bags
 
-def bag_stream(path: Path | str) -> Tuple[List[StreamMessage], List[AdvisoryRecord], Dict[str, str]]:
-    """(input messages, recorded advisories, custom data) of a bag; a missing input is a BagError."""
-    with open_bag(path, require_topics=[bag_topic(FPSO_ODOM), bag_topic(FPSO_ACCEL)]) as reader:
+def bag_namespace(topics: Iterable[str], namespace: Optional[str] = None, path: Path | str = '') -> str:
+    """The topic prefix of the graph to replay: ``''`` or ``'/NS'``.
+
+    A bag of a graph started with ``graph --namespace NS`` names its topics ``/NS/fpso/odom``
+    and so on. ``namespace`` chooses one; None finds it: the un-namespaced graph if the bag
+    has one, else the only namespace with FPSO motion (several: a BagError naming them).
+    """
+    topics = set(topics)
+    if namespace is not None:
+        return '/' + namespace.strip('/') if namespace.strip('/') else ''
+    odom = bag_topic(FPSO_ODOM)
+    if odom in topics:
+        return ''
+    found = sorted(t[:-len(odom)] for t in topics if t.endswith(odom))
+    if len(found) > 1:
+        raise BagTopicError(path, f'holds the graphs of several namespaces ({", ".join(found)}): '
+                            'choose one (replay --namespace NS)')
+    return found[0] if found else ''
+
+
+def bag_stream(path: Path | str, namespace: Optional[str] = None
+               ) -> Tuple[List[StreamMessage], List[AdvisoryRecord], Dict[str, str]]:
+    """(input messages, recorded advisories, custom data) of a bag, topics named without the
+    graph's namespace (:func:`bag_namespace`); a missing input is a BagError."""
+    with open_bag(path) as reader:
+        prefix = bag_namespace(reader.topics, namespace, path)
+        reader.require_topics([prefix + bag_topic(FPSO_ODOM), prefix + bag_topic(FPSO_ACCEL)])
         # a bag recorded before the side and twist-frame keys: what it was recorded with
         custom = {**LEGACY_CONVENTIONS, **reader.custom_data}
-        topics = [bag_topic(t) for t in INPUT_TOPICS + (ADVISORY,) if bag_topic(t) in reader.topics]
+        topics = [prefix + bag_topic(t) for t in INPUT_TOPICS + (ADVISORY,)
+                  if prefix + bag_topic(t) in reader.topics]
         inputs, recorded = [], []
         for m in reader.messages(topics):
-            name = m.topic.lstrip('/')
+            name = m.topic[len(prefix):].lstrip('/')
             if name == ADVISORY:
                 level, reason, values = status_fields(m.message)   # decoded here, at the edge
                 recorded.append(AdvisoryRecord(m.timestamp_ns, level, reason, values))
@@ -670,18 +696,19 @@ def bag_stream(path: Path | str) -> Tuple[List[StreamMessage], List[AdvisoryReco
     return inputs, recorded, custom
 
 
-def bag_windows(path: Path | str) -> List[AdvisoryRecord]:
+def bag_windows(path: Path | str, namespace: Optional[str] = None) -> List[AdvisoryRecord]:
     """The ``launch_window`` messages recorded in a bag (level, message, values; bag time)."""
     with open_bag(path) as reader:
-        if bag_topic(LAUNCH_WINDOW) not in reader.topics:
+        topic = bag_namespace(reader.topics, namespace, path) + bag_topic(LAUNCH_WINDOW)
+        if topic not in reader.topics:
             return []
-        return [AdvisoryRecord(m.timestamp_ns, *status_fields(m.message))
-                for m in reader.messages([bag_topic(LAUNCH_WINDOW)])]
+        return [AdvisoryRecord(m.timestamp_ns, *status_fields(m.message)) for m in reader.messages([topic])]
 
 
 def replay_bag(path: Path | str, options: Optional[HarnessOptions] = None) -> HarnessResult:
-    """Replay a bag through the core objects; see the module doc."""
-    inputs, recorded, custom = bag_stream(path)
+    """Replay a bag through the core objects; see the module doc. ``options.namespace``
+    chooses the graph of a bag that holds several (:func:`bag_namespace`)."""
+    inputs, recorded, custom = bag_stream(path, options.namespace if options else None)
     end_s = float(custom['end_s']) if custom.get('end_s') else None
     return run_harness(inputs, options, custom, recorded, end_s)
 

@@ -229,3 +229,38 @@ def test_a_bag_without_fpso_motion_is_a_clear_error(tmp_path):
         writer.write('/other', 1, b'\x00\x01\x00\x00\x01\x00\x00\x00\x00\x00\x00\x00')
     with pytest.raises(BagTopicError, match=r"topic '/fpso/odom' is not in the bag"):
         replay_bag(tmp_path / 'b')
+
+
+def namespaced_copy(source: Path, target: Path, namespaces) -> None:
+    """``source``'s messages and custom data under each of ``namespaces`` (a graph of
+    ``graph --namespace NS`` names its topics ``/NS/...``)."""
+    with open_bag(source) as reader:
+        custom = reader.custom_data
+        infos = dict(reader.topics)
+        messages = list(reader.messages(decode=False))
+    with BagWriter(target, custom_data=custom) as writer:
+        for ns in namespaces:
+            for name, info in infos.items():
+                writer.add_topic(f'/{ns}{name}', info.msgtype, info.qos)
+        for message in messages:
+            for ns in namespaces:
+                writer.write(f'/{ns}{message.topic}', message.timestamp_ns, message.raw)
+
+
+@needs_library
+def test_a_namespaced_bag_replays_like_the_plain_one(tmp_path):
+    entry = ENTRIES[0]
+    plain = replay_bag(BAGS / entry['path'])
+    namespaced_copy(BAGS / entry['path'], tmp_path / 'one', ['port'])
+    found = replay_bag(tmp_path / 'one')     # the bag's only graph, found by itself
+    assert found.motion_samples == plain.motion_samples > 0
+    assert compare_advisories(found.recorded_advisories, found.advisory_records) == []
+    assert [a.level for a in found.advisories] == [a.level for a in plain.advisories]
+    namespaced_copy(BAGS / entry['path'], tmp_path / 'two', ['port', 'starboard'])
+    with pytest.raises(BagTopicError, match=r'several namespaces \(/port, /starboard\).*--namespace'):
+        replay_bag(tmp_path / 'two')
+    chosen = replay_bag(tmp_path / 'two', HarnessOptions(namespace='starboard'))
+    assert compare_advisories(chosen.recorded_advisories, chosen.advisory_records) == []
+    assert len(chosen.recorded_advisories) == len(plain.recorded_advisories)
+    with pytest.raises(BagTopicError, match="'/aft/fpso/odom' is not in the bag"):
+        replay_bag(tmp_path / 'two', HarnessOptions(namespace='/aft/'))

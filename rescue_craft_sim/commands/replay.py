@@ -68,6 +68,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                          help='a changed model parameter, e.g. winch.payout_speed_m_s=0.5 (repeatable)')
     offline.add_argument('--advisor', action='append', default=[], metavar='KEY=VALUE',
                          help='a changed advisor setting, e.g. n_runs=50 (repeatable)')
+    offline.add_argument('--namespace', metavar='NS',
+                         help='the graph to replay from a bag of `graph --namespace NS` topics '
+                              '(default: the bag\'s only graph)')
     offline.add_argument('--json', action='store_true', help='print one JSON object')
 
 
@@ -126,7 +129,8 @@ def _offline(args: argparse.Namespace) -> int:
     from .common import print_json
     options = HarnessOptions(design=args.design, schedule=args.schedule,
                              launch_overrides=_assignments(args.set, '--set', True) or None,
-                             advisor_overrides=_assignments(args.advisor, '--advisor', False))
+                             advisor_overrides=_assignments(args.advisor, '--advisor', False),
+                             namespace=args.namespace)
     result = replay_bag(args.bag, options)
     replayed = result.advisory_records
     differences = compare_advisories(result.recorded_advisories, replayed) if result.recorded_advisories else []

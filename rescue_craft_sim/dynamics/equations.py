@@ -375,6 +375,20 @@ W_MOTION_COEF = 100     # interpolate_motion's interval cache (MOTION_COEF_SIZE 
 
 
 @njit(cache=True, error_model='numpy', inline='always')
+def assemble_mass_and_forces(work, n_skip, m_l, g, ab_l_y, ab_l_z, f_c_y, m_cy, ab_c_y, f_c_z, m_cz, ab_c_z):
+    """M = Σ m_k J_kᵀ J_k and Q = Σ J_kᵀ (F_k - m_k ā_k) of the hook and craft (rows and
+    columns from ``n_skip``) into work[MM:MM + 16] and work[QQ:QQ + 4]; the boom's, the
+    wire's and the rotary terms are added by the caller."""
+    work[QQ + 0] = 0.0
+    for i in range(n_skip, 4):
+        work[QQ + i] = work[JL + 0 + i] * (-m_l * ab_l_y) + work[JL + 4 + i] * (-m_l * g - m_l * ab_l_z) \
+            + work[JC + 0 + i] * (f_c_y - m_cy * ab_c_y) + work[JC + 4 + i] * (f_c_z - m_cz * ab_c_z)
+        for k in range(n_skip, 4):
+            work[MM + 4 * i + k] = m_l * (work[JL + 0 + i] * work[JL + 0 + k] + work[JL + 4 + i] * work[JL + 4 + k]) \
+                + m_cy * work[JC + 0 + i] * work[JC + 0 + k] + m_cz * work[JC + 4 + i] * work[JC + 4 + k]
+
+
+@njit(cache=True, error_model='numpy', inline='always')
 def wave_may_reach(keel_z, y, t, omega, k, amp, work):
     """False only when the wave surface is provably below ``keel_z`` at (y, t), so that the
     wave sum can be skipped without changing any force (the craft is dry either way).
@@ -616,14 +630,12 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     # ---- generalised forces and mass matrix --------------------------------------------
     m_cy = m_c + a_y
     m_cz = m_c + a_z
-    n_skip = 0 if concept else 1    # the conventional davit's frozen β: its row and column unused
-    work[QQ + 0] = 0.0
-    for i in range(n_skip, 4):
-        work[QQ + i] = work[JL + 0 + i] * (-m_l * ab_l_y) + work[JL + 4 + i] * (-m_l * g - m_l * ab_l_z) \
-            + work[JC + 0 + i] * (f_c_y - m_cy * ab_c_y) + work[JC + 4 + i] * (f_c_z - m_cz * ab_c_z)
-        for k in range(n_skip, 4):
-            work[MM + 4 * i + k] = m_l * (work[JL + 0 + i] * work[JL + 0 + k] + work[JL + 4 + i] * work[JL + 4 + k]) \
-                + m_cy * work[JC + 0 + i] * work[JC + 0 + k] + m_cz * work[JC + 4 + i] * work[JC + 4 + k]
+    # The conventional davit's frozen β: its row and column unused. The two calls pass
+    # n_skip as a literal so that the compiler unrolls the 4x4 loops (the same operations).
+    if concept:
+        assemble_mass_and_forces(work, 0, m_l, g, ab_l_y, ab_l_z, f_c_y, m_cy, ab_c_y, f_c_z, m_cz, ab_c_z)
+    else:
+        assemble_mass_and_forces(work, 1, m_l, g, ab_l_y, ab_l_z, f_c_y, m_cy, ab_c_y, f_c_z, m_cz, ab_c_z)
     work[MM + 15] += p[L.P_CRAFT_ROLL_INERTIA]
     work[QQ + 1] -= tension
     if tension > 0.0:   # sheave (and davit) friction on φ, hook-joint damping on θ̇ - φ̇: taut wire only
@@ -642,7 +654,10 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         m_b = p[L.P_BOOM_MASS]
         work[MM + 0] += m_b * (jb0 * jb0 + jb1 * jb1)
         work[QQ + 0] += jb0 * (-m_b * work[BS + 4]) + jb1 * (-m_b * g - m_b * work[BS + 5]) + q_beta_luff
-    solve_small_flat(work, MM, QQ, QDD, n_skip)
+    if concept:
+        solve_small_flat(work, MM, QQ, QDD, 0)
+    else:
+        solve_small_flat(work, MM, QQ, QDD, 1)
 
     dx[L.X_BETA], dx[L.X_U], dx[L.X_PHI], dx[L.X_THETA] = beta_d, u_d, phi_d, theta_d
     for i in range(4):

@@ -30,8 +30,9 @@ from numba import njit
 
 from . import layout as L
 from .forces import (added_mass_kg, boom_stop_moment_n_m, fender_force_n, hull_shell_y_m,
-                     hull_shell_y_rate_m_s, hydrostatics_and_hydrodynamics, luff_stiffness_n_m,
-                     luff_tension_n, painter_tension_n, wind_force_y_n, wire_tension_n)
+                     hull_shell_y_rate_m_s, hydrostatics_and_hydrodynamics, luff_constants,
+                     luff_stiffness_n_m, luff_tension_from, painter_tension_n, wind_force_y_n,
+                     wire_law_constants, wire_tension_from)
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -290,8 +291,10 @@ def luff_unstretched_cached(p, ctl, t, work):
     if ctl[L.C_SWING_ACTIVE] < 0.5:
         kind = 1.0                  # secured: the static length at β0
     else:
-        _, _, _, duration = tip_profile(p, 0.0)
-        if t - ctl[L.C_T_SWING] >= duration:
+        if work[W_TIP_DURATION_SET] < 0.5:
+            _, _, _, work[W_TIP_DURATION] = tip_profile(p, 0.0)
+            work[W_TIP_DURATION_SET] = 1.0
+        if t - ctl[L.C_T_SWING] >= work[W_TIP_DURATION]:
             kind = 2.0              # at β_max: constant from here on
     if work[W_LUFF_KIND] == kind and (kind < 2.5 or work[W_LUFF_KEY] == t):
         return work[W_LUFF_LENGTH], work[W_LUFF_RATE]
@@ -346,7 +349,7 @@ def solve_small_flat(w, a0, b0, x0, n_skip):
         w[x0 + row] = acc / w[a0 + 4 * row + row]
 
 
-WORK_SIZE = 128   # scratch floats rhs needs (views, no allocation per call)
+WORK_SIZE = 144   # scratch floats rhs needs (views, no allocation per call)
 
 # The wave gate's memory inside ``work`` (see :func:`wave_may_reach`). ``work`` starts as
 # zeros, which means: gate off, sums not yet taken, no anchor.
@@ -372,6 +375,27 @@ W_JOINT_DAMPING = 98    # c_θ, a constant of the run (0 until first needed)
 FP, BS, PA = 0, 9, 72                    # FPSO motion, base point, painter anchor inside work
 JL, JC, MM, QQ, QDD = 24, 32, 48, 64, 68   # J_l, J_c, M, Q, q̈ inside work
 W_MOTION_COEF = 100     # interpolate_motion's interval cache (MOTION_COEF_SIZE floats)
+# Constants of the force laws kept while their input does not change (1 in the flag once
+# set); each is the very value the law would compute, so nothing changes.
+W_WIRE_SET = 120        # fall wire: forces.wire_law_constants for the unstretched length W_WIRE_KEY
+W_WIRE_KEY = 121
+W_WIRE_K_STIFF = 122
+W_WIRE_U_KINK = 123
+W_WIRE_K_SOFT = 124
+W_WIRE_DAMPING = 125
+W_LUFF_LAW_SET = 126    # luffing tackle: forces.luff_constants for the unstretched length W_LUFF_LAW_KEY
+W_LUFF_LAW_KEY = 127
+W_LUFF_K = 128
+W_LUFF_C = 129
+W_TIP_DURATION_SET = 130   # the tip profile's duration (s), a constant of the parameters
+W_TIP_DURATION = 131
+# Inputs that depend on the time alone (the FPSO motion, the nock's or hinge's kinematics,
+# the gust speed), kept for the time W_TIME_KEY: RK4's two midpoint stages share their
+# time, and a step's last stage usually has the next step's time to the bit.
+W_TIME_SET = 132
+W_TIME_KEY = 133
+W_WIND_SPEED = 134      # m/s, after the start-up ramp
+TB = 135                # the base point's hull-fixed kinematics (6 floats; BS adds the boom)
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -386,6 +410,34 @@ def assemble_mass_and_forces(work, n_skip, m_l, g, ab_l_y, ab_l_z, f_c_y, m_cy, 
         for k in range(n_skip, 4):
             work[MM + 4 * i + k] = m_l * (work[JL + 0 + i] * work[JL + 0 + k] + work[JL + 4 + i] * work[JL + 4 + k]) \
                 + m_cy * work[JC + 0 + i] * work[JC + 0 + k] + m_cz * work[JC + 4 + i] * work[JC + 4 + k]
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def time_inputs(t, ctl, p, times, disp, vel, acc, hint, gusts, work):
+    """What the right-hand side needs of the time alone, into ``work``: the FPSO motion
+    (FP), the kinematics of the nock or the boom hinge (TB) and the gust speed
+    (W_WIND_SPEED), keyed by t (W_TIME_KEY)."""
+    fpso_motion_at(t, ctl[L.C_RAMP_ON], p, times, disp, vel, acc, hint, work, W_MOTION_COEF, FP)
+    if p[L.P_DESIGN_CONCEPT] > 0.5:
+        body_point(p[L.P_HINGE_BY], p[L.P_HINGE_BZ], p, work, FP, TB)
+    else:
+        body_point(p[L.P_NOCK_BY], p[L.P_NOCK_BZ], p, work, FP, TB)
+    # wind: gusts at fixed intervals of model time, linearly interpolated
+    model_t = t + p[L.P_TIME_ORIGIN]
+    gi = model_t / p[L.P_GUST_INTERVAL] - p[L.P_GUST_FIRST_INDEX]
+    i0 = int(math.floor(gi))
+    if i0 >= gusts.size - 1:
+        wind_speed = gusts[gusts.size - 1]
+    elif i0 < 0:
+        wind_speed = gusts[0]
+    else:
+        frac = gi - i0
+        wind_speed = gusts[i0] * (1.0 - frac) + gusts[i0 + 1] * frac
+    if ctl[L.C_RAMP_ON] > 0.5:
+        wind_ramp, _, _ = smooth_ramp(model_t, p[L.P_RAMP_S])
+        wind_speed *= wind_ramp
+    work[W_WIND_SPEED] = wind_speed
+    work[W_TIME_KEY], work[W_TIME_SET] = t, 1.0
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -454,7 +506,10 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     released = ctl[L.C_RELEASED] > 0.5
     model_t = t + p[L.P_TIME_ORIGIN]
 
-    fpso_motion_at(t, ctl[L.C_RAMP_ON], p, times, disp, vel, acc, hint, work, W_MOTION_COEF, FP)
+    if work[W_TIME_SET] < 0.5 or work[W_TIME_KEY] != t:
+        time_inputs(t, ctl, p, times, disp, vel, acc, hint, gusts, work)
+    for i in range(6):
+        work[BS + i] = work[TB + i]
 
     beta, u, phi, theta = x[L.X_BETA], x[L.X_U], x[L.X_PHI], x[L.X_THETA]
     beta_d, u_d, phi_d, theta_d = x[L.X_BETA_DOT], x[L.X_U_DOT], x[L.X_PHI_DOT], x[L.X_THETA_DOT]
@@ -466,7 +521,6 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     luff_t = 0.0
     q_beta_luff = 0.0
     if concept:
-        body_point(p[L.P_HINGE_BY], p[L.P_HINGE_BZ], p, work, FP, BS)
         gamma = beta - work[FP + 2]
         gamma_d = beta_d - work[FP + 5]
         cg, sg = math.cos(gamma), math.sin(gamma)
@@ -481,18 +535,24 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         work[BS + 5] += lb * work[FP + 8] * sg - lb * gamma_d**2 * cg
         luff_len, dluff = luff_geometry(p, beta)
         luff_unstretched, luff_rate = luff_unstretched_cached(p, ctl, t, work)   # prescribed (v4)
-        luff_t = luff_tension_n(p, luff_len - luff_unstretched, dluff * beta_d - luff_rate,
-                                luff_unstretched)
+        if work[W_LUFF_LAW_SET] < 0.5 or work[W_LUFF_LAW_KEY] != luff_unstretched:
+            work[W_LUFF_K], work[W_LUFF_C] = luff_constants(p, luff_unstretched)
+            work[W_LUFF_LAW_KEY], work[W_LUFF_LAW_SET] = luff_unstretched, 1.0
+        luff_t = luff_tension_from(luff_len - luff_unstretched, dluff * beta_d - luff_rate,
+                                   work[W_LUFF_K], work[W_LUFF_C])
         q_beta_luff = -luff_t * dluff + boom_stop_moment_n_m(p, beta, beta_d)
-    else:
-        body_point(p[L.P_NOCK_BY], p[L.P_NOCK_BZ], p, work, FP, BS)
 
     # ---- fall wire ----------------------------------------------------------------------
     unstretched = p[L.P_INITIAL_LENGTH] + s
     length = unstretched + u
     tension = 0.0
     if not released:
-        tension = wire_tension_n(p, u, u_d, unstretched)
+        if work[W_WIRE_SET] < 0.5 or work[W_WIRE_KEY] != unstretched:
+            k_stiff, u_kink, k_soft, damping = wire_law_constants(p, unstretched)
+            work[W_WIRE_K_STIFF], work[W_WIRE_U_KINK], work[W_WIRE_K_SOFT] = k_stiff, u_kink, k_soft
+            work[W_WIRE_DAMPING], work[W_WIRE_KEY], work[W_WIRE_SET] = damping, unstretched, 1.0
+        tension = wire_tension_from(p, u, u_d, work[W_WIRE_K_STIFF], work[W_WIRE_U_KINK],
+                                    work[W_WIRE_K_SOFT], work[W_WIRE_DAMPING])
     # winch drive: s̈ from its speed command (the pay-out profile or the tension controller)
     s_dd = drive_accel(ctl[L.C_FALL_SPEED_CMD], s_d, ctl[L.C_FALL_ACCEL_LIMIT], p[L.P_DRIVE_TAU])
     length_d = s_d + u_d
@@ -553,8 +613,11 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         elif draft > p[L.P_CRAFT_HEIGHT]:
             draft = p[L.P_CRAFT_HEIGHT]
             submerged = True
-    heel_rel = theta - math.atan(slope)
-    heel_rel_rate = theta_d - slope_t / (1.0 + slope * slope)
+    heel_rel = theta            # a dry craft: slope 0, θ - atan(0) is θ
+    heel_rel_rate = theta_d
+    if wet_possible:
+        heel_rel = theta - math.atan(slope)
+        heel_rel_rate = theta_d - slope_t / (1.0 + slope * slope)
     v_normal = craft_vz - zeta_t
     hydro0 = hydro1 = hydro2 = hydro3 = hydro4 = 0.0
     if draft > 0.0:
@@ -581,20 +644,7 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     if wet_possible:
         exposed = (keel_z + p[L.P_CRAFT_HEIGHT] - zeta) / p[L.P_CRAFT_HEIGHT]
         exposed = min(max(exposed, 0.0), 1.0)
-    # wind: gusts at fixed intervals of model time, linearly interpolated
-    gi = model_t / p[L.P_GUST_INTERVAL] - p[L.P_GUST_FIRST_INDEX]
-    i0 = int(math.floor(gi))
-    if i0 >= gusts.size - 1:
-        wind_speed = gusts[gusts.size - 1]
-    elif i0 < 0:
-        wind_speed = gusts[0]
-    else:
-        frac = gi - i0
-        wind_speed = gusts[i0] * (1.0 - frac) + gusts[i0 + 1] * frac
-    if ctl[L.C_RAMP_ON] > 0.5:
-        wind_ramp, _, _ = smooth_ramp(model_t, p[L.P_RAMP_S])
-        wind_speed *= wind_ramp
-    f_wind = wind_force_y_n(p, -wind_speed, craft_vy, exposed)
+    f_wind = wind_force_y_n(p, -work[W_WIND_SPEED], craft_vy, exposed)
     # hull contact (both designs, MODEL.md §5, §7)
     shell_y = hull_shell_y_m(p, work[FP + 0], work[FP + 1], work[FP + 2], craft_z)
     clearance = craft_y - 0.5 * p[L.P_CRAFT_BEAM] - shell_y

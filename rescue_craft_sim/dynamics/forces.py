@@ -35,6 +35,27 @@ def wire_damping_n_s_m(p, unstretched_length_m):
 
 
 @njit(cache=True, error_model='numpy', inline='always')
+def wire_law_constants(p, unstretched_length_m):
+    """The fall wire's constants for one unstretched length: stiff-branch stiffness (N/m),
+    the elongation of the absorber's kink (m), soft-branch stiffness (N/m) and the damping
+    coefficient (N s/m). The kernel keeps them while the length does not change (hang,
+    swing-out): the same values, so the same tension."""
+    k_stiff = series_stiffness_n_m(p, unstretched_length_m, False)
+    k_soft = series_stiffness_n_m(p, unstretched_length_m, True)
+    return k_stiff, p[L.P_ABSORBER_PRELOAD] / k_stiff, k_soft, wire_damping_n_s_m(p, unstretched_length_m)
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def wire_elastic_from(p, elongation_m, k_stiff, u_kink, k_soft):
+    """:func:`wire_elastic_force_n` from :func:`wire_law_constants`."""
+    if elongation_m <= 0.0:
+        return 0.0
+    if p[L.P_ABSORBER_ON] < 0.5 or elongation_m <= u_kink:
+        return k_stiff * elongation_m
+    return p[L.P_ABSORBER_PRELOAD] + k_soft * (elongation_m - u_kink)
+
+
+@njit(cache=True, error_model='numpy', inline='always')
 def wire_elastic_force_n(p, elongation_m, unstretched_length_m):
     """Elastic part of the fall-wire tension for elongation ``u`` (0 when slack).
 
@@ -43,14 +64,8 @@ def wire_elastic_force_n(p, elongation_m, unstretched_length_m):
     """
     if elongation_m <= 0.0:
         return 0.0
-    k_stiff = series_stiffness_n_m(p, unstretched_length_m, False)
-    if p[L.P_ABSORBER_ON] < 0.5:
-        return k_stiff * elongation_m
-    u_kink = p[L.P_ABSORBER_PRELOAD] / k_stiff
-    if elongation_m <= u_kink:
-        return k_stiff * elongation_m
-    k_soft = series_stiffness_n_m(p, unstretched_length_m, True)
-    return p[L.P_ABSORBER_PRELOAD] + k_soft * (elongation_m - u_kink)
+    k_stiff, u_kink, k_soft, _ = wire_law_constants(p, unstretched_length_m)
+    return wire_elastic_from(p, elongation_m, k_stiff, u_kink, k_soft)
 
 
 @njit(cache=True, error_model='numpy')
@@ -70,13 +85,21 @@ def wire_elastic_energy_j(p, elongation_m, unstretched_length_m):
 
 
 @njit(cache=True, error_model='numpy', inline='always')
+def wire_tension_from(p, elongation_m, elongation_rate_m_s, k_stiff, u_kink, k_soft, damping_n_s_m):
+    """:func:`wire_tension_n` from :func:`wire_law_constants`."""
+    if elongation_m <= 0.0:
+        return 0.0
+    tension = wire_elastic_from(p, elongation_m, k_stiff, u_kink, k_soft) + damping_n_s_m * elongation_rate_m_s
+    return tension if tension > 0.0 else 0.0
+
+
+@njit(cache=True, error_model='numpy', inline='always')
 def wire_tension_n(p, elongation_m, elongation_rate_m_s, unstretched_length_m):
     """T = K u + C u̇ while u > 0 and T > 0, else 0: a wire cannot push."""
     if elongation_m <= 0.0:
         return 0.0
-    tension = wire_elastic_force_n(p, elongation_m, unstretched_length_m) \
-        + wire_damping_n_s_m(p, unstretched_length_m) * elongation_rate_m_s
-    return tension if tension > 0.0 else 0.0
+    k_stiff, u_kink, k_soft, damping = wire_law_constants(p, unstretched_length_m)
+    return wire_tension_from(p, elongation_m, elongation_rate_m_s, k_stiff, u_kink, k_soft, damping)
 
 
 @njit(cache=True, error_model='numpy')
@@ -86,16 +109,31 @@ def luff_stiffness_n_m(p, unstretched_length_m):
                   + max(unstretched_length_m, 1e-3) / (p[L.P_LUFF_PARTS] * p[L.P_AXIAL_STIFFNESS]))
 
 
+@njit(cache=True, error_model='numpy', inline='always')
+def luff_constants(p, unstretched_length_m):
+    """Luffing tackle stiffness (N/m) and damping coefficient (N s/m) for one unstretched
+    length (constant once the boom has swung out: the kernel keeps them)."""
+    k = luff_stiffness_n_m(p, unstretched_length_m)
+    total_mass = p[L.P_BOOM_MASS] + p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]
+    return k, p[L.P_LUFF_DAMPING_RATIO] * 2.0 * math.sqrt(k * total_mass)
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def luff_tension_from(elongation_m, elongation_rate_m_s, k, c):
+    """:func:`luff_tension_n` from :func:`luff_constants`."""
+    if elongation_m <= 0.0:
+        return 0.0
+    tension = k * elongation_m + c * elongation_rate_m_s
+    return tension if tension > 0.0 else 0.0
+
+
 @njit(cache=True, error_model='numpy')
 def luff_tension_n(p, elongation_m, elongation_rate_m_s, unstretched_length_m):
     """Luffing tackle of the concept boom: tension-only spring-damper (MODEL.md §7)."""
     if elongation_m <= 0.0:
         return 0.0
-    k = luff_stiffness_n_m(p, unstretched_length_m)
-    total_mass = p[L.P_BOOM_MASS] + p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]
-    c = p[L.P_LUFF_DAMPING_RATIO] * 2.0 * math.sqrt(k * total_mass)
-    tension = k * elongation_m + c * elongation_rate_m_s
-    return tension if tension > 0.0 else 0.0
+    k, c = luff_constants(p, unstretched_length_m)
+    return luff_tension_from(elongation_m, elongation_rate_m_s, k, c)
 
 
 @njit(cache=True, error_model='numpy')

@@ -31,7 +31,7 @@ from .rao import RaoTable, load_rao_table
 from .sea_states import SeaState
 from .seeding import rng_streams
 from .waves import WaveField, realise_waves
-from .dynamics.equations import luff_geometry, luff_unstretched_static_m
+from .dynamics.equations import luff_geometry, luff_table, luff_unstretched_static_m, no_luff_table
 from .dynamics.forces import static_elongation_m
 
 SERIES_COLUMNS = ('time_s', 'phase') + L.DIAG_NAMES
@@ -451,6 +451,7 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     p[L.P_GUST_FIRST_INDEX] = gust_sets[0][0]
     gusts = np.stack([values for _, values in gust_sets])
     w_omega, w_k, w_amp, w_phase = _wave_arrays(field_list)
+    luff_tab = _shared_luff_table(config, p, timings)
     max_t = config.sequence.max_duration_s
     rows = int(max_t * config.numerics.output_rate_hz) + 2 if output_rate_hz else 0
     outs = np.zeros((n_runs, rows, 2 + L.N_DIAG))
@@ -493,7 +494,8 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
             sub_out[i] = outs[run]
         got = _advance_many(sub_x, sub_ctl, sub_peaks, k_ends, p, times, disps[running],
                             vels[running], accs[running], w_omega[running], w_k[running],
-                            w_amp[running], w_phase[running], gusts[running], sub_out, filled[running])
+                            w_amp[running], w_phase[running], gusts[running], sub_out, filled[running],
+                            luff_tab)
         xs[running], ctls[running], peaks[running] = sub_x, sub_ctl, sub_peaks
         for i, run in enumerate(running):
             outs[run] = sub_out[i]
@@ -532,16 +534,25 @@ def _map_runs(fn: Callable[[Any], Any], items: Sequence[Any]) -> List[Any]:
         return list(pool.map(fn, items))
 
 
+def _shared_luff_table(config: LaunchConfig, p: np.ndarray, timings: Sequence[LaunchTiming]) -> np.ndarray:
+    """The concept's prescribed tackle lengths, computed once for the runs that start like
+    the first (a prediction: all of them) instead of once per run (the kernel checks the
+    start and every time to the bit, so other runs compute their own, as before)."""
+    if config.design != 'concept' or len(timings) < 2:
+        return no_luff_table()
+    return luff_table(p, timings[0].run_start_s, timings[0].winch_start_s)
+
+
 def _advance_many(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega, w_k, w_amp,
-                  w_phase, gusts, outs, filled):
+                  w_phase, gusts, outs, filled, luff_tab):
     """Advance every run to its step k_end, keeping each run's output rows (``filled`` already used)."""
     if outs.shape[1] == 0:
         return advance_ensemble(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega,
-                                w_k, w_amp, w_phase, gusts, outs)
+                                w_k, w_amp, w_phase, gusts, outs, luff_tab)
     got = np.zeros(xs.shape[0], dtype=np.int64)
     for r in range(xs.shape[0]):   # runs with time series: few, keep it simple
         got[r] = advance(xs[r], ctls[r], peaks[r], int(k_ends[r]), p, times, disps[r], vels[r], accs[r],
-                         w_omega[r], w_k[r], w_amp[r], w_phase[r], gusts[r], outs[r], filled[r])
+                         w_omega[r], w_k[r], w_amp[r], w_phase[r], gusts[r], outs[r], filled[r], luff_tab)
     return got
 
 
@@ -649,6 +660,7 @@ class LaunchSession:
         timing = LaunchTiming(run_start_s=0.0, winch_start_s=hang, ramp_on=False)
         self._x, self._ctl, self._peaks = initial_state(config, self._p, timing)
         first, self._gusts = wind_gusts_m_s(sea, seed, config, self.start_time_s)
+        self._luff_table = no_luff_table()   # one run: nothing to share
         self._p[L.P_GUST_FIRST_INDEX] = first
         self._times = np.empty(1024)            # relative to start_time_s
         self._motion = np.empty((3, 3, 1024))   # (displacement/velocity/acceleration, dof, sample)
@@ -713,7 +725,7 @@ class LaunchSession:
                          np.ascontiguousarray(motion[0]), np.ascontiguousarray(motion[1]),
                          np.ascontiguousarray(motion[2]), self.waves.omega_rad_s,
                          self.waves.wavenumber_rad_m, self.waves.amplitude_m, self.waves.phase_rad,
-                         self._gusts, out, 0)
+                         self._gusts, out, 0, self._luff_table)
         self._record_events(before_ctl, before_peaks)
         samples = []
         for row in out[:filled]:

@@ -13,6 +13,7 @@ import pytest
 from scipy.linalg import eigh
 
 from rescue_craft_sim.dynamics import layout as L
+from rescue_craft_sim.dynamics.equations import no_luff_table
 from rescue_craft_sim.dynamics.integrator import advance, evaluate
 from rescue_craft_sim.fpso_motion import FpsoResponse, RigidMotion, body_point_kinematics
 from rescue_craft_sim.simulation import (LaunchSession, LaunchTiming, initial_state, last_step,
@@ -60,7 +61,7 @@ class StillRun:
         out = np.zeros((rows, 2 + L.N_DIAG))
         filled = advance(self.x, self.ctl, self.peaks, last_step(self.ctl, self.p, t_end_s), self.p, self.times, self.still,
                          self.still, self.still, self.none, self.none, self.none, self.none,
-                         self.gusts, out, 0)
+                         self.gusts, out, 0, no_luff_table())
         return out[:filled]
 
     def diag(self) -> np.ndarray:

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from rescue_craft_sim.dynamics import layout as L
+from rescue_craft_sim.dynamics.equations import no_luff_table
 from rescue_craft_sim.dynamics.integrator import advance
 from rescue_craft_sim.simulation import (LaunchSession, LaunchTiming, initial_state, last_step,
                                      load_launch_config, parameter_vector, simulate_launch,
@@ -64,7 +65,7 @@ def _floating_heave(mode: str, amplitude_fraction: float, duration_s: float):
     rows = int(duration_s * 400) + 2
     out = np.zeros((rows, 2 + L.N_DIAG))
     filled = advance(x, ctl, peaks, last_step(ctl, p, duration_s), p, times, still, still, still,
-                     none, none, none, none, np.zeros(4), out, 0)
+                     none, none, none, none, np.zeros(4), out, 0, no_luff_table())
     draft = out[:filled, 2 + L.DIAG_NAMES.index('draft_m')]
     return out[:filled, 0], draft, config, draft0
 

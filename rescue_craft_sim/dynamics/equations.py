@@ -281,12 +281,69 @@ def luff_unstretched_m(p, ctl, t):
     return luff_unstretched_static_m(p, beta), slope * v_tip / p[L.P_BOOM_LENGTH]
 
 
+LUFF_TABLE_STAGES = 3   # rows per step in a luff table: the RK4 stage times t, t + dt/2, t + dt
+
+
+@njit(cache=True, error_model='numpy')
+def luff_table(p, run_start_s, winch_start_s):
+    """The prescribed luffing-tackle length and rate (:func:`luff_unstretched_m`) at every
+    time the integrator will ask for them on the tip profile, for runs of one start: a
+    concept ensemble shares them (the same parameters, the same swing-out start), so they
+    are computed once instead of once per run. Row 0: the swing-out start t_swing, the
+    first tabulated step's time and the number of steps; then per step (t = run_start +
+    k dt, exactly as the integrator forms it) one row [t_stage, length, rate] for each
+    stage time t, t + dt/2, t + dt. :func:`luff_unstretched_cached` answers from it only
+    where the swing-out start and the time match to the bit, so it changes nothing."""
+    dt = p[L.P_DT]
+    k = 0.0                 # the step whose start begins the swing-out (integrator.sequence_update)
+    while run_start_s + k * dt < winch_start_s - 1e-9:
+        k += 1.0
+    t_swing = run_start_s + k * dt
+    _, _, _, duration = tip_profile(p, 0.0)
+    n = int(duration / dt) + 2
+    table = np.empty((1 + LUFF_TABLE_STAGES * n, 3))
+    table[0, 0], table[0, 1], table[0, 2] = t_swing, t_swing, n
+    ctl = np.zeros(L.N_CONTROL)
+    ctl[L.C_SWING_ACTIVE], ctl[L.C_T_SWING] = 1.0, t_swing
+    for i in range(n):
+        t = run_start_s + (k + i) * dt
+        for stage in range(LUFF_TABLE_STAGES):
+            ts = t if stage == 0 else (t + 0.5 * dt if stage == 1 else t + dt)
+            row = 1 + LUFF_TABLE_STAGES * i + stage
+            table[row, 0] = ts
+            table[row, 1], table[row, 2] = luff_unstretched_m(p, ctl, ts)
+    return table
+
+
+@njit(cache=True, error_model='numpy')
+def no_luff_table():
+    """A luff table that matches no run (a single run, or not the concept)."""
+    return np.full((1, 3), np.nan)
+
+
 @njit(cache=True, error_model='numpy', inline='always')
-def luff_unstretched_cached(p, ctl, t, work):
+def luff_from_table(table, t_swing, t, dt):
+    """Row of ``table`` (:func:`luff_table`) for stage time t of a swing-out that began at
+    t_swing, or -1."""
+    if table.shape[0] < 2 or table[0, 0] != t_swing:
+        return -1
+    n = int(table[0, 2])
+    i = int((t - table[0, 1]) / dt)
+    for step in range(max(i - 1, 0), min(i + 2, n)):
+        for stage in range(LUFF_TABLE_STAGES):
+            row = 1 + LUFF_TABLE_STAGES * step + stage
+            if table[row, 0] == t:
+                return row
+    return -1
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def luff_unstretched_cached(p, ctl, t, work, table):
     """:func:`luff_unstretched_m` with a one-entry cache in ``work``: before the swing-out
     and after the tip profile ends the prescribed length is constant, and within it the
-    RK4 midpoint stages share their time, so most calls are answered from the cache (the
-    very values the function returns, so nothing changes)."""
+    RK4 midpoint stages share their time, so most calls are answered from the cache, the
+    others from the ensemble's shared ``table`` where it has the time (the very values the
+    function returns, so nothing changes)."""
     kind = 3.0                      # on the tip profile: keyed by t
     if ctl[L.C_SWING_ACTIVE] < 0.5:
         kind = 1.0                  # secured: the static length at β0
@@ -298,7 +355,11 @@ def luff_unstretched_cached(p, ctl, t, work):
             kind = 2.0              # at β_max: constant from here on
     if work[W_LUFF_KIND] == kind and (kind < 2.5 or work[W_LUFF_KEY] == t):
         return work[W_LUFF_LENGTH], work[W_LUFF_RATE]
-    length, rate = luff_unstretched_m(p, ctl, t)
+    row = luff_from_table(table, ctl[L.C_T_SWING], t, p[L.P_DT]) if kind > 2.5 else -1
+    if row >= 0:
+        length, rate = table[row, 1], table[row, 2]
+    else:
+        length, rate = luff_unstretched_m(p, ctl, t)
     work[W_LUFF_KIND], work[W_LUFF_KEY] = kind, t
     work[W_LUFF_LENGTH], work[W_LUFF_RATE] = length, rate
     return length, rate
@@ -495,10 +556,10 @@ def anchor_wave(y, t, wave, work):
 
 @njit(cache=True, error_model='numpy')
 def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts,
-        wave_cache, work, dx, diag):
+        luff_tab, wave_cache, work, dx, diag):
     """State derivative ``dx`` and diagnostics ``diag`` at kernel time t (both written in
     place; model time is t + time_origin). ``work`` (WORK_SIZE floats) and ``wave_cache``
-    are scratch owned by the caller."""
+    are scratch owned by the caller; ``luff_tab``: :func:`luff_table` or :func:`no_luff_table`."""
     g = p[L.P_GRAVITY]
     m_c, m_l = p[L.P_CRAFT_MASS], p[L.P_HOOK_MASS]
     l_rc = p[L.P_HOOK_TO_COG]
@@ -534,7 +595,7 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         work[BS + 4] += -lb * work[FP + 8] * cg - lb * gamma_d**2 * sg
         work[BS + 5] += lb * work[FP + 8] * sg - lb * gamma_d**2 * cg
         luff_len, dluff = luff_geometry(p, beta)
-        luff_unstretched, luff_rate = luff_unstretched_cached(p, ctl, t, work)   # prescribed (v4)
+        luff_unstretched, luff_rate = luff_unstretched_cached(p, ctl, t, work, luff_tab)   # prescribed (v4)
         if work[W_LUFF_LAW_SET] < 0.5 or work[W_LUFF_LAW_KEY] != luff_unstretched:
             work[W_LUFF_K], work[W_LUFF_C] = luff_constants(p, luff_unstretched)
             work[W_LUFF_LAW_KEY], work[W_LUFF_LAW_SET] = luff_unstretched, 1.0

@@ -17,7 +17,7 @@ from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the 
 from numba import njit, prange
 
 from . import layout as L
-from .equations import W_GATE_ON, WORK_SIZE, rhs, tip_profile, wave_cache_size
+from .equations import W_GATE_ON, WORK_SIZE, no_luff_table, rhs, tip_profile, wave_cache_size
 from .forces import series_stiffness_n_m, static_elongation_m
 
 RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT, FENDER_LIMIT, HOOK_ABOVE_DAVIT = 0, 1, 2, 3, 4, 5, 6
@@ -245,14 +245,15 @@ def record_peaks(ctl, p, diag, peaks):
 
 @njit(cache=True, error_model='numpy')
 def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp, w_phase,
-            gusts, out, n_out):
+            gusts, out, n_out, luff_tab):
     """Integrate one run from its current step k up to step ``k_end`` (an integer), or
     until it ends. Kernel times are ``run_start + k dt`` with k the integer step count, so
     a run fed in pieces is bit-identical to the run done in one go and the last step of a
     piece is never lost to rounding, whatever the size of the time stamps (the caller turns
     its time into a step count, :func:`rescue_craft_sim.simulation.last_step`). A step's start
     (sequence, peaks, output) is processed once, even when a piece ends on it.
-    Returns the number of output rows filled."""
+    ``luff_tab``: the concept ensemble's shared tackle lengths (equations.luff_table), or
+    equations.no_luff_table(). Returns the number of output rows filled."""
     dt = p[L.P_DT]
     hint = np.zeros(1, dtype=np.int64)
     n = x.size
@@ -277,7 +278,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
         if ctl[L.C_DONE_STEP] < k and (int(ctl[L.C_PHASE]) == PHASE_SPLASH or (
                 n_out < out.shape[0] and t >= ctl[L.C_NEXT_OUTPUT] - 1e-9)):
             work[W_GATE_ON] = 0.0
-        rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k1, diag)
+        rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k1, diag)
         if ctl[L.C_DONE_STEP] < k:
             ctl[L.C_DONE_STEP] = k
             changed = sequence_update(t, x, ctl, p, diag, peaks)
@@ -285,7 +286,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
                 tension_control(t, x, ctl, p, diag)
                 changed = True
             if changed:
-                rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k1, diag)
+                rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k1, diag)
             if ctl[L.C_STATUS] == DIVERGED:
                 break
             record_peaks(ctl, p, diag, peaks)
@@ -303,13 +304,13 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
         work[W_GATE_ON] = p[L.P_WAVE_GATE]
         for i in range(n):
             xs[i] = x[i] + 0.5 * dt * k1[i]
-        rhs(t + 0.5 * dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k2, scratch)
+        rhs(t + 0.5 * dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
         for i in range(n):
             xs[i] = x[i] + 0.5 * dt * k2[i]
-        rhs(t + 0.5 * dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k3, scratch)
+        rhs(t + 0.5 * dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k3, scratch)
         for i in range(n):
             xs[i] = x[i] + dt * k3[i]
-        rhs(t + dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k4, scratch)
+        rhs(t + dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k4, scratch)
         for i in range(n):
             x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         peaks[L.K_STEPS] += 1.0
@@ -318,13 +319,13 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
 
 @njit(cache=True, parallel=True, error_model='numpy')
 def advance_ensemble(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega, w_k, w_amp,
-                     w_phase, gusts, outs):
+                     w_phase, gusts, outs, luff_tab):
     """:func:`advance` for many independent runs at once, one run per thread task."""
     n_runs = xs.shape[0]
     filled = np.zeros(n_runs, dtype=np.int64)
     for r in prange(n_runs):
         filled[r] = advance(xs[r], ctls[r], peaks[r], k_ends[r], p, times, disps[r], vels[r], accs[r],
-                            w_omega[r], w_k[r], w_amp[r], w_phase[r], gusts[r], outs[r], 0)
+                            w_omega[r], w_k[r], w_amp[r], w_phase[r], gusts[r], outs[r], 0, luff_tab)
     return filled
 
 
@@ -335,5 +336,5 @@ def evaluate(t, x, ctl, p, times, disp, vel, acc, w_omega, w_k, w_amp, w_phase, 
     diag = np.empty(L.N_DIAG)
     hint = np.zeros(1, dtype=np.int64)
     rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts,
-        np.zeros(wave_cache_size(w_omega.size)), np.zeros(WORK_SIZE), dx, diag)
+        no_luff_table(), np.zeros(wave_cache_size(w_omega.size)), np.zeros(WORK_SIZE), dx, diag)
     return dx, diag

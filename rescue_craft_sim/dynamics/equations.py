@@ -29,10 +29,10 @@ from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the 
 from numba import njit
 
 from . import layout as L
-from .forces import (added_mass_kg, boom_stop_moment_n_m, fender_force_n, hull_shell_y_m,
-                     hull_shell_y_rate_m_s, hydrostatics_and_hydrodynamics, luff_constants,
-                     luff_stiffness_n_m, luff_tension_from, painter_tension_n, wind_force_y_n,
-                     wire_law_constants, wire_tension_from)
+from .forces import (added_mass_kg, boom_stop_moment_n_m, fender_force_n, hull_shell_terms,
+                     hull_shell_y_from, hull_shell_y_rate_m_s, hydrostatics_and_hydrodynamics,
+                     luff_constants, luff_stiffness_n_m, luff_tension_from, painter_tension_n,
+                     wind_force_y_n, wire_law_constants, wire_tension_from)
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -128,8 +128,8 @@ WAVE_REF_DY_M = 0.05
 @njit(cache=True, error_model='numpy')
 def wave_cache_size(n_components: int) -> int:
     """Length of the per-run cache array :func:`wave_at` needs: the grid point, then the
-    phasors there, then room for the phasors carried to (y, t)."""
-    return 3 + 4 * n_components
+    phasors there, room for the phasors carried to (y, t), and the products k ω and ω²."""
+    return 3 + 6 * n_components
 
 
 @njit(cache=True, error_model='numpy')
@@ -147,6 +147,12 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
     n = omega.size
     t_ref = math.floor(t / WAVE_REF_DT_S + 0.5) * WAVE_REF_DT_S
     y_ref = math.floor(y / WAVE_REF_DY_M + 0.5) * WAVE_REF_DY_M
+    kw = cache[3 + 4 * n:3 + 5 * n]
+    ww = cache[3 + 5 * n:3 + 6 * n]
+    if cache[2] < 0.5:          # first use: the products the sums need (the same bits as inline)
+        for i in range(n):
+            kw[i] = k[i] * omega[i]
+            ww[i] = omega[i] * omega[i]
     if cache[2] < 0.5 or cache[0] != t_ref or cache[1] != y_ref:
         for i in range(n):
             psi = omega[i] * t_ref + k[i] * y_ref + phase[i]
@@ -181,10 +187,10 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
         zeta += re
         zeta_t -= omega[i] * im
         zeta_y -= k[i] * im
-        zeta_yt -= k[i] * omega[i] * re
+        zeta_yt -= kw[i] * re
         v_y -= omega[i] * re
-        zeta_tt -= omega[i] * omega[i] * re
-        v_y_t += omega[i] * omega[i] * im
+        zeta_tt -= ww[i] * re
+        v_y_t += ww[i] * im
     out[0], out[1], out[2], out[3], out[4] = zeta, zeta_t, zeta_y, zeta_yt, v_y
     out[5], out[6] = zeta_tt, v_y_t
 
@@ -457,6 +463,8 @@ W_TIME_SET = 132
 W_TIME_KEY = 133
 W_WIND_SPEED = 134      # m/s, after the start-up ramp
 TB = 135                # the base point's hull-fixed kinematics (6 floats; BS adds the boom)
+W_SHELL_OFFSET = 141    # forces.hull_shell_terms at that time
+W_SHELL_SLOPE = 142
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -498,6 +506,7 @@ def time_inputs(t, ctl, p, times, disp, vel, acc, hint, gusts, work):
         wind_ramp, _, _ = smooth_ramp(model_t, p[L.P_RAMP_S])
         wind_speed *= wind_ramp
     work[W_WIND_SPEED] = wind_speed
+    work[W_SHELL_OFFSET], work[W_SHELL_SLOPE] = hull_shell_terms(p, work[FP + 0], work[FP + 2])
     work[W_TIME_KEY], work[W_TIME_SET] = t, 1.0
 
 
@@ -707,7 +716,7 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         exposed = min(max(exposed, 0.0), 1.0)
     f_wind = wind_force_y_n(p, -work[W_WIND_SPEED], craft_vy, exposed)
     # hull contact (both designs, MODEL.md §5, §7)
-    shell_y = hull_shell_y_m(p, work[FP + 0], work[FP + 1], work[FP + 2], craft_z)
+    shell_y = hull_shell_y_from(p, work[W_SHELL_OFFSET], work[W_SHELL_SLOPE], work[FP + 1], craft_z)
     clearance = craft_y - 0.5 * p[L.P_CRAFT_BEAM] - shell_y
     indentation = -clearance
     f_contact = 0.0

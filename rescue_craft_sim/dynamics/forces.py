@@ -200,7 +200,21 @@ def wind_force_y_n(p, wind_velocity_y_m_s, craft_velocity_y_m_s, exposed_fractio
 def hull_shell_y_m(p, eta2, eta3, eta4, z_m):
     """Inertial y of the side shell (body line b_y = B/2) at height z: closed form of
     r = (η2, z_G + η3) + R(η4) (B/2, s) solved for s at the given z."""
-    return eta2 + p[L.P_HALF_BEAM_FPSO] / math.cos(eta4) - math.tan(eta4) * (z_m - p[L.P_COG_Z] - eta3)
+    offset, slope = hull_shell_terms(p, eta2, eta4)
+    return hull_shell_y_from(p, offset, slope, eta3, z_m)
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def hull_shell_terms(p, eta2, eta4):
+    """The parts of :func:`hull_shell_y_m` that depend on the FPSO motion alone (the kernel
+    keeps them per time): η2 + (B/2)/cos η4 (m) and tan η4."""
+    return eta2 + p[L.P_HALF_BEAM_FPSO] / math.cos(eta4), math.tan(eta4)
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def hull_shell_y_from(p, offset_m, slope, eta3, z_m):
+    """:func:`hull_shell_y_m` from :func:`hull_shell_terms` (the same operations)."""
+    return offset_m - slope * (z_m - p[L.P_COG_Z] - eta3)
 
 
 @njit(cache=True, error_model='numpy')

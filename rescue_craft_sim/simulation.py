@@ -206,6 +206,7 @@ def parameter_vector(config: LaunchConfig, wave_bound_m: float) -> np.ndarray:
         'painter_forward': re.painter_anchor_forward_m,
         'painter_pretension': re.painter_pretension_n, 'painter_stiffness': re.painter_stiffness_n_m,
         'wave_gate': 1.0 if num.wave_gating else 0.0,
+        'swing_stride': float(num.swing_out_stride),
     }
     missing = set(L.PARAM_NAMES) - set(values)
     if missing:  # pragma: no cover - a layout/wrapper mismatch is a programming error

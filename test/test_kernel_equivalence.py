@@ -122,3 +122,40 @@ def test_gate_leaves_a_live_session_at_wall_clock_stamps_unchanged() -> None:
     assert [k for k in gated_peaks if not _same(gated_peaks[k], reference_peaks[k])] == []
     assert len(gated) == len(reference) > 900     # 20 Hz through the whole launch
     assert gated == reference
+
+
+def test_the_shared_luff_table_holds_the_tackle_length_at_every_stage_time() -> None:
+    """A concept ensemble computes the prescribed tackle length once per stage time and
+    shares it (equations.luff_table): each entry is the very value luff_unstretched_m
+    gives, and a time off the integrator's grid is not answered from the table."""
+    from rescue_craft_sim.dynamics import layout as L
+    from rescue_craft_sim.dynamics.equations import (luff_from_table, luff_table,
+                                                     luff_unstretched_m, no_luff_table)
+    from rescue_craft_sim.simulation import launch_timing, parameter_vector
+    config = load_launch_config('concept')
+    p = parameter_vector(config, 10.0)
+    timing = launch_timing(config)
+    table = luff_table(p, timing.run_start_s, timing.winch_start_s)
+    t_swing, dt = table[0, 0], p[L.P_DT]
+    ctl = np.zeros(L.N_CONTROL)
+    ctl[L.C_SWING_ACTIVE], ctl[L.C_T_SWING] = 1.0, t_swing
+    for k in (0, 1, 977, 8000):
+        t = timing.run_start_s + float(k) * dt      # as the integrator forms a step's time
+        for ts in (t, t + 0.5 * dt, t + dt):
+            row = luff_from_table(table, t_swing, ts, dt)
+            assert row >= 0 and table[row, 0] == ts
+            assert (table[row, 1], table[row, 2]) == luff_unstretched_m(p, ctl, ts)
+    assert luff_from_table(table, t_swing, t_swing + 1.0 + 1e-7, dt) == -1
+    assert luff_from_table(table, t_swing + dt, t_swing + 1.0, dt) == -1   # another swing-out start
+    assert luff_from_table(no_luff_table(), t_swing, t_swing, dt) == -1
+
+
+def test_a_concept_ensemble_with_the_shared_table_equals_its_runs_alone() -> None:
+    """Runs of an ensemble (the shared tackle-length table) give the same peaks, bit for
+    bit, as each run on its own (a single run computes every length itself)."""
+    sea, config = sea_state_by_number(5), load_launch_config('concept')
+    seeds = [3, 4, 5]
+    together = simulate_ensemble(config, sea, seeds)
+    for peaks, seed in zip(together, seeds):
+        alone = simulate_launch(config, sea, seed).peaks.to_dict()
+        assert [k for k, v in peaks.to_dict().items() if not _same(v, alone[k])] == [], seed

@@ -17,7 +17,8 @@ from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the 
 from numba import njit, prange
 
 from . import layout as L
-from .equations import W_GATE_ON, WORK_SIZE, no_luff_table, rhs, tip_profile, wave_cache_size
+from .equations import (W_GATE_ON, W_TIP_DURATION, W_TIP_DURATION_SET, WORK_SIZE, no_luff_table, rhs,
+                        tip_profile, wave_cache_size, wave_may_reach)
 from .forces import series_stiffness_n_m, static_elongation_m
 
 RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT, FENDER_LIMIT, HOOK_ABOVE_DAVIT = 0, 1, 2, 3, 4, 5, 6
@@ -243,6 +244,37 @@ def record_peaks(ctl, p, diag, peaks):
         peaks[L.K_CT_SATURATED_S] += p[L.P_DT]
 
 
+@njit(cache=True, error_model='numpy', inline='always')
+def output_row(t, ctl, p, diag, out, n_out):
+    """Write the output row due at step start t (if any); returns the rows filled."""
+    if n_out < out.shape[0] and t >= ctl[L.C_NEXT_OUTPUT] - 1e-9:
+        out[n_out, 0] = t + p[L.P_TIME_ORIGIN]
+        out[n_out, 1] = ctl[L.C_PHASE]
+        for j in range(L.N_DIAG):
+            out[n_out, 2 + j] = diag[j]
+        n_out += 1
+        ctl[L.C_NEXT_OUTPUT] += p[L.P_OUTPUT_INTERVAL]
+    return n_out
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def swing_out_may_stride(t, ctl, p, diag, work, w_omega, w_k, w_amp):
+    """True where the concept's swing-out may take a double step (numerics.swing_out_stride
+    = 2): the craft winch has not started, the boom is still on its tip profile and will
+    not reach β_max at the skipped step start, and the wave gate's rigorous bound
+    (equations.wave_may_reach) keeps the surface 0.5 m below the keel at the stride's end,
+    so no water contact can fall in it."""
+    if p[L.P_DESIGN_CONCEPT] < 0.5 or ctl[L.C_SWING_ACTIVE] < 0.5 or not math.isnan(ctl[L.C_T_BOOM_REACHED]):
+        return False
+    if work[W_TIP_DURATION_SET] < 0.5 or t + p[L.P_DT] >= ctl[L.C_T_SWING] + work[W_TIP_DURATION] - 1e-9:
+        return False
+    keel_z = diag[L.D_CRAFT_Z] - p[L.P_COG_ABOVE_KEEL]
+    if keel_z - 0.5 > p[L.P_WAVE_BOUND] + 1e-6:
+        return True
+    return not wave_may_reach(keel_z - 0.5, diag[L.D_CRAFT_Y], t + 2.0 * p[L.P_DT] + p[L.P_TIME_ORIGIN],
+                              w_omega, w_k, w_amp, work)
+
+
 @njit(cache=True, error_model='numpy')
 def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp, w_phase,
             gusts, out, n_out, luff_tab):
@@ -290,30 +322,43 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
             if ctl[L.C_STATUS] == DIVERGED:
                 break
             record_peaks(ctl, p, diag, peaks)
-            if n_out < out.shape[0] and t >= ctl[L.C_NEXT_OUTPUT] - 1e-9:
-                out[n_out, 0] = t + p[L.P_TIME_ORIGIN]
-                out[n_out, 1] = ctl[L.C_PHASE]
-                for j in range(L.N_DIAG):
-                    out[n_out, 2 + j] = diag[j]
-                n_out += 1
-                ctl[L.C_NEXT_OUTPUT] += p[L.P_OUTPUT_INTERVAL]
+            n_out = output_row(t, ctl, p, diag, out, n_out)
             if ctl[L.C_STATUS] != RUNNING:
                 break
         if k >= k_end:
             break
+        stride = 1.0
+        if p[L.P_SWING_STRIDE] > 1.5 and swing_out_may_stride(t, ctl, p, diag, work, w_omega, w_k, w_amp):
+            if k + 2.0 > k_end:
+                break       # the piece ends mid-stride: the next piece takes it (pieces = one go)
+            stride = 2.0
+        h = stride * dt
         work[W_GATE_ON] = p[L.P_WAVE_GATE]
         for i in range(n):
-            xs[i] = x[i] + 0.5 * dt * k1[i]
-        rhs(t + 0.5 * dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
+            xs[i] = x[i] + 0.5 * h * k1[i]
+        rhs(t + 0.5 * h, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
         for i in range(n):
-            xs[i] = x[i] + 0.5 * dt * k2[i]
-        rhs(t + 0.5 * dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k3, scratch)
+            xs[i] = x[i] + 0.5 * h * k2[i]
+        rhs(t + 0.5 * h, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k3, scratch)
         for i in range(n):
-            xs[i] = x[i] + dt * k3[i]
-        rhs(t + dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k4, scratch)
+            xs[i] = x[i] + h * k3[i]
+        rhs(t + h, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k4, scratch)
+        if stride > 1.5:
+            # the skipped step start, on RK4's continuous extension at θ = 1/2 (third
+            # order): its fail-safe checks, peaks and output row as at any step start
+            for i in range(n):
+                xs[i] = x[i] + h * (5.0 / 24.0 * k1[i] + (k2[i] + k3[i]) / 6.0 - k4[i] / 24.0)
         for i in range(n):
-            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        peaks[L.K_STEPS] += 1.0
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        if stride > 1.5:
+            t_mid = ctl[L.C_RUN_START] + (k + 1.0) * dt
+            work[W_GATE_ON] = 0.0
+            rhs(t_mid, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
+            ctl[L.C_DONE_STEP] = k + 1.0
+            sequence_update(t_mid, xs, ctl, p, scratch, peaks)
+            record_peaks(ctl, p, scratch, peaks)
+            n_out = output_row(t_mid, ctl, p, scratch, out, n_out)
+        peaks[L.K_STEPS] += stride
     return n_out
 
 

@@ -27,6 +27,7 @@ PARAM_NAMES = (
     'gust_interval', 'gust_first_index', 'static_draft', 'roll_damping', 'beta0',
     'boom_rest_rad', 'boom_stop_stiffness', 'boom_stop_damping', 'painter_on', 'painter_by',
     'painter_bz', 'painter_forward', 'painter_pretension', 'painter_stiffness', 'wave_gate',
+    'swing_stride',
 )
 
 STATE_NAMES = ('beta', 'u', 'phi', 'theta', 'beta_dot', 'u_dot', 'phi_dot', 'theta_dot', 's',
@@ -167,6 +168,7 @@ P_PAINTER_FORWARD = 90
 P_PAINTER_PRETENSION = 91
 P_PAINTER_STIFFNESS = 92
 P_WAVE_GATE = 93
+P_SWING_STRIDE = 94
 
 # state vector
 X_BETA = 0

@@ -18,7 +18,7 @@ from numba import njit, prange
 
 from . import layout as L
 from .equations import (W_GATE_ON, W_TIP_DURATION, W_TIP_DURATION_SET, WORK_SIZE, no_luff_table, rhs,
-                        tip_profile, wave_cache_size, wave_may_reach)
+                        tip_profile, wave_cache_size)
 from .forces import series_stiffness_n_m, static_elongation_m
 
 RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT, FENDER_LIMIT, HOOK_ABOVE_DAVIT = 0, 1, 2, 3, 4, 5, 6
@@ -258,21 +258,19 @@ def output_row(t, ctl, p, diag, out, n_out):
 
 
 @njit(cache=True, error_model='numpy', inline='always')
-def swing_out_may_stride(t, ctl, p, diag, work, w_omega, w_k, w_amp):
+def swing_out_may_stride(t, ctl, p, diag, work):
     """True where the concept's swing-out may take a double step (numerics.swing_out_stride
     = 2): the craft winch has not started, the boom is still on its tip profile and will
-    not reach β_max at the skipped step start, and the wave gate's rigorous bound
-    (equations.wave_may_reach) keeps the surface 0.5 m below the keel at the stride's end,
-    so no water contact can fall in it."""
+    not reach β_max at the skipped step start, and the keel stays above the highest wave
+    the kernel considers (P_WAVE_BOUND) over the stride at twice its sinking speed (at
+    least 1 m/s), so no water contact can fall in it. (A function of the state alone,
+    not of the wave gate's history: the gate stays exact.)"""
     if p[L.P_DESIGN_CONCEPT] < 0.5 or ctl[L.C_SWING_ACTIVE] < 0.5 or not math.isnan(ctl[L.C_T_BOOM_REACHED]):
         return False
     if work[W_TIP_DURATION_SET] < 0.5 or t + p[L.P_DT] >= ctl[L.C_T_SWING] + work[W_TIP_DURATION] - 1e-9:
         return False
-    keel_z = diag[L.D_CRAFT_Z] - p[L.P_COG_ABOVE_KEEL]
-    if keel_z - 0.5 > p[L.P_WAVE_BOUND] + 1e-6:
-        return True
-    return not wave_may_reach(keel_z - 0.5, diag[L.D_CRAFT_Y], t + 2.0 * p[L.P_DT] + p[L.P_TIME_ORIGIN],
-                              w_omega, w_k, w_amp, work)
+    reach = 2.0 * p[L.P_DT] * 2.0 * max(-diag[L.D_CRAFT_VZ], 1.0)     # m the keel may sink in the stride
+    return diag[L.D_CRAFT_Z] - p[L.P_COG_ABOVE_KEEL] - reach > p[L.P_WAVE_BOUND]
 
 
 @njit(cache=True, error_model='numpy')
@@ -328,7 +326,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
         if k >= k_end:
             break
         stride = 1.0
-        if p[L.P_SWING_STRIDE] > 1.5 and swing_out_may_stride(t, ctl, p, diag, work, w_omega, w_k, w_amp):
+        if p[L.P_SWING_STRIDE] > 1.5 and swing_out_may_stride(t, ctl, p, diag, work):
             if k + 2.0 > k_end:
                 break       # the piece ends mid-stride: the next piece takes it (pieces = one go)
             stride = 2.0
@@ -352,7 +350,9 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
             x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
         if stride > 1.5:
             t_mid = ctl[L.C_RUN_START] + (k + 1.0) * dt
-            work[W_GATE_ON] = 0.0
+            work[W_GATE_ON] = p[L.P_WAVE_GATE]
+            if n_out < out.shape[0] and t_mid >= ctl[L.C_NEXT_OUTPUT] - 1e-9:
+                work[W_GATE_ON] = 0.0      # an output row: the wave diagnostics as always
             rhs(t_mid, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
             ctl[L.C_DONE_STEP] = k + 1.0
             sequence_update(t_mid, xs, ctl, p, scratch, peaks)

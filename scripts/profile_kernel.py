@@ -1,0 +1,193 @@
+#!/usr/bin/env python3
+"""Where a launch's CPU time goes in the compiled kernel (issue 13), by phase and by piece.
+
+    .venv/bin/python scripts/profile_kernel.py phases [--design concept] [--runs 20] [--stride 1|2]
+        kernel CPU per phase of the launch: each run advanced serially in 0.5 s pieces
+        (thread CPU time per piece, booked to the phase at the piece's start)
+    NUMBA_DISABLE_JIT=1 .venv/bin/python scripts/profile_kernel.py counts [--design concept] [--seed 1]
+        per phase: right-hand-side evaluations, wave sums at the craft, wave-grid refreshes
+        (256 cos/sin each) and prescribed-tackle recomputations (plain Python, ~20 s a run)
+    .venv/bin/python scripts/profile_kernel.py pieces [--design concept]
+        ns per call of the kernel's pieces at a state 20 s into the launch
+
+Timing belongs here, not in tests. On a shared machine take the smallest of a few runs and
+compare variants one after the other (CPU time per run rises with the load).
+"""
+from __future__ import annotations
+
+import argparse
+import collections
+import math
+import os
+import time
+
+import numpy as np
+
+from rescue_craft_sim import simulation as S
+from rescue_craft_sim.dynamics import layout as L
+from rescue_craft_sim.sea_states import sea_state_by_number
+
+NAMES = {0.0: 'hang', 0.5: 'swing-out + settle', 1.0: 'lowering', 2.0: 'splash zone', 3.0: 'released'}
+
+
+def _phase(ctl: np.ndarray) -> float:
+    phase = float(ctl[L.C_PHASE])
+    if phase == 1.0 and math.isnan(ctl[L.C_T_CRAFT_WINCH]):
+        return 0.5          # the concept's boom swings out; the craft winch has not started
+    return phase
+
+
+def _config(args: argparse.Namespace):
+    return S.load_launch_config(args.design, overrides={'numerics': {'swing_out_stride': args.stride}})
+
+
+def phases(args: argparse.Namespace) -> None:
+    from rescue_craft_sim.dynamics.integrator import advance
+    booked: dict = collections.defaultdict(lambda: [0.0, 0.0])    # phase -> [CPU s, model s]
+
+    def serial(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega, w_k, w_amp, w_phase,
+               gusts, outs, filled, luff_tab):
+        got = np.zeros(xs.shape[0], dtype=np.int64)
+        for r in range(xs.shape[0]):
+            phase, k0, started = _phase(ctls[r]), peaks[r, L.K_STEPS], time.thread_time()
+            got[r] = advance(xs[r], ctls[r], peaks[r], int(k_ends[r]), p, times, disps[r], vels[r],
+                             accs[r], w_omega[r], w_k[r], w_amp[r], w_phase[r], gusts[r], outs[r],
+                             filled[r], luff_tab)
+            booked[phase][0] += time.thread_time() - started
+            booked[phase][1] += (peaks[r, L.K_STEPS] - k0) * p[L.P_DT]
+        return got
+    S._HORIZON_CHUNK_S = 0.5
+    S._advance_many = serial
+    config, sea = _config(args), sea_state_by_number(args.sea_state)
+    S.simulate_ensemble(config, sea, [9999, 9998])       # compile / load the cache
+    booked.clear()
+    S.simulate_ensemble(config, sea, list(range(1, args.runs + 1)))
+    total = sum(cpu for cpu, _ in booked.values())
+    print(f'{args.design}, sea state {args.sea_state}, {args.runs} runs, stride {args.stride}, '
+          f'load average {os.getloadavg()[0]:.1f}')
+    for phase in sorted(booked):
+        cpu, model = booked[phase]
+        steps = model / config.numerics.time_step_s
+        print(f'  {NAMES[phase]:20s} {cpu / args.runs * 1e3:6.2f} ms CPU/run  {model / args.runs:5.1f} s '
+              f'simulated  {cpu / steps * 1e6:5.2f} us per 5 ms step  {100 * cpu / total:5.1f} %')
+    print(f'  {"kernel":20s} {total / args.runs * 1e3:6.2f} ms CPU/run')
+
+
+def counts(args: argparse.Namespace) -> None:
+    if os.environ.get('NUMBA_DISABLE_JIT', '0') in ('', '0'):
+        raise SystemExit('counts: run with NUMBA_DISABLE_JIT=1 (the counters wrap the plain-Python kernel)')
+    from rescue_craft_sim.dynamics import equations as E, integrator as I
+    tally: dict = collections.defaultdict(collections.Counter)
+    current = {'phase': 0.0}
+    rhs, wave_at, luff = E.rhs, E.wave_at, E.luff_unstretched_m
+
+    def counted_rhs(t, x, ctl, *rest):
+        current['phase'] = _phase(ctl)
+        tally[current['phase']]['rhs'] += 1
+        return rhs(t, x, ctl, *rest)
+
+    def counted_wave_at(y, t, omega, k, amp, phase, cache, out):
+        c = tally[current['phase']]
+        c['wave sums'] += 1
+        t_ref = math.floor(t / E.WAVE_REF_DT_S + 0.5) * E.WAVE_REF_DT_S
+        y_ref = math.floor(y / E.WAVE_REF_DY_M + 0.5) * E.WAVE_REF_DY_M
+        c['grid refreshes'] += cache[2] < 0.5 or cache[0] != t_ref or cache[1] != y_ref
+        return wave_at(y, t, omega, k, amp, phase, cache, out)
+
+    def counted_luff(p, ctl, t):
+        tally[current['phase']]['tackle lengths'] += 1
+        return luff(p, ctl, t)
+    E.rhs = I.rhs = counted_rhs
+    E.wave_at, E.luff_unstretched_m = counted_wave_at, counted_luff
+    peaks = S.simulate_ensemble(_config(args), sea_state_by_number(args.sea_state), [args.seed])[0]
+    print(f'{args.design}, sea state {args.sea_state}, seed {args.seed} ({peaks.status}), stride {args.stride}')
+    for phase in sorted(tally):
+        print(f'  {NAMES[phase]:20s} ' + '  '.join(f'{k} {v:6d}' for k, v in sorted(tally[phase].items())))
+
+
+def pieces(args: argparse.Namespace) -> None:
+    from numba import njit
+    from rescue_craft_sim.dynamics import equations as E
+    from rescue_craft_sim.dynamics.integrator import advance
+    from rescue_craft_sim.fpso_motion import FpsoResponse
+    from rescue_craft_sim.rao import load_rao_table
+    from rescue_craft_sim.waves import realise_waves
+    config, sea = _config(args), sea_state_by_number(args.sea_state)
+    waves = realise_waves(sea, 1, config.waves)
+    p = S.parameter_vector(config, waves.max_elevation_bound_m)
+    timing = S.launch_timing(config)
+    x, ctl, peaks = S.initial_state(config, p, timing)
+    grid = np.arange(-2, 2400) * config.numerics.motion_sample_interval_s
+    motion = FpsoResponse(waves, load_rao_table(config.fpso.rao_path())).motion(grid)
+    first, gusts = S.wind_gusts_m_s(sea, 1, config, timing.run_start_s, timing.run_start_s + 200.0)
+    p[L.P_GUST_FIRST_INDEX] = first
+    w = (waves.omega_rad_s, waves.wavenumber_rad_m, waves.amplitude_m, waves.phase_rad)
+    kin = (grid, motion.displacement, motion.velocity, motion.acceleration)
+    advance(x, ctl, peaks, S.last_step(ctl, p, timing.run_start_s + 20.0), p, *kin, *w, gusts,
+            np.zeros((0, 2 + L.N_DIAG)), 0, E.no_luff_table())
+    t = ctl[L.C_RUN_START] + peaks[L.K_STEPS] * p[L.P_DT]
+
+    @njit
+    def rhs_loop(n, t, step, x, ctl, p, times, disp, vel, acc, w0, w1, w2, w3, gusts, gate):
+        hint = np.zeros(1, dtype=np.int64)
+        work = np.zeros(E.WORK_SIZE)
+        cache = np.zeros(E.wave_cache_size(w0.size))
+        dx, diag, table, total = np.empty(x.size), np.empty(L.N_DIAG), E.no_luff_table(), 0.0
+        for i in range(n):
+            work[E.W_GATE_ON] = gate
+            E.rhs(t + i * step, x, ctl, p, times, disp, vel, acc, hint, w0, w1, w2, w3, gusts, table,
+                  cache, work, dx, diag)
+            total += dx[6]
+        return total
+
+    @njit
+    def luff_loop(n, t, p, ctl):
+        total = 0.0
+        for i in range(n):
+            length, rate = E.luff_unstretched_m(p, ctl, t + i * 1e-6)
+            total += length + rate
+        return total
+
+    @njit
+    def wave_loop(n, y, dy, w0, w1, w2, w3):
+        cache, out, total = np.zeros(E.wave_cache_size(w0.size)), np.zeros(7), 0.0
+        for i in range(n):
+            E.wave_at(y + i * dy, 100.0, w0, w1, w2, w3, cache, out)
+            total += out[0]
+        return total
+
+    def bench(name, fn, *fargs, n=100_000):
+        fn(10, *fargs)
+        best = min(_timed(fn, n, *fargs) for _ in range(5))
+        print(f'  {name:52s} {best / n * 1e9:8.1f} ns')
+    print(f'{args.design}: t = {t:.2f} s, phase {NAMES[_phase(ctl)]}, load average {os.getloadavg()[0]:.1f}')
+    state = (x, ctl, p, *kin, *w, gusts)
+    bench('right-hand side, dry, its time\'s inputs kept', rhs_loop, t, 0.0, *state, 1.0)
+    bench('right-hand side, dry, a new time each call', rhs_loop, t, 1e-6, *state, 1.0)
+    if args.design == 'concept':
+        bench('prescribed tackle length and rate (luff_unstretched_m)', luff_loop, t, p, ctl)
+    bench('wave at the craft, same grid point (carry + 7 sums)', wave_loop, 30.0, 1e-9, *w, n=20_000)
+    bench('wave at the craft, a new grid point (+ 256 cos/sin)', wave_loop, 30.0, 0.05, *w, n=5_000)
+
+
+def _timed(fn, n, *fargs) -> float:
+    started = time.thread_time()
+    fn(n, *fargs)
+    return time.thread_time() - started
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument('what', choices=('phases', 'counts', 'pieces'))
+    parser.add_argument('--design', default='concept', choices=('conventional', 'concept'))
+    parser.add_argument('--sea-state', default='5')
+    parser.add_argument('--runs', type=int, default=20)
+    parser.add_argument('--seed', type=int, default=1)
+    parser.add_argument('--stride', type=int, default=1, choices=(1, 2), help='numerics.swing_out_stride')
+    args = parser.parse_args()
+    {'phases': phases, 'counts': counts, 'pieces': pieces}[args.what](args)
+    return 0
+
+
+if __name__ == '__main__':
+    raise SystemExit(main())

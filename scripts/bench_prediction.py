@@ -18,16 +18,21 @@ import argparse
 import os
 import time
 
-import numpy as np
+# One BLAS thread, as rescue-craft-sim and scripts/environment.sh set it: threaded OpenBLAS
+# spins on the busy cores and made a 200-run concept prediction cost twice the CPU
+# (docs/dynamics.md). Set before numpy loads.
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
-from rescue_craft_sim.advisory import LaunchAdvisor, advisory_from_prediction, load_advisor_settings
-from rescue_craft_sim.fpso_motion import fpso_response
-from rescue_craft_sim.limits import load_limit_policy
-from rescue_craft_sim.parameters import ADDED_MASS_MODES, load_launch_config
-from rescue_craft_sim.prediction import ensemble_seeds, predict_launch
-from rescue_craft_sim.rao import load_rao_table
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.waves import realise_waves
+import numpy as np  # noqa: E402
+
+from rescue_craft_sim.advisory import LaunchAdvisor, advisory_from_prediction, load_advisor_settings  # noqa: E402
+from rescue_craft_sim.fpso_motion import fpso_response  # noqa: E402
+from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
+from rescue_craft_sim.parameters import ADDED_MASS_MODES, load_launch_config  # noqa: E402
+from rescue_craft_sim.prediction import ensemble_seeds, predict_launch  # noqa: E402
+from rescue_craft_sim.rao import load_rao_table  # noqa: E402
+from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.waves import realise_waves  # noqa: E402
 
 
 def main() -> int:

@@ -9,6 +9,9 @@
         (256 cos/sin each) and prescribed-tackle recomputations (plain Python, ~20 s a run)
     .venv/bin/python scripts/profile_kernel.py pieces [--design concept]
         ns per call of the kernel's pieces at a state 20 s into the launch
+    .venv/bin/python scripts/profile_kernel.py ensemble [--design concept] [--runs 200]
+        a prediction's ensemble as it runs (all threads): wall and CPU of the per-run set-up
+        (thread pool) and of the compiled ensemble; PYTHONPATH=<another checkout> times that one
 
 Timing belongs here, not in tests. On a shared machine take the smallest of a few runs and
 compare variants one after the other (CPU time per run rises with the load).
@@ -170,6 +173,36 @@ def pieces(args: argparse.Namespace) -> None:
     bench('wave at the craft, a new grid point (+ 256 cos/sin)', wave_loop, 30.0, 0.05, *w, n=5_000)
 
 
+def ensemble(args: argparse.Namespace) -> None:
+    from rescue_craft_sim import prediction as P
+    from rescue_craft_sim.limits import load_limit_policy
+    spent: dict = collections.defaultdict(lambda: [0.0, 0.0])
+
+    def timed(name, fn):
+        def wrapper(*fargs, **kwargs):
+            wall, cpu = time.perf_counter(), time.process_time()
+            try:
+                return fn(*fargs, **kwargs)
+            finally:
+                spent[name][0] += time.perf_counter() - wall
+                spent[name][1] += time.process_time() - cpu
+        return wrapper
+    S._map_runs = timed('per-run set-up (thread pool)', S._map_runs)
+    S._advance_many = timed('compiled ensemble', S._advance_many)
+    overrides = {'numerics': {'swing_out_stride': args.stride}} if args.stride > 1 else None
+    config = S.load_launch_config(args.design, overrides=overrides)
+    sea, policy = sea_state_by_number(args.sea_state), load_limit_policy()
+    P.predict_launch(config, sea, P.ensemble_seeds(10_000, 2), policy)
+    spent.clear()
+    load, wall, cpu = os.getloadavg()[0], time.perf_counter(), time.process_time()
+    P.predict_launch(config, sea, P.ensemble_seeds(1, args.runs), policy)
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    print(f'{args.design}, {args.runs} runs: {wall:.2f} s wall, {cpu:.2f} s CPU ({cpu / args.runs * 1e3:.1f} ms '
+          f'per run), load average {load:.1f}')
+    for name, (w, c) in spent.items():
+        print(f'  {name:30s} {w:6.2f} s wall {c:6.2f} s CPU ({c / args.runs * 1e3:5.2f} ms per run)')
+
+
 def _timed(fn, n, *fargs) -> float:
     started = time.thread_time()
     fn(n, *fargs)
@@ -178,14 +211,14 @@ def _timed(fn, n, *fargs) -> float:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument('what', choices=('phases', 'counts', 'pieces'))
+    parser.add_argument('what', choices=('phases', 'counts', 'pieces', 'ensemble'))
     parser.add_argument('--design', default='concept', choices=('conventional', 'concept'))
     parser.add_argument('--sea-state', default='5')
     parser.add_argument('--runs', type=int, default=20)
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--stride', type=int, default=1, choices=(1, 2), help='numerics.swing_out_stride')
     args = parser.parse_args()
-    {'phases': phases, 'counts': counts, 'pieces': pieces}[args.what](args)
+    {'phases': phases, 'counts': counts, 'pieces': pieces, 'ensemble': ensemble}[args.what](args)
     return 0
 
 

@@ -2,8 +2,10 @@
 """Where a launch's CPU time goes in the compiled kernel (issue 13), by phase and by piece.
 
     .venv/bin/python scripts/profile_kernel.py phases [--design concept] [--runs 20] [--stride 1|2]
-        kernel CPU per phase of the launch: each run advanced serially in 0.5 s pieces
-        (thread CPU time per piece, booked to the phase at the piece's start)
+                                                      [--piece-s 0.5] [--repeat 1]
+        kernel CPU per phase of the launch: each run advanced serially in pieces of piece-s
+        model seconds (thread CPU time per piece, booked to the phase at the piece's start;
+        --piece-s 80: one piece per run, the kernel total as an ensemble runs it)
     NUMBA_DISABLE_JIT=1 .venv/bin/python scripts/profile_kernel.py counts [--design concept] [--seed 1]
         per phase: right-hand-side evaluations, wave sums at the craft, wave-grid refreshes
         (256 cos/sin each) and prescribed-tackle recomputations (plain Python, ~20 s a run)
@@ -41,7 +43,9 @@ def _phase(ctl: np.ndarray) -> float:
 
 
 def _config(args: argparse.Namespace):
-    return S.load_launch_config(args.design, overrides={'numerics': {'swing_out_stride': args.stride}})
+    # (no override at stride 1: a checkout before the option times too)
+    overrides = {'numerics': {'swing_out_stride': args.stride}} if args.stride > 1 else None
+    return S.load_launch_config(args.design, overrides=overrides)
 
 
 def phases(args: argparse.Namespace) -> None:
@@ -49,25 +53,30 @@ def phases(args: argparse.Namespace) -> None:
     booked: dict = collections.defaultdict(lambda: [0.0, 0.0])    # phase -> [CPU s, model s]
 
     def serial(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega, w_k, w_amp, w_phase,
-               gusts, outs, filled, luff_tab):
+               gusts, outs, filled, *luff_tab):
         got = np.zeros(xs.shape[0], dtype=np.int64)
         for r in range(xs.shape[0]):
             phase, k0, started = _phase(ctls[r]), peaks[r, L.K_STEPS], time.thread_time()
             got[r] = advance(xs[r], ctls[r], peaks[r], int(k_ends[r]), p, times, disps[r], vels[r],
                              accs[r], w_omega[r], w_k[r], w_amp[r], w_phase[r], gusts[r], outs[r],
-                             filled[r], luff_tab)
+                             filled[r], *luff_tab)
             booked[phase][0] += time.thread_time() - started
             booked[phase][1] += (peaks[r, L.K_STEPS] - k0) * p[L.P_DT]
         return got
-    S._HORIZON_CHUNK_S = 0.5
+    S._HORIZON_CHUNK_S = args.piece_s
     S._advance_many = serial
     config, sea = _config(args), sea_state_by_number(args.sea_state)
     S.simulate_ensemble(config, sea, [9999, 9998])       # compile / load the cache
-    booked.clear()
-    S.simulate_ensemble(config, sea, list(range(1, args.runs + 1)))
+    best: dict = {}
+    for _ in range(args.repeat):      # the repetition with the least kernel CPU
+        booked.clear()
+        S.simulate_ensemble(config, sea, list(range(1, args.runs + 1)))
+        if not best or sum(c for c, _ in booked.values()) < sum(c for c, _ in best.values()):
+            best = {k: list(v) for k, v in booked.items()}
+    booked = best
     total = sum(cpu for cpu, _ in booked.values())
-    print(f'{args.design}, sea state {args.sea_state}, {args.runs} runs, stride {args.stride}, '
-          f'load average {os.getloadavg()[0]:.1f}')
+    print(f'{args.design}, sea state {args.sea_state}, {args.runs} runs (least of {args.repeat}), '
+          f'pieces of {args.piece_s} s, stride {args.stride}, load average {os.getloadavg()[0]:.1f}')
     for phase in sorted(booked):
         cpu, model = booked[phase]
         steps = model / config.numerics.time_step_s
@@ -189,8 +198,7 @@ def ensemble(args: argparse.Namespace) -> None:
         return wrapper
     S._map_runs = timed('per-run set-up (thread pool)', S._map_runs)
     S._advance_many = timed('compiled ensemble', S._advance_many)
-    overrides = {'numerics': {'swing_out_stride': args.stride}} if args.stride > 1 else None
-    config = S.load_launch_config(args.design, overrides=overrides)
+    config = _config(args)
     sea, policy = sea_state_by_number(args.sea_state), load_limit_policy()
     P.predict_launch(config, sea, P.ensemble_seeds(10_000, 2), policy)
     spent.clear()
@@ -217,6 +225,8 @@ def main() -> int:
     parser.add_argument('--runs', type=int, default=20)
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--stride', type=int, default=1, choices=(1, 2), help='numerics.swing_out_stride')
+    parser.add_argument('--piece-s', type=float, default=0.5, help='phases: model seconds per advance call')
+    parser.add_argument('--repeat', type=int, default=1, help='phases: repetitions, the least CPU is shown')
     args = parser.parse_args()
     {'phases': phases, 'counts': counts, 'pieces': pieces, 'ensemble': ensemble}[args.what](args)
     return 0

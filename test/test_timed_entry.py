@@ -158,3 +158,22 @@ def test_the_commands_expose_it(capsys):
     peaks = json.loads(capsys.readouterr().out)
     found = peaks.get('time_to_water_s', peaks.get('peaks', {}).get('time_to_water_s'))
     assert math.isfinite(found) and abs(600.0 + found - 660.0) < 1.0
+
+
+def test_a_wave_that_reaches_the_keel_during_the_hold_starts_the_pay_out_at_once():
+    # a 1.5 m hold in sea state 5 (sigma 1.17 m): a crest reaches the keel of seed 3 on the
+    # stopped winch, long before the planned entry. The winch must pay out again at once and
+    # on until the craft floats; held on the stopped winch it was lifted and dropped by the
+    # waves until the release timed out 30 s later.
+    config = timed(hold_height_m=1.5, entry_time_s=720.0)
+    result = simulate_launch(config, sea_state_by_number(5), 3, output_rate_hz=20.0)
+    contact_s = START_S + result.peaks.time_to_water_s
+    plan = entry_plan(config, sea_state_by_number(5), START_S, 720.0)
+    assert contact_s < plan.resume_s - 30.0                      # a wet hold, long before the entry
+    s = result.series
+    before = (s['time_s'] > contact_s - 1.0) & (s['time_s'] < contact_s)
+    assert np.max(np.abs(s['winch_speed_m_s'][before])) < 1e-3  # the winch was stopped at the hold
+    after = (s['time_s'] > contact_s) & (s['time_s'] <= contact_s + config.winch.payout_after_contact_s)
+    assert np.max(s['winch_speed_m_s'][after]) > 0.25            # paying out (0.1 m/s² ramp)
+    assert result.peaks.status == 'released' and not result.peaks.release_timed_out
+    assert result.peaks.release_time_s - result.peaks.time_to_water_s < 10.0

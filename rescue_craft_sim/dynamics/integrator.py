@@ -56,8 +56,9 @@ def _timed_entry(t, x, ctl, p):
     """Timed water entry (MODEL.md §11, an option): brake the fall winch so that it stops
     at the hold pay-out (braking at ``stop_decel`` from its speed: s + v²/2a reaches the
     mark), hold, and pay out again at ``hold_resume``. Off (NaN hold pay-out) the sequence
-    is untouched. A craft that touches the water during the hold goes on as any first
-    contact does (the splash-zone sequence); it then never resumes."""
+    is untouched. A craft that a wave reaches during the hold goes on as any first contact
+    while lowering does: the winch pays out again at once (:func:`sequence_update`), then
+    the splash-zone sequence."""
     if math.isnan(ctl[L.C_T_HOLD]):
         speed = x[L.X_S_DOT]
         if x[L.X_S] + 0.5 * speed * speed / p[L.P_STOP_DECEL] >= ctl[L.C_HOLD_PAYOUT] - 1e-9:
@@ -138,6 +139,16 @@ def sequence_update(t, x, ctl, p, diag, peaks):
         ctl[L.C_T_CONTACT] = t
         ctl[L.C_PHASE] = PHASE_SPLASH
         phase = PHASE_SPLASH
+        if not math.isnan(ctl[L.C_T_HOLD]) and math.isnan(ctl[L.C_T_RESUME]):
+            # a wave reached the keel during a timed hold: pay out again at once, and on
+            # until the craft floats (the brake below waits for no wet hold): held on a
+            # stopped winch, or given only the usual few seconds of pay-out from its hold
+            # height, it would be lifted and dropped by the waves until the release timed
+            # out. Untimed runs never get here.
+            ctl[L.C_FALL_SPEED_CMD] = p[L.P_PAYOUT_SPEED]
+            ctl[L.C_FALL_ACCEL_LIMIT] = p[L.P_WINCH_ACCEL]
+            ctl[L.C_T_RESUME] = t
+            changed = True
         if p[L.P_WINCH_MODE] == 2:   # the tension controller takes over bumplessly
             ctl[L.C_TENSION_MODE] = 1.0
             ctl[L.C_CT_T0] = t
@@ -146,7 +157,8 @@ def sequence_update(t, x, ctl, p, diag, peaks):
             changed = True
     if phase == PHASE_SPLASH:
         since_contact = t - ctl[L.C_T_CONTACT]
-        if p[L.P_WINCH_MODE] == 0 and math.isnan(ctl[L.C_T_BRAKE]) \
+        wet_hold = ctl[L.C_T_RESUME] == ctl[L.C_T_CONTACT]   # resumed by the contact itself
+        if p[L.P_WINCH_MODE] == 0 and math.isnan(ctl[L.C_T_BRAKE]) and not wet_hold \
                 and since_contact >= p[L.P_PAYOUT_AFTER_CONTACT] - 1e-9:
             ctl[L.C_FALL_SPEED_CMD] = 0.0
             ctl[L.C_FALL_ACCEL_LIMIT] = p[L.P_STOP_DECEL]

@@ -29,9 +29,10 @@ from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the 
 from numba import njit
 
 from . import layout as L
-from .forces import (added_mass_kg, boom_stop_moment_n_m, fender_force_n, hull_shell_y_m,
-                     hull_shell_y_rate_m_s, hydrostatics_and_hydrodynamics, luff_stiffness_n_m,
-                     luff_tension_n, painter_tension_n, wind_force_y_n, wire_tension_n)
+from .forces import (added_mass_kg, boom_stop_moment_n_m, fender_force_n, hull_shell_terms,
+                     hull_shell_y_from, hull_shell_y_rate_m_s, hydrostatics_and_hydrodynamics,
+                     luff_constants, luff_stiffness_n_m, luff_tension_from, painter_tension_n,
+                     wind_force_y_n, wire_law_constants, wire_tension_from)
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -127,8 +128,8 @@ WAVE_REF_DY_M = 0.05
 @njit(cache=True, error_model='numpy')
 def wave_cache_size(n_components: int) -> int:
     """Length of the per-run cache array :func:`wave_at` needs: the grid point, then the
-    phasors there, then room for the phasors carried to (y, t)."""
-    return 3 + 4 * n_components
+    phasors there, room for the phasors carried to (y, t), and the products k ω and ω²."""
+    return 3 + 6 * n_components
 
 
 @njit(cache=True, error_model='numpy')
@@ -146,6 +147,12 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
     n = omega.size
     t_ref = math.floor(t / WAVE_REF_DT_S + 0.5) * WAVE_REF_DT_S
     y_ref = math.floor(y / WAVE_REF_DY_M + 0.5) * WAVE_REF_DY_M
+    kw = cache[3 + 4 * n:3 + 5 * n]
+    ww = cache[3 + 5 * n:3 + 6 * n]
+    if cache[2] < 0.5:          # first use: the products the sums need (the same bits as inline)
+        for i in range(n):
+            kw[i] = k[i] * omega[i]
+            ww[i] = omega[i] * omega[i]
     if cache[2] < 0.5 or cache[0] != t_ref or cache[1] != y_ref:
         for i in range(n):
             psi = omega[i] * t_ref + k[i] * y_ref + phase[i]
@@ -180,10 +187,10 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
         zeta += re
         zeta_t -= omega[i] * im
         zeta_y -= k[i] * im
-        zeta_yt -= k[i] * omega[i] * re
+        zeta_yt -= kw[i] * re
         v_y -= omega[i] * re
-        zeta_tt -= omega[i] * omega[i] * re
-        v_y_t += omega[i] * omega[i] * im
+        zeta_tt -= ww[i] * re
+        v_y_t += ww[i] * im
     out[0], out[1], out[2], out[3], out[4] = zeta, zeta_t, zeta_y, zeta_yt, v_y
     out[5], out[6] = zeta_tt, v_y_t
 
@@ -280,22 +287,85 @@ def luff_unstretched_m(p, ctl, t):
     return luff_unstretched_static_m(p, beta), slope * v_tip / p[L.P_BOOM_LENGTH]
 
 
+LUFF_TABLE_STAGES = 3   # rows per step in a luff table: the RK4 stage times t, t + dt/2, t + dt
+
+
+@njit(cache=True, error_model='numpy')
+def luff_table(p, run_start_s, winch_start_s):
+    """The prescribed luffing-tackle length and rate (:func:`luff_unstretched_m`) at every
+    time the integrator will ask for them on the tip profile, for runs of one start: a
+    concept ensemble shares them (the same parameters, the same swing-out start), so they
+    are computed once instead of once per run. Row 0: the swing-out start t_swing, the
+    first tabulated step's time and the number of steps; then per step (t = run_start +
+    k dt, exactly as the integrator forms it) one row [t_stage, length, rate] for each
+    stage time t, t + dt/2, t + dt. :func:`luff_unstretched_cached` answers from it only
+    where the swing-out start and the time match to the bit, so it changes nothing."""
+    dt = p[L.P_DT]
+    k = 0.0                 # the step whose start begins the swing-out (integrator.sequence_update)
+    while run_start_s + k * dt < winch_start_s - 1e-9:
+        k += 1.0
+    t_swing = run_start_s + k * dt
+    _, _, _, duration = tip_profile(p, 0.0)
+    n = int(duration / dt) + 2
+    table = np.empty((1 + LUFF_TABLE_STAGES * n, 3))
+    table[0, 0], table[0, 1], table[0, 2] = t_swing, t_swing, n
+    ctl = np.zeros(L.N_CONTROL)
+    ctl[L.C_SWING_ACTIVE], ctl[L.C_T_SWING] = 1.0, t_swing
+    for i in range(n):
+        t = run_start_s + (k + i) * dt
+        for stage in range(LUFF_TABLE_STAGES):
+            ts = t if stage == 0 else (t + 0.5 * dt if stage == 1 else t + dt)
+            row = 1 + LUFF_TABLE_STAGES * i + stage
+            table[row, 0] = ts
+            table[row, 1], table[row, 2] = luff_unstretched_m(p, ctl, ts)
+    return table
+
+
+@njit(cache=True, error_model='numpy')
+def no_luff_table():
+    """A luff table that matches no run (a single run, or not the concept)."""
+    return np.full((1, 3), np.nan)
+
+
 @njit(cache=True, error_model='numpy', inline='always')
-def luff_unstretched_cached(p, ctl, t, work):
+def luff_from_table(table, t_swing, t, dt):
+    """Row of ``table`` (:func:`luff_table`) for stage time t of a swing-out that began at
+    t_swing, or -1."""
+    if table.shape[0] < 2 or table[0, 0] != t_swing:
+        return -1
+    n = int(table[0, 2])
+    i = int((t - table[0, 1]) / dt)
+    for step in range(max(i - 1, 0), min(i + 2, n)):
+        for stage in range(LUFF_TABLE_STAGES):
+            row = 1 + LUFF_TABLE_STAGES * step + stage
+            if table[row, 0] == t:
+                return row
+    return -1
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def luff_unstretched_cached(p, ctl, t, work, table):
     """:func:`luff_unstretched_m` with a one-entry cache in ``work``: before the swing-out
     and after the tip profile ends the prescribed length is constant, and within it the
-    RK4 midpoint stages share their time, so most calls are answered from the cache (the
-    very values the function returns, so nothing changes)."""
+    RK4 midpoint stages share their time, so most calls are answered from the cache, the
+    others from the ensemble's shared ``table`` where it has the time (the very values the
+    function returns, so nothing changes)."""
     kind = 3.0                      # on the tip profile: keyed by t
     if ctl[L.C_SWING_ACTIVE] < 0.5:
         kind = 1.0                  # secured: the static length at β0
     else:
-        _, _, _, duration = tip_profile(p, 0.0)
-        if t - ctl[L.C_T_SWING] >= duration:
+        if work[W_TIP_DURATION_SET] < 0.5:
+            _, _, _, work[W_TIP_DURATION] = tip_profile(p, 0.0)
+            work[W_TIP_DURATION_SET] = 1.0
+        if t - ctl[L.C_T_SWING] >= work[W_TIP_DURATION]:
             kind = 2.0              # at β_max: constant from here on
     if work[W_LUFF_KIND] == kind and (kind < 2.5 or work[W_LUFF_KEY] == t):
         return work[W_LUFF_LENGTH], work[W_LUFF_RATE]
-    length, rate = luff_unstretched_m(p, ctl, t)
+    row = luff_from_table(table, ctl[L.C_T_SWING], t, p[L.P_DT]) if kind > 2.5 else -1
+    if row >= 0:
+        length, rate = table[row, 1], table[row, 2]
+    else:
+        length, rate = luff_unstretched_m(p, ctl, t)
     work[W_LUFF_KIND], work[W_LUFF_KEY] = kind, t
     work[W_LUFF_LENGTH], work[W_LUFF_RATE] = length, rate
     return length, rate
@@ -346,7 +416,7 @@ def solve_small_flat(w, a0, b0, x0, n_skip):
         w[x0 + row] = acc / w[a0 + 4 * row + row]
 
 
-WORK_SIZE = 128   # scratch floats rhs needs (views, no allocation per call)
+WORK_SIZE = 144   # scratch floats rhs needs (views, no allocation per call)
 
 # The wave gate's memory inside ``work`` (see :func:`wave_may_reach`). ``work`` starts as
 # zeros, which means: gate off, sums not yet taken, no anchor.
@@ -372,6 +442,72 @@ W_JOINT_DAMPING = 98    # c_θ, a constant of the run (0 until first needed)
 FP, BS, PA = 0, 9, 72                    # FPSO motion, base point, painter anchor inside work
 JL, JC, MM, QQ, QDD = 24, 32, 48, 64, 68   # J_l, J_c, M, Q, q̈ inside work
 W_MOTION_COEF = 100     # interpolate_motion's interval cache (MOTION_COEF_SIZE floats)
+# Constants of the force laws kept while their input does not change (1 in the flag once
+# set); each is the very value the law would compute, so nothing changes.
+W_WIRE_SET = 120        # fall wire: forces.wire_law_constants for the unstretched length W_WIRE_KEY
+W_WIRE_KEY = 121
+W_WIRE_K_STIFF = 122
+W_WIRE_U_KINK = 123
+W_WIRE_K_SOFT = 124
+W_WIRE_DAMPING = 125
+W_LUFF_LAW_SET = 126    # luffing tackle: forces.luff_constants for the unstretched length W_LUFF_LAW_KEY
+W_LUFF_LAW_KEY = 127
+W_LUFF_K = 128
+W_LUFF_C = 129
+W_TIP_DURATION_SET = 130   # the tip profile's duration (s), a constant of the parameters
+W_TIP_DURATION = 131
+# Inputs that depend on the time alone (the FPSO motion, the nock's or hinge's kinematics,
+# the gust speed), kept for the time W_TIME_KEY: RK4's two midpoint stages share their
+# time, and a step's last stage usually has the next step's time to the bit.
+W_TIME_SET = 132
+W_TIME_KEY = 133
+W_WIND_SPEED = 134      # m/s, after the start-up ramp
+TB = 135                # the base point's hull-fixed kinematics (6 floats; BS adds the boom)
+W_SHELL_OFFSET = 141    # forces.hull_shell_terms at that time
+W_SHELL_SLOPE = 142
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def assemble_mass_and_forces(work, n_skip, m_l, g, ab_l_y, ab_l_z, f_c_y, m_cy, ab_c_y, f_c_z, m_cz, ab_c_z):
+    """M = Σ m_k J_kᵀ J_k and Q = Σ J_kᵀ (F_k - m_k ā_k) of the hook and craft (rows and
+    columns from ``n_skip``) into work[MM:MM + 16] and work[QQ:QQ + 4]; the boom's, the
+    wire's and the rotary terms are added by the caller."""
+    work[QQ + 0] = 0.0
+    for i in range(n_skip, 4):
+        work[QQ + i] = work[JL + 0 + i] * (-m_l * ab_l_y) + work[JL + 4 + i] * (-m_l * g - m_l * ab_l_z) \
+            + work[JC + 0 + i] * (f_c_y - m_cy * ab_c_y) + work[JC + 4 + i] * (f_c_z - m_cz * ab_c_z)
+        for k in range(n_skip, 4):
+            work[MM + 4 * i + k] = m_l * (work[JL + 0 + i] * work[JL + 0 + k] + work[JL + 4 + i] * work[JL + 4 + k]) \
+                + m_cy * work[JC + 0 + i] * work[JC + 0 + k] + m_cz * work[JC + 4 + i] * work[JC + 4 + k]
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def time_inputs(t, ctl, p, times, disp, vel, acc, hint, gusts, work):
+    """What the right-hand side needs of the time alone, into ``work``: the FPSO motion
+    (FP), the kinematics of the nock or the boom hinge (TB) and the gust speed
+    (W_WIND_SPEED), keyed by t (W_TIME_KEY)."""
+    fpso_motion_at(t, ctl[L.C_RAMP_ON], p, times, disp, vel, acc, hint, work, W_MOTION_COEF, FP)
+    if p[L.P_DESIGN_CONCEPT] > 0.5:
+        body_point(p[L.P_HINGE_BY], p[L.P_HINGE_BZ], p, work, FP, TB)
+    else:
+        body_point(p[L.P_NOCK_BY], p[L.P_NOCK_BZ], p, work, FP, TB)
+    # wind: gusts at fixed intervals of model time, linearly interpolated
+    model_t = t + p[L.P_TIME_ORIGIN]
+    gi = model_t / p[L.P_GUST_INTERVAL] - p[L.P_GUST_FIRST_INDEX]
+    i0 = int(math.floor(gi))
+    if i0 >= gusts.size - 1:
+        wind_speed = gusts[gusts.size - 1]
+    elif i0 < 0:
+        wind_speed = gusts[0]
+    else:
+        frac = gi - i0
+        wind_speed = gusts[i0] * (1.0 - frac) + gusts[i0 + 1] * frac
+    if ctl[L.C_RAMP_ON] > 0.5:
+        wind_ramp, _, _ = smooth_ramp(model_t, p[L.P_RAMP_S])
+        wind_speed *= wind_ramp
+    work[W_WIND_SPEED] = wind_speed
+    work[W_SHELL_OFFSET], work[W_SHELL_SLOPE] = hull_shell_terms(p, work[FP + 0], work[FP + 2])
+    work[W_TIME_KEY], work[W_TIME_SET] = t, 1.0
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -429,10 +565,10 @@ def anchor_wave(y, t, wave, work):
 
 @njit(cache=True, error_model='numpy')
 def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts,
-        wave_cache, work, dx, diag):
+        luff_tab, wave_cache, work, dx, diag):
     """State derivative ``dx`` and diagnostics ``diag`` at kernel time t (both written in
     place; model time is t + time_origin). ``work`` (WORK_SIZE floats) and ``wave_cache``
-    are scratch owned by the caller."""
+    are scratch owned by the caller; ``luff_tab``: :func:`luff_table` or :func:`no_luff_table`."""
     g = p[L.P_GRAVITY]
     m_c, m_l = p[L.P_CRAFT_MASS], p[L.P_HOOK_MASS]
     l_rc = p[L.P_HOOK_TO_COG]
@@ -440,7 +576,10 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     released = ctl[L.C_RELEASED] > 0.5
     model_t = t + p[L.P_TIME_ORIGIN]
 
-    fpso_motion_at(t, ctl[L.C_RAMP_ON], p, times, disp, vel, acc, hint, work, W_MOTION_COEF, FP)
+    if work[W_TIME_SET] < 0.5 or work[W_TIME_KEY] != t:
+        time_inputs(t, ctl, p, times, disp, vel, acc, hint, gusts, work)
+    for i in range(6):
+        work[BS + i] = work[TB + i]
 
     beta, u, phi, theta = x[L.X_BETA], x[L.X_U], x[L.X_PHI], x[L.X_THETA]
     beta_d, u_d, phi_d, theta_d = x[L.X_BETA_DOT], x[L.X_U_DOT], x[L.X_PHI_DOT], x[L.X_THETA_DOT]
@@ -452,7 +591,6 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     luff_t = 0.0
     q_beta_luff = 0.0
     if concept:
-        body_point(p[L.P_HINGE_BY], p[L.P_HINGE_BZ], p, work, FP, BS)
         gamma = beta - work[FP + 2]
         gamma_d = beta_d - work[FP + 5]
         cg, sg = math.cos(gamma), math.sin(gamma)
@@ -466,19 +604,25 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         work[BS + 4] += -lb * work[FP + 8] * cg - lb * gamma_d**2 * sg
         work[BS + 5] += lb * work[FP + 8] * sg - lb * gamma_d**2 * cg
         luff_len, dluff = luff_geometry(p, beta)
-        luff_unstretched, luff_rate = luff_unstretched_cached(p, ctl, t, work)   # prescribed (v4)
-        luff_t = luff_tension_n(p, luff_len - luff_unstretched, dluff * beta_d - luff_rate,
-                                luff_unstretched)
+        luff_unstretched, luff_rate = luff_unstretched_cached(p, ctl, t, work, luff_tab)   # prescribed (v4)
+        if work[W_LUFF_LAW_SET] < 0.5 or work[W_LUFF_LAW_KEY] != luff_unstretched:
+            work[W_LUFF_K], work[W_LUFF_C] = luff_constants(p, luff_unstretched)
+            work[W_LUFF_LAW_KEY], work[W_LUFF_LAW_SET] = luff_unstretched, 1.0
+        luff_t = luff_tension_from(luff_len - luff_unstretched, dluff * beta_d - luff_rate,
+                                   work[W_LUFF_K], work[W_LUFF_C])
         q_beta_luff = -luff_t * dluff + boom_stop_moment_n_m(p, beta, beta_d)
-    else:
-        body_point(p[L.P_NOCK_BY], p[L.P_NOCK_BZ], p, work, FP, BS)
 
     # ---- fall wire ----------------------------------------------------------------------
     unstretched = p[L.P_INITIAL_LENGTH] + s
     length = unstretched + u
     tension = 0.0
     if not released:
-        tension = wire_tension_n(p, u, u_d, unstretched)
+        if work[W_WIRE_SET] < 0.5 or work[W_WIRE_KEY] != unstretched:
+            k_stiff, u_kink, k_soft, damping = wire_law_constants(p, unstretched)
+            work[W_WIRE_K_STIFF], work[W_WIRE_U_KINK], work[W_WIRE_K_SOFT] = k_stiff, u_kink, k_soft
+            work[W_WIRE_DAMPING], work[W_WIRE_KEY], work[W_WIRE_SET] = damping, unstretched, 1.0
+        tension = wire_tension_from(p, u, u_d, work[W_WIRE_K_STIFF], work[W_WIRE_U_KINK],
+                                    work[W_WIRE_K_SOFT], work[W_WIRE_DAMPING])
     # winch drive: s̈ from its speed command (the pay-out profile or the tension controller)
     s_dd = drive_accel(ctl[L.C_FALL_SPEED_CMD], s_d, ctl[L.C_FALL_ACCEL_LIMIT], p[L.P_DRIVE_TAU])
     length_d = s_d + u_d
@@ -539,8 +683,11 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         elif draft > p[L.P_CRAFT_HEIGHT]:
             draft = p[L.P_CRAFT_HEIGHT]
             submerged = True
-    heel_rel = theta - math.atan(slope)
-    heel_rel_rate = theta_d - slope_t / (1.0 + slope * slope)
+    heel_rel = theta            # a dry craft: slope 0, θ - atan(0) is θ
+    heel_rel_rate = theta_d
+    if wet_possible:
+        heel_rel = theta - math.atan(slope)
+        heel_rel_rate = theta_d - slope_t / (1.0 + slope * slope)
     v_normal = craft_vz - zeta_t
     hydro0 = hydro1 = hydro2 = hydro3 = hydro4 = 0.0
     if draft > 0.0:
@@ -567,22 +714,9 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     if wet_possible:
         exposed = (keel_z + p[L.P_CRAFT_HEIGHT] - zeta) / p[L.P_CRAFT_HEIGHT]
         exposed = min(max(exposed, 0.0), 1.0)
-    # wind: gusts at fixed intervals of model time, linearly interpolated
-    gi = model_t / p[L.P_GUST_INTERVAL] - p[L.P_GUST_FIRST_INDEX]
-    i0 = int(math.floor(gi))
-    if i0 >= gusts.size - 1:
-        wind_speed = gusts[gusts.size - 1]
-    elif i0 < 0:
-        wind_speed = gusts[0]
-    else:
-        frac = gi - i0
-        wind_speed = gusts[i0] * (1.0 - frac) + gusts[i0 + 1] * frac
-    if ctl[L.C_RAMP_ON] > 0.5:
-        wind_ramp, _, _ = smooth_ramp(model_t, p[L.P_RAMP_S])
-        wind_speed *= wind_ramp
-    f_wind = wind_force_y_n(p, -wind_speed, craft_vy, exposed)
+    f_wind = wind_force_y_n(p, -work[W_WIND_SPEED], craft_vy, exposed)
     # hull contact (both designs, MODEL.md §5, §7)
-    shell_y = hull_shell_y_m(p, work[FP + 0], work[FP + 1], work[FP + 2], craft_z)
+    shell_y = hull_shell_y_from(p, work[W_SHELL_OFFSET], work[W_SHELL_SLOPE], work[FP + 1], craft_z)
     clearance = craft_y - 0.5 * p[L.P_CRAFT_BEAM] - shell_y
     indentation = -clearance
     f_contact = 0.0
@@ -616,14 +750,12 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     # ---- generalised forces and mass matrix --------------------------------------------
     m_cy = m_c + a_y
     m_cz = m_c + a_z
-    n_skip = 0 if concept else 1    # the conventional davit's frozen β: its row and column unused
-    work[QQ + 0] = 0.0
-    for i in range(n_skip, 4):
-        work[QQ + i] = work[JL + 0 + i] * (-m_l * ab_l_y) + work[JL + 4 + i] * (-m_l * g - m_l * ab_l_z) \
-            + work[JC + 0 + i] * (f_c_y - m_cy * ab_c_y) + work[JC + 4 + i] * (f_c_z - m_cz * ab_c_z)
-        for k in range(n_skip, 4):
-            work[MM + 4 * i + k] = m_l * (work[JL + 0 + i] * work[JL + 0 + k] + work[JL + 4 + i] * work[JL + 4 + k]) \
-                + m_cy * work[JC + 0 + i] * work[JC + 0 + k] + m_cz * work[JC + 4 + i] * work[JC + 4 + k]
+    # The conventional davit's frozen β: its row and column unused. The two calls pass
+    # n_skip as a literal so that the compiler unrolls the 4x4 loops (the same operations).
+    if concept:
+        assemble_mass_and_forces(work, 0, m_l, g, ab_l_y, ab_l_z, f_c_y, m_cy, ab_c_y, f_c_z, m_cz, ab_c_z)
+    else:
+        assemble_mass_and_forces(work, 1, m_l, g, ab_l_y, ab_l_z, f_c_y, m_cy, ab_c_y, f_c_z, m_cz, ab_c_z)
     work[MM + 15] += p[L.P_CRAFT_ROLL_INERTIA]
     work[QQ + 1] -= tension
     if tension > 0.0:   # sheave (and davit) friction on φ, hook-joint damping on θ̇ - φ̇: taut wire only
@@ -642,7 +774,10 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
         m_b = p[L.P_BOOM_MASS]
         work[MM + 0] += m_b * (jb0 * jb0 + jb1 * jb1)
         work[QQ + 0] += jb0 * (-m_b * work[BS + 4]) + jb1 * (-m_b * g - m_b * work[BS + 5]) + q_beta_luff
-    solve_small_flat(work, MM, QQ, QDD, n_skip)
+    if concept:
+        solve_small_flat(work, MM, QQ, QDD, 0)
+    else:
+        solve_small_flat(work, MM, QQ, QDD, 1)
 
     dx[L.X_BETA], dx[L.X_U], dx[L.X_PHI], dx[L.X_THETA] = beta_d, u_d, phi_d, theta_d
     for i in range(4):

@@ -17,7 +17,8 @@ from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the 
 from numba import njit, prange
 
 from . import layout as L
-from .equations import W_GATE_ON, WORK_SIZE, rhs, tip_profile, wave_cache_size
+from .equations import (W_GATE_ON, W_TIP_DURATION, W_TIP_DURATION_SET, WORK_SIZE, no_luff_table, rhs,
+                        tip_profile, wave_cache_size)
 from .forces import series_stiffness_n_m, static_elongation_m
 
 RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT, FENDER_LIMIT, HOOK_ABOVE_DAVIT = 0, 1, 2, 3, 4, 5, 6
@@ -56,8 +57,9 @@ def _timed_entry(t, x, ctl, p):
     """Timed water entry (MODEL.md §11, an option): brake the fall winch so that it stops
     at the hold pay-out (braking at ``stop_decel`` from its speed: s + v²/2a reaches the
     mark), hold, and pay out again at ``hold_resume``. Off (NaN hold pay-out) the sequence
-    is untouched. A craft that touches the water during the hold goes on as any first
-    contact does (the splash-zone sequence); it then never resumes."""
+    is untouched. A craft that a wave reaches during the hold goes on as any first contact
+    while lowering does: the winch pays out again at once (:func:`sequence_update`), then
+    the splash-zone sequence."""
     if math.isnan(ctl[L.C_T_HOLD]):
         speed = x[L.X_S_DOT]
         if x[L.X_S] + 0.5 * speed * speed / p[L.P_STOP_DECEL] >= ctl[L.C_HOLD_PAYOUT] - 1e-9:
@@ -138,6 +140,16 @@ def sequence_update(t, x, ctl, p, diag, peaks):
         ctl[L.C_T_CONTACT] = t
         ctl[L.C_PHASE] = PHASE_SPLASH
         phase = PHASE_SPLASH
+        if not math.isnan(ctl[L.C_T_HOLD]) and math.isnan(ctl[L.C_T_RESUME]):
+            # a wave reached the keel during a timed hold: pay out again at once, and on
+            # until the craft floats (the brake below waits for no wet hold): held on a
+            # stopped winch, or given only the usual few seconds of pay-out from its hold
+            # height, it would be lifted and dropped by the waves until the release timed
+            # out. Untimed runs never get here.
+            ctl[L.C_FALL_SPEED_CMD] = p[L.P_PAYOUT_SPEED]
+            ctl[L.C_FALL_ACCEL_LIMIT] = p[L.P_WINCH_ACCEL]
+            ctl[L.C_T_RESUME] = t
+            changed = True
         if p[L.P_WINCH_MODE] == 2:   # the tension controller takes over bumplessly
             ctl[L.C_TENSION_MODE] = 1.0
             ctl[L.C_CT_T0] = t
@@ -146,7 +158,8 @@ def sequence_update(t, x, ctl, p, diag, peaks):
             changed = True
     if phase == PHASE_SPLASH:
         since_contact = t - ctl[L.C_T_CONTACT]
-        if p[L.P_WINCH_MODE] == 0 and math.isnan(ctl[L.C_T_BRAKE]) \
+        wet_hold = ctl[L.C_T_RESUME] == ctl[L.C_T_CONTACT]   # resumed by the contact itself
+        if p[L.P_WINCH_MODE] == 0 and math.isnan(ctl[L.C_T_BRAKE]) and not wet_hold \
                 and since_contact >= p[L.P_PAYOUT_AFTER_CONTACT] - 1e-9:
             ctl[L.C_FALL_SPEED_CMD] = 0.0
             ctl[L.C_FALL_ACCEL_LIMIT] = p[L.P_STOP_DECEL]
@@ -243,16 +256,46 @@ def record_peaks(ctl, p, diag, peaks):
         peaks[L.K_CT_SATURATED_S] += p[L.P_DT]
 
 
+@njit(cache=True, error_model='numpy', inline='always')
+def output_row(t, ctl, p, diag, out, n_out):
+    """Write the output row due at step start t (if any); returns the rows filled."""
+    if n_out < out.shape[0] and t >= ctl[L.C_NEXT_OUTPUT] - 1e-9:
+        out[n_out, 0] = t + p[L.P_TIME_ORIGIN]
+        out[n_out, 1] = ctl[L.C_PHASE]
+        for j in range(L.N_DIAG):
+            out[n_out, 2 + j] = diag[j]
+        n_out += 1
+        ctl[L.C_NEXT_OUTPUT] += p[L.P_OUTPUT_INTERVAL]
+    return n_out
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def swing_out_may_stride(t, ctl, p, diag, work):
+    """True where the concept's swing-out may take a double step (numerics.swing_out_stride
+    = 2): the craft winch has not started, the boom is still on its tip profile and will
+    not reach β_max at the skipped step start, and the keel stays above the highest wave
+    the kernel considers (P_WAVE_BOUND) over the stride at twice its sinking speed (at
+    least 1 m/s), so no water contact can fall in it. (A function of the state alone,
+    not of the wave gate's history: the gate stays exact.)"""
+    if p[L.P_DESIGN_CONCEPT] < 0.5 or ctl[L.C_SWING_ACTIVE] < 0.5 or not math.isnan(ctl[L.C_T_BOOM_REACHED]):
+        return False
+    if work[W_TIP_DURATION_SET] < 0.5 or t + p[L.P_DT] >= ctl[L.C_T_SWING] + work[W_TIP_DURATION] - 1e-9:
+        return False
+    reach = 2.0 * p[L.P_DT] * 2.0 * max(-diag[L.D_CRAFT_VZ], 1.0)     # m the keel may sink in the stride
+    return diag[L.D_CRAFT_Z] - p[L.P_COG_ABOVE_KEEL] - reach > p[L.P_WAVE_BOUND]
+
+
 @njit(cache=True, error_model='numpy')
 def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp, w_phase,
-            gusts, out, n_out):
+            gusts, out, n_out, luff_tab):
     """Integrate one run from its current step k up to step ``k_end`` (an integer), or
     until it ends. Kernel times are ``run_start + k dt`` with k the integer step count, so
     a run fed in pieces is bit-identical to the run done in one go and the last step of a
     piece is never lost to rounding, whatever the size of the time stamps (the caller turns
     its time into a step count, :func:`rescue_craft_sim.simulation.last_step`). A step's start
     (sequence, peaks, output) is processed once, even when a piece ends on it.
-    Returns the number of output rows filled."""
+    ``luff_tab``: the concept ensemble's shared tackle lengths (equations.luff_table), or
+    equations.no_luff_table(). Returns the number of output rows filled."""
     dt = p[L.P_DT]
     hint = np.zeros(1, dtype=np.int64)
     n = x.size
@@ -277,7 +320,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
         if ctl[L.C_DONE_STEP] < k and (int(ctl[L.C_PHASE]) == PHASE_SPLASH or (
                 n_out < out.shape[0] and t >= ctl[L.C_NEXT_OUTPUT] - 1e-9)):
             work[W_GATE_ON] = 0.0
-        rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k1, diag)
+        rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k1, diag)
         if ctl[L.C_DONE_STEP] < k:
             ctl[L.C_DONE_STEP] = k
             changed = sequence_update(t, x, ctl, p, diag, peaks)
@@ -285,46 +328,61 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
                 tension_control(t, x, ctl, p, diag)
                 changed = True
             if changed:
-                rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k1, diag)
+                rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k1, diag)
             if ctl[L.C_STATUS] == DIVERGED:
                 break
             record_peaks(ctl, p, diag, peaks)
-            if n_out < out.shape[0] and t >= ctl[L.C_NEXT_OUTPUT] - 1e-9:
-                out[n_out, 0] = t + p[L.P_TIME_ORIGIN]
-                out[n_out, 1] = ctl[L.C_PHASE]
-                for j in range(L.N_DIAG):
-                    out[n_out, 2 + j] = diag[j]
-                n_out += 1
-                ctl[L.C_NEXT_OUTPUT] += p[L.P_OUTPUT_INTERVAL]
+            n_out = output_row(t, ctl, p, diag, out, n_out)
             if ctl[L.C_STATUS] != RUNNING:
                 break
         if k >= k_end:
             break
+        stride = 1.0
+        if p[L.P_SWING_STRIDE] > 1.5 and swing_out_may_stride(t, ctl, p, diag, work):
+            if k + 2.0 > k_end:
+                break       # the piece ends mid-stride: the next piece takes it (pieces = one go)
+            stride = 2.0
+        h = stride * dt
         work[W_GATE_ON] = p[L.P_WAVE_GATE]
         for i in range(n):
-            xs[i] = x[i] + 0.5 * dt * k1[i]
-        rhs(t + 0.5 * dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k2, scratch)
+            xs[i] = x[i] + 0.5 * h * k1[i]
+        rhs(t + 0.5 * h, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
         for i in range(n):
-            xs[i] = x[i] + 0.5 * dt * k2[i]
-        rhs(t + 0.5 * dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k3, scratch)
+            xs[i] = x[i] + 0.5 * h * k2[i]
+        rhs(t + 0.5 * h, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k3, scratch)
         for i in range(n):
-            xs[i] = x[i] + dt * k3[i]
-        rhs(t + dt, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, wave_cache, work, k4, scratch)
+            xs[i] = x[i] + h * k3[i]
+        rhs(t + h, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k4, scratch)
+        if stride > 1.5:
+            # the skipped step start, on RK4's continuous extension at θ = 1/2 (third
+            # order): its fail-safe checks, peaks and output row as at any step start
+            for i in range(n):
+                xs[i] = x[i] + h * (5.0 / 24.0 * k1[i] + (k2[i] + k3[i]) / 6.0 - k4[i] / 24.0)
         for i in range(n):
-            x[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        peaks[L.K_STEPS] += 1.0
+            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+        if stride > 1.5:
+            t_mid = ctl[L.C_RUN_START] + (k + 1.0) * dt
+            work[W_GATE_ON] = p[L.P_WAVE_GATE]
+            if n_out < out.shape[0] and t_mid >= ctl[L.C_NEXT_OUTPUT] - 1e-9:
+                work[W_GATE_ON] = 0.0      # an output row: the wave diagnostics as always
+            rhs(t_mid, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
+            ctl[L.C_DONE_STEP] = k + 1.0
+            sequence_update(t_mid, xs, ctl, p, scratch, peaks)
+            record_peaks(ctl, p, scratch, peaks)
+            n_out = output_row(t_mid, ctl, p, scratch, out, n_out)
+        peaks[L.K_STEPS] += stride
     return n_out
 
 
 @njit(cache=True, parallel=True, error_model='numpy')
 def advance_ensemble(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega, w_k, w_amp,
-                     w_phase, gusts, outs):
+                     w_phase, gusts, outs, luff_tab):
     """:func:`advance` for many independent runs at once, one run per thread task."""
     n_runs = xs.shape[0]
     filled = np.zeros(n_runs, dtype=np.int64)
     for r in prange(n_runs):
         filled[r] = advance(xs[r], ctls[r], peaks[r], k_ends[r], p, times, disps[r], vels[r], accs[r],
-                            w_omega[r], w_k[r], w_amp[r], w_phase[r], gusts[r], outs[r], 0)
+                            w_omega[r], w_k[r], w_amp[r], w_phase[r], gusts[r], outs[r], 0, luff_tab)
     return filled
 
 
@@ -335,5 +393,5 @@ def evaluate(t, x, ctl, p, times, disp, vel, acc, w_omega, w_k, w_amp, w_phase, 
     diag = np.empty(L.N_DIAG)
     hint = np.zeros(1, dtype=np.int64)
     rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts,
-        np.zeros(wave_cache_size(w_omega.size)), np.zeros(WORK_SIZE), dx, diag)
+        no_luff_table(), np.zeros(wave_cache_size(w_omega.size)), np.zeros(WORK_SIZE), dx, diag)
     return dx, diag

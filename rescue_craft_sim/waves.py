@@ -49,14 +49,21 @@ def load_wave_settings(path: Optional[Path | str] = None) -> WaveSettings:
 
 
 def _uniform_step_s(t: np.ndarray) -> Optional[float]:
-    """The step of ``t`` if it is a uniform grid (to 1 ns), else None."""
+    """The step of ``t`` if it is a uniform grid (to 1 ns, or to the resolution of float64
+    at the grid's magnitude, whichever is coarser), else None.
+
+    At wall-clock times (~1.8e9 s) float64 resolves only ~0.24 µs, so a grid k·Δt never
+    matches itself to 1 ns; without the second bound every live window search fell to the
+    per-sample trigonometric path (4–5x slower, README "Benchmarks"). Below ~4e6 s the
+    tolerance is the 1 ns it always was (results there are unchanged, bit for bit)."""
     if t.size < 2:
         return None
     step = (t[-1] - t[0]) / (t.size - 1)
     if step <= 0:
         return None
     grid = t[0] + step * np.arange(t.size)
-    return float(step) if np.max(np.abs(t - grid)) <= _UNIFORM_ATOL_S else None
+    tolerance = max(_UNIFORM_ATOL_S, 4.0 * float(np.spacing(max(abs(t[0]), abs(t[-1])))))
+    return float(step) if np.max(np.abs(t - grid)) <= tolerance else None
 
 
 def harmonic_sum(t_s: np.ndarray, omega_rad_s: np.ndarray, coefficients: np.ndarray,

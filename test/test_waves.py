@@ -199,6 +199,22 @@ def test_harmonic_sum_equals_the_direct_sum(t):
         np.exp(1j * np.multiply.outer(t, omega)) @ coefficients[:, 0]), atol=1e-10)
 
 
+def test_a_grid_at_wall_clock_times_takes_the_fast_path_and_stays_accurate():
+    # the simulation's motion grid j·Δt at wall-clock stamps (~1.8e9 s): float64 resolves
+    # ~0.24 µs there, so the grid is not uniform to 1 ns, yet it must take the fast path
+    # (the per-sample path made each live window search 4-5x slower)
+    from rescue_craft_sim.waves import _uniform_step_s
+    t = np.arange(89_879_550_000, 89_879_550_000 + 1500) * 0.02
+    assert _uniform_step_s(t) == pytest.approx(0.02, rel=1e-9)
+    assert _uniform_step_s(np.arange(0.0, 30.0, 0.02) + np.r_[0.0, 2e-9, np.zeros(1498)]) is None  # 1 ns still
+    rng = np.random.default_rng(3)
+    omega = rng.uniform(0.2, 3.0, 40)
+    coefficients = rng.normal(size=40) + 1j * rng.normal(size=40)
+    direct = np.real(np.exp(1j * np.multiply.outer(t, omega)) @ coefficients)
+    # both carry the phase error of ω·t rounded at 1.8e9 s (~1e-7 rad per component)
+    np.testing.assert_allclose(harmonic_sum(t, omega, coefficients), direct, atol=2e-5)
+
+
 # --- settings -------------------------------------------------------------------------------
 
 def test_shipped_wave_settings_load():

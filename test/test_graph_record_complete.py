@@ -73,11 +73,19 @@ def test_a_x10_recording_with_a_launch_is_complete(tmp_path):
         assert gaps.size == 0, f'{topic}: {gaps.size} gaps, first after {stamps[gaps[:3]] * 1e-9} s'
     craft = stamps_ns(bag, CRAFT_TOPICS)
     cog = motion['/fpso/odom']
-    first, last = craft['/craft/accel'][0], craft['/craft/accel'][-1]
-    expected = cog[(cog >= first) & (cog <= last)]
-    assert expected.size > 50 * 30   # the launch lasted more than 30 s of the recording
+    # The recording of a topic begins when the recorder's subscription to it has matched its
+    # publisher; from then on nothing may be lost. At x10 that match can come seconds of
+    # simulated time after the launch's first craft sample (a fresh-clone CI run recorded
+    # /fpso/odom from 6.16 s, /wire/tension from 11.04 s, the other craft topics from
+    # 5.22 s: a start-up race of the recorder, in the closing note of issue 13), so each
+    # topic is compared from where both it and the motion are recorded, and the lag is bounded.
+    launch_first, last = craft['/craft/accel'][0], craft['/craft/accel'][-1]
     for topic, stamps in craft.items():
-        assert np.array_equal(stamps, expected), (topic, stamps.size, expected.size)
+        first = max(stamps[0], cog[0])
+        assert first - launch_first <= 10_000_000_000, f'{topic} recorded > 10 s after the launch began'
+        expected = cog[(cog >= first) & (cog <= last)]
+        assert expected.size > 50 * 30   # the launch lasted more than 30 s of the recording
+        assert np.array_equal(stamps[stamps >= first], expected), (topic, stamps.size, expected.size)
 
     with open_bag(bag) as reader:
         events = [json.loads(m.message.data) for m in reader.messages(['/launch/events'])]

@@ -107,19 +107,11 @@ def _send(conn: socket.socket, message: Dict[str, Any], fds: Optional[List[int]]
 def _receive(conn: socket.socket, max_fds: int = 0) -> tuple:
     """(message, fds) of one request; raises WorkerError on a short or oversized one."""
     data, fds, _, _ = socket.recv_fds(conn, 65536, max_fds) if max_fds else (conn.recv(65536), [], 0, None)
-    while len(data) < _HEADER.size:
-        more = conn.recv(65536)
-        if not more:
-            raise WorkerError('short request')
-        data += more
+    data = _recv_exact(conn, _HEADER.size, data)
     (length,) = _HEADER.unpack_from(data)
     if length > _MAX_REQUEST_BYTES:
         raise WorkerError(f'request of {length} bytes')
-    while len(data) < _HEADER.size + length:
-        more = conn.recv(65536)
-        if not more:
-            raise WorkerError('short request')
-        data += more
+    data = _recv_exact(conn, _HEADER.size + length, data)
     return json.loads(data[_HEADER.size:_HEADER.size + length]), list(fds)
 
 
@@ -174,12 +166,7 @@ def run_in_worker(argv: List[str]) -> Optional[int]:
         except ValueError:   # not the main thread: no forwarding
             previous = {}
         try:
-            while True:
-                try:
-                    status = _recv_exact(conn, 5)
-                    break
-                except InterruptedError:
-                    continue
+            status = _recv_exact(conn, 5)   # recv resumes after a forwarded signal (PEP 475)
         except (OSError, WorkerError):
             print(f'rescue-craft-sim {argv[0]}: error: the worker ended the command without an exit '
                   f'status (see {worker_dir()}/worker.log)', file=sys.stderr)
@@ -190,12 +177,12 @@ def run_in_worker(argv: List[str]) -> Optional[int]:
     return struct.unpack('!i', status[1:])[0]
 
 
-def _recv_exact(conn: socket.socket, size: int) -> bytes:
-    data = b''
+def _recv_exact(conn: socket.socket, size: int, data: bytes = b'') -> bytes:
+    """``data`` completed from ``conn`` to at least ``size`` bytes; WorkerError at an early end."""
     while len(data) < size:
         more = conn.recv(size - len(data))
         if not more:
-            raise WorkerError('the worker closed the connection')
+            raise WorkerError('the connection closed before the whole message')
         data += more
     return data
 
@@ -245,8 +232,8 @@ def start(idle_timeout_s: float = IDLE_TIMEOUT_S, wait_s: float = 120.0) -> Dict
 # ---------------------------------------------------------------- worker side
 
 def _warm_up() -> None:
-    """Import and load what the forwarded commands use: one quiet calm-sea launch and a short
-    motion record, so each child starts with the kernels compiled and the modules imported."""
+    """Import and load what the forwarded commands use: one quiet sea-state-5 launch and a
+    short motion record, so each child starts with the kernels compiled and the modules imported."""
     import contextlib
     import io
 

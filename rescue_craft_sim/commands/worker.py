@@ -14,8 +14,8 @@ import time
 
 NAME = 'worker'
 HELP = ('start, stop or show a warm background worker that runs `simulate` and `motion` without '
-        'their ~1 s of numba start-up (same output and exit status; none runs unless started; '
-        'RESCUE_CRAFT_SIM_WORKER=off bypasses it)')
+        'their start-up (~1 s of numba for simulate; same output and exit status; none runs unless '
+        'started; RESCUE_CRAFT_SIM_WORKER=off bypasses it)')
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

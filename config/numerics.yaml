@@ -3,4 +3,4 @@ time_step_s: 0.005                  # convergence: see README "Launch dynamics" 
 motion_sample_interval_s: 0.05      # FPSO motion is sampled at this interval and interpolated (quintic Hermite)
 output_rate_hz: 20.0                # time series output rate (peaks are taken at every step)
 wave_gating: true                   # skip the wave sum at the craft where it provably cannot reach the keel (docs/dynamics.md; results unchanged)
-swing_out_stride: 1                 # 2: the concept's dry swing-out in RK4 steps of 2 time steps (docs/dynamics.md: peaks within 0.1 %, a model change)
+dry_stride: 4                       # RK4 steps of up to this many time steps where the craft hangs dry, clear of hull and water (docs/dynamics.md)

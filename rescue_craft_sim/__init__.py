@@ -15,4 +15,4 @@ unless a name says otherwise (``_deg``, ``_kn``).
 __version__ = '0.1.0'
 # the physics it implements: MODEL.md spec v4 (added mass, prescribed boom tip, sail-away,
 # PI constant tension, swing restraints, launches in a running sea, v4 decision policy)
-MODEL_VERSION = '0.2.1+spec-v4'
+MODEL_VERSION = '0.3.0+spec-v4'

@@ -176,8 +176,8 @@ class NumericsParameters:
     motion_sample_interval_s: float = num(0.05, 's', 'interpolation error < 1e-6', lo=1e-4, hi=0.5)
     output_rate_hz: float = num(20.0, 'Hz', 'user', lo=0.01)
     wave_gating: bool = flag(True, 'docs/dynamics.md: skips the wave sum where it cannot reach the keel; same results')
-    swing_out_stride: int = integer(1, 'docs/dynamics.md: time steps per RK4 step in the concept\'s dry '
-                                       'swing-out (1: every step; 2: a model change)', lo=1, hi=2)
+    dry_stride: int = integer(4, 'docs/dynamics.md: time steps an RK4 step may span where the craft '
+                                 'hangs dry and clear of hull and water (1: every step)', lo=1, hi=4)
 
 
 SECTIONS = {

@@ -206,7 +206,7 @@ def parameter_vector(config: LaunchConfig, wave_bound_m: float) -> np.ndarray:
         'painter_forward': re.painter_anchor_forward_m,
         'painter_pretension': re.painter_pretension_n, 'painter_stiffness': re.painter_stiffness_n_m,
         'wave_gate': 1.0 if num.wave_gating else 0.0,
-        'swing_stride': float(num.swing_out_stride),
+        'dry_stride': float(num.dry_stride),
     }
     missing = set(L.PARAM_NAMES) - set(values)
     if missing:  # pragma: no cover - a layout/wrapper mismatch is a programming error
@@ -252,7 +252,8 @@ def initial_state(config: LaunchConfig, p: np.ndarray, timing: Optional[LaunchTi
         x[L.X_BETA] = p[L.P_BETA0]
     ctl = np.zeros(L.N_CONTROL)
     for name in ('t_contact', 't_release', 't_boom_reached', 't_craft_winch', 't_brake', 't_swing',
-                 'painter_length0', 'ct_t0', 'hold_payout', 'hold_resume', 't_hold', 't_resume'):
+                 'painter_length0', 'ct_t0', 'hold_payout', 'hold_resume', 't_hold', 't_resume',
+                 'stride_anchor_t'):
         ctl[L.CONTROL_NAMES.index(name)] = math.nan
     ctl[L.C_WAS_TAUT] = 1.0
     ctl[L.C_DONE_STEP] = -1.0

@@ -43,8 +43,8 @@ def _phase(ctl: np.ndarray) -> float:
 
 
 def _config(args: argparse.Namespace):
-    # (no override at stride 1: a checkout before the option times too)
-    overrides = {'numerics': {'swing_out_stride': args.stride}} if args.stride > 1 else None
+    # (no override without --stride: a checkout before the option times too)
+    overrides = {'numerics': {'dry_stride': args.stride}} if args.stride else None
     return S.load_launch_config(args.design, overrides=overrides)
 
 
@@ -224,7 +224,7 @@ def main() -> int:
     parser.add_argument('--sea-state', default='5')
     parser.add_argument('--runs', type=int, default=20)
     parser.add_argument('--seed', type=int, default=1)
-    parser.add_argument('--stride', type=int, default=1, choices=(1, 2), help='numerics.swing_out_stride')
+    parser.add_argument('--stride', type=int, choices=(1, 2, 4), help='numerics.dry_stride (default: config/numerics.yaml)')
     parser.add_argument('--piece-s', type=float, default=0.5, help='phases: model seconds per advance call')
     parser.add_argument('--repeat', type=int, default=1, help='phases: repetitions, the least CPU is shown')
     args = parser.parse_args()

@@ -120,9 +120,14 @@ def test_small_swings_have_the_linearised_double_pendulum_frequency(paid_out_m, 
     assert measured_period == pytest.approx(period, rel=0.01)
 
 
+@pytest.mark.parametrize('stride', [1, 4], ids=['single_steps', 'dry_strides'])
 @pytest.mark.parametrize('design', ['conventional', 'concept'])
-def test_energy_is_conserved_in_large_swings_without_dissipation(design):
-    run = StillRun(design, merge(HOLD, NO_DISSIPATION))
+def test_energy_is_conserved_in_large_swings_without_dissipation(design, stride):
+    """MODEL.md §10 at single steps (the equations and the integrator), and with the dry
+    strides, whose RK4 steps of 10-20 ms dissipate a little of an undamped swing: measured
+    over 60 s, 0.30 / 0.62 % of the swing energy at single steps (conventional / concept),
+    0.55 / 2.3 % with strides (docs/dynamics.md; the wire's own 5 % damping takes far more)."""
+    run = StillRun(design, merge(HOLD, NO_DISSIPATION, {'numerics': {'dry_stride': stride}}))
     rest_energy = mechanical_energy_j(run.config, run.p, run.x)
     run.x[L.X_PHI], run.x[L.X_THETA] = 0.5, -0.3          # large swings: ~29° and ~17°
     if design == 'concept':
@@ -135,7 +140,8 @@ def test_energy_is_conserved_in_large_swings_without_dissipation(design):
         energies.append(mechanical_energy_j(run.config, run.p, run.x))
     drift = np.max(np.abs(np.array(energies) - start))
     assert drift / abs(start) < 1e-3                      # MODEL.md §10: 0.1 % of the total
-    assert drift / (start - rest_energy) < 2e-2           # and small against the swing energy
+    # and small against the swing energy
+    assert drift / (start - rest_energy) < (1e-2 if stride == 1 else 3e-2)
 
 
 def test_slack_drop_free_falls_and_snaps_with_the_linear_wire_load():

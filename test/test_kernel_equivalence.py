@@ -170,26 +170,3 @@ def test_a_concept_ensemble_with_the_shared_table_equals_its_runs_alone() -> Non
     for peaks, seed in zip(together, seeds):
         alone = simulate_launch(config, sea, seed).peaks.to_dict()
         assert [k for k, v in peaks.to_dict().items() if not _same(v, alone[k])] == [], seed
-
-
-@pytest.mark.parametrize('design', ['conventional', 'concept'])
-def test_double_steps_in_the_dry_swing_out_keep_the_peaks_within_half_a_percent(design: str) -> None:
-    """numerics.swing_out_stride = 2 (an option, a model change) integrates the concept's dry
-    swing-out in RK4 steps of 10 ms: every peak of 20 seeds of sea state 5 within 0.5 % of
-    the 5 ms steps (measured: 0.09 % at most, launch-phase accelerations), the same
-    outcomes; the conventional davit has no swing-out and stays bit-identical."""
-    sea = sea_state_by_number(5)
-    fine = simulate_ensemble(load_launch_config(design), sea, SEEDS)
-    coarse = simulate_ensemble(load_launch_config(design, overrides={'numerics': {'swing_out_stride': 2}}),
-                               sea, SEEDS)
-    changed = 0
-    for a, b in zip(fine, coarse):
-        da, db = a.to_dict(), b.to_dict()
-        assert da['status'] == db['status'], a.seed
-        for name, value in da.items():
-            if isinstance(value, bool) or not isinstance(value, float) or math.isnan(value):
-                assert _same(value, db[name]), (a.seed, name)
-                continue
-            assert db[name] == pytest.approx(value, rel=5e-3, abs=1e-9), (a.seed, name)
-            changed += db[name] != value
-    assert (changed > 0) == (design == 'concept')

@@ -121,8 +121,12 @@ def fpso_motion_at(t, ramp_on, p, times, disp, vel, acc, hint, w, c, o):
         w[o + 6 + j] = ddr * x + 2.0 * dr * v + r * a
 
 
-WAVE_REF_DT_S = 0.02
-WAVE_REF_DY_M = 0.05
+# The wave's reference grid (wave_at): |δ| <= ω_max·dt/2 + k_max·dy/2 = 0.14 rad at the
+# band's 3 rad/s (0.28 at 5 rad/s, the widest band of the low sea states), where the
+# carried phasors' series error is below 1e-13 (3e-11) of each component's amplitude.
+# A coarser grid means fewer refreshes (256 cos/sin each); 20 ms and 5 cm before model 0.3.0.
+WAVE_REF_DT_S = 0.06
+WAVE_REF_DY_M = 0.1
 
 
 @njit(cache=True, error_model='numpy')
@@ -138,8 +142,8 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
     at (y, t) into out[0:7], waves travelling to -y: ζ = Σ a cos(ωt + ky + ε).
 
     The phasors a·exp(iψ) are evaluated exactly at the nearest point of a fixed (t, y)
-    grid (20 ms, 5 cm) and carried to (y, t) by an 8th-order Taylor series of exp(iδ),
-    |δ| ≲ 0.1 rad (error < 1e-12). The grid is fixed, so the result is a pure function of
+    grid (WAVE_REF_DT_S, WAVE_REF_DY_M) and carried to (y, t) by an 8th-order Taylor series of
+    exp(iδ), |δ| ≲ 0.14 rad (error < 1e-13). The grid is fixed, so the result is a pure function of
     (y, t) — independent of call history — at a tenth of the cost of cos/sin per component.
     The carried phasors are formed in one loop (independent per component, so the
     compiler can use SIMD) and summed in a second, in component order.
@@ -528,6 +532,19 @@ def wave_may_reach(keel_z, y, t, omega, k, amp, work):
     sums, including the phase ω t at wall-clock times (~1e-6 rad at t ~ 1e9 s). The
     anchor depends on the call history; the answer (the forces) does not, because a skip
     happens only where the evaluated wave would give a dry craft too."""
+    wave_bound_sums(omega, k, amp, work)
+    bound = work[W_SUM_A]
+    if work[W_ANCHOR_SET] > 0.5:
+        tau = t - work[W_ANCHOR_T]
+        eta = y - work[W_ANCHOR_Y]
+        bound = wave_bound_near(work[W_ANCHOR_ZETA], work[W_ANCHOR_ZETA_T] * tau,
+                                work[W_ANCHOR_ZETA_Y] * eta, abs(tau), abs(eta), work)
+    return keel_z < bound + wave_bound_margin(y, t, work)
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def wave_bound_sums(omega, k, amp, work):
+    """The realisation's sums Σ|a|, Σ|a|k, Σ|a|ω, Σ|a|ω², Σ|a|kω, Σ|a|k² into work (once)."""
     if work[W_SUMS_READY] < 0.5:
         s_a = s_ak = s_aw = s_aww = s_akw = s_akk = 0.0
         for i in range(omega.size):
@@ -541,18 +558,24 @@ def wave_may_reach(keel_z, y, t, omega, k, amp, work):
         work[W_SUM_A], work[W_SUM_AK], work[W_SUM_AW] = s_a, s_ak, s_aw
         work[W_SUM_AWW], work[W_SUM_AKW], work[W_SUM_AKK] = s_aww, s_akw, s_akk
         work[W_SUMS_READY] = 1.0
-    margin = 1e-6 + 1e-14 * (work[W_SUM_AW] * abs(t) + work[W_SUM_AK] * abs(y) + 10.0 * work[W_SUM_A])
-    bound = work[W_SUM_A]
-    if work[W_ANCHOR_SET] > 0.5:
-        tau = t - work[W_ANCHOR_T]
-        eta = y - work[W_ANCHOR_Y]
-        at, ay = abs(tau), abs(eta)
-        first = work[W_ANCHOR_ZETA] + work[W_SUM_AW] * at + work[W_SUM_AK] * ay
-        second = work[W_ANCHOR_ZETA] + work[W_ANCHOR_ZETA_T] * tau + work[W_ANCHOR_ZETA_Y] * eta \
-            + 0.5 * (work[W_SUM_AWW] * at * at + 2.0 * work[W_SUM_AKW] * at * ay
-                     + work[W_SUM_AKK] * ay * ay)
-        bound = min(bound, first, second)
-    return keel_z < bound + margin
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def wave_bound_margin(y, t, work):
+    """Rounding allowance of the bounds below, including the phase ω t at wall-clock times."""
+    return 1e-6 + 1e-14 * (work[W_SUM_AW] * abs(t) + work[W_SUM_AK] * abs(y) + 10.0 * work[W_SUM_A])
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def wave_bound_near(zeta_a, rise_t, rise_y, tau_abs, eta_abs, work):
+    """Upper bound on ζ at a distance (τ, η) from an anchor where ζ = ``zeta_a``
+    (:func:`wave_may_reach`): ``rise_t`` and ``rise_y`` bound the tangent terms ζ_t τ and
+    ζ_y η, ``tau_abs`` and ``eta_abs`` bound |τ| and |η| (:func:`wave_bound_sums` first)."""
+    first = zeta_a + work[W_SUM_AW] * tau_abs + work[W_SUM_AK] * eta_abs
+    second = zeta_a + rise_t + rise_y + 0.5 * (work[W_SUM_AWW] * tau_abs * tau_abs
+                                              + 2.0 * work[W_SUM_AKW] * tau_abs * eta_abs
+                                              + work[W_SUM_AKK] * eta_abs * eta_abs)
+    return min(work[W_SUM_A], first, second)
 
 
 @njit(cache=True, error_model='numpy', inline='always')

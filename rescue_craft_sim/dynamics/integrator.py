@@ -17,8 +17,8 @@ from .. import _numba_cache  # noqa: F401  (before numba: keys its cache by the 
 from numba import njit, prange
 
 from . import layout as L
-from .equations import (W_GATE_ON, W_TIP_DURATION, W_TIP_DURATION_SET, WORK_SIZE, no_luff_table, rhs,
-                        tip_profile, wave_cache_size)
+from .equations import (W_GATE_ON, WORK_SIZE, no_luff_table, rhs, tip_profile, wave_at,
+                        wave_bound_margin, wave_bound_near, wave_bound_sums, wave_cache_size)
 from .forces import series_stiffness_n_m, static_elongation_m
 
 RUNNING, RELEASED, CAPSIZED, DIVERGED, NO_WATER_CONTACT, FENDER_LIMIT, HOOK_ABOVE_DAVIT = 0, 1, 2, 3, 4, 5, 6
@@ -269,20 +269,92 @@ def output_row(t, ctl, p, diag, out, n_out):
     return n_out
 
 
+STRIDE_ANCHOR_S = 0.25       # model s: the dry stride renews its wave anchor at most this often
+STRIDE_TAUT_FRACTION = 0.25  # the wire must carry this share of the hanging weight to stride
+STRIDE_MIN_SPEED_M_S = 1.0   # speeds below this count as this when the stride's reach is bounded
+STRIDE_OMEGA_H = 0.35        # the largest ω·h of the wire's stiff mode a stride may take
+
+
+@njit(cache=True, error_model='numpy')
+def dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_phase, work):
+    """How many time steps the next RK4 step may span (numerics.dry_stride; 1: one).
+
+    A stride is offered only where the forces are smooth over it, judged from the state at
+    the step start alone (never from the wave gate's history), so it is the same decision
+    whether the run is fed in pieces or in one go: the craft hangs or is lowered (no water,
+    tension control, timed hold or painter), the step count is a multiple of
+    the stride (strides end where pieces of whole motion samples end), the wire is taut
+    with margin, the hull, the boom rest and the water are out of the craft's reach over
+    the stride at twice its speed (at least 1 m/s). The water is bounded by the realisation's
+    sums from an anchor where the wave at the craft was evaluated exactly (renewed at most
+    every STRIDE_ANCHOR_S, kept in ctl), or by P_WAVE_BOUND. :func:`advance` still takes
+    the stride back if an event or a contact falls inside it."""
+    stride = int(p[L.P_DRY_STRIDE])
+    if stride < 2:
+        return 1
+    if int(ctl[L.C_PHASE]) > PHASE_LOWERING or ctl[L.C_TENSION_MODE] > 0.5 or ctl[L.C_RELEASED] > 0.5 \
+            or p[L.P_PAINTER_ON] > 0.5 or not math.isnan(ctl[L.C_HOLD_PAYOUT]):
+        return 1
+    # the stride resolves the craft's stiffest mode on the wire (the stiff branch, below the
+    # absorber's preload) with ω·h <= STRIDE_OMEGA_H. The concept's boom on its luffing
+    # tackle couples a stiffer mode, so it takes at most 2 steps (docs/dynamics.md: at 4 a
+    # launch-phase peak moved 0.8 %, at 2 0.15 %)
+    mass = p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]
+    omega_dt = math.sqrt(series_stiffness_n_m(p, p[L.P_INITIAL_LENGTH] + x[L.X_S], False) / mass) * p[L.P_DT]
+    if p[L.P_DESIGN_CONCEPT] > 0.5:
+        stride = min(stride, 2)
+    while stride > 1 and stride * omega_dt > STRIDE_OMEGA_H:
+        stride //= 2
+    if stride < 2 or int(k) % stride != 0:
+        return 1
+    h = stride * p[L.P_DT]
+    weight = mass * p[L.P_GRAVITY]
+    if diag[L.D_WIRE_TENSION] < STRIDE_TAUT_FRACTION * weight:
+        return 1
+    sideways = 2.0 * h * (abs(diag[L.D_CRAFT_VY]) + abs(diag[L.D_NOCK_VY]) + STRIDE_MIN_SPEED_M_S)
+    if diag[L.D_HULL_CLEARANCE] < sideways + 0.05:
+        return 1
+    if p[L.P_DESIGN_CONCEPT] > 0.5 and \
+            x[L.X_BETA] - p[L.P_BOOM_REST_RAD] < 2.0 * h * abs(x[L.X_BETA_DOT]) + 1e-3:
+        return 1
+    keel_z = diag[L.D_CRAFT_Z] - p[L.P_COG_ABOVE_KEEL] \
+        - 2.0 * h * max(-diag[L.D_CRAFT_VZ], STRIDE_MIN_SPEED_M_S)
+    if keel_z > p[L.P_WAVE_BOUND] + 1e-6:
+        return stride             # above any wave the kernel considers
+    y = diag[L.D_CRAFT_Y]
+    model_t = t + p[L.P_TIME_ORIGIN]
+    reach_y = 2.0 * h * max(abs(diag[L.D_CRAFT_VY]), STRIDE_MIN_SPEED_M_S)
+    wave_bound_sums(w_omega, w_k, w_amp, work)
+    for attempt in range(2):
+        anchor_t = ctl[L.C_STRIDE_ANCHOR_T]
+        if not math.isnan(anchor_t):
+            tau0 = model_t - anchor_t
+            tau1 = tau0 + h
+            eta = abs(y - ctl[L.C_STRIDE_ANCHOR_Y]) + reach_y
+            zeta_t = ctl[L.C_STRIDE_ANCHOR_ZETA_T]
+            bound = wave_bound_near(ctl[L.C_STRIDE_ANCHOR_ZETA], max(zeta_t * tau0, zeta_t * tau1),
+                                    abs(ctl[L.C_STRIDE_ANCHOR_ZETA_Y]) * eta, tau1, eta, work)
+            if keel_z > bound + wave_bound_margin(y, model_t, work):
+                return stride
+            if tau0 < STRIDE_ANCHOR_S - 1e-9:
+                return 1          # a recent anchor: no new one before STRIDE_ANCHOR_S
+        if attempt == 1:
+            return 1
+        # the wave at the craft, exactly (a pure function of (y, t)): the new anchor
+        wave_at(y, model_t, w_omega, w_k, w_amp, w_phase, wave_cache, wave)
+        ctl[L.C_STRIDE_ANCHOR_T], ctl[L.C_STRIDE_ANCHOR_Y] = model_t, y
+        ctl[L.C_STRIDE_ANCHOR_ZETA], ctl[L.C_STRIDE_ANCHOR_ZETA_T] = wave[0], wave[1]
+        ctl[L.C_STRIDE_ANCHOR_ZETA_Y] = wave[2]
+    return 1
+
+
 @njit(cache=True, error_model='numpy', inline='always')
-def swing_out_may_stride(t, ctl, p, diag, work):
-    """True where the concept's swing-out may take a double step (numerics.swing_out_stride
-    = 2): the craft winch has not started, the boom is still on its tip profile and will
-    not reach β_max at the skipped step start, and the keel stays above the highest wave
-    the kernel considers (P_WAVE_BOUND) over the stride at twice its sinking speed (at
-    least 1 m/s), so no water contact can fall in it. (A function of the state alone,
-    not of the wave gate's history: the gate stays exact.)"""
-    if p[L.P_DESIGN_CONCEPT] < 0.5 or ctl[L.C_SWING_ACTIVE] < 0.5 or not math.isnan(ctl[L.C_T_BOOM_REACHED]):
-        return False
-    if work[W_TIP_DURATION_SET] < 0.5 or t + p[L.P_DT] >= ctl[L.C_T_SWING] + work[W_TIP_DURATION] - 1e-9:
-        return False
-    reach = 2.0 * p[L.P_DT] * 2.0 * max(-diag[L.D_CRAFT_VZ], 1.0)     # m the keel may sink in the stride
-    return diag[L.D_CRAFT_Z] - p[L.P_COG_ABOVE_KEEL] - reach > p[L.P_WAVE_BOUND]
+def stride_kept(x, p, diag):
+    """False where a stride must be taken back: a hull contact, a slack wire, water at the
+    keel or the concept's boom on its rest at one of its evaluations (each a one-sided
+    contact that needs the single steps' resolution)."""
+    return diag[L.D_COLLISION_FORCE] <= 0.0 and diag[L.D_WIRE_TENSION] > 0.0 and diag[L.D_DRAFT] <= 0.0 \
+        and (p[L.P_DESIGN_CONCEPT] < 0.5 or x[L.X_BETA] > p[L.P_BOOM_REST_RAD])
 
 
 @njit(cache=True, error_model='numpy')
@@ -308,6 +380,11 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
     scratch = np.empty(L.N_DIAG)
     work = np.zeros(WORK_SIZE)
     wave_cache = np.zeros(wave_cache_size(w_omega.size))
+    wave = np.empty(7)
+    k5 = np.empty(n)
+    ctl_before = np.empty(ctl.size)
+    ctl_seq = np.empty(ctl.size)
+    peaks_before = np.empty(peaks.size)
     while ctl[L.C_STATUS] == RUNNING:
         k = peaks[L.K_STEPS]
         if k > k_end:
@@ -337,39 +414,75 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
                 break
         if k >= k_end:
             break
-        stride = 1.0
-        if p[L.P_SWING_STRIDE] > 1.5 and swing_out_may_stride(t, ctl, p, diag, work):
-            if k + 2.0 > k_end:
+        stride = 1
+        if p[L.P_DRY_STRIDE] > 1.5:
+            stride = dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_phase, work)
+            if stride > 1 and k + stride > k_end:
                 break       # the piece ends mid-stride: the next piece takes it (pieces = one go)
-            stride = 2.0
-        h = stride * dt
-        work[W_GATE_ON] = p[L.P_WAVE_GATE]
-        for i in range(n):
-            xs[i] = x[i] + 0.5 * h * k1[i]
-        rhs(t + 0.5 * h, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
-        for i in range(n):
-            xs[i] = x[i] + 0.5 * h * k2[i]
-        rhs(t + 0.5 * h, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k3, scratch)
-        for i in range(n):
-            xs[i] = x[i] + h * k3[i]
-        rhs(t + h, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k4, scratch)
-        if stride > 1.5:
-            # the skipped step start, on RK4's continuous extension at θ = 1/2 (third
-            # order): its fail-safe checks, peaks and output row as at any step start
-            for i in range(n):
-                xs[i] = x[i] + h * (5.0 / 24.0 * k1[i] + (k2[i] + k3[i]) / 6.0 - k4[i] / 24.0)
-        for i in range(n):
-            x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
-        if stride > 1.5:
-            t_mid = ctl[L.C_RUN_START] + (k + 1.0) * dt
+        while True:
+            if stride == 1:
+                h = dt
+                t_half, t_full = t + 0.5 * h, t + h
+            else:           # stage times on the step grid, the very times single steps use
+                h = stride * dt
+                t_half = ctl[L.C_RUN_START] + (k + 0.5 * stride) * dt
+                t_full = ctl[L.C_RUN_START] + (k + stride) * dt
+            kept = True
             work[W_GATE_ON] = p[L.P_WAVE_GATE]
-            if n_out < out.shape[0] and t_mid >= ctl[L.C_NEXT_OUTPUT] - 1e-9:
-                work[W_GATE_ON] = 0.0      # an output row: the wave diagnostics as always
-            rhs(t_mid, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
-            ctl[L.C_DONE_STEP] = k + 1.0
-            sequence_update(t_mid, xs, ctl, p, scratch, peaks)
-            record_peaks(ctl, p, scratch, peaks)
-            n_out = output_row(t_mid, ctl, p, scratch, out, n_out)
+            for i in range(n):
+                xs[i] = x[i] + 0.5 * h * k1[i]
+            rhs(t_half, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
+            kept = kept and stride_kept(xs, p, scratch)
+            for i in range(n):
+                xs[i] = x[i] + 0.5 * h * k2[i]
+            rhs(t_half, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k3, scratch)
+            kept = kept and stride_kept(xs, p, scratch)
+            for i in range(n):
+                xs[i] = x[i] + h * k3[i]
+            rhs(t_full, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k4, scratch)
+            kept = kept and stride_kept(xs, p, scratch)
+            if stride == 1:
+                for i in range(n):
+                    x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                break
+            if kept:
+                ctl_before[:] = ctl
+                peaks_before[:] = peaks
+                n_out_before = n_out
+                for m in range(1, stride):
+                    # a skipped step start, on RK4's continuous extension (third order): its
+                    # fail-safe checks, peaks and output row as at any step start
+                    th = m / stride
+                    b1 = th - 1.5 * th * th + 2.0 / 3.0 * th * th * th
+                    b23 = th * th - 2.0 / 3.0 * th * th * th
+                    b4 = -0.5 * th * th + 2.0 / 3.0 * th * th * th
+                    for i in range(n):
+                        xs[i] = x[i] + h * (b1 * k1[i] + b23 * (k2[i] + k3[i]) + b4 * k4[i])
+                    t_sub = ctl[L.C_RUN_START] + (k + m) * dt
+                    work[W_GATE_ON] = p[L.P_WAVE_GATE]
+                    if n_out < out.shape[0] and t_sub >= ctl[L.C_NEXT_OUTPUT] - 1e-9:
+                        work[W_GATE_ON] = 0.0      # an output row: the wave diagnostics as always
+                    rhs(t_sub, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k5, scratch)
+                    ctl[L.C_DONE_STEP] = k + m
+                    ctl_seq[:] = ctl
+                    sequence_update(t_sub, xs, ctl, p, scratch, peaks)
+                    for i in range(ctl.size):      # an event inside the stride: take it back
+                        if ctl[i] != ctl_seq[i] and not (math.isnan(ctl[i]) and math.isnan(ctl_seq[i])):
+                            kept = False
+                    if not (kept and stride_kept(xs, p, scratch)):
+                        kept = False
+                        break
+                    record_peaks(ctl, p, scratch, peaks)
+                    n_out = output_row(t_sub, ctl, p, scratch, out, n_out)
+                if not kept:
+                    ctl[:] = ctl_before
+                    peaks[:] = peaks_before
+                    n_out = n_out_before
+            if kept:
+                for i in range(n):
+                    x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+                break
+            stride = 1      # taken back: the same step start, single steps
         peaks[L.K_STEPS] += stride
     return n_out
 

@@ -27,7 +27,7 @@ PARAM_NAMES = (
     'gust_interval', 'gust_first_index', 'static_draft', 'roll_damping', 'beta0',
     'boom_rest_rad', 'boom_stop_stiffness', 'boom_stop_damping', 'painter_on', 'painter_by',
     'painter_bz', 'painter_forward', 'painter_pretension', 'painter_stiffness', 'wave_gate',
-    'swing_stride',
+    'dry_stride',
 )
 
 STATE_NAMES = ('beta', 'u', 'phi', 'theta', 'beta_dot', 'u_dot', 'phi_dot', 'theta_dot', 's',
@@ -39,7 +39,8 @@ CONTROL_NAMES = (
     'was_contact', 'next_output', 'status', 'failure', 'release_timed_out', 't_swing',
     'in_water_prev', 'done_step', 'equilibrated', 'ct_integral', 'ct_t0', 'ct_tension0',
     'painter_length0', 'run_start', 'winch_start', 'ramp_on', 'hold_payout', 'hold_resume',
-    't_hold', 't_resume',
+    't_hold', 't_resume', 'stride_anchor_t', 'stride_anchor_y', 'stride_anchor_zeta',
+    'stride_anchor_zeta_t', 'stride_anchor_zeta_y',
 )
 
 DIAG_NAMES = (
@@ -168,7 +169,7 @@ P_PAINTER_FORWARD = 90
 P_PAINTER_PRETENSION = 91
 P_PAINTER_STIFFNESS = 92
 P_WAVE_GATE = 93
-P_SWING_STRIDE = 94
+P_DRY_STRIDE = 94
 
 # state vector
 X_BETA = 0
@@ -215,6 +216,14 @@ C_HOLD_PAYOUT = 28     # timed water entry: pay-out (m) to hold at; NaN = off (t
 C_HOLD_RESUME = 29     # model time to pay out again from the hold
 C_T_HOLD = 30          # when the winch was braked for the hold (NaN: not yet)
 C_T_RESUME = 31        # when it paid out again (NaN: not yet)
+# the dry stride's wave anchor (integrator.dry_stride): where and when (model time; NaN:
+# none yet) the wave at the craft was last evaluated for it, with ζ, ∂ζ/∂t, ∂ζ/∂y there.
+# Kept with the run (not in scratch) so that a run fed in pieces strides as in one go.
+C_STRIDE_ANCHOR_T = 32
+C_STRIDE_ANCHOR_Y = 33
+C_STRIDE_ANCHOR_ZETA = 34
+C_STRIDE_ANCHOR_ZETA_T = 35
+C_STRIDE_ANCHOR_ZETA_Y = 36
 
 # diagnostics (DIAG_NAMES, unit suffix dropped)
 D_NOCK_Y = 0

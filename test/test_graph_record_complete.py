@@ -5,17 +5,21 @@ publisher batches skipped after the clock ran ahead of it; reader queues overwri
 the governed clock (sim_clock.py, /sim_progress) the run slows down instead. This runs the
 whole graph with a launch and counts what was published against what was recorded:
 
-- every motion topic is gap-free on the 50 Hz sample grid from its first to its last stamp
-  (fpso_motion publishes exactly one sample per grid point: a lost one is a missing stamp);
+- every motion topic begins at the clock's start (within one sample period: the graph holds
+  /clock until the recorder's subscriptions have all matched, nodes/recorder_ready.py) and is
+  gap-free on the 50 Hz sample grid from there to its last stamp (fpso_motion publishes
+  exactly one sample per grid point: a lost one is a missing stamp);
 - launch_dynamics publishes one craft sample per FPSO motion sample of the launch: each craft
-  topic holds exactly the motion stamps between the launch's first and last craft sample,
-  and the launch finished (its final event is in the bag);
+  topic begins at the launch's first sample (the stamp launch/start's reply names) and holds
+  exactly the motion stamps from there to the launch's last craft sample, and the launch
+  finished (its final event is in the bag);
 - the bag verifies (chunk CRCs, summary counts = messages read).
 """
 from __future__ import annotations
 
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -34,6 +38,7 @@ DOMAIN_ID = 171
 MOTION_TOPICS = ('/fpso/odom', '/fpso/accel', '/nock/odom', '/nock/accel')
 CRAFT_TOPICS = ('/craft/odom', '/craft/accel', '/craft/imu', '/wire/tension')
 PERIOD_NS = 20_000_000
+CLOCK_START_NS = 1_000_000_000   # graph_driver's CLOCK_START_S
 
 
 def stamps_ns(bag: Path, topics) -> dict:
@@ -61,6 +66,10 @@ def test_a_x10_recording_with_a_launch_is_complete(tmp_path):
     assert process.returncode == 0, out
     assert 'launch phase: released' in out, out
     assert 'clock held back by' in out, out   # the pace summary
+    assert re.search(r'graph started .*; recorder ready after a [0-9.]+ s hold', out), out
+    started = re.search(r'launch/start: accepted: launch 1 started at t = ([0-9.]+) s', out)
+    assert started, out
+    launch_first = round(float(started.group(1)) * 1e9)
 
     report = verify_bag(bag)
     assert report.ok, report
@@ -68,24 +77,20 @@ def test_a_x10_recording_with_a_launch_is_complete(tmp_path):
     motion = stamps_ns(bag, MOTION_TOPICS)
     for topic, stamps in motion.items():
         assert stamps.size > 50 * 60, (topic, stamps.size)
+        assert CLOCK_START_NS <= stamps[0] <= CLOCK_START_NS + PERIOD_NS, \
+            f'{topic} recorded from {stamps[0] * 1e-9} s, not from the clock start'
         assert np.all(stamps % PERIOD_NS == 0), topic
         gaps = np.flatnonzero(np.diff(stamps) != PERIOD_NS)
         assert gaps.size == 0, f'{topic}: {gaps.size} gaps, first after {stamps[gaps[:3]] * 1e-9} s'
     craft = stamps_ns(bag, CRAFT_TOPICS)
     cog = motion['/fpso/odom']
-    # The recording of a topic begins when the recorder's subscription to it has matched its
-    # publisher; from then on nothing may be lost. At x10 that match can come seconds of
-    # simulated time after the launch's first craft sample (a fresh-clone CI run recorded
-    # /fpso/odom from 6.16 s, /wire/tension from 11.04 s, the other craft topics from
-    # 5.22 s: a start-up race of the recorder, in the closing note of issue 13), so each
-    # topic is compared from where both it and the motion are recorded, and the lag is bounded.
-    launch_first, last = craft['/craft/accel'][0], craft['/craft/accel'][-1]
+    last = craft['/craft/accel'][-1]
+    expected = cog[(cog >= launch_first) & (cog <= last)]
+    assert expected.size > 50 * 30   # the launch lasted more than 30 s of the recording
     for topic, stamps in craft.items():
-        first = max(stamps[0], cog[0])
-        assert first - launch_first <= 10_000_000_000, f'{topic} recorded > 10 s after the launch began'
-        expected = cog[(cog >= first) & (cog <= last)]
-        assert expected.size > 50 * 30   # the launch lasted more than 30 s of the recording
-        assert np.array_equal(stamps[stamps >= first], expected), (topic, stamps.size, expected.size)
+        assert abs(int(stamps[0]) - launch_first) <= PERIOD_NS, \
+            f'{topic} recorded from {stamps[0] * 1e-9} s, the launch began at {launch_first * 1e-9} s'
+        assert np.array_equal(stamps, expected), (topic, stamps.size, expected.size)
 
     with open_bag(bag) as reader:
         events = [json.loads(m.message.data) for m in reader.messages(['/launch/events'])]

@@ -56,7 +56,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              '200; at least 25 for a GO to be possible)')
     parser.add_argument('--domain-id', type=int, default=None, metavar='ID',
                         help='ROS_DOMAIN_ID of the graph (default: $ROS_DOMAIN_ID or 0)')
-    parser.add_argument('--record', metavar='DIR', help='also record a bag into DIR (bag_recorder)')
+    parser.add_argument('--record', metavar='DIR', help='also record a bag into DIR (bag_recorder); the '
+                        'session starts once every recorded topic has matched a publisher')
+    parser.add_argument('--record-timeout', type=float, default=20.0, metavar='S',
+                        help='with --record: longest wait, wall s, for the recorder\'s topics to match after '
+                             'the graph is up; then the session starts anyway with a warning naming the '
+                             'unmatched topics (default 20)')
     parser.add_argument('--log-level', default='warn', choices=('debug', 'info', 'warn', 'error'),
                         help='log level of the nodes (default warn)')
     parser.add_argument('--node-param', action='append', default=[], metavar='NODE:NAME:=VALUE',
@@ -92,6 +97,8 @@ def _check(args: argparse.Namespace) -> None:
     namespace_args(args.namespace)   # a bad name: a clear error
     if args.timed_entry and not args.windows:
         raise ValueError('--timed-entry needs --windows (the entry time comes from the launch_window node)')
+    if not 0.0 <= args.record_timeout < float('inf'):
+        raise ValueError(f'--record-timeout must be a finite number >= 0 s, got {args.record_timeout}')
     if args.runs is not None and args.runs < 1:
         raise ValueError(f'--runs must be >= 1, got {args.runs}')
     if args.record is not None:
@@ -178,7 +185,9 @@ def run(args: argparse.Namespace) -> int:
             print(f'  started {name} (pid {process.pid})', flush=True)
         driver_params = {'sim_time': bool(args.sim_time), 'rate_factor': float(args.rate_factor),
                          'duration_s': float(args.duration), 'trigger_at_s': float(trigger_at),
-                         'expected_clock_subscribers': len(nodes)}
+                         'expected_clock_subscribers': len(nodes),
+                         # the recording begins with every topic matched (nodes/recorder_ready.py)
+                         'wait_for_recorder': bool(args.record), 'recorder_timeout_s': float(args.record_timeout)}
         driver = supervisor.start('graph_driver', node_command(
             'graph_driver', driver_params, log_level=args.log_level, module_only=True, extra_ros_args=ns_args))
         print(f'  started graph_driver (pid {driver.pid})', flush=True)

@@ -14,6 +14,13 @@ Parameters (read-only, config/nodes/bag_recorder.yaml):
 - ``flush_period_s`` (default 0.5, at most 1.0): checkpoint period on the wall clock, so a
   SIGKILL loses at most this much.
 
+Start-up (nodes/recorder_ready.py): every ``REPORT_PERIOD_S`` (0.05 s) of wall time the node
+publishes on ``~/ready`` whether every topic it records (or was told to record) has matched
+a publisher; ``graph --record`` holds its clock until it has. While the recording starts
+(until it has been ready for ``STARTUP_SETTLE_S`` and, under sim time, the clock has moved)
+each of these reports runs a discovery round too, so a new publisher is subscribed within
+0.05 s rather than ``discovery_period_s``.
+
 Each topic is subscribed with raw (CDR) messages, so nothing is decoded or re-encoded; the
 bag timestamp is the receive time on the node's clock (``use_sim_time`` gives sim time, as
 rosbag2 does). The QoS every publisher offers (``get_publishers_info_by_topic``) is stored
@@ -44,11 +51,14 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
 
 from ..bag_io import BagError, BagWriter, Qos, qos_from_dict
 from ..fpso_motion import load_fpso_geometry
 from ..message_fields import LAUNCH_SIDE_KEY, TWIST_FRAME_KEY
 from ..ship_frame import LAUNCH_SIDES
+from . import qos
+from .recorder_ready import RecorderReadiness, readiness
 from .runtime import StartupError, run_node
 from .sim_progress import REPORT_PERIOD_S, SIM_PROGRESS_TOPIC, SimProgressReporter
 
@@ -57,6 +67,7 @@ MAX_FLUSH_PERIOD_S = 1.0
 SUBSCRIPTION_DEPTH = 1000  # 0.2 s of the whole x10 graph: a burst must not be dropped by the recorder
 SPIN_STEP_S = 0.02  # longest wait of one executor step: the periodic work runs at least this often
 DRAIN_STEP_S, DRAIN_QUIET_S, DRAIN_MAX_S = 0.01, 0.3, 3.0  # after SIGINT / SIGTERM (graph escalates after 5 s)
+STARTUP_SETTLE_S = 1.0  # wall s of continuous readiness that end the start-up's fast discovery
 
 
 def _duration_ns(duration: Any) -> int:
@@ -126,12 +137,22 @@ class BagRecorderNode(Node):
         # Under sim time the recorder holds the graph's clock too (nodes/sim_progress.py):
         # its progress is the newest header stamp it has written.
         self.progress = SimProgressReporter(self, own_timer=False)
+        # the start-up report (nodes/recorder_ready.py); never recorded by this node itself
+        self._ready_pub = self.create_publisher(String, '~/ready', qos.LATCHED)
+        self._own_topics = {self._ready_pub.topic_name}
+        self.readiness = RecorderReadiness(False)
+        self._ready_since: Optional[float] = None      # monotonic s since when it is ready
+        self._ready_clock_ns: Optional[int] = None     # the node's clock then
+        self._first_ready_s: Optional[float] = None
+        self.starting = True                           # the start-up's fast discovery
+        self._created_s = time.monotonic()
         self._skipped: set = set()
         self.received = 0
         now = time.monotonic()
         # (period, next due time, work) on the steady clock, run by RecorderExecutor between steps
         self._periodic: List[List[Any]] = [[flush_s, now + flush_s, self._checkpoint],
-                                           [discovery_s, now + discovery_s, self._discover]]
+                                           [discovery_s, now + discovery_s, self._discover],
+                                           [REPORT_PERIOD_S, now, self._report_readiness]]
         if self.progress.enabled:
             self._periodic.append([REPORT_PERIOD_S, now + REPORT_PERIOD_S, self.progress.publish])
         self.get_logger().info(f'recording to {output} ({storage}); topics: '
@@ -145,7 +166,7 @@ class BagRecorderNode(Node):
         if self._writer is None:
             return
         for topic, types in self.get_topic_names_and_types():
-            if topic in self._recording or topic in self._skipped:
+            if topic in self._recording or topic in self._skipped or topic in self._own_topics:
                 continue
             if self._wanted and topic not in self._wanted:
                 continue
@@ -173,6 +194,34 @@ class BagRecorderNode(Node):
             cls, topic, functools.partial(self._record, topic), subscription_qos(offered),
             raw=True)
         self.get_logger().info(f'recording {topic} ({type_name})')
+
+    def current_readiness(self) -> RecorderReadiness:
+        """Whether every topic recorded (and every listed one) has matched a publisher now."""
+        missing = sorted(self._wanted - set(self._recording) - self._skipped)
+        return readiness([(topic, sub.get_publisher_count()) for topic, sub in self._recording.items()],
+                         missing)
+
+    def _report_readiness(self) -> None:
+        if self._writer is None:
+            return
+        if self.starting:
+            self._discover()   # a fresh round: a publisher that just appeared is not missed
+        state = self.current_readiness()
+        now = time.monotonic()
+        if state.ready and self._ready_since is None:
+            if self._first_ready_s is None:   # the log says how long the matching took
+                self._first_ready_s = now
+                self.get_logger().info(f'all {len(state.recording)} recorded topics matched a publisher, '
+                                       f'{now - self._created_s:.2f} s after start-up')
+            self._ready_since, self._ready_clock_ns = now, self.get_clock().now().nanoseconds
+        elif not state.ready:
+            self._ready_since = None
+        self.readiness = state
+        # The start-up is over once it has stayed ready for a while and (sim time) the clock runs.
+        if self.starting and self._ready_since is not None and now - self._ready_since >= STARTUP_SETTLE_S \
+                and (not self.progress.enabled or self.get_clock().now().nanoseconds != self._ready_clock_ns):
+            self.starting = False
+        self._ready_pub.publish(state.to_message())
 
     def _record(self, topic: str, data: bytes) -> None:
         self.received += 1

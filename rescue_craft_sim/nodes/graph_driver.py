@@ -6,6 +6,11 @@ One small node (run as ``python -m rescue_craft_sim.nodes.graph_driver``) that
   and never more than ``max_lead_s`` ahead of the slowest node's ``/sim_progress``
   (:mod:`rescue_craft_sim.sim_clock`: on a loaded machine the run slows down rather than
   losing samples); at the end it prints the rate achieved and which nodes held the clock;
+- with ``wait_for_recorder`` (``graph --record``): once the rest of the graph is up, holds the
+  start (under sim time publishing ``/clock`` at its start value, so the nodes see a time)
+  until ``bag_recorder`` reports every recorded topic matched (nodes/recorder_ready.py), at
+  most ``recorder_timeout_s`` of wall time; then it starts anyway and warns naming the
+  unmatched topics. The hold's length is in the ``graph started`` line;
 - triggers the launch (``launch/start``, std_srvs/Trigger) at ``trigger_at_s`` of graph time;
 - prints each advisory (and launch window) when its level or reason changes, each launch phase,
   and the timed water entry's events (hold, entry time, resume);
@@ -29,6 +34,7 @@ from std_srvs.srv import Trigger
 
 from ..sim_clock import DEFAULT_MAX_LEAD_S, DEFAULT_REPORT_TIMEOUT_S, ClockGovernor
 from . import conversions, qos
+from .recorder_ready import READY_TOPIC, RecorderReadiness
 from .sim_progress import SIM_PROGRESS_TOPIC
 from .runtime import (ParamSpec, ValidatedParameters, at_least, boolean, greater_than, in_range,
                       integer_at_least, run_node)
@@ -52,6 +58,10 @@ PARAMETERS = (
     ParamSpec('progress_timeout_s', DEFAULT_REPORT_TIMEOUT_S, 'sim time: wall seconds after its last '
               'progress report that a node stops holding the clock', in_range(0.1, 60.0)),
     ParamSpec('start_timeout_s', 60.0, 'longest wait for the graph to come up, wall s', at_least(0.0)),
+    ParamSpec('wait_for_recorder', False, 'hold the start until bag_recorder reports every recorded topic '
+              'matched (graph --record)', boolean),
+    ParamSpec('recorder_timeout_s', 20.0, 'longest hold for the recorder after the graph is up, wall s; '
+              'then the clock starts anyway (WARN naming the unmatched topics)', at_least(0.0)),
 )
 
 
@@ -74,6 +84,12 @@ class GraphDriver(Node):
         # the launch window (graph --windows), printed like the advisory
         self.create_subscription(DiagnosticStatus, 'launch_window', self._on_window, qos.LATCHED)
         self._last_window: Optional[Tuple[str, str]] = None
+        # the recorder's start-up report and when it arrived (monotonic s)
+        self._recorder: Optional[Tuple[float, RecorderReadiness]] = None
+        if self.params['wait_for_recorder']:
+            self.create_subscription(String, READY_TOPIC, self._on_recorder_ready, qos.LATCHED)
+        self._graph_up_s: Optional[float] = None   # when every node was up (monotonic s)
+        self._hold_note = ''
         self._wall_start: Optional[float] = None
         self._waiting_since = time.monotonic()
         self._triggered = False
@@ -110,17 +126,48 @@ class GraphDriver(Node):
             return True
         return False
 
+    def _on_recorder_ready(self, msg: String) -> None:
+        self._recorder = (time.monotonic(), RecorderReadiness.from_message(msg))
+
+    def _recorder_ready(self, now_s: float) -> bool:
+        """Whether the recording can begin: a report that came after the graph was up (an
+        earlier one may predate a node's publishers) says ready, or the hold timed out."""
+        if not self.params['wait_for_recorder']:
+            return True
+        assert self._graph_up_s is not None
+        held_s = now_s - self._graph_up_s
+        fresh = self._recorder is not None and self._recorder[0] >= self._graph_up_s
+        if fresh and self._recorder is not None and self._recorder[1].ready:
+            self._hold_note = (f'; recorder ready after a {held_s:.2f} s hold '
+                               f'({len(self._recorder[1].recording)} topics matched)')
+            return True
+        if held_s <= self.params['recorder_timeout_s']:
+            return False
+        report = self._recorder[1] if fresh and self._recorder is not None else None
+        unmatched = (', '.join(report.unmatched) or 'none recorded yet') if report is not None \
+            else f'no report on {self.resolve_topic_name(READY_TOPIC)}'
+        self.get_logger().warning(f'bag_recorder not ready after {self.params["recorder_timeout_s"]:g} s '
+                                  f'(unmatched: {unmatched}): starting the clock anyway')
+        self._hold_note = f'; recorder NOT ready after a {held_s:.2f} s hold (unmatched: {unmatched})'
+        return True
+
     def _tick(self) -> None:
         if self.finished:
             return
         if self._wall_start is None:
-            if not self._ready_to_start():
+            if self._graph_up_s is None:
+                if not self._ready_to_start():
+                    return
+                self._graph_up_s = time.monotonic()
+            if not self._recorder_ready(time.monotonic()):
+                if self.params['sim_time']:   # held at its start: the nodes see a time, not 0
+                    self._clock_pub.publish(Clock(clock=conversions.s_to_stamp(CLOCK_START_S)))
                 return
             self._wall_start = time.monotonic()
             self.governor.step(self._wall_start)
             mode = (f'simulated time x{self.params["rate_factor"]:g}' if self.params['sim_time']
                     else 'wall time')
-            print(f'graph started ({mode}), running {self.params["duration_s"]:g} s', flush=True)
+            print(f'graph started ({mode}), running {self.params["duration_s"]:g} s{self._hold_note}', flush=True)
         if self.params['sim_time']:
             self.governor.step(time.monotonic())
         t = self.graph_time_s()

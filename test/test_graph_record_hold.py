@@ -95,7 +95,7 @@ def test_a_recorder_that_never_gets_ready_holds_the_clock_only_until_the_timeout
             g.spin_for(0.05)
         log = g.log('graph_driver')
         assert driver.popen.returncode == 0, log
-        assert 'bag_recorder not ready after 1 s (unmatched: /wire/tension): starting the clock anyway' in log, log
+        assert 'bag_recorder not ready after 1 s (unmatched: /wire/tension): starting the session anyway' in log, log
         hold = re.search(r'graph started .*; recorder NOT ready after a ([0-9.]+) s hold '
                          r'\(unmatched: /wire/tension\)', log)
         assert hold and 1.0 <= float(hold.group(1)) < 5.0, log

@@ -136,18 +136,17 @@ class GraphDriver(Node):
             return True
         assert self._graph_up_s is not None
         held_s = now_s - self._graph_up_s
-        fresh = self._recorder is not None and self._recorder[0] >= self._graph_up_s
-        if fresh and self._recorder is not None and self._recorder[1].ready:
-            self._hold_note = (f'; recorder ready after a {held_s:.2f} s hold '
-                               f'({len(self._recorder[1].recording)} topics matched)')
+        report = (self._recorder[1] if self._recorder is not None and self._recorder[0] >= self._graph_up_s
+                  else None)
+        if report is not None and report.ready:
+            self._hold_note = f'; recorder ready after a {held_s:.2f} s hold ({len(report.recording)} topics matched)'
             return True
         if held_s <= self.params['recorder_timeout_s']:
             return False
-        report = self._recorder[1] if fresh and self._recorder is not None else None
         unmatched = (', '.join(report.unmatched) or 'none recorded yet') if report is not None \
             else f'no report on {self.resolve_topic_name(READY_TOPIC)}'
         self.get_logger().warning(f'bag_recorder not ready after {self.params["recorder_timeout_s"]:g} s '
-                                  f'(unmatched: {unmatched}): starting the clock anyway')
+                                  f'(unmatched: {unmatched}): starting the session anyway')
         self._hold_note = f'; recorder NOT ready after a {held_s:.2f} s hold (unmatched: {unmatched})'
         return True
 

@@ -99,6 +99,8 @@ def test_ctrl_c_is_forwarded_and_every_child_stops_cleanly():
     (['--sea-state', '12'], 'unknown sea state'),
     (['--duration', '-3'], '--duration'),
     (['--node-param', 'nonsense'], '--node-param'),
+    (['--record-timeout', '-1'], '--record-timeout must be a finite number >= 0 s, got -1.0'),
+    (['--record-timeout', 'nan'], '--record-timeout must be a finite number >= 0 s, got nan'),
 ])
 def test_bad_options_are_clear_errors(args, message):
     result = subprocess.run(COMMAND + args, env=graph_environment(48), text=True, capture_output=True,

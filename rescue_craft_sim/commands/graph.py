@@ -3,7 +3,9 @@
 Every node runs as its own process with its config/nodes/<name>.yaml params file, on
 loopback only (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST), in ROS domain ``--domain-id``,
 with the Fast DDS profile config/fastdds_localhost.xml. The ``graph_driver`` node runs the
-session: the /clock (``--sim-time``), the launch trigger, the printing, the duration.
+session: the /clock (``--sim-time``), the launch trigger, the printing, the duration; with
+``--record`` it starts the session only once the recorder's topics have all matched a
+publisher (at most ``--record-timeout`` s, nodes/recorder_ready.py).
 Ctrl-C (or SIGTERM) is forwarded to every child by PID: SIGINT, then SIGTERM after a
 timeout, then SIGKILL.
 

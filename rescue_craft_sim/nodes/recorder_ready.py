@@ -2,9 +2,11 @@
 
 ``rescue-craft-sim graph --record`` must not start the session before the recorder's
 subscriptions have matched their publishers: a reliable, volatile sample published before
-the match never reaches the recorder, and the recorder finds topics by discovery rounds
-0.5 s of wall time apart, 5 s of simulated time at x10 (a fresh-clone CI bag began
-/fpso/odom 0.94 s and /wire/tension 5.8 s of simulated time after the launch's first sample).
+the match never reaches the recorder. The driver's count of nodes on /clock did not ensure
+it: the recorder's /clock subscription exists before its topic subscriptions, which come
+from discovery rounds 0.5 s of wall time apart, 5 s of simulated time at x10 (a fresh-clone
+CI bag began /fpso/odom 0.94 s and /wire/tension 5.8 s of simulated time after the launch's
+first sample; docs/bags.md has the race reproduced).
 
 So ``bag_recorder`` publishes its state on ``~/ready`` (``/bag_recorder/ready``, under the
 graph's namespace with ``--namespace``), every ``REPORT_PERIOD_S`` of wall time, as a

@@ -49,11 +49,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 30.075000000000003
-    launch_accel_y_max_g: 0.006608432809521479
-    splash_accel_z_up_max_g: 0.2751255183373371
-    wire_tension_max_n: 36900.18516058199
+    launch_accel_y_max_g: 0.006608432919152717
+    splash_accel_z_up_max_g: 0.27512551837381044
+    wire_tension_max_n: 36900.186613668346
     collision_count: 0
-    hull_clearance_min_m: 0.3426297526951778
+    hull_clearance_min_m: 0.3426297502569753
     slack_events: 1
 - name: ss2_concept
   path: ss2_concept
@@ -145,11 +145,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 30.47
-    launch_accel_y_max_g: 0.0161251141670999
-    splash_accel_z_up_max_g: 0.34331768953836117
-    wire_tension_max_n: 36986.1860147381
+    launch_accel_y_max_g: 0.016125114167815657
+    splash_accel_z_up_max_g: 0.3433176895042953
+    wire_tension_max_n: 36986.191498278415
     collision_count: 1
-    hull_clearance_min_m: -0.023751562908458368
+    hull_clearance_min_m: -0.02375156101457776
     slack_events: 1
 - name: ss3_concept
   path: ss3_concept
@@ -241,11 +241,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 31.119999999999997
-    launch_accel_y_max_g: 1.9262879484483966
-    splash_accel_z_up_max_g: 0.3525775922181153
-    wire_tension_max_n: 37250.981956423595
+    launch_accel_y_max_g: 1.9262878755220236
+    splash_accel_z_up_max_g: 0.352581165655756
+    wire_tension_max_n: 37250.98194418719
     collision_count: 1
-    hull_clearance_min_m: -0.027549494124649243
+    hull_clearance_min_m: -0.027549493740927744
     slack_events: 1
 - name: ss4_concept
   path: ss4_concept
@@ -337,11 +337,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 28.71
-    launch_accel_y_max_g: 2.077412868889757
-    splash_accel_z_up_max_g: 0.389546390248417
-    wire_tension_max_n: 38060.876410924735
+    launch_accel_y_max_g: 2.0774143805371788
+    splash_accel_z_up_max_g: 0.3895436759295926
+    wire_tension_max_n: 38060.87612981437
     collision_count: 3
-    hull_clearance_min_m: -0.029784675053470266
+    hull_clearance_min_m: -0.02978470204800132
     slack_events: 1
 - name: ss5_concept
   path: ss5_concept
@@ -433,11 +433,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 31.740000000000002
-    launch_accel_y_max_g: 2.5860298892465545
-    splash_accel_z_up_max_g: 0.4419818668549363
-    wire_tension_max_n: 39310.5103275855
+    launch_accel_y_max_g: 2.5860737377411422
+    splash_accel_z_up_max_g: 0.44198481278302165
+    wire_tension_max_n: 39310.51174204293
     collision_count: 6
-    hull_clearance_min_m: -0.03766600729404601
+    hull_clearance_min_m: -0.03766649479301165
     slack_events: 1
 - name: ss6_concept
   path: ss6_concept
@@ -529,11 +529,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 27.075000000000003
-    launch_accel_y_max_g: 1.7129877783328877
-    splash_accel_z_up_max_g: 0.6821070118880965
-    wire_tension_max_n: 40115.340836517404
+    launch_accel_y_max_g: 1.7129985814030304
+    splash_accel_z_up_max_g: 0.6827603740264003
+    wire_tension_max_n: 40115.34239523558
     collision_count: 21
-    hull_clearance_min_m: -0.051136688105831496
+    hull_clearance_min_m: -0.05348684426423134
     slack_events: 1
 - name: ss7_concept
   path: ss7_concept
@@ -622,12 +622,12 @@ scenarios:
     source: sea_state
   launch:
     status: capsized
-    time_to_water_s: 29.785000000000004
-    launch_accel_y_max_g: 4.663814605003184
-    splash_accel_z_up_max_g: 0.9352024049497395
-    wire_tension_max_n: 44913.12905589857
+    time_to_water_s: 29.78
+    launch_accel_y_max_g: 4.662039851267013
+    splash_accel_z_up_max_g: 0.9078934995434192
+    wire_tension_max_n: 44897.93595399601
     collision_count: 18
-    hull_clearance_min_m: -0.197168545927493
+    hull_clearance_min_m: -0.20027115464005618
     slack_events: 1
 - name: ss8_concept
   path: ss8_concept

@@ -119,3 +119,36 @@ def test_timed_entry_runs_take_no_stride() -> None:
     coarse = simulate_ensemble(load_launch_config('conventional', overrides=timed), sea, [1, 2],
                                entry_times_s=[80.0, 90.0])
     assert [r.to_dict() for r in fine] == [r.to_dict() for r in coarse]
+
+
+def test_a_live_session_gets_each_craft_sample_with_its_motion_sample() -> None:
+    """launch_dynamics starts a session at a motion stamp and advances on every 50 Hz sample.
+    Strides start on multiples of their length in absolute time, where the samples fall,
+    so none waits for the next sample (issue 13's latency): at wall-clock stamps, each
+    pushed sample returns the craft sample of its own stamp, with strides as without."""
+    from rescue_craft_sim.fpso_motion import FpsoResponse
+    from rescue_craft_sim.rao import load_rao_table
+    from rescue_craft_sim.simulation import LaunchSession
+    from rescue_craft_sim.waves import realise_waves
+    sea, start_s = sea_state_by_number(5), 1.8e9 + 3.3
+    peaks = []
+    for overrides in (SINGLE, None):
+        config = load_launch_config('conventional', overrides={'numerics': {'output_rate_hz': 50.0,
+                                                                            **(overrides or {}).get('numerics', {})}})
+        waves = realise_waves(sea, 7, config.waves)
+        stamps = (np.round((start_s - 1.0) / 0.02) + np.arange(0, 3000)) * 0.02
+        motion = FpsoResponse(waves, load_rao_table(config.fpso.rao_path())).motion(stamps)
+        session = LaunchSession(config, sea, 7, start_s, waves=waves)
+        checked = 0
+        for i, stamp in enumerate(stamps):
+            session.push_motion(stamp, motion.displacement[:, i], motion.velocity[:, i], motion.acceleration[:, i])
+            got = session.advance()
+            if session.finished:
+                break
+            if stamp >= start_s:
+                assert got and abs(got[-1]['time_s'] - stamp) < 1e-6, stamp
+                checked += 1
+        assert checked > 2000
+        peaks.append(session.peaks().to_dict())
+    assert peaks[0]['status'] == peaks[1]['status'] == 'released'
+    assert peaks[1]['launch_accel_z_down_max_g'] != peaks[0]['launch_accel_z_down_max_g']   # strides taken

@@ -282,8 +282,9 @@ def dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_p
     A stride is offered only where the forces are smooth over it, judged from the state at
     the step start alone (never from the wave gate's history), so it is the same decision
     whether the run is fed in pieces or in one go: the craft hangs or is lowered (no water,
-    tension control, timed hold or painter), the step count is a multiple of
-    the stride (strides end where pieces of whole motion samples end), the wire is taut
+    tension control, timed hold or painter), the step starts on a multiple of the
+    stride in absolute time (strides end where pieces of whole motion samples end), the
+    wire's stiff mode is resolved (ω·h <= STRIDE_OMEGA_H), the wire is taut
     with margin, the hull, the boom rest and the water are out of the craft's reach over
     the stride at twice its speed (at least 1 m/s). The water is bounded by the realisation's
     sums from an anchor where the wave at the craft was evaluated exactly (renewed at most
@@ -305,7 +306,10 @@ def dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_p
         stride = min(stride, 2)
     while stride > 1 and stride * omega_dt > STRIDE_OMEGA_H:
         stride //= 2
-    if stride < 2 or int(k) % stride != 0:
+    # strides start on multiples of their length in absolute model time, where the motion
+    # samples fall (k/rate stamps): a live run's pieces then end on a stride's end, so no
+    # craft sample waits for the next motion sample
+    if stride < 2 or int(math.floor((t + p[L.P_TIME_ORIGIN]) / p[L.P_DT] + 0.5)) % stride != 0:
         return 1
     h = stride * p[L.P_DT]
     weight = mass * p[L.P_GRAVITY]

@@ -479,8 +479,10 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     j_next = j_first
     t_end = first_start
     disps = vels = accs = times = None
+    held = np.arange(n_runs)   # the runs whose FPSO motion the arrays hold, one row each
     while t_end < last_end and np.any(ctls[:, L.C_STATUS] == RUNNING):
         t_next = min(t_end + _HORIZON_CHUNK_S, last_end)
+        running = np.flatnonzero(ctls[:, L.C_STATUS] == RUNNING)
         if base_motions is not None:   # a given record: run to its end, no further
             t_next = min(last_end, float(base_motions[0].time_s[-1]))
             times = base_motions[0].time_s
@@ -490,7 +492,10 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
         else:
             j_new = int(math.ceil(t_next / dt_motion)) + 2    # two samples past t_next
             grid = np.arange(j_next, j_new) * dt_motion
-            segments = _map_runs(lambda resp: resp.motion(grid), responses)
+            if times is not None:   # an extension: only for the runs still running (a few)
+                keep = np.searchsorted(held, running)
+                disps, vels, accs, held = disps[keep], vels[keep], accs[keep], running
+            segments = _map_runs(lambda r: responses[r].motion(grid), held)
             parts = [np.stack([m.displacement for m in segments]),
                      np.stack([m.velocity for m in segments]),
                      np.stack([m.acceleration for m in segments])]
@@ -501,15 +506,19 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
             else:
                 times, (disps, vels, accs) = grid, parts
             j_next = j_new
-        running = np.flatnonzero(ctls[:, L.C_STATUS] == RUNNING)
+        motion_rows = np.searchsorted(held, running)
+        if motion_rows.size == held.size:      # every held run is running: the arrays as they are
+            run_disps, run_vels, run_accs = disps, vels, accs
+        else:
+            run_disps, run_vels, run_accs = disps[motion_rows], vels[motion_rows], accs[motion_rows]
         k_ends = np.array([last_step(ctls[r], p, t_next) for r in running], dtype=np.int64)
         sub_out = np.zeros((running.size, rows, 2 + L.N_DIAG))
         sub_x, sub_ctl, sub_peaks = xs[running].copy(), ctls[running].copy(), peaks[running].copy()
         # continue each run's output where it stopped
         for i, run in enumerate(running):
             sub_out[i] = outs[run]
-        got = _advance_many(sub_x, sub_ctl, sub_peaks, k_ends, p, times, disps[running],
-                            vels[running], accs[running], w_omega[running], w_k[running],
+        got = _advance_many(sub_x, sub_ctl, sub_peaks, k_ends, p, times, run_disps,
+                            run_vels, run_accs, w_omega[running], w_k[running],
                             w_amp[running], w_phase[running], gusts[running], sub_out, filled[running],
                             luff_tab)
         xs[running], ctls[running], peaks[running] = sub_x, sub_ctl, sub_peaks

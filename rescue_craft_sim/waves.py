@@ -66,6 +66,31 @@ def _uniform_step_s(t: np.ndarray) -> Optional[float]:
     return float(step) if np.max(np.abs(t - grid)) <= tolerance else None
 
 
+_BASIS_BLOCK = 16   # basis rows per block: cos/sin are evaluated for 2·16 rows, not 256
+
+
+def _basis_tables(step_s: float, rows: int, omega_rad_s: np.ndarray) -> tuple:
+    """``cos`` and ``sin(ω_i k Δt)`` for k < rows, (rows, N) each. Row k = 16a + b is the
+    product of exp(iω·16aΔt) and exp(iωbΔt), each evaluated directly (no recurrence), so
+    every entry is within a few ulp of the direct value at an eighth of the cos/sin calls
+    (the tables were 60 % of an ensemble's FPSO-motion synthesis, docs/dynamics.md)."""
+    block, n = _BASIS_BLOCK, omega_rad_s.size
+    n_blocks = -(-rows // block)
+    fine = np.multiply.outer(step_s * np.arange(block), omega_rad_s)              # (16, N)
+    coarse = np.multiply.outer(step_s * block * np.arange(n_blocks), omega_rad_s)  # (rows/16, N)
+    c1, s1, c16, s16 = np.cos(fine), np.sin(fine), np.cos(coarse), np.sin(coarse)
+    cos_table, sin_table = np.empty((n_blocks, block, n)), np.empty((n_blocks, block, n))
+    product = np.empty((block, n))
+    for a in range(n_blocks):      # in place, block by block: no large temporaries
+        np.multiply(c16[a], c1, out=cos_table[a])
+        np.multiply(s16[a], s1, out=product)
+        cos_table[a] -= product
+        np.multiply(s16[a], c1, out=sin_table[a])
+        np.multiply(c16[a], s1, out=product)
+        sin_table[a] += product
+    return cos_table.reshape(-1, n)[:rows], sin_table.reshape(-1, n)[:rows]
+
+
 def harmonic_sum(t_s: np.ndarray, omega_rad_s: np.ndarray, coefficients: np.ndarray,
                  spatial_phase_rad: Optional[np.ndarray] = None) -> np.ndarray:
     """``Re Σ_i c_im exp(i(ω_i t + ψ_i))`` for every column m of ``coefficients``.
@@ -93,8 +118,7 @@ def harmonic_sum(t_s: np.ndarray, omega_rad_s: np.ndarray, coefficients: np.ndar
     step = _uniform_step_s(t) if spatial is None else None
     if step is not None:
         rows = min(_BASIS_ROWS, t.size)
-        offset_phase = np.multiply.outer(step * np.arange(rows), omega)
-        cos_table, sin_table = np.cos(offset_phase), np.sin(offset_phase)
+        cos_table, sin_table = _basis_tables(step, rows, omega)
         for start in range(0, t.size, rows):
             stop = min(start + rows, t.size)
             rotated = coef * np.exp(1j * omega * t[start])[:, None]

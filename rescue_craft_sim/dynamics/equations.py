@@ -420,7 +420,7 @@ def solve_small_flat(w, a0, b0, x0, n_skip):
         w[x0 + row] = acc / w[a0 + 4 * row + row]
 
 
-WORK_SIZE = 144   # scratch floats rhs needs (views, no allocation per call)
+WORK_SIZE = 164   # scratch floats rhs needs (views, no allocation per call)
 
 # The wave gate's memory inside ``work`` (see :func:`wave_may_reach`). ``work`` starts as
 # zeros, which means: gate off, sums not yet taken, no anchor.
@@ -469,6 +469,12 @@ W_WIND_SPEED = 134      # m/s, after the start-up ramp
 TB = 135                # the base point's hull-fixed kinematics (6 floats; BS adds the boom)
 W_SHELL_OFFSET = 141    # forces.hull_shell_terms at that time
 W_SHELL_SLOPE = 142
+# A second slot of the same inputs for the time before (W_TIME2_KEY): a stride's skipped
+# step starts come back to its stages' times (integrator.advance), so two slots answer them
+TIME_SLOT = ((FP, 9), (W_WIND_SPEED, 9))   # (start, length) of the time inputs in work
+W_TIME2_SET = 144
+W_TIME2_KEY = 145
+W_TIME2 = 146           # 18 floats: the FP block, then W_WIND_SPEED .. W_SHELL_SLOPE
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -512,6 +518,18 @@ def time_inputs(t, ctl, p, times, disp, vel, acc, hint, gusts, work):
     work[W_WIND_SPEED] = wind_speed
     work[W_SHELL_OFFSET], work[W_SHELL_SLOPE] = hull_shell_terms(p, work[FP + 0], work[FP + 2])
     work[W_TIME_KEY], work[W_TIME_SET] = t, 1.0
+
+
+@njit(cache=True, error_model='numpy', inline='always')
+def swap_time_slots(work):
+    """Exchange the time inputs (and their key) with the second slot's."""
+    j = W_TIME2
+    for start, length in TIME_SLOT:
+        for i in range(start, start + length):
+            work[i], work[j] = work[j], work[i]
+            j += 1
+    work[W_TIME_KEY], work[W_TIME2_KEY] = work[W_TIME2_KEY], work[W_TIME_KEY]
+    work[W_TIME_SET], work[W_TIME2_SET] = work[W_TIME2_SET], work[W_TIME_SET]
 
 
 @njit(cache=True, error_model='numpy', inline='always')
@@ -600,7 +618,12 @@ def rhs(t, x, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase,
     model_t = t + p[L.P_TIME_ORIGIN]
 
     if work[W_TIME_SET] < 0.5 or work[W_TIME_KEY] != t:
-        time_inputs(t, ctl, p, times, disp, vel, acc, hint, gusts, work)
+        if work[W_TIME2_SET] > 0.5 and work[W_TIME2_KEY] == t:
+            swap_time_slots(work)           # the same values, kept from their time
+        else:
+            if work[W_TIME_SET] > 0.5:
+                swap_time_slots(work)       # keep the current time's in the second slot
+            time_inputs(t, ctl, p, times, disp, vel, acc, hint, gusts, work)
     for i in range(6):
         work[BS + i] = work[TB + i]
 

@@ -296,14 +296,12 @@ def dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_p
     if int(ctl[L.C_PHASE]) > PHASE_LOWERING or ctl[L.C_TENSION_MODE] > 0.5 or ctl[L.C_RELEASED] > 0.5 \
             or p[L.P_PAINTER_ON] > 0.5 or not math.isnan(ctl[L.C_HOLD_PAYOUT]):
         return 1
-    # the stride resolves the craft's stiffest mode on the wire (the stiff branch, below the
-    # absorber's preload) with ω·h <= STRIDE_OMEGA_H. The concept's boom on its luffing
-    # tackle couples a stiffer mode, so it takes at most 2 steps (docs/dynamics.md: at 4 a
-    # launch-phase peak moved 0.8 %, at 2 0.15 %)
+    # the stride resolves the craft's stiffest mode, on the wire's stiff branch (below the
+    # absorber's preload), with ω·h <= STRIDE_OMEGA_H: 2 steps on the short wire of the
+    # hang and the swing-out (26 rad/s), 4 once the wire is about 9 m long (docs/dynamics.md:
+    # with 0.55 the launch-phase peaks moved up to 0.8 %, with 0.35 at most 0.15 %)
     mass = p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]
     omega_dt = math.sqrt(series_stiffness_n_m(p, p[L.P_INITIAL_LENGTH] + x[L.X_S], False) / mass) * p[L.P_DT]
-    if p[L.P_DESIGN_CONCEPT] > 0.5:
-        stride = min(stride, 2)
     while stride > 1 and stride * omega_dt > STRIDE_OMEGA_H:
         stride //= 2
     # strides start on multiples of their length in absolute model time, where the motion

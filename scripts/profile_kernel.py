@@ -103,7 +103,9 @@ def counts(args: argparse.Namespace) -> None:
         c['wave sums'] += 1
         t_ref = math.floor(t / E.WAVE_REF_DT_S + 0.5) * E.WAVE_REF_DT_S
         y_ref = math.floor(y / E.WAVE_REF_DY_M + 0.5) * E.WAVE_REF_DY_M
-        c['grid refreshes'] += cache[2] < 0.5 or cache[0] != t_ref or cache[1] != y_ref
+        other = 3 + 6 * omega.size     # wave_at keeps two grid points
+        c['grid refreshes'] += (cache[2] < 0.5 or cache[0] != t_ref or cache[1] != y_ref) and not (
+            cache[other + 2] > 0.5 and cache[other] == t_ref and cache[other + 1] == y_ref)
         return wave_at(y, t, omega, k, amp, phase, cache, out)
 
     def counted_luff(p, ctl, t):

@@ -1,6 +1,7 @@
-"""Dry strides (numerics.dry_stride, docs/dynamics.md "Dry strides"): where the craft hangs
-dry, clear of the hull and the water, one RK4 step spans up to 4 time steps (2 on the
-concept's boom), its skipped step starts taken on RK4's continuous extension. A model
+"""Strides (numerics.dry_stride, docs/dynamics.md "Strides"): where the craft hangs dry,
+clear of the hull and the water, one RK4 step spans up to 4 time steps (2 while the wire is
+short), and 2 where it floats released clear of the hull; the skipped step starts are
+taken on RK4's continuous extension. A model
 change, so it must keep the physics: every peak of 20 seeds within 0.5 % of single steps
 (issue 13), the same outcomes, events at the same steps, every step start still judged and
 written, and a run fed in pieces still equal to the run in one go.
@@ -42,8 +43,8 @@ def _differences(fine: list, coarse: list) -> tuple:
 @pytest.mark.parametrize('sea_state', [3, 5])
 @pytest.mark.parametrize('design', ['conventional', 'concept'])
 def test_every_peak_of_20_seeds_stays_within_half_a_percent_of_single_steps(design: str, sea_state: int) -> None:
-    """Measured (docs/dynamics.md): 0.11 % at most, the launch-phase vertical accelerations;
-    the splash-zone peaks 0.03 %. (Sea state 7's hull impacts are chaotic: a 1e-4 change
+    """Measured (docs/dynamics.md): 0.15 % at most, the launch-phase vertical accelerations;
+    the splash-zone and released peaks 0.05 %. (Sea state 7's hull impacts are chaotic: a 1e-4 change
     before the water moves single seeds' contact peaks by tens of percent, as halving the
     step does; there the ensemble statistics are compared, test below.)"""
     sea = sea_state_by_number(sea_state)
@@ -111,7 +112,7 @@ def test_every_step_start_is_still_written_and_the_series_match(design: str) -> 
 
 def test_timed_entry_runs_take_no_stride() -> None:
     """A timed hold brakes the winch at a pay-out reached mid-step: those runs keep single
-    steps, bit for bit."""
+    steps throughout, bit for bit."""
     sea = sea_state_by_number(3)
     timed = {'sequence': {'timed_entry': True}}
     fine = simulate_ensemble(load_launch_config('conventional', overrides={**timed, **SINGLE}), sea, [1, 2],

@@ -132,8 +132,9 @@ WAVE_REF_DY_M = 0.1
 @njit(cache=True, error_model='numpy')
 def wave_cache_size(n_components: int) -> int:
     """Length of the per-run cache array :func:`wave_at` needs: the grid point, then the
-    phasors there, room for the phasors carried to (y, t), and the products k ω and ω²."""
-    return 3 + 6 * n_components
+    phasors there, room for the phasors carried to (y, t), the products k ω and ω², and a
+    second grid point with its phasors (the one before)."""
+    return 6 + 8 * n_components
 
 
 @njit(cache=True, error_model='numpy')
@@ -158,11 +159,20 @@ def wave_at(y, t, omega, k, amp, phase, cache, out):
             kw[i] = k[i] * omega[i]
             ww[i] = omega[i] * omega[i]
     if cache[2] < 0.5 or cache[0] != t_ref or cache[1] != y_ref:
-        for i in range(n):
-            psi = omega[i] * t_ref + k[i] * y_ref + phase[i]
-            cache[3 + i] = amp[i] * math.cos(psi)
-            cache[3 + n + i] = amp[i] * math.sin(psi)
-        cache[0], cache[1], cache[2] = t_ref, y_ref, 1.0
+        # the grid point before is kept in a second slot: a dry stride's skipped step
+        # start comes back to it after the stride's last stage (integrator.advance)
+        other = 3 + 6 * n
+        hit = cache[other + 2] > 0.5 and cache[other] == t_ref and cache[other + 1] == y_ref
+        for i in range(3):
+            cache[i], cache[other + i] = cache[other + i], cache[i]
+        for i in range(3, 3 + 2 * n):
+            cache[i], cache[other + i] = cache[other + i], cache[i]
+        if not hit:
+            for i in range(n):
+                psi = omega[i] * t_ref + k[i] * y_ref + phase[i]
+                cache[3 + i] = amp[i] * math.cos(psi)
+                cache[3 + n + i] = amp[i] * math.sin(psi)
+            cache[0], cache[1], cache[2] = t_ref, y_ref, 1.0
     dt = t - t_ref
     dy = y - y_ref
     ref_re = cache[3:3 + n]

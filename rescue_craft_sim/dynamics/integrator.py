@@ -281,18 +281,30 @@ def dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_p
 
     A stride is offered only where the forces are smooth over it, judged from the state at
     the step start alone (never from the wave gate's history), so it is the same decision
-    whether the run is fed in pieces or in one go: the craft hangs or is lowered (no water,
-    tension control, timed hold or painter), the step starts on a multiple of the
-    stride in absolute time (strides end where pieces of whole motion samples end), the
-    wire's stiff mode is resolved (ω·h <= STRIDE_OMEGA_H), the wire is taut
-    with margin, the hull, the boom rest and the water are out of the craft's reach over
-    the stride at twice its speed (at least 1 m/s). The water is bounded by the realisation's
-    sums from an anchor where the wave at the craft was evaluated exactly (renewed at most
-    every STRIDE_ANCHOR_S, kept in ctl), or by P_WAVE_BOUND. :func:`advance` still takes
-    the stride back if an event or a contact falls inside it."""
+    whether the run is fed in pieces or in one go. No timed hold or painter line, and the
+    step count a multiple of the stride (strides end where pieces of whole motion samples
+    end). Then either the craft hangs or is lowered dry: no tension control, the wire's
+    stiff mode resolved (ω·h <= STRIDE_OMEGA_H), the wire taut with margin, the hull, the
+    boom rest and the water out of the craft's reach over the stride at twice its speed
+    (at least 1 m/s), the water bounded by the realisation's sums from an anchor where the
+    wave at the craft was evaluated exactly (renewed at most every STRIDE_ANCHOR_S, kept in
+    ctl) or by P_WAVE_BOUND. Or it floats released, clear of the hull, keel wet and deck
+    dry: 2 steps. :func:`advance` still takes the stride back if an event or a contact
+    falls inside it."""
     stride = int(p[L.P_DRY_STRIDE])
     if stride < 2:
         return 1
+    if ctl[L.C_RELEASED] > 0.5 and int(ctl[L.C_PHASE]) == PHASE_RELEASED and p[L.P_PAINTER_ON] < 0.5:
+        # afloat and free of the wire: its stiffest mode is the heave in the water (~5 rad/s)
+        stride = 2
+        if int(k) % stride != 0 or not math.isnan(ctl[L.C_HOLD_PAYOUT]):
+            return 1
+        h = stride * p[L.P_DT]
+        sideways = 2.0 * h * (abs(diag[L.D_CRAFT_VY]) + abs(diag[L.D_NOCK_VY]) + STRIDE_MIN_SPEED_M_S)
+        if diag[L.D_HULL_CLEARANCE] < sideways + 0.05 or diag[L.D_DRAFT] <= 0.0 \
+                or diag[L.D_DRAFT] >= p[L.P_CRAFT_HEIGHT]:
+            return 1
+        return stride
     if int(ctl[L.C_PHASE]) > PHASE_LOWERING or ctl[L.C_TENSION_MODE] > 0.5 or ctl[L.C_RELEASED] > 0.5 \
             or p[L.P_PAINTER_ON] > 0.5 or not math.isnan(ctl[L.C_HOLD_PAYOUT]):
         return 1
@@ -304,10 +316,10 @@ def dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_p
     omega_dt = math.sqrt(series_stiffness_n_m(p, p[L.P_INITIAL_LENGTH] + x[L.X_S], False) / mass) * p[L.P_DT]
     while stride > 1 and stride * omega_dt > STRIDE_OMEGA_H:
         stride //= 2
-    # strides start on multiples of their length in absolute model time, where the motion
-    # samples fall (k/rate stamps): a live run's pieces then end on a stride's end, so no
-    # craft sample waits for the next motion sample
-    if stride < 2 or int(math.floor((t + p[L.P_TIME_ORIGIN]) / p[L.P_DT] + 0.5)) % stride != 0:
+    # strides start on multiples of their length in steps from the run's start, which a
+    # live session takes at a motion stamp: with samples every 4 steps (50 Hz) its pieces
+    # end on a stride's end, so no craft sample waits for the next motion sample
+    if stride < 2 or int(k) % stride != 0:
         return 1
     h = stride * p[L.P_DT]
     weight = mass * p[L.P_GRAVITY]
@@ -351,11 +363,15 @@ def dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_p
 
 
 @njit(cache=True, error_model='numpy', inline='always')
-def stride_kept(x, p, diag):
+def stride_kept(x, p, diag, released):
     """False where a stride must be taken back: a hull contact, a slack wire, water at the
     keel or the concept's boom on its rest at one of its evaluations (each a one-sided
     contact that needs the single steps' resolution)."""
-    return diag[L.D_COLLISION_FORCE] <= 0.0 and diag[L.D_WIRE_TENSION] > 0.0 and diag[L.D_DRAFT] <= 0.0 \
+    if diag[L.D_COLLISION_FORCE] > 0.0:
+        return False
+    if released:      # afloat: the keel stays wet and the deck dry
+        return 0.0 < diag[L.D_DRAFT] < p[L.P_CRAFT_HEIGHT]
+    return diag[L.D_WIRE_TENSION] > 0.0 and diag[L.D_DRAFT] <= 0.0 \
         and (p[L.P_DESIGN_CONCEPT] < 0.5 or x[L.X_BETA] > p[L.P_BOOM_REST_RAD])
 
 
@@ -421,6 +437,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
             stride = dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_phase, work)
             if stride > 1 and k + stride > k_end:
                 break       # the piece ends mid-stride: the next piece takes it (pieces = one go)
+        released = ctl[L.C_RELEASED] > 0.5
         while True:
             if stride == 1:
                 h = dt
@@ -434,15 +451,15 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
             for i in range(n):
                 xs[i] = x[i] + 0.5 * h * k1[i]
             rhs(t_half, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
-            kept = kept and stride_kept(xs, p, scratch)
+            kept = kept and stride_kept(xs, p, scratch, released)
             for i in range(n):
                 xs[i] = x[i] + 0.5 * h * k2[i]
             rhs(t_half, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k3, scratch)
-            kept = kept and stride_kept(xs, p, scratch)
+            kept = kept and stride_kept(xs, p, scratch, released)
             for i in range(n):
                 xs[i] = x[i] + h * k3[i]
             rhs(t_full, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k4, scratch)
-            kept = kept and stride_kept(xs, p, scratch)
+            kept = kept and stride_kept(xs, p, scratch, released)
             if stride == 1:
                 for i in range(n):
                     x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
@@ -471,7 +488,7 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
                     for i in range(ctl.size):      # an event inside the stride: take it back
                         if ctl[i] != ctl_seq[i] and not (math.isnan(ctl[i]) and math.isnan(ctl_seq[i])):
                             kept = False
-                    if not (kept and stride_kept(xs, p, scratch)):
+                    if not (kept and stride_kept(xs, p, scratch, released)):
                         kept = False
                         break
                     record_peaks(ctl, p, scratch, peaks)

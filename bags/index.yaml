@@ -49,9 +49,9 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 30.075000000000003
-    launch_accel_y_max_g: 0.006608432919152717
-    splash_accel_z_up_max_g: 0.27512551837381044
-    wire_tension_max_n: 36900.186613668346
+    launch_accel_y_max_g: 0.006608432919152723
+    splash_accel_z_up_max_g: 0.2751255183738107
+    wire_tension_max_n: 36900.18661366834
     collision_count: 0
     hull_clearance_min_m: 0.3426297502569753
     slack_events: 1
@@ -145,9 +145,9 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 30.47
-    launch_accel_y_max_g: 0.016125114167815657
-    splash_accel_z_up_max_g: 0.3433176895042953
-    wire_tension_max_n: 36986.191498278415
+    launch_accel_y_max_g: 0.016125114167815608
+    splash_accel_z_up_max_g: 0.34331768950429586
+    wire_tension_max_n: 36986.191498278444
     collision_count: 1
     hull_clearance_min_m: -0.02375156101457776
     slack_events: 1
@@ -241,9 +241,9 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 31.119999999999997
-    launch_accel_y_max_g: 1.9262878755220236
-    splash_accel_z_up_max_g: 0.352581165655756
-    wire_tension_max_n: 37250.98194418719
+    launch_accel_y_max_g: 1.9262878755220139
+    splash_accel_z_up_max_g: 0.3525811656557528
+    wire_tension_max_n: 37250.981944187195
     collision_count: 1
     hull_clearance_min_m: -0.027549493740927744
     slack_events: 1
@@ -337,9 +337,9 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 28.71
-    launch_accel_y_max_g: 2.0774143805371788
-    splash_accel_z_up_max_g: 0.3895436759295926
-    wire_tension_max_n: 38060.87612981437
+    launch_accel_y_max_g: 2.0774143805367036
+    splash_accel_z_up_max_g: 0.3895436759295737
+    wire_tension_max_n: 38060.87612981442
     collision_count: 3
     hull_clearance_min_m: -0.02978470204800132
     slack_events: 1
@@ -433,11 +433,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 31.740000000000002
-    launch_accel_y_max_g: 2.5860737377411422
-    splash_accel_z_up_max_g: 0.44198481278302165
-    wire_tension_max_n: 39310.51174204293
+    launch_accel_y_max_g: 2.5860737377396172
+    splash_accel_z_up_max_g: 0.44198481278303586
+    wire_tension_max_n: 39310.51174204303
     collision_count: 6
-    hull_clearance_min_m: -0.03766649479301165
+    hull_clearance_min_m: -0.03766649479299744
     slack_events: 1
 - name: ss6_concept
   path: ss6_concept
@@ -529,11 +529,11 @@ scenarios:
   launch:
     status: released
     time_to_water_s: 27.075000000000003
-    launch_accel_y_max_g: 1.7129985814030304
-    splash_accel_z_up_max_g: 0.6827603740264003
-    wire_tension_max_n: 40115.34239523558
+    launch_accel_y_max_g: 1.712998581403032
+    splash_accel_z_up_max_g: 0.6827603740262674
+    wire_tension_max_n: 40115.342395235675
     collision_count: 21
-    hull_clearance_min_m: -0.05348684426423134
+    hull_clearance_min_m: -0.05348684426355632
     slack_events: 1
 - name: ss7_concept
   path: ss7_concept
@@ -623,11 +623,11 @@ scenarios:
   launch:
     status: capsized
     time_to_water_s: 29.78
-    launch_accel_y_max_g: 4.662039851267013
-    splash_accel_z_up_max_g: 0.9078934995434192
-    wire_tension_max_n: 44897.93595399601
+    launch_accel_y_max_g: 4.6620398512671235
+    splash_accel_z_up_max_g: 0.9078934995432572
+    wire_tension_max_n: 44897.93595399562
     collision_count: 18
-    hull_clearance_min_m: -0.20027115464005618
+    hull_clearance_min_m: -0.20027115463997802
     slack_events: 1
 - name: ss8_concept
   path: ss8_concept

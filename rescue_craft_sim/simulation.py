@@ -492,10 +492,11 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
         else:
             j_new = int(math.ceil(t_next / dt_motion)) + 2    # two samples past t_next
             grid = np.arange(j_next, j_new) * dt_motion
-            if times is not None:   # an extension: only for the runs still running (a few)
+            if disps is not None and vels is not None and accs is not None:
+                # an extension: only for the runs still running (a few)
                 keep = np.searchsorted(held, running)
                 disps, vels, accs, held = disps[keep], vels[keep], accs[keep], running
-            segments = _map_runs(lambda r: responses[r].motion(grid), held)
+            segments = _map_runs(lambda r: responses[r].motion(grid), held.tolist())
             parts = [np.stack([m.displacement for m in segments]),
                      np.stack([m.velocity for m in segments]),
                      np.stack([m.acceleration for m in segments])]

@@ -1,6 +1,6 @@
 # Launch advisor: Monte-Carlo prediction settings (rescue_craft_sim/advisory.py AdvisorSettings;
 # docs/decision.md). Plain YAML (the launch_advisor node maps its ROS parameters onto these).
-n_runs: 200                 # ensemble size (launches per prediction): bounded by the 15 s freshness budget after a
+n_runs: 400                 # ensemble size (launches per prediction): bounded by the 15 s freshness budget after a
                             # sea-state change, measured in the live graph (docs/decision.md §4), not by period_s
 seed: 1                     # first seed of the ensemble: seeds seed .. seed + n_runs - 1, the same every cycle
 period_s: 30.0              # how often the node re-predicts

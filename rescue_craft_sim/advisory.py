@@ -76,7 +76,7 @@ class Advisory:
 class AdvisorSettings:
     """Prediction settings of the live advisor (config/advisor.yaml)."""
 
-    n_runs: int = integer(200, 'ensemble size (docs/decision.md §4: sized to period_s)', lo=1, hi=100_000)
+    n_runs: int = integer(400, 'ensemble size (docs/decision.md §4: sized to the freshness budget)', lo=1, hi=100_000)
     seed: int = integer(1, 'first seed of the ensemble', lo=0)
     period_s: float = num(30.0, 's', 'node timer', lo=0.0, lo_exclusive=True)
     source: str = choice('auto', SOURCE_CHOICES, 'which input the prediction uses')

@@ -229,7 +229,11 @@ class RespawnPolicy:
     backoff_max_s)`` seconds."""
 
     max_respawns: int = 3
-    backoff_initial_s: float = 1.0
+    # 2 s: a restarted node's start-up (imports, ~1 s of CPU) must not compete with the
+    # advisor while it declares the death STALE (within 2 s: stale_after_s + check_period_s).
+    # Restarted after 1 s, the motion source's STALE came 1.80-2.04 s after its SIGKILL (9
+    # runs), after 3 s at 1.80 s in 5 of 5 (test/test_graph_respawn.py).
+    backoff_initial_s: float = 2.0
     backoff_factor: float = 2.0
     backoff_max_s: float = 16.0
 

@@ -11,9 +11,9 @@ A timed test by request of the issue: the bound is the product's promise (15 s);
 measured is printed (`scripts/run_tests.sh test/test_advisory_freshness.py -s`). On a
 machine loaded beyond 1.5 times its cores by other jobs (the suite itself runs one test at a
 time), before the test or while it ran, the ensemble cannot finish in time whatever the code
-does, so the test skips with the load it saw instead of failing on it. Measured here: 6.2 s
-on the idle machine (200 runs, sea state 5; 13.6 s with 400), 10.8 s at load 2.0, 15.1 s at
-load 3.7.
+does, so the test skips with the load it saw instead of failing on it. Measured here with
+model 0.3.0: 7.9-8.2 s (the default 400 runs, sea state 5, load average 1.8-2.0), 4.1-4.8 s
+with 200 runs; before it 6.2 s with 200 runs idle, 10.8 s at load 2.0, 15.1 s at load 3.7.
 """
 from __future__ import annotations
 

@@ -45,7 +45,7 @@ def test_a_killed_motion_source_is_restarted_and_the_advisory_recovers():
                                    lambda msg: advisories.append((time.monotonic(), msg)), qos.LATCHED)
         command = [sys.executable, '-m', 'rescue_craft_sim.cli', 'graph', '--duration', '900',
                    '--trigger-at', '-1', '--sea-state', '3', '--runs', '4', '--max-respawns', '1',
-                   '--respawn-backoff', '1', '--domain-id', str(DOMAIN_ID),
+                   '--respawn-backoff', '2', '--domain-id', str(DOMAIN_ID),
                    '--node-param', 'launch_advisor:workers:=1', '--node-param', 'launch_advisor:period_s:=10.0']
         graph = g.supervisor.start('graph', command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT)
         lines: List[Tuple[float, str]] = []
@@ -89,7 +89,7 @@ def test_a_killed_motion_source_is_restarted_and_the_advisory_recovers():
                        if t < killed_at + stale_after_s), 'a GO between the kill and the STALE'
 
         spin_until(lambda: 'restarted fpso_motion' in output(), 30.0, 'the restart')
-        assert re.search(r'node fpso_motion \(pid \d+\) died \(killed by SIGKILL\); restarting in 1 s '
+        assert re.search(r'node fpso_motion \(pid \d+\) died \(killed by SIGKILL\); restarting in 2 s '
                          r'\(respawn 1 of 1\)', output()), output()
         restarted_at = next(t for t, line in lines if 'restarted fpso_motion' in line)
         after = pids()

@@ -82,9 +82,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--namespace', default='', metavar='NS',
                         help='ROS namespace of every node of the graph, e.g. port (topics /NS/..., '
                              'status names NS/<node>, its own /NS/clock); default: none')
-    parser.add_argument('--respawn-backoff', type=float, default=1.0, metavar='S',
+    parser.add_argument('--respawn-backoff', type=float, default=2.0, metavar='S',
                         help='wait before the first restart of a node, s; doubles per restart, at most '
-                             '16 s (default 1)')
+                             '16 s (default 2: past the 2 s within which the advisory goes STALE)')
 
 
 def _check(args: argparse.Namespace) -> None:

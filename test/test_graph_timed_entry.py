@@ -3,7 +3,8 @@
 - the option reaches both nodes (launch_window searches entry times, launch_dynamics holds for
   them), needs --windows, and the ROS launch file has the same argument;
 - over real DDS on simulated time: the craft, launched before any window exists, is lowered
-  to its hold height and held there (no window: no entry); the first fresh window's
+  to its hold height and held there (no window: no entry; with model 0.3.0's faster searches
+  the first window may come before the hold height is reached); the newest fresh window's
   ``best_entry_s`` sets the entry; the winch pays out again one nominal descent before it
   and the craft reaches the water at about that time, not before.
 
@@ -124,8 +125,9 @@ def test_the_live_graph_holds_the_craft_and_enters_at_the_windows_best_entry():
     assert round(entry_s, 3) in best, (entry_s, best)
     hold_height = float(next(v['hold_height_m'] for v in fresh if 'hold_height_m' in v))
     descent = descent_time_s(load_launch_config('conventional'), hold_height)
-    # held first (no window yet), and for a while
-    assert times['hold'] < times['entry_time'] and times['resume'] - times['hold'] > 5.0
+    # held, and for a while: until the window's entry, whether the window came before the
+    # hold height was reached (a fast search) or after it (no window yet: no entry)
+    assert times['hold'] < times['resume'] and times['resume'] - times['hold'] > 5.0
     # the winch paid out again one nominal descent before the entry (to a kernel step), not
     # earlier; at once if the window came later than that (a slow search)
     assert times['resume'] == pytest.approx(max(entry_s - descent, float(entry_events[-1]['t_s'])), abs=0.05)

@@ -372,24 +372,33 @@ def default_executor() -> Any:
     return SingleThreadedExecutor()
 
 
-class _Terminated(Exception):
-    """SIGTERM, when the node handles the signals itself (``signals_after_close``)."""
-
-
 _SIGNALLED = False
 """Set by this module's signal handlers: a shutdown by signal is under way."""
 
+SIGNAL_POLL_S = 0.2
+"""The spin loop looks at ``_SIGNALLED`` at least this often (s of steady time)."""
 
-def _raise_interrupted(_signum: int, _frame: Any) -> None:
+
+def _note_signal(_signum: int, _frame: Any) -> None:
+    """SIGINT / SIGTERM: only note it. The spin loop ends at its next step, a safe point.
+    (Raising KeyboardInterrupt here, at whatever bytecode the main thread is at, once
+    interrupted rclpy's Task.__init__ mid-way; the half-made Task's __del__ then printed an
+    "Exception ignored" traceback on Ctrl-C.)"""
     global _SIGNALLED
     _SIGNALLED = True
-    raise KeyboardInterrupt
 
 
-def _raise_terminated(_signum: int, _frame: Any) -> None:
-    global _SIGNALLED
-    _SIGNALLED = True
-    raise _Terminated()
+def _spin(executor: Any) -> None:
+    """``executor.spin()`` that a signal ends between two callbacks: each step waits at most
+    SIGNAL_POLL_S, then the loop looks at the signal flag and the context. An executor
+    stand-in without ``spin_once`` (graph_driver's) runs its own loop, which ends when
+    rclpy's handler shuts the context down."""
+    step = getattr(executor, 'spin_once', None)
+    if step is None:
+        executor.spin()
+        return
+    while not _SIGNALLED and rclpy.ok():
+        step(timeout_sec=SIGNAL_POLL_S)
 
 
 def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None,
@@ -403,7 +412,8 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
     rclpy's own handlers would shut the context down first. A Python signal handler runs
     only when the executor's wait returns, so a steady-clock timer wakes it every 0.2 s: a
     timer on ROS time would not (under ``use_sim_time`` with /clock gone, e.g. the graph's
-    driver stopped first, the node would wait until the supervisor's SIGKILL)."""
+    driver stopped first, the node would wait until the supervisor's SIGKILL). Either way
+    the handlers only note the signal and the spin loop ends at a safe point (:func:`_spin`)."""
     global _PROCESS_ARGS
     argv = list(sys.argv if args is None else args)
     _PROCESS_ARGS = argv
@@ -411,13 +421,13 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
     executor = None
     status = 0
     try:
-        signal.signal(signal.SIGINT, _raise_interrupted)  # undo nodes/__init__'s start-up handler
+        signal.signal(signal.SIGINT, _note_signal)  # undo nodes/__init__'s start-up handler
         if signals_after_close:
-            signal.signal(signal.SIGTERM, _raise_terminated)
+            signal.signal(signal.SIGTERM, _note_signal)
             options = SignalHandlerOptions.NO
         else:
             # rclpy's own handlers (SIGINT and SIGTERM) wake the executor's wait and shut the
-            # context down; spin then ends with KeyboardInterrupt or ExternalShutdownException.
+            # context down; the spin then ends (or with ExternalShutdownException).
             signal.signal(signal.SIGTERM, signal.SIG_DFL)
             options = SignalHandlerOptions.ALL
         _check_params_files(argv)
@@ -427,8 +437,9 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
             node.create_timer(0.2, lambda: None, clock=Clock(clock_type=ClockType.STEADY_TIME))
         executor = executor_factory()
         executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException, _Terminated):
+        if not _SIGNALLED:
+            _spin(executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except StartupError as error:
         print(f'{argv[0] if argv else "node"}: error: {error}', file=sys.stderr)

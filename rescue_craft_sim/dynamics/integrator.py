@@ -451,15 +451,15 @@ def advance(x, ctl, peaks, k_end, p, times, disp, vel, acc, w_omega, w_k, w_amp,
             for i in range(n):
                 xs[i] = x[i] + 0.5 * h * k1[i]
             rhs(t_half, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k2, scratch)
-            kept = kept and stride_kept(xs, p, scratch, released)
+            kept = kept and (stride == 1 or stride_kept(xs, p, scratch, released))
             for i in range(n):
                 xs[i] = x[i] + 0.5 * h * k2[i]
             rhs(t_half, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k3, scratch)
-            kept = kept and stride_kept(xs, p, scratch, released)
+            kept = kept and (stride == 1 or stride_kept(xs, p, scratch, released))
             for i in range(n):
                 xs[i] = x[i] + h * k3[i]
             rhs(t_full, xs, ctl, p, times, disp, vel, acc, hint, w_omega, w_k, w_amp, w_phase, gusts, luff_tab, wave_cache, work, k4, scratch)
-            kept = kept and stride_kept(xs, p, scratch, released)
+            kept = kept and (stride == 1 or stride_kept(xs, p, scratch, released))
             if stride == 1:
                 for i in range(n):
                     x[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])

@@ -275,6 +275,14 @@ STRIDE_MIN_SPEED_M_S = 1.0   # speeds below this count as this when the stride's
 STRIDE_OMEGA_H = 0.35        # the largest ω·h of the wire's stiff mode a stride may take
 
 
+@njit(cache=True, error_model='numpy', inline='always')
+def _hull_clear(diag, h):
+    """The hull out of the craft's reach over a stride of h s: the gap exceeds what the craft
+    and the hull side (as fast as the nock) close at twice their speeds, plus 5 cm."""
+    sideways = 2.0 * h * (abs(diag[L.D_CRAFT_VY]) + abs(diag[L.D_NOCK_VY]) + STRIDE_MIN_SPEED_M_S)
+    return diag[L.D_HULL_CLEARANCE] >= sideways + 0.05
+
+
 @njit(cache=True, error_model='numpy')
 def dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_phase, work):
     """How many time steps the next RK4 step may span (numerics.dry_stride; 1: one).
@@ -292,21 +300,15 @@ def dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_p
     dry: 2 steps. :func:`advance` still takes the stride back if an event or a contact
     falls inside it."""
     stride = int(p[L.P_DRY_STRIDE])
-    if stride < 2:
+    if stride < 2 or p[L.P_PAINTER_ON] > 0.5 or not math.isnan(ctl[L.C_HOLD_PAYOUT]):
         return 1
-    if ctl[L.C_RELEASED] > 0.5 and int(ctl[L.C_PHASE]) == PHASE_RELEASED and p[L.P_PAINTER_ON] < 0.5:
+    if int(ctl[L.C_PHASE]) == PHASE_RELEASED:
         # afloat and free of the wire: its stiffest mode is the heave in the water (~5 rad/s)
-        stride = 2
-        if int(k) % stride != 0 or not math.isnan(ctl[L.C_HOLD_PAYOUT]):
-            return 1
-        h = stride * p[L.P_DT]
-        sideways = 2.0 * h * (abs(diag[L.D_CRAFT_VY]) + abs(diag[L.D_NOCK_VY]) + STRIDE_MIN_SPEED_M_S)
-        if diag[L.D_HULL_CLEARANCE] < sideways + 0.05 or diag[L.D_DRAFT] <= 0.0 \
+        if int(k) % 2 != 0 or not _hull_clear(diag, 2.0 * p[L.P_DT]) or diag[L.D_DRAFT] <= 0.0 \
                 or diag[L.D_DRAFT] >= p[L.P_CRAFT_HEIGHT]:
             return 1
-        return stride
-    if int(ctl[L.C_PHASE]) > PHASE_LOWERING or ctl[L.C_TENSION_MODE] > 0.5 or ctl[L.C_RELEASED] > 0.5 \
-            or p[L.P_PAINTER_ON] > 0.5 or not math.isnan(ctl[L.C_HOLD_PAYOUT]):
+        return 2
+    if int(ctl[L.C_PHASE]) > PHASE_LOWERING or ctl[L.C_TENSION_MODE] > 0.5:
         return 1
     # the stride resolves the craft's stiffest mode, on the wire's stiff branch (below the
     # absorber's preload), with ω·h <= STRIDE_OMEGA_H: 2 steps on the short wire of the
@@ -325,8 +327,7 @@ def dry_stride(t, k, x, ctl, p, diag, wave_cache, wave, w_omega, w_k, w_amp, w_p
     weight = mass * p[L.P_GRAVITY]
     if diag[L.D_WIRE_TENSION] < STRIDE_TAUT_FRACTION * weight:
         return 1
-    sideways = 2.0 * h * (abs(diag[L.D_CRAFT_VY]) + abs(diag[L.D_NOCK_VY]) + STRIDE_MIN_SPEED_M_S)
-    if diag[L.D_HULL_CLEARANCE] < sideways + 0.05:
+    if not _hull_clear(diag, h):
         return 1
     if p[L.P_DESIGN_CONCEPT] > 0.5 and \
             x[L.X_BETA] - p[L.P_BOOM_REST_RAD] < 2.0 * h * abs(x[L.X_BETA_DOT]) + 1e-3:

@@ -437,8 +437,7 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
             node.create_timer(0.2, lambda: None, clock=Clock(clock_type=ClockType.STEADY_TIME))
         executor = executor_factory()
         executor.add_node(node)
-        if not _SIGNALLED:
-            _spin(executor)
+        _spin(executor)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except StartupError as error:

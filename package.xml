@@ -20,6 +20,7 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>ament_index_python</exec_depend>
   <exec_depend>launch</exec_depend>
@@ -28,20 +29,22 @@
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-ruamel.yaml</exec_depend>
-  <!-- optional: plots (rescue_craft_sim/plots.py) -->
+  <!-- optional: plots (rescue_craft_sim/studies/plots.py) -->
   <exec_depend>python3-matplotlib</exec_depend>
   <!-- pip dependencies (no rosdep key; install with pip, pinned in constraints.txt):
-       pip: rosbags      (bag_io.py: rosbag2 bags without rosbag2)
+       pip: rosbags      (bags/reader.py: rosbag2 bags without rosbag2)
        pip: numba        (compiled dynamics kernels)
        pip: aiohttp      (bridge_display web server)
-       pip: mcap         (bag_writer.py: the crash-safe MCAP writer with CRCs)
+       pip: mcap         (bags/writer.py: the crash-safe MCAP writer with CRCs)
        pip: zstandard, lz4 (bag_verify.py: decompress chunks to check their CRCs)
-       pip: distributed  (cluster.py: workability / predict on Dask, - -scheduler)
+       pip: distributed  (studies/cluster.py: workability / predict on Dask, - -scheduler)
        test, pip: mcap-ros2-support (independent bag reader), selenium (browser test,
-       against Debian's chromium and chromium-driver: scripts/install_browser.sh) -->
+       against Debian's chromium and chromium-driver: scripts/install_browser.sh),
+       pynmea2 (independent IEC 61162-1 / NMEA 0183 parser for the alert and sensor sentences) -->
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-catkin-pkg</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

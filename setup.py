@@ -22,22 +22,22 @@ def _config_files() -> list:
     return entries
 
 
-# the node list has one home, rescue_craft_sim/node_names.py (read as a file: no package import here)
+# the node list has one home, rescue_craft_sim/settings/node_names.py (read as a file: no package import here)
 _NAMES: dict = {}
-exec(open(os.path.join(os.path.dirname(os.path.abspath(__file__)), PACKAGE, 'node_names.py'),
+exec(open(os.path.join(os.path.dirname(os.path.abspath(__file__)), PACKAGE, 'settings', 'node_names.py'),
           encoding='utf-8').read(), _NAMES)
 NODES = {name: name for name in _NAMES['NODE_EXECUTABLES']}
 
 
 def _node_entry_points() -> list:
-    return [f'{exe} = {PACKAGE}.nodes.{module}:main' for exe, module in NODES.items()]
+    return [f'{exe} = {PACKAGE}.ros.nodes.{module}:main' for exe, module in NODES.items()]
 
 
 setup(
     name=PACKAGE,
     version='0.1.0',
     packages=find_packages(exclude=['test']),
-    package_data={PACKAGE: ['py.typed', 'web/*']},
+    package_data={PACKAGE: ['py.typed', 'display/web/*']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + PACKAGE]),
         ('share/' + PACKAGE, ['package.xml']),
@@ -56,7 +56,7 @@ setup(
         'console_scripts': [
             'rescue-craft-sim = rescue_craft_sim.cli:main',
             # bridge-side example consumer of the advisory (docs/ros_interface.md)
-            'rescue-craft-sim-console = rescue_craft_sim.nodes.advisory_console:main',
+            'rescue-craft-sim-console = rescue_craft_sim.ros.nodes.advisory_console:main',
             *_node_entry_points(),
         ],
     },

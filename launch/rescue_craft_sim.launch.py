@@ -2,20 +2,26 @@
 
     ros2 launch rescue_craft_sim rescue_craft_sim.launch.py [design:=concept] [sea_state:=6]
         [seed:=1] [use_sim_time:=true] [record:=/path/to/new_bag] [windows:=true] [timed_entry:=true]
-        [display:=true]
-        [display_port:=8080] [discovery_range:=LOCALHOST] [log_level:=warn]
+        [display:=true] [scene:=false]
+        [display_port:=8080] [alerts:=true] [alerts_host:=127.0.0.1] [alerts_port:=60010]
+        [discovery_range:=LOCALHOST] [log_level:=warn]
         [launch_side:=starboard] [namespace:=starboard]
 
-The same nodes and params files as ``rescue-craft-sim graph`` (rescue_craft_sim/graph.py):
+The same nodes and params files as ``rescue-craft-sim graph`` (rescue_craft_sim/supervisor/graph.py):
 fpso_motion, launch_dynamics, limit_monitor and launch_advisor, each with
 share/rescue_craft_sim/config/nodes/<node>.yaml, plus wave_radar and launch_window with
 ``windows:=true`` (``graph --windows``; ``timed_entry:=true`` is ``graph --timed-entry``:
 the timed water entry, passed to launch_window and launch_dynamics) and bag_recorder with
 ``record:=DIR`` (the bag folder to create). ``display:=true`` adds the bridge display (web
-page on 127.0.0.1:``display_port``).
-The nodes that ``graph`` restarts (all but bag_recorder) and the bridge display are respawned
-``RESPAWN_DELAY_S`` after they die (ros2 launch has a fixed delay and no restart limit; the
-graph backs off from 1 s to 16 s and gives up after 3). DDS stays on this
+page on 127.0.0.1:``display_port``). ``alerts:=true`` adds bridge_alerts (``graph --alerts
+HOST:PORT``: IEC 61162-1 bridge alerts over UDP to ``alerts_host``:``alerts_port``).
+page on 127.0.0.1:``display_port``). The ``scene`` node (visualization_msgs/MarkerArray on
+``scene`` for RViz and Foxglove, config/rviz/ and config/foxglove/) runs unless ``scene:=false``
+(``graph --no-scene``).
+The nodes that ``graph`` restarts and the bridge display are respawned ``RESPAWN_DELAY_S``
+after they die (ros2 launch has a fixed delay and no restart limit; the graph backs off from
+1 s to 16 s and gives up after 3); bag_recorder is not (graph restarts it into a new bag
+folder; a respawn here would give it its existing one, which it refuses). DDS stays on this
 computer by default (ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST, ROS_LOCALHOST_ONLY unset,
 the package's Fast DDS profile for quick discovery); ``discovery_range:=SUBNET`` spreads
 the graph over the ship's network.
@@ -79,7 +85,14 @@ def generate_launch_description() -> LaunchDescription:
                                           'launch_dynamics holds and enters at the best one'),
         DeclareLaunchArgument('display', default_value='false', choices=['true', 'false'],
                               description='also start the bridge display (web page)'),
+        DeclareLaunchArgument('scene', default_value='true', choices=['true', 'false'],
+                              description='also start the scene node (MarkerArray on scene, for RViz / Foxglove)'),
         DeclareLaunchArgument('display_port', default_value='8080', description='TCP port of the bridge display'),
+        DeclareLaunchArgument('alerts', default_value='false', choices=['true', 'false'],
+                              description='also start bridge_alerts (IEC 61162-1 alert sentences over UDP)'),
+        DeclareLaunchArgument('alerts_host', default_value='127.0.0.1',
+                              description='IPv4 address the alert sentences go to'),
+        DeclareLaunchArgument('alerts_port', default_value='60010', description='UDP port the alert sentences go to'),
         DeclareLaunchArgument('discovery_range', default_value='LOCALHOST',
                               choices=['LOCALHOST', 'SUBNET', 'SYSTEM_DEFAULT', 'OFF'],
                               description='ROS_AUTOMATIC_DISCOVERY_RANGE of the nodes'),
@@ -133,4 +146,16 @@ def generate_launch_description() -> LaunchDescription:
                           'port': ParameterValue(LaunchConfiguration('display_port'), value_type=int)}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
              condition=IfCondition(LaunchConfiguration('display'))),
+        Node(package='rescue_craft_sim', executable='bridge_alerts', name='bridge_alerts', output='screen',
+             namespace=namespace,
+             parameters=[{'use_sim_time': use_sim_time,
+                          'destination_host': ParameterValue(LaunchConfiguration('alerts_host'), value_type=str),
+                          'destination_port': ParameterValue(LaunchConfiguration('alerts_port'), value_type=int)}],
+             ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
+             condition=IfCondition(LaunchConfiguration('alerts'))),
+        Node(package='rescue_craft_sim', executable='scene', name='scene', output='screen',
+             namespace=namespace,
+             parameters=[{'design': design, 'use_sim_time': use_sim_time, 'launch_side': side}],
+             ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
+             condition=IfCondition(LaunchConfiguration('scene'))),
     ])

@@ -1,0 +1,186 @@
+"""The recovery run (MODEL.md §13): hook-on, lift-off and hoisting, on the launch's kernel.
+
+The recovery is the same equations, forces and integrator as the launch
+(craft/dynamics/); only the sequence differs (integrator._recovery_update). This module
+sets a run up and reads its outcome:
+
+- **Timing**: the craft floats alongside from ``hook_on_s - alongside_s`` (model time,
+  the sea running, no ramp unless that start is within the launch's ramp), hook-on at
+  ``hook_on_s``; reported times are from hook-on.
+- **Parameters**: config/recovery.yaml on the kernel's recovery slots; while hooked
+  afloat the launch's constant-tension controller (winch.yaml's speed, bandwidth, ramp)
+  holds ``hook_on_tension_fraction`` M_rc g. Alongside, the coxswain's engine holds
+  station against the mean wind (``engine_hold``): the kernel's released-craft thrust
+  slot carries that force (the §5 sail-away thrust is not applied).
+- **Hoisting clearance**: ``clearance_sigma_factor`` × σ of the suspension point's
+  vertical motion relative to the wave below it (timed_entry.keel_relative_sigma_m, the
+  spectrum through the RAOs), at least ``clearance_min_m``.
+- **DNV cross-check** (MODEL.md §13.2): the lift speed against the significant relative
+  velocity ``2 σ_v`` between hook and water (same transfer, weighted by ω²): re-contact is
+  avoided when the hoist outruns the water. It is printed beside the simulated outcome,
+  not used by it.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING, Any, Dict, Optional, Tuple
+
+import numpy as np
+
+from rescue_craft_sim.craft.dynamics import layout as L
+from rescue_craft_sim.craft.dynamics.statics import static_floating_draft_m
+from rescue_craft_sim.craft.parameters import HOOK_ON_MODES
+from rescue_craft_sim.craft.timed_entry import (SIGMA_GRID_POINTS, keel_relative_transfer, suspension_body_point_m)
+from rescue_craft_sim.sea.sea_states import SeaState
+from rescue_craft_sim.sea.spectra import spectrum_of
+from rescue_craft_sim.sea.waves import _band
+from rescue_craft_sim.vessel.fpso_motion import AnyRao
+
+if TYPE_CHECKING:   # annotations only: no import at run time
+    from rescue_craft_sim.craft.parameters import LaunchConfig
+
+
+def relative_motion_sigmas(config: LaunchConfig, sea: SeaState, rao: Optional[AnyRao] = None
+                           ) -> Tuple[float, float]:
+    """(σ of the relative vertical motion in m, σ of its velocity in m/s) between the point the
+    craft hangs from and the wave below it: the spectrum through the RAOs, or for a regular
+    wave its single component (amplitude Hs/2)."""
+    if sea.hs_m <= 0.0:
+        return 0.0, 0.0
+    if sea.spectrum == 'regular':
+        omega = np.array([2.0 * math.pi / sea.tp_s])
+        gain = float(np.abs(keel_relative_transfer(config, omega, rao))[0])
+        sigma = 0.5 * sea.hs_m * gain / math.sqrt(2.0)
+        return sigma, sigma * float(omega[0])
+    low, high = _band(sea, config.waves)
+    omega = np.linspace(low, high, SIGMA_GRID_POINTS)
+    density = spectrum_of(sea, omega) * np.abs(keel_relative_transfer(config, omega, rao)) ** 2
+    return (math.sqrt(float(np.trapezoid(density, omega))),
+            math.sqrt(float(np.trapezoid(density * omega**2, omega))))
+
+
+def recovery_run_start_s(config: LaunchConfig) -> Tuple[float, bool]:
+    """(run start in model time, whether the FPSO motion and wind ramp in from rest)."""
+    rec = config.recovery
+    start = rec.hook_on_s - rec.alongside_s
+    ramp_on = start <= config.sequence.ramp_s + 1e-9
+    return max(start, 0.0), ramp_on
+
+
+def mean_wind_force_n(config: LaunchConfig, p: np.ndarray, sea: SeaState) -> float:
+    """The mean wind force (N, along +y) on the floating craft's exposed side, the kernel's
+    law (forces.wind_force_y_n) at the mean wind and the static draft."""
+    exposed = (config.craft.height_m - static_floating_draft_m(config)) / config.craft.height_m
+    v = p[L.P_WIND_Y] * sea.wind_mean_m_s
+    return float(p[L.P_WIND_FORCE_FACTOR] * 0.5 * p[L.P_RHO_AIR] * p[L.P_DRAG_AREA_Y] * exposed
+                 * p[L.P_DRAG_COEF_Y] * v * abs(v))
+
+
+def set_recovery_parameters(p: np.ndarray, config: LaunchConfig, sea: SeaState,
+                            rao: Optional[AnyRao] = None) -> None:
+    """Turn the parameter vector of a launch into that of a recovery (in place)."""
+    rec = config.recovery
+    g = config.environment.gravity_m_s2
+    sigma_m, _ = relative_motion_sigmas(config, sea, rao)
+    _b_y, b_z = suspension_body_point_m(config)
+    p[L.P_OPERATION] = 1.0
+    p[L.P_HOOK_ON_MODE] = float(HOOK_ON_MODES.index(rec.hook_on_mode))
+    p[L.P_HOOKED_S] = rec.hooked_s
+    p[L.P_LIFT_SPEED] = rec.lift_speed_m_s
+    p[L.P_LIFT_ACCEL] = rec.lift_accel_m_s2
+    p[L.P_HOIST_SPEED] = rec.hoist_speed_m_s
+    p[L.P_HOIST_CLEARANCE] = max(rec.clearance_sigma_factor * sigma_m, rec.clearance_min_m)
+    p[L.P_SUSPENSION_Z] = config.fpso.cog_z_m + b_z
+    p[L.P_STOWED_PAYOUT] = rec.stowed_wire_length_m - config.wire.initial_length_m
+    p[L.P_RUN_AFTER_STOWED] = rec.run_after_stowed_s
+    p[L.P_MAX_DURATION] = rec.max_duration_s
+    p[L.P_CT_TENSION] = rec.hook_on_tension_fraction * config.craft.mass_kg * g
+    # alongside (the kernel's released craft): the engine holds station, no sail-away
+    p[L.P_SAIL_THRUST] = -mean_wind_force_n(config, p, sea) if rec.engine_hold else 0.0
+    p[L.P_SAIL_BUILD_UP] = 1e-3
+
+
+def recovery_initial_state(config: LaunchConfig, p: np.ndarray, run_start_s: float, ramp_on: bool
+                           ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The state at the run's start: afloat below the suspension point with the FPSO at rest,
+    free of the wire (the kernel places it on the wave at its first step)."""
+    x = np.zeros(L.N_STATE)
+    x[L.X_S] = p[L.P_SUSPENSION_Z] - config.wire.hook_to_cog_m - config.craft.cog_above_keel_m \
+        + static_floating_draft_m(config) - config.wire.initial_length_m
+    if config.design == 'concept':
+        x[L.X_BETA] = p[L.P_BOOM_MAX_RAD]
+    ctl = np.zeros(L.N_CONTROL)
+    for name in ('t_contact', 't_release', 't_boom_reached', 't_craft_winch', 't_brake', 't_swing',
+                 'painter_length0', 'ct_t0', 'hold_payout', 'hold_resume', 't_hold', 't_resume',
+                 'stride_anchor_t', 't_hook_on', 't_lift', 't_first_liftoff', 't_liftoff', 't_hoist',
+                 't_stowed'):
+        ctl[L.CONTROL_NAMES.index(name)] = math.nan
+    ctl[L.C_PHASE] = 4.0            # integrator.PHASE_ALONGSIDE
+    ctl[L.C_RELEASED] = 1.0          # free of the wire until hook-on
+    ctl[L.C_T_RELEASE] = run_start_s - 1.0   # the engine's thrust is on from the start
+    ctl[L.C_WET_PREV] = 1.0
+    ctl[L.C_DONE_STEP] = -1.0
+    ctl[L.C_RUN_START] = run_start_s
+    ctl[L.C_WINCH_START] = config.recovery.hook_on_s
+    ctl[L.C_RAMP_ON] = 1.0 if ramp_on else 0.0
+    ctl[L.C_NEXT_OUTPUT] = run_start_s
+    ctl[L.C_FALL_ACCEL_LIMIT] = config.winch.accel_m_s2
+    if config.design == 'concept':   # swung out: the boom's prescribed tip motion has ended
+        ctl[L.C_SWING_ACTIVE] = 1.0
+        ctl[L.C_T_SWING] = -1e9
+    peaks = np.zeros(L.N_PEAKS)
+    peaks[L.K_HULL_CLEARANCE_MIN] = math.inf
+    peaks[L.K_RELEASE_KEEL_HEIGHT] = math.nan
+    return x, ctl, peaks
+
+
+@dataclass(frozen=True)
+class RecoveryOutcome:
+    """What a recovery adds to a launch's peaks (MODEL.md §13.2). Times from hook-on (s);
+    NaN: never happened."""
+
+    lift_start_s: float
+    first_liftoff_s: float
+    liftoff_s: float                       # the keel left the water for good
+    hoist_start_s: float
+    stowed_s: float
+    recontact_count: int                   # keel wet again after the first lift-off
+    recontact_accel_z_up_max_g: float      # judged with the splash-zone vertical levels
+    liftoff_snap_count: int                # slack-to-taut after the first lift-off
+    liftoff_tension_max_n: float
+    liftoff_tension_mbl6_ratio: float      # against MBL/6
+    hooked_relative_speed_max_m_s: float   # hook vs lifting point while hooked afloat (reported, not judged)
+    hoist_clearance_m: float
+    relative_motion_sigma_m: float
+    significant_relative_velocity_m_s: float   # DNV cross-check: 2 σ_v
+    lift_speed_m_s: float
+    dnv_hoist_outruns_water: bool          # lift speed > significant relative velocity
+
+    def to_dict(self) -> Dict[str, Any]:
+        return asdict(self)
+
+
+def recovery_outcome(config: LaunchConfig, sea: SeaState, p: np.ndarray, ctl: np.ndarray,
+                     peaks: np.ndarray, rao: Optional[AnyRao] = None) -> RecoveryOutcome:
+    hook_on = ctl[L.C_T_HOOK_ON]
+
+    def since(index: int) -> float:
+        value = ctl[index]
+        return float(value - hook_on) if math.isfinite(value) and math.isfinite(hook_on) else math.nan
+
+    sigma_m, sigma_v = relative_motion_sigmas(config, sea, rao)
+    significant = 2.0 * sigma_v
+    tension = float(peaks[L.K_LIFTOFF_TENSION_MAX])
+    return RecoveryOutcome(
+        lift_start_s=since(L.C_T_LIFT), first_liftoff_s=since(L.C_T_FIRST_LIFTOFF),
+        liftoff_s=since(L.C_T_LIFTOFF), hoist_start_s=since(L.C_T_HOIST), stowed_s=since(L.C_T_STOWED),
+        recontact_count=int(peaks[L.K_RECONTACT_COUNT]),
+        recontact_accel_z_up_max_g=float(peaks[L.K_RECONTACT_ACCEL_Z_UP_MAX]),
+        liftoff_snap_count=int(peaks[L.K_LIFTOFF_SNAP_COUNT]),
+        liftoff_tension_max_n=tension, liftoff_tension_mbl6_ratio=tension / (config.wire.mbl_n / 6.0),
+        hooked_relative_speed_max_m_s=float(peaks[L.K_HOOKED_REL_SPEED_MAX]),
+        hoist_clearance_m=float(p[L.P_HOIST_CLEARANCE]), relative_motion_sigma_m=sigma_m,
+        significant_relative_velocity_m_s=significant, lift_speed_m_s=config.recovery.lift_speed_m_s,
+        dnv_hoist_outruns_water=bool(config.recovery.lift_speed_m_s > significant),
+    )

@@ -1,0 +1,2 @@
+"""The decision: limit policy and judging, ensemble statistics, the advisory and its motion window.
+"""

@@ -1,0 +1,313 @@
+"""Monte-Carlo launch prediction: an ensemble of launches → exceedance probabilities.
+
+For each criterion of the :class:`~rescue_craft_sim.decision.limits.LimitPolicy` the ensemble gives
+the fraction of runs that reach its NO-GO level and its CAUTION level, each with a
+one-sided Wilson score upper bound at the policy's confidence, so that a small ensemble
+cannot give a false GO: with 0 exceedances in ``n`` runs the bound is ``z²/(n + z²)``
+(0.213 for n = 10 at 95 %), and a 10 % trigger needs at least 25 clean runs
+(:func:`minimum_runs_for_go`; fewer, and the advisory says "ensemble too small").
+
+Runs whose status is not judged (limits.JUDGED_STATUSES; a diverged run, a
+launch that never reached the water) or whose required peaks are not finite are *failed*:
+they are counted and listed, never used, and the decision (:mod:`.advisory`) is then never
+GO. A run stopped at the fender's abort limit ('fender_limit', MODEL.md §9) is a *valid*
+run and a hazard outcome: its compression is at or beyond the limit, so the policy judges
+it NO-GO (:func:`~rescue_craft_sim.decision.limits.check_policy_against_fender` makes sure).
+"""
+from __future__ import annotations
+
+import inspect
+import math
+import time
+from dataclasses import dataclass, field
+from statistics import NormalDist
+from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional, Sequence, Tuple
+
+import numpy as np
+
+from rescue_craft_sim.decision.levels import Level
+from rescue_craft_sim.decision.limits import (JUDGED_STATUSES, QUANTITIES, Criterion, LimitPolicy,
+                                              check_policy_against_fender)
+from rescue_craft_sim.sea.sea_states import SeaState
+
+if TYPE_CHECKING:   # annotations only: no import at run time
+    from rescue_craft_sim.craft.parameters import LaunchConfig
+
+VALID_STATUSES = JUDGED_STATUSES
+"""Statuses whose peaks are judged (a capsize and a fender-limit stop are hazard outcomes)."""
+REQUIRED_PEAKS = ('launch_accel_y_max_g', 'launch_accel_z_up_max_g', 'launch_accel_z_down_max_g',
+                  'wire_tension_max_n')
+REQUIRED_AFTER_SPLASH = ('splash_accel_y_max_g', 'splash_accel_z_up_max_g', 'splash_accel_z_down_max_g',
+                         'released_accel_y_max_g')
+"""Required of a 'released' run besides :data:`REQUIRED_PEAKS`."""
+REQUIRED_BY_DESIGN = {'concept': ('luff_tension_mbl_ratio',)}
+"""Required of every valid run of a design (a NaN luffing tension would read as 'never happened')."""
+SOURCES = ('sea_state', 'measured_window')
+
+
+def wilson_upper(k: int, n: int, confidence: float) -> float:
+    """One-sided Wilson score upper bound of a binomial proportion ``k / n``.
+
+    ``confidence`` in (0, 1), e.g. 0.95 (z = 1.645). ``n = 0`` gives 1 (nothing is known).
+    """
+    if n < 0 or k < 0 or k > n:
+        raise ValueError(f'wilson_upper: need 0 <= k <= n, got k={k}, n={n}')
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f'wilson_upper: confidence must be in (0, 1), got {confidence}')
+    if n == 0:
+        return 1.0
+    z = NormalDist().inv_cdf(confidence)
+    p = k / n
+    z2n = z * z / n
+    centre = p + 0.5 * z2n
+    spread = z * math.sqrt(p * (1.0 - p) / n + 0.25 * z2n / n)
+    return min(1.0, (centre + spread) / (1.0 + z2n))
+
+
+def minimum_runs_for_go(trigger: float, confidence: float) -> int:
+    """The fewest valid runs for which 0 exceedances can stay below ``trigger``.
+
+    A GO needs every bound < its trigger (a tie triggers); with 0 exceedances in ``n`` runs
+    the Wilson bound is ``z²/(n + z²)``, so ``n > z² (1 - p) / p``: 25 at 10 % and 95 %.
+    The closed form is checked against :func:`wilson_upper` itself (rounding at a tie).
+    """
+    if not 0.0 < trigger < 1.0:
+        raise ValueError(f'minimum_runs_for_go: trigger must be in (0, 1), got {trigger}')
+    if not 0.0 < confidence < 1.0:
+        raise ValueError(f'minimum_runs_for_go: confidence must be in (0, 1), got {confidence}')
+    z = NormalDist().inv_cdf(confidence)
+    n = max(1, int(math.floor(z * z * (1.0 - trigger) / trigger)) + 1)
+    while wilson_upper(0, n, confidence) >= trigger:
+        n += 1
+    while n > 1 and wilson_upper(0, n - 1, confidence) < trigger:
+        n -= 1
+    return n
+
+
+def policy_minimum_runs_for_go(policy: LimitPolicy, design: Optional[str] = None) -> int:
+    """The fewest valid runs with which ``policy`` can give ``design`` a GO at all: the largest
+    :func:`minimum_runs_for_go` over the triggers its criteria use (CAUTION and NO-GO)."""
+    triggers = set()
+    for criterion in policy.for_design(design):
+        if criterion.caution_threshold is not None:
+            triggers.add(policy.caution_probability)
+        if criterion.nogo_threshold is not None:
+            triggers.add(policy.nogo_probability)
+    return max((minimum_runs_for_go(p, policy.confidence) for p in triggers), default=1)
+
+
+@dataclass(frozen=True)
+class CriterionProbability:
+    """Exceedance statistics of one criterion over the valid runs of an ensemble.
+
+    ``threshold`` is the NO-GO level (None if the criterion never gives NO-GO);
+    ``n_exceed`` runs reached it, ``p_exceed = n_exceed / n_valid``, ``p_upper`` its Wilson
+    upper bound. ``caution_*`` likewise for the CAUTION level. ``p50``/``p90`` are
+    percentiles of the judged value (NaN when no run had one, e.g. no collision data).
+    ``outcome`` is what this criterion alone makes of the ensemble.
+    """
+
+    name: str
+    description: str
+    unit: str
+    phase: str
+    threshold: Optional[float]
+    n_exceed: int
+    p_exceed: float
+    p_upper: float
+    caution_threshold: Optional[float]
+    n_caution: int
+    p_caution: float
+    p_caution_upper: float
+    p50: float
+    p90: float
+    outcome: str
+    sense: str = 'above'
+    """'above' (a value at or above a level reaches it) or 'below' (at or below)."""
+
+
+@dataclass(frozen=True)
+class ReportedPeak:
+    """A reported, unjudged quantity over the valid runs (NaN when no run had a value)."""
+
+    quantity: str
+    unit: str
+    p50: float
+    p90: float
+    max: float
+
+
+@dataclass(frozen=True)
+class RunFailure:
+    seed: int
+    status: str
+    reason: str
+
+
+@dataclass(frozen=True)
+class EnsemblePrediction:
+    """What an ensemble predicts for one design in the current conditions."""
+
+    design: str
+    sea: SeaState
+    source: str
+    seeds: Tuple[int, ...]
+    n_valid: int
+    failures: Tuple[RunFailure, ...]
+    criteria: Dict[str, CriterionProbability]
+    confidence: float
+    peaks: Tuple[Any, ...] = field(repr=False, default=())
+    wall_time_s: float = 0.0
+    error: Optional[str] = None
+    """Set when the ensemble could not be run at all (exception text)."""
+    reported: Dict[str, ReportedPeak] = field(default_factory=dict)
+    """The policy's reported quantities (:attr:`LimitPolicy.reported`) over the valid runs."""
+
+    @property
+    def n_runs(self) -> int:
+        return len(self.seeds)
+
+    @property
+    def ok(self) -> bool:
+        """True only for a complete ensemble with no failed run and at least one valid run."""
+        return self.error is None and not self.failures and self.n_valid > 0 \
+            and self.n_valid == self.n_runs
+
+
+def run_failure(peaks: Any) -> Optional[RunFailure]:
+    """Why one run's peaks cannot be used, or None when they can."""
+    seed = int(getattr(peaks, 'seed', -1))
+    status = str(getattr(peaks, 'status', 'unknown'))
+    if status not in VALID_STATUSES:
+        reason = getattr(peaks, 'failure_reason', '') or status
+        return RunFailure(seed, status, str(reason))
+    required = (REQUIRED_PEAKS + (REQUIRED_AFTER_SPLASH if status == 'released' else ())
+                + REQUIRED_BY_DESIGN.get(str(getattr(peaks, 'design', '')), ()))
+    for name in required:
+        if not hasattr(peaks, name):
+            return RunFailure(seed, 'invalid', f'the peaks have no field {name} (older model version?)')
+        value = getattr(peaks, name)
+        if not isinstance(value, (int, float, np.floating)) or not math.isfinite(float(value)):
+            return RunFailure(seed, 'invalid', f'{name} is {value!r}')
+    return None
+
+
+def _percentile(values: np.ndarray, q: float) -> float:
+    finite = values[np.isfinite(values)]
+    return float(np.percentile(finite, q)) if finite.size else math.nan
+
+
+def criterion_probability(criterion: Criterion, values: np.ndarray, policy: LimitPolicy) -> CriterionProbability:
+    """Exceedance statistics of ``criterion`` from the judged values of the valid runs."""
+    n = int(values.size)
+    k_nogo = int(np.count_nonzero(criterion.reaches_array(values, criterion.nogo_threshold)))
+    k_caution = int(np.count_nonzero(criterion.reaches_array(values, criterion.caution_threshold)))
+    upper = wilson_upper(k_nogo, n, policy.confidence)
+    upper_caution = wilson_upper(k_caution, n, policy.confidence)
+    outcome = Level.GO
+    if criterion.caution_threshold is not None and upper_caution >= policy.caution_probability:
+        outcome = Level.CAUTION
+    if criterion.nogo_threshold is not None and upper >= policy.nogo_probability:
+        outcome = Level.NO_GO
+    return CriterionProbability(
+        name=criterion.name, description=criterion.description, unit=criterion.unit,
+        phase=criterion.phase, threshold=criterion.nogo_threshold, n_exceed=k_nogo,
+        p_exceed=k_nogo / n if n else math.nan, p_upper=upper,
+        caution_threshold=criterion.caution_threshold, n_caution=k_caution,
+        p_caution=k_caution / n if n else math.nan, p_caution_upper=upper_caution,
+        p50=_percentile(values, 50.0), p90=_percentile(values, 90.0), outcome=outcome,
+        sense=criterion.sense)
+
+
+def summarise_ensemble(peaks: Sequence[Any], policy: LimitPolicy, design: str, sea: SeaState,
+                       seeds: Sequence[int], source: str = 'sea_state',
+                       wall_time_s: float = 0.0) -> EnsemblePrediction:
+    """Exceedance probabilities of every criterion for ``design`` from one run's peaks each.
+
+    ``peaks`` must hold one entry per seed; missing entries count as failed runs.
+    """
+    if source not in SOURCES:
+        raise ValueError(f'prediction source must be one of {SOURCES}, got {source!r}')
+    seeds = tuple(int(s) for s in seeds)
+    failures: List[RunFailure] = []
+    valid = []
+    for item in peaks:
+        failure = run_failure(item)
+        if failure is None:
+            valid.append(item)
+        else:
+            failures.append(failure)
+    missing = len(seeds) - len(peaks)
+    if missing > 0:
+        failures.append(RunFailure(-1, 'missing', f'{missing} of {len(seeds)} runs returned no result'))
+    criteria: Dict[str, CriterionProbability] = {}
+    for criterion in policy.for_design(design):
+        values = np.array([criterion.value_of(item) for item in valid], dtype=float)
+        criteria[criterion.name] = criterion_probability(criterion, values, policy)
+    reported: Dict[str, ReportedPeak] = {}
+    for quantity in policy.reported:
+        values = np.array([QUANTITIES[quantity].extract(item) for item in valid], dtype=float)
+        finite = values[np.isfinite(values)]
+        reported[quantity] = ReportedPeak(quantity, QUANTITIES[quantity].unit, _percentile(values, 50.0),
+                                          _percentile(values, 90.0),
+                                          float(finite.max()) if finite.size else math.nan)
+    return EnsemblePrediction(design, sea, source, seeds, len(valid), tuple(failures), criteria,
+                              policy.confidence, tuple(peaks), wall_time_s, reported=reported)
+
+
+def failed_prediction(design: str, sea: SeaState, seeds: Sequence[int], source: str,
+                      policy: LimitPolicy, error: str, wall_time_s: float = 0.0) -> EnsemblePrediction:
+    """The prediction of an ensemble that raised: no valid run, the error kept."""
+    return EnsemblePrediction(design, sea, source, tuple(int(s) for s in seeds), 0, (), {},
+                              policy.confidence, (), wall_time_s, error)
+
+
+def ensemble_seeds(base_seed: int, n_runs: int) -> Tuple[int, ...]:
+    """The seeds of an ensemble: ``base_seed .. base_seed + n_runs - 1``.
+
+    The same seeds every cycle keep a live advisory from flickering on Monte-Carlo noise
+    and make it reproducible from a bag.
+    """
+    if n_runs < 1:
+        raise ValueError(f'n_runs must be >= 1, got {n_runs}')
+    if base_seed < 0:
+        raise ValueError(f'seed must be >= 0, got {base_seed}')
+    return tuple(range(int(base_seed), int(base_seed) + int(n_runs)))
+
+
+def predict_launch(config: LaunchConfig, sea: SeaState, seeds: Sequence[int], policy: LimitPolicy, *,
+                   design: Optional[str] = None, base_motions: Optional[Sequence[Any]] = None,
+                   source: str = 'sea_state', workers: Optional[int] = None,
+                   simulate: Optional[Callable[..., Sequence[Any]]] = None,
+                   progress: Optional[Callable[[int, int], None]] = None) -> EnsemblePrediction:
+    """Run the ensemble and summarise it.
+
+    ``simulate`` has the signature of :func:`rescue_craft_sim.craft.simulation.simulate_ensemble`
+    (the default); tests pass a stand-in. ``progress(runs_done, runs)`` is handed to it when
+    it takes one (``simulate_ensemble`` does). Never raises for a failure of the simulation
+    itself: an exception becomes a prediction with ``error`` set (the decision: NO-GO).
+    Raises :class:`~rescue_craft_sim.settings.config_io.ParameterError` before running when the
+    policy's fender-compression NO-GO is beyond ``config.fender.max_compression_m``.
+    """
+    design = str(design or getattr(config, 'design', 'conventional'))
+    fender = getattr(config, 'fender', None)
+    if fender is not None:  # a policy that could pass a run stopped at the fender limit is an input error
+        check_policy_against_fender(policy, float(fender.max_compression_m))
+    started = time.perf_counter()
+    try:
+        if simulate is None:
+            from rescue_craft_sim.craft.simulation import simulate_ensemble
+            run: Callable[..., Sequence[Any]] = simulate_ensemble
+        else:
+            run = simulate
+        kwargs: Dict[str, Any] = {'base_motions': base_motions}
+        accepted = inspect.signature(run).parameters
+        if workers is not None and 'workers' in accepted:
+            kwargs['workers'] = workers  # the numba ensemble kernel uses every core by itself
+        if progress is not None and 'progress' in accepted:
+            kwargs['progress'] = progress
+        peaks = run(config, sea, list(seeds), **kwargs)
+    except Exception as error:  # noqa: BLE001 - fail safe: any crash is a failed prediction
+        return failed_prediction(design, sea, seeds, source, policy,
+                                 f'{type(error).__name__}: {error}', time.perf_counter() - started)
+    return summarise_ensemble(peaks, policy, design, sea, seeds, source, time.perf_counter() - started)

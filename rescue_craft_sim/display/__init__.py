@@ -1,0 +1,2 @@
+"""The bridge display: what the page shows (pure) and the page itself (web/).
+"""

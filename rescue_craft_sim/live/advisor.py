@@ -1,0 +1,399 @@
+"""The ``launch_advisor`` node's core: every rule the node applies, with time injected.
+
+:class:`AdvisorCore` owns the :class:`~rescue_craft_sim.decision.advisory.LaunchAdvisor`
+(its motion window) and the publication policy
+(:class:`~rescue_craft_sim.live.stages.AdvisoryPublication`), and applies around them:
+
+- the sea-state rule: with ``sea_state_input: topic`` the advisor follows the ``sea_state``
+  topic (the parameters until it speaks), a changed sea state invalidates what was
+  predicted and, with ``predict_on_sea_state_change``, asks for a prediction at once;
+- the fresh placeholder (STALE, :data:`~rescue_craft_sim.live.stages.FRESH_REASON`) when
+  data turn fresh, and the running prediction's progress in it;
+- which predictions run: never on stale data, one at a time (a request while one runs
+  queues one more), on parameter changes that alter the prediction;
+- a crashed prediction -> NO-GO (fail safe: never a silent GO);
+- STALE on stale data, an outage, a shutdown; the heartbeat.
+
+The core reads the time from an injected :class:`~rescue_craft_sim.live.clock.Clock` (ROS
+time stamps and judges the data; steady time paces the publication and, so that a stopped
+/clock cannot hold the data fresh, judges staleness too) and declares its timers
+(:meth:`AdvisorCore.timers`: the check, the prediction). Each ``on_*`` call returns an
+:class:`AdvisorStep`: what to publish, in order. The node runs the predictions in its
+worker process (a :class:`PredictionJobs` the core submits to and collects from at each
+check); the offline replay harness gives none, so each prediction runs inline, with the
+same rules.
+
+The node's parameters map onto the core's settings here (:func:`parameter_schemas`, whose
+schemas make the node's ROS parameter specs, and :func:`advisor_parameters`); the node's
+own settings (:class:`AdvisorNodeSettings`) and their defaults, from the node's params
+file, are what the harness runs with too (:func:`load_advisor_node_settings`).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any, Callable, Dict, List, Mapping, Optional, Protocol, Sequence, Set, Tuple
+
+from rescue_craft_sim.craft.parameters import DESIGNS, load_launch_config
+from rescue_craft_sim.decision.levels import Level
+from rescue_craft_sim.decision.advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
+from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec, schema_names
+from rescue_craft_sim.live.sea_input import (DIRECTION_PARAMETER_NAMES, SEA_PARAMETER_NAMES, direction_overrides,
+                                             sea_from_parameters)
+from rescue_craft_sim.live.stages import FRESH_REASON, AdvisoryPublication, progress_placeholder, progress_shown
+from rescue_craft_sim.sea.sea_states import SeaState
+from rescue_craft_sim.settings.config_io import choice, config_dir, flag, from_mapping, params_file_parameters
+from rescue_craft_sim.vessel.plausibility import MotionBounds, load_motion_bounds
+
+NAME = 'launch_advisor'
+SEA_STATE_INPUTS = ('topic', 'parameters')
+PREDICTION_PARAMETERS = frozenset({'design', 'n_runs', 'source'})
+"""Parameters whose change asks for a new prediction (with the sea parameters)."""
+
+
+@dataclass(frozen=True)
+class AdvisorNodeSettings:
+    """The launch_advisor node's own parameters (config/nodes/launch_advisor.yaml)."""
+
+    design: str = choice('conventional', DESIGNS, 'davit design predicted')
+    sea_state_input: str = choice('topic', SEA_STATE_INPUTS, 'topic: follow the sea_state topic (a wave radar, '
+                                  'or fpso_motion), the parameters until it speaks; parameters: the parameters only')
+    predict_on_sea_state_change: bool = flag(True, 'predict at once when the sea state changes')
+
+
+NODE_SETTINGS_NAMES = tuple(f.name for f in fields(AdvisorNodeSettings))
+
+
+def node_params_path() -> Path:
+    return config_dir() / 'nodes' / f'{NAME}.yaml'
+
+
+def node_parameters(path: Optional[Path | str] = None) -> Dict[str, Any]:
+    """Every parameter the node's params file sets (``{}`` without the file)."""
+    path = Path(path) if path is not None else node_params_path()
+    return params_file_parameters(path, NAME) if path.exists() else {}
+
+
+def load_advisor_node_settings(path: Optional[Path | str] = None,
+                               overrides: Optional[Mapping[str, Any]] = None) -> AdvisorNodeSettings:
+    """The node's own settings: the schema's defaults, the node's params file over them
+    (default config/nodes/launch_advisor.yaml), then ``overrides``; all validated."""
+    source = str(path if path is not None else node_params_path())
+    values = {k: v for k, v in node_parameters(path).items() if k in NODE_SETTINGS_NAMES}
+    settings = from_mapping(AdvisorNodeSettings, values, source, partial=True, base=AdvisorNodeSettings())
+    if overrides:
+        settings = from_mapping(AdvisorNodeSettings, dict(overrides), 'launch_advisor settings', partial=True,
+                                base=settings)
+    return settings
+
+
+def parameter_schemas() -> Tuple[ParameterSchema, ...]:
+    """The launch_advisor's own parameter groups (besides the sea and ``launch_side``): the
+    prediction settings (config/advisor.yaml), the plausibility bounds (read-only: a wider
+    bound at run time would weaken the fail-safe), the node's settings."""
+    return (ParameterSchema(AdvisorSettings, load_advisor_settings(), 'config/advisor.yaml'),
+            ParameterSchema(MotionBounds, load_motion_bounds(), 'config/plausibility.yaml', read_only=True),
+            ParameterSchema(AdvisorNodeSettings, AdvisorNodeSettings(), f'config/nodes/{NAME}.yaml'))
+
+
+def advisor_parameters(values: Mapping[str, Any]) -> Tuple[AdvisorSettings, MotionBounds, AdvisorNodeSettings,
+                                                            SeaState]:
+    """The node's parameter values as the core's settings: (prediction settings, motion
+    bounds, node settings, the parameters' sea state), each through its schema (a bad value
+    is a ParameterError naming it)."""
+    where = f'{NAME} parameters'
+    advisor = from_mapping(AdvisorSettings, {k: values[k] for k in schema_names(AdvisorSettings)}, where)
+    bounds = from_mapping(MotionBounds, {k: values[k] for k in schema_names(MotionBounds)}, where)
+    node = from_mapping(AdvisorNodeSettings, {k: values[k] for k in NODE_SETTINGS_NAMES}, where)
+    return advisor, bounds, node, sea_from_parameters(values)
+
+
+def advisor_directions(values: Mapping[str, Any]) -> Dict[str, Any]:
+    """The direction parameters' values (MODEL.md §12) as the launch model's ``waves`` overrides,
+    checked by the launch configuration's schema (a bad value is a ParameterError naming it)."""
+    directions = direction_overrides(values)
+    load_launch_config(values['design'], overrides=directions)
+    return directions['waves']
+
+
+@dataclass(frozen=True)
+class Sent:
+    """One advisory to publish; ``heartbeat``: the current one again, with its age."""
+    advisory: Advisory
+    heartbeat: bool = False
+
+
+@dataclass(frozen=True)
+class PredictionJob:
+    """A prediction to run (in the node's worker): ``advisor`` is a snapshot, ``now_s`` the
+    prediction time (ROS time), ``job_id`` what its result is handed back with."""
+    job_id: int
+    advisor: LaunchAdvisor
+    now_s: float
+
+
+class PredictionJobs(Protocol):
+    """Where the core's predictions run (the node: its worker process). The core submits a
+    job and, at each check, collects what finished and the latest job's progress."""
+
+    def submit(self, job: PredictionJob) -> None: ...
+
+    def finished(self) -> Sequence[Tuple[int, Any]]:
+        """(job id, Advisory or the exception it raised) of each job finished since asked."""
+
+    def progress(self, job_id: int) -> Optional[Tuple[int, int]]:
+        """(runs done, runs) of a running job, None when it says nothing (yet)."""
+
+
+@dataclass
+class AdvisorStep:
+    """What one event makes the node publish (in order)."""
+    sent: List[Sent] = field(default_factory=list)
+
+    @property
+    def advisories(self) -> List[Advisory]:
+        return [s.advisory for s in self.sent]
+
+
+class AdvisorCore:
+    """The launch_advisor's rules (module doc), on an injected :class:`Clock`: ``now_s``
+    (ROS time) stamps and judges the data, ``steady_s`` paces republishing and the
+    heartbeat and, with ``steady_staleness``, judges staleness too (a stopped /clock cannot
+    hold the data fresh). ``jobs`` runs the predictions (the node's worker); without it
+    (``jobs`` None: the harness) each prediction runs at once, in the call that asks for it."""
+
+    def __init__(self, settings: AdvisorSettings, node_settings: AdvisorNodeSettings, sea: SeaState,
+                 clock: Clock, *, bounds: Any = None, steady_staleness: bool = True,
+                 launch_config: Any = None, policy: Any = None,
+                 simulate: Optional[Callable[..., Sequence[Any]]] = None,
+                 jobs: Optional[PredictionJobs] = None, directions: Optional[Mapping[str, Any]] = None) -> None:
+        self.node_settings = node_settings
+        self._directions = dict(directions) if directions else None   # the waves settings of the sea's directions
+        self.clock = clock
+        self.jobs = jobs
+        self._parameter_sea = sea
+        self._bounds = bounds
+        self._advisor_steady_clock = clock.steady_s if steady_staleness else None
+        self._policy = policy
+        self._simulate = simulate
+        self.topic_sea: Optional[SeaState] = None
+        self.check_period_s: Optional[float] = None   # None: the settings'
+        self.publication = AdvisoryPublication(clock=clock.steady_s)
+        self.advisor = self._make_advisor(settings, node_settings.design, launch_config)
+        self._running: Dict[int, int] = {}     # job id -> the generation it was started at
+        self._submitted = 0
+        self._again = False
+        self.closing = False
+        self.predictions = 0
+        self.last_prediction_wall_s = float('nan')
+        self._out: List[Sent] = []
+
+    # -------------------------------------------------------------------- set-up
+    def _make_advisor(self, settings: AdvisorSettings, design: str, launch_config: Any = None) -> LaunchAdvisor:
+        if launch_config is None and self._directions:   # the node's direction parameters (MODEL.md §12)
+            launch_config = load_launch_config(design, overrides={'waves': dict(self._directions)})
+        advisor = LaunchAdvisor(settings, self.sea, design, launch_config=launch_config, policy=self._policy,
+                                simulate=self._simulate, bounds=self._bounds,
+                                steady_clock=self._advisor_steady_clock)
+        _ = advisor.launch_config   # load the launch model once, here, not per prediction
+        return advisor
+
+    @property
+    def settings(self) -> AdvisorSettings:
+        return self.advisor.settings
+
+    def timers(self) -> List[TimerSpec]:
+        """The node's timers: the staleness check every ``check_period_s`` (on the steady
+        clock too: a timer on a stopped /clock never fires) and a prediction every ``period_s``."""
+        check_period_s = self.check_period_s if self.check_period_s is not None else self.settings.check_period_s
+        return [TimerSpec('check', check_period_s, self.on_check, steady_too=True),
+                TimerSpec('predict', self.settings.period_s, self.request_prediction)]
+
+    @property
+    def sea(self) -> SeaState:
+        """The sea state predicted: the topic's (``sea_state_input: topic``, once it spoke),
+        else the parameters'."""
+        use_topic = self.node_settings.sea_state_input == 'topic' and self.topic_sea is not None
+        return self.topic_sea if use_topic and self.topic_sea is not None else self._parameter_sea
+
+    @property
+    def latest_job_id(self) -> int:
+        return self._submitted
+
+    @property
+    def running(self) -> bool:
+        return bool(self._running)
+
+    def _step(self) -> AdvisorStep:
+        sent, self._out = self._out, []
+        return AdvisorStep(sent)
+
+    def _send(self, advisory: Advisory, heartbeat: bool = False) -> None:
+        self._out.append(Sent(advisory, heartbeat))
+
+    # -------------------------------------------------------------------- events
+    def on_parameters(self, settings: AdvisorSettings, node_settings: AdvisorNodeSettings, sea: SeaState,
+                      changed: Set[str], directions: Optional[Mapping[str, Any]] = None) -> AdvisorStep:
+        """A parameter set that passed every check, ``changed`` naming what changed: a change
+        that alters the prediction (:data:`PREDICTION_PARAMETERS`, the sea and direction
+        parameters) asks for one; a new design or new directions start the motion window again
+        (``directions``: the direction parameters' values, None: unchanged)."""
+        self.publication.invalidate()
+        design_changed = node_settings.design != self.node_settings.design
+        if directions is not None and dict(directions) != (self._directions or {}):
+            self._directions = dict(directions)
+            design_changed = True
+        self.node_settings = node_settings
+        self._parameter_sea = sea
+        if design_changed:
+            self.advisor = self._make_advisor(settings, node_settings.design)
+        else:
+            self.advisor.settings = settings
+            self.advisor.set_sea_state(self.sea)
+        if changed & (PREDICTION_PARAMETERS | set(SEA_PARAMETER_NAMES) | set(DIRECTION_PARAMETER_NAMES)):
+            self._request()
+        return self._step()
+
+    def on_motion(self, t_s: float, displacement: Any, velocity: Any, acceleration: Any) -> None:
+        """One FPSO CoG sample, judged against the ROS clock (none before the first /clock:
+        simulated time at 0)."""
+        now_s = self.clock.now_s()
+        self.advisor.add_motion(t_s, displacement, velocity, acceleration, now_s=now_s if now_s > 0 else None)
+
+    def on_sea_state(self, sea: SeaState) -> AdvisorStep:
+        """A ``sea_state`` message: the sea-state rule (module doc). Only a changed one counts."""
+        if sea == self.topic_sea:
+            return self._step()
+        self.topic_sea = sea
+        if self.node_settings.sea_state_input != 'topic':
+            return self._step()
+        self.advisor.set_sea_state(sea)
+        self.publication.invalidate()
+        if self.node_settings.predict_on_sea_state_change:
+            self._request()
+        return self._step()
+
+    def on_input_fault(self, fault: Optional[str]) -> None:
+        """An input fault (e.g. several publishers on a motion topic: STALE) or None."""
+        self.advisor.motion.input_fault = fault
+
+    def on_check(self) -> AdvisorStep:
+        """The check timer: STALE or the fresh placeholder (and a prediction then), the
+        predictions that finished, the latest one's progress, the heartbeat."""
+        now_s = self.clock.now_s()
+        result = self.publication.check(self.advisor.check_stale(now_s), lambda: self.placeholder(now_s))
+        for advisory in result.publish:
+            self._send(advisory)
+        started = self._request() if result.predict else False
+        if self.jobs is not None:
+            for job_id, outcome in self.jobs.finished():
+                if isinstance(outcome, BaseException):
+                    self._failed(job_id, outcome)
+                else:
+                    self._done(job_id, outcome)
+            if self._again and not self._running and not started:
+                self._request()
+            progress = self.jobs.progress(self._submitted) if self._submitted in self._running else None
+            if progress is not None:
+                self._progress(*progress)
+        beat = self.publication.heartbeat(now_s)
+        if beat is not None:
+            self._send(beat, heartbeat=True)
+        return self._step()
+
+    def on_start(self) -> AdvisorStep:
+        """At start-up, before any /clock: the first check (STALE: no motion yet)."""
+        return self.on_check()
+
+    def on_predict_request(self) -> Tuple[AdvisorStep, bool, str]:
+        """``~/predict``: (step, success, message)."""
+        started = self._request()
+        stale = self.advisor.check_stale(self.clock.now_s())
+        message = ('prediction started' if started else
+                   'a prediction is running: another follows it' if stale is None else
+                   f'no prediction: {stale.reason}')
+        return self._step(), started or stale is None, message
+
+    def request_prediction(self) -> AdvisorStep:
+        """Ask for a prediction (the prediction timer, a parameter change): started, or queued
+        after the running one, or none on stale data (the fresh transition asks again)."""
+        self._request()
+        return self._step()
+
+    def on_shutdown(self) -> AdvisorStep:
+        """An orderly shutdown: STALE last (a bridge must not keep showing the last GO)."""
+        self.closing = True
+        now_s = self.clock.now_s()
+        self._send(self.publication.shutdown(self.advisor.placeholder_values(now_s), now_s))
+        return self._step()
+
+    # -------------------------------------------------------------------- the rules
+    def placeholder(self, now_s: float) -> Advisory:
+        """What is published when data turn fresh, until that prediction is done."""
+        return Advisory(Level.STALE, FRESH_REASON, self.advisor.placeholder_values(now_s), now_s)
+
+    def _request(self) -> bool:
+        """Start a prediction now if one may start (True), else queue one after the running one."""
+        if self.closing:
+            return False
+        if self._running:
+            self._again = True
+            return False
+        self._again = False
+        now_s = self.clock.now_s()
+        if self.advisor.check_stale(now_s) is not None:
+            return False   # nothing fresh to predict from; the fresh transition asks again
+        self._submitted += 1
+        self._running[self._submitted] = self.publication.generation
+        if self.jobs is None:
+            self._done(self._submitted, self.advisor.predict(now_s))
+        else:
+            self.jobs.submit(PredictionJob(self._submitted, self.advisor.snapshot(), now_s))
+        return True
+
+    def _done(self, job_id: int, advisory: Advisory) -> None:
+        generation = self._running.pop(job_id, None)
+        if generation is None:
+            return
+        self.predictions += 1
+        self.last_prediction_wall_s = advisory.wall_time_s
+        chosen = self.publication.prediction_done(advisory, generation, self.advisor.check_stale(self.clock.now_s()))
+        if chosen is advisory:
+            self.advisor.last_advisory = advisory
+        if chosen is not None:
+            self._send(chosen)
+
+    def _failed(self, job_id: int, error: BaseException) -> None:
+        """Fail safe: a crashed prediction says so, NO-GO, never a silent GO."""
+        if self._running.pop(job_id, None) is None:
+            return
+        crashed = Advisory(Level.NO_GO, f'{Level.NO_GO}: prediction crashed ({type(error).__name__}: {error})',
+                           {'error': str(error), 'level': Level.NO_GO}, self.clock.now_s())
+        if self.publication.offer(crashed, new_prediction=True):
+            self._send(crashed)
+
+    def _progress(self, runs_done: int, runs: int) -> None:
+        """While the fresh data's placeholder stands, how far the latest prediction (for the
+        current inputs) has got, in tenths of the ensemble."""
+        if self._running.get(self._submitted) != self.publication.generation:
+            return
+        shown = progress_shown(runs_done, runs)
+        if shown == 0:   # nothing ended yet: the placeholder says "running" already
+            return
+        now_s = self.clock.now_s()
+        placeholder = progress_placeholder(self.advisor.placeholder_values(now_s), now_s, shown, runs)
+        if self.publication.progress(placeholder):
+            self._send(placeholder)
+
+    def counters(self) -> Dict[str, Any]:
+        """The advisor's input counters for /diagnostics."""
+        window = self.advisor.motion
+        return {
+            'samples_accepted': window.accepted, 'rejected_non_finite': window.rejected['non_finite'],
+            'rejected_out_of_order': window.rejected['out_of_order'],
+            'rejected_future_stamp': window.rejected['future_stamp'],
+            'rejected_implausible': window.rejected['implausible'],
+            'window_restarts': window.window_restarts, 'window_s': window.window_s,
+            'predictions': self.predictions, 'last_prediction_wall_s': self.last_prediction_wall_s,
+            'heartbeats': self.publication.heartbeats,
+            'sea_state': self.advisor.sea.name, 'design': self.advisor.design}

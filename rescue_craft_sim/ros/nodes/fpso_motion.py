@@ -1,0 +1,160 @@
+"""``fpso_motion`` node: synthesised FPSO CoG and davit-nock motion at a fixed rate.
+
+Publishes (docs/ros_interface.md): ``fpso/odom`` + ``fpso/accel`` (CoG), ``nock/odom`` +
+``nock/accel`` (the davit nock), each pair with the same stamp, on the sample grid
+``k / rate_hz`` of the node's clock (ROS time, so ``use_sim_time`` works), each sample when
+the clock reaches its stamp (:class:`~rescue_craft_sim.ros.grid_timer.GridTimer`); and the
+running sea state, latched, on ``sea_state``. A change of the sea-state parameters, the seed or the
+RAO file takes effect without restart, cross-faded over ``transition_s``. The sea's directions
+(``direction_deg``, ``spreading_n``, a swell, MODEL.md §12) are parameters too: with a sea
+from other than the beam the six-DoF table drives the FPSO and the published "CoG" motion is
+the planar motion of the hull's section at the davit station (vessel.fpso_motion), what the
+launch model integrates.
+"""
+from __future__ import annotations
+
+import sys
+from fractions import Fraction
+from pathlib import Path
+from typing import Any, Dict, Optional, Sequence
+
+import numpy as np
+from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import AccelStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+
+from rescue_craft_sim.settings.config_io import config_dir
+from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
+from rescue_craft_sim.sea.sea_states import SeaState
+from rescue_craft_sim.ros import conversions, qos
+from rescue_craft_sim.ros.grid_timer import GridTimer, grid_due_ns, grid_index, grid_stamp_ns
+from rescue_craft_sim.vessel.motion_source import MotionSource, make_response
+from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, any_string, in_range, integer_at_least,
+                                          run_node)
+from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRECTION_PARAMETERS, SEA_PARAMETER_NAMES,
+                                                 SEA_PARAMETERS, launch_side_parameter, sea_from_parameters,
+                                                 wave_settings_from_parameters)
+from rescue_craft_sim.ros.sim_progress import SimProgressReporter
+
+MAX_BATCH_S = 5.0  # at most this much motion is published per tick after a clock jump
+
+PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
+    ParamSpec('seed', 1, 'wave realisation seed', integer_at_least(0)),
+    ParamSpec('rao_file', 'rao/generic_fpso_beam_seas.rao',
+              'RAO table, relative to config/ or absolute (format: docs/rao.md)', any_string),
+    ParamSpec('rate_hz', 50.0, 'sample rate, Hz', in_range(0.1, 1000.0)),
+    ParamSpec('transition_s', 10.0, 'cross-fade time of a sea-state change, s', in_range(0.0, 600.0)),
+    launch_side_parameter(),
+)
+SEA_KEYS = SEA_PARAMETER_NAMES + DIRECTION_PARAMETER_NAMES + ('seed', 'rao_file')
+
+
+def resolve_rao_path(rao_file: str) -> Path:
+    path = Path(rao_file)
+    return path if path.is_absolute() else config_dir() / path
+
+
+class FpsoMotionNode(Node):
+    def __init__(self) -> None:
+        super().__init__('fpso_motion')
+        self._geometry = load_fpso_geometry()
+        self._source: Optional[MotionSource] = None
+        self._sea: Optional[SeaState] = None
+        self._next_index: Optional[int] = None  # next sample k (t = k / rate)
+        self._timer: Optional[GridTimer] = None
+        self._pub_fpso_odom = self.create_publisher(Odometry, 'fpso/odom', qos.SENSOR)
+        self._pub_fpso_accel = self.create_publisher(AccelStamped, 'fpso/accel', qos.SENSOR)
+        self._pub_nock_odom = self.create_publisher(Odometry, 'nock/odom', qos.SENSOR)
+        self._pub_nock_accel = self.create_publisher(AccelStamped, 'nock/accel', qos.SENSOR)
+        self._pub_sea = self.create_publisher(DiagnosticStatus, 'sea_state', qos.LATCHED)
+        self._prepared: Any = None   # (sea, RAO path, response) a checked change brings
+        self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
+        self.progress = SimProgressReporter(self)
+
+    # Parameters ------------------------------------------------------------------
+    def _validate(self, values: Dict[str, Any], changed: set) -> None:
+        """add_on_set_parameters_callback: the sea state, the RAO file and the response."""
+        if changed & set(SEA_KEYS) or self._source is None:
+            sea = sea_from_parameters(values)
+            rao_path = resolve_rao_path(values['rao_file'])
+            settings = wave_settings_from_parameters(values)
+            self._prepared = (sea, rao_path, make_response(sea, values['seed'], rao_path, settings, self._geometry))
+
+    def _apply(self, values: Dict[str, Any], changed: set) -> None:
+        """add_post_set_parameters_callback (and at start-up): the side effects."""
+        if self._prepared is not None:
+            (sea, rao_path, response), self._prepared = self._prepared, None
+            now_s = self._now_s()
+            if self._source is None:
+                self._source = MotionSource(response, self._geometry)
+            else:
+                self._source.switch(response, now_s, values['transition_s'])
+            self._sea = sea
+            self._pub_sea.publish(conversions.sea_state_to_status(sea, values['seed']))
+            self.get_logger().info(f'running {sea.name}: Hs {sea.hs_m} m, Tp {sea.tp_s} s, '
+                                   f'seed {values["seed"]}, RAO {rao_path}')
+        if 'rate_hz' in changed:
+            if self._timer is not None:
+                self._timer.destroy()
+            self._rate_hz = float(values['rate_hz'])
+            self._period = Fraction(1.0 / self._rate_hz).limit_denominator(10_000)
+            self._next_index = None
+            # Sample k goes out when the clock reaches its stamp k / rate: no phase between
+            # the grid and a free-running timer (latency for the craft), no idle ticks.
+            self._timer = GridTimer(self, self._period, self._tick)
+
+    def _now_s(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    @property
+    def launch_side(self) -> str:
+        return str(self.params['launch_side'])
+
+    # Publishing --------------------------------------------------------------------
+    def _tick(self) -> None:
+        now_ns = self.get_clock().now().nanoseconds
+        if now_ns <= 0:  # sim time before the first /clock message
+            return
+        last_index = grid_index(now_ns, self._period)
+        if self._next_index is None or last_index < self._next_index - 1:
+            if self._next_index is not None:
+                self.get_logger().warning('clock went backwards: restarting the sample grid')
+            self._next_index = last_index
+        first = max(self._next_index, last_index - int(MAX_BATCH_S * self._rate_hz))
+        if last_index >= first:
+            # Exact integer-ns stamps on the grid; the model time is the same instant in s.
+            stamps_ns = [grid_stamp_ns(k, self._period) for k in range(first, last_index + 1)]
+            self._next_index = last_index + 1
+            assert self._source is not None  # made by the parameters at start-up
+            sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
+            self.publish_sample(stamps_ns, sample)
+        # Everything due before the next grid point is out (the sim-time clock's governor
+        # may run up to it without waiting for this node).
+        self.progress.note(grid_due_ns(self._next_index, self._period) - 1)
+
+    def publish_sample(self, stamps_ns: Sequence[int], sample) -> None:
+        cog, nock = sample.cog, sample.nock
+        cog_z = self._geometry.cog_z_m
+        side = self.launch_side   # the model plane (launch side outboard) mirrored onto REP-103
+        for i, t_ns in enumerate(stamps_ns):
+            odom, accel = conversions.fpso_motion_to_messages(
+                t_ns, cog.displacement[:, i], cog.velocity[:, i], cog.acceleration[:, i], cog_z,
+                launch_side=side)
+            n_odom, n_accel = conversions.planar_state_to_messages(
+                t_ns, nock.position_m[:, i], nock.velocity_m_s[:, i], nock.acceleration_m_s2[:, i],
+                cog.displacement[2, i], cog.velocity[2, i], cog.acceleration[2, i], 'davit_nock',
+                launch_side=side)
+            # CoG first: it is what launch_dynamics and launch_advisor integrate.
+            self._pub_fpso_odom.publish(odom)
+            self._pub_fpso_accel.publish(accel)
+            self._pub_nock_odom.publish(n_odom)
+            self._pub_nock_accel.publish(n_accel)
+
+
+def main(args: Optional[Sequence[str]] = None) -> int:
+    return run_node(FpsoMotionNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,252 @@
+"""``launch_advisor`` node: the go / no-go launch advisory.
+
+Converts messages and calls :class:`rescue_craft_sim.live.advisor.AdvisorCore`, which owns every
+rule the node applies (the one the replay harness drives); the node keeps the timers, the
+parameters and the worker process. Periodically (``period_s``), on a sea-state change and on request (``~/predict``,
+std_srvs/Trigger) the Monte-Carlo prediction runs in a worker process, so motion callbacks
+keep flowing; the staleness timer (``check_period_s``) polls it. The advisory is a
+DiagnosticStatus on ``advisory`` (``qos.advisory_qos()``: reliable, transient-local, depth 1,
+2 s deadline and liveliness lease), re-published at
+1 Hz with its age (a heartbeat), and, with the input counters, in a DiagnosticArray on
+``/diagnostics``. While the fresh data's first prediction runs, the STALE placeholder says
+how far it has got in tenths of the ensemble ("prediction running: 120/200 launches", values
+``prediction_runs_done``, ``prediction_runs``), read from the worker's shared memory.
+
+Fail safe (ARCHITECTURE.md, docs/ros_interface.md): STALE as soon as the newest valid
+motion sample is older than ``stale_after_s`` (checked every ``check_period_s``, both
+read-only and bounded so that STALE comes within 2 s), judged by the core on ROS time and,
+so that a stopped or frozen /clock cannot hold an advisory fresh, on the steady clock too:
+the check runs on a ROS-time timer and on a steady-clock one (a timer on a stopped /clock
+never fires); after an outage, STALE until a
+prediction on the fresh data completes; a prediction that finishes after its data went
+stale is not published; NaN, implausible, far-future and out-of-order samples are
+rejected and counted by the core; more than one publisher on a motion topic is an input
+fault (STALE, WARN on /diagnostics); an orderly shutdown publishes STALE last.
+"""
+from __future__ import annotations
+
+import dataclasses
+import sys
+import time
+from concurrent.futures import Future
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any, Dict, List, Optional, Sequence, Set, Tuple
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from rclpy.node import Node
+from std_srvs.srv import Trigger
+
+from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor
+from rescue_craft_sim.live.advisor import (NAME, AdvisorCore, AdvisorStep, PredictionJob, advisor_directions,
+                                           advisor_parameters, parameter_schemas)
+from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
+from rescue_craft_sim.ros import conversions, qos
+from rescue_craft_sim.ros.motion_input import FpsoMotionInput
+from rescue_craft_sim.ros.runtime import (CoreTimers, NodeClock, ValidatedParameters, run_node, specs_from_schema,
+                                          status_name)
+from rescue_craft_sim.ros.sea_parameters import DIRECTION_PARAMETERS, SEA_PARAMETERS, launch_side_parameter
+from rescue_craft_sim.ros.sim_progress import SimProgressReporter
+from rescue_craft_sim.ros.prediction_worker import PredictionWorker, predict_in_worker
+
+PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
+
+PARAMETERS = tuple(
+    spec for group in parameter_schemas()
+    for spec in (dataclasses.replace(s, read_only=True) if group.read_only else s
+                 for s in specs_from_schema(group.cls, group.base, group.source))) + (
+    SEA_PARAMETERS + DIRECTION_PARAMETERS + (launch_side_parameter(),))
+
+
+class WorkerJobs:
+    """The core's :class:`~rescue_craft_sim.live.advisor.PredictionJobs`: each prediction in
+    the worker process, collected at the core's check (in the executor's thread)."""
+
+    def __init__(self, log: Any) -> None:
+        self.worker = PredictionWorker()
+        self._futures: Dict[int, Future] = {}     # job id -> its prediction in the worker
+        self._log = log
+
+    def submit(self, job: PredictionJob) -> None:
+        try:
+            future = self.worker.submit(predict_in_worker, job.advisor, job.now_s, job.job_id)
+        except BrokenProcessPool:   # the worker died (killed, out of memory): a new one
+            self.worker = PredictionWorker()
+            future = self.worker.submit(predict_in_worker, job.advisor, job.now_s, job.job_id)
+        self._futures[job.job_id] = future
+
+    def finished(self) -> List[Tuple[int, Any]]:
+        finished: List[Tuple[int, Any]] = []
+        for job_id, future in list(self._futures.items()):
+            if not future.done():
+                continue
+            del self._futures[job_id]
+            if future.cancelled():
+                continue
+            error = future.exception()
+            if error is not None:
+                self._log.error(f'prediction crashed: {type(error).__name__}: {error}')
+                if isinstance(error, BrokenProcessPool):
+                    self.worker = PredictionWorker()
+            finished.append((job_id, error if error is not None else future.result()))
+        return finished
+
+    def progress(self, job_id: int) -> Optional[Tuple[int, int]]:
+        """Read from the worker's shared slot, so the worker never waits for it."""
+        future = self._futures.get(job_id)
+        if future is None or future.done():
+            return None
+        return self.worker.progress(job_id)
+
+
+class LaunchAdvisorNode(Node):
+    def __init__(self) -> None:
+        super().__init__(NAME)
+        self._jobs = WorkerJobs(self.get_logger())
+        # the core's timers: name -> (period, its ROS timers)
+        self._core_timers = CoreTimers(self, self._run, self._check_publishers)
+        self._publishers_checked = -float('inf')
+        self._cog_z_m = load_fpso_geometry().cog_z_m
+        self._pub_advisory = self.create_publisher(DiagnosticStatus, 'advisory', qos.advisory_qos())
+        self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
+        self.publisher_counts: Dict[str, int] = {}
+        self._last_level: Optional[str] = None
+        self._core: AdvisorCore   # made by _apply, at start-up
+        self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
+        self.progress = SimProgressReporter(self)
+        self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion, progress=self.progress,
+                                       launch_side=self.params['launch_side'])
+        self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
+        self.create_service(Trigger, '~/predict', self._on_predict_request)
+        self._check_publishers()
+        self._run(self._core.on_start())
+
+    # parameters ----------------------------------------------------------------------
+    def _validate(self, values: Dict[str, Any], changed: Set[str]) -> None:
+        """add_on_set_parameters_callback: the whole candidate set, through the schema."""
+        advisor_parameters(values)
+        advisor_directions(values)
+
+    def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
+        """add_post_set_parameters_callback (and once at start-up): the side effects."""
+        settings, bounds, node_settings, sea = advisor_parameters(values)
+        directions = advisor_directions(values)
+        if len(changed) == len(values):   # start-up
+            self._core = AdvisorCore(settings, node_settings, sea, NodeClock(self), bounds=bounds, jobs=self._jobs,
+                                     directions=directions)
+        else:
+            if 'design' in changed:
+                self.get_logger().info('design changed: the motion window starts again')
+            self._run(self._core.on_parameters(settings, node_settings, sea, changed, directions))
+        self._core_timers.sync(self._core.timers())   # made again only when their period changed
+
+    @property
+    def advisor(self) -> LaunchAdvisor:
+        return self._core.advisor
+
+    @property
+    def core(self) -> AdvisorCore:
+        return self._core
+
+    @property
+    def predictions(self) -> int:
+        return self._core.predictions
+
+    # inputs -------------------------------------------------------------------------
+    def _now_s(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _on_motion(self, t_s: float, displacement: Any, velocity: Any, acceleration: Any) -> None:
+        self._core.on_motion(t_s, displacement, velocity, acceleration)
+
+    def _on_sea_state(self, msg: DiagnosticStatus) -> None:
+        try:
+            sea, _seed = conversions.status_to_sea_state(msg)
+        except ValueError as error:
+            self.get_logger().warning(f'sea_state ignored: {error}')
+            return
+        before = self._core.advisor.sea
+        self._run(self._core.on_sea_state(sea))
+        if self._core.advisor.sea is not before:
+            self.get_logger().info(f'sea state from the sea_state topic: {sea.name} (Hs {sea.hs_m} m)')
+
+    def _on_predict_request(self, _request: Any, response: Any) -> Any:
+        step, response.success, response.message = self._core.on_predict_request()
+        self._run(step)
+        return response
+
+    def _check_publishers(self) -> None:
+        """More than one publisher on a motion topic: an input fault (STALE, WARN)."""
+        if time.monotonic() - self._publishers_checked < PUBLISHER_CHECK_PERIOD_S:
+            return
+        self._publishers_checked = time.monotonic()
+        publishers = self._motion.publishers()
+        self.publisher_counts = {topic: len(nodes) for topic, nodes in publishers.items()}
+        crowded = [(topic, nodes) for topic, nodes in publishers.items() if len(nodes) > 1]
+        fault = (None if not crowded else (
+            f'{len(crowded[0][1])} publishers on {crowded[0][0]} ({", ".join(sorted(crowded[0][1]))}): '
+            'the FPSO motion source is ambiguous')) or self._motion.sensor_fault
+        if fault != self._core.advisor.motion.input_fault:
+            if fault is not None:
+                self.get_logger().warning(f'input fault: {fault}')
+            else:
+                self.get_logger().info('input fault cleared: one publisher per motion topic')
+            self._core.on_input_fault(fault)
+
+    def request_prediction(self) -> bool:
+        """Start a prediction in the worker process (or queue one after the running one)."""
+        submitted = self._core.latest_job_id
+        self._run(self._core.request_prediction())
+        return self._core.latest_job_id != submitted
+
+    def _run(self, step: AdvisorStep) -> None:
+        """Publish what the core said, in order."""
+        for sent in step.sent:
+            self._send(sent.advisory)
+
+    # outputs -------------------------------------------------------------------------
+    def _send(self, advisory: Advisory) -> None:
+        """Publish an advisory the core passed, and /diagnostics with it."""
+        previous = self._last_level
+        self._pub_advisory.publish(conversions.advisory_to_status(advisory, status_name(self),
+                                                                  advisory.values.get('design', '')))
+        self._publish_diagnostics(advisory)
+        self._last_level = advisory.level
+        if advisory.level != previous:
+            self.get_logger().info(f'advisory {advisory.level}: {advisory.reason}')
+
+    def _publish_diagnostics(self, advisory: Advisory) -> None:
+        window = self._core.advisor.motion
+        counters: Dict[str, Any] = self._core.counters()
+        counters['unpaired_messages'] = self._motion.unpaired
+        counters['rejected_parameter_changes'] = self.params.rejected_count
+        for topic, count in self.publisher_counts.items():
+            counters[f'publishers {topic}'] = count
+        rejected = sum(window.rejected.values())
+        if window.input_fault is not None:
+            inputs_level, message = 'WARN', f'input fault: {window.input_fault}'
+        else:
+            inputs_level = 'STALE' if advisory.level == 'STALE' else ('WARN' if rejected else 'OK')
+            message = 'FPSO motion input counters'
+        inputs = conversions.diagnostic_status(f'{status_name(self)}/inputs', inputs_level, message, counters)
+        status = conversions.advisory_to_status(advisory, status_name(self), advisory.values.get('design', ''))
+        self._pub_diagnostics.publish(conversions.diagnostic_array(max(self._now_s(), 0.0), [status, inputs]))
+
+    def close(self) -> None:
+        """Orderly shutdown: publish STALE (a bridge must not keep showing the last GO), then
+        stop the prediction worker at once."""
+        if self.context.ok():
+            try:
+                self._run(self._core.on_shutdown())
+            except Exception as error:  # noqa: BLE001 - shutting down: say it, do not mask the exit
+                self.get_logger().warning(f'STALE on shutdown not published: {error}')
+        else:
+            self._core.closing = True
+        self._jobs.worker.kill()
+
+
+def main(args: Optional[Sequence[str]] = None) -> int:
+    return run_node(LaunchAdvisorNode, args, signals_after_close=True)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

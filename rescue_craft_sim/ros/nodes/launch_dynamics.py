@@ -1,0 +1,200 @@
+"""``launch_dynamics`` node: a launch integrated live on the incoming FPSO motion.
+
+Wraps :class:`rescue_craft_sim.craft.simulation.LaunchSession`. ``launch/start`` (std_srvs/Trigger)
+starts a launch at the newest FPSO motion stamp; every FPSO CoG sample (``fpso/odom`` +
+``fpso/accel``, paired by stamp) is pushed into the session, which integrates up to it
+(interpolating between samples) and returns craft samples; each is published as
+``craft/odom``, ``craft/accel``, ``craft/imu`` (as a real IMU reads, gravity included) and
+``wire/tension``. The phase goes to ``launch/phase`` and events (water contact, collision,
+slack/snap, release, the final peaks) to ``launch/events``, both latched.
+
+The wave at the craft comes from the sea state and seed of the ``sea_state`` topic (the
+ones fpso_motion runs on), so craft and FPSO see the same sea; the parameters stand in
+until the topic speaks (``sea_state_input: parameters`` to use only them).
+
+``timed_entry: true`` (MODEL.md §11's timed water entry; the launch_window node with
+``timed_entry`` too): the craft is lowered to its hold height and held; the water entry is
+the ``best_entry_s`` of the newest ``launch_window`` message that is not STALE and within its
+``valid_until_s``, until the winch pays out again. A STALE or absent window never lowers the
+craft into the water: it holds, up to ``max_hold_s``, then enters anyway, and the
+diagnostics and ``launch/events`` say "entered without a fresh launch window"
+(stages.DynamicsStage; docs/ros_interface.md).
+"""
+from __future__ import annotations
+
+import sys
+from typing import Any, Dict, Optional, Sequence, Set, Tuple
+
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import AccelStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from sensor_msgs.msg import Imu
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
+from rescue_craft_sim.craft.simulation import LaunchSession
+from rescue_craft_sim.craft.parameters import DESIGNS, load_launch_config
+from rescue_craft_sim.sea.sea_states import SeaState
+from rescue_craft_sim.live.stages import DynamicsOutput, DynamicsStage, EventOutput
+from rescue_craft_sim.ros import conversions, qos
+from rescue_craft_sim.ros.motion_input import FpsoMotionInput
+from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, boolean, in_range, integer_at_least, one_of,
+                                          run_node, status_name)
+from rescue_craft_sim.ros.sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
+from rescue_craft_sim.ros.sim_progress import SimProgressReporter
+
+NAME = 'launch_dynamics'
+_SEQUENCE = load_launch_config('conventional').sequence   # the timed-entry defaults
+
+PARAMETERS = SEA_PARAMETERS + (
+    ParamSpec('design', 'conventional', 'davit design: conventional | concept', one_of(DESIGNS)),
+    ParamSpec('seed', 1, 'seed of the wave at the craft and of the wind gusts (before the '
+              'sea_state topic speaks)', integer_at_least(0)),
+    ParamSpec('sea_state_input', 'topic', 'topic: sea state and seed of the sea_state topic; '
+              'parameters: the parameters only', one_of(('topic', 'parameters'))),
+    ParamSpec('output_rate_hz', 50.0, 'craft sample rate, Hz (the motion rate gives one craft sample '
+              'per motion sample)', in_range(0.1, 1000.0)),
+    ParamSpec('diagnostics_period_s', 1.0, '/diagnostics period, s', in_range(0.05, 60.0)),
+    ParamSpec('timed_entry', _SEQUENCE.timed_entry, 'timed water entry: hold at the hold height, enter at the '
+              'newest fresh launch_window best_entry_s (config/launch_sequence.yaml)', boolean),
+    ParamSpec('max_hold_s', _SEQUENCE.max_hold_s, 'timed entry: the longest hold without a fresh launch window '
+              'before the craft enters anyway, s (config/launch_sequence.yaml)', in_range(0.0, 3600.0)),
+    launch_side_parameter(),
+)
+LAUNCH_KEYS = {'design', 'output_rate_hz', 'timed_entry', 'max_hold_s'}   # a change makes the next launch's config
+
+
+class LaunchDynamicsNode(Node):
+    """Wraps :class:`rescue_craft_sim.live.stages.DynamicsStage` (the harness runs the same one)."""
+
+    def __init__(self) -> None:
+        super().__init__(NAME)
+        self._stage: Optional[DynamicsStage] = None
+        self._topic_sea: Optional[Tuple[SeaState, int]] = None
+        self._diag_timer: Any = None
+        self._output_publishers = {
+            'craft/odom': self.create_publisher(Odometry, 'craft/odom', qos.SENSOR),
+            'craft/accel': self.create_publisher(AccelStamped, 'craft/accel', qos.SENSOR),
+            'craft/imu': self.create_publisher(Imu, 'craft/imu', qos.SENSOR),
+            'wire/tension': self.create_publisher(WrenchStamped, 'wire/tension', qos.SENSOR),
+            'launch/phase': self.create_publisher(String, 'launch/phase', qos.EVENTS),
+            'launch/events': self.create_publisher(String, 'launch/events', qos.EVENTS)}
+        self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
+        self._prepared: Any = None   # the launch config a checked change brings
+        self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
+        self.progress = SimProgressReporter(self)
+        self._motion = FpsoMotionInput(self, load_fpso_geometry().cog_z_m, self._on_motion,
+                                       progress=self.progress, launch_side=self.params['launch_side'])
+        self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
+        self.create_subscription(DiagnosticStatus, 'launch_window', self._on_window, qos.LATCHED)
+        self._warm_up()
+        self.create_service(Trigger, 'launch/start', self._on_start)
+        self._publish_outputs(self.stage.set_phase('stowed', self._now_s()))
+
+    @property
+    def stage(self) -> DynamicsStage:
+        assert self._stage is not None, 'parameters are applied in __init__'
+        return self._stage
+
+    @property
+    def launches(self) -> int:
+        return self.stage.launches
+
+    @property
+    def rejected_samples(self) -> int:
+        return self.stage.rejected_samples
+
+    def _now_s(self) -> float:
+        return self.get_clock().now().nanoseconds * 1e-9
+
+    def _warm_up(self) -> None:
+        """Load (or compile) the integrator now, so the first launch starts at once rather
+        than blocking the executor for seconds in its first motion callback."""
+        session = LaunchSession(self.stage.config, SeaState(hs_m=0.0, tp_s=10.0), 0, 0.0)
+        for k in range(3):
+            session.push_motion(0.02 * k, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+        session.advance()
+
+    def _validate(self, values: Dict[str, Any], changed: Set[str]) -> None:
+        """add_on_set_parameters_callback: the sea state as a whole, the launch model."""
+        sea_from_parameters(values)
+        if changed & LAUNCH_KEYS:
+            self._prepared = load_launch_config(values['design'], overrides={
+                'numerics': {'output_rate_hz': values['output_rate_hz']},
+                'sequence': {'timed_entry': bool(values['timed_entry']), 'max_hold_s': values['max_hold_s']}})
+
+    def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
+        """add_post_set_parameters_callback (and at start-up): the side effects."""
+        if changed & LAUNCH_KEYS and self._prepared is not None:
+            config, self._prepared = self._prepared, None
+            if self._stage is None:
+                self._stage = DynamicsStage(config)
+            else:
+                self._stage.config = config   # for the next launch
+        if 'diagnostics_period_s' in changed:
+            if self._diag_timer is not None:
+                self.destroy_timer(self._diag_timer)
+            self._diag_timer = self.create_timer(values['diagnostics_period_s'], self._publish_diagnostics)
+
+    def _sea_and_seed(self) -> Tuple[SeaState, int]:
+        if self.params['sea_state_input'] == 'topic' and self._topic_sea is not None:
+            return self._topic_sea
+        return sea_from_parameters(self.params.values), self.params['seed']
+
+    def _on_sea_state(self, msg: DiagnosticStatus) -> None:
+        try:
+            self._topic_sea = conversions.status_to_sea_state(msg)
+        except ValueError as error:
+            self.get_logger().warning(f'sea_state ignored: {error}')
+
+    def _on_window(self, msg: DiagnosticStatus) -> None:
+        """The newest launch window (its entry is used only with timed_entry, while fresh)."""
+        try:
+            self.stage.window(conversions.entry_window(msg))
+        except ValueError as error:   # a malformed window is no window: the craft holds
+            self.stage.window(None)
+            self.get_logger().warning(f'launch_window ignored: {error}', throttle_duration_sec=5.0)
+
+    # service -------------------------------------------------------------------------
+    def _on_start(self, _request: Any, response: Any) -> Any:
+        sea, seed = self._sea_and_seed()
+        started, message = self.stage.start(sea, seed)
+        response.success = started
+        response.message = (f'{message}: {self.params["design"]} davit, {sea.name}, seed {seed}'
+                            if started else message)
+        if started:
+            self.get_logger().info(response.message)
+        return response
+
+    # motion --------------------------------------------------------------------------
+    def _on_motion(self, t_s: float, displacement: Any, velocity: Any, acceleration: Any) -> None:
+        rejected = self.stage.rejected_samples
+        outputs = self.stage.motion(t_s, displacement, velocity, acceleration)
+        if self.stage.rejected_samples != rejected:   # NaN or out of order: the core refused it
+            self.get_logger().warning(f'FPSO motion sample at t = {t_s:.3f} s rejected: '
+                                      f'{self.stage.last_rejection}', throttle_duration_sec=5.0)
+        self._publish_outputs(outputs)
+
+    def _publish_outputs(self, outputs: Sequence[DynamicsOutput]) -> None:
+        for output in outputs:
+            for topic, message in conversions.dynamics_output_messages(output, self.params['launch_side']):
+                self._output_publishers[topic].publish(message)
+            if isinstance(output, EventOutput) and output.kind == 'finished':
+                self.get_logger().info(f'launch {self.launches} finished: {output.detail.get("status", "?")}')
+
+    def _publish_diagnostics(self) -> None:
+        level, message, values = self.stage.status()
+        values.update({'design': self.params['design'], 'unpaired_messages': self._motion.unpaired})
+        t_s = max(self._now_s(), 0.0)
+        self._pub_diagnostics.publish(conversions.diagnostic_array(
+            t_s, [conversions.diagnostic_status(status_name(self), level, message, values)]))
+
+
+def main(args: Optional[Sequence[str]] = None) -> int:
+    return run_node(LaunchDynamicsNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,107 @@
+"""``wave_radar`` node: simulated X-band wave-radar scans (MODEL.md §11).
+
+Wraps :class:`rescue_craft_sim.sea.wave_radar.WaveRadar`, driven by the same realisation as
+``fpso_motion`` (same sea-state parameters and ``seed``). Publishes each scan ``k`` when the
+clock reaches its stamp ``k · scan_period_s`` (ROS time, so ``use_sim_time`` works;
+:class:`~rescue_craft_sim.ros.grid_timer.GridTimer`), on
+``wave_radar/scan`` as ``sensor_msgs/PointCloud2`` (float64 fields ``y`` = range upwind from
+the FPSO CoG, m, and ``z`` = elevation, m; frame ``world``), SENSOR QoS. A parameter change
+rebuilds the radar from the next scan on.
+"""
+from __future__ import annotations
+
+import sys
+from fractions import Fraction
+from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
+
+from rclpy.node import Node
+from sensor_msgs.msg import PointCloud2
+
+from rescue_craft_sim.settings.config_io import from_mapping
+from rescue_craft_sim.sea.wave_radar import RadarSettings, WaveRadar, load_radar_settings
+from rescue_craft_sim.sea.waves import load_wave_settings, realise_waves
+from rescue_craft_sim.ros import conversions, qos
+from rescue_craft_sim.ros.grid_timer import NS_PER_S, GridTimer
+from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, greater_than, in_range, integer_at_least,
+                                          run_node)
+from rescue_craft_sim.ros.sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
+from rescue_craft_sim.ros.sim_progress import SimProgressReporter
+
+MAX_BATCH = 8   # at most this many scans per tick after a clock jump (20 s of scans)
+_BASE = load_radar_settings()
+RADAR_KEYS = ('scan_period_s', 'range_m', 'r_min_m', 'spacing_m', 'noise_fraction')
+PARAMETERS = SEA_PARAMETERS + (
+    ParamSpec('seed', 1, 'wave realisation seed (the same as fpso_motion)', integer_at_least(0)),
+    ParamSpec('scan_period_s', _BASE.scan_period_s, 'scan period, s (config/wave_radar.yaml)',
+              in_range(0.1, 60.0)),
+    ParamSpec('range_m', _BASE.range_m, 'outer range R, m', greater_than(0.0)),
+    ParamSpec('r_min_m', _BASE.r_min_m, 'inner range (hull shadow), m', in_range(0.0, 1e5)),
+    ParamSpec('spacing_m', _BASE.spacing_m, 'range-cell spacing, m', greater_than(0.0)),
+    ParamSpec('noise_fraction', _BASE.noise_fraction, 'noise std / elevation std', in_range(0.0, 10.0)),
+    launch_side_parameter(),   # the scan line lies on the launch side: -y for starboard (REP-103)
+)
+
+
+class WaveRadarNode(Node):
+    def __init__(self) -> None:
+        super().__init__('wave_radar')
+        self._wave_settings = load_wave_settings()
+        self._radar: Optional[WaveRadar] = None
+        self._next_k: Optional[int] = None
+        self._timer: Optional[GridTimer] = None
+        self._pub = self.create_publisher(PointCloud2, 'wave_radar/scan', qos.SENSOR)
+        self.params = ValidatedParameters(self, PARAMETERS, self._apply)
+        self.progress = SimProgressReporter(self)
+
+    def _apply(self, values: Dict[str, Any], changed: set) -> None:
+        settings = from_mapping(RadarSettings, {k: values[k] for k in RADAR_KEYS}, 'wave_radar parameters')
+        sea = sea_from_parameters(values)
+        self._radar = WaveRadar(realise_waves(sea, values['seed'], self._wave_settings), settings,
+                                seed=values['seed'])
+        self._period_ns = int(round(settings.scan_period_s * 1e9))
+        self._next_k = None
+        if self._timer is not None:
+            self._timer.destroy()
+        # scan k when the clock reaches k x period (a quarter-period tick delayed each scan
+        # by up to 0.6 s and ticked idle three times in four)
+        self._timer = GridTimer(self, Fraction(self._period_ns, NS_PER_S), self._tick)
+        self.get_logger().info(f'radar on {sea.name}, seed {values["seed"]}: '
+                               f'{settings.ranges_m.size} cells {settings.r_min_m:g}-{settings.range_m:g} m '
+                               f'every {settings.scan_period_s:g} s')
+
+    def _tick(self) -> None:
+        now_ns = self.get_clock().now().nanoseconds
+        if now_ns <= 0:   # sim time before the first /clock message
+            return
+        assert self._radar is not None, 'the timer is created by _apply, after the radar'
+        last_k = now_ns // self._period_ns
+        if self._next_k is None or last_k < self._next_k - 1:
+            self._next_k = last_k
+        for _stamp_ns, message in scan_messages(self._radar, range(max(self._next_k, last_k - MAX_BATCH + 1),
+                                                                    last_k + 1), self._period_ns,
+                                                self.params['launch_side']):
+            self._pub.publish(message)
+        self._next_k = last_k + 1
+        # every scan due before the next one is out: the governed sim-time clock need not
+        # wait for this node until the next scan's stamp
+        self.progress.note(self._next_k * self._period_ns - 1)
+
+
+def scan_messages(radar: WaveRadar, indices: Iterable[int], period_ns: int,
+                  launch_side: str = 'port') -> List[Tuple[int, PointCloud2]]:
+    """(stamp ns, message) of scans ``indices``, scan k stamped k x ``period_ns`` (what the node
+    publishes; scripts/record_scenarios.py writes the window bags with it)."""
+    out = []
+    for k in indices:
+        scan = radar.scan(k)
+        out.append((k * period_ns, conversions.radar_scan_to_cloud(k * period_ns, scan.range_m, scan.elevation_m,
+                                                                   launch_side=launch_side)))
+    return out
+
+
+def main(args: Optional[Sequence[str]] = None) -> int:
+    return run_node(WaveRadarNode, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

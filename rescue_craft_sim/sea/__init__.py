@@ -1,0 +1,2 @@
+"""The sea: sea states, spectra, the wave realisation and the simulated wave radar.
+"""

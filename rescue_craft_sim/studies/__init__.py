@@ -1,0 +1,2 @@
+"""Studies: workability, Dask scale-out, report plots.
+"""

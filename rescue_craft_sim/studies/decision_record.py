@@ -1,0 +1,199 @@
+"""A decision record a permit to work can carry: one printable, self-contained HTML page.
+
+What it holds (``predict --report decision.html``): the inputs (sea state, sea direction as
+the model takes it, design, runs and seeds, the configuration and its overrides), the
+model version and the limit policy's name, triggers and confidence, the verdict with its
+reason, the criteria table, the exceedance plot (inline PNG, base64: the page fetches
+nothing), and when (UTC) and by what (program, version, command line, host) it was made.
+
+The page has no script, no stylesheet link and no remote address: it reads the same
+printed, offline or mailed. Every text from the inputs is HTML-escaped.
+"""
+from __future__ import annotations
+
+import base64
+import html
+import io
+import math
+from dataclasses import dataclass
+from typing import Any, List, Mapping, Optional, Sequence, Tuple
+
+from rescue_craft_sim.decision.levels import Level
+from rescue_craft_sim.decision.limits import LimitPolicy
+from rescue_craft_sim.studies.plots import _pyplot, criterion_label
+
+LEVEL_COLOURS = {Level.GO: '#2e7d32', Level.CAUTION: '#b26a00', Level.NO_GO: '#c62828', Level.STALE: '#616161'}
+
+
+@dataclass(frozen=True)
+class RecordContext:
+    """What the prediction itself does not know: who made it, when, from what."""
+
+    made_at_utc: str                  # ISO 8601, e.g. 2026-12-23T19:00:00Z
+    made_by: str                      # program and version, e.g. "rescue-craft-sim predict 0.1.0"
+    command_line: str
+    host: str
+    model_version: str
+    inputs: Tuple[Tuple[str, str], ...]   # (label, value) rows of the inputs table
+
+
+def _pct(value: Optional[float]) -> str:
+    return '–' if value is None or not math.isfinite(value) else f'{100.0 * value:.1f} %'
+
+
+def _value(value: Optional[float], unit: str) -> str:
+    if value is None or not math.isfinite(value):
+        return '–'
+    if unit == 'N':
+        return f'{value / 1000.0:.1f} kN'
+    if unit == 'g':
+        return f'{value:.3f} g'
+    if unit == 'm':
+        return f'{value:.2f} m'
+    if unit == '-':
+        return f'{value:.3g}'
+    return f'{value:g} {unit}'
+
+
+def exceedance_png(criteria: Sequence[Any], policy: LimitPolicy, confidence: float) -> bytes:
+    """Bar chart: P(reaching the NO-GO level) and P(reaching CAUTION) per criterion, each with
+    its one-sided Wilson upper bound (what the decision compares) and the triggers drawn."""
+    plt = _pyplot()
+    shown = [c for c in criteria if c.threshold is not None or c.caution_threshold is not None]
+    fig, ax = plt.subplots(figsize=(7.2, 0.28 * max(len(shown), 4) + 1.2))
+    rows = list(range(len(shown)))[::-1]
+    for row, item in zip(rows, shown):
+        for offset, p, upper, colour, level in ((0.18, item.p_exceed, item.p_upper, '#c62828', item.threshold),
+                                                (-0.18, item.p_caution, item.p_caution_upper, '#f9a825',
+                                                 item.caution_threshold)):
+            if level is None or not math.isfinite(p):
+                continue
+            ax.barh(row + offset, 100.0 * p, height=0.34, color=colour)
+            ax.plot([100.0 * p, 100.0 * upper], [row + offset] * 2, color='k', linewidth=0.8)
+            ax.plot([100.0 * upper], [row + offset], marker='|', color='k', markersize=6)
+    ax.axvline(100.0 * policy.nogo_probability, color='#c62828', linestyle='--', linewidth=1.0,
+               label=f'NO-GO trigger {100 * policy.nogo_probability:g} %')
+    if policy.caution_probability != policy.nogo_probability:
+        ax.axvline(100.0 * policy.caution_probability, color='#f9a825', linestyle='--', linewidth=1.0,
+                   label=f'CAUTION trigger {100 * policy.caution_probability:g} %')
+    ax.barh([], [], color='#c62828', label='P(NO-GO level)')
+    ax.barh([], [], color='#f9a825', label='P(CAUTION level)')
+    ax.plot([], [], color='k', linewidth=0.8, label=f'to the {100 * confidence:.0f} % upper bound')
+    ax.set_yticks(rows)
+    ax.set_yticklabels([criterion_label(c.name) for c in shown], fontsize=7)
+    ax.set_xlim(0.0, 100.0)
+    ax.set_xlabel('probability over the ensemble (%)', fontsize=8)
+    ax.tick_params(axis='x', labelsize=7)
+    ax.grid(True, axis='x', alpha=0.3)
+    ax.legend(fontsize=7, loc='lower right', framealpha=0.9)
+    fig.tight_layout()
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format='png', dpi=110)
+    plt.close(fig)
+    return buffer.getvalue()
+
+
+_STYLE = """
+@page { size: A4; margin: 12mm; }
+body { font-family: sans-serif; font-size: 9.5pt; color: #111; margin: 0 auto; max-width: 190mm; }
+h1 { font-size: 14pt; margin: 0 0 2mm 0; }
+h2 { font-size: 10.5pt; margin: 4mm 0 1.5mm 0; border-bottom: 0.3mm solid #999; }
+table { border-collapse: collapse; width: 100%; }
+td, th { border: 0.2mm solid #bbb; padding: 0.6mm 1.5mm; text-align: left; vertical-align: top; }
+th { background: #eee; }
+td.num { text-align: right; white-space: nowrap; }
+table.criteria { font-size: 7.5pt; }
+table.criteria td, table.criteria th { padding: 0.3mm 1mm; }
+.verdict { font-size: 13pt; font-weight: bold; padding: 2mm 3mm; color: #fff; }
+.reason { margin: 1.5mm 0 0 0; }
+.two { display: flex; gap: 4mm; }
+.two > div { flex: 1; }
+img { max-width: 100%; }
+.sign td { height: 9mm; }
+@media print { .two { break-inside: avoid; } }
+"""
+
+
+def decision_record_html(prediction: Any, advisory: Any, headline: str, policy: LimitPolicy,
+                         context: RecordContext) -> str:
+    """The page (module docstring) of one ``predict`` result."""
+    e = html.escape
+    colour = LEVEL_COLOURS.get(advisory.level, '#616161')
+    criteria = list(prediction.criteria.values())
+    png = base64.b64encode(exceedance_png(criteria, policy, prediction.confidence)).decode('ascii') \
+        if criteria else ''
+    inputs = ''.join(f'<tr><th>{e(k)}</th><td>{e(v)}</td></tr>' for k, v in context.inputs)
+    versions = [('model version', context.model_version), ('limit policy', policy.name or '(unnamed)'),
+                ('policy file', policy.source or '–'),
+                ('triggers', f'CAUTION when a CAUTION bound reaches {100 * policy.caution_probability:g} %, '
+                             f'NO-GO when a NO-GO bound reaches {100 * policy.nogo_probability:g} % '
+                             f'(one-sided Wilson bound at {100 * policy.confidence:g} % confidence)'),
+                ('ensemble', f'{prediction.n_runs} runs, {prediction.n_valid} valid, seeds '
+                             f'{prediction.seeds[0]}..{prediction.seeds[-1]}, {prediction.wall_time_s:.1f} s')]
+    version_rows = ''.join(f'<tr><th>{e(k)}</th><td>{e(v)}</td></tr>' for k, v in versions)
+    table_rows: List[str] = []
+    for item in criteria:
+        table_rows.append(
+            f'<tr><td>{e(item.name)}<br><small>{e(item.description)}</small></td>'
+            f'<td class="num">{e(_value(item.caution_threshold, item.unit))}</td>'
+            f'<td class="num">{e(_pct(item.p_caution) if item.caution_threshold is not None else "–")}</td>'
+            f'<td class="num">{e(_pct(item.p_caution_upper) if item.caution_threshold is not None else "–")}</td>'
+            f'<td class="num">{e(_value(item.threshold, item.unit))}</td>'
+            f'<td class="num">{e(_pct(item.p_exceed) if item.threshold is not None else "–")}</td>'
+            f'<td class="num">{e(_pct(item.p_upper) if item.threshold is not None else "–")}</td>'
+            f'<td class="num">{e(_value(item.p50, item.unit))}</td>'
+            f'<td class="num">{e(_value(item.p90, item.unit))}</td>'
+            f'<td style="color:{LEVEL_COLOURS.get(item.outcome, "#111")}"><b>{e(item.outcome)}</b></td></tr>')
+    failures = ''.join(f'<li>seed {f.seed}: {e(f.status)} ({e(f.reason)})</li>' for f in prediction.failures[:10])
+    plot = (f'<img alt="exceedance probabilities per criterion" src="data:image/png;base64,{png}">'
+            if png else '<p>no criteria judged</p>')
+    made = [('made at (UTC)', context.made_at_utc), ('made by', context.made_by),
+            ('command line', context.command_line), ('host', context.host)]
+    made_rows = ''.join(f'<tr><th>{e(k)}</th><td>{e(v)}</td></tr>' for k, v in made)
+    error = f'<p class="reason"><b>Prediction error:</b> {e(prediction.error)}</p>' if prediction.error else ''
+    return f"""<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8">
+<title>Rescue craft launch decision record: {e(advisory.level)}</title>
+<style>{_STYLE}</style></head>
+<body>
+<h1>Rescue craft launch &mdash; decision record</h1>
+<div class="verdict" style="background:{colour}">{e(advisory.level)}</div>
+<p class="reason">{e(headline)}</p>{error}
+<div class="two"><div>
+<h2>Inputs</h2><table>{inputs}</table>
+</div><div>
+<h2>Model and policy</h2><table>{version_rows}</table>
+<h2>Made</h2><table>{made_rows}</table>
+</div></div>
+<h2>Criteria</h2>
+<table class="criteria"><tr><th>criterion</th><th>CAUTION at</th><th>P</th><th>bound</th>
+<th>NO-GO at</th><th>P</th><th>bound</th><th>P50</th><th>P90</th><th>outcome</th></tr>
+{''.join(table_rows)}</table>
+{'<h2>Runs that could not be used</h2><ul>' + failures + '</ul>' if failures else ''}
+<h2>Exceedance</h2>
+{plot}
+<h2>Sign-off</h2>
+<table class="sign"><tr><th>officer of the watch</th><td></td><th>time</th><td></td></tr>
+<tr><th>person in charge of the launch</th><td></td><th>time</th><td></td></tr></table>
+<p><small>Decision support only: the limits are engineering choices of the policy named above, not
+regulation; the master and the person in charge decide.</small></p>
+</body></html>
+"""
+
+
+def input_rows(sea: Any, design: str, config_dir: Optional[str], overrides: Mapping[str, Any],
+               launch_side: str) -> Tuple[Tuple[str, str], ...]:
+    """The inputs table of a ``predict`` run."""
+    rows = [('design', design),
+            ('sea state', f'{sea.name}: Hs {sea.hs_m:g} m, Tp {sea.tp_s:g} s, spectrum {sea.spectrum}'
+                          + (f' (gamma {sea.gamma:g})' if sea.spectrum == 'jonswap' else '')),
+            ('wind', f'{sea.wind_mean_kn:g} kn mean, {sea.wind_std_kn:g} kn standard deviation of the gusts'),
+            ('sea direction', 'long-crested from the beam on the launch side, wind from the same side (the '
+                              'model plane of MODEL.md §1: the worst case)'),
+            ('launch side', launch_side),
+            ('source of the conditions', 'sea state given on the command line (no sensors)'),
+            ('configuration', config_dir or 'the shipped config/')]
+    if overrides:
+        rows.append(('overrides', ', '.join(f'{s}.{k}={v}' for s, values in overrides.items()
+                                            for k, v in values.items())))
+    return tuple(rows)

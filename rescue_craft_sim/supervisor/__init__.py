@@ -1,0 +1,2 @@
+"""The process supervisor behind ``rescue-craft-sim graph`` and the governed clock.
+"""

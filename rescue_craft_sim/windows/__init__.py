@@ -1,0 +1,2 @@
+"""Launch windows: motion-only and radar prediction, the launch-window search.
+"""

@@ -1,4 +1,4 @@
-# Launch advisor: Monte-Carlo prediction settings (rescue_craft_sim/advisory.py AdvisorSettings;
+# Launch advisor: Monte-Carlo prediction settings (rescue_craft_sim/decision/advisory.py AdvisorSettings;
 # docs/decision.md). Plain YAML (the launch_advisor node maps its ROS parameters onto these).
 n_runs: 400                 # ensemble size (launches per prediction): bounded by the 15 s freshness budget after a
                             # sea-state change, measured in the live graph (docs/decision.md §4), not by period_s

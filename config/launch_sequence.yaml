@@ -11,7 +11,7 @@ run_after_release_s: 5.0
 max_duration_s: 400.0               # a run that never reaches the water stops here ('no_water_contact')
 sail_thrust_n: 3000.0               # after release the coxswain motors clear (v4): outboard thrust, ASSUMPTION (well below bollard pull)
 sail_build_up_s: 1.0                # the thrust builds up linearly over this time from the release
-# Timed water entry (MODEL.md §11, an option, off by default; rescue_craft_sim/timed_entry.py):
+# Timed water entry (MODEL.md §11, an option, off by default; rescue_craft_sim/craft/timed_entry.py):
 # lower to a hold height above the water, hold, pay out again so that the keel reaches the
 # still waterline at entry_time_s (model time; the window command's --timed-entry picks it)
 timed_entry: false

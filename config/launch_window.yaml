@@ -1,4 +1,4 @@
-# Launch-window search (MODEL.md §11; rescue_craft_sim/launch_window.py WindowSettings).
+# Launch-window search (MODEL.md §11; rescue_craft_sim/windows/launch_window.py WindowSettings).
 # ASSUMPTIONS are this package's choices, not data.
 horizon_s: 90.0               # candidate winch starts over the next 90 s (MODEL.md §11)
 candidate_step_s: 5.0         # every 5 s (MODEL.md §11: 2-5 s) -> 19 nominal runs
@@ -12,3 +12,4 @@ blend_s: 10.0                 # motion source: taper from the AR forecast into s
 start_grace_s: 5.0            # ASSUMPTION: a window whose best start passed more than this ago is STALE
 radar_stale_after_s: 7.5      # ASSUMPTION: three missed 2.5 s scans make the radar input stale
 motion_stale_after_s: 2.0     # ARCHITECTURE.md fail-safe for motion input
+future_tolerance_s: 1.0       # s, a radar scan or motion sample stamped further ahead of the receiving clock is dropped (as config/advisor.yaml's)

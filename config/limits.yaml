@@ -69,7 +69,7 @@ caution_probability: 0.10
 nogo_probability: 0.10
 confidence: 0.95
 
-# Criteria. quantity: what is judged (see rescue_craft_sim/limits.py QUANTITIES, which
+# Criteria. quantity: what is judged (see rescue_craft_sim/decision/limits.py QUANTITIES, which
 # gives each one's phase and unit); levels: a level-set name or a list (unit of the
 # quantity); a value AT a level counts as reaching it (>=, or <= for sense: below).
 # caution_above_level / nogo_above_level: reaching that level (1-based) gives CAUTION /

@@ -1,4 +1,4 @@
-# Motion-only FPSO prediction (MODEL.md §11; rescue_craft_sim/motion_prediction.py).
+# Motion-only FPSO prediction (MODEL.md §11; rescue_craft_sim/windows/motion_prediction.py).
 # ASSUMPTIONS (this package's choices): AR models per channel, order by AIC.
 step_s: 0.5               # resampling step of the measured motion (26 samples per 13 s roll period)
 max_order: 40             # largest AR order tried (20 s of memory)

@@ -1,5 +1,5 @@
-# Physical plausibility bounds on FPSO CoG motion samples (rescue_craft_sim/plausibility.py;
-# issue 14 item 3). A sample with |value| > bound in any quantity is implausible: a broken
+# Physical plausibility bounds on FPSO CoG motion samples (rescue_craft_sim/vessel/plausibility.py).
+# A sample with |value| > bound in any quantity is implausible: a broken
 # sensor, a unit error or a spoofed publisher, never an input to a GO.
 #
 # These are a GARBAGE FILTER, not operating limits. Source of every number:
@@ -8,7 +8,7 @@
 #   config/sea_states.yaml (">8": Hs 14 m, Tp 20 s, ITTC spectrum; MODEL.md §2) through the
 #   shipped RAO table config/rao/generic_fpso_beam_seas.rao (docs/rao.md), rounded UP to two
 #   significant figures. Re-derive (and compare) with:
-#       .venv/bin/python -m rescue_craft_sim.plausibility
+#       .venv/bin/python -m rescue_craft_sim.vessel.plausibility
 #   Sea state 9 significant amplitudes: sway 5.38 m, heave 8.17 m, roll 0.142 rad (8.1 deg);
 #   rates 1.94 m/s, 3.24 m/s, 0.063 rad/s; accelerations 0.80 m/s2, 1.39 m/s2, 0.029 rad/s2.
 #   The largest over every row of the table at both ends of its Tp range, ITTC and JONSWAP

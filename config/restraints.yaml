@@ -2,7 +2,7 @@
 # the painter line and friction in the davit and winch as likely reasons its model predicts
 # more hull contact than model-scale launch experiments showed. Every value is an ASSUMPTION
 # (no data in the reference study): they are here so a user can see how much each changes the
-# outcome (README "Sensitivity"), not tuned to any result.
+# outcome (docs/studies/sensitivity/sensitivity.md; README "Findings"), not tuned to any result.
 painter_line: false                 # a line from the craft's bow to a point forward on the FPSO, tended by the crew
 painter_anchor_forward_m: 20.0      # ASSUMPTION: anchor 20 m forward of the davit, on the side shell (b_y = B/2)
 painter_anchor_height_m: 5.0        # ASSUMPTION: 5 m above the still waterline (low, so the line stays clear of the fall)

@@ -1,4 +1,4 @@
-# Simulated X-band wave radar (MODEL.md §11; rescue_craft_sim/wave_radar.py RadarSettings).
+# Simulated X-band wave radar (MODEL.md §11; rescue_craft_sim/sea/wave_radar.py RadarSettings).
 # It returns the sea-surface elevation along the incoming-wave line, upwind (+y) of the
 # FPSO, ranges measured from the FPSO CoG. Sources: MODEL.md §11 defaults; typical of
 # commercial X-band wave radars (antenna rotation ~2-3 s, range cells ~7.5 m, useful

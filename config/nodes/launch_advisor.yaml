@@ -1,6 +1,6 @@
 # launch_advisor node parameters (ROS 2 params-file format; "/**" matches any node name).
 # The prediction settings (n_runs ... workers, stale_after_s, check_period_s, the motion bounds) come from
-# config/advisor.yaml (rescue_craft_sim.advisory.AdvisorSettings), their one source; set one here only to
+# config/advisor.yaml (rescue_craft_sim.decision.advisory.AdvisorSettings), their one source; set one here only to
 # override it for the node. Every key is validated at start-up: a typo or a wrong type ends the node (status 2).
 /**:
   ros__parameters:

@@ -24,7 +24,7 @@ from diagnostic_msgs.msg import DiagnosticStatus, KeyValue  # noqa: E402
 from rclpy.duration import Duration  # noqa: E402
 from rclpy.signals import SignalHandlerOptions  # noqa: E402
 
-from rescue_craft_sim.nodes import qos  # noqa: E402
+from rescue_craft_sim.ros import qos  # noqa: E402
 
 
 def advisory(level: bytes, message: str, stamp_s: float, age_s: float) -> DiagnosticStatus:

@@ -77,7 +77,7 @@ def start_publisher(domain_id: int, log_path: Path, rate_hz: float = 100.0) -> s
 
 
 def recorder_command(output: Path, *params: str) -> List[str]:
-    args = [PYTHON, '-m', 'rescue_craft_sim.nodes.bag_recorder', '--ros-args',
+    args = [PYTHON, '-m', 'rescue_craft_sim.ros.nodes.bag_recorder', '--ros-args',
             '--params-file', str(REPO / 'config' / 'nodes' / 'bag_recorder.yaml'),
             '-p', f'output:={output}', '--log-level', 'bag_recorder:=debug']
     for param in params:

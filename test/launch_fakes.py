@@ -1,4 +1,4 @@
-"""Stand-ins for rescue_craft_sim.simulation.LaunchPeaks (the fields of docs/DESIGN.md), so the
+"""Stand-ins for rescue_craft_sim.craft.simulation.LaunchPeaks (the fields of docs/DESIGN.md), so the
 limit, prediction and decision logic can be tested without running the dynamics."""
 from __future__ import annotations
 
@@ -51,18 +51,20 @@ NAN = math.nan
 
 
 def write_test_model_dir(folder):
-    """config/ as shipped, with its RAO table replaced by a smooth FPSO-like test table
-    (single-DoF oscillators, roll peak 0.48 rad/s) at an absolute path. Returns the folder."""
+    """config/ as shipped (its rao/ folder too: a study variant names a table there), with
+    fpso.yaml's RAO table replaced by a smooth FPSO-like test table (single-DoF oscillators,
+    roll peak 0.48 rad/s) at an absolute path. Returns the folder."""
     import shutil
     from pathlib import Path
 
     import numpy as np
 
-    from rescue_craft_sim.config_io import config_dir
+    from rescue_craft_sim.settings.config_io import config_dir
 
     folder = Path(folder)
     for path in config_dir().glob('*.yaml'):
         shutil.copy(path, folder / path.name)
+    shutil.copytree(config_dir() / 'rao', folder / 'rao', dirs_exist_ok=True)
     lines = ['# test-only RAO table', 'omega_rad_s sway_amp_m_per_m sway_phase_deg heave_amp_m_per_m '
              'heave_phase_deg roll_amp_deg_per_m roll_phase_deg']
     for w in np.linspace(0.1, 3.5, 35):

@@ -1,23 +1,17 @@
-"""Advisory freshness in the live graph (issue 13, domain 174): after a change of sea state,
-the advisory reflects the new sea within 15 s of wall time, in real time, with the advisor's
-default ensemble (config/advisor.yaml).
+"""Advisory freshness in the live graph (domain 153): after a change of sea state the advisor
+predicts for the new sea, and nothing predicted for the old one is published after it.
 
-fpso_motion and launch_advisor run as their own processes on wall time with their default
-parameters. Once the first prediction (sea state 3) is out, fpso_motion's sea state is
-switched to 5 through its parameter service (what an operator or a wave radar does); the
-advisor re-predicts on the new ``sea_state`` message. The clock starts at the parameter
-change and stops at the first advisory computed for sea state 5 (``values['sea_state']``).
-A timed test by request of the issue: the bound is the product's promise (15 s); the time
-measured is printed (`scripts/run_tests.sh test/test_advisory_freshness.py -s`). On a
-machine loaded beyond 1.5 times its cores by other jobs (the suite itself runs one test at a
-time), before the test or while it ran, the ensemble cannot finish in time whatever the code
-does, so the test skips with the load it saw instead of failing on it. Measured here with
-model 0.3.0: 7.9-8.2 s (the default 400 runs, sea state 5, load average 1.8-2.0), 4.1-4.8 s
-with 200 runs; before it 6.2 s with 200 runs idle, 10.8 s at load 2.0, 15.1 s at load 3.7.
+fpso_motion and launch_advisor run as their own processes on wall time. Once the first
+prediction (sea state 3) is out, fpso_motion's sea state is switched to 5 through its parameter
+service (what an operator or a wave radar does); the advisor re-predicts on the new
+``sea_state`` message. Asserted: an advisory computed for sea state 5 (``values['sea_state']``)
+comes, it is a completed prediction (not STALE) with the ensemble asked for, and once it is out
+no advisory names sea state 3 again. Nothing here is timed or skipped: the waits are hang guards
+(minutes), so a loaded machine makes the test slower, never skipped. How fast the new advisory
+comes (the 15 s promise) is a benchmark: scripts/bench_freshness.py (docs/benchmarks.md).
 """
 from __future__ import annotations
 
-import os
 import time
 
 import pytest
@@ -26,44 +20,43 @@ rclpy = pytest.importorskip('rclpy')
 
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
 
-DOMAIN_ID = 174
-FRESH_WITHIN_S = 15.0
+DOMAIN_ID = 153
+RUNS = 30
+HANG_GUARD_S = 600.0
 
 
 def advisory_sea(msg: DiagnosticStatus) -> str:
     return str(conversions.values_dict(msg).get('sea_state', ''))
 
 
-def test_the_advisory_reflects_a_new_sea_state_within_15_s():
-    cores = os.cpu_count() or 1
-    busy = 1.5 * cores   # the advisor's own ensemble keeps the load near the core count
-    load = os.getloadavg()[0]
-    if load > busy:
-        pytest.skip(f'load average {load:.1f} on {cores} cores before the start: a timing would measure the other jobs')
-    new_sea = sea_state_by_number('5').name
+def test_the_advisory_follows_a_new_sea_state_and_never_returns_to_the_old_one():
+    old_sea, new_sea = sea_state_by_number('3').name, sea_state_by_number('5').name
     with GraphUnderTest(DOMAIN_ID) as g:
         g.start('fpso_motion', {'sea_state': '3', 'seed': 4})
-        g.start('launch_advisor', {'source': 'sea_state'})
+        g.start('launch_advisor', {'source': 'sea_state', 'n_runs': RUNS})
         advisories = []
         g.node.create_subscription(DiagnosticStatus, 'advisory',
                                    lambda msg: advisories.append((time.monotonic(), msg)), qos.advisory_qos())
         g.spin_until(lambda: any(conversions.level_name(m.level) != 'STALE' for _, m in advisories),
-                     180.0, 'a first advisory on sea state 3 (the kernels may compile first)')
-        assert advisory_sea(advisories[-1][1]) != new_sea
+                     HANG_GUARD_S, 'a first advisory on sea state 3 (the kernels may compile first)')
+        assert advisory_sea(advisories[-1][1]) == old_sea
         changed_at = time.monotonic()
         g.set_parameters('fpso_motion', {'sea_state': '5'})
 
         def fresh():
-            return [t for t, m in advisories if t >= changed_at and advisory_sea(m) == new_sea
+            return [(t, m) for t, m in advisories if t >= changed_at and advisory_sea(m) == new_sea
                     and conversions.level_name(m.level) != 'STALE']
-        g.spin_until(lambda: fresh(), 60.0, 'an advisory for sea state 5')
-        elapsed_s = fresh()[0] - changed_at
-    print(f'advisory for the new sea state {elapsed_s:.1f} s after the change')
-    load = os.getloadavg()[0]
-    if elapsed_s > FRESH_WITHIN_S and load > busy:
-        pytest.skip(f'{elapsed_s:.1f} s, but other jobs loaded the machine meanwhile (load average {load:.1f})')
-    assert elapsed_s <= FRESH_WITHIN_S, elapsed_s
+        g.spin_until(lambda: bool(fresh()), HANG_GUARD_S, 'an advisory for sea state 5')
+        first_new_at, first_new = fresh()[0]
+        g.spin_for(3.0)   # heartbeats after it
+    print(f'advisory for the new sea state {first_new_at - changed_at:.1f} s after the change (not asserted)')
+    values = conversions.values_dict(first_new)
+    assert int(values['n_runs']) == RUNS and values['source'] == 'sea_state'
+    after = [m for t, m in advisories if t > first_new_at]
+    assert after, 'no heartbeat after the new advisory'
+    assert all(advisory_sea(m) == new_sea for m in after if advisory_sea(m)), \
+        [advisory_sea(m) for m in after]

@@ -3,8 +3,8 @@ from __future__ import annotations
 
 import json
 
-from rescue_craft_sim.bag_compare import difference, first_difference
-from rescue_craft_sim.bag_io import jazzy_typestore
+from rescue_craft_sim.bags.compare import difference, first_difference
+from rescue_craft_sim.bags.reader import jazzy_typestore
 
 ACCEL = 'geometry_msgs/msg/AccelStamped'
 
@@ -15,7 +15,8 @@ def accel_cdr(y: float, frame: str = 'world', sec: int = 5) -> bytes:
     header = store.types['std_msgs/msg/Header'](stamp=store.types['builtin_interfaces/msg/Time'](sec=sec, nanosec=0),
                                                  frame_id=frame)
     vector = store.types['geometry_msgs/msg/Vector3']
-    accel = store.types['geometry_msgs/msg/Accel'](linear=vector(x=0.0, y=y, z=-9.81), angular=vector(x=0.0, y=0.0, z=0.0))
+    accel = store.types['geometry_msgs/msg/Accel'](linear=vector(x=0.0, y=y, z=-9.81),
+                                                   angular=vector(x=0.0, y=0.0, z=0.0))
     return bytes(store.serialize_cdr(msg_type(header=header, accel=accel), ACCEL))
 
 

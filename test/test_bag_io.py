@@ -8,7 +8,7 @@ import sys
 import pytest
 from mcap.reader import make_reader
 
-from rescue_craft_sim.bag_io import (BagError, BagExistsError, BagStorageError, BagTopicError,
+from rescue_craft_sim.bags.reader import (BagError, BagExistsError, BagStorageError, BagTopicError,
                                      BagTruncatedError, BagTypeError, BagWriter, EmptyBagError,
                                      jazzy_typestore, open_bag, qos_from_dict, read_messages)
 
@@ -71,7 +71,7 @@ KILLED_WRITER = r'''
 import os, sys
 sys.path.insert(0, sys.argv[2])
 from test_bag_io import write_bag, accel, TOPIC, TYPE, LATCHED
-from rescue_craft_sim.bag_io import BagWriter
+from rescue_craft_sim.bags.reader import BagWriter
 writer = BagWriter(sys.argv[1], sys.argv[3])
 writer.add_topic(TOPIC, TYPE, [LATCHED])
 for i in range(120):
@@ -209,8 +209,8 @@ def test_compressed_mcap_reads_with_both_readers(tmp_path):
 
 
 def test_the_writer_refuses_untested_library_versions(tmp_path, monkeypatch):
-    from rescue_craft_sim import bag_writer
-    from rescue_craft_sim.bag_io import BagDependencyError
+    from rescue_craft_sim.bags import writer as bag_writer
+    from rescue_craft_sim.bags.reader import BagDependencyError
     monkeypatch.setitem(bag_writer.SUPPORTED_VERSIONS, 'rosbags', ('0.10.0',))
     with pytest.raises(BagDependencyError, match=r'the bag writer supports rosbags 0.10.0, found 0.11.9 '
                                                  r'\(install the pins of requirements.txt\)'):

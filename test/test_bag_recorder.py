@@ -13,8 +13,8 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 from bag_helpers import recorder_command, start, start_publisher, stop, wait_for_text
-from rescue_craft_sim.bag_io import BagReader, open_bag
-from rescue_craft_sim.bag_verify import verify_bag
+from rescue_craft_sim.bags.reader import BagReader, open_bag
+from rescue_craft_sim.bags.verify import verify_bag
 
 ACCEL = '/bagtest/accel'
 LATCHED = '/bagtest/latched'

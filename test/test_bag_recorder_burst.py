@@ -13,8 +13,8 @@ import re
 import signal
 
 from bag_helpers import PYTHON, recorder_command, start, stop, wait_for_text
-from rescue_craft_sim.bag_io import open_bag
-from rescue_craft_sim.bag_verify import verify_bag
+from rescue_craft_sim.bags.reader import open_bag
+from rescue_craft_sim.bags.verify import verify_bag
 
 DOMAIN = 80
 TOPICS = 8
@@ -57,7 +57,8 @@ def test_a_burst_at_x10_rates_is_recorded_completely(tmp_path):
     bag, rec_log, pub_log = tmp_path / 'bag', tmp_path / 'recorder.log', tmp_path / 'publisher.log'
     recorder = start(recorder_command(bag), DOMAIN, rec_log)
     try:
-        publisher = start([PYTHON, '-c', BURST_PUBLISHER, str(TOPICS), str(BURST), str(TICKS), str(TICK_S)], DOMAIN, pub_log)
+        publisher = start([PYTHON, '-c', BURST_PUBLISHER, str(TOPICS), str(BURST), str(TICKS), str(TICK_S)],
+                          DOMAIN, pub_log)
         try:
             text = wait_for_text(pub_log, lambda t: 'published' in t, timeout_s=120, process=publisher)
             published = int(re.search(r'published (\d+)', text).group(1))

@@ -17,8 +17,8 @@ from pathlib import Path
 import pytest
 from mcap.reader import make_reader
 
-from rescue_craft_sim.bag_io import BagWriter, open_bag, read_messages
-from rescue_craft_sim.bag_verify import verify_bag
+from rescue_craft_sim.bags.reader import BagWriter, open_bag, read_messages
+from rescue_craft_sim.bags.verify import verify_bag
 from rescue_craft_sim.cli import main as cli_main
 from test_bag_io import KILLED_WRITER, write_bag
 
@@ -140,8 +140,9 @@ def test_a_flipped_bit_is_detected_and_replay_refuses_the_bag(crc_bags, tmp_path
 
 def test_offline_replay_of_an_intact_crc_bag_still_runs(crc_bags, capsys):
     assert cli_main(['replay', str(crc_bags / 'zstd'), '--offline']) == 0
-    assert 'recorded advisories (heartbeats included): ' in capsys.readouterr().out  # verified, then replayed (matching the
-    # recorded advisories is test_replay_harness's business: main's model change needs re-made bags)
+    # verified, then replayed (matching the recorded advisories is test_replay_harness's
+    # business: main's model change needs re-made bags)
+    assert 'recorded advisories (heartbeats included): ' in capsys.readouterr().out
 
 
 def test_no_verify_skips_the_check(crc_bags, tmp_path, capsys):
@@ -208,7 +209,7 @@ def test_re_made_scenario_bags_will_carry_crcs(tmp_path, monkeypatch):
     """scripts/record_scenarios.py writes with this writer: a re-made library verifies with CRCs."""
     sys.path.insert(0, str(REPO / 'scripts'))
     import record_scenarios
-    from rescue_craft_sim import bag_writer
+    from rescue_craft_sim.bags import writer as bag_writer
     assert record_scenarios.BagWriter is bag_writer.BagWriter
     monkeypatch.setattr(record_scenarios, 'ADVISOR_OVERRIDES', {'n_runs': 2, 'period_s': 600.0, 'workers': 1})
     scenario = record_scenarios.Scenario(sea_state='4', design='conventional', seed=7, duration_s=12.0,

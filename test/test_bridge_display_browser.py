@@ -5,24 +5,22 @@ the ``bridge_display`` node over real DDS (ROS_DOMAIN_ID 110).
 A stand-in advisor in the test process publishes ``advisory`` with the QoS the advisor is
 moving to (reliable, transient-local, depth 1, deadline 2 s, liveliness AUTOMATIC lease 2 s:
 this also proves the display's reader matches it) at 1 Hz, plus ``launch/phase`` and
-``craft/accel``. The page must show STALE before any advisory, the advisory's level once it
-comes, STALE again when the heartbeat stops (the publisher still there), the level again
-when it resumes, and STALE when the advisor's writer goes (liveliness). The node must end
-with status 0 on SIGINT.
+``craft/accel``, and a 1 Hz ``launch_window``. The page must show STALE before any
+advisory, the advisory's level once it comes, STALE again when the heartbeat stops (the
+publisher still there) with the window STALE beside it ("advisory STALE"), the level again
+when it resumes, and STALE when the advisor's writer goes (QoS matched / liveliness). The
+heartbeat timeout cannot be changed at run time. The node must end with status 0 on
+SIGINT, and the page then shows advisory and window STALE by itself.
 
 Run it as ``flock /tmp/rcs_dds.lock scripts/run_tests.sh test/test_bridge_display_browser.py``.
 ``RESCUE_CRAFT_SIM_BRIDGE_SCREENSHOT=docs/bridge_display.png`` keeps the CAUTION screenshot.
 """
 from __future__ import annotations
 
-import json
 import math
 import os
 import shutil
-import socket
 import time
-import urllib.request
-from pathlib import Path
 
 import pytest
 
@@ -33,7 +31,6 @@ if not (os.access(CHROMIUM, os.X_OK) and os.access(CHROMEDRIVER, os.X_OK)):
                 'scripts/install_browser.sh installs them as root)', allow_module_level=True)
 webdriver = pytest.importorskip('selenium.webdriver', reason='selenium is not installed (requirements.txt)')
 
-import rclpy  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 from geometry_msgs.msg import AccelStamped  # noqa: E402
 from rclpy.duration import Duration  # noqa: E402
@@ -43,13 +40,13 @@ from selenium.webdriver.chrome.service import Service  # noqa: E402
 from selenium.webdriver.common.by import By  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
-from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest, free_port, http_json  # noqa: E402
 
 DOMAIN_ID = 110
 HEARTBEAT_TIMEOUT_S = 2.0
-# What nodes/qos.advisory_qos() will offer (fail-safe helper); the display must match it.
+# What ros/qos.advisory_qos() will offer (fail-safe helper); the display must match it.
 ADVISOR_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL, deadline=Duration(seconds=2),
                          liveliness=LivelinessPolicy.AUTOMATIC, liveliness_lease_duration=Duration(seconds=2))
@@ -72,7 +69,8 @@ def caution_values(stamp_s: float) -> dict:
 
 
 CAUTION_REASON = (f'CAUTION: accel_z_up_splash (upward vertical acceleration, splash zone) reaching '
-                  f'{CAUTION_LEVEL_G:g} g in 16 of 200 runs: P = 8.0 %, upper bound 11.8 % at 95 % confidence >= 10.0 % trigger')
+                  f'{CAUTION_LEVEL_G:g} g in 16 of 200 runs: P = 8.0 %, upper bound 11.8 % at 95 % confidence '
+                  '>= 10.0 % trigger')
 
 
 class StandInAdvisor:
@@ -84,6 +82,9 @@ class StandInAdvisor:
         self.advisory = node.create_publisher(DiagnosticStatus, 'advisory', ADVISOR_QOS)
         self.phase = node.create_publisher(String, 'launch/phase', qos.EVENTS)
         self.accel = node.create_publisher(AccelStamped, 'craft/accel', qos.SENSOR)
+        self.window = node.create_publisher(DiagnosticStatus, 'launch_window', ADVISOR_QOS)
+        self.window_on = False
+        self.last_window = 0.0
         self.level = None
         self.heartbeat = True
         self.last_beat = 0.0
@@ -104,6 +105,12 @@ class StandInAdvisor:
             values['level'] = self.level
             self.advisory.publish(conversions.diagnostic_status('launch_advisor', self.level, reason, values))
             self.last_beat = now
+        if self.window_on and now - self.last_window >= 1.0:
+            t = self.now_s()
+            times = {'stamp_s': f'{t:.6f}', 'best_start_s': f'{t + 10.0:.6f}', 'valid_until_s': f'{t + 15.0:.6f}'}
+            self.window.publish(conversions.diagnostic_status('launch_window', 'GO', 'wait 10 s',
+                                                              {'level': 'GO', 'source': 'radar', **times}))
+            self.last_window = now
         while self._next_accel <= now - self._t0:
             t = self._next_accel
             msg = AccelStamped()
@@ -118,12 +125,6 @@ class StandInAdvisor:
         self.level = level
         self.last_beat = 0.0
         self.pump()
-
-
-def free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(('127.0.0.1', 0))
-        return probe.getsockname()[1]
 
 
 def wait_for(condition, timeout_s: float, what: str, advisor: StandInAdvisor = None, graph=None):
@@ -144,11 +145,7 @@ def wait_for(condition, timeout_s: float, what: str, advisor: StandInAdvisor = N
 
 
 def http_state(port: int):
-    try:
-        with urllib.request.urlopen(f'http://127.0.0.1:{port}/api/state', timeout=2) as reply:
-            return json.loads(reply.read())
-    except OSError:
-        return None
+    return http_json(f'http://127.0.0.1:{port}/api/state')
 
 
 @pytest.fixture
@@ -171,6 +168,10 @@ def shown(driver) -> tuple:
     return (driver.find_element(By.ID, 'level').text, driver.find_element(By.ID, 'stale-reason').text)
 
 
+def window_text(driver) -> str:
+    return driver.find_element(By.ID, 'window').text
+
+
 def test_page_follows_the_advisory_and_turns_stale_without_it(browser, tmp_path, repo_root):
     port = free_port()
     with GraphUnderTest(DOMAIN_ID, log_dir=tmp_path) as graph:
@@ -189,6 +190,8 @@ def test_page_follows_the_advisory_and_turns_stale_without_it(browser, tmp_path,
 
         advisor.set_level('CAUTION')
         wait_for(lambda: shown(browser)[0] == 'CAUTION', 20, 'CAUTION on the page', advisor, graph)
+        advisor.window_on = True
+        wait_for(lambda: window_text(browser) == 'GO: wait 10 s', 20, 'the window on the page', advisor, graph)
         assert 'accel_z_up_splash' in browser.find_element(By.ID, 'reason').text
         assert browser.find_element(By.ID, 'advisory').get_attribute('class') == 'level-CAUTION'
         limiting = browser.find_element(By.ID, 'limiting-text').text
@@ -213,24 +216,34 @@ def test_page_follows_the_advisory_and_turns_stale_without_it(browser, tmp_path,
         took = time.monotonic() - last_beat  # from the last advisory sent
         assert 'heartbeat missing' in shown(browser)[1]
         assert HEARTBEAT_TIMEOUT_S - 0.1 < took < HEARTBEAT_TIMEOUT_S + 6.0, took
+        # the window node still beats: its window is not shown GO beside the STALE advisory
+        wait_for(lambda: window_text(browser) == 'STALE: advisory STALE', 10, 'the window STALE', advisor, graph)
+        assert 'last window said GO (not valid now)' in browser.find_element(By.ID, 'window-detail').text
 
         # it resumes: the level comes back
         advisor.heartbeat = True
         advisor.set_level('GO')
         wait_for(lambda: shown(browser)[0] == 'GO', 20, 'GO after the heartbeat resumed', advisor, graph)
 
-        # the advisor goes away (liveliness), with the heartbeat rule off so only QoS can tell
+        wait_for(lambda: window_text(browser) == 'GO: wait 10 s', 20, 'the window back', advisor, graph)
+
+        # the heartbeat rule is a safety setting: it cannot be turned off at run time
         results = graph.set_parameters('bridge_display', {'heartbeat_timeout_s': 0.0})
-        assert results[0].successful, results[0].reason
-        wait_for(lambda: shown(browser)[0] == 'GO', 10, 'GO kept', advisor, graph)
+        assert not results[0].successful, results[0].reason
+        assert results[0].reason == 'heartbeat_timeout_s is a safety setting: read-only at run time'
+
+        # the advisor's writer goes: QoS tells (matched count 0, before the heartbeat rule would)
         graph.node.destroy_publisher(advisor.advisory)
         advisor.advisory = None
-        wait_for(lambda: shown(browser)[0] == 'STALE', 20, 'STALE after the advisor went', advisor, graph)
-        assert 'advisor gone' in shown(browser)[1] or 'liveliness' in shown(browser)[1], shown(browser)
+        wait_for(lambda: 'advisor gone' in shown(browser)[1] or 'liveliness' in shown(browser)[1], 20,
+                 'STALE naming the advisor gone', advisor, graph)
+        assert shown(browser)[0] == 'STALE'
+        assert window_text(browser) == 'STALE: advisory STALE'
 
         # the node goes: the page says so by itself, and the node exits cleanly
         status = graph.supervisor.stop(display)
         assert status == 0, graph.log('bridge_display')
         wait_for(lambda: 'display feed lost' in shown(browser)[1], 15, 'the page to notice the node is gone')
         assert shown(browser)[0] == 'STALE'
+        assert window_text(browser).startswith('STALE: display feed lost'), window_text(browser)
 

@@ -1,4 +1,4 @@
-"""A flat calm is GO for both designs (issue 9): derived from the physics, not forced.
+"""A flat calm is GO for both designs: derived from the physics, not forced.
 
 Why it must be GO: with no waves and no wind the only loads beyond the craft's weight are
 the lowering itself and the water entry. The winch ramps at 0.1 m/s² (0.01 g), the concept's

@@ -17,12 +17,12 @@ import numpy as np
 import pytest
 
 from rescue_craft_sim import cli
-from rescue_craft_sim.commands import simulate as simulate_command
-from rescue_craft_sim.commands.motion import welch_psd
+from rescue_craft_sim.cli.commands import simulate as simulate_command
+from rescue_craft_sim.cli.commands.motion import welch_psd
 
 HEAVY = ('numba', 'scipy.signal', 'rclpy', 'matplotlib')
 """Never loaded by building the parser (numpy, scipy and rosbags neither)."""
-CALM = ['--hs', '0', '--tp', '8']
+CALM = ['--hs', '0', '--tp', '8', '--wind-kn', '0']   # the wind given: no note about it on stderr
 # a wire of absurd stiffness: RK4 at the default step leaves the model's bounds within ~1 s
 DIVERGING = ['--sea-state', '1', '--set', 'wire.shock_absorber=false', '--set', 'wire.arm_stiffness_n_m=1e13',
              '--set', 'wire.youngs_modulus_pa=1e16']
@@ -123,7 +123,7 @@ def test_numpy_welch_matches_scipy_signal():
 
 def test_empty_kernel_cache_is_detected(tmp_path):
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path))
-    probe = ('from rescue_craft_sim import kernel_cache as c\n'
+    probe = ('from rescue_craft_sim.craft import kernel_cache as c\n'
              'print(c.kernel_cache_empty(), c.kernel_cache_folder())')
     report = loaded_after(probe, env)
     assert 'numba' not in report['modules']   # the check itself loads no numba
@@ -142,7 +142,7 @@ def test_kernel_cache_folder_is_where_numba_writes():
     import numba
     from numba.core.caching import _CacheLocator
 
-    from rescue_craft_sim import _numba_cache, kernel_cache  # noqa: F401 - sets numba's CACHE_DIR
+    from rescue_craft_sim.craft import _numba_cache, kernel_cache  # noqa: F401 - sets numba's CACHE_DIR
     assert numba.config.CACHE_DIR == str(kernel_cache.numba_cache_dir())
     assert kernel_cache.kernel_cache_folder() == kernel_cache.numba_cache_dir() / \
         _CacheLocator.get_suitable_cache_subpath(str(kernel_cache.KERNEL_SOURCE))
@@ -150,7 +150,7 @@ def test_kernel_cache_folder_is_where_numba_writes():
 
 @pytest.mark.parametrize('empty', [True, False])
 def test_compile_notice_only_on_an_empty_cache(empty, monkeypatch, capsys):
-    from rescue_craft_sim import kernel_cache
+    from rescue_craft_sim.craft import kernel_cache
     monkeypatch.setattr(kernel_cache, 'kernel_cache_empty', lambda: empty)
     status, out, err = run_cli(['simulate', *CALM, '--json'], capsys)
     assert status == 0
@@ -261,12 +261,12 @@ def test_simulate_write_failure_is_one_line_and_leaves_nothing(tmp_path, capsys)
 
 
 @pytest.mark.parametrize('argv, named', [
-    (['--rate', '0', '--out', 'x.csv'], '--rate must be a finite number of Hz > 0, got 0'),
-    (['--rate', '-5'], '--rate must be a finite number of Hz > 0, got -5'),
+    (['--rate', '0', '--out', 'x.csv'], 'argument --rate: must be >= 0.01 and <= 1000 Hz, got 0'),
+    (['--rate', '-5'], 'argument --rate: must be >= 0.01 and <= 1000 Hz, got -5'),
     (['--rate', 'nan'], '--rate'),
     (['--rate', 'abc'], 'argument --rate'),
     (['--seed', '-1'], '--seed'),
-    (['--dt', '0.5'], 'time_step_s'),
+    (['--dt', '0.5'], 'argument --dt: must be >= 1e-05 and <= 0.05 s, got 0.5'),
     (['--set', 'winch.bogus_key=1'], 'bogus_key'),
     (['--design', 'catapult'], 'argument --design'),
     (['--limits', 'v9'], "'v9'"),
@@ -284,7 +284,7 @@ def test_unknown_sea_states_are_one_line_with_exit_2(number, capsys):
 
 
 def test_simulate_out_is_checked_before_the_run(tmp_path, monkeypatch, capsys):
-    from rescue_craft_sim import simulation
+    from rescue_craft_sim.craft import simulation
     monkeypatch.setattr(simulation, 'simulate_launch', lambda *a, **k: pytest.fail('simulated anyway'))
     existing = tmp_path / 'old.csv'
     existing.write_text('keep me')
@@ -316,12 +316,12 @@ def test_predict_prints_the_level_once_with_units(capsys):
 
 
 @pytest.mark.parametrize('argv, named', [
-    (['--runs', '0'], '--runs must be >= 1'),
-    (['--runs', '-4'], '--runs must be >= 1'),
-    (['--seed', '-1'], '--seed must be >= 0'),
+    (['--runs', '0'], 'argument --runs: must be >= 1'),
+    (['--runs', '-4'], 'argument --runs: must be >= 1'),
+    (['--seed', '-1'], 'argument --seed: must be >= 0'),
     (['--sea-state', '10'], 'unknown sea state'),
     (['--hs', '2'], '--tp'),
-    (['--hs', '-1', '--tp', '8'], '--hs must be >= 0'),
+    (['--hs', '-1', '--tp', '8'], 'argument --hs: must be >= 0'),
     (['--sea-state', '3', '--hs', '1'], 'not both'),
     (['--limits', 'v9'], "'v9'"),
 ])
@@ -346,13 +346,13 @@ def test_workability_small_study_through_main(tmp_path, capsys):
 
 
 @pytest.mark.parametrize('argv, named', [
-    (['--runs', '0'], '--runs must be >= 1'),
-    (['--workers', '0'], '--workers must be >= 1'),
+    (['--runs', '0'], 'argument --runs: must be >= 1'),
+    (['--workers', '0'], 'argument --workers: must be >= 1'),
     (['--designs', 'catapult'], "--designs: 'catapult'"),
     (['--sea-states', '12'], "unknown sea state '12'"),
     (['--sea-states', 'x-y'], 'cannot read range'),
     (['--hs-grid', '1,2'], 'give both --hs-grid and --tp-grid'),
-    (['--hs-grid', '1,a', '--tp-grid', '8'], '--hs-grid: expected comma-separated numbers'),
+    (['--hs-grid', '1,a', '--tp-grid', '8'], "argument --hs-grid: 'a': must be a number"),
     (['--study', 'nonsense'], 'argument --study'),
 ])
 def test_workability_bad_input_is_one_line_with_exit_2(argv, named, tmp_path, capsys):

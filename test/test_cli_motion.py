@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 
 from rescue_craft_sim.cli import main
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.waves import load_wave_settings, realise_waves
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.sea.waves import load_wave_settings, realise_waves
 
 REQUIRED_KEYS = ('hs_m', 'tp_s', 'roll_std_deg', 'nock_y_std_m', 'nock_z_std_m', 'nock_accel_max_ms2')
 DURATION_S, RATE_HZ, SEED = 600.0, 10.0, 1  # the command's defaults for rate and seed
@@ -118,7 +118,7 @@ def test_bad_argument_from_the_installed_command(venv_bin):
     done = subprocess.run([str(venv_bin / 'rescue-craft-sim'), 'motion', '--hs', '-1', '--tp', '8'],
                           capture_output=True, text=True, env=dict(os.environ), timeout=60)
     assert done.returncode == 2
-    assert 'rescue-craft-sim motion: error: --hs must be >= 0' in done.stderr
+    assert 'rescue-craft-sim motion: error: argument --hs: must be >= 0 and <= 30 m, got -1' in done.stderr
 
 
 def test_help_lists_the_motion_command(capsys):

@@ -1,4 +1,4 @@
-"""Scale-out on Dask (rescue_craft_sim/cluster.py): a LocalCluster on 127.0.0.1 gives results
+"""Scale-out on Dask (rescue_craft_sim/studies/cluster.py): a LocalCluster on 127.0.0.1 gives results
 bit-identical to the local run, for an ensemble prediction (seeds in slices) and for a
 workability study (cells as tasks), and bad ``--scheduler`` values are one-line errors."""
 from __future__ import annotations
@@ -9,12 +9,11 @@ from dataclasses import asdict
 import pytest
 
 from rescue_craft_sim import cli
-from rescue_craft_sim.cluster import SchedulerError, cluster_ensemble, dask_client, parse_scheduler, seed_slices
-from rescue_craft_sim.limits import load_limit_policy
-from rescue_craft_sim.parameters import load_launch_config
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.simulation import simulate_ensemble
-from rescue_craft_sim.workability import run_cells, build_cells, study_variants, table_sea_states
+from rescue_craft_sim.studies.cluster import SchedulerError, cluster_ensemble, dask_client, parse_scheduler, seed_slices
+from rescue_craft_sim.craft.parameters import load_launch_config
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.craft.simulation import simulate_ensemble
+from rescue_craft_sim.studies.workability import run_cells, build_cells, study_variants, table_sea_states
 
 SEEDS = [3, 4, 5, 6, 7]
 

@@ -7,12 +7,12 @@ import pytest
 
 from launch_fakes import benign, ensemble
 from rescue_craft_sim import MODEL_VERSION
-from rescue_craft_sim.advisory import (Advisory, LaunchAdvisor, decide, advisory_from_prediction,
+from rescue_craft_sim.decision.advisory import (Advisory, LaunchAdvisor, decide, advisory_from_prediction,
                                        load_advisor_settings)
-from rescue_craft_sim.limits import load_limit_policy
-from rescue_craft_sim.prediction import (minimum_runs_for_go, policy_minimum_runs_for_go, summarise_ensemble,
+from rescue_craft_sim.decision.limits import load_limit_policy
+from rescue_craft_sim.decision.prediction import (minimum_runs_for_go, policy_minimum_runs_for_go, summarise_ensemble,
                                          wilson_upper)
-from rescue_craft_sim.sea_states import SeaState, sea_state_by_number
+from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
 
 SEA = SeaState(hs_m=3.25, tp_s=9.7, wind_mean_kn=24.5, name='sea state 5')
 N = 200
@@ -187,11 +187,11 @@ def test_a_kernel_fender_limit_run_is_valid_and_no_go_through_the_compression_ru
     """The real dynamics with a 5 mm abort limit (sea state 5 then reaches it): the run stops as
     'fender_limit' with its compression past the limit, so a policy whose rated compression is
     half the limit judges it NO-GO; the shipped 0.25 m would not, and is refused for that fender."""
-    from rescue_craft_sim.config_io import ParameterError, config_dir, load_yaml
-    from rescue_craft_sim.simulation import simulate_launch
-    from rescue_craft_sim.limits import check_policy_against_fender, evaluate_launch, limit_policy_from_mapping
-    from rescue_craft_sim.parameters import load_launch_config
-    from rescue_craft_sim.prediction import predict_launch, run_failure
+    from rescue_craft_sim.settings.config_io import ParameterError, config_dir, load_yaml
+    from rescue_craft_sim.craft.simulation import simulate_launch
+    from rescue_craft_sim.decision.limits import check_policy_against_fender, evaluate_launch, limit_policy_from_mapping
+    from rescue_craft_sim.craft.parameters import load_launch_config
+    from rescue_craft_sim.decision.prediction import predict_launch, run_failure
     config = load_launch_config('conventional', overrides={'fender': {'max_compression_m': 0.005}})
     peaks = simulate_launch(config, sea_state_by_number(5), 1).peaks
     assert peaks.status == 'fender_limit' and run_failure(peaks) is None
@@ -310,7 +310,7 @@ def test_predict_selects_the_v3_policy_by_name(monkeypatch, capsys):
     stand-ins: 50 entries at 0.3 g up, no contact): CAUTION under v3, GO under the v4 default."""
     import json
     from rescue_craft_sim import cli
-    from rescue_craft_sim import prediction   # the command imports it when it runs
+    from rescue_craft_sim.decision import prediction   # the command imports it when it runs
     used = []
 
     def fake_predict(config, sea, seeds, policy, design=None, **_):

@@ -2,8 +2,8 @@
 clear of the hull and the water, one RK4 step spans up to 4 time steps (2 while the wire is
 short), and 2 where it floats released clear of the hull; the skipped step starts are
 taken on RK4's continuous extension. A model
-change, so it must keep the physics: every peak of 20 seeds within 0.5 % of single steps
-(issue 13), the same outcomes, events at the same steps, every step start still judged and
+change, so it must keep the physics: every peak of 20 seeds within 0.5 % of single steps,
+the same outcomes, events at the same steps, every step start still judged and
 written, and a run fed in pieces still equal to the run in one go.
 """
 from __future__ import annotations
@@ -13,9 +13,9 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.parameters import load_launch_config
-from rescue_craft_sim.sea_states import SeaState, sea_state_by_number
-from rescue_craft_sim.simulation import simulate_ensemble, simulate_launch
+from rescue_craft_sim.craft.parameters import load_launch_config
+from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
+from rescue_craft_sim.craft.simulation import simulate_ensemble, simulate_launch
 
 SEEDS = list(range(1, 21))
 SINGLE = {'numerics': {'dry_stride': 1}}
@@ -125,12 +125,12 @@ def test_timed_entry_runs_take_no_stride() -> None:
 def test_a_live_session_gets_each_craft_sample_with_its_motion_sample() -> None:
     """launch_dynamics starts a session at a motion stamp and advances on every 50 Hz sample.
     Strides start on multiples of their length in absolute time, where the samples fall,
-    so none waits for the next sample (issue 13's latency): at wall-clock stamps, each
+    so none waits for the next sample (the advisory's latency): at wall-clock stamps, each
     pushed sample returns the craft sample of its own stamp, with strides as without."""
-    from rescue_craft_sim.fpso_motion import FpsoResponse
-    from rescue_craft_sim.rao import load_rao_table
-    from rescue_craft_sim.simulation import LaunchSession
-    from rescue_craft_sim.waves import realise_waves
+    from rescue_craft_sim.vessel.fpso_motion import FpsoResponse
+    from rescue_craft_sim.vessel.rao import load_rao_table
+    from rescue_craft_sim.craft.simulation import LaunchSession
+    from rescue_craft_sim.sea.waves import realise_waves
     sea, start_s = sea_state_by_number(5), 1.8e9 + 3.3
     peaks = []
     for overrides in (SINGLE, None):

@@ -6,23 +6,23 @@ law) and would fail if the equations of motion or the force laws were wrong.
 from __future__ import annotations
 
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest
 from scipy.linalg import eigh
 
-from rescue_craft_sim.dynamics import layout as L
-from rescue_craft_sim.dynamics.equations import no_luff_table
-from rescue_craft_sim.dynamics.integrator import advance, evaluate
-from rescue_craft_sim.fpso_motion import FpsoResponse, RigidMotion, body_point_kinematics
-from rescue_craft_sim.simulation import (LaunchSession, LaunchTiming, initial_state, last_step,
-                                     launch_timing, load_launch_config, mechanical_energy_j,
-                                     parameter_vector, simulate_ensemble, simulate_launch,
-                                     static_floating_draft_m, static_hang_tension_n)
-from rescue_craft_sim.rao import load_rao_table
-from rescue_craft_sim.sea_states import SeaState, sea_state_by_number
-from rescue_craft_sim.waves import realise_waves
+from rescue_craft_sim.craft.dynamics import layout as L
+from rescue_craft_sim.craft.dynamics.equations import no_luff_table
+from rescue_craft_sim.craft.dynamics.integrator import advance, evaluate
+from rescue_craft_sim.vessel.fpso_motion import FpsoResponse, body_point_kinematics
+from rescue_craft_sim.craft.dynamics.statics import (parameter_vector, static_floating_draft_m,
+                                                     static_hang_tension_n, static_wire_elongation_m)
+from rescue_craft_sim.craft.simulation import (LaunchSession, LaunchTiming, initial_state, last_step,
+                                               load_launch_config, mechanical_energy_j,
+                                               simulate_ensemble, simulate_launch)
+from rescue_craft_sim.vessel.rao import load_rao_table
+from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
+from rescue_craft_sim.sea.waves import realise_waves
 from session_feed import feed_in_pieces
 
 CALM = SeaState(hs_m=0.0, tp_s=8.0)
@@ -59,8 +59,8 @@ class StillRun:
         if rate_hz:
             self.p[L.P_OUTPUT_INTERVAL] = 1.0 / rate_hz
         out = np.zeros((rows, 2 + L.N_DIAG))
-        filled = advance(self.x, self.ctl, self.peaks, last_step(self.ctl, self.p, t_end_s), self.p, self.times, self.still,
-                         self.still, self.still, self.none, self.none, self.none, self.none,
+        filled = advance(self.x, self.ctl, self.peaks, last_step(self.ctl, self.p, t_end_s), self.p, self.times,
+                         self.still, self.still, self.still, self.none, self.none, self.none, self.none,
                          self.gusts, out, 0, no_luff_table())
         return out[:filled]
 
@@ -104,9 +104,8 @@ def linearised_double_pendulum(config, length_m: float) -> tuple:
 def test_small_swings_have_the_linearised_double_pendulum_frequency(paid_out_m, mode):
     run = StillRun('conventional', merge(HOLD, NO_DISSIPATION))
     run.x[L.X_S] = paid_out_m                        # a longer wire, no winch motion
-    from rescue_craft_sim.simulation import _static_elongation
-    run.x[L.X_U] = _static_elongation(run.p, static_hang_tension_n(run.config),
-                                      run.config.wire.initial_length_m + paid_out_m)
+    run.x[L.X_U] = static_wire_elongation_m(run.p, static_hang_tension_n(run.config),
+                                            run.config.wire.initial_length_m + paid_out_m)
     length = run.config.wire.initial_length_m + paid_out_m + run.x[L.X_U]
     omega, shapes = linearised_double_pendulum(run.config, length)
     amplitude = 0.01 / np.max(np.abs(shapes[:, mode]))
@@ -262,7 +261,7 @@ def test_absurd_stiffness_diverges_with_a_reason_and_no_valid_numbers():
                                                         'youngs_modulus_pa': 1e16}}))
     run.x[L.X_U] = -0.5                                    # drop onto a rigid wire
     run.run(5.0)
-    from rescue_craft_sim.simulation import _peaks_from
+    from rescue_craft_sim.craft.simulation import _peaks_from
     peaks = _peaks_from(run.config, 1, run.peaks, run.ctl)
     assert peaks.status == 'diverged'
     assert peaks.failure_reason

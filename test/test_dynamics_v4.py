@@ -12,13 +12,13 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.dynamics import layout as L
-from rescue_craft_sim.dynamics.equations import no_luff_table
-from rescue_craft_sim.dynamics.integrator import advance
-from rescue_craft_sim.simulation import (LaunchSession, LaunchTiming, initial_state, last_step,
-                                     load_launch_config, parameter_vector, simulate_launch,
-                                     static_floating_draft_m, wind_gusts_m_s)
-from rescue_craft_sim.sea_states import SeaState, sea_state_by_number
+from rescue_craft_sim.craft.dynamics import layout as L
+from rescue_craft_sim.craft.dynamics.equations import no_luff_table
+from rescue_craft_sim.craft.dynamics.integrator import advance
+from rescue_craft_sim.craft.dynamics.statics import parameter_vector, static_floating_draft_m
+from rescue_craft_sim.craft.simulation import (LaunchSession, LaunchTiming, initial_state, last_step,
+                                               load_launch_config, simulate_launch, wind_gusts_m_s)
+from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
 
 CALM = SeaState(hs_m=0.0, tp_s=8.0)
 G = 9.81
@@ -266,15 +266,9 @@ def test_painter_line_option_pulls_with_its_pretension():
 def test_a_craft_thrown_up_to_the_boom_tip_is_a_judged_hazard_not_a_failure():
     """Sea state 6 near the FPSO's roll resonance swings the concept's boom tip (43 m from
     the CoG) by ±10 m: seed 15's craft, on a slack wire, is thrown level with the tip."""
-    from rescue_craft_sim.limits import evaluate_launch, load_limit_policy
+    from rescue_craft_sim.decision.limits import evaluate_launch, load_limit_policy
     peaks = simulate_launch(load_launch_config('concept'), sea_state_by_number(6), 15).peaks
     assert peaks.status == 'hook_above_davit'
     assert peaks.valid
     outcomes = {r.name: r.outcome for r in evaluate_launch(peaks, load_limit_policy())}
     assert outcomes['hook_above_davit'] == 'NO-GO'
-
-
-def test_the_former_module_name_is_the_same_module():
-    import rescue_craft_sim.launch as former
-    import rescue_craft_sim.simulation as simulation
-    assert former is simulation and former.LaunchSession is simulation.LaunchSession

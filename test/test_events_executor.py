@@ -18,8 +18,8 @@ from geometry_msgs.msg import AccelStamped  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-from rescue_craft_sim.nodes import qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.ros import qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
 
 DOMAIN_ID = 173
 

@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.config_io import ParameterError
-from rescue_craft_sim.fpso_motion import (FpsoGeometry, FpsoResponse, RigidMotion,
+from rescue_craft_sim.settings.config_io import ParameterError
+from rescue_craft_sim.vessel.fpso_motion import (FpsoGeometry, FpsoResponse, RigidMotion,
                                           body_point_kinematics, load_fpso_geometry, ramp_motion,
                                           smooth_ramp)
-from rescue_craft_sim.rao import load_rao_table
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.waves import GRAVITY_M_S2, WaveField, WaveSettings, realise_waves
+from rescue_craft_sim.vessel.rao import load_rao_table
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.sea.waves import GRAVITY_M_S2, WaveField, WaveSettings, realise_waves
 
 # A small RAO table: omega, sway amp/phase, heave amp/phase, roll amp (deg/m)/phase.
 RAO_ROWS = [(0.3, 0.9, 95.0, 1.00, -5.0, 1.0, 80.0),

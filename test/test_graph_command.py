@@ -20,7 +20,7 @@ import pytest
 
 pytest.importorskip('rclpy')
 
-from rescue_craft_sim.graph import graph_environment  # noqa: E402
+from rescue_craft_sim.supervisor.graph import graph_environment  # noqa: E402
 
 COMMAND = [sys.executable, '-m', 'rescue_craft_sim.cli', 'graph']
 # Predictions stay small so the test is about the graph, not the ensemble.
@@ -61,7 +61,7 @@ def test_sim_time_session_runs_faster_than_real_time_and_ends_cleanly():
     assert process.returncode == 0, out + err
     assert 'Traceback' not in err, err
     pids = child_pids(out)
-    assert set(pids) == {'fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor', 'graph_driver'}
+    assert set(pids) == {'fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor', 'scene', 'graph_driver'}
     assert not [name for name, pid in pids.items() if alive(pid)]
     assert 'simulated time x10' in out
     assert 'launch/start: accepted' in out, out
@@ -82,7 +82,8 @@ def test_ctrl_c_is_forwarded_and_every_child_stops_cleanly():
             seen += line
         assert 'graph started' in seen, seen + process.stderr.read()
         pids = child_pids(seen)
-        assert len(pids) == 5
+        assert set(pids) == {'fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor', 'scene',
+                             'graph_driver'}
         os.kill(process.pid, signal.SIGINT)   # what a terminal's Ctrl-C sends
         out, err = process.communicate(timeout=60)
     finally:
@@ -99,8 +100,13 @@ def test_ctrl_c_is_forwarded_and_every_child_stops_cleanly():
     (['--sea-state', '12'], 'unknown sea state'),
     (['--duration', '-3'], '--duration'),
     (['--node-param', 'nonsense'], '--node-param'),
-    (['--record-timeout', '-1'], '--record-timeout must be a finite number >= 0 s, got -1.0'),
-    (['--record-timeout', 'nan'], '--record-timeout must be a finite number >= 0 s, got nan'),
+    (['--record-timeout', '-1'], '--record-timeout: graph_driver parameter recorder_timeout_s = -1.0 must be >= 0'),
+    (['--record-timeout', 'nan'], '--record-timeout: graph_driver parameter recorder_timeout_s must be finite'),
+    (['--alerts', 'bridge.local:60010'], "--alerts 'bridge.local:60010': 'bridge.local' is not an IPv4 address"),
+    (['--alerts', '127.0.0.1:70000'], "port '70000' must be 1..65535"),
+    (['--alerts', '127.0.0.1'], 'expected HOST:PORT'),
+    (['--alerts', '127.0.0.1:60010', '--node-param', 'bridge_alerts:framing:=nmea'], '--node-param '
+     'bridge_alerts:framing:=nmea: bridge_alerts'),
 ])
 def test_bad_options_are_clear_errors(args, message):
     result = subprocess.run(COMMAND + args, env=graph_environment(48), text=True, capture_output=True,

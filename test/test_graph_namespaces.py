@@ -1,4 +1,4 @@
-"""Two graphs in one ROS domain (140), one per namespace and davit side (issue 12 item 4).
+"""Two graphs in one ROS domain (140), one per namespace and davit side.
 
 ``rescue-craft-sim graph --namespace port --launch-side port`` and ``--namespace starboard
 --launch-side starboard`` (different designs, so that every advisory tells which graph it
@@ -21,9 +21,9 @@ rclpy = pytest.importorskip('rclpy')
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 
-from rescue_craft_sim.graph import namespace_args  # noqa: E402
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.supervisor.graph import namespace_args  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
 
 DOMAIN_ID = 140
 GRAPHS = {'port': 'conventional', 'starboard': 'concept'}   # namespace (= side) -> design

@@ -24,10 +24,10 @@ from nav_msgs.msg import Odometry  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-from rescue_craft_sim.advisory import LaunchAdvisor, load_advisor_settings  # noqa: E402
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.decision.advisory import LaunchAdvisor, load_advisor_settings  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
 
 DOMAIN_ID = 45
 # The smallest ensemble that can be better than NO-GO with the default 10 % triggers at 95 %
@@ -71,7 +71,7 @@ def test_latched_advisory_and_calm_to_sea_state_7(graph):
     # A late subscriber (created now, after the advisory was published) gets it at once.
     late = graph.collect(DiagnosticStatus, 'advisory', qos.LATCHED)
     graph.spin_until(lambda: late, 20.0, 'latched advisory for a late subscriber')
-    assert isinstance(late[0].level, bytes) and late[0].level in conversions.LEVEL_NAMES
+    assert isinstance(late[0].level, bytes) and conversions.read_status(late[0]).problem == ''
 
     expected_calm = offline_advisory('1')
     level, reason, values = conversions.status_to_advisory_fields(calm)

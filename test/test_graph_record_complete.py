@@ -1,12 +1,12 @@
 """``rescue-craft-sim graph --sim-time --rate-factor 10 --record`` loses no sample (domain 171).
 
-Issue 14: a x10 recording lost motion and craft samples on a loaded machine (motion
+A x10 recording lost motion and craft samples on a loaded machine (motion
 publisher batches skipped after the clock ran ahead of it; reader queues overwritten). With
-the governed clock (sim_clock.py, /sim_progress) the run slows down instead. This runs the
+the governed clock (supervisor/sim_clock.py, /sim_progress) the run slows down instead. This runs the
 whole graph with a launch and counts what was published against what was recorded:
 
 - every motion topic begins at the clock's start (within one sample period: the graph holds
-  /clock until the recorder's subscriptions have all matched, nodes/recorder_ready.py) and is
+  /clock until the recorder's subscriptions have all matched, ros/recorder_ready.py) and is
   gap-free on the 50 Hz sample grid from there to its last stamp (fpso_motion publishes
   exactly one sample per grid point: a lost one is a missing stamp);
 - launch_dynamics publishes one craft sample per FPSO motion sample of the launch: each craft
@@ -30,9 +30,9 @@ import pytest
 
 pytest.importorskip('rclpy')
 
-from rescue_craft_sim.bag_io import open_bag  # noqa: E402
-from rescue_craft_sim.bag_verify import verify_bag  # noqa: E402
-from rescue_craft_sim.graph import graph_environment  # noqa: E402
+from rescue_craft_sim.bags.reader import open_bag  # noqa: E402
+from rescue_craft_sim.bags.verify import verify_bag  # noqa: E402
+from rescue_craft_sim.supervisor.graph import graph_environment  # noqa: E402
 
 DOMAIN_ID = 171
 MOTION_TOPICS = ('/fpso/odom', '/fpso/accel', '/nock/odom', '/nock/accel')

@@ -1,4 +1,4 @@
-"""The recording's start-up hold (nodes/recorder_ready.py), ROS_DOMAIN_ID 187 and 188.
+"""The recording's start-up hold (ros/recorder_ready.py), ROS_DOMAIN_ID 187 and 188.
 
 ``graph --record`` must not start the session before the recorder's subscriptions have
 matched their publishers (a fresh-clone CI bag began /fpso/odom 0.94 s and /wire/tension
@@ -26,9 +26,9 @@ from geometry_msgs.msg import AccelStamped  # noqa: E402
 from rosgraph_msgs.msg import Clock  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 
-from rescue_craft_sim.nodes import qos  # noqa: E402
-from rescue_craft_sim.nodes.recorder_ready import READY_TOPIC, RecorderReadiness, readiness  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.ros import qos  # noqa: E402
+from rescue_craft_sim.ros.recorder_ready import READY_TOPIC, RecorderReadiness, readiness  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
 
 DRIVER_DOMAIN, RECORDER_DOMAIN = 187, 188
 CLOCK_START_NS = 1_000_000_000   # graph_driver's CLOCK_START_S
@@ -79,7 +79,10 @@ def test_the_driver_holds_the_clock_until_the_recorder_is_ready():
         assert driver.popen.returncode == 0, log
         hold = re.search(r'graph started .*; recorder ready after a ([0-9.]+) s hold \(1 topics matched\)', log)
         assert hold and float(hold.group(1)) >= 1.5, log
-        assert max(_clock_ns(clock)) >= CLOCK_START_NS + 3_000_000_000   # then it ran its 3 s
+        g.spin_for(0.5)   # what the driver published before it ended, delivered
+        # then it ran (its 3 s: the last ticks before the driver ended may still be in flight, so
+        # only most of them are asked for; the held value alone would be 1 s)
+        assert max(_clock_ns(clock)) >= CLOCK_START_NS + 2_500_000_000
 
 
 def test_a_recorder_that_never_gets_ready_holds_the_clock_only_until_the_timeout():

@@ -24,8 +24,8 @@ pytest.importorskip('rclpy')
 
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
 
 DOMAIN_ID = 102
 STARTED = re.compile(r'started (\w+) \(pid (\d+)\)')

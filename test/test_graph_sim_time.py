@@ -17,11 +17,11 @@ rclpy = pytest.importorskip('rclpy')
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 
-from rescue_craft_sim.advisory import LaunchAdvisor, load_advisor_settings  # noqa: E402
-from rescue_craft_sim.graph import node_command  # noqa: E402
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.decision.advisory import LaunchAdvisor, load_advisor_settings  # noqa: E402
+from rescue_craft_sim.supervisor.graph import node_command  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
 
 DOMAIN_ID = 46
 RATE_FACTOR = 4.0

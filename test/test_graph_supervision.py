@@ -1,4 +1,4 @@
-"""Supervision of the node graph without ROS (rescue_craft_sim.graph.RespawnWatch).
+"""Supervision of the node graph without ROS (rescue_craft_sim.supervisor.graph.RespawnWatch).
 
 Small Python child processes stand in for nodes: a dead one is restarted from its recorded
 argv (quotes intact), with exponential backoff and a bound; a start-up refusal (status 2)
@@ -14,7 +14,8 @@ import time
 
 import pytest
 
-from rescue_craft_sim.graph import RespawnPolicy, RespawnWatch, Supervisor, describe_exit
+from rescue_craft_sim.supervisor.graph import (RespawnPolicy, RespawnWatch, Supervisor, describe_exit, next_bag_folder,
+                                               with_parameter)
 
 SLEEPER = [sys.executable, '-c', 'import time; time.sleep(60)']
 
@@ -109,3 +110,22 @@ def test_zero_respawns_gives_up_on_the_first_death(supervisor):
     os.kill(process.pid, signal.SIGKILL)
     events = run_until(watch, lambda ev: bool(ev))
     assert [e.kind for e in events] == ['gave_up'] and 'max 0' in events[0].message
+
+
+def test_a_killed_recorder_restarts_into_the_next_free_bag_folder(supervisor, tmp_path):
+    first = tmp_path / 'session'
+    (tmp_path / 'session.restart1').mkdir()          # taken: the next one is restart2
+    argv = SLEEPER + ['--ros-args', '-p', f"output:='{first}'", '-p', 'storage:=mcap']
+    process = supervisor.start('bag_recorder', argv)
+
+    def next_command(dead):
+        return with_parameter(dead.command, 'output', str(next_bag_folder(first)))
+
+    watch = RespawnWatch(supervisor, ['bag_recorder'], RespawnPolicy(max_respawns=2, backoff_initial_s=0.0),
+                         restart_commands={'bag_recorder': next_command})
+    os.kill(process.pid, signal.SIGKILL)
+    events = run_until(watch, lambda evs: any(e.kind == 'restarted' for e in evs))
+    fresh = [e for e in events if e.kind == 'restarted'][0].process
+    assert f"output:='{tmp_path / 'session.restart2'}'" in fresh.command
+    assert fresh.command.count('-p') == 2 and fresh.running()
+    assert with_parameter(SLEEPER, 'output', 'x')[-3:] == ['--ros-args', '-p', "output:='x'"]

@@ -1,4 +1,4 @@
-"""``rescue-craft-sim graph --windows --timed-entry`` (ROS_DOMAIN_ID 176): the live timed water entry.
+"""``rescue-craft-sim graph --windows --timed-entry`` (ROS_DOMAIN_ID 154): the live timed water entry.
 
 - the option reaches both nodes (launch_window searches entry times, launch_dynamics holds for
   them), needs --windows, and the ROS launch file has the same argument;
@@ -12,6 +12,10 @@ A near radar (r_min 20 m, a scan every 0.5 s) and a 20 s fit history, as in
 test_nodes_launch_window.py, so that windows come within ~25 s of simulated time, but out
 to 1000 m: a timed entry needs its launch known up to 20 s after the entry, ~50 s ahead
 (R 400 m predicts ~20 s); small ensembles keep the searches short.
+
+Nothing is timed: the graph runs on simulated time long enough (``--duration``) for a later
+window to set the entry when a loaded machine makes a search finish after its best entry, and
+is stopped (SIGINT) once the craft is in the water; the waits are hang guards (minutes).
 """
 from __future__ import annotations
 
@@ -28,9 +32,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rescue_craft_sim.commands import graph as graph_command
+from rescue_craft_sim.cli.commands import graph as graph_command
 
-DOMAIN_ID = 176
+DOMAIN_ID = 154
 REPO = Path(__file__).resolve().parents[1]
 
 
@@ -70,7 +74,8 @@ def test_the_launch_file_has_the_same_timed_entry_argument_for_both_nodes():
 
 # ----------------------------------------------------------------------------- over DDS
 
-GRAPH_ARGS = ['--windows', '--timed-entry', '--sim-time', '--rate-factor', '4', '--duration', '90',
+HANG_GUARD_S = 900.0
+GRAPH_ARGS = ['--windows', '--timed-entry', '--sim-time', '--rate-factor', '4', '--duration', '600',
               '--trigger-at', '3', '--sea-state', '3', '--seed', '5', '--log-level', 'error',
               '--node-param', 'launch_advisor:n_runs:=4', '--node-param', 'launch_advisor:workers:=1']
 for _node, _name, _value in (('wave_radar', 'scan_period_s', '0.5'), ('wave_radar', 'r_min_m', '20.0'),
@@ -81,17 +86,17 @@ for _node, _name, _value in (('wave_radar', 'scan_period_s', '0.5'), ('wave_rada
     GRAPH_ARGS += ['--node-param', f'{_node}:{_name}:={_value}']
 
 
-def test_the_live_graph_holds_the_craft_and_enters_at_the_windows_best_entry():
+def test_the_live_graph_holds_the_craft_and_enters_at_the_windows_best_entry(tmp_path):
     rclpy = pytest.importorskip('rclpy')
     from diagnostic_msgs.msg import DiagnosticStatus
     from nav_msgs.msg import Odometry
     from std_msgs.msg import String
 
-    from rescue_craft_sim.graph import graph_environment
-    from rescue_craft_sim.nodes import conversions, qos
-    from rescue_craft_sim.nodes.testing import GraphUnderTest
-    from rescue_craft_sim.simulation import load_launch_config
-    from rescue_craft_sim.timed_entry import descent_time_s
+    from rescue_craft_sim.supervisor.graph import graph_environment
+    from rescue_craft_sim.ros import conversions, qos
+    from rescue_craft_sim.ros.testing import GraphUnderTest
+    from rescue_craft_sim.craft.simulation import load_launch_config
+    from rescue_craft_sim.craft.timed_entry import descent_time_s
     assert rclpy
     with GraphUnderTest(DOMAIN_ID) as probe:
         events, keel = [], []
@@ -101,18 +106,23 @@ def test_the_live_graph_holds_the_craft_and_enters_at_the_windows_best_entry():
         probe.node.create_subscription(Odometry, 'craft/odom', lambda m: keel.append(
             (conversions.stamp_to_s(m.header.stamp), m.pose.pose.position.z - cog_above_keel)), qos.SENSOR)
         windows = probe.collect(DiagnosticStatus, 'launch_window', qos.LATCHED)
-        process = subprocess.Popen([sys.executable, '-m', 'rescue_craft_sim.cli', 'graph'] + GRAPH_ARGS
-                                   + ['--domain-id', str(DOMAIN_ID)], env=graph_environment(DOMAIN_ID),
-                                   text=True, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
-                                   start_new_session=True)
-        try:
-            probe.spin_until(lambda: any(e['kind'] == 'water_contact' for e in events) or process.poll() is not None,
-                             100.0, 'the craft in the water')
-            out, _ = process.communicate(timeout=60)
-        finally:
-            if process.poll() is None:
-                os.killpg(process.pid, signal.SIGKILL)
-                process.wait()
+        # to a file, not a pipe: nothing reads a pipe while the graph runs, and a full one would block it
+        log_path = tmp_path / 'graph.log'
+        with open(log_path, 'w') as log:
+            process = subprocess.Popen([sys.executable, '-m', 'rescue_craft_sim.cli', 'graph'] + GRAPH_ARGS
+                                       + ['--domain-id', str(DOMAIN_ID)], env=graph_environment(DOMAIN_ID),
+                                       text=True, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+            try:
+                probe.spin_until(lambda: any(e['kind'] == 'water_contact' for e in events)
+                                 or process.poll() is not None, HANG_GUARD_S, 'the craft in the water')
+                if process.poll() is None:
+                    process.send_signal(signal.SIGINT)   # graph stops its nodes and exits 0
+                process.wait(timeout=HANG_GUARD_S)
+            finally:
+                if process.poll() is None:
+                    os.killpg(process.pid, signal.SIGKILL)
+                    process.wait()
+    out = log_path.read_text()
     assert process.returncode == 0, out
     times = {e['kind']: float(e['t_s']) for e in reversed(events)}   # the first of each kind
     assert {'hold', 'entry_time', 'resume', 'water_contact'} <= set(times), \

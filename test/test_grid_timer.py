@@ -1,4 +1,4 @@
-"""Producers publish each sample when the clock reaches its grid stamp (nodes/grid_timer.py).
+"""Producers publish each sample when the clock reaches its grid stamp (ros/grid_timer.py).
 
 fpso_motion in-process under ``use_sim_time``, its ROS clock driven step by step (what the
 /clock subscription does), through a clock reset and a forward jump; and a GridTimer on
@@ -17,8 +17,8 @@ rclpy = pytest.importorskip('rclpy')
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.time import Time  # noqa: E402
 
-from rescue_craft_sim.nodes.grid_timer import GridTimer, grid_due_ns, grid_index, grid_stamp_ns  # noqa: E402
-from rescue_craft_sim.nodes.testing import write_test_rao  # noqa: E402
+from rescue_craft_sim.ros.grid_timer import GridTimer, grid_due_ns, grid_index, grid_stamp_ns  # noqa: E402
+from rescue_craft_sim.ros.testing import write_test_rao  # noqa: E402
 
 MS = 1_000_000
 PERIOD_NS = 20 * MS   # 50 Hz
@@ -47,7 +47,7 @@ def test_grid_arithmetic_is_exact_for_periods_that_are_not_whole_nanoseconds():
 
 
 def test_fpso_motion_publishes_each_sample_at_its_stamp_under_sim_time_through_a_reset(ros, tmp_path):
-    from rescue_craft_sim.nodes.fpso_motion import FpsoMotionNode
+    from rescue_craft_sim.ros.nodes.fpso_motion import FpsoMotionNode
     rao = write_test_rao(tmp_path)
     ros(180, ['fpso_motion', '--ros-args', '-p', 'use_sim_time:=true', '-p', f'rao_file:={rao}',
               '-p', 'rate_hz:=50.0'])

@@ -13,11 +13,11 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.dynamics.equations import (W_GATE_ON, WORK_SIZE, anchor_wave,
+from rescue_craft_sim.craft.dynamics.equations import (W_GATE_ON, WORK_SIZE, anchor_wave,
                                                  wave_at, wave_cache_size, wave_may_reach)
-from rescue_craft_sim.simulation import load_launch_config, simulate_ensemble, simulate_launch
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.waves import realise_waves
+from rescue_craft_sim.craft.simulation import load_launch_config, simulate_ensemble, simulate_launch
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.sea.waves import realise_waves
 from session_feed import feed_in_pieces
 
 SEEDS = list(range(20))
@@ -102,9 +102,9 @@ def test_far_above_the_sea_the_gate_skips_at_once() -> None:
 
 def _live_gated_and_not(sequence: dict, entry_in_s: float | None, record_s: float) -> tuple:
     """A live session at stamps ~1.8e9 s fed in pieces, gate on and off: (peaks, samples) each."""
-    from rescue_craft_sim.fpso_motion import FpsoResponse
-    from rescue_craft_sim.rao import load_rao_table
-    from rescue_craft_sim.simulation import LaunchSession
+    from rescue_craft_sim.vessel.fpso_motion import FpsoResponse
+    from rescue_craft_sim.vessel.rao import load_rao_table
+    from rescue_craft_sim.craft.simulation import LaunchSession
     sea, start_s = sea_state_by_number(6), 1.8e9 + 3.3
     config = load_launch_config('conventional', overrides={'sequence': sequence})
     waves = realise_waves(sea, 7, config.waves)
@@ -139,10 +139,11 @@ def test_the_shared_luff_table_holds_the_tackle_length_at_every_stage_time() -> 
     """A concept ensemble computes the prescribed tackle length once per stage time and
     shares it (equations.luff_table): each entry is the very value luff_unstretched_m
     gives, and a time off the integrator's grid is not answered from the table."""
-    from rescue_craft_sim.dynamics import layout as L
-    from rescue_craft_sim.dynamics.equations import (luff_from_table, luff_table,
+    from rescue_craft_sim.craft.dynamics import layout as L
+    from rescue_craft_sim.craft.dynamics.equations import (luff_from_table, luff_table,
                                                      luff_unstretched_m, no_luff_table)
-    from rescue_craft_sim.simulation import launch_timing, parameter_vector
+    from rescue_craft_sim.craft.dynamics.statics import parameter_vector
+    from rescue_craft_sim.craft.simulation import launch_timing
     config = load_launch_config('concept')
     p = parameter_vector(config, 10.0)
     timing = launch_timing(config)

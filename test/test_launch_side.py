@@ -1,4 +1,4 @@
-"""A starboard davit (issue 12 item 3): REP-103 frames either way, the model plane mirrored at the
+"""A starboard davit: REP-103 frames either way, the model plane mirrored at the
 message boundary; Odometry twists in the child frame; IMU covariances as sensor_msgs/Imu defines them.
 
 The test of the mirror: a starboard launch in a mirrored sea (waves from starboard, i.e. the
@@ -15,11 +15,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from rescue_craft_sim.fpso_motion import FpsoGeometry, load_fpso_geometry
-from rescue_craft_sim.message_fields import ConversionError, bag_conventions, fpso_motion, planar_twist
-from rescue_craft_sim.nodes import conversions as c
-from rescue_craft_sim.replay_harness import HarnessOptions, StreamMessage, run_harness
-from rescue_craft_sim.ship_frame import outboard_sign, world_to_body_yz
+from rescue_craft_sim.vessel.fpso_motion import FpsoGeometry, load_fpso_geometry
+from rescue_craft_sim.live.message_fields import ConversionError, bag_conventions, fpso_motion, planar_twist
+from rescue_craft_sim.ros import conversions as c
+from rescue_craft_sim.bags.replay_harness import HarnessOptions, StreamMessage, run_harness
+from rescue_craft_sim.vessel.ship_frame import outboard_sign, world_to_body_yz
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / 'scripts'))
@@ -55,7 +55,7 @@ def test_the_side_is_a_checked_setting_of_the_geometry_and_port_by_default():
     assert FpsoGeometry(launch_side='starboard').outboard_sign == -1.0
     with pytest.raises(ValueError, match='launch_side must be port or starboard'):
         outboard_sign('stbd')
-    from rescue_craft_sim.config_io import ParameterError, from_mapping
+    from rescue_craft_sim.settings.config_io import ParameterError, from_mapping
     with pytest.raises(ParameterError, match='launch_side'):
         from_mapping(FpsoGeometry, {'launch_side': 'left'}, 'fpso.yaml', partial=True)
 
@@ -195,7 +195,7 @@ def test_a_bag_from_before_the_child_frame_twist_is_converted_for_a_live_replay(
     twists in the child frame, so the nodes read the velocities that were recorded."""
     from rclpy.serialization import deserialize_message, serialize_message
     from nav_msgs.msg import Odometry
-    from rescue_craft_sim.nodes.bag_player import world_twist_to_child_frame
+    from rescue_craft_sim.ros.bag_player import world_twist_to_child_frame
     now, _accel = c.fpso_motion_to_messages(3.0, (0.5, 0.2, 0.12), (0.7, -0.4, 0.03), (0.0, 0.0, 0.0), COG_Z)
     legacy = deserialize_message(serialize_message(now), Odometry)    # the same sample as recorded before:
     legacy.twist.twist.linear.y, legacy.twist.twist.linear.z = 0.7, -0.4   # twist in world

@@ -7,16 +7,16 @@ import numpy as np
 import pytest
 
 from rescue_craft_sim import cli
-from rescue_craft_sim.simulation import load_launch_config, simulate_launch
-from rescue_craft_sim.launch_window import (LaunchWindow, RadarForecast, WindowKeeper,
+from rescue_craft_sim.craft.simulation import load_launch_config, simulate_launch
+from rescue_craft_sim.windows.launch_window import (LaunchWindow, RadarForecast, WindowKeeper,
                                             WindowSettings, load_window_settings,
                                             search_window, window_message, window_status)
-from rescue_craft_sim.limits import load_limit_policy
-from rescue_craft_sim.rao import load_rao_table
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.wave_prediction import WaveForecast
-from rescue_craft_sim.wave_radar import RadarScan, RadarSettings, WaveRadar
-from rescue_craft_sim.waves import realise_waves
+from rescue_craft_sim.decision.limits import load_limit_policy
+from rescue_craft_sim.vessel.rao import load_rao_table
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.windows.wave_prediction import WaveForecast
+from rescue_craft_sim.sea.wave_radar import RadarScan, RadarSettings, WaveRadar
+from rescue_craft_sim.sea.waves import realise_waves
 
 PEAK_FIELDS = ('time_to_water_s', 'launch_accel_y_max_g', 'launch_accel_z_up_max_g',
                'splash_accel_y_max_g', 'splash_accel_z_up_max_g', 'splash_accel_z_down_max_g',
@@ -74,7 +74,7 @@ def radar_window():
     rao = load_rao_table(config.fpso.rao_path())
     truth = realise_waves(sea, 3, config.waves)
     radar = WaveRadar(truth, RadarSettings(), seed=3)
-    from rescue_craft_sim.wave_prediction import fit_scans
+    from rescue_craft_sim.windows.wave_prediction import fit_scans
     fit = fit_scans(radar.history(300.0, 120.0), radar.settings)
     settings = WindowSettings(horizon_s=20.0, candidate_step_s=5.0, ensemble_runs=4,
                               ensemble_candidates=2)
@@ -163,9 +163,9 @@ def test_window_command_rejects_bad_input(capsys):
 
 
 def test_motion_source_follows_the_measured_motion_then_statistics():
-    from rescue_craft_sim.fpso_motion import FpsoResponse
-    from rescue_craft_sim.launch_window import MotionForecast, record_grid_s
-    from rescue_craft_sim.motion_prediction import fit_motion_forecaster
+    from rescue_craft_sim.vessel.fpso_motion import FpsoResponse
+    from rescue_craft_sim.windows.launch_window import MotionForecast, record_grid_s
+    from rescue_craft_sim.windows.motion_prediction import fit_motion_forecaster
     sea = sea_state_by_number(3)
     config = load_launch_config('conventional')
     rao = load_rao_table(config.fpso.rao_path())
@@ -192,7 +192,7 @@ def test_motion_source_follows_the_measured_motion_then_statistics():
 
 
 def test_planner_plans_from_scans_and_goes_stale_when_the_radar_stops():
-    from rescue_craft_sim.launch_window import WindowPlanner
+    from rescue_craft_sim.windows.launch_window import WindowPlanner
     sea = sea_state_by_number(3)
     config = load_launch_config('conventional')
     truth = realise_waves(sea, 8, config.waves)
@@ -214,7 +214,7 @@ def test_planner_plans_from_scans_and_goes_stale_when_the_radar_stops():
     clock['t'] = 158.0                                               # 8 s without a valid scan
     assert planner.status().stale
     import pickle
-    from rescue_craft_sim.launch_window import plan_window
+    from rescue_craft_sim.windows.launch_window import plan_window
     snapshot = pickle.loads(pickle.dumps(planner.snapshot()))       # a snapshot can go to a worker
     assert plan_window(snapshot, 150.0).best_start_s == window.best_start_s
 
@@ -222,8 +222,8 @@ def test_planner_plans_from_scans_and_goes_stale_when_the_radar_stops():
 def test_an_early_search_says_how_many_radar_scans_it_lacks():
     # a planner that has seen 30 s of scans (the radar just started): a plain reason, not a
     # numpy reshape error from a fit with no component known over any launch
-    from rescue_craft_sim.launch_window import WindowPlanner
-    from rescue_craft_sim.wave_prediction import RadarHistoryError
+    from rescue_craft_sim.windows.launch_window import WindowPlanner
+    from rescue_craft_sim.windows.wave_prediction import RadarHistoryError
     sea = sea_state_by_number(3)
     config = load_launch_config('conventional')
     radar = WaveRadar(realise_waves(sea, 2, config.waves), RadarSettings(), seed=2)
@@ -244,7 +244,7 @@ def test_an_early_search_says_how_many_radar_scans_it_lacks():
         planner.add_scan(scan)
     assert planner.history_shortfall() == ''
     # a NaN scan inside a full span is no reason to refuse; a gap at the old end is
-    from rescue_craft_sim.wave_prediction import check_radar_history
+    from rescue_craft_sim.windows.wave_prediction import check_radar_history
     scans = list(planner.scans)
     holed = scans[:10] + [RadarScan(scans[10].stamp_s, scans[10].range_m,
                                     np.full(scans[10].range_m.size, np.nan))] + scans[11:]

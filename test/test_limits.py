@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 
 from launch_fakes import benign
-from rescue_craft_sim.config_io import ParameterError
-from rescue_craft_sim.limits import (QUANTITIES, SHIPPED_POLICIES, LimitMonitor, check_policy_against_fender,
+from rescue_craft_sim.settings.config_io import ParameterError
+from rescue_craft_sim.decision.limits import (QUANTITIES, SHIPPED_POLICIES, LimitMonitor, check_policy_against_fender,
                                      evaluate_launch, limit_policy_from_mapping, load_limit_policy,
                                      quaternion_rotate, resolve_limit_policy_path, worst_outcome)
-from rescue_craft_sim.config_io import load_yaml, config_dir
-from rescue_craft_sim.prediction import run_failure
+from rescue_craft_sim.settings.config_io import load_yaml, config_dir
+from rescue_craft_sim.decision.prediction import run_failure
 
 G = 9.81
 FENDER = load_yaml(config_dir() / 'fender.yaml')
@@ -261,7 +261,16 @@ def test_rated_compression_beyond_the_abort_limit_is_refused(policy):
     (lambda d: d.update(bogus=1), "unknown key 'bogus'"),
     (lambda d: d['criteria']['accel_y_launch'].update(levels=[0.35, 0.2, 2.0]), 'strictly increasing'),
     (lambda d: d['criteria']['accel_y_launch'].update(caution_above_level=3), 'caution_above_level'),
-    (lambda d: d['criteria']['accel_y_launch'].update(quantity='nonsense'), "quantity 'nonsense'"),
+    (lambda d: d['criteria']['accel_y_launch'].update(quantity='nonsense'), "quantity = 'nonsense' is not one of"),
+    (lambda d: d['criteria']['accel_y_launch'].update(designs=['concpt']), "designs must list .*'concpt'"),
+    (lambda d: d['criteria']['accel_y_launch'].update(sense='sideways'), "sense = 'sideways' is not one of"),
+    (lambda d: d['criteria']['accel_y_launch'].update(nogo_above_level=0), 'nogo_above_level must be >= 1'),
+    (lambda d: d['criteria']['accel_y_launch'].update(levls=[0.1]), "unknown key 'levls' .*did you mean 'levels'"),
+    (lambda d: d['criteria']['accel_y_launch'].pop('quantity'), "criteria.accel_y_launch: missing key 'quantity'"),
+    (lambda d: d['level_sets'].update(vertical_g=[0.2, float('inf')]), 'level_sets.vertical_g: levels must be finite'),
+    (lambda d: d.update(criteria={}), 'criteria must not be empty'),
+    (lambda d: d.update(wire_safety_factor=0.5), 'wire_safety_factor must be >= 1, got 0.5'),
+    (lambda d: d.update(caution_probability=1.0), r'caution_probability must be >= 0 and < 1, got 1'),
     (lambda d: d['criteria']['accel_y_launch'].update(levels='nowhere'), "names no level set"),
     (lambda d: d.update(nogo_probability=1.5), 'nogo_probability'),
     (lambda d: d.update(confidence=float('nan')), 'confidence'),
@@ -274,8 +283,21 @@ def test_rated_compression_beyond_the_abort_limit_is_refused(policy):
 def test_bad_policy_is_rejected_naming_the_key(change, message):
     raw = _raw_policy()
     change(raw)
-    with pytest.raises(ParameterError, match=message):
+    with pytest.raises(ParameterError, match=message) as error:
         limit_policy_from_mapping(raw, 'limits.yaml')
+    assert str(error.value).startswith('limits.yaml: ') and '\n' not in str(error.value)
+
+
+def test_overrides_go_through_the_policy_schema():
+    """--set limits.KEY=VALUE: the file's keys, checked by the same schema, named as overrides."""
+    raw = _raw_policy()
+    policy = limit_policy_from_mapping(raw, 'limits.yaml', {'nogo_probability': 0.05, 'wire_safety_factor': 10})
+    assert (policy.nogo_probability, policy.caution_probability) == (0.05, 0.10)
+    assert policy.criterion('wire_tension').nogo_threshold == pytest.approx(29800.0)   # MBL / 10
+    with pytest.raises(ParameterError, match=r'^limits.yaml overrides: confidence must be > 0 and < 1, got 1$'):
+        limit_policy_from_mapping(raw, 'limits.yaml', {'confidence': 1.0})
+    with pytest.raises(ParameterError, match=r"^limits.yaml overrides: unknown key 'nogo_probabilty'"):
+        limit_policy_from_mapping(raw, 'limits.yaml', {'nogo_probabilty': 0.2})
 
 
 # --------------------------------------------------------------------------- live monitor

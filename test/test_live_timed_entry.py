@@ -18,13 +18,13 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.fpso_motion import FpsoResponse
-from rescue_craft_sim.rao import load_rao_table
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.simulation import LaunchSession, load_launch_config, simulate_launch
-from rescue_craft_sim.stages import ENTERED_WITHOUT_WINDOW, DynamicsStage, EventOutput
-from rescue_craft_sim.timed_entry import EntryWindow, hold_height_m
-from rescue_craft_sim.waves import realise_waves
+from rescue_craft_sim.vessel.fpso_motion import FpsoResponse
+from rescue_craft_sim.vessel.rao import load_rao_table
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.craft.simulation import LaunchSession, load_launch_config, simulate_launch
+from rescue_craft_sim.live.stages import ENTERED_WITHOUT_WINDOW, DynamicsStage, EventOutput
+from rescue_craft_sim.craft.timed_entry import EntryWindow, hold_height_m
+from rescue_craft_sim.sea.waves import realise_waves
 from session_feed import feed_in_pieces
 
 SEA = sea_state_by_number(5)     # hold 3.5 m (3 σ): the keel stays clear of the waves while it holds
@@ -223,7 +223,7 @@ def timed_window(stamp_s=1.8e9 + 0.25, first_in_s=33.4, best_in_s=48.4, predicta
     at wall-clock magnitude: its entries must survive the message at full precision."""
     from types import SimpleNamespace
 
-    from rescue_craft_sim.launch_window import NOMINAL_KEYS, Candidate, LaunchWindow
+    from rescue_craft_sim.windows.launch_window import NOMINAL_KEYS, Candidate, LaunchWindow
     nominal = SimpleNamespace(**{**{key: 0.0 for key in NOMINAL_KEYS}, 'status': 'released'})
     entries = [stamp_s + first_in_s + 5.0 * k for k in range(4)]
     candidates = tuple(Candidate(stamp_s, nominal, 'GO', 0.5, True, entry_s=e) for e in entries)
@@ -236,9 +236,9 @@ def timed_window(stamp_s=1.8e9 + 0.25, first_in_s=33.4, best_in_s=48.4, predicta
 def test_a_timed_window_is_stale_once_its_entry_passed_and_reads_back_at_full_precision():
     from types import SimpleNamespace
 
-    from rescue_craft_sim.launch_window import window_status
-    from rescue_craft_sim.message_fields import entry_window
-    from rescue_craft_sim.stages import WindowOutput
+    from rescue_craft_sim.windows.launch_window import window_status
+    from rescue_craft_sim.live.message_fields import entry_window
+    from rescue_craft_sim.live.stages import WindowOutput
     window = timed_window()
     stamp, best = window.stamp_s, window.best_entry_s
     # its start is its stamp, "now": it stays a window until the entry (not 5 s after the start)

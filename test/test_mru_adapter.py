@@ -1,4 +1,4 @@
-"""The MRU input route: rescue_craft_sim.mru (pure) and the mru_adapter node over real DDS
+"""The MRU input route: rescue_craft_sim.vessel.mru (pure) and the mru_adapter node over real DDS
 (ROS_DOMAIN_ID 111). A synthetic MRU stream, made from FPSO motion of the shipped RAO table
 by exact rigid-body kinematics at a lever arm, must give back the CoG motion that
 fpso_motion publishes (the advisor's input), the roll acceleration to the accuracy of its
@@ -11,10 +11,10 @@ import time
 import numpy as np
 import pytest
 
-from rescue_craft_sim.fpso_motion import fpso_response
-from rescue_craft_sim.mru import MruToFpso, mru_readings
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.waves import realise_waves
+from rescue_craft_sim.vessel.fpso_motion import fpso_response
+from rescue_craft_sim.vessel.mru import REJECTION_CAUSES, MruToFpso, mru_readings
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.sea.waves import realise_waves
 
 LEVER_ARM = (12.0, 31.0)   # an MRU high on the launch side, m from the CoG
 RATE_HZ = 50.0
@@ -62,7 +62,7 @@ def test_synthetic_mru_stream_gives_back_the_cog_motion():
     assert roll_acc_err < 2e-3 * scale, (roll_acc_err, scale)      # central difference at 50 Hz
     lever = math.hypot(*LEVER_ARM)
     assert acc_err < 2e-3 * scale * lever + 1e-9, acc_err          # only through η̈4 × lever arm
-    assert core.rejected == {'non_finite': 0, 'out_of_order': 0, 'unpaired': 0, 'gaps': 0, 'no_estimate': 0}
+    assert core.rejected == {cause: 0 for cause in REJECTION_CAUSES} and core.frozen is None
 
 
 def test_bad_samples_are_rejected_and_a_gap_restarts():
@@ -93,9 +93,9 @@ def test_mru_adapter_node_over_dds(tmp_path):
     from rclpy.qos import qos_profile_sensor_data
     from sensor_msgs.msg import Imu
 
-    from rescue_craft_sim.fpso_motion import load_fpso_geometry
-    from rescue_craft_sim.nodes import conversions, qos
-    from rescue_craft_sim.nodes.testing import GraphUnderTest
+    from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
+    from rescue_craft_sim.ros import conversions, qos
+    from rescue_craft_sim.ros.testing import GraphUnderTest
 
     motion = fpso_motion_samples(seconds=4.0)
     readings = mru_readings(motion.displacement, motion.velocity, motion.acceleration, LEVER_ARM)

@@ -1,4 +1,4 @@
-"""launch_advisor's fail-safe contract over real DDS (ROS_DOMAIN_ID 90; issue 14).
+"""launch_advisor's fail-safe contract over real DDS (ROS_DOMAIN_ID 90).
 
 Start-up: a bad value (range, type, the 2 s fail-safe sum), a params-file typo, a missing
 params file each end the node with status 2 and one line naming the file or key.
@@ -11,7 +11,6 @@ accepts 5 as "5". Shutdown: SIGINT publishes STALE last.
 from __future__ import annotations
 
 import subprocess
-import sys
 
 import pytest
 
@@ -21,10 +20,10 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
 from geometry_msgs.msg import AccelStamped  # noqa: E402
 from nav_msgs.msg import Odometry  # noqa: E402
 
-from rescue_craft_sim.fpso_motion import load_fpso_geometry  # noqa: E402
-from rescue_craft_sim.graph import graph_environment, node_command  # noqa: E402
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry  # noqa: E402
+from rescue_craft_sim.supervisor.graph import graph_environment, node_command  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
 
 DOMAIN_ID = 90
 COG_Z = load_fpso_geometry().cog_z_m

@@ -1,4 +1,4 @@
-"""rescue_craft_sim.nodes.conversions without middleware: frames, gravity, levels, round trips."""
+"""rescue_craft_sim.ros.conversions without middleware: frames, gravity, levels, round trips."""
 from __future__ import annotations
 
 import math
@@ -10,10 +10,10 @@ pytest.importorskip('rclpy')
 
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
-from rescue_craft_sim.advisory import Advisory  # noqa: E402
-from rescue_craft_sim.fpso_motion import RigidMotion, body_point_kinematics  # noqa: E402
-from rescue_craft_sim.nodes import conversions as c  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.decision.advisory import Advisory  # noqa: E402
+from rescue_craft_sim.vessel.fpso_motion import RigidMotion, body_point_kinematics  # noqa: E402
+from rescue_craft_sim.ros import conversions as c  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
 
 
 def test_levels_are_the_message_constants_never_ascii_digits():

@@ -20,10 +20,10 @@ from sensor_msgs.msg import Imu  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-from rescue_craft_sim.fpso_motion import load_fpso_geometry  # noqa: E402
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
-from rescue_craft_sim.parameters import load_launch_config  # noqa: E402
+from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.craft.parameters import load_launch_config  # noqa: E402
 
 DOMAIN_ID = 42
 GEOMETRY = load_fpso_geometry()

@@ -1,7 +1,8 @@
 """limit_monitor over real DDS (ROS_DOMAIN_ID 44): this test plays the craft.
 
 A 0.7 g upward craft acceleration in the launch phase reaches Nordforsk level 2 (0.65 g)
-but not level 3 (1.0 g): CAUTION under the default (spec v4) policy; 60 kN of wire tension is above MBL/6 (49.7 kN): NO-GO.
+but not level 3 (1.0 g): CAUTION under the default (spec v4) policy; 60 kN of wire tension is
+above MBL/6 (49.7 kN): NO-GO.
 A craft IMU (specific force, gravity included) reading a craft hanging still at a heel is
 zero kinematic acceleration: no criterion moves. NaN samples are rejected and counted.
 """
@@ -19,8 +20,8 @@ from sensor_msgs.msg import Imu  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
 
 DOMAIN_ID = 44
 G = 9.81

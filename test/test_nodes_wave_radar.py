@@ -11,11 +11,11 @@ rclpy = pytest.importorskip('rclpy')
 
 from sensor_msgs.msg import PointCloud2  # noqa: E402
 
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
-from rescue_craft_sim.wave_radar import RadarSettings, WaveRadar  # noqa: E402
-from rescue_craft_sim.waves import realise_waves  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.sea.wave_radar import RadarSettings, WaveRadar  # noqa: E402
+from rescue_craft_sim.sea.waves import realise_waves  # noqa: E402
 
 DOMAIN_ID = 47
 

@@ -8,7 +8,7 @@ invalid one (e.g. maintainer e-mail ``a@b.c``) as a plain Python package without
 
 The launch file (launch/rescue_craft_sim.launch.py) is checked here too, without the
 ``launch`` package (not on PyPI): its syntax tree gives the nodes, executables, params files,
-arguments and respawn settings, compared with rescue_craft_sim/graph.py and the colcon install.
+arguments and respawn settings, compared with rescue_craft_sim/supervisor/graph.py and the colcon install.
 package.xml is compared with the imports found in the syntax trees of the package, the launch
 file and the tests: a missing declaration and a declaration nothing imports both fail.
 """
@@ -31,11 +31,11 @@ MESSAGE_PACKAGE = re.compile(r'^\s*(?:from|import)\s+(\w+_(?:msgs|srvs))\b', re.
 
 
 def node_executables(repo_root: Path) -> list:
-    """The node executables setup.py installs: rescue_craft_sim/node_names.py, the list's
+    """The node executables setup.py installs: rescue_craft_sim/settings/node_names.py, the list's
     one home (setup.py reads that file; checked here without running setup.py)."""
     assert "'node_names.py'" in (repo_root / 'setup.py').read_text()
     names: dict = {}
-    exec((repo_root / 'rescue_craft_sim' / 'node_names.py').read_text(), names)
+    exec((repo_root / 'rescue_craft_sim' / 'settings' / 'node_names.py').read_text(), names)
     return list(names['NODE_EXECUTABLES'])
 
 
@@ -95,7 +95,7 @@ def test_ament_index_finds_the_prefix_and_installed_code_runs(colcon_install):
     env = dict(colcon_install['env'], AMENT_PREFIX_PATH=str(prefix), PYTHONPATH=str(site))
     env.pop('RESCUE_CRAFT_SIM_CONFIG', None)
     probe = ('from ament_index_python.packages import get_package_prefix\n'
-             'import rescue_craft_sim, rescue_craft_sim.config_io as c\n'
+             'import rescue_craft_sim, rescue_craft_sim.settings.config_io as c\n'
              f'print(get_package_prefix("{PACKAGE}"))\n'
              'print(rescue_craft_sim.__file__)\n'
              'print(c.config_dir())\n')
@@ -145,12 +145,12 @@ def test_every_message_package_used_is_an_exec_depend(repo_root):
 
 
 def test_pure_core_never_imports_rclpy(repo_root):
-    """ARCHITECTURE.md: the core is importable without ROS. Only rescue_craft_sim/nodes/ imports
+    """ARCHITECTURE.md: the core is importable without ROS. Only rescue_craft_sim/ros/ imports
     rclpy at module level; a command that must talk to ROS imports it inside its run()."""
     offenders = []
     for path in (repo_root / PACKAGE).rglob('*.py'):
         relative = path.relative_to(repo_root / PACKAGE)
-        if relative.parts[0] == 'nodes':
+        if relative.parts[0] == 'ros':
             continue
         if re.search(r'^(?:from|import)\s+rclpy\b', path.read_text(encoding='utf-8'), re.MULTILINE):
             offenders.append(str(relative))
@@ -161,8 +161,8 @@ def test_pure_core_never_imports_rclpy(repo_root):
 # ----------------------------------------------------------------------------- launch file
 
 LAUNCH_FILE = Path('launch') / 'rescue_craft_sim.launch.py'
-OPTIONAL_NODES = {'wave_radar', 'launch_window', 'bag_recorder', 'bridge_display'}
-"""Started on a launch argument (windows, record, display)."""
+OPTIONAL_NODES = {'wave_radar', 'launch_window', 'bag_recorder', 'bridge_display', 'bridge_alerts', 'scene'}
+"""Started on a launch argument (windows, record, display, alerts, scene)."""
 LAUNCH_API = {
     'launch': {'LaunchDescription'},
     'launch.actions': {'DeclareLaunchArgument', 'SetEnvironmentVariable', 'UnsetEnvironmentVariable',
@@ -219,8 +219,8 @@ def parse_launch_file(repo_root: Path) -> dict:
 
 
 def test_launch_file_starts_the_graphs_nodes_with_their_params_files(repo_root):
-    from rescue_craft_sim.commands.graph import DESIGNS, RESPAWNED
-    from rescue_craft_sim.graph import GRAPH_NODES, WINDOW_NODES
+    from rescue_craft_sim.cli.commands.graph import DESIGNS, RESPAWNED
+    from rescue_craft_sim.supervisor.graph import GRAPH_NODES, WINDOW_NODES
     launch = parse_launch_file(repo_root)
     nodes = {n['executable']: n for n in launch['nodes']}
     assert len(nodes) == len(launch['nodes']), 'an executable is started twice'
@@ -235,7 +235,9 @@ def test_launch_file_starts_the_graphs_nodes_with_their_params_files(repo_root):
         # when there is one)
         expected = [exe] if (repo_root / 'config' / 'nodes' / f'{exe}.yaml').is_file() else []
         assert node['params_files'] == expected, f'{exe}: params files {node["params_files"]} != {expected}'
-    respawned = set(RESPAWNED) | {'bridge_display'}  # what the graph restarts, and the display
+    # what the graph restarts, and the display; not bag_recorder, which the graph restarts into a
+    # new bag folder: a launch file's respawn would give it its own, existing one, which it refuses
+    respawned = (set(RESPAWNED) - {'bag_recorder'}) | {'bridge_display'}
     assert {'limit_monitor', 'launch_advisor'} <= respawned
     for exe in respawned:
         assert nodes[exe]['respawn'] is True, f'{exe}: respawn=True (the graph restarts it)'
@@ -272,20 +274,21 @@ def test_launch_file_installed_and_its_executables_and_params_exist(colcon_insta
             assert (prefix / 'share' / PACKAGE / 'config' / 'nodes' / f'{name}.yaml').is_file()
     assert (prefix / 'share' / PACKAGE / 'config' / 'fastdds_localhost.xml').is_file()
     site = next((prefix / 'lib').glob('python3*/site-packages'))
-    assert (site / PACKAGE / 'web' / 'index.html').is_file(), 'the bridge page is not installed'
+    assert (site / PACKAGE / 'display' / 'web' / 'index.html').is_file(), 'the bridge page is not installed'
 
 
 # ----------------------------------------------------------------------------- manifest vs imports
 
 ROSDEP_KEYS = {'numpy': 'python3-numpy', 'scipy': 'python3-scipy', 'yaml': 'python3-yaml',
                'ruamel': 'python3-ruamel.yaml', 'matplotlib': 'python3-matplotlib',
-               'pytest': 'python3-pytest', 'catkin_pkg': 'python3-catkin-pkg'}
+               'pytest': 'python3-pytest', 'catkin_pkg': 'python3-catkin-pkg',
+               'hypothesis': 'python3-hypothesis'}
 """Python modules with a rosdep key."""
 ROS_PACKAGES = {'rclpy', 'ament_index_python', 'launch', 'launch_ros'}
 ROS_INTERFACES = re.compile(r'^\w+_(?:msgs|srvs|interfaces)$')
 PIP_ONLY = {'rosbags': 'rosbags', 'numba': 'numba', 'aiohttp': 'aiohttp', 'mcap': 'mcap',
             'zstandard': 'zstandard', 'lz4': 'lz4', 'distributed': 'distributed',
-            'mcap_ros2': 'mcap-ros2-support', 'selenium': 'selenium'}
+            'mcap_ros2': 'mcap-ros2-support', 'selenium': 'selenium', 'pynmea2': 'pynmea2'}
 """Modules without a rosdep key: the pip distribution that package.xml's comment must name."""
 
 

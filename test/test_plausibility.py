@@ -1,7 +1,7 @@
-"""Plausibility bounds on FPSO CoG motion (rescue_craft_sim.plausibility; pure core, no ROS).
+"""Plausibility bounds on FPSO CoG motion (rescue_craft_sim.vessel.plausibility; pure core, no ROS).
 
 - the shipped bounds are the documented derivation (10 x sea state 9 through the shipped RAOs);
-- they are far beyond every sea state of the table, yet 1e6 m sway (issue 14) fails;
+- they are far beyond every sea state of the table, yet 1e6 m sway fails;
 - a check names the bound a sample breaks and counts per bound; NaN breaks its bound;
 - a bad bounds file is an error naming the file and the key.
 """
@@ -11,11 +11,11 @@ import math
 
 import pytest
 
-from rescue_craft_sim.config_io import ParameterError
-from rescue_craft_sim.plausibility import (BOUND_NAMES, MotionBounds, MotionPlausibility, derived_bounds,
+from rescue_craft_sim.settings.config_io import ParameterError
+from rescue_craft_sim.vessel.plausibility import (BOUND_NAMES, MotionBounds, MotionPlausibility, derived_bounds,
                                            load_motion_bounds, round_up_2sf,
                                            significant_motion_amplitudes)
-from rescue_craft_sim.sea_states import load_sea_state_table
+from rescue_craft_sim.sea.sea_states import load_sea_state_table
 
 CALM = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 

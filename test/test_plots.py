@@ -1,4 +1,4 @@
-"""Report plots (issue 12 item 8): one style per criterion everywhere, the bound the decision
+"""Report plots: one style per criterion everywhere, the bound the decision
 uses, Hs on the x-axis, launch events and the series' rate, all from data (no study re-run)."""
 from __future__ import annotations
 
@@ -10,8 +10,8 @@ import pytest
 
 pytest.importorskip('matplotlib')
 
-from rescue_craft_sim import plots  # noqa: E402
-from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
+from rescue_craft_sim.studies import plots  # noqa: E402
+from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 PNG_MAGIC = b'\x89PNG\r\n\x1a\n'

@@ -7,15 +7,15 @@ import pytest
 
 from launch_fakes import write_test_model_dir
 from rescue_craft_sim import cli
-from rescue_craft_sim.advisory import LaunchAdvisor, load_advisor_settings
-from rescue_craft_sim.fpso_motion import fpso_response
-from rescue_craft_sim.simulation import simulate_ensemble
-from rescue_craft_sim.limits import load_limit_policy
-from rescue_craft_sim.parameters import load_launch_config
-from rescue_craft_sim.prediction import ensemble_seeds, predict_launch
-from rescue_craft_sim.rao import load_rao_table
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.waves import realise_waves
+from rescue_craft_sim.decision.advisory import LaunchAdvisor, load_advisor_settings
+from rescue_craft_sim.vessel.fpso_motion import fpso_response
+from rescue_craft_sim.craft.simulation import simulate_ensemble
+from rescue_craft_sim.decision.limits import load_limit_policy
+from rescue_craft_sim.craft.parameters import load_launch_config
+from rescue_craft_sim.decision.prediction import ensemble_seeds, predict_launch
+from rescue_craft_sim.vessel.rao import load_rao_table
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.sea.waves import realise_waves
 
 SEEDS = ensemble_seeds(11, 3)
 

@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.rao import COLUMNS, DOFS, RaoFormatError, RaoTable, load_rao_table
+from rescue_craft_sim.vessel.rao import COLUMNS, DOFS, RaoFormatError, RaoTable, load_rao_table
 
 OMEGA = (0.2, 0.4, 0.6, 0.8)
 # sway phase wraps through ±180°; heave phase falls steadily through several branches

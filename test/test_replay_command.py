@@ -4,9 +4,9 @@ from __future__ import annotations
 import signal
 
 from bag_helpers import PYTHON, recorder_command, start, stop, wait_for_text
-from rescue_craft_sim.bag_io import BagWriter, jazzy_typestore, open_bag, qos_from_dict
+from rescue_craft_sim.bags.reader import BagWriter, jazzy_typestore, open_bag, qos_from_dict
 from rescue_craft_sim.cli import main as cli_main
-from rescue_craft_sim.commands.replay import replay_qos
+from rescue_craft_sim.cli.commands.replay import replay_qos
 
 SENSOR = qos_from_dict({'history': 1, 'depth': 50, 'reliability': 1, 'durability': 2})
 LATCHED = qos_from_dict({'history': 3, 'depth': 0, 'reliability': 1, 'durability': 1})  # as DDS reports it
@@ -96,7 +96,7 @@ def test_offline_replay_reports_reproduction_and_a_changed_setting(tmp_path, cap
     scenario = record_scenarios.Scenario('3', 'concept', 31, duration_s=8.0)
     record_scenarios.make_scenario(scenario, tmp_path)
     bag = str(tmp_path / scenario.name)
-    from rescue_craft_sim.replay_harness import bag_stream
+    from rescue_craft_sim.bags.replay_harness import bag_stream
     _inputs, recorded, _custom = bag_stream(bag)
     decided = [r for r in recorded if r.heartbeat_s is None]          # the rest: 1 Hz heartbeats
     assert [r.level == 'STALE' for r in decided] == [True, True, False, False]   # 2 STALE, 2 predictions
@@ -116,7 +116,7 @@ def test_record_command_refuses_an_existing_bag(tmp_path, capsys):
     (tmp_path / 'b').mkdir()
     assert cli_main(['record', str(tmp_path / 'b')]) == 2
     assert 'refusing to overwrite' in capsys.readouterr().err
-    from rescue_craft_sim.commands.record import recorder_arguments
+    from rescue_craft_sim.cli.commands.record import recorder_arguments
     from argparse import Namespace
     args = Namespace(output=str(tmp_path / 'new'), storage='sqlite3', topics=['/a', 'b'],
                      max_file_size_mb=5.0, max_file_duration_s=0.0, use_sim_time=True)

@@ -12,11 +12,11 @@ import pytest
 import yaml
 
 from launch_fakes import benign
-from rescue_craft_sim.bag_compare import first_difference
-from rescue_craft_sim.bag_io import BagTopicError, BagWriter, open_bag
-from rescue_craft_sim.nodes.conversions import harness_output_message
-from rescue_craft_sim.message_fields import status_fields
-from rescue_craft_sim.replay_harness import (HarnessOptions, StreamMessage, bag_windows, compare_advisories,
+from rescue_craft_sim.bags.compare import first_difference
+from rescue_craft_sim.bags.reader import BagTopicError, BagWriter, open_bag
+from rescue_craft_sim.ros.conversions import harness_output_message
+from rescue_craft_sim.live.message_fields import status_fields
+from rescue_craft_sim.bags.replay_harness import (HarnessOptions, StreamMessage, bag_windows, compare_advisories,
                                              replay_bag, rerun_bag, run_harness)
 
 REPO = Path(__file__).resolve().parents[1]
@@ -79,12 +79,13 @@ def test_each_scenario_bag_replays_to_its_recorded_advisories_exactly(entry):
     assert compare_advisories(result.recorded_advisories, result.advisory_records) == [], MODEL_CHANGED
     assert [a.level for a in result.advisories] == [a['level'] for a in entry['advisories']]
     # and what launch_dynamics and limit_monitor published, message for message (numbers to
-    # 1e-6 relative: on another CPU the last digits differ, see rescue_craft_sim/bag_compare.py)
+    # 1e-6 relative: on another CPU the last digits differ, see rescue_craft_sim/bags/compare.py)
     with open_bag(BAGS / entry['path']) as reader:
         for topic in DYNAMICS_TOPICS:
             present = '/' + topic in reader.topics
             recorded = [m.raw for m in reader.messages(['/' + topic], decode=False)] if present else []
-            replayed = [record_scenarios.canonical_cdr(harness_output_message(o)) for o in result.outputs if o.topic == topic]
+            replayed = [record_scenarios.canonical_cdr(harness_output_message(o))
+                        for o in result.outputs if o.topic == topic]
             if present:
                 found = first_difference(recorded, replayed, reader.topics['/' + topic].msgtype)
                 assert found is None, f'{topic}: {found}: {MODEL_CHANGED}'
@@ -128,7 +129,7 @@ def test_the_timer_schedule_reproduces_a_scenario_bag_too():
     result = replay_bag(BAGS / entry['path'], HarnessOptions(schedule='timer'))
     replayed = result.advisory_records
     if not any(r.heartbeat_s is not None for r in result.recorded_advisories):
-        # a bag made before the 1 Hz heartbeat (issue 14): compare what it has
+        # a bag made before the 1 Hz heartbeat: compare what it has
         beats = [r for r in replayed if r.heartbeat_s is not None]
         assert beats and all(r.values['age_s'] for r in beats)
         replayed = [r for r in replayed if r.heartbeat_s is None]

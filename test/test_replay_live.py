@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from bag_helpers import PYTHON, recorder_command, start, stop, wait_for_text
-from rescue_craft_sim.replay_harness import HarnessOptions, compare_advisories, replay_bag
+from rescue_craft_sim.bags.replay_harness import HarnessOptions, compare_advisories, replay_bag
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / 'scripts'))
@@ -33,7 +33,7 @@ def test_live_advisor_on_a_replayed_bag_matches_and_the_harness_reproduces_it(tm
     source = tmp_path / scenario.name
     live = tmp_path / 'live'
 
-    advisor_args = [PYTHON, '-m', 'rescue_craft_sim.nodes.launch_advisor', '--ros-args',
+    advisor_args = [PYTHON, '-m', 'rescue_craft_sim.ros.nodes.launch_advisor', '--ros-args',
                     '--params-file', str(REPO / 'config' / 'nodes' / 'launch_advisor.yaml'),
                     '-p', 'use_sim_time:=true', '-p', f'design:={scenario.design}']
     for key, value in overrides.items():

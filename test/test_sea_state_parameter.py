@@ -1,4 +1,4 @@
-"""``sea_state`` takes 5 and "5" alike (issue 14 item 6).
+"""``sea_state`` takes 5 and "5" alike.
 
 Restarting a node from its ``ps`` line failed: the shell strips the quotes of
 ``-p sea_state:='5'``, rcl's YAML parser then gives the integer 5, and the parameter
@@ -13,8 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from rescue_craft_sim.config_io import ParameterError
-from rescue_craft_sim.sea_states import sea_state_by_number, sea_state_key
+from rescue_craft_sim.settings.config_io import ParameterError
+from rescue_craft_sim.sea.sea_states import sea_state_by_number, sea_state_key
 
 DOMAIN_ID = 100
 
@@ -34,7 +34,7 @@ def test_sea_state_key_rejects_other_types_with_a_reason(value):
 
 def test_node_parameter_spec_accepts_an_integer():
     pytest.importorskip('rclpy')
-    from rescue_craft_sim.nodes.sea_parameters import SEA_PARAMETERS, sea_from_parameters
+    from rescue_craft_sim.ros.sea_parameters import SEA_PARAMETERS, sea_from_parameters
     spec = next(s for s in SEA_PARAMETERS if s.name == 'sea_state')
     for value in (5, '5'):
         coerced = spec.coerce(value)
@@ -53,8 +53,8 @@ def test_a_node_restarts_from_its_ps_line_through_a_shell(tmp_path):
     pytest.importorskip('rclpy')
     from diagnostic_msgs.msg import DiagnosticStatus
 
-    from rescue_craft_sim.nodes import conversions, qos
-    from rescue_craft_sim.nodes.testing import GraphUnderTest, write_test_rao
+    from rescue_craft_sim.ros import conversions, qos
+    from rescue_craft_sim.ros.testing import GraphUnderTest, write_test_rao
 
     rao = write_test_rao(tmp_path)
     with GraphUnderTest(DOMAIN_ID) as g:

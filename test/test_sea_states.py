@@ -5,8 +5,8 @@ import math
 
 import pytest
 
-from rescue_craft_sim.config_io import ParameterError
-from rescue_craft_sim.sea_states import (KNOT_M_S, SeaState, load_sea_state_table,
+from rescue_craft_sim.settings.config_io import ParameterError
+from rescue_craft_sim.sea.sea_states import (KNOT_M_S, SeaState, load_sea_state_table,
                                          sea_state_by_number)
 
 # MODEL.md §2: sea state -> (Hs mean m, Tp most probable s, wind mean kn, wind range kn, probability %)
@@ -69,6 +69,15 @@ def test_direct_input_and_calm_sea():
     ({'wind_mean_kn': -1.0}, 'wind_mean_kn'),
     ({'gamma': 0.5}, 'gamma'),
     ({'spectrum': 'pierson'}, 'spectrum'),
+    # no sea the model means: Tp 1e308 s puts every wave outside the band (no waves: a GO),
+    # Tp 1e-300 s overflows, an Hs or a wind of 1e308 overflows
+    ({'tp_s': 1e308}, 'tp_s must be >= 1 and <= 30 s'),
+    ({'tp_s': 1e-300}, 'tp_s must be >= 1 and <= 30 s'),
+    ({'tp_s': 31.0}, 'tp_s'),
+    ({'hs_m': 1e308}, 'hs_m must be >= 0 and <= 30 m'),
+    ({'wind_mean_kn': 1e308}, 'wind_mean_kn'),
+    ({'wind_std_kn': 1e308}, 'wind_std_kn'),
+    ({'gamma': 1e308}, 'gamma'),
 ])
 def test_bad_sea_state_names_the_field(fields, named):
     values = {'hs_m': 2.0, 'tp_s': 8.0, **fields}
@@ -89,3 +98,9 @@ def test_table_file_with_missing_key_names_row_and_key(tmp_path):
     with pytest.raises(ParameterError, match=r"sea_states\[5\].*tp_most_probable_s") as error:
         load_sea_state_table(path)
     assert str(path) in str(error.value)
+
+
+def test_the_custom_sea_is_named_by_one_rule():
+    from rescue_craft_sim.sea.sea_states import is_custom_sea
+    assert all(is_custom_sea(name) for name in ('', ' ', 'custom', 'CUSTOM', ' Custom '))
+    assert not any(is_custom_sea(name) for name in ('5', 'customs', None, 5))

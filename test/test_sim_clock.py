@@ -1,4 +1,4 @@
-"""The governed simulated clock (rescue_craft_sim/sim_clock.py), on a stand-in graph.
+"""The governed simulated clock (rescue_craft_sim/supervisor/sim_clock.py), on a stand-in graph.
 
 What the governor must guarantee: no node lags the clock by more than ``max_lead_s``
 (so no publisher batch limit or QoS depth is exceeded and the advisor never sees a
@@ -11,7 +11,7 @@ import math
 
 import pytest
 
-from rescue_craft_sim.sim_clock import ClockGovernor
+from rescue_craft_sim.supervisor.sim_clock import ClockGovernor
 
 TICK_S = 0.005        # the driver's /clock period (200 Hz wall)
 REPORT_S = 0.05       # nodes report 20 times per wall second

@@ -6,10 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.sea_states import SeaState
-from rescue_craft_sim.spectra import (ittc_spectrum, jonswap_spectrum, spectral_moment,
+from rescue_craft_sim.sea.sea_states import SeaState
+from rescue_craft_sim.sea.spectra import (ittc_spectrum, jonswap_spectrum, spectral_moment,
                                       spectrum_of, tail_fraction)
-from rescue_craft_sim.waves import WaveSettings, _band
+from rescue_craft_sim.sea.waves import WaveSettings, _band
 
 HS_M = 3.25
 FINE_OMEGA = np.linspace(1e-3, 60.0, 600_001)  # wide and fine: the tails beyond hold < 1e-5 of m0

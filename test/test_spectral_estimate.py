@@ -4,10 +4,10 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.spectral_estimate import (estimate_motion_spectrum, stationarity_ratio,
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.vessel.spectral_estimate import (estimate_motion_spectrum, stationarity_ratio,
                                                 synthesise_motion, synthesise_motions)
-from rescue_craft_sim.waves import harmonic_sum, realise_waves
+from rescue_craft_sim.sea.waves import harmonic_sum, realise_waves
 
 RATE_HZ = 4.0
 

@@ -1,6 +1,6 @@
 """The pure-core stages the nodes and the harness share (no middleware, milliseconds).
 
-The publication policy's fail-safe rules (issue 14): heartbeat, STALE after an outage
+The publication policy's fail-safe rules: heartbeat, STALE after an outage
 until a fresh prediction, no stale prediction published, STALE on shutdown; the motion
 window's plausibility bounds, far-future stamps and input faults; the settings' bounds
 on every override path of the core (YAML, --advisor / HarnessOptions overrides).
@@ -11,11 +11,11 @@ import math
 
 import pytest
 
-from rescue_craft_sim.advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
-from rescue_craft_sim.config_io import ParameterError, from_mapping, schema
-from rescue_craft_sim.motion_window import MotionWindow
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.stages import FRESH_REASON, AdvisoryPublication, MotionPairer
+from rescue_craft_sim.decision.advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
+from rescue_craft_sim.settings.config_io import ParameterError, from_mapping, schema
+from rescue_craft_sim.decision.motion_window import MotionWindow
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.live.stages import FRESH_REASON, AdvisoryPublication, MotionPairer
 
 ZERO = (0.0, 0.0, 0.0)
 

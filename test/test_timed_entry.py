@@ -16,16 +16,16 @@ import numpy as np
 import pytest
 
 from rescue_craft_sim import cli
-from rescue_craft_sim.fpso_motion import FpsoResponse, body_point_kinematics
-from rescue_craft_sim.launch_window import RadarForecast, WindowSettings, search_window
-from rescue_craft_sim.limits import load_limit_policy
-from rescue_craft_sim.rao import load_rao_table
-from rescue_craft_sim.sea_states import SeaState, sea_state_by_number
-from rescue_craft_sim.simulation import load_launch_config, simulate_launch
-from rescue_craft_sim.timed_entry import (descent_time_s, entry_plan, keel_relative_sigma_m,
+from rescue_craft_sim.vessel.fpso_motion import FpsoResponse, body_point_kinematics
+from rescue_craft_sim.windows.launch_window import RadarForecast, WindowSettings, search_window
+from rescue_craft_sim.decision.limits import load_limit_policy
+from rescue_craft_sim.vessel.rao import load_rao_table
+from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
+from rescue_craft_sim.craft.simulation import load_launch_config, simulate_launch
+from rescue_craft_sim.craft.timed_entry import (descent_time_s, entry_plan, keel_relative_sigma_m,
                                           suspension_body_point_m)
-from rescue_craft_sim.wave_prediction import WaveForecast
-from rescue_craft_sim.waves import realise_waves
+from rescue_craft_sim.windows.wave_prediction import WaveForecast
+from rescue_craft_sim.sea.waves import realise_waves
 
 CALM = SeaState(hs_m=0.0, tp_s=8.0, wind_mean_kn=0.0, wind_std_kn=0.0)
 START_S = 600.0          # a launch in the running sea (beyond the ramp)
@@ -117,7 +117,7 @@ def test_off_by_default_and_bit_identical():
                                                                 'hold_s': 5.0}}), sea, 5).peaks
     assert base.to_dict() == other.to_dict()
     with pytest.raises(ValueError, match='timed_entry'):
-        from rescue_craft_sim.simulation import simulate_ensemble
+        from rescue_craft_sim.craft.simulation import simulate_ensemble
         simulate_ensemble(config, sea, [1], entry_times_s=[100.0])
 
 

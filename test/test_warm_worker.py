@@ -1,4 +1,4 @@
-"""The warm worker (rescue_craft_sim/warm_worker.py) changes how fast, never what.
+"""The warm worker (rescue_craft_sim/cli/warm_worker.py) changes how fast, never what.
 
 A command served by the worker must print the same output (bar its own wall time), write
 the same files relative to the caller's folder, exit with the same status, stop on Ctrl-C
@@ -18,7 +18,7 @@ from typing import Dict, Iterator, List
 
 import pytest
 
-from rescue_craft_sim import warm_worker
+from rescue_craft_sim.cli import warm_worker
 
 CLI = [sys.executable, '-m', 'rescue_craft_sim.cli']
 SIMULATE = ['simulate', '--sea-state', '5', '--seed', '3', '--json']
@@ -186,4 +186,4 @@ def test_a_socket_folder_others_can_write_is_refused(tmp_path):
     folder.mkdir()
     folder.chmod(0o777)
     with pytest.raises(warm_worker.WorkerError, match='private'):
-        warm_worker._private_dir(folder)
+        warm_worker.private_dir(folder)

@@ -6,16 +6,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rescue_craft_sim.fpso_motion import FpsoResponse
-from rescue_craft_sim.motion_prediction import (MotionPredictionSettings, fit_ar,
+from rescue_craft_sim.vessel.fpso_motion import FpsoResponse
+from rescue_craft_sim.windows.motion_prediction import (MotionPredictionSettings, fit_ar,
                                                 fit_motion_forecaster, load_motion_prediction_settings)
-from rescue_craft_sim.rao import load_rao_table
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.wave_prediction import (PredictionSettings, WaveForecast, fit_scans,
+from rescue_craft_sim.vessel.rao import load_rao_table
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.windows.wave_prediction import (PredictionSettings, WaveForecast, fit_scans,
                                               load_prediction_settings, predicted_quantity,
                                               shifted_field)
-from rescue_craft_sim.wave_radar import RadarSettings, WaveRadar
-from rescue_craft_sim.waves import GRAVITY_M_S2, WaveField, realise_waves
+from rescue_craft_sim.sea.wave_radar import RadarSettings, WaveRadar
+from rescue_craft_sim.sea.waves import GRAVITY_M_S2, WaveField, realise_waves
 
 
 def field_of(omega, amplitude, phase) -> WaveField:

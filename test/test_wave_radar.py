@@ -6,11 +6,11 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.config_io import ParameterError
-from rescue_craft_sim.wave_prediction import PredictionSettings, fit_band_rad_s, fit_scans
-from rescue_craft_sim.wave_radar import (RadarScan, RadarSettings, WaveRadar, elevation_std_m,
+from rescue_craft_sim.settings.config_io import ParameterError
+from rescue_craft_sim.windows.wave_prediction import PredictionSettings, fit_band_rad_s, fit_scans
+from rescue_craft_sim.sea.wave_radar import (RadarScan, RadarSettings, WaveRadar, elevation_std_m,
                                          load_radar_settings)
-from rescue_craft_sim.waves import GRAVITY_M_S2, WaveField
+from rescue_craft_sim.sea.waves import GRAVITY_M_S2, WaveField
 
 
 def field_of(omega, amplitude, phase) -> WaveField:

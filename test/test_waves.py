@@ -7,11 +7,11 @@ import numpy as np
 import pytest
 from scipy import stats
 
-from rescue_craft_sim.config_io import ParameterError
-from rescue_craft_sim.sea_states import SeaState, sea_state_by_number
-from rescue_craft_sim.seeding import STREAMS, rng_streams
-from rescue_craft_sim.spectra import tail_fraction
-from rescue_craft_sim.waves import (GRAVITY_M_S2, WaveField, WaveSettings, _band, harmonic_sum,
+from rescue_craft_sim.settings.config_io import ParameterError
+from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
+from rescue_craft_sim.settings.seeding import STREAMS, rng_streams
+from rescue_craft_sim.sea.spectra import tail_fraction
+from rescue_craft_sim.sea.waves import (GRAVITY_M_S2, WaveField, WaveSettings, _band, harmonic_sum,
                                     load_wave_settings, realise_waves)
 
 SPECTRA = [('ittc', 3.3), ('jonswap', 1.0), ('jonswap', 3.3), ('jonswap', 7.0)]
@@ -203,7 +203,7 @@ def test_a_grid_at_wall_clock_times_takes_the_fast_path_and_stays_accurate():
     # the simulation's motion grid j·Δt at wall-clock stamps (~1.8e9 s): float64 resolves
     # ~0.24 µs there, so the grid is not uniform to 1 ns, yet it must take the fast path
     # (the per-sample path made each live window search 4-5x slower)
-    from rescue_craft_sim.waves import _uniform_step_s
+    from rescue_craft_sim.sea.waves import _uniform_step_s
     t = np.arange(89_879_550_000, 89_879_550_000 + 1500) * 0.02
     assert _uniform_step_s(t) == pytest.approx(0.02, rel=1e-9)
     assert _uniform_step_s(np.arange(0.0, 30.0, 0.02) + np.r_[0.0, 2e-9, np.zeros(1498)]) is None  # 1 ns still

@@ -1,5 +1,5 @@
 """launch_window reports each finished search on /diagnostics: the newest radar scan it
-rested on (issue 11's radar-to-window latency is measured from it, scripts/bench_window.py
+rested on (the radar-to-window latency is measured from it, scripts/bench_window.py
 --graph), the search's wall time, and whether it changed the window message.
 
 ROS_DOMAIN_ID 182 (this module). The short radar and 20 s history of
@@ -14,8 +14,8 @@ rclpy = pytest.importorskip('rclpy')
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus  # noqa: E402
 from sensor_msgs.msg import PointCloud2  # noqa: E402
 
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
 
 DOMAIN_ID = 182
 SCAN_PERIOD_S = 0.5

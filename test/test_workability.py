@@ -6,14 +6,14 @@ import pytest
 from launch_fakes import write_test_model_dir
 
 from rescue_craft_sim import cli
-from rescue_craft_sim.advisory import decide
-from rescue_craft_sim.config_io import load_yaml
-from rescue_craft_sim.simulation import simulate_ensemble
-from rescue_craft_sim.limits import load_limit_policy
-from rescue_craft_sim.parameters import load_launch_config
-from rescue_craft_sim.prediction import VALID_STATUSES, summarise_ensemble
-from rescue_craft_sim.sea_states import load_sea_state_table
-from rescue_craft_sim.workability import (build_cells, study_variants, table_sea_states, workability,
+from rescue_craft_sim.decision.advisory import decide
+from rescue_craft_sim.settings.config_io import load_yaml
+from rescue_craft_sim.craft.simulation import simulate_ensemble
+from rescue_craft_sim.decision.limits import load_limit_policy
+from rescue_craft_sim.craft.parameters import load_launch_config
+from rescue_craft_sim.decision.prediction import VALID_STATUSES, summarise_ensemble
+from rescue_craft_sim.sea.sea_states import load_sea_state_table
+from rescue_craft_sim.studies.workability import (build_cells, study_variants, table_sea_states, workability,
                                           STUDIES)
 
 SEEDS = [1, 2, 3]

@@ -1,12 +1,11 @@
-"""One set of rules: the harness and the live node run the same publication policy, and every
-override path goes through the one schema (issue 10).
+"""Every override path goes through the one schema, and the pure core stays pure.
 
-- Patching :class:`rescue_craft_sim.stages.AdvisoryPublication` changes what the offline
-  harness publishes *and* what a live ``LaunchAdvisorNode`` publishes (in this process,
-  ROS_DOMAIN_ID 91): neither has a copy of the rule.
 - CLI ``--advisor`` / ``--set``, YAML files and the harness's params file reject a bad
   key, type or range with one line naming it and exit status 2.
 - The pure core imports neither rclpy nor a message package, at any indentation or lazily.
+
+(That the nodes and the harness run one set of rules is tested trace by trace:
+test/test_advisor_trace.py, test_window_trace.py, test_monitor_trace.py.)
 """
 from __future__ import annotations
 
@@ -15,94 +14,14 @@ import os
 import shutil
 import subprocess
 import sys
-import time
 from pathlib import Path
 
 import pytest
 
-from launch_fakes import benign
-from rescue_craft_sim import stages
-from rescue_craft_sim.advisory import Advisory
-from rescue_craft_sim.replay_harness import HarnessOptions, StreamMessage, run_harness
-
 REPO = Path(__file__).resolve().parents[1]
 PACKAGE = REPO / 'rescue_craft_sim'
-sys.path.insert(0, str(REPO / 'scripts'))
-import record_scenarios  # noqa: E402
-
-PATCHED = 'STALE: patched placeholder (test_one_set_of_rules)'
 MESSAGE_PACKAGES = ('rclpy', 'builtin_interfaces', 'std_msgs', 'geometry_msgs', 'nav_msgs', 'sensor_msgs',
                     'diagnostic_msgs', 'visualization_msgs', 'std_srvs', 'rcl_interfaces', 'rosgraph_msgs')
-
-
-def fake_ensemble(config, sea, seeds, **_kwargs):
-    return [benign(seed, splash_accel_z_up_max_g=0.05, design=config.design) for seed in seeds]
-
-
-@pytest.fixture
-def patched_policy(monkeypatch):
-    original = stages.AdvisoryPublication.check
-
-    def check(self, stale, placeholder):
-        def patched() -> Advisory:
-            advisory = placeholder()
-            return Advisory(advisory.level, PATCHED, advisory.values, advisory.stamp_s)
-        return original(self, stale, patched)
-    monkeypatch.setattr(stages.AdvisoryPublication, 'check', check)
-
-
-def tiny_stream():
-    scenario = record_scenarios.Scenario(sea_state='4', design='conventional', seed=7, duration_s=4.0, rate_hz=10.0)
-    return [StreamMessage(t, ns, m) for t, ns, m in record_scenarios.motion_messages(scenario)]
-
-
-def test_the_harness_runs_the_shared_publication_policy(patched_policy):
-    result = run_harness(tiny_stream(), HarnessOptions(schedule='timer', simulate=fake_ensemble,
-                                                       advisor_overrides={'n_runs': 5}), end_s=5.0)
-    assert PATCHED in [a.reason for a in result.advisories]
-
-
-def test_the_live_node_runs_the_shared_publication_policy(patched_policy, monkeypatch):
-    rclpy = pytest.importorskip('rclpy')
-    from geometry_msgs.msg import AccelStamped
-    from nav_msgs.msg import Odometry
-
-    from rescue_craft_sim.fpso_motion import load_fpso_geometry
-    from rescue_craft_sim.nodes import conversions, qos
-    from rescue_craft_sim.nodes.launch_advisor import LaunchAdvisorNode
-    monkeypatch.setenv('ROS_DOMAIN_ID', '91')
-    monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
-    monkeypatch.delenv('ROS_LOCALHOST_ONLY', raising=False)
-    monkeypatch.setattr(sys, 'argv', ['launch_advisor', '--ros-args', '-p', 'n_runs:=2', '-p', 'workers:=1',
-                                      '-p', 'period_s:=600.0'])
-    rclpy.init(args=sys.argv)   # the default context: the node takes it
-    try:
-        from diagnostic_msgs.msg import DiagnosticStatus
-        from rclpy.executors import SingleThreadedExecutor
-        node = LaunchAdvisorNode()
-        probe = rclpy.create_node('probe')
-        odom = probe.create_publisher(Odometry, 'fpso/odom', qos.SENSOR)
-        accel = probe.create_publisher(AccelStamped, 'fpso/accel', qos.SENSOR)
-        reasons = []
-        probe.create_subscription(DiagnosticStatus, 'advisory', lambda m: reasons.append(m.message), qos.LATCHED)
-        executor = SingleThreadedExecutor()
-        executor.add_node(node)
-        executor.add_node(probe)
-        cog_z = load_fpso_geometry().cog_z_m
-        deadline = time.monotonic() + 30.0
-        while PATCHED not in reasons and time.monotonic() < deadline:
-            t_s = node.get_clock().now().nanoseconds * 1e-9
-            o, a = conversions.fpso_motion_to_messages(t_s, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), cog_z)
-            odom.publish(o)
-            accel.publish(a)
-            executor.spin_once(timeout_sec=0.05)
-        assert PATCHED in reasons, reasons[-3:]
-        node.close()
-        executor.shutdown(timeout_sec=1.0)
-        node.destroy_node()
-        probe.destroy_node()
-    finally:
-        rclpy.try_shutdown()
 
 
 # ----------------------------------------------------------------------------- override paths
@@ -134,7 +53,7 @@ def test_a_yaml_typo_names_the_file_and_the_key(tmp_path):
     assert str(advisor) in result.stderr and "'stale_afer_s'" in result.stderr
     advisor.write_text(advisor.read_text().replace('stale_afer_s: 1.8', 'stale_after_s: 3600'))
     result = cli('replay', '--offline', str(REPO / 'bags' / 'ss2_concept'), env=env)
-    assert result.returncode == 2 and 'stale_after_s' in result.stderr and '<= 2.0' in result.stderr
+    assert result.returncode == 2 and 'stale_after_s' in result.stderr and '<= 2 s' in result.stderr
 
 
 # ----------------------------------------------------------------------------- the pure core
@@ -160,12 +79,12 @@ def core_offenders(root: Path):
     offenders = []
     for path in sorted(root.rglob('*.py')):
         relative = path.relative_to(root)
-        if relative.parts[0] == 'nodes':
+        if relative.parts[0] == 'ros':
             continue
         for lineno, module, level in _imports(ast.parse(path.read_text(encoding='utf-8'))):
             top = module.split('.')[0]
-            into_nodes = (level > 0 and (module == 'nodes' or module.startswith('nodes.'))) or \
-                module.startswith('rescue_craft_sim.nodes')
+            into_nodes = (level > 0 and (module == 'ros' or module.startswith('ros.'))) or \
+                module.startswith('rescue_craft_sim.ros')
             if top in MESSAGE_PACKAGES or module.endswith('.msg') or module.endswith('.srv') or into_nodes:
                 offenders.append(f'{relative}:{lineno}: {module}')
     return offenders
@@ -173,7 +92,10 @@ def core_offenders(root: Path):
 
 ALLOWED = {
     # commands that must talk to ROS import their node wrapper inside run() (ARCHITECTURE.md)
-    'commands/replay.py: nodes.bag_player', 'commands/record.py: nodes.bag_recorder',
+    'cli/commands/replay.py: rescue_craft_sim.ros.bag_player',
+    'cli/commands/record.py: rescue_craft_sim.ros.nodes.bag_recorder',
+    # graph runs each node's own start-up check of its parameters before it starts any process
+    'cli/commands/graph.py: rescue_craft_sim.ros.runtime',
 }
 
 
@@ -184,10 +106,10 @@ def test_the_pure_core_imports_no_rclpy_and_no_message_package_even_lazily():
 
 
 def test_the_core_check_catches_indented_and_lazy_imports(tmp_path):
-    (tmp_path / 'nodes').mkdir()
-    (tmp_path / 'nodes' / 'ok.py').write_text('import rclpy\n')
+    (tmp_path / 'ros').mkdir()
+    (tmp_path / 'ros' / 'ok.py').write_text('import rclpy\n')
     (tmp_path / 'lazy.py').write_text('def f():\n    if True:\n        from std_msgs.msg import String\n')
     (tmp_path / 'dynamic.py').write_text('import importlib\nm = importlib.import_module("rclpy.node")\n')
-    (tmp_path / 'relative.py').write_text('def g():\n    from .nodes import conversions\n')
+    (tmp_path / 'relative.py').write_text('def g():\n    from .ros import conversions\n')
     found = core_offenders(tmp_path)
     assert [o.split(':')[0] for o in found] == ['dynamic.py', 'lazy.py', 'relative.py'], found

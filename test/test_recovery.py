@@ -1,0 +1,150 @@
+"""The recovery run (MODEL.md §13.4) on the launch's kernel: calm water, the static tension
+while hoisting, and lift-off in a regular wave below and above the water's relative speed.
+
+Why a calm recovery has neither snap load nor re-contact: the water does not move, so once
+the hauling wire has lifted the keel clear nothing can bring the surface back to it, and the
+wire, carrying the craft's weight plus the winch's bounded acceleration, never goes slack.
+"""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from rescue_craft_sim import cli
+from rescue_craft_sim.craft.parameters import load_launch_config
+from rescue_craft_sim.craft.recovery import relative_motion_sigmas
+from rescue_craft_sim.craft.simulation import simulate_launch, simulate_recovery
+from rescue_craft_sim.decision.levels import Level
+from rescue_craft_sim.decision.limits import judge_launch_summary, load_limit_policy
+from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
+
+CALM = SeaState(hs_m=0.0, tp_s=8.0)
+HOISTING = 7          # layout.PHASES index of 'hoisting'
+STOWED = 0
+
+
+@pytest.fixture(scope='module', params=['conventional', 'concept'])
+def calm_recovery(request):
+    config = load_launch_config(request.param)
+    return config, simulate_recovery(config, CALM, 1, output_rate_hz=20.0)
+
+
+def _weight_n(config) -> float:
+    return (config.craft.mass_kg + config.wire.hook_mass_kg) * config.environment.gravity_m_s2
+
+
+def test_calm_recovery_is_go_without_snap_or_recontact(calm_recovery):
+    config, result = calm_recovery
+    peaks, rec = result.peaks, result.recovery
+    assert peaks.status == 'recovered', peaks.failure_reason
+    assert rec is not None
+    assert rec.recontact_count == 0
+    assert rec.liftoff_snap_count == 0
+    # at most the touch at hook-on: the concept's boom tip, still settling on its luffing
+    # tackle, pulls the just-attached wire to ~0.1 kN for 0.1 s, then the controller takes up
+    assert peaks.slack_events <= (1 if config.design == 'concept' else 0)
+    assert peaks.collision_count == 0 and peaks.released_collision_count == 0
+    assert math.isfinite(rec.liftoff_s) and rec.liftoff_s == rec.first_liftoff_s
+    assert rec.lift_start_s == pytest.approx(config.recovery.hooked_s, abs=config.numerics.time_step_s)
+    judged = judge_launch_summary(peaks, load_limit_policy(None))
+    assert judged['outcome'] == Level.GO, judged
+
+
+def test_calm_hoisting_tension_is_the_weight(calm_recovery):
+    """At constant hoisting speed and at rest once stowed, the wire carries (M_rc + M_lock) g."""
+    config, result = calm_recovery
+    s = result.series
+    assert s is not None
+    weight = _weight_n(config)
+    steady = (s['phase'] == HOISTING) & (np.abs(s['winch_speed_m_s'] + config.recovery.hoist_speed_m_s) < 1e-9)
+    times = s['time_s'][steady]
+    if config.design == 'conventional':   # the concept's short hoist below its tip never runs at steady speed
+        assert times.size > 0
+        later = steady & (s['time_s'] > times[0] + 5.0)     # the speed change's bounce damped out
+        assert later.sum() > 20
+        assert np.mean(s['wire_tension_n'][later]) == pytest.approx(weight, rel=2e-3)
+    end = (s['phase'] == STOWED) & (s['time_s'] > s['time_s'][-1] - 1.0)
+    assert end.sum() > 5
+    assert np.mean(s['wire_tension_n'][end]) == pytest.approx(weight, rel=2e-3)
+    # and the craft ends at the stowed wire length
+    assert s['winch_payout_m'][-1] + config.wire.initial_length_m == pytest.approx(
+        config.recovery.stowed_wire_length_m, abs=0.05)
+
+
+def test_regular_wave_recontact_below_the_relative_speed_and_none_above():
+    """A regular wave (MODEL.md §6's option): lifting at a quarter of the relative velocity's
+    amplitude between hook and water the crest catches the rising keel again (and lifts it off
+    the wire: a snap); at twice it the hoist outruns the water, no re-contact. The DNV
+    cross-check says the same of both. (Snap loads after lift-off at the fast lift are not
+    excluded: a craft snatched from the water at ~1.9 m/s can bounce on the shock absorber
+    until its wire goes slack; docs/recovery.md gives the measured sweep.)"""
+    config = load_launch_config('conventional')
+    sea = SeaState(hs_m=2.0, tp_s=7.0, spectrum='regular')
+    _, sigma_v = relative_motion_sigmas(config, sea)
+    amplitude_v = math.sqrt(2.0) * sigma_v
+    outcomes = {}
+    for factor in (0.25, 2.0):
+        run = replace(config, recovery=replace(config.recovery, lift_speed_m_s=factor * amplitude_v))
+        result = simulate_recovery(run, sea, 3)
+        assert result.peaks.status == 'recovered', result.peaks.failure_reason
+        outcomes[factor] = result.recovery
+    slow, fast = outcomes[0.25], outcomes[2.0]
+    assert slow.recontact_count >= 1
+    assert slow.liftoff_snap_count >= 1
+    assert not slow.dnv_hoist_outruns_water
+    assert fast.recontact_count == 0
+    assert fast.dnv_hoist_outruns_water
+
+
+def test_a_launch_ignores_the_recovery_parameters():
+    """The recovery's slots change nothing in a launch (the launch's own bit-for-bit checks are
+    test_kernel_equivalence.py and test_dynamics_v4.py)."""
+    config = load_launch_config('conventional')
+    other = replace(config, recovery=replace(config.recovery, lift_speed_m_s=0.3, hooked_s=3.0))
+    a = simulate_launch(config, CALM, 1).peaks
+    b = simulate_launch(other, CALM, 1).peaks
+    assert replace(a, simulated_s=0.0) == replace(b, simulated_s=0.0)
+    assert a.status == 'released'
+
+
+def test_simulate_operation_recovery_json_and_set_errors(capsys):
+    """`simulate --operation recovery`: the launch's JSON plus the recovery object, judged; a bad
+    `--set recovery.KEY=VALUE` is one line and exit status 2, nothing simulated."""
+    status = cli.main(['simulate', '--operation', 'recovery', '--hs', '0', '--tp', '8', '--json'], use_worker=False)
+    out = json.loads(capsys.readouterr().out)
+    assert status == 0
+    assert out['operation'] == 'recovery' and out['status'] == 'recovered'
+    assert out['judgement']['outcome'] == Level.GO
+    assert out['recovery']['recontact_count'] == 0 and out['recovery']['dnv_hoist_outruns_water'] is True
+    assert out['release_time_s'] is None
+    for bad in ('recovery.lift_speed_m_s=-1', 'recovery.nope=1'):
+        try:
+            status = cli.main(['simulate', '--operation', 'recovery', '--sea-state', '5', '--set', bad],
+                              use_worker=False)
+        except SystemExit as stop:   # argparse's own errors
+            status = stop.code
+        err = capsys.readouterr().err.strip()
+        assert status == 2 and len(err.splitlines()) == 1 and 'recovery' in err
+
+
+def test_hook_on_leaves_the_craft_state_continuous():
+    """Sea state 5: at hook-on the wire is attached at its current length (u = 0, the winch at
+    rest), so the craft's position and velocity go on without a jump: from the step before
+    hook-on to the step of it they change by no more than their rates over one step allow."""
+    config = load_launch_config('conventional')
+    dt = config.numerics.time_step_s
+    result = simulate_recovery(config, sea_state_by_number(5), 1, output_rate_hz=1.0 / dt)
+    s = result.series
+    assert s is not None
+    i = int(np.flatnonzero(s['phase'] == 5)[0])     # the first 'hooked' sample
+    assert s['time_s'][i] == pytest.approx(config.recovery.hook_on_s, abs=1e-9)
+    for position, velocity, accel in (('craft_y_m', 'craft_vy_m_s', 'craft_ay_m_s2'),
+                                      ('craft_z_m', 'craft_vz_m_s', 'craft_az_m_s2')):
+        v_bound = np.max(np.abs(s[velocity][i - 2:i + 2])) * dt
+        a_bound = np.max(np.abs(s[accel][i - 2:i + 2])) * dt
+        assert abs(s[position][i] - s[position][i - 1]) <= 1.5 * v_bound + 1e-9
+        assert abs(s[velocity][i] - s[velocity][i - 1]) <= 1.5 * a_bound + 1e-9

@@ -1,0 +1,71 @@
+"""Feeding one event trace to a node over DDS and to its core in process (the trace tests).
+
+:func:`node_session` starts rclpy in this process for a node class under test (its
+``--ros-args`` given), on a ROS_DOMAIN_ID of this branch's range, loopback only;
+:func:`play` publishes each event at its offset on wall time while spinning;
+:func:`run_core_trace` feeds the same events to a core on a ManualClock, ticking the
+timers the core declares. :func:`distinct` keeps each change once (a heartbeat, a grown
+age, a republished summary do not count twice).
+"""
+from __future__ import annotations
+
+import sys
+import time
+from contextlib import contextmanager
+from typing import Any, Callable, Iterator, List, Sequence, Tuple
+
+import pytest
+
+Event = Tuple[float, str, Any]   # offset s, kind, payload
+
+
+@contextmanager
+def node_session(monkeypatch, domain_id: int, argv: Sequence[str]) -> Iterator[Any]:
+    rclpy = pytest.importorskip('rclpy')
+    monkeypatch.setenv('ROS_DOMAIN_ID', str(domain_id))
+    monkeypatch.setenv('ROS_AUTOMATIC_DISCOVERY_RANGE', 'LOCALHOST')
+    monkeypatch.delenv('ROS_LOCALHOST_ONLY', raising=False)
+    monkeypatch.setattr(sys, 'argv', list(argv))
+    rclpy.init(args=list(argv))
+    try:
+        yield rclpy
+    finally:
+        rclpy.try_shutdown()
+
+
+def play(executor: Any, events: Sequence[Event], end_s: float, publish: Callable[[float, str, Any], None],
+         t0: float) -> None:
+    """Publish each event when ``time.monotonic() - t0`` reaches its offset, spinning until ``end_s``."""
+    pending = sorted(events, key=lambda e: e[0])
+    while time.monotonic() - t0 < end_s:
+        while pending and pending[0][0] <= time.monotonic() - t0:
+            offset, kind, payload = pending.pop(0)
+            publish(offset, kind, payload)
+        executor.spin_once(timeout_sec=0.01)
+
+
+def run_core_trace(clock: Any, timers: Sequence[Any], events: Sequence[Event], end_s: float,
+                   feed: Callable[[str, Any], Any], take: Callable[[Any], None]) -> None:
+    """The events fed to a core (``feed``) at their offsets on ``clock`` (a ManualClock), the
+    core's ``timers`` (TimerSpec) ticked in between, what each returns handed to ``take``.
+    At equal times a timer goes first (as on the node, where a tick is already due)."""
+    ticks = [(k * spec.period_s, 0, 'timer', spec.callback) for spec in timers
+             for k in range(1, int(end_s / spec.period_s) + 1)]
+    merged = sorted(ticks + [(t, 1, kind, payload) for t, kind, payload in events], key=lambda e: (e[0], e[1]))
+    for t_s, _order, kind, payload in merged:
+        clock.set(t_s)
+        if kind == 'timer':
+            take(payload())
+        else:
+            take(feed(kind, payload))
+
+
+def distinct(seen: List[Tuple[Any, ...]], key: Callable[[Tuple[Any, ...]], Any] = lambda item: item[1:]
+             ) -> List[Tuple[Any, ...]]:
+    """Consecutive repeats counted once: items whose ``key`` (default: all but the time,
+    item 0) equals the previous one's."""
+    out: List[Tuple[Any, ...]] = []
+    for item in seen:
+        if not out or key(out[-1]) != key(item):
+            out.append(item)
+    return out

@@ -28,15 +28,15 @@ import time
 import numpy as np
 from scipy.integrate import RK45
 
-from rescue_craft_sim.dynamics import layout as L
-from rescue_craft_sim.dynamics.integrator import RUNNING, evaluate, record_peaks, sequence_update
-from rescue_craft_sim.fpso_motion import FpsoResponse
-from rescue_craft_sim.simulation import (_peaks_from, initial_state, load_launch_config,
-                                     parameter_vector, simulate_ensemble, simulate_launch,
-                                     wind_gusts_m_s)
-from rescue_craft_sim.rao import load_rao_table
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.waves import realise_waves
+from rescue_craft_sim.craft.dynamics import layout as L
+from rescue_craft_sim.craft.dynamics.integrator import RUNNING, evaluate, record_peaks, sequence_update
+from rescue_craft_sim.vessel.fpso_motion import FpsoResponse
+from rescue_craft_sim.craft.dynamics.statics import parameter_vector
+from rescue_craft_sim.craft.simulation import (_peaks_from, initial_state, load_launch_config, simulate_ensemble,
+                                               simulate_launch, wind_gusts_m_s)
+from rescue_craft_sim.vessel.rao import load_rao_table
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.sea.waves import realise_waves
 
 PEAKS = ('launch_accel_y_max_g', 'launch_accel_z_up_max_g', 'launch_accel_z_down_max_g',
          'splash_accel_y_max_g', 'splash_accel_z_up_max_g', 'splash_accel_z_down_max_g',
@@ -107,7 +107,7 @@ def plain_worker(seed: int) -> None:
     from numba import config as numba_config
     if not numba_config.DISABLE_JIT:
         raise SystemExit('--plain-worker needs NUMBA_DISABLE_JIT=1')
-    from rescue_craft_sim.dynamics import equations
+    from rescue_craft_sim.craft.dynamics import equations
     equations.wave_at = numpy_wave_at       # rhs looks it up at call time when not compiled
     sea = sea_state_by_number(5)
     config = load_launch_config('conventional')

@@ -17,7 +17,7 @@
 ``--rate-factors`` with no value skips part 2; ``--dump`` saves the (stamp, arrival) pairs;
 ``--work`` first times the two nodes' own work per sample in this process (no DDS);
 ``--compose`` runs launch_dynamics and limit_monitor in one process on one executor (an
-experiment for issue 13: docs/ros_interface.md says what it measured).
+experiment: docs/ros_interface.md says what it measured).
 """
 from __future__ import annotations
 
@@ -34,9 +34,9 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from std_srvs.srv import Trigger
 
-from rescue_craft_sim.graph import node_command
-from rescue_craft_sim.nodes import conversions, qos
-from rescue_craft_sim.nodes.testing import GraphUnderTest
+from rescue_craft_sim.supervisor.graph import node_command
+from rescue_craft_sim.ros import conversions, qos
+from rescue_craft_sim.ros.testing import GraphUnderTest
 
 CLK_TCK = os.sysconf('SC_CLK_TCK')
 # The advisor predicts rarely and small here: the benchmark is about the motion chain.
@@ -69,8 +69,8 @@ def composed_process(ros_args: List[str]) -> int:
     import rclpy
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
-    from rescue_craft_sim.nodes.launch_dynamics import LaunchDynamicsNode
-    from rescue_craft_sim.nodes.limit_monitor import LimitMonitorNode
+    from rescue_craft_sim.ros.nodes.launch_dynamics import LaunchDynamicsNode
+    from rescue_craft_sim.ros.nodes.limit_monitor import LimitMonitorNode
     rclpy.init(args=[sys.argv[0]] + ros_args)
     nodes = [LaunchDynamicsNode(), LimitMonitorNode()]
     executor = SingleThreadedExecutor()
@@ -95,13 +95,13 @@ def node_work_ms(samples: int = 1500, sea_state: str = '5') -> Dict[str, float]:
     """Median per-sample work of the two nodes on the latency path, in this process (no DDS,
     no executor): fpso_motion's synthesis and its four messages; launch_dynamics' pairing
     input conversion, the session's push and advance, and its output messages."""
-    from rescue_craft_sim.fpso_motion import load_fpso_geometry
-    from rescue_craft_sim.nodes.fpso_motion import resolve_rao_path
-    from rescue_craft_sim.nodes.motion_source import MotionSource, make_response
-    from rescue_craft_sim.parameters import load_launch_config
-    from rescue_craft_sim.sea_states import sea_state_by_number
-    from rescue_craft_sim.stages import DynamicsStage
-    from rescue_craft_sim.waves import load_wave_settings
+    from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
+    from rescue_craft_sim.ros.nodes.fpso_motion import resolve_rao_path
+    from rescue_craft_sim.vessel.motion_source import MotionSource, make_response
+    from rescue_craft_sim.craft.parameters import load_launch_config
+    from rescue_craft_sim.sea.sea_states import sea_state_by_number
+    from rescue_craft_sim.live.stages import DynamicsStage
+    from rescue_craft_sim.sea.waves import load_wave_settings
     geometry = load_fpso_geometry()
     sea = sea_state_by_number(sea_state)
     source = MotionSource(make_response(sea, 1, resolve_rao_path('rao/generic_fpso_beam_seas.rao'),

@@ -25,9 +25,9 @@ sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / 'scripts'))
 
 import record_scenarios as scenarios  # noqa: E402
-from rescue_craft_sim.advisory import load_advisor_settings  # noqa: E402
-from rescue_craft_sim.bag_io import BagWriter  # noqa: E402
-from rescue_craft_sim.replay_harness import HarnessOptions, bag_stream, replay_bag, run_harness  # noqa: E402
+from rescue_craft_sim.decision.advisory import load_advisor_settings  # noqa: E402
+from rescue_craft_sim.bags.reader import BagWriter  # noqa: E402
+from rescue_craft_sim.bags.replay_harness import HarnessOptions, bag_stream, replay_bag, run_harness  # noqa: E402
 
 
 def write_bench_bag(path: Path, minutes: float, rate_hz: float) -> int:

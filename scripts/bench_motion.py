@@ -14,15 +14,14 @@ import argparse
 import os
 import statistics
 import time
-from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
-from rescue_craft_sim.fpso_motion import body_point_kinematics, fpso_response, load_fpso_geometry
-from rescue_craft_sim.rao import RaoFormatError, RaoTable, load_rao_table
-from rescue_craft_sim.sea_states import sea_state_by_number
-from rescue_craft_sim.waves import _BASIS_ROWS, _CHUNK, WaveSettings, harmonic_sum, realise_waves
+from rescue_craft_sim.vessel.fpso_motion import body_point_kinematics, fpso_response, load_fpso_geometry
+from rescue_craft_sim.vessel.rao import RaoFormatError, RaoTable, load_rao_table
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from rescue_craft_sim.sea.waves import _BASIS_ROWS, _CHUNK, WaveSettings, harmonic_sum, realise_waves
 
 
 def median_time_s(action: Callable[[], object], repeats: int) -> float:

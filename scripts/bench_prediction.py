@@ -25,14 +25,15 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
 import numpy as np  # noqa: E402
 
-from rescue_craft_sim.advisory import LaunchAdvisor, advisory_from_prediction, load_advisor_settings  # noqa: E402
-from rescue_craft_sim.fpso_motion import fpso_response  # noqa: E402
-from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
-from rescue_craft_sim.parameters import ADDED_MASS_MODES, load_launch_config  # noqa: E402
-from rescue_craft_sim.prediction import ensemble_seeds, predict_launch  # noqa: E402
-from rescue_craft_sim.rao import load_rao_table  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
-from rescue_craft_sim.waves import realise_waves  # noqa: E402
+from rescue_craft_sim.decision.advisory import (LaunchAdvisor, advisory_from_prediction,  # noqa: E402
+                                                load_advisor_settings)
+from rescue_craft_sim.vessel.fpso_motion import fpso_response  # noqa: E402
+from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
+from rescue_craft_sim.craft.parameters import ADDED_MASS_MODES, load_launch_config  # noqa: E402
+from rescue_craft_sim.decision.prediction import ensemble_seeds, predict_launch  # noqa: E402
+from rescue_craft_sim.vessel.rao import load_rao_table  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.sea.waves import realise_waves  # noqa: E402
 
 
 def main() -> int:
@@ -85,7 +86,8 @@ def main() -> int:
         for name, item in prediction.criteria.items():
             if f'{name}.p_exceed' not in advisory.values:
                 continue  # the measured prediction did not run (its reason is printed above)
-            print(f'    {name:<22}{100 * item.p_exceed:>13.1f}%{100 * float(advisory.values[name + ".p_exceed"]):>8.1f}%'
+            advisory_p = 100 * float(advisory.values[name + ".p_exceed"])
+            print(f'    {name:<22}{100 * item.p_exceed:>13.1f}%{advisory_p:>8.1f}%'
                   f'{item.p50:>12.4g}{float(advisory.values[name + ".p50"]):>12.4g}')
     return 0
 

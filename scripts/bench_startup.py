@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
-"""Benchmark: whole-process start-up of the ``rescue-craft-sim`` command line (issue 13).
+"""Benchmark: whole-process start-up of the ``rescue-craft-sim`` command line.
 
 Runs each command as its own process ``--runs`` times (default 7, round-robin so that a
 change of machine load hits every command alike, after one untimed warm-up run of each that
 fills the bytecode and numba caches) and prints per command the median and minimum wall time,
 the median CPU time of the process (user + sys: less sensitive to other sessions on the
-cores) and the target (issue 13) beside the median. Figures only, nothing asserted; run it
+cores) and the target beside the median. Figures only, nothing asserted; run it
 on a quiet machine:
 
     nice -n 10 .venv/bin/python scripts/bench_startup.py [--runs 7] [--save now.json]
@@ -53,8 +53,9 @@ import numpy
 mark('import numpy')
 import numba
 mark('import numba')
-from rescue_craft_sim import limits, parameters, simulation
-from rescue_craft_sim.sea_states import sea_state_by_number
+from rescue_craft_sim.decision import limits
+from rescue_craft_sim.craft import parameters, simulation
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
 mark('import the package modules')
 config = parameters.load_launch_config('conventional')
 sea = sea_state_by_number(5)
@@ -65,7 +66,7 @@ cpu_target.target_context.refresh()
 mark('numba target initialisation')
 from scipy.special import ndtri
 mark('import scipy.special (gusts)')
-from rescue_craft_sim.dynamics import forces, integrator
+from rescue_craft_sim.craft.dynamics import forces, integrator
 for kernel in (forces.static_elongation_m, integrator.advance_ensemble):
     for key in kernel._cache._cache_file._load_index():
         kernel.compile(key[0])

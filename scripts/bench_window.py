@@ -9,7 +9,7 @@ window is fresh well inside its predictable zone. Prints only; asserts nothing.
 
     .venv/bin/python scripts/bench_window.py [--sea-state 3] [--design conventional] [--seed 1] [--at 600]
 
-``--graph``: issue 11's "radar-to-window latency in the graph". Runs ``rescue-craft-sim graph
+``--graph``: the "radar-to-window latency in the graph". Runs ``rescue-craft-sim graph
 --windows`` in real time (its own ROS domain) with a probe that records, in wall time, each
 radar scan's arrival, each finished search (``launch_window/search`` on /diagnostics: the
 newest scan it used, ``radar_scan_stamp_s``, and its wall time) and each ``launch_window``
@@ -32,17 +32,17 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
 import numpy as np  # noqa: E402
 
-from rescue_craft_sim.fpso_motion import FpsoResponse  # noqa: E402
-from rescue_craft_sim.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
+from rescue_craft_sim.vessel.fpso_motion import FpsoResponse  # noqa: E402
+from rescue_craft_sim.windows.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
                                             search_window)
-from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
-from rescue_craft_sim.motion_prediction import fit_motion_forecaster  # noqa: E402
-from rescue_craft_sim.parameters import load_launch_config  # noqa: E402
-from rescue_craft_sim.rao import load_rao_table  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
-from rescue_craft_sim.wave_prediction import fit_scans  # noqa: E402
-from rescue_craft_sim.wave_radar import RadarSettings, WaveRadar  # noqa: E402
-from rescue_craft_sim.waves import realise_waves  # noqa: E402
+from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
+from rescue_craft_sim.windows.motion_prediction import fit_motion_forecaster  # noqa: E402
+from rescue_craft_sim.craft.parameters import load_launch_config  # noqa: E402
+from rescue_craft_sim.vessel.rao import load_rao_table  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.windows.wave_prediction import fit_scans  # noqa: E402
+from rescue_craft_sim.sea.wave_radar import RadarSettings, WaveRadar  # noqa: E402
+from rescue_craft_sim.sea.waves import realise_waves  # noqa: E402
 
 
 def graph_latency(args: argparse.Namespace) -> int:
@@ -52,8 +52,8 @@ def graph_latency(args: argparse.Namespace) -> int:
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from sensor_msgs.msg import PointCloud2
 
-    from rescue_craft_sim.nodes import conversions, qos
-    from rescue_craft_sim.nodes.testing import GraphUnderTest
+    from rescue_craft_sim.ros import conversions, qos
+    from rescue_craft_sim.ros.testing import GraphUnderTest
 
     def values(status) -> dict:
         return {kv.key: kv.value for kv in status.values}

@@ -6,9 +6,9 @@ design and form; docs/dynamics.md quotes this table. Usage: scripts/entry_peaks.
 """
 from __future__ import annotations
 
-from rescue_craft_sim.simulation import load_launch_config, simulate_launch
-from rescue_craft_sim.parameters import ADDED_MASS_MODES, DESIGNS
-from rescue_craft_sim.sea_states import SeaState
+from rescue_craft_sim.craft.simulation import load_launch_config, simulate_launch
+from rescue_craft_sim.craft.parameters import ADDED_MASS_MODES, DESIGNS
+from rescue_craft_sim.sea.sea_states import SeaState
 
 CALM = SeaState(hs_m=0.0, tp_s=8.0)
 

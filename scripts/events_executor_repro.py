@@ -11,7 +11,7 @@ One node, one 200 Hz timer counting its calls, spun for 2 s three ways. With rcl
     SingleThreadedExecutor.spin(): ~390 timer calls in 2 s
 
 So a timer-driven node under ``EventsExecutor.spin()`` (fpso_motion) publishes nothing and
-ignores Ctrl-C. ``rescue_craft_sim.nodes.runtime.SteppedEventsExecutor`` steps it with
+ignores Ctrl-C. ``rescue_craft_sim.ros.runtime.SteppedEventsExecutor`` steps it with
 ``spin_once`` instead. Each variant runs in its own process (a hung spin() is killed).
 """
 from __future__ import annotations

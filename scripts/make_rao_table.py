@@ -728,7 +728,8 @@ def main(argv: list[str] | None = None) -> int:
         f"Added linear roll damping B44_ext = {tuning.roll_damping_ext_nms_rad:.5g} N m s/rad; radiation "
         f"B44 = {tuning.radiation_roll_damping_nms_rad:.5g} N m s/rad at {targets.roll_peak_omega_rad_s:g} rad/s;",
         f"  total = {targets.roll_damping_ratio:.0%} of critical 2 sqrt((I44+A44) C44) = "
-        f"{tuning.critical_roll_damping_nms_rad:.5g} N m s/rad (about the CoG, at {targets.roll_peak_omega_rad_s:g} rad/s).",
+        f"{tuning.critical_roll_damping_nms_rad:.5g} N m s/rad "
+        f"(about the CoG, at {targets.roll_peak_omega_rad_s:g} rad/s).",
         f"Roll peak: {tuning.peak_roll_deg_per_m:.4g} deg/m at {tuning.peak_omega_rad_s:.4f} rad/s "
         f"(interpolated); tabulated max {table.amplitude[i_peak, 2]:.4g} deg/m at "
         f"{table.omegas_rad_s[i_peak]:g} rad/s. Heave max {table.amplitude[i_heave, 1]:.4g} m/m at "
@@ -753,7 +754,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"wrote {out} ({table.omegas_rad_s.size} frequencies) in {runtime_s:.0f} s")
     print(f"GM = {rigid.metacentric_height_m:.3f} m, r_xx = {r_xx:.3f} m = {r_xx / hull.beam_m:.4f} B, "
           f"B44_ext = {tuning.roll_damping_ext_nms_rad:.4g} N m s/rad "
-          f"(radiation {tuning.radiation_roll_damping_nms_rad:.4g}, critical {tuning.critical_roll_damping_nms_rad:.4g})")
+          f"(radiation {tuning.radiation_roll_damping_nms_rad:.4g}, "
+          f"critical {tuning.critical_roll_damping_nms_rad:.4g})")
     print(f"A44(0.48) = {tuning.roll_added_inertia_kgm2:.4g} kg m2, sqrt((I44+A44)/m) = {r_total:.3f} m "
           f"= {r_total / hull.beam_m:.4f} B; heave natural {w_heave:.3f} rad/s; "
           f"tabulated heave max {table.amplitude[i_heave, 1]:.3f} m/m at {table.omegas_rad_s[i_heave]:g} rad/s")

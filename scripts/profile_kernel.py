@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Where a launch's CPU time goes in the compiled kernel (issue 13), by phase and by piece.
+"""Where a launch's CPU time goes in the compiled kernel, by phase and by piece.
 
     .venv/bin/python scripts/profile_kernel.py phases [--design concept] [--runs 20] [--stride 1|2]
                                                       [--piece-s 0.5] [--repeat 1]
@@ -28,9 +28,9 @@ import time
 
 import numpy as np
 
-from rescue_craft_sim import simulation as S
-from rescue_craft_sim.dynamics import layout as L
-from rescue_craft_sim.sea_states import sea_state_by_number
+from rescue_craft_sim.craft import simulation as S
+from rescue_craft_sim.craft.dynamics import layout as L
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
 
 NAMES = {0.0: 'hang', 0.5: 'swing-out + settle', 1.0: 'lowering', 2.0: 'splash zone', 3.0: 'released'}
 
@@ -49,7 +49,7 @@ def _config(args: argparse.Namespace):
 
 
 def phases(args: argparse.Namespace) -> None:
-    from rescue_craft_sim.dynamics.integrator import advance
+    from rescue_craft_sim.craft.dynamics.integrator import advance
     booked: dict = collections.defaultdict(lambda: [0.0, 0.0])    # phase -> [CPU s, model s]
 
     def serial(xs, ctls, peaks, k_ends, p, times, disps, vels, accs, w_omega, w_k, w_amp, w_phase,
@@ -88,7 +88,7 @@ def phases(args: argparse.Namespace) -> None:
 def counts(args: argparse.Namespace) -> None:
     if os.environ.get('NUMBA_DISABLE_JIT', '0') in ('', '0'):
         raise SystemExit('counts: run with NUMBA_DISABLE_JIT=1 (the counters wrap the plain-Python kernel)')
-    from rescue_craft_sim.dynamics import equations as E, integrator as I
+    from rescue_craft_sim.craft.dynamics import equations as E, integrator as I
     tally: dict = collections.defaultdict(collections.Counter)
     current = {'phase': 0.0}
     rhs, wave_at, luff = E.rhs, E.wave_at, E.luff_unstretched_m
@@ -121,14 +121,15 @@ def counts(args: argparse.Namespace) -> None:
 
 def pieces(args: argparse.Namespace) -> None:
     from numba import njit
-    from rescue_craft_sim.dynamics import equations as E
-    from rescue_craft_sim.dynamics.integrator import advance
-    from rescue_craft_sim.fpso_motion import FpsoResponse
-    from rescue_craft_sim.rao import load_rao_table
-    from rescue_craft_sim.waves import realise_waves
+    from rescue_craft_sim.craft.dynamics import equations as E
+    from rescue_craft_sim.craft.dynamics.integrator import advance
+    from rescue_craft_sim.craft.dynamics.statics import parameter_vector
+    from rescue_craft_sim.vessel.fpso_motion import FpsoResponse
+    from rescue_craft_sim.vessel.rao import load_rao_table
+    from rescue_craft_sim.sea.waves import realise_waves
     config, sea = _config(args), sea_state_by_number(args.sea_state)
     waves = realise_waves(sea, 1, config.waves)
-    p = S.parameter_vector(config, waves.max_elevation_bound_m)
+    p = parameter_vector(config, waves.max_elevation_bound_m)
     timing = S.launch_timing(config)
     x, ctl, peaks = S.initial_state(config, p, timing)
     grid = np.arange(-2, 2400) * config.numerics.motion_sample_interval_s
@@ -185,8 +186,8 @@ def pieces(args: argparse.Namespace) -> None:
 
 
 def ensemble(args: argparse.Namespace) -> None:
-    from rescue_craft_sim import prediction as P
-    from rescue_craft_sim.limits import load_limit_policy
+    from rescue_craft_sim.decision import prediction as P
+    from rescue_craft_sim.decision.limits import load_limit_policy
     spent: dict = collections.defaultdict(lambda: [0.0, 0.0])
 
     def timed(name, fn):
@@ -226,7 +227,8 @@ def main() -> int:
     parser.add_argument('--sea-state', default='5')
     parser.add_argument('--runs', type=int, default=20)
     parser.add_argument('--seed', type=int, default=1)
-    parser.add_argument('--stride', type=int, choices=(1, 2, 4), help='numerics.dry_stride (default: config/numerics.yaml)')
+    parser.add_argument('--stride', type=int, choices=(1, 2, 4),
+                        help='numerics.dry_stride (default: config/numerics.yaml)')
     parser.add_argument('--piece-s', type=float, default=0.5, help='phases: model seconds per advance call')
     parser.add_argument('--repeat', type=int, default=1, help='phases: repetitions, the least CPU is shown')
     args = parser.parse_args()

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Make the scenario library in bags/: sea states 2-8 x both designs, fixed seeds, + bags/index.yaml;
-and two launch-window scenarios (radar scans + launch_window, 160 s), see WINDOW_SCENARIOS.
+two launch-window scenarios (radar scans + launch_window, 160 s), see WINDOW_SCENARIOS, and two
+directional ones (a head sea, the lee), see DIRECTION_SCENARIOS.
 
-    .venv/bin/python scripts/record_scenarios.py            # all 14 (refuses to replace a bag)
+    .venv/bin/python scripts/record_scenarios.py            # all 18 (refuses to replace a bag)
     .venv/bin/python scripts/record_scenarios.py --force    # re-make them (same seed -> same bytes)
     .venv/bin/python scripts/record_scenarios.py --only ss5_conventional --out /tmp/lib
     .venv/bin/python scripts/record_scenarios.py --check    # are the bags current? (exit 1 if not)
@@ -28,7 +29,7 @@ A live recording depends on scheduling (which sample a prediction saw, DDS deliv
 order), so "same seed -> same messages" would hold for contents at best; generated bags
 are identical byte for byte on every run on one machine (on another CPU the floating-point
 last digits differ, so ``--check`` and the replay tests compare numbers to 1e-6 relative:
-``rescue_craft_sim/bag_compare.py``), take seconds instead of minutes, and still carry
+``rescue_craft_sim/bags/compare.py``), take seconds instead of minutes, and still carry
 exactly what the graph publishes. A live recording is what ``rescue-craft-sim graph
 --record`` is for; the harness's ``recorded`` schedule replays those too.
 """
@@ -42,7 +43,7 @@ import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 import yaml
@@ -52,24 +53,25 @@ sys.path.insert(0, str(REPO))
 
 from rclpy.serialization import serialize_message  # noqa: E402
 
-from rescue_craft_sim.bag_compare import differing_topics  # noqa: E402
-from rescue_craft_sim.bag_io import jazzy_typestore, open_bag  # noqa: E402
-from rescue_craft_sim.bag_writer import BagWriter  # noqa: E402  (MCAP chunk, data and summary CRCs)
-from rescue_craft_sim.fpso_motion import load_fpso_geometry  # noqa: E402
-from rescue_craft_sim.message_fields import LAUNCH_SIDE_KEY, TWIST_FRAME_KEY  # noqa: E402
-from rescue_craft_sim.nodes.conversions import harness_output_message  # noqa: E402
-from rescue_craft_sim.nodes import conversions, qos  # noqa: E402
-from rescue_craft_sim.nodes.bag_recorder import offered_qos  # noqa: E402
-from rescue_craft_sim.nodes.fpso_motion import FpsoMotionNode, resolve_rao_path  # noqa: E402
-from rescue_craft_sim.nodes.motion_source import MotionSource, make_response  # noqa: E402
-from rescue_craft_sim.replay_harness import HarnessOptions, StreamMessage, run_harness  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
-from rescue_craft_sim.nodes.wave_radar import scan_messages  # noqa: E402
-from rescue_craft_sim.wave_radar import WaveRadar, load_radar_settings  # noqa: E402
-from rescue_craft_sim.waves import load_wave_settings, realise_waves  # noqa: E402
+from rescue_craft_sim.bags.compare import differing_topics  # noqa: E402
+from rescue_craft_sim.bags.reader import jazzy_typestore, open_bag  # noqa: E402
+from rescue_craft_sim.bags.writer import BagWriter  # noqa: E402  (MCAP chunk, data and summary CRCs)
+from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry  # noqa: E402
+from rescue_craft_sim.live.message_fields import LAUNCH_SIDE_KEY, TWIST_FRAME_KEY  # noqa: E402
+from rescue_craft_sim.ros.conversions import harness_output_message  # noqa: E402
+from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros.nodes.bag_recorder import offered_qos  # noqa: E402
+from rescue_craft_sim.ros.nodes.fpso_motion import FpsoMotionNode, resolve_rao_path  # noqa: E402
+from rescue_craft_sim.vessel.motion_source import MotionSource, make_response  # noqa: E402
+from rescue_craft_sim.bags.replay_harness import HarnessOptions, StreamMessage, run_harness  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.ros.nodes.wave_radar import scan_messages  # noqa: E402
+from rescue_craft_sim.sea.wave_radar import WaveRadar, load_radar_settings  # noqa: E402
+from rescue_craft_sim.sea.waves import WaveSettings, load_wave_settings, realise_waves  # noqa: E402
+from rescue_craft_sim.settings.config_io import from_mapping  # noqa: E402
 
 SEA_STATES = ('2', '3', '4', '5', '6', '7', '8')
-from rescue_craft_sim.parameters import DESIGNS  # noqa: E402,F401 - one home
+from rescue_craft_sim.craft.parameters import DESIGNS  # noqa: E402,F401 - one home
 CLOCK_START_S = 1.0          # sim time starts here (graph_driver's CLOCK_START_S)
 RATE_HZ = 10.0               # fpso_motion rate_hz: low, to keep bags/ small
 DURATION_S = 60.0
@@ -81,13 +83,13 @@ DURATION_S = 60.0
 ADVISOR_OVERRIDES = {'n_runs': 25, 'period_s': 600.0, 'workers': 1}
 RAO_FILE = 'rao/generic_fpso_beam_seas.rao'
 
-# QoS each topic is published with (nodes/qos.py): what a recorder stores as offered.
+# QoS each topic is published with (ros/qos.py): what a recorder stores as offered.
 TOPIC_QOS = {
     'fpso/odom': qos.SENSOR, 'fpso/accel': qos.SENSOR, 'nock/odom': qos.SENSOR, 'nock/accel': qos.SENSOR,
     'craft/odom': qos.SENSOR, 'craft/accel': qos.SENSOR, 'craft/imu': qos.SENSOR,
     'wire/tension': qos.SENSOR, 'sea_state': qos.LATCHED, 'advisory': qos.LATCHED,
     'launch/phase': qos.EVENTS, 'launch/events': qos.EVENTS, 'limit_status': qos.DIAGNOSTICS,
-    'wave_radar/scan': qos.SENSOR, 'launch_window': qos.LATCHED,
+    'wave_radar/scan': qos.SENSOR, 'launch_window': qos.window_qos(),
 }
 # Window scenarios: the radar's first scan after the clock start is at 2.5 s, its full 120 s
 # history there from 122.5 s, so 160 s of sea; the launch_window node's parameters
@@ -98,6 +100,13 @@ WINDOW_DURATION_S = 160.0
 WINDOW_SETTINGS = {'source': 'radar', 'period_s': 20.0, 'check_period_s': 0.5, 'horizon_s': 30.0,
                    'candidate_step_s': 5.0, 'ensemble_runs': 25, 'ensemble_candidates': 1}
 WINDOW_SCENARIOS = (('3', 'conventional'), ('6', 'concept'))   # where timing helps (docs/studies/)
+DIRECTION_SCENARIOS = (
+    # (sea state, design, label, waves settings): ss4_conventional's sea and seed from another
+    # direction (MODEL.md §12; docs/directional_seas.md): a long-crested head sea, and the beam
+    # sea from the far side with the davit in the hull's lee (the wind from there too)
+    ('4', 'conventional', 'head', (('direction_deg', 0.0),)),
+    ('4', 'conventional', 'lee', (('direction_deg', 270.0),)),
+)
 
 
 @dataclass(frozen=True)
@@ -109,10 +118,19 @@ class Scenario:
     rate_hz: float = RATE_HZ
     launch_start_s: Optional[float] = None   # None: no launch in the bag (advisory path only)
     windows: bool = False                     # radar scans and the launch_window output
+    waves: Tuple[Tuple[str, Any], ...] = ()   # waves settings other than config/waves.yaml's (directions)
+    label: str = ''                           # the name's suffix for such a sea
 
     @property
     def name(self) -> str:
-        return f'ss{self.sea_state}_{self.design}' + ('_window' if self.windows else '')
+        return f'ss{self.sea_state}_{self.design}' + (f'_{self.label}' if self.label else '') + \
+            ('_window' if self.windows else '')
+
+    @property
+    def wave_settings(self) -> WaveSettings:
+        """config/waves.yaml's settings with the scenario's (checked by the schema)."""
+        return from_mapping(WaveSettings, dict(self.waves), f'scenario {self.name} waves', partial=True,
+                            base=load_wave_settings())
 
 
 LAUNCH_AT_S = 5.0            # the launch/start call, s after the clock start (graph_driver's trigger)
@@ -120,11 +138,13 @@ LAUNCH_AT_S = 5.0            # the launch/start call, s after the clock start (g
 
 def library(launch_start_s: Optional[float] = LAUNCH_AT_S) -> List[Scenario]:
     """The 14 scenarios (seed = 100 * sea state + design index, fixed) and the window ones
-    (the same seeds, 160 s, no launch)."""
+    (the same seeds, 160 s, no launch), then the directional ones (DIRECTION_SCENARIOS)."""
     return [Scenario(ss, design, 100 * int(ss) + i, launch_start_s=launch_start_s)
             for ss in SEA_STATES for i, design in enumerate(DESIGNS)] + \
         [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), duration_s=WINDOW_DURATION_S,
-                  windows=True) for ss, design in WINDOW_SCENARIOS]
+                  windows=True) for ss, design in WINDOW_SCENARIOS] + \
+        [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), launch_start_s=launch_start_s, waves=waves,
+                  label=label) for ss, design, label, waves in DIRECTION_SCENARIOS]
 
 
 class _Collector:
@@ -152,7 +172,8 @@ class _MotionNodeOutputs:
 def motion_messages(scenario: Scenario) -> List[tuple]:
     """(topic, stamp_ns, message) that fpso_motion publishes for the scenario, in publish order."""
     sea = sea_state_by_number(scenario.sea_state)
-    response = make_response(sea, scenario.seed, resolve_rao_path(RAO_FILE), load_wave_settings())
+    response = make_response(sea, scenario.seed, resolve_rao_path(RAO_FILE), scenario.wave_settings,
+                             load_fpso_geometry() if scenario.waves else None)
     source = MotionSource(response, load_fpso_geometry())
     # the node's grid: sample k at k / rate (exact integer ns), from the clock start on
     first = int(round(CLOCK_START_S * scenario.rate_hz))
@@ -175,7 +196,7 @@ def radar_messages(scenario: Scenario, sea) -> List[tuple]:
     scenario's sea: every scan stamped from the clock start to the end (the node, started
     with the graph, scans from then on)."""
     settings = load_radar_settings()
-    radar = WaveRadar(realise_waves(sea, scenario.seed, load_wave_settings()), settings, seed=scenario.seed)
+    radar = WaveRadar(realise_waves(sea, scenario.seed, scenario.wave_settings), settings, seed=scenario.seed)
     period_ns = int(round(settings.scan_period_s * 1e9))
     start_ns = int(round(CLOCK_START_S * 1e9))
     first_k = -(-start_ns // period_ns)
@@ -190,10 +211,12 @@ def custom_data(scenario: Scenario) -> Dict[str, str]:
             'rate_hz': repr(scenario.rate_hz), 'duration_s': repr(scenario.duration_s),
             'end_s': repr(CLOCK_START_S + scenario.duration_s),
             'advisor_settings': json.dumps(ADVISOR_OVERRIDES, sort_keys=True),
-            # message conventions (rescue_craft_sim.message_fields.bag_conventions)
+            # message conventions (rescue_craft_sim.live.message_fields.bag_conventions)
             LAUNCH_SIDE_KEY: 'port', TWIST_FRAME_KEY: 'child'}
     if scenario.launch_start_s is not None:
         data['launch_start_s'] = repr(CLOCK_START_S + scenario.launch_start_s)
+    if scenario.waves:   # the harness's launch model takes them (bags/replay_harness.py)
+        data['waves'] = json.dumps(dict(scenario.waves), sort_keys=True)
     if scenario.windows:
         data['window_settings'] = json.dumps({**WINDOW_SETTINGS, 'seed': scenario.seed}, sort_keys=True)
     return data
@@ -219,7 +242,7 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
         for topic, stamp_ns, message in everything:
             writer.write('/' + topic, stamp_ns, canonical_cdr(message))
     sea = sea_state_by_number(scenario.sea_state)
-    advisories = [{'stamp_s': round(a.stamp_s, 6), 'level': a.level, 'reason': a.reason,
+    advisories = [{'stamp_s': round(a.stamp_s, 6), 'level': str(a.level), 'reason': a.reason,
                    'limiting_criterion': a.values.get('limiting_criterion', 'none'),
                    'source': a.values.get('source', 'none')} for a in result.advisories]
     final = next((a for a in reversed(advisories) if a['level'] != 'STALE'), advisories[-1])
@@ -232,21 +255,23 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
             'status', 'time_to_water_s', 'launch_accel_y_max_g', 'splash_accel_z_up_max_g',
             'wire_tension_max_n', 'collision_count', 'hull_clearance_min_m', 'slack_events')}
     # the window messages, but the radar's warm-up ("not enough radar scans: have N ...",
-    # one per scan) only as its count and end
-    published = [(round(o.stamp_ns * 1e-9, 6), o.payload.level, o.payload.message)
+    # one per scan) only as its count and end, and the 1 Hz heartbeats only as their count
+    published = [(round(o.stamp_ns * 1e-9, 6), str(o.payload.level), o.payload.message, o.payload.heartbeat)
                  for o in result.outputs if o.topic == 'launch_window']
     warm_up = [p for p in published if p[2].startswith('STALE: not enough radar scans')]
     extra = {'windows': {
-        'published': len(published), 'radar_warm_up': {'messages': len(warm_up),
-                                                       'last_s': warm_up[-1][0] if warm_up else None},
+        'published': len(published), 'heartbeats': sum(p[3] for p in published),
+        'radar_warm_up': {'messages': len(warm_up), 'last_s': warm_up[-1][0] if warm_up else None},
         'messages': [{'stamp_s': t, 'level': level, 'message': message}
-                     for t, level, message in published if (t, level, message) not in warm_up]}} \
+                     for t, level, message, beat in published
+                     if not beat and (t, level, message, beat) not in warm_up]}} \
         if scenario.windows else {}
     return {'name': scenario.name, 'path': scenario.name, 'design': scenario.design,
             'sea_state': scenario.sea_state, 'hs_m': sea.hs_m, 'tp_s': sea.tp_s,
             'wind_mean_kn': sea.wind_mean_kn, 'wind_std_kn': sea.wind_std_kn, 'spectrum': sea.spectrum,
             'seed': scenario.seed, 'duration_s': scenario.duration_s, 'rate_hz': scenario.rate_hz,
             'launch_start_s': None if scenario.launch_start_s is None else CLOCK_START_S + scenario.launch_start_s,
+            **({'waves': dict(scenario.waves)} if scenario.waves else {}),
             'advisor': dict(ADVISOR_OVERRIDES), 'messages': len(everything),
             'advisory': {'level': final['level'], 'reason': final['reason'],
                          'limiting_criterion': final['limiting_criterion'], 'source': final['source']},

@@ -5,7 +5,7 @@
 
 - ``exceedance_<variant>.png`` of every study folder under docs/studies/ with a
   ``workability.csv`` (made by ``rescue-craft-sim workability``), from that CSV: the same
-  rows the command plotted, in today's style (rescue_craft_sim/plots.py);
+  rows the command plotted, in today's style (rescue_craft_sim/studies/plots.py);
 - with ``--sample-launches``: ``docs/studies/workability_v4/sample_launch_baseline_ss5.png``,
   the two sea-state-5 seed-1 launches the study command draws (two launches, seconds);
 - the sensitivity tornado is ``scripts/sensitivity_report.py``'s.
@@ -24,10 +24,10 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
-from rescue_craft_sim.plots import plot_exceedance, plot_sample_launches  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
-from rescue_craft_sim.workability import sample_launch_series, study_variants  # noqa: E402
+from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
+from rescue_craft_sim.studies.plots import plot_exceedance, plot_sample_launches  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.studies.workability import sample_launch_series, study_variants  # noqa: E402
 
 STUDIES = REPO / 'docs' / 'studies'
 ARCHIVED = ('workability_v1_model_0.1.0',)

@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
-"""Tornado table and plot of the sensitivity study (README "Sensitivity").
+"""Tornado table and plot of the sensitivity study (docs/studies/sensitivity/sensitivity.md; README "Findings").
 
 Reads the CSV that ``rescue-craft-sim workability --study sensitivity`` wrote and shows, for
 each design and sea state, how far each uncertain input (one variant each, see
-``rescue_craft_sim.workability.SENSITIVITY_VARIANTS``) moves the probability of reaching the
+``rescue_craft_sim.studies.workability.SENSITIVITY_VARIANTS``) moves the probability of reaching the
 NO-GO level of the criteria that limit the baseline (the two with the largest baseline
 probability, and any criterion a variant moves by 10 points or more).
 
@@ -84,14 +84,14 @@ def markdown(table, labels, criteria, command: str) -> str:
 
 def plot(table, labels, criteria, path: Path) -> None:
     """One panel per (design, sea state): per input, the change of the NO-GO probability of the
-    criterion it moves most, the bar in that criterion's colour (rescue_craft_sim.plots, the
+    criterion it moves most, the bar in that criterion's colour (rescue_craft_sim.studies.plots, the
     same colour as in every study plot) and one legend for all panels."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     from matplotlib.patches import Patch
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from rescue_craft_sim.plots import LEGEND_PT, criterion_label, criterion_style
+    from rescue_craft_sim.studies.plots import LEGEND_PT, criterion_label, criterion_style
     cells = sorted(table.items())
     fig, axes = plt.subplots(1, len(cells), figsize=(4.4 * len(cells), 6.6), sharey=True)
     variants = sorted({v for _, cell in cells for v in cell if v != 'baseline'})

@@ -37,6 +37,11 @@ from pathlib import Path
 from typing import Dict, List, Optional, Tuple
 
 ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from rescue_craft_sim.supervisor.graph import graph_environment  # noqa: E402
+from rescue_craft_sim.supervisor.procfs import children_of, rss_mb  # noqa: E402
+
 NODES = ('fpso_motion', 'launch_dynamics', 'limit_monitor', 'launch_advisor', 'graph_driver')
 STARTED = re.compile(r'started (\w+) \(pid (\d+)\)')
 
@@ -45,7 +50,7 @@ SITECUSTOMIZE = '''\
 import os, sys
 def _rcs_soak_trace():
     argv = getattr(sys, 'orig_argv', sys.argv)
-    if not any(a.endswith('launch_advisor') or a == 'rescue_craft_sim.nodes.launch_advisor' for a in argv):
+    if not any(a.endswith('launch_advisor') or a == 'rescue_craft_sim.ros.nodes.launch_advisor' for a in argv):
         return
     import threading, time, tracemalloc
     out_dir = os.environ['RCS_SOAK_TRACEMALLOC_DIR']
@@ -78,33 +83,6 @@ except Exception as _error:  # never break the node for the soak's sake
 '''
 
 
-def rss_mb(pid: int) -> Optional[float]:
-    """VmRSS of ``pid`` in MB (10^6 bytes), or None if it is gone."""
-    try:
-        for line in Path(f'/proc/{pid}/status').read_text().splitlines():
-            if line.startswith('VmRSS:'):
-                return int(line.split()[1]) * 1024 / 1e6
-    except (FileNotFoundError, ProcessLookupError, PermissionError):
-        return None
-    return 0.0  # a zombie has no VmRSS line
-
-
-def children_of(pid: int) -> List[int]:
-    """Direct and indirect children of ``pid`` (from /proc/<pid>/task/*/children)."""
-    found: List[int] = []
-    todo = [pid]
-    while todo:
-        parent = todo.pop()
-        for task in Path(f'/proc/{parent}/task').glob('*'):
-            try:
-                kids = [int(x) for x in (task / 'children').read_text().split()]
-            except (FileNotFoundError, ProcessLookupError, ValueError):
-                continue
-            found += kids
-            todo += kids
-    return found
-
-
 def slope_mb_per_min(points: List[Tuple[float, float]]) -> float:
     """Least-squares slope of (t_s, rss_mb) points, MB per minute."""
     if len(points) < 2:
@@ -135,8 +113,6 @@ def main(argv: Optional[List[str]] = None) -> int:
     parser.add_argument('graph_args', nargs='*', help='extra arguments for graph (after --)')
     args = parser.parse_args(argv)
 
-    sys.path.insert(0, str(ROOT))
-    from rescue_craft_sim.graph import graph_environment
     env = graph_environment(args.domain_id)
     env.setdefault('OPENBLAS_NUM_THREADS', '1')
     if args.tracemalloc_dir is not None:

@@ -21,14 +21,14 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
 import numpy as np  # noqa: E402
 
-from rescue_craft_sim.launch_window import (RadarForecast, WindowSettings, nominal_runs,  # noqa: E402
+from rescue_craft_sim.windows.launch_window import (RadarForecast, WindowSettings, nominal_runs,  # noqa: E402
                                             run_exceeds, run_level)
-from rescue_craft_sim.limits import load_limit_policy  # noqa: E402
-from rescue_craft_sim.rao import load_rao_table  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
-from rescue_craft_sim.simulation import load_launch_config  # noqa: E402
-from rescue_craft_sim.wave_prediction import WaveForecast  # noqa: E402
-from rescue_craft_sim.waves import realise_waves  # noqa: E402
+from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
+from rescue_craft_sim.vessel.rao import load_rao_table  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.craft.simulation import load_launch_config  # noqa: E402
+from rescue_craft_sim.windows.wave_prediction import WaveForecast  # noqa: E402
+from rescue_craft_sim.sea.waves import realise_waves  # noqa: E402
 
 AT_S = 600.0
 STARTS_S = [AT_S + 5.0 * k for k in range(19)]

@@ -16,7 +16,7 @@ differ per scenario (all scenarios are looked at the same --at). Calibration: pr
 P(exceed) of every ensemble candidate against the realised frequency.
 
 Part C (``--timed-entry``, radar) — the timed water entry (MODEL.md §11's option,
-rescue_craft_sim/timed_entry.py) against untimed launches, over the same seeds: per sea, one
+rescue_craft_sim/craft/timed_entry.py) against untimed launches, over the same seeds: per sea, one
 untimed and one timed window search at --at; the TRUE launches of every candidate of both
 (untimed: winch starts every 5 s; timed: the winch starts at --at, water entries every 5 s
 from the earliest a hold allows). Rates of NO-GO exceedance of the timed launch at the
@@ -45,18 +45,18 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
 import numpy as np  # noqa: E402
 
-from rescue_craft_sim.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion  # noqa: E402
-from rescue_craft_sim.simulation import load_launch_config  # noqa: E402
-from rescue_craft_sim.timed_entry import earliest_entry_s, entry_plan, hold_height_m  # noqa: E402
-from rescue_craft_sim.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
+from rescue_craft_sim.vessel.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion  # noqa: E402
+from rescue_craft_sim.craft.simulation import load_launch_config  # noqa: E402
+from rescue_craft_sim.craft.timed_entry import earliest_entry_s, entry_plan, hold_height_m  # noqa: E402
+from rescue_craft_sim.windows.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
                                             nominal_runs, run_exceeds, run_level, search_window)
-from rescue_craft_sim.limits import evaluate_launch, load_limit_policy  # noqa: E402
-from rescue_craft_sim.motion_prediction import fit_motion_forecaster  # noqa: E402
-from rescue_craft_sim.rao import load_rao_table  # noqa: E402
-from rescue_craft_sim.sea_states import sea_state_by_number  # noqa: E402
-from rescue_craft_sim.wave_prediction import WaveForecast, fit_scans, predicted_quantity  # noqa: E402
-from rescue_craft_sim.wave_radar import RadarSettings, WaveRadar  # noqa: E402
-from rescue_craft_sim.waves import realise_waves  # noqa: E402
+from rescue_craft_sim.decision.limits import evaluate_launch, load_limit_policy  # noqa: E402
+from rescue_craft_sim.windows.motion_prediction import fit_motion_forecaster  # noqa: E402
+from rescue_craft_sim.vessel.rao import load_rao_table  # noqa: E402
+from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
+from rescue_craft_sim.windows.wave_prediction import WaveForecast, fit_scans, predicted_quantity  # noqa: E402
+from rescue_craft_sim.sea.wave_radar import RadarSettings, WaveRadar  # noqa: E402
+from rescue_craft_sim.sea.waves import realise_waves  # noqa: E402
 
 LEAD_BINS_S = [(0, 10), (10, 20), (20, 30), (30, 45), (45, 60), (60, 90), (90, 120), (120, 150)]
 CAL_BINS = [(0.0, 0.1), (0.1, 0.3), (0.3, 0.6), (0.6, 0.9), (0.9, 1.0001)]

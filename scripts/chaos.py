@@ -1,0 +1,431 @@
+#!/usr/bin/env python3
+"""Chaos run: the full node graph, a random node killed or stopped every 1-3 minutes, and an
+outside checker that holds the fail-safe invariants.
+
+    .venv/bin/python scripts/chaos.py [--duration 1800] [--period-min 60] [--period-max 180]
+                                      [--seed 1] [--rate-factor 4] [--domain-id 150]
+                                      [--workdir DIR] [--json FILE] [--must NODE:ACTION ...]
+
+Starts ``rescue-craft-sim graph --sim-time --rate-factor X --windows --record DIR/bag
+--max-respawns 100`` (concept davit, sea state 4, where GO is the normal advisory, so that
+"no GO on old motion" has GOs to judge), a ``bridge_display`` on a free port, and the probe
+(``rescue_craft_sim.ros.chaos_probe``, its own rclpy process on loopback in the same domain).
+From the first completed advisory and launch window, every ``--period-min``..``--period-max``
+wall seconds (seeded by ``--seed``) one fault from a shuffled deck: SIGKILL of fpso_motion,
+launch_dynamics, limit_monitor, launch_advisor, wave_radar, launch_window, bridge_display or
+bag_recorder (the graph restarts it, the recorder into ``bag.restart<k>``; this script restarts
+the display), SIGSTOP and, 3-10 s later, SIGCONT of one of them, or a burst of malformed FPSO
+motion (non-finite values, published by the probe from a second publisher that it removes
+again). After each recorder kill its bag is checked with bag-verify's checker. The RSS of every
+node (its processes together, the advisor's worker included) is sampled every
+``--rss-interval`` s, and any process left over from a killed node is reported. At the end:
+the invariant table (rescue_craft_sim/supervisor/chaos.py), the faults, and the RSS per node.
+Exit status 0 when every invariant held, 1 when one did not.
+
+Stops only what it started, by PID: SIGCONT to a stopped node, SIGINT to the graph (which
+stops its nodes), the display and the probe.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from dataclasses import asdict
+from pathlib import Path
+from typing import Dict, List, Optional, Set, Tuple
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')   # as rescue-craft-sim sets it
+
+from rescue_craft_sim.bags.verify import verify_bag  # noqa: E402
+from rescue_craft_sim.decision.levels import Level  # noqa: E402
+from rescue_craft_sim.supervisor.chaos import (ACTIONS, CHAOS_NODES, MALFORMED, Fault, FaultRecord, Row,  # noqa: E402
+                                               Trace, evaluate, fault_schedule, format_table, read_trace_lines)
+from rescue_craft_sim.supervisor.graph import ManagedProcess, Supervisor, graph_environment, node_command  # noqa: E402
+from rescue_craft_sim.supervisor.procfs import children_of, rss_mb, sessions  # noqa: E402
+
+STARTED = re.compile(r'(?:re)?started (\w+) \(pid (\d+)\)')
+COMPLETED = '|'.join(re.escape(level) for level in Level if level != Level.STALE)
+FIRST_ADVISORY = re.compile(rf'ADVISORY ({COMPLETED}) ')
+# a completed window search: its window, or STALE because the clock overtook it (a loaded machine)
+FIRST_WINDOW = re.compile(rf'WINDOW +(({COMPLETED}) |STALE .*(has passed|aged past))')
+WARM_UP_TIMEOUT_S = 300.0    # the graph's --advisory-timeout: then it runs on without one
+START_TIMEOUT_S = 600.0      # the graph's start-up, kernels compiled on an empty cache included
+DISPLAY = 'bridge_display'
+DISPLAY_RESTART_S = 2.0      # as the graph's first respawn backoff
+MALFORMED_SETTLE_S = 3.0     # a malformed burst counts as over this long after it was asked for
+
+
+def _rescue_craft_sim() -> List[str]:
+    script = Path(sys.executable).parent / 'rescue-craft-sim'
+    return [str(script)] if script.is_file() else [sys.executable, '-m', 'rescue_craft_sim.cli']
+
+
+class GraphOutput:
+    """Reads the graph's stdout on a thread: the node PIDs (started / restarted) and the
+    session's start; every line is kept for the log."""
+
+    def __init__(self, stream, log) -> None:
+        self.pids: Dict[str, int] = {}
+        self.restarted: List[Tuple[float, str, int]] = []   # (wall, node, pid)
+        self.session_start_wall: Optional[float] = None
+        self.first_advisory_wall: Optional[float] = None
+        self.first_window_wall: Optional[float] = None
+        self.lock = threading.Lock()
+        self._log = log
+        self._thread = threading.Thread(target=self._read, args=(stream,), daemon=True)
+        self._thread.start()
+
+    def _read(self, stream) -> None:
+        for line in stream:
+            now = time.monotonic()
+            self._log.write(f'{now:.3f} {line}')
+            self._log.flush()
+            with self.lock:
+                for match in STARTED.finditer(line):
+                    name, pid = match.group(1), int(match.group(2))
+                    self.pids[name] = pid
+                    if match.group(0).startswith('restarted'):
+                        self.restarted.append((now, name, pid))
+                if self.session_start_wall is None and line.startswith('graph started'):
+                    self.session_start_wall = now
+                if self.first_advisory_wall is None and FIRST_ADVISORY.search(line):
+                    self.first_advisory_wall = now
+                if self.first_window_wall is None and FIRST_WINDOW.search(line):
+                    self.first_window_wall = now
+
+    def snapshot(self) -> Tuple[Dict[str, int], List[Tuple[float, str, int]]]:
+        with self.lock:
+            return dict(self.pids), list(self.restarted)
+
+
+def _parse_must(items: List[str]) -> List[Tuple[str, str]]:
+    out = []
+    for item in items:
+        node, _, action = item.partition(':')
+        node = CHAOS_NODES.get(node, node)
+        if (node, action) != MALFORMED and (node not in CHAOS_NODES.values() or action not in ACTIONS):
+            raise SystemExit(f'chaos.py: error: --must {item!r}: NODE:ACTION with NODE one of '
+                             f'{", ".join(CHAOS_NODES)} and ACTION kill or stop, or motion:malformed')
+        out.append((node, action))
+    return out
+
+
+def _current_bag(first: Path) -> Path:
+    """The folder the running recorder writes: the newest of ``first``, ``first.restart<k>``."""
+    folders = [first] + sorted(first.parent.glob(f'{first.name}.restart*'),
+                               key=lambda p: int(p.name.rsplit('restart', 1)[1] or 0))
+    existing = [p for p in folders if p.exists()]
+    return existing[-1] if existing else first
+
+
+def _signal(pid: int, sig: int) -> None:
+    try:
+        os.kill(pid, sig)
+    except ProcessLookupError:
+        pass
+
+
+class ChaosRun:
+    """One chaos run: starts the graph, the display and the probe, deals the faults, samples
+    the RSS, stops what it started and builds the :class:`Trace`."""
+
+    def __init__(self, args: argparse.Namespace, schedule: List[Fault], workdir: Path) -> None:
+        self.args = args
+        self.todo = list(schedule)
+        self.workdir = workdir
+        self.bag = workdir / 'bag'
+        self.trace_path = workdir / 'probe.trace'
+        self.env = graph_environment(args.domain_id)
+        # the children import this checkout's package, as this script does
+        self.env['PYTHONPATH'] = os.pathsep.join(filter(None, [str(ROOT), self.env.get('PYTHONPATH', '')]))
+        self.supervisor = Supervisor(self.env)
+        self.records: List[FaultRecord] = []
+        self.stopped: List[Tuple[float, int, FaultRecord]] = []   # (SIGCONT due, pid, record)
+        self.pending: List[FaultRecord] = []                      # kills waiting for the restart, bursts
+        self.display: Optional[ManagedProcess] = None
+        self.display_due: Optional[float] = None
+        self.rss: Dict[str, List[Tuple[float, float]]] = {}
+        self.known_pids: Dict[int, str] = {}
+        self.orphans: Set[str] = set()
+        self.start_wall = math.nan
+        self.end_wall = math.nan
+        self._logs = [open(workdir / name, 'w') for name in ('probe.log', 'graph.log', 'display.log')]
+
+    # ------------------------------------------------------------------------- start
+    def start(self) -> None:
+        args = self.args
+        self.probe = self.supervisor.start(
+            'chaos_probe', [sys.executable, '-m', 'rescue_craft_sim.ros.chaos_probe', '--out', str(self.trace_path)],
+            stdout=self._logs[0], stderr=subprocess.STDOUT)
+        command = _rescue_craft_sim() + [
+            'graph', '--sim-time', '--rate-factor', f'{args.rate_factor:g}', '--windows', '--record', str(self.bag),
+            '--design', args.design, '--sea-state', str(args.sea_state), '--runs', str(args.runs),
+            '--duration', f'{args.rate_factor * (args.duration + 600) * 2:.0f}', '--trigger-at', '60',
+            '--max-respawns', '100', '--domain-id', str(args.domain_id)]
+        self.graph = subprocess.Popen(command, env=self.env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                                      text=True, start_new_session=True)
+        self.output = GraphOutput(self.graph.stdout, self._logs[1])
+        deadline = time.monotonic() + START_TIMEOUT_S
+        while self.output.session_start_wall is None:
+            if self.graph.poll() is not None or time.monotonic() > deadline:
+                raise SystemExit(f'chaos: the graph did not start (see {self.workdir / "graph.log"})')
+            time.sleep(0.1)
+        self.display = self.supervisor.start(DISPLAY, node_command(DISPLAY, {'port': 0}),
+                                             stdout=self._logs[2], stderr=subprocess.STDOUT)
+        # The faults start once the graph is warm: the first completed advisory (a loaded
+        # machine delays it; the graph's clock crawls until then), so that every fault has a
+        # live advisory to break, and the first completed launch-window search (its worker's
+        # memory is the window node's start-up, not a growth).
+        deadline = self.output.session_start_wall + WARM_UP_TIMEOUT_S
+        while (self.output.first_advisory_wall is None or self.output.first_window_wall is None) \
+                and time.monotonic() < deadline and self.graph.poll() is None:
+            time.sleep(0.1)
+        self.start_wall = time.monotonic()
+        print(f'chaos: graph warm after {self.start_wall - self.output.session_start_wall:.1f} s of wall time '
+              f'(first advisory, first launch window); display pid {self.display.pid}', flush=True)
+
+    # ------------------------------------------------------------------------- the run
+    def run(self) -> bool:
+        """Deal the faults for ``--duration`` wall s; False if the graph or the probe ended early."""
+        next_rss = time.monotonic()
+        end = self.start_wall + self.args.duration
+        while time.monotonic() < end:
+            now = time.monotonic()
+            if self.graph.poll() is not None:
+                print(f'chaos: the graph ended early (status {self.graph.returncode})', flush=True)
+                return False
+            if not self.probe.running():
+                print(f'chaos: the probe died (status {self.probe.popen.returncode}, see '
+                      f'{self.workdir / "probe.log"})', flush=True)
+                return False
+            pids, restarted = self.output.snapshot()
+            if self.display is not None:
+                pids[DISPLAY] = self.display.pid
+            for name, pid in pids.items():
+                self.known_pids.setdefault(pid, name)
+            self._note_recoveries(now, restarted)
+            self._resume_stopped(now)
+            if self.todo and now >= self.start_wall + self.todo[0].at_s:
+                self._inject(self.todo.pop(0), pids, now)
+            if now >= next_rss:
+                next_rss = now + self.args.rss_interval
+                self._sample_rss(pids, now)
+            time.sleep(0.05)
+        return True
+
+    def _say(self, now: float, what: str) -> None:
+        print(f'chaos: +{now - self.start_wall:7.1f} s {what}', flush=True)
+
+    def _note_recoveries(self, now: float, restarted: List[Tuple[float, str, int]]) -> None:
+        for record in list(self.pending):
+            if record.action == MALFORMED[1]:
+                if now >= record.wall_s + MALFORMED_SETTLE_S:
+                    record.recovered_wall_s = now
+                    self.pending.remove(record)
+                continue
+            if record.node == DISPLAY:
+                continue
+            later = [wall for wall, name, _pid in restarted if name == record.node and wall >= record.wall_s]
+            if later:
+                record.recovered_wall_s = later[0]
+                self.pending.remove(record)
+                self._say(later[0], f'{record.node} restarted')
+        if self.display is not None and self.display_due is not None and now >= self.display_due:
+            self.display = self.supervisor.restart(self.display)
+            self.display_due = None
+            for record in [r for r in self.pending if r.node == DISPLAY]:
+                record.recovered_wall_s = time.monotonic()
+                self.pending.remove(record)
+            self._say(now, f'{DISPLAY} restarted (pid {self.display.pid})')
+
+    def _resume_stopped(self, now: float) -> None:
+        for due, pid, record in list(self.stopped):
+            if now >= due:
+                _signal(pid, signal.SIGCONT)
+                record.recovered_wall_s = time.monotonic()
+                self.stopped.remove((due, pid, record))
+                self._say(now, f'SIGCONT {record.node}')
+
+    def _inject(self, fault: Fault, pids: Dict[str, int], now: float) -> None:
+        pid = pids.get(fault.node)
+        busy = {r.node for r in self.pending} | {r.node for _due, _pid, r in self.stopped}
+        if (fault.node, fault.action) == MALFORMED:
+            if fault.node in busy:
+                self._say(now, f'skipped the malformed motion ({fault.node} is down)')
+                return
+            record = FaultRecord(fault.node, fault.action, time.monotonic())
+            self.records.append(record)
+            self.pending.append(record)
+            _signal(self.probe.pid, signal.SIGUSR1)   # the probe publishes the burst
+            self._say(now, 'malformed FPSO motion (a burst from the probe)')
+            return
+        if pid is None or fault.node in busy:
+            self._say(now, f'skipped {fault.action} {fault.node} (not running)')
+            return
+        record = FaultRecord(fault.node, fault.action, time.monotonic())
+        self.records.append(record)
+        if fault.action == 'stop':
+            _signal(pid, signal.SIGSTOP)
+            self.stopped.append((time.monotonic() + fault.stop_s, pid, record))
+            self._say(now, f'stop {fault.node} (pid {pid}) for {fault.stop_s:.1f} s')
+            return
+        if fault.node == 'bag_recorder':
+            record.bag = str(_current_bag(self.bag))
+        _signal(pid, signal.SIGKILL)
+        self.pending.append(record)
+        if fault.node == DISPLAY and self.display is not None:
+            self.display.popen.wait(timeout=10)
+            self.display_due = time.monotonic() + DISPLAY_RESTART_S
+        if record.bag:
+            time.sleep(0.3)   # the recorder is gone: its files are what they will stay
+            report = verify_bag(record.bag)
+            record.bag_ok, record.bag_verdict = report.ok, report.summary()
+        self._say(now, f'kill {fault.node} (pid {pid})' + (f'; its bag: {record.bag_verdict}' if record.bag else ''))
+
+    def _sample_rss(self, pids: Dict[str, int], now: float) -> None:
+        for name, pid in pids.items():
+            own = rss_mb(pid)
+            if own is None:
+                continue
+            total = own + sum(v for v in (rss_mb(child) for child in children_of(pid)) if v is not None)
+            self.rss.setdefault(name, []).append((now, total))
+        live = set(pids.values())
+        for pid, sid, proc in sessions():
+            if sid in self.known_pids and sid not in live and pid != sid:
+                self.orphans.add(f'{proc} (pid {pid}) of {self.known_pids[sid]} (pid {sid}), which had died')
+
+    # ------------------------------------------------------------------------- stop
+    def stop(self) -> None:
+        for _due, pid, record in self.stopped:
+            _signal(pid, signal.SIGCONT)
+            record.recovered_wall_s = time.monotonic()
+        self.end_wall = time.monotonic()
+        if self.display is not None:
+            self.supervisor.stop(self.display)
+        if getattr(self, 'graph', None) is not None and self.graph.poll() is None:
+            self.graph.send_signal(signal.SIGINT)
+            try:
+                self.graph.wait(timeout=60)
+            except subprocess.TimeoutExpired:
+                self.graph.kill()
+                self.graph.wait()
+        if getattr(self, 'probe', None) is not None:
+            self.supervisor.stop(self.probe)
+        time.sleep(1.0)
+        for pid, sid, name in sessions():
+            if sid in self.known_pids and sid != pid:
+                self.orphans.add(f'{name} (pid {pid}) of {self.known_pids[sid]} (pid {sid}) after the stop')
+        for log in self._logs:
+            log.close()
+
+    def trace(self) -> Trace:
+        with open(self.trace_path, encoding='utf-8') as handle:
+            stamps, walls, advisories, clock, self.links, malformed_seen = read_trace_lines(handle)
+        bags = {}
+        for folder in sorted(p for p in self.workdir.glob('bag*') if p.is_dir()):
+            report = verify_bag(folder)
+            bags[str(folder)] = (report.ok, report.summary())
+        _pids, restarted = self.output.snapshot()
+        return Trace(stamps, walls, advisories, clock, self.records, self.end_wall, bags, self.rss,
+                     sorted(self.orphans), restarts=[(wall, name) for wall, name, _pid in restarted],
+                     malformed_seen=malformed_seen)
+
+
+def _report(run: ChaosRun, trace: Trace, rows: List[Row]) -> Dict[str, object]:
+    start, end = run.start_wall, run.end_wall
+    advisories = trace.advisories
+    simulated_s = trace.sim_at(end) - trace.sim_at(start)
+    print('\nchaos: invariants')
+    print(format_table(rows))
+    print(f'\nchaos: {len(run.records)} faults; {len(trace.motion_stamp_s)} motion samples, {len(advisories)} '
+          f'advisories seen ({sum(a.level == Level.GO for a in advisories)} GO, '
+          f'{sum(a.level == Level.STALE for a in advisories)} STALE), {len(run.links)} liveliness/deadline '
+          f'events; simulated {simulated_s:.0f} s in {end - start:.0f} s of wall time '
+          f'(x{simulated_s / (end - start):.1f})')
+    for record in run.records:
+        recovery = record.recovered_wall_s - record.wall_s
+        print(f'  +{record.wall_s - start:7.1f} s {record.action:<9} {record.node:<16} recovered after '
+              f'{recovery:5.1f} s' + (f'; bag {Path(record.bag).name}: {record.bag_verdict}' if record.bag else ''))
+    print('\nchaos: RSS per node, MB (its processes together): first, peak, last')
+    summary = {}
+    for node, points in sorted(run.rss.items()):
+        values = [mb for _t, mb in points]
+        summary[node] = {'first_mb': values[0], 'peak_mb': max(values), 'last_mb': values[-1], 'samples': len(values)}
+        print(f'  {node:<16} {values[0]:7.1f} {max(values):7.1f} {values[-1]:7.1f}   ({len(values)} samples)')
+    return {'rows': [asdict(r) for r in rows], 'rss': summary, 'faults': [asdict(r) for r in run.records],
+            'motion_samples': int(len(trace.motion_stamp_s)), 'advisories': len(advisories),
+            'go': sum(a.level == Level.GO for a in advisories), 'wall_s': end - start,
+            'simulated_s': simulated_s, 'orphans': trace.orphans}
+
+
+def _parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--duration', type=float, default=1800.0, help='wall s of chaos (default 1800)')
+    parser.add_argument('--period-min', type=float, default=60.0, help='shortest wall s between faults (60)')
+    parser.add_argument('--period-max', type=float, default=180.0, help='longest wall s between faults (180)')
+    parser.add_argument('--seed', type=int, default=1, help='seed of the fault schedule (1)')
+    parser.add_argument('--rate-factor', type=float, default=4.0, help='simulated s per wall s (4)')
+    parser.add_argument('--runs', type=int, default=50, help='ensemble size of each prediction (50)')
+    parser.add_argument('--design', default='concept')
+    parser.add_argument('--sea-state', default='4')
+    parser.add_argument('--domain-id', type=int, default=int(os.environ.get('ROS_DOMAIN_ID', '150')))
+    parser.add_argument('--quiet-end', type=float, default=None,
+                        help='wall s at the end without faults, to see the last recovery (default: '
+                             '--period-min, at least 40)')
+    parser.add_argument('--rss-interval', type=float, default=5.0, help='wall s between RSS samples (5)')
+    parser.add_argument('--must', action='append', default=[], metavar='NODE:ACTION',
+                        help='faults dealt first, e.g. motion:kill recorder:kill motion:malformed (repeatable)')
+    parser.add_argument('--workdir', type=Path, default=None, help='trace, logs and bags (default: a temp dir)')
+    parser.add_argument('--keep', action='store_true', help='keep the temp workdir')
+    parser.add_argument('--json', type=Path, default=None, help='write the rows, faults and RSS here')
+    return parser
+
+
+def main(argv: Optional[List[str]] = None) -> int:
+    args = _parser().parse_args(argv)
+    must = _parse_must(args.must)
+    quiet = max(args.period_min, 40.0) if args.quiet_end is None else args.quiet_end
+    schedule = fault_schedule(args.seed, args.duration, args.period_min, args.period_max, must=must,
+                              quiet_end_s=quiet)
+    workdir = args.workdir or Path(tempfile.mkdtemp(prefix='chaos_'))
+    workdir.mkdir(parents=True, exist_ok=True)
+    print(f'chaos: seed {args.seed}, {len(schedule)} faults in {args.duration:g} s of wall time, graph at '
+          f'x{args.rate_factor:g}, ROS_DOMAIN_ID {args.domain_id}, workdir {workdir}', flush=True)
+    for fault in schedule:
+        print(f'  planned: +{fault.at_s:7.1f} s {fault.action:<9} {fault.node}'
+              + (f' for {fault.stop_s:.1f} s' if fault.action == 'stop' else ''), flush=True)
+    run = ChaosRun(args, schedule, workdir)
+    completed = False
+    try:
+        run.start()
+        completed = run.run()
+    except KeyboardInterrupt:
+        print('chaos: interrupted', flush=True)
+    finally:
+        run.stop()
+    if math.isnan(run.start_wall):
+        return 1
+    trace = run.trace()
+    rows = evaluate(trace, run.start_wall)
+    report = _report(run, trace, rows)
+    held = all(row.held for row in rows)
+    if args.json:
+        args.json.write_text(json.dumps({'held': held, 'completed': completed, **report}, indent=1))
+    if args.workdir is None and not args.keep:
+        shutil.rmtree(workdir, ignore_errors=True)
+    return 0 if held and completed else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())

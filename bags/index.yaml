@@ -690,7 +690,7 @@ scenarios:
     n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6684
+  messages: 6818
   advisory:
     level: NO-GO
     reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
@@ -718,10 +718,11 @@ scenarios:
     source: sea_state
   launch: null
   windows:
-    published: 53
+    published: 187
+    heartbeats: 134
     radar_warm_up:
-      messages: 48
-      last_s: 120.0
+      messages: 144
+      last_s: 122.0
     messages:
     - stamp_s: 0.0
       level: STALE
@@ -755,7 +756,7 @@ scenarios:
     n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 6703
+  messages: 6827
   advisory:
     level: NO-GO
     reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
@@ -783,10 +784,11 @@ scenarios:
     source: sea_state
   launch: null
   windows:
-    published: 72
+    published: 196
+    heartbeats: 124
     radar_warm_up:
-      messages: 48
-      last_s: 120.0
+      messages: 144
+      last_s: 122.0
     messages:
     - stamp_s: 0.0
       level: STALE
@@ -860,3 +862,111 @@ scenarios:
     - stamp_s: 161.0
       level: GO
       message: launch now
+- name: ss4_conventional_head
+  path: ss4_conventional_head
+  design: conventional
+  sea_state: '4'
+  hs_m: 1.88
+  tp_s: 8.8
+  wind_mean_kn: 19.0
+  wind_std_kn: 1.0
+  spectrum: ittc
+  seed: 400
+  duration_s: 60.0
+  rate_hz: 10.0
+  launch_start_s: 6.0
+  waves:
+    direction_deg: 0.0
+  advisor:
+    n_runs: 25
+    period_s: 600.0
+    workers: 1
+  messages: 6414
+  advisory:
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  advisories:
+  - stamp_s: 0.0
+    level: STALE
+    reason: 'STALE: no valid FPSO motion received yet'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: STALE
+    reason: 'STALE: FPSO motion is fresh; prediction running'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  launch:
+    status: released
+    time_to_water_s: 29.675000000000004
+    launch_accel_y_max_g: 1.8217620403230826e-18
+    splash_accel_z_up_max_g: 0.38282795880084475
+    wire_tension_max_n: 36825.3599742045
+    collision_count: 0
+    hull_clearance_min_m: 0.5500000000000007
+    slack_events: 1
+- name: ss4_conventional_lee
+  path: ss4_conventional_lee
+  design: conventional
+  sea_state: '4'
+  hs_m: 1.88
+  tp_s: 8.8
+  wind_mean_kn: 19.0
+  wind_std_kn: 1.0
+  spectrum: ittc
+  seed: 400
+  duration_s: 60.0
+  rate_hz: 10.0
+  launch_start_s: 6.0
+  waves:
+    direction_deg: 270.0
+  advisor:
+    n_runs: 25
+    period_s: 600.0
+    workers: 1
+  messages: 6415
+  advisory:
+    level: NO-GO
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 16 of 25 runs: P = 64.0 %, upper bound 77.7 % at 95 % confidence
+      >= 10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  advisories:
+  - stamp_s: 0.0
+    level: STALE
+    reason: 'STALE: no valid FPSO motion received yet'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: STALE
+    reason: 'STALE: FPSO motion is fresh; prediction running'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: NO-GO
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 16 of 25 runs: P = 64.0 %, upper bound 77.7 % at 95 % confidence
+      >= 10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  launch:
+    status: released
+    time_to_water_s: 29.655
+    launch_accel_y_max_g: 0.8064515310394518
+    splash_accel_z_up_max_g: 0.328720255085579
+    wire_tension_max_n: 37162.89723535259
+    collision_count: 1
+    hull_clearance_min_m: -0.011138489041179866
+    slack_events: 1

@@ -21,11 +21,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 161000000000
-    message_count: 6684
+    message_count: 6818
     path: ss3_conventional_window_0.mcap
     starting_time:
       nanoseconds_since_epoch: 0
-  message_count: 6684
+  message_count: 6818
   relative_file_paths:
   - ss3_conventional_window_0.mcap
   ros_distro: jazzy
@@ -56,24 +56,24 @@ rosbag2_bagfile_information:
       type: diagnostic_msgs/msg/DiagnosticStatus
       type_description_hash: 
         RIHS01_b0e3e692ea2d54a8af2f4ef1930e81556a2db55216b771f8a7d2724ed47bf0e4
-  - message_count: 53
+  - message_count: 187
     topic_metadata:
       name: /launch_window
       offered_qos_profiles:
       - avoid_ros_namespace_conventions: false
         deadline:
           nsec: 0
-          sec: 0
+          sec: 2
         depth: 1
         durability: transient_local
         history: keep_last
         lifespan:
           nsec: 0
           sec: 0
-        liveliness: system_default
+        liveliness: automatic
         liveliness_lease_duration:
           nsec: 0
-          sec: 0
+          sec: 2
         reliability: reliable
       serialization_format: cdr
       type: diagnostic_msgs/msg/DiagnosticStatus

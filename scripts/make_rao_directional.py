@@ -95,6 +95,7 @@ import sys
 import time
 from dataclasses import dataclass, field, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -257,30 +258,20 @@ def solve_bem6(hull: beam.HullParameters, settings: DirectionalSettings) -> Dire
     solver = cpt.BEMSolver(method="indirect")   # the indirect method keeps the sources for the field
     surface_points = points[:, :2]
 
-    lower = 0.0
-    for band in settings.mesh_bands:
-        idx = np.nonzero((omegas > lower) & (omegas <= band.omega_max_rad_s))[0]
-        lower = band.omega_max_rad_s
-        if idx.size == 0:
-            continue
-        body = build_body6(hull, band, use_lid=settings.use_lid, lid_z_m=settings.lid_z_m)
-        n_hull = body.mesh.nb_faces
-        n_lid = 0 if body.lid_mesh is None else body.lid_mesh.nb_faces
-        cross_edge, along_edge = beam._largest_edges(body.mesh)
-        ppw = beam.PANELS_PER_WAVELENGTH
+    ppw = beam.PANELS_PER_WAVELENGTH
+    for mesh in beam.band_meshes(omegas, settings.mesh_bands,
+                                 lambda band: build_body6(hull, band, use_lid=settings.use_lid,
+                                                          lid_z_m=settings.lid_z_m)):
+        cross_edge, along_edge = mesh.cross_edge_m, mesh.along_edge_m
         w_beam = math.sqrt(2 * math.pi * hull.g_m_s2 / (ppw * cross_edge))
         w_head = math.sqrt(2 * math.pi * hull.g_m_s2 / (ppw * max(cross_edge, along_edge)))
-        msg = (f"mesh {band.panel_size_m:g} m (x stretch {band.x_stretch:g}, grading {band.grading:g}): "
-               f"{n_hull} hull + {n_lid} lid panels, largest edge {cross_edge:.2f} m across, "
-               f"{along_edge:.2f} m along; omega {omegas[idx[0]]:.3f}-{omegas[idx[-1]]:.3f} rad/s "
-               f"({idx.size} freqs); resolved for omega <= {w_beam:.2f} rad/s in beam seas, "
+        msg = (f"{mesh.description}; resolved for omega <= {w_beam:.2f} rad/s in beam seas, "
                f"<= {w_head:.2f} rad/s in head and following seas")
         LOG.info(msg)
         out.mesh_info.append(msg)
-        t_band = time.perf_counter()
-        for count, i in enumerate(idx, start=1):
-            omega = float(omegas[i])
-            t0 = time.perf_counter()
+
+        def solve_frequency(i: int, omega: float, body: Any = mesh.body, band: beam.MeshBand = mesh.band,
+                            edges: tuple[float, float] = (cross_edge, along_edge)) -> None:
             common = dict(body=body, omega=omega, rho=hull.rho_kg_m3, g=hull.g_m_s2)
             for j, dof in enumerate(DOF6):
                 res = solver.solve(cpt.RadiationProblem(radiating_dof=dof, **common),
@@ -299,11 +290,9 @@ def solve_bem6(hull: beam.HullParameters, settings: DirectionalSettings) -> Dire
                 out.diffraction_elevation[i, m] = solver.compute_free_surface_elevation(surface_points, dres)
                 out.diffraction_velocity[i, m] = solver.compute_velocity(points, dres)
             out.panel_size_m[i] = band.panel_size_m
-            out.cross_edge_m[i], out.along_edge_m[i] = cross_edge, along_edge
-            beam._release_capytaine_matrix_cache()
-            LOG.info("  [%d/%d] omega=%.3f rad/s solved in %.1f s", count, idx.size, omega,
-                     time.perf_counter() - t0)
-        out.mesh_info.append(f"  band solved in {time.perf_counter() - t_band:.0f} s")
+            out.cross_edge_m[i], out.along_edge_m[i] = edges
+
+        out.mesh_info.append(beam.solve_band(mesh, omegas, solve_frequency))
     return out
 
 

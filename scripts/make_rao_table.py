@@ -96,8 +96,10 @@ import math
 import shlex
 import sys
 import time
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -329,6 +331,54 @@ def build_body(hull: HullParameters, band: "MeshBand", *, use_lid: bool,
     )
 
 
+@dataclass(frozen=True)
+class BandMesh:
+    """One mesh band's body and the frequencies it solves."""
+
+    band: MeshBand
+    indices: NDArray[np.intp]   # frequencies (indices into the grid) this mesh solves
+    body: Any                   # capytaine FloatingBody
+    cross_edge_m: float         # largest panel edge across the ship
+    along_edge_m: float         # largest panel edge along the ship
+    description: str            # panels, edges and frequency range, for the log and mesh_info
+
+
+def band_meshes(omegas: NDArray[np.float64], mesh_bands: Iterable[MeshBand],
+                build: Callable[[MeshBand], Any]) -> Iterator[BandMesh]:
+    """The bands' meshes in frequency order, each with the frequencies up to its ``omega_max``
+    (bands with no frequency are skipped, their mesh never built)."""
+    lower = 0.0
+    for band in mesh_bands:
+        idx = np.nonzero((omegas > lower) & (omegas <= band.omega_max_rad_s))[0]
+        lower = band.omega_max_rad_s
+        if idx.size == 0:
+            continue
+        body = build(band)
+        n_hull = body.mesh.nb_faces
+        n_lid = 0 if body.lid_mesh is None else body.lid_mesh.nb_faces
+        cross_edge, along_edge = _largest_edges(body.mesh)
+        description = (f"mesh {band.panel_size_m:g} m (x stretch {band.x_stretch:g}, grading {band.grading:g}): "
+                       f"{n_hull} hull + {n_lid} lid panels, largest edge {cross_edge:.2f} m across, "
+                       f"{along_edge:.2f} m along; omega {omegas[idx[0]]:.3f}-{omegas[idx[-1]]:.3f} rad/s "
+                       f"({idx.size} freqs)")
+        yield BandMesh(band, idx, body, cross_edge, along_edge, description)
+
+
+def solve_band(mesh: BandMesh, omegas: NDArray[np.float64], solve_frequency: Callable[[int, float], None]) -> str:
+    """Solve each of the band's frequencies, releasing capytaine's matrix cache after each (the
+    band's matrices would otherwise stay in memory) and logging its time; returns the band's
+    total time as a mesh_info line."""
+    t_band = time.perf_counter()
+    for count, i in enumerate(mesh.indices, start=1):
+        omega = float(omegas[i])
+        t0 = time.perf_counter()
+        solve_frequency(int(i), omega)
+        _release_capytaine_matrix_cache()
+        LOG.info("  [%d/%d] omega=%.3f rad/s solved in %.1f s", count, mesh.indices.size, omega,
+                 time.perf_counter() - t0)
+    return f"  band solved in {time.perf_counter() - t_band:.0f} s"
+
+
 @dataclass
 class HydroCoefficients:
     """BEM results on a frequency grid; matrices indexed [influenced, radiating]."""
@@ -361,28 +411,16 @@ def solve_bem(hull: HullParameters, settings: RunSettings) -> HydroCoefficients:
     info: list[str] = []
     solver = cpt.BEMSolver(method=settings.bem_method)
 
-    lower = 0.0
-    for band in settings.mesh_bands:
-        idx = np.nonzero((omegas > lower) & (omegas <= band.omega_max_rad_s))[0]
-        lower = band.omega_max_rad_s
-        if idx.size == 0:
-            continue
-        body = build_body(hull, band, use_lid=settings.use_lid, lid_z_m=settings.lid_z_m)
-        n_hull = body.mesh.nb_faces
-        n_lid = 0 if body.lid_mesh is None else body.lid_mesh.nb_faces
-        cross_edge, along_edge = _largest_edges(body.mesh)
-        lam_min = PANELS_PER_WAVELENGTH * cross_edge
-        msg = (f"mesh {band.panel_size_m:g} m (x stretch {band.x_stretch:g}, grading {band.grading:g}): "
-               f"{n_hull} hull + {n_lid} lid panels, largest edge {cross_edge:.2f} m across, "
-               f"{along_edge:.2f} m along; omega {omegas[idx[0]]:.3f}-{omegas[idx[-1]]:.3f} rad/s "
-               f"({idx.size} freqs); resolved (lambda >= {PANELS_PER_WAVELENGTH:g} x {cross_edge:.2f} m) "
+    for mesh in band_meshes(omegas, settings.mesh_bands,
+                            lambda band: build_body(hull, band, use_lid=settings.use_lid, lid_z_m=settings.lid_z_m)):
+        lam_min = PANELS_PER_WAVELENGTH * mesh.cross_edge_m
+        msg = (f"{mesh.description}; resolved (lambda >= {PANELS_PER_WAVELENGTH:g} x {mesh.cross_edge_m:.2f} m) "
                f"for omega <= {math.sqrt(2 * math.pi * hull.g_m_s2 / lam_min):.2f} rad/s")
         LOG.info(msg)
         info.append(msg)
-        t_band = time.perf_counter()
-        for count, i in enumerate(idx, start=1):
-            omega = float(omegas[i])
-            t0 = time.perf_counter()
+
+        def solve_frequency(i: int, omega: float, body: Any = mesh.body, band: MeshBand = mesh.band,
+                            lam_min: float = lam_min) -> None:
             common = dict(body=body, omega=omega, rho=hull.rho_kg_m3, g=hull.g_m_s2)
             for j, dof in enumerate(DOF_NAMES):
                 res = solver.solve(cpt.RadiationProblem(radiating_dof=dof, **common),
@@ -397,10 +435,8 @@ def solve_bem(hull: HullParameters, settings: RunSettings) -> HydroCoefficients:
                 excitation[i, k] = complex(dres.forces[infl]) + complex(fk[infl])
             panel[i] = band.panel_size_m
             lam_ok[i] = lam_min
-            _release_capytaine_matrix_cache()
-            LOG.info("  [%d/%d] omega=%.3f rad/s solved in %.1f s", count, idx.size, omega,
-                     time.perf_counter() - t0)
-        info.append(f"  band solved in {time.perf_counter() - t_band:.0f} s")
+
+        info.append(solve_band(mesh, omegas, solve_frequency))
     return HydroCoefficients(omegas, added_mass, damping, excitation, panel, lam_ok,
                              hull.g_m_s2, info)
 

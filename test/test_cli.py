@@ -52,10 +52,11 @@ def run_cli(argv, capsys) -> tuple:
 def assert_one_line_error(status, out, err, command, named) -> None:
     lines = err.strip().splitlines()
     assert status == 2, err
-    assert out == '', out                       # nothing half-printed
+    assert out == '', out                       # nothing half-printed: no level at all, never a GO
     assert len(lines) == 1, err
     assert lines[0].startswith(f'rescue-craft-sim {command}: error:'), err
     assert named in lines[0], err
+    assert 'Traceback' not in err
 
 
 # --------------------------------------------------------------------------- light paths

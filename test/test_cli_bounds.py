@@ -19,27 +19,9 @@ import pytest
 
 from rescue_craft_sim import cli
 from rescue_craft_sim.supervisor.graph import graph_environment
+from test_cli import assert_one_line_error, run_cli
 
 DOMAIN_ID = 230   # graph started as a process (it must refuse before starting any node)
-
-
-def run_cli(argv, capsys) -> tuple:
-    try:
-        status = cli.main(argv, use_worker=False)
-    except SystemExit as stop:   # argparse's own errors
-        status = stop.code
-    captured = capsys.readouterr()
-    return status, captured.out, captured.err
-
-
-def assert_one_line_error(status, out, err, command, named) -> None:
-    lines = err.strip().splitlines()
-    assert status == 2, err
-    assert out == '', out                       # nothing printed: no level at all, never a GO
-    assert len(lines) == 1, err
-    assert lines[0].startswith(f'rescue-craft-sim {command}: error:'), err
-    assert named in lines[0], err
-    assert 'Traceback' not in err
 
 
 @pytest.fixture

@@ -11,7 +11,6 @@ foreign ``Host`` then reads the state, which the property must catch.
 from __future__ import annotations
 
 import re
-import socket
 from typing import Any, Iterator, Optional
 
 import pytest
@@ -19,6 +18,7 @@ from hypothesis import example, given
 from hypothesis import strategies as st
 
 from fuzz_support import CaseCounter, fuzz_settings, property_fails, run_property
+from test_bridge_web_server import raw_exchange
 from rescue_craft_sim.display.web_server import SECURITY_HEADERS, ServerLimits, WebServer
 
 LIMITS = ServerLimits(max_connections=8, max_clients=2, max_request_bytes=2048, idle_timeout_s=1.0)
@@ -61,18 +61,7 @@ def encode(case: tuple, port: int) -> bytes:
 def exchange(port: int, payload: bytes) -> bytes:
     """The whole answer to ``payload`` (the server closes: ``Connection: close``, or the idle
     timeout of 1 s for a request whose announced body never comes)."""
-    with socket.create_connection(('127.0.0.1', port), timeout=10) as sock:
-        sock.sendall(payload)
-        chunks = []
-        try:
-            while True:
-                chunk = sock.recv(65536)
-                if not chunk:
-                    break
-                chunks.append(chunk)
-        except ConnectionResetError:
-            pass
-        return b''.join(chunks)
+    return raw_exchange(port, payload)
 
 
 def loopback_host(case: tuple, port: int) -> bool:

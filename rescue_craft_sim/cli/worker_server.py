@@ -95,44 +95,46 @@ def _run_child(request_: Dict[str, Any], fds: List[int], run_command: Runner) ->
         os._exit(int(code) & 0xFF)
 
 
-def serve(run_command: Runner, idle_timeout_s: float = IDLE_TIMEOUT_S) -> int:
-    """The worker's loop: warm up, then bind the socket and fork one child per command, which
-    runs it with ``run_command``."""
-    key = worker_key()
-    _warm_up(run_command)
-    folder = worker_dir()
-    private_dir(folder)
-    path = socket_path()
-    listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-    partial = folder / f'.{path.name}.{os.getpid()}'
-    listener.bind(str(partial))
-    listener.listen(16)
-    os.replace(partial, path)    # clients never reach a worker that is not warm yet
-    bound_inode = os.stat(path).st_ino
-    # a child's exit wakes the loop at once (its caller waits for the exit status)
-    wake_read, wake_write = os.pipe()
-    os.set_blocking(wake_read, False)
-    os.set_blocking(wake_write, False)
-    signal.set_wakeup_fd(wake_write)
-    signal.signal(signal.SIGCHLD, lambda *_: None)
-    started, served = time.time(), 0
-    children: Dict[int, socket.socket] = {}
-    last_activity = time.monotonic()
-    stop = False
-    print(f'{time.strftime("%Y-%m-%dT%H:%M:%S")} worker {os.getpid()} serving {path} (key {key})',
-          flush=True)
+class _Server:
+    """The bound, warm worker: its socket, its running children and its counters."""
 
-    def retire() -> None:
+    def __init__(self, run_command: Runner, idle_timeout_s: float) -> None:
+        self.run_command = run_command
+        self.idle_timeout_s = idle_timeout_s
+        self.key = worker_key()
+        _warm_up(run_command)
+        folder = worker_dir()
+        private_dir(folder)
+        self.path = socket_path()
+        self.listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+        partial = folder / f'.{self.path.name}.{os.getpid()}'
+        self.listener.bind(str(partial))
+        self.listener.listen(16)
+        os.replace(partial, self.path)    # clients never reach a worker that is not warm yet
+        self.bound_inode = os.stat(self.path).st_ino
+        # a child's exit wakes the loop at once (its caller waits for the exit status)
+        self.wake_read, self.wake_write = os.pipe()
+        os.set_blocking(self.wake_read, False)
+        os.set_blocking(self.wake_write, False)
+        signal.set_wakeup_fd(self.wake_write)
+        signal.signal(signal.SIGCHLD, lambda *_: None)
+        self.started, self.served = time.time(), 0
+        self.children: Dict[int, socket.socket] = {}
+        self.last_activity = time.monotonic()
+        self.stop = False
+
+    def retire(self) -> None:
         """Take no new command (the running ones finish and get their status)."""
-        listener.close()
-        _unlink_if_ours(path, bound_inode)
+        self.listener.close()
+        _unlink_if_ours(self.path, self.bound_inode)
 
-    def reap() -> None:
-        while children:
+    def reap(self) -> None:
+        """Send each finished child's exit status to its caller."""
+        while self.children:
             pid, status = os.waitpid(-1, os.WNOHANG)
             if pid == 0:
                 return
-            conn = children.pop(pid, None)
+            conn = self.children.pop(pid, None)
             if conn is None:
                 continue
             code = os.waitstatus_to_exitcode(status)
@@ -142,82 +144,108 @@ def serve(run_command: Runner, idle_timeout_s: float = IDLE_TIMEOUT_S) -> int:
             except OSError:
                 pass
             conn.close()
-    try:
-        while not stop or children:
-            watched: List[Union[int, socket.socket]] = [wake_read, *children.values()]
-            if not stop:
-                watched.append(listener)
+
+    def drain_wakeups(self) -> None:
+        while True:
+            try:
+                if not os.read(self.wake_read, 512):
+                    break
+            except BlockingIOError:
+                break
+
+    def loop(self) -> None:
+        while not self.stop or self.children:
+            watched: List[Union[int, socket.socket]] = [self.wake_read, *self.children.values()]
+            if not self.stop:
+                watched.append(self.listener)
             readable, _, _ = select.select(watched, [], [], 1.0)
-            if wake_read in readable:
-                while True:
-                    try:
-                        if not os.read(wake_read, 512):
-                            break
-                    except BlockingIOError:
-                        break
-            reap()
-            for pid, conn in list(children.items()):
+            if self.wake_read in readable:
+                self.drain_wakeups()
+            self.reap()
+            for pid, conn in list(self.children.items()):
                 if conn in readable and not _alive(conn):   # the client is gone (killed):
                     _terminate(pid)                          # its command goes with it
-            if listener not in readable:
-                if not children and time.monotonic() - last_activity > idle_timeout_s:
+            if self.listener not in readable:
+                if not self.children and time.monotonic() - self.last_activity > self.idle_timeout_s:
                     break
                 continue
-            conn, _ = listener.accept()
-            last_activity = time.monotonic()
-            try:
-                conn.settimeout(5.0)
-                if _peer_uid(conn) != os.getuid():
-                    conn.close()
-                    continue
-                message, fds = receive_message(conn, max_fds=3)
-            except (OSError, WorkerError, ValueError):
+            self.accept()
+
+    def accept(self) -> None:
+        """Take one connection: a request from this user, or nothing."""
+        conn, _ = self.listener.accept()
+        self.last_activity = time.monotonic()
+        try:
+            conn.settimeout(5.0)
+            if _peer_uid(conn) != os.getuid():
                 conn.close()
-                continue
-            op = message.get('op')
-            if message.get('key') != key and op != 'stop':
-                for fd in fds:
-                    os.close(fd)
-                conn.sendall(b'K')   # the sources changed since this worker started: make way
-                conn.close()
-                stop = True
-                retire()
-                continue
-            if op == 'status':
-                send_message(conn, {'pid': os.getpid(), 'key': key, 'socket': str(path), 'served': served,
-                             'running': len(children), 'started_unix_s': started,
-                             'idle_timeout_s': idle_timeout_s})
-                conn.close()
-            elif op == 'stop':
-                send_message(conn, {'pid': os.getpid(), 'stopping': True})
-                conn.close()
-                stop = True
-                retire()
-            elif op == 'run' and len(fds) == 3:
-                sys.stdout.flush()
-                sys.stderr.flush()
-                pid = os.fork()
-                if pid == 0:
-                    signal.set_wakeup_fd(-1)
-                    os.close(wake_read)
-                    os.close(wake_write)
-                    listener.close()
-                    conn.close()
-                    for other in children.values():
-                        other.close()
-                    _run_child(message, fds, run_command)
-                for fd in fds:
-                    os.close(fd)
-                conn.sendall(b'P' + struct.pack('!q', pid))
-                children[pid] = conn
-                served += 1
-            else:
-                for fd in fds:
-                    os.close(fd)
-                conn.close()
+                return
+            message, fds = receive_message(conn, max_fds=3)
+        except (OSError, WorkerError, ValueError):
+            conn.close()
+            return
+        self.answer(conn, message, fds)
+
+    def answer(self, conn: socket.socket, message: Dict[str, Any], fds: List[int]) -> None:
+        op = message.get('op')
+        if message.get('key') != self.key and op != 'stop':
+            _close_fds(fds)
+            conn.sendall(b'K')   # the sources changed since this worker started: make way
+            conn.close()
+            self.stop = True
+            self.retire()
+        elif op == 'status':
+            send_message(conn, {'pid': os.getpid(), 'key': self.key, 'socket': str(self.path),
+                                'served': self.served, 'running': len(self.children),
+                                'started_unix_s': self.started, 'idle_timeout_s': self.idle_timeout_s})
+            conn.close()
+        elif op == 'stop':
+            send_message(conn, {'pid': os.getpid(), 'stopping': True})
+            conn.close()
+            self.stop = True
+            self.retire()
+        elif op == 'run' and len(fds) == 3:
+            self.fork(conn, message, fds)
+        else:
+            _close_fds(fds)
+            conn.close()
+
+    def fork(self, conn: socket.socket, message: Dict[str, Any], fds: List[int]) -> None:
+        """One child per command; the caller gets its pid now and its exit status from reap."""
+        sys.stdout.flush()
+        sys.stderr.flush()
+        pid = os.fork()
+        if pid == 0:
+            signal.set_wakeup_fd(-1)
+            os.close(self.wake_read)
+            os.close(self.wake_write)
+            self.listener.close()
+            conn.close()
+            for other in self.children.values():
+                other.close()
+            _run_child(message, fds, self.run_command)
+        _close_fds(fds)
+        conn.sendall(b'P' + struct.pack('!q', pid))
+        self.children[pid] = conn
+        self.served += 1
+
+
+def _close_fds(fds: List[int]) -> None:
+    for fd in fds:
+        os.close(fd)
+
+
+def serve(run_command: Runner, idle_timeout_s: float = IDLE_TIMEOUT_S) -> int:
+    """The worker's loop: warm up, then bind the socket and fork one child per command, which
+    runs it with ``run_command``."""
+    server = _Server(run_command, idle_timeout_s)
+    print(f'{time.strftime("%Y-%m-%dT%H:%M:%S")} worker {os.getpid()} serving {server.path} (key {server.key})',
+          flush=True)
+    try:
+        server.loop()
     finally:
-        retire()
-    print(f'{time.strftime("%Y-%m-%dT%H:%M:%S")} worker {os.getpid()} stopped after {served} commands',
+        server.retire()
+    print(f'{time.strftime("%Y-%m-%dT%H:%M:%S")} worker {os.getpid()} stopped after {server.served} commands',
           flush=True)
     return 0
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from typing import Any, List, Mapping, Optional, Sequence, Tuple
 
 from rescue_craft_sim.decision.levels import Level
-from rescue_craft_sim.decision.limits import LimitPolicy
+from rescue_craft_sim.decision.limits import LimitPolicy, format_value
 from rescue_craft_sim.studies.plots import _pyplot, criterion_label
 
 LEVEL_COLOURS = {Level.GO: '#2e7d32', Level.CAUTION: '#b26a00', Level.NO_GO: '#c62828', Level.STALE: '#616161'}
@@ -44,15 +44,9 @@ def _pct(value: Optional[float]) -> str:
 def _value(value: Optional[float], unit: str) -> str:
     if value is None or not math.isfinite(value):
         return '–'
-    if unit == 'N':
-        return f'{value / 1000.0:.1f} kN'
-    if unit == 'g':
-        return f'{value:.3f} g'
-    if unit == 'm':
-        return f'{value:.2f} m'
-    if unit == '-':
-        return f'{value:.3g}'
-    return f'{value:g} {unit}'
+    if unit in ('N', 'g', 'm'):
+        return format_value(value, unit)
+    return f'{value:.3g}' if unit == '-' else f'{value:g} {unit}'
 
 
 def exceedance_png(criteria: Sequence[Any], policy: LimitPolicy, confidence: float) -> bytes:

@@ -17,7 +17,8 @@ rclpy = pytest.importorskip('rclpy')
 from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.time import Time  # noqa: E402
 
-from rescue_craft_sim.ros.grid_timer import GridTimer, grid_due_ns, grid_index, grid_stamp_ns  # noqa: E402
+from rescue_craft_sim.live.sample_grid import grid_due_ns, grid_index, grid_stamp_ns  # noqa: E402
+from rescue_craft_sim.ros.grid_timer import GridTimer  # noqa: E402
 from rescue_craft_sim.ros.testing import write_test_rao  # noqa: E402
 
 MS = 1_000_000

@@ -35,26 +35,12 @@ from rclpy.clock import ClockChange, JumpThreshold, TimeJump
 from rclpy.duration import Duration
 from rclpy.node import Node
 
-NS_PER_S = 1_000_000_000
+from rescue_craft_sim.live.sample_grid import NS_PER_S, grid_due_ns, grid_index
+
 ALIGN_TOLERANCE_NS = 200_000
 """How far (ns) the rcl timer's next call may lie after its grid point before it is
 re-armed: well below the 20 ms sample period, well above the microseconds between our
 clock read and rcl's."""
-
-
-def grid_index(now_ns: int, period_s: Fraction) -> int:
-    """The newest grid point k with k · period <= ``now_ns`` (exact integer arithmetic)."""
-    return now_ns * period_s.denominator // (period_s.numerator * NS_PER_S)
-
-
-def grid_stamp_ns(k: int, period_s: Fraction) -> int:
-    """Stamp of grid point k, integer ns (k · period rounded down: the stamps the nodes publish)."""
-    return k * period_s.numerator * NS_PER_S // period_s.denominator
-
-
-def grid_due_ns(k: int, period_s: Fraction) -> int:
-    """The first integer-ns clock reading at which grid point k is due (k · period rounded up)."""
-    return -(-k * period_s.numerator * NS_PER_S // period_s.denominator)
 
 
 class GridTimer:

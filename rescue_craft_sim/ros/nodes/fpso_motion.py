@@ -28,7 +28,8 @@ from rescue_craft_sim.settings.config_io import config_dir
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.ros import conversions, qos
-from rescue_craft_sim.ros.grid_timer import GridTimer, grid_due_ns, grid_index, grid_stamp_ns
+from rescue_craft_sim.live.sample_grid import SampleSchedule
+from rescue_craft_sim.ros.grid_timer import GridTimer
 from rescue_craft_sim.vessel.motion_source import MotionSource, make_response
 from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, any_string, in_range, integer_at_least,
                                           run_node)
@@ -61,7 +62,7 @@ class FpsoMotionNode(Node):
         self._geometry = load_fpso_geometry()
         self._source: Optional[MotionSource] = None
         self._sea: Optional[SeaState] = None
-        self._next_index: Optional[int] = None  # next sample k (t = k / rate)
+        self._schedule: Optional[SampleSchedule] = None  # which samples k (t = k / rate) are owed
         self._timer: Optional[GridTimer] = None
         self._pub_fpso_odom = self.create_publisher(Odometry, 'fpso/odom', qos.SENSOR)
         self._pub_fpso_accel = self.create_publisher(AccelStamped, 'fpso/accel', qos.SENSOR)
@@ -97,9 +98,9 @@ class FpsoMotionNode(Node):
         if 'rate_hz' in changed:
             if self._timer is not None:
                 self._timer.destroy()
-            self._rate_hz = float(values['rate_hz'])
-            self._period = Fraction(1.0 / self._rate_hz).limit_denominator(10_000)
-            self._next_index = None
+            rate_hz = float(values['rate_hz'])
+            self._period = Fraction(1.0 / rate_hz).limit_denominator(10_000)
+            self._schedule = SampleSchedule(self._period, max_batch=int(MAX_BATCH_S * rate_hz) + 1)
             # Sample k goes out when the clock reaches its stamp k / rate: no phase between
             # the grid and a free-running timer (latency for the craft), no idle ticks.
             self._timer = GridTimer(self, self._period, self._tick)
@@ -116,22 +117,18 @@ class FpsoMotionNode(Node):
         now_ns = self.get_clock().now().nanoseconds
         if now_ns <= 0:  # sim time before the first /clock message
             return
-        last_index = grid_index(now_ns, self._period)
-        if self._next_index is None or last_index < self._next_index - 1:
-            if self._next_index is not None:
-                self.get_logger().warning('clock went backwards: restarting the sample grid')
-            self._next_index = last_index
-        first = max(self._next_index, last_index - int(MAX_BATCH_S * self._rate_hz))
-        if last_index >= first:
+        assert self._schedule is not None and self._source is not None  # made by the parameters at start-up
+        due = self._schedule.due(now_ns)
+        if due.restarted:
+            self.get_logger().warning('clock went backwards: restarting the sample grid')
+        if due.indices:
             # Exact integer-ns stamps on the grid; the model time is the same instant in s.
-            stamps_ns = [grid_stamp_ns(k, self._period) for k in range(first, last_index + 1)]
-            self._next_index = last_index + 1
-            assert self._source is not None  # made by the parameters at start-up
+            stamps_ns = [self._schedule.stamp_ns(k) for k in due.indices]
             sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
             self.publish_sample(stamps_ns, sample)
         # Everything due before the next grid point is out (the sim-time clock's governor
         # may run up to it without waiting for this node).
-        self.progress.note(grid_due_ns(self._next_index, self._period) - 1)
+        self.progress.note(self._schedule.covered_until_ns())
 
     def publish_sample(self, stamps_ns: Sequence[int], sample) -> None:
         cog, nock = sample.cog, sample.nock

@@ -21,7 +21,8 @@ from rescue_craft_sim.settings.config_io import from_mapping
 from rescue_craft_sim.sea.wave_radar import RadarSettings, WaveRadar, load_radar_settings
 from rescue_craft_sim.sea.waves import load_wave_settings, realise_waves
 from rescue_craft_sim.ros import conversions, qos
-from rescue_craft_sim.ros.grid_timer import NS_PER_S, GridTimer
+from rescue_craft_sim.live.sample_grid import NS_PER_S, SampleSchedule
+from rescue_craft_sim.ros.grid_timer import GridTimer
 from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, greater_than, in_range, integer_at_least,
                                           run_node)
 from rescue_craft_sim.ros.sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
@@ -47,7 +48,7 @@ class WaveRadarNode(Node):
         super().__init__('wave_radar')
         self._wave_settings = load_wave_settings()
         self._radar: Optional[WaveRadar] = None
-        self._next_k: Optional[int] = None
+        self._schedule: Optional[SampleSchedule] = None   # which scans k are owed
         self._timer: Optional[GridTimer] = None
         self._pub = self.create_publisher(PointCloud2, 'wave_radar/scan', qos.SENSOR)
         self.params = ValidatedParameters(self, PARAMETERS, self._apply)
@@ -59,12 +60,13 @@ class WaveRadarNode(Node):
         self._radar = WaveRadar(realise_waves(sea, values['seed'], self._wave_settings), settings,
                                 seed=values['seed'])
         self._period_ns = int(round(settings.scan_period_s * 1e9))
-        self._next_k = None
+        period_s = Fraction(self._period_ns, NS_PER_S)
+        self._schedule = SampleSchedule(period_s, MAX_BATCH)
         if self._timer is not None:
             self._timer.destroy()
         # scan k when the clock reaches k x period (a quarter-period tick delayed each scan
         # by up to 0.6 s and ticked idle three times in four)
-        self._timer = GridTimer(self, Fraction(self._period_ns, NS_PER_S), self._tick)
+        self._timer = GridTimer(self, period_s, self._tick)
         self.get_logger().info(f'radar on {sea.name}, seed {values["seed"]}: '
                                f'{settings.ranges_m.size} cells {settings.r_min_m:g}-{settings.range_m:g} m '
                                f'every {settings.scan_period_s:g} s')
@@ -73,18 +75,14 @@ class WaveRadarNode(Node):
         now_ns = self.get_clock().now().nanoseconds
         if now_ns <= 0:   # sim time before the first /clock message
             return
-        assert self._radar is not None, 'the timer is created by _apply, after the radar'
-        last_k = now_ns // self._period_ns
-        if self._next_k is None or last_k < self._next_k - 1:
-            self._next_k = last_k
-        for _stamp_ns, message in scan_messages(self._radar, range(max(self._next_k, last_k - MAX_BATCH + 1),
-                                                                    last_k + 1), self._period_ns,
+        assert self._radar is not None and self._schedule is not None, 'the timer is created by _apply, after both'
+        due = self._schedule.due(now_ns)
+        for _stamp_ns, message in scan_messages(self._radar, due.indices, self._period_ns,
                                                 self.params['launch_side']):
             self._pub.publish(message)
-        self._next_k = last_k + 1
         # every scan due before the next one is out: the governed sim-time clock need not
         # wait for this node until the next scan's stamp
-        self.progress.note(self._next_k * self._period_ns - 1)
+        self.progress.note(self._schedule.covered_until_ns())
 
 
 def scan_messages(radar: WaveRadar, indices: Iterable[int], period_ns: int,

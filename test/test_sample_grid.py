@@ -1,0 +1,56 @@
+"""The sample schedule of the stamped producers (rescue_craft_sim.live.sample_grid, pure):
+every grid point once, at most a batch after a jump forward, a restart after a jump back."""
+from __future__ import annotations
+
+from fractions import Fraction
+
+import pytest
+
+from rescue_craft_sim.live.sample_grid import SampleSchedule
+
+MS = 1_000_000
+
+
+def test_the_first_reading_starts_the_grid_at_the_clock():
+    schedule = SampleSchedule(Fraction(1, 50), max_batch=1000)
+    assert list(schedule.due(1_000 * MS).indices) == [50]      # no backlog before the start
+
+
+def test_every_sample_is_given_out_once_in_order_whatever_the_clock_readings():
+    schedule = SampleSchedule(Fraction(1, 50), max_batch=1000)
+    given = []
+    for now_ns in (5 * MS, 20 * MS, 20 * MS, 61 * MS, 199 * MS, 200 * MS, 1_000 * MS):
+        given += list(schedule.due(now_ns).indices)
+    assert given == list(range(0, 51))            # 0 .. 50: stamps 0 .. 1000 ms, none twice
+    assert schedule.covered_until_ns() == 1_020 * MS - 1
+
+
+def test_a_jump_forward_gives_out_only_the_newest_batch():
+    schedule = SampleSchedule(Fraction(1, 50), max_batch=251)   # fpso_motion: 5 s at 50 Hz, + 1
+    assert list(schedule.due(0).indices) == [0]
+    due = schedule.due(3_600_000 * MS)            # an hour later
+    assert list(due.indices) == list(range(180_000 - 250, 180_001)) and not due.restarted
+
+
+def test_a_clock_that_goes_back_restarts_the_grid_at_its_reading():
+    schedule = SampleSchedule(Fraction(2, 1), max_batch=8)      # wave_radar: a scan every 2 s
+    assert list(schedule.due(10_000 * MS).indices) == [5]
+    assert list(schedule.due(10_500 * MS).indices) == []        # same grid point: nothing new
+    due = schedule.due(4_100 * MS)
+    assert due.restarted and list(due.indices) == [2]
+    assert list(schedule.due(6_000 * MS).indices) == [3]
+    assert schedule.stamp_ns(3) == 6_000 * MS
+
+
+def test_stamps_stay_on_a_period_that_is_not_a_whole_number_of_ns():
+    schedule = SampleSchedule(Fraction(1, 30), max_batch=100)
+    assert list(schedule.due(0).indices) == [0]
+    assert list(schedule.due(100 * MS).indices) == [1, 2, 3]
+    assert [schedule.stamp_ns(k) for k in range(4)] == [0, 33_333_333, 66_666_666, 100_000_000]
+    assert schedule.covered_until_ns() == 133_333_334 - 1
+
+
+@pytest.mark.parametrize('period, batch', [(Fraction(0), 1), (Fraction(-1, 2), 1), (Fraction(1, 50), 0)])
+def test_nonsense_settings_are_refused(period, batch):
+    with pytest.raises(ValueError):
+        SampleSchedule(period, batch)

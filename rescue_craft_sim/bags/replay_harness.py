@@ -505,122 +505,151 @@ def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOpti
                 custom_data: Optional[Dict[str, str]] = None,
                 recorded: Sequence[AdvisoryRecord] = (), end_s: Optional[float] = None) -> HarnessResult:
     """Drive the core objects with ``messages`` (any order: sorted by stamp here)."""
-    options = options or HarnessOptions()
-    custom = dict(custom_data or {})
-    node_settings = load_advisor_node_settings()
-    design = options.design or custom.get('design') or node_settings.design
-    settings = _settings_for(options, custom)
-    schedule = options.schedule
-    if schedule == 'auto':
-        schedule = 'recorded' if recorded else 'timer'
+    session = _ReplaySession(messages, options or HarnessOptions(), dict(custom_data or {}), recorded)
+    session.run(end_s)
+    return session.result()
+
+
+def _resolve_schedule(requested: str, recorded: Sequence[AdvisoryRecord]) -> str:
+    """'auto' is the recorded schedule where the bag holds advisories, the timers' otherwise."""
+    schedule = ('recorded' if recorded else 'timer') if requested == 'auto' else requested
     if schedule == 'recorded' and not recorded:
         raise ValueError('schedule "recorded" needs advisories recorded in the bag; use "timer"')
-    stream = _stamp_order(m for m in messages if m.topic in INPUT_TOPICS)
-    sea = options.sea or _initial_sea(custom)
-    seed = int(custom.get('seed', 1))
-    launch_config = _launch_config_for(options, design, custom)
-    advisor = _AdvisorStage(settings, sea, design, options, launch_config, node_settings)
-    launch_start_s = options.launch_start_s
-    if launch_start_s is None and custom.get('launch_start_s'):
-        launch_start_s = float(custom['launch_start_s'])
-    dynamics = _DynamicsStage(launch_config) if options.dynamics and launch_start_s is not None else None
-    monitor = _MonitorStage(options.policy, design, options.monitor_rate_hz) if dynamics is not None else None
-    monitor_fed = 0
-    pairs = MotionPairer()
-    cog_z_m = load_fpso_geometry().cog_z_m
-    launch_side, twist_frame = bag_conventions(custom)
-    window_node = window_settings(options, custom, design)
-    windows = _WindowStage(window_node, sea, launch_config, launch_side) if window_node is not None else None
-    timers = _Timers()
-    samples = 0
-    last_s = 0.0
-    topic_sea: List[Optional[SeaState]] = [None]
-    seas = _RecordedSeas(stream)
+    return schedule
 
-    def feed_monitor() -> None:
-        nonlocal monitor_fed
-        if monitor is None or dynamics is None:
+
+class _ReplaySession:
+    """One replay: the stages the bag's nodes ran (advisor, dynamics and monitor, window), the
+    timers they declare, and the stream fed to them in stamp order."""
+
+    def __init__(self, messages: Iterable[StreamMessage], options: HarnessOptions, custom: Dict[str, str],
+                 recorded: Sequence[AdvisoryRecord]) -> None:
+        self.options, self.recorded = options, recorded
+        node_settings = load_advisor_node_settings()
+        self.design = options.design or custom.get('design') or node_settings.design
+        self.settings = _settings_for(options, custom)
+        self.schedule = _resolve_schedule(options.schedule, recorded)
+        self.stream = _stamp_order(m for m in messages if m.topic in INPUT_TOPICS)
+        self.sea = options.sea or _initial_sea(custom)
+        self.seed = int(custom.get('seed', 1))
+        launch_config = _launch_config_for(options, self.design, custom)
+        self.advisor = _AdvisorStage(self.settings, self.sea, self.design, options, launch_config, node_settings)
+        self.launch_start_s = options.launch_start_s
+        if self.launch_start_s is None and custom.get('launch_start_s'):
+            self.launch_start_s = float(custom['launch_start_s'])
+        self.dynamics = (_DynamicsStage(launch_config) if options.dynamics and self.launch_start_s is not None
+                         else None)
+        self.monitor = (_MonitorStage(options.policy, self.design, options.monitor_rate_hz)
+                        if self.dynamics is not None else None)
+        self.monitor_fed = 0
+        self.pairs = MotionPairer()
+        self.cog_z_m = load_fpso_geometry().cog_z_m
+        self.launch_side, self.twist_frame = bag_conventions(custom)
+        window_node = window_settings(options, custom, self.design)
+        self.windows = (_WindowStage(window_node, self.sea, launch_config, self.launch_side)
+                        if window_node is not None else None)
+        self.timers = _Timers()
+        self.samples = 0
+        self.last_s = 0.0
+        self.topic_sea: Optional[SeaState] = None
+        self.seas = _RecordedSeas(self.stream)
+
+    def feed_monitor(self) -> None:
+        if self.monitor is None or self.dynamics is None:
             return
-        for output in dynamics.craft_outputs[monitor_fed:]:
-            monitor.take(output)
-        monitor_fed = len(dynamics.craft_outputs)
+        for output in self.dynamics.craft_outputs[self.monitor_fed:]:
+            self.monitor.take(output)
+        self.monitor_fed = len(self.dynamics.craft_outputs)
 
-    def take(message: StreamMessage) -> None:
+    def take(self, message: StreamMessage) -> None:
         """Feed one input."""
-        nonlocal samples, last_s
         if message.topic == RADAR_SCAN:
-            if windows is not None:
-                windows.scan(message)
-            return
-        if message.topic == SEA_STATE:
-            if windows is not None:
-                windows.core.on_sea_state(status_to_sea_state(message.message)[0])
-            if not options.advisor and dynamics is None:
-                return
-            # as the nodes do: a sea_state message that differs from the last one received
-            new_sea, new_seed = status_to_sea_state(message.message)
-            if dynamics is not None:
-                dynamics.sea_and_seed = (new_sea, new_seed)
-            if new_sea == topic_sea[0]:
-                return
-            topic_sea[0] = new_sea
-            seas.received(new_sea)
-            if schedule == 'recorded':
-                if seas.early:   # applied already, when an advisory named it (_apply_seas)
-                    seas.early -= 1
-                else:
-                    seas.deferred.append(new_sea)   # applied when the advisories show it (_apply_seas)
-            elif options.advisor:   # the node's sea-state rule (sea_state_input, predict_on_sea_state_change)
-                advisor.sea_state(new_sea, message.stamp_ns / 1e9)
-            return
-        pair = pairs.add(message.topic, message.stamp_ns, message.message)
-        if pair is not None:
-            sample = fpso_motion(pair[0], pair[1], cog_z_m, launch_side, twist_frame)
-            if windows is not None:
-                windows.motion(sample, message.bag_ns * 1e-9)
-            if options.advisor:
-                advisor.motion(sample, message.bag_ns * 1e-9)
-            if dynamics is not None:
-                dynamics.motion(*sample)
-                feed_monitor()
-            samples += 1
-            last_s = max(last_s, sample[0])
-        return
+            if self.windows is not None:
+                self.windows.scan(message)
+        elif message.topic == SEA_STATE:
+            self.take_sea_state(message)
+        else:
+            self.take_motion(message)
 
-    if stream:
-        start_s = stream[0].stamp_ns / 1e9
-        if dynamics is not None and monitor is not None and launch_start_s is not None:
-            dynamics.set_phase('stowed', start_s)   # launch_dynamics publishes it at start-up
-            if options.launch_every_s:
-                timers.add(launch_start_s - options.launch_every_s, options.launch_every_s,
-                           lambda now: dynamics.start(sea, seed))
+    def take_sea_state(self, message: StreamMessage) -> None:
+        if self.windows is not None:
+            self.windows.core.on_sea_state(status_to_sea_state(message.message)[0])
+        if not self.options.advisor and self.dynamics is None:
+            return
+        # as the nodes do: a sea_state message that differs from the last one received
+        new_sea, new_seed = status_to_sea_state(message.message)
+        if self.dynamics is not None:
+            self.dynamics.sea_and_seed = (new_sea, new_seed)
+        if new_sea == self.topic_sea:
+            return
+        self.topic_sea = new_sea
+        self.seas.received(new_sea)
+        if self.schedule == 'recorded':
+            if self.seas.early:   # applied already, when an advisory named it (_apply_seas)
+                self.seas.early -= 1
             else:
-                timers.add(launch_start_s, 0.0, lambda now: dynamics.start(sea, seed), once=True)
-            monitor.add_timers(timers, start_s)
-        if windows is not None:
-            windows.add_timers(timers, start_s)
-        if schedule == 'timer' and options.advisor:
-            advisor.add_timers(timers, start_s)
-    pending = list(recorded) if schedule == 'recorded' and options.advisor else []
+                self.seas.deferred.append(new_sea)   # applied when the advisories show it (_apply_seas)
+        elif self.options.advisor:   # the node's sea-state rule (sea_state_input, predict_on_sea_state_change)
+            self.advisor.sea_state(new_sea, message.stamp_ns / 1e9)
 
-    for message in stream:
-        timers.fire_until(message.stamp_ns, inclusive=False)
-        # recorded schedule: an advisory is re-made once the advisor holds the samples it had
-        while pending and _due(pending[0], advisor.advisor.accepted, message):
-            _apply_seas(advisor, seas, pending[0])
-            _remake(advisor, pending.pop(0))
-        take(message)
-    stop_s = end_s if end_s is not None else last_s
-    timers.fire_until(int(round(stop_s * 1e9)), inclusive=True)
-    while pending:
-        _apply_seas(advisor, seas, pending[0])
-        _remake(advisor, pending.pop(0))
-    outputs = sorted(advisor.outputs + (dynamics.outputs if dynamics else []) +
-                     (monitor.outputs if monitor else []) + (windows.outputs if windows else []),
-                     key=lambda o: o.stamp_ns)
-    return HarnessResult(advisor.advisories, outputs, list(recorded), schedule, settings, design,
-                         samples, last_s, radar_scans=windows.scans if windows else 0,
-                         launch_side=launch_side, twist_frame=twist_frame)
+    def take_motion(self, message: StreamMessage) -> None:
+        pair = self.pairs.add(message.topic, message.stamp_ns, message.message)
+        if pair is None:
+            return
+        sample = fpso_motion(pair[0], pair[1], self.cog_z_m, self.launch_side, self.twist_frame)
+        if self.windows is not None:
+            self.windows.motion(sample, message.bag_ns * 1e-9)
+        if self.options.advisor:
+            self.advisor.motion(sample, message.bag_ns * 1e-9)
+        if self.dynamics is not None:
+            self.dynamics.motion(*sample)
+            self.feed_monitor()
+        self.samples += 1
+        self.last_s = max(self.last_s, sample[0])
+
+    def add_timers(self, start_s: float) -> None:
+        """The nodes' timers from the first message on."""
+        dynamics, monitor, options = self.dynamics, self.monitor, self.options
+        if dynamics is not None and monitor is not None and self.launch_start_s is not None:
+            dynamics.set_phase('stowed', start_s)   # launch_dynamics publishes it at start-up
+            sea, seed = self.sea, self.seed
+            if options.launch_every_s:
+                self.timers.add(self.launch_start_s - options.launch_every_s, options.launch_every_s,
+                                lambda now: dynamics.start(sea, seed))
+            else:
+                self.timers.add(self.launch_start_s, 0.0, lambda now: dynamics.start(sea, seed), once=True)
+            monitor.add_timers(self.timers, start_s)
+        if self.windows is not None:
+            self.windows.add_timers(self.timers, start_s)
+        if self.schedule == 'timer' and options.advisor:
+            self.advisor.add_timers(self.timers, start_s)
+
+    def run(self, end_s: Optional[float]) -> None:
+        if self.stream:
+            self.add_timers(self.stream[0].stamp_ns / 1e9)
+        pending = list(self.recorded) if self.schedule == 'recorded' and self.options.advisor else []
+        for message in self.stream:
+            self.timers.fire_until(message.stamp_ns, inclusive=False)
+            # recorded schedule: an advisory is re-made once the advisor holds the samples it had
+            while pending and _due(pending[0], self.advisor.advisor.accepted, message):
+                _apply_seas(self.advisor, self.seas, pending[0])
+                _remake(self.advisor, pending.pop(0))
+            self.take(message)
+        stop_s = end_s if end_s is not None else self.last_s
+        self.timers.fire_until(int(round(stop_s * 1e9)), inclusive=True)
+        while pending:
+            _apply_seas(self.advisor, self.seas, pending[0])
+            _remake(self.advisor, pending.pop(0))
+
+    def result(self) -> HarnessResult:
+        dynamics, monitor, windows = self.dynamics, self.monitor, self.windows
+        outputs = sorted(self.advisor.outputs + (dynamics.outputs if dynamics else []) +
+                         (monitor.outputs if monitor else []) + (windows.outputs if windows else []),
+                         key=lambda o: o.stamp_ns)
+        return HarnessResult(self.advisor.advisories, outputs, list(self.recorded), self.schedule, self.settings,
+                             self.design, self.samples, self.last_s,
+                             radar_scans=windows.scans if windows else 0,
+                             launch_side=self.launch_side, twist_frame=self.twist_frame)
 
 
 class _RecordedSeas:

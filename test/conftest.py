@@ -21,8 +21,9 @@ os.environ['RESCUE_CRAFT_SIM_WORKER'] = 'off'
 # start ROS processes or talk DDS own fixed ROS_DOMAIN_IDs and some share one, so all of them run
 # one after another on one worker (the xdist group 'dds'); every other module is a group of its
 # own, so that its module-scoped fixtures (ensembles, recorded runs) are built once. A module is a
-# DDS module when its text names the domain, rclpy or one of the helpers that start the graph.
-_DDS_MARKERS = re.compile(r'ROS_DOMAIN_ID|rclpy|bag_helpers|trace_session|console_process|run_main')
+# DDS module when its text names the domain, starts rclpy or uses a helper that starts nodes.
+_DDS_MARKERS = re.compile(r'ROS_DOMAIN_ID|--domain-id|rclpy\.init|bag_helpers|trace_session|console_process|'
+                          r'advisory_standin|run_main')
 _dds_module: dict[str, bool] = {}
 
 

@@ -24,21 +24,14 @@ import time
 
 import pytest
 
-CHROMIUM = shutil.which('chromium') or '/usr/bin/chromium'
-CHROMEDRIVER = shutil.which('chromedriver') or '/usr/bin/chromedriver'
-if not (os.access(CHROMIUM, os.X_OK) and os.access(CHROMEDRIVER, os.X_OK)):
-    pytest.skip('Chromium and its driver are not installed (Debian packages chromium, chromium-driver; '
-                'scripts/install_browser.sh installs them as root)', allow_module_level=True)
-webdriver = pytest.importorskip('selenium.webdriver', reason='selenium is not installed (requirements.txt)')
-
+import browser_support  # noqa: E402 - skips without a browser
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 from geometry_msgs.msg import AccelStamped  # noqa: E402
 from rclpy.duration import Duration  # noqa: E402
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, LivelinessPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
-from selenium.webdriver.chrome.options import Options  # noqa: E402
-from selenium.webdriver.chrome.service import Service  # noqa: E402
-from selenium.webdriver.common.by import By  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
+
+from browser_support import By, chromium  # noqa: E402
 
 from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
 from rescue_craft_sim.ros import conversions, qos  # noqa: E402
@@ -128,20 +121,14 @@ class StandInAdvisor:
 
 
 def wait_for(condition, timeout_s: float, what: str, advisor: StandInAdvisor = None, graph=None):
-    deadline = time.monotonic() + timeout_s
-    while True:
+    def pump() -> None:
         if advisor is not None:
             advisor.pump()
         if graph is not None:
             graph.executor.spin_once(timeout_sec=0.02)
-        value = condition()
-        if value:
-            return value
-        if graph is not None and graph.supervisor.exited():
-            raise AssertionError(f'bridge_display exited while waiting for {what}: {graph.log("bridge_display")}')
-        if time.monotonic() > deadline:
-            raise AssertionError(f'timed out after {timeout_s} s waiting for {what}')
-        time.sleep(0.05)
+            if graph.supervisor.exited():
+                raise AssertionError(f'bridge_display exited while waiting for {what}: {graph.log("bridge_display")}')
+    return browser_support.wait_for(condition, what, timeout_s, pump, poll_s=0.05)
 
 
 def http_state(port: int):
@@ -150,18 +137,8 @@ def http_state(port: int):
 
 @pytest.fixture
 def browser():
-    os.environ['SE_OFFLINE'] = 'true'  # never let Selenium Manager fetch a driver
-    options = Options()
-    options.binary_location = CHROMIUM
-    for arg in ('--headless=new', '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage',
-                '--window-size=1280,1100', '--hide-scrollbars', '--no-first-run', '--disable-extensions'):
-        options.add_argument(arg)
-    driver = webdriver.Chrome(service=Service(executable_path=CHROMEDRIVER), options=options)
-    driver.set_page_load_timeout(30)
-    try:
+    with chromium('1280,1100', page_load_timeout_s=30) as driver:
         yield driver
-    finally:
-        driver.quit()
 
 
 def shown(driver) -> tuple:

@@ -9,23 +9,11 @@ Content-Security-Policy still keeps their inline handler from running.
 """
 from __future__ import annotations
 
-import os
-import shutil
 import time
 
 import pytest
 
-CHROMIUM = shutil.which('chromium') or '/usr/bin/chromium'
-CHROMEDRIVER = shutil.which('chromedriver') or '/usr/bin/chromedriver'
-if not (os.access(CHROMIUM, os.X_OK) and os.access(CHROMEDRIVER, os.X_OK)):
-    pytest.skip('Chromium and its driver are not installed (Debian packages chromium, chromium-driver; '
-                'scripts/install_browser.sh installs them as root)', allow_module_level=True)
-webdriver = pytest.importorskip('selenium.webdriver', reason='selenium is not installed (requirements.txt)')
-
-from selenium.webdriver.chrome.options import Options  # noqa: E402
-from selenium.webdriver.chrome.service import Service  # noqa: E402
-from selenium.webdriver.common.by import By  # noqa: E402
-
+from browser_support import By, chromium, wait_for  # noqa: E402 - skips without a browser
 from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
 from rescue_craft_sim.display.bridge_view import BridgeView  # noqa: E402
 from rescue_craft_sim.display.web_server import WebServer  # noqa: E402
@@ -35,32 +23,10 @@ PHASE = '<b onmouseover=alert(1)>lowering</b>'
 WINDOW = 'wait 10 s <script>window.pwned = "window"</script>'
 
 
-def wait_for(condition, timeout_s: float, what: str):
-    deadline = time.monotonic() + timeout_s
-    while True:
-        value = condition()
-        if value:
-            return value
-        if time.monotonic() > deadline:
-            raise AssertionError(f'timed out after {timeout_s} s waiting for {what}')
-        time.sleep(0.1)
-
-
 @pytest.fixture
 def browser():
-    os.environ['SE_OFFLINE'] = 'true'  # never let Selenium Manager fetch a driver
-    options = Options()
-    options.binary_location = CHROMIUM
-    for arg in ('--headless=new', '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run',
-                '--disable-extensions', '--disable-background-networking', '--disable-component-update',
-                '--disable-sync'):
-        options.add_argument(arg)
-    driver = webdriver.Chrome(service=Service(executable_path=CHROMEDRIVER), options=options)
-    driver.set_page_load_timeout(30)
-    try:
+    with chromium('1280,900', page_load_timeout_s=30) as driver:
         yield driver
-    finally:
-        driver.quit()
 
 
 @pytest.fixture
@@ -91,8 +57,8 @@ def page():
 
 def test_text_from_messages_is_shown_as_text_and_never_run(browser, page):
     browser.get(f'http://127.0.0.1:{page}/')
-    wait_for(lambda: browser.find_element(By.ID, 'connection').text == 'live', 30, 'the feed')
-    wait_for(lambda: browser.find_element(By.ID, 'reason').text == REASON, 30, 'the reason, literally')
+    wait_for(lambda: browser.find_element(By.ID, 'connection').text == 'live', 'the feed', 30)
+    wait_for(lambda: browser.find_element(By.ID, 'reason').text == REASON, 'the reason, literally', 30)
     assert browser.find_element(By.ID, 'phase').text == PHASE
     assert browser.find_element(By.ID, 'sea').text == '<script>window.pwned = "sea"</script>'
     assert browser.find_element(By.ID, 'design').text == '<i>x</i>'

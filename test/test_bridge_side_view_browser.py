@@ -19,36 +19,12 @@ from types import SimpleNamespace
 
 import pytest
 
-CHROMIUM = shutil.which('chromium') or '/usr/bin/chromium'
-CHROMEDRIVER = shutil.which('chromedriver') or '/usr/bin/chromedriver'
-if not (os.access(CHROMIUM, os.X_OK) and os.access(CHROMEDRIVER, os.X_OK)):
-    pytest.skip('Chromium and its driver are not installed (Debian packages chromium, chromium-driver; '
-                'scripts/install_browser.sh installs them as root)', allow_module_level=True)
-webdriver = pytest.importorskip('selenium.webdriver', reason='selenium is not installed (requirements.txt)')
-
-from selenium.webdriver.chrome.options import Options  # noqa: E402
-from selenium.webdriver.chrome.service import Service  # noqa: E402
-from selenium.webdriver.common.by import By  # noqa: E402
-
+from browser_support import By, chromium, wait_for  # noqa: E402 - skips without a browser
 from rescue_craft_sim.craft.parameters import load_launch_config  # noqa: E402
 from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
 from rescue_craft_sim.display.bridge_view import BridgeView  # noqa: E402
 from rescue_craft_sim.display.web_server import WebServer  # noqa: E402
 from rescue_craft_sim.live.scene import DEFAULT_DECK_HEIGHT_M, scene_geometry  # noqa: E402
-
-WAIT_S = 60.0   # generous: the browser shares the machine with other work
-
-
-def wait_for(condition, what: str, timeout_s: float = WAIT_S):
-    deadline = time.monotonic() + timeout_s
-    while True:
-        value = condition()
-        if value:
-            return value
-        if time.monotonic() > deadline:
-            raise AssertionError(f'timed out after {timeout_s} s waiting for {what}')
-        time.sleep(0.1)
-
 
 def odom(y: float, z: float, roll: float = 0.0):
     """What the builder reads of a nav_msgs/Odometry."""
@@ -91,20 +67,9 @@ class Feed:
 
 @pytest.fixture
 def browser():
-    os.environ['SE_OFFLINE'] = 'true'  # never let Selenium Manager fetch a driver
-    options = Options()
-    options.binary_location = CHROMIUM
-    for arg in ('--headless=new', '--no-sandbox', '--disable-gpu', '--disable-dev-shm-usage', '--no-first-run',
-                '--disable-extensions', '--disable-background-networking', '--disable-component-update',
-                '--disable-sync', '--window-size=1400,1000', '--hide-scrollbars',
-                '--autoplay-policy=no-user-gesture-required'):   # the beep without a click on the page
-        options.add_argument(arg)
-    driver = webdriver.Chrome(service=Service(executable_path=CHROMEDRIVER), options=options)
-    driver.set_page_load_timeout(60)
-    try:
+    # the beep without a click on the page
+    with chromium('1400,1000', ('--autoplay-policy=no-user-gesture-required',)) as driver:
         yield driver
-    finally:
-        driver.quit()
 
 
 @pytest.fixture

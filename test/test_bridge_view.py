@@ -297,6 +297,47 @@ def test_the_windows_own_stale_and_a_malformed_window_are_stale_with_their_reaso
     assert bridge.shown(1000.0) == ('STALE', "unknown launch_window level 'SOON'")
 
 
+def timeline(bridge, ros_now_s):
+    return bridge.view.snapshot(ros_now_s)['launch_window']['timeline']
+
+
+def test_the_window_timeline_gives_the_window_in_seconds_from_now(policy):
+    """Best start, validity and candidates as s from ROS now on the search horizon's axis;
+    STALE (expired, or the advisory STALE) greys it with the window's reason."""
+    bridge = Bridge(policy)
+    candidates = [{'start_s': 1000.0 + 5.0 * k, 'p_exceed': 0.01, 'level': 'GO'} for k in range(19)]
+    bridge.window(stamp_s=1000.0, best_start_s=1010.0, valid_until_s=1015.0, candidates=json.dumps(candidates))
+    line = timeline(bridge, 1002.0)
+    assert line['horizon_s'] == 90.0 and line['stale'] is False and line['level'] == 'GO'
+    assert (line['best_start_in_s'], line['valid_from_in_s'], line['valid_until_in_s']) == (8.0, -2.0, 13.0)
+    assert [c['in_s'] for c in line['candidates']][:3] == [-2.0, 3.0, 8.0] and len(line['candidates']) == 19
+    assert line['timed_entry'] is False and line['best_entry_in_s'] is None
+    json.dumps(line, allow_nan=False)
+    line = timeline(bridge, 1015.5)                           # best start + grace passed: expired
+    assert line['stale'] is True and line['stale_reason'] == 'best start 1010.0 s has passed (grace 5 s)'
+    assert line['best_start_in_s'] == -5.5
+    bridge.advisory = 'STALE'
+    bridge.beat()
+    line = timeline(bridge, 1002.0)
+    assert (line['stale'], line['stale_reason']) == (True, 'advisory STALE')
+
+
+def test_the_timeline_of_a_timed_entry_and_of_unreadable_candidates(policy):
+    bridge = Bridge(policy)
+    bridge.window(stamp_s=1000.0, best_start_s=1000.0, valid_until_s=1045.0, timed_entry='true',
+                  best_entry_s='1040.000000', candidates=json.dumps([{'start_s': 1000.0, 'entry_s': 1030.0,
+                                                                      'level': 'CAUTION'}]))
+    line = timeline(bridge, 1001.0)
+    assert line['timed_entry'] is True and line['best_entry_in_s'] == 39.0
+    assert line['candidates'] == [{'in_s': 29.0, 'level': 'CAUTION'}]   # entries on a timed axis
+    for bad in ('not json', '{"a": 1}', '[1, {"start_s": "x", "level": "GO"}, {"start_s": 1, "level": "SOON"}]'):
+        bridge.window(candidates=bad)
+        assert timeline(bridge, 1001.0)['candidates'] == []
+    assert BridgeView(policy, window_horizon_s=120.0).window_horizon_s == 120.0
+    with pytest.raises(ValueError, match='window_horizon_s'):
+        BridgeView(policy, window_horizon_s=0.0)
+
+
 def test_a_window_is_never_go_beside_a_stale_advisory(policy):
     bridge = Bridge(policy)
     bridge.window()

@@ -36,6 +36,12 @@ without middleware or a browser:
   ``valid_until_s`` have not passed (ROS time; the times must be written exactly, to 1 s or
   better), and the shown advisory is not STALE: otherwise STALE with the reason. A window
   is never shown as GO beside a STALE advisory.
+- **Window timeline** (:meth:`BridgeView.window_timeline`): a time axis from ROS now over the
+  window search horizon (``window_horizon_s``, the window node's ``horizon_s``), with the
+  window's best start (and, for a timed entry, its best water entry), its validity (from its
+  search's ``stamp_s`` to ``valid_until_s``) and its candidates, all as seconds from now
+  from the message's absolute times. It is ``stale`` (greyed, its best start never drawn
+  as a valid "launch now") whenever the window shown is STALE, by the rules above.
 - **Side view** of the launch (:meth:`BridgeView.side_view`): the picture the ``scene`` node
   draws (:class:`rescue_craft_sim.live.scene.SceneBuilder`, fed the same messages: hull,
   davit or boom, wire, craft, sea surface), as 2-D points (``u`` m outboard of the
@@ -53,6 +59,7 @@ without middleware or a browser:
 from __future__ import annotations
 
 import decimal
+import json
 import math
 from collections import deque
 from dataclasses import dataclass, field
@@ -84,6 +91,8 @@ SIDE_VIEW_BELOW_M = 8.0
 SIDE_VIEW_ABOVE_HEAD_M = 3.0
 """m drawn above the highest davit head (the nock, or the boom's reach above its hinge)."""
 LOWERING_PHASES = ('lowering', 'splash_zone')
+TIMELINE_MAX_CANDIDATES = 200
+"""Candidates drawn at most (the shipped search has 19: 90 s every 5 s); more are left off."""
 WINDOW_TIME_RESOLUTION_S = 1.0
 """A window's times written coarser than this (``'%.6g'`` of a wall-clock time: 10^4 s)
 cannot be checked against the clock: the window is shown STALE."""
@@ -222,6 +231,8 @@ class BridgeView:
     steady: Callable[[], float] = field(default=lambda: 0.0)
     window_start_grace_s: float = WindowSettings.start_grace_s
     """s a window's best start may lie in the past (the window node's ``start_grace_s``)."""
+    window_horizon_s: float = WindowSettings.horizon_s
+    """s of the window timeline's axis from now (the window node's search ``horizon_s``)."""
     scene_geometries: Mapping[str, SceneGeometry] = field(default_factory=dict)
     """The side view's geometry per design (``scene.scene_geometry``); none: no side view."""
     _advisory: Optional[_Received] = None
@@ -244,6 +255,8 @@ class BridgeView:
             raise ValueError(f'heartbeat_timeout_s {bad}')
         if not (self.window_start_grace_s >= 0 and math.isfinite(self.window_start_grace_s)):
             raise ValueError(f'window_start_grace_s = {self.window_start_grace_s} must be a finite number >= 0')
+        if not (self.window_horizon_s > 0 and math.isfinite(self.window_horizon_s)):
+            raise ValueError(f'window_horizon_s = {self.window_horizon_s} must be a finite number > 0')
         if not (self.history_s > 0 and math.isfinite(self.history_s)):
             raise ValueError(f'history_s = {self.history_s} must be a finite number > 0')
         if not (self.bin_s > 0 and math.isfinite(self.bin_s)):
@@ -415,6 +428,34 @@ class BridgeView:
             return Level.STALE, 'advisory STALE'
         return window.level, ''
 
+    def window_timeline(self, ros_now_s: float, shown: Tuple[str, str]) -> Dict[str, object]:
+        """The window on a time axis from now (module docstring), ``shown`` the window's
+        (level, STALE reason) on screen. Times are s from ``ros_now_s``; one the message does
+        not give exactly (or no clock) is None, and the timeline is then stale anyway."""
+        assert self._window is not None
+        values = self._window.values
+
+        def in_s(key: str) -> Optional[float]:
+            t_s, bad = _window_time(values, key)
+            return None if bad or not math.isfinite(ros_now_s) else t_s - ros_now_s
+
+        candidates: List[Dict[str, object]] = []
+        timed = 'best_entry_s' in values
+        try:
+            listed = json.loads(values.get('candidates', '[]'))
+        except ValueError:
+            listed = []
+        for item in listed if isinstance(listed, list) and math.isfinite(ros_now_s) else []:
+            t_s = _float(str(item.get('entry_s' if timed else 'start_s'))) if isinstance(item, dict) else math.nan
+            level = item.get('level') if isinstance(item, dict) else None
+            if math.isfinite(t_s) and level in LEVELS and len(candidates) < TIMELINE_MAX_CANDIDATES:
+                candidates.append({'in_s': t_s - ros_now_s, 'level': level})
+        return {'horizon_s': self.window_horizon_s, 'stale': shown[0] == Level.STALE, 'stale_reason': shown[1],
+                'level': shown[0], 'timed_entry': timed, 'best_start_in_s': in_s('best_start_s'),
+                'best_entry_in_s': in_s('best_entry_s') if timed else None,
+                'valid_from_in_s': in_s('stamp_s'), 'valid_until_in_s': in_s('valid_until_s'),
+                'candidates': candidates}
+
     def _acceleration_envelope(self) -> Dict[str, List[Optional[float]]]:
         bins: Dict[int, List[float]] = {}
         order: List[int] = []
@@ -533,7 +574,8 @@ class BridgeView:
                       'published_level': self._window.level, 'message': self._window.reason,
                       'values': self._window.values,
                       'received_s_ago': now - self._window.received_steady_s,
-                      'publisher_alive': self._window_alive, 'writers': self._window_writers}
+                      'publisher_alive': self._window_alive, 'writers': self._window_writers,
+                      'timeline': self.window_timeline(ros_now_s, shown_window)}
         return {
             'level': level,
             'stale_reason': override,

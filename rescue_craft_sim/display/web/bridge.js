@@ -142,11 +142,13 @@
       $('window').textContent = 'none published';
       $('window').dataset.level = '';
       $('window-detail').textContent = '';
+      drawTimeline(null, 'STALE', 'no launch window published');
       return;
     }
     let level = LEVELS.indexOf(w.level) < 0 ? 'STALE' : w.level;
     let why = w.stale_reason || (level === 'STALE' ? 'not valid' : '');
     if (level !== 'STALE' && advisoryLevel === 'STALE') { level = 'STALE'; why = 'advisory STALE'; }
+    drawTimeline(w.timeline, level, why);
     $('window').textContent = level + ': ' + (level === 'STALE' ? why : (w.message || ''));
     $('window').dataset.level = level;
     let detail = w.received_s_ago === null || w.received_s_ago === undefined ? ''
@@ -254,6 +256,76 @@
     $('accel-latest').textContent = a.latest_t_s === null ? 'no craft acceleration received'
       : 'latest: a_y ' + a.latest_y_g.toFixed(3) + ' g, a_z ' + a.latest_z_g.toFixed(3) + ' g'
         + (a.rejected ? ' (' + a.rejected + ' non-finite samples rejected)' : '');
+  }
+
+  // -- the window timeline: now at the left, the search horizon at the right; every time comes
+  // from the node as s from ROS now (bridge_view.window_timeline). STALE greys it and never
+  // labels a best start as one to act on.
+  const TIMELINE = { x0: 30, x1: 585, top: 6, axis: 42, label: 58 };
+  function setTimelineStale(stale, why) {
+    $('timeline-box').dataset.stale = stale ? 'true' : 'false';
+    $('timeline-stale').textContent = stale ? 'timeline STALE: ' + why : '';
+  }
+
+  function drawTimeline(tl, level, why) {
+    const stale = level === 'STALE';
+    if (tl === undefined) { setTimelineStale(true, why); return; }   // no new timeline: the last one, greyed
+    const group = $('timeline-drawing');
+    while (group.firstChild) { group.removeChild(group.firstChild); }
+    setTimelineStale(stale || !tl, why || 'no launch window');
+    if (!tl) { return; }
+    const span = tl.horizon_s;
+    const svg = $('window-timeline');
+    svg.dataset.x0 = String(TIMELINE.x0);
+    svg.dataset.x1 = String(TIMELINE.x1);
+    svg.dataset.horizonS = String(span);
+    const inView = (s) => s !== null && s !== undefined && s >= 0 && s <= span;
+    const X = (s) => TIMELINE.x0 + (TIMELINE.x1 - TIMELINE.x0) * Math.min(Math.max(s, 0), span) / span;
+    const text = (x, y, words, cls, anchor) => {
+      const t = svgElement('text', { x: x.toFixed(2), y: y, 'text-anchor': anchor || 'middle' }, cls);
+      t.textContent = words;
+      group.appendChild(t);
+      return t;
+    };
+    const from = tl.valid_from_in_s, until = tl.valid_until_in_s;
+    if (from !== null && until !== null && until > 0 && from < span) {   // the window's validity
+      const band = svgElement('rect', { x: X(from).toFixed(2), y: TIMELINE.axis - 9,
+        width: Math.max(1, X(until) - X(from)).toFixed(2), height: 18 }, 'tl-valid');
+      band.setAttribute('id', 'timeline-valid');
+      group.appendChild(band);
+    }
+    group.appendChild(svgElement('line', { x1: TIMELINE.x0, y1: TIMELINE.axis, x2: TIMELINE.x1, y2: TIMELINE.axis },
+      'tl-axis'));
+    const step = span <= 120 ? 10 : span <= 300 ? 30 : 60;
+    for (let s = 0; s <= span + 1e-9; s += step) {
+      group.appendChild(svgElement('line', { x1: X(s), y1: TIMELINE.axis - 3, x2: X(s), y2: TIMELINE.axis + 3 },
+        'tl-tick'));
+      text(X(s), TIMELINE.label, s === 0 ? 'now' : '+' + s.toFixed(0) + ' s', 'tl-label');
+    }
+    (tl.candidates || []).forEach((c) => {
+      if (!inView(c.in_s) || LEVELS.indexOf(c.level) < 0) { return; }
+      group.appendChild(svgElement('circle', { cx: X(c.in_s).toFixed(2), cy: TIMELINE.axis, r: 3 },
+        'tl-cand-' + c.level));
+    });
+    if (tl.timed_entry && inView(tl.best_entry_in_s)) {
+      const entry = svgElement('line', { x1: X(tl.best_entry_in_s).toFixed(2), y1: TIMELINE.top + 10,
+        x2: X(tl.best_entry_in_s).toFixed(2), y2: TIMELINE.axis + 9 }, 'tl-entry');
+      entry.setAttribute('id', 'timeline-entry');
+      entry.dataset.inS = tl.best_entry_in_s.toFixed(3);
+      group.appendChild(entry);
+    }
+    if (tl.best_start_in_s !== null && tl.best_start_in_s <= span) {
+      const s = Math.max(0, tl.best_start_in_s);
+      const best = svgElement('line', { x1: X(s).toFixed(2), y1: TIMELINE.top + 10, x2: X(s).toFixed(2),
+        y2: TIMELINE.axis + 9 }, 'tl-best');
+      best.setAttribute('id', 'timeline-best');
+      best.dataset.inS = tl.best_start_in_s.toFixed(3);
+      group.appendChild(best);
+      const words = stale ? 'last best start (not valid now)'
+        : (s < 0.5 ? 'best start: now' : 'best start in ' + secs(s));
+      const anchor = X(s) < TIMELINE.x0 + 60 ? 'start' : X(s) > TIMELINE.x1 - 60 ? 'end' : 'middle';
+      text(X(s), TIMELINE.top + 6, words, 'tl-best-label', anchor).setAttribute('id', 'timeline-best-label');
+    }
   }
 
   // -- the side view: points from the node (bridge_view.side_view, the scene node's geometry), in

@@ -156,9 +156,10 @@ class BridgeDisplayNode(Node):
             policy = load_limit_policy(path if path.is_absolute() else config_dir() / path)
             geometries = {design: scene_geometry(load_launch_config(design), values['launch_side'],
                                                  DEFAULT_DECK_HEIGHT_M) for design in DESIGNS}
+            window = load_window_settings()   # the window node's grace and search horizon
             view = BridgeView(policy, design=values['design'], heartbeat_timeout_s=values['heartbeat_timeout_s'],
                               history_s=values['history_s'], steady=time.monotonic,
-                              window_start_grace_s=load_window_settings().start_grace_s,
+                              window_start_grace_s=window.start_grace_s, window_horizon_s=window.horizon_s,
                               scene_geometries=geometries)
             with self._lock:
                 if self._view is not None:

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 import copy
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Callable, Dict, Optional, Sequence, Tuple
 
@@ -64,6 +64,9 @@ class Advisory:
     values: Dict[str, str]
     stamp_s: float
     wall_time_s: float = field(default=0.0, compare=False)
+    prediction: Any = field(default=None, compare=False, repr=False)
+    """The ensemble it was decided from, without the per-run peaks (None: no ensemble, e.g.
+    STALE or a failed prediction): what its decision record is written from."""
 
     def __post_init__(self) -> None:
         if self.level not in LEVELS:
@@ -313,7 +316,8 @@ def advisory_from_prediction(prediction: EnsemblePrediction, policy: LimitPolicy
     values['level'] = decision.level
     values['limiting_criterion'] = decision.limiting or 'none'
     values.update(extra_values or {})
-    return Advisory(decision.level, decision.reason, values, float(stamp_s), prediction.wall_time_s)
+    return Advisory(decision.level, decision.reason, values, float(stamp_s), prediction.wall_time_s,
+                    prediction=replace(prediction, peaks=()))   # the peaks: large, and no record shows them
 
 
 # --------------------------------------------------------------------------- live advisor

@@ -186,6 +186,7 @@ class AdvisorCore:
         self.closing = False
         self.predictions = 0
         self.last_prediction_wall_s = float('nan')
+        self.last_prediction: Optional[Advisory] = None   # the latest published one with its ensemble
         self._out: List[Sent] = []
 
     # -------------------------------------------------------------------- set-up
@@ -360,6 +361,8 @@ class AdvisorCore:
         chosen = self.publication.prediction_done(advisory, generation, self.advisor.check_stale(self.clock.now_s()))
         if chosen is advisory:
             self.advisor.last_advisory = advisory
+            if advisory.prediction is not None:
+                self.last_prediction = advisory
         if chosen is not None:
             self._send(chosen)
 

@@ -1,6 +1,7 @@
 """A decision record a permit to work can carry: one printable, self-contained HTML page.
 
-What it holds (``predict --report decision.html``): the inputs (sea state, sea direction as
+What it holds (``predict --report decision.html``, and the ``launch_advisor`` node's
+``~/write_decision_record`` service for its latest prediction): the inputs (sea state, sea direction as
 the model takes it, design, runs and seeds, the configuration and its overrides), the
 model version and the limit policy's name, triggers and confidence, the verdict with its
 reason, the criteria table, the exceedance plot (inline PNG, base64: the page fetches
@@ -8,15 +9,27 @@ nothing), and when (UTC) and by what (program, version, command line, host) it w
 
 The page has no script, no stylesheet link and no remote address: it reads the same
 printed, offline or mailed. Every text from the inputs is HTML-escaped.
+
+Both writers use :func:`decision_record_html` with :func:`record_headline`; the advisor's
+record (:func:`advisor_record`) takes the verdict of the advisory it publishes now: when that
+is no longer its latest prediction (STALE data, a prediction running for new inputs), the
+record says so, STALE, and shows the last prediction's criteria as not valid now.
 """
 from __future__ import annotations
 
 import base64
+import datetime
 import html
 import io
 import math
+import os
+import socket
+import sys
 from dataclasses import dataclass
+from importlib import metadata
 from typing import Any, List, Mapping, Optional, Sequence, Tuple
+
+from rescue_craft_sim import MODEL_VERSION
 
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.limits import LimitPolicy
@@ -35,6 +48,137 @@ class RecordContext:
     host: str
     model_version: str
     inputs: Tuple[Tuple[str, str], ...]   # (label, value) rows of the inputs table
+
+
+def record_context(program: str, command_line: str, inputs: Tuple[Tuple[str, str], ...]) -> RecordContext:
+    """A record made now (UTC) on this host by ``program`` of this package."""
+    try:
+        version = metadata.version('rescue_craft_sim')
+    except metadata.PackageNotFoundError:
+        version = 'unknown'
+    return RecordContext(
+        made_at_utc=datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ'),
+        made_by=f'{program} (package {version}, Python {sys.version.split()[0]})', command_line=command_line,
+        host=socket.gethostname(), model_version=MODEL_VERSION, inputs=inputs)
+
+
+def record_headline(prediction: Any, advisory: Any) -> str:
+    """The decision line: the level once (the reason starts with it, "NO-GO: ..."). A GO with
+    no run at any CAUTION or NO-GO level says so, instead of naming a 'highest risk' that no
+    run showed."""
+    items = list(prediction.criteria.values())
+    if advisory.level == Level.GO and items and not any(i.n_exceed or i.n_caution for i in items):
+        return (f'GO: none of the {prediction.n_valid} runs reached a CAUTION or NO-GO level; every '
+                f'upper bound at {100 * prediction.confidence:.0f} % confidence is below its trigger')
+    return _leveled(advisory)
+
+
+def _leveled(advisory: Any) -> str:
+    return advisory.reason if advisory.reason.startswith(advisory.level) else f'{advisory.level}: {advisory.reason}'
+
+
+@dataclass(frozen=True)
+class AdvisorRecord:
+    """What the advisor's record is made of: the ensemble, the advisory whose level is the
+    verdict, and the decision line."""
+
+    prediction: Any
+    advisory: Any
+    headline: str
+
+
+def advisor_record(last: Any, current: Any) -> Tuple[Optional[AdvisorRecord], str]:
+    """The record of the advisor's latest prediction ``last`` (an Advisory with its ensemble)
+    under the advisory it publishes now, ``current``: (record, '') or (None, why there is
+    none). The verdict is ``current``'s level: a record never says GO for data gone stale."""
+    if last is None or getattr(last, 'prediction', None) is None:
+        now = f' (the advisory now: {_leveled(current)})' if current is not None else ''
+        return None, f'no prediction yet{now}'
+    if current is None or (current.level, current.reason, current.stamp_s) == (last.level, last.reason,
+                                                                                 last.stamp_s):
+        return AdvisorRecord(last.prediction, last, record_headline(last.prediction, last)), ''
+    headline = (f'{_leveled(current)}. The criteria below are those of the latest prediction ({last.level}, '
+                f'made for ROS time {last.stamp_s:.3f} s): not valid now.')
+    return AdvisorRecord(last.prediction, current, headline), ''
+
+
+def direction_text(waves: Any) -> str:
+    """The sea's directions as the launch model takes them (MODEL.md §12)."""
+    spread = 'long-crested' if waves.spreading_n is None else f'spread cos^{waves.spreading_n:g}'
+    words = f'wind sea from {waves.direction_deg:g} deg off the bow (90: beam, launch side), {spread}'
+    if waves.swell_hs_m > 0:
+        words += f'; swell Hs {waves.swell_hs_m:g} m, Tp {waves.swell_tp_s:g} s from {waves.swell_direction_deg:g} deg'
+    return words + f'; wave at the craft: {waves.near_field}'
+
+
+def _sea_rows(sea: Any, design: str) -> List[Tuple[str, str]]:
+    return [('design', design),
+            ('sea state', f'{sea.name}: Hs {sea.hs_m:g} m, Tp {sea.tp_s:g} s, spectrum {sea.spectrum}'
+                          + (f' (gamma {sea.gamma:g})' if sea.spectrum == 'jonswap' else '')),
+            ('wind', f'{sea.wind_mean_kn:g} kn mean, {sea.wind_std_kn:g} kn standard deviation of the gusts')]
+
+
+def advisor_input_rows(advisory: Any, prediction: Any, launch_side: str, waves: Any) -> Tuple[Tuple[str, str], ...]:
+    """The inputs table of the advisor's record: the ensemble's sea and design, the sea's
+    directions, and the motion input the prediction rested on (the advisory's values)."""
+    values = advisory.values
+    source = values.get('source', prediction.source)
+    rows = _sea_rows(prediction.sea, prediction.design)
+    rows += [('sea direction', direction_text(waves)), ('launch side', launch_side),
+             ('source of the conditions',
+              'the FPSO motion measured by the sensors (its spectrum)' if source == 'measured_window'
+              else 'the sea state (the sea_state topic or the node\'s parameters)'),
+             ('motion input', f'{values.get("window_s", "?")} s window, {values.get("samples_accepted", "?")} '
+                              f'samples accepted, newest {values.get("input_age_s", "?")} s old when predicted; '
+                              f'rejected: {values.get("rejected_non_finite", "0")} non-finite, '
+                              f'{values.get("rejected_out_of_order", "0")} out of order'),
+             ('prediction for ROS time', f'{advisory.stamp_s:.3f} s')]
+    return tuple(rows)
+
+
+def write_record_file(path: str, text: str) -> None:
+    """Write the record whole or not at all (a ``.partial`` file renamed into place); OSError
+    on failure, the partial file removed."""
+    partial = f'{path}.partial'
+    try:
+        with open(partial, 'w', encoding='utf-8') as stream:
+            stream.write(text)
+        os.replace(partial, path)
+    except OSError:
+        if os.path.exists(partial):
+            os.unlink(partial)
+        raise
+
+
+def default_record_dir() -> str:
+    """Where the advisor writes its records unless told: ``$ROS_HOME/decision_records``
+    (``ROS_HOME`` defaults to ``~/.ros``, where ROS keeps its logs)."""
+    ros_home = os.environ.get('ROS_HOME') or os.path.join(os.path.expanduser('~'), '.ros')
+    return os.path.join(ros_home, 'decision_records')
+
+
+def write_advisor_record(folder: str, last: Any, current: Any, policy: LimitPolicy, launch_side: str, waves: Any,
+                         program: str, request: str) -> Tuple[bool, str]:
+    """Write the advisor's record (:func:`advisor_record`) into ``folder`` (made if need be)
+    as ``decision_record_<UTC time>_<verdict>.html``: (True, its absolute path) or (False,
+    why none was written: no prediction yet, the folder or the file could not be written)."""
+    record, why = advisor_record(last, current)
+    if record is None:
+        return False, f'no decision record written: {why}'
+    folder = os.path.abspath(os.path.expanduser(folder or default_record_dir()))
+    context = record_context(program, request, advisor_input_rows(last, record.prediction, launch_side, waves))
+    text = decision_record_html(record.prediction, record.advisory, record.headline, policy, context)
+    stem = f'decision_record_{context.made_at_utc.replace("-", "").replace(":", "")}_{record.advisory.level}'
+    try:
+        os.makedirs(folder, exist_ok=True)
+        path, n = os.path.join(folder, f'{stem}.html'), 1
+        while os.path.exists(path):   # two requests within a second: never overwrite a record
+            n += 1
+            path = os.path.join(folder, f'{stem}_{n}.html')
+        write_record_file(path, text)
+    except OSError as error:
+        return False, f'no decision record written: folder {folder}: {error.strerror or error}'
+    return True, path
 
 
 def _pct(value: Optional[float]) -> str:
@@ -184,10 +328,7 @@ regulation; the master and the person in charge decide.</small></p>
 def input_rows(sea: Any, design: str, config_dir: Optional[str], overrides: Mapping[str, Any],
                launch_side: str) -> Tuple[Tuple[str, str], ...]:
     """The inputs table of a ``predict`` run."""
-    rows = [('design', design),
-            ('sea state', f'{sea.name}: Hs {sea.hs_m:g} m, Tp {sea.tp_s:g} s, spectrum {sea.spectrum}'
-                          + (f' (gamma {sea.gamma:g})' if sea.spectrum == 'jonswap' else '')),
-            ('wind', f'{sea.wind_mean_kn:g} kn mean, {sea.wind_std_kn:g} kn standard deviation of the gusts'),
+    rows = _sea_rows(sea, design) + [
             ('sea direction', 'long-crested from the beam on the launch side, wind from the same side (the '
                               'model plane of MODEL.md §1: the worst case)'),
             ('launch side', launch_side),

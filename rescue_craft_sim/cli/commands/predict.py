@@ -2,16 +2,12 @@
 from __future__ import annotations
 
 import argparse
-import datetime
 import math
 import os
 import shlex
-import socket
 import sys
-from importlib import metadata
 from typing import TYPE_CHECKING, Any, Dict, Optional, Tuple
 
-from rescue_craft_sim import MODEL_VERSION
 from rescue_craft_sim.settings.choices import DESIGNS, MAX_HEADING_OFFSET_DEG, POLICY_HELP, SIDE_CHOICES
 from rescue_craft_sim.decision.levels import Level
 # light: distributed loads only when a scheduler is asked for
@@ -108,15 +104,10 @@ def prediction_to_json(prediction: EnsemblePrediction, advisory: Any) -> Dict[st
 
 
 def _headline(prediction: EnsemblePrediction, advisory: Any) -> str:
-    """The decision line: the level once (the reason starts with it, "NO-GO: ..."). A GO with
-    no run at any CAUTION or NO-GO level says so, instead of naming a 'highest risk' that no
-    run showed."""
-    items = list(prediction.criteria.values())
-    if advisory.level == Level.GO and items and not any(i.n_exceed or i.n_caution for i in items):
-        return (f'GO: none of the {prediction.n_valid} runs reached a CAUTION or NO-GO level; every '
-                f'upper bound at {100 * prediction.confidence:.0f} % confidence is below its trigger')
-    return advisory.reason if advisory.reason.startswith(advisory.level) else \
-        f'{advisory.level}: {advisory.reason}'
+    """The decision line (the decision record's, studies/decision_record.py)."""
+    # lazy: the record's module loads only when the command runs, never with the parser
+    from rescue_craft_sim.studies.decision_record import record_headline
+    return record_headline(prediction, advisory)
 
 
 def _print_text(prediction: EnsemblePrediction, advisory: Any, quantities: Dict[str, str]) -> None:
@@ -247,25 +238,14 @@ def _write_report(args: argparse.Namespace, prediction: Any, advisory: Any, poli
                   sea: Any) -> None:
     """The decision record (studies/decision_record.py), written whole or not at all."""
     # lazy: the record's module (numpy, matplotlib) loads only when a record is asked for
-    from rescue_craft_sim.studies.decision_record import RecordContext, decision_record_html, input_rows
+    from rescue_craft_sim.studies.decision_record import (decision_record_html, input_rows, record_context,
+                                                          record_headline, write_record_file)
+    context = record_context(
+        'rescue-craft-sim predict', 'rescue-craft-sim ' + shlex.join(getattr(args, 'argv', None) or sys.argv[1:]),
+        input_rows(sea, prediction.design, args.config, parse_overrides(args.set), config.fpso.launch_side))
+    text = decision_record_html(prediction, advisory, record_headline(prediction, advisory), policy, context)
     try:
-        version = metadata.version('rescue_craft_sim')
-    except metadata.PackageNotFoundError:
-        version = 'unknown'
-    context = RecordContext(
-        made_at_utc=datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%dT%H:%M:%SZ'),
-        made_by=f'rescue-craft-sim predict (package {version}, Python {sys.version.split()[0]})',
-        command_line='rescue-craft-sim ' + shlex.join(getattr(args, 'argv', None) or sys.argv[1:]),
-        host=socket.gethostname(), model_version=MODEL_VERSION,
-        inputs=input_rows(sea, prediction.design, args.config, parse_overrides(args.set), config.fpso.launch_side))
-    text = decision_record_html(prediction, advisory, _headline(prediction, advisory), policy, context)
-    partial = f'{args.report}.partial'
-    try:
-        with open(partial, 'w', encoding='utf-8') as stream:
-            stream.write(text)
-        os.replace(partial, args.report)
+        write_record_file(args.report, text)
     except OSError as error:
-        if os.path.exists(partial):
-            os.unlink(partial)
         raise OSError(error.errno, f'--report {args.report}: could not write the record: '
                       f'{error.strerror or error}') from error

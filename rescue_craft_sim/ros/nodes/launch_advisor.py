@@ -28,12 +28,13 @@ from __future__ import annotations
 import dataclasses
 import sys
 import time
-from concurrent.futures import Future
+from concurrent.futures import Future, ThreadPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Dict, List, Optional, Sequence, Set, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
+from rclpy.task import Future as RclpyFuture
 from std_srvs.srv import Trigger
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor
@@ -42,19 +43,23 @@ from rescue_craft_sim.live.advisor import (NAME, AdvisorCore, AdvisorStep, Predi
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.motion_input import FpsoMotionInput
-from rescue_craft_sim.ros.runtime import (CoreTimers, NodeClock, ValidatedParameters, run_node, specs_from_schema,
-                                          status_name)
+from rescue_craft_sim.ros.runtime import (CoreTimers, NodeClock, ParamSpec, ValidatedParameters, any_string, run_node,
+                                          specs_from_schema, status_name)
 from rescue_craft_sim.ros.sea_parameters import DIRECTION_PARAMETERS, SEA_PARAMETERS, launch_side_parameter
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 from rescue_craft_sim.ros.prediction_worker import PredictionWorker, predict_in_worker
 
 PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
 
+RECORD_DIR_PARAMETER = ParamSpec(
+    'decision_record_dir', '', 'folder of the decision records ~/write_decision_record writes (empty: '
+    '$ROS_HOME/decision_records, ROS_HOME defaulting to ~/.ros)', any_string)
+
 PARAMETERS = tuple(
     spec for group in parameter_schemas()
     for spec in (dataclasses.replace(s, read_only=True) if group.read_only else s
                  for s in specs_from_schema(group.cls, group.base, group.source))) + (
-    SEA_PARAMETERS + DIRECTION_PARAMETERS + (launch_side_parameter(),))
+    SEA_PARAMETERS + DIRECTION_PARAMETERS + (launch_side_parameter(), RECORD_DIR_PARAMETER))
 
 
 class WorkerJobs:
@@ -117,6 +122,8 @@ class LaunchAdvisorNode(Node):
                                        launch_side=self.params['launch_side'])
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self.create_service(Trigger, '~/predict', self._on_predict_request)
+        self._record_thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix='decision_record')
+        self.create_service(Trigger, '~/write_decision_record', self._on_write_decision_record)
         self._check_publishers()
         self._run(self._core.on_start())
 
@@ -130,6 +137,8 @@ class LaunchAdvisorNode(Node):
         """add_post_set_parameters_callback (and once at start-up): the side effects."""
         settings, bounds, node_settings, sea = advisor_parameters(values)
         directions = advisor_directions(values)
+        if changed == {RECORD_DIR_PARAMETER.name}:   # where records go: nothing the prediction rests on
+            return
         if len(changed) == len(values):   # start-up
             self._core = AdvisorCore(settings, node_settings, sea, NodeClock(self), bounds=bounds, jobs=self._jobs,
                                      directions=directions)
@@ -172,6 +181,32 @@ class LaunchAdvisorNode(Node):
     def _on_predict_request(self, _request: Any, response: Any) -> Any:
         step, response.success, response.message = self._core.on_predict_request()
         self._run(step)
+        return response
+
+    async def _on_write_decision_record(self, _request: Any, response: Any) -> Any:
+        """The decision record of the latest prediction, under the advisory now (STALE says
+        STALE): success and its path, or not and why. Rendered on the record thread (the
+        plot takes a second or more on a loaded machine), so the motion callbacks and the
+        staleness check keep running while this request waits for it."""
+        # lazy: the record's module (matplotlib) loads only when a record is asked for
+        from rescue_craft_sim.studies.decision_record import write_advisor_record
+        core, name = self._core, self.get_fully_qualified_name()
+        job = self._record_thread.submit(   # what the record rests on, taken now
+            write_advisor_record, self.params[RECORD_DIR_PARAMETER.name], core.last_prediction,
+            core.publication.current, core.advisor.policy, self.params['launch_side'],
+            core.advisor.launch_config.waves, f'launch_advisor node {name}', f'service {name}/write_decision_record')
+        done = RclpyFuture()
+        job.add_done_callback(done.set_result)
+        await done   # the executor resumes this request once the thread is done
+        try:
+            response.success, response.message = job.result()
+        except Exception as error:  # noqa: BLE001 - a record that fails must never end the advisor
+            response.success, response.message = False, (f'no decision record written: '
+                                                          f'{type(error).__name__}: {error}')
+        if response.success:
+            self.get_logger().info(f'decision record written: {response.message}')
+        else:
+            self.get_logger().warning(response.message)
         return response
 
     def _check_publishers(self) -> None:
@@ -242,6 +277,7 @@ class LaunchAdvisorNode(Node):
         else:
             self._core.closing = True
         self._jobs.worker.kill()
+        self._record_thread.shutdown(wait=False)
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:

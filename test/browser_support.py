@@ -50,6 +50,19 @@ def chromium(window_size: str = '1400,1000', extra_args: Sequence[str] = (),
         driver.quit()
 
 
+@contextmanager
+def served(snapshot: Callable[[], Any], update_period_s: float = 0.25) -> Iterator[int]:
+    """The page's own server (display/web_server.py) on 127.0.0.1, any free port, fed by
+    ``snapshot`` (what the node would send: a BridgeView's): its port, stopped on leaving."""
+    from rescue_craft_sim.display.web_server import WebServer
+    server = WebServer('127.0.0.1', 0, snapshot, lambda: update_period_s)
+    port = server.start()
+    try:
+        yield port
+    finally:
+        server.stop()
+
+
 def wait_for(condition: Callable[[], Any], what: str, timeout_s: float = WAIT_S,
              pump: Callable[[], None] = lambda: None, poll_s: float = 0.1) -> Any:
     """``condition()``'s first truthy value, polled (``pump()`` before each poll: what a test

@@ -13,10 +13,9 @@ import time
 
 import pytest
 
-from browser_support import By, chromium, wait_for  # noqa: E402 - skips without a browser
+from browser_support import By, chromium, served, wait_for  # noqa: E402 - skips without a browser
 from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
 from rescue_craft_sim.display.bridge_view import BridgeView  # noqa: E402
-from rescue_craft_sim.display.web_server import WebServer  # noqa: E402
 
 REASON = 'CAUTION: <script>window.pwned = "reason"</script><img src=x onerror="window.pwned = \'img\'">'
 PHASE = '<b onmouseover=alert(1)>lowering</b>'
@@ -47,12 +46,8 @@ def page():
         state = view.snapshot(101.0)
         state['display'] = {'node': '/bridge_display', 'served_at_s': time.time(), 'update_period_s': 0.25}
         return state
-    server = WebServer('127.0.0.1', 0, snapshot, lambda: 0.25)
-    port = server.start()
-    try:
+    with served(snapshot) as port:
         yield port
-    finally:
-        server.stop()
 
 
 def test_text_from_messages_is_shown_as_text_and_never_run(browser, page):

@@ -19,11 +19,10 @@ from types import SimpleNamespace
 
 import pytest
 
-from browser_support import By, chromium, wait_for  # noqa: E402 - skips without a browser
+from browser_support import By, chromium, served, wait_for  # noqa: E402 - skips without a browser
 from rescue_craft_sim.craft.parameters import load_launch_config  # noqa: E402
 from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
 from rescue_craft_sim.display.bridge_view import BridgeView  # noqa: E402
-from rescue_craft_sim.display.web_server import WebServer  # noqa: E402
 from rescue_craft_sim.live.scene import DEFAULT_DECK_HEIGHT_M, scene_geometry  # noqa: E402
 
 def odom(y: float, z: float, roll: float = 0.0):
@@ -75,12 +74,8 @@ def browser():
 @pytest.fixture
 def page():
     feed = Feed()
-    server = WebServer('127.0.0.1', 0, feed.snapshot, lambda: 0.25)
-    port = server.start()
-    try:
+    with served(feed.snapshot) as port:
         yield feed, port
-    finally:
-        server.stop()
 
 
 def craft_drawn(driver):

@@ -16,10 +16,9 @@ import time
 
 import pytest
 
-from browser_support import By, chromium, wait_for  # noqa: E402 - skips without a browser
+from browser_support import By, chromium, served, wait_for  # noqa: E402 - skips without a browser
 from rescue_craft_sim.decision.limits import load_limit_policy  # noqa: E402
 from rescue_craft_sim.display.bridge_view import BridgeView  # noqa: E402
-from rescue_craft_sim.display.web_server import WebServer  # noqa: E402
 
 ROS_NOW_S = 1000.0       # the ROS time every snapshot is taken at (the page draws s from now)
 HORIZON_S = 90.0
@@ -61,20 +60,12 @@ class Feed:
 
 
 @pytest.fixture
-def browser():
-    with chromium('1400,1000') as driver:
-        yield driver
-
-
-@pytest.fixture
-def page():
+def opened():
+    """The feed, and the browser on the page it serves."""
     feed = Feed()
-    server = WebServer('127.0.0.1', 0, feed.snapshot, lambda: 0.25)
-    port = server.start()
-    try:
-        yield feed, port
-    finally:
-        server.stop()
+    with served(feed.snapshot) as port, chromium('1400,1000') as browser:
+        browser.get(f'http://127.0.0.1:{port}/')
+        yield feed, browser
 
 
 def drawn_best(driver):
@@ -92,9 +83,8 @@ def timeline_stale(driver) -> str:
     return driver.find_element(By.ID, 'timeline-box').get_attribute('data-stale')
 
 
-def test_the_timeline_draws_the_published_best_start_and_greys_when_stale(browser, page):
-    feed, port = page
-    browser.get(f'http://127.0.0.1:{port}/')
+def test_the_timeline_draws_the_published_best_start_and_greys_when_stale(opened):
+    feed, browser = opened
     wait_for(lambda: browser.find_element(By.ID, 'window').text == 'GO: wait 20 s', 'the window on the page')
     first = wait_for(lambda: drawn_best(browser), 'the best start drawn')
     assert first[0] == pytest.approx(20.0, abs=1e-3)           # as published: best_start_s - ROS now

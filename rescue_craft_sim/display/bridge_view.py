@@ -377,18 +377,26 @@ class BridgeView:
         advisory = self._advisory
         if advisory is None:
             return Level.STALE, 'no advisory received yet'
-        if self._advisor_writers == 0:
-            return Level.STALE, 'advisor gone: no advisory publisher (QoS matched count 0)'
-        several = several_writers(self._advisor_writers, topics.ADVISORY)
+        why = self._not_current(advisory, self._advisor_writers, self._advisor_alive, topics.ADVISORY,
+                                'advisor gone: no advisory publisher', 'advisor lost', 'advisory',
+                                'advisory heartbeat missing: nothing from the advisor')
+        return (Level.STALE, why) if why else (advisory.level, '')
+
+    def _not_current(self, received: _Received, writers: Optional[int], alive: Optional[bool], topic: str,
+                     gone: str, lost: str, noun: str, silent: str) -> Optional[str]:
+        """Why the last message of a publisher (advisor or window node) is not current, by the
+        QoS matched and liveliness events and its heartbeat; None: it is."""
+        if writers == 0:
+            return f'{gone} (QoS matched count 0)'
+        several = several_writers(writers, topic)
         if several:
-            return Level.STALE, several
-        if self._advisor_alive is False:
-            return Level.STALE, 'advisor lost (QoS liveliness): the last advisory is not current'
-        silent_s = self.steady() - advisory.received_steady_s
+            return several
+        if alive is False:
+            return f'{lost} (QoS liveliness): the last {noun} is not current'
+        silent_s = self.steady() - received.received_steady_s
         if silent_s > self.heartbeat_timeout_s:
-            return Level.STALE, (f'advisory heartbeat missing: nothing from the advisor for {silent_s:.1f} s '
-                             f'(> {self.heartbeat_timeout_s:g} s)')
-        return advisory.level, ''
+            return f'{silent} for {silent_s:.1f} s (> {self.heartbeat_timeout_s:g} s)'
+        return None
 
     def shown_window(self, ros_now_s: float) -> Optional[Tuple[str, str]]:
         """(window level on screen, why it is STALE) at ROS time ``ros_now_s``; None: no
@@ -396,17 +404,11 @@ class BridgeView:
         window = self._window
         if window is None:
             return None
-        if self._window_writers == 0:
-            return Level.STALE, 'window publisher gone (QoS matched count 0)'
-        several = several_writers(self._window_writers, topics.LAUNCH_WINDOW)
-        if several:
-            return Level.STALE, several
-        if self._window_alive is False:
-            return Level.STALE, 'window publisher lost (QoS liveliness): the last window is not current'
-        silent_s = self.steady() - window.received_steady_s
-        if silent_s > self.heartbeat_timeout_s:
-            return Level.STALE, (f'window heartbeat missing: nothing from launch_window for {silent_s:.1f} s '
-                             f'(> {self.heartbeat_timeout_s:g} s)')
+        why = self._not_current(window, self._window_writers, self._window_alive, topics.LAUNCH_WINDOW,
+                                'window publisher gone', 'window publisher lost', 'window',
+                                'window heartbeat missing: nothing from launch_window')
+        if why:
+            return Level.STALE, why
         if window.level == Level.STALE:
             return Level.STALE, _strip_stale(window.reason) or 'the window node says STALE'
         if not math.isfinite(ros_now_s):

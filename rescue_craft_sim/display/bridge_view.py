@@ -36,6 +36,12 @@ without middleware or a browser:
   ``valid_until_s`` have not passed (ROS time; the times must be written exactly, to 1 s or
   better), and the shown advisory is not STALE: otherwise STALE with the reason. A window
   is never shown as GO beside a STALE advisory.
+- **Window timeline** (:meth:`BridgeView.window_timeline`): a time axis from ROS now over the
+  window search horizon (``window_horizon_s``, the window node's ``horizon_s``), with the
+  window's best start (and, for a timed entry, its best water entry), its validity (from its
+  search's ``stamp_s`` to ``valid_until_s``) and its candidates, all as seconds from now
+  from the message's absolute times. It is ``stale`` (greyed, its best start never drawn
+  as a valid "launch now") whenever the window shown is STALE, by the rules above.
 - **Side view** of the launch (:meth:`BridgeView.side_view`): the picture the ``scene`` node
   draws (:class:`rescue_craft_sim.live.scene.SceneBuilder`, fed the same messages: hull,
   davit or boom, wire, craft, sea surface), as 2-D points (``u`` m outboard of the
@@ -53,6 +59,7 @@ without middleware or a browser:
 from __future__ import annotations
 
 import decimal
+import json
 import math
 from collections import deque
 from dataclasses import dataclass, field
@@ -84,6 +91,8 @@ SIDE_VIEW_BELOW_M = 8.0
 SIDE_VIEW_ABOVE_HEAD_M = 3.0
 """m drawn above the highest davit head (the nock, or the boom's reach above its hinge)."""
 LOWERING_PHASES = ('lowering', 'splash_zone')
+TIMELINE_MAX_CANDIDATES = 200
+"""Candidates drawn at most (the shipped search has 19: 90 s every 5 s); more are left off."""
 WINDOW_TIME_RESOLUTION_S = 1.0
 """A window's times written coarser than this (``'%.6g'`` of a wall-clock time: 10^4 s)
 cannot be checked against the clock: the window is shown STALE."""
@@ -222,6 +231,8 @@ class BridgeView:
     steady: Callable[[], float] = field(default=lambda: 0.0)
     window_start_grace_s: float = WindowSettings.start_grace_s
     """s a window's best start may lie in the past (the window node's ``start_grace_s``)."""
+    window_horizon_s: float = WindowSettings.horizon_s
+    """s of the window timeline's axis from now (the window node's search ``horizon_s``)."""
     scene_geometries: Mapping[str, SceneGeometry] = field(default_factory=dict)
     """The side view's geometry per design (``scene.scene_geometry``); none: no side view."""
     _advisory: Optional[_Received] = None
@@ -244,6 +255,8 @@ class BridgeView:
             raise ValueError(f'heartbeat_timeout_s {bad}')
         if not (self.window_start_grace_s >= 0 and math.isfinite(self.window_start_grace_s)):
             raise ValueError(f'window_start_grace_s = {self.window_start_grace_s} must be a finite number >= 0')
+        if not (self.window_horizon_s > 0 and math.isfinite(self.window_horizon_s)):
+            raise ValueError(f'window_horizon_s = {self.window_horizon_s} must be a finite number > 0')
         if not (self.history_s > 0 and math.isfinite(self.history_s)):
             raise ValueError(f'history_s = {self.history_s} must be a finite number > 0')
         if not (self.bin_s > 0 and math.isfinite(self.bin_s)):
@@ -364,18 +377,26 @@ class BridgeView:
         advisory = self._advisory
         if advisory is None:
             return Level.STALE, 'no advisory received yet'
-        if self._advisor_writers == 0:
-            return Level.STALE, 'advisor gone: no advisory publisher (QoS matched count 0)'
-        several = several_writers(self._advisor_writers, topics.ADVISORY)
+        why = self._not_current(advisory, self._advisor_writers, self._advisor_alive, topics.ADVISORY,
+                                'advisor gone: no advisory publisher', 'advisor lost', 'advisory',
+                                'advisory heartbeat missing: nothing from the advisor')
+        return (Level.STALE, why) if why else (advisory.level, '')
+
+    def _not_current(self, received: _Received, writers: Optional[int], alive: Optional[bool], topic: str,
+                     gone: str, lost: str, noun: str, silent: str) -> Optional[str]:
+        """Why the last message of a publisher (advisor or window node) is not current, by the
+        QoS matched and liveliness events and its heartbeat; None: it is."""
+        if writers == 0:
+            return f'{gone} (QoS matched count 0)'
+        several = several_writers(writers, topic)
         if several:
-            return Level.STALE, several
-        if self._advisor_alive is False:
-            return Level.STALE, 'advisor lost (QoS liveliness): the last advisory is not current'
-        silent_s = self.steady() - advisory.received_steady_s
+            return several
+        if alive is False:
+            return f'{lost} (QoS liveliness): the last {noun} is not current'
+        silent_s = self.steady() - received.received_steady_s
         if silent_s > self.heartbeat_timeout_s:
-            return Level.STALE, (f'advisory heartbeat missing: nothing from the advisor for {silent_s:.1f} s '
-                             f'(> {self.heartbeat_timeout_s:g} s)')
-        return advisory.level, ''
+            return f'{silent} for {silent_s:.1f} s (> {self.heartbeat_timeout_s:g} s)'
+        return None
 
     def shown_window(self, ros_now_s: float) -> Optional[Tuple[str, str]]:
         """(window level on screen, why it is STALE) at ROS time ``ros_now_s``; None: no
@@ -383,17 +404,11 @@ class BridgeView:
         window = self._window
         if window is None:
             return None
-        if self._window_writers == 0:
-            return Level.STALE, 'window publisher gone (QoS matched count 0)'
-        several = several_writers(self._window_writers, topics.LAUNCH_WINDOW)
-        if several:
-            return Level.STALE, several
-        if self._window_alive is False:
-            return Level.STALE, 'window publisher lost (QoS liveliness): the last window is not current'
-        silent_s = self.steady() - window.received_steady_s
-        if silent_s > self.heartbeat_timeout_s:
-            return Level.STALE, (f'window heartbeat missing: nothing from launch_window for {silent_s:.1f} s '
-                             f'(> {self.heartbeat_timeout_s:g} s)')
+        why = self._not_current(window, self._window_writers, self._window_alive, topics.LAUNCH_WINDOW,
+                                'window publisher gone', 'window publisher lost', 'window',
+                                'window heartbeat missing: nothing from launch_window')
+        if why:
+            return Level.STALE, why
         if window.level == Level.STALE:
             return Level.STALE, _strip_stale(window.reason) or 'the window node says STALE'
         if not math.isfinite(ros_now_s):
@@ -414,6 +429,34 @@ class BridgeView:
         if self.shown_level()[0] == Level.STALE:
             return Level.STALE, 'advisory STALE'
         return window.level, ''
+
+    def window_timeline(self, ros_now_s: float, shown: Tuple[str, str]) -> Dict[str, object]:
+        """The window on a time axis from now (module docstring), ``shown`` the window's
+        (level, STALE reason) on screen. Times are s from ``ros_now_s``; one the message does
+        not give exactly (or no clock) is None, and the timeline is then stale anyway."""
+        assert self._window is not None
+        values = self._window.values
+
+        def in_s(key: str) -> Optional[float]:
+            t_s, bad = _window_time(values, key)
+            return None if bad or not math.isfinite(ros_now_s) else t_s - ros_now_s
+
+        candidates: List[Dict[str, object]] = []
+        timed = 'best_entry_s' in values
+        try:
+            listed = json.loads(values.get('candidates', '[]'))
+        except ValueError:
+            listed = []
+        for item in listed if isinstance(listed, list) and math.isfinite(ros_now_s) else []:
+            t_s = _float(str(item.get('entry_s' if timed else 'start_s'))) if isinstance(item, dict) else math.nan
+            level = item.get('level') if isinstance(item, dict) else None
+            if math.isfinite(t_s) and level in LEVELS and len(candidates) < TIMELINE_MAX_CANDIDATES:
+                candidates.append({'in_s': t_s - ros_now_s, 'level': level})
+        return {'horizon_s': self.window_horizon_s, 'stale': shown[0] == Level.STALE, 'stale_reason': shown[1],
+                'level': shown[0], 'timed_entry': timed, 'best_start_in_s': in_s('best_start_s'),
+                'best_entry_in_s': in_s('best_entry_s') if timed else None,
+                'valid_from_in_s': in_s('stamp_s'), 'valid_until_in_s': in_s('valid_until_s'),
+                'candidates': candidates}
 
     def _acceleration_envelope(self) -> Dict[str, List[Optional[float]]]:
         bins: Dict[int, List[float]] = {}
@@ -533,7 +576,8 @@ class BridgeView:
                       'published_level': self._window.level, 'message': self._window.reason,
                       'values': self._window.values,
                       'received_s_ago': now - self._window.received_steady_s,
-                      'publisher_alive': self._window_alive, 'writers': self._window_writers}
+                      'publisher_alive': self._window_alive, 'writers': self._window_writers,
+                      'timeline': self.window_timeline(ros_now_s, shown_window)}
         return {
             'level': level,
             'stale_reason': override,

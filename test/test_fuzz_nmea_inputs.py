@@ -313,6 +313,11 @@ def predictable(lines: List[str], payload: bytes) -> bool:
         and not line.startswith('\\') for line in lines)
 
 
+def content(payload: bytes) -> bytes:
+    """What a datagram holds besides its -450 header and line breaks (nothing: no input)."""
+    return payload.removeprefix(b'UdPbC\x00').replace(b'\r', b'').replace(b'\n', b'')
+
+
 # Datagrams into the core: a few lines each, plain or IEC 61162-450, after a valid MRU and
 # gyro stream went silent; nothing refused may renew a sensor or produce an output.
 sensor_payloads = st.one_of(
@@ -353,7 +358,7 @@ def test_fuzz_sensor_datagrams_are_counted_and_never_acted_on(request):
             assert accepted == len(valid), (lines, sensors.accepted)
             assert rejected >= len(non_empty) - len(valid), (lines, sensors.rejected)
         else:
-            assert accepted + rejected >= 1 or not payload.strip(b'\r\n'), payload
+            assert accepted + rejected >= 1 or not content(payload), payload
         if accepted == 0:
             assert outputs == [], outputs
             fresh, reason, _values = sensors.status(10.0)
@@ -496,7 +501,7 @@ def check_acn(core: BridgeAlerts, case: Tuple[str, List[str], bytes, str]) -> No
         assert after == before, f'{payload!r} from {host} changed the alerts: {before} -> {after}'
         assert answer == [], f'{payload!r} from {host} was answered: {answer}'
         assert (core.commands_accepted, core.commands_refused) == (accepted, refused)
-        assert sum(core.ignored.values()) > ignored or not payload.strip(b'\r\n'), \
+        assert sum(core.ignored.values()) > ignored or not content(payload), \
             f'{payload!r} from {host} was not counted'
         if host != '127.0.0.1':
             assert core.ignored['unauthorised'] == 1

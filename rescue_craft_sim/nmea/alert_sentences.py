@@ -20,7 +20,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import List, Optional, Sequence, Tuple
 
-from rescue_craft_sim.nmea.sentences import Sentence, format_number, format_sentence, format_utc_time
+from rescue_craft_sim.nmea.sentences import Sentence, format_number, format_sentence, format_utc_time, valid_utc_time
 
 PRIORITIES = ('E', 'A', 'W', 'C')          # emergency alarm, alarm, warning, caution
 CATEGORIES = ('A', 'B', 'C')
@@ -112,7 +112,9 @@ def parse_acn(sentence: Sentence) -> AlertCommand:
         raise ValueError(f'{sentence.address} is not an ACN')
     if len(sentence.fields) != 6:
         raise ValueError(f'ACN has {len(sentence.fields)} fields, not 6')
-    _time, mnemonic, identifier, instance, command, status = sentence.fields
+    time_field, mnemonic, identifier, instance, command, status = sentence.fields
+    if time_field and not valid_utc_time(time_field):   # null is allowed; garbage is no command
+        raise ValueError(f'ACN time {time_field[:20]!r} is not hhmmss.ss')
     if command not in COMMANDS:
         raise ValueError(f'ACN command {command!r} is not one of {", ".join(COMMANDS)}')
     if status != 'C':

@@ -98,8 +98,11 @@ def _heading(value: float, what: str) -> float:
     return value
 
 
+HEX_DIGITS = frozenset('0123456789ABCDEFabcdef')
+
+
 def _signed_digits(sign: str, digits: str, what: str) -> int:
-    if sign not in ' -+' or len(digits) != 4 or not digits.isdigit():
+    if sign not in ' -+' or len(digits) != 4 or not set(digits) <= set('0123456789'):
         raise SensorSentenceError('layout', f'TSS1 {what} {sign + digits!r} is not a sign and four digits')
     return -int(digits) if sign == '-' else int(digits)
 
@@ -111,11 +114,10 @@ def decode_tss1(line: str) -> Tss1:
         raise SensorSentenceError('truncated', f'TSS1 record of {len(text)} characters, not {TSS1_CHARS}')
     if len(text) > TSS1_CHARS or text[0] != ':' or text[7] != ' ' or text[19] != ' ':
         raise SensorSentenceError('layout', f'{text[:30]!r} is not a TSS1 record (:XXAAAA MHHHHQMRRRR MPPPP)')
-    try:
-        horizontal = int(text[1:3], 16)
-        vertical = int(text[3:7], 16)
-    except ValueError:
-        raise SensorSentenceError('layout', f'TSS1 accelerations {text[1:7]!r} are not hexadecimal') from None
+    if any(ch not in HEX_DIGITS for ch in text[1:7]):   # int(x, 16) alone takes ' 1', '-1', '0x', '_'
+        raise SensorSentenceError('layout', f'TSS1 accelerations {text[1:7]!r} are not hexadecimal')
+    horizontal = int(text[1:3], 16)
+    vertical = int(text[3:7], 16)
     if vertical >= 0x8000:
         vertical -= 0x10000
     status = text[13]
@@ -134,6 +136,8 @@ def decode_line(line: str) -> Reading:
     """A gyro or MRU line decoded; :class:`SensorSentenceError` with its cause otherwise
     (``foreign``: a valid sentence this node does not read)."""
     text = line.rstrip('\r\n')
+    if any(not ' ' <= ch <= '~' for ch in text):   # (a datagram is ASCII already; a str may not be)
+        raise SensorSentenceError('characters', f'non-printable or non-ASCII characters in {text[:20]!r}')
     if text.startswith(':'):
         return decode_tss1(text)
     try:

@@ -28,6 +28,11 @@ MAX_LINE_COUNT = 999             # the tag block's n: wraps to 1
 RESERVED = set('$!*,\\^~\x7f')
 _ADDRESS = re.compile(r'^(?:[A-Z]{2}[A-Z]{3}|P[A-Z0-9]{3,4}|P[A-Z]{3})$')
 _SOURCE_ID = re.compile(r'^[A-Z]{2}\d{4}$')
+# a numeric field: optional sign, ASCII digits, optional decimal point; no exponent, blanks,
+# underscores or hexadecimal, which float() would take ('1_0' is 10, '1e2' is 100)
+_NUMBER = re.compile(r'^[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)$')
+# hhmmss(.ss): hours 00-23, minutes 00-59, seconds 00-60 (a leap second)
+_UTC_TIME = re.compile(r'^(?:[01][0-9]|2[0-3])[0-5][0-9](?:[0-5][0-9]|60)(?:\.[0-9]+)?$')
 ERROR_CAUSES = ('framing', 'checksum', 'truncated', 'too_long', 'characters')
 
 
@@ -132,16 +137,21 @@ def format_number(value: float, decimals: int) -> str:
 
 
 def parse_number(text: str, what: str) -> float:
-    """A field as a finite float; ValueError naming ``what`` (an empty field is a null field)."""
+    """A field (``[+-]digits[.digits]``) as a finite float; ValueError naming ``what`` (an
+    empty field is a null field)."""
     if text == '':
         raise ValueError(f'{what}: null field')
-    try:
-        value = float(text)
-    except ValueError:
-        raise ValueError(f'{what}: {text!r} is not a number') from None
-    if not math.isfinite(value) or text.strip().lower() in ('nan', 'inf', '-inf', '+inf'):
-        raise ValueError(f'{what}: {text!r} is not a finite number')
+    if not _NUMBER.match(text):
+        raise ValueError(f'{what}: {text[:20]!r} is not a number')
+    value = float(text)
+    if not math.isfinite(value):   # 400 digits overflow
+        raise ValueError(f'{what}: {text[:20]!r} is not a finite number')
     return value
+
+
+def valid_utc_time(text: str) -> bool:
+    """Whether ``text`` is a time-of-day field ``hhmmss`` or ``hhmmss.ss``."""
+    return bool(_UTC_TIME.match(text))
 
 
 def format_utc_time(utc_s: float) -> str:

@@ -5,6 +5,7 @@ outside checker that holds the fail-safe invariants.
     .venv/bin/python scripts/chaos.py [--duration 1800] [--period-min 60] [--period-max 180]
                                       [--seed 1] [--rate-factor 4] [--domain-id 150]
                                       [--workdir DIR] [--json FILE] [--must NODE:ACTION ...]
+                                      [--core] [--node-param NODE:NAME:=VALUE ...]
 
 Starts ``rescue-craft-sim graph --sim-time --rate-factor X --windows --record DIR/bag
 --max-respawns 100`` (concept davit, sea state 4, where GO is the normal advisory, so that
@@ -21,6 +22,10 @@ node (its processes together, the advisor's worker included) is sampled every
 ``--rss-interval`` s, and any process left over from a killed node is reported. At the end:
 the invariant table (rescue_craft_sim/supervisor/chaos.py), the faults, and the RSS per node.
 Exit status 0 when every invariant held, 1 when one did not.
+
+``--core`` runs only the motion, dynamics, monitor and advisor (no windows, recorder, display
+or scene) and deals faults to them alone, warm at the first completed advisory: the short run
+of test/test_chaos_graph.py, whose table has no bag row and a memory row too short to judge.
 
 Stops only what it started, by PID: SIGCONT to a stopped node, SIGINT to the graph (which
 stops its nodes), the display and the probe.
@@ -53,6 +58,7 @@ from rescue_craft_sim.supervisor.chaos import (ACTIONS, CHAOS_NODES, MALFORMED, 
                                                Trace, evaluate, fault_schedule, format_table, read_trace_lines)
 from rescue_craft_sim.supervisor.graph import ManagedProcess, Supervisor, graph_environment, node_command  # noqa: E402
 from rescue_craft_sim.supervisor.procfs import children_of, rss_mb, sessions  # noqa: E402
+from rescue_craft_sim.settings.node_names import GRAPH_NODES  # noqa: E402
 
 STARTED = re.compile(r'(?:re)?started (\w+) \(pid (\d+)\)')
 COMPLETED = '|'.join(re.escape(level) for level in Level if level != Level.STALE)
@@ -168,8 +174,11 @@ class ChaosRun:
         self.probe = self.supervisor.start(
             'chaos_probe', [sys.executable, '-m', 'rescue_craft_sim.ros.chaos_probe', '--out', str(self.trace_path)],
             stdout=self._logs[0], stderr=subprocess.STDOUT)
+        extras = ['--no-scene'] if args.core else ['--windows', '--record', str(self.bag)]
+        for item in args.node_param:
+            extras += ['--node-param', item]
         command = _rescue_craft_sim() + [
-            'graph', '--sim-time', '--rate-factor', f'{args.rate_factor:g}', '--windows', '--record', str(self.bag),
+            'graph', '--sim-time', '--rate-factor', f'{args.rate_factor:g}', *extras,
             '--design', args.design, '--sea-state', str(args.sea_state), '--runs', str(args.runs),
             '--duration', f'{args.rate_factor * (args.duration + 600) * 2:.0f}', '--trigger-at', '60',
             '--max-respawns', '100', '--domain-id', str(args.domain_id)]
@@ -181,19 +190,21 @@ class ChaosRun:
             if self.graph.poll() is not None or time.monotonic() > deadline:
                 raise SystemExit(f'chaos: the graph did not start (see {self.workdir / "graph.log"})')
             time.sleep(0.1)
-        self.display = self.supervisor.start(DISPLAY, node_command(DISPLAY, {'port': 0}),
-                                             stdout=self._logs[2], stderr=subprocess.STDOUT)
+        if not args.core:
+            self.display = self.supervisor.start(DISPLAY, node_command(DISPLAY, {'port': 0}),
+                                                 stdout=self._logs[2], stderr=subprocess.STDOUT)
         # The faults start once the graph is warm: the first completed advisory (a loaded
         # machine delays it; the graph's clock crawls until then), so that every fault has a
         # live advisory to break, and the first completed launch-window search (its worker's
         # memory is the window node's start-up, not a growth).
         deadline = self.output.session_start_wall + WARM_UP_TIMEOUT_S
-        while (self.output.first_advisory_wall is None or self.output.first_window_wall is None) \
+        while (self.output.first_advisory_wall is None or (self.output.first_window_wall is None and not args.core)) \
                 and time.monotonic() < deadline and self.graph.poll() is None:
             time.sleep(0.1)
         self.start_wall = time.monotonic()
+        display = f'display pid {self.display.pid}' if self.display is not None else 'no display'
         print(f'chaos: graph warm after {self.start_wall - self.output.session_start_wall:.1f} s of wall time '
-              f'(first advisory, first launch window); display pid {self.display.pid}', flush=True)
+              f'(first advisory{"" if args.core else ", first launch window"}); {display}', flush=True)
 
     # ------------------------------------------------------------------------- the run
     def run(self) -> bool:
@@ -389,6 +400,10 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument('--workdir', type=Path, default=None, help='trace, logs and bags (default: a temp dir)')
     parser.add_argument('--keep', action='store_true', help='keep the temp workdir')
     parser.add_argument('--json', type=Path, default=None, help='write the rows, faults and RSS here')
+    parser.add_argument('--node-param', action='append', default=[], metavar='NODE:NAME:=VALUE',
+                        help="passed to graph's --node-param, e.g. launch_advisor:period_s:=10 (repeatable)")
+    parser.add_argument('--core', action='store_true',
+                        help='only motion, dynamics, monitor and advisor, faults to them alone (the short test run)')
     return parser
 
 
@@ -396,7 +411,8 @@ def main(argv: Optional[List[str]] = None) -> int:
     args = _parser().parse_args(argv)
     must = _parse_must(args.must)
     quiet = max(args.period_min, 40.0) if args.quiet_end is None else args.quiet_end
-    schedule = fault_schedule(args.seed, args.duration, args.period_min, args.period_max, must=must,
+    nodes = GRAPH_NODES if args.core else tuple(CHAOS_NODES.values())
+    schedule = fault_schedule(args.seed, args.duration, args.period_min, args.period_max, nodes=nodes, must=must,
                               quiet_end_s=quiet)
     workdir = args.workdir or Path(tempfile.mkdtemp(prefix='chaos_'))
     workdir.mkdir(parents=True, exist_ok=True)
@@ -419,7 +435,9 @@ def main(argv: Optional[List[str]] = None) -> int:
     trace = run.trace()
     rows = evaluate(trace, run.start_wall)
     report = _report(run, trace, rows)
-    held = all(row.held for row in rows)
+    # --core: no recorder to kill, and a run too short to judge memory by its thirds
+    judged = [row for row in rows if not (args.core and row.invariant.startswith(('bag-verify', 'flat memory')))]
+    held = all(row.held for row in judged)
     if args.json:
         args.json.write_text(json.dumps({'held': held, 'completed': completed, **report}, indent=1))
     if args.workdir is None and not args.keep:

@@ -172,6 +172,13 @@ def window_text(driver) -> str:
     return driver.find_element(By.ID, 'window').text
 
 
+def window_beside_stale_advisory(driver) -> str:
+    """The window's text while the advisory is STALE: never a GO, whatever its reason."""
+    text = window_text(driver)
+    assert not text.startswith(('GO', 'CAUTION')), f'window {text!r} beside a STALE advisory'
+    return text
+
+
 def test_page_follows_the_advisory_and_turns_stale_without_it(browser, tmp_path, repo_root):
     port = free_port()
     with GraphUnderTest(DOMAIN_ID, log_dir=tmp_path) as graph:
@@ -217,7 +224,8 @@ def test_page_follows_the_advisory_and_turns_stale_without_it(browser, tmp_path,
         assert 'heartbeat missing' in shown(browser)[1]
         assert HEARTBEAT_TIMEOUT_S - 0.1 < took < HEARTBEAT_TIMEOUT_S + 6.0, took
         # the window node still beats: its window is not shown GO beside the STALE advisory
-        wait_for(lambda: window_text(browser) == 'STALE: advisory STALE', 10, 'the window STALE', advisor, graph)
+        wait_for(lambda: window_beside_stale_advisory(browser) == 'STALE: advisory STALE', 10, 'the window STALE',
+                 advisor, graph)
         assert 'last window said GO (not valid now)' in browser.find_element(By.ID, 'window-detail').text
 
         # it resumes: the level comes back
@@ -238,7 +246,10 @@ def test_page_follows_the_advisory_and_turns_stale_without_it(browser, tmp_path,
         wait_for(lambda: 'advisor gone' in shown(browser)[1] or 'liveliness' in shown(browser)[1], 20,
                  'STALE naming the advisor gone', advisor, graph)
         assert shown(browser)[0] == 'STALE'
-        assert window_text(browser) == 'STALE: advisory STALE'
+        # (a wait: the stand-in's window beats only between the test's steps, and the blocking
+        # set_parameters above may have kept it silent past the timeout: "window heartbeat missing")
+        wait_for(lambda: window_beside_stale_advisory(browser) == 'STALE: advisory STALE', 10,
+                 'the window STALE beside the advisor gone', advisor, graph)
 
         # the node goes: the page says so by itself, and the node exits cleanly
         status = graph.supervisor.stop(display)

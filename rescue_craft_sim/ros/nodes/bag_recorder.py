@@ -322,7 +322,17 @@ class RecorderExecutor:
         return sum(int(getattr(node, 'received', 0)) for node in self._nodes)
 
     def _step(self, timeout_s: float) -> None:
+        """Wait at most ``timeout_s`` for a message, take what else is queued for up to
+        :data:`SPIN_STEP_S`, then run the periodic work. One message per step made the
+        recording rate that of the periodic work: the start-up's discovery rounds take a
+        second on a loaded machine, and a backlog then drained at one message a second."""
         self._executor.spin_once(timeout_sec=timeout_s)
+        until = time.monotonic() + SPIN_STEP_S
+        while time.monotonic() < until:
+            before = self._received()
+            self._executor.spin_once(timeout_sec=0.0)
+            if self._received() == before:
+                break
         now = time.monotonic()
         for node in self._nodes:
             periodic = getattr(node, 'run_periodic', None)

@@ -16,6 +16,9 @@ properties:
   checksum) accepts, with the hand-computed values (scale factors and signs of
   docs/bridge_alerts.md); an accepted ACN moves the alert as the state table says.
 
+The nodes' UDP reader thread drops a payload whose handling raises and reads on (a dead
+thread would leave the node running deaf).
+
 Each property prints how many cases it ran (``fuzz <name>: <n> cases``); the inverted cases
 run the same properties on a decoder that reads a TSS1 hex field with ``int(x, 16)`` and on
 an alert core that ignores the status flag, which must be caught.
@@ -24,6 +27,8 @@ from __future__ import annotations
 
 import math
 import re
+import socket
+import threading
 from dataclasses import replace
 from functools import reduce
 from typing import Any, Callable, Dict, List, Optional, Tuple
@@ -40,6 +45,7 @@ from rescue_craft_sim.nmea.alert_sentences import parse_acn
 from rescue_craft_sim.nmea.sensor_sentences import (CAUSES, Heading, SeatexAttitude, SeatexRates, SensorSentenceError,
                                                     Tss1, decode_line)
 from rescue_craft_sim.nmea.sentences import datagram
+from rescue_craft_sim.ros.udp_lines import DatagramReader
 from rescue_craft_sim.vessel.ship_sensors import HeadingSample, MruEpoch, ShipSensors
 
 UTC_S = 1_766_448_000.0 + 12 * 3600 + 34 * 60 + 56.78
@@ -591,3 +597,26 @@ def test_tss1_and_number_fields_by_hand():
     assert (record.heave_m, record.roll_deg, record.pitch_deg) == (pytest.approx(1.25), pytest.approx(-1.5),
                                                                     pytest.approx(2.0))
     assert sensor_sentences.TSS1_CHARS == 25
+
+
+def test_the_udp_reader_survives_a_handler_that_raises(capfd):
+    """The nodes' reader thread: a payload whose handling raises is dropped, the next is read."""
+    got: List[bytes] = []
+    done = threading.Event()
+
+    def handler(payload: bytes, host: str) -> None:
+        if payload == b'bad':
+            raise ValueError('a decoder bug')
+        got.append(payload)
+        done.set()
+    reader = DatagramReader('127.0.0.1', 0, handler)
+    try:
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sender:
+            sender.sendto(b'bad', ('127.0.0.1', reader.port))
+            sender.sendto(b'good', ('127.0.0.1', reader.port))
+        assert done.wait(10.0), 'the reader stopped after the handler raised'
+    finally:
+        reader.close()
+    assert got == [b'good'] and reader.failures == 1
+    logged = capfd.readouterr().err
+    assert 'dropped: ValueError' in logged and len(logged.strip().splitlines()) == 1, logged

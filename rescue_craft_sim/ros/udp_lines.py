@@ -4,13 +4,30 @@ from __future__ import annotations
 
 import select
 import socket
+import sys
 import threading
 from typing import Callable, Optional
 
 LineHandler = Callable[[bytes, str], None]   # (payload, sender host)
 
 
-class DatagramReader:
+class _Guarded:
+    """Hands a payload to the handler; an exception from it drops that payload only (counted
+    in ``failures``, one line on stderr): the reader thread must not die of one bad input,
+    which would leave the node running deaf (its sensors silent, its commands unheard)."""
+
+    failures = 0
+
+    def _deliver(self, handler: LineHandler, payload: bytes, source: str) -> None:
+        try:
+            handler(payload, source)
+        except Exception as error:  # noqa: BLE001 - see the class doc
+            self.failures += 1
+            print(f'{threading.current_thread().name}: input from {source} dropped: '
+                  f'{type(error).__name__}: {str(error)[:200]!r}', file=sys.stderr, flush=True)
+
+
+class DatagramReader(_Guarded):
     """Receives datagrams on ``host:port`` and hands each to ``handler`` from its own thread."""
 
     def __init__(self, host: str, port: int, handler: LineHandler) -> None:
@@ -36,7 +53,7 @@ class DatagramReader:
                 continue
             except OSError:
                 return
-            self._handler(payload, host)
+            self._deliver(self._handler, payload, host)
 
     def close(self) -> None:
         self._stop.set()
@@ -44,7 +61,7 @@ class DatagramReader:
         self.socket.close()
 
 
-class SerialLineReader:
+class SerialLineReader(_Guarded):
     """Reads CR LF lines from a serial device already set up (baud rate, 8N1: ``stty``)."""
 
     def __init__(self, device: str, handler: LineHandler) -> None:
@@ -69,7 +86,7 @@ class SerialLineReader:
             buffer += chunk
             *lines, buffer = buffer.split(b'\n')
             for line in lines:
-                self._handler(line + b'\n', self._device)
+                self._deliver(self._handler, line + b'\n', self._device)
             buffer = buffer[-1024:]   # a line never ends: drop it rather than grow
 
     def close(self) -> None:

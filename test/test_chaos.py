@@ -6,9 +6,10 @@
   malformed burst, a growing node) and hold on a clean one: the inverted cases;
 - the probe's trace lines are read back, a torn last line skipped.
 
-No DDS here: a chaos run needs the whole graph warm (kernels, a first ensemble, a first launch
-window: minutes of wall time on a loaded machine) before its first fault, too long and too
-load-dependent for a test; docs/ros_interface.md "Chaos run" gives a measured run and its command.
+No DDS here: a full chaos run needs the whole graph warm (kernels, a first ensemble, a first
+launch window: minutes of wall time on a loaded machine) before its first fault, too long for a
+test; test/test_chaos_graph.py runs the motion chain alone (``--core``) for a minute, and
+docs/ros_interface.md "Chaos run" gives measured runs and their commands.
 """
 from __future__ import annotations
 

@@ -16,7 +16,7 @@ import pytest
 
 from rescue_craft_sim import cli
 from rescue_craft_sim.craft.parameters import load_launch_config
-from rescue_craft_sim.craft.recovery import relative_motion_sigmas
+from rescue_craft_sim.craft.recovery import recontact_speed_ratio, relative_motion_sigmas
 from rescue_craft_sim.craft.simulation import simulate_launch, simulate_recovery
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.limits import judge_launch_summary, load_limit_policy
@@ -148,3 +148,78 @@ def test_hook_on_leaves_the_craft_state_continuous():
         a_bound = np.max(np.abs(s[accel][i - 2:i + 2])) * dt
         assert abs(s[position][i] - s[position][i - 1]) <= 1.5 * v_bound + 1e-9
         assert abs(s[velocity][i] - s[velocity][i - 1]) <= 1.5 * a_bound + 1e-9
+
+
+def test_recontact_speed_ratio_of_a_regular_wave():
+    """The steepest chord ahead of a lift-off (docs/recovery.md): none from the crest, the
+    tangent from the trough (1 − cos φ = φ sin φ: φ = 2.331, sin φ = 0.7246), the water's own
+    peak velocity from the mean level rising, and never more than that from any phase."""
+    assert recontact_speed_ratio(0.5 * math.pi) == pytest.approx(0.0, abs=1e-6)
+    assert recontact_speed_ratio(-0.5 * math.pi) == pytest.approx(0.7246, abs=2e-4)
+    assert recontact_speed_ratio(0.0) == pytest.approx(1.0, abs=1e-6)
+    phases = np.linspace(-math.pi, math.pi, 73)
+    assert max(recontact_speed_ratio(float(t)) for t in phases) <= 1.0 + 1e-9
+    # a head start lowers it: the keel begins above the surface
+    assert recontact_speed_ratio(-0.5 * math.pi, 0.1) < recontact_speed_ratio(-0.5 * math.pi)
+
+
+def _regular_recovery(config, sea, seed, lift_speed_m_s, series=False):
+    # re-contact is possible only before the keel clears the crests (the hoist starts there):
+    # the run is cut 35 s after hook-on (not stowed then, which changes nothing before)
+    run = replace(config, recovery=replace(config.recovery, lift_speed_m_s=lift_speed_m_s,
+                                           max_duration_s=config.recovery.alongside_s + 35.0))
+    return simulate_recovery(run, sea, seed, output_rate_hz=100.0 if series else None)
+
+
+@pytest.mark.parametrize('seed', [3, 7])
+def test_recontact_threshold_is_where_the_keel_outruns_the_water(seed):
+    """MODEL.md §13.4: re-contact disappears as the lifting speed rises, in a regular wave, and
+    the threshold is the speed at which the hook outruns the water (docs/recovery.md derives
+    it). The water below the keel rises again after lift-off not at its peak velocity a ω
+    all the way but along the sinusoid, so the keel has outrun it once its speed is the
+    steepest chord of the surface ahead of the lift-off point: a ω × recontact_speed_ratio
+    of the lift-off phase, with the keel's head start above the surface (its height at
+    lift-off plus the wire's stretch beyond the weight, (T0 − W)/K, that the craft rises by
+    as it settles on the wire). The simulated threshold (bisected on the lift speed) lies
+    within 10 % of that; at and above a ω (the worst phase's threshold) no run re-contacts."""
+    config = load_launch_config('conventional')
+    tp_s = 7.0
+    sea = SeaState(hs_m=2.0, tp_s=tp_s, spectrum='regular')
+    omega = 2.0 * math.pi / tp_s
+    _, sigma_v = relative_motion_sigmas(config, sea)
+    amplitude_v = math.sqrt(2.0) * sigma_v
+
+    def recontacts(factor: float) -> int:
+        rec = _regular_recovery(config, sea, seed, factor * amplitude_v).recovery
+        assert rec is not None and math.isfinite(rec.first_liftoff_s)
+        return rec.recontact_count
+
+    grid = np.round(np.arange(0.30, 1.51, 0.05), 2)
+    wet = [float(f) for f in grid if recontacts(float(f)) > 0]
+    assert wet, 'no re-contact even at the slowest lift: the sweep says nothing'
+    assert max(wet) < 1.0      # the hook outruns the water's peak velocity: none from there up
+    low, high = max(wet), max(wet) + 0.05
+    for _ in range(4):
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if recontacts(middle) > 0 else (low, middle)
+    result = _regular_recovery(config, sea, seed, high * amplitude_v, series=True)
+    s, rec = result.series, result.recovery
+    assert s is not None and rec is not None and rec.recontact_count == 0
+    # the relative surface a sin(ω t + ε) below the keel, fitted over the run
+    t = s['time_s']
+    relative = s['zeta_at_craft_m'] - s['nock_z_m']
+    basis = np.column_stack([np.cos(omega * t), np.sin(omega * t), np.ones_like(t)])
+    (c_cos, c_sin, _), *_ = np.linalg.lstsq(basis, relative, rcond=None)
+    amplitude_m = math.hypot(c_cos, c_sin)
+    assert amplitude_m == pytest.approx(amplitude_v / omega, rel=0.02)
+    t_lift = config.recovery.hook_on_s + rec.first_liftoff_s
+    i = int(np.argmin(np.abs(t - t_lift)))
+    phase = omega * t_lift + math.atan2(c_cos, c_sin)
+    wire = config.wire
+    weight_n = _weight_n(config)
+    stiffness = 1.0 / (1.0 / wire.absorber_stiffness_n_m + 1.0 / wire.arm_stiffness_n_m
+                       + s['wire_length_m'][i] / wire.axial_stiffness_n)
+    head_start_m = s['keel_above_water_m'][i] + max(s['wire_tension_n'][i] - weight_n, 0.0) / stiffness
+    predicted = recontact_speed_ratio(phase, head_start_m / amplitude_m)
+    assert 0.0 < predicted < 1.0
+    assert high == pytest.approx(predicted, rel=0.10), (low, high, predicted)

@@ -184,3 +184,21 @@ def recovery_outcome(config: LaunchConfig, sea: SeaState, p: np.ndarray, ctl: np
         significant_relative_velocity_m_s=significant, lift_speed_m_s=config.recovery.lift_speed_m_s,
         dnv_hoist_outruns_water=bool(config.recovery.lift_speed_m_s > significant),
     )
+
+
+def recontact_speed_ratio(lift_off_phase_rad: float, head_start: float = 0.0) -> float:
+    """The lowest lifting speed, as a fraction of the relative velocity's amplitude ``a ω``,
+    at which a keel lifted off a regular wave is never reached again (docs/recovery.md).
+
+    The water below the keel, relative to the point the craft hangs from, is ``a sin θ``
+    (``θ = ω t + ε``); the keel leaves it at ``θ0``, ``head_start`` × ``a`` above it, and
+    rises at ``v``: ``a (sin θ0 + head_start) + (v/ω)(θ − θ0)``. A later crest reaches it
+    unless ``v / (a ω)`` is at least the steepest chord of the surface ahead,
+    ``sup_{θ > θ0} (sin θ − sin θ0 − head_start) / (θ − θ0)``, found within one period
+    (a later crest is the same height with a longer run). 0 at the crest, 0.725 at the
+    trough, 1 (the hook outruns the water's peak velocity) at the mean level rising: the
+    worst phase.
+    """
+    theta = lift_off_phase_rad + np.linspace(1e-6, 2.0 * math.pi, 20001)
+    chords = (np.sin(theta) - math.sin(lift_off_phase_rad) - head_start) / (theta - lift_off_phase_rad)
+    return max(float(np.max(chords)), 0.0)

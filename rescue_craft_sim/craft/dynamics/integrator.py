@@ -145,12 +145,18 @@ def _recovery_update(t, x, ctl, p, diag, peaks):
     if phase == PHASE_LIFT_OFF or phase == PHASE_HOISTING or (phase == PHASE_STOWED
                                                                 and not math.isnan(ctl[L.C_T_LIFT])):
         lifted = not math.isnan(ctl[L.C_T_FIRST_LIFTOFF])
-        if ctl[L.C_WET_PREV] > 0.5 and not wet:
-            if not lifted:
+        if not lifted:
+            # lifted off once the keel is dry AND the wire carries the weight (MODEL.md §13.1
+            # step 3): a keel the snatch of the tightening wire throws clear for an instant,
+            # on a wire still short of the weight, settles back and is not yet lifted (its
+            # touch-down is no crest's re-contact)
+            if not wet and diag[L.D_WIRE_TENSION] >= (p[L.P_CRAFT_MASS] + p[L.P_HOOK_MASS]) * g:
                 ctl[L.C_T_FIRST_LIFTOFF] = t
+                ctl[L.C_T_LIFTOFF] = t
                 lifted = True
+        elif ctl[L.C_WET_PREV] > 0.5 and not wet:
             ctl[L.C_T_LIFTOFF] = t
-        elif ctl[L.C_WET_PREV] < 0.5 and wet and lifted:
+        elif ctl[L.C_WET_PREV] < 0.5 and wet:
             peaks[L.K_RECONTACT_COUNT] += 1.0
         if lifted:
             tension = diag[L.D_WIRE_TENSION]

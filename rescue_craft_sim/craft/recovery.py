@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from typing import TYPE_CHECKING, Any, Dict, Optional, Tuple
+from typing import TYPE_CHECKING, Any, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -202,3 +202,45 @@ def recontact_speed_ratio(lift_off_phase_rad: float, head_start: float = 0.0) ->
     theta = lift_off_phase_rad + np.linspace(1e-6, 2.0 * math.pi, 20001)
     chords = (np.sin(theta) - math.sin(lift_off_phase_rad) - head_start) / (theta - lift_off_phase_rad)
     return max(float(np.max(chords)), 0.0)
+
+
+def recovery_ensemble_summary(outcomes: Sequence[Optional[RecoveryOutcome]]) -> Dict[str, Any]:
+    """What an ensemble of recoveries adds to its judged criteria (MODEL.md §13.2): the DNV
+    lift-off cross-check (the same for every run of one sea and lift speed) beside the
+    simulated re-contacts, snaps after lift-off and lift-off times (s from hook-on)."""
+    runs = [o for o in outcomes if o is not None]
+    if not runs:
+        return {'n_runs': 0}
+    lifted = np.array([o.liftoff_s for o in runs if math.isfinite(o.liftoff_s)])
+    recontacts = np.array([o.recontact_count for o in runs])
+    snaps = np.array([o.liftoff_snap_count for o in runs])
+    first = runs[0]
+    return {
+        'n_runs': len(runs),
+        'lift_speed_m_s': first.lift_speed_m_s,
+        'significant_relative_velocity_m_s': first.significant_relative_velocity_m_s,
+        'dnv_hoist_outruns_water': first.dnv_hoist_outruns_water,
+        'runs_with_recontact': int(np.count_nonzero(recontacts)),
+        'recontact_count_max': int(recontacts.max()),
+        'runs_with_liftoff_snap': int(np.count_nonzero(snaps)),
+        'liftoff_snap_count_max': int(snaps.max()),
+        'runs_lifted_off': int(lifted.size),
+        'liftoff_s_p50': float(np.percentile(lifted, 50.0)) if lifted.size else None,
+        'liftoff_s_p90': float(np.percentile(lifted, 90.0)) if lifted.size else None,
+        'liftoff_tension_mbl6_ratio_max': float(max(o.liftoff_tension_mbl6_ratio for o in runs)),
+    }
+
+
+def recovery_summary_sentence(summary: Dict[str, Any]) -> str:
+    """One line: the DNV cross-check beside what the ensemble simulated."""
+    n = summary['n_runs']
+    if not n:
+        return 'recovery: no run returned an outcome'
+    verdict = 'the hoist outruns the water' if summary['dnv_hoist_outruns_water'] else 're-contact expected'
+    lifted = summary['runs_lifted_off']
+    when = f' (P50 {summary["liftoff_s_p50"]:.1f} s after hook-on)' if lifted else ''
+    return (f'recovery: DNV lift-off cross-check: lift speed {summary["lift_speed_m_s"]:.2f} m/s against '
+            f'{summary["significant_relative_velocity_m_s"]:.2f} m/s significant relative velocity between '
+            f'hook and water: {verdict}; simulated: re-contact in {summary["runs_with_recontact"]} of {n} runs '
+            f'(up to {summary["recontact_count_max"]}), snap after lift-off in '
+            f'{summary["runs_with_liftoff_snap"]} of {n}, lifted off in {lifted} of {n}{when}')

@@ -19,7 +19,7 @@ from __future__ import annotations
 import inspect
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from statistics import NormalDist
 from typing import TYPE_CHECKING, Any, Callable, Dict, List, Optional, Sequence, Tuple
 
@@ -162,6 +162,10 @@ class EnsemblePrediction:
     """Set when the ensemble could not be run at all (exception text)."""
     reported: Dict[str, ReportedPeak] = field(default_factory=dict)
     """The policy's reported quantities (:attr:`LimitPolicy.reported`) over the valid runs."""
+    operation: str = 'launch'
+    """'launch' or 'recovery' (MODEL.md §13: the same criteria, read for its phases)."""
+    recovery: Tuple[Any, ...] = field(repr=False, default=())
+    """A recovery's own outcome per run (craft.recovery.RecoveryOutcome), in seed order."""
 
     @property
     def n_runs(self) -> int:
@@ -219,13 +223,36 @@ def criterion_probability(criterion: Criterion, values: np.ndarray, policy: Limi
         sense=criterion.sense)
 
 
+RECOVERY_PHASE_WORDS = (('launch phase', 'hoisting beside the hull'),
+                        ('splash zone', 'hooked afloat and lift-off: re-contact slams'),
+                        ('before release', 'after hook-on'))
+"""How a launch criterion's description reads in a recovery, whose phases fill the launch's
+peak slots (integrator.judged_phase, docs/recovery.md)."""
+RECOVERY_UNJUDGED_PHASES = ('released',)
+RECOVERY_UNJUDGED_SIGNALS = ('release_drop',)
+"""A recovery has no released phase (alongside is not judged) and no hook release."""
+
+
+def recovery_criterion(item: CriterionProbability) -> CriterionProbability:
+    """``item`` as a recovery judges it (MODEL.md §13.2): the same levels, its phase's words."""
+    description = item.description
+    for launch_words, recovery_words in RECOVERY_PHASE_WORDS:
+        description = description.replace(launch_words, recovery_words)
+    if description == 'peak fall-wire tension':
+        description = 'peak fall-wire tension: hook-on take-up, snap loads after lift-off'
+    return replace(item, description=f'recovery: {description}')
+
+
 def summarise_ensemble(peaks: Sequence[Any], policy: LimitPolicy, design: str, sea: SeaState,
                        seeds: Sequence[int], source: str = 'sea_state',
-                       wall_time_s: float = 0.0) -> EnsemblePrediction:
+                       wall_time_s: float = 0.0, operation: str = 'launch') -> EnsemblePrediction:
     """Exceedance probabilities of every criterion for ``design`` from one run's peaks each.
 
-    ``peaks`` must hold one entry per seed; missing entries count as failed runs.
+    ``peaks`` must hold one entry per seed; missing entries count as failed runs. A
+    ``'recovery'`` skips the criteria of phases a recovery does not have and words the
+    others for its phases (:func:`recovery_criterion`).
     """
+    recovery = operation == 'recovery'
     if source not in SOURCES:
         raise ValueError(f'prediction source must be one of {SOURCES}, got {source!r}')
     seeds = tuple(int(s) for s in seeds)
@@ -242,8 +269,12 @@ def summarise_ensemble(peaks: Sequence[Any], policy: LimitPolicy, design: str, s
         failures.append(RunFailure(-1, 'missing', f'{missing} of {len(seeds)} runs returned no result'))
     criteria: Dict[str, CriterionProbability] = {}
     for criterion in policy.for_design(design):
+        if recovery and (criterion.phase in RECOVERY_UNJUDGED_PHASES
+                         or criterion.info.signal in RECOVERY_UNJUDGED_SIGNALS):
+            continue
         values = np.array([criterion.value_of(item) for item in valid], dtype=float)
-        criteria[criterion.name] = criterion_probability(criterion, values, policy)
+        item = criterion_probability(criterion, values, policy)
+        criteria[criterion.name] = recovery_criterion(item) if recovery else item
     reported: Dict[str, ReportedPeak] = {}
     for quantity in policy.reported:
         values = np.array([QUANTITIES[quantity].extract(item) for item in valid], dtype=float)
@@ -252,7 +283,8 @@ def summarise_ensemble(peaks: Sequence[Any], policy: LimitPolicy, design: str, s
                                           _percentile(values, 90.0),
                                           float(finite.max()) if finite.size else math.nan)
     return EnsemblePrediction(design, sea, source, seeds, len(valid), tuple(failures), criteria,
-                              policy.confidence, tuple(peaks), wall_time_s, reported=reported)
+                              policy.confidence, tuple(peaks), wall_time_s, reported=reported,
+                              operation=operation)
 
 
 def failed_prediction(design: str, sea: SeaState, seeds: Sequence[int], source: str,
@@ -279,8 +311,13 @@ def predict_launch(config: LaunchConfig, sea: SeaState, seeds: Sequence[int], po
                    design: Optional[str] = None, base_motions: Optional[Sequence[Any]] = None,
                    source: str = 'sea_state', workers: Optional[int] = None,
                    simulate: Optional[Callable[..., Sequence[Any]]] = None,
-                   progress: Optional[Callable[[int, int], None]] = None) -> EnsemblePrediction:
+                   progress: Optional[Callable[[int, int], None]] = None,
+                   operation: str = 'launch') -> EnsemblePrediction:
     """Run the ensemble and summarise it.
+
+    ``operation='recovery'`` runs the recovery of MODEL.md §13 instead (the same §8 policy,
+    worded for its phases: :func:`summarise_ensemble`); the prediction then also holds each
+    run's :class:`~rescue_craft_sim.craft.recovery.RecoveryOutcome` (``recovery``).
 
     ``simulate`` has the signature of :func:`rescue_craft_sim.craft.simulation.simulate_ensemble`
     (the default); tests pass a stand-in. ``progress(runs_done, runs)`` is handed to it when
@@ -306,8 +343,19 @@ def predict_launch(config: LaunchConfig, sea: SeaState, seeds: Sequence[int], po
             kwargs['workers'] = workers  # the numba ensemble kernel uses every core by itself
         if progress is not None and 'progress' in accepted:
             kwargs['progress'] = progress
-        peaks = run(config, sea, list(seeds), **kwargs)
+        outcomes: Tuple[Any, ...] = ()
+        if operation != 'launch':
+            if 'operation' not in accepted:
+                raise ValueError(f'this ensemble runner cannot run a {operation}')
+            kwargs['operation'] = operation
+            results = run(config, sea, list(seeds), **kwargs)
+            peaks = [result.peaks for result in results]
+            outcomes = tuple(result.recovery for result in results)
+        else:
+            peaks = run(config, sea, list(seeds), **kwargs)
     except Exception as error:  # noqa: BLE001 - fail safe: any crash is a failed prediction
         return failed_prediction(design, sea, seeds, source, policy,
                                  f'{type(error).__name__}: {error}', time.perf_counter() - started)
-    return summarise_ensemble(peaks, policy, design, sea, seeds, source, time.perf_counter() - started)
+    summary = summarise_ensemble(peaks, policy, design, sea, seeds, source, time.perf_counter() - started,
+                                 operation)
+    return replace(summary, recovery=outcomes) if outcomes else summary

@@ -211,3 +211,13 @@ def criterion_value_text(value: float, unit: str, quantity: str) -> str:
 def print_json(obj: Any) -> None:
     text = json.dumps(obj, indent=2, allow_nan=False)  # whole text first: no half-printed object
     sys.stdout.write(text + '\n')
+
+
+OPERATIONS = ('launch', 'recovery')
+
+
+def add_operation_argument(parser: argparse.ArgumentParser, what: str) -> None:
+    """``--operation launch|recovery`` (MODEL.md §13; docs/recovery.md); ``what``: what a
+    recovery does in this command."""
+    parser.add_argument('--operation', choices=OPERATIONS, default='launch',
+                        help=f'launch (default) or recovery: {what} (config/recovery.yaml, docs/recovery.md)')

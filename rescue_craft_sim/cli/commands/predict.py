@@ -16,7 +16,8 @@ from rescue_craft_sim.settings.choices import DESIGNS, MAX_HEADING_OFFSET_DEG, P
 from rescue_craft_sim.decision.levels import Level
 # light: distributed loads only when a scheduler is asked for
 from rescue_craft_sim.studies.cluster import SCHEDULER_HELP, cluster_ensemble, dask_client, parse_scheduler
-from rescue_craft_sim.cli.commands.common import (add_direction_arguments, add_sea_arguments, add_set_argument,
+from rescue_craft_sim.cli.commands.common import (add_direction_arguments, add_operation_argument, add_sea_arguments,
+                                                  add_set_argument,
                                                   check_new_file, criterion_value_text, direction_overrides,
                                                   parse_overrides, print_json, sea_from_args, sea_to_dict,
                                                   shipped_default, split_overrides)
@@ -28,12 +29,16 @@ if TYPE_CHECKING:  # the numerics load when the command runs, not with the parse
     from rescue_craft_sim.decision.prediction import EnsemblePrediction
 
 NAME = 'predict'
-HELP = 'predict a launch now (Monte-Carlo ensemble) and print GO / CAUTION / NO-GO with the reason'
+HELP = ('predict a launch (or with --operation recovery a recovery) now (Monte-Carlo ensemble) and print '
+        'GO / CAUTION / NO-GO with the reason')
 ADVISOR_SETTINGS = 'rescue_craft_sim.decision.advisory:AdvisorSettings'   # --runs and --seed: the advisor's own
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--design', choices=DESIGNS, default='conventional', help='davit design')
+    add_operation_argument(parser, 'an ensemble of recoveries (hook-on, lift-off, hoisting) judged by the same '
+                                   'policy for its phases, the DNV lift-off cross-check printed beside; not with '
+                                   '--sides, --heading-offsets, --report or --scheduler')
     add_sea_arguments(parser)
     add_direction_arguments(parser)
     parser.add_argument('--runs', type=SettingType(ADVISOR_SETTINGS, 'n_runs'), metavar='N',
@@ -122,7 +127,8 @@ def _headline(prediction: EnsemblePrediction, advisory: Any) -> str:
 def _print_text(prediction: EnsemblePrediction, advisory: Any, quantities: Dict[str, str]) -> None:
     """The prediction as text; ``quantities``: criterion name -> the quantity it judges."""
     sea = prediction.sea
-    print(f'{prediction.design} davit, {sea.name} (Hs {sea.hs_m:g} m, Tp {sea.tp_s:g} s, '
+    operation = ', recovery' if prediction.operation == 'recovery' else ''
+    print(f'{prediction.design} davit{operation}, {sea.name} (Hs {sea.hs_m:g} m, Tp {sea.tp_s:g} s, '
           f'wind {sea.wind_mean_kn:g} kn), {prediction.n_runs} runs (seeds '
           f'{prediction.seeds[0]}..{prediction.seeds[-1]}) in {prediction.wall_time_s:.1f} s wall time')
     print(f'  {_headline(prediction, advisory)}')
@@ -160,6 +166,13 @@ def run(args: argparse.Namespace) -> int:
     config = load_launch_config(args.design, args.config, direction_overrides(args, config_overrides) or None)
     seeds = ensemble_seeds(seed, runs)
     scheduler = parse_scheduler(args.scheduler)
+    if args.operation == 'recovery':
+        launch_only = [name for name, given in (('--sides', args.sides), ('--heading-offsets', args.heading_offsets),
+                                                ('--report', args.report), ('--scheduler', scheduler)) if given]
+        if launch_only:
+            raise ValueError(f'--operation recovery: {", ".join(launch_only)} judge a launch only')
+        if config.sequence.timed_entry:
+            raise ValueError('--operation recovery: sequence.timed_entry is a launch option')
     if args.report:   # before the ensemble, not after it
         # lazy: numpy loads when the command runs, never with the parser (test/test_cli.py)
         from rescue_craft_sim.studies.plots import optional_pyplot_available
@@ -177,8 +190,12 @@ def run(args: argparse.Namespace) -> int:
                                                   {'simulate': cluster_ensemble(client)})
     if args.report:
         _write_report(args, prediction, advisory, policy, config, sea)
+    recovery = _recovery_summary(prediction)
     if args.json:
         summary = prediction_to_json(prediction, advisory)
+        if recovery is not None:
+            summary['operation'] = 'recovery'
+            summary['recovery'] = recovery
         if advice is not None:
             summary.update(advice_to_json(advice))
         if args.report:
@@ -186,6 +203,10 @@ def run(args: argparse.Namespace) -> int:
         print_json(summary)
     else:
         _print_text(prediction, advisory, {c.name: c.quantity for c in policy.criteria})
+        if recovery is not None:
+            # lazy: the recovery's module loads numpy, never with the parser (test/test_cli.py)
+            from rescue_craft_sim.craft.recovery import recovery_summary_sentence
+            print(f'  {recovery_summary_sentence(recovery)}')
         if advice is not None:
             _print_advice(advice)
         if args.report:
@@ -200,7 +221,8 @@ def _judge(args: argparse.Namespace, config: Any, sea: Any, seeds: Any, policy: 
     from rescue_craft_sim.decision.advisory import advisory_from_prediction
     from rescue_craft_sim.decision.lee import held_alternative, lee_advice
     from rescue_craft_sim.decision.prediction import predict_launch
-    prediction = predict_launch(config, sea, seeds, policy, design=args.design, **predict_kwargs)
+    prediction = predict_launch(config, sea, seeds, policy, design=args.design, operation=args.operation,
+                                **predict_kwargs)
     advisory = advisory_from_prediction(prediction, policy, 0.0, {'sea_state': sea.name})
     if args.sides is None and not args.heading_offsets:
         return prediction, advisory, None
@@ -208,6 +230,15 @@ def _judge(args: argparse.Namespace, config: Any, sea: Any, seeds: Any, policy: 
                         both_sides=args.sides == 'both', heading_offsets_deg=args.heading_offsets or (),
                         **predict_kwargs)
     return prediction, advisory, advice
+
+
+def _recovery_summary(prediction: EnsemblePrediction) -> Optional[Dict[str, Any]]:
+    """A recovery ensemble's own outcome (craft.recovery.recovery_ensemble_summary), or None."""
+    if prediction.operation != 'recovery':
+        return None
+    # lazy: the recovery's module loads numpy, never with the parser (test/test_cli.py)
+    from rescue_craft_sim.craft.recovery import recovery_ensemble_summary
+    return recovery_ensemble_summary(prediction.recovery)
 
 
 def advice_to_json(advice: LeeAdvice) -> Dict[str, Any]:

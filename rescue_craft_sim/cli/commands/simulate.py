@@ -9,7 +9,8 @@ import tempfile
 from typing import Any, Optional
 
 from rescue_craft_sim.settings.choices import DESIGNS, POLICY_HELP
-from rescue_craft_sim.cli.commands.common import (add_direction_arguments, add_sea_arguments, add_set_argument,
+from rescue_craft_sim.cli.commands.common import (add_direction_arguments, add_operation_argument, add_sea_arguments,
+                                                  add_set_argument,
                                                   check_new_file, direction_overrides, print_json, sea_from_args,
                                                   sea_to_dict, split_overrides)
 from rescue_craft_sim.craft.kernel_cache import announce_compilation
@@ -36,9 +37,7 @@ NUMERICS = 'rescue_craft_sim.craft.parameters:NumericsParameters'   # --dt and -
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.epilog = EPILOG
     parser.add_argument('--design', choices=DESIGNS, default='conventional')
-    parser.add_argument('--operation', choices=('launch', 'recovery'), default='launch',
-                        help='launch (default) or recovery: alongside, hook-on at recovery.hook_on_s, '
-                             'lift-off, hoisting, stowed (config/recovery.yaml, docs/recovery.md)')
+    add_operation_argument(parser, 'alongside, hook-on at recovery.hook_on_s, lift-off, hoisting, stowed')
     add_sea_arguments(parser)
     add_direction_arguments(parser)
     parser.add_argument('--seed', type=SettingType(CommandOptions, 'seed'), default=1, metavar='K')

@@ -16,7 +16,7 @@ import pytest
 
 from rescue_craft_sim import cli
 from rescue_craft_sim.craft.parameters import load_launch_config
-from rescue_craft_sim.craft.recovery import recontact_speed_ratio, relative_motion_sigmas
+from rescue_craft_sim.craft.recovery import recontact_speed_ratio, regular_wave_liftoff, relative_motion_sigmas
 from rescue_craft_sim.craft.simulation import simulate_launch, simulate_recovery
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.limits import judge_launch_summary, load_limit_policy
@@ -205,21 +205,8 @@ def test_recontact_threshold_is_where_the_keel_outruns_the_water(seed):
     result = _regular_recovery(config, sea, seed, high * amplitude_v, series=True)
     s, rec = result.series, result.recovery
     assert s is not None and rec is not None and rec.recontact_count == 0
-    # the relative surface a sin(ω t + ε) below the keel, fitted over the run
-    t = s['time_s']
-    relative = s['zeta_at_craft_m'] - s['nock_z_m']
-    basis = np.column_stack([np.cos(omega * t), np.sin(omega * t), np.ones_like(t)])
-    (c_cos, c_sin, _), *_ = np.linalg.lstsq(basis, relative, rcond=None)
-    amplitude_m = math.hypot(c_cos, c_sin)
+    phase, head_start_m, amplitude_m = regular_wave_liftoff(config, s, omega, rec.first_liftoff_s)
     assert amplitude_m == pytest.approx(amplitude_v / omega, rel=0.02)
-    t_lift = config.recovery.hook_on_s + rec.first_liftoff_s
-    i = int(np.argmin(np.abs(t - t_lift)))
-    phase = omega * t_lift + math.atan2(c_cos, c_sin)
-    wire = config.wire
-    weight_n = _weight_n(config)
-    stiffness = 1.0 / (1.0 / wire.absorber_stiffness_n_m + 1.0 / wire.arm_stiffness_n_m
-                       + s['wire_length_m'][i] / wire.axial_stiffness_n)
-    head_start_m = s['keel_above_water_m'][i] + max(s['wire_tension_n'][i] - weight_n, 0.0) / stiffness
     predicted = recontact_speed_ratio(phase, head_start_m / amplitude_m)
     assert 0.0 < predicted < 1.0
     assert high == pytest.approx(predicted, rel=0.10), (low, high, predicted)

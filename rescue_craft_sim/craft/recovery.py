@@ -244,3 +244,26 @@ def recovery_summary_sentence(summary: Dict[str, Any]) -> str:
             f'hook and water: {verdict}; simulated: re-contact in {summary["runs_with_recontact"]} of {n} runs '
             f'(up to {summary["recontact_count_max"]}), snap after lift-off in '
             f'{summary["runs_with_liftoff_snap"]} of {n}, lifted off in {lifted} of {n}{when}')
+
+
+def regular_wave_liftoff(config: LaunchConfig, series: Dict[str, np.ndarray], omega_rad_s: float,
+                         first_liftoff_s: float) -> Tuple[float, float, float]:
+    """(lift-off phase θ0 in rad, the keel's head start in m, the relative surface's amplitude
+    a in m) of a recovery in a regular wave, from its time series (docs/recovery.md): the
+    surface below the keel relative to the suspension point, ``a sin(ω t + ε)``, fitted over
+    the run; the head start is the keel's height above the water at lift-off plus the wire's
+    stretch beyond the weight, ``(T0 − W)/K`` on the soft (absorber) branch, that the craft
+    rises by as it settles on the wire. ``first_liftoff_s`` from hook-on."""
+    t = series['time_s']
+    relative = series['zeta_at_craft_m'] - series['nock_z_m']
+    basis = np.column_stack([np.cos(omega_rad_s * t), np.sin(omega_rad_s * t), np.ones_like(t)])
+    (c_cos, c_sin, _), *_ = np.linalg.lstsq(basis, relative, rcond=None)
+    t_lift = config.recovery.hook_on_s + first_liftoff_s
+    i = int(np.argmin(np.abs(t - t_lift)))
+    wire = config.wire
+    weight_n = (config.craft.mass_kg + wire.hook_mass_kg) * config.environment.gravity_m_s2
+    stiffness = 1.0 / (1.0 / wire.absorber_stiffness_n_m + 1.0 / wire.arm_stiffness_n_m
+                       + float(series['wire_length_m'][i]) / wire.axial_stiffness_n)
+    head_start = float(series['keel_above_water_m'][i]) \
+        + max(float(series['wire_tension_n'][i]) - weight_n, 0.0) / stiffness
+    return omega_rad_s * t_lift + math.atan2(c_cos, c_sin), head_start, math.hypot(c_cos, c_sin)

@@ -349,7 +349,7 @@ def predict_launch(config: LaunchConfig, sea: SeaState, seeds: Sequence[int], po
                 raise ValueError(f'this ensemble runner cannot run a {operation}')
             kwargs['operation'] = operation
             results = run(config, sea, list(seeds), **kwargs)
-            peaks = [result.peaks for result in results]
+            peaks: Sequence[Any] = [result.peaks for result in results]
             outcomes = tuple(result.recovery for result in results)
         else:
             peaks = run(config, sea, list(seeds), **kwargs)

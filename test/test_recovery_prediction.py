@@ -59,3 +59,27 @@ def test_recovery_prediction_refuses_launch_only_options(capsys):
         status = cli.main(['predict', '--operation', 'recovery', '--sea-state', '4', *extra], use_worker=False)
         err = capsys.readouterr().err.strip()
         assert status == 2 and len(err.splitlines()) == 1 and 'launch only' in err
+
+
+def test_recovery_workability_cells(tmp_path):
+    """`workability --operation recovery`: its cells are recoveries (their own cache key; a
+    launch's key and file name as before), judged for the recovery's phases, with the
+    recovery's own columns. Calm water (Hs 0): every run lifted off, no re-contact."""
+    from rescue_craft_sim.decision.limits import load_limit_policy
+    from rescue_craft_sim.sea.sea_states import SeaState
+    from rescue_craft_sim.studies.workability import Cell, run_study, study_variants
+
+    variant = study_variants('baseline')[0]
+    calm = SeaState(hs_m=0.0, tp_s=8.0)
+    launch, recovery = Cell(variant, 'conventional', 'calm', calm), Cell(variant, 'conventional', 'calm', calm,
+                                                                         operation='recovery')
+    assert launch.cache_key((1,), None) != recovery.cache_key((1,), None)
+    assert recovery.file_stem((1,), None).startswith('recovery_')
+    assert not launch.file_stem((1,), None).startswith('recovery_')
+    study = run_study([variant], ['conventional'], [('calm', calm)], (1, 2, 3), load_limit_policy(None),
+                      tmp_path, operation='recovery')
+    row, = study['rows']
+    assert row['operation'] == 'recovery' and row['n_valid'] == 3
+    assert row['recovery.runs_lifted_off'] == 3 and row['recovery.runs_with_recontact'] == 0
+    assert 'release_drop.p_exceed' not in row
+    assert '3 recoveries per cell' in study['markdown'].read_text(encoding='utf-8')

@@ -155,16 +155,21 @@ class Cell:
     sea: SeaState
     config_digest: str = ''
     """Hash of the full launch configuration and the RAO table the cell runs with."""
+    operation: str = 'launch'
+    """'launch' or 'recovery' (MODEL.md §13; docs/recovery.md)."""
 
     def cache_key(self, seeds: Sequence[int], config_dir: Optional[str]) -> str:
-        blob = json.dumps({'design': self.design, 'sea': _sea_dict(self.sea),
-                           'overrides': self.variant.overrides, 'seeds': list(seeds),
-                           'model_version': MODEL_VERSION, 'config_dir': config_dir or '',
-                           'config': self.config_digest}, sort_keys=True)
-        return hashlib.sha256(blob.encode()).hexdigest()[:16]
+        key: Dict[str, Any] = {'design': self.design, 'sea': _sea_dict(self.sea),
+                               'overrides': self.variant.overrides, 'seeds': list(seeds),
+                               'model_version': MODEL_VERSION, 'config_dir': config_dir or '',
+                               'config': self.config_digest}
+        if self.operation != 'launch':   # a launch's key as before: its cached cells stay valid
+            key['operation'] = self.operation
+        return hashlib.sha256(json.dumps(key, sort_keys=True).encode()).hexdigest()[:16]
 
     def file_stem(self, seeds: Sequence[int], config_dir: Optional[str]) -> str:
-        return f'{self.variant.name}_{self.design}_{self.sea_key}_{self.cache_key(seeds, config_dir)}'
+        operation = '' if self.operation == 'launch' else f'{self.operation}_'
+        return f'{operation}{self.variant.name}_{self.design}_{self.sea_key}_{self.cache_key(seeds, config_dir)}'
 
 
 def _sea_dict(sea: SeaState) -> Dict[str, Any]:
@@ -248,8 +253,13 @@ def run_cell(task: Tuple[Cell, Tuple[int, ...], Optional[str]]) -> Tuple[Cell, L
     from rescue_craft_sim.craft.simulation import simulate_ensemble
     started = time.perf_counter()
     config = load_launch_config(cell.design, config_dir, overrides=dict(cell.variant.overrides) or None)
-    peaks = simulate_ensemble(config, cell.sea, list(seeds))
-    return cell, [_peaks_to_dict(p) for p in peaks], time.perf_counter() - started
+    if cell.operation == 'launch':
+        peaks = simulate_ensemble(config, cell.sea, list(seeds))
+        return cell, [_peaks_to_dict(p) for p in peaks], time.perf_counter() - started
+    # a recovery: its peaks, with its own outcome beside them (re-contacts, snaps, the DNV check)
+    results = simulate_ensemble(config, cell.sea, list(seeds), operation=cell.operation)
+    return cell, [{**_peaks_to_dict(r.peaks), 'recovery': r.recovery.to_dict()} for r in results], \
+        time.perf_counter() - started
 
 
 class Progress:
@@ -335,7 +345,7 @@ def summarise(cells: Sequence[Cell], results: Mapping[Cell, List[Dict[str, Any]]
     rows = []
     for cell in cells:
         peaks = [SimpleNamespace(**p) for p in results[cell]]
-        prediction = summarise_ensemble(peaks, policy, cell.design, cell.sea, seeds)
+        prediction = summarise_ensemble(peaks, policy, cell.design, cell.sea, seeds, operation=cell.operation)
         decision = decide(prediction, policy)
         row: Dict[str, Any] = {
             'variant': cell.variant.name, 'variant_label': cell.variant.label, 'design': cell.design,
@@ -352,6 +362,8 @@ def summarise(cells: Sequence[Cell], results: Mapping[Cell, List[Dict[str, Any]]
             'min_runs_for_go': policy_minimum_runs_for_go(policy, cell.design),
             'nogo_probability': policy.nogo_probability,
         }
+        if cell.operation != 'launch':   # a launch's rows as before
+            row.update(_recovery_columns(cell.operation, peaks))
         valid = [p for p in peaks if p.status in JUDGED_STATUSES]
         for key in ('slack_events', 'snap_events', 'collision_count', 'constant_tension_saturated_s'):
             values = [float(getattr(p, key)) for p in valid if hasattr(p, key)]
@@ -363,6 +375,16 @@ def summarise(cells: Sequence[Cell], results: Mapping[Cell, List[Dict[str, Any]]
             row[f'{name}.p90'] = item.p90
         rows.append(row)
     return rows
+
+
+def _recovery_columns(operation: str, peaks: Sequence[Any]) -> Dict[str, Any]:
+    """A recovery row's own columns: the DNV lift-off cross-check and what the runs simulated
+    (craft.recovery.recovery_ensemble_summary)."""
+    # lazy: the recovery's module loads numpy with the craft model
+    from rescue_craft_sim.craft.recovery import RecoveryOutcome, recovery_ensemble_summary
+    outcomes = [RecoveryOutcome(**p.recovery) for p in peaks if getattr(p, 'recovery', None)]
+    summary = recovery_ensemble_summary(outcomes)
+    return {'operation': operation, **{f'recovery.{key}': value for key, value in summary.items()}}
 
 
 def workability(rows: Sequence[Mapping[str, Any]], workable: Iterable[str] = (Level.GO,)) -> Optional[float]:
@@ -441,8 +463,10 @@ def markdown_table(rows: Sequence[Mapping[str, Any]], seeds: Sequence[int], comm
     lines = ['# Workability study', '']
     if command:
         lines += [f'Made by `{command}`.', '']
-    lines += [f'{len(seeds)} launches per cell (seeds {seeds[0]}..{seeds[-1]}), model version {MODEL_VERSION}. '
-              'Entries: probability (%) that a launch reaches the criterion\'s NO-GO level; '
+    recovery = bool(rows) and rows[0].get('operation') == 'recovery'
+    runs, run = ('recoveries', 'a recovery') if recovery else ('launches', 'a launch')
+    lines += [f'{len(seeds)} {runs} per cell (seeds {seeds[0]}..{seeds[-1]}), model version {MODEL_VERSION}. '
+              f'Entries: probability (%) that {run} reaches the criterion\'s NO-GO level; '
               'the decision applies the Wilson upper bound (config/limits.yaml) as the live advisor does; '
               'slack/run, snap/run: mean slack-wire and snap events per launch; CT limit s/run: mean time '
               'a constant-tension winch ran at its speed limit.', '']
@@ -500,21 +524,24 @@ def config_digest(design: str, variant: Variant, config_dir: Optional[str]) -> s
 
 
 def build_cells(variants: Sequence[Variant], designs: Sequence[str],
-                seas: Sequence[Tuple[str, SeaState]], config_dir: Optional[str] = None) -> List[Cell]:
+                seas: Sequence[Tuple[str, SeaState]], config_dir: Optional[str] = None,
+                operation: str = 'launch') -> List[Cell]:
     cells = []
     for v in variants:
         for d in designs:
             digest = config_digest(d, v, config_dir)
-            cells += [Cell(v, d, key, sea, digest) for key, sea in seas]
+            cells += [Cell(v, d, key, sea, digest, operation) for key, sea in seas]
     return cells
 
 
 def run_study(variants: Sequence[Variant], designs: Sequence[str], seas: Sequence[Tuple[str, SeaState]],
               seeds: Sequence[int], policy: LimitPolicy, out_dir: Path, *, workers: int = 1,
               config_dir: Optional[str] = None, progress_stream=None,
-              command: str = '', scheduler: Optional[str] = None) -> Dict[str, Any]:
-    """Run (or resume) the study and write ``workability.csv`` and ``workability.md``."""
-    cells = build_cells(variants, designs, seas, config_dir)   # checks every override before any output
+              command: str = '', scheduler: Optional[str] = None,
+              operation: str = 'launch') -> Dict[str, Any]:
+    """Run (or resume) the study and write ``workability.csv`` and ``workability.md``
+    (``operation='recovery'``: of recoveries, MODEL.md §13)."""
+    cells = build_cells(variants, designs, seas, config_dir, operation)   # checks every override before any output
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     progress = Progress(len(cells), progress_stream)

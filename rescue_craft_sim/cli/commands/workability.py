@@ -11,7 +11,8 @@ from rescue_craft_sim.settings.choices import DESIGNS, POLICY_HELP, STUDIES
 from rescue_craft_sim.studies.cluster import SCHEDULER_HELP, parse_scheduler
 from rescue_craft_sim.settings.config_io import ParameterError
 from rescue_craft_sim.sea.sea_states import SeaState
-from rescue_craft_sim.cli.commands.common import (WAVES, SpreadingType, add_set_argument, print_json,
+from rescue_craft_sim.cli.commands.common import (WAVES, SpreadingType, add_operation_argument, add_set_argument,
+                                                  print_json,
                                                   split_overrides)
 from rescue_craft_sim.craft.kernel_cache import announce_compilation
 from rescue_craft_sim.cli.commands.options import CommandOptions, SettingListType, SettingType
@@ -22,6 +23,8 @@ HELP = ('workability study: sea states 1-8 (or an Hs-Tp grid) x designs x seeds 
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_operation_argument(parser, 'a workability study of recoveries (the same policy for its phases; '
+                                   'not with --directions; no sample-launch plot)')
     parser.add_argument('--sea-states', default='1-8', metavar='LIST',
                         help='table sea states, e.g. 1-8 or 2,4,6 (default 1-8)')
     parser.add_argument('--hs-grid', type=SettingListType(SeaState, 'hs_m'), metavar='LIST',
@@ -95,6 +98,9 @@ def run(args: argparse.Namespace) -> int:
     policy = load_limit_policy(args.limits, limit_overrides or None)   # judges the cached runs too
     variants = study_variants(args.study, args.ct_speed_m_min)
     directions = None if args.directions is None else parse_direction_list(args.directions)
+    recovery = args.operation == 'recovery'
+    if recovery and directions is not None:
+        raise ParameterError('--operation recovery: --directions (the polar) judges a launch only')
     if directions is None and args.spreading is not None:
         raise ParameterError('--spreading goes with --directions (else: --set waves.spreading_n=N)')
     if directions is not None:
@@ -117,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
         if len(sys.argv) > 1 and sys.argv[1] == NAME else ''
     announce_compilation(NAME)   # input checked: the launch kernel runs next
     study = run_study(variants, designs, seas, seeds, policy, out, workers=args.workers,
-                      config_dir=args.config, command=command, scheduler=scheduler)
+                      config_dir=args.config, command=command, scheduler=scheduler, operation=args.operation)
     plots = []
     polar_md = None
     if directions is not None:
@@ -147,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
             if key not in keys:
                 raise ParameterError(f'--plot-sea-state {wanted!r} is not in the study ({", ".join(keys)})')
         sea = dict(seas)[key]
-        for variant in variants:
+        for variant in (() if recovery else variants):   # the sample plot draws launches
             launches = {}
             for design in designs:
                 sample = sample_launch_series(variant, design, sea, seeds[0], args.config)

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import asdict, dataclass
-from typing import TYPE_CHECKING, Any, Dict, Optional, Tuple
+from typing import TYPE_CHECKING, Any, Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -184,3 +184,86 @@ def recovery_outcome(config: LaunchConfig, sea: SeaState, p: np.ndarray, ctl: np
         significant_relative_velocity_m_s=significant, lift_speed_m_s=config.recovery.lift_speed_m_s,
         dnv_hoist_outruns_water=bool(config.recovery.lift_speed_m_s > significant),
     )
+
+
+def recontact_speed_ratio(lift_off_phase_rad: float, head_start: float = 0.0) -> float:
+    """The lowest lifting speed, as a fraction of the relative velocity's amplitude ``a ω``,
+    at which a keel lifted off a regular wave is never reached again (docs/recovery.md).
+
+    The water below the keel, relative to the point the craft hangs from, is ``a sin θ``
+    (``θ = ω t + ε``); the keel leaves it at ``θ0``, ``head_start`` × ``a`` above it, and
+    rises at ``v``: ``a (sin θ0 + head_start) + (v/ω)(θ − θ0)``. A later crest reaches it
+    unless ``v / (a ω)`` is at least the steepest chord of the surface ahead,
+    ``sup_{θ > θ0} (sin θ − sin θ0 − head_start) / (θ − θ0)``, found within one period
+    (a later crest is the same height with a longer run). 0 at the crest, 0.725 at the
+    trough, 1 (the hook outruns the water's peak velocity) at the mean level rising: the
+    worst phase.
+    """
+    theta = lift_off_phase_rad + np.linspace(1e-6, 2.0 * math.pi, 20001)
+    chords = (np.sin(theta) - math.sin(lift_off_phase_rad) - head_start) / (theta - lift_off_phase_rad)
+    return max(float(np.max(chords)), 0.0)
+
+
+def recovery_ensemble_summary(outcomes: Sequence[Optional[RecoveryOutcome]]) -> Dict[str, Any]:
+    """What an ensemble of recoveries adds to its judged criteria (MODEL.md §13.2): the DNV
+    lift-off cross-check (the same for every run of one sea and lift speed) beside the
+    simulated re-contacts, snaps after lift-off and lift-off times (s from hook-on)."""
+    runs = [o for o in outcomes if o is not None]
+    if not runs:
+        return {'n_runs': 0}
+    lifted = np.array([o.liftoff_s for o in runs if math.isfinite(o.liftoff_s)])
+    recontacts = np.array([o.recontact_count for o in runs])
+    snaps = np.array([o.liftoff_snap_count for o in runs])
+    first = runs[0]
+    return {
+        'n_runs': len(runs),
+        'lift_speed_m_s': first.lift_speed_m_s,
+        'significant_relative_velocity_m_s': first.significant_relative_velocity_m_s,
+        'dnv_hoist_outruns_water': first.dnv_hoist_outruns_water,
+        'runs_with_recontact': int(np.count_nonzero(recontacts)),
+        'recontact_count_max': int(recontacts.max()),
+        'runs_with_liftoff_snap': int(np.count_nonzero(snaps)),
+        'liftoff_snap_count_max': int(snaps.max()),
+        'runs_lifted_off': int(lifted.size),
+        'liftoff_s_p50': float(np.percentile(lifted, 50.0)) if lifted.size else None,
+        'liftoff_s_p90': float(np.percentile(lifted, 90.0)) if lifted.size else None,
+        'liftoff_tension_mbl6_ratio_max': float(max(o.liftoff_tension_mbl6_ratio for o in runs)),
+    }
+
+
+def recovery_summary_sentence(summary: Dict[str, Any]) -> str:
+    """One line: the DNV cross-check beside what the ensemble simulated."""
+    n = summary['n_runs']
+    if not n:
+        return 'recovery: no run returned an outcome'
+    verdict = 'the hoist outruns the water' if summary['dnv_hoist_outruns_water'] else 're-contact expected'
+    lifted = summary['runs_lifted_off']
+    when = f' (P50 {summary["liftoff_s_p50"]:.1f} s after hook-on)' if lifted else ''
+    return (f'recovery: DNV lift-off cross-check: lift speed {summary["lift_speed_m_s"]:.2f} m/s against '
+            f'{summary["significant_relative_velocity_m_s"]:.2f} m/s significant relative velocity between '
+            f'hook and water: {verdict}; simulated: re-contact in {summary["runs_with_recontact"]} of {n} runs '
+            f'(up to {summary["recontact_count_max"]}), snap after lift-off in '
+            f'{summary["runs_with_liftoff_snap"]} of {n}, lifted off in {lifted} of {n}{when}')
+
+
+def regular_wave_liftoff(config: LaunchConfig, series: Dict[str, np.ndarray], omega_rad_s: float,
+                         first_liftoff_s: float) -> Tuple[float, float, float]:
+    """(lift-off phase θ0 in rad, the keel's head start in m, the relative surface's amplitude
+    a in m) of a recovery in a regular wave, from its time series (docs/recovery.md): the
+    surface below the keel relative to the suspension point, ``a sin(ω t + ε)``, fitted over
+    the run; the head start is the keel's height above the water at lift-off plus the wire's
+    stretch beyond the weight, ``(T0 − W)/K`` on the soft (absorber) branch, that the craft
+    rises by as it settles on the wire. ``first_liftoff_s`` from hook-on."""
+    t = series['time_s']
+    relative = series['zeta_at_craft_m'] - series['nock_z_m']
+    basis = np.column_stack([np.cos(omega_rad_s * t), np.sin(omega_rad_s * t), np.ones_like(t)])
+    (c_cos, c_sin, _), *_ = np.linalg.lstsq(basis, relative, rcond=None)
+    t_lift = config.recovery.hook_on_s + first_liftoff_s
+    i = int(np.argmin(np.abs(t - t_lift)))
+    wire = config.wire
+    weight_n = (config.craft.mass_kg + wire.hook_mass_kg) * config.environment.gravity_m_s2
+    stiffness = 1.0 / (1.0 / wire.absorber_stiffness_n_m + 1.0 / wire.arm_stiffness_n_m
+                       + float(series['wire_length_m'][i]) / wire.axial_stiffness_n)
+    head_start = float(series['keel_above_water_m'][i]) \
+        + max(float(series['wire_tension_n'][i]) - weight_n, 0.0) / stiffness
+    return omega_rad_s * t_lift + math.atan2(c_cos, c_sin), head_start, math.hypot(c_cos, c_sin)

@@ -108,12 +108,14 @@ def lee_side(waves: WaveSettings, launch_side: str, wind_sea_hs_m: float) -> Opt
 @dataclass(frozen=True)
 class Alternative:
     """One launch judged: the davit on ``side``, the FPSO turned by ``heading_offset_deg``,
-    ``waves`` the directions that davit sees, its ensemble and advisory."""
+    ``waves`` the directions that davit sees, its ensemble and advisory. ``prediction`` is None
+    only for the launch held as the live advisor published it (:func:`published_alternative`:
+    its advisory is all that crossed from the advisor's worker)."""
 
     side: str
     heading_offset_deg: float
     waves: WaveSettings
-    prediction: EnsemblePrediction
+    prediction: Optional[EnsemblePrediction]
     advisory: Advisory
 
     @property
@@ -141,6 +143,12 @@ def held_alternative(config: LaunchConfig, prediction: EnsemblePrediction, advis
     """The launch already judged (the davit on the launch side, the heading held) as an
     :class:`Alternative`, so that it is not run twice."""
     return Alternative(config.fpso.launch_side, 0.0, config.waves, prediction, advisory)
+
+
+def published_alternative(config: LaunchConfig, advisory: Advisory) -> Alternative:
+    """The launch held as an advisory already published says it (the live advisor: its
+    ensemble stayed in the worker), so that it is not run again."""
+    return Alternative(config.fpso.launch_side, 0.0, config.waves, None, advisory)
 
 
 @dataclass(frozen=True)
@@ -194,7 +202,8 @@ def alternative_record(alternative: Alternative, lee: Optional[str]) -> Dict[str
     criterion and every criterion's probabilities (NO-GO and CAUTION, with their upper bounds)."""
     waves = alternative.waves
     criteria = {}
-    for name, item in alternative.prediction.criteria.items():
+    prediction = alternative.prediction
+    for name, item in (prediction.criteria if prediction is not None else {}).items():
         criteria[name] = {'p_exceed': _finite(item.p_exceed), 'p_upper': _finite(item.p_upper),
                           'caution_p_exceed': _finite(item.p_caution),
                           'caution_p_upper': _finite(item.p_caution_upper), 'outcome': item.outcome}
@@ -205,7 +214,8 @@ def alternative_record(alternative: Alternative, lee: Optional[str]) -> Dict[str
         'swell_dir_deg': waves.swell_direction_deg if waves.swell_hs_m > 0.0 else None,
         'level': alternative.level, 'reason': alternative.advisory.reason,
         'limiting_criterion': alternative.limiting_criterion,
-        'n_valid': alternative.prediction.n_valid, 'criteria': criteria}
+        'n_valid': prediction.n_valid if prediction is not None else alternative.advisory.values.get('n_valid'),
+        'criteria': criteria}
 
 
 def _finite(value: Optional[float]) -> Optional[float]:

@@ -38,11 +38,15 @@ from rescue_craft_sim.craft.parameters import DESIGNS, load_launch_config
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
 from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec, schema_names
+from rescue_craft_sim.live.lee_advice import (HEADING_INPUTS, LAUNCH_SIDE_ONLY, NO_HEADING_CONTROL,
+                                              WAVE_DIRECTION_INPUTS, LeeAdviceState, LeeJob, LeePlan, lee_plan,
+                                              run_lee_job)
 from rescue_craft_sim.live.sea_input import (DIRECTION_PARAMETER_NAMES, SEA_PARAMETER_NAMES, direction_overrides,
                                              sea_from_parameters)
 from rescue_craft_sim.live.stages import FRESH_REASON, AdvisoryPublication, progress_placeholder, progress_shown
 from rescue_craft_sim.sea.sea_states import SeaState
-from rescue_craft_sim.settings.config_io import choice, config_dir, flag, from_mapping, params_file_parameters
+from rescue_craft_sim.settings.config_io import (choice, config_dir, flag, from_mapping, num, params_file_parameters,
+                                                 text)
 from rescue_craft_sim.vessel.plausibility import MotionBounds, load_motion_bounds
 
 NAME = 'launch_advisor'
@@ -59,9 +63,42 @@ class AdvisorNodeSettings:
     sea_state_input: str = choice('topic', SEA_STATE_INPUTS, 'topic: follow the sea_state topic (a wave radar, '
                                   'or fpso_motion), the parameters until it speaks; parameters: the parameters only')
     predict_on_sea_state_change: bool = flag(True, 'predict at once when the sea state changes')
+    # the lee advice (MODEL.md §12.7, docs/directional_seas.md): off unless davits or heading_control ask
+    davits: str = text(LAUNCH_SIDE_ONLY, 'the davits to judge after each advisory: "launch" (the launch side only: '
+                       'no side advice) or sides, e.g. port,starboard (must include the launch side)')
+    heading_control: str = text(NO_HEADING_CONTROL, 'none, or the reach N (deg) of the heading control: the '
+                                'offsets every 15 deg within +-N are judged after each advisory')
+    heading_input: str = choice('fixed', HEADING_INPUTS, "the FPSO's true heading for the heading advice: fixed "
+                                '(heading_deg) or topic (fpso/heading, the gyro: ship_sensors)')
+    heading_deg: float = num(0.0, 'deg', 'the true heading held with heading_input: fixed', lo=0.0, hi=360.0,
+                             hi_exclusive=True)
+    heading_stale_after_s: float = num(5.0, 's', 'the lee advice is STALE when fpso/heading is older '
+                                       '(heading_input: topic)', lo=0.1, hi=60.0)
+    wave_direction_input: str = choice('none', WAVE_DIRECTION_INPUTS, 'the wave direction the lee advice is judged '
+                                       'on: none (STALE: never a GO on the default direction) or parameters (the '
+                                       'direction parameters: a radar, a forecast or the crew set them)')
 
 
 NODE_SETTINGS_NAMES = tuple(f.name for f in fields(AdvisorNodeSettings))
+LEE_SETTINGS_NAMES = ('davits', 'heading_control', 'heading_input', 'heading_deg', 'heading_stale_after_s',
+                      'wave_direction_input')
+"""The node settings of the lee advice: a change judges the alternatives again, not the advisory."""
+
+
+def advisor_lee_plan(node_settings: AdvisorNodeSettings, launch_side: str) -> LeePlan:
+    """The lee advice's plan from the node settings (a ValueError names a bad ``davits`` or
+    ``heading_control``)."""
+    return lee_plan(node_settings.davits, node_settings.heading_control, launch_side)
+
+
+def lee_state(node_settings: AdvisorNodeSettings, launch_side: str) -> Optional[LeeAdviceState]:
+    """The lee advice's state, None when nothing but the launch held is asked for."""
+    plan = advisor_lee_plan(node_settings, launch_side)
+    if not plan.enabled:
+        return None
+    return LeeAdviceState(plan, heading_input=node_settings.heading_input, heading_deg=node_settings.heading_deg,
+                          heading_stale_after_s=node_settings.heading_stale_after_s,
+                          wave_direction_input=node_settings.wave_direction_input)
 
 
 def node_params_path() -> Path:
@@ -134,12 +171,14 @@ class PredictionJob:
 
 class PredictionJobs(Protocol):
     """Where the core's predictions run (the node: its worker process). The core submits a
-    job and, at each check, collects what finished and the latest job's progress."""
+    job and, at each check, collects what finished and the latest job's progress. With the lee
+    advice asked for, :class:`~rescue_craft_sim.live.lee_advice.LeeJob` too (negative ids: the
+    node runs them in a worker of their own, so that they never queue a prediction)."""
 
-    def submit(self, job: PredictionJob) -> None: ...
+    def submit(self, job: 'PredictionJob | LeeJob') -> None: ...
 
     def finished(self) -> Sequence[Tuple[int, Any]]:
-        """(job id, Advisory or the exception it raised) of each job finished since asked."""
+        """(job id, Advisory / LeeAdvice or the exception it raised) of each job finished since asked."""
 
     def progress(self, job_id: int) -> Optional[Tuple[int, int]]:
         """(runs done, runs) of a running job, None when it says nothing (yet)."""
@@ -147,8 +186,9 @@ class PredictionJobs(Protocol):
 
 @dataclass
 class AdvisorStep:
-    """What one event makes the node publish (in order)."""
+    """What one event makes the node publish (in order): the advisories, then the lee advice."""
     sent: List[Sent] = field(default_factory=list)
+    lee: List[Advisory] = field(default_factory=list)
 
     @property
     def advisories(self) -> List[Advisory]:
@@ -166,7 +206,8 @@ class AdvisorCore:
                  clock: Clock, *, bounds: Any = None, steady_staleness: bool = True,
                  launch_config: Any = None, policy: Any = None,
                  simulate: Optional[Callable[..., Sequence[Any]]] = None,
-                 jobs: Optional[PredictionJobs] = None, directions: Optional[Mapping[str, Any]] = None) -> None:
+                 jobs: Optional[PredictionJobs] = None, directions: Optional[Mapping[str, Any]] = None,
+                 launch_side: Optional[str] = None) -> None:
         self.node_settings = node_settings
         self._directions = dict(directions) if directions else None   # the waves settings of the sea's directions
         self.clock = clock
@@ -187,6 +228,10 @@ class AdvisorCore:
         self.predictions = 0
         self.last_prediction_wall_s = float('nan')
         self._out: List[Sent] = []
+        self._lee_out: List[Advisory] = []
+        self.launch_side = launch_side or self.advisor.launch_config.fpso.launch_side
+        self.lee = lee_state(node_settings, self.launch_side)
+        self._lee_submitted = 0
 
     # -------------------------------------------------------------------- set-up
     def _make_advisor(self, settings: AdvisorSettings, design: str, launch_config: Any = None) -> LaunchAdvisor:
@@ -226,10 +271,45 @@ class AdvisorCore:
 
     def _step(self) -> AdvisorStep:
         sent, self._out = self._out, []
-        return AdvisorStep(sent)
+        lee, self._lee_out = self._lee_out, []
+        return AdvisorStep(sent, lee)
 
     def _send(self, advisory: Advisory, heartbeat: bool = False) -> None:
         self._out.append(Sent(advisory, heartbeat))
+        if self.lee is not None:   # after the advisory, never before it
+            if self.lee.after_advisory(advisory, heartbeat):
+                self._submit_lee(advisory)
+            self._send_lee(force=heartbeat)
+
+    # -------------------------------------------------------------------- the lee advice
+    def _submit_lee(self, advisory: Advisory) -> None:
+        """The alternatives for ``advisory``: in the lee worker (the node), or at once (the harness)."""
+        assert self.lee is not None
+        self._lee_submitted += 1
+        job = LeeJob(-self._lee_submitted, self.advisor.snapshot(), advisory, self.lee.plan, self.launch_side)
+        self.lee.started(job.job_id, advisory)
+        if self.jobs is None:
+            try:
+                outcome: Any = run_lee_job(job)
+            except Exception as error:  # noqa: BLE001 - said on the topic (STALE), never a silent GO
+                outcome = error
+            self.lee.finished(job.job_id, outcome)
+        else:
+            self.jobs.submit(job)
+
+    def _send_lee(self, force: bool = False) -> None:
+        if self.lee is None:
+            return
+        status = self.lee.changed(self.clock.now_s(), self.clock.steady_s(), force=force)
+        if status is not None:
+            self._lee_out.append(status)
+
+    def on_heading(self, heading_deg: float) -> AdvisorStep:
+        """A true heading (deg) from ``fpso/heading``."""
+        if self.lee is not None:
+            self.lee.on_heading(heading_deg, self.clock.steady_s())
+            self._send_lee()
+        return self._step()
 
     # -------------------------------------------------------------------- events
     def on_parameters(self, settings: AdvisorSettings, node_settings: AdvisorNodeSettings, sea: SeaState,
@@ -243,8 +323,12 @@ class AdvisorCore:
         if directions is not None and dict(directions) != (self._directions or {}):
             self._directions = dict(directions)
             design_changed = True
+        lee_changed = any(getattr(node_settings, name) != getattr(self.node_settings, name)
+                          for name in LEE_SETTINGS_NAMES)
         self.node_settings = node_settings
         self._parameter_sea = sea
+        if lee_changed:
+            self._new_lee_state()
         if design_changed:
             self.advisor = self._make_advisor(settings, node_settings.design)
         else:
@@ -253,6 +337,18 @@ class AdvisorCore:
         if changed & (PREDICTION_PARAMETERS | set(SEA_PARAMETER_NAMES) | set(DIRECTION_PARAMETER_NAMES)):
             self._request()
         return self._step()
+
+    def _new_lee_state(self) -> None:
+        """New lee settings: the advice judged again for the current advisory, if there is one."""
+        current = self.publication.current if self.lee is None else self.lee.advisory
+        heading = None if self.lee is None else self.lee.heading
+        self.lee = lee_state(self.node_settings, self.launch_side)
+        if self.lee is None:
+            return
+        self.lee.heading = heading
+        if current is not None and current.level != Level.STALE and self.lee.after_advisory(current, False):
+            self._submit_lee(current)
+        self._send_lee()
 
     def on_motion(self, t_s: float, displacement: Any, velocity: Any, acceleration: Any) -> None:
         """One FPSO CoG sample, judged against the ROS clock (none before the first /clock:
@@ -287,7 +383,10 @@ class AdvisorCore:
         started = self._request() if result.predict else False
         if self.jobs is not None:
             for job_id, outcome in self.jobs.finished():
-                if isinstance(outcome, BaseException):
+                if job_id < 0:   # a lee job's
+                    if self.lee is not None:
+                        self.lee.finished(job_id, outcome)
+                elif isinstance(outcome, BaseException):
                     self._failed(job_id, outcome)
                 else:
                     self._done(job_id, outcome)
@@ -299,6 +398,7 @@ class AdvisorCore:
         beat = self.publication.heartbeat(now_s)
         if beat is not None:
             self._send(beat, heartbeat=True)
+        self._send_lee()   # a lee job done, an input gone old
         return self._step()
 
     def on_start(self) -> AdvisorStep:

@@ -35,12 +35,12 @@ def _die_with_parent() -> None:
         pass
 
 
-def warm_up_worker() -> int:
+def warm_up_worker(niceness: int = WORKER_NICENESS) -> int:
     """In the worker, before the first prediction: tie its life to the node's, lower its
-    priority, load the core and the compiled kernels. Returns the worker's pid."""
+    priority (by ``niceness``), load the core and the compiled kernels. Returns the worker's pid."""
     _die_with_parent()
     try:
-        os.nice(WORKER_NICENESS)
+        os.nice(niceness)
     except OSError:
         pass
     from rescue_craft_sim.craft import simulation  # noqa: F401 - the core and its compiled kernels
@@ -136,13 +136,15 @@ class PredictionWorker:
     node's GIL and motion callbacks keep flowing (a thread would starve them for seconds).
     'spawn': the worker starts clean, without this process's DDS threads. The worker's pid
     comes from its own warm-up call (no private pool attributes). A running prediction's
-    progress is in shared memory (:meth:`progress`): reading it costs the worker nothing."""
+    progress is in shared memory (:meth:`progress`): reading it costs the worker nothing.
+    ``niceness``: how far below the node it runs (the advisor's lee worker runs below its
+    prediction worker)."""
 
-    def __init__(self) -> None:
+    def __init__(self, niceness: int = WORKER_NICENESS) -> None:
         self._progress = ProgressSlot.create()
         self._pool = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context('spawn'),
                                          initializer=_attach_progress_slot, initargs=(self._progress.path,))
-        self._pid: Future = self._pool.submit(warm_up_worker)  # import the core and the kernels now
+        self._pid: Future = self._pool.submit(warm_up_worker, niceness)  # import the core and the kernels now
 
     def submit(self, fn: Callable[..., Any], *args: Any) -> Future:
         """Run ``fn(*args)`` in the worker (a prediction, a window search)."""

@@ -15,6 +15,7 @@ SEA_STATE = 'sea_state'
 # a real MRU's input to mru_adapter
 MRU_IMU = 'mru/imu'
 MRU_ODOM = 'mru/odom'
+FPSO_HEADING = 'fpso/heading'
 # the launch (launch_dynamics)
 CRAFT_ODOM = 'craft/odom'
 CRAFT_ACCEL = 'craft/accel'
@@ -25,6 +26,7 @@ LAUNCH_EVENTS = 'launch/events'
 # judging and advising (limit_monitor, launch_advisor, wave_radar, launch_window)
 LIMIT_STATUS = 'limit_status'
 ADVISORY = 'advisory'
+LEE_ADVICE = 'lee_advice'
 WAVE_RADAR_SCAN = 'wave_radar/scan'
 LAUNCH_WINDOW = 'launch_window'
 # the session's

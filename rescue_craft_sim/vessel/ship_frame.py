@@ -83,6 +83,14 @@ def attitude_quaternion(roll_rad: float, pitch_rad: float, yaw_rad: float) -> Qu
             cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
 
 
+def heading_from_quaternion(x: float, y: float, z: float, w: float) -> float:
+    """The true heading (deg clockwise from north, in [0, 360)) of an ENU orientation: the
+    inverse of :func:`heading_quaternion` (yaw = 90° − heading)."""
+    yaw_rad = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    heading_deg = math.fmod(90.0 - math.degrees(yaw_rad), 360.0)
+    return heading_deg + 360.0 if heading_deg < 0.0 else heading_deg
+
+
 def heading_quaternion(heading_deg: float) -> Quaternion:
     """The ENU orientation (x, y, z, w) of a ship on true heading ``heading_deg`` (level)."""
     return attitude_quaternion(0.0, 0.0, heading_to_yaw_rad(heading_deg))

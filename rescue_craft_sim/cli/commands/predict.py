@@ -222,7 +222,7 @@ def advice_to_json(advice: LeeAdvice) -> Dict[str, Any]:
 def _limiting_words(alternative: Any) -> str:
     """The limiting criterion and its probability at the level it sets (CAUTION's for a GO)."""
     name = alternative.limiting_criterion
-    item = alternative.prediction.criteria.get(name)
+    item = None if alternative.prediction is None else alternative.prediction.criteria.get(name)
     if item is None:   # no criterion sets the level (e.g. an ensemble too small for a GO): the reason does
         return alternative.advisory.reason
     nogo = alternative.level == Level.NO_GO or item.caution_threshold is None

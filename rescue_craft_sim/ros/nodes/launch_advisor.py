@@ -33,12 +33,16 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Dict, List, Optional, Sequence, Set, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import QuaternionStamped
 from rclpy.node import Node
 from std_srvs.srv import Trigger
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor
 from rescue_craft_sim.live.advisor import (NAME, AdvisorCore, AdvisorStep, PredictionJob, advisor_directions,
-                                           advisor_parameters, parameter_schemas)
+                                           advisor_lee_plan, advisor_parameters, parameter_schemas)
+from rescue_craft_sim.live.lee_advice import LeeJob, run_lee_job
+from rescue_craft_sim.settings import topics
+from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.motion_input import FpsoMotionInput
@@ -49,6 +53,7 @@ from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 from rescue_craft_sim.ros.prediction_worker import PredictionWorker, predict_in_worker
 
 PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
+LEE_WORKER_NICENESS = 15   # the lee advice yields the CPU to the advisory's own prediction
 
 PARAMETERS = tuple(
     spec for group in parameter_schemas()
@@ -63,16 +68,36 @@ class WorkerJobs:
 
     def __init__(self, log: Any) -> None:
         self.worker = PredictionWorker()
+        self.lee_worker: Optional[PredictionWorker] = None   # made for the first lee job
         self._futures: Dict[int, Future] = {}     # job id -> its prediction in the worker
         self._log = log
 
-    def submit(self, job: PredictionJob) -> None:
+    def submit(self, job: 'PredictionJob | LeeJob') -> None:
+        if isinstance(job, LeeJob):
+            self._submit_lee(job)
+            return
         try:
             future = self.worker.submit(predict_in_worker, job.advisor, job.now_s, job.job_id)
         except BrokenProcessPool:   # the worker died (killed, out of memory): a new one
             self.worker = PredictionWorker()
             future = self.worker.submit(predict_in_worker, job.advisor, job.now_s, job.job_id)
         self._futures[job.job_id] = future
+
+    def _submit_lee(self, job: LeeJob) -> None:
+        """A lee job in a worker of its own, so that it never queues the next prediction."""
+        if self.lee_worker is None:
+            self.lee_worker = PredictionWorker(niceness=LEE_WORKER_NICENESS)
+        try:
+            future = self.lee_worker.submit(run_lee_job, job)
+        except BrokenProcessPool:
+            self.lee_worker = PredictionWorker(niceness=LEE_WORKER_NICENESS)
+            future = self.lee_worker.submit(run_lee_job, job)
+        self._futures[job.job_id] = future
+
+    def kill(self) -> None:
+        self.worker.kill()
+        if self.lee_worker is not None:
+            self.lee_worker.kill()
 
     def finished(self) -> List[Tuple[int, Any]]:
         finished: List[Tuple[int, Any]] = []
@@ -84,9 +109,13 @@ class WorkerJobs:
                 continue
             error = future.exception()
             if error is not None:
-                self._log.error(f'prediction crashed: {type(error).__name__}: {error}')
+                self._log.error(f'{"lee advice" if job_id < 0 else "prediction"} crashed: '
+                                f'{type(error).__name__}: {error}')
                 if isinstance(error, BrokenProcessPool):
-                    self.worker = PredictionWorker()
+                    if job_id < 0:
+                        self.lee_worker = None   # made again for the next lee job
+                    else:
+                        self.worker = PredictionWorker()
             finished.append((job_id, error if error is not None else future.result()))
         return finished
 
@@ -108,6 +137,7 @@ class LaunchAdvisorNode(Node):
         self._cog_z_m = load_fpso_geometry().cog_z_m
         self._pub_advisory = self.create_publisher(DiagnosticStatus, 'advisory', qos.advisory_qos())
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
+        self._pub_lee = self.create_publisher(DiagnosticStatus, topics.LEE_ADVICE, qos.LATCHED)
         self.publisher_counts: Dict[str, int] = {}
         self._last_level: Optional[str] = None
         self._core: AdvisorCore   # made by _apply, at start-up
@@ -116,6 +146,7 @@ class LaunchAdvisorNode(Node):
         self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion, progress=self.progress,
                                        launch_side=self.params['launch_side'])
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
+        self.create_subscription(QuaternionStamped, topics.FPSO_HEADING, self._on_heading, qos.SENSOR)
         self.create_service(Trigger, '~/predict', self._on_predict_request)
         self._check_publishers()
         self._run(self._core.on_start())
@@ -123,8 +154,9 @@ class LaunchAdvisorNode(Node):
     # parameters ----------------------------------------------------------------------
     def _validate(self, values: Dict[str, Any], changed: Set[str]) -> None:
         """add_on_set_parameters_callback: the whole candidate set, through the schema."""
-        advisor_parameters(values)
+        _advisor, _bounds, node_settings, _sea = advisor_parameters(values)
         advisor_directions(values)
+        advisor_lee_plan(node_settings, values['launch_side'])
 
     def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
         """add_post_set_parameters_callback (and once at start-up): the side effects."""
@@ -132,7 +164,7 @@ class LaunchAdvisorNode(Node):
         directions = advisor_directions(values)
         if len(changed) == len(values):   # start-up
             self._core = AdvisorCore(settings, node_settings, sea, NodeClock(self), bounds=bounds, jobs=self._jobs,
-                                     directions=directions)
+                                     directions=directions, launch_side=values['launch_side'])
         else:
             if 'design' in changed:
                 self.get_logger().info('design changed: the motion window starts again')
@@ -169,6 +201,10 @@ class LaunchAdvisorNode(Node):
         if self._core.advisor.sea is not before:
             self.get_logger().info(f'sea state from the sea_state topic: {sea.name} (Hs {sea.hs_m} m)')
 
+    def _on_heading(self, msg: QuaternionStamped) -> None:
+        q = msg.quaternion
+        self._run(self._core.on_heading(heading_from_quaternion(q.x, q.y, q.z, q.w)))
+
     def _on_predict_request(self, _request: Any, response: Any) -> Any:
         step, response.success, response.message = self._core.on_predict_request()
         self._run(step)
@@ -199,9 +235,13 @@ class LaunchAdvisorNode(Node):
         return self._core.latest_job_id != submitted
 
     def _run(self, step: AdvisorStep) -> None:
-        """Publish what the core said, in order."""
+        """Publish what the core said, in order: the advisories, then the lee advice."""
         for sent in step.sent:
             self._send(sent.advisory)
+        for status in step.lee:
+            self._pub_lee.publish(conversions.advisory_to_status(status, f'{status_name(self)}/lee',
+                                                                 status.values.get('davits', '')))
+            self.get_logger().info(f'lee advice {status.level}: {status.reason}')
 
     # outputs -------------------------------------------------------------------------
     def _send(self, advisory: Advisory) -> None:
@@ -241,7 +281,7 @@ class LaunchAdvisorNode(Node):
                 self.get_logger().warning(f'STALE on shutdown not published: {error}')
         else:
             self._core.closing = True
-        self._jobs.worker.kill()
+        self._jobs.kill()
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:

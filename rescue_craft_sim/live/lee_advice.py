@@ -1,0 +1,276 @@
+"""The launch advisor's live lee advice (MODEL.md §12.7): the other davit and the headings within
+reach, judged after each advisory for the heading held, on the ``lee_advice`` topic.
+
+Pure core (no rclpy): :class:`LeeAdviceState` is what :class:`~rescue_craft_sim.live.advisor.AdvisorCore`
+keeps; :func:`judge_lee` is the job the node's lee worker runs. The judging is
+:func:`rescue_craft_sim.decision.lee.lee_advice`'s, the offline ``predict --sides both
+--heading-offsets`` one, on the advisor's own launch model, sea, seeds and policy: every
+alternative an ensemble judged by the §8 policy, never a guess. The launch held is the advisory
+as published (not run again).
+
+The rules:
+
+- the advice follows an advisory that a prediction made (never before it: the advisory is
+  published first, and the alternatives run after it, in their own worker);
+- it is STALE whenever the advisory is STALE (reason ``advisory STALE: ...``), while the
+  alternatives for a new advisory run, when their job failed, and when an input it needs is
+  missing or old: the wave direction (``wave_direction_input: none``: the direction
+  parameters' defaults are v4's worst case, fine for the advisory, never a reason for a GO on
+  the other side) and, with ``heading_control``, the FPSO's heading (``heading_input: topic``:
+  ``fpso/heading`` silent or older than ``heading_stale_after_s``);
+- its level is the best level among the alternatives judged (the held launch included): what
+  the crew can reach by choosing the davit or the heading. The advisory stays the verdict for
+  the launch held.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any, Dict, Optional, Tuple
+
+from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, stamp_text
+from rescue_craft_sim.decision.lee import Alternative, LeeAdvice, lee_advice, published_alternative, wrap_deg
+from rescue_craft_sim.decision.levels import Level
+from rescue_craft_sim.decision.prediction import ensemble_seeds
+from rescue_craft_sim.settings.choices import MAX_HEADING_OFFSET_DEG
+from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES
+
+HEADING_STEP_DEG = 15.0
+"""The heading offsets judged within ``heading_control``'s reach: every 15° (MODEL.md §12.7)."""
+LAUNCH_SIDE_ONLY = 'launch'
+"""``davits`` default: the davit on the launch side only (no lee advice unless headings are asked)."""
+NO_HEADING_CONTROL = 'none'
+HEADING_INPUTS = ('fixed', 'topic')
+WAVE_DIRECTION_INPUTS = ('none', 'parameters')
+HEADING_TOPIC = 'fpso/heading'
+RUNNING_PREFIX = 'STALE: lee advice running'
+
+
+@dataclass(frozen=True)
+class LeePlan:
+    """What is judged after each advisory: ``sides`` (the launch side first), ``offsets_deg``."""
+
+    sides: Tuple[str, ...]
+    offsets_deg: Tuple[float, ...]
+
+    @property
+    def enabled(self) -> bool:
+        return len(self.sides) > 1 or bool(self.offsets_deg)
+
+    @property
+    def ensembles(self) -> int:
+        """Ensembles per advice (the held launch is not run again)."""
+        return len(self.sides) - 1 + len(self.offsets_deg) * len(self.sides)
+
+
+def parse_davits(text: str, launch_side: str) -> Tuple[str, ...]:
+    """``davits``: "launch" (the launch side only) or sides out of port/starboard, comma
+    separated, that include the launch side; the launch side first."""
+    items = [item.strip() for item in str(text).strip().strip('[]').split(',') if item.strip()]
+    if not items or items == [LAUNCH_SIDE_ONLY]:
+        return (launch_side,)
+    bad = [item for item in items if item not in LAUNCH_SIDES]
+    if bad:
+        raise ValueError(f'davits: {bad[0]!r} is not a side (expected "{LAUNCH_SIDE_ONLY}" or sides out of '
+                         f'{", ".join(LAUNCH_SIDES)}, e.g. port,starboard)')
+    if launch_side not in items:
+        raise ValueError(f'davits: {",".join(items)} lacks the launch side ({launch_side}), where the advisory '
+                         'judges the launch')
+    return (launch_side,) + tuple(side for side in LAUNCH_SIDES if side in items and side != launch_side)
+
+
+def parse_heading_control(text: Any) -> Tuple[float, ...]:
+    """``heading_control``: "none", or a reach N (deg, 15 to 180) meaning ±N: the offsets every
+    15° within it, nearest first (e.g. 30 -> -15, 15, -30, 30)."""
+    raw = str(text).strip().lstrip('±+')
+    if raw.lower() == NO_HEADING_CONTROL:
+        return ()
+    try:
+        reach_deg = float(raw)
+    except ValueError:
+        raise ValueError(f'heading_control: {text!r} is neither "none" nor a reach in degrees (e.g. 30)') from None
+    if not math.isfinite(reach_deg) or not HEADING_STEP_DEG <= reach_deg <= MAX_HEADING_OFFSET_DEG:
+        raise ValueError(f'heading_control: {text!r} must be "none" or a reach of {HEADING_STEP_DEG:g} to '
+                         f'{MAX_HEADING_OFFSET_DEG:g} deg (offsets every {HEADING_STEP_DEG:g} deg within it)')
+    steps = int(math.floor(reach_deg / HEADING_STEP_DEG + 1e-9))
+    return tuple(sign * k * HEADING_STEP_DEG for k in range(1, steps + 1) for sign in (-1.0, 1.0))
+
+
+def lee_plan(davits: str, heading_control: Any, launch_side: str) -> LeePlan:
+    """The plan the two parameters name (a ValueError names a bad one)."""
+    return LeePlan(parse_davits(davits, launch_side), parse_heading_control(heading_control))
+
+
+def judge_lee(advisor: LaunchAdvisor, advisory: Advisory, plan: LeePlan, launch_side: str) -> LeeAdvice:
+    """The alternatives for ``advisory`` (what ``advisor`` published): the other davit and every
+    heading offset, each an ensemble on the advisor's seeds, sea and policy, from the sea state
+    (a window of measured FPSO motion says nothing about another side or heading)."""
+    config = advisor.launch_config   # on the launch side the node maps messages with
+    if config.fpso.launch_side != launch_side:
+        config = dataclasses.replace(config, fpso=dataclasses.replace(config.fpso, launch_side=launch_side))
+    seeds = ensemble_seeds(advisor.settings.seed, advisor.settings.n_runs)
+    return lee_advice(config, advisor.sea, seeds, advisor.policy, published_alternative(config, advisory),
+                      both_sides=len(plan.sides) > 1, heading_offsets_deg=plan.offsets_deg,
+                      simulate=advisor.simulate, workers=advisor.settings.workers or None)
+
+
+def _alternative_values(prefix: str, alternative: Alternative, lee: Optional[str],
+                        heading_deg: Optional[float]) -> Dict[str, str]:
+    values = {f'{prefix}.level': str(alternative.level), f'{prefix}.reason': alternative.advisory.reason,
+              f'{prefix}.limiting_criterion': alternative.limiting_criterion,
+              f'{prefix}.wave_dir_deg': f'{alternative.waves.direction_deg:g}',
+              f'{prefix}.lee': 'true' if lee == alternative.side else 'false'}
+    if heading_deg is not None:   # the true heading to steer for this alternative
+        values[f'{prefix}.heading_deg'] = f'{wrap_deg(heading_deg + alternative.heading_offset_deg):g}'
+    return values
+
+
+def advice_values(advice: LeeAdvice, heading_deg: Optional[float]) -> Dict[str, str]:
+    """The advice as key/values: ``side.<side>.*`` per davit, ``heading.<±offset>.<side>.*`` per
+    heading (``level``, ``reason``, ``limiting_criterion``, ``wave_dir_deg``, ``lee``,
+    ``heading_deg``), the held launch, the lee and the sentence."""
+    values = {'advice': advice.sentence(), 'lee': advice.lee or 'none', 'held_side': advice.held.side,
+              'held_level': str(advice.held.level), 'advisory_stamp_s': stamp_text(advice.held.advisory.stamp_s),
+              'heading_deg': 'unknown' if heading_deg is None else f'{wrap_deg(heading_deg):g}',
+              'davits': ','.join(a.side for a in advice.sides),
+              'heading_offsets_deg': ','.join(f'{a.heading_offset_deg:+g}' for a in advice.headings[::len(advice.sides)])}
+    for alternative in advice.sides:
+        values.update(_alternative_values(f'side.{alternative.side}', alternative, advice.lee, heading_deg))
+    for alternative in advice.headings:
+        values.update(_alternative_values(f'heading.{alternative.heading_offset_deg:+g}.{alternative.side}',
+                                          alternative, advice.lee, heading_deg))
+    return values
+
+
+def best_level(advice: LeeAdvice) -> Level:
+    """The best level among the alternatives judged (the held launch included)."""
+    return min((a.level for a in advice.sides + advice.headings), key=lambda level: level.severity)
+
+
+@dataclass(frozen=True)
+class LeeJob:
+    """The alternatives to judge for ``advisory`` (in the node's lee worker): ``advisor`` a
+    snapshot, ``job_id`` negative (the predictions' ids are positive)."""
+    job_id: int
+    advisor: LaunchAdvisor
+    advisory: Advisory
+    plan: LeePlan
+    launch_side: str
+
+
+def run_lee_job(job: LeeJob) -> LeeAdvice:
+    return judge_lee(job.advisor, job.advisory, job.plan, job.launch_side)
+
+
+class LeeAdviceState:
+    """The lee advice's rules (module doc) on the advisor's clocks: ``steady_s`` ages the
+    heading. :meth:`after_advisory` hears each advisory sent and says whether a job is due;
+    :meth:`status` is what the topic carries now; :meth:`changed` what to publish."""
+
+    def __init__(self, plan: LeePlan, *, heading_input: str, heading_deg: float, heading_stale_after_s: float,
+                 wave_direction_input: str) -> None:
+        self.plan = plan
+        self.heading_input = heading_input
+        self.fixed_heading_deg = heading_deg
+        self.heading_stale_after_s = heading_stale_after_s
+        self.wave_direction_input = wave_direction_input
+        self.advisory: Optional[Advisory] = None      # the advisory the advice is for (None: no valid one)
+        self.advisory_stale_reason = 'no advisory yet'
+        self.advice: Optional[LeeAdvice] = None
+        self.failure: Optional[str] = None
+        self.running: Dict[int, Advisory] = {}         # lee job id -> the advisory it judges
+        self.heading: Optional[Tuple[float, float]] = None   # (true heading deg, steady s received)
+        self._published: Optional[Tuple[str, str, Tuple[Tuple[str, str], ...]]] = None
+        self.last: Optional[Advisory] = None
+        self.jobs_done = 0
+        self.last_job_wall_s = float('nan')
+
+    # ------------------------------------------------------------------ inputs
+    def after_advisory(self, advisory: Advisory, heartbeat: bool) -> bool:
+        """An advisory sent: True when its alternatives are due (a new, valid advisory)."""
+        if advisory.level == Level.STALE:
+            self.advisory, self.advice, self.failure = None, None, None
+            self.advisory_stale_reason = advisory.reason.removeprefix('STALE: ')
+            return False
+        if heartbeat or (self.advisory is not None and advisory == self.advisory):
+            return False
+        self.advisory, self.advice, self.failure = advisory, None, None
+        return True
+
+    def started(self, job_id: int, advisory: Advisory) -> None:
+        self.running[job_id] = advisory
+
+    def finished(self, job_id: int, outcome: Any) -> None:
+        """A lee job's outcome: its advice (kept only if its advisory is still the current one),
+        or the exception it raised."""
+        advisory = self.running.pop(job_id, None)
+        if advisory is None or advisory is not self.advisory:
+            return   # an older advisory's, or the advisory went STALE meanwhile
+        self.jobs_done += 1
+        if isinstance(outcome, BaseException):
+            self.failure = f'{type(outcome).__name__}: {outcome}'
+            return
+        self.advice = outcome
+        # the ensembles' own wall time (the held launch was not run again)
+        self.last_job_wall_s = sum(a.prediction.wall_time_s for a in outcome.sides + outcome.headings
+                                   if a.prediction is not None)
+
+    def on_heading(self, heading_deg: float, steady_s: float) -> None:
+        """A true heading (deg) from ``fpso/heading``, received at ``steady_s``."""
+        if math.isfinite(heading_deg):
+            self.heading = (float(heading_deg), float(steady_s))
+
+    def heading_deg(self, steady_s: float) -> Optional[float]:
+        """The true heading held, as configured (None: unknown or too old)."""
+        if self.heading_input == 'fixed':
+            return self.fixed_heading_deg
+        if self.heading is None or steady_s - self.heading[1] > self.heading_stale_after_s:
+            return None
+        return self.heading[0]
+
+    def missing_input(self, steady_s: float) -> Optional[str]:
+        """The reason naming an input the advice needs that is missing or old, else None."""
+        if self.wave_direction_input == 'none':
+            return ('STALE: no wave direction (wave_direction_input: none): the lee is never judged on the '
+                    'default direction; set the direction parameters and wave_direction_input: parameters')
+        if self.plan.offsets_deg and self.heading_input == 'topic':
+            if self.heading is None:
+                return f'STALE: no FPSO heading on {HEADING_TOPIC} (heading_input: topic)'
+            age_s = steady_s - self.heading[1]
+            if age_s > self.heading_stale_after_s:
+                return (f'STALE: FPSO heading on {HEADING_TOPIC} is {age_s:.1f} s old '
+                        f'(heading_stale_after_s {self.heading_stale_after_s:g} s)')
+        return None
+
+    # ------------------------------------------------------------------ output
+    def status(self, now_s: float, steady_s: float) -> Advisory:
+        """The lee advice now (ROS time ``now_s``)."""
+        base = {'davits': ','.join(self.plan.sides),
+                'heading_offsets_deg': ','.join(f'{o:+g}' for o in self.plan.offsets_deg)}
+        if self.advisory is None:
+            return Advisory(Level.STALE, f'STALE: the advisory is STALE ({self.advisory_stale_reason})', base, now_s)
+        missing = self.missing_input(steady_s)
+        if missing is not None:
+            return Advisory(Level.STALE, missing, base, now_s)
+        stamp = stamp_text(self.advisory.stamp_s)
+        if self.failure is not None:
+            return Advisory(Level.STALE, f'STALE: lee advice failed ({self.failure})',
+                            {**base, 'advisory_stamp_s': stamp, 'error': self.failure}, now_s)
+        if self.advice is None:
+            return Advisory(Level.STALE, f'{RUNNING_PREFIX} for the advisory of t={stamp} s '
+                            f'({self.plan.ensembles} ensembles)', {**base, 'advisory_stamp_s': stamp}, now_s)
+        values = advice_values(self.advice, self.heading_deg(steady_s))
+        values['lee_wall_s'] = f'{self.last_job_wall_s:.3f}'
+        return Advisory(best_level(self.advice), self.advice.sentence(), values, now_s)
+
+    def changed(self, now_s: float, steady_s: float, force: bool = False) -> Optional[Advisory]:
+        """The status when it differs from the last one published (or ``force``: a heartbeat)."""
+        status = self.status(now_s, steady_s)
+        key = (status.level, status.reason, tuple(sorted(status.values.items())))
+        if not force and key == self._published:
+            return None
+        self._published = key
+        self.last = status
+        return status
+

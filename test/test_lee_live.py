@@ -1,0 +1,148 @@
+"""The live lee advice in the advisor's core, in process (no DDS; MODEL.md §12.7).
+
+The case comes from the offline command first, on the same seeds (30 runs from seed 1):
+
+    rescue-craft-sim predict --sea-state 3 --wave-dir 60 --sides both --runs 30 --seed 1
+    port davit (sea from 60 deg): NO-GO; limiting accel_y_splash
+    starboard davit, the lee (sea from 300 deg): GO
+    advice: NO-GO now on the port davit; GO on the starboard davit
+
+A sea from 60° on the port (launch) side, bow quartering: the davit on the weather side is
+NO-GO, the one in the lee GO. The core, fed motion on a manual clock, publishes the advisory
+first, then the lee advice, whose levels are those ``decision.lee.judge`` gives for each side
+(the same ensembles). The advice goes STALE with the advisory, and names a missing input.
+"""
+from __future__ import annotations
+
+from typing import List, Optional
+
+import numpy as np
+import pytest
+
+from rescue_craft_sim.decision.advisory import Advisory, load_advisor_settings
+from rescue_craft_sim.decision.lee import judge
+from rescue_craft_sim.decision.levels import Level
+from rescue_craft_sim.decision.prediction import ensemble_seeds
+from rescue_craft_sim.live.advisor import AdvisorCore, load_advisor_node_settings
+from rescue_craft_sim.live.clock import ManualClock
+from rescue_craft_sim.live.lee_advice import RUNNING_PREFIX, parse_davits, parse_heading_control
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
+
+RUNS, SEED = 30, 1
+QUARTERING = {'direction_deg': 60.0}
+LEE_ON = {'davits': 'port,starboard', 'wave_direction_input': 'parameters'}
+
+
+class Fed:
+    """A core on a manual clock, fed FPSO motion at 10 Hz; every advisory and lee status kept
+    in the order the node would publish them."""
+
+    def __init__(self, n_runs: int, node: dict, directions: Optional[dict] = None) -> None:
+        settings = load_advisor_settings(overrides={'n_runs': n_runs, 'seed': SEED, 'period_s': 600.0,
+                                                    'source': 'sea_state'})
+        node_settings = load_advisor_node_settings(overrides={'sea_state_input': 'parameters', **node})
+        self.clock = ManualClock(1.0)
+        self.core = AdvisorCore(settings, node_settings, sea_state_by_number('3'), self.clock,
+                                directions=directions or QUARTERING, launch_side='port')
+        self.published: List[tuple] = []   # ('advisory' | 'lee', Advisory)
+        self.take(self.core.on_start())
+
+    def take(self, step) -> None:
+        self.published += [('advisory', s.advisory) for s in step.sent if not s.heartbeat]
+        self.published += [('lee', status) for status in step.lee]
+
+    def run(self, until_s: float, motion: bool = True) -> None:
+        while self.clock.now < until_s:
+            self.clock.set(self.clock.now + 0.1)
+            if motion:
+                self.core.on_motion(self.clock.now, np.zeros(3), np.zeros(3), np.zeros(3))
+            self.take(self.core.on_check())
+
+    def last(self, kind: str) -> Advisory:
+        return [a for k, a in self.published if k == kind][-1]
+
+
+@pytest.fixture(scope='module')
+def quartering() -> Fed:
+    fed = Fed(RUNS, LEE_ON)
+    fed.run(2.0)
+    return fed
+
+
+def test_the_lee_advice_follows_the_advisory_and_agrees_with_the_offline_judge(quartering: Fed) -> None:
+    kinds = [kind for kind, _ in quartering.published]
+    first_prediction = next(i for i, (k, a) in enumerate(quartering.published)
+                            if k == 'advisory' and a.level != Level.STALE)
+    first_advice = next(i for i, (k, a) in enumerate(quartering.published) if k == 'lee' and a.level != Level.STALE)
+    assert first_prediction < first_advice, kinds   # the advisory first, then the advice
+    advisory, lee = quartering.published[first_prediction][1], quartering.last('lee')
+    assert advisory.level == Level.NO_GO, advisory.reason      # the weather side, as predict said
+    assert lee.values['side.port.level'] == Level.NO_GO
+    assert lee.values['side.starboard.level'] == Level.GO, lee.values['side.starboard.reason']
+    assert lee.values['lee'] == 'starboard' and lee.values['side.starboard.lee'] == 'true'
+    assert lee.values['side.starboard.wave_dir_deg'] == '300'
+    assert lee.level == Level.GO   # the best the crew can reach: the other davit
+    assert lee.reason == 'NO-GO now on the port davit; GO on the starboard davit'
+    # the same ensemble, judged offline by decision.lee directly
+    advisor = quartering.core.advisor
+    offline = judge(advisor.launch_config, advisor.sea, ensemble_seeds(SEED, RUNS), advisor.policy, 'starboard')
+    assert offline.level == lee.values['side.starboard.level']
+    assert offline.limiting_criterion == lee.values['side.starboard.limiting_criterion']
+
+
+def test_the_lee_advice_goes_stale_with_the_advisory(quartering: Fed) -> None:
+    before = len(quartering.published)
+    quartering.run(quartering.clock.now + 3.0, motion=False)   # the motion stops: the advisory goes STALE
+    after = quartering.published[before:]
+    stale_at = next(i for i, (k, a) in enumerate(after) if k == 'advisory' and a.level == Level.STALE)
+    kind, lee = after[stale_at + 1]   # in the same step, right after it
+    assert kind == 'lee' and lee.level == Level.STALE
+    assert lee.reason.startswith('STALE: the advisory is STALE ('), lee.reason
+    assert 'no fresh' in lee.reason or 'motion' in lee.reason, lee.reason
+    assert quartering.last('lee').level == Level.STALE
+
+
+def test_a_missing_wave_direction_names_it_and_never_judges_a_go() -> None:
+    fed = Fed(2, {'davits': 'port,starboard'})   # wave_direction_input: none (the default)
+    fed.run(1.6)
+    assert fed.last('advisory').level != Level.STALE
+    lee = fed.last('lee')
+    assert lee.level == Level.STALE
+    assert 'no wave direction (wave_direction_input: none)' in lee.reason
+
+
+def test_a_missing_or_old_heading_names_it() -> None:
+    fed = Fed(2, {'heading_control': '15', 'heading_input': 'topic', 'wave_direction_input': 'parameters',
+                  'heading_stale_after_s': 2.0})
+    fed.run(1.6)
+    assert fed.last('lee').reason == 'STALE: no FPSO heading on fpso/heading (heading_input: topic)'
+    fed.take(fed.core.on_heading(45.0))
+    lee = fed.last('lee')
+    assert lee.level != Level.STALE or lee.reason.startswith(RUNNING_PREFIX), lee.reason
+    assert lee.values['heading.+15.port.heading_deg'] == '60'   # turned clockwise, bow to starboard
+    assert lee.values['heading.-15.port.heading_deg'] == '30'
+    fed.run(fed.clock.now + 2.5)   # motion still fresh; the heading is not
+    lee = fed.last('lee')
+    assert fed.last('advisory').level != Level.STALE
+    assert lee.level == Level.STALE and 'FPSO heading on fpso/heading is 2.' in lee.reason, lee.reason
+
+
+def test_the_default_asks_for_no_lee_advice() -> None:
+    fed = Fed(2, {})
+    fed.run(1.6)
+    assert fed.core.lee is None and not [k for k, _ in fed.published if k == 'lee']
+
+
+def test_the_parameters_are_checked() -> None:
+    assert parse_davits('launch', 'port') == ('port',)
+    assert parse_davits('[starboard, port]', 'port') == ('port', 'starboard')
+    assert parse_heading_control('none') == ()
+    assert parse_heading_control(30) == (-15.0, 15.0, -30.0, 30.0)
+    with pytest.raises(ValueError, match='lacks the launch side'):
+        parse_davits('starboard', 'port')
+    with pytest.raises(ValueError, match="'bow' is not a side"):
+        parse_davits('port,bow', 'port')
+    with pytest.raises(ValueError, match='reach of 15 to 180'):
+        parse_heading_control('10')
+    with pytest.raises(ValueError, match='neither "none" nor a reach'):
+        parse_heading_control('lots')

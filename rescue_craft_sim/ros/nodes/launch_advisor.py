@@ -83,10 +83,15 @@ class WorkerJobs:
             future = self.worker.submit(predict_in_worker, job.advisor, job.now_s, job.job_id)
         self._futures[job.job_id] = future
 
-    def _submit_lee(self, job: LeeJob) -> None:
-        """A lee job in a worker of its own, so that it never queues the next prediction."""
+    def warm_lee_worker(self) -> None:
+        """Start the lee worker now (it loads the kernels while the first prediction runs)."""
         if self.lee_worker is None:
             self.lee_worker = PredictionWorker(niceness=LEE_WORKER_NICENESS)
+
+    def _submit_lee(self, job: LeeJob) -> None:
+        """A lee job in a worker of its own, so that it never queues the next prediction."""
+        self.warm_lee_worker()
+        assert self.lee_worker is not None
         try:
             future = self.lee_worker.submit(run_lee_job, job)
         except BrokenProcessPool:
@@ -170,6 +175,8 @@ class LaunchAdvisorNode(Node):
                 self.get_logger().info('design changed: the motion window starts again')
             self._run(self._core.on_parameters(settings, node_settings, sea, changed, directions))
         self._core_timers.sync(self._core.timers())   # made again only when their period changed
+        if self._core.lee is not None:
+            self._jobs.warm_lee_worker()
 
     @property
     def advisor(self) -> LaunchAdvisor:

@@ -90,6 +90,22 @@ def test_the_lee_advice_follows_the_advisory_and_agrees_with_the_offline_judge(q
     assert offline.limiting_criterion == lee.values['side.starboard.limiting_criterion']
 
 
+def test_a_new_advisory_on_the_same_inputs_keeps_the_alternatives(quartering: Fed) -> None:
+    """The alternatives come from the sea state: the next advisory on the same sea, seeds and
+    directions takes the advice judged, with itself as the launch held, and runs no job."""
+    jobs, before = quartering.core.lee.jobs_done, len(quartering.published)
+    quartering.take(quartering.core.on_predict_request()[0])
+    quartering.run(quartering.clock.now + 0.2)
+    after = quartering.published[before:]
+    kinds = [kind for kind, _ in after]
+    assert kinds[:2] == ['advisory', 'lee'], kinds
+    advisory, lee = after[0][1], after[1][1]
+    assert advisory.stamp_s > quartering.published[0][1].stamp_s
+    assert lee.values['advisory_stamp_s'] == advisory.status_values()['stamp_s']
+    assert lee.values['side.starboard.level'] == Level.GO and lee.level == Level.GO
+    assert quartering.core.lee.jobs_done == jobs
+
+
 def test_the_lee_advice_goes_stale_with_the_advisory(quartering: Fed) -> None:
     before = len(quartering.published)
     quartering.run(quartering.clock.now + 3.0, motion=False)   # the motion stops: the advisory goes STALE

@@ -15,18 +15,15 @@ import pytest
 rclpy = pytest.importorskip('rclpy')
 
 from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
-from geometry_msgs.msg import AccelStamped, QuaternionStamped  # noqa: E402
-from nav_msgs.msg import Odometry  # noqa: E402
 
 from rescue_craft_sim.ros import conversions, qos  # noqa: E402
-from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest, StillFpso  # noqa: E402
 from rescue_craft_sim.settings import topics  # noqa: E402
-from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry  # noqa: E402
-from rescue_craft_sim.vessel.ship_frame import heading_quaternion  # noqa: E402
 
 DOMAIN_ID = 140
-COG_Z = load_fpso_geometry().cog_z_m
-HEADING_DEG = 45.0
+LEE_PARAMETERS = {'n_runs': 2, 'period_s': 600.0, 'sea_state': '3', 'workers': 1, 'sea_state_input': 'parameters',
+                  'direction_deg': 60.0, 'davits': 'port,starboard', 'heading_control': '15',
+                  'heading_input': 'topic', 'wave_direction_input': 'parameters', 'launch_side': 'port'}
 
 
 def fields(message):
@@ -35,41 +32,20 @@ def fields(message):
 
 def test_lee_advice_follows_the_advisory_and_goes_stale_with_it():
     with GraphUnderTest(DOMAIN_ID) as g:
-        g.start('launch_advisor', {'n_runs': 2, 'period_s': 600.0, 'sea_state': '3', 'workers': 1,
-                                   'sea_state_input': 'parameters', 'direction_deg': 60.0,
-                                   'davits': 'port,starboard', 'heading_control': '15', 'heading_input': 'topic',
-                                   'wave_direction_input': 'parameters', 'launch_side': 'port'})
-        odom = g.node.create_publisher(Odometry, topics.FPSO_ODOM, qos.SENSOR)
-        accel = g.node.create_publisher(AccelStamped, topics.FPSO_ACCEL, qos.SENSOR)
-        heading = g.node.create_publisher(QuaternionStamped, topics.FPSO_HEADING, qos.SENSOR)
+        g.start('launch_advisor', LEE_PARAMETERS)
         advisories, lee = [], []
         g.node.create_subscription(DiagnosticStatus, topics.ADVISORY,
                                    lambda m: advisories.append((time.monotonic(), m)), qos.advisory_qos())
         g.node.create_subscription(DiagnosticStatus, topics.LEE_ADVICE,
                                    lambda m: lee.append((time.monotonic(), m)), qos.LATCHED)
+        fpso = StillFpso(g, heading_deg=45.0)
         for topic in (topics.FPSO_ODOM, topics.FPSO_ACCEL, topics.FPSO_HEADING):
             g.wait_for_subscriber(topic)
-
-        def feed(until, timeout_s, what):
-            deadline = time.monotonic() + timeout_s
-            while not until():
-                assert time.monotonic() < deadline, (f'timed out waiting for {what}: '
-                                                     f'{[fields(m)[1] for _, m in lee]}\n{g.log("launch_advisor")[-3000:]}')
-                t_s = g.node.get_clock().now().nanoseconds * 1e-9
-                o, a = conversions.fpso_motion_to_messages(t_s, (0.0,) * 3, (0.0,) * 3, (0.0,) * 3, COG_Z)
-                odom.publish(o)
-                accel.publish(a)
-                h = QuaternionStamped()
-                h.header.stamp = conversions.s_to_stamp(t_s)
-                h.header.frame_id = 'world'
-                h.quaternion.x, h.quaternion.y, h.quaternion.z, h.quaternion.w = heading_quaternion(HEADING_DEG)
-                heading.publish(h)
-                g.spin_for(0.02)
 
         def judged(items):
             return [(t, m) for t, m in items if fields(m)[0] != 'STALE']
 
-        feed(lambda: judged(lee), 90.0, 'a judged lee advice')   # typically 40 s on a loaded machine
+        fpso.until(lambda: judged(lee), 90.0, 'a judged lee advice')   # typically 40 s on a loaded machine
         advised_at = judged(advisories)[0][0]
         lee_at, message = judged(lee)[0]
         assert lee_at >= advised_at   # after the advisory, never before it

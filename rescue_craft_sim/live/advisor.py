@@ -277,17 +277,24 @@ class AdvisorCore:
     def _send(self, advisory: Advisory, heartbeat: bool = False) -> None:
         self._out.append(Sent(advisory, heartbeat))
         if self.lee is not None:   # after the advisory, never before it
-            if self.lee.after_advisory(advisory, heartbeat):
+            if self.lee.after_advisory(advisory, heartbeat, self._lee_inputs()):
                 self._submit_lee(advisory)
             self._send_lee(force=heartbeat)
 
     # -------------------------------------------------------------------- the lee advice
+    def _lee_inputs(self) -> Tuple[Any, ...]:
+        """What the alternatives depend on (the advice for equal inputs holds for the next advisory)."""
+        assert self.lee is not None
+        directions = tuple(sorted((self._directions or {}).items()))
+        return (self.advisor.design, directions, self.advisor.sea, self.settings.seed, self.settings.n_runs,
+                self.lee.plan, self.launch_side)
+
     def _submit_lee(self, advisory: Advisory) -> None:
         """The alternatives for ``advisory``: in the lee worker (the node), or at once (the harness)."""
         assert self.lee is not None
         self._lee_submitted += 1
         job = LeeJob(-self._lee_submitted, self.advisor.snapshot(), advisory, self.lee.plan, self.launch_side)
-        self.lee.started(job.job_id, advisory)
+        self.lee.started(job.job_id, self._lee_inputs())
         if self.jobs is None:
             try:
                 outcome: Any = run_lee_job(job)
@@ -346,7 +353,8 @@ class AdvisorCore:
         if self.lee is None:
             return
         self.lee.heading = heading
-        if current is not None and current.level != Level.STALE and self.lee.after_advisory(current, False):
+        if current is not None and current.level != Level.STALE and self.lee.after_advisory(
+                current, False, self._lee_inputs()):
             self._submit_lee(current)
         self._send_lee()
 

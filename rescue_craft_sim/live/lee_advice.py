@@ -33,6 +33,7 @@ from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, stamp_te
 from rescue_craft_sim.decision.lee import Alternative, LeeAdvice, lee_advice, published_alternative, wrap_deg
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.prediction import ensemble_seeds
+from rescue_craft_sim.live.stages import FRESH_REASON, is_fresh_reason
 from rescue_craft_sim.settings.choices import MAX_HEADING_OFFSET_DEG
 from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES
 
@@ -134,13 +135,22 @@ def advice_values(advice: LeeAdvice, heading_deg: Optional[float]) -> Dict[str, 
               'held_level': str(advice.held.level), 'advisory_stamp_s': stamp_text(advice.held.advisory.stamp_s),
               'heading_deg': 'unknown' if heading_deg is None else f'{wrap_deg(heading_deg):g}',
               'davits': ','.join(a.side for a in advice.sides),
-              'heading_offsets_deg': ','.join(f'{a.heading_offset_deg:+g}' for a in advice.headings[::len(advice.sides)])}
+              'heading_offsets_deg': ','.join(f'{a.heading_offset_deg:+g}'
+                                              for a in advice.headings[::len(advice.sides)])}
     for alternative in advice.sides:
         values.update(_alternative_values(f'side.{alternative.side}', alternative, advice.lee, heading_deg))
     for alternative in advice.headings:
         values.update(_alternative_values(f'heading.{alternative.heading_offset_deg:+g}.{alternative.side}',
                                           alternative, advice.lee, heading_deg))
     return values
+
+
+def with_held(advice: LeeAdvice, advisory: Advisory) -> LeeAdvice:
+    """``advice`` with ``advisory`` as the launch held (a later advisory on the same inputs)."""
+    if advisory is advice.held.advisory:
+        return advice
+    held = dataclasses.replace(advice.held, advisory=advisory, prediction=None)
+    return dataclasses.replace(advice, held=held, sides=[held] + advice.sides[1:])
 
 
 def best_level(advice: LeeAdvice) -> Level:
@@ -177,9 +187,11 @@ class LeeAdviceState:
         self.wave_direction_input = wave_direction_input
         self.advisory: Optional[Advisory] = None      # the advisory the advice is for (None: no valid one)
         self.advisory_stale_reason = 'no advisory yet'
+        self.inputs: Any = None                        # the current advisory's inputs
         self.advice: Optional[LeeAdvice] = None
-        self.failure: Optional[str] = None
-        self.running: Dict[int, Advisory] = {}         # lee job id -> the advisory it judges
+        self.advice_inputs: Any = None                 # the inputs the advice held was judged for
+        self.failure: Optional[str] = None             # the current inputs' job failed
+        self.running: Dict[int, Any] = {}              # lee job id -> the inputs it judges
         self.heading: Optional[Tuple[float, float]] = None   # (true heading deg, steady s received)
         self._published: Optional[Tuple[str, str, Tuple[Tuple[str, str], ...]]] = None
         self.last: Optional[Advisory] = None
@@ -187,31 +199,41 @@ class LeeAdviceState:
         self.last_job_wall_s = float('nan')
 
     # ------------------------------------------------------------------ inputs
-    def after_advisory(self, advisory: Advisory, heartbeat: bool) -> bool:
-        """An advisory sent: True when its alternatives are due (a new, valid advisory)."""
+    def after_advisory(self, advisory: Advisory, heartbeat: bool, inputs: Any = None) -> bool:
+        """An advisory sent, predicted from ``inputs`` (what the alternatives depend on: the
+        launch model, sea, seeds, plan; compared with ==): True when a job is due, i.e. a new,
+        valid advisory whose inputs neither the advice held nor a running job has judged. The
+        alternatives come from the sea state, not from the motion window, so the advice for
+        the same inputs holds for the next advisory too (only the held launch changes)."""
         if advisory.level == Level.STALE:
-            self.advisory, self.advice, self.failure = None, None, None
-            self.advisory_stale_reason = advisory.reason.removeprefix('STALE: ')
+            self.advisory = None
+            # the placeholder's progress (every tenth of the ensemble) is the advisory's to show
+            reason = FRESH_REASON if is_fresh_reason(advisory.reason) else advisory.reason
+            self.advisory_stale_reason = reason.removeprefix('STALE: ')
             return False
         if heartbeat or (self.advisory is not None and advisory == self.advisory):
             return False
-        self.advisory, self.advice, self.failure = advisory, None, None
-        return True
+        self.advisory = advisory
+        if inputs != self.inputs:
+            self.inputs, self.failure = inputs, None
+        return self.advice_inputs != inputs and inputs not in self.running.values()
 
-    def started(self, job_id: int, advisory: Advisory) -> None:
-        self.running[job_id] = advisory
+    def started(self, job_id: int, inputs: Any) -> None:
+        self.running[job_id] = inputs
 
     def finished(self, job_id: int, outcome: Any) -> None:
-        """A lee job's outcome: its advice (kept only if its advisory is still the current one),
-        or the exception it raised."""
-        advisory = self.running.pop(job_id, None)
-        if advisory is None or advisory is not self.advisory:
-            return   # an older advisory's, or the advisory went STALE meanwhile
+        """A lee job's outcome: its advice (kept only while its inputs are still the current
+        ones), or the exception it raised."""
+        if job_id not in self.running:
+            return
+        inputs = self.running.pop(job_id)
+        if inputs != self.inputs:
+            return   # an older sea's, design's or plan's
         self.jobs_done += 1
         if isinstance(outcome, BaseException):
             self.failure = f'{type(outcome).__name__}: {outcome}'
             return
-        self.advice = outcome
+        self.advice, self.advice_inputs = outcome, inputs
         # the ensembles' own wall time (the held launch was not run again)
         self.last_job_wall_s = sum(a.prediction.wall_time_s for a in outcome.sides + outcome.headings
                                    if a.prediction is not None)
@@ -257,12 +279,13 @@ class LeeAdviceState:
         if self.failure is not None:
             return Advisory(Level.STALE, f'STALE: lee advice failed ({self.failure})',
                             {**base, 'advisory_stamp_s': stamp, 'error': self.failure}, now_s)
-        if self.advice is None:
-            return Advisory(Level.STALE, f'{RUNNING_PREFIX} for the advisory of t={stamp} s '
-                            f'({self.plan.ensembles} ensembles)', {**base, 'advisory_stamp_s': stamp}, now_s)
-        values = advice_values(self.advice, self.heading_deg(steady_s))
+        if self.advice is None or self.advice_inputs != self.inputs:
+            return Advisory(Level.STALE, f'{RUNNING_PREFIX}: {self.plan.ensembles} ensembles after the '
+                            f'{self.advisory.level} advisory', {**base, 'advisory_stamp_s': stamp}, now_s)
+        advice = with_held(self.advice, self.advisory)
+        values = advice_values(advice, self.heading_deg(steady_s))
         values['lee_wall_s'] = f'{self.last_job_wall_s:.3f}'
-        return Advisory(best_level(self.advice), self.advice.sentence(), values, now_s)
+        return Advisory(best_level(advice), advice.sentence(), values, now_s)
 
     def changed(self, now_s: float, steady_s: float, force: bool = False) -> Optional[Advisory]:
         """The status when it differs from the last one published (or ``force``: a heartbeat)."""

@@ -162,3 +162,49 @@ def write_test_rao(folder: Path) -> Path:
     path = Path(folder) / 'test_table.rao'
     path.write_text('\n'.join(lines) + '\n')
     return path
+
+
+class StillFpso:
+    """A still FPSO (zero motion, every sample fresh) and, with ``heading_deg``, its gyro on
+    ``fpso/heading``: what a test or benchmark of the advisor feeds it, one sample per step."""
+
+    def __init__(self, graph: GraphUnderTest, heading_deg: Optional[float] = None) -> None:
+        # lazy: the message modules load with the probe, not with this module
+        from geometry_msgs.msg import AccelStamped, QuaternionStamped
+        from nav_msgs.msg import Odometry
+
+        from rescue_craft_sim.ros import conversions, qos
+        from rescue_craft_sim.settings import topics
+        from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
+        from rescue_craft_sim.vessel.ship_frame import heading_quaternion
+        self.graph = graph
+        self._conversions = conversions
+        self._cog_z_m = load_fpso_geometry().cog_z_m
+        self._odom = graph.node.create_publisher(Odometry, topics.FPSO_ODOM, qos.SENSOR)
+        self._accel = graph.node.create_publisher(AccelStamped, topics.FPSO_ACCEL, qos.SENSOR)
+        self._heading = None
+        if heading_deg is not None:
+            self._heading = graph.node.create_publisher(QuaternionStamped, topics.FPSO_HEADING, qos.SENSOR)
+            self._heading_msg = QuaternionStamped()
+            self._heading_msg.header.frame_id = 'world'
+            q = self._heading_msg.quaternion
+            q.x, q.y, q.z, q.w = heading_quaternion(heading_deg)
+
+    def step(self, step_s: float = 0.02) -> None:
+        """One sample stamped now, then spin ``step_s``."""
+        t_s = self.graph.node.get_clock().now().nanoseconds * 1e-9
+        odom, accel = self._conversions.fpso_motion_to_messages(t_s, (0.0,) * 3, (0.0,) * 3, (0.0,) * 3,
+                                                                self._cog_z_m)
+        self._odom.publish(odom)
+        self._accel.publish(accel)
+        if self._heading is not None:
+            self._heading_msg.header.stamp = self._conversions.s_to_stamp(t_s)
+            self._heading.publish(self._heading_msg)
+        self.graph.spin_for(step_s)
+
+    def until(self, condition: Callable[[], bool], timeout_s: float, what: str) -> None:
+        """Feed samples until ``condition()`` holds (an AssertionError after ``timeout_s``)."""
+        deadline = time.monotonic() + timeout_s
+        while not condition():
+            assert time.monotonic() < deadline, f'timed out after {timeout_s} s waiting for {what}'
+            self.step()

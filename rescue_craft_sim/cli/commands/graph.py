@@ -46,7 +46,8 @@ from rescue_craft_sim.supervisor.graph import (ALERTS_NODE, GRAPH_NODES, VIEW_NO
                                                with_parameter)
 from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES
 from rescue_craft_sim.sea.sea_states import sea_state_by_number
-from rescue_craft_sim.cli.commands.common import SEA_STATE_HELP, shipped_default
+from rescue_craft_sim.cli.commands.common import (DIRECTION_OPTIONS, SEA_STATE_HELP, add_direction_arguments,
+                                                  direction_overrides, shipped_default)
 from rescue_craft_sim.craft.kernel_cache import announce_compilation
 from rescue_craft_sim.cli.commands.options import CommandOptions, SettingType
 from rescue_craft_sim.settings.config_io import ros_parameter_value
@@ -109,6 +110,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--max-respawns', type=SettingType(RespawnPolicy, 'max_respawns'), default=3, metavar='N',
                         help='restarts of a node that died, per node, 0 to 100 (default 3; 0: a death ends the '
                              'graph)')
+    add_direction_arguments(parser)
+    lee = parser.add_argument_group('the lee advice (MODEL.md §12.7; docs/directional_seas.md)')
+    lee.add_argument('--davits', type=davits_option, default=None, metavar='SIDE,SIDE',
+                     help='launch_advisor also judges these davits after each advisory, e.g. port,starboard '
+                          '(must include the launch side): lee_advice, printed as LEE')
+    lee.add_argument('--heading-control', type=heading_control_option, default=None, metavar='N|none',
+                     help='launch_advisor also judges the heading offsets every 15 deg within +-N deg '
+                          '(e.g. 30: -30, -15, +15, +30) on each davit judged')
     parser.add_argument('--launch-side', choices=LAUNCH_SIDES, default=None,
                         help="the davit's side (default: config/fpso.yaml, port); frames stay REP-103")
     parser.add_argument('--namespace', default='', metavar='NS',
@@ -119,6 +128,43 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         'restart, at most 16 s (default 2: past the 2 s within which the advisory goes STALE)')
 
 
+def davits_option(text: str) -> str:
+    """``--davits``: sides out of port/starboard, comma separated (the launch side is checked
+    against ``--launch-side`` by :func:`_check`)."""
+    sides = [item.strip() for item in text.split(',') if item.strip()]
+    bad = [side for side in sides if side not in LAUNCH_SIDES]
+    if not sides or bad:
+        raise argparse.ArgumentTypeError(f'{(bad or [text])[0]!r} is not a side: expected sides out of '
+                                         f'{", ".join(LAUNCH_SIDES)}, e.g. port,starboard')
+    return ','.join(sides)
+
+
+def heading_control_option(text: str) -> str:
+    """``--heading-control``: "none" or a reach in degrees (the advisor's own rule checks it)."""
+    # lazy: the lee's module loads numpy, never with the parser (test/test_cli.py)
+    from rescue_craft_sim.live.lee_advice import parse_heading_control
+    try:
+        parse_heading_control(text)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(str(error).removeprefix('heading_control: ')) from None
+    return text.strip()
+
+
+def _directions(args: argparse.Namespace) -> Dict[str, object]:
+    """The direction options given, as the nodes' parameters (``--spreading long-crested`` is the
+    shipped default of the wind sea: nothing to pass; a ROS parameter cannot be set to null)."""
+    directions: Dict[str, object] = {}
+    for key, value in direction_overrides(args, {}).get('waves', {}).items():
+        if value is None:
+            if key != 'spreading_n':
+                option = next(o for o, k, _m, _w in DIRECTION_OPTIONS if k == key)
+                raise ValueError(f'{option} long-crested: not available in graph (a node parameter cannot be '
+                                 'null); give a large exponent instead, e.g. 200')
+            continue
+        directions[key] = value
+    return directions
+
+
 def _check(args: argparse.Namespace) -> None:
     """The options no node checks (the nodes' own parameters: :func:`_preflight`)."""
     sea_state_by_number(args.sea_state)  # unknown numbers: a clear error naming it
@@ -126,6 +172,15 @@ def _check(args: argparse.Namespace) -> None:
     namespace_args(args.namespace)   # a bad name: a clear error
     if args.alerts is not None:
         alerts_destination(args.alerts)   # a clear error naming the option
+    if _directions(args) and args.windows:
+        raise ValueError('--windows with a direction option (--wave-dir ...): wave_radar and launch_window '
+                         'do not take the sea\'s directions yet; their window would be for a beam sea')
+    # lazy: numpy loads when the command runs, never with the parser (test/test_cli.py)
+    from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
+    launch_side = args.launch_side or load_fpso_geometry().launch_side
+    if args.davits is not None and launch_side not in args.davits.split(','):
+        raise ValueError(f'--davits {args.davits}: must include the launch side ({launch_side}, '
+                         '--launch-side), where the advisory judges the launch')
     if args.timed_entry and not args.windows:
         raise ValueError('--timed-entry needs --windows (the entry time comes from the launch_window node)')
     if args.record is not None:
@@ -199,6 +254,16 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
     if args.timed_entry:   # both ends: the window searches entries, the dynamics holds for them
         params['launch_window']['timed_entry'] = True
         params['launch_dynamics']['timed_entry'] = True
+    for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor'):   # one sea, from the same directions
+        params[node].update(_directions(args))
+    if args.davits is not None or args.heading_control is not None:
+        # the simulated graph knows its sea's direction (fpso_motion runs on these parameters);
+        # there is no gyro in it: the heading held is the advisor's fixed heading_deg
+        params['launch_advisor'].update({'wave_direction_input': 'parameters', 'heading_input': 'fixed'})
+        if args.davits is not None:
+            params['launch_advisor']['davits'] = args.davits
+        if args.heading_control is not None:
+            params['launch_advisor']['heading_control'] = args.heading_control
     if args.launch_side is not None:   # every node that maps motion messages onto the model plane
         for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor', 'wave_radar', 'launch_window',
                      'bag_recorder', 'scene'):   # (bridge_display is not a graph node: give it the side yourself)

@@ -23,7 +23,7 @@ One small node (run as ``python -m rescue_craft_sim.ros.nodes.graph_driver``) th
 - triggers the launch (``launch/start``, std_srvs/Trigger) at ``trigger_at_s`` of graph time;
   with ``wait_for_advisory`` only once the newest advisory is GO, CAUTION or NO-GO, or, after
   ``advisory_timeout_s`` of wall time, saying plainly that it launches while STALE;
-- prints each advisory (and launch window) when its level or reason changes, each launch phase,
+- prints each advisory (and launch window, and lee advice) when its level or reason changes, each launch phase,
   and the timed water entry's events (hold, entry time, resume); a malformed advisory or
   window (a level not 0..3) is printed as STALE with the reason, and while two advisory
   publishers are matched every advisory is STALE (which one is current cannot be told);
@@ -35,7 +35,7 @@ from __future__ import annotations
 import json
 import sys
 import time
-from typing import Any, Optional, Sequence, Tuple
+from typing import Any, Dict, Optional, Sequence, Tuple
 
 import rclpy
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -50,6 +50,7 @@ from rescue_craft_sim.supervisor.sim_clock import DEFAULT_MAX_LEAD_S, DEFAULT_RE
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.recorder_ready import READY_TOPIC, RecorderReadiness
 from rescue_craft_sim.ros.sim_progress import SIM_PROGRESS_TOPIC
+from rescue_craft_sim.settings.topics import LAUNCH_WINDOW, LEE_ADVICE
 from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, at_least, boolean, greater_than, guarded,
                                           in_range, integer_at_least, run_node)
 
@@ -107,12 +108,11 @@ class GraphDriver(Node):
         self.create_subscription(String, 'launch/phase', self._on_phase, qos.EVENTS)
         # the timed water entry's events (graph --timed-entry): hold, entry time, resume
         self.create_subscription(String, 'launch/events', self._on_event, qos.EVENTS)
-        # the launch window (graph --windows), printed like the advisory
-        self.create_subscription(DiagnosticStatus, 'launch_window',
-                                 guarded(self, 'launch_window', self._on_window,
-                                         lambda why: self._print_window(('STALE', f'STALE: {why}'))),
-                                 qos.LATCHED)
-        self._last_window: Optional[Tuple[str, str]] = None
+        # the launch window (graph --windows) and the lee advice (graph --davits, --heading-control),
+        # each printed like the advisory, when its level or reason changes
+        self._last_shown: Dict[str, Tuple[str, str]] = {}
+        for topic, label in ((LAUNCH_WINDOW, 'WINDOW'), (LEE_ADVICE, 'LEE')):
+            self.create_subscription(DiagnosticStatus, topic, self._status_printer(topic, label), qos.LATCHED)
         # the recorder's start-up report and when it arrived (monotonic s)
         self._recorder: Optional[Tuple[float, RecorderReadiness]] = None
         if self.params['wait_for_recorder']:
@@ -319,14 +319,20 @@ class GraphDriver(Node):
         elif were_several:
             self._last_advisory = None
 
-    def _on_window(self, msg: DiagnosticStatus) -> None:
-        level, reason, _values = conversions.status_to_advisory_fields(msg, 'launch_window')
-        self._print_window((level, reason))
+    def _status_printer(self, topic: str, label: str) -> Any:
+        """The subscription callback that prints ``topic``'s status as ``label`` (a malformed one STALE)."""
+        def on_status(msg: DiagnosticStatus) -> None:
+            level, reason, _values = conversions.status_to_advisory_fields(msg, topic)
+            self._print_status(label, (level, reason))
 
-    def _print_window(self, shown: Tuple[str, str]) -> None:
-        if shown != self._last_window:
-            self._last_window = shown
-            print(f'[t = {self.graph_time_s():7.1f} s] WINDOW   {shown[0]:<7} {shown[1]}', flush=True)
+        def on_error(why: str) -> None:
+            self._print_status(label, ('STALE', f'STALE: {why}'))
+        return guarded(self, topic, on_status, on_error)
+
+    def _print_status(self, label: str, shown: Tuple[str, str]) -> None:
+        if shown != self._last_shown.get(label):
+            self._last_shown[label] = shown
+            print(f'[t = {self.graph_time_s():7.1f} s] {label:<8} {shown[0]:<7} {shown[1]}', flush=True)
 
     def _on_liveliness(self, info) -> None:
         if info.alive_count == 0 and self._last_advisory is not None:

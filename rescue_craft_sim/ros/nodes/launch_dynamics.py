@@ -10,7 +10,10 @@ slack/snap, release, the final peaks) to ``launch/events``, both latched.
 
 The wave at the craft comes from the sea state and seed of the ``sea_state`` topic (the
 ones fpso_motion runs on), so craft and FPSO see the same sea; the parameters stand in
-until the topic speaks (``sea_state_input: parameters`` to use only them).
+until the topic speaks (``sea_state_input: parameters`` to use only them). The sea's directions
+(``direction_deg``, ``spreading_n``, a swell, the wind, ``near_field``: MODEL.md §12) are
+parameters, the same as fpso_motion's and launch_advisor's (``graph --wave-dir ...`` gives all
+three the same); a change applies to the next launch.
 
 ``timed_entry: true`` (MODEL.md §11's timed water entry; the launch_window node with
 ``timed_entry`` too): the craft is lowered to its hold height and held; the water entry is
@@ -42,13 +45,14 @@ from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.motion_input import FpsoMotionInput
 from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, boolean, in_range, integer_at_least, one_of,
                                           run_node, status_name)
-from rescue_craft_sim.ros.sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
+from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRECTION_PARAMETERS, SEA_PARAMETERS,
+                                                 direction_overrides, launch_side_parameter, sea_from_parameters)
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 
 NAME = 'launch_dynamics'
 _SEQUENCE = load_launch_config('conventional').sequence   # the timed-entry defaults
 
-PARAMETERS = SEA_PARAMETERS + (
+PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
     ParamSpec('design', 'conventional', 'davit design: conventional | concept', one_of(DESIGNS)),
     ParamSpec('seed', 1, 'seed of the wave at the craft and of the wind gusts (before the '
               'sea_state topic speaks)', integer_at_least(0)),
@@ -63,7 +67,8 @@ PARAMETERS = SEA_PARAMETERS + (
               'before the craft enters anyway, s (config/launch_sequence.yaml)', in_range(0.0, 3600.0)),
     launch_side_parameter(),
 )
-LAUNCH_KEYS = {'design', 'output_rate_hz', 'timed_entry', 'max_hold_s'}   # a change makes the next launch's config
+LAUNCH_KEYS = {'design', 'output_rate_hz', 'timed_entry', 'max_hold_s', *DIRECTION_PARAMETER_NAMES}
+"""A change makes the next launch's config (the sea's directions reach the wave and wind at the craft)."""
 
 
 class LaunchDynamicsNode(Node):
@@ -122,6 +127,7 @@ class LaunchDynamicsNode(Node):
         sea_from_parameters(values)
         if changed & LAUNCH_KEYS:
             self._prepared = load_launch_config(values['design'], overrides={
+                **direction_overrides(values),
                 'numerics': {'output_rate_hz': values['output_rate_hz']},
                 'sequence': {'timed_entry': bool(values['timed_entry']), 'max_hold_s': values['max_hold_s']}})
 

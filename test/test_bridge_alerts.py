@@ -176,3 +176,23 @@ def test_settings_are_checked():
         BridgeAlertSettings(mnemonic='rc')
     with pytest.raises(ParameterError, match='acn_sources'):
         BridgeAlertSettings(acn_sources='127.0.0.1, nowhere')
+
+
+def test_a_better_side_or_heading_is_a_caution_and_a_stale_or_silent_advice_rectifies_it():
+    alerts = core()
+    assert alerts.update('lee_advice', 'NO-GO', 'NO-GO now on the port davit; no side or heading judged is better',
+                         0.0, {'held_level': 'NO-GO'}) == []   # nothing better: no alert
+    lines = alerts.update('lee_advice', 'GO', 'NO-GO now on the port davit; GO on the starboard davit', 0.1,
+                          {'held_level': 'NO-GO'})
+    alf = alf_fields(lines)
+    assert (alf.priority, alf.state, alf.alert_id, alf.text) == ('C', 'A', '10004', 'Lee GO')
+    description = [parse_strictly(line) for line in lines if line.split(',')[2] == '2']
+    assert description and description[0].text.startswith('NO-GO now on the port davit; GO on')
+    assert alf_fields(alerts.update('lee_advice', 'STALE', 'STALE: the advisory is STALE (...)', 0.2,
+                                    {})).state == 'N'
+    alerts.update('lee_advice', 'GO', 'NO-GO now on the port davit; GO on the starboard davit', 0.3,
+                  {'held_level': 'NO-GO'})
+    assert alerts.alert('lee_advice').state == 'A'
+    alerts.tick(0.4)
+    alerts.tick(10.0)   # the advice silent past input_timeout_s: STALE, the caution rectified
+    assert alerts.alert('lee_advice').state == 'N'

@@ -484,3 +484,28 @@ def test_probabilities_reach_the_page_in_one_format(policy):
     assert (lim['p_text'], lim['p_upper_text'], lim['trigger_text'], lim['confidence_text']) == \
         ('8.0 %', '11.8 %', '10.0 %', '95 %')
     assert limiting_probability('NO-GO', values())['p_upper_text'] == '3.1 %'
+
+
+def test_the_lee_advice_is_shown_with_each_side_and_heading_and_stale_with_the_advisory(policy):
+    clock = Clock()
+    view = BridgeView(policy, heartbeat_timeout_s=2.0, steady=clock)
+    assert view.snapshot(60.0)['lee_advice'] is None   # none published: no card
+    view.on_advisory('NO-GO', 'NO-GO: accel_y_splash ...', values('NO-GO'))
+    advice = 'NO-GO now on the port davit; GO on the starboard davit'
+    view.on_lee_advice('GO', advice, {'lee': 'starboard', 'held_side': 'port', 'heading_deg': '45',
+                                      'side.port.level': 'NO-GO', 'side.port.lee': 'false',
+                                      'side.starboard.level': 'GO', 'side.starboard.lee': 'true',
+                                      'heading.+15.port.level': 'NO-GO', 'heading.+15.port.heading_deg': '60'})
+    lee = view.snapshot(60.0)['lee_advice']
+    assert (lee['level'], lee['advice'], lee['lee'], lee['stale_reason']) == ('GO', advice, 'starboard', '')
+    assert {'key': 'side.starboard', 'level': 'GO', 'heading_deg': None, 'lee': True} in lee['judged']
+    assert {'key': 'heading.+15.port', 'level': 'NO-GO', 'heading_deg': '60', 'lee': False} in lee['judged']
+    json.dumps(view.snapshot(60.0))
+    view.on_advisory('STALE', 'STALE: last valid FPSO motion sample is 2.0 s old', values('STALE'))
+    lee = view.snapshot(60.0)['lee_advice']
+    assert (lee['level'], lee['stale_reason'], lee['advice'], lee['judged']) == ('STALE', 'advisory STALE', '', [])
+    view.on_advisory('NO-GO', 'NO-GO: accel_y_splash ...', values('NO-GO'))
+    clock.t += 2.5   # the advice silent (the advisory beats on)
+    view.on_advisory('NO-GO', 'NO-GO: accel_y_splash ...', values('NO-GO'))
+    lee = view.snapshot(60.0)['lee_advice']
+    assert lee['level'] == 'STALE' and lee['stale_reason'].startswith('lee advice silent for 2.5 s')

@@ -45,6 +45,11 @@ without middleware or a browser:
   shown is STALE, the hull's or the davit head's pose is older than ``heartbeat_timeout_s``
   (fpso_motion publishes both at the motion rate), or the craft's pose is while the craft is
   being lowered (``launch_dynamics`` publishes it at 50 Hz during a launch only).
+- **Lee advice** (when ``lee_advice`` is published: the advisor's ``davits`` /
+  ``heading_control``): the best level another davit or heading reaches, the advice's sentence,
+  the lee side, and each side's and heading's level (with the true heading to steer); STALE with
+  the reason whenever the advisory shown is STALE, the advice is silent for
+  ``heartbeat_timeout_s`` (it is re-published with every advisory) or says STALE itself.
 - **Probabilities** are written once, in per cent with the decimals of the advisory's
   reasons (:func:`rescue_craft_sim.decision.advisory.format_probability`; the bounds'
   confidence level as the reasons write it, ``format_confidence``): the page shows the
@@ -206,6 +211,19 @@ class _Received:
     received_steady_s: float
 
 
+def _lee_judged(values: Mapping[str, str]) -> List[Dict[str, object]]:
+    """Each davit and heading of a lee advice: ``side.port``, ``heading.+15.starboard`` ...
+    with its level, the true heading to steer and whether it is the lee."""
+    judged: List[Dict[str, object]] = []
+    for key, level in values.items():
+        if not (key.endswith('.level') and key.startswith(('side.', 'heading.'))):
+            continue
+        prefix = key[:-len('.level')]
+        judged.append({'key': prefix, 'level': level, 'heading_deg': values.get(f'{prefix}.heading_deg'),
+                       'lee': values.get(f'{prefix}.lee') == 'true'})
+    return judged
+
+
 def _strip_stale(reason: str) -> str:
     return reason[len('STALE: '):] if reason.startswith('STALE: ') else reason
 
@@ -235,6 +253,7 @@ class BridgeView:
     _accel: Deque[Tuple[float, float, float]] = field(default_factory=deque)
     _rejected_accel: int = 0
     _malformed: Dict[str, int] = field(default_factory=lambda: {topics.ADVISORY: 0, topics.LAUNCH_WINDOW: 0})
+    _lee: Optional[_Received] = None
     _scene: Optional[SceneBuilder] = None
     _scene_received: Dict[str, float] = field(default_factory=dict)   # topic -> steady s of the last pose
 
@@ -255,7 +274,7 @@ class BridgeView:
         if level not in LEVELS:
             level, reason, malformed = Level.STALE, f'STALE: unknown {what} level {level!r}', True
         if malformed:
-            self._malformed[what] += 1
+            self._malformed[what] = self._malformed.get(what, 0) + 1   # lee_advice's once one came
             level = Level.STALE
         return _Received(level, reason, dict(values), _float(values.get('stamp_s')), self.steady())
 
@@ -332,6 +351,30 @@ class BridgeView:
         """A ``launch_window`` status as read (a heartbeat too); ``malformed`` as for advisories."""
         self._window = self._received(topics.LAUNCH_WINDOW, level, message, values, malformed)
 
+    def on_lee_advice(self, level: str, reason: str, values: Mapping[str, str], malformed: bool = False) -> None:
+        """A ``lee_advice`` status as read; ``malformed`` as for advisories."""
+        self._lee = self._received(topics.LEE_ADVICE, level, reason, values, malformed)
+
+    def shown_lee(self) -> Optional[Dict[str, object]]:
+        """The lee advice on screen (module doc); None: none received."""
+        lee = self._lee
+        if lee is None:
+            return None
+        silent_s = self.steady() - lee.received_steady_s
+        if self.shown_level()[0] == Level.STALE:
+            level, why = Level.STALE, 'advisory STALE'
+        elif silent_s > self.heartbeat_timeout_s:
+            level, why = Level.STALE, f'lee advice silent for {silent_s:.1f} s (> {self.heartbeat_timeout_s:g} s)'
+        elif lee.level == Level.STALE:
+            level, why = Level.STALE, _strip_stale(lee.reason)
+        else:
+            level, why = lee.level, ''
+        values = lee.values
+        judged = [] if level == Level.STALE else _lee_judged(values)
+        return {'level': level, 'stale_reason': why, 'advice': '' if level == Level.STALE else lee.reason,
+                'lee': values.get('lee'), 'held_side': values.get('held_side'),
+                'heading_deg': values.get('heading_deg'), 'judged': judged}
+
     def on_window_liveliness(self, alive: bool) -> None:
         """QoS liveliness of the window's writer(s): any alive or none."""
         self._window_alive = bool(alive)
@@ -355,7 +398,7 @@ class BridgeView:
         """Take over what ``other`` received (a view rebuilt for new settings keeps its data)."""
         for name in ('_advisory', '_advisor_alive', '_advisor_writers', '_phase', '_phase_steady_s',
                      '_window', '_window_alive', '_window_writers', '_accel', '_rejected_accel', '_malformed',
-                     '_scene', '_scene_received'):
+                     '_scene', '_scene_received', '_lee'):
             setattr(self, name, getattr(other, name))
 
     # output ------------------------------------------------------------------------------
@@ -553,6 +596,7 @@ class BridgeView:
             'phase': self._phase,
             'phase_s_ago': (now - self._phase_steady_s) if self._phase_steady_s is not None else None,
             'launch_window': window,
+            'lee_advice': self.shown_lee(),
             'side_view': self._side_view_or_why(level),
             'malformed': dict(self._malformed),
             'accel': {

@@ -279,7 +279,7 @@ class AdvisorCore:
         if self.lee is not None:   # after the advisory, never before it
             if self.lee.after_advisory(advisory, heartbeat, self._lee_inputs()):
                 self._submit_lee(advisory)
-            self._send_lee(force=heartbeat)
+            self._send_lee(force=True)   # with every advisory: a reader times it out like the advisory
 
     # -------------------------------------------------------------------- the lee advice
     def _lee_inputs(self) -> Tuple[Any, ...]:

@@ -16,7 +16,11 @@ Priorities (docs/bridge_alerts.md has the reasoning):
   STALE → warning (a safety output that went silent: the bridge must not keep trusting the
   last GO);
 - launch window NO-GO (no acceptable start) or STALE → caution; GO / CAUTION → normal;
-- ship sensors STALE (the gyro or the MRU silent) → warning.
+- ship sensors STALE (the gyro or the MRU silent) → warning;
+- the lee advice (``lee_advice``: another davit or heading better than the launch held) →
+  caution, titled with the level it reaches and described by the advice ("NO-GO now on the
+  port davit; GO on the starboard davit"); nothing better, or the advice STALE → normal (the
+  advisory's own alert says when the advisor is silent or STALE).
 
 States (:data:`rescue_craft_sim.nmea.alert_sentences.ALERT_STATES`):
 
@@ -47,7 +51,7 @@ from rescue_craft_sim.nmea.alert_sentences import (AlertReport, alc_sentences, a
 from rescue_craft_sim.nmea.sentences import SentenceError, datagram, next_line_count, parse_sentence, split_datagram
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.settings.config_io import ParameterError, choice, integer, num, text
-from rescue_craft_sim.settings.topics import ADVISORY, LAUNCH_WINDOW
+from rescue_craft_sim.settings.topics import ADVISORY, LAUNCH_WINDOW, LEE_ADVICE
 
 FRAMINGS = ('plain', 'iec61162-450')
 LOWERING_PHASES = ('lowering', 'splash_zone')
@@ -64,7 +68,8 @@ class AlertDefinition:
 SHIP_SENSORS = 'ship_sensors'   # the alert of the ship_sensors node's status
 ALERTS = (AlertDefinition(ADVISORY, 10001, 'Launch'),
           AlertDefinition(LAUNCH_WINDOW, 10002, 'Window'),
-          AlertDefinition(SHIP_SENSORS, 10003, 'Sensors'))
+          AlertDefinition(SHIP_SENSORS, 10003, 'Sensors'),
+          AlertDefinition(LEE_ADVICE, 10004, 'Lee'))
 """This system's alerts (manufacturer-specific identifiers, qualified by ``mnemonic``)."""
 
 
@@ -130,6 +135,18 @@ def sensors_priority(level: str) -> Optional[str]:
     return None if level == Level.GO else 'W'
 
 
+def lee_better(level: str, held_level: Optional[str]) -> bool:
+    """Whether a lee advice of ``level`` reaches better than the launch held (``held_level``)."""
+    if level == Level.STALE or held_level not in {str(item) for item in Level}:
+        return False
+    return Level(level).severity < Level(str(held_level)).severity
+
+
+def lee_priority(level: str, better: bool) -> Optional[str]:
+    """A side or heading better than the launch held: a caution (awareness); else none."""
+    return 'C' if better and level != Level.STALE else None
+
+
 @dataclass
 class AlertState:
     definition: AlertDefinition
@@ -162,6 +179,7 @@ class BridgeAlerts:
     _levels: Dict[str, str] = field(default_factory=dict)
     _reasons: Dict[str, str] = field(default_factory=dict)
     _lowering: bool = False
+    _lee_better: bool = False
     _heard_s: Dict[str, float] = field(default_factory=dict)   # input -> when last received (now_s)
     _started_s: Optional[float] = None
     _alf_id: int = 0
@@ -178,8 +196,12 @@ class BridgeAlerts:
     def alert(self, key: str) -> AlertState:
         return self._alerts[key]
 
-    def update(self, key: str, level: str, reason: str, now_s: float) -> List[str]:
-        """A new level of input ``key`` (``advisory``, ``launch_window``, ``ship_sensors``): the ALF to send."""
+    def update(self, key: str, level: str, reason: str, now_s: float,
+               values: Optional[Dict[str, str]] = None) -> List[str]:
+        """A new level of input ``key`` (``advisory``, ``launch_window``, ``ship_sensors``,
+        ``lee_advice`` with its ``values``): the ALF to send."""
+        if key == LEE_ADVICE:
+            self._lee_better = lee_better(level, (values or {}).get('held_level'))
         self._heard_s[key] = now_s
         self._levels[key], self._reasons[key] = level, reason
         return self._evaluate(key, now_s)
@@ -195,6 +217,8 @@ class BridgeAlerts:
             priority = advisory_priority(level, self._lowering)
         elif key == LAUNCH_WINDOW:
             priority = window_priority(level)
+        elif key == LEE_ADVICE:
+            priority = lee_priority(level, self._lee_better)
         else:
             priority = sensors_priority(level)
         alert = self._alerts[key]
@@ -257,7 +281,7 @@ class BridgeAlerts:
             self._started_s = now_s
         limit = self.settings.input_timeout_s
         out: List[str] = []
-        for key in (ADVISORY, LAUNCH_WINDOW, SHIP_SENSORS):
+        for key in (ADVISORY, LAUNCH_WINDOW, SHIP_SENSORS, LEE_ADVICE):
             heard = self._heard_s.get(key, self._started_s if key == ADVISORY else None)
             if heard is None or now_s - heard <= limit or self._levels.get(key) == Level.STALE and \
                     self._reasons.get(key, '').startswith('STALE: no '):

@@ -157,6 +157,20 @@
     $('window-detail').textContent = detail;
   }
 
+  // The lee advice (launch_advisor davits / heading_control): never shown valid beside a STALE advisory.
+  function setLee(l, advisoryLevel) {
+    $('lee-card').hidden = !l;
+    if (!l) { return; }
+    let level = LEVELS.indexOf(l.level) < 0 ? 'STALE' : l.level;
+    let why = l.stale_reason || (level === 'STALE' ? 'not valid' : '');
+    if (level !== 'STALE' && advisoryLevel === 'STALE') { level = 'STALE'; why = 'advisory STALE'; }
+    $('lee').textContent = level + ': ' + (level === 'STALE' ? why : (l.advice || ''));
+    $('lee').dataset.level = level;
+    const judged = level === 'STALE' ? [] : (l.judged || []);
+    $('lee-detail').textContent = judged.map((j) => j.key.replace(/^side\./, '').replace(/^heading\./, 'heading ')
+      + ' ' + j.level + (j.lee ? ' (lee)' : '') + (j.heading_deg ? ' @ ' + j.heading_deg + '\u00b0' : '')).join(' \u00b7 ');
+  }
+
   function render(state) {
     const shown = setLevel(state.level, state.stale_reason);
     let reason = state.reason || '';
@@ -175,6 +189,7 @@
     $('phase-age').textContent = state.phase_s_ago === null || state.phase_s_ago === undefined
       ? 'no launch/phase received' : 'since ' + secs(state.phase_s_ago);
     setWindow(state.launch_window, shown);
+    setLee(state.lee_advice, shown);
     $('history').textContent = state.accel.history_s.toFixed(0);
     drawAccel(state.accel);
     drawSide(state.side_view);
@@ -369,6 +384,7 @@
         setWindow({ level: 'STALE', stale_reason: why, published_level: lastState.launch_window.published_level },
           'STALE');
       }
+      if (lastState && lastState.lee_advice) { setLee({ level: 'STALE', stale_reason: why }, 'STALE'); }
       setConnection(false, 'no updates');
     }
   }, 500);

@@ -25,7 +25,7 @@ from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.prediction import ensemble_seeds
 from rescue_craft_sim.live.advisor import AdvisorCore, load_advisor_node_settings
 from rescue_craft_sim.live.clock import ManualClock
-from rescue_craft_sim.live.lee_advice import RUNNING_PREFIX, parse_davits, parse_heading_control
+from rescue_craft_sim.live.lee_advice import RUNNING_PREFIX, davits_problem, parse_davits, parse_heading_control
 from rescue_craft_sim.sea.sea_states import sea_state_by_number
 
 RUNS, SEED = 30, 1
@@ -152,6 +152,9 @@ def test_the_default_asks_for_no_lee_advice() -> None:
 def test_the_parameters_are_checked() -> None:
     assert parse_davits('launch', 'port') == ('port',)
     assert parse_davits('[starboard, port]', 'port') == ('port', 'starboard')
+    assert parse_davits("['port', 'starboard']", 'starboard') == ('starboard', 'port')   # a string array's text
+    assert davits_problem(['port', 'starboard']) is None and davits_problem('starboard') is None
+    assert 'is not a side' in davits_problem('port,bow')
     assert parse_heading_control('none') == ()
     assert parse_heading_control(30) == (-15.0, 15.0, -30.0, 30.0)
     with pytest.raises(ValueError, match='lacks the launch side'):

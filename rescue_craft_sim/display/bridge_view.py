@@ -361,6 +361,7 @@ class BridgeView:
         if lee is None:
             return None
         silent_s = self.steady() - lee.received_steady_s
+        level: str
         if self.shown_level()[0] == Level.STALE:
             level, why = Level.STALE, 'advisory STALE'
         elif silent_s > self.heartbeat_timeout_s:
@@ -596,7 +597,7 @@ class BridgeView:
             'phase': self._phase,
             'phase_s_ago': (now - self._phase_steady_s) if self._phase_steady_s is not None else None,
             'launch_window': window,
-            'lee_advice': self.shown_lee(),
+            topics.LEE_ADVICE: self.shown_lee(),   # 'lee_advice'
             'side_view': self._side_view_or_why(level),
             'malformed': dict(self._malformed),
             'accel': {

@@ -27,7 +27,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, Dict, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, stamp_text
 from rescue_craft_sim.decision.lee import Alternative, LeeAdvice, lee_advice, published_alternative, wrap_deg
@@ -35,6 +35,7 @@ from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.prediction import ensemble_seeds
 from rescue_craft_sim.live.stages import FRESH_REASON, is_fresh_reason
 from rescue_craft_sim.settings.choices import MAX_HEADING_OFFSET_DEG
+from rescue_craft_sim.settings.topics import FPSO_HEADING
 from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES
 
 HEADING_STEP_DEG = 15.0
@@ -44,7 +45,7 @@ LAUNCH_SIDE_ONLY = 'launch'
 NO_HEADING_CONTROL = 'none'
 HEADING_INPUTS = ('fixed', 'topic')
 WAVE_DIRECTION_INPUTS = ('none', 'parameters')
-HEADING_TOPIC = 'fpso/heading'
+HEADING_TOPIC = FPSO_HEADING
 RUNNING_PREFIX = 'STALE: lee advice running'
 
 
@@ -65,16 +66,23 @@ class LeePlan:
         return len(self.sides) - 1 + len(self.offsets_deg) * len(self.sides)
 
 
-def parse_davits(text: str, launch_side: str) -> Tuple[str, ...]:
-    """``davits``: "launch" (the launch side only) or sides out of port/starboard, comma
-    separated, that include the launch side; the launch side first."""
-    items = [item.strip() for item in str(text).strip().strip('[]').split(',') if item.strip()]
-    if not items or items == [LAUNCH_SIDE_ONLY]:
-        return (launch_side,)
-    bad = [item for item in items if item not in LAUNCH_SIDES]
+def _davit_names(text: str) -> List[str]:
+    """The side names of a ``davits`` text ("launch" stays itself); a ValueError names a bad one."""
+    items = [item.strip().strip('\'"') for item in str(text).strip().strip('[]').split(',')]
+    items = [item for item in items if item]
+    bad = [item for item in items if item not in LAUNCH_SIDES and items != [LAUNCH_SIDE_ONLY]]
     if bad:
         raise ValueError(f'davits: {bad[0]!r} is not a side (expected "{LAUNCH_SIDE_ONLY}" or sides out of '
                          f'{", ".join(LAUNCH_SIDES)}, e.g. port,starboard)')
+    return items
+
+
+def parse_davits(text: str, launch_side: str) -> Tuple[str, ...]:
+    """``davits``: "launch" (the launch side only) or sides out of port/starboard, comma
+    separated, that include the launch side; the launch side first."""
+    items = _davit_names(text)
+    if not items or items == [LAUNCH_SIDE_ONLY]:
+        return (launch_side,)
     if launch_side not in items:
         raise ValueError(f'davits: {",".join(items)} lacks the launch side ({launch_side}), where the advisory '
                          'judges the launch')
@@ -96,6 +104,32 @@ def parse_heading_control(text: Any) -> Tuple[float, ...]:
                          f'{MAX_HEADING_OFFSET_DEG:g} deg (offsets every {HEADING_STEP_DEG:g} deg within it)')
     steps = int(math.floor(reach_deg / HEADING_STEP_DEG + 1e-9))
     return tuple(sign * k * HEADING_STEP_DEG for k in range(1, steps + 1) for sign in (-1.0, 1.0))
+
+
+def davits_text(value: Any) -> Any:
+    """``davits`` as text: a list (``-p davits:='[port, starboard]'``) joined by commas."""
+    if isinstance(value, (list, tuple)):
+        return ','.join(str(item) for item in value)
+    return value
+
+
+def davits_problem(value: Any) -> Optional[str]:
+    """What is wrong with a ``davits`` value on its own (None: nothing; whether it includes
+    the launch side is checked with ``launch_side`` when the node takes it)."""
+    try:
+        _davit_names(str(davits_text(value)))
+    except ValueError as error:
+        return f'rejected: {error}'
+    return None
+
+
+def heading_control_problem(value: Any) -> Optional[str]:
+    """What is wrong with a ``heading_control`` value (None: nothing)."""
+    try:
+        parse_heading_control(value)
+    except ValueError as error:
+        return f'rejected: {error}'
+    return None
 
 
 def lee_plan(davits: str, heading_control: Any, launch_side: str) -> LeePlan:
@@ -280,7 +314,8 @@ class LeeAdviceState:
             return Advisory(Level.STALE, f'STALE: lee advice failed ({self.failure})',
                             {**base, 'advisory_stamp_s': stamp, 'error': self.failure}, now_s)
         if self.advice is None or self.advice_inputs != self.inputs:
-            return Advisory(Level.STALE, f'{RUNNING_PREFIX}: {self.plan.ensembles} ensembles after the '
+            count = self.plan.ensembles
+            return Advisory(Level.STALE, f'{RUNNING_PREFIX}: {count} ensemble{"" if count == 1 else "s"} after the '
                             f'{self.advisory.level} advisory', {**base, 'advisory_stamp_s': stamp}, now_s)
         advice = with_held(self.advice, self.advisory)
         values = advice_values(advice, self.heading_deg(steady_s))

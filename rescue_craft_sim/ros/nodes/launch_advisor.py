@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import dataclasses
 import sys
+from dataclasses import dataclass
 import time
 from concurrent.futures import Future
 from concurrent.futures.process import BrokenProcessPool
@@ -40,14 +41,14 @@ from std_srvs.srv import Trigger
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor
 from rescue_craft_sim.live.advisor import (NAME, AdvisorCore, AdvisorStep, PredictionJob, advisor_directions,
                                            advisor_lee_plan, advisor_parameters, parameter_schemas)
-from rescue_craft_sim.live.lee_advice import LeeJob, run_lee_job
+from rescue_craft_sim.live.lee_advice import LeeJob, davits_problem, davits_text, heading_control_problem, run_lee_job
 from rescue_craft_sim.settings import topics
 from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.motion_input import FpsoMotionInput
-from rescue_craft_sim.ros.runtime import (CoreTimers, NodeClock, ValidatedParameters, run_node, specs_from_schema,
-                                          status_name)
+from rescue_craft_sim.ros.runtime import (CoreTimers, NodeClock, ParamSpec, ValidatedParameters, run_node,
+                                          specs_from_schema, status_name)
 from rescue_craft_sim.ros.sea_parameters import DIRECTION_PARAMETERS, SEA_PARAMETERS, launch_side_parameter
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 from rescue_craft_sim.ros.prediction_worker import PredictionWorker, predict_in_worker
@@ -55,8 +56,31 @@ from rescue_craft_sim.ros.prediction_worker import PredictionWorker, predict_in_
 PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
 LEE_WORKER_NICENESS = 15   # the lee advice yields the CPU to the advisory's own prediction
 
+
+
+@dataclass(frozen=True)
+class DavitsParamSpec(ParamSpec):
+    """``davits`` takes "port,starboard" and ``[port, starboard]`` alike (a string array joined)."""
+
+    def coerce(self, value: Any) -> Any:
+        return super().coerce(davits_text(value))
+
+
+LEE_CHECKS = {'davits': davits_problem, 'heading_control': heading_control_problem}
+"""The lee parameters' own checks (the schema holds them as text), so that a bad value is
+refused by name at start-up, at run time and by ``graph``'s preflight."""
+
+
+def _with_lee_check(spec: ParamSpec) -> ParamSpec:
+    check = LEE_CHECKS.get(spec.name)
+    if check is None:
+        return spec
+    kind = DavitsParamSpec if spec.name == 'davits' else ParamSpec
+    return kind(spec.name, spec.default, spec.description, check, spec.read_only, spec.minimum, spec.maximum)
+
+
 PARAMETERS = tuple(
-    spec for group in parameter_schemas()
+    _with_lee_check(spec) for group in parameter_schemas()
     for spec in (dataclasses.replace(s, read_only=True) if group.read_only else s
                  for s in specs_from_schema(group.cls, group.base, group.source))) + (
     SEA_PARAMETERS + DIRECTION_PARAMETERS + (launch_side_parameter(),))
@@ -145,6 +169,7 @@ class LaunchAdvisorNode(Node):
         self._pub_lee = self.create_publisher(DiagnosticStatus, topics.LEE_ADVICE, qos.LATCHED)
         self.publisher_counts: Dict[str, int] = {}
         self._last_level: Optional[str] = None
+        self._last_lee: Optional[Tuple[str, str]] = None
         self._core: AdvisorCore   # made by _apply, at start-up
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self.progress = SimProgressReporter(self)
@@ -248,7 +273,9 @@ class LaunchAdvisorNode(Node):
         for status in step.lee:
             self._pub_lee.publish(conversions.advisory_to_status(status, f'{status_name(self)}/lee',
                                                                  status.values.get('davits', '')))
-            self.get_logger().info(f'lee advice {status.level}: {status.reason}')
+            if (status.level, status.reason) != self._last_lee:   # logged on change, published with each advisory
+                self._last_lee = (status.level, status.reason)
+                self.get_logger().info(f'lee advice {status.level}: {status.reason}')
 
     # outputs -------------------------------------------------------------------------
     def _send(self, advisory: Advisory) -> None:

@@ -33,6 +33,7 @@ from sensor_msgs.msg import Imu
 
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.settings.config_io import from_mapping
+from rescue_craft_sim.settings import topics
 from rescue_craft_sim.vessel.ship_sensors import HeadingSample, MruEpoch, ShipSensors, ShipSensorSettings
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.runtime import (StartupError, ValidatedParameters, run_node, specs_from_schema, status_name,
@@ -54,7 +55,7 @@ class ShipSensorsNode(Node):
         self._last_status: Optional[tuple] = None
         self._status_sent = -float('inf')
         self.params = ValidatedParameters(self, PARAMETERS, self._apply)
-        self._pub_heading = self.create_publisher(QuaternionStamped, 'fpso/heading', qos.SENSOR)
+        self._pub_heading = self.create_publisher(QuaternionStamped, topics.FPSO_HEADING, qos.SENSOR)
         self._pub_imu = self.create_publisher(Imu, 'mru/imu', qos.SENSOR)
         self._pub_odom = self.create_publisher(Odometry, 'mru/odom', qos.SENSOR)
         self._pub_status = self.create_publisher(DiagnosticStatus, 'ship_sensors/status', qos.LATCHED)

@@ -164,11 +164,13 @@
     let level = LEVELS.indexOf(l.level) < 0 ? 'STALE' : l.level;
     let why = l.stale_reason || (level === 'STALE' ? 'not valid' : '');
     if (level !== 'STALE' && advisoryLevel === 'STALE') { level = 'STALE'; why = 'advisory STALE'; }
-    $('lee').textContent = level + ': ' + (level === 'STALE' ? why : (l.advice || ''));
+    // the best level a davit or heading reaches, then the advice (the advisory above stays the verdict)
+    $('lee').textContent = level === 'STALE' ? 'STALE: ' + why : level + ' reachable: ' + (l.advice || '');
     $('lee').dataset.level = level;
     const judged = level === 'STALE' ? [] : (l.judged || []);
-    $('lee-detail').textContent = judged.map((j) => j.key.replace(/^side\./, '').replace(/^heading\./, 'heading ')
-      + ' ' + j.level + (j.lee ? ' (lee)' : '') + (j.heading_deg ? ' @ ' + j.heading_deg + '\u00b0' : '')).join(' \u00b7 ');
+    $('lee-detail').textContent = judged.map((j) => j.key.replace(/^side\./, '')
+      .replace(/^heading\.([^.]+)\./, 'heading $1\u00b0 ') + ' ' + j.level + (j.lee ? ' (lee)' : '')
+      + (j.heading_deg ? ', steer ' + j.heading_deg + '\u00b0' : '')).join(' \u00b7 ');
   }
 
   function render(state) {

@@ -14,6 +14,7 @@ first, then the lee advice, whose levels are those ``decision.lee.judge`` gives 
 """
 from __future__ import annotations
 
+import dataclasses
 from typing import List, Optional
 
 import numpy as np
@@ -165,3 +166,15 @@ def test_the_parameters_are_checked() -> None:
         parse_heading_control('10')
     with pytest.raises(ValueError, match='neither "none" nor a reach'):
         parse_heading_control('lots')
+
+
+def test_turning_the_lee_advice_on_at_run_time_judges_the_current_advisory() -> None:
+    fed = Fed(2, {'wave_direction_input': 'parameters'})
+    fed.run(1.6)
+    assert fed.core.lee is None
+    core = fed.core
+    node_settings = dataclasses.replace(core.node_settings, heading_control='15')
+    fed.take(core.on_parameters(core.settings, node_settings, core.sea, {'heading_control'}))
+    lee = fed.last('lee')
+    assert lee.values['heading_offsets_deg'] == '-15,+15' and 'heading.-15.port.level' in lee.values, lee.reason
+    assert lee.values['heading.-15.port.heading_deg'] == '345'   # heading_deg 0 (fixed), turned to port

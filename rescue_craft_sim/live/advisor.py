@@ -91,6 +91,12 @@ def advisor_lee_plan(node_settings: AdvisorNodeSettings, launch_side: str) -> Le
     return lee_plan(node_settings.davits, node_settings.heading_control, launch_side)
 
 
+def lee_asked(node_settings: AdvisorNodeSettings) -> bool:
+    """Whether the settings ask for any lee advice (the defaults do not)."""
+    return (node_settings.davits.strip() not in ('', LAUNCH_SIDE_ONLY)
+            or node_settings.heading_control.strip().lower() != NO_HEADING_CONTROL)
+
+
 def lee_state(node_settings: AdvisorNodeSettings, launch_side: str) -> Optional[LeeAdviceState]:
     """The lee advice's state, None when nothing but the launch held is asked for."""
     plan = advisor_lee_plan(node_settings, launch_side)
@@ -229,8 +235,8 @@ class AdvisorCore:
         self.last_prediction_wall_s = float('nan')
         self._out: List[Sent] = []
         self._lee_out: List[Advisory] = []
-        self.launch_side = launch_side or self.advisor.launch_config.fpso.launch_side
-        self.lee = lee_state(node_settings, self.launch_side)
+        self._launch_side = launch_side
+        self.lee = lee_state(node_settings, self.launch_side) if lee_asked(node_settings) else None
         self._lee_submitted = 0
 
     # -------------------------------------------------------------------- set-up
@@ -246,6 +252,11 @@ class AdvisorCore:
     @property
     def settings(self) -> AdvisorSettings:
         return self.advisor.settings
+
+    @property
+    def launch_side(self) -> str:
+        """The side the node maps messages with (default the launch model's)."""
+        return self._launch_side or self.advisor.launch_config.fpso.launch_side
 
     def timers(self) -> List[TimerSpec]:
         """The node's timers: the staleness check every ``check_period_s`` (on the steady
@@ -349,7 +360,7 @@ class AdvisorCore:
         """New lee settings: the advice judged again for the current advisory, if there is one."""
         current = self.publication.current if self.lee is None else self.lee.advisory
         heading = None if self.lee is None else self.lee.heading
-        self.lee = lee_state(self.node_settings, self.launch_side)
+        self.lee = lee_state(self.node_settings, self.launch_side) if lee_asked(self.node_settings) else None
         if self.lee is None:
             return
         self.lee.heading = heading

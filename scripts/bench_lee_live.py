@@ -58,7 +58,7 @@ def main() -> None:
         lee_at, (lee_level, lee_reason, values) = judged('lee')[0]
         print(f'launch_advisor, sea state {args.sea_state}, sea from {args.wave_dir:g} deg, {args.runs} runs per '
               f'ensemble; lee: davits {",".join(plan.sides)}, offsets {list(plan.offsets_deg)} '
-              f'({plan.ensembles} ensembles)')
+              f'({plan.ensembles} ensemble{"" if plan.ensembles == 1 else "s"})')
         print(f'  advisory {level} after {advised_at - started:.1f} s (wall, from the first motion sample)')
         print(f'  lee advice {lee_level} after {lee_at - started:.1f} s: {lee_at - advised_at:.1f} s after the '
               f'advisory; the alternatives\' ensembles took {float(values["lee_wall_s"]):.1f} s wall')

@@ -304,7 +304,7 @@ class AdvisorCore:
         """The alternatives for ``advisory``: in the lee worker (the node), or at once (the harness)."""
         assert self.lee is not None
         self._lee_submitted += 1
-        job = LeeJob(-self._lee_submitted, self.advisor.snapshot(), advisory, self.lee.plan, self.launch_side)
+        job = LeeJob.of(-self._lee_submitted, self.advisor, advisory, self.lee.plan, self.launch_side)
         self.lee.started(job.job_id, self._lee_inputs())
         if self.jobs is None:
             try:

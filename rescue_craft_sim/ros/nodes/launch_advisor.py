@@ -27,19 +27,24 @@ from __future__ import annotations
 
 import dataclasses
 import sys
+from dataclasses import dataclass
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Dict, List, Optional, Sequence, Set, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import QuaternionStamped
 from rclpy.node import Node
 from rclpy.task import Future as RclpyFuture
 from std_srvs.srv import Trigger
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor
 from rescue_craft_sim.live.advisor import (NAME, AdvisorCore, AdvisorStep, PredictionJob, advisor_directions,
-                                           advisor_parameters, parameter_schemas)
+                                           advisor_lee_plan, advisor_parameters, parameter_schemas)
+from rescue_craft_sim.live.lee_advice import LeeJob, davits_problem, davits_text, heading_control_problem, run_lee_job
+from rescue_craft_sim.settings import topics
+from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.motion_input import FpsoMotionInput
@@ -50,13 +55,37 @@ from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 from rescue_craft_sim.ros.prediction_worker import PredictionWorker, predict_in_worker
 
 PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
+LEE_WORKER_NICENESS = 15   # the lee advice yields the CPU to the advisory's own prediction
+
+
+
+@dataclass(frozen=True)
+class DavitsParamSpec(ParamSpec):
+    """``davits`` takes "port,starboard" and ``[port, starboard]`` alike (a string array joined)."""
+
+    def coerce(self, value: Any) -> Any:
+        return super().coerce(davits_text(value))
+
+
+LEE_CHECKS = {'davits': davits_problem, 'heading_control': heading_control_problem}
+"""The lee parameters' own checks (the schema holds them as text), so that a bad value is
+refused by name at start-up, at run time and by ``graph``'s preflight."""
+
+
+def _with_lee_check(spec: ParamSpec) -> ParamSpec:
+    check = LEE_CHECKS.get(spec.name)
+    if check is None:
+        return spec
+    kind = DavitsParamSpec if spec.name == 'davits' else ParamSpec
+    return kind(spec.name, spec.default, spec.description, check, spec.read_only, spec.minimum, spec.maximum)
+
 
 RECORD_DIR_PARAMETER = ParamSpec(
     'decision_record_dir', '', 'folder of the decision records ~/write_decision_record writes (empty: '
     '$ROS_HOME/decision_records, ROS_HOME defaulting to ~/.ros)', any_string)
 
 PARAMETERS = tuple(
-    spec for group in parameter_schemas()
+    _with_lee_check(spec) for group in parameter_schemas()
     for spec in (dataclasses.replace(s, read_only=True) if group.read_only else s
                  for s in specs_from_schema(group.cls, group.base, group.source))) + (
     SEA_PARAMETERS + DIRECTION_PARAMETERS + (launch_side_parameter(), RECORD_DIR_PARAMETER))
@@ -68,16 +97,41 @@ class WorkerJobs:
 
     def __init__(self, log: Any) -> None:
         self.worker = PredictionWorker()
+        self.lee_worker: Optional[PredictionWorker] = None   # made for the first lee job
         self._futures: Dict[int, Future] = {}     # job id -> its prediction in the worker
         self._log = log
 
-    def submit(self, job: PredictionJob) -> None:
+    def submit(self, job: 'PredictionJob | LeeJob') -> None:
+        if isinstance(job, LeeJob):
+            self._submit_lee(job)
+            return
         try:
             future = self.worker.submit(predict_in_worker, job.advisor, job.now_s, job.job_id)
         except BrokenProcessPool:   # the worker died (killed, out of memory): a new one
             self.worker = PredictionWorker()
             future = self.worker.submit(predict_in_worker, job.advisor, job.now_s, job.job_id)
         self._futures[job.job_id] = future
+
+    def warm_lee_worker(self) -> None:
+        """Start the lee worker now (it loads the kernels while the first prediction runs)."""
+        if self.lee_worker is None:
+            self.lee_worker = PredictionWorker(niceness=LEE_WORKER_NICENESS)
+
+    def _submit_lee(self, job: LeeJob) -> None:
+        """A lee job in a worker of its own, so that it never queues the next prediction."""
+        self.warm_lee_worker()
+        assert self.lee_worker is not None
+        try:
+            future = self.lee_worker.submit(run_lee_job, job)
+        except BrokenProcessPool:
+            self.lee_worker = PredictionWorker(niceness=LEE_WORKER_NICENESS)
+            future = self.lee_worker.submit(run_lee_job, job)
+        self._futures[job.job_id] = future
+
+    def kill(self) -> None:
+        self.worker.kill()
+        if self.lee_worker is not None:
+            self.lee_worker.kill()
 
     def finished(self) -> List[Tuple[int, Any]]:
         finished: List[Tuple[int, Any]] = []
@@ -89,9 +143,13 @@ class WorkerJobs:
                 continue
             error = future.exception()
             if error is not None:
-                self._log.error(f'prediction crashed: {type(error).__name__}: {error}')
+                self._log.error(f'{"lee advice" if job_id < 0 else "prediction"} crashed: '
+                                f'{type(error).__name__}: {error}')
                 if isinstance(error, BrokenProcessPool):
-                    self.worker = PredictionWorker()
+                    if job_id < 0:
+                        self.lee_worker = None   # made again for the next lee job
+                    else:
+                        self.worker = PredictionWorker()
             finished.append((job_id, error if error is not None else future.result()))
         return finished
 
@@ -113,14 +171,17 @@ class LaunchAdvisorNode(Node):
         self._cog_z_m = load_fpso_geometry().cog_z_m
         self._pub_advisory = self.create_publisher(DiagnosticStatus, 'advisory', qos.advisory_qos())
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
+        self._pub_lee = self.create_publisher(DiagnosticStatus, topics.LEE_ADVICE, qos.LATCHED)
         self.publisher_counts: Dict[str, int] = {}
         self._last_level: Optional[str] = None
+        self._last_lee: Optional[Tuple[str, str]] = None
         self._core: AdvisorCore   # made by _apply, at start-up
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self.progress = SimProgressReporter(self)
         self._motion = FpsoMotionInput(self, self._cog_z_m, self._on_motion, progress=self.progress,
                                        launch_side=self.params['launch_side'])
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
+        self.create_subscription(QuaternionStamped, topics.FPSO_HEADING, self._on_heading, qos.SENSOR)
         self.create_service(Trigger, '~/predict', self._on_predict_request)
         self._record_thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix='decision_record')
         self.create_service(Trigger, '~/write_decision_record', self._on_write_decision_record)
@@ -130,8 +191,9 @@ class LaunchAdvisorNode(Node):
     # parameters ----------------------------------------------------------------------
     def _validate(self, values: Dict[str, Any], changed: Set[str]) -> None:
         """add_on_set_parameters_callback: the whole candidate set, through the schema."""
-        advisor_parameters(values)
+        _advisor, _bounds, node_settings, _sea = advisor_parameters(values)
         advisor_directions(values)
+        advisor_lee_plan(node_settings, values['launch_side'])
 
     def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
         """add_post_set_parameters_callback (and once at start-up): the side effects."""
@@ -141,12 +203,14 @@ class LaunchAdvisorNode(Node):
             return
         if len(changed) == len(values):   # start-up
             self._core = AdvisorCore(settings, node_settings, sea, NodeClock(self), bounds=bounds, jobs=self._jobs,
-                                     directions=directions)
+                                     directions=directions, launch_side=values['launch_side'])
         else:
             if 'design' in changed:
                 self.get_logger().info('design changed: the motion window starts again')
             self._run(self._core.on_parameters(settings, node_settings, sea, changed, directions))
         self._core_timers.sync(self._core.timers())   # made again only when their period changed
+        if self._core.lee is not None:
+            self._jobs.warm_lee_worker()
 
     @property
     def advisor(self) -> LaunchAdvisor:
@@ -177,6 +241,10 @@ class LaunchAdvisorNode(Node):
         self._run(self._core.on_sea_state(sea))
         if self._core.advisor.sea is not before:
             self.get_logger().info(f'sea state from the sea_state topic: {sea.name} (Hs {sea.hs_m} m)')
+
+    def _on_heading(self, msg: QuaternionStamped) -> None:
+        q = msg.quaternion
+        self._run(self._core.on_heading(heading_from_quaternion(q.x, q.y, q.z, q.w)))
 
     def _on_predict_request(self, _request: Any, response: Any) -> Any:
         step, response.success, response.message = self._core.on_predict_request()
@@ -234,9 +302,15 @@ class LaunchAdvisorNode(Node):
         return self._core.latest_job_id != submitted
 
     def _run(self, step: AdvisorStep) -> None:
-        """Publish what the core said, in order."""
+        """Publish what the core said, in order: the advisories, then the lee advice."""
         for sent in step.sent:
             self._send(sent.advisory)
+        for status in step.lee:
+            self._pub_lee.publish(conversions.advisory_to_status(status, f'{status_name(self)}/lee',
+                                                                 status.values.get('davits', '')))
+            if (status.level, status.reason) != self._last_lee:   # logged on change, published with each advisory
+                self._last_lee = (status.level, status.reason)
+                self.get_logger().info(f'lee advice {status.level}: {status.reason}')
 
     # outputs -------------------------------------------------------------------------
     def _send(self, advisory: Advisory) -> None:
@@ -276,7 +350,7 @@ class LaunchAdvisorNode(Node):
                 self.get_logger().warning(f'STALE on shutdown not published: {error}')
         else:
             self._core.closing = True
-        self._jobs.worker.kill()
+        self._jobs.kill()
         self._record_thread.shutdown(wait=False)
 
 

@@ -344,6 +344,7 @@ def test_fuzz_sensor_datagrams_are_counted_and_never_acted_on(request):
     @fuzz_settings(250)
     @given(sensor_payloads, st.booleans())
     @example(('lines', [framed('HEHDT', ['1_0', 'T'])], framed('HEHDT', ['1_0', 'T']).encode()), False)
+    @example(('lines', ['UdPbC\x00'], b'UdPbC\x00\r\n'), False)   # a -450 header with no sentence: refused
     @counter
     def test(case: Tuple[str, Optional[List[str]], bytes], as_450: bool) -> None:
         kind, lines, payload = case
@@ -444,8 +445,8 @@ def acn_line(identifier: str = '10001', command: str = 'A', mnemonic: str = 'RCS
 @st.composite
 def acn_lines(draw: Any) -> str:
     """ACNs, valid and not: any field from a list of right, wrong and odd values."""
-    return acn_line(identifier=draw(st.sampled_from(['10001', '10002', '10003', '10004', '', '010001', '+10001',
-                                                     '1e4', '10001 ', 'x'])),
+    return acn_line(identifier=draw(st.sampled_from(['10001', '10002', '10003', '10004', '10099', '', '010001',
+                                                     '+10001', '1e4', '10001 ', 'x'])),
                     command=draw(st.sampled_from(['A', 'S', 'Q', 'O', 'a', '', 'AS', 'X'])),
                     mnemonic=draw(st.sampled_from(['RCS', 'rcs', 'ABC', '', 'RCSX'])),
                     instance=draw(st.sampled_from(['1', '2', '01', '', '-1', '1.0'])),
@@ -570,7 +571,7 @@ def test_valid_acn_by_hand_and_the_causes_of_refused_ones():
     assert core.alert('advisory').state == 'S'
     cases = {'malformed': [acn_line(time_field='garbage'), acn_line(status='A'), acn_line(command='X'),
                            acn_line()[:-5] + '\r\n', acn_line()[:-4] + '00\r\n'],
-             'foreign': [acn_line(instance='2'), acn_line(mnemonic='ABC'), acn_line(identifier='10004'),
+             'foreign': [acn_line(instance='2'), acn_line(mnemonic='ABC'), acn_line(identifier='10099'),
                          framed('GPGGA', ['1']), framed('PRCS', ['ACN'])]}
     for cause, lines in cases.items():
         for line in lines:

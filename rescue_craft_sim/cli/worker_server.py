@@ -29,6 +29,7 @@ from rescue_craft_sim.cli.warm_worker import (IDLE_TIMEOUT_S, SERVER_MODULE, Wor
                                               receive_message, send_message, socket_path, worker_dir,
                                               worker_key)
 
+MAX_SOCKET_PATH_BYTES = 107   # sun_path is 108 bytes on Linux, the last one the terminating NUL
 Runner = Callable[[List[str]], int]
 """Runs one command line in this process (no worker) and returns its exit status."""
 
@@ -106,8 +107,12 @@ class _Server:
         folder = worker_dir()
         private_dir(folder)
         self.path = socket_path()
+        if len(os.fsencode(self.path)) > MAX_SOCKET_PATH_BYTES:
+            raise WorkerError(f'socket path {self.path} is longer than the {MAX_SOCKET_PATH_BYTES} bytes a '
+                              'Unix socket takes: set RESCUE_CRAFT_SIM_WORKER_DIR to a shorter folder')
         self.listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
-        partial = folder / f'.{self.path.name}.{os.getpid()}'
+        # bound under a name no longer than the final one, then renamed (a path that fits fits here too)
+        partial = folder / f'.{os.getpid()}.binding'
         self.listener.bind(str(partial))
         self.listener.listen(16)
         os.replace(partial, self.path)    # clients never reach a worker that is not warm yet

@@ -422,7 +422,7 @@ class BridgeView:
         if advisory is None:
             return Level.STALE, 'no advisory received yet'
         why = self._not_current(advisory, self._advisor_writers, self._advisor_alive, topics.ADVISORY,
-                                'advisor gone: no advisory publisher', 'advisor lost', 'advisory',
+                                'advisor gone: no advisory publisher', 'advisor lost', topics.ADVISORY,   # the noun
                                 'advisory heartbeat missing: nothing from the advisor')
         return (Level.STALE, why) if why else (advisory.level, '')
 

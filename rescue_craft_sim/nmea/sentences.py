@@ -210,7 +210,8 @@ def _parse_tag_block(text: str) -> Dict[str, str]:
 def split_datagram(payload: bytes) -> Tuple[bool, List[Tuple[Dict[str, str], str]]]:
     """(is IEC 61162-450, [(tags, line)]) of a received UDP payload. A plain payload is split
     into lines; a -450 one (``UdPbC\\0``) into its sentences, each with the tags of its tag
-    block (``{}`` without one). Non-ASCII bytes, an unterminated or bad tag block raise
+    block (``{}`` without one). Non-ASCII bytes, an unterminated or bad tag block, a -450
+    header with no sentence behind it raise
     :class:`SentenceError`; the sentences themselves are checked by :func:`parse_sentence`."""
     is_450 = payload.startswith(UDPBC_HEADER)
     body = payload[len(UDPBC_HEADER):] if is_450 else payload
@@ -231,4 +232,6 @@ def split_datagram(payload: bytes) -> Tuple[bool, List[Tuple[Dict[str, str], str
             tags = _parse_tag_block(line[1:end])
             line = line[end + 1:]
         out.append((tags, line))
+    if is_450 and not out:   # a -450 datagram carries at least one sentence: this one is refused, not lost
+        raise SentenceError('framing', 'an IEC 61162-450 datagram (UdPbC) with no sentence')
     return is_450, out

@@ -436,12 +436,17 @@ class SteppedEventsExecutor:
         return self._executor.shutdown(timeout_sec)
 
 
+def events_executor_selected() -> bool:
+    """``RESCUE_CRAFT_SIM_EXECUTOR=events`` asks for the EventsExecutor."""
+    return os.environ.get('RESCUE_CRAFT_SIM_EXECUTOR', 'single') == 'events'
+
+
 def default_executor() -> Any:
     """The SingleThreadedExecutor; ``RESCUE_CRAFT_SIM_EXECUTOR=events`` picks rclpy's
     experimental EventsExecutor instead, stepped (:class:`SteppedEventsExecutor`: its own
     ``spin()`` runs no timers in rclpy 7.1.6). Not the default: it saves ~0.5 ms per round
     trip (docs/ros_interface.md) and is experimental upstream."""
-    if os.environ.get('RESCUE_CRAFT_SIM_EXECUTOR', 'single') == 'events':
+    if events_executor_selected():
         try:
             return SteppedEventsExecutor()
         except ImportError:
@@ -506,7 +511,10 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
     status = 0
     try:
         signal.signal(signal.SIGINT, _note_signal)  # undo ros/nodes/__init__'s start-up handler
-        if signals_after_close:
+        # The EventsExecutor is shut down with its context alive: rclpy's handlers shut the
+        # context down under a running spin_once, and the events executor then at times never
+        # returned (the supervisor's SIGKILL after 8 s: 2 of 14 test runs here).
+        if signals_after_close or (executor_factory is default_executor and events_executor_selected()):
             signal.signal(signal.SIGTERM, _note_signal)
             options = SignalHandlerOptions.NO
         else:
@@ -520,7 +528,7 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
         except RuntimeError as error:   # rcl refused an argument: one line, not status 0
             raise StartupError(' '.join(str(error).split())) from None
         node = make_node()
-        if signals_after_close:
+        if options == SignalHandlerOptions.NO:
             steady_timer(node, SIGNAL_POLL_S, lambda: None)
         executor = executor_factory()
         executor.add_node(node)

@@ -2,13 +2,14 @@
 from __future__ import annotations
 
 import os
-import re
 import sys
 from pathlib import Path
 from typing import Callable, Sequence
 
 import numpy as np
 import pytest
+
+from domain_ids import xdist_group
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 VENV_BIN = Path(sys.executable).parent  # the interpreter running pytest is the venv's
@@ -17,27 +18,12 @@ VENV_BIN = Path(sys.executable).parent  # the interpreter running pytest is the 
 # the command's own process (test/test_warm_worker.py turns it on where it is the subject).
 os.environ['RESCUE_CRAFT_SIM_WORKER'] = 'off'
 
-# The suite runs on two pytest-xdist workers (scripts/run_tests.sh, --dist loadgroup). Tests that
-# start ROS processes or talk DDS own fixed ROS_DOMAIN_IDs and some share one, so all of them run
-# one after another on one worker (the xdist group 'dds'); every other module is a group of its
-# own, so that its module-scoped fixtures (ensembles, recorded runs) are built once. A module is a
-# DDS module when its text names the domain, starts rclpy or uses a helper that starts nodes.
-_DDS_MARKERS = re.compile(r'ROS_DOMAIN_ID|--domain-id|rclpy\.init|bag_helpers|trace_session|console_process|'
-                          r'advisory_standin|run_main')
-_dds_module: dict[str, bool] = {}
-
-
-def _is_dds_module(path: Path) -> bool:
-    key = str(path)
-    if key not in _dds_module:
-        _dds_module[key] = bool(_DDS_MARKERS.search(path.read_text(encoding='utf-8')))
-    return _dds_module[key]
-
 
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    """Each test's xdist group: its module's, or one of the two DDS groups (test/domain_ids.py)."""
     for item in items:
-        path = Path(item.path)
-        item.add_marker(pytest.mark.xdist_group('dds' if _is_dds_module(path) else path.stem))
+        item.add_marker(pytest.mark.xdist_group(xdist_group(Path(item.path))))
+
 
 RAO_HEADER = ('omega_rad_s', 'sway_amp_m_per_m', 'sway_phase_deg', 'heave_amp_m_per_m',
               'heave_phase_deg', 'roll_amp_deg_per_m', 'roll_phase_deg')

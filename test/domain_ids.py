@@ -1,0 +1,71 @@
+"""Which test modules talk DDS, on which ROS_DOMAIN_IDs, and so on which pytest-xdist group.
+
+The suite runs on two xdist workers (scripts/run_tests.sh, ``--dist loadgroup``). A DDS module
+(its text names a domain, starts rclpy or uses a helper that starts nodes) owns fixed
+ROS_DOMAIN_IDs, written in its text (``ROS_DOMAIN_ID 120``, ``DOMAIN_ID = 173``, ``domain_id=62``,
+``'--domain-id', '55'``), and some modules share one. Two DDS modules may run at the same time
+only if their domains differ. By default the DDS modules are one group, run one module after
+another on one worker, while the other worker takes every other module (each a group of its
+own, so its module-scoped fixtures are built once). ``RESCUE_CRAFT_SIM_TEST_DDS_GROUPS=2``
+splits them into two groups at :data:`GROUP_SPLIT_DOMAIN_ID`, one per worker: every module's
+domains lie on one side of the split (test/test_domain_ids.py checks it). Two groups took
+7 min 38 s and 7 min 58 s against 12 min 22 s, but two DDS tests then run at once on the two
+cores, and in the second run the live timed entry's water contact came 4.9 s after the advised
+entry (its test allows 2.5 s) at load 12: not the default until that is understood.
+"""
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+from typing import Dict, Optional, Set
+
+DDS_MARKERS = re.compile(r'ROS_DOMAIN_ID|--domain-id|rclpy\.init|GraphUnderTest|bag_helpers|trace_session|'
+                         r'console_process|advisory_standin|run_main')
+GROUP_SPLIT_DOMAIN_ID = 150
+"""Domains below it: group 'dds-low'; from it: 'dds-high' (the two run about 400 s and 340 s)."""
+
+_NAMED = re.compile(r'(?i)domain[\w ]{0,12}?[ =:(\'"]*((?:\d+(?:\s*(?:-|–|,|and)\s*)?)+)')
+_OPTION = re.compile(r"'--domain-id',\s*'(\d+)'")
+_cache: Dict[str, Optional[Set[int]]] = {}
+
+
+def domain_ids(text: str) -> Set[int]:
+    """Every ROS_DOMAIN_ID a module's text names (ranges ``60-79`` expanded)."""
+    found: Set[int] = set()
+    for match in _NAMED.finditer(text):
+        numbers = match.group(1)
+        for low, high in re.findall(r'(\d+)\s*[-–]\s*(\d+)', numbers):
+            found |= set(range(int(low), int(high) + 1))
+        found |= {int(n) for n in re.findall(r'\d+', numbers)}
+    found |= {int(n) for n in _OPTION.findall(text)}
+    return found
+
+
+def dds_domains(path: Path) -> Optional[Set[int]]:
+    """The domains of a DDS module; None for a module that talks no DDS."""
+    key = str(path)
+    if path.stem == 'test_domain_ids':   # its examples name domains; it starts no node
+        return None
+    if key not in _cache:
+        text = path.read_text(encoding='utf-8')
+        _cache[key] = domain_ids(text) if DDS_MARKERS.search(text) else None
+    return _cache[key]
+
+
+def dds_groups() -> int:
+    """How many DDS groups: ``RESCUE_CRAFT_SIM_TEST_DDS_GROUPS`` (1, the default, or 2)."""
+    value = os.environ.get('RESCUE_CRAFT_SIM_TEST_DDS_GROUPS', '1')
+    if value not in ('1', '2'):
+        raise ValueError(f'RESCUE_CRAFT_SIM_TEST_DDS_GROUPS must be 1 or 2, got {value!r}')
+    return int(value)
+
+
+def xdist_group(path: Path, groups: Optional[int] = None) -> str:
+    """The module's xdist group: its own, 'dds' (one DDS group), or 'dds-low' / 'dds-high'."""
+    domains = dds_domains(path)
+    if domains is None:
+        return path.stem
+    if (groups or dds_groups()) == 1:
+        return 'dds'
+    return 'dds-low' if domains and max(domains) < GROUP_SPLIT_DOMAIN_ID else 'dds-high'

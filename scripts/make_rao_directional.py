@@ -635,9 +635,7 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
-    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
-                        format="%(asctime)s %(message)s", force=True)
-    logging.getLogger("capytaine").setLevel(logging.WARNING)
+    beam.configure_logging(args.verbose)
     hull = beam.HullParameters()
     if args.convergence:
         convergence(hull, args.convergence_meshes, tuple(args.convergence_omegas))

@@ -696,13 +696,17 @@ def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
     return p.parse_args(argv)
 
 
-def main(argv: list[str] | None = None) -> int:
-    args = parse_args(argv)
-    # Capytaine installs its own root handler on import: replace it, and keep its own
-    # messages at WARNING (its wavelength checks are replaced by ours, see solve_bem).
-    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+def configure_logging(verbose: bool) -> None:
+    """Capytaine installs its own root handler on import: replace it, and keep its own
+    messages at WARNING (its wavelength checks are replaced by ours, see solve_bem)."""
+    logging.basicConfig(level=logging.INFO if verbose else logging.WARNING,
                         format="%(asctime)s %(message)s", force=True)
     logging.getLogger("capytaine").setLevel(logging.WARNING)
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(argv)
+    configure_logging(args.verbose)
     out = args.out if args.out is not None else (Path("rao_quick.rao") if args.quick else DEFAULT_OUT)
     t_start = time.perf_counter()
 

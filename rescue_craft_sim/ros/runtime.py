@@ -139,22 +139,14 @@ class ParamSpec:
         return value
 
     def problem(self, value: Any) -> Optional[str]:
-        if isinstance(self.default, float):
-            bad = finite_number(value)
-            if bad:
-                return bad
-        elif isinstance(self.default, bool):
-            bad = boolean(value)
-            if bad:
-                return bad
-        elif isinstance(self.default, int):
-            bad = integer_at_least(-sys.maxsize)(value)
-            if bad:
-                return bad
-        elif isinstance(self.default, str):
-            bad = any_string(value)
-            if bad:
-                return bad
+        # the default's type first (bool before int: a bool is an int), then the spec's own check
+        for kind, typed in ((float, finite_number), (bool, boolean), (int, integer_at_least(-sys.maxsize)),
+                            (str, any_string)):
+            if isinstance(self.default, kind):
+                bad = typed(value)
+                if bad:
+                    return bad
+                break
         return self.check(value) if self.check else None
 
     def descriptor(self) -> ParameterDescriptor:

@@ -4,14 +4,15 @@ The suite runs on two xdist workers (scripts/run_tests.sh, ``--dist loadgroup``)
 (its text names a domain, starts rclpy or uses a helper that starts nodes) owns fixed
 ROS_DOMAIN_IDs, written in its text (``ROS_DOMAIN_ID 120``, ``DOMAIN_ID = 173``, ``domain_id=62``,
 ``'--domain-id', '55'``), and some modules share one. Two DDS modules may run at the same time
-only if their domains differ. By default the DDS modules are one group, run one module after
-another on one worker, while the other worker takes every other module (each a group of its
-own, so its module-scoped fixtures are built once). ``RESCUE_CRAFT_SIM_TEST_DDS_GROUPS=2``
-splits them into two groups at :data:`GROUP_SPLIT_DOMAIN_ID`, one per worker: every module's
-domains lie on one side of the split (test/test_domain_ids.py checks it). Two groups took
-7 min 38 s and 7 min 58 s against 12 min 22 s, but two DDS tests then run at once on the two
-cores, and in the second run the live timed entry's water contact came 4.9 s after the advised
-entry (its test allows 2.5 s) at load 12: not the default until that is understood.
+only if their domains differ. By default the DDS modules are two groups, split at
+:data:`GROUP_SPLIT_DOMAIN_ID`, one per worker: every module's domains lie on one side of the
+split (test/test_domain_ids.py checks it), so the two groups never share a domain. Every other
+module is a group of its own (its module-scoped fixtures are built once).
+``RESCUE_CRAFT_SIM_TEST_DDS_GROUPS=1`` puts all DDS modules in one group, run one after another
+on one worker (12 min 22 s against 7 min 38 s for two groups). Two DDS tests then run at once on
+the two cores; the one that failed so at load 12 (the live timed entry's water contact 4.9 s
+after the advised entry) showed a defect, not a flaky test: a window that came too late for its
+own best entry was taken, and the craft entered late. launch_dynamics no longer takes one.
 """
 from __future__ import annotations
 
@@ -54,8 +55,8 @@ def dds_domains(path: Path) -> Optional[Set[int]]:
 
 
 def dds_groups() -> int:
-    """How many DDS groups: ``RESCUE_CRAFT_SIM_TEST_DDS_GROUPS`` (1, the default, or 2)."""
-    value = os.environ.get('RESCUE_CRAFT_SIM_TEST_DDS_GROUPS', '1')
+    """How many DDS groups: ``RESCUE_CRAFT_SIM_TEST_DDS_GROUPS`` (2, the default, or 1)."""
+    value = os.environ.get('RESCUE_CRAFT_SIM_TEST_DDS_GROUPS', '2')
     if value not in ('1', '2'):
         raise ValueError(f'RESCUE_CRAFT_SIM_TEST_DDS_GROUPS must be 1 or 2, got {value!r}')
     return int(value)

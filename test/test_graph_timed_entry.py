@@ -6,7 +6,8 @@
   to its hold height and held there (no window: no entry; with model 0.3.0's faster searches
   the first window may come before the hold height is reached); the newest fresh window's
   ``best_entry_s`` sets the entry; the winch pays out again one nominal descent before it
-  and the craft reaches the water at about that time, not before.
+  and the craft reaches the water at about that time, not before nor after (a window that
+  came too late for its own best entry, a search slowed by a loaded machine, is not taken).
 
 A near radar (r_min 20 m, a scan every 0.5 s) and a 20 s fit history, as in
 test_nodes_launch_window.py, so that windows come within ~25 s of simulated time, but out
@@ -138,9 +139,10 @@ def test_the_live_graph_holds_the_craft_and_enters_at_the_windows_best_entry(tmp
     # held, and for a while: until the window's entry, whether the window came before the
     # hold height was reached (a fast search) or after it (no window yet: no entry)
     assert times['hold'] < times['resume'] and times['resume'] - times['hold'] > 5.0
-    # the winch paid out again one nominal descent before the entry (to a kernel step), not
-    # earlier; at once if the window came later than that (a slow search)
-    assert times['resume'] == pytest.approx(max(entry_s - descent, float(entry_events[-1]['t_s'])), abs=0.05)
+    # the winch paid out again one nominal descent before the entry (to a motion sample), not
+    # earlier and not later: a window too late for that is not taken (the craft holds on)
+    assert times['resume'] == pytest.approx(entry_s - descent, abs=0.06)
+    assert float(entry_events[-1]['t_s']) <= times['resume'] + 0.06
     # and the keel reached the water at about the entry (the waves move the surface: SS3, ±1 s)
     assert abs(times['water_contact'] - entry_s) < 2.5
     samples = np.array(keel)

@@ -9,7 +9,10 @@ Physics and fail safe, without middleware:
   start a lowering after its stamp: otherwise every new window would push the entry later);
   a window that goes STALE before its entry never does — the craft holds at the
   hold height until the longest hold (``sequence.max_hold_s``), then enters and says
-  "entered without a fresh launch window"; a window whose validity ran out counts as STALE.
+  "entered without a fresh launch window"; a window whose validity ran out counts as STALE;
+  a window whose best entry the craft can no longer make (a search that finished late) is not
+  taken: the craft holds for the next window instead of reaching the water at a moment
+  nobody judged.
 """
 from __future__ import annotations
 
@@ -205,6 +208,37 @@ def test_a_newer_window_moves_the_entry_only_if_its_candidates_reach_back_to_it(
     assert abs(contact_time(moved) - 150.0) < 2.0
     assert [e.detail.split(' (')[0] for e in events if e.kind == 'entry_time'] == \
         ['entry at t = 140.000 s', 'entry at t = 150.000 s']
+
+
+def test_a_window_too_late_for_its_own_best_entry_is_not_taken_and_the_next_one_is():
+    config = timed_config()
+    motion = motion_record(config, START_S)
+    # held from ~78 s; the window of 100 s came late: its best entry, 105 s, is less than the
+    # descent from the hold (~8 s) away. Taken, it would put the keel in the water at ~108 s,
+    # after the entry judged. Handed in twice (a heartbeat), then the next window's entry.
+    late = window(100.0, 105.0, first_entry_s=100.5)
+    stage, events = run_stage(config, motion, {100.0: late, 101.0: late,
+                                               120.0: window(120.0, 150.0, first_entry_s=135.0)})
+    descent = stage.session.descent_s
+    assert 105.0 - descent < 100.0 and stage.session.hold_reached_s < 100.0   # the premise: too late
+    details = [e.detail for e in events if e.kind == 'entry_time']
+    assert len(details) == 2 and 'came too late' in details[0] and 't = 105.000 s' in details[0]
+    assert details[1].startswith('entry at t = 150.000 s')
+    assert abs(contact_time(stage) - 150.0) < 2.0 and stage.entry_source == 'window'
+    # the same late window alone: the craft holds (no entry at ~108 s), then the longest hold
+    alone, _ = run_stage(config, motion, {100.0: late})
+    assert contact_time(alone) > alone.session.hold_reached_s + config.sequence.max_hold_s
+
+
+def test_a_launch_started_after_its_windows_best_entry_can_be_made_holds_for_the_next():
+    config = timed_config()
+    motion = motion_record(config, START_S)
+    stage = DynamicsStage(config)
+    stage.motion(motion.time_s[0], motion.displacement[:, 0], motion.velocity[:, 0], motion.acceleration[:, 0])
+    stage.window(window(35.0, 60.0, first_entry_s=59.0))   # the hold is only reached at ~78 s
+    started, message = stage.start(SEA, SEED)
+    assert started and 'came too late' in message, message
+    assert stage.entry_source == '' and math.isinf(stage.session.entry_plan.resume_s)
 
 
 def test_a_hold_higher_than_the_craft_hangs_refuses_the_launch_with_its_reason():

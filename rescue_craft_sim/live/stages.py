@@ -187,6 +187,9 @@ DynamicsOutput = Union[CraftOutput, EventOutput, PhaseOutput]
 
 
 ENTERED_WITHOUT_WINDOW = 'entered without a fresh launch window'
+ENTRY_REACH_SLACK_S = 0.05
+"""How far (s) a window's best entry may lie before the earliest entry the craft can still make
+and be taken: one motion sample at 20 Hz, the rule's own time step (it runs on the stamps)."""
 
 
 class DynamicsStage:
@@ -203,6 +206,10 @@ class DynamicsStage:
     candidates a whole lowering after its own stamp (the winch starting then), so a newer
     window whose earliest candidate (``first_entry_s``) is later than the entry in force
     could not judge it; that entry stays while the window that set it is still usable.
+    A window whose best entry the craft can no longer make (the winch would have had to pay
+    out again before now, or before the hold is reached: a search that finished late) is not
+    taken: the craft would reach the water after the entry the window judged, at a moment
+    nobody judged; the entry in force stays, or the craft holds for the next window.
     A hold of ``sequence.max_hold_s`` ends it all the same: the craft enters at once, and
     without a usable window the event and the diagnostics say :data:`ENTERED_WITHOUT_WINDOW`.
     The rule runs on the motion stamps, so it is one sample (20-50 Hz) from the kernel's
@@ -225,6 +232,7 @@ class DynamicsStage:
         self.entered_without_window = False
         self._requested_entry_s = math.inf
         self._entry_from: Any = None        # the EntryWindow whose entry is in force
+        self._unreachable_from: Any = None  # the newest EntryWindow refused as too late (said once)
 
     @property
     def running(self) -> bool:
@@ -253,8 +261,13 @@ class DynamicsStage:
         self.events_sent = 0
         self._previous = None
         self.launches += 1
+        self._unreachable_from = None
         entry = ''
-        if timed:
+        if timed and self.entry_source == 'window' and not self._reachable(self._requested_entry_s, self.last_motion_s):
+            entry = f'; timed entry: {self._too_late(self._entry_from)}'
+            self.session.set_entry_time(math.inf)
+            self._requested_entry_s, self.entry_source, self._entry_from = math.inf, '', None
+        elif timed:
             entry = (f'; timed entry at t = {self._requested_entry_s:.3f} s (launch window)'
                      if self.entry_source == 'window' else '; timed entry: holding until a fresh launch window')
         return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}'
@@ -262,6 +275,20 @@ class DynamicsStage:
     def window(self, entry_window: Any) -> None:
         """The newest ``launch_window`` message (:class:`~rescue_craft_sim.craft.timed_entry.EntryWindow`)."""
         self.entry_window = entry_window
+
+    def _reachable(self, entry_s: float, t_s: float) -> bool:
+        """Whether the keel can still reach the water at ``entry_s`` (model time, s) at ``t_s``:
+        the winch pays out again one nominal descent before it, and that cannot be before now
+        nor before the hold is reached (nominal, or as it was)."""
+        session = self.session
+        held = session.hold_reached_s
+        hold_s = held if held is not None else session.entry_plan.hold_reached_s
+        return entry_s - session.descent_s >= max(t_s, hold_s) - ENTRY_REACH_SLACK_S
+
+    def _too_late(self, window: Any) -> str:
+        return (f'the launch window of t = {window.stamp_s:.3f} s came too late: its best entry '
+                f'(t = {float(window.best_entry_s):.3f} s) is less than the descent from the hold '
+                f'({self.session.descent_s:.1f} s) away; holding until the next launch window')
 
     def _time_entry(self, t_s: float) -> List['DynamicsOutput']:
         """The timed entry's rule at ``t_s`` (class doc), before the session integrates to it."""
@@ -282,6 +309,15 @@ class DynamicsStage:
             if kept is not None and kept is not window and kept.usable_at(t_s) \
                     and window.first_entry_s is not None and window.first_entry_s > self._requested_entry_s:
                 return []   # the newest window starts after the entry in force: it cannot judge it
+            if not self._reachable(float(window.best_entry_s), t_s):
+                if window == self._unreachable_from or (kept is not None and kept.usable_at(t_s)
+                                                         and self._reachable(self._requested_entry_s, t_s)):
+                    return []   # said once (a heartbeat repeats the window); or the entry in force stands
+                self._unreachable_from = window
+                if math.isfinite(self._requested_entry_s):
+                    session.set_entry_time(math.inf)
+                    self._requested_entry_s, self.entry_source, self._entry_from = math.inf, '', None
+                return [EventOutput(t_s, 'entry_time', self._too_late(window))]
             entry, source = float(window.best_entry_s), 'window'
             self._entry_from = window
             detail = f'entry at t = {entry:.3f} s (launch window of t = {window.stamp_s:.3f} s)'

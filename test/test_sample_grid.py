@@ -54,3 +54,14 @@ def test_stamps_stay_on_a_period_that_is_not_a_whole_number_of_ns():
 def test_nonsense_settings_are_refused(period, batch):
     with pytest.raises(ValueError):
         SampleSchedule(period, batch)
+
+
+def test_each_producer_runs_on_its_own_exact_grid():
+    from rescue_craft_sim.live.sample_grid import period_schedule, rate_schedule
+    motion = rate_schedule(50.0)                  # fpso_motion: 5 s of samples per call, + 1
+    assert motion.period_s == Fraction(1, 50) and motion.max_batch == 251
+    assert rate_schedule(30.0).period_s == Fraction(1, 30)   # not the float nearest 1/30
+    radar = period_schedule(2.5)                  # wave_radar: 8 scans per call, stamped k x 2.5 s
+    assert radar.period_s == Fraction(5, 2) and radar.max_batch == 8
+    assert radar.stamp_ns(3) == 7_500_000_000
+    assert period_schedule(1 / 3).stamp_ns(3) == 999_999_999   # the period rounded to whole ns, kept exact

@@ -3,6 +3,9 @@
 :func:`node_session` starts rclpy in this process for a node class under test (its
 ``--ros-args`` given), on a ROS_DOMAIN_ID of this branch's range, loopback only;
 :func:`play` publishes each event at its offset on wall time while spinning;
+:func:`spin_until` spins until a condition holds (a paced trace: the next event goes out
+once the node has answered the last, so nothing is dropped and nothing is timed);
+:func:`wait_matched` waits for the node under test to subscribe to the probe's publishers;
 :func:`run_core_trace` feeds the same events to a core on a ManualClock, ticking the
 timers the core declares. :func:`distinct` keeps each change once (a heartbeat, a grown
 age, a republished summary do not count twice).
@@ -12,7 +15,7 @@ from __future__ import annotations
 import sys
 import time
 from contextlib import contextmanager
-from typing import Any, Callable, Iterator, List, Sequence, Tuple
+from typing import Any, Callable, Iterable, Iterator, List, Sequence, Tuple
 
 import pytest
 
@@ -42,6 +45,22 @@ def play(executor: Any, events: Sequence[Event], end_s: float, publish: Callable
             offset, kind, payload = pending.pop(0)
             publish(offset, kind, payload)
         executor.spin_once(timeout_sec=0.01)
+
+
+def spin_until(executor: Any, condition: Callable[[], bool], what: str, timeout_s: float = 20.0) -> None:
+    """Spin ``executor`` until ``condition()``; an AssertionError naming ``what`` after ``timeout_s``
+    (a bound on a stuck node, not a measurement)."""
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        assert time.monotonic() < deadline, f'timed out waiting for {what}'
+        executor.spin_once(timeout_sec=0.01)
+
+
+def wait_matched(executor: Any, publishers: Iterable[Any], timeout_s: float = 20.0) -> None:
+    """Spin until every one of ``publishers`` has a subscriber (the node under test)."""
+    pubs = list(publishers)
+    spin_until(executor, lambda: all(p.get_subscription_count() >= 1 for p in pubs),
+               f'subscribers of {[p.topic_name for p in pubs]}', timeout_s)
 
 
 def run_core_trace(clock: Any, timers: Sequence[Any], events: Sequence[Event], end_s: float,

@@ -68,3 +68,23 @@ class SampleSchedule:
         clock's governor, which may run up to it without waiting for the producer)."""
         assert self.next_index is not None, 'due() has not been called yet'
         return grid_due_ns(self.next_index, self.period_s) - 1
+
+
+MOTION_MAX_BATCH_S = 5.0
+"""fpso_motion: at most this much motion is published per tick after a clock jump."""
+RADAR_MAX_BATCH = 8
+"""wave_radar: at most this many scans per tick after a clock jump (20 s of scans)."""
+
+
+def rate_schedule(rate_hz: float, max_batch_s: float = MOTION_MAX_BATCH_S) -> SampleSchedule:
+    """fpso_motion's grid ``k / rate_hz``: the period the exact fraction nearest ``1 / rate_hz``
+    (denominator up to 10 000, so 50 Hz is exactly 1/50 s), up to ``max_batch_s`` of samples
+    (plus one) per call."""
+    period = Fraction(1.0 / rate_hz).limit_denominator(10_000)
+    return SampleSchedule(period, max_batch=int(max_batch_s * rate_hz) + 1)
+
+
+def period_schedule(period_s: float, max_batch: int = RADAR_MAX_BATCH) -> SampleSchedule:
+    """wave_radar's grid ``k · period_s``, the period rounded to whole nanoseconds (scan k is
+    stamped exactly k times it)."""
+    return SampleSchedule(Fraction(int(round(period_s * NS_PER_S)), NS_PER_S), max_batch)

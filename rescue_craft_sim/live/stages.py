@@ -192,6 +192,21 @@ ENTRY_REACH_SLACK_S = 0.05
 and be taken: one motion sample at 20 Hz, the rule's own time step (it runs on the stamps)."""
 
 
+DYNAMICS_LAUNCH_KEYS = frozenset({'design', 'output_rate_hz', 'timed_entry', 'max_hold_s'})
+"""launch_dynamics parameters (with the sea's directions) that make the next launch's config."""
+
+
+def dynamics_launch_config(parameters: Mapping[str, Any]) -> 'LaunchConfig':
+    """The launch config launch_dynamics' parameters make (design, the sea's directions, the
+    craft sample rate, the timed entry); the node and the trace tests build it here."""
+    from rescue_craft_sim.craft.parameters import load_launch_config
+    from rescue_craft_sim.live.sea_input import direction_overrides
+    return load_launch_config(parameters['design'], overrides={
+        **direction_overrides(parameters),
+        'numerics': {'output_rate_hz': parameters['output_rate_hz']},
+        'sequence': {'timed_entry': bool(parameters['timed_entry']), 'max_hold_s': parameters['max_hold_s']}})
+
+
 class DynamicsStage:
     """A launch integrated on incoming FPSO motion: ``start`` at the newest motion stamp,
     ``motion`` per sample (returns what to publish, in order), the phase and events once.
@@ -233,6 +248,7 @@ class DynamicsStage:
         self._requested_entry_s = math.inf
         self._entry_from: Any = None        # the EntryWindow whose entry is in force
         self._unreachable_from: Any = None  # the newest EntryWindow refused as too late (said once)
+        self.topic_sea: Optional[Tuple[Any, int]] = None   # the sea_state topic's (SeaState, seed)
 
     @property
     def running(self) -> bool:
@@ -271,6 +287,18 @@ class DynamicsStage:
             entry = (f'; timed entry at t = {self._requested_entry_s:.3f} s (launch window)'
                      if self.entry_source == 'window' else '; timed entry: holding until a fresh launch window')
         return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}'
+
+    def sea_state(self, sea: Any, seed: int) -> None:
+        """The ``sea_state`` topic's sea state and seed (fpso_motion's running sea)."""
+        self.topic_sea = (sea, int(seed))
+
+    def launch_sea(self, parameters: Mapping[str, Any]) -> Tuple[Any, int]:
+        """The sea state and seed the next launch runs on: the ``sea_state`` topic's once it
+        spoke, with ``sea_state_input: topic``; else (and until then) the parameters'."""
+        from rescue_craft_sim.live.sea_input import sea_from_parameters
+        if parameters['sea_state_input'] == 'topic' and self.topic_sea is not None:
+            return self.topic_sea
+        return sea_from_parameters(parameters), int(parameters['seed'])
 
     def window(self, entry_window: Any) -> None:
         """The newest ``launch_window`` message (:class:`~rescue_craft_sim.craft.timed_entry.EntryWindow`)."""

@@ -2,7 +2,7 @@
 
 A graph run faster than real time (``--rate-factor``) is only honest if every node keeps up:
 a motion publisher that falls more than a few seconds behind its clock skips samples (it
-publishes at most ``MAX_BATCH_S`` per tick after a clock jump), and a consumer that falls
+publishes at most ``sample_grid.MOTION_MAX_BATCH_S`` per tick after a clock jump), and a consumer that falls
 more than the sensor QoS depth behind (500 samples, 10 s at 50 Hz) has samples overwritten
 in its reader's history before it takes them. On two loaded cores both happened: a x10
 recording lost 40 % of the motion samples in one run.

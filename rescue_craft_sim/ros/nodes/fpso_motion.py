@@ -14,9 +14,8 @@ launch model integrates.
 from __future__ import annotations
 
 import sys
-from fractions import Fraction
 from pathlib import Path
-from typing import Any, Dict, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus
@@ -28,7 +27,7 @@ from rescue_craft_sim.settings.config_io import config_dir
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.ros import conversions, qos
-from rescue_craft_sim.live.sample_grid import SampleSchedule
+from rescue_craft_sim.live.sample_grid import SampleSchedule, rate_schedule
 from rescue_craft_sim.ros.grid_timer import GridTimer
 from rescue_craft_sim.vessel.motion_source import MotionSource, make_response
 from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, any_string, in_range, integer_at_least,
@@ -38,7 +37,6 @@ from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRE
                                                  wave_settings_from_parameters)
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 
-MAX_BATCH_S = 5.0  # at most this much motion is published per tick after a clock jump
 
 PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
     ParamSpec('seed', 1, 'wave realisation seed', integer_at_least(0)),
@@ -77,10 +75,7 @@ class FpsoMotionNode(Node):
     def _validate(self, values: Dict[str, Any], changed: set) -> None:
         """add_on_set_parameters_callback: the sea state, the RAO file and the response."""
         if changed & set(SEA_KEYS) or self._source is None:
-            sea = sea_from_parameters(values)
-            rao_path = resolve_rao_path(values['rao_file'])
-            settings = wave_settings_from_parameters(values)
-            self._prepared = (sea, rao_path, make_response(sea, values['seed'], rao_path, settings, self._geometry))
+            self._prepared = response_from_parameters(values, self._geometry)
 
     def _apply(self, values: Dict[str, Any], changed: set) -> None:
         """add_post_set_parameters_callback (and at start-up): the side effects."""
@@ -99,11 +94,10 @@ class FpsoMotionNode(Node):
             if self._timer is not None:
                 self._timer.destroy()
             rate_hz = float(values['rate_hz'])
-            self._period = Fraction(1.0 / rate_hz).limit_denominator(10_000)
-            self._schedule = SampleSchedule(self._period, max_batch=int(MAX_BATCH_S * rate_hz) + 1)
+            self._schedule = rate_schedule(rate_hz)
             # Sample k goes out when the clock reaches its stamp k / rate: no phase between
             # the grid and a free-running timer (latency for the craft), no idle ticks.
-            self._timer = GridTimer(self, self._period, self._tick)
+            self._timer = GridTimer(self, self._schedule.period_s, self._tick)
 
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -130,23 +124,40 @@ class FpsoMotionNode(Node):
         # may run up to it without waiting for this node).
         self.progress.note(self._schedule.covered_until_ns())
 
-    def publish_sample(self, stamps_ns: Sequence[int], sample) -> None:
-        cog, nock = sample.cog, sample.nock
-        cog_z = self._geometry.cog_z_m
-        side = self.launch_side   # the model plane (launch side outboard) mirrored onto REP-103
-        for i, t_ns in enumerate(stamps_ns):
-            odom, accel = conversions.fpso_motion_to_messages(
-                t_ns, cog.displacement[:, i], cog.velocity[:, i], cog.acceleration[:, i], cog_z,
-                launch_side=side)
-            n_odom, n_accel = conversions.planar_state_to_messages(
-                t_ns, nock.position_m[:, i], nock.velocity_m_s[:, i], nock.acceleration_m_s2[:, i],
-                cog.displacement[2, i], cog.velocity[2, i], cog.acceleration[2, i], 'davit_nock',
-                launch_side=side)
+    def publish_sample(self, stamps_ns: Sequence[int], sample: Any) -> None:
+        # the model plane (launch side outboard) mirrored onto REP-103
+        for odom, accel, n_odom, n_accel in sample_messages(stamps_ns, sample, self._geometry.cog_z_m,
+                                                            self.launch_side):
             # CoG first: it is what launch_dynamics and launch_advisor integrate.
             self._pub_fpso_odom.publish(odom)
             self._pub_fpso_accel.publish(accel)
             self._pub_nock_odom.publish(n_odom)
             self._pub_nock_accel.publish(n_accel)
+
+
+def response_from_parameters(values: Dict[str, Any], geometry: Any) -> Tuple[SeaState, Path, Any]:
+    """(sea, RAO path, response) the node's parameters make (the trace test builds the same)."""
+    sea = sea_from_parameters(values)
+    rao_path = resolve_rao_path(values['rao_file'])
+    settings = wave_settings_from_parameters(values)
+    return sea, rao_path, make_response(sea, values['seed'], rao_path, settings, geometry)
+
+
+def sample_messages(stamps_ns: Sequence[int], sample: Any, cog_z_m: float,
+                    launch_side: str) -> List[Tuple[Odometry, AccelStamped, Odometry, AccelStamped]]:
+    """(fpso/odom, fpso/accel, nock/odom, nock/accel) of each stamp of a MotionSource sample."""
+    cog, nock = sample.cog, sample.nock
+    out = []
+    for i, t_ns in enumerate(stamps_ns):
+        odom, accel = conversions.fpso_motion_to_messages(
+            t_ns, cog.displacement[:, i], cog.velocity[:, i], cog.acceleration[:, i], cog_z_m,
+            launch_side=launch_side)
+        n_odom, n_accel = conversions.planar_state_to_messages(
+            t_ns, nock.position_m[:, i], nock.velocity_m_s[:, i], nock.acceleration_m_s2[:, i],
+            cog.displacement[2, i], cog.velocity[2, i], cog.acceleration[2, i], 'davit_nock',
+            launch_side=launch_side)
+        out.append((odom, accel, n_odom, n_accel))
+    return out
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:

@@ -26,7 +26,7 @@ diagnostics and ``launch/events`` say "entered without a fresh launch window"
 from __future__ import annotations
 
 import sys
-from typing import Any, Dict, Optional, Sequence, Set, Tuple
+from typing import Any, Dict, Optional, Sequence, Set
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import AccelStamped, WrenchStamped
@@ -40,13 +40,14 @@ from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.craft.simulation import LaunchSession
 from rescue_craft_sim.craft.parameters import DESIGNS, load_launch_config
 from rescue_craft_sim.sea.sea_states import SeaState
-from rescue_craft_sim.live.stages import DynamicsOutput, DynamicsStage, EventOutput
+from rescue_craft_sim.live.stages import (DYNAMICS_LAUNCH_KEYS, DynamicsOutput, DynamicsStage, EventOutput,
+                                          dynamics_launch_config)
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.motion_input import FpsoMotionInput
 from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, boolean, in_range, integer_at_least, one_of,
                                           run_node, status_name)
 from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRECTION_PARAMETERS, SEA_PARAMETERS,
-                                                 direction_overrides, launch_side_parameter, sea_from_parameters)
+                                                 launch_side_parameter, sea_from_parameters)
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 
 NAME = 'launch_dynamics'
@@ -67,7 +68,7 @@ PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
               'before the craft enters anyway, s (config/launch_sequence.yaml)', in_range(0.0, 3600.0)),
     launch_side_parameter(),
 )
-LAUNCH_KEYS = {'design', 'output_rate_hz', 'timed_entry', 'max_hold_s', *DIRECTION_PARAMETER_NAMES}
+LAUNCH_KEYS = {*DYNAMICS_LAUNCH_KEYS, *DIRECTION_PARAMETER_NAMES}
 """A change makes the next launch's config (the sea's directions reach the wave and wind at the craft)."""
 
 
@@ -77,7 +78,6 @@ class LaunchDynamicsNode(Node):
     def __init__(self) -> None:
         super().__init__(NAME)
         self._stage: Optional[DynamicsStage] = None
-        self._topic_sea: Optional[Tuple[SeaState, int]] = None
         self._diag_timer: Any = None
         self._output_publishers = {
             'craft/odom': self.create_publisher(Odometry, 'craft/odom', qos.SENSOR),
@@ -126,10 +126,7 @@ class LaunchDynamicsNode(Node):
         """add_on_set_parameters_callback: the sea state as a whole, the launch model."""
         sea_from_parameters(values)
         if changed & LAUNCH_KEYS:
-            self._prepared = load_launch_config(values['design'], overrides={
-                **direction_overrides(values),
-                'numerics': {'output_rate_hz': values['output_rate_hz']},
-                'sequence': {'timed_entry': bool(values['timed_entry']), 'max_hold_s': values['max_hold_s']}})
+            self._prepared = dynamics_launch_config(values)
 
     def _apply(self, values: Dict[str, Any], changed: Set[str]) -> None:
         """add_post_set_parameters_callback (and at start-up): the side effects."""
@@ -144,14 +141,9 @@ class LaunchDynamicsNode(Node):
                 self.destroy_timer(self._diag_timer)
             self._diag_timer = self.create_timer(values['diagnostics_period_s'], self._publish_diagnostics)
 
-    def _sea_and_seed(self) -> Tuple[SeaState, int]:
-        if self.params['sea_state_input'] == 'topic' and self._topic_sea is not None:
-            return self._topic_sea
-        return sea_from_parameters(self.params.values), self.params['seed']
-
     def _on_sea_state(self, msg: DiagnosticStatus) -> None:
         try:
-            self._topic_sea = conversions.status_to_sea_state(msg)
+            self.stage.sea_state(*conversions.status_to_sea_state(msg))
         except ValueError as error:
             self.get_logger().warning(f'sea_state ignored: {error}')
 
@@ -165,7 +157,7 @@ class LaunchDynamicsNode(Node):
 
     # service -------------------------------------------------------------------------
     def _on_start(self, _request: Any, response: Any) -> Any:
-        sea, seed = self._sea_and_seed()
+        sea, seed = self.stage.launch_sea(self.params.values)
         started, message = self.stage.start(sea, seed)
         response.success = started
         response.message = (f'{message}: {self.params["design"]} davit, {sea.name}, seed {seed}'

@@ -11,7 +11,6 @@ rebuilds the radar from the next scan on.
 from __future__ import annotations
 
 import sys
-from fractions import Fraction
 from typing import Any, Dict, Iterable, List, Optional, Sequence, Tuple
 
 from rclpy.node import Node
@@ -21,14 +20,13 @@ from rescue_craft_sim.settings.config_io import from_mapping
 from rescue_craft_sim.sea.wave_radar import RadarSettings, WaveRadar, load_radar_settings
 from rescue_craft_sim.sea.waves import load_wave_settings, realise_waves
 from rescue_craft_sim.ros import conversions, qos
-from rescue_craft_sim.live.sample_grid import NS_PER_S, SampleSchedule
+from rescue_craft_sim.live.sample_grid import SampleSchedule, period_schedule
 from rescue_craft_sim.ros.grid_timer import GridTimer
 from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, greater_than, in_range, integer_at_least,
                                           run_node)
 from rescue_craft_sim.ros.sea_parameters import SEA_PARAMETERS, launch_side_parameter, sea_from_parameters
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 
-MAX_BATCH = 8   # at most this many scans per tick after a clock jump (20 s of scans)
 _BASE = load_radar_settings()
 RADAR_KEYS = ('scan_period_s', 'range_m', 'r_min_m', 'spacing_m', 'noise_fraction')
 PARAMETERS = SEA_PARAMETERS + (
@@ -55,18 +53,14 @@ class WaveRadarNode(Node):
         self.progress = SimProgressReporter(self)
 
     def _apply(self, values: Dict[str, Any], changed: set) -> None:
-        settings = from_mapping(RadarSettings, {k: values[k] for k in RADAR_KEYS}, 'wave_radar parameters')
-        sea = sea_from_parameters(values)
-        self._radar = WaveRadar(realise_waves(sea, values['seed'], self._wave_settings), settings,
-                                seed=values['seed'])
-        self._period_ns = int(round(settings.scan_period_s * 1e9))
-        period_s = Fraction(self._period_ns, NS_PER_S)
-        self._schedule = SampleSchedule(period_s, MAX_BATCH)
+        self._radar, settings, sea = radar_from_parameters(values, self._wave_settings)
+        self._schedule = period_schedule(settings.scan_period_s)
+        self._period_ns = self._schedule.stamp_ns(1)
         if self._timer is not None:
             self._timer.destroy()
         # scan k when the clock reaches k x period (a quarter-period tick delayed each scan
         # by up to 0.6 s and ticked idle three times in four)
-        self._timer = GridTimer(self, period_s, self._tick)
+        self._timer = GridTimer(self, self._schedule.period_s, self._tick)
         self.get_logger().info(f'radar on {sea.name}, seed {values["seed"]}: '
                                f'{settings.ranges_m.size} cells {settings.r_min_m:g}-{settings.range_m:g} m '
                                f'every {settings.scan_period_s:g} s')
@@ -83,6 +77,13 @@ class WaveRadarNode(Node):
         # every scan due before the next one is out: the governed sim-time clock need not
         # wait for this node until the next scan's stamp
         self.progress.note(self._schedule.covered_until_ns())
+
+
+def radar_from_parameters(values: Dict[str, Any], wave_settings: Any) -> Tuple[WaveRadar, RadarSettings, Any]:
+    """(radar, its settings, the sea) the node's parameters make (the trace test builds the same)."""
+    settings = from_mapping(RadarSettings, {k: values[k] for k in RADAR_KEYS}, 'wave_radar parameters')
+    sea = sea_from_parameters(values)
+    return WaveRadar(realise_waves(sea, values['seed'], wave_settings), settings, seed=values['seed']), settings, sea
 
 
 def scan_messages(radar: WaveRadar, indices: Iterable[int], period_ns: int,

@@ -1,0 +1,42 @@
+"""The rules launch_dynamics applies around its launch, held by its core (live/stages, pure):
+the sea a launch runs on (the ``sea_state`` topic's with ``sea_state_input: topic`` once it
+spoke, else the parameters') and the launch config its parameters make."""
+from __future__ import annotations
+
+import pytest
+
+from rescue_craft_sim.live.sea_input import DIRECTION_PARAMETER_NAMES
+from rescue_craft_sim.live.stages import DynamicsStage, dynamics_launch_config
+from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
+from rescue_craft_sim.sea.waves import load_wave_settings
+
+PARAMETERS = {'design': 'conventional', 'sea_state': '3', 'seed': 1, 'sea_state_input': 'topic',
+              'hs_m': 3.25, 'tp_s': 9.7, 'wind_mean_kn': 24.5, 'wind_std_kn': 1.25, 'spectrum': 'jonswap',
+              'gamma': 3.3, 'output_rate_hz': 20.0, 'timed_entry': True, 'max_hold_s': 90.0,
+              # the sea's directions: config/waves.yaml's, the main sea from 30 deg
+              **{name: getattr(load_wave_settings(), name) for name in DIRECTION_PARAMETER_NAMES},
+              'direction_deg': 30.0}
+
+
+@pytest.fixture(scope='module')
+def config():
+    return dynamics_launch_config(PARAMETERS)
+
+
+def test_the_parameters_make_the_launch_config(config):
+    assert config.numerics.output_rate_hz == 20.0
+    assert config.sequence.timed_entry is True and config.sequence.max_hold_s == 90.0
+    assert config.waves.direction_deg == 30.0
+
+
+def test_the_topic_sea_is_used_once_it_spoke_and_only_with_sea_state_input_topic(config):
+    stage = DynamicsStage(config)
+    parameters_sea = sea_state_by_number('3', spectrum='jonswap', gamma=3.3)
+    assert stage.launch_sea(PARAMETERS) == (parameters_sea, 1)            # the topic has not spoken
+    topic_sea = SeaState(hs_m=4.0, tp_s=10.5, wind_mean_kn=20.0, wind_std_kn=1.0)
+    stage.sea_state(topic_sea, 7)
+    assert stage.launch_sea(PARAMETERS) == (topic_sea, 7)
+    assert stage.launch_sea({**PARAMETERS, 'sea_state_input': 'parameters'}) == (parameters_sea, 1)
+    custom = {**PARAMETERS, 'sea_state_input': 'parameters', 'sea_state': 'custom', 'seed': 4}
+    sea, seed = stage.launch_sea(custom)
+    assert (sea.hs_m, sea.tp_s, seed) == (3.25, 9.7, 4)

@@ -8,19 +8,22 @@ outside checker that holds the fail-safe invariants.
                                       [--core] [--node-param NODE:NAME:=VALUE ...]
 
 Starts ``rescue-craft-sim graph --sim-time --rate-factor X --windows --record DIR/bag
---max-respawns 100`` (concept davit, sea state 4, where GO is the normal advisory, so that
-"no GO on old motion" has GOs to judge), a ``bridge_display`` on a free port, and the probe
+--max-respawns 100 --alerts 127.0.0.1:PORT`` (concept davit, sea state 4, where GO is the normal
+advisory, so that "no GO on old motion" has GOs to judge; bridge_alerts sends its sentences to a
+UDP port nobody reads), a ``bridge_display`` on a free port, ``ship_sensors`` on a free UDP port
+fed a gyro heading (HDT) and an MRU (TSS1) at 10 Hz by this script, and the probe
 (``rescue_craft_sim.ros.chaos_probe``, its own rclpy process on loopback in the same domain).
 From the first completed advisory and launch window, every ``--period-min``..``--period-max``
 wall seconds (seeded by ``--seed``) one fault from a shuffled deck: SIGKILL of fpso_motion,
-launch_dynamics, limit_monitor, launch_advisor, wave_radar, launch_window, bridge_display or
-bag_recorder (the graph restarts it, the recorder into ``bag.restart<k>``; this script restarts
-the display), SIGSTOP and, 3-10 s later, SIGCONT of one of them, or a burst of malformed FPSO
-motion (non-finite values, published by the probe from a second publisher that it removes
-again). After each recorder kill its bag is checked with bag-verify's checker. The RSS of every
-node (its processes together, the advisor's worker included) is sampled every
-``--rss-interval`` s, and any process left over from a killed node is reported. At the end:
-the invariant table (rescue_craft_sim/supervisor/chaos.py), the faults, and the RSS per node.
+launch_dynamics, limit_monitor, launch_advisor, wave_radar, launch_window, bridge_display,
+bridge_alerts, ship_sensors or bag_recorder (the graph restarts it, the recorder into
+``bag.restart<k>``; this script restarts the display and ship_sensors), SIGSTOP and, 3-10 s
+later, SIGCONT of one of them, or a burst of malformed FPSO motion (non-finite values, published
+by the probe from a second publisher that it removes again). After each recorder kill its bag
+is checked with bag-verify's checker. The RSS of every node (its processes together, the
+advisor's worker included) is sampled every ``--rss-interval`` s, and any process left over
+from a killed node is reported. At the end: the invariant table
+(rescue_craft_sim/supervisor/chaos.py), the faults, and the RSS per node.
 Exit status 0 when every invariant held, 1 when one did not.
 
 ``--core`` runs only the motion, dynamics, monitor and advisor (no windows, recorder, display
@@ -39,6 +42,7 @@ import os
 import re
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -54,6 +58,7 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')   # as rescue-craft-sim sets 
 
 from rescue_craft_sim.bags.verify import verify_bag  # noqa: E402
 from rescue_craft_sim.decision.levels import Level  # noqa: E402
+from rescue_craft_sim.nmea.sentences import format_number, format_sentence  # noqa: E402
 from rescue_craft_sim.supervisor.chaos import (ACTIONS, CHAOS_NODES, MALFORMED, Fault, FaultRecord, Row,  # noqa: E402
                                                Trace, evaluate, fault_schedule, format_table, read_trace_lines)
 from rescue_craft_sim.supervisor.graph import ManagedProcess, Supervisor, graph_environment, node_command  # noqa: E402
@@ -68,7 +73,10 @@ FIRST_WINDOW = re.compile(rf'WINDOW +(({COMPLETED}) |STALE .*(has passed|aged pa
 WARM_UP_TIMEOUT_S = 300.0    # the graph's --advisory-timeout: then it runs on without one
 START_TIMEOUT_S = 600.0      # the graph's start-up, kernels compiled on an empty cache included
 DISPLAY = 'bridge_display'
-DISPLAY_RESTART_S = 2.0      # as the graph's first respawn backoff
+SENSORS = 'ship_sensors'
+SIDE_NODES = (DISPLAY, SENSORS)   # started and restarted by this script, not by the graph
+DISPLAY_RESTART_S = 2.0      # as the graph's first respawn backoff (the display and ship_sensors)
+HEADING_PERIOD_S = 0.1       # the fed gyro's rate: HDT at 10 Hz, a common gyro output rate
 MALFORMED_SETTLE_S = 3.0     # a malformed burst counts as over this long after it was asked for
 
 
@@ -135,6 +143,13 @@ def _current_bag(first: Path) -> Path:
     return existing[-1] if existing else first
 
 
+def _free_port(kind: int) -> int:
+    """A loopback port free now (the kernel's pick), for a node that must keep it across restarts."""
+    with socket.socket(socket.AF_INET, kind) as probe:
+        probe.bind(('127.0.0.1', 0))
+        return int(probe.getsockname()[1])
+
+
 def _signal(pid: int, sig: int) -> None:
     try:
         os.kill(pid, sig)
@@ -159,14 +174,17 @@ class ChaosRun:
         self.records: List[FaultRecord] = []
         self.stopped: List[Tuple[float, int, FaultRecord]] = []   # (SIGCONT due, pid, record)
         self.pending: List[FaultRecord] = []                      # kills waiting for the restart, bursts
-        self.display: Optional[ManagedProcess] = None
-        self.display_due: Optional[float] = None
+        self.side: Dict[str, ManagedProcess] = {}      # the display and ship_sensors
+        self.side_due: Dict[str, float] = {}           # when a killed one is restarted
+        self.sensors_port = 0
+        self._feeding = threading.Event()
         self.rss: Dict[str, List[Tuple[float, float]]] = {}
         self.known_pids: Dict[int, str] = {}
         self.orphans: Set[str] = set()
         self.start_wall = math.nan
         self.end_wall = math.nan
-        self._logs = [open(workdir / name, 'w') for name in ('probe.log', 'graph.log', 'display.log')]
+        self._logs = [open(workdir / name, 'w') for name in ('probe.log', 'graph.log', 'display.log',
+                                                             'sensors.log')]
 
     # ------------------------------------------------------------------------- start
     def start(self) -> None:
@@ -174,7 +192,9 @@ class ChaosRun:
         self.probe = self.supervisor.start(
             'chaos_probe', [sys.executable, '-m', 'rescue_craft_sim.ros.chaos_probe', '--out', str(self.trace_path)],
             stdout=self._logs[0], stderr=subprocess.STDOUT)
-        extras = ['--no-scene'] if args.core else ['--windows', '--record', str(self.bag)]
+        extras = ['--no-scene'] if args.core else ['--windows', '--record', str(self.bag),
+                                                   '--alerts', f'127.0.0.1:{_free_port(socket.SOCK_DGRAM)}',
+                                                   '--node-param', 'bridge_alerts:listen_port:=0']
         for item in args.node_param:
             extras += ['--node-param', item]
         command = _rescue_craft_sim() + [
@@ -191,8 +211,11 @@ class ChaosRun:
                 raise SystemExit(f'chaos: the graph did not start (see {self.workdir / "graph.log"})')
             time.sleep(0.1)
         if not args.core:
-            self.display = self.supervisor.start(DISPLAY, node_command(DISPLAY, {'port': 0}),
-                                                 stdout=self._logs[2], stderr=subprocess.STDOUT)
+            self.sensors_port = _free_port(socket.SOCK_DGRAM)
+            for name in SIDE_NODES:
+                self.side[name] = self._start_side(name)
+            self._feeding.set()
+            threading.Thread(target=self._feed_heading, daemon=True).start()
         # The faults start once the graph is warm: the first completed advisory (a loaded
         # machine delays it; the graph's clock crawls until then), so that every fault has a
         # live advisory to break, and the first completed launch-window search (its worker's
@@ -202,9 +225,31 @@ class ChaosRun:
                 and time.monotonic() < deadline and self.graph.poll() is None:
             time.sleep(0.1)
         self.start_wall = time.monotonic()
-        display = f'display pid {self.display.pid}' if self.display is not None else 'no display'
+        side = ', '.join(f'{name} pid {process.pid}' for name, process in self.side.items()) or 'no display'
         print(f'chaos: graph warm after {self.start_wall - self.output.session_start_wall:.1f} s of wall time '
-              f'(first advisory{"" if args.core else ", first launch window"}); {display}', flush=True)
+              f'(first advisory{"" if args.core else ", first launch window"}); {side}', flush=True)
+
+    def _start_side(self, name: str) -> ManagedProcess:
+        parameters = {'port': 0} if name == DISPLAY else {'listen_port': self.sensors_port}
+        log = self._logs[2 if name == DISPLAY else 3]
+        return self.supervisor.start(name, node_command(name, parameters), stdout=log, stderr=subprocess.STDOUT)
+
+    def _feed_heading(self) -> None:
+        """A gyro and an MRU for ship_sensors: HDT turning slowly (1°/s) and TSS1 rolling ±1° over
+        10 s, 10 Hz each, sent whether it listens or not."""
+        def signed(value: float) -> str:   # TSS1's sign and four digits, in hundredths
+            hundredths = int(round(value * 100))
+            return ('-' if hundredths < 0 else ' ') + f'{abs(hundredths):04d}'
+        heading_deg, t_s = 0.0, 0.0
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as out:
+            while self._feeding.is_set():
+                roll_deg = math.sin(2.0 * math.pi * t_s / 10.0)
+                for line in (format_sentence('HEHDT', [format_number(heading_deg, 1), 'T']),
+                             f':000000 {signed(0.0)}F{signed(roll_deg)} {signed(0.0)}\r\n'):
+                    out.sendto(line.encode('ascii'), ('127.0.0.1', self.sensors_port))
+                heading_deg = (heading_deg + HEADING_PERIOD_S) % 360.0
+                t_s += HEADING_PERIOD_S
+                time.sleep(HEADING_PERIOD_S)
 
     # ------------------------------------------------------------------------- the run
     def run(self) -> bool:
@@ -221,8 +266,7 @@ class ChaosRun:
                       f'{self.workdir / "probe.log"})', flush=True)
                 return False
             pids, restarted = self.output.snapshot()
-            if self.display is not None:
-                pids[DISPLAY] = self.display.pid
+            pids.update({name: process.pid for name, process in self.side.items()})
             for name, pid in pids.items():
                 self.known_pids.setdefault(pid, name)
             self._note_recoveries(now, restarted)
@@ -245,20 +289,22 @@ class ChaosRun:
                     record.recovered_wall_s = now
                     self.pending.remove(record)
                 continue
-            if record.node == DISPLAY:
+            if record.node in SIDE_NODES:
                 continue
             later = [wall for wall, name, _pid in restarted if name == record.node and wall >= record.wall_s]
             if later:
                 record.recovered_wall_s = later[0]
                 self.pending.remove(record)
                 self._say(later[0], f'{record.node} restarted')
-        if self.display is not None and self.display_due is not None and now >= self.display_due:
-            self.display = self.supervisor.restart(self.display)
-            self.display_due = None
-            for record in [r for r in self.pending if r.node == DISPLAY]:
+        for name, due in list(self.side_due.items()):
+            if now < due:
+                continue
+            self.side[name] = self.supervisor.restart(self.side[name])
+            del self.side_due[name]
+            for record in [r for r in self.pending if r.node == name]:
                 record.recovered_wall_s = time.monotonic()
                 self.pending.remove(record)
-            self._say(now, f'{DISPLAY} restarted (pid {self.display.pid})')
+            self._say(now, f'{name} restarted (pid {self.side[name].pid})')
 
     def _resume_stopped(self, now: float) -> None:
         for due, pid, record in list(self.stopped):
@@ -295,9 +341,9 @@ class ChaosRun:
             record.bag = str(_current_bag(self.bag))
         _signal(pid, signal.SIGKILL)
         self.pending.append(record)
-        if fault.node == DISPLAY and self.display is not None:
-            self.display.popen.wait(timeout=10)
-            self.display_due = time.monotonic() + DISPLAY_RESTART_S
+        if fault.node in self.side:
+            self.side[fault.node].popen.wait(timeout=10)
+            self.side_due[fault.node] = time.monotonic() + DISPLAY_RESTART_S
         if record.bag:
             time.sleep(0.3)   # the recorder is gone: its files are what they will stay
             report = verify_bag(record.bag)
@@ -322,8 +368,9 @@ class ChaosRun:
             _signal(pid, signal.SIGCONT)
             record.recovered_wall_s = time.monotonic()
         self.end_wall = time.monotonic()
-        if self.display is not None:
-            self.supervisor.stop(self.display)
+        self._feeding.clear()
+        for process in self.side.values():
+            self.supervisor.stop(process)
         if getattr(self, 'graph', None) is not None and self.graph.poll() is None:
             self.graph.send_signal(signal.SIGINT)
             try:

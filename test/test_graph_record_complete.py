@@ -13,7 +13,12 @@ whole graph with a launch and counts what was published against what was recorde
   topic begins at the launch's first sample (the stamp launch/start's reply names) and holds
   exactly the motion stamps from there to the launch's last craft sample, and the launch
   finished (its final event is in the bag);
+- the launch's phases are all there, in order, and its final event;
 - the bag verifies (chunk CRCs, summary counts = messages read).
+
+All of it beside two CPU hogs (busy loops at normal priority, one per core, started here and
+ended by PID): a loaded machine is when samples were lost, so the check is made under load,
+never skipped or relaxed for it. The governed clock slows the run instead.
 """
 from __future__ import annotations
 
@@ -39,6 +44,8 @@ MOTION_TOPICS = ('/fpso/odom', '/fpso/accel', '/nock/odom', '/nock/accel')
 CRAFT_TOPICS = ('/craft/odom', '/craft/accel', '/craft/imu', '/wire/tension')
 PERIOD_NS = 20_000_000
 CLOCK_START_NS = 1_000_000_000   # graph_driver's CLOCK_START_S
+HOGS = 2                         # one per core of the 2-core machines this runs on
+PHASES = ['lowering', 'splash_zone', 'released']   # a launch's phases after stowed, in order
 
 
 def stamps_ns(bag: Path, topics) -> dict:
@@ -56,13 +63,19 @@ def test_a_x10_recording_with_a_launch_is_complete(tmp_path):
                '--duration', '75', '--trigger-at', '5', '--sea-state', '3', '--record', str(bag),
                '--domain-id', str(DOMAIN_ID), '--node-param', 'launch_advisor:n_runs:=4',
                '--node-param', 'launch_advisor:workers:=1']
-    process = subprocess.Popen(command, env=graph_environment(DOMAIN_ID), text=True, stdout=subprocess.PIPE,
-                               stderr=subprocess.STDOUT, start_new_session=True)
+    hogs = [subprocess.Popen([sys.executable, '-c', 'while True: pass']) for _ in range(HOGS)]
     try:
-        out, _ = process.communicate(timeout=400)
+        process = subprocess.Popen(command, env=graph_environment(DOMAIN_ID), text=True, stdout=subprocess.PIPE,
+                                   stderr=subprocess.STDOUT, start_new_session=True)
+        try:
+            out, _ = process.communicate(timeout=600)
+        finally:
+            if process.poll() is None:
+                os.killpg(process.pid, signal.SIGKILL)
     finally:
-        if process.poll() is None:
-            os.killpg(process.pid, signal.SIGKILL)
+        for hog in hogs:
+            hog.kill()
+            hog.wait()
     assert process.returncode == 0, out
     assert 'launch phase: released' in out, out
     assert 'clock held back by' in out, out   # the pace summary
@@ -94,4 +107,6 @@ def test_a_x10_recording_with_a_launch_is_complete(tmp_path):
 
     with open_bag(bag) as reader:
         events = [json.loads(m.message.data) for m in reader.messages(['/launch/events'])]
+        phases = [m.message.data for m in reader.messages(['/launch/phase'])]
     assert any(event['kind'] == 'finished' for event in events), events
+    assert [p for p in phases if p != 'stowed'] == PHASES, phases

@@ -45,7 +45,9 @@ prediction or a search is no leak (one copy of the advisor's full motion window 
 prediction worker grew 116 -> 296 MB as its ensembles started, docs/ros_interface.md "Soak").
 A chaos run lasts minutes; a slow leak is the soak's to find (scripts/soak.py), not this row's."""
 
-CHAOS_TARGETS = GRAPH_NODES + WINDOW_NODES + ('bag_recorder', 'bridge_display')
+CHAOS_TARGETS = GRAPH_NODES + WINDOW_NODES + ('bag_recorder', 'bridge_display', 'bridge_alerts', 'ship_sensors')
+"""bridge_alerts runs under the graph (``--alerts``), which restarts it; the chaos script
+starts and restarts the display and ship_sensors (fed HDT lines over UDP) itself."""
 CHAOS_NODES: Dict[str, str] = {node.rsplit('_', 1)[1]: node for node in CHAOS_TARGETS}
 """The chaos run's targets by their short names (the last word: motion, advisor, recorder, ...)."""
 ACTIONS = ('kill', 'stop')

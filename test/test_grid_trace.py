@@ -1,5 +1,5 @@
-"""One set of rules for the stamped producers: the same /clock trace fed to fpso_motion (ROS_DOMAIN_ID
-124) and wave_radar (ROS_DOMAIN_ID 125) over DDS, under ``use_sim_time``, and to their cores in
+"""One set of rules for the stamped producers: the same /clock trace fed to fpso_motion and
+wave_radar (ROS_DOMAIN_ID 124 and 125) over DDS, under ``use_sim_time``, and to their cores in
 process gives the same samples, stamp for stamp and value for value.
 
 The trace (this test publishes /clock): the clock starts, creeps between grid points, stalls

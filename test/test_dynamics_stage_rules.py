@@ -1,7 +1,10 @@
 """The rules launch_dynamics applies around its launch, held by its core (live/stages, pure):
 the sea a launch runs on (the ``sea_state`` topic's with ``sea_state_input: topic`` once it
-spoke, else the parameters') and the launch config its parameters make."""
+spoke, else the parameters'), the launch config its parameters make, and a malformed
+``launch_window`` counts as no window."""
 from __future__ import annotations
+
+from types import SimpleNamespace
 
 import pytest
 
@@ -40,3 +43,18 @@ def test_the_topic_sea_is_used_once_it_spoke_and_only_with_sea_state_input_topic
     custom = {**PARAMETERS, 'sea_state_input': 'parameters', 'sea_state': 'custom', 'seed': 4}
     sea, seed = stage.launch_sea(custom)
     assert (sea.hs_m, sea.tp_s, seed) == (3.25, 9.7, 4)
+
+
+def _window_status(level: int, **values: str) -> SimpleNamespace:
+    """A launch_window DiagnosticStatus as a bag decodes it (level an int)."""
+    return SimpleNamespace(level=level, message='', values=[SimpleNamespace(key=k, value=v) for k, v in values.items()])
+
+
+def test_a_malformed_launch_window_is_no_window(config):
+    stage = DynamicsStage(config)
+    good = _window_status(0, best_entry_s='140.0', valid_until_s='160.0', stamp_s='100.0', first_entry_s='131.0')
+    assert stage.window_status(good) is None
+    assert stage.entry_window.best_entry_s == 140.0 and stage.entry_window.usable_at(120.0)
+    reason = stage.window_status(_window_status(0, best_entry_s='soon', valid_until_s='160.0', stamp_s='101.0'))
+    assert reason is not None and 'malformed' in reason
+    assert stage.entry_window is None   # the craft holds: the earlier window does not stand in

@@ -34,6 +34,7 @@ import numpy as np
 from rescue_craft_sim.decision.advisory import Advisory, stamp_text  # noqa: F401 - stamp_text re-exported
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.live.message_fields import ACCEL, ODOM
+from rescue_craft_sim.live.message_fields import entry_window as read_entry_window
 
 if TYPE_CHECKING:   # annotations only: no import at run time
     from rescue_craft_sim.craft.parameters import LaunchConfig
@@ -303,6 +304,16 @@ class DynamicsStage:
     def window(self, entry_window: Any) -> None:
         """The newest ``launch_window`` message (:class:`~rescue_craft_sim.craft.timed_entry.EntryWindow`)."""
         self.entry_window = entry_window
+
+    def window_status(self, status: Any) -> Optional[str]:
+        """A ``launch_window`` DiagnosticStatus as received: its window; a malformed one is no
+        window (the craft holds, never enters on it). Returns why it was ignored, else None."""
+        try:
+            self.window(read_entry_window(status))
+        except ValueError as error:
+            self.window(None)
+            return str(error)
+        return None
 
     def _reachable(self, entry_s: float, t_s: float) -> bool:
         """Whether the keel can still reach the water at ``entry_s`` (model time, s) at ``t_s``:

@@ -149,10 +149,8 @@ class LaunchDynamicsNode(Node):
 
     def _on_window(self, msg: DiagnosticStatus) -> None:
         """The newest launch window (its entry is used only with timed_entry, while fresh)."""
-        try:
-            self.stage.window(conversions.entry_window(msg))
-        except ValueError as error:   # a malformed window is no window: the craft holds
-            self.stage.window(None)
+        error = self.stage.window_status(msg)   # a malformed window is no window: the craft holds
+        if error is not None:
             self.get_logger().warning(f'launch_window ignored: {error}', throttle_duration_sec=5.0)
 
     # service -------------------------------------------------------------------------

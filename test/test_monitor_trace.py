@@ -20,7 +20,7 @@ from typing import Any, Dict, List, Tuple
 
 import pytest
 
-from trace_session import distinct, node_session, play, run_core_trace
+from trace_session import distinct, node_session, play, run_core_trace, wait_matched
 from rescue_craft_sim.live.clock import ManualClock
 from rescue_craft_sim.live.monitor import MonitorCore, MonitorNodeSettings
 
@@ -145,9 +145,7 @@ def run_node(source: str, monkeypatch) -> Tuple[List[Seen], Dict[str, Tuple[str,
         executor.add_node(probe)
         node = LimitMonitorNode()
         executor.add_node(node)
-        deadline = time.monotonic() + 20.0
-        while any(p.get_subscription_count() < 1 for p in pubs.values()) and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
+        wait_matched(executor, pubs.values())
         t0[0] = time.monotonic()
         play(executor, trace(), END_S, lambda t, topic, what: pubs[topic].publish(messages(t, topic, what)), t0[0])
         executor.shutdown(timeout_sec=1.0)

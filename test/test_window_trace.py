@@ -21,7 +21,7 @@ import re
 import time
 from typing import Any, Dict, List, Tuple
 
-from trace_session import distinct, node_session, play, run_core_trace
+from trace_session import distinct, node_session, play, run_core_trace, wait_matched
 from rescue_craft_sim.live.clock import ManualClock
 from rescue_craft_sim.live.window import WindowCore, load_window_node_settings
 from rescue_craft_sim.sea.sea_states import sea_state_by_number
@@ -97,9 +97,7 @@ def run_node(monkeypatch) -> List[Seen]:
         executor.add_node(probe)
         node = LaunchWindowNode()
         executor.add_node(node)
-        deadline = time.monotonic() + 20.0
-        while pub.get_subscription_count() < 1 and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.05)
+        wait_matched(executor, (pub,))
         t0[0] = time.monotonic()
         ros0 = node.get_clock().now().nanoseconds * 1e-9
 

@@ -382,6 +382,11 @@ class LaunchAdvisor:
             self._launch_config = load_launch_config(self.design)
         return self._launch_config
 
+    def set_launch_config(self, config: LaunchConfig) -> None:
+        """A new launch model (the sea's directions after a turn) for the next prediction; the
+        window keeps its samples (a changed motion in it is the stationarity check's to judge)."""
+        self._launch_config = config
+
     def set_sea_state(self, sea: SeaState) -> None:
         """The sea state (as an operator or wave radar gives it) for the next prediction."""
         if not isinstance(sea, SeaState):

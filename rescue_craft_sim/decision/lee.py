@@ -36,7 +36,7 @@ from rescue_craft_sim.decision.prediction import EnsemblePrediction, predict_lau
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.settings.choices import MAX_HEADING_OFFSET_DEG, SIDE_CHOICES  # noqa: F401 - re-exported
 from rescue_craft_sim.sea.waves import WaveSettings, cos_sin_deg
-from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES, outboard_sign
+from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES, outboard_sign, wrap_deg  # noqa: F401 - re-exported
 
 if TYPE_CHECKING:   # annotations only: no import at run time
     from rescue_craft_sim.craft.parameters import LaunchConfig
@@ -47,13 +47,6 @@ def other_side(side: str) -> str:
     """The davit on the other side: port <-> starboard (a ValueError names a bad side)."""
     outboard_sign(side)
     return LAUNCH_SIDES[1] if side == LAUNCH_SIDES[0] else LAUNCH_SIDES[0]
-
-
-def wrap_deg(direction_deg: float) -> float:
-    """A direction in [0, 360) deg (−90 → 270)."""
-    wrapped = math.fmod(float(direction_deg), 360.0)
-    wrapped = wrapped + 360.0 if wrapped < 0.0 else wrapped
-    return 0.0 if wrapped == 360.0 else wrapped + 0.0   # + 0.0: no −0
 
 
 def relative_directions(waves: WaveSettings, launch_side: str, side: str,

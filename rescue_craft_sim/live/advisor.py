@@ -38,6 +38,7 @@ from rescue_craft_sim.craft.parameters import DESIGNS, load_launch_config
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
 from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec, schema_names
+from rescue_craft_sim.live.direction_input import DirectionInput, TrueDirections, relative_waves
 from rescue_craft_sim.live.lee_advice import (HEADING_INPUTS, LAUNCH_SIDE_ONLY, NO_HEADING_CONTROL,
                                               WAVE_DIRECTION_INPUTS, LeeAdviceState, LeeJob, LeePlan, lee_plan,
                                               run_lee_job)
@@ -45,6 +46,7 @@ from rescue_craft_sim.live.sea_input import (DIRECTION_PARAMETER_NAMES, SEA_PARA
                                              sea_from_parameters)
 from rescue_craft_sim.live.stages import FRESH_REASON, AdvisoryPublication, progress_placeholder, progress_shown
 from rescue_craft_sim.sea.sea_states import SeaState
+from rescue_craft_sim.settings import topics
 from rescue_craft_sim.settings.config_io import (choice, config_dir, flag, from_mapping, num, params_file_parameters,
                                                  text)
 from rescue_craft_sim.vessel.plausibility import MotionBounds, load_motion_bounds
@@ -75,13 +77,23 @@ class AdvisorNodeSettings:
     heading_stale_after_s: float = num(5.0, 's', 'the lee advice is STALE when fpso/heading is older '
                                        '(heading_input: topic)', lo=0.1, hi=60.0)
     wave_direction_input: str = choice('none', WAVE_DIRECTION_INPUTS, 'the wave direction the lee advice is judged '
-                                       'on: none (STALE: never a GO on the default direction) or parameters (the '
-                                       'direction parameters: a radar, a forecast or the crew set them)')
+                                       'on: none (STALE: never a GO on the default direction), parameters (the '
+                                       'direction parameters: a radar, a forecast or the crew set them) or topic '
+                                       '(wave_direction, true, with the heading: the advisory follows it too)')
+    wave_direction_stale_after_s: float = num(180.0, 's', 'the lee advice is STALE when wave_direction is older '
+                                              "(wave_direction_input: topic; a wave radar's directional analysis "
+                                              'comes every minute or two: one missed)', lo=1.0, hi=3600.0)
+    direction_change_deg: float = num(10.0, 'deg', 'a turn: the heading or a wave direction on the topics moved '
+                                      'more than this re-derives the relative directions (advisory and lee advice '
+                                      'judged again); under the 15 deg heading-advice step, over gyro jitter and a '
+                                      "moored unit's slow yaw", lo=1.0, hi=45.0)
 
 
 NODE_SETTINGS_NAMES = tuple(f.name for f in fields(AdvisorNodeSettings))
-LEE_SETTINGS_NAMES = ('davits', 'heading_control', 'heading_input', 'heading_deg', 'heading_stale_after_s',
-                      'wave_direction_input')
+DIRECTION_SETTINGS_NAMES = ('heading_input', 'heading_deg', 'heading_stale_after_s', 'wave_direction_input',
+                            'wave_direction_stale_after_s', 'direction_change_deg')
+"""The node settings of the heading and wave-direction inputs (live.direction_input)."""
+LEE_SETTINGS_NAMES = ('davits', 'heading_control') + DIRECTION_SETTINGS_NAMES
 """The node settings of the lee advice: a change judges the alternatives again, not the advisory."""
 
 
@@ -97,14 +109,22 @@ def lee_asked(node_settings: AdvisorNodeSettings) -> bool:
             or node_settings.heading_control.strip().lower() != NO_HEADING_CONTROL)
 
 
-def lee_state(node_settings: AdvisorNodeSettings, launch_side: str) -> Optional[LeeAdviceState]:
+def direction_input(node_settings: AdvisorNodeSettings) -> DirectionInput:
+    """The heading and wave-direction inputs the settings name."""
+    return DirectionInput(heading_input=node_settings.heading_input, heading_deg=node_settings.heading_deg,
+                          heading_stale_after_s=node_settings.heading_stale_after_s,
+                          wave_direction_input=node_settings.wave_direction_input,
+                          wave_direction_stale_after_s=node_settings.wave_direction_stale_after_s,
+                          direction_change_deg=node_settings.direction_change_deg)
+
+
+def lee_state(node_settings: AdvisorNodeSettings, launch_side: str,
+              directions: DirectionInput) -> Optional[LeeAdviceState]:
     """The lee advice's state, None when nothing but the launch held is asked for."""
     plan = advisor_lee_plan(node_settings, launch_side)
     if not plan.enabled:
         return None
-    return LeeAdviceState(plan, heading_input=node_settings.heading_input, heading_deg=node_settings.heading_deg,
-                          heading_stale_after_s=node_settings.heading_stale_after_s,
-                          wave_direction_input=node_settings.wave_direction_input)
+    return LeeAdviceState(plan, directions)
 
 
 def node_params_path() -> Path:
@@ -216,6 +236,9 @@ class AdvisorCore:
                  launch_side: Optional[str] = None) -> None:
         self.node_settings = node_settings
         self._directions = dict(directions) if directions else None   # the waves settings of the sea's directions
+        self._parameter_directions = dict(self._directions or {})      # as the direction parameters set them
+        self.direction_input = direction_input(node_settings)
+        self._direction_reference: Any = None   # (heading, true directions) the relative ones were derived from
         self.clock = clock
         self.jobs = jobs
         self._parameter_sea = sea
@@ -237,7 +260,7 @@ class AdvisorCore:
         self._out: List[Sent] = []
         self._lee_out: List[Advisory] = []
         self._launch_side = launch_side
-        self.lee = lee_state(node_settings, self.launch_side) if lee_asked(node_settings) else None
+        self.lee = lee_state(node_settings, self.launch_side, self.direction_input) if lee_asked(node_settings) else None
         self._lee_submitted = 0
 
     # -------------------------------------------------------------------- set-up
@@ -324,11 +347,60 @@ class AdvisorCore:
             self._lee_out.append(status)
 
     def on_heading(self, heading_deg: float) -> AdvisorStep:
-        """A true heading (deg) from ``fpso/heading``."""
-        if self.lee is not None:
-            self.lee.on_heading(heading_deg, self.clock.steady_s())
-            self._send_lee()
+        """A true heading (deg) from ``fpso/heading`` (not finite: refused and counted)."""
+        if self.direction_input.on_heading(heading_deg, self.clock.steady_s()):
+            self._follow_directions()
+        self._send_lee()
         return self._step()
+
+    def on_wave_direction(self, directions: TrueDirections) -> Tuple[AdvisorStep, Optional[str]]:
+        """A ``wave_direction`` message: (step, None when taken, else the refusal's kind, counted)."""
+        refused = self.direction_input.on_wave_direction(directions, self.clock.now_s(), self.clock.steady_s())
+        if refused is None:
+            self._follow_directions()
+        self._send_lee()
+        return self._step(), refused
+
+    # -------------------------------------------------------------------- following a turn
+    def _effective_directions(self) -> Dict[str, Any]:
+        """The direction parameters, with the topics' directions made relative to the bow once
+        they were heard (``wave_direction_input: topic``)."""
+        reference = self._direction_reference
+        if self.node_settings.wave_direction_input != 'topic' or reference is None:
+            return dict(self._parameter_directions)
+        return relative_waves(reference, self.launch_side, self._parameter_directions)
+
+    def _follow_directions(self) -> None:
+        """The topics' heading or wave direction moved more than ``direction_change_deg`` from
+        those the relative directions in use were derived from: derive them again and, if they
+        changed, the advisory predicted on the old ones no longer stands (STALE until a
+        prediction on the new ones: never a GO on a relative direction no longer true)."""
+        now_s, steady_s = self.clock.now_s(), self.clock.steady_s()
+        observed = self.direction_input.observed(now_s, steady_s)
+        if observed is None or not self.direction_input.moved(self._direction_reference, observed):
+            return
+        self._direction_reference = observed
+        self._apply_directions(f'from {topics.WAVE_DIRECTION} and {topics.FPSO_HEADING}')
+
+    def _apply_directions(self, why: str) -> None:
+        """The effective directions into the launch model; a change invalidates the advisory."""
+        waves = self._effective_directions()
+        before = self._directions or {}
+        if waves == before:
+            return
+        self._directions = waves
+        self.advisor.set_launch_config(load_launch_config(self.advisor.design, overrides={'waves': dict(waves)}))
+        self.publication.invalidate()
+        now_s = self.clock.now_s()
+        if self.advisor.check_stale(now_s) is None:   # fresh data: STALE now, a prediction on the new directions
+            old_deg, new_deg = before.get('direction_deg'), waves.get('direction_deg')
+            changed = (f'{old_deg:g} -> {new_deg:g} deg from the bow' if old_deg is not None and new_deg is not None
+                       else 'changed')
+            stale = Advisory(Level.STALE, f'STALE: the relative wave direction changed ({changed}, {why}); '
+                             'prediction running', self.advisor.placeholder_values(now_s), now_s)
+            if self.publication.offer(stale, force=True):
+                self._send(stale)
+            self._request()
 
     # -------------------------------------------------------------------- events
     def on_parameters(self, settings: AdvisorSettings, node_settings: AdvisorNodeSettings, sea: SeaState,
@@ -339,12 +411,25 @@ class AdvisorCore:
         (``directions``: the direction parameters' values, None: unchanged)."""
         self.publication.invalidate()
         design_changed = node_settings.design != self.node_settings.design
-        if directions is not None and dict(directions) != (self._directions or {}):
-            self._directions = dict(directions)
-            design_changed = True
         lee_changed = any(getattr(node_settings, name) != getattr(self.node_settings, name)
                           for name in LEE_SETTINGS_NAMES)
+        inputs_changed = any(getattr(node_settings, name) != getattr(self.node_settings, name)
+                             for name in DIRECTION_SETTINGS_NAMES)
         self.node_settings = node_settings
+        if inputs_changed:   # what was heard stands; the reference is judged again under the new settings
+            fresh = direction_input(node_settings)
+            fresh.carry_over(self.direction_input)
+            self.direction_input = fresh
+            self._direction_reference = None
+        if directions is not None:
+            self._parameter_directions = dict(directions)
+        if directions is not None or inputs_changed:
+            if inputs_changed:
+                self._direction_reference = self.direction_input.observed(self.clock.now_s(), self.clock.steady_s())
+            effective = self._effective_directions()
+            if effective != (self._directions or {}):
+                self._directions = effective
+                design_changed = True
         self._parameter_sea = sea
         if lee_changed:
             self._new_lee_state()
@@ -360,11 +445,10 @@ class AdvisorCore:
     def _new_lee_state(self) -> None:
         """New lee settings: the advice judged again for the current advisory, if there is one."""
         current = self.publication.current if self.lee is None else self.lee.advisory
-        heading = None if self.lee is None else self.lee.heading
-        self.lee = lee_state(self.node_settings, self.launch_side) if lee_asked(self.node_settings) else None
+        self.lee = (lee_state(self.node_settings, self.launch_side, self.direction_input)
+                    if lee_asked(self.node_settings) else None)
         if self.lee is None:
             return
-        self.lee.heading = heading
         if current is not None and current.level != Level.STALE and self.lee.after_advisory(
                 current, False, self._lee_inputs()):
             self._submit_lee(current)
@@ -518,4 +602,6 @@ class AdvisorCore:
             'window_restarts': window.window_restarts, 'window_s': window.window_s,
             'predictions': self.predictions, 'last_prediction_wall_s': self.last_prediction_wall_s,
             'heartbeats': self.publication.heartbeats,
-            'sea_state': self.advisor.sea.name, 'design': self.advisor.design}
+            'sea_state': self.advisor.sea.name, 'design': self.advisor.design,
+            'heading_refused_non_finite': self.direction_input.heading_refused,
+            **{f'wave_direction_refused_{kind}': count for kind, count in self.direction_input.refused.items()}}

@@ -14,10 +14,15 @@ The rules:
   published first, and the alternatives run after it, in their own worker);
 - it is STALE whenever the advisory is STALE (reason ``advisory STALE: ...``), while the
   alternatives for a new advisory run, when their job failed, and when an input it needs is
-  missing or old: the wave direction (``wave_direction_input: none``: the direction
-  parameters' defaults are v4's worst case, fine for the advisory, never a reason for a GO on
-  the other side) and, with ``heading_control``, the FPSO's heading (``heading_input: topic``:
-  ``fpso/heading`` silent or older than ``heading_stale_after_s``);
+  missing or old (:class:`~rescue_craft_sim.live.direction_input.DirectionInput`): the wave
+  direction (``wave_direction_input: none``: the direction parameters' defaults are v4's worst
+  case, fine for the advisory, never a reason for a GO on the other side; ``topic``:
+  ``wave_direction`` silent or older than ``wave_direction_stale_after_s``) and, with
+  ``heading_control`` or a wave direction from the topic, the FPSO's heading
+  (``heading_input: topic``: ``fpso/heading`` silent or older than ``heading_stale_after_s``);
+- following a turn, it is judged again when the topics' heading or wave direction moved more
+  than ``direction_change_deg``: the advisor derives the relative directions again, which are
+  among the advice's inputs (STALE while the alternatives for them run);
 - its level is the best level among the alternatives judged (the held launch included): what
   the crew can reach by choosing the davit or the heading. The advisory stays the verdict for
   the launch held.
@@ -36,7 +41,7 @@ from rescue_craft_sim.decision.prediction import ensemble_seeds
 from rescue_craft_sim.live.stages import FRESH_REASON, is_fresh_reason
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.settings.choices import MAX_HEADING_OFFSET_DEG
-from rescue_craft_sim.settings.topics import FPSO_HEADING
+from rescue_craft_sim.live.direction_input import DirectionInput
 from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES
 
 HEADING_STEP_DEG = 15.0
@@ -45,8 +50,7 @@ LAUNCH_SIDE_ONLY = 'launch'
 """``davits`` default: the davit on the launch side only (no lee advice unless headings are asked)."""
 NO_HEADING_CONTROL = 'none'
 HEADING_INPUTS = ('fixed', 'topic')
-WAVE_DIRECTION_INPUTS = ('none', 'parameters')
-HEADING_TOPIC = FPSO_HEADING
+WAVE_DIRECTION_INPUTS = ('none', 'parameters', 'topic')
 RUNNING_PREFIX = 'STALE: lee advice running'
 
 
@@ -223,17 +227,13 @@ def run_lee_job(job: LeeJob) -> LeeAdvice:
 
 
 class LeeAdviceState:
-    """The lee advice's rules (module doc) on the advisor's clocks: ``steady_s`` ages the
-    heading. :meth:`after_advisory` hears each advisory sent and says whether a job is due;
+    """The lee advice's rules (module doc) on the advisor's clocks: ``now_s`` and ``steady_s``
+    age the inputs. :meth:`after_advisory` hears each advisory sent and says whether a job is due;
     :meth:`status` is what the topic carries now; :meth:`changed` what to publish."""
 
-    def __init__(self, plan: LeePlan, *, heading_input: str, heading_deg: float, heading_stale_after_s: float,
-                 wave_direction_input: str) -> None:
+    def __init__(self, plan: LeePlan, directions: DirectionInput) -> None:
         self.plan = plan
-        self.heading_input = heading_input
-        self.fixed_heading_deg = heading_deg
-        self.heading_stale_after_s = heading_stale_after_s
-        self.wave_direction_input = wave_direction_input
+        self.directions = directions                   # the heading and wave direction heard (shared)
         self.advisory: Optional[Advisory] = None      # the advisory the advice is for (None: no valid one)
         self.advisory_stale_reason = 'no advisory yet'
         self.inputs: Any = None                        # the current advisory's inputs
@@ -241,7 +241,6 @@ class LeeAdviceState:
         self.advice_inputs: Any = None                 # the inputs the advice held was judged for
         self.failure: Optional[str] = None             # the current inputs' job failed
         self.running: Dict[int, Any] = {}              # lee job id -> the inputs it judges
-        self.heading: Optional[Tuple[float, float]] = None   # (true heading deg, steady s received)
         self._published: Optional[Tuple[str, str, Tuple[Tuple[str, str], ...]]] = None
         self.last: Optional[Advisory] = None
         self.jobs_done = 0
@@ -287,31 +286,17 @@ class LeeAdviceState:
         self.last_job_wall_s = sum(a.prediction.wall_time_s for a in outcome.sides + outcome.headings
                                    if a.prediction is not None)
 
-    def on_heading(self, heading_deg: float, steady_s: float) -> None:
-        """A true heading (deg) from ``fpso/heading``, received at ``steady_s``."""
-        if math.isfinite(heading_deg):
-            self.heading = (float(heading_deg), float(steady_s))
-
     def heading_deg(self, steady_s: float) -> Optional[float]:
         """The true heading held, as configured (None: unknown or too old)."""
-        if self.heading_input == 'fixed':
-            return self.fixed_heading_deg
-        if self.heading is None or steady_s - self.heading[1] > self.heading_stale_after_s:
-            return None
-        return self.heading[0]
+        return self.directions.heading_deg(steady_s)
 
-    def missing_input(self, steady_s: float) -> Optional[str]:
+    def missing_input(self, now_s: float, steady_s: float) -> Optional[str]:
         """The reason naming an input the advice needs that is missing or old, else None."""
-        if self.wave_direction_input == 'none':
-            return ('STALE: no wave direction (wave_direction_input: none): the lee is never judged on the '
-                    'default direction; set the direction parameters and wave_direction_input: parameters')
-        if self.plan.offsets_deg and self.heading_input == 'topic':
-            if self.heading is None:
-                return f'STALE: no FPSO heading on {HEADING_TOPIC} (heading_input: topic)'
-            age_s = steady_s - self.heading[1]
-            if age_s > self.heading_stale_after_s:
-                return (f'STALE: FPSO heading on {HEADING_TOPIC} is {age_s:.1f} s old '
-                        f'(heading_stale_after_s {self.heading_stale_after_s:g} s)')
+        wave = self.directions.wave_missing(now_s, steady_s)
+        if wave is not None:
+            return wave
+        if self.plan.offsets_deg or self.directions.wave_direction_input == 'topic':
+            return self.directions.heading_missing(steady_s)
         return None
 
     # ------------------------------------------------------------------ output
@@ -321,7 +306,7 @@ class LeeAdviceState:
                 'heading_offsets_deg': ','.join(f'{o:+g}' for o in self.plan.offsets_deg)}
         if self.advisory is None:
             return Advisory(Level.STALE, f'STALE: the advisory is STALE ({self.advisory_stale_reason})', base, now_s)
-        missing = self.missing_input(steady_s)
+        missing = self.missing_input(now_s, steady_s)
         if missing is not None:
             return Advisory(Level.STALE, missing, base, now_s)
         stamp = stamp_text(self.advisory.stamp_s)

@@ -1,13 +1,19 @@
-"""Ship-sensor samples (:mod:`rescue_craft_sim.vessel.ship_sensors`) as ROS messages."""
+"""Ship-sensor samples (:mod:`rescue_craft_sim.vessel.ship_sensors`) as ROS messages, and the
+sea's true directions on ``wave_direction`` (geometry_msgs/Vector3Stamped, docs/ros_interface.md:
+``x`` the wind sea's, ``y`` the swell's, ``z`` the wind's direction, deg true, where each comes
+from; NaN when not given)."""
 from __future__ import annotations
 
 from typing import Tuple
 
-from geometry_msgs.msg import QuaternionStamped
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Imu
 
 from rescue_craft_sim.ros.motion_messages import WORLD_FRAME, s_to_stamp
+from rescue_craft_sim.live.direction_input import TrueDirections
+from rescue_craft_sim.live.message_fields import stamp_to_s
+from rescue_craft_sim.vessel.ship_frame import heading_quaternion
 from rescue_craft_sim.vessel.ship_sensors import HeadingSample, MruEpoch
 
 MRU_FRAME = 'mru'
@@ -21,6 +27,26 @@ def heading_message(sample: HeadingSample, frame: str = WORLD_FRAME) -> Quaterni
     q = msg.quaternion
     q.x, q.y, q.z, q.w = sample.orientation
     return msg
+
+
+def true_heading_message(t_s: float, heading_deg: float, frame: str = WORLD_FRAME) -> QuaternionStamped:
+    """A true heading (deg clockwise from north) at ``t_s`` as ``fpso/heading`` carries it."""
+    return heading_message(HeadingSample(t_s, heading_deg, heading_quaternion(heading_deg), ''), frame)
+
+
+def true_directions_message(t_s: float, wave_deg: float, swell_deg: float, wind_deg: float,
+                            frame: str = WORLD_FRAME) -> Vector3Stamped:
+    """The sea's true directions (deg, where each system comes from; NaN: not given) at ``t_s``."""
+    msg = Vector3Stamped()
+    msg.header.stamp = s_to_stamp(t_s)
+    msg.header.frame_id = frame
+    msg.vector.x, msg.vector.y, msg.vector.z = float(wave_deg), float(swell_deg), float(wind_deg)
+    return msg
+
+
+def true_directions(msg: Vector3Stamped) -> TrueDirections:
+    """A ``wave_direction`` message as the core's :class:`TrueDirections` (checked there)."""
+    return TrueDirections(float(msg.vector.x), float(msg.vector.y), float(msg.vector.z), stamp_to_s(msg.header.stamp))
 
 
 def mru_epoch_messages(epoch: MruEpoch, frame: str = MRU_FRAME) -> Tuple[Imu, Odometry]:

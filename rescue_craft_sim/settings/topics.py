@@ -16,6 +16,7 @@ SEA_STATE = 'sea_state'
 MRU_IMU = 'mru/imu'
 MRU_ODOM = 'mru/odom'
 FPSO_HEADING = 'fpso/heading'
+WAVE_DIRECTION = 'wave_direction'   # the sea's true directions (a wave radar, a forecast, the crew; fpso_motion)
 # the launch (launch_dynamics)
 CRAFT_ODOM = 'craft/odom'
 CRAFT_ACCEL = 'craft/accel'

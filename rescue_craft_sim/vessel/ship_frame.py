@@ -25,6 +25,13 @@ A gyro's true heading (degrees clockwise from north, the nautical convention) be
 REP-103/105 orientation in one place, :func:`heading_to_yaw_rad` and
 :func:`heading_quaternion`: the ENU frame's yaw is counter-clockwise from east, so
 ``yaw = π/2 − heading`` (north 0° → +90°, east 90° → 0°, south 180° → −90°, west 270° → 180°).
+
+A sea's true direction ``Θ`` (where it comes *from*, clockwise from north: a radar's, a
+forecast's or the crew's) and the true heading ``ψ`` give the model's relative direction
+``μ`` (MODEL.md §12.1: from the bow, positive towards the launch side) in one place,
+:func:`relative_direction_deg`, and back, :func:`true_direction_deg`: ``μ = s · (ψ − Θ)``
+with ``s = outboard_sign(side)`` (a sea from the port beam of a ship heading north comes from
+270° true: μ = 90° for a port davit, 270° for a starboard one).
 """
 from __future__ import annotations
 
@@ -94,3 +101,22 @@ def heading_from_quaternion(x: float, y: float, z: float, w: float) -> float:
 def heading_quaternion(heading_deg: float) -> Quaternion:
     """The ENU orientation (x, y, z, w) of a ship on true heading ``heading_deg`` (level)."""
     return attitude_quaternion(0.0, 0.0, heading_to_yaw_rad(heading_deg))
+
+
+def wrap_deg(direction_deg: float) -> float:
+    """A direction in [0, 360) deg (−90 → 270)."""
+    wrapped = math.fmod(float(direction_deg), 360.0)
+    wrapped = wrapped + 360.0 if wrapped < 0.0 else wrapped
+    return 0.0 if wrapped == 360.0 else wrapped + 0.0   # + 0.0: no −0
+
+
+def relative_direction_deg(true_deg: float, heading_deg: float, launch_side: str) -> float:
+    """The relative direction μ (deg from the bow, positive towards ``launch_side``, in [0, 360))
+    of a sea coming from ``true_deg`` (true, clockwise from north) to a ship on ``heading_deg``."""
+    return wrap_deg(outboard_sign(launch_side) * (float(heading_deg) - float(true_deg)))
+
+
+def true_direction_deg(relative_deg: float, heading_deg: float, launch_side: str) -> float:
+    """The inverse of :func:`relative_direction_deg`: the true direction (deg, where the sea
+    comes from, in [0, 360)) of the relative direction ``relative_deg`` on ``heading_deg``."""
+    return wrap_deg(float(heading_deg) - outboard_sign(launch_side) * float(relative_deg))

@@ -257,9 +257,9 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
     for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor'):   # one sea, from the same directions
         params[node].update(_directions(args))
     if args.davits is not None or args.heading_control is not None:
-        # the simulated graph knows its sea's direction (fpso_motion runs on these parameters);
-        # there is no gyro in it: the heading held is the advisor's fixed heading_deg
-        params['launch_advisor'].update({'wave_direction_input': 'parameters', 'heading_input': 'fixed'})
+        # fpso_motion publishes its scenario's true heading and wave direction (fpso/heading,
+        # wave_direction) as a gyro and a wave radar would: the advisor follows them, a turn included
+        params['launch_advisor'].update({'wave_direction_input': 'topic', 'heading_input': 'topic'})
         if args.davits is not None:
             params['launch_advisor']['davits'] = args.davits
         if args.heading_control is not None:

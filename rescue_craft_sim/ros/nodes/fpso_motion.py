@@ -10,6 +10,14 @@ RAO file takes effect without restart, cross-faded over ``transition_s``. The se
 from other than the beam the six-DoF table drives the FPSO and the published "CoG" motion is
 the planar motion of the hull's section at the davit station (vessel.fpso_motion), what the
 launch model integrates.
+
+Like a gyro and a wave radar, it also publishes the scenario's true heading (``heading_deg``,
+a parameter: set it to turn the FPSO) on ``fpso/heading`` (geometry_msgs/QuaternionStamped,
+ENU) and the sea's true directions on ``wave_direction`` (geometry_msgs/Vector3Stamped: the
+wind sea's, the swell's and the wind's, deg true, where each comes from; NaN when none),
+once a second of its clock: the relative direction parameters turned true with the heading
+(:func:`~rescue_craft_sim.vessel.ship_frame.true_direction_deg`). A new heading keeps the
+relative directions (the scenario's sea is given from the bow), so the true ones turn with it.
 """
 from __future__ import annotations
 
@@ -20,7 +28,7 @@ from typing import Any, Dict, Optional, Sequence
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus
-from geometry_msgs.msg import AccelStamped
+from geometry_msgs.msg import AccelStamped, QuaternionStamped, Vector3Stamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 
@@ -37,8 +45,12 @@ from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRE
                                                  SEA_PARAMETERS, launch_side_parameter, sea_from_parameters,
                                                  wave_settings_from_parameters)
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
+from rescue_craft_sim.ros.ship_sensor_messages import true_directions_message, true_heading_message
+from rescue_craft_sim.settings import topics
+from rescue_craft_sim.vessel.ship_frame import true_direction_deg
 
 MAX_BATCH_S = 5.0  # at most this much motion is published per tick after a clock jump
+DIRECTIONS_PERIOD_NS = 1_000_000_000   # the heading and the wave direction: once a second, as a gyro or radar
 
 PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
     ParamSpec('seed', 1, 'wave realisation seed', integer_at_least(0)),
@@ -46,6 +58,8 @@ PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
               'RAO table, relative to config/ or absolute (format: docs/rao.md)', any_string),
     ParamSpec('rate_hz', 50.0, 'sample rate, Hz', in_range(0.1, 1000.0)),
     ParamSpec('transition_s', 10.0, 'cross-fade time of a sea-state change, s', in_range(0.0, 600.0)),
+    ParamSpec('heading_deg', 0.0, "the scenario's true heading, deg clockwise from north (fpso/heading; the "
+              'direction parameters stay relative to the bow)', in_range(0.0, 359.999999)),
     launch_side_parameter(),
 )
 SEA_KEYS = SEA_PARAMETER_NAMES + DIRECTION_PARAMETER_NAMES + ('seed', 'rao_file')
@@ -69,6 +83,9 @@ class FpsoMotionNode(Node):
         self._pub_nock_odom = self.create_publisher(Odometry, 'nock/odom', qos.SENSOR)
         self._pub_nock_accel = self.create_publisher(AccelStamped, 'nock/accel', qos.SENSOR)
         self._pub_sea = self.create_publisher(DiagnosticStatus, 'sea_state', qos.LATCHED)
+        self._pub_heading = self.create_publisher(QuaternionStamped, topics.FPSO_HEADING, qos.SENSOR)
+        self._pub_directions = self.create_publisher(Vector3Stamped, topics.WAVE_DIRECTION, qos.LATCHED)
+        self._directions_due_ns = 0
         self._prepared: Any = None   # (sea, RAO path, response) a checked change brings
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self.progress = SimProgressReporter(self)
@@ -95,6 +112,8 @@ class FpsoMotionNode(Node):
             self._pub_sea.publish(conversions.sea_state_to_status(sea, values['seed']))
             self.get_logger().info(f'running {sea.name}: Hs {sea.hs_m} m, Tp {sea.tp_s} s, '
                                    f'seed {values["seed"]}, RAO {rao_path}')
+        if changed & ({'heading_deg', 'launch_side'} | set(DIRECTION_PARAMETER_NAMES)):
+            self._directions_due_ns = 0   # a turn (or a new sea direction) goes out at the next tick
         if 'rate_hz' in changed:
             if self._timer is not None:
                 self._timer.destroy()
@@ -126,9 +145,26 @@ class FpsoMotionNode(Node):
             stamps_ns = [self._schedule.stamp_ns(k) for k in due.indices]
             sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
             self.publish_sample(stamps_ns, sample)
+        if not 0 <= self._directions_due_ns - now_ns <= DIRECTIONS_PERIOD_NS:   # due, or the clock went back
+            self._directions_due_ns = now_ns + DIRECTIONS_PERIOD_NS
+            self.publish_directions(now_ns)
         # Everything due before the next grid point is out (the sim-time clock's governor
         # may run up to it without waiting for this node).
         self.progress.note(self._schedule.covered_until_ns())
+
+    def publish_directions(self, stamp_ns: int) -> None:
+        """The scenario's true heading and the sea's true directions (module doc)."""
+        values, side = self.params.values, self.launch_side
+        heading_deg = float(values['heading_deg'])
+        self._pub_heading.publish(true_heading_message(stamp_ns * 1e-9, heading_deg))
+
+        def true_deg(relative_deg: Any) -> float:
+            return float('nan') if relative_deg is None else true_direction_deg(relative_deg, heading_deg, side)
+
+        waves = wave_settings_from_parameters(values)
+        swell_deg = true_deg(waves.swell_direction_deg) if waves.swell_hs_m > 0.0 else float('nan')
+        self._pub_directions.publish(true_directions_message(
+            stamp_ns * 1e-9, true_deg(waves.direction_deg), swell_deg, true_deg(waves.wind_direction_deg)))
 
     def publish_sample(self, stamps_ns: Sequence[int], sample) -> None:
         cog, nock = sample.cog, sample.nock

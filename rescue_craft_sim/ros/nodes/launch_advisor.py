@@ -34,7 +34,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Dict, List, Optional, Sequence, Set, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import QuaternionStamped
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rclpy.node import Node
 from rclpy.task import Future as RclpyFuture
 from std_srvs.srv import Trigger
@@ -52,6 +52,7 @@ from rescue_craft_sim.ros.runtime import (CoreTimers, NodeClock, ParamSpec, Vali
                                           specs_from_schema, status_name)
 from rescue_craft_sim.ros.sea_parameters import DIRECTION_PARAMETERS, SEA_PARAMETERS, launch_side_parameter
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
+from rescue_craft_sim.ros.ship_sensor_messages import true_directions
 from rescue_craft_sim.ros.prediction_worker import PredictionWorker, predict_in_worker
 
 PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
@@ -182,6 +183,7 @@ class LaunchAdvisorNode(Node):
                                        launch_side=self.params['launch_side'])
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self.create_subscription(QuaternionStamped, topics.FPSO_HEADING, self._on_heading, qos.SENSOR)
+        self.create_subscription(Vector3Stamped, topics.WAVE_DIRECTION, self._on_wave_direction, qos.LATCHED)
         self.create_service(Trigger, '~/predict', self._on_predict_request)
         self._record_thread = ThreadPoolExecutor(max_workers=1, thread_name_prefix='decision_record')
         self.create_service(Trigger, '~/write_decision_record', self._on_write_decision_record)
@@ -245,6 +247,14 @@ class LaunchAdvisorNode(Node):
     def _on_heading(self, msg: QuaternionStamped) -> None:
         q = msg.quaternion
         self._run(self._core.on_heading(heading_from_quaternion(q.x, q.y, q.z, q.w)))
+
+    def _on_wave_direction(self, msg: Vector3Stamped) -> None:
+        step, refused = self._core.on_wave_direction(true_directions(msg))
+        if refused is not None:   # counted on /diagnostics; never used
+            self.get_logger().warning(f'{topics.WAVE_DIRECTION} refused ({refused}): {msg.vector.x}, '
+                                      f'{msg.vector.y}, {msg.vector.z} deg at {msg.header.stamp.sec} s',
+                                      throttle_duration_sec=10.0)
+        self._run(step)
 
     def _on_predict_request(self, _request: Any, response: Any) -> Any:
         step, response.success, response.message = self._core.on_predict_request()

@@ -190,6 +190,13 @@ class StillFpso:
             q = self._heading_msg.quaternion
             q.x, q.y, q.z, q.w = heading_quaternion(heading_deg)
 
+    def turn(self, heading_deg: float) -> None:
+        """The gyro says ``heading_deg`` from the next step on (made with a heading only)."""
+        from rescue_craft_sim.vessel.ship_frame import heading_quaternion
+        assert self._heading is not None, 'a StillFpso made without a heading has no gyro'
+        q = self._heading_msg.quaternion
+        q.x, q.y, q.z, q.w = heading_quaternion(heading_deg)
+
     def step(self, step_s: float = 0.02) -> None:
         """One sample stamped now, then spin ``step_s``."""
         t_s = self.graph.node.get_clock().now().nanoseconds * 1e-9

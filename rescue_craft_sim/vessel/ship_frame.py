@@ -94,8 +94,8 @@ def heading_from_quaternion(x: float, y: float, z: float, w: float) -> float:
     """The true heading (deg clockwise from north, in [0, 360)) of an ENU orientation: the
     inverse of :func:`heading_quaternion` (yaw = 90° − heading)."""
     yaw_rad = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-    heading_deg = math.fmod(90.0 - math.degrees(yaw_rad), 360.0)
-    return heading_deg + 360.0 if heading_deg < 0.0 else heading_deg
+    # rounded to 1e-9 deg: north's round trip is 0, not 1.4e-14 or 359.99999999999997
+    return wrap_deg(round(90.0 - math.degrees(yaw_rad), 9))
 
 
 def heading_quaternion(heading_deg: float) -> Quaternion:

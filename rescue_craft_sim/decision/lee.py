@@ -36,7 +36,7 @@ from rescue_craft_sim.decision.prediction import EnsemblePrediction, predict_lau
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.settings.choices import MAX_HEADING_OFFSET_DEG, SIDE_CHOICES  # noqa: F401 - re-exported
 from rescue_craft_sim.sea.waves import WaveSettings, cos_sin_deg
-from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES, outboard_sign, wrap_deg  # noqa: F401 - re-exported
+from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES, outboard_sign, wrap_deg
 
 if TYPE_CHECKING:   # annotations only: no import at run time
     from rescue_craft_sim.craft.parameters import LaunchConfig

@@ -260,7 +260,8 @@ class AdvisorCore:
         self._out: List[Sent] = []
         self._lee_out: List[Advisory] = []
         self._launch_side = launch_side
-        self.lee = lee_state(node_settings, self.launch_side, self.direction_input) if lee_asked(node_settings) else None
+        self.lee = (lee_state(node_settings, self.launch_side, self.direction_input)
+                    if lee_asked(node_settings) else None)
         self._lee_submitted = 0
 
     # -------------------------------------------------------------------- set-up

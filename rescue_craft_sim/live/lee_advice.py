@@ -35,14 +35,14 @@ from dataclasses import dataclass
 from typing import Any, Callable, Dict, List, Optional, Tuple
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, stamp_text
-from rescue_craft_sim.decision.lee import Alternative, LeeAdvice, lee_advice, published_alternative, wrap_deg
+from rescue_craft_sim.decision.lee import Alternative, LeeAdvice, lee_advice, published_alternative
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.prediction import ensemble_seeds
 from rescue_craft_sim.live.stages import FRESH_REASON, is_fresh_reason
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.settings.choices import MAX_HEADING_OFFSET_DEG
 from rescue_craft_sim.live.direction_input import DirectionInput
-from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES
+from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES, wrap_deg
 
 HEADING_STEP_DEG = 15.0
 """The heading offsets judged within ``heading_control``'s reach: every 15° (MODEL.md §12.7)."""

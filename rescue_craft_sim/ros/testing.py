@@ -192,6 +192,7 @@ class StillFpso:
 
     def turn(self, heading_deg: float) -> None:
         """The gyro says ``heading_deg`` from the next step on (made with a heading only)."""
+        # lazy: as in __init__, the helpers load with the probe, not with this module
         from rescue_craft_sim.vessel.ship_frame import heading_quaternion
         assert self._heading is not None, 'a StillFpso made without a heading has no gyro'
         q = self._heading_msg.quaternion

@@ -18,33 +18,24 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 from geometry_msgs.msg import QuaternionStamped, Vector3Stamped  # noqa: E402
 
-from rescue_craft_sim.ros import conversions, qos  # noqa: E402
+from rescue_craft_sim.ros import qos  # noqa: E402
 from rescue_craft_sim.ros.ship_sensor_messages import true_directions_message  # noqa: E402
-from rescue_craft_sim.ros.testing import GraphUnderTest, StillFpso  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest, StillFpso, advisor_listeners  # noqa: E402
 from rescue_craft_sim.settings import topics  # noqa: E402
 from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion  # noqa: E402
+from test_nodes_lee_advice import LEE_PARAMETERS, fields  # noqa: E402
 
 ADVISOR_DOMAIN_ID, FPSO_DOMAIN_ID = 174, 175
-ADVISOR_PARAMETERS = {'n_runs': 2, 'period_s': 600.0, 'sea_state': '3', 'workers': 1,
-                      'sea_state_input': 'parameters', 'direction_deg': 90.0, 'davits': 'port,starboard',
-                      'heading_input': 'topic', 'wave_direction_input': 'topic', 'launch_side': 'port'}
-
-
-def fields(message):
-    return conversions.status_to_advisory_fields(message)
+ADVISOR_PARAMETERS = {**LEE_PARAMETERS, 'direction_deg': 90.0, 'heading_control': 'none',
+                      'wave_direction_input': 'topic'}   # both davits; the direction from the topics
 
 
 def test_a_turn_makes_the_lee_advice_stale_then_judges_it_again():
     with GraphUnderTest(ADVISOR_DOMAIN_ID) as g:
         g.start('launch_advisor', ADVISOR_PARAMETERS)
-        advisories, lee = [], []
-        g.node.create_subscription(DiagnosticStatus, topics.ADVISORY,
-                                   lambda m: advisories.append((time.monotonic(), m)), qos.advisory_qos())
-        g.node.create_subscription(DiagnosticStatus, topics.LEE_ADVICE,
-                                   lambda m: lee.append((time.monotonic(), m)), qos.LATCHED)
+        advisories, lee = advisor_listeners(g)
         radar = g.node.create_publisher(Vector3Stamped, topics.WAVE_DIRECTION, qos.LATCHED)
         fpso = StillFpso(g, heading_deg=0.0)
         for topic in (topics.FPSO_ODOM, topics.FPSO_HEADING, topics.WAVE_DIRECTION):

@@ -14,10 +14,9 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
 
-from rescue_craft_sim.ros import conversions, qos  # noqa: E402
-from rescue_craft_sim.ros.testing import GraphUnderTest, StillFpso  # noqa: E402
+from rescue_craft_sim.ros import conversions  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest, StillFpso, advisor_listeners  # noqa: E402
 from rescue_craft_sim.settings import topics  # noqa: E402
 
 DOMAIN_ID = 140
@@ -33,11 +32,7 @@ def fields(message):
 def test_lee_advice_follows_the_advisory_and_goes_stale_with_it():
     with GraphUnderTest(DOMAIN_ID) as g:
         g.start('launch_advisor', LEE_PARAMETERS)
-        advisories, lee = [], []
-        g.node.create_subscription(DiagnosticStatus, topics.ADVISORY,
-                                   lambda m: advisories.append((time.monotonic(), m)), qos.advisory_qos())
-        g.node.create_subscription(DiagnosticStatus, topics.LEE_ADVICE,
-                                   lambda m: lee.append((time.monotonic(), m)), qos.LATCHED)
+        advisories, lee = advisor_listeners(g)
         fpso = StillFpso(g, heading_deg=45.0)
         for topic in (topics.FPSO_ODOM, topics.FPSO_ACCEL, topics.FPSO_HEADING):
             g.wait_for_subscriber(topic)

@@ -14,7 +14,7 @@ import tempfile
 import time
 import urllib.request
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 import rclpy
@@ -125,6 +125,23 @@ class GraphUnderTest:
         request = GetParameters.Request(names=list(names))
         reply = self.call(GetParameters, f'/{node_name}/get_parameters', request, timeout_s)
         return [parameter_value_to_python(value) for value in reply.values]
+
+
+def advisor_listeners(graph: GraphUnderTest) -> Tuple[List[Any], List[Any]]:
+    """(advisories, lee advice) the advisor publishes, each item (monotonic arrival s, message),
+    filling while the probe spins (each on the QoS its topic is published with)."""
+    # lazy: the message modules load with the probe, not with this module
+    from diagnostic_msgs.msg import DiagnosticStatus
+
+    from rescue_craft_sim.ros import qos
+    from rescue_craft_sim.settings import topics
+    advisories: List[Any] = []
+    lee: List[Any] = []
+    graph.node.create_subscription(DiagnosticStatus, topics.ADVISORY,
+                                   lambda m: advisories.append((time.monotonic(), m)), qos.advisory_qos())
+    graph.node.create_subscription(DiagnosticStatus, topics.LEE_ADVICE,
+                                   lambda m: lee.append((time.monotonic(), m)), qos.LATCHED)
+    return advisories, lee
 
 
 def free_port() -> int:

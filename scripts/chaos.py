@@ -194,7 +194,9 @@ class ChaosRun:
             stdout=self._logs[0], stderr=subprocess.STDOUT)
         extras = ['--no-scene'] if args.core else ['--windows', '--record', str(self.bag),
                                                    '--alerts', f'127.0.0.1:{_free_port(socket.SOCK_DGRAM)}',
-                                                   '--node-param', 'bridge_alerts:listen_port:=0']
+                                                   '--node-param', 'bridge_alerts:listen_port:=0',
+                                                   # ship_sensors is the gyro here: one source on fpso/heading
+                                                   '--node-param', 'fpso_motion:publish_directions:=false']
         for item in args.node_param:
             extras += ['--node-param', item]
         command = _rescue_craft_sim() + [

@@ -39,8 +39,8 @@ from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.live.sample_grid import SampleSchedule
 from rescue_craft_sim.ros.grid_timer import GridTimer
 from rescue_craft_sim.vessel.motion_source import MotionSource, make_response
-from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, any_string, in_range, integer_at_least,
-                                          run_node)
+from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, any_string, boolean, in_range,
+                                          integer_at_least, run_node)
 from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRECTION_PARAMETERS, SEA_PARAMETER_NAMES,
                                                  SEA_PARAMETERS, launch_side_parameter, sea_from_parameters,
                                                  wave_settings_from_parameters)
@@ -58,6 +58,8 @@ PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
               'RAO table, relative to config/ or absolute (format: docs/rao.md)', any_string),
     ParamSpec('rate_hz', 50.0, 'sample rate, Hz', in_range(0.1, 1000.0)),
     ParamSpec('transition_s', 10.0, 'cross-fade time of a sea-state change, s', in_range(0.0, 600.0)),
+    ParamSpec('publish_directions', True, 'publish fpso/heading and wave_direction (false: a real gyro or wave '
+              'radar publishes them: one source per topic)', boolean),
     ParamSpec('heading_deg', 0.0, "the scenario's true heading, deg clockwise from north (fpso/heading; the "
               'direction parameters stay relative to the bow)', in_range(0.0, 359.999999)),
     launch_side_parameter(),
@@ -145,7 +147,8 @@ class FpsoMotionNode(Node):
             stamps_ns = [self._schedule.stamp_ns(k) for k in due.indices]
             sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
             self.publish_sample(stamps_ns, sample)
-        if not 0 <= self._directions_due_ns - now_ns <= DIRECTIONS_PERIOD_NS:   # due, or the clock went back
+        directions_due = not 0 <= self._directions_due_ns - now_ns <= DIRECTIONS_PERIOD_NS   # or the clock went back
+        if directions_due and self.params['publish_directions']:
             self._directions_due_ns = now_ns + DIRECTIONS_PERIOD_NS
             self.publish_directions(now_ns)
         # Everything due before the next grid point is out (the sim-time clock's governor

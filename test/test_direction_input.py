@@ -14,7 +14,8 @@ import math
 import pytest
 
 from rescue_craft_sim.decision.levels import Level
-from rescue_craft_sim.live.direction_input import DirectionInput, TrueDirections, angle_change_deg, relative_waves
+from rescue_craft_sim.live.direction_input import (DirectionInput, TrueDirections, angle_change_deg, relative_waves,
+                                                   same_directions)
 from rescue_craft_sim.vessel.ship_frame import relative_direction_deg, true_direction_deg
 from test_lee_live import Fed
 
@@ -102,6 +103,15 @@ def test_the_topics_directions_become_the_relative_parameters() -> None:
     waves = relative_waves((30.0, TrueDirections(300.0, 240.0, 330.0, 1.0)), 'starboard', parameters)
     assert waves == {'direction_deg': pytest.approx(270.0), 'swell_direction_deg': pytest.approx(210.0),
                      'wind_direction_deg': pytest.approx(300.0)}
+
+
+def test_a_round_trip_is_the_same_sea() -> None:
+    relative = relative_direction_deg(true_direction_deg(45.0, 33.3, 'port'), 33.3, 'port')
+    assert same_directions({'direction_deg': 45.0, 'wind_direction_deg': None}, {'direction_deg': relative,
+                                                                                  'wind_direction_deg': None})
+    assert not same_directions({'direction_deg': 45.0}, {'direction_deg': 45.01})
+    assert not same_directions({'direction_deg': 45.0, 'wind_direction_deg': None},
+                               {'direction_deg': 45.0, 'wind_direction_deg': 45.0})
 
 
 def wave(fed: Fed, true_deg: float) -> None:

@@ -38,7 +38,7 @@ from rescue_craft_sim.craft.parameters import DESIGNS, load_launch_config
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
 from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec, schema_names
-from rescue_craft_sim.live.direction_input import DirectionInput, TrueDirections, relative_waves
+from rescue_craft_sim.live.direction_input import DirectionInput, TrueDirections, relative_waves, same_directions
 from rescue_craft_sim.live.lee_advice import (HEADING_INPUTS, LAUNCH_SIDE_ONLY, NO_HEADING_CONTROL,
                                               WAVE_DIRECTION_INPUTS, LeeAdviceState, LeeJob, LeePlan, lee_plan,
                                               run_lee_job)
@@ -387,7 +387,7 @@ class AdvisorCore:
         """The effective directions into the launch model; a change invalidates the advisory."""
         waves = self._effective_directions()
         before = self._directions or {}
-        if waves == before:
+        if same_directions(waves, before):
             return
         self._directions = waves
         self.advisor.set_launch_config(load_launch_config(self.advisor.design, overrides={'waves': dict(waves)}))
@@ -428,7 +428,7 @@ class AdvisorCore:
             if inputs_changed:
                 self._direction_reference = self.direction_input.observed(self.clock.now_s(), self.clock.steady_s())
             effective = self._effective_directions()
-            if effective != (self._directions or {}):
+            if not same_directions(effective, self._directions or {}):
                 self._directions = effective
                 design_changed = True
         self._parameter_sea = sea

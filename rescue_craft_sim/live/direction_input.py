@@ -181,6 +181,25 @@ class DirectionInput:
         return False
 
 
+DIRECTION_KEYS = ('direction_deg', 'swell_direction_deg', 'wind_direction_deg')
+SAME_DIRECTION_DEG = 1e-6
+"""Directions closer than this are the same (a true/relative round trip's last digits)."""
+
+
+def same_directions(a: Dict[str, Any], b: Dict[str, Any]) -> bool:
+    """Whether two sets of direction parameters are the same sea (directions to 1e-6 deg)."""
+    if set(a) != set(b):
+        return False
+    for key in a:
+        x, y = a[key], b[key]
+        if key in DIRECTION_KEYS and x is not None and y is not None:
+            if angle_change_deg(x, y) >= SAME_DIRECTION_DEG:
+                return False
+        elif x != y:
+            return False
+    return True
+
+
 def relative_waves(observed: Tuple[float, TrueDirections], launch_side: str,
                    parameters: Dict[str, Any]) -> Dict[str, Any]:
     """The direction parameters (``waves`` overrides) with the topics' directions made relative

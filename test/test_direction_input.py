@@ -178,3 +178,16 @@ def test_a_wave_direction_turning_on_a_fixed_heading_is_a_turn_too() -> None:
     first = next(a for k, a in fed.published[before:] if k == 'advisory')
     assert first.level == Level.STALE and '(60 -> 45 deg from the bow' in first.reason
     assert fed.last('lee').values['side.port.wave_dir_deg'] == '45'
+
+
+def test_graph_wires_the_advisor_to_the_topics_fpso_motion_publishes() -> None:
+    # lazy: the command line loads with this test only
+    from rescue_craft_sim import cli
+    from rescue_craft_sim.cli.commands import graph as graph_command
+    args = cli.build_parser().parse_args(['graph', '--davits', 'port,starboard', '--wave-dir', '60'])
+    params = graph_command._node_params(args)
+    assert params['launch_advisor']['wave_direction_input'] == 'topic'
+    assert params['launch_advisor']['heading_input'] == 'topic'
+    assert params['fpso_motion']['direction_deg'] == params['launch_advisor']['direction_deg'] == 60.0
+    plain = graph_command._node_params(cli.build_parser().parse_args(['graph']))
+    assert 'wave_direction_input' not in plain['launch_advisor']   # no lee advice asked: the default (none)

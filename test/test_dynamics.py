@@ -12,65 +12,18 @@ import pytest
 from scipy.linalg import eigh
 
 from rescue_craft_sim.craft.dynamics import layout as L
-from rescue_craft_sim.craft.dynamics.equations import no_luff_table
-from rescue_craft_sim.craft.dynamics.integrator import advance, evaluate
+from rescue_craft_sim.craft.dynamics.integrator import evaluate
 from rescue_craft_sim.vessel.fpso_motion import FpsoResponse, body_point_kinematics
 from rescue_craft_sim.craft.dynamics.statics import (parameter_vector, static_floating_draft_m,
                                                      static_hang_tension_n, static_wire_elongation_m)
-from rescue_craft_sim.craft.simulation import (LaunchSession, LaunchTiming, initial_state, last_step,
-                                               load_launch_config, mechanical_energy_j,
+from rescue_craft_sim.craft.simulation import (LaunchSession, initial_state, load_launch_config, mechanical_energy_j,
                                                simulate_ensemble, simulate_launch)
 from rescue_craft_sim.vessel.rao import load_rao_table
-from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
+from rescue_craft_sim.sea.sea_states import sea_state_by_number
 from rescue_craft_sim.sea.waves import realise_waves
 from session_feed import feed_in_pieces
-
-CALM = SeaState(hs_m=0.0, tp_s=8.0)
-NO_DISSIPATION = {'wire': {'wire_damping_ratio': 0.0, 'arm_damping_ratio': 0.0,
-                           'swing_damping_ratio': 0.0, 'hook_joint_damping_ratio': 0.0},
-                  'concept': {'luff_damping_ratio': 0.0, 'boom_rest_damping_ratio': 0.0}}
-HOLD = {'sequence': {'max_duration_s': 2.0e4, 'ramp_s': 0.0}}
-NEVER = LaunchTiming(run_start_s=0.0, winch_start_s=1.0e9, ramp_on=False)   # the winch never starts
-
-
-def merge(*overrides: dict) -> dict:
-    out: dict = {}
-    for override in overrides:
-        for section, values in override.items():
-            out.setdefault(section, {}).update(values)
-    return out
-
-
-class StillRun:
-    """Drive the kernel directly with the FPSO at rest and no waves or wind."""
-
-    def __init__(self, design: str, overrides: dict) -> None:
-        self.config = load_launch_config(design, overrides=overrides)
-        self.p = parameter_vector(self.config, 0.0)
-        self.x, self.ctl, self.peaks = initial_state(self.config, self.p, NEVER)
-        self.ctl[L.C_EQUILIBRATED] = 1.0     # keep the state a test sets up
-        self.times = np.array([0.0, 1.0e5])
-        self.still = np.zeros((3, 2))
-        self.none = np.zeros(1)
-        self.gusts = np.zeros(4)
-
-    def run(self, t_end_s: float, rate_hz: float = 0.0) -> np.ndarray:
-        rows = int(t_end_s * rate_hz) + 2 if rate_hz else 0
-        if rate_hz:
-            self.p[L.P_OUTPUT_INTERVAL] = 1.0 / rate_hz
-        out = np.zeros((rows, 2 + L.N_DIAG))
-        filled = advance(self.x, self.ctl, self.peaks, last_step(self.ctl, self.p, t_end_s), self.p, self.times,
-                         self.still, self.still, self.still, self.none, self.none, self.none, self.none,
-                         self.gusts, out, 0, no_luff_table())
-        return out[:filled]
-
-    def diag(self) -> np.ndarray:
-        _, diag = evaluate(0.0, self.x, self.ctl, self.p, self.times, self.still, self.still,
-                           self.still, self.none, self.none, self.none, self.none, self.gusts)
-        return diag
-
-    def column(self, out: np.ndarray, name: str) -> np.ndarray:
-        return out[:, 2 + L.DIAG_NAMES.index(name)]
+from still_kernel import (CALM, HOLD, NO_DISSIPATION, StillRun, drop_on_slack_wire, linear_spring_snap,
+                          merge)
 
 
 @pytest.mark.parametrize('design', ['conventional', 'concept'])
@@ -146,8 +99,7 @@ def test_energy_is_conserved_in_large_swings_without_dissipation(design, stride)
 def test_slack_drop_free_falls_and_snaps_with_the_linear_wire_load():
     drop_m = 0.5
     run = StillRun('conventional', merge(HOLD, NO_DISSIPATION, {'wire': {'shock_absorber': False}}))
-    run.x[L.X_U] = -drop_m                                  # hold the craft 0.5 m above taut, at rest
-    out = run.run(1.5, rate_hz=2000.0)
+    out = drop_on_slack_wire(run, drop_m)
     tension = run.column(out, 'wire_tension_n')
     vz = run.column(out, 'craft_vz_m_s')
     az = run.column(out, 'craft_az_m_s2')
@@ -158,12 +110,9 @@ def test_slack_drop_free_falls_and_snaps_with_the_linear_wire_load():
     assert 0.45 < fallen <= drop_m
     assert vz[first_taut - 1] == pytest.approx(-math.sqrt(2 * 9.81 * fallen), rel=1e-6)
     v_impact = math.sqrt(2 * 9.81 * drop_m)
-    stiffness = 1.0 / (1.0 / (run.config.wire.axial_stiffness_n / run.config.wire.initial_length_m)
-                       + 1.0 / run.config.wire.arm_stiffness_n_m)
-    mass = run.config.craft.mass_kg + run.config.wire.hook_mass_kg
-    weight = mass * 9.81
     # a mass falling onto a linear spring: T_max = W + sqrt(W² + K M v²) ≈ v √(K M) + W
-    exact = weight + math.sqrt(weight**2 + stiffness * mass * v_impact**2)
+    exact, stiffness, mass = linear_spring_snap(run, drop_m)
+    weight = mass * 9.81
     assert tension.max() == pytest.approx(exact, rel=0.02)
     assert v_impact * math.sqrt(stiffness * mass) == pytest.approx(tension.max() - weight, rel=0.12)
 

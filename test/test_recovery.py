@@ -1,5 +1,7 @@
 """The recovery run (MODEL.md §13.4) on the launch's kernel: calm water, the static tension
-while hoisting, and lift-off in a regular wave below and above the water's relative speed.
+while hoisting, lift-off in a regular wave below and above the water's relative speed, the
+snap load of a craft dropped on its slack wire while hoisting, and a launch followed by a
+recovery in one sea.
 
 Why a calm recovery has neither snap load nor re-contact: the water does not move, so once
 the hauling wire has lifted the keel clear nothing can bring the surface back to it, and the
@@ -20,7 +22,9 @@ from rescue_craft_sim.craft.recovery import recontact_speed_ratio, regular_wave_
 from rescue_craft_sim.craft.simulation import simulate_launch, simulate_recovery
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.limits import judge_launch_summary, load_limit_policy
+from rescue_craft_sim.craft.dynamics import layout as L
 from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
+from still_kernel import HOLD, NO_DISSIPATION, StillRun, drop_on_slack_wire, linear_spring_snap, merge
 
 CALM = SeaState(hs_m=0.0, tp_s=8.0)
 HOISTING = 7          # layout.PHASES index of 'hoisting'
@@ -210,3 +214,43 @@ def test_recontact_threshold_is_where_the_keel_outruns_the_water(seed):
     predicted = recontact_speed_ratio(phase, head_start_m / amplitude_m)
     assert 0.0 < predicted < 1.0
     assert high == pytest.approx(predicted, rel=0.10), (low, high, predicted)
+
+
+def _hoisting_on_a_still_winch(payout_m: float) -> StillRun:
+    """The recovery's kernel with the craft lifted off and hanging in the air ``payout_m``
+    below the stowed wire length's start (the FPSO at rest, no waves, wind or dissipation,
+    the absorber off), in the hoisting phase with the winch at rest."""
+    run = StillRun('conventional', merge(HOLD, NO_DISSIPATION, {'wire': {'shock_absorber': False}}),
+                   operation='recovery')
+    run.x[:] = 0.0
+    run.x[L.X_S] = payout_m
+    for slot in (L.C_T_HOOK_ON, L.C_T_LIFT, L.C_T_FIRST_LIFTOFF, L.C_T_LIFTOFF, L.C_T_HOIST):
+        run.ctl[slot] = 0.0
+    run.ctl[L.C_PHASE] = HOISTING
+    run.ctl[L.C_RELEASED] = 0.0       # on the wire
+    run.ctl[L.C_FALL_SPEED_CMD] = 0.0
+    run.ctl[L.C_WAS_TAUT] = 0.0       # it starts slack: the drop
+    run.ctl[L.C_WET_PREV] = 0.0
+    return run
+
+
+@pytest.mark.parametrize('drop_m', [0.2, 0.5, 1.0])
+def test_snap_load_of_a_craft_dropped_on_its_slack_wire_while_hoisting(drop_m):
+    """MODEL.md §13.4 (as §10 for the launch): on the recovery's kernel, the craft and hook
+    (mass M) dropped by Δ onto the slack wire (EA/L in series with the davit arm, K, the
+    absorber off) snap it taut at M g (1 + √(1 + 2 K Δ / (M g))) within 2 %; the recovery
+    counts each slack-to-taut event after lift-off and takes the peak as its snap load.
+    Undamped, the craft bounces off the wire and snaps it again, each time as high."""
+    run = _hoisting_on_a_still_winch(6.0)
+    out = drop_on_slack_wire(run, drop_m)
+    tension = run.column(out, 'wire_tension_n')
+    assert run.ctl[L.C_STATUS] == 0 and np.all(out[:, 1] == HOISTING)
+    assert np.all(run.column(out, 'draft_m') == 0.0)            # in the air throughout
+    assert tension[0] == 0.0
+    exact, _stiffness, _mass = linear_spring_snap(run, drop_m)
+    assert tension.max() == pytest.approx(exact, rel=0.02)
+    taut = tension > 0.0
+    snaps = int(np.count_nonzero(taut[1:] & ~taut[:-1]))
+    assert snaps >= 1
+    assert run.peaks[L.K_LIFTOFF_SNAP_COUNT] == snaps
+    assert run.peaks[L.K_LIFTOFF_TENSION_MAX] == tension.max()

@@ -19,7 +19,7 @@ import pytest
 from rescue_craft_sim import cli
 from rescue_craft_sim.craft.parameters import load_launch_config
 from rescue_craft_sim.craft.recovery import recontact_speed_ratio, regular_wave_liftoff, relative_motion_sigmas
-from rescue_craft_sim.craft.simulation import simulate_launch, simulate_recovery
+from rescue_craft_sim.craft.simulation import simulate_launch, simulate_launch_recovery, simulate_recovery
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.limits import judge_launch_summary, load_limit_policy
 from rescue_craft_sim.craft.dynamics import layout as L
@@ -27,7 +27,8 @@ from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
 from still_kernel import HOLD, NO_DISSIPATION, StillRun, drop_on_slack_wire, linear_spring_snap, merge
 
 CALM = SeaState(hs_m=0.0, tp_s=8.0)
-HOISTING = 7          # layout.PHASES index of 'hoisting'
+HOOKED, HOISTING = 5, 7          # layout.PHASES indices of 'hooked' and 'hoisting'
+RELEASED = 3
 STOWED = 0
 
 
@@ -144,14 +145,21 @@ def test_hook_on_leaves_the_craft_state_continuous():
     result = simulate_recovery(config, sea_state_by_number(5), 1, output_rate_hz=1.0 / dt)
     s = result.series
     assert s is not None
-    i = int(np.flatnonzero(s['phase'] == 5)[0])     # the first 'hooked' sample
+    i = int(np.flatnonzero(s['phase'] == HOOKED)[0])     # the first 'hooked' sample
     assert s['time_s'][i] == pytest.approx(config.recovery.hook_on_s, abs=1e-9)
+    _assert_one_step_apart(s, i - 1, s, i, dt)
+
+
+def _assert_one_step_apart(before: dict, i: int, after: dict, j: int, dt: float) -> None:
+    """The craft's position and velocity from sample ``before[i]`` to ``after[j]`` (one step
+    later) change by no more than their rates over one step allow: no jump."""
     for position, velocity, accel in (('craft_y_m', 'craft_vy_m_s', 'craft_ay_m_s2'),
                                       ('craft_z_m', 'craft_vz_m_s', 'craft_az_m_s2')):
-        v_bound = np.max(np.abs(s[velocity][i - 2:i + 2])) * dt
-        a_bound = np.max(np.abs(s[accel][i - 2:i + 2])) * dt
-        assert abs(s[position][i] - s[position][i - 1]) <= 1.5 * v_bound + 1e-9
-        assert abs(s[velocity][i] - s[velocity][i - 1]) <= 1.5 * a_bound + 1e-9
+        assert after['time_s'][j] - before['time_s'][i] == pytest.approx(dt, abs=1e-9)
+        rates = np.concatenate([before[velocity][max(i - 1, 0):i + 1], after[velocity][j:j + 2]])
+        accels = np.concatenate([before[accel][max(i - 1, 0):i + 1], after[accel][j:j + 2]])
+        assert abs(after[position][j] - before[position][i]) <= 1.5 * np.max(np.abs(rates)) * dt + 1e-9
+        assert abs(after[velocity][j] - before[velocity][i]) <= 1.5 * np.max(np.abs(accels)) * dt + 1e-9
 
 
 def test_recontact_speed_ratio_of_a_regular_wave():
@@ -254,3 +262,39 @@ def test_snap_load_of_a_craft_dropped_on_its_slack_wire_while_hoisting(drop_m):
     assert snaps >= 1
     assert run.peaks[L.K_LIFTOFF_SNAP_COUNT] == snaps
     assert run.peaks[L.K_LIFTOFF_TENSION_MAX] == tension.max()
+
+
+@pytest.mark.parametrize('design', ['conventional', 'concept'])
+def test_launch_then_recovery_in_one_sea_hands_the_craft_over_without_a_jump(design):
+    """MODEL.md §13.4: a launch, then the recovery of the same craft in the same sea and seed
+    (sea state 4). The recovery hooks on where the launch ended, from its state: the launch's
+    last sample and the recovery's first are the same time and the same craft position and
+    velocity, and the step after hook-on changes them by no more than their rates allow. The
+    recovery leg rides the same sea: the FPSO's motion is the one a recovery of that seed on
+    its own sees (and not another seed's)."""
+    config = load_launch_config(design)
+    dt = config.numerics.time_step_s
+    sea = sea_state_by_number(4)
+    both = simulate_launch_recovery(config, sea, 1, output_rate_hz=1.0 / dt)
+    launch, recovery = both.launch, both.recovery
+    assert launch.peaks.status == 'released' and recovery is not None
+    a, b = launch.series, recovery.series
+    assert a is not None and b is not None
+    assert a['phase'][-1] == RELEASED and b['phase'][0] == HOOKED
+    assert a['time_s'][-1] == b['time_s'][0] == both.hook_on_s == launch.end_time_s
+    for name in ('craft_y_m', 'craft_z_m', 'craft_vy_m_s', 'craft_vz_m_s', 'theta_rad', 'nock_z_m'):
+        assert b[name][0] == pytest.approx(a[name][-1], abs=1e-12), name
+    _assert_one_step_apart(a, a['time_s'].size - 1, b, 1, dt)
+    assert recovery.recovery is not None and math.isfinite(recovery.recovery.liftoff_s)
+    assert recovery.peaks.status == 'recovered', recovery.peaks.failure_reason
+    if design == 'conventional':   # the same realisation: a recovery of this seed alone sees this FPSO
+        alone_config = replace(config, recovery=replace(config.recovery, hook_on_s=both.hook_on_s,
+                                                        max_duration_s=config.recovery.alongside_s + 20.0))
+        for seed, same in ((1, True), (2, False)):
+            alone = simulate_recovery(alone_config, sea, seed, output_rate_hz=1.0 / dt).series
+            assert alone is not None
+            k = int(np.argmin(np.abs(alone['time_s'] - both.hook_on_s)))
+            n = min(alone['time_s'].size - k, 2000)
+            np.testing.assert_allclose(alone['time_s'][k:k + n], b['time_s'][:n], rtol=0, atol=1e-9)
+            matches = np.allclose(alone['nock_z_m'][k:k + n], b['nock_z_m'][:n], rtol=0, atol=1e-9)
+            assert matches == same, seed

@@ -117,6 +117,8 @@ class LaunchResult:
     series: Optional[Dict[str, np.ndarray]] = None
     wall_time_s: float = 0.0
     recovery: Optional[RecoveryOutcome] = None   # a recovery run's own outcome (MODEL.md §13.2)
+    final_state: Optional[np.ndarray] = None     # the kernel's state where the run ended ...
+    end_time_s: float = math.nan                 # ... at this model time (a launch hands it to its recovery)
 
 
 # ---------------------------------------------------------------------------------------
@@ -340,7 +342,8 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
                       winch_starts_s: Optional[Sequence[float]] = None,
                       entry_times_s: Optional[Sequence[float]] = None,
                       progress: Optional[ProgressCallback] = None,
-                      operation: str = 'launch') -> List[Any]:
+                      operation: str = 'launch',
+                      initial_states: Optional[Sequence[np.ndarray]] = None) -> List[Any]:
     """Run one launch per seed (in parallel over the cores). Returns a list of
     :class:`LaunchPeaks`, or of :class:`LaunchResult` when ``return_series``.
 
@@ -353,6 +356,9 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     ``operation='recovery'`` runs the recovery of MODEL.md §13 instead (config/recovery.yaml;
     craft/recovery.py; no winch starts or timed entry): each result is then a
     :class:`LaunchResult` whose ``recovery`` holds the recovery's own outcome.
+    ``initial_states`` (recovery only, one kernel state per seed): each recovery starts from
+    it, the craft handed over as it is (a launch's end, :func:`simulate_launch_recovery`),
+    instead of placed afloat at rest at its static draft.
     ``progress(runs_done, runs)`` (:data:`ProgressCallback`) is called at the start, every
     :data:`PROGRESS_PERIOD_S` while the kernel runs (when the count changed; from a watching
     thread, :class:`_RunWatch`) and at the end; it changes no result.
@@ -374,6 +380,8 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     recovery = operation == 'recovery'
     if recovery and (winch_starts_s is not None or entry_times_s is not None or config.sequence.timed_entry):
         raise ValueError('a recovery takes no winch starts or timed entry (recovery.hook_on_s sets its start)')
+    if initial_states is not None and (not recovery or len(initial_states) != n_runs):
+        raise ValueError('initial_states: one state per seed, for a recovery only')
     if recovery:
         run_start, ramp_on = recovery_run_start_s(config)
         timings = [LaunchTiming(run_start, config.recovery.hook_on_s, ramp_on)] * n_runs
@@ -395,6 +403,9 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
         if recovery:
             xs[r], ctls[r], peaks[r] = recovery_initial_state(config, p, timings[r].run_start_s,
                                                               timings[r].ramp_on)
+            if initial_states is not None:   # handed over: the kernel must not place it afloat
+                xs[r] = initial_states[r]
+                ctls[r, L.C_EQUILIBRATED] = 1.0
         else:
             xs[r], ctls[r], peaks[r] = initial_state(config, p, timings[r])
     if entry_times_s is not None and not config.sequence.timed_entry:
@@ -497,6 +508,9 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
         else:
             results.append(peak)
         last = results[-1]
+        if isinstance(last, LaunchResult):
+            last.final_state = xs[r].copy()
+            last.end_time_s = float(ctls[r, L.C_RUN_START] + peaks[r, L.K_STEPS] * p[L.P_DT])
         if recovery and isinstance(last, LaunchResult):
             last.recovery = recovery_outcome(config, sea, p, ctls[r], peaks[r], rao)
     return results
@@ -675,6 +689,39 @@ def simulate_recovery(config: LaunchConfig, sea: SeaState, seed: int, *,
                                                   operation='recovery')[0])
     result.wall_time_s = time.perf_counter() - started
     return result
+
+
+@dataclass
+class LaunchRecoveryResult:
+    """A launch and the recovery of the same craft in the same sea (:func:`simulate_launch_recovery`)."""
+
+    launch: LaunchResult
+    recovery: Optional[LaunchResult]   # None: the launch ended otherwise than released
+    hook_on_s: float                   # model time: the launch's end, where its state was handed over
+
+
+def simulate_launch_recovery(config: LaunchConfig, sea: SeaState, seed: int, *,
+                             output_rate_hz: Optional[float] = None) -> LaunchRecoveryResult:
+    """A launch, then the recovery of the same craft in the same sea (MODEL.md §13.4): one wave
+    realisation and the seed's FPSO motion and gusts (both functions of absolute model time)
+    for both runs. The launch runs to its end (``sequence.run_after_release_s`` after the
+    release, the craft motoring clear); there the recovery hooks on (``recovery.hook_on_s`` is
+    that moment, no time alongside), starting from the launch's final state as it is, so the
+    craft's position and velocity go on without a jump (docs/recovery.md). A launch that ends
+    otherwise than released has no recovery."""
+    started = time.perf_counter()
+    field = realise_waves(sea, seed, config.waves)
+    launch = simulate_launch(config, sea, seed, waves=field, output_rate_hz=output_rate_hz)
+    hook_on = launch.end_time_s
+    if launch.peaks.status != 'released' or launch.final_state is None:
+        return LaunchRecoveryResult(launch, None, hook_on)
+    handed = replace(config, recovery=replace(config.recovery, hook_on_s=hook_on, alongside_s=0.0))
+    recovery = cast(LaunchResult, simulate_ensemble(
+        handed, sea, [seed], waves=[field], output_rate_hz=output_rate_hz,
+        return_series=output_rate_hz is not None, operation='recovery',
+        initial_states=[launch.final_state])[0])
+    recovery.wall_time_s = time.perf_counter() - started - launch.wall_time_s
+    return LaunchRecoveryResult(launch, recovery, hook_on)
 
 
 def mechanical_energy_j(config: LaunchConfig, p: np.ndarray, x: np.ndarray) -> float:

@@ -298,3 +298,18 @@ def test_launch_then_recovery_in_one_sea_hands_the_craft_over_without_a_jump(des
             np.testing.assert_allclose(alone['time_s'][k:k + n], b['time_s'][:n], rtol=0, atol=1e-9)
             matches = np.allclose(alone['nock_z_m'][k:k + n], b['nock_z_m'][:n], rtol=0, atol=1e-9)
             assert matches == same, seed
+
+
+def test_simulate_operation_launch_recovery_json(capsys):
+    """`simulate --operation launch-recovery`: the recovery judged, the launch under launch_run,
+    hook-on where the launch ended (its winch start plus its simulated time)."""
+    status = cli.main(['simulate', '--operation', 'launch-recovery', '--hs', '0', '--tp', '8', '--json'],
+                      use_worker=False)
+    out = json.loads(capsys.readouterr().out)
+    assert status == 0
+    assert out['operation'] == 'launch-recovery' and out['status'] == 'recovered'
+    assert out['launch_run']['status'] == 'released' and out['launch_run']['judgement']['outcome'] == Level.GO
+    assert out['judgement']['outcome'] == Level.GO and out['recovery']['recontact_count'] == 0
+    config = load_launch_config('conventional')
+    assert out['hook_on_s'] == pytest.approx(config.sequence.winch_start_s - config.sequence.hang_s
+                                             + out['launch_run']['simulated_s'], abs=1e-3)

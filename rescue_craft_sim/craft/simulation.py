@@ -29,8 +29,8 @@ from rescue_craft_sim.craft.dynamics import layout as L
 from rescue_craft_sim.craft.dynamics.integrator import (CAPSIZED, DIVERGED, FENDER_LIMIT, HOOK_ABOVE_DAVIT,
                                   NO_WATER_CONTACT, NOT_RECOVERED, RECOVERED, RELEASED, RUNNING, advance,
                                   advance_ensemble)
-from rescue_craft_sim.craft.recovery import (RecoveryOutcome, recovery_initial_state, recovery_outcome,
-                                             recovery_run_start_s, set_recovery_parameters)
+from rescue_craft_sim.craft.recovery import (RecoveryOutcome, mean_wind_force_n, recovery_initial_state,
+                                             recovery_outcome, recovery_run_start_s, set_recovery_parameters)
 from rescue_craft_sim.vessel.fpso_motion import AnyRao, FpsoResponse, RigidMotion, fpso_rao_for, smooth_ramp
 from rescue_craft_sim.vessel.near_field import CraftWave, craft_wave, near_field_table
 from rescue_craft_sim.vessel.rao import RaoTable
@@ -705,13 +705,18 @@ def simulate_launch_recovery(config: LaunchConfig, sea: SeaState, seed: int, *,
     """A launch, then the recovery of the same craft in the same sea (MODEL.md §13.4): one wave
     realisation and the seed's FPSO motion and gusts (both functions of absolute model time)
     for both runs. The launch runs to its end (``sequence.run_after_release_s`` after the
-    release, the craft motoring clear); there the recovery hooks on (``recovery.hook_on_s`` is
-    that moment, no time alongside), starting from the launch's final state as it is, so the
-    craft's position and velocity go on without a jump (docs/recovery.md). A launch that ends
-    otherwise than released has no recovery."""
+    release); there the recovery hooks on (``recovery.hook_on_s`` is that moment, no time
+    alongside), starting from the launch's final state as it is, so the craft's position and
+    velocity go on without a jump (docs/recovery.md). The released craft, to be hooked on
+    again, does not motor clear: it lies alongside as a recovery's does (MODEL.md §13.1 step 1,
+    ``recovery.engine_hold``: the launch's sail-away thrust is the thrust that holds station
+    against the mean wind, else none). A launch that ends otherwise than released has no
+    recovery."""
     started = time.perf_counter()
     field = realise_waves(sea, seed, config.waves)
-    launch = simulate_launch(config, sea, seed, waves=field, output_rate_hz=output_rate_hz)
+    hold_n = -mean_wind_force_n(config, parameter_vector(config, 0.0), sea) if config.recovery.engine_hold else 0.0
+    alongside = replace(config, sequence=replace(config.sequence, sail_thrust_n=max(hold_n, 0.0)))
+    launch = simulate_launch(alongside, sea, seed, waves=field, output_rate_hz=output_rate_hz)
     hook_on = launch.end_time_s
     if launch.peaks.status != 'released' or launch.final_state is None:
         return LaunchRecoveryResult(launch, None, hook_on)

@@ -216,8 +216,12 @@ def print_json(obj: Any) -> None:
 OPERATIONS = ('launch', 'recovery')
 
 
-def add_operation_argument(parser: argparse.ArgumentParser, what: str) -> None:
+def add_operation_argument(parser: argparse.ArgumentParser, what: str, also: str = '') -> None:
     """``--operation launch|recovery`` (MODEL.md §13; docs/recovery.md); ``what``: what a
-    recovery does in this command."""
-    parser.add_argument('--operation', choices=OPERATIONS, default='launch',
-                        help=f'launch (default) or recovery: {what} (config/recovery.yaml, docs/recovery.md)')
+    recovery does in this command; ``also``: 'launch-recovery' and what it does, where a
+    command offers it."""
+    choices = OPERATIONS + (('launch-recovery',) if also else ())
+    parser.add_argument('--operation', choices=choices, default='launch',
+                        help=f'launch (default) or recovery: {what}'
+                             + (f'; launch-recovery: {also}' if also else '')
+                             + ' (config/recovery.yaml, docs/recovery.md)')

@@ -37,7 +37,9 @@ NUMERICS = 'rescue_craft_sim.craft.parameters:NumericsParameters'   # --dt and -
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.epilog = EPILOG
     parser.add_argument('--design', choices=DESIGNS, default='conventional')
-    add_operation_argument(parser, 'alongside, hook-on at recovery.hook_on_s, lift-off, hoisting, stowed')
+    add_operation_argument(parser, 'alongside, hook-on at recovery.hook_on_s, lift-off, hoisting, stowed',
+                           also='the launch, then the same craft recovered in the same sea, hooked on where '
+                                'the launch ended (judged: the recovery; the launch under launch_run)')
     add_sea_arguments(parser)
     add_direction_arguments(parser)
     parser.add_argument('--seed', type=SettingType(CommandOptions, 'seed'), default=1, metavar='K')
@@ -165,7 +167,13 @@ def _print_text(summary: dict, peaks, sea_name: str, wall_time_s: float) -> None
         te = summary['timed_entry']
         print(f'  timed entry: hold {te["hold_height_m"]:.2f} m above the water from {te["hold_reached_s"]:.1f} s, '
               f'pay out at {te["resume_s"]:.1f} s to enter at {te["entry_s"]:.1f} s (model time)')
-    if operation == 'recovery':
+    if 'launch_run' in summary:
+        first = summary['launch_run']
+        print(f'  launch: {first["status"]}, release {fmt(first["release_time_s"], "s")} after winch start, '
+              f'judged {first["judgement"]["outcome"] or first["judgement"]["reason"]}; '
+              + (f'hook-on at {summary["hook_on_s"]:.2f} s (model time), where the launch ended'
+                 if summary.get('recovery') else 'no recovery: the launch did not end released'))
+    if summary.get('recovery'):
         r = summary['recovery']
         print(f'  haul-in {fmt(r["lift_start_s"], "s")} after hook-on, lift-off {fmt(r["liftoff_s"], "s")} '
               f'(first {fmt(r["first_liftoff_s"], "s")}), hoisting {fmt(r["hoist_start_s"], "s")}, stowed '
@@ -222,7 +230,9 @@ def run(args: argparse.Namespace) -> int:
     # lazy: numpy and the core load when the command runs, never with the parser (test/test_cli.py)
     from rescue_craft_sim.decision.limits import judge_launch_summary, load_limit_policy
     from rescue_craft_sim.craft.parameters import load_launch_config
-    from rescue_craft_sim.craft.simulation import fore_aft_summary, simulate_launch, simulate_recovery
+    from rescue_craft_sim.craft.simulation import (fore_aft_summary, simulate_launch, simulate_launch_recovery,
+                                                   simulate_recovery)
+    import numpy as np
     sea = sea_from_args(args)
     overrides, limit_overrides = split_overrides(args.set)
     policy = load_limit_policy(args.limits, limit_overrides or None)  # before the run: a bad name is one line
@@ -242,19 +252,29 @@ def run(args: argparse.Namespace) -> int:
     rate_hz, stride = _series_rate(args, config.numerics.time_step_s)
     announce_compilation(NAME)   # input checked: the launch kernel runs next
     # the series is always made: the fore-aft swing (out of the plane) is computed from it
-    recovery = args.operation == 'recovery'
-    if recovery and config.sequence.timed_entry:
-        raise ValueError('--operation recovery: sequence.timed_entry is a launch option')
-    if recovery:
+    if args.operation != 'launch' and config.sequence.timed_entry:
+        raise ValueError(f'--operation {args.operation}: sequence.timed_entry is a launch option')
+    launch_run = None
+    if args.operation == 'recovery':
         result = simulate_recovery(config, sea, args.seed, output_rate_hz=rate_hz)
+    elif args.operation == 'launch-recovery':
+        both = simulate_launch_recovery(config, sea, args.seed, output_rate_hz=rate_hz)
+        launch_run = peaks_summary(both.launch.peaks, both.launch.wall_time_s)
+        launch_run['judgement'] = judge_launch_summary(both.launch.peaks, policy)
+        result = both.recovery if both.recovery is not None else both.launch
+        if both.recovery is not None and both.launch.series is not None and result.series is not None:
+            # one series: the launch's, then the recovery's from the step after hook-on
+            result.series = {k: np.concatenate([both.launch.series[k], v[1:]]) for k, v in result.series.items()}
     else:
         result = simulate_launch(config, sea, args.seed, output_rate_hz=rate_hz)
     summary = peaks_summary(result.peaks, result.wall_time_s)
-    if recovery:
-        summary['operation'] = 'recovery'
-        assert result.recovery is not None
-        summary['recovery'] = {k: (v if not isinstance(v, float) else _g(v))
-                               for k, v in result.recovery.to_dict().items()}
+    if args.operation != 'launch':
+        summary['operation'] = args.operation
+        summary['recovery'] = None if result.recovery is None else {
+            k: (v if not isinstance(v, float) else _g(v)) for k, v in result.recovery.to_dict().items()}
+    if launch_run is not None:
+        summary['launch_run'] = launch_run
+        summary['hook_on_s'] = _g(both.hook_on_s) if both.recovery is not None else None
     summary['sea_state'] = sea_to_dict(sea)
     summary['directions'] = directions_summary(config)
     if result.peaks.valid and result.series is not None:

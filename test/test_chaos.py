@@ -18,7 +18,7 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.supervisor.chaos import (MALFORMED, AdvisorySeen, FaultRecord, Trace, check_bags,
+from rescue_craft_sim.supervisor.chaos import (ACTIONS, CHAOS_NODES, MALFORMED, AdvisorySeen, FaultRecord, Trace, check_bags,
                                                check_flat_memory, check_fresh_after_recovery, check_malformed_refused,
                                                check_no_go_on_old_motion, check_stale_on_motion_loss, evaluate,
                                                fault_schedule, format_table, read_trace_lines)
@@ -35,9 +35,12 @@ def test_the_schedule_is_seeded_deals_what_it_must_first_and_keeps_a_quiet_end()
     assert one[-1].at_s <= 1800.0 - 60.0
     assert all(3.0 <= f.stop_s <= 10.0 for f in one if f.action == 'stop')
     # the deck: every node killed and stopped, and the malformed burst, before any repeats
+    deck_size = len(CHAOS_NODES) * len(ACTIONS) + 1
+    assert deck_size == 21   # ten targets (bridge_alerts and ship_sensors among them), two actions, the burst
     deck = fault_schedule(5, 10000.0, 10.0, 10.0, first_at_s=10.0)
-    pairs = [(f.node, f.action) for f in deck[:17]]
-    assert len(set(pairs)) == 17 and MALFORMED in pairs
+    pairs = [(f.node, f.action) for f in deck[:deck_size]]
+    assert len(set(pairs)) == deck_size and MALFORMED in pairs
+    assert {'bridge_alerts', 'ship_sensors'} <= {node for node, _ in pairs}
     with pytest.raises(ValueError, match='not a chaos target'):
         fault_schedule(1, 100.0, 10.0, 20.0, must=[('graph_driver', 'kill')])
 

@@ -12,7 +12,13 @@
 - which predictions run: never on stale data, one at a time (a request while one runs
   queues one more), on parameter changes that alter the prediction;
 - a crashed prediction -> NO-GO (fail safe: never a silent GO);
-- STALE on stale data, an outage, a shutdown; the heartbeat.
+- STALE on stale data, an outage, a shutdown; the heartbeat;
+- the motion input's faults: more than one publisher on a motion topic, or the ship
+  sensors' own word on their motion (:func:`input_fault`), STALE;
+- what follows each advisory, in a worker of its own (:mod:`rescue_craft_sim.live.follow_up`):
+  the recovery advisory (``recovery_advisory``,
+  :mod:`rescue_craft_sim.live.recovery_advisory`) and the lee advice (``davits``,
+  ``heading_control``, :mod:`rescue_craft_sim.live.lee_advice`).
 
 The core reads the time from an injected :class:`~rescue_craft_sim.live.clock.Clock` (ROS
 time stamps and judges the data; steady time paces the publication and, so that a stopped
@@ -38,9 +44,10 @@ from rescue_craft_sim.craft.parameters import DESIGNS, load_launch_config
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
 from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec, schema_names
+from rescue_craft_sim.live.follow_up import FollowUpState, run_follow_up_job
 from rescue_craft_sim.live.lee_advice import (HEADING_INPUTS, LAUNCH_SIDE_ONLY, NO_HEADING_CONTROL,
-                                              WAVE_DIRECTION_INPUTS, LeeAdviceState, LeeJob, LeePlan, lee_plan,
-                                              run_lee_job)
+                                              WAVE_DIRECTION_INPUTS, LeeAdviceState, LeeJob, LeePlan, lee_plan)
+from rescue_craft_sim.live.recovery_advisory import RecoveryAdvisoryState, RecoveryJob
 from rescue_craft_sim.live.sea_input import (DIRECTION_PARAMETER_NAMES, SEA_PARAMETER_NAMES, direction_overrides,
                                              sea_from_parameters)
 from rescue_craft_sim.live.stages import FRESH_REASON, AdvisoryPublication, progress_placeholder, progress_shown
@@ -50,6 +57,7 @@ from rescue_craft_sim.settings.config_io import (choice, config_dir, flag, from_
 from rescue_craft_sim.vessel.plausibility import MotionBounds, load_motion_bounds
 
 NAME = 'launch_advisor'
+RECOVERY_OFF_REASON = 'STALE: no recovery advisory (recovery_advisory: false)'
 SEA_STATE_INPUTS = ('topic', 'parameters')
 PREDICTION_PARAMETERS = frozenset({'design', 'n_runs', 'source'})
 """Parameters whose change asks for a new prediction (with the sea parameters)."""
@@ -77,6 +85,9 @@ class AdvisorNodeSettings:
     wave_direction_input: str = choice('none', WAVE_DIRECTION_INPUTS, 'the wave direction the lee advice is judged '
                                        'on: none (STALE: never a GO on the default direction) or parameters (the '
                                        'direction parameters: a radar, a forecast or the crew set them)')
+    # the recovery advisory (MODEL.md §13.3, docs/recovery.md): off unless asked
+    recovery_advisory: bool = flag(False, 'also judge a recovery after each advisory (the same sea, seeds and '
+                                   'policy) and publish it on recovery_advisory')
 
 
 NODE_SETTINGS_NAMES = tuple(f.name for f in fields(AdvisorNodeSettings))
@@ -105,6 +116,16 @@ def lee_state(node_settings: AdvisorNodeSettings, launch_side: str) -> Optional[
     return LeeAdviceState(plan, heading_input=node_settings.heading_input, heading_deg=node_settings.heading_deg,
                           heading_stale_after_s=node_settings.heading_stale_after_s,
                           wave_direction_input=node_settings.wave_direction_input)
+
+
+def input_fault(publishers: Mapping[str, Sequence[str]], sensor_fault: Optional[str]) -> Optional[str]:
+    """The motion input's fault (None: none): more than one publisher on a motion topic (which
+    one is the FPSO cannot be told), else the ship sensors' own word on their motion."""
+    crowded = [(topic, nodes) for topic, nodes in publishers.items() if len(nodes) > 1]
+    if crowded:
+        topic, nodes = crowded[0]
+        return f'{len(nodes)} publishers on {topic} ({", ".join(sorted(nodes))}): the FPSO motion source is ambiguous'
+    return sensor_fault or None
 
 
 def node_params_path() -> Path:
@@ -178,10 +199,11 @@ class PredictionJob:
 class PredictionJobs(Protocol):
     """Where the core's predictions run (the node: its worker process). The core submits a
     job and, at each check, collects what finished and the latest job's progress. With the lee
-    advice asked for, :class:`~rescue_craft_sim.live.lee_advice.LeeJob` too (negative ids: the
+    advice or the recovery advisory asked for, :class:`~rescue_craft_sim.live.lee_advice.LeeJob`
+    and :class:`~rescue_craft_sim.live.recovery_advisory.RecoveryJob` too (negative ids: the
     node runs them in a worker of their own, so that they never queue a prediction)."""
 
-    def submit(self, job: 'PredictionJob | LeeJob') -> None: ...
+    def submit(self, job: 'PredictionJob | LeeJob | RecoveryJob') -> None: ...
 
     def finished(self) -> Sequence[Tuple[int, Any]]:
         """(job id, Advisory / LeeAdvice or the exception it raised) of each job finished since asked."""
@@ -192,9 +214,11 @@ class PredictionJobs(Protocol):
 
 @dataclass
 class AdvisorStep:
-    """What one event makes the node publish (in order): the advisories, then the lee advice."""
+    """What one event makes the node publish (in order): the advisories, then the recovery
+    advisory and the lee advice."""
     sent: List[Sent] = field(default_factory=list)
     lee: List[Advisory] = field(default_factory=list)
+    recovery: List[Advisory] = field(default_factory=list)
 
     @property
     def advisories(self) -> List[Advisory]:
@@ -236,9 +260,11 @@ class AdvisorCore:
         self.last_prediction: Optional[Advisory] = None   # the latest published one with its ensemble
         self._out: List[Sent] = []
         self._lee_out: List[Advisory] = []
+        self._recovery_out: List[Advisory] = []
         self._launch_side = launch_side
         self.lee = lee_state(node_settings, self.launch_side) if lee_asked(node_settings) else None
-        self._lee_submitted = 0
+        self.recovery = RecoveryAdvisoryState() if node_settings.recovery_advisory else None
+        self._follow_up_submitted = 0
 
     # -------------------------------------------------------------------- set-up
     def _make_advisor(self, settings: AdvisorSettings, design: str, launch_config: Any = None) -> LaunchAdvisor:
@@ -284,50 +310,69 @@ class AdvisorCore:
     def _step(self) -> AdvisorStep:
         sent, self._out = self._out, []
         lee, self._lee_out = self._lee_out, []
-        return AdvisorStep(sent, lee)
+        recovery, self._recovery_out = self._recovery_out, []
+        return AdvisorStep(sent, lee, recovery)
 
     def _send(self, advisory: Advisory, heartbeat: bool = False) -> None:
         self._out.append(Sent(advisory, heartbeat))
-        if self.lee is not None:   # after the advisory, never before it
-            if self.lee.after_advisory(advisory, heartbeat, self._lee_inputs()):
-                self._submit_lee(advisory)
-            self._send_lee(force=True)   # with every advisory: a reader times it out like the advisory
+        # after the advisory, never before it: the recovery (a verdict) first, then the lee advice
+        for state in self._follow_ups():
+            if state.after_advisory(advisory, heartbeat, self._follow_up_inputs(state)):
+                self._submit_follow_up(state, advisory)
+            self._send_follow_up(state, force=True)   # with every advisory: a reader times it out like it
 
-    # -------------------------------------------------------------------- the lee advice
-    def _lee_inputs(self) -> Tuple[Any, ...]:
-        """What the alternatives depend on (the advice for equal inputs holds for the next advisory)."""
-        assert self.lee is not None
+    # -------------------------------------------------------------------- what follows the advisory
+    def _follow_ups(self) -> List[FollowUpState]:
+        return [state for state in (self.recovery, self.lee) if state is not None]
+
+    def _follow_up_inputs(self, state: FollowUpState) -> Tuple[Any, ...]:
+        """What ``state``'s job depends on (its outcome for equal inputs holds for the next advisory)."""
         directions = tuple(sorted((self._directions or {}).items()))
-        return (self.advisor.design, directions, self.advisor.sea, self.settings.seed, self.settings.n_runs,
-                self.lee.plan, self.launch_side)
+        inputs = (self.advisor.design, directions, self.advisor.sea, self.settings.seed, self.settings.n_runs)
+        return inputs + ((state.plan, self.launch_side) if isinstance(state, LeeAdviceState) else ())
 
-    def _submit_lee(self, advisory: Advisory) -> None:
-        """The alternatives for ``advisory``: in the lee worker (the node), or at once (the harness)."""
-        assert self.lee is not None
-        self._lee_submitted += 1
-        job = LeeJob.of(-self._lee_submitted, self.advisor, advisory, self.lee.plan, self.launch_side)
-        self.lee.started(job.job_id, self._lee_inputs())
+    def _submit_follow_up(self, state: FollowUpState, advisory: Advisory) -> None:
+        """``state``'s job for ``advisory``: in the follow-up worker (the node), or at once (the harness)."""
+        self._follow_up_submitted += 1
+        job_id = -self._follow_up_submitted
+        job: 'LeeJob | RecoveryJob' = (LeeJob.of(job_id, self.advisor, advisory, state.plan, self.launch_side)
+                                       if isinstance(state, LeeAdviceState) else RecoveryJob.of(job_id, self.advisor))
+        state.started(job.job_id, self._follow_up_inputs(state))
         if self.jobs is None:
             try:
-                outcome: Any = run_lee_job(job)
-            except Exception as error:  # noqa: BLE001 - said on the topic (STALE), never a silent GO
+                outcome: Any = run_follow_up_job(job)
+            except Exception as error:  # noqa: BLE001 - said on the topic (STALE / NO-GO), never a silent GO
                 outcome = error
-            self.lee.finished(job.job_id, outcome)
+            state.finished(job.job_id, outcome)
         else:
             self.jobs.submit(job)
 
-    def _send_lee(self, force: bool = False) -> None:
-        if self.lee is None:
-            return
-        status = self.lee.changed(self.clock.now_s(), self.clock.steady_s(), force=force)
+    def _send_follow_up(self, state: FollowUpState, force: bool = False) -> None:
+        status = state.changed(self.clock.now_s(), self.clock.steady_s(), force=force)
         if status is not None:
-            self._lee_out.append(status)
+            (self._lee_out if state is self.lee else self._recovery_out).append(status)
+
+    def _send_follow_ups(self) -> None:
+        for state in self._follow_ups():
+            self._send_follow_up(state)
+
+    def _follow_up_finished(self, job_id: int, outcome: Any) -> None:
+        for state in self._follow_ups():
+            if job_id in state.running:
+                state.finished(job_id, outcome)
+
+    def _catch_up(self, state: FollowUpState, current: Optional[Advisory]) -> None:
+        """A new follow-up state: judged at once for the current advisory, if there is a valid one."""
+        if current is not None and current.level != Level.STALE and state.after_advisory(
+                current, False, self._follow_up_inputs(state)):
+            self._submit_follow_up(state, current)
+        self._send_follow_up(state)
 
     def on_heading(self, heading_deg: float) -> AdvisorStep:
         """A true heading (deg) from ``fpso/heading``."""
         if self.lee is not None:
             self.lee.on_heading(heading_deg, self.clock.steady_s())
-            self._send_lee()
+            self._send_follow_up(self.lee)
         return self._step()
 
     # -------------------------------------------------------------------- events
@@ -346,8 +391,11 @@ class AdvisorCore:
                           for name in LEE_SETTINGS_NAMES)
         self.node_settings = node_settings
         self._parameter_sea = sea
+        recovery_changed = node_settings.recovery_advisory != (self.recovery is not None)
         if lee_changed:
             self._new_lee_state()
+        if recovery_changed:
+            self._new_recovery_state()
         if design_changed:
             self.advisor = self._make_advisor(settings, node_settings.design)
         else:
@@ -365,10 +413,19 @@ class AdvisorCore:
         if self.lee is None:
             return
         self.lee.heading = heading
-        if current is not None and current.level != Level.STALE and self.lee.after_advisory(
-                current, False, self._lee_inputs()):
-            self._submit_lee(current)
-        self._send_lee()
+        self._catch_up(self.lee, current)
+
+    def _new_recovery_state(self) -> None:
+        """``recovery_advisory`` switched: on, judged for the current advisory; off, a last STALE
+        (the topic is latched: it must not keep showing the last GO)."""
+        current = self.publication.current if self.recovery is None else self.recovery.advisory
+        if not self.node_settings.recovery_advisory:
+            self.recovery = None
+            now_s = self.clock.now_s()
+            self._recovery_out.append(Advisory(Level.STALE, RECOVERY_OFF_REASON, {'operation': 'recovery'}, now_s))
+            return
+        self.recovery = RecoveryAdvisoryState()
+        self._catch_up(self.recovery, current)
 
     def on_motion(self, t_s: float, displacement: Any, velocity: Any, acceleration: Any) -> None:
         """One FPSO CoG sample, judged against the ROS clock (none before the first /clock:
@@ -393,6 +450,17 @@ class AdvisorCore:
         """An input fault (e.g. several publishers on a motion topic: STALE) or None."""
         self.advisor.motion.input_fault = fault
 
+    def on_motion_sources(self, publishers: Mapping[str, Sequence[str]],
+                          sensor_fault: Optional[str]) -> Tuple[bool, Optional[str]]:
+        """The motion topics' publishers (topic -> node names) and the ship sensors' own motion
+        fault (None: none said): the input fault they make (:func:`input_fault`), and whether
+        it changed."""
+        fault = input_fault(publishers, sensor_fault)
+        changed = fault != self.advisor.motion.input_fault
+        if changed:
+            self.on_input_fault(fault)
+        return changed, fault
+
     def on_check(self) -> AdvisorStep:
         """The check timer: STALE or the fresh placeholder (and a prediction then), the
         predictions that finished, the latest one's progress, the heartbeat."""
@@ -403,9 +471,8 @@ class AdvisorCore:
         started = self._request() if result.predict else False
         if self.jobs is not None:
             for job_id, outcome in self.jobs.finished():
-                if job_id < 0:   # a lee job's
-                    if self.lee is not None:
-                        self.lee.finished(job_id, outcome)
+                if job_id < 0:   # a follow-up's (the lee advice, the recovery advisory)
+                    self._follow_up_finished(job_id, outcome)
                 elif isinstance(outcome, BaseException):
                     self._failed(job_id, outcome)
                 else:
@@ -418,7 +485,7 @@ class AdvisorCore:
         beat = self.publication.heartbeat(now_s)
         if beat is not None:
             self._send(beat, heartbeat=True)
-        self._send_lee()   # a lee job done, an input gone old
+        self._send_follow_ups()   # a follow-up job done, an input gone old
         return self._step()
 
     def on_start(self) -> AdvisorStep:

@@ -2,7 +2,8 @@
 reach, judged after each advisory for the heading held, on the ``lee_advice`` topic.
 
 Pure core (no rclpy): :class:`LeeAdviceState` is what :class:`~rescue_craft_sim.live.advisor.AdvisorCore`
-keeps; :func:`judge_lee` is the job the node's lee worker runs. The judging is
+keeps; :func:`judge_lee` is the job the node's follow-up worker runs
+(:meth:`LeeJob.run`; the shared rules: :mod:`rescue_craft_sim.live.follow_up`). The judging is
 :func:`rescue_craft_sim.decision.lee.lee_advice`'s, the offline ``predict --sides both
 --heading-offsets`` one, on the advisor's own launch model, sea, seeds and policy: every
 alternative an ensemble judged by the §8 policy, never a guess. The launch held is the advisory
@@ -33,7 +34,7 @@ from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, stamp_te
 from rescue_craft_sim.decision.lee import Alternative, LeeAdvice, lee_advice, published_alternative, wrap_deg
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.prediction import ensemble_seeds
-from rescue_craft_sim.live.stages import FRESH_REASON, is_fresh_reason
+from rescue_craft_sim.live.follow_up import FollowUpState
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.settings.choices import MAX_HEADING_OFFSET_DEG
 from rescue_craft_sim.settings.topics import FPSO_HEADING
@@ -216,77 +217,36 @@ class LeeJob:
         return cls(job_id, advisory, plan, launch_side, advisor.launch_config, advisor.sea, settings.seed,
                    settings.n_runs, advisor.policy, settings.workers, advisor.simulate)
 
-
-def run_lee_job(job: LeeJob) -> LeeAdvice:
-    """The lee worker's job (a module function: it pickles by name)."""
-    return judge_lee(job)
+    def run(self) -> LeeAdvice:
+        return judge_lee(self)
 
 
-class LeeAdviceState:
-    """The lee advice's rules (module doc) on the advisor's clocks: ``steady_s`` ages the
-    heading. :meth:`after_advisory` hears each advisory sent and says whether a job is due;
-    :meth:`status` is what the topic carries now; :meth:`changed` what to publish."""
+class LeeAdviceState(FollowUpState):
+    """The lee advice's rules (module doc; the shared ones are :class:`FollowUpState`'s) on the
+    advisor's clocks: ``steady_s`` ages the heading. :meth:`after_advisory` hears each advisory
+    sent and says whether a job is due; :meth:`status` is what the topic carries now;
+    :meth:`changed` what to publish."""
 
     def __init__(self, plan: LeePlan, *, heading_input: str, heading_deg: float, heading_stale_after_s: float,
                  wave_direction_input: str) -> None:
+        super().__init__()
         self.plan = plan
         self.heading_input = heading_input
         self.fixed_heading_deg = heading_deg
         self.heading_stale_after_s = heading_stale_after_s
         self.wave_direction_input = wave_direction_input
-        self.advisory: Optional[Advisory] = None      # the advisory the advice is for (None: no valid one)
-        self.advisory_stale_reason = 'no advisory yet'
-        self.inputs: Any = None                        # the current advisory's inputs
-        self.advice: Optional[LeeAdvice] = None
-        self.advice_inputs: Any = None                 # the inputs the advice held was judged for
-        self.failure: Optional[str] = None             # the current inputs' job failed
-        self.running: Dict[int, Any] = {}              # lee job id -> the inputs it judges
         self.heading: Optional[Tuple[float, float]] = None   # (true heading deg, steady s received)
-        self._published: Optional[Tuple[str, str, Tuple[Tuple[str, str], ...]]] = None
-        self.last: Optional[Advisory] = None
-        self.jobs_done = 0
-        self.last_job_wall_s = float('nan')
+
+    @property
+    def advice(self) -> Optional[LeeAdvice]:
+        """The advice judged for ``outcome_inputs``."""
+        return self.outcome
+
+    def job_wall_s(self, outcome: Any) -> float:
+        # the ensembles' own wall time (the held launch was not run again)
+        return sum(a.prediction.wall_time_s for a in outcome.sides + outcome.headings if a.prediction is not None)
 
     # ------------------------------------------------------------------ inputs
-    def after_advisory(self, advisory: Advisory, heartbeat: bool, inputs: Any = None) -> bool:
-        """An advisory sent, predicted from ``inputs`` (what the alternatives depend on: the
-        launch model, sea, seeds, plan; compared with ==): True when a job is due, i.e. a new,
-        valid advisory whose inputs neither the advice held nor a running job has judged. The
-        alternatives come from the sea state, not from the motion window, so the advice for
-        the same inputs holds for the next advisory too (only the held launch changes)."""
-        if advisory.level == Level.STALE:
-            self.advisory = None
-            # the placeholder's progress (every tenth of the ensemble) is the advisory's to show
-            reason = FRESH_REASON if is_fresh_reason(advisory.reason) else advisory.reason
-            self.advisory_stale_reason = reason.removeprefix('STALE: ')
-            return False
-        if heartbeat or (self.advisory is not None and advisory == self.advisory):
-            return False
-        self.advisory = advisory
-        if inputs != self.inputs:
-            self.inputs, self.failure = inputs, None
-        return self.advice_inputs != inputs and inputs not in self.running.values()
-
-    def started(self, job_id: int, inputs: Any) -> None:
-        self.running[job_id] = inputs
-
-    def finished(self, job_id: int, outcome: Any) -> None:
-        """A lee job's outcome: its advice (kept only while its inputs are still the current
-        ones), or the exception it raised."""
-        if job_id not in self.running:
-            return
-        inputs = self.running.pop(job_id)
-        if inputs != self.inputs:
-            return   # an older sea's, design's or plan's
-        self.jobs_done += 1
-        if isinstance(outcome, BaseException):
-            self.failure = f'{type(outcome).__name__}: {outcome}'
-            return
-        self.advice, self.advice_inputs = outcome, inputs
-        # the ensembles' own wall time (the held launch was not run again)
-        self.last_job_wall_s = sum(a.prediction.wall_time_s for a in outcome.sides + outcome.headings
-                                   if a.prediction is not None)
-
     def on_heading(self, heading_deg: float, steady_s: float) -> None:
         """A true heading (deg) from ``fpso/heading``, received at ``steady_s``."""
         if math.isfinite(heading_deg):
@@ -315,35 +275,21 @@ class LeeAdviceState:
         return None
 
     # ------------------------------------------------------------------ output
-    def status(self, now_s: float, steady_s: float) -> Advisory:
-        """The lee advice now (ROS time ``now_s``)."""
-        base = {'davits': ','.join(self.plan.sides),
+    def base_values(self) -> Dict[str, str]:
+        return {'davits': ','.join(self.plan.sides),
                 'heading_offsets_deg': ','.join(f'{o:+g}' for o in self.plan.offsets_deg)}
-        if self.advisory is None:
-            return Advisory(Level.STALE, f'STALE: the advisory is STALE ({self.advisory_stale_reason})', base, now_s)
-        missing = self.missing_input(steady_s)
-        if missing is not None:
-            return Advisory(Level.STALE, missing, base, now_s)
-        stamp = stamp_text(self.advisory.stamp_s)
-        if self.failure is not None:
-            return Advisory(Level.STALE, f'STALE: lee advice failed ({self.failure})',
-                            {**base, 'advisory_stamp_s': stamp, 'error': self.failure}, now_s)
-        if self.advice is None or self.advice_inputs != self.inputs:
-            count = self.plan.ensembles
-            return Advisory(Level.STALE, f'{RUNNING_PREFIX}: {count} ensemble{"" if count == 1 else "s"} after the '
-                            f'{self.advisory.level} advisory', {**base, 'advisory_stamp_s': stamp}, now_s)
+
+    def failed(self, values: Dict[str, str], now_s: float) -> Advisory:
+        return Advisory(Level.STALE, f'STALE: lee advice failed ({self.failure})', values, now_s)
+
+    def running_reason(self) -> str:
+        assert self.advisory is not None
+        count = self.plan.ensembles
+        return f'{RUNNING_PREFIX}: {count} ensemble{"" if count == 1 else "s"} after the {self.advisory.level} advisory'
+
+    def judged(self, now_s: float, steady_s: float) -> Advisory:
+        assert self.advice is not None and self.advisory is not None
         advice = with_held(self.advice, self.advisory)
         values = advice_values(advice, self.heading_deg(steady_s))
         values['lee_wall_s'] = f'{self.last_job_wall_s:.3f}'
         return Advisory(best_level(advice), advice.sentence(), values, now_s)
-
-    def changed(self, now_s: float, steady_s: float, force: bool = False) -> Optional[Advisory]:
-        """The status when it differs from the last one published (or ``force``: a heartbeat)."""
-        status = self.status(now_s, steady_s)
-        key = (status.level, status.reason, tuple(sorted(status.values.items())))
-        if not force and key == self._published:
-            return None
-        self._published = key
-        self.last = status
-        return status
-

@@ -27,6 +27,7 @@ LAUNCH_EVENTS = 'launch/events'
 LIMIT_STATUS = 'limit_status'
 ADVISORY = 'advisory'
 LEE_ADVICE = 'lee_advice'
+RECOVERY_ADVISORY = 'recovery_advisory'
 WAVE_RADAR_SCAN = 'wave_radar/scan'
 LAUNCH_WINDOW = 'launch_window'
 # the session's

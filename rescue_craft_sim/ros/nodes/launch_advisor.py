@@ -42,7 +42,9 @@ from std_srvs.srv import Trigger
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor
 from rescue_craft_sim.live.advisor import (NAME, AdvisorCore, AdvisorStep, PredictionJob, advisor_directions,
                                            advisor_lee_plan, advisor_parameters, parameter_schemas)
-from rescue_craft_sim.live.lee_advice import LeeJob, davits_problem, davits_text, heading_control_problem, run_lee_job
+from rescue_craft_sim.live.follow_up import run_follow_up_job
+from rescue_craft_sim.live.lee_advice import LeeJob, davits_problem, davits_text, heading_control_problem
+from rescue_craft_sim.live.recovery_advisory import RecoveryJob
 from rescue_craft_sim.settings import topics
 from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
@@ -55,7 +57,7 @@ from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 from rescue_craft_sim.ros.prediction_worker import PredictionWorker, predict_in_worker
 
 PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
-LEE_WORKER_NICENESS = 15   # the lee advice yields the CPU to the advisory's own prediction
+LEE_WORKER_NICENESS = 15   # the lee advice and the recovery yield the CPU to the advisory's own prediction
 
 
 
@@ -97,12 +99,12 @@ class WorkerJobs:
 
     def __init__(self, log: Any) -> None:
         self.worker = PredictionWorker()
-        self.lee_worker: Optional[PredictionWorker] = None   # made for the first lee job
+        self.lee_worker: Optional[PredictionWorker] = None   # made for the first follow-up job (lee, recovery)
         self._futures: Dict[int, Future] = {}     # job id -> its prediction in the worker
         self._log = log
 
-    def submit(self, job: 'PredictionJob | LeeJob') -> None:
-        if isinstance(job, LeeJob):
+    def submit(self, job: 'PredictionJob | LeeJob | RecoveryJob') -> None:
+        if isinstance(job, (LeeJob, RecoveryJob)):
             self._submit_lee(job)
             return
         try:
@@ -117,15 +119,16 @@ class WorkerJobs:
         if self.lee_worker is None:
             self.lee_worker = PredictionWorker(niceness=LEE_WORKER_NICENESS)
 
-    def _submit_lee(self, job: LeeJob) -> None:
-        """A lee job in a worker of its own, so that it never queues the next prediction."""
+    def _submit_lee(self, job: 'LeeJob | RecoveryJob') -> None:
+        """A follow-up job (the lee advice, the recovery) in a worker of its own, so that it
+        never queues the next prediction."""
         self.warm_lee_worker()
         assert self.lee_worker is not None
         try:
-            future = self.lee_worker.submit(run_lee_job, job)
+            future = self.lee_worker.submit(run_follow_up_job, job)
         except BrokenProcessPool:
             self.lee_worker = PredictionWorker(niceness=LEE_WORKER_NICENESS)
-            future = self.lee_worker.submit(run_lee_job, job)
+            future = self.lee_worker.submit(run_follow_up_job, job)
         self._futures[job.job_id] = future
 
     def kill(self) -> None:
@@ -143,7 +146,7 @@ class WorkerJobs:
                 continue
             error = future.exception()
             if error is not None:
-                self._log.error(f'{"lee advice" if job_id < 0 else "prediction"} crashed: '
+                self._log.error(f'{"follow-up job" if job_id < 0 else "prediction"} crashed: '
                                 f'{type(error).__name__}: {error}')
                 if isinstance(error, BrokenProcessPool):
                     if job_id < 0:
@@ -172,9 +175,11 @@ class LaunchAdvisorNode(Node):
         self._pub_advisory = self.create_publisher(DiagnosticStatus, 'advisory', qos.advisory_qos())
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
         self._pub_lee = self.create_publisher(DiagnosticStatus, topics.LEE_ADVICE, qos.LATCHED)
+        self._pub_recovery = self.create_publisher(DiagnosticStatus, topics.RECOVERY_ADVISORY, qos.LATCHED)
         self.publisher_counts: Dict[str, int] = {}
         self._last_level: Optional[str] = None
         self._last_lee: Optional[Tuple[str, str]] = None
+        self._last_recovery: Optional[Tuple[str, str]] = None
         self._core: AdvisorCore   # made by _apply, at start-up
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self.progress = SimProgressReporter(self)
@@ -209,7 +214,7 @@ class LaunchAdvisorNode(Node):
                 self.get_logger().info('design changed: the motion window starts again')
             self._run(self._core.on_parameters(settings, node_settings, sea, changed, directions))
         self._core_timers.sync(self._core.timers())   # made again only when their period changed
-        if self._core.lee is not None:
+        if self._core.lee is not None or self._core.recovery is not None:
             self._jobs.warm_lee_worker()
 
     @property
@@ -284,16 +289,11 @@ class LaunchAdvisorNode(Node):
         self._publishers_checked = time.monotonic()
         publishers = self._motion.publishers()
         self.publisher_counts = {topic: len(nodes) for topic, nodes in publishers.items()}
-        crowded = [(topic, nodes) for topic, nodes in publishers.items() if len(nodes) > 1]
-        fault = (None if not crowded else (
-            f'{len(crowded[0][1])} publishers on {crowded[0][0]} ({", ".join(sorted(crowded[0][1]))}): '
-            'the FPSO motion source is ambiguous')) or self._motion.sensor_fault
-        if fault != self._core.advisor.motion.input_fault:
-            if fault is not None:
-                self.get_logger().warning(f'input fault: {fault}')
-            else:
-                self.get_logger().info('input fault cleared: one publisher per motion topic')
-            self._core.on_input_fault(fault)
+        changed, fault = self._core.on_motion_sources(publishers, self._motion.sensor_fault)
+        if changed and fault is not None:
+            self.get_logger().warning(f'input fault: {fault}')
+        elif changed:
+            self.get_logger().info('input fault cleared: one publisher per motion topic')
 
     def request_prediction(self) -> bool:
         """Start a prediction in the worker process (or queue one after the running one)."""
@@ -302,15 +302,24 @@ class LaunchAdvisorNode(Node):
         return self._core.latest_job_id != submitted
 
     def _run(self, step: AdvisorStep) -> None:
-        """Publish what the core said, in order: the advisories, then the lee advice."""
+        """Publish what the core said, in order: the advisories, then the recovery advisory and
+        the lee advice."""
         for sent in step.sent:
             self._send(sent.advisory)
+        for status in step.recovery:
+            self._pub_recovery.publish(conversions.advisory_to_status(status, f'{status_name(self)}/recovery',
+                                                                      status.values.get('design', '')))
+            self._last_recovery = self._log_change('recovery advisory', status, self._last_recovery)
         for status in step.lee:
             self._pub_lee.publish(conversions.advisory_to_status(status, f'{status_name(self)}/lee',
                                                                  status.values.get('davits', '')))
-            if (status.level, status.reason) != self._last_lee:   # logged on change, published with each advisory
-                self._last_lee = (status.level, status.reason)
-                self.get_logger().info(f'lee advice {status.level}: {status.reason}')
+            self._last_lee = self._log_change('lee advice', status, self._last_lee)
+
+    def _log_change(self, what: str, status: Advisory, last: Optional[Tuple[str, str]]) -> Tuple[str, str]:
+        """Logged on change (published with each advisory)."""
+        if (status.level, status.reason) != last:
+            self.get_logger().info(f'{what} {status.level}: {status.reason}')
+        return (status.level, status.reason)
 
     # outputs -------------------------------------------------------------------------
     def _send(self, advisory: Advisory) -> None:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from nmea_reference import parse_strictly
-from rescue_craft_sim.live.bridge_alerts import (BridgeAlerts, BridgeAlertSettings, advisory_priority,
+from rescue_craft_sim.live.bridge_alerts import (ALERTS, BridgeAlerts, BridgeAlertSettings, advisory_priority,
                                                  window_priority)
 from rescue_craft_sim.nmea.alert_sentences import acn_sentence
 from rescue_craft_sim.nmea.sentences import format_sentence, split_datagram
@@ -196,3 +196,21 @@ def test_a_better_side_or_heading_is_a_caution_and_a_stale_or_silent_advice_rect
     alerts.tick(0.4)
     alerts.tick(10.0)   # the advice silent past input_timeout_s: STALE, the caution rectified
     assert alerts.alert('lee_advice').state == 'N'
+
+
+def test_a_recovery_caution_or_no_go_is_a_caution_with_its_own_identifier():
+    alerts = core()
+    assert alerts.update('recovery_advisory', 'GO', 'GO: every criterion below its trigger', 0.0, {}) == []
+    assert alerts.update('recovery_advisory', 'STALE', 'STALE: recovery advisory running', 0.1, {}) == []
+    lines = alerts.update('recovery_advisory', 'NO-GO', 'NO-GO: accel_y_launch (recovery: ...)', 0.2, {})
+    alf = alf_fields(lines)
+    assert (alf.priority, alf.state, alf.alert_id, alf.text) == ('C', 'A', '10005', 'Recovery NO-GO')
+    assert alf_fields(alerts.update('recovery_advisory', 'CAUTION', 'CAUTION: ...', 0.3, {})).text == \
+        'Recovery CAUTION'
+    assert alf_fields(alerts.update('recovery_advisory', 'STALE', 'STALE: the advisory is STALE (...)', 0.4,
+                                    {})).state == 'N'   # the Launch alert says when the advisor is STALE
+    alerts.update('recovery_advisory', 'NO-GO', 'NO-GO: ...', 0.5, {})
+    alerts.tick(0.6)
+    alerts.tick(10.0)   # silent past input_timeout_s: STALE, the caution rectified
+    assert alerts.alert('recovery_advisory').state == 'N'
+    assert len({d.identifier for d in ALERTS}) == len(ALERTS)

@@ -550,3 +550,38 @@ def test_the_lee_advice_is_shown_with_each_side_and_heading_and_stale_with_the_a
     view.on_advisory('NO-GO', 'NO-GO: accel_y_splash ...', values('NO-GO'))
     lee = view.snapshot(60.0)['lee_advice']
     assert lee['level'] == 'STALE' and lee['stale_reason'].startswith('lee advice silent for 2.5 s')
+
+
+def test_the_recovery_advisory_is_shown_and_stale_with_the_advisory(policy):
+    clock = Clock()
+    view = BridgeView(policy, heartbeat_timeout_s=2.0, steady=clock)
+    assert view.snapshot(60.0)['recovery_advisory'] is None   # none published: no card
+    view.on_advisory('GO', 'GO: every criterion below its trigger', values('GO'))
+    reason = 'NO-GO: accel_y_launch (recovery: horizontal acceleration, hoisting beside the hull) ...'
+    view.on_recovery_advisory('NO-GO', reason, {**values('NO-GO'), 'operation': 'recovery',
+                                                 'recovery.runs_with_recontact': '3',
+                                                 'recovery.runs_with_liftoff_snap': '1',
+                                                 'recovery.dnv_hoist_outruns_water': 'false'})
+    shown = view.snapshot(60.0)['recovery_advisory']
+    assert (shown['level'], shown['reason'], shown['stale_reason']) == ('NO-GO', reason, '')
+    assert (shown['runs_with_recontact'], shown['runs_with_liftoff_snap']) == ('3', '1')
+    assert shown['limiting']['criterion'] == limiting_probability('NO-GO', values('NO-GO'))['criterion']
+    json.dumps(view.snapshot(60.0))
+    # a recovery GO is never shown beside a STALE advisory
+    view.on_recovery_advisory('GO', 'GO: every criterion below its trigger', values('GO'))
+    view.on_advisory('STALE', 'STALE: last valid FPSO motion sample is 2.0 s old', values('STALE'))
+    shown = view.snapshot(60.0)['recovery_advisory']
+    assert (shown['level'], shown['stale_reason'], shown['reason'], shown['limiting']) == \
+        ('STALE', 'advisory STALE', '', None)
+    view.on_advisory('GO', 'GO: every criterion below its trigger', values('GO'))
+    assert view.snapshot(60.0)['recovery_advisory']['level'] == 'GO'
+    clock.t += 2.5   # the recovery silent (the advisory beats on)
+    view.on_advisory('GO', 'GO: every criterion below its trigger', values('GO'))
+    shown = view.snapshot(60.0)['recovery_advisory']
+    assert shown['level'] == 'STALE' and shown['stale_reason'].startswith('recovery advisory silent for 2.5 s')
+    view.on_recovery_advisory('STALE', 'STALE: recovery advisory running: an ensemble of recoveries after the '
+                              'GO advisory', {})
+    assert view.snapshot(60.0)['recovery_advisory']['stale_reason'].startswith('recovery advisory running')
+    view.on_recovery_advisory('GO', 'GO', values('GO'), malformed=True)   # unreadable: STALE, counted
+    assert view.snapshot(60.0)['recovery_advisory']['level'] == 'STALE'
+    assert view.snapshot(60.0)['malformed']['recovery_advisory'] == 1

@@ -56,6 +56,11 @@ without middleware or a browser:
   the lee side, and each side's and heading's level (with the true heading to steer); STALE with
   the reason whenever the advisory shown is STALE, the advice is silent for
   ``heartbeat_timeout_s`` (it is re-published with every advisory) or says STALE itself.
+- **Recovery advisory** (when ``recovery_advisory`` is published: the advisor's
+  ``recovery_advisory: true``): may the craft be recovered in the sea now, its level, reason
+  and limiting criterion, with the re-contacts and snaps after lift-off its ensemble saw;
+  STALE by the lee advice's rules (the advisory shown STALE, silent, or STALE itself): a
+  recovery GO is never shown beside a STALE advisory.
 - **Probabilities** are written once, in per cent with the decimals of the advisory's
   reasons (:func:`rescue_craft_sim.decision.advisory.format_probability`; the bounds'
   confidence level as the reasons write it, ``format_confidence``): the page shows the
@@ -265,6 +270,7 @@ class BridgeView:
     _rejected_accel: int = 0
     _malformed: Dict[str, int] = field(default_factory=lambda: {topics.ADVISORY: 0, topics.LAUNCH_WINDOW: 0})
     _lee: Optional[_Received] = None
+    _recovery: Optional[_Received] = None
     _scene: Optional[SceneBuilder] = None
     _scene_received: Dict[str, float] = field(default_factory=dict)   # topic -> steady s of the last pose
 
@@ -368,21 +374,46 @@ class BridgeView:
         """A ``lee_advice`` status as read; ``malformed`` as for advisories."""
         self._lee = self._received(topics.LEE_ADVICE, level, reason, values, malformed)
 
+    def on_recovery_advisory(self, level: str, reason: str, values: Mapping[str, str],
+                             malformed: bool = False) -> None:
+        """A ``recovery_advisory`` status as read; ``malformed`` as for advisories."""
+        self._recovery = self._received(topics.RECOVERY_ADVISORY, level, reason, values, malformed)
+
+    def _follow_up_level(self, received: _Received, what: str) -> Tuple[str, str]:
+        """(level, why STALE) of what follows the advisory (the lee advice, the recovery):
+        STALE with the advisory shown, when silent for ``heartbeat_timeout_s`` (it is
+        re-published with every advisory) or when it says STALE itself."""
+        silent_s = self.steady() - received.received_steady_s
+        if self.shown_level()[0] == Level.STALE:
+            return Level.STALE, 'advisory STALE'
+        if silent_s > self.heartbeat_timeout_s:
+            return Level.STALE, f'{what} silent for {silent_s:.1f} s (> {self.heartbeat_timeout_s:g} s)'
+        if received.level == Level.STALE:
+            return Level.STALE, _strip_stale(received.reason)
+        return received.level, ''
+
+    def shown_recovery(self) -> Optional[Dict[str, object]]:
+        """The recovery advisory on screen (module doc); None: none received."""
+        recovery = self._recovery
+        if recovery is None:
+            return None
+        level, why = self._follow_up_level(recovery, 'recovery advisory')
+        values = recovery.values
+        judged = level != Level.STALE
+        return {'level': level, 'stale_reason': why, 'reason': recovery.reason if judged else '',
+                'limiting': limiting_probability(level, values) if judged else None,
+                'runs': (f'{values["n_valid"]}/{values["n_runs"]}' if judged and 'n_valid' in values
+                         and 'n_runs' in values else None),
+                'runs_with_recontact': values.get('recovery.runs_with_recontact') if judged else None,
+                'runs_with_liftoff_snap': values.get('recovery.runs_with_liftoff_snap') if judged else None,
+                'dnv_hoist_outruns_water': values.get('recovery.dnv_hoist_outruns_water') if judged else None}
+
     def shown_lee(self) -> Optional[Dict[str, object]]:
         """The lee advice on screen (module doc); None: none received."""
         lee = self._lee
         if lee is None:
             return None
-        silent_s = self.steady() - lee.received_steady_s
-        level: str
-        if self.shown_level()[0] == Level.STALE:
-            level, why = Level.STALE, 'advisory STALE'
-        elif silent_s > self.heartbeat_timeout_s:
-            level, why = Level.STALE, f'lee advice silent for {silent_s:.1f} s (> {self.heartbeat_timeout_s:g} s)'
-        elif lee.level == Level.STALE:
-            level, why = Level.STALE, _strip_stale(lee.reason)
-        else:
-            level, why = lee.level, ''
+        level, why = self._follow_up_level(lee, 'lee advice')
         values = lee.values
         judged = [] if level == Level.STALE else _lee_judged(values)
         return {'level': level, 'stale_reason': why, 'advice': '' if level == Level.STALE else lee.reason,
@@ -412,7 +443,7 @@ class BridgeView:
         """Take over what ``other`` received (a view rebuilt for new settings keeps its data)."""
         for name in ('_advisory', '_advisor_alive', '_advisor_writers', '_phase', '_phase_steady_s',
                      '_window', '_window_alive', '_window_writers', '_accel', '_rejected_accel', '_malformed',
-                     '_scene', '_scene_received', '_lee'):
+                     '_scene', '_scene_received', '_lee', '_recovery'):
             setattr(self, name, getattr(other, name))
 
     # output ------------------------------------------------------------------------------
@@ -642,6 +673,7 @@ class BridgeView:
             'phase_s_ago': (now - self._phase_steady_s) if self._phase_steady_s is not None else None,
             'launch_window': window,
             topics.LEE_ADVICE: self.shown_lee(),   # 'lee_advice'
+            topics.RECOVERY_ADVISORY: self.shown_recovery(),   # 'recovery_advisory'
             'side_view': self._side_view_or_why(level),
             'malformed': dict(self._malformed),
             'accel': {

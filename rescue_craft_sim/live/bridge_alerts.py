@@ -20,7 +20,10 @@ Priorities (docs/bridge_alerts.md has the reasoning):
 - the lee advice (``lee_advice``: another davit or heading better than the launch held) →
   caution, titled with the level it reaches and described by the advice ("NO-GO now on the
   port davit; GO on the starboard davit"); nothing better, or the advice STALE → normal (the
-  advisory's own alert says when the advisor is silent or STALE).
+  advisory's own alert says when the advisor is silent or STALE);
+- the recovery advisory (``recovery_advisory``) CAUTION or NO-GO → caution (the craft may not
+  come back in this sea: awareness before a launch, no action on one); GO, or STALE → normal
+  (the advisory's own alert says when the advisor is silent or STALE).
 
 States (:data:`rescue_craft_sim.nmea.alert_sentences.ALERT_STATES`):
 
@@ -51,7 +54,7 @@ from rescue_craft_sim.nmea.alert_sentences import (AlertReport, alc_sentences, a
 from rescue_craft_sim.nmea.sentences import SentenceError, datagram, next_line_count, parse_sentence, split_datagram
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.settings.config_io import ParameterError, choice, integer, num, text
-from rescue_craft_sim.settings.topics import ADVISORY, LAUNCH_WINDOW, LEE_ADVICE
+from rescue_craft_sim.settings.topics import ADVISORY, LAUNCH_WINDOW, LEE_ADVICE, RECOVERY_ADVISORY
 
 FRAMINGS = ('plain', 'iec61162-450')
 LOWERING_PHASES = ('lowering', 'splash_zone')
@@ -69,7 +72,8 @@ SHIP_SENSORS = 'ship_sensors'   # the alert of the ship_sensors node's status
 ALERTS = (AlertDefinition(ADVISORY, 10001, 'Launch'),
           AlertDefinition(LAUNCH_WINDOW, 10002, 'Window'),
           AlertDefinition(SHIP_SENSORS, 10003, 'Sensors'),
-          AlertDefinition(LEE_ADVICE, 10004, 'Lee'))
+          AlertDefinition(LEE_ADVICE, 10004, 'Lee'),
+          AlertDefinition(RECOVERY_ADVISORY, 10005, 'Recovery'))
 """This system's alerts (manufacturer-specific identifiers, qualified by ``mnemonic``)."""
 
 
@@ -147,6 +151,11 @@ def lee_priority(level: str, better: bool) -> Optional[str]:
     return 'C' if better and level != Level.STALE else None
 
 
+def recovery_priority(level: str) -> Optional[str]:
+    """A recovery judged CAUTION or NO-GO: a caution (awareness); GO or STALE: none."""
+    return 'C' if level in (Level.CAUTION, Level.NO_GO) else None
+
+
 @dataclass
 class AlertState:
     definition: AlertDefinition
@@ -199,7 +208,7 @@ class BridgeAlerts:
     def update(self, key: str, level: str, reason: str, now_s: float,
                values: Optional[Dict[str, str]] = None) -> List[str]:
         """A new level of input ``key`` (``advisory``, ``launch_window``, ``ship_sensors``,
-        ``lee_advice`` with its ``values``): the ALF to send."""
+        ``lee_advice`` with its ``values``, ``recovery_advisory``): the ALF to send."""
         if key == LEE_ADVICE:
             self._lee_better = lee_better(level, (values or {}).get('held_level'))
         self._heard_s[key] = now_s
@@ -219,6 +228,8 @@ class BridgeAlerts:
             priority = window_priority(level)
         elif key == LEE_ADVICE:
             priority = lee_priority(level, self._lee_better)
+        elif key == RECOVERY_ADVISORY:
+            priority = recovery_priority(level)
         else:
             priority = sensors_priority(level)
         alert = self._alerts[key]
@@ -281,7 +292,7 @@ class BridgeAlerts:
             self._started_s = now_s
         limit = self.settings.input_timeout_s
         out: List[str] = []
-        for key in (ADVISORY, LAUNCH_WINDOW, SHIP_SENSORS, LEE_ADVICE):
+        for key in (ADVISORY, LAUNCH_WINDOW, SHIP_SENSORS, LEE_ADVICE, RECOVERY_ADVISORY):
             heard = self._heard_s.get(key, self._started_s if key == ADVISORY else None)
             if heard is None or now_s - heard <= limit or self._levels.get(key) == Level.STALE and \
                     self._reasons.get(key, '').startswith('STALE: no '):

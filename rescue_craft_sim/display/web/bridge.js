@@ -175,6 +175,32 @@
       + (j.heading_deg ? ', steer ' + j.heading_deg + '\u00b0' : '')).join(' \u00b7 ');
   }
 
+  // The recovery advisory (launch_advisor recovery_advisory): never shown valid beside a STALE advisory.
+  function setRecovery(r, advisoryLevel) {
+    $('recovery-card').hidden = !r;
+    if (!r) { return; }
+    let level = LEVELS.indexOf(r.level) < 0 ? 'STALE' : r.level;
+    let why = r.stale_reason || (level === 'STALE' ? 'not valid' : '');
+    if (level !== 'STALE' && advisoryLevel === 'STALE') { level = 'STALE'; why = 'advisory STALE'; }
+    $('recovery').textContent = level === 'STALE' ? 'STALE: ' + why : r.reason || level;
+    $('recovery').dataset.level = level;
+    const detail = [];
+    if (level !== 'STALE') {
+      if (r.runs) { detail.push(r.runs + ' recoveries'); }
+      if (r.runs_with_recontact !== null && r.runs_with_recontact !== undefined) {
+        detail.push('re-contact in ' + r.runs_with_recontact);
+      }
+      if (r.runs_with_liftoff_snap !== null && r.runs_with_liftoff_snap !== undefined) {
+        detail.push('snap after lift-off in ' + r.runs_with_liftoff_snap);
+      }
+      if (r.dnv_hoist_outruns_water) {
+        detail.push(r.dnv_hoist_outruns_water === 'true' ? 'the hoist outruns the water (DNV)'
+          : 're-contact expected (DNV)');
+      }
+    }
+    $('recovery-detail').textContent = detail.join(' \u00b7 ');
+  }
+
   function render(state) {
     const shown = setLevel(state.level, state.stale_reason);
     let reason = state.reason || '';
@@ -194,6 +220,7 @@
       ? 'no launch/phase received' : 'since ' + secs(state.phase_s_ago);
     setWindow(state.launch_window, shown);
     setLee(state.lee_advice, shown);
+    setRecovery(state.recovery_advisory, shown);
     $('history').textContent = state.accel.history_s.toFixed(0);
     drawAccel(state.accel);
     drawSide(state.side_view);
@@ -459,6 +486,7 @@
           'STALE');
       }
       if (lastState && lastState.lee_advice) { setLee({ level: 'STALE', stale_reason: why }, 'STALE'); }
+      if (lastState && lastState.recovery_advisory) { setRecovery({ level: 'STALE', stale_reason: why }, 'STALE'); }
       setConnection(false, 'no updates');
     }
   }, 500);

@@ -125,10 +125,9 @@ class BridgeDisplayNode(Node):
             WINDOW_QOS,
             event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_window_liveliness,
                                                        matched=self._on_window_matched))
-        self.create_subscription(
-            DiagnosticStatus, topics.LEE_ADVICE,
-            guarded(self, topics.LEE_ADVICE, self._on_lee, lambda why: self._on_unusable(topics.LEE_ADVICE, why)),
-            qos.LATCHED)
+        for topic, take in ((topics.LEE_ADVICE, self._on_lee), (topics.RECOVERY_ADVISORY, self._on_recovery)):
+            self.create_subscription(DiagnosticStatus, topic,
+                                     guarded(self, topic, take, self._unusable_callback(topic)), qos.LATCHED)
         self.create_subscription(String, 'launch/phase', self._on_phase, qos.EVENTS)
         self.create_subscription(AccelStamped, 'craft/accel', self._on_accel, ACCEL_QOS)
         for topic, kind, take, profile in ((topics.FPSO_ODOM, Odometry, 'on_fpso_odom', qos.SENSOR),
@@ -192,12 +191,20 @@ class BridgeDisplayNode(Node):
         with self._lock:
             self._current_view().on_lee_advice(level, reason, values, malformed=bool(problem))
 
+    def _on_recovery(self, msg: DiagnosticStatus) -> None:
+        level, reason, values, problem = self._read(msg, topics.RECOVERY_ADVISORY)
+        with self._lock:
+            self._current_view().on_recovery_advisory(level, reason, values, malformed=bool(problem))
+
+    def _unusable_callback(self, what: str) -> Any:
+        return lambda why: self._on_unusable(what, why)
+
     def _on_unusable(self, what: str, reason: str) -> None:
         """A message whose handling failed: STALE with the reason, counted (never the last level)."""
         with self._lock:
             view = self._current_view()
-            take = {'advisory': view.on_advisory, topics.LEE_ADVICE: view.on_lee_advice}.get(what,
-                                                                                        view.on_launch_window)
+            take = {'advisory': view.on_advisory, topics.LEE_ADVICE: view.on_lee_advice,
+                    topics.RECOVERY_ADVISORY: view.on_recovery_advisory}.get(what, view.on_launch_window)
             take('STALE', f'STALE: {reason}', {}, malformed=True)
 
     def _on_liveliness(self, info) -> None:

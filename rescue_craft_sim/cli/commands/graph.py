@@ -118,6 +118,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     lee.add_argument('--heading-control', type=heading_control_option, default=None, metavar='N|none',
                      help='launch_advisor also judges the heading offsets every 15 deg within +-N deg '
                           '(e.g. 30: -30, -15, +15, +30) on each davit judged')
+    parser.add_argument('--recovery-advisory', action='store_true',
+                        help='launch_advisor also judges a recovery after each advisory (MODEL.md §13.3; the same '
+                             'sea, seeds and policy): recovery_advisory, printed as RECOVERY')
     parser.add_argument('--launch-side', choices=LAUNCH_SIDES, default=None,
                         help="the davit's side (default: config/fpso.yaml, port); frames stay REP-103")
     parser.add_argument('--namespace', default='', metavar='NS',
@@ -264,6 +267,8 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
             params['launch_advisor']['davits'] = args.davits
         if args.heading_control is not None:
             params['launch_advisor']['heading_control'] = args.heading_control
+    if args.recovery_advisory:
+        params['launch_advisor']['recovery_advisory'] = True
     if args.launch_side is not None:   # every node that maps motion messages onto the model plane
         for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor', 'wave_radar', 'launch_window',
                      'bag_recorder', 'scene'):   # (bridge_display is not a graph node: give it the side yourself)

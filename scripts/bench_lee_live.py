@@ -15,13 +15,9 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
-
-from diagnostic_msgs.msg import DiagnosticStatus
 
 from rescue_craft_sim.live.lee_advice import lee_plan
-from rescue_craft_sim.ros import conversions, qos
-from rescue_craft_sim.ros.testing import GraphUnderTest, StillFpso
+from rescue_craft_sim.ros.testing import GraphUnderTest, first_judged_after_advisory
 from rescue_craft_sim.settings import topics
 
 
@@ -37,25 +33,13 @@ def main() -> None:
     args = parser.parse_args()
     plan = lee_plan(args.davits, args.heading_control, 'port')
     with GraphUnderTest(args.domain_id) as g:
-        g.start('launch_advisor', {'n_runs': args.runs, 'period_s': 3600.0, 'sea_state': args.sea_state,
-                                   'sea_state_input': 'parameters', 'direction_deg': args.wave_dir,
-                                   'davits': args.davits, 'heading_control': args.heading_control,
-                                   'wave_direction_input': 'parameters', 'launch_side': 'port'})
-        seen = {'advisory': [], 'lee': []}
-        for topic, key, profile in ((topics.ADVISORY, 'advisory', qos.advisory_qos()),
-                                    (topics.LEE_ADVICE, 'lee', qos.LATCHED)):
-            g.node.create_subscription(DiagnosticStatus, topic, lambda m, k=key: seen[k].append(
-                (time.monotonic(), conversions.status_to_advisory_fields(m))), profile)
-        fpso = StillFpso(g)
-        g.wait_for_subscriber(topics.FPSO_ODOM)
-
-        def judged(key):
-            return [(t, f) for t, f in seen[key] if f[0] != 'STALE']
-
-        started = time.monotonic()
-        fpso.until(lambda: judged('lee'), args.timeout, 'the first lee advice')
-        advised_at, (level, _reason, _values) = judged('advisory')[0]
-        lee_at, (lee_level, lee_reason, values) = judged('lee')[0]
+        first = first_judged_after_advisory(
+            g, {'n_runs': args.runs, 'period_s': 3600.0, 'sea_state': args.sea_state, 'sea_state_input': 'parameters',
+                'direction_deg': args.wave_dir, 'davits': args.davits, 'heading_control': args.heading_control,
+                'wave_direction_input': 'parameters', 'launch_side': 'port'}, topics.LEE_ADVICE, args.timeout)
+        started = first['started']
+        advised_at, (level, _reason, _values) = first['advisory']
+        lee_at, (lee_level, lee_reason, values) = first['follow_up']
         print(f'launch_advisor, sea state {args.sea_state}, sea from {args.wave_dir:g} deg, {args.runs} runs per '
               f'ensemble; lee: davits {",".join(plan.sides)}, offsets {list(plan.offsets_deg)} '
               f'({plan.ensembles} ensemble{"" if plan.ensembles == 1 else "s"})')

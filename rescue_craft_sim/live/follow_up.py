@@ -20,16 +20,45 @@ and what an outcome shows (:meth:`~FollowUpState.judged`).
 """
 from __future__ import annotations
 
-from typing import Any, Dict, Optional, Protocol, Tuple
+from dataclasses import dataclass
+from typing import Any, Callable, Dict, Optional, Protocol, Tuple
 
-from rescue_craft_sim.decision.advisory import Advisory, stamp_text
+from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, stamp_text
 from rescue_craft_sim.decision.levels import Level
+from rescue_craft_sim.decision.prediction import ensemble_seeds
 from rescue_craft_sim.live.stages import FRESH_REASON, is_fresh_reason
+from rescue_craft_sim.sea.sea_states import SeaState
+
+
+@dataclass(frozen=True)
+class AdvisorEnsemble:
+    """What a follow-up's ensembles run on: the advisor's design, launch model, sea, seeds and
+    policy (not its motion window: a follow-up is judged from the sea state)."""
+    design: str
+    launch_config: Any
+    sea: SeaState
+    seed: int
+    n_runs: int
+    policy: Any
+    workers: int = 0
+    simulate: Optional[Callable[..., Any]] = None
+
+    @classmethod
+    def of(cls, advisor: LaunchAdvisor) -> 'AdvisorEnsemble':
+        settings = advisor.settings
+        return cls(advisor.design, advisor.launch_config, advisor.sea, settings.seed, settings.n_runs,
+                   advisor.policy, settings.workers, advisor.simulate)
+
+    @property
+    def seeds(self) -> Tuple[int, ...]:
+        return ensemble_seeds(self.seed, self.n_runs)
 
 
 class FollowUpJob(Protocol):
     """A follow-up's job (pickled to the node's follow-up worker): negative ``job_id``."""
-    job_id: int
+
+    @property
+    def job_id(self) -> int: ...
 
     def run(self) -> Any: ...
 

@@ -28,14 +28,12 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, stamp_text
 from rescue_craft_sim.decision.lee import Alternative, LeeAdvice, lee_advice, published_alternative, wrap_deg
 from rescue_craft_sim.decision.levels import Level
-from rescue_craft_sim.decision.prediction import ensemble_seeds
-from rescue_craft_sim.live.follow_up import FollowUpState
-from rescue_craft_sim.sea.sea_states import SeaState
+from rescue_craft_sim.live.follow_up import AdvisorEnsemble, FollowUpState
 from rescue_craft_sim.settings.choices import MAX_HEADING_OFFSET_DEG
 from rescue_craft_sim.settings.topics import FPSO_HEADING
 from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES
@@ -143,12 +141,14 @@ def judge_lee(job: 'LeeJob') -> LeeAdvice:
     """The alternatives for ``job.advisory`` (what the advisor published): the other davit and
     every heading offset, each an ensemble on the advisor's seeds, sea and policy, from the sea
     state (a window of measured FPSO motion says nothing about another side or heading)."""
-    config = job.launch_config   # on the launch side the node maps messages with
+    ensemble = job.ensemble
+    config = ensemble.launch_config   # on the launch side the node maps messages with
     if config.fpso.launch_side != job.launch_side:
         config = dataclasses.replace(config, fpso=dataclasses.replace(config.fpso, launch_side=job.launch_side))
-    return lee_advice(config, job.sea, ensemble_seeds(job.seed, job.n_runs), job.policy,
+    return lee_advice(config, ensemble.sea, ensemble.seeds, ensemble.policy,
                       published_alternative(config, job.advisory), both_sides=len(job.plan.sides) > 1,
-                      heading_offsets_deg=job.plan.offsets_deg, simulate=job.simulate, workers=job.workers or None)
+                      heading_offsets_deg=job.plan.offsets_deg, simulate=ensemble.simulate,
+                      workers=ensemble.workers or None)
 
 
 def _alternative_values(prefix: str, alternative: Alternative, lee: Optional[str],
@@ -195,27 +195,18 @@ def best_level(advice: LeeAdvice) -> Level:
 
 @dataclass(frozen=True)
 class LeeJob:
-    """The alternatives to judge for ``advisory`` (in the node's lee worker): the advisor's
-    launch model, sea, seeds and policy, not its motion window (the alternatives do not use
-    it); ``job_id`` negative (the predictions' ids are positive)."""
+    """The alternatives to judge for ``advisory`` (in the node's follow-up worker) on the
+    advisor's ensemble; ``job_id`` negative (the predictions' ids are positive)."""
     job_id: int
     advisory: Advisory
     plan: LeePlan
     launch_side: str
-    launch_config: Any
-    sea: SeaState
-    seed: int
-    n_runs: int
-    policy: Any
-    workers: int = 0
-    simulate: Optional[Callable[..., Any]] = None
+    ensemble: AdvisorEnsemble
 
     @classmethod
     def of(cls, job_id: int, advisor: LaunchAdvisor, advisory: Advisory, plan: LeePlan,
            launch_side: str) -> 'LeeJob':
-        settings = advisor.settings
-        return cls(job_id, advisory, plan, launch_side, advisor.launch_config, advisor.sea, settings.seed,
-                   settings.n_runs, advisor.policy, settings.workers, advisor.simulate)
+        return cls(job_id, advisory, plan, launch_side, AdvisorEnsemble.of(advisor))
 
     def run(self) -> LeeAdvice:
         return judge_lee(self)

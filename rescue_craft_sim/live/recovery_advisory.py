@@ -24,13 +24,12 @@ The rules (the shared ones: :mod:`rescue_craft_sim.live.follow_up`):
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Callable, Dict, Optional
+from typing import Any, Dict
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, advisory_from_prediction, stamp_text
 from rescue_craft_sim.decision.levels import Level
-from rescue_craft_sim.decision.prediction import ensemble_seeds, predict_launch
-from rescue_craft_sim.live.follow_up import FollowUpState
-from rescue_craft_sim.sea.sea_states import SeaState
+from rescue_craft_sim.decision.prediction import predict_launch
+from rescue_craft_sim.live.follow_up import AdvisorEnsemble, FollowUpState
 
 OPERATION = 'recovery'
 RUNNING_PREFIX = 'STALE: recovery advisory running'
@@ -38,23 +37,14 @@ RUNNING_PREFIX = 'STALE: recovery advisory running'
 
 @dataclass(frozen=True)
 class RecoveryJob:
-    """The recovery to judge (in the node's follow-up worker): the advisor's launch model,
-    sea, seeds and policy; ``job_id`` negative (the predictions' ids are positive)."""
+    """The recovery to judge (in the node's follow-up worker) on the advisor's ensemble;
+    ``job_id`` negative (the predictions' ids are positive)."""
     job_id: int
-    design: str
-    launch_config: Any
-    sea: SeaState
-    seed: int
-    n_runs: int
-    policy: Any
-    workers: int = 0
-    simulate: Optional[Callable[..., Any]] = None
+    ensemble: AdvisorEnsemble
 
     @classmethod
     def of(cls, job_id: int, advisor: LaunchAdvisor) -> 'RecoveryJob':
-        settings = advisor.settings
-        return cls(job_id, advisor.design, advisor.launch_config, advisor.sea, settings.seed, settings.n_runs,
-                   advisor.policy, settings.workers, advisor.simulate)
+        return cls(job_id, AdvisorEnsemble.of(advisor))
 
     def run(self) -> Advisory:
         return judge_recovery(self)
@@ -66,13 +56,13 @@ def judge_recovery(job: RecoveryJob) -> Advisory:
     DNV lift-off cross-check) in ``recovery.*`` values."""
     # lazy: the recovery's module loads numpy and the kernel's helpers only in the worker
     from rescue_craft_sim.craft.recovery import recovery_ensemble_summary
-    prediction = predict_launch(job.launch_config, job.sea, ensemble_seeds(job.seed, job.n_runs), job.policy,
-                                design=job.design, workers=job.workers or None, simulate=job.simulate,
-                                operation=OPERATION)
+    e = job.ensemble
+    prediction = predict_launch(e.launch_config, e.sea, e.seeds, e.policy, design=e.design,
+                                workers=e.workers or None, simulate=e.simulate, operation=OPERATION)
     summary = recovery_ensemble_summary(prediction.recovery) if prediction.recovery else {'n_runs': 0}
-    extra = {'operation': OPERATION, 'sea_state': job.sea.name}
+    extra = {'operation': OPERATION, 'sea_state': e.sea.name}
     extra.update({f'recovery.{key}': _text(value) for key, value in summary.items()})
-    return advisory_from_prediction(prediction, job.policy, 0.0, extra)
+    return advisory_from_prediction(prediction, e.policy, 0.0, extra)
 
 
 def _text(value: Any) -> str:

@@ -208,3 +208,33 @@ class StillFpso:
         while not condition():
             assert time.monotonic() < deadline, f'timed out after {timeout_s} s waiting for {what}'
             self.step()
+
+
+def first_judged_after_advisory(graph: GraphUnderTest, parameters: Mapping[str, Any], topic: str,
+                                timeout_s: float) -> Dict[str, Any]:
+    """Start launch_advisor with ``parameters``, feed it a still FPSO, and wait for the first
+    judged (not STALE) status on ``topic`` (what follows the advisory: ``lee_advice``,
+    ``recovery_advisory``). Returns ``started`` (monotonic s of the first motion sample),
+    ``advisory`` and ``follow_up``: (monotonic s received, (level, reason, values)) of the
+    first judged advisory and of the first judged ``topic`` status (the benchmarks' figures)."""
+    # lazy: the message modules load with the helper, not with this module
+    from diagnostic_msgs.msg import DiagnosticStatus
+
+    from rescue_craft_sim.ros import conversions, qos
+    from rescue_craft_sim.settings import topics
+    graph.start('launch_advisor', dict(parameters))
+    seen: Dict[str, List[Any]] = {'advisory': [], 'follow_up': []}
+    def keeper(key: str) -> Callable[[Any], None]:
+        return lambda message: seen[key].append((time.monotonic(), conversions.status_to_advisory_fields(message)))
+
+    for name, key, profile in ((topics.ADVISORY, 'advisory', qos.advisory_qos()), (topic, 'follow_up', qos.LATCHED)):
+        graph.node.create_subscription(DiagnosticStatus, name, keeper(key), profile)
+    fpso = StillFpso(graph)
+    graph.wait_for_subscriber(topics.FPSO_ODOM)
+
+    def judged(key: str) -> List[Any]:
+        return [(t, f) for t, f in seen[key] if f[0] != 'STALE']
+
+    started = time.monotonic()
+    fpso.until(lambda: bool(judged('follow_up')), timeout_s, f'the first judged {topic}')
+    return {'started': started, 'advisory': judged('advisory')[0], 'follow_up': judged('follow_up')[0]}

@@ -160,12 +160,17 @@
   }
 
   // The lee advice (launch_advisor davits / heading_control): never shown valid beside a STALE advisory.
+  // [level, why STALE] of what follows the advisory (lee, recovery): STALE beside a STALE advisory.
+  function followUpLevel(f, advisoryLevel) {
+    const level = LEVELS.indexOf(f.level) < 0 ? 'STALE' : f.level;
+    if (level !== 'STALE' && advisoryLevel === 'STALE') { return ['STALE', 'advisory STALE']; }
+    return [level, f.stale_reason || (level === 'STALE' ? 'not valid' : '')];
+  }
+
   function setLee(l, advisoryLevel) {
     $('lee-card').hidden = !l;
     if (!l) { return; }
-    let level = LEVELS.indexOf(l.level) < 0 ? 'STALE' : l.level;
-    let why = l.stale_reason || (level === 'STALE' ? 'not valid' : '');
-    if (level !== 'STALE' && advisoryLevel === 'STALE') { level = 'STALE'; why = 'advisory STALE'; }
+    const [level, why] = followUpLevel(l, advisoryLevel);
     // the best level a davit or heading reaches, then the advice (the advisory above stays the verdict)
     $('lee').textContent = level === 'STALE' ? 'STALE: ' + why : level + ' reachable: ' + (l.advice || '');
     $('lee').dataset.level = level;
@@ -179,9 +184,7 @@
   function setRecovery(r, advisoryLevel) {
     $('recovery-card').hidden = !r;
     if (!r) { return; }
-    let level = LEVELS.indexOf(r.level) < 0 ? 'STALE' : r.level;
-    let why = r.stale_reason || (level === 'STALE' ? 'not valid' : '');
-    if (level !== 'STALE' && advisoryLevel === 'STALE') { level = 'STALE'; why = 'advisory STALE'; }
+    const [level, why] = followUpLevel(r, advisoryLevel);
     $('recovery').textContent = level === 'STALE' ? 'STALE: ' + why : r.reason || level;
     $('recovery').dataset.level = level;
     const detail = [];

@@ -2,7 +2,8 @@
 
 Wraps :class:`rescue_craft_sim.live.bridge_alerts.BridgeAlerts` (priorities, states, the ACN
 rules and the sentences live there). Subscribes ``advisory``, ``launch_window``,
-``ship_sensors/status``, ``lee_advice`` and ``recovery_advisory`` (DiagnosticStatus, latched) and ``launch/phase`` (String, EVENTS);
+``ship_sensors/status``, ``lee_advice`` and ``recovery_advisory`` (DiagnosticStatus, latched)
+and ``launch/phase`` (String, EVENTS);
 sends ALF on every change, ALC every ``alert_list_period_s`` and HBT every
 ``heartbeat_period_s`` over UDP to ``destination_host``:``destination_port`` (127.0.0.1 by
 default; plain sentences, or ``framing: iec61162-450``); receives ACN on ``listen_host``:

@@ -125,9 +125,9 @@ class BridgeDisplayNode(Node):
             WINDOW_QOS,
             event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_window_liveliness,
                                                        matched=self._on_window_matched))
-        for topic, take in ((topics.LEE_ADVICE, self._on_lee), (topics.RECOVERY_ADVISORY, self._on_recovery)):
+        for topic, callback in ((topics.LEE_ADVICE, self._on_lee), (topics.RECOVERY_ADVISORY, self._on_recovery)):
             self.create_subscription(DiagnosticStatus, topic,
-                                     guarded(self, topic, take, self._unusable_callback(topic)), qos.LATCHED)
+                                     guarded(self, topic, callback, self._unusable_callback(topic)), qos.LATCHED)
         self.create_subscription(String, 'launch/phase', self._on_phase, qos.EVENTS)
         self.create_subscription(AccelStamped, 'craft/accel', self._on_accel, ACCEL_QOS)
         for topic, kind, take, profile in ((topics.FPSO_ODOM, Odometry, 'on_fpso_odom', qos.SENSOR),

@@ -23,9 +23,9 @@ One small node (run as ``python -m rescue_craft_sim.ros.nodes.graph_driver``) th
 - triggers the launch (``launch/start``, std_srvs/Trigger) at ``trigger_at_s`` of graph time;
   with ``wait_for_advisory`` only once the newest advisory is GO, CAUTION or NO-GO, or, after
   ``advisory_timeout_s`` of wall time, saying plainly that it launches while STALE;
-- prints each advisory (and launch window, lee advice and recovery advisory) when its level or reason changes, each launch phase,
-  and the timed water entry's events (hold, entry time, resume); a malformed advisory or
-  window (a level not 0..3) is printed as STALE with the reason, and while two advisory
+- prints each advisory (and launch window, lee advice and recovery advisory) when its level
+  or reason changes, each launch phase, and the timed water entry's events (hold, entry time,
+  resume); a malformed advisory or window (a level not 0..3) is printed as STALE with the reason, and while two advisory
   publishers are matched every advisory is STALE (which one is current cannot be told);
 - exits (status 0) after ``duration_s`` of graph (simulated or wall) time.
 It never uses ``use_sim_time`` itself: it is the clock.

@@ -185,7 +185,10 @@
     $('recovery-card').hidden = !r;
     if (!r) { return; }
     const [level, why] = followUpLevel(r, advisoryLevel);
-    $('recovery').textContent = level === 'STALE' ? 'STALE: ' + why : r.reason || level;
+    // the level and its limiting criterion large, the decision's reason below it
+    $('recovery').textContent = level === 'STALE' ? 'STALE: ' + why
+      : level + (r.limiting && r.limiting.criterion ? ': ' + r.limiting.criterion : '');
+    $('recovery-reason').textContent = level === 'STALE' ? '' : r.reason || '';
     $('recovery').dataset.level = level;
     const detail = [];
     if (level !== 'STALE') {

@@ -33,13 +33,11 @@ def main() -> None:
     args = parser.parse_args()
     plan = lee_plan(args.davits, args.heading_control, 'port')
     with GraphUnderTest(args.domain_id) as g:
-        first = first_judged_after_advisory(
+        started, (advised_at, (level, _reason, _values)), first = first_judged_after_advisory(
             g, {'n_runs': args.runs, 'period_s': 3600.0, 'sea_state': args.sea_state, 'sea_state_input': 'parameters',
                 'direction_deg': args.wave_dir, 'davits': args.davits, 'heading_control': args.heading_control,
                 'wave_direction_input': 'parameters', 'launch_side': 'port'}, topics.LEE_ADVICE, args.timeout)
-        started = first['started']
-        advised_at, (level, _reason, _values) = first['advisory']
-        lee_at, (lee_level, lee_reason, values) = first['follow_up']
+        lee_at, (lee_level, lee_reason, values) = first
         print(f'launch_advisor, sea state {args.sea_state}, sea from {args.wave_dir:g} deg, {args.runs} runs per '
               f'ensemble; lee: davits {",".join(plan.sides)}, offsets {list(plan.offsets_deg)} '
               f'({plan.ensembles} ensemble{"" if plan.ensembles == 1 else "s"})')

@@ -32,12 +32,10 @@ def main() -> None:
     parser.add_argument('--timeout', type=float, default=900.0, help='wall s for the first recovery advisory')
     args = parser.parse_args()
     with GraphUnderTest(args.domain_id) as g:
-        first = first_judged_after_advisory(
+        started, (advised_at, (level, _reason, _values)), first = first_judged_after_advisory(
             g, {'n_runs': args.runs, 'period_s': 3600.0, 'sea_state': args.sea_state, 'sea_state_input': 'parameters',
                 'design': args.design, 'recovery_advisory': True}, topics.RECOVERY_ADVISORY, args.timeout)
-        started = first['started']
-        advised_at, (level, _reason, _values) = first['advisory']
-        recovery_at, (recovery_level, recovery_reason, values) = first['follow_up']
+        recovery_at, (recovery_level, recovery_reason, values) = first
         since_motion_s = recovery_at - started
         print(f'launch_advisor, {args.design}, sea state {args.sea_state}, {args.runs} runs per ensemble, '
               'recovery_advisory: true')

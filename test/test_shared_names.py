@@ -53,15 +53,17 @@ def test_the_designs_are_named_once():
 def test_a_topic_name_is_spelled_only_in_the_topic_table(topic):
     literal = re.compile(rf"""(?<![\w/])['"]{re.escape(topic)}['"]""")
     # 'sea_state' and 'advisory' are also key/value keys and words of the messages: only
-    # their use as a topic is the table's; those modules name them as keys (a node's own name too)
+    # their use as a topic is the table's; those modules name them as keys (a node's own name too;
+    # 'recovery_advisory' is also the advisor's parameter that turns the topic on)
     keys = {'sea_state': {'decision/advisory.py', 'decision/prediction.py', 'studies/workability.py',
                           'studies/plots.py', 'display/bridge_view.py', 'cli/commands/simulate.py',
                           'cli/commands/window.py', 'cli/commands/graph.py', 'cli/commands/predict.py',
                           'cli/commands/motion.py', 'cli/commands/workability.py', 'ros/sea_parameters.py',
-                          'live/advisor.py', 'live/sea_input.py'},
+                          'live/advisor.py', 'live/sea_input.py', 'live/recovery_advisory.py'},
             'advisory': {'live/message_fields.py'},
             'launch_window': {'settings/node_names.py', 'live/window.py', 'cli/commands/graph.py',
-                              'ros/diagnostic_messages.py', 'display/bridge_view.py'}}
+                              'ros/diagnostic_messages.py', 'display/bridge_view.py'},
+            'recovery_advisory': {'cli/commands/graph.py'}}
     skip = {'settings/topics.py'} | keys.get(topic, set())
     found = [f'{m}:{n}: {code.strip()}' for m, n, code in code_lines(skip) if literal.search(code)]
     assert not found, '\n'.join(found)

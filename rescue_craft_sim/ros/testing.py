@@ -14,7 +14,7 @@ import tempfile
 import time
 import urllib.request
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 import rclpy
@@ -211,30 +211,32 @@ class StillFpso:
 
 
 def first_judged_after_advisory(graph: GraphUnderTest, parameters: Mapping[str, Any], topic: str,
-                                timeout_s: float) -> Dict[str, Any]:
+                                timeout_s: float) -> Tuple[float, Any, Any]:
     """Start launch_advisor with ``parameters``, feed it a still FPSO, and wait for the first
     judged (not STALE) status on ``topic`` (what follows the advisory: ``lee_advice``,
-    ``recovery_advisory``). Returns ``started`` (monotonic s of the first motion sample),
-    ``advisory`` and ``follow_up``: (monotonic s received, (level, reason, values)) of the
-    first judged advisory and of the first judged ``topic`` status (the benchmarks' figures)."""
+    ``recovery_advisory``). Returns (monotonic s of the first motion sample, the first judged
+    advisory, the first judged ``topic`` status), each of the two as (monotonic s received,
+    (level, reason, values)): the benchmarks' figures."""
     # lazy: the message modules load with the helper, not with this module
     from diagnostic_msgs.msg import DiagnosticStatus
 
     from rescue_craft_sim.ros import conversions, qos
     from rescue_craft_sim.settings import topics
     graph.start('launch_advisor', dict(parameters))
-    seen: Dict[str, List[Any]] = {'advisory': [], 'follow_up': []}
-    def keeper(key: str) -> Callable[[Any], None]:
-        return lambda message: seen[key].append((time.monotonic(), conversions.status_to_advisory_fields(message)))
+    verdicts: List[Any] = []
+    follow_ups: List[Any] = []
 
-    for name, key, profile in ((topics.ADVISORY, 'advisory', qos.advisory_qos()), (topic, 'follow_up', qos.LATCHED)):
-        graph.node.create_subscription(DiagnosticStatus, name, keeper(key), profile)
+    def keeper(into: List[Any]) -> Callable[[Any], None]:
+        return lambda message: into.append((time.monotonic(), conversions.status_to_advisory_fields(message)))
+
+    graph.node.create_subscription(DiagnosticStatus, topics.ADVISORY, keeper(verdicts), qos.advisory_qos())
+    graph.node.create_subscription(DiagnosticStatus, topic, keeper(follow_ups), qos.LATCHED)
     fpso = StillFpso(graph)
     graph.wait_for_subscriber(topics.FPSO_ODOM)
 
-    def judged(key: str) -> List[Any]:
-        return [(t, f) for t, f in seen[key] if f[0] != 'STALE']
+    def judged(items: List[Any]) -> List[Any]:
+        return [(t, f) for t, f in items if f[0] != 'STALE']
 
     started = time.monotonic()
-    fpso.until(lambda: bool(judged('follow_up')), timeout_s, f'the first judged {topic}')
-    return {'started': started, 'advisory': judged('advisory')[0], 'follow_up': judged('follow_up')[0]}
+    fpso.until(lambda: bool(judged(follow_ups)), timeout_s, f'the first judged {topic}')
+    return started, judged(verdicts)[0], judged(follow_ups)[0]

@@ -11,6 +11,9 @@ DiagnosticStatus on ``advisory`` (``qos.advisory_qos()``: reliable, transient-lo
 ``/diagnostics``. While the fresh data's first prediction runs, the STALE placeholder says
 how far it has got in tenths of the ensemble ("prediction running: 120/200 launches", values
 ``prediction_runs_done``, ``prediction_runs``), read from the worker's shared memory.
+With ``recovery_advisory: true`` the core's recovery advisory goes on the latched
+``recovery_advisory`` topic, and with ``davits`` / ``heading_control`` its lee advice on
+``lee_advice``; both are judged after the advisory in a follow-up worker of their own (nice 15).
 
 Fail safe (ARCHITECTURE.md, docs/ros_interface.md): STALE as soon as the newest valid
 motion sample is older than ``stale_after_s`` (checked every ``check_period_s``, both

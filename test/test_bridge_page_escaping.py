@@ -1,7 +1,7 @@
 """Text from messages is shown as text on the bridge page, in a real browser: headless Chromium
 (Debian's chromium + chromium-driver, driven by Selenium; nothing downloaded) on the page's
 own server (display/web_server.py on 127.0.0.1, no ROS), fed by a real BridgeView that
-received an advisory, a launch window and a launch phase whose texts hold ``<script>`` and
+received an advisory, a launch window, a recovery advisory and a launch phase whose texts hold ``<script>`` and
 an ``<img onerror>``. The page must show those texts literally, make no element of them and
 run none of them; the inverted check (the same markup put through ``innerHTML`` by the test)
 shows that the probe sees the elements such a page would make, and that the page's
@@ -20,6 +20,7 @@ from rescue_craft_sim.display.bridge_view import BridgeView  # noqa: E402
 REASON = 'CAUTION: <script>window.pwned = "reason"</script><img src=x onerror="window.pwned = \'img\'">'
 PHASE = '<b onmouseover=alert(1)>lowering</b>'
 WINDOW = 'wait 10 s <script>window.pwned = "window"</script>'
+RECOVERY = 'NO-GO: <script>window.pwned = "recovery"</script>'
 
 
 @pytest.fixture
@@ -40,6 +41,8 @@ def page():
                                              'sea_state': '<script>window.pwned = "sea"</script>'})
         view.on_launch_window('GO', WINDOW, {'level': 'GO', 'stamp_s': '100.0', 'best_start_s': '110.0',
                                              'valid_until_s': '115.0'})
+        view.on_recovery_advisory('NO-GO', RECOVERY, {'level': 'NO-GO', 'stamp_s': '100.0',
+                                                      'recovery.runs_with_recontact': '<b>3</b>'})
 
     def snapshot():
         beat()
@@ -58,7 +61,9 @@ def test_text_from_messages_is_shown_as_text_and_never_run(browser, page):
     assert browser.find_element(By.ID, 'sea').text == '<script>window.pwned = "sea"</script>'
     assert browser.find_element(By.ID, 'design').text == '<i>x</i>'
     assert WINDOW in browser.find_element(By.ID, 'window').text
-    for element_id in ('reason', 'phase', 'sea', 'design', 'window'):
+    assert browser.find_element(By.ID, 'recovery-reason').text == RECOVERY
+    assert 're-contact in <b>3</b>' in browser.find_element(By.ID, 'recovery-detail').text
+    for element_id in ('reason', 'phase', 'sea', 'design', 'window', 'recovery-reason', 'recovery-detail'):
         children = browser.execute_script(f'return document.getElementById("{element_id}").children.length')
         assert children == 0, f'#{element_id} holds elements made from message text'
     time.sleep(1.0)   # several updates: an injected script would have run by now

@@ -445,7 +445,7 @@ def acn_line(identifier: str = '10001', command: str = 'A', mnemonic: str = 'RCS
 @st.composite
 def acn_lines(draw: Any) -> str:
     """ACNs, valid and not: any field from a list of right, wrong and odd values."""
-    return acn_line(identifier=draw(st.sampled_from(['10001', '10002', '10003', '10004', '10099', '', '010001',
+    return acn_line(identifier=draw(st.sampled_from(['10001', '10002', '10003', '10004', '10005', '10099', '', '010001',
                                                      '+10001', '1e4', '10001 ', 'x'])),
                     command=draw(st.sampled_from(['A', 'S', 'Q', 'O', 'a', '', 'AS', 'X'])),
                     mnemonic=draw(st.sampled_from(['RCS', 'rcs', 'ABC', '', 'RCSX'])),

@@ -14,10 +14,8 @@ import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from diagnostic_msgs.msg import DiagnosticStatus  # noqa: E402
-
-from rescue_craft_sim.ros import conversions, qos  # noqa: E402
-from rescue_craft_sim.ros.testing import GraphUnderTest, StillFpso  # noqa: E402
+from rescue_craft_sim.ros import conversions  # noqa: E402
+from rescue_craft_sim.ros.testing import GraphUnderTest, StillFpso, advisor_listeners  # noqa: E402
 from rescue_craft_sim.settings import topics  # noqa: E402
 
 DOMAIN_ID = 155
@@ -32,11 +30,7 @@ def fields(message):
 def test_the_recovery_advisory_follows_the_advisory_beats_with_it_and_goes_stale_with_it():
     with GraphUnderTest(DOMAIN_ID) as g:
         g.start('launch_advisor', PARAMETERS)
-        advisories, recovery = [], []
-        g.node.create_subscription(DiagnosticStatus, topics.ADVISORY,
-                                   lambda m: advisories.append((time.monotonic(), m)), qos.advisory_qos())
-        g.node.create_subscription(DiagnosticStatus, topics.RECOVERY_ADVISORY,
-                                   lambda m: recovery.append((time.monotonic(), m)), qos.LATCHED)
+        advisories, recovery = advisor_listeners(g, topics.RECOVERY_ADVISORY)
         fpso = StillFpso(g)
         for topic in (topics.FPSO_ODOM, topics.FPSO_ACCEL):
             g.wait_for_subscriber(topic)

@@ -70,7 +70,7 @@ def run_follow_up_job(job: FollowUpJob) -> Any:
 
 class FollowUpState:
     """The shared rules (module doc) on the advisor's clocks: ``now_s`` stamps the status,
-    ``steady_s`` ages the inputs a subclass needs."""
+    ``now_s`` and ``steady_s`` age the inputs a subclass needs."""
 
     def __init__(self) -> None:
         self.advisory: Optional[Advisory] = None      # the advisory followed (None: no valid one)
@@ -90,7 +90,7 @@ class FollowUpState:
         """The values every status carries."""
         return {}
 
-    def missing_input(self, steady_s: float) -> Optional[str]:
+    def missing_input(self, now_s: float, steady_s: float) -> Optional[str]:
         """The STALE reason naming an input that is missing or old, else None."""
         return None
 
@@ -152,7 +152,7 @@ class FollowUpState:
         base = self.base_values()
         if self.advisory is None:
             return Advisory(Level.STALE, f'STALE: the advisory is STALE ({self.advisory_stale_reason})', base, now_s)
-        missing = self.missing_input(steady_s)
+        missing = self.missing_input(now_s, steady_s)
         if missing is not None:
             return Advisory(Level.STALE, missing, base, now_s)
         base['advisory_stamp_s'] = stamp_text(self.advisory.stamp_s)

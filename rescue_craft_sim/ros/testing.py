@@ -127,6 +127,24 @@ class GraphUnderTest:
         return [parameter_value_to_python(value) for value in reply.values]
 
 
+def advisor_listeners(graph: GraphUnderTest, follow_up: str = '') -> Tuple[List[Any], List[Any]]:
+    """(advisories, what follows them) the advisor publishes, each item (monotonic arrival s,
+    message), filling while the probe spins (each on the QoS its topic is published with);
+    ``follow_up`` the topic after the advisory (default ``lee_advice``; ``recovery_advisory``)."""
+    # lazy: the message modules load with the probe, not with this module
+    from diagnostic_msgs.msg import DiagnosticStatus
+
+    from rescue_craft_sim.ros import qos
+    from rescue_craft_sim.settings import topics
+    advisories: List[Any] = []
+    follow_ups: List[Any] = []
+    graph.node.create_subscription(DiagnosticStatus, topics.ADVISORY,
+                                   lambda m: advisories.append((time.monotonic(), m)), qos.advisory_qos())
+    graph.node.create_subscription(DiagnosticStatus, follow_up or topics.LEE_ADVICE,
+                                   lambda m: follow_ups.append((time.monotonic(), m)), qos.LATCHED)
+    return advisories, follow_ups
+
+
 def free_port() -> int:
     """A TCP port on 127.0.0.1 that was free a moment ago (for a bridge display under test)."""
     with socket.socket() as probe:
@@ -190,6 +208,14 @@ class StillFpso:
             q = self._heading_msg.quaternion
             q.x, q.y, q.z, q.w = heading_quaternion(heading_deg)
 
+    def turn(self, heading_deg: float) -> None:
+        """The gyro says ``heading_deg`` from the next step on (made with a heading only)."""
+        # lazy: as in __init__, the helpers load with the probe, not with this module
+        from rescue_craft_sim.vessel.ship_frame import heading_quaternion
+        assert self._heading is not None, 'a StillFpso made without a heading has no gyro'
+        q = self._heading_msg.quaternion
+        q.x, q.y, q.z, q.w = heading_quaternion(heading_deg)
+
     def step(self, step_s: float = 0.02) -> None:
         """One sample stamped now, then spin ``step_s``."""
         t_s = self.graph.node.get_clock().now().nanoseconds * 1e-9
@@ -218,24 +244,16 @@ def first_judged_after_advisory(graph: GraphUnderTest, parameters: Mapping[str, 
     advisory, the first judged ``topic`` status), each of the two as (monotonic s received,
     (level, reason, values)): the benchmarks' figures."""
     # lazy: the message modules load with the helper, not with this module
-    from diagnostic_msgs.msg import DiagnosticStatus
-
-    from rescue_craft_sim.ros import conversions, qos
+    from rescue_craft_sim.ros import conversions
     from rescue_craft_sim.settings import topics
     graph.start('launch_advisor', dict(parameters))
-    verdicts: List[Any] = []
-    follow_ups: List[Any] = []
-
-    def keeper(into: List[Any]) -> Callable[[Any], None]:
-        return lambda message: into.append((time.monotonic(), conversions.status_to_advisory_fields(message)))
-
-    graph.node.create_subscription(DiagnosticStatus, topics.ADVISORY, keeper(verdicts), qos.advisory_qos())
-    graph.node.create_subscription(DiagnosticStatus, topic, keeper(follow_ups), qos.LATCHED)
+    verdicts, follow_ups = advisor_listeners(graph, topic)
     fpso = StillFpso(graph)
     graph.wait_for_subscriber(topics.FPSO_ODOM)
 
     def judged(items: List[Any]) -> List[Any]:
-        return [(t, f) for t, f in items if f[0] != 'STALE']
+        read = [(t, conversions.status_to_advisory_fields(m)) for t, m in items]
+        return [(t, f) for t, f in read if f[0] != 'STALE']
 
     started = time.monotonic()
     fpso.until(lambda: bool(judged(follow_ups)), timeout_s, f'the first judged {topic}')

@@ -222,3 +222,12 @@ def test_the_sensor_fault_rule_lives_in_the_core() -> None:
     assert fed.last('advisory').level == Level.STALE and 'heave sensor failed' in fed.last('advisory').reason
     assert fed.last('recovery').level == Level.STALE
     assert fed.core.on_motion_sources(one, None) == (True, None)
+
+
+def test_graph_recovery_advisory_passes_the_advisor_parameter() -> None:
+    # lazy: the command line loads with this test only
+    from rescue_craft_sim.cli.commands import graph as graph_command
+    params = graph_command._node_params(cli.build_parser().parse_args(['graph', '--recovery-advisory']))
+    assert params['launch_advisor']['recovery_advisory'] is True
+    plain = graph_command._node_params(cli.build_parser().parse_args(['graph']))
+    assert 'recovery_advisory' not in plain['launch_advisor']   # the default: off

@@ -127,21 +127,22 @@ class GraphUnderTest:
         return [parameter_value_to_python(value) for value in reply.values]
 
 
-def advisor_listeners(graph: GraphUnderTest) -> Tuple[List[Any], List[Any]]:
-    """(advisories, lee advice) the advisor publishes, each item (monotonic arrival s, message),
-    filling while the probe spins (each on the QoS its topic is published with)."""
+def advisor_listeners(graph: GraphUnderTest, follow_up: str = '') -> Tuple[List[Any], List[Any]]:
+    """(advisories, what follows them) the advisor publishes, each item (monotonic arrival s,
+    message), filling while the probe spins (each on the QoS its topic is published with);
+    ``follow_up`` the topic after the advisory (default ``lee_advice``; ``recovery_advisory``)."""
     # lazy: the message modules load with the probe, not with this module
     from diagnostic_msgs.msg import DiagnosticStatus
 
     from rescue_craft_sim.ros import qos
     from rescue_craft_sim.settings import topics
     advisories: List[Any] = []
-    lee: List[Any] = []
+    follow_ups: List[Any] = []
     graph.node.create_subscription(DiagnosticStatus, topics.ADVISORY,
                                    lambda m: advisories.append((time.monotonic(), m)), qos.advisory_qos())
-    graph.node.create_subscription(DiagnosticStatus, topics.LEE_ADVICE,
-                                   lambda m: lee.append((time.monotonic(), m)), qos.LATCHED)
-    return advisories, lee
+    graph.node.create_subscription(DiagnosticStatus, follow_up or topics.LEE_ADVICE,
+                                   lambda m: follow_ups.append((time.monotonic(), m)), qos.LATCHED)
+    return advisories, follow_ups
 
 
 def free_port() -> int:
@@ -233,3 +234,27 @@ class StillFpso:
         while not condition():
             assert time.monotonic() < deadline, f'timed out after {timeout_s} s waiting for {what}'
             self.step()
+
+
+def first_judged_after_advisory(graph: GraphUnderTest, parameters: Mapping[str, Any], topic: str,
+                                timeout_s: float) -> Tuple[float, Any, Any]:
+    """Start launch_advisor with ``parameters``, feed it a still FPSO, and wait for the first
+    judged (not STALE) status on ``topic`` (what follows the advisory: ``lee_advice``,
+    ``recovery_advisory``). Returns (monotonic s of the first motion sample, the first judged
+    advisory, the first judged ``topic`` status), each of the two as (monotonic s received,
+    (level, reason, values)): the benchmarks' figures."""
+    # lazy: the message modules load with the helper, not with this module
+    from rescue_craft_sim.ros import conversions
+    from rescue_craft_sim.settings import topics
+    graph.start('launch_advisor', dict(parameters))
+    verdicts, follow_ups = advisor_listeners(graph, topic)
+    fpso = StillFpso(graph)
+    graph.wait_for_subscriber(topics.FPSO_ODOM)
+
+    def judged(items: List[Any]) -> List[Any]:
+        read = [(t, conversions.status_to_advisory_fields(m)) for t, m in items]
+        return [(t, f) for t, f in read if f[0] != 'STALE']
+
+    started = time.monotonic()
+    fpso.until(lambda: bool(judged(follow_ups)), timeout_s, f'the first judged {topic}')
+    return started, judged(verdicts)[0], judged(follow_ups)[0]

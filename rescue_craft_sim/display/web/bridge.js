@@ -160,12 +160,17 @@
   }
 
   // The lee advice (launch_advisor davits / heading_control): never shown valid beside a STALE advisory.
+  // [level, why STALE] of what follows the advisory (lee, recovery): STALE beside a STALE advisory.
+  function followUpLevel(f, advisoryLevel) {
+    const level = LEVELS.indexOf(f.level) < 0 ? 'STALE' : f.level;
+    if (level !== 'STALE' && advisoryLevel === 'STALE') { return ['STALE', 'advisory STALE']; }
+    return [level, f.stale_reason || (level === 'STALE' ? 'not valid' : '')];
+  }
+
   function setLee(l, advisoryLevel) {
     $('lee-card').hidden = !l;
     if (!l) { return; }
-    let level = LEVELS.indexOf(l.level) < 0 ? 'STALE' : l.level;
-    let why = l.stale_reason || (level === 'STALE' ? 'not valid' : '');
-    if (level !== 'STALE' && advisoryLevel === 'STALE') { level = 'STALE'; why = 'advisory STALE'; }
+    const [level, why] = followUpLevel(l, advisoryLevel);
     // the best level a davit or heading reaches, then the advice (the advisory above stays the verdict)
     $('lee').textContent = level === 'STALE' ? 'STALE: ' + why : level + ' reachable: ' + (l.advice || '');
     $('lee').dataset.level = level;
@@ -173,6 +178,33 @@
     $('lee-detail').textContent = judged.map((j) => j.key.replace(/^side\./, '')
       .replace(/^heading\.([^.]+)\./, 'heading $1\u00b0 ') + ' ' + j.level + (j.lee ? ' (lee)' : '')
       + (j.heading_deg ? ', steer ' + j.heading_deg + '\u00b0' : '')).join(' \u00b7 ');
+  }
+
+  // The recovery advisory (launch_advisor recovery_advisory): never shown valid beside a STALE advisory.
+  function setRecovery(r, advisoryLevel) {
+    $('recovery-card').hidden = !r;
+    if (!r) { return; }
+    const [level, why] = followUpLevel(r, advisoryLevel);
+    // the level and its limiting criterion large, the decision's reason below it
+    $('recovery').textContent = level === 'STALE' ? 'STALE: ' + why
+      : level + (r.limiting && r.limiting.criterion ? ': ' + r.limiting.criterion : '');
+    $('recovery-reason').textContent = level === 'STALE' ? '' : r.reason || '';
+    $('recovery').dataset.level = level;
+    const detail = [];
+    if (level !== 'STALE') {
+      if (r.runs) { detail.push(r.runs + ' recoveries'); }
+      if (r.runs_with_recontact !== null && r.runs_with_recontact !== undefined) {
+        detail.push('re-contact in ' + r.runs_with_recontact);
+      }
+      if (r.runs_with_liftoff_snap !== null && r.runs_with_liftoff_snap !== undefined) {
+        detail.push('snap after lift-off in ' + r.runs_with_liftoff_snap);
+      }
+      if (r.dnv_hoist_outruns_water) {
+        detail.push(r.dnv_hoist_outruns_water === 'true' ? 'the hoist outruns the water (DNV)'
+          : 're-contact expected (DNV)');
+      }
+    }
+    $('recovery-detail').textContent = detail.join(' \u00b7 ');
   }
 
   function render(state) {
@@ -194,6 +226,7 @@
       ? 'no launch/phase received' : 'since ' + secs(state.phase_s_ago);
     setWindow(state.launch_window, shown);
     setLee(state.lee_advice, shown);
+    setRecovery(state.recovery_advisory, shown);
     $('history').textContent = state.accel.history_s.toFixed(0);
     drawAccel(state.accel);
     drawSide(state.side_view);
@@ -459,6 +492,7 @@
           'STALE');
       }
       if (lastState && lastState.lee_advice) { setLee({ level: 'STALE', stale_reason: why }, 'STALE'); }
+      if (lastState && lastState.recovery_advisory) { setRecovery({ level: 'STALE', stale_reason: why }, 'STALE'); }
       setConnection(false, 'no updates');
     }
   }, 500);

@@ -784,7 +784,8 @@ class CraftSample(Dict[str, Any]):
 
 
 EVENT_KINDS = ('winch_start', 'boom_reached', 'craft_winch_start', 'hold', 'resume', 'water_contact',
-               'brake', 'release', 'collision', 'slack', 'snap', 'end')
+               'brake', 'release', 'collision', 'slack', 'snap', 'end',
+               'hook_on', 'haul_in', 'lift_off', 'hoist', 'stowed', 'recontact')   # the last: a recovery's
 
 
 class LaunchSession:
@@ -808,10 +809,31 @@ class LaunchSession:
     when). The entry can be changed until the winch pays out again from the hold (a live
     graph takes it from the newest fresh launch window); set before the session's time
     reaches the new resume time, the run is the one set up front, bit for bit.
+
+    ``operation='recovery'`` integrates the recovery of MODEL.md §13 instead, on the same
+    stepping: the craft floats alongside from ``start_time_s`` and is hooked on
+    ``recovery.alongside_s`` later, as the offline recovery with ``recovery.hook_on_s`` that
+    moment (:func:`simulate_ensemble`'s ``operation='recovery'``) does; its events are
+    hook-on, haul-in, lift-off, hoisting, stowed, hull contacts, snaps after lift-off and
+    re-contacts, and :meth:`recovery_outcome` is the offline ``result.recovery``.
+    ``initial_state_x`` (a recovery only): the kernel state it starts from, the craft handed
+    over as it is (a released launch's :attr:`state`, as :func:`simulate_launch_recovery`).
     """
 
     def __init__(self, config: LaunchConfig, sea: SeaState, seed: int, start_time_s: float,
-                 waves: Optional[WaveField] = None, entry_time_s: Optional[float] = None) -> None:
+                 waves: Optional[WaveField] = None, entry_time_s: Optional[float] = None,
+                 operation: str = 'launch', initial_state_x: Optional[np.ndarray] = None) -> None:
+        if operation not in ('launch', 'recovery'):
+            raise ValueError(f'operation {operation!r} is not launch or recovery')
+        self.operation = operation
+        recovery = operation == 'recovery'
+        if recovery and (entry_time_s is not None or config.sequence.timed_entry):
+            raise ValueError('a recovery takes no timed entry (it hooks on recovery.alongside_s after its start)')
+        if initial_state_x is not None and not recovery:
+            raise ValueError('initial_state_x: a recovery only (the craft handed over by a launch)')
+        if recovery:   # as simulate_ensemble: the recovery's own longest run
+            config = replace(config, sequence=replace(config.sequence,
+                                                      max_duration_s=config.recovery.max_duration_s))
         self.config = config
         self.sea = sea
         self.seed = int(seed)
@@ -820,9 +842,20 @@ class LaunchSession:
         self._craft_wave = craft_waves(config, [self.waves])[0]
         self._p = parameter_vector(config, self._craft_wave.elevation_bound_m)
         self._p[L.P_TIME_ORIGIN] = self.start_time_s
-        hang = 0.0 if config.design == 'concept' else config.sequence.hang_s
-        timing = LaunchTiming(run_start_s=0.0, winch_start_s=hang, ramp_on=False)
-        self._x, self._ctl, self._peaks = initial_state(config, self._p, timing)
+        self._rao: Optional[AnyRao] = None
+        if recovery:
+            self._rao = launch_rao(config, [self.waves])
+            set_recovery_parameters(self._p, config, sea, self._rao)
+            # the offline recovery hooked on at start_time_s + alongside_s, in the session's time
+            self._x, self._ctl, self._peaks = recovery_initial_state(config, self._p, 0.0, False)
+            self._ctl[L.C_WINCH_START] = config.recovery.alongside_s
+            if initial_state_x is not None:   # handed over: the kernel must not place it afloat
+                self._x = np.array(initial_state_x, dtype=float)
+                self._ctl[L.C_EQUILIBRATED] = 1.0
+        else:
+            hang = 0.0 if config.design == 'concept' else config.sequence.hang_s
+            timing = LaunchTiming(run_start_s=0.0, winch_start_s=hang, ramp_on=False)
+            self._x, self._ctl, self._peaks = initial_state(config, self._p, timing)
         self.entry_plan: Any = None      # timed_entry.EntryPlan (model time) with sequence.timed_entry
         if entry_time_s is not None and not config.sequence.timed_entry:
             raise ValueError('entry_time_s needs sequence.timed_entry')
@@ -945,14 +978,11 @@ class LaunchSession:
 
     def _record_events(self, before_ctl: np.ndarray, before_peaks: np.ndarray) -> None:
         now = self.time_s
-        for kind, index in (('winch_start', L.C_T_CRAFT_WINCH), ('boom_reached', L.C_T_BOOM_REACHED),
-                            ('hold', L.C_T_HOLD), ('resume', L.C_T_RESUME),   # NaN unless timed entry
-                            ('water_contact', L.C_T_CONTACT), ('brake', L.C_T_BRAKE),
-                            ('release', L.C_T_RELEASE)):
+        moments, counts = _RECOVERY_EVENTS if self.operation == 'recovery' else _LAUNCH_EVENTS
+        for kind, index in moments:
             if math.isnan(before_ctl[index]) and not math.isnan(self._ctl[index]):
                 self.events.append((float(self._ctl[index]) + self.start_time_s, kind, ''))
-        for kind, index in (('collision', L.K_COLLISION_COUNT), ('slack', L.K_SLACK_EVENTS),
-                            ('snap', L.K_SNAP_EVENTS)):
+        for kind, index in counts:
             new = int(self._peaks[index] - before_peaks[index])
             if new > 0:
                 self.events.append((now, kind, f'{new} new, {int(self._peaks[index])} in all'))
@@ -961,4 +991,43 @@ class LaunchSession:
             self.events.append((now, 'end', f'{peaks.status} {peaks.failure_reason}'.strip()))
 
     def peaks(self) -> LaunchPeaks:
-        return _peaks_from(self.config, self.seed, self._peaks, self._ctl, self.start_time_s)
+        ctl = self._ctl
+        if self.operation == 'recovery':   # as simulate_ensemble: its 'release' slot only switched the engine on
+            ctl = ctl.copy()
+            ctl[L.C_T_RELEASE] = math.nan
+        return _peaks_from(self.config, self.seed, self._peaks, ctl, self.start_time_s)
+
+    def recovery_outcome(self) -> Optional[RecoveryOutcome]:
+        """A recovery's own outcome (MODEL.md §13.2; times from hook-on), as the offline run's
+        ``result.recovery``; None for a launch."""
+        if self.operation != 'recovery':
+            return None
+        return recovery_outcome(self.config, self.sea, self._p, self._ctl, self._peaks, self._rao)
+
+    @property
+    def state(self) -> np.ndarray:
+        """A copy of the kernel's state now (a released launch hands it to its recovery)."""
+        return self._x.copy()
+
+    def summary(self) -> Dict[str, Any]:
+        """The run's peaks as a mapping (``launch/events``' 'finished'), and a recovery's own
+        outcome under ``recovery``."""
+        values = self.peaks().to_dict()
+        outcome = self.recovery_outcome()
+        if outcome is not None:
+            values['operation'] = 'recovery'
+            values['recovery'] = outcome.to_dict()
+        return values
+
+
+_LAUNCH_EVENTS = ((('winch_start', L.C_T_CRAFT_WINCH), ('boom_reached', L.C_T_BOOM_REACHED),
+                   ('hold', L.C_T_HOLD), ('resume', L.C_T_RESUME),   # NaN unless timed entry
+                   ('water_contact', L.C_T_CONTACT), ('brake', L.C_T_BRAKE), ('release', L.C_T_RELEASE)),
+                  (('collision', L.K_COLLISION_COUNT), ('slack', L.K_SLACK_EVENTS), ('snap', L.K_SNAP_EVENTS)))
+"""(moments, counters) a launch session reports as events."""
+_RECOVERY_EVENTS = ((('hook_on', L.C_T_HOOK_ON), ('haul_in', L.C_T_LIFT), ('lift_off', L.C_T_FIRST_LIFTOFF),
+                     ('hoist', L.C_T_HOIST), ('stowed', L.C_T_STOWED)),
+                    (('collision', L.K_COLLISION_COUNT), ('collision', L.K_RELEASED_COLLISION_COUNT),
+                     ('snap', L.K_LIFTOFF_SNAP_COUNT), ('recontact', L.K_RECONTACT_COUNT)))
+"""A recovery's (MODEL.md §13.2): hull contacts hooked on and alongside, snaps after lift-off
+(slack to taut), re-contacts (the keel wet again after the first lift-off)."""

@@ -502,16 +502,26 @@ class CriterionStatus:
     unit: str = ''
 
 
+RECOVERY_PHASE_GROUPS = {'alongside': 'released', 'hooked': 'splash', 'lift_off': 'splash', 'hoisting': 'launch'}
+"""A recovery's phases (MODEL.md §13.2) in the criteria phases whose peaks the kernel fills with
+them (integrator.judged_phase): afloat and free of the wire as released; hooked afloat and the
+lift-off as the splash zone (its vertical levels judge a re-contact); hoisting as the launch
+phase (hanging beside the hull). It ends 'stowed', a launch phase name. Live, the alongside
+samples are judged as released ones; offline the kernel judges a recovery from hook-on."""
+
+
 def _phase_group(phase: Optional[str]) -> str:
-    """Map a launch phase name to the criteria phase ('launch' / 'splash' / 'released')."""
+    """Map a launch or recovery phase name to the criteria phase ('launch' / 'splash' / 'released')."""
     if phase in LAUNCH_PHASE_NAMES:
         return 'launch'
     if phase in SPLASH_PHASE_NAMES:
         return 'splash'
     if phase in ('released',):
         return 'released'
-    raise ValueError(f'phase must be one of {LAUNCH_PHASE_NAMES + SPLASH_PHASE_NAMES + ("released",)}, '
-                     f'got {phase!r}')
+    if phase in RECOVERY_PHASE_GROUPS:
+        return RECOVERY_PHASE_GROUPS[phase]
+    raise ValueError(f'phase must be one of {LAUNCH_PHASE_NAMES + SPLASH_PHASE_NAMES + ("released",)} '
+                     f'or a recovery phase {tuple(RECOVERY_PHASE_GROUPS)}, got {phase!r}')
 
 
 def _phase_covers(criterion_phase: str, group: str) -> bool:

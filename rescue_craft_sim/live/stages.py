@@ -238,13 +238,16 @@ class DynamicsStage:
     def running(self) -> bool:
         return self.session is not None and not self.session.finished
 
-    def start(self, sea: Any, seed: int) -> Tuple[bool, str]:
-        """``launch/start``: (started, why not / what started)."""
+    def start(self, sea: Any, seed: int, operation: str = 'launch') -> Tuple[bool, str]:
+        """``launch/start`` (``launch/start_recovery``: ``operation='recovery'``, MODEL.md §13):
+        (started, why not / what started)."""
         from rescue_craft_sim.craft.simulation import LaunchSession
         if self.running:
-            return False, f'a launch is running (phase {self.session.phase})'
+            return False, f'a {self.session.operation} is running (phase {self.session.phase})'
         if self.last_motion_s is None:
-            return False, 'no FPSO motion received yet: cannot start a launch'
+            return False, f'no FPSO motion received yet: cannot start a {operation}'
+        if operation == 'recovery':
+            return self._start_recovery(sea, seed)
         timed = bool(self.config.sequence.timed_entry)
         self.entry_source, self.entered_without_window = '', False
         self._requested_entry_s = math.inf
@@ -257,10 +260,7 @@ class DynamicsStage:
                                          entry_time_s=self._requested_entry_s if timed else None)
         except ValueError as error:   # e.g. a hold height above the keel at the start of the lowering
             return False, f'cannot start the launch: {error}'
-        self._session_config = self.config
-        self.events_sent = 0
-        self._previous = None
-        self.launches += 1
+        self._begin()
         self._unreachable_from = None
         entry = ''
         if timed and self.entry_source == 'window' and not self._reachable(self._requested_entry_s, self.last_motion_s):
@@ -271,6 +271,30 @@ class DynamicsStage:
             entry = (f'; timed entry at t = {self._requested_entry_s:.3f} s (launch window)'
                      if self.entry_source == 'window' else '; timed entry: holding until a fresh launch window')
         return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}'
+
+    def _begin(self) -> None:
+        """A new session: its first phase is published even if the last one ended in it."""
+        self._session_config = self.session.config
+        self.events_sent = 0
+        self._previous = None
+        self.phase = None
+        self.launches += 1
+
+    def _start_recovery(self, sea: Any, seed: int) -> Tuple[bool, str]:
+        """A recovery at the newest motion stamp: alongside from now, hooked on
+        ``recovery.alongside_s`` later (the timed entry is a launch's: not used)."""
+        from rescue_craft_sim.craft.simulation import LaunchSession
+        from dataclasses import replace
+        config = replace(self.config, sequence=replace(self.config.sequence, timed_entry=False))
+        assert self.last_motion_s is not None
+        try:
+            self.session = LaunchSession(config, sea, seed, self.last_motion_s, operation='recovery')
+        except ValueError as error:
+            return False, f'cannot start the recovery: {error}'
+        self._begin()
+        self.entry_source, self.entered_without_window = '', False
+        return True, (f'recovery {self.launches} started at t = {self.last_motion_s:.3f} s: hook-on at '
+                      f't = {self.last_motion_s + config.recovery.alongside_s:.3f} s')
 
     def window(self, entry_window: Any) -> None:
         """The newest ``launch_window`` message (:class:`~rescue_craft_sim.craft.timed_entry.EntryWindow`)."""
@@ -361,7 +385,7 @@ class DynamicsStage:
         self.events_sent = len(session.events)
         outputs += self.set_phase(session.phase, t_s)
         if session.finished:
-            outputs.append(EventOutput(t_s, 'finished', session.peaks().to_dict()))
+            outputs.append(EventOutput(t_s, 'finished', session.summary()))
         return outputs
 
     def status(self) -> Tuple[str, str, Dict[str, Any]]:
@@ -371,7 +395,7 @@ class DynamicsStage:
                                   'last_motion_s': 'none' if self.last_motion_s is None
                                   else f'{self.last_motion_s:.3f}'}
         session = self.session
-        level, message = 'OK', 'idle' if session is None else f'launch {self.launches}: {self.phase}'
+        level, message = 'OK', 'idle' if session is None else f'{session.operation} {self.launches}: {self.phase}'
         if session is not None and session.entry_plan is not None:
             held = session.hold_reached_s
             values.update({'timed_entry': True, 'entry_source': self.entry_source or 'holding',
@@ -385,7 +409,7 @@ class DynamicsStage:
             status = session.peaks().status
             values['status'] = status
             if status == 'diverged':
-                level, message = 'ERROR', f'launch {self.launches} diverged: its results must not be used'
+                level, message = 'ERROR', f'{session.operation} {self.launches} diverged: its results must not be used'
         return level, message, values
 
 
@@ -417,9 +441,15 @@ class LimitReport:
             monitor.set_phase(self.phase)
 
     def set_phase(self, phase: str) -> None:
-        """``launch/phase``; a ValueError (an unknown phase) leaves everything as it was."""
-        if self.phase == 'released' and phase in ('stowed', 'lowering'):
-            self.monitor.reset()   # a new launch: forget the last one's peaks
+        """``launch/phase``; a ValueError (an unknown phase) leaves everything as it was. A new
+        operation forgets the last one's peaks: a launch after a release or a recovery's end
+        (launch_dynamics publishes each operation's first phase, 'stowed' again too), a
+        recovery (it starts 'alongside') after anything."""
+        new_launch = (self.phase == 'released' and phase in ('stowed', 'lowering')) \
+            or phase == self.phase == 'stowed'
+        new_recovery = phase == 'alongside' and self.phase not in (None, 'alongside')
+        if new_launch or new_recovery:
+            self.monitor.reset()
         self.monitor.set_phase(phase)
         self.phase = phase
 

@@ -1,5 +1,5 @@
 """A live recovery (MODEL.md §13; docs/recovery.md "Live"): the launch_dynamics core without
-middleware. ROS_DOMAIN_ID: none (no DDS in this module; the node test uses 112-116).
+middleware (the node over DDS: test/test_nodes_recovery_start.py).
 
 - a LaunchSession with ``operation='recovery'`` on the same stepping as a launch, fed FPSO
   motion in pieces, is the offline recovery hooked on at the same time: same status,

@@ -255,12 +255,13 @@ class DynamicsStage:
         if timed and self.entry_window is not None and self.entry_window.usable_at(self.last_motion_s):
             self._requested_entry_s, self.entry_source = float(self.entry_window.best_entry_s), 'window'
             self._entry_from = self.entry_window
+        after_recovery = self.session is not None and self.session.operation == 'recovery'
         try:
             self.session = LaunchSession(self.config, sea, seed, self.last_motion_s,
                                          entry_time_s=self._requested_entry_s if timed else None)
         except ValueError as error:   # e.g. a hold height above the keel at the start of the lowering
             return False, f'cannot start the launch: {error}'
-        self._begin()
+        self._begin(after_recovery)
         self._unreachable_from = None
         entry = ''
         if timed and self.entry_source == 'window' and not self._reachable(self._requested_entry_s, self.last_motion_s):
@@ -272,12 +273,14 @@ class DynamicsStage:
                      if self.entry_source == 'window' else '; timed entry: holding until a fresh launch window')
         return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}'
 
-    def _begin(self) -> None:
-        """A new session: its first phase is published even if the last one ended in it."""
+    def _begin(self, after_recovery: bool) -> None:
+        """A new session. After a recovery (it ends 'stowed') the next one's first phase is
+        published even if it is 'stowed' too: limit_monitor sees a new operation begin."""
         self._session_config = self.session.config
         self.events_sent = 0
         self._previous = None
-        self.phase = None
+        if after_recovery:
+            self.phase = None
         self.launches += 1
 
     def _start_recovery(self, sea: Any, seed: int) -> Tuple[bool, str]:
@@ -287,11 +290,12 @@ class DynamicsStage:
         from dataclasses import replace
         config = replace(self.config, sequence=replace(self.config.sequence, timed_entry=False))
         assert self.last_motion_s is not None
+        after_recovery = self.session is not None and self.session.operation == 'recovery'
         try:
             self.session = LaunchSession(config, sea, seed, self.last_motion_s, operation='recovery')
         except ValueError as error:
             return False, f'cannot start the recovery: {error}'
-        self._begin()
+        self._begin(after_recovery)
         self.entry_source, self.entered_without_window = '', False
         return True, (f'recovery {self.launches} started at t = {self.last_motion_s:.3f} s: hook-on at '
                       f't = {self.last_motion_s + config.recovery.alongside_s:.3f} s')

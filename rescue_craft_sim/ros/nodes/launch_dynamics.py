@@ -7,6 +7,11 @@ starts a launch at the newest FPSO motion stamp; every FPSO CoG sample (``fpso/o
 ``craft/odom``, ``craft/accel``, ``craft/imu`` (as a real IMU reads, gravity included) and
 ``wire/tension``. The phase goes to ``launch/phase`` and events (water contact, collision,
 slack/snap, release, the final peaks) to ``launch/events``, both latched.
+``launch/start_recovery`` (std_srvs/Trigger) starts a recovery instead (MODEL.md §13): the
+craft alongside from the newest stamp, hooked on ``recovery.alongside_s`` later, its phases
+(alongside, hooked, lift_off, hoisting, stowed) and events (hook-on, haul-in, lift-off,
+hoisting, stowed, hull contact, snap after lift-off, re-contact, finished with the peaks and
+the recovery's outcome) on the same topics; refused while a launch or recovery runs.
 
 The wave at the craft comes from the sea state and seed of the ``sea_state`` topic (the
 ones fpso_motion runs on), so craft and FPSO see the same sea; the parameters stand in
@@ -96,6 +101,7 @@ class LaunchDynamicsNode(Node):
         self.create_subscription(DiagnosticStatus, 'launch_window', self._on_window, qos.LATCHED)
         self._warm_up()
         self.create_service(Trigger, 'launch/start', self._on_start)
+        self.create_service(Trigger, 'launch/start_recovery', self._on_start_recovery)
         self._publish_outputs(self.stage.set_phase('stowed', self._now_s()))
 
     @property
@@ -164,15 +170,18 @@ class LaunchDynamicsNode(Node):
             self.get_logger().warning(f'launch_window ignored: {error}', throttle_duration_sec=5.0)
 
     # service -------------------------------------------------------------------------
-    def _on_start(self, _request: Any, response: Any) -> Any:
+    def _on_start(self, _request: Any, response: Any, operation: str = 'launch') -> Any:
         sea, seed = self._sea_and_seed()
-        started, message = self.stage.start(sea, seed)
+        started, message = self.stage.start(sea, seed, operation=operation)
         response.success = started
         response.message = (f'{message}: {self.params["design"]} davit, {sea.name}, seed {seed}'
                             if started else message)
         if started:
             self.get_logger().info(response.message)
         return response
+
+    def _on_start_recovery(self, request: Any, response: Any) -> Any:
+        return self._on_start(request, response, operation='recovery')
 
     # motion --------------------------------------------------------------------------
     def _on_motion(self, t_s: float, displacement: Any, velocity: Any, acceleration: Any) -> None:
@@ -188,7 +197,8 @@ class LaunchDynamicsNode(Node):
             for topic, message in conversions.dynamics_output_messages(output, self.params['launch_side']):
                 self._output_publishers[topic].publish(message)
             if isinstance(output, EventOutput) and output.kind == 'finished':
-                self.get_logger().info(f'launch {self.launches} finished: {output.detail.get("status", "?")}')
+                operation = output.detail.get('operation', 'launch')
+                self.get_logger().info(f'{operation} {self.launches} finished: {output.detail.get("status", "?")}')
 
     def _publish_diagnostics(self) -> None:
         level, message, values = self.stage.status()

@@ -20,36 +20,14 @@ from sensor_msgs.msg import Imu  # noqa: E402
 from std_msgs.msg import String  # noqa: E402
 from std_srvs.srv import Trigger  # noqa: E402
 
-from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry  # noqa: E402
 from rescue_craft_sim.ros import conversions, qos  # noqa: E402
-from rescue_craft_sim.ros.testing import GraphUnderTest  # noqa: E402
 from rescue_craft_sim.craft.parameters import load_launch_config  # noqa: E402
+from still_fpso_graph import GEOMETRY, RATE_HZ, graph_fixture, still_fpso  # noqa: E402
 
 DOMAIN_ID = 42
-GEOMETRY = load_fpso_geometry()
-RATE_HZ = 50
 
 
-@pytest.fixture(scope='module')
-def graph():
-    with GraphUnderTest(DOMAIN_ID) as g:
-        g.start('launch_dynamics', {'sea_state': '1', 'sea_state_input': 'parameters', 'seed': 4})
-        g.odom = g.node.create_publisher(Odometry, 'fpso/odom', qos.SENSOR)
-        g.accel = g.node.create_publisher(AccelStamped, 'fpso/accel', qos.SENSOR)
-        g.wait_for_subscriber('fpso/odom')
-        g.wait_for_subscriber('fpso/accel')
-        yield g
-
-
-def still_fpso(graph):
-    """A 50 Hz timer in the probe publishing a motionless FPSO at its ROS time."""
-    def tick():
-        k = graph.node.get_clock().now().nanoseconds * RATE_HZ // 1_000_000_000
-        odom, accel = conversions.fpso_motion_to_messages(int(k * 1_000_000_000 // RATE_HZ), (0.0, 0.0, 0.0),
-                                                          (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), GEOMETRY.cog_z_m)
-        graph.odom.publish(odom)
-        graph.accel.publish(accel)
-    return graph.node.create_timer(1.0 / RATE_HZ, tick)
+graph = graph_fixture(DOMAIN_ID)
 
 
 def test_refuses_to_start_without_motion(graph):

@@ -154,3 +154,37 @@ def test_the_limit_monitor_judges_recovery_phases_as_the_kernel_fills_their_peak
     assert 'accel_z_up_splash' in judged()
     report.set_phase('stowed')         # ... a launch after it (its first phase again) clears them
     assert not judged()
+
+
+def test_a_live_launch_then_recovery_is_the_offline_one_hooked_on_where_the_launch_ended():
+    from rescue_craft_sim.craft.simulation import simulate_launch_recovery
+    config = load_launch_config('conventional')
+    motion = motion_record(config, t_to_s=500.0)
+    stage = DynamicsStage(config)
+    _drive(stage, motion, until_s=START_S)
+    started, why = stage.start(SEA, SEED, operation='launch_recovery')
+    assert started and 'then its recovery' in why, why
+    start = stage.session.start_time_s
+    outputs = _drive(stage, motion)
+    offline_config = load_launch_config('conventional', overrides={
+        'sequence': {'winch_start_s': start + config.sequence.hang_s}})
+    offline = simulate_launch_recovery(offline_config, SEA, SEED, base_motion=motion)
+    assert offline.launch.peaks.status == 'released' and offline.recovery is not None
+    finished = [o.detail for o in outputs if isinstance(o, EventOutput) and o.kind == 'finished']
+    assert [f['status'] for f in finished] == ['released', 'recovered']
+    for name in ('release_time_s', 'splash_accel_z_up_max_g', 'wire_tension_max_n'):
+        assert finished[0][name] == pytest.approx(getattr(offline.launch.peaks, name), rel=1e-9), name
+    hand = next(o for o in outputs if isinstance(o, EventOutput) and o.kind == 'hand_over')
+    assert 'hooked on at' in hand.detail
+    assert stage.session.start_time_s == pytest.approx(offline.hook_on_s, abs=1e-6)
+    for name, value in offline.recovery.recovery.to_dict().items():
+        assert finished[1]['recovery'][name] == pytest.approx(value, rel=1e-9, abs=1e-12, nan_ok=True), name
+    phases = [o.phase for o in outputs if isinstance(o, PhaseOutput)]
+    assert phases[phases.index('released'):][:3] == ['released', 'alongside', 'hooked']
+    assert phases[-1] == 'stowed'
+    # no jump in the craft's state at hook-on: the samples either side are a step apart
+    craft = [o for o in outputs if hasattr(o, 'position_yz')]
+    times = np.array([c.t_s for c in craft])
+    i = int(np.searchsorted(times, offline.hook_on_s))
+    gap = np.abs(np.array(craft[i + 1].position_yz) - np.array(craft[i - 1].position_yz))
+    assert np.all(gap < 0.2), gap

@@ -37,7 +37,7 @@ def test_a_recovery_starts_alongside_and_refuses_while_it_runs(graph):
         reply = graph.call(Trigger, 'launch/start_recovery')
         assert reply.success and 'recovery 1 started' in reply.message and 'hook-on at' in reply.message, \
             reply.message
-        for service in ('launch/start', 'launch/start_recovery'):
+        for service in ('launch/start', 'launch/start_recovery', 'launch/start_launch_recovery'):
             again = graph.call(Trigger, service)
             assert not again.success and 'a recovery is running' in again.message, again.message
         graph.spin_until(lambda: any(p.data == 'alongside' for p in phases) and len(tension) >= 25, 30.0,

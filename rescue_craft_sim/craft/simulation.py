@@ -700,23 +700,32 @@ class LaunchRecoveryResult:
     hook_on_s: float                   # model time: the launch's end, where its state was handed over
 
 
+def launch_alongside_config(config: LaunchConfig, sea: SeaState) -> LaunchConfig:
+    """A launch whose released craft, to be hooked on again, holds station alongside instead of
+    motoring clear (:func:`simulate_launch_recovery`): the sail-away thrust is the engine's hold
+    against the mean wind (``recovery.engine_hold``), else none."""
+    hold_n = -mean_wind_force_n(config, parameter_vector(config, 0.0), sea) if config.recovery.engine_hold else 0.0
+    return replace(config, sequence=replace(config.sequence, sail_thrust_n=max(hold_n, 0.0)))
+
+
 def simulate_launch_recovery(config: LaunchConfig, sea: SeaState, seed: int, *,
-                             output_rate_hz: Optional[float] = None) -> LaunchRecoveryResult:
+                             output_rate_hz: Optional[float] = None,
+                             base_motion: Optional[RigidMotion] = None) -> LaunchRecoveryResult:
     """A launch, then the recovery of the same craft in the same sea (MODEL.md §13.4): one wave
     realisation and the seed's FPSO motion and gusts (both functions of absolute model time)
     for both runs. The launch runs to its end (``sequence.run_after_release_s`` after the
     release); there the recovery hooks on (``recovery.hook_on_s`` is that moment, no time
     alongside), starting from the launch's final state as it is, so the craft's position and
-    velocity go on without a jump (docs/recovery.md). The released craft, to be hooked on
+    velocity go on without a jump (docs/recovery.md). ``base_motion`` drives the FPSO of both
+    runs instead of the RAO response (a live session's test). The released craft, to be hooked on
     again, does not motor clear: it lies alongside as a recovery's does (MODEL.md §13.1 step 1,
     ``recovery.engine_hold``: the launch's sail-away thrust is the thrust that holds station
     against the mean wind, else none). A launch that ends otherwise than released has no
     recovery."""
     started = time.perf_counter()
     field = realise_waves(sea, seed, config.waves)
-    hold_n = -mean_wind_force_n(config, parameter_vector(config, 0.0), sea) if config.recovery.engine_hold else 0.0
-    alongside = replace(config, sequence=replace(config.sequence, sail_thrust_n=max(hold_n, 0.0)))
-    launch = simulate_launch(alongside, sea, seed, waves=field, output_rate_hz=output_rate_hz)
+    launch = simulate_launch(launch_alongside_config(config, sea), sea, seed, waves=field,
+                             output_rate_hz=output_rate_hz, base_motion=base_motion)
     hook_on = launch.end_time_s
     if launch.peaks.status != 'released' or launch.final_state is None:
         return LaunchRecoveryResult(launch, None, hook_on)
@@ -724,7 +733,7 @@ def simulate_launch_recovery(config: LaunchConfig, sea: SeaState, seed: int, *,
     recovery = cast(LaunchResult, simulate_ensemble(
         handed, sea, [seed], waves=[field], output_rate_hz=output_rate_hz,
         return_series=output_rate_hz is not None, operation='recovery',
-        initial_states=[launch.final_state])[0])
+        initial_states=[launch.final_state], base_motions=None if base_motion is None else [base_motion])[0])
     recovery.wall_time_s = time.perf_counter() - started - launch.wall_time_s
     return LaunchRecoveryResult(launch, recovery, hook_on)
 
@@ -1008,6 +1017,22 @@ class LaunchSession:
     def state(self) -> np.ndarray:
         """A copy of the kernel's state now (a released launch hands it to its recovery)."""
         return self._x.copy()
+
+    def hand_over(self, config: LaunchConfig) -> 'LaunchSession':
+        """The recovery of this released craft where it lies (MODEL.md §13.4, as
+        :func:`simulate_launch_recovery`): hooked on at once at this session's end, from its
+        state as it is, in the same sea and seed; it holds the motion samples this one has
+        around its end, so it goes on with the next sample. ValueError unless released."""
+        if self.operation != 'launch' or self.peaks().status != 'released':
+            raise ValueError(f'hand_over: only a released launch is recovered (this one: {self.peaks().status})')
+        handed = replace(config, recovery=replace(config.recovery, alongside_s=0.0))
+        recovery = LaunchSession(handed, self.sea, self.seed, self.time_s, waves=self.waves, operation='recovery',
+                                 initial_state_x=self._x)
+        end = self.time_s - self.start_time_s
+        first = max(int(np.searchsorted(self._times[:self._n], end, side='right')) - 2, 0)
+        for i in range(first, self._n):
+            recovery.push_motion(self._times[i] + self.start_time_s, *self._motion[:, :, i])
+        return recovery
 
     def summary(self) -> Dict[str, Any]:
         """The run's peaks as a mapping (``launch/events``' 'finished'), and a recovery's own

@@ -233,6 +233,7 @@ class DynamicsStage:
         self._requested_entry_s = math.inf
         self._entry_from: Any = None        # the EntryWindow whose entry is in force
         self._unreachable_from: Any = None  # the newest EntryWindow refused as too late (said once)
+        self._recover_after = False         # launch/start_launch_recovery: recover the released craft
 
     @property
     def running(self) -> bool:
@@ -248,6 +249,9 @@ class DynamicsStage:
             return False, f'no FPSO motion received yet: cannot start a {operation}'
         if operation == 'recovery':
             return self._start_recovery(sea, seed)
+        from rescue_craft_sim.craft.simulation import launch_alongside_config
+        self._recover_after = operation == 'launch_recovery'
+        config = launch_alongside_config(self.config, sea) if self._recover_after else self.config
         timed = bool(self.config.sequence.timed_entry)
         self.entry_source, self.entered_without_window = '', False
         self._requested_entry_s = math.inf
@@ -257,7 +261,7 @@ class DynamicsStage:
             self._entry_from = self.entry_window
         after_recovery = self.session is not None and self.session.operation == 'recovery'
         try:
-            self.session = LaunchSession(self.config, sea, seed, self.last_motion_s,
+            self.session = LaunchSession(config, sea, seed, self.last_motion_s,
                                          entry_time_s=self._requested_entry_s if timed else None)
         except ValueError as error:   # e.g. a hold height above the keel at the start of the lowering
             return False, f'cannot start the launch: {error}'
@@ -271,7 +275,8 @@ class DynamicsStage:
         elif timed:
             entry = (f'; timed entry at t = {self._requested_entry_s:.3f} s (launch window)'
                      if self.entry_source == 'window' else '; timed entry: holding until a fresh launch window')
-        return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}'
+        then = ', then its recovery, hooked on where it ends' if self._recover_after else ''
+        return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}{then}'
 
     def _begin(self, after_recovery: bool) -> None:
         """A new session. After a recovery (it ends 'stowed') the next one's first phase is
@@ -296,6 +301,7 @@ class DynamicsStage:
         except ValueError as error:
             return False, f'cannot start the recovery: {error}'
         self._begin(after_recovery)
+        self._recover_after = False
         self.entry_source, self.entered_without_window = '', False
         return True, (f'recovery {self.launches} started at t = {self.last_motion_s:.3f} s: hook-on at '
                       f't = {self.last_motion_s + config.recovery.alongside_s:.3f} s')
@@ -378,7 +384,12 @@ class DynamicsStage:
             self.last_rejection = str(error)
             return []
         self.last_motion_s = t_s
-        outputs: List[DynamicsOutput] = self._time_entry(t_s)
+        return self._time_entry(t_s) + self._advance(t_s)
+
+    def _advance(self, t_s: float) -> List[DynamicsOutput]:
+        """The session integrated to its newest sample: what that makes the node publish."""
+        session = self.session
+        outputs: List[DynamicsOutput] = []
         config = self._session_config
         for sample in session.advance():
             outputs.append(craft_output(sample, self._previous, config.wire.hook_to_cog_m,
@@ -390,7 +401,23 @@ class DynamicsStage:
         outputs += self.set_phase(session.phase, t_s)
         if session.finished:
             outputs.append(EventOutput(t_s, 'finished', session.summary()))
+            if self._recover_after:
+                outputs += self._hand_over(t_s)
         return outputs
+
+    def _hand_over(self, t_s: float) -> List[DynamicsOutput]:
+        """A launch then recovery: the released craft hooked on where the launch ended
+        (LaunchSession.hand_over, as simulate_launch_recovery); it starts 'alongside'."""
+        self._recover_after = False
+        launch = self.session
+        status = launch.peaks().status
+        if status != 'released':
+            return [EventOutput(t_s, 'hand_over', f'no recovery: the launch ended {status}')]
+        self.session = launch.hand_over(self.config)
+        self._begin(False)
+        detail = f'recovery {self.launches}: hooked on at t = {self.session.start_time_s:.3f} s, where launch ' \
+                 f'{self.launches - 1} ended'
+        return [EventOutput(t_s, 'hand_over', detail), *self.set_phase('alongside', t_s), *self._advance(t_s)]
 
     def status(self) -> Tuple[str, str, Dict[str, Any]]:
         """(level, message, values) of the node's /diagnostics."""

@@ -12,6 +12,9 @@ craft alongside from the newest stamp, hooked on ``recovery.alongside_s`` later,
 (alongside, hooked, lift_off, hoisting, stowed) and events (hook-on, haul-in, lift-off,
 hoisting, stowed, hull contact, snap after lift-off, re-contact, finished with the peaks and
 the recovery's outcome) on the same topics; refused while a launch or recovery runs.
+``launch/start_launch_recovery``: a launch whose released craft holds station alongside, then
+its recovery hooked on where the launch ended (``hand_over`` on ``launch/events``), as
+``simulate --operation launch-recovery`` runs it offline.
 
 The wave at the craft comes from the sea state and seed of the ``sea_state`` topic (the
 ones fpso_motion runs on), so craft and FPSO see the same sea; the parameters stand in
@@ -102,6 +105,7 @@ class LaunchDynamicsNode(Node):
         self._warm_up()
         self.create_service(Trigger, 'launch/start', self._on_start)
         self.create_service(Trigger, 'launch/start_recovery', self._on_start_recovery)
+        self.create_service(Trigger, 'launch/start_launch_recovery', self._on_start_launch_recovery)
         self._publish_outputs(self.stage.set_phase('stowed', self._now_s()))
 
     @property
@@ -182,6 +186,9 @@ class LaunchDynamicsNode(Node):
 
     def _on_start_recovery(self, request: Any, response: Any) -> Any:
         return self._on_start(request, response, operation='recovery')
+
+    def _on_start_launch_recovery(self, request: Any, response: Any) -> Any:
+        return self._on_start(request, response, operation='launch_recovery')
 
     # motion --------------------------------------------------------------------------
     def _on_motion(self, t_s: float, displacement: Any, velocity: Any, acceleration: Any) -> None:

@@ -188,3 +188,10 @@ def test_a_live_launch_then_recovery_is_the_offline_one_hooked_on_where_the_laun
     i = int(np.searchsorted(times, offline.hook_on_s))
     gap = np.abs(np.array(craft[i + 1].position_yz) - np.array(craft[i - 1].position_yz))
     assert np.all(gap < 0.2), gap
+
+
+def test_the_scene_takes_a_recovery_phases_and_draws_no_wire_alongside():
+    from rescue_craft_sim.live.scene import OFF_THE_WIRE, PHASES
+    for phase in ('alongside', 'hooked', 'lift_off', 'hoisting', 'stowed'):
+        assert phase in PHASES
+    assert 'alongside' in OFF_THE_WIRE and 'hooked' not in OFF_THE_WIRE

@@ -49,7 +49,8 @@ from rescue_craft_sim.sea.waves import WaveField, WaveSettings, realise_waves
 from rescue_craft_sim.vessel.ship_frame import body_to_world_yz, outboard_sign, world_to_body_yz
 
 WORLD_FRAME = 'world'
-PHASES = ('stowed', 'lowering', 'splash_zone', 'released')
+PHASES = ('stowed', 'lowering', 'splash_zone', 'released', 'alongside', 'hooked', 'lift_off', 'hoisting')
+OFF_THE_WIRE = ('released', 'alongside')   # the craft free of the wire: a launch's end, a recovery's start
 Point = Tuple[float, float, float]
 Rgba = Tuple[float, float, float, float]
 
@@ -371,7 +372,7 @@ class SceneBuilder:
         out = [hull, MarkerSpec('davit', 0, 'line_strip', scale=(0.35, 0.0, 0.0), rgba=DAVIT_RGBA, points=tuple(arm)),
                MarkerSpec('davit', 1, 'sphere', position=head, scale=(0.6, 0.6, 0.6), rgba=DAVIT_RGBA)]
         hook = self.hook_point()
-        if hook is not None and inputs.phase != 'released':
+        if hook is not None and inputs.phase not in OFF_THE_WIRE:
             taut = inputs.tension_n > 0.0
             out += [MarkerSpec('wire', 0, 'line_strip', scale=(0.08, 0.0, 0.0),
                                rgba=WIRE_TAUT_RGBA if taut else WIRE_SLACK_RGBA, points=(head, hook)),
@@ -388,7 +389,7 @@ class SceneBuilder:
         out.append(MarkerSpec('sea', 0, 'line_strip', scale=(0.12, 0.0, 0.0), rgba=SEA_RGBA,
                               points=self.sea_surface()))
         label = inputs.phase.replace('_', ' ') + (f', wire {inputs.tension_n / 1000.0:.1f} kN'
-                                                  if inputs.phase != 'released' else '')
+                                                  if inputs.phase not in OFF_THE_WIRE else '')
         if inputs.sea is None:
             label += ' (still waterline: no sea_state yet)'
         out.append(MarkerSpec('label', 0, 'text', position=(0.0, head[1], head[2] + 3.0), scale=(0.0, 0.0, 1.2),

@@ -14,7 +14,7 @@ import tempfile
 import time
 import urllib.request
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence
+from typing import Any, Callable, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 import rclpy
@@ -127,6 +127,23 @@ class GraphUnderTest:
         return [parameter_value_to_python(value) for value in reply.values]
 
 
+def advisor_listeners(graph: GraphUnderTest) -> Tuple[List[Any], List[Any]]:
+    """(advisories, lee advice) the advisor publishes, each item (monotonic arrival s, message),
+    filling while the probe spins (each on the QoS its topic is published with)."""
+    # lazy: the message modules load with the probe, not with this module
+    from diagnostic_msgs.msg import DiagnosticStatus
+
+    from rescue_craft_sim.ros import qos
+    from rescue_craft_sim.settings import topics
+    advisories: List[Any] = []
+    lee: List[Any] = []
+    graph.node.create_subscription(DiagnosticStatus, topics.ADVISORY,
+                                   lambda m: advisories.append((time.monotonic(), m)), qos.advisory_qos())
+    graph.node.create_subscription(DiagnosticStatus, topics.LEE_ADVICE,
+                                   lambda m: lee.append((time.monotonic(), m)), qos.LATCHED)
+    return advisories, lee
+
+
 def free_port() -> int:
     """A TCP port on 127.0.0.1 that was free a moment ago (for a bridge display under test)."""
     with socket.socket() as probe:
@@ -189,6 +206,14 @@ class StillFpso:
             self._heading_msg.header.frame_id = 'world'
             q = self._heading_msg.quaternion
             q.x, q.y, q.z, q.w = heading_quaternion(heading_deg)
+
+    def turn(self, heading_deg: float) -> None:
+        """The gyro says ``heading_deg`` from the next step on (made with a heading only)."""
+        # lazy: as in __init__, the helpers load with the probe, not with this module
+        from rescue_craft_sim.vessel.ship_frame import heading_quaternion
+        assert self._heading is not None, 'a StillFpso made without a heading has no gyro'
+        q = self._heading_msg.quaternion
+        q.x, q.y, q.z, q.w = heading_quaternion(heading_deg)
 
     def step(self, step_s: float = 0.02) -> None:
         """One sample stamped now, then spin ``step_s``."""

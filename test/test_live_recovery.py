@@ -9,8 +9,8 @@ middleware (the node over DDS: test/test_nodes_recovery_start.py).
   while a launch or a recovery runs and before any motion, and publishes the recovery's phases
   and events (hook-on, haul-in, lift-off, hoisting, stowed, finished with the outcome);
 - the live limit monitor judges the recovery's phases in the launch criteria's phases as the
-  kernel fills their peaks (integrator.judged_phase, MODEL.md §13.2), and a new operation
-  clears the last one's peaks.
+  kernel fills their peaks (integrator.judged_phase, MODEL.md §13.2), the time alongside not at
+  all (the kernel judges from hook-on), and a new operation clears the last one's peaks.
 """
 from __future__ import annotations
 
@@ -129,8 +129,8 @@ def test_the_stage_starts_a_recovery_refuses_while_running_and_publishes_its_pha
 
 
 def test_the_limit_monitor_judges_recovery_phases_as_the_kernel_fills_their_peaks():
-    from rescue_craft_sim.decision.limits import LimitMonitor, _phase_group
-    assert _phase_group('alongside') == 'released'     # afloat, free of the wire
+    from rescue_craft_sim.decision.limits import NOT_JUDGED, LimitMonitor, _phase_group
+    assert _phase_group('alongside') == NOT_JUDGED      # judged from hook-on, as the kernel does
     assert _phase_group('hooked') == _phase_group('lift_off') == 'splash'   # re-contact: splash-zone levels
     assert _phase_group('hoisting') == 'launch'        # hanging beside the hull
     from rescue_craft_sim.live.stages import LimitReport
@@ -145,7 +145,9 @@ def test_the_limit_monitor_judges_recovery_phases_as_the_kernel_fills_their_peak
     report.set_phase('released')
     report.set_phase('alongside')      # a recovery after the launch: a new operation
     assert not judged()
-    report.monitor.update_acceleration(2.0, 0.0, 0.5 * 9.81)
+    # alongside (a hull contact there reached 1 g sideways in sea state 5): not judged, as offline
+    report.monitor.update_acceleration(2.0, 1.0 * 9.81, 0.5 * 9.81)
+    assert not judged()
     report.set_phase('hooked')
     report.monitor.update_acceleration(3.0, 0.0, 0.5 * 9.81)   # a slam hooked afloat: splash levels
     assert 'accel_z_up_splash' in judged() and 'accel_z_up_launch' not in judged()

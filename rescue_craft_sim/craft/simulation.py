@@ -1052,7 +1052,7 @@ _LAUNCH_EVENTS = ((('winch_start', L.C_T_CRAFT_WINCH), ('boom_reached', L.C_T_BO
 """(moments, counters) a launch session reports as events."""
 _RECOVERY_EVENTS = ((('hook_on', L.C_T_HOOK_ON), ('haul_in', L.C_T_LIFT), ('lift_off', L.C_T_FIRST_LIFTOFF),
                      ('hoist', L.C_T_HOIST), ('stowed', L.C_T_STOWED)),
-                    (('collision', L.K_COLLISION_COUNT), ('collision', L.K_RELEASED_COLLISION_COUNT),
-                     ('snap', L.K_LIFTOFF_SNAP_COUNT), ('recontact', L.K_RECONTACT_COUNT)))
-"""A recovery's (MODEL.md §13.2): hull contacts hooked on and alongside, snaps after lift-off
-(slack to taut), re-contacts (the keel wet again after the first lift-off)."""
+                    (('collision', L.K_COLLISION_COUNT), ('snap', L.K_LIFTOFF_SNAP_COUNT),
+                     ('recontact', L.K_RECONTACT_COUNT)))
+"""A recovery's (MODEL.md §13.2): hull contacts from hook-on (the kernel counts nothing alongside),
+snaps after lift-off (slack to taut), re-contacts (the keel wet again after the first lift-off)."""

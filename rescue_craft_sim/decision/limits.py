@@ -502,12 +502,14 @@ class CriterionStatus:
     unit: str = ''
 
 
-RECOVERY_PHASE_GROUPS = {'alongside': 'released', 'hooked': 'splash', 'lift_off': 'splash', 'hoisting': 'launch'}
+NOT_JUDGED = 'not_judged'
+RECOVERY_PHASE_GROUPS = {'alongside': NOT_JUDGED, 'hooked': 'splash', 'lift_off': 'splash', 'hoisting': 'launch'}
 """A recovery's phases (MODEL.md §13.2) in the criteria phases whose peaks the kernel fills with
-them (integrator.judged_phase): afloat and free of the wire as released; hooked afloat and the
-lift-off as the splash zone (its vertical levels judge a re-contact); hoisting as the launch
-phase (hanging beside the hull). It ends 'stowed', a launch phase name. Live, the alongside
-samples are judged as released ones; offline the kernel judges a recovery from hook-on."""
+them (integrator.judged_phase): hooked afloat and the lift-off as the splash zone (its vertical
+levels judge a re-contact); hoisting as the launch phase (hanging beside the hull). It ends
+'stowed', a launch phase name. Alongside, before hook-on, no criterion judges an acceleration
+(not even a 'whole' one; the wire, free of the craft, carries nothing): the kernel judges a
+recovery from hook-on (integrator.record_peaks)."""
 
 
 def _phase_group(phase: Optional[str]) -> str:
@@ -526,6 +528,8 @@ def _phase_group(phase: Optional[str]) -> str:
 
 def _phase_covers(criterion_phase: str, group: str) -> bool:
     """True when a criterion of ``criterion_phase`` judges samples of phase ``group``."""
+    if group == NOT_JUDGED:
+        return False
     if criterion_phase == 'whole':
         return True
     if criterion_phase == 'before_release':

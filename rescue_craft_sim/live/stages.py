@@ -249,19 +249,26 @@ class DynamicsStage:
         self._requested_entry_s = math.inf
         self._entry_from: Any = None        # the EntryWindow whose entry is in force
         self._unreachable_from: Any = None  # the newest EntryWindow refused as too late (said once)
+        self._recover_after = False         # launch/start_launch_recovery: recover the released craft
         self.topic_sea: Optional[Tuple[Any, int]] = None   # the sea_state topic's (SeaState, seed)
 
     @property
     def running(self) -> bool:
         return self.session is not None and not self.session.finished
 
-    def start(self, sea: Any, seed: int) -> Tuple[bool, str]:
-        """``launch/start``: (started, why not / what started)."""
+    def start(self, sea: Any, seed: int, operation: str = 'launch') -> Tuple[bool, str]:
+        """``launch/start`` (``launch/start_recovery``: ``operation='recovery'``, MODEL.md §13):
+        (started, why not / what started)."""
         from rescue_craft_sim.craft.simulation import LaunchSession
         if self.running:
-            return False, f'a launch is running (phase {self.session.phase})'
+            return False, f'a {self.session.operation} is running (phase {self.session.phase})'
         if self.last_motion_s is None:
-            return False, 'no FPSO motion received yet: cannot start a launch'
+            return False, f'no FPSO motion received yet: cannot start a {operation}'
+        if operation == 'recovery':
+            return self._start_recovery(sea, seed)
+        from rescue_craft_sim.craft.simulation import launch_alongside_config
+        self._recover_after = operation == 'launch_recovery'
+        config = launch_alongside_config(self.config, sea) if self._recover_after else self.config
         timed = bool(self.config.sequence.timed_entry)
         self.entry_source, self.entered_without_window = '', False
         self._requested_entry_s = math.inf
@@ -269,15 +276,13 @@ class DynamicsStage:
         if timed and self.entry_window is not None and self.entry_window.usable_at(self.last_motion_s):
             self._requested_entry_s, self.entry_source = float(self.entry_window.best_entry_s), 'window'
             self._entry_from = self.entry_window
+        after_recovery = self.session is not None and self.session.operation == 'recovery'
         try:
-            self.session = LaunchSession(self.config, sea, seed, self.last_motion_s,
+            self.session = LaunchSession(config, sea, seed, self.last_motion_s,
                                          entry_time_s=self._requested_entry_s if timed else None)
         except ValueError as error:   # e.g. a hold height above the keel at the start of the lowering
             return False, f'cannot start the launch: {error}'
-        self._session_config = self.config
-        self.events_sent = 0
-        self._previous = None
-        self.launches += 1
+        self._begin(after_recovery)
         self._unreachable_from = None
         entry = ''
         if timed and self.entry_source == 'window' and not self._reachable(self._requested_entry_s, self.last_motion_s):
@@ -287,7 +292,36 @@ class DynamicsStage:
         elif timed:
             entry = (f'; timed entry at t = {self._requested_entry_s:.3f} s (launch window)'
                      if self.entry_source == 'window' else '; timed entry: holding until a fresh launch window')
-        return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}'
+        then = ', then its recovery, hooked on where it ends' if self._recover_after else ''
+        return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}{then}'
+
+    def _begin(self, after_recovery: bool) -> None:
+        """A new session. After a recovery (it ends 'stowed') the next one's first phase is
+        published even if it is 'stowed' too: limit_monitor sees a new operation begin."""
+        self._session_config = self.session.config
+        self.events_sent = 0
+        self._previous = None
+        if after_recovery:
+            self.phase = None
+        self.launches += 1
+
+    def _start_recovery(self, sea: Any, seed: int) -> Tuple[bool, str]:
+        """A recovery at the newest motion stamp: alongside from now, hooked on
+        ``recovery.alongside_s`` later (the timed entry is a launch's: not used)."""
+        from rescue_craft_sim.craft.simulation import LaunchSession
+        from dataclasses import replace
+        config = replace(self.config, sequence=replace(self.config.sequence, timed_entry=False))
+        assert self.last_motion_s is not None
+        after_recovery = self.session is not None and self.session.operation == 'recovery'
+        try:
+            self.session = LaunchSession(config, sea, seed, self.last_motion_s, operation='recovery')
+        except ValueError as error:
+            return False, f'cannot start the recovery: {error}'
+        self._begin(after_recovery)
+        self._recover_after = False
+        self.entry_source, self.entered_without_window = '', False
+        return True, (f'recovery {self.launches} started at t = {self.last_motion_s:.3f} s: hook-on at '
+                      f't = {self.last_motion_s + config.recovery.alongside_s:.3f} s')
 
     def sea_state(self, sea: Any, seed: int) -> None:
         """The ``sea_state`` topic's sea state and seed (fpso_motion's running sea)."""
@@ -389,7 +423,12 @@ class DynamicsStage:
             self.last_rejection = str(error)
             return []
         self.last_motion_s = t_s
-        outputs: List[DynamicsOutput] = self._time_entry(t_s)
+        return self._time_entry(t_s) + self._advance(t_s)
+
+    def _advance(self, t_s: float) -> List[DynamicsOutput]:
+        """The session integrated to its newest sample: what that makes the node publish."""
+        session = self.session
+        outputs: List[DynamicsOutput] = []
         config = self._session_config
         for sample in session.advance():
             outputs.append(craft_output(sample, self._previous, config.wire.hook_to_cog_m,
@@ -400,8 +439,24 @@ class DynamicsStage:
         self.events_sent = len(session.events)
         outputs += self.set_phase(session.phase, t_s)
         if session.finished:
-            outputs.append(EventOutput(t_s, 'finished', session.peaks().to_dict()))
+            outputs.append(EventOutput(t_s, 'finished', session.summary()))
+            if self._recover_after:
+                outputs += self._hand_over(t_s)
         return outputs
+
+    def _hand_over(self, t_s: float) -> List[DynamicsOutput]:
+        """A launch then recovery: the released craft hooked on where the launch ended
+        (LaunchSession.hand_over, as simulate_launch_recovery); it starts 'alongside'."""
+        self._recover_after = False
+        launch = self.session
+        status = launch.peaks().status
+        if status != 'released':
+            return [EventOutput(t_s, 'hand_over', f'no recovery: the launch ended {status}')]
+        self.session = launch.hand_over(self.config)
+        self._begin(False)
+        detail = f'recovery {self.launches}: hooked on at t = {self.session.start_time_s:.3f} s, where launch ' \
+                 f'{self.launches - 1} ended'
+        return [EventOutput(t_s, 'hand_over', detail), *self.set_phase('alongside', t_s), *self._advance(t_s)]
 
     def status(self) -> Tuple[str, str, Dict[str, Any]]:
         """(level, message, values) of the node's /diagnostics."""
@@ -410,7 +465,7 @@ class DynamicsStage:
                                   'last_motion_s': 'none' if self.last_motion_s is None
                                   else f'{self.last_motion_s:.3f}'}
         session = self.session
-        level, message = 'OK', 'idle' if session is None else f'launch {self.launches}: {self.phase}'
+        level, message = 'OK', 'idle' if session is None else f'{session.operation} {self.launches}: {self.phase}'
         if session is not None and session.entry_plan is not None:
             held = session.hold_reached_s
             values.update({'timed_entry': True, 'entry_source': self.entry_source or 'holding',
@@ -424,7 +479,7 @@ class DynamicsStage:
             status = session.peaks().status
             values['status'] = status
             if status == 'diverged':
-                level, message = 'ERROR', f'launch {self.launches} diverged: its results must not be used'
+                level, message = 'ERROR', f'{session.operation} {self.launches} diverged: its results must not be used'
         return level, message, values
 
 
@@ -456,9 +511,15 @@ class LimitReport:
             monitor.set_phase(self.phase)
 
     def set_phase(self, phase: str) -> None:
-        """``launch/phase``; a ValueError (an unknown phase) leaves everything as it was."""
-        if self.phase == 'released' and phase in ('stowed', 'lowering'):
-            self.monitor.reset()   # a new launch: forget the last one's peaks
+        """``launch/phase``; a ValueError (an unknown phase) leaves everything as it was. A new
+        operation forgets the last one's peaks: a launch after a release or a recovery's end
+        (launch_dynamics publishes each operation's first phase, 'stowed' again too), a
+        recovery (it starts 'alongside') after anything."""
+        new_launch = (self.phase == 'released' and phase in ('stowed', 'lowering')) \
+            or phase == self.phase == 'stowed'
+        new_recovery = phase == 'alongside' and self.phase not in (None, 'alongside')
+        if new_launch or new_recovery:
+            self.monitor.reset()
         self.monitor.set_phase(phase)
         self.phase = phase
 

@@ -20,7 +20,7 @@ import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import asdict, dataclass, replace
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, cast
+from typing import Any, Callable, Dict, List, NamedTuple, Optional, Sequence, Tuple, cast
 
 import numpy as np
 from scipy.special import ndtri
@@ -323,13 +323,206 @@ def _motion_samples(config: LaunchConfig, response: Optional[FpsoResponse],
     return response.motion(t)
 
 
-def _wave_arrays(config: LaunchConfig, waves_list: Sequence[WaveField]
-                 ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, float]:
-    """The kernel's wave arrays (w_omega, w_k, w_amp, w_phase), one row per run, and the wave bound."""
+class _KernelWaves(NamedTuple):
+    """The kernel's wave arrays at the craft, one row per run (equations.wave_at)."""
+
+    omega: np.ndarray
+    k: np.ndarray
+    amp: np.ndarray
+    phase: np.ndarray
+
+    def rows(self, runs: np.ndarray) -> '_KernelWaves':
+        return _KernelWaves(self.omega[runs], self.k[runs], self.amp[runs], self.phase[runs])
+
+
+def _wave_arrays(config: LaunchConfig, waves_list: Sequence[WaveField]) -> Tuple[_KernelWaves, float]:
+    """The kernel's wave arrays, one row per run, and the wave bound."""
     rows = craft_waves(config, waves_list)
-    return (np.stack([r.omega_rad_s for r in rows]), np.stack([r.k_table for r in rows]),
-            np.stack([r.amplitude_m for r in rows]), np.stack([r.phase_rad for r in rows]),
+    return (_KernelWaves(np.stack([r.omega_rad_s for r in rows]), np.stack([r.k_table for r in rows]),
+                         np.stack([r.amplitude_m for r in rows]), np.stack([r.phase_rad for r in rows])),
             max(r.elevation_bound_m for r in rows))
+
+
+def _ensemble_timings(config: LaunchConfig, n_runs: int, operation: str,
+                      winch_starts_s: Optional[Sequence[float]], entry_times_s: Optional[Sequence[float]]
+                      ) -> Tuple[LaunchConfig, List[LaunchTiming]]:
+    """Each run's timing after the arguments' checks, and the configuration it runs with (a
+    recovery's: its own run start and duration)."""
+    starts: List[Optional[float]] = [None] * n_runs if winch_starts_s is None else list(winch_starts_s)
+    if len(starts) != n_runs:
+        raise ValueError(f'winch_starts_s has {len(starts)} entries for {n_runs} seeds')
+    if operation not in ('launch', 'recovery'):
+        raise ValueError(f'operation {operation!r} is not launch or recovery')
+    if operation == 'recovery':
+        if winch_starts_s is not None or entry_times_s is not None or config.sequence.timed_entry:
+            raise ValueError('a recovery takes no winch starts or timed entry (recovery.hook_on_s sets its start)')
+        run_start, ramp_on = recovery_run_start_s(config)
+        sequence = replace(config.sequence, max_duration_s=config.recovery.max_duration_s)
+        return (replace(config, sequence=sequence),
+                [LaunchTiming(run_start, config.recovery.hook_on_s, ramp_on)] * n_runs)
+    if entry_times_s is not None and not config.sequence.timed_entry:
+        raise ValueError('entry_times_s needs sequence.timed_entry')
+    return config, [launch_timing(config, start) for start in starts]
+
+
+def _initial_states(config: LaunchConfig, p: np.ndarray, timings: Sequence[LaunchTiming], recovery: bool
+                    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every run's state, controls and peaks at its start, one row each."""
+    n_runs = len(timings)
+    xs = np.zeros((n_runs, L.N_STATE))
+    ctls = np.zeros((n_runs, L.N_CONTROL))
+    peaks = np.zeros((n_runs, L.N_PEAKS))
+    for r, timing in enumerate(timings):
+        if recovery:
+            xs[r], ctls[r], peaks[r] = recovery_initial_state(config, p, timing.run_start_s, timing.ramp_on)
+        else:
+            xs[r], ctls[r], peaks[r] = initial_state(config, p, timing)
+    return xs, ctls, peaks
+
+
+def _set_timed_entries(ctls: np.ndarray, config: LaunchConfig, sea: SeaState, rao: AnyRao,
+                       timings: Sequence[LaunchTiming], entry_times_s: Optional[Sequence[float]]) -> None:
+    """Every run's hold controls for the timed water entry (sequence.timed_entry)."""
+    height = hold_height_m(config, sea, rao)
+    entries: List[Optional[float]] = [None] * len(timings) if entry_times_s is None else list(entry_times_s)
+    if len(entries) != len(timings):
+        raise ValueError(f'entry_times_s has {len(entries)} entries for {len(timings)} seeds')
+    for r, timing in enumerate(timings):
+        set_hold_controls(ctls[r], config, sea, timing.winch_start_s, entries[r], height)
+
+
+def _ensemble_span_s(config: LaunchConfig, timings: Sequence[LaunchTiming]) -> Tuple[float, float]:
+    """Model time from the earliest run start to the latest run's end at its max duration."""
+    return (min(t.run_start_s for t in timings),
+            max(t.run_start_s for t in timings) + config.sequence.max_duration_s)
+
+
+def _ensemble_gusts(config: LaunchConfig, sea: SeaState, seeds: Sequence[int], timings: Sequence[LaunchTiming]
+                    ) -> Tuple[int, np.ndarray]:
+    """Every run's gusts over the ensemble's span on one absolute grid: (first index, one row per run)."""
+    first_start, last_end = _ensemble_span_s(config, timings)
+    gust_sets = [wind_gusts_m_s(sea, s, config, first_start, last_end) for s in seeds]
+    return gust_sets[0][0], np.stack([values for _, values in gust_sets])
+
+
+class _MotionRecord:
+    """The FPSO motion the kernel reads, one row per held run: a given record (``base_motions``,
+    used once, to its end) or each run's response on the fixed absolute grid j·dt_motion, from
+    just before the earliest run start, extended in chunks for the runs still running."""
+
+    def __init__(self, config: LaunchConfig, responses: Sequence[FpsoResponse],
+                 base_motions: Optional[Sequence[RigidMotion]], first_start_s: float) -> None:
+        self.responses, self.base_motions = responses, base_motions
+        self.dt_s = config.numerics.motion_sample_interval_s
+        self.j_next = int(math.floor(first_start_s / self.dt_s)) - 2
+        self.held = np.arange(len(responses))
+        self.times: np.ndarray = np.zeros(0)
+        self.parts: List[np.ndarray] = []    # displacements, velocities, accelerations
+
+    def extend(self, t_next_s: float, last_end_s: float, running: np.ndarray) -> float:
+        """Hold the motion to just past ``t_next_s`` (a given record: to its end) for the runs
+        ``running``; returns the time the runs may advance to."""
+        if self.base_motions is not None:
+            self.times = self.base_motions[0].time_s
+            self.parts = [np.stack([m.displacement for m in self.base_motions]),
+                          np.stack([m.velocity for m in self.base_motions]),
+                          np.stack([m.acceleration for m in self.base_motions])]
+            return min(last_end_s, float(self.base_motions[0].time_s[-1]))
+        j_new = int(math.ceil(t_next_s / self.dt_s)) + 2    # two samples past t_next
+        grid = np.arange(self.j_next, j_new) * self.dt_s
+        if self.parts:   # an extension: only for the runs still running (a few)
+            keep = np.searchsorted(self.held, running)
+            self.parts, self.held = [part[keep] for part in self.parts], running
+        segments = _map_runs(lambda r: self.responses[r].motion(grid), self.held.tolist())
+        new = [np.stack([m.displacement for m in segments]), np.stack([m.velocity for m in segments]),
+               np.stack([m.acceleration for m in segments])]
+        if self.parts:
+            self.times = np.concatenate([self.times, grid])
+            self.parts = [np.concatenate([old, part], axis=2) for old, part in zip(self.parts, new)]
+        else:
+            self.times, self.parts = grid, new
+        self.j_next = j_new
+        return t_next_s
+
+    def rows(self, running: np.ndarray) -> List[np.ndarray]:
+        """Displacements, velocities and accelerations of the runs ``running`` (all held)."""
+        motion_rows = np.searchsorted(self.held, running)
+        if motion_rows.size == self.held.size:      # every held run is running: the arrays as they are
+            return self.parts
+        return [part[motion_rows] for part in self.parts]
+
+
+@dataclass
+class _EnsembleRuns:
+    """The ensemble's kernel state, one row per run: state, controls, peaks, output rows and how
+    many of those are filled."""
+
+    xs: np.ndarray
+    ctls: np.ndarray
+    peaks: np.ndarray
+    outs: np.ndarray
+    filled: np.ndarray
+
+    def running(self) -> np.ndarray:
+        return np.flatnonzero(self.ctls[:, L.C_STATUS] == RUNNING)
+
+    def advance(self, running: np.ndarray, t_next_s: float, p: np.ndarray, motion: _MotionRecord,
+                waves: _KernelWaves, gusts: np.ndarray, luff_tab: np.ndarray,
+                progress: Optional[ProgressCallback]) -> None:
+        """Advance the runs ``running`` to ``t_next_s``, each continuing its output where it stopped."""
+        disps, vels, accs = motion.rows(running)
+        k_ends = np.array([last_step(self.ctls[r], p, t_next_s) for r in running], dtype=np.int64)
+        sub_x, sub_ctl, sub_peaks = self.xs[running], self.ctls[running], self.peaks[running]
+        sub_out = self.outs[running]
+        n_runs, wave = self.xs.shape[0], waves.rows(running)
+        with _RunWatch(progress, sub_ctl, n_runs - running.size, n_runs):
+            got = _advance_many(sub_x, sub_ctl, sub_peaks, k_ends, p, motion.times, disps, vels, accs,
+                                wave.omega, wave.k, wave.amp, wave.phase, gusts[running], sub_out,
+                                self.filled[running], luff_tab)
+        self.xs[running], self.ctls[running], self.peaks[running] = sub_x, sub_ctl, sub_peaks
+        self.outs[running], self.filled[running] = sub_out, got
+
+
+def _run_to_end(runs: _EnsembleRuns, p: np.ndarray, motion: _MotionRecord,
+                waves: _KernelWaves, gusts: np.ndarray, luff_tab: np.ndarray, span_s: Tuple[float, float],
+                progress: Optional[ProgressCallback]) -> None:
+    """Advance the runs chunk by chunk of FPSO motion until every one has ended (a given record:
+    once, to its end)."""
+    t_end, last_end = span_s
+    while t_end < last_end and np.any(runs.ctls[:, L.C_STATUS] == RUNNING):
+        running = runs.running()
+        t_next = motion.extend(min(t_end + _HORIZON_CHUNK_S, last_end), last_end, running)
+        runs.advance(running, t_next, p, motion, waves, gusts, luff_tab, progress)
+        t_end = t_next
+        if motion.base_motions is not None:   # a given record is used once, to its end
+            break
+
+
+def _ensemble_result(config: LaunchConfig, sea: SeaState, seed: int, r: int, runs: _EnsembleRuns,
+                     p: np.ndarray, waves: _KernelWaves, response: FpsoResponse, timing: LaunchTiming,
+                     rao: AnyRao, return_series: bool, recovery: bool, wall_per_run_s: float
+                     ) -> LaunchPeaks | LaunchResult:
+    """Run ``r``'s peaks, or its :class:`LaunchResult` (with the series when ``return_series``,
+    a recovery's outcome for a recovery)."""
+    run_ctl = runs.ctls[r]
+    if recovery:   # its 'release' slot only switched the engine's thrust on: no release to report
+        run_ctl = run_ctl.copy()
+        run_ctl[L.C_T_RELEASE] = math.nan
+    peak = _peaks_from(config, seed, runs.peaks[r], run_ctl)
+    if not return_series and not recovery:
+        return peak
+    result = LaunchResult(peak, None, wall_per_run_s)
+    if return_series:
+        series: Dict[str, np.ndarray] = {name: runs.outs[r, :runs.filled[r], j].copy()
+                                         for j, name in enumerate(SERIES_COLUMNS)}
+        on_wire = (series['phase'] < 3) | (series['phase'] > 4)   # neither released nor alongside
+        series['slack'] = (series['wire_tension_n'] <= 0.0) & on_wire
+        fill_wave_at_craft(series, waves.omega[r], waves.k[r], waves.amp[r], waves.phase[r])
+        series.update(fore_aft_series(config, response, series, timing))
+        result.series = series
+    if recovery:
+        result.recovery = recovery_outcome(config, sea, p, runs.ctls[r], runs.peaks[r], rao)
+    return result
 
 
 def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int], *,
@@ -365,141 +558,31 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
         progress(0, len(seeds))
     if output_rate_hz is not None:
         config = replace(config, numerics=replace(config.numerics, output_rate_hz=output_rate_hz))
-    n_runs = len(seeds)
-    starts = [None] * n_runs if winch_starts_s is None else list(winch_starts_s)
-    if len(starts) != n_runs:
-        raise ValueError(f'winch_starts_s has {len(starts)} entries for {n_runs} seeds')
-    if operation not in ('launch', 'recovery'):
-        raise ValueError(f'operation {operation!r} is not launch or recovery')
-    recovery = operation == 'recovery'
-    if recovery and (winch_starts_s is not None or entry_times_s is not None or config.sequence.timed_entry):
-        raise ValueError('a recovery takes no winch starts or timed entry (recovery.hook_on_s sets its start)')
-    if recovery:
-        run_start, ramp_on = recovery_run_start_s(config)
-        timings = [LaunchTiming(run_start, config.recovery.hook_on_s, ramp_on)] * n_runs
-        config = replace(config, sequence=replace(config.sequence, max_duration_s=config.recovery.max_duration_s))
-    else:
-        timings = [launch_timing(config, start) for start in starts]
+    n_runs, recovery = len(seeds), operation == 'recovery'
+    config, timings = _ensemble_timings(config, n_runs, operation, winch_starts_s, entry_times_s)
     field_list = _map_runs(lambda r: waves[r] if waves is not None else realise_waves(sea, seeds[r], config.waves),
                            range(n_runs))
     rao = launch_rao(config, field_list)   # once per ensemble, not per run
     responses = _map_runs(lambda r: FpsoResponse(field_list[r], rao, config.fpso), range(n_runs))
-    w_omega, w_k, w_amp, w_phase, wave_bound = _wave_arrays(config, field_list)
+    kernel_waves, wave_bound = _wave_arrays(config, field_list)
     p = parameter_vector(config, wave_bound)
     if recovery:
         set_recovery_parameters(p, config, sea, rao)
-    xs = np.zeros((n_runs, L.N_STATE))
-    ctls = np.zeros((n_runs, L.N_CONTROL))
-    peaks = np.zeros((n_runs, L.N_PEAKS))
-    for r in range(n_runs):
-        if recovery:
-            xs[r], ctls[r], peaks[r] = recovery_initial_state(config, p, timings[r].run_start_s,
-                                                              timings[r].ramp_on)
-        else:
-            xs[r], ctls[r], peaks[r] = initial_state(config, p, timings[r])
-    if entry_times_s is not None and not config.sequence.timed_entry:
-        raise ValueError('entry_times_s needs sequence.timed_entry')
+    xs, ctls, peaks = _initial_states(config, p, timings, recovery)
     if config.sequence.timed_entry:   # off (the default): the hold controls stay NaN
-        height = hold_height_m(config, sea, rao)
-        entries = [None] * n_runs if entry_times_s is None else list(entry_times_s)
-        if len(entries) != n_runs:
-            raise ValueError(f'entry_times_s has {len(entries)} entries for {n_runs} seeds')
-        for r in range(n_runs):
-            set_hold_controls(ctls[r], config, sea, timings[r].winch_start_s, entries[r], height)
-    first_start = min(t.run_start_s for t in timings)
-    last_end = max(t.run_start_s for t in timings) + config.sequence.max_duration_s
-    gust_sets = [wind_gusts_m_s(sea, s, config, first_start, last_end) for s in seeds]
-    p[L.P_GUST_FIRST_INDEX] = gust_sets[0][0]
-    gusts = np.stack([values for _, values in gust_sets])
+        _set_timed_entries(ctls, config, sea, rao, timings, entry_times_s)
+    p[L.P_GUST_FIRST_INDEX], gusts = _ensemble_gusts(config, sea, seeds, timings)
     luff_tab = no_luff_table() if recovery else _shared_luff_table(config, p, timings)
-    max_t = config.sequence.max_duration_s
-    rows = int(max_t * config.numerics.output_rate_hz) + 2 if output_rate_hz else 0
-    outs = np.zeros((n_runs, rows, 2 + L.N_DIAG))
-    filled = np.zeros(n_runs, dtype=np.int64)
-    dt_motion = config.numerics.motion_sample_interval_s
-    # the FPSO motion record on the fixed absolute grid j·dt_motion, from just before the
-    # earliest run start, extended in chunks until every run has ended
-    j_first = int(math.floor(first_start / dt_motion)) - 2
-    j_next = j_first
-    t_end = first_start
-    disps = vels = accs = times = None
-    held = np.arange(n_runs)   # the runs whose FPSO motion the arrays hold, one row each
-    while t_end < last_end and np.any(ctls[:, L.C_STATUS] == RUNNING):
-        t_next = min(t_end + _HORIZON_CHUNK_S, last_end)
-        running = np.flatnonzero(ctls[:, L.C_STATUS] == RUNNING)
-        if base_motions is not None:   # a given record: run to its end, no further
-            t_next = min(last_end, float(base_motions[0].time_s[-1]))
-            times = base_motions[0].time_s
-            disps = np.stack([m.displacement for m in base_motions])
-            vels = np.stack([m.velocity for m in base_motions])
-            accs = np.stack([m.acceleration for m in base_motions])
-        else:
-            j_new = int(math.ceil(t_next / dt_motion)) + 2    # two samples past t_next
-            grid = np.arange(j_next, j_new) * dt_motion
-            if disps is not None and vels is not None and accs is not None:
-                # an extension: only for the runs still running (a few)
-                keep = np.searchsorted(held, running)
-                disps, vels, accs, held = disps[keep], vels[keep], accs[keep], running
-            segments = _map_runs(lambda r: responses[r].motion(grid), held.tolist())
-            parts = [np.stack([m.displacement for m in segments]),
-                     np.stack([m.velocity for m in segments]),
-                     np.stack([m.acceleration for m in segments])]
-            if times is not None:
-                times = np.concatenate([times, grid])
-                disps, vels, accs = (np.concatenate([old, new], axis=2)
-                                     for old, new in zip((disps, vels, accs), parts))
-            else:
-                times, (disps, vels, accs) = grid, parts
-            j_next = j_new
-        motion_rows = np.searchsorted(held, running)
-        if motion_rows.size == held.size:      # every held run is running: the arrays as they are
-            run_disps, run_vels, run_accs = disps, vels, accs
-        else:
-            run_disps, run_vels, run_accs = disps[motion_rows], vels[motion_rows], accs[motion_rows]
-        k_ends = np.array([last_step(ctls[r], p, t_next) for r in running], dtype=np.int64)
-        sub_out = np.zeros((running.size, rows, 2 + L.N_DIAG))
-        sub_x, sub_ctl, sub_peaks = xs[running].copy(), ctls[running].copy(), peaks[running].copy()
-        # continue each run's output where it stopped
-        for i, run in enumerate(running):
-            sub_out[i] = outs[run]
-        with _RunWatch(progress, sub_ctl, n_runs - running.size, n_runs):
-            got = _advance_many(sub_x, sub_ctl, sub_peaks, k_ends, p, times, run_disps,
-                                run_vels, run_accs, w_omega[running], w_k[running],
-                                w_amp[running], w_phase[running], gusts[running], sub_out, filled[running],
-                                luff_tab)
-        xs[running], ctls[running], peaks[running] = sub_x, sub_ctl, sub_peaks
-        for i, run in enumerate(running):
-            outs[run] = sub_out[i]
-            filled[run] = got[i]
-        t_end = t_next
-        if base_motions is not None:   # a given record is used once, to its end
-            break
+    rows = int(config.sequence.max_duration_s * config.numerics.output_rate_hz) + 2 if output_rate_hz else 0
+    runs = _EnsembleRuns(xs, ctls, peaks, np.zeros((n_runs, rows, 2 + L.N_DIAG)), np.zeros(n_runs, dtype=np.int64))
+    span_s = _ensemble_span_s(config, timings)
+    _run_to_end(runs, p, _MotionRecord(config, responses, base_motions, span_s[0]), kernel_waves, gusts,
+                luff_tab, span_s, progress)
     if progress is not None:
         progress(n_runs, n_runs)
     wall = time.perf_counter() - started
-    results: List[LaunchPeaks | LaunchResult] = []
-    for r, seed in enumerate(seeds):
-        run_ctl = ctls[r]
-        if recovery:   # its 'release' slot only switched the engine's thrust on: no release to report
-            run_ctl = run_ctl.copy()
-            run_ctl[L.C_T_RELEASE] = math.nan
-        peak = _peaks_from(config, seed, peaks[r], run_ctl)
-        if return_series:
-            series: Dict[str, np.ndarray] = {name: outs[r, :filled[r], j].copy()
-                                             for j, name in enumerate(SERIES_COLUMNS)}
-            on_wire = (series['phase'] < 3) | (series['phase'] > 4)   # neither released nor alongside
-            series['slack'] = (series['wire_tension_n'] <= 0.0) & on_wire
-            fill_wave_at_craft(series, w_omega[r], w_k[r], w_amp[r], w_phase[r])
-            series.update(fore_aft_series(config, responses[r], series, timings[r]))
-            results.append(LaunchResult(peak, series, wall / n_runs))
-        elif recovery:
-            results.append(LaunchResult(peak, None, wall / n_runs))
-        else:
-            results.append(peak)
-        last = results[-1]
-        if recovery and isinstance(last, LaunchResult):
-            last.recovery = recovery_outcome(config, sea, p, ctls[r], peaks[r], rao)
-    return results
+    return [_ensemble_result(config, sea, seed, r, runs, p, kernel_waves, responses[r], timings[r], rao,
+                             return_series, recovery, wall / n_runs) for r, seed in enumerate(seeds)]
 
 
 def fill_wave_at_craft(series: Dict[str, np.ndarray], w_omega: np.ndarray, w_k: np.ndarray, w_amp: np.ndarray,

@@ -4,9 +4,12 @@ The suite runs on two xdist workers (scripts/run_tests.sh, ``--dist loadgroup``)
 (its text names a domain, starts rclpy or uses a helper that starts nodes) owns fixed
 ROS_DOMAIN_IDs, written in its text (``ROS_DOMAIN_ID 120``, ``DOMAIN_ID = 173``, ``domain_id=62``,
 ``'--domain-id', '55'``), and some modules share one. Two DDS modules may run at the same time
-only if their domains differ. By default the DDS modules are one group, run one module after
-another on one worker, while the other worker takes every other module (each a group of its
-own, so its module-scoped fixtures are built once). ``RESCUE_CRAFT_SIM_TEST_DDS_GROUPS=2``
+only if their domains differ. A module whose text carries the markers but talks no DDS (its
+examples or strings name them, as test/test_domain_ids.py's do) says so on a line of its own,
+:data:`NO_DDS_LINE`; test_domain_ids holds that such a module imports neither rclpy nor a DDS
+helper. By default the DDS modules are one group, run one module after another on one worker,
+while the other worker takes every other module (each a group of its own, so its module-scoped
+fixtures are built once). ``RESCUE_CRAFT_SIM_TEST_DDS_GROUPS=2``
 splits them into two groups at :data:`GROUP_SPLIT_DOMAIN_ID`, one per worker: every module's
 domains lie on one side of the split (test/test_domain_ids.py checks it). Two groups took
 7 min 38 s and 7 min 58 s against 12 min 22 s, but two DDS tests then run at once on the two
@@ -20,8 +23,12 @@ import re
 from pathlib import Path
 from typing import Dict, Optional, Set
 
-DDS_MARKERS = re.compile(r'ROS_DOMAIN_ID|--domain-id|rclpy\.init|GraphUnderTest|bag_helpers|trace_session|'
-                         r'console_process|advisory_standin|run_main')
+DDS_HELPERS = ('bag_helpers', 'trace_session', 'console_process', 'advisory_standin')
+"""The test helpers (test/*.py) that start nodes or talk DDS."""
+DDS_MARKERS = re.compile(r'ROS_DOMAIN_ID|--domain-id|rclpy\.init|GraphUnderTest|run_main|' + '|'.join(DDS_HELPERS))
+NO_DDS_LINE = '# domain_ids: no DDS'
+"""This line, alone on a line of a module, makes it no DDS module whatever its text names."""
+_NO_DDS = re.compile(r'^' + re.escape(NO_DDS_LINE) + r'$', re.MULTILINE)
 GROUP_SPLIT_DOMAIN_ID = 150
 """Domains below it: group 'dds-low'; from it: 'dds-high' (the two run about 400 s and 340 s)."""
 
@@ -42,14 +49,18 @@ def domain_ids(text: str) -> Set[int]:
     return found
 
 
+def declares_no_dds(text: str) -> bool:
+    """Whether a module's text has the line :data:`NO_DDS_LINE`."""
+    return _NO_DDS.search(text) is not None
+
+
 def dds_domains(path: Path) -> Optional[Set[int]]:
     """The domains of a DDS module; None for a module that talks no DDS."""
     key = str(path)
-    if path.stem == 'test_domain_ids':   # its examples name domains; it starts no node
-        return None
     if key not in _cache:
         text = path.read_text(encoding='utf-8')
-        _cache[key] = domain_ids(text) if DDS_MARKERS.search(text) else None
+        talks = DDS_MARKERS.search(text) is not None and not declares_no_dds(text)
+        _cache[key] = domain_ids(text) if talks else None
     return _cache[key]
 
 

@@ -1,14 +1,17 @@
 """The DDS test modules' ROS_DOMAIN_IDs (test/domain_ids.py): two DDS modules that may run at
 the same time, one in each xdist group, never share a domain, and every DDS module names its own."""
+# domain_ids: no DDS
+# (the examples below name domains and helpers; this module starts no node)
 from __future__ import annotations
 
+import ast
 from collections import defaultdict
 from pathlib import Path
 
-from domain_ids import GROUP_SPLIT_DOMAIN_ID, dds_domains, domain_ids, xdist_group
+from domain_ids import (DDS_HELPERS, GROUP_SPLIT_DOMAIN_ID, NO_DDS_LINE, dds_domains, declares_no_dds, domain_ids,
+                        xdist_group)
 
 TEST_DIR = Path(__file__).resolve().parent
-
 
 
 def dds_modules() -> dict:
@@ -48,3 +51,34 @@ def test_a_module_without_dds_is_a_group_of_its_own():
     assert xdist_group(TEST_DIR / 'test_window_trace.py', groups=1) == 'dds'
     assert xdist_group(TEST_DIR / 'test_window_trace.py', groups=2) == 'dds-low'
     assert xdist_group(TEST_DIR / 'test_window_search_report.py', groups=2) == 'dds-high'
+
+
+def imported_modules(path: Path) -> set:
+    """Every module an import statement of ``path`` names (a function-level one too)."""
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding='utf-8'))):
+        if isinstance(node, ast.Import):
+            names |= {alias.name for alias in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names.add(node.module)
+    return names
+
+
+def test_the_no_dds_line_takes_a_module_out(tmp_path):
+    text = '"""Examples: ROS_DOMAIN_ID 120, GraphUnderTest."""\n'
+    (tmp_path / 'test_named.py').write_text(text, encoding='utf-8')
+    (tmp_path / 'test_declared.py').write_text(text + NO_DDS_LINE + '\n', encoding='utf-8')
+    (tmp_path / 'test_quoted.py').write_text(text + f'x = {NO_DDS_LINE!r}\n', encoding='utf-8')
+    assert dds_domains(tmp_path / 'test_named.py') == {120}
+    assert dds_domains(tmp_path / 'test_declared.py') is None
+    assert dds_domains(tmp_path / 'test_quoted.py') == {120}      # only a line of its own counts
+    assert xdist_group(tmp_path / 'test_declared.py') == 'test_declared'
+
+
+def test_a_module_declared_without_dds_imports_nothing_that_talks_dds():
+    declared = [path for path in sorted(TEST_DIR.glob('test_*.py')) if declares_no_dds(path.read_text('utf-8'))]
+    assert TEST_DIR / 'test_domain_ids.py' in declared
+    for path in declared:
+        talking = {name for name in imported_modules(path)
+                   if name.split('.')[0] in ('rclpy',) + DDS_HELPERS or name.startswith('rescue_craft_sim.ros.testing')}
+        assert not talking, f'{path.name} declares no DDS but imports {sorted(talking)}'

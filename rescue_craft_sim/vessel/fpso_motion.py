@@ -13,6 +13,7 @@ First-order wave loads only: mooring, drift and wind on the FPSO are neglected.
 """
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional, Tuple, Union
@@ -79,10 +80,26 @@ def fpso_rao_for(geometry: FpsoGeometry, waves: Optional[WaveField] = None, base
     the six-DoF table (MODEL.md §12.3)."""
     path = geometry.rao_path(base)
     if is_directional_table(path):
-        return load_directional_rao_table(path)
+        return _directional_table(path)
     if waves is None or waves.is_beam:
         return load_rao_table(path)
-    return load_directional_rao_table(geometry.directional_rao_path(base))
+    return _directional_table(geometry.directional_rao_path(base))
+
+
+@functools.lru_cache(maxsize=4)
+def _directional_table_version(path: str, mtime_ns: int) -> DirectionalRaoTable:
+    return load_directional_rao_table(path)
+
+
+def _directional_table(path: Path) -> DirectionalRaoTable:
+    """The six-DoF table at ``path``, read once per file version (as vessel.near_field reads its
+    table): every ensemble in a sea from other than the beam asks for it, and parsing the text
+    file takes longer than several launches' set-up."""
+    try:
+        mtime = path.stat().st_mtime_ns
+    except OSError:
+        return load_directional_rao_table(path)   # its own error names the file
+    return _directional_table_version(str(path), mtime)
 
 
 def load_fpso_geometry(path: Optional[Path | str] = None) -> FpsoGeometry:

@@ -102,7 +102,8 @@ def craft_wave(waves: WaveField, station_x_m: float, near_field: Optional[NearFi
                              f'{near_field.distances_m.size} distances; the kernel takes {NEAR_FIELD_BREAKS - 1}')
     mu = _directions_deg(waves)
     distances = list(near_field.distances_m)
-    local = [near_field.transfer_local(waves.omega_rad_s, mu, 'launch', float(d)) for d in distances]
+    elevation, velocity = near_field.transfer_local_tabulated(waves.omega_rad_s, mu, 'launch')
+    local = list(zip(elevation, velocity))
     local.append((np.ones(size, dtype=complex), (-waves.omega_rad_s * sin_t).astype(complex)))
     breaks = near_field.half_beam_m + np.array(distances + [distances[-1] + NEAR_FIELD_BLEND_M])
     segments: List[Any] = []

@@ -439,6 +439,24 @@ class NearFieldTable:
             out.append(at[0] * (1.0 - tp) + at[-1] * tp)
         return out[0], out[1]
 
+    def transfer_local_tabulated(self, omega_rad_s: ArrayLike, mu_deg: ArrayLike, side: str
+                                 ) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`transfer_local` at every tabulated distance at once, (p, N) each: one interpolation
+        per table instead of one per distance (the same values: there the distance weight is 0 or 1)."""
+        if side not in SIDES:
+            raise ValueError(f'{self.source}: side must be one of {", ".join(SIDES)}, got {side!r}')
+        omega, mu = _query(omega_rad_s, mu_deg)
+        s = SIDES.index(side)
+        out = []
+        for table in (self.elevation, self.velocity_y):
+            if self.coverage == 'single':
+                which = _match_single(mu, tuple(self.grid_mu_deg), self.source)
+                iw, tw = _bracket(self.omega_rad_s, omega)
+                out.append(table[s][:, which, iw] * (1.0 - tw) + table[s][:, which, iw + 1] * tw)
+            else:
+                out.append(_bilinear(table[s], self.grid_mu_deg, self.omega_rad_s, mu, omega))
+        return out[0], out[1]
+
     def transfer(self, omega_rad_s: ArrayLike, mu_deg: ArrayLike, side: str, d_m: float
                  ) -> tuple[np.ndarray, np.ndarray]:
         """Elevation (m/m) and velocity_y ((m/s)/m) relative to the incident wave at the CoG, (N,) each."""

@@ -141,7 +141,11 @@ def wave_cache_size(n_components: int) -> int:
 
 
 
-@njit(cache=True, error_model='numpy', inline='always')
+# fastmath 'reassoc' lets the compiler split the seven sums into SIMD partial sums (round-off
+# only, and only in the near field: the incident wave's sums, v4's, keep their component order);
+# the table's rows taken as contiguous slices first, so that the loop vectorises (3x faster).
+# Not inlined: the flag holds in this function's own compiled body.
+@njit(cache=True, error_model='numpy', fastmath={'reassoc'})
 def near_field_sums(y, omega, k, carried_re, carried_im, out):
     """The hull's near field at the craft (MODEL.md §12.4) into out[0:7], as :func:`wave_at`.
 
@@ -160,23 +164,28 @@ def near_field_sums(y, omega, k, carried_re, carried_im, out):
     start = k[breaks] if j == 0 else k[breaks + j - 1]
     dy = y - start
     base = breaks + NEAR_FIELD_BREAKS + j * 8 * n
+    e_re, e_im = k[base:base + n], k[base + n:base + 2 * n]
+    de_re, de_im = k[base + 2 * n:base + 3 * n], k[base + 3 * n:base + 4 * n]
+    v_re, v_im = k[base + 4 * n:base + 5 * n], k[base + 5 * n:base + 6 * n]
+    dv_re, dv_im = k[base + 6 * n:base + 7 * n], k[base + 7 * n:base + 8 * n]
+    k_y = k[:n]
     zeta = zeta_t = zeta_y = zeta_yt = v_y = zeta_tt = v_y_t = 0.0
     for i in range(n):
         pr = carried_re[i]
         pi = carried_im[i]
-        br, bi = k[base + 2 * n + i], k[base + 3 * n + i]
-        lr = k[base + i] + br * dy
-        li = k[base + n + i] + bi * dy
+        br, bi = de_re[i], de_im[i]
+        lr = e_re[i] + br * dy
+        li = e_im[i] + bi * dy
         qr = lr * pr - li * pi          # L P
         qi = lr * pi + li * pr
         sr = br * pr - bi * pi          # L' P
         si = br * pi + bi * pr
-        vr0 = k[base + 4 * n + i] + k[base + 6 * n + i] * dy
-        vi0 = k[base + 5 * n + i] + k[base + 7 * n + i] * dy
+        vr0 = v_re[i] + dv_re[i] * dy
+        vi0 = v_im[i] + dv_im[i] * dy
         vr = vr0 * pr - vi0 * pi        # V P
         vi = vr0 * pi + vi0 * pr
         w = omega[i]
-        ky = k[i]
+        ky = k_y[i]
         zeta += qr
         zeta_t -= w * qi
         zeta_tt -= w * w * qr

@@ -29,8 +29,8 @@ from rescue_craft_sim.craft.dynamics import layout as L
 from rescue_craft_sim.craft.dynamics.integrator import (CAPSIZED, DIVERGED, FENDER_LIMIT, HOOK_ABOVE_DAVIT,
                                   NO_WATER_CONTACT, NOT_RECOVERED, RECOVERED, RELEASED, RUNNING, advance,
                                   advance_ensemble)
-from rescue_craft_sim.craft.recovery import (RecoveryOutcome, recovery_initial_state, recovery_outcome,
-                                             recovery_run_start_s, set_recovery_parameters)
+from rescue_craft_sim.craft.recovery import (RecoveryOutcome, mean_wind_force_n, recovery_initial_state,
+                                             recovery_outcome, recovery_run_start_s, set_recovery_parameters)
 from rescue_craft_sim.vessel.fpso_motion import AnyRao, FpsoResponse, RigidMotion, fpso_rao_for, smooth_ramp
 from rescue_craft_sim.vessel.near_field import CraftWave, craft_wave, near_field_table
 from rescue_craft_sim.vessel.rao import RaoTable
@@ -117,6 +117,8 @@ class LaunchResult:
     series: Optional[Dict[str, np.ndarray]] = None
     wall_time_s: float = 0.0
     recovery: Optional[RecoveryOutcome] = None   # a recovery run's own outcome (MODEL.md §13.2)
+    final_state: Optional[np.ndarray] = None     # the kernel's state where the run ended ...
+    end_time_s: float = math.nan                 # ... at this model time (a launch hands it to its recovery)
 
 
 # ---------------------------------------------------------------------------------------
@@ -344,8 +346,8 @@ def _wave_arrays(config: LaunchConfig, waves_list: Sequence[WaveField]) -> Tuple
 
 
 def _ensemble_timings(config: LaunchConfig, n_runs: int, operation: str,
-                      winch_starts_s: Optional[Sequence[float]], entry_times_s: Optional[Sequence[float]]
-                      ) -> Tuple[LaunchConfig, List[LaunchTiming]]:
+                      winch_starts_s: Optional[Sequence[float]], entry_times_s: Optional[Sequence[float]],
+                      initial_states: Optional[Sequence[np.ndarray]]) -> Tuple[LaunchConfig, List[LaunchTiming]]:
     """Each run's timing after the arguments' checks, and the configuration it runs with (a
     recovery's: its own run start and duration)."""
     starts: List[Optional[float]] = [None] * n_runs if winch_starts_s is None else list(winch_starts_s)
@@ -353,9 +355,12 @@ def _ensemble_timings(config: LaunchConfig, n_runs: int, operation: str,
         raise ValueError(f'winch_starts_s has {len(starts)} entries for {n_runs} seeds')
     if operation not in ('launch', 'recovery'):
         raise ValueError(f'operation {operation!r} is not launch or recovery')
-    if operation == 'recovery':
-        if winch_starts_s is not None or entry_times_s is not None or config.sequence.timed_entry:
-            raise ValueError('a recovery takes no winch starts or timed entry (recovery.hook_on_s sets its start)')
+    recovery = operation == 'recovery'
+    if recovery and (winch_starts_s is not None or entry_times_s is not None or config.sequence.timed_entry):
+        raise ValueError('a recovery takes no winch starts or timed entry (recovery.hook_on_s sets its start)')
+    if initial_states is not None and (not recovery or len(initial_states) != n_runs):
+        raise ValueError('initial_states: one state per seed, for a recovery only')
+    if recovery:
         run_start, ramp_on = recovery_run_start_s(config)
         sequence = replace(config.sequence, max_duration_s=config.recovery.max_duration_s)
         return (replace(config, sequence=sequence),
@@ -365,9 +370,10 @@ def _ensemble_timings(config: LaunchConfig, n_runs: int, operation: str,
     return config, [launch_timing(config, start) for start in starts]
 
 
-def _initial_states(config: LaunchConfig, p: np.ndarray, timings: Sequence[LaunchTiming], recovery: bool
-                    ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Every run's state, controls and peaks at its start, one row each."""
+def _initial_states(config: LaunchConfig, p: np.ndarray, timings: Sequence[LaunchTiming], recovery: bool,
+                    handed_over: Optional[Sequence[np.ndarray]]) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every run's state, controls and peaks at its start, one row each (a recovery's state
+    ``handed_over``, if given)."""
     n_runs = len(timings)
     xs = np.zeros((n_runs, L.N_STATE))
     ctls = np.zeros((n_runs, L.N_CONTROL))
@@ -375,6 +381,9 @@ def _initial_states(config: LaunchConfig, p: np.ndarray, timings: Sequence[Launc
     for r, timing in enumerate(timings):
         if recovery:
             xs[r], ctls[r], peaks[r] = recovery_initial_state(config, p, timing.run_start_s, timing.ramp_on)
+            if handed_over is not None:   # handed over: the kernel must not place it afloat
+                xs[r] = handed_over[r]
+                ctls[r, L.C_EQUILIBRATED] = 1.0
         else:
             xs[r], ctls[r], peaks[r] = initial_state(config, p, timing)
     return xs, ctls, peaks
@@ -511,7 +520,8 @@ def _ensemble_result(config: LaunchConfig, sea: SeaState, seed: int, r: int, run
     peak = _peaks_from(config, seed, runs.peaks[r], run_ctl)
     if not return_series and not recovery:
         return peak
-    result = LaunchResult(peak, None, wall_per_run_s)
+    result = LaunchResult(peak, None, wall_per_run_s, final_state=runs.xs[r].copy(),
+                          end_time_s=float(runs.ctls[r, L.C_RUN_START] + runs.peaks[r, L.K_STEPS] * p[L.P_DT]))
     if return_series:
         series: Dict[str, np.ndarray] = {name: runs.outs[r, :runs.filled[r], j].copy()
                                          for j, name in enumerate(SERIES_COLUMNS)}
@@ -533,7 +543,8 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
                       winch_starts_s: Optional[Sequence[float]] = None,
                       entry_times_s: Optional[Sequence[float]] = None,
                       progress: Optional[ProgressCallback] = None,
-                      operation: str = 'launch') -> List[Any]:
+                      operation: str = 'launch',
+                      initial_states: Optional[Sequence[np.ndarray]] = None) -> List[Any]:
     """Run one launch per seed (in parallel over the cores). Returns a list of
     :class:`LaunchPeaks`, or of :class:`LaunchResult` when ``return_series``.
 
@@ -546,6 +557,9 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     ``operation='recovery'`` runs the recovery of MODEL.md §13 instead (config/recovery.yaml;
     craft/recovery.py; no winch starts or timed entry): each result is then a
     :class:`LaunchResult` whose ``recovery`` holds the recovery's own outcome.
+    ``initial_states`` (recovery only, one kernel state per seed): each recovery starts from
+    it, the craft handed over as it is (a launch's end, :func:`simulate_launch_recovery`),
+    instead of placed afloat at rest at its static draft.
     ``progress(runs_done, runs)`` (:data:`ProgressCallback`) is called at the start, every
     :data:`PROGRESS_PERIOD_S` while the kernel runs (when the count changed; from a watching
     thread, :class:`_RunWatch`) and at the end; it changes no result.
@@ -559,7 +573,7 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     if output_rate_hz is not None:
         config = replace(config, numerics=replace(config.numerics, output_rate_hz=output_rate_hz))
     n_runs, recovery = len(seeds), operation == 'recovery'
-    config, timings = _ensemble_timings(config, n_runs, operation, winch_starts_s, entry_times_s)
+    config, timings = _ensemble_timings(config, n_runs, operation, winch_starts_s, entry_times_s, initial_states)
     field_list = _map_runs(lambda r: waves[r] if waves is not None else realise_waves(sea, seeds[r], config.waves),
                            range(n_runs))
     rao = launch_rao(config, field_list)   # once per ensemble, not per run
@@ -568,7 +582,7 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     p = parameter_vector(config, wave_bound)
     if recovery:
         set_recovery_parameters(p, config, sea, rao)
-    xs, ctls, peaks = _initial_states(config, p, timings, recovery)
+    xs, ctls, peaks = _initial_states(config, p, timings, recovery, initial_states)
     if config.sequence.timed_entry:   # off (the default): the hold controls stay NaN
         _set_timed_entries(ctls, config, sea, rao, timings, entry_times_s)
     p[L.P_GUST_FIRST_INDEX], gusts = _ensemble_gusts(config, sea, seeds, timings)
@@ -758,6 +772,44 @@ def simulate_recovery(config: LaunchConfig, sea: SeaState, seed: int, *,
                                                   operation='recovery')[0])
     result.wall_time_s = time.perf_counter() - started
     return result
+
+
+@dataclass
+class LaunchRecoveryResult:
+    """A launch and the recovery of the same craft in the same sea (:func:`simulate_launch_recovery`)."""
+
+    launch: LaunchResult
+    recovery: Optional[LaunchResult]   # None: the launch ended otherwise than released
+    hook_on_s: float                   # model time: the launch's end, where its state was handed over
+
+
+def simulate_launch_recovery(config: LaunchConfig, sea: SeaState, seed: int, *,
+                             output_rate_hz: Optional[float] = None) -> LaunchRecoveryResult:
+    """A launch, then the recovery of the same craft in the same sea (MODEL.md §13.4): one wave
+    realisation and the seed's FPSO motion and gusts (both functions of absolute model time)
+    for both runs. The launch runs to its end (``sequence.run_after_release_s`` after the
+    release); there the recovery hooks on (``recovery.hook_on_s`` is that moment, no time
+    alongside), starting from the launch's final state as it is, so the craft's position and
+    velocity go on without a jump (docs/recovery.md). The released craft, to be hooked on
+    again, does not motor clear: it lies alongside as a recovery's does (MODEL.md §13.1 step 1,
+    ``recovery.engine_hold``: the launch's sail-away thrust is the thrust that holds station
+    against the mean wind, else none). A launch that ends otherwise than released has no
+    recovery."""
+    started = time.perf_counter()
+    field = realise_waves(sea, seed, config.waves)
+    hold_n = -mean_wind_force_n(config, parameter_vector(config, 0.0), sea) if config.recovery.engine_hold else 0.0
+    alongside = replace(config, sequence=replace(config.sequence, sail_thrust_n=max(hold_n, 0.0)))
+    launch = simulate_launch(alongside, sea, seed, waves=field, output_rate_hz=output_rate_hz)
+    hook_on = launch.end_time_s
+    if launch.peaks.status != 'released' or launch.final_state is None:
+        return LaunchRecoveryResult(launch, None, hook_on)
+    handed = replace(config, recovery=replace(config.recovery, hook_on_s=hook_on, alongside_s=0.0))
+    recovery = cast(LaunchResult, simulate_ensemble(
+        handed, sea, [seed], waves=[field], output_rate_hz=output_rate_hz,
+        return_series=output_rate_hz is not None, operation='recovery',
+        initial_states=[launch.final_state])[0])
+    recovery.wall_time_s = time.perf_counter() - started - launch.wall_time_s
+    return LaunchRecoveryResult(launch, recovery, hook_on)
 
 
 def mechanical_energy_j(config: LaunchConfig, p: np.ndarray, x: np.ndarray) -> float:

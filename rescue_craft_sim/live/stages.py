@@ -34,6 +34,7 @@ import numpy as np
 from rescue_craft_sim.decision.advisory import Advisory, stamp_text  # noqa: F401 - stamp_text re-exported
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.live.message_fields import ACCEL, ODOM
+from rescue_craft_sim.live.message_fields import entry_window as read_entry_window
 
 if TYPE_CHECKING:   # annotations only: no import at run time
     from rescue_craft_sim.craft.parameters import LaunchConfig
@@ -187,6 +188,24 @@ DynamicsOutput = Union[CraftOutput, EventOutput, PhaseOutput]
 
 
 ENTERED_WITHOUT_WINDOW = 'entered without a fresh launch window'
+ENTRY_REACH_SLACK_S = 0.05
+"""How far (s) a window's best entry may lie before the earliest entry the craft can still make
+and be taken: one motion sample at 20 Hz, the rule's own time step (it runs on the stamps)."""
+
+
+DYNAMICS_LAUNCH_KEYS = frozenset({'design', 'output_rate_hz', 'timed_entry', 'max_hold_s'})
+"""launch_dynamics parameters (with the sea's directions) that make the next launch's config."""
+
+
+def dynamics_launch_config(parameters: Mapping[str, Any]) -> 'LaunchConfig':
+    """The launch config launch_dynamics' parameters make (design, the sea's directions, the
+    craft sample rate, the timed entry); the node and the trace tests build it here."""
+    from rescue_craft_sim.craft.parameters import load_launch_config
+    from rescue_craft_sim.live.sea_input import direction_overrides
+    return load_launch_config(parameters['design'], overrides={
+        **direction_overrides(parameters),
+        'numerics': {'output_rate_hz': parameters['output_rate_hz']},
+        'sequence': {'timed_entry': bool(parameters['timed_entry']), 'max_hold_s': parameters['max_hold_s']}})
 
 
 class DynamicsStage:
@@ -203,6 +222,10 @@ class DynamicsStage:
     candidates a whole lowering after its own stamp (the winch starting then), so a newer
     window whose earliest candidate (``first_entry_s``) is later than the entry in force
     could not judge it; that entry stays while the window that set it is still usable.
+    A window whose best entry the craft can no longer make (the winch would have had to pay
+    out again before now, or before the hold is reached: a search that finished late) is not
+    taken: the craft would reach the water after the entry the window judged, at a moment
+    nobody judged; the entry in force stays, or the craft holds for the next window.
     A hold of ``sequence.max_hold_s`` ends it all the same: the craft enters at once, and
     without a usable window the event and the diagnostics say :data:`ENTERED_WITHOUT_WINDOW`.
     The rule runs on the motion stamps, so it is one sample (20-50 Hz) from the kernel's
@@ -225,6 +248,8 @@ class DynamicsStage:
         self.entered_without_window = False
         self._requested_entry_s = math.inf
         self._entry_from: Any = None        # the EntryWindow whose entry is in force
+        self._unreachable_from: Any = None  # the newest EntryWindow refused as too late (said once)
+        self.topic_sea: Optional[Tuple[Any, int]] = None   # the sea_state topic's (SeaState, seed)
 
     @property
     def running(self) -> bool:
@@ -253,15 +278,56 @@ class DynamicsStage:
         self.events_sent = 0
         self._previous = None
         self.launches += 1
+        self._unreachable_from = None
         entry = ''
-        if timed:
+        if timed and self.entry_source == 'window' and not self._reachable(self._requested_entry_s, self.last_motion_s):
+            entry = f'; timed entry: {self._too_late(self._entry_from)}'
+            self.session.set_entry_time(math.inf)
+            self._requested_entry_s, self.entry_source, self._entry_from = math.inf, '', None
+        elif timed:
             entry = (f'; timed entry at t = {self._requested_entry_s:.3f} s (launch window)'
                      if self.entry_source == 'window' else '; timed entry: holding until a fresh launch window')
         return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}'
 
+    def sea_state(self, sea: Any, seed: int) -> None:
+        """The ``sea_state`` topic's sea state and seed (fpso_motion's running sea)."""
+        self.topic_sea = (sea, int(seed))
+
+    def launch_sea(self, parameters: Mapping[str, Any]) -> Tuple[Any, int]:
+        """The sea state and seed the next launch runs on: the ``sea_state`` topic's once it
+        spoke, with ``sea_state_input: topic``; else (and until then) the parameters'."""
+        from rescue_craft_sim.live.sea_input import sea_from_parameters
+        if parameters['sea_state_input'] == 'topic' and self.topic_sea is not None:
+            return self.topic_sea
+        return sea_from_parameters(parameters), int(parameters['seed'])
+
     def window(self, entry_window: Any) -> None:
         """The newest ``launch_window`` message (:class:`~rescue_craft_sim.craft.timed_entry.EntryWindow`)."""
         self.entry_window = entry_window
+
+    def window_status(self, status: Any) -> Optional[str]:
+        """A ``launch_window`` DiagnosticStatus as received: its window; a malformed one is no
+        window (the craft holds, never enters on it). Returns why it was ignored, else None."""
+        try:
+            self.window(read_entry_window(status))
+        except ValueError as error:
+            self.window(None)
+            return str(error)
+        return None
+
+    def _reachable(self, entry_s: float, t_s: float) -> bool:
+        """Whether the keel can still reach the water at ``entry_s`` (model time, s) at ``t_s``:
+        the winch pays out again one nominal descent before it, and that cannot be before now
+        nor before the hold is reached (nominal, or as it was)."""
+        session = self.session
+        held = session.hold_reached_s
+        hold_s = held if held is not None else session.entry_plan.hold_reached_s
+        return entry_s - session.descent_s >= max(t_s, hold_s) - ENTRY_REACH_SLACK_S
+
+    def _too_late(self, window: Any) -> str:
+        return (f'the launch window of t = {window.stamp_s:.3f} s came too late: its best entry '
+                f'(t = {float(window.best_entry_s):.3f} s) is less than the descent from the hold '
+                f'({self.session.descent_s:.1f} s) away; holding until the next launch window')
 
     def _time_entry(self, t_s: float) -> List['DynamicsOutput']:
         """The timed entry's rule at ``t_s`` (class doc), before the session integrates to it."""
@@ -282,6 +348,15 @@ class DynamicsStage:
             if kept is not None and kept is not window and kept.usable_at(t_s) \
                     and window.first_entry_s is not None and window.first_entry_s > self._requested_entry_s:
                 return []   # the newest window starts after the entry in force: it cannot judge it
+            if not self._reachable(float(window.best_entry_s), t_s):
+                if window == self._unreachable_from or (kept is not None and kept.usable_at(t_s)
+                                                         and self._reachable(self._requested_entry_s, t_s)):
+                    return []   # said once (a heartbeat repeats the window); or the entry in force stands
+                self._unreachable_from = window
+                if math.isfinite(self._requested_entry_s):
+                    session.set_entry_time(math.inf)
+                    self._requested_entry_s, self.entry_source, self._entry_from = math.inf, '', None
+                return [EventOutput(t_s, 'entry_time', self._too_late(window))]
             entry, source = float(window.best_entry_s), 'window'
             self._entry_from = window
             detail = f'entry at t = {entry:.3f} s (launch window of t = {window.stamp_s:.3f} s)'

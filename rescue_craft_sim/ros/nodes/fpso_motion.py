@@ -10,17 +10,24 @@ RAO file takes effect without restart, cross-faded over ``transition_s``. The se
 from other than the beam the six-DoF table drives the FPSO and the published "CoG" motion is
 the planar motion of the hull's section at the davit station (vessel.fpso_motion), what the
 launch model integrates.
+
+Like a gyro and a wave radar, it also publishes the scenario's true heading (``heading_deg``,
+a parameter: set it to turn the FPSO) on ``fpso/heading`` (geometry_msgs/QuaternionStamped,
+ENU) and the sea's true directions on ``wave_direction`` (geometry_msgs/Vector3Stamped: the
+wind sea's, the swell's and the wind's, deg true, where each comes from; NaN when none),
+once a second of its clock: the relative direction parameters turned true with the heading
+(:func:`~rescue_craft_sim.vessel.ship_frame.true_direction_deg`). A new heading keeps the
+relative directions (the scenario's sea is given from the bow), so the true ones turn with it.
 """
 from __future__ import annotations
 
 import sys
-from fractions import Fraction
 from pathlib import Path
-from typing import Any, Dict, Optional, Sequence
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from diagnostic_msgs.msg import DiagnosticStatus
-from geometry_msgs.msg import AccelStamped
+from geometry_msgs.msg import AccelStamped, QuaternionStamped, Vector3Stamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 
@@ -28,17 +35,20 @@ from rescue_craft_sim.settings.config_io import config_dir
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.ros import conversions, qos
-from rescue_craft_sim.live.sample_grid import SampleSchedule
+from rescue_craft_sim.live.sample_grid import SampleSchedule, rate_schedule
 from rescue_craft_sim.ros.grid_timer import GridTimer
 from rescue_craft_sim.vessel.motion_source import MotionSource, make_response
-from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, any_string, in_range, integer_at_least,
-                                          run_node)
+from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, any_string, boolean, in_range,
+                                          integer_at_least, run_node)
 from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRECTION_PARAMETERS, SEA_PARAMETER_NAMES,
                                                  SEA_PARAMETERS, launch_side_parameter, sea_from_parameters,
                                                  wave_settings_from_parameters)
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
+from rescue_craft_sim.ros.ship_sensor_messages import true_directions_message, true_heading_message
+from rescue_craft_sim.settings import topics
+from rescue_craft_sim.vessel.ship_frame import true_direction_deg
 
-MAX_BATCH_S = 5.0  # at most this much motion is published per tick after a clock jump
+DIRECTIONS_PERIOD_NS = 1_000_000_000   # the heading and the wave direction: once a second, as a gyro or radar
 
 PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
     ParamSpec('seed', 1, 'wave realisation seed', integer_at_least(0)),
@@ -46,6 +56,10 @@ PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
               'RAO table, relative to config/ or absolute (format: docs/rao.md)', any_string),
     ParamSpec('rate_hz', 50.0, 'sample rate, Hz', in_range(0.1, 1000.0)),
     ParamSpec('transition_s', 10.0, 'cross-fade time of a sea-state change, s', in_range(0.0, 600.0)),
+    ParamSpec('publish_directions', True, 'publish fpso/heading and wave_direction (false: a real gyro or wave '
+              'radar publishes them: one source per topic)', boolean),
+    ParamSpec('heading_deg', 0.0, "the scenario's true heading, deg clockwise from north (fpso/heading; the "
+              'direction parameters stay relative to the bow)', in_range(0.0, 359.999999)),
     launch_side_parameter(),
 )
 SEA_KEYS = SEA_PARAMETER_NAMES + DIRECTION_PARAMETER_NAMES + ('seed', 'rao_file')
@@ -69,6 +83,9 @@ class FpsoMotionNode(Node):
         self._pub_nock_odom = self.create_publisher(Odometry, 'nock/odom', qos.SENSOR)
         self._pub_nock_accel = self.create_publisher(AccelStamped, 'nock/accel', qos.SENSOR)
         self._pub_sea = self.create_publisher(DiagnosticStatus, 'sea_state', qos.LATCHED)
+        self._pub_heading = self.create_publisher(QuaternionStamped, topics.FPSO_HEADING, qos.SENSOR)
+        self._pub_directions = self.create_publisher(Vector3Stamped, topics.WAVE_DIRECTION, qos.LATCHED)
+        self._directions_due_ns = 0
         self._prepared: Any = None   # (sea, RAO path, response) a checked change brings
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self.progress = SimProgressReporter(self)
@@ -77,10 +94,7 @@ class FpsoMotionNode(Node):
     def _validate(self, values: Dict[str, Any], changed: set) -> None:
         """add_on_set_parameters_callback: the sea state, the RAO file and the response."""
         if changed & set(SEA_KEYS) or self._source is None:
-            sea = sea_from_parameters(values)
-            rao_path = resolve_rao_path(values['rao_file'])
-            settings = wave_settings_from_parameters(values)
-            self._prepared = (sea, rao_path, make_response(sea, values['seed'], rao_path, settings, self._geometry))
+            self._prepared = response_from_parameters(values, self._geometry)
 
     def _apply(self, values: Dict[str, Any], changed: set) -> None:
         """add_post_set_parameters_callback (and at start-up): the side effects."""
@@ -95,15 +109,16 @@ class FpsoMotionNode(Node):
             self._pub_sea.publish(conversions.sea_state_to_status(sea, values['seed']))
             self.get_logger().info(f'running {sea.name}: Hs {sea.hs_m} m, Tp {sea.tp_s} s, '
                                    f'seed {values["seed"]}, RAO {rao_path}')
+        if changed & ({'heading_deg', 'launch_side'} | set(DIRECTION_PARAMETER_NAMES)):
+            self._directions_due_ns = 0   # a turn (or a new sea direction) goes out at the next tick
         if 'rate_hz' in changed:
             if self._timer is not None:
                 self._timer.destroy()
             rate_hz = float(values['rate_hz'])
-            self._period = Fraction(1.0 / rate_hz).limit_denominator(10_000)
-            self._schedule = SampleSchedule(self._period, max_batch=int(MAX_BATCH_S * rate_hz) + 1)
+            self._schedule = rate_schedule(rate_hz)
             # Sample k goes out when the clock reaches its stamp k / rate: no phase between
             # the grid and a free-running timer (latency for the craft), no idle ticks.
-            self._timer = GridTimer(self, self._period, self._tick)
+            self._timer = GridTimer(self, self._schedule.period_s, self._tick)
 
     def _now_s(self) -> float:
         return self.get_clock().now().nanoseconds * 1e-9
@@ -126,27 +141,62 @@ class FpsoMotionNode(Node):
             stamps_ns = [self._schedule.stamp_ns(k) for k in due.indices]
             sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
             self.publish_sample(stamps_ns, sample)
+        directions_due = not 0 <= self._directions_due_ns - now_ns <= DIRECTIONS_PERIOD_NS   # or the clock went back
+        if directions_due and self.params['publish_directions']:
+            self._directions_due_ns = now_ns + DIRECTIONS_PERIOD_NS
+            self.publish_directions(now_ns)
         # Everything due before the next grid point is out (the sim-time clock's governor
         # may run up to it without waiting for this node).
         self.progress.note(self._schedule.covered_until_ns())
 
-    def publish_sample(self, stamps_ns: Sequence[int], sample) -> None:
-        cog, nock = sample.cog, sample.nock
-        cog_z = self._geometry.cog_z_m
-        side = self.launch_side   # the model plane (launch side outboard) mirrored onto REP-103
-        for i, t_ns in enumerate(stamps_ns):
-            odom, accel = conversions.fpso_motion_to_messages(
-                t_ns, cog.displacement[:, i], cog.velocity[:, i], cog.acceleration[:, i], cog_z,
-                launch_side=side)
-            n_odom, n_accel = conversions.planar_state_to_messages(
-                t_ns, nock.position_m[:, i], nock.velocity_m_s[:, i], nock.acceleration_m_s2[:, i],
-                cog.displacement[2, i], cog.velocity[2, i], cog.acceleration[2, i], 'davit_nock',
-                launch_side=side)
+    def publish_directions(self, stamp_ns: int) -> None:
+        """The scenario's true heading and the sea's true directions (module doc)."""
+        values, side = self.params.values, self.launch_side
+        heading_deg = float(values['heading_deg'])
+        self._pub_heading.publish(true_heading_message(stamp_ns * 1e-9, heading_deg))
+
+        def true_deg(relative_deg: Any) -> float:
+            return float('nan') if relative_deg is None else true_direction_deg(relative_deg, heading_deg, side)
+
+        waves = wave_settings_from_parameters(values)
+        swell_deg = true_deg(waves.swell_direction_deg) if waves.swell_hs_m > 0.0 else float('nan')
+        self._pub_directions.publish(true_directions_message(
+            stamp_ns * 1e-9, true_deg(waves.direction_deg), swell_deg, true_deg(waves.wind_direction_deg)))
+
+    def publish_sample(self, stamps_ns: Sequence[int], sample: Any) -> None:
+        # the model plane (launch side outboard) mirrored onto REP-103
+        for odom, accel, n_odom, n_accel in sample_messages(stamps_ns, sample, self._geometry.cog_z_m,
+                                                            self.launch_side):
             # CoG first: it is what launch_dynamics and launch_advisor integrate.
             self._pub_fpso_odom.publish(odom)
             self._pub_fpso_accel.publish(accel)
             self._pub_nock_odom.publish(n_odom)
             self._pub_nock_accel.publish(n_accel)
+
+
+def response_from_parameters(values: Dict[str, Any], geometry: Any) -> Tuple[SeaState, Path, Any]:
+    """(sea, RAO path, response) the node's parameters make (the trace test builds the same)."""
+    sea = sea_from_parameters(values)
+    rao_path = resolve_rao_path(values['rao_file'])
+    settings = wave_settings_from_parameters(values)
+    return sea, rao_path, make_response(sea, values['seed'], rao_path, settings, geometry)
+
+
+def sample_messages(stamps_ns: Sequence[int], sample: Any, cog_z_m: float,
+                    launch_side: str) -> List[Tuple[Odometry, AccelStamped, Odometry, AccelStamped]]:
+    """(fpso/odom, fpso/accel, nock/odom, nock/accel) of each stamp of a MotionSource sample."""
+    cog, nock = sample.cog, sample.nock
+    out = []
+    for i, t_ns in enumerate(stamps_ns):
+        odom, accel = conversions.fpso_motion_to_messages(
+            t_ns, cog.displacement[:, i], cog.velocity[:, i], cog.acceleration[:, i], cog_z_m,
+            launch_side=launch_side)
+        n_odom, n_accel = conversions.planar_state_to_messages(
+            t_ns, nock.position_m[:, i], nock.velocity_m_s[:, i], nock.acceleration_m_s2[:, i],
+            cog.displacement[2, i], cog.velocity[2, i], cog.acceleration[2, i], 'davit_nock',
+            launch_side=launch_side)
+        out.append((odom, accel, n_odom, n_accel))
+    return out
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:

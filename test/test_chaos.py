@@ -18,10 +18,11 @@ import math
 import numpy as np
 import pytest
 
-from rescue_craft_sim.supervisor.chaos import (ACTIONS, CHAOS_NODES, MALFORMED, AdvisorySeen, FaultRecord, Trace, check_bags,
-                                               check_flat_memory, check_fresh_after_recovery, check_malformed_refused,
-                                               check_no_go_on_old_motion, check_stale_on_motion_loss, evaluate,
-                                               fault_schedule, format_table, read_trace_lines)
+from rescue_craft_sim.supervisor.chaos import (ACTIONS, CHAOS_NODES, MALFORMED, AdvisorySeen, FaultRecord, Trace,
+                                               check_bags, check_flat_memory, check_fresh_after_recovery,
+                                               check_malformed_refused, check_no_go_on_old_motion,
+                                               check_stale_on_motion_loss, evaluate, fault_schedule, format_table,
+                                               read_trace_lines)
 
 
 def test_the_schedule_is_seeded_deals_what_it_must_first_and_keeps_a_quiet_end():

@@ -244,6 +244,7 @@ def first_judged_after_advisory(graph: GraphUnderTest, parameters: Mapping[str, 
     advisory, the first judged ``topic`` status), each of the two as (monotonic s received,
     (level, reason, values)): the benchmarks' figures."""
     # lazy: the message modules load with the helper, not with this module
+    from rescue_craft_sim.decision.levels import Level
     from rescue_craft_sim.ros import conversions
     from rescue_craft_sim.settings import topics
     graph.start('launch_advisor', dict(parameters))
@@ -253,7 +254,7 @@ def first_judged_after_advisory(graph: GraphUnderTest, parameters: Mapping[str, 
 
     def judged(items: List[Any]) -> List[Any]:
         read = [(t, conversions.status_to_advisory_fields(m)) for t, m in items]
-        return [(t, f) for t, f in read if f[0] != 'STALE']
+        return [(t, f) for t, f in read if f[0] != Level.STALE]
 
     started = time.monotonic()
     fpso.until(lambda: bool(judged(follow_ups)), timeout_s, f'the first judged {topic}')

@@ -16,7 +16,8 @@ import pytest
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.live.direction_input import (DirectionInput, TrueDirections, angle_change_deg, relative_waves,
                                                    same_directions)
-from rescue_craft_sim.vessel.ship_frame import relative_direction_deg, true_direction_deg
+from rescue_craft_sim.vessel.ship_frame import (relative_direction_deg, scenario_true_directions_deg,
+                                                true_direction_deg)
 from test_lee_live import Fed
 
 NAN = float('nan')
@@ -36,6 +37,16 @@ TOPICS = {'davits': 'port,starboard', 'wave_direction_input': 'topic', 'heading_
 def test_true_and_relative_directions_convert_both_ways(true_deg, heading_deg, side, relative_deg) -> None:
     assert relative_direction_deg(true_deg, heading_deg, side) == pytest.approx(relative_deg)
     assert true_direction_deg(relative_deg, heading_deg, side) == pytest.approx(true_deg)
+
+
+def test_a_scenarios_true_directions_are_its_relative_ones_on_its_heading() -> None:
+    # fpso_motion's wave_direction: heading 30, port davit, wind sea on the beam (90), swell
+    # from ahead (0), the wind with the sea; no swell: NaN
+    sea, swell, wind = scenario_true_directions_deg(90.0, 0.0, None, 30.0, 'port')
+    assert (sea, swell) == (pytest.approx(300.0), pytest.approx(30.0)) and math.isnan(wind)
+    assert relative_direction_deg(sea, 30.0, 'port') == pytest.approx(90.0)
+    sea, swell, wind = scenario_true_directions_deg(90.0, None, 90.0, 30.0, 'starboard')
+    assert sea == wind == pytest.approx(120.0) and math.isnan(swell)
 
 
 def test_the_conversion_round_trips_on_a_grid() -> None:

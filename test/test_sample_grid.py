@@ -6,7 +6,7 @@ from fractions import Fraction
 
 import pytest
 
-from rescue_craft_sim.live.sample_grid import SampleSchedule
+from rescue_craft_sim.live.sample_grid import PeriodicDue, SampleSchedule
 
 MS = 1_000_000
 
@@ -65,3 +65,17 @@ def test_each_producer_runs_on_its_own_exact_grid():
     assert radar.period_s == Fraction(5, 2) and radar.max_batch == 8
     assert radar.stamp_ns(3) == 7_500_000_000
     assert period_schedule(1 / 3).stamp_ns(3) == 999_999_999   # the period rounded to whole ns, kept exact
+
+
+def test_a_periodic_status_goes_out_once_a_period_at_once_on_a_change_and_after_a_clock_jump_back():
+    second = 1_000_000_000
+    status = PeriodicDue(second)
+    sent = [t for t in (0, 300, second, second + 1, 2 * second, 2 * second + 2) if status.due(t)]
+    assert sent == [0, second + 1, 2 * second + 2]   # the first reading past a period since the last
+    status.reset()                       # a turn: out at the next tick
+    assert status.due(2 * second + 5) and not status.due(2 * second + 6)
+    assert status.due(second // 2)       # the clock went back (a replay restarted)
+    assert not status.due(second // 2 + 1)
+    assert status.due(50 * second)       # a forward jump
+    with pytest.raises(ValueError, match='period_ns'):
+        PeriodicDue(0)

@@ -88,3 +88,27 @@ def period_schedule(period_s: float, max_batch: int = RADAR_MAX_BATCH) -> Sample
     """wave_radar's grid ``k · period_s``, the period rounded to whole nanoseconds (scan k is
     stamped exactly k times it)."""
     return SampleSchedule(Fraction(int(round(period_s * NS_PER_S)), NS_PER_S), max_batch)
+
+
+class PeriodicDue:
+    """A status a producer sends every ``period_ns`` of its clock besides its samples (fpso_motion's
+    heading and wave directions, once a second as a gyro or a radar would): due at the first
+    reading, at the first reading more than ``period_ns`` after the last one sent, at once
+    after :meth:`reset` (a changed value goes out at the next tick) and when the clock went
+    backwards (a replay restarted)."""
+
+    def __init__(self, period_ns: int) -> None:
+        if period_ns <= 0:
+            raise ValueError(f'period_ns must be > 0, got {period_ns}')
+        self.period_ns = int(period_ns)
+        self._next_ns: Optional[int] = None
+
+    def reset(self) -> None:
+        self._next_ns = None
+
+    def due(self, now_ns: int) -> bool:
+        """Whether to send at ``now_ns``; a True takes the send (the next is one period on)."""
+        send = self._next_ns is None or not 0 <= self._next_ns - now_ns <= self.period_ns
+        if send:
+            self._next_ns = now_ns + self.period_ns
+        return send

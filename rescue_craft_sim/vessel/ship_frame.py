@@ -36,7 +36,7 @@ with ``s = outboard_sign(side)`` (a sea from the port beam of a ship heading nor
 from __future__ import annotations
 
 import math
-from typing import Tuple
+from typing import Optional, Tuple
 
 Quaternion = Tuple[float, float, float, float]   # (x, y, z, w)
 
@@ -120,3 +120,14 @@ def true_direction_deg(relative_deg: float, heading_deg: float, launch_side: str
     """The inverse of :func:`relative_direction_deg`: the true direction (deg, where the sea
     comes from, in [0, 360)) of the relative direction ``relative_deg`` on ``heading_deg``."""
     return wrap_deg(float(heading_deg) - outboard_sign(launch_side) * float(relative_deg))
+
+
+def scenario_true_directions_deg(direction_deg: float, swell_direction_deg: Optional[float],
+                                 wind_direction_deg: Optional[float], heading_deg: float,
+                                 launch_side: str) -> Tuple[float, float, float]:
+    """The true directions (deg, where each comes from) of a scenario's wind sea, swell and wind,
+    given relative to the bow (:data:`None`: not in the scenario, NaN out) on ``heading_deg``:
+    what a simulated gyro and wave radar report for it (fpso_motion's ``wave_direction``)."""
+    def true_deg(relative_deg: Optional[float]) -> float:
+        return math.nan if relative_deg is None else true_direction_deg(relative_deg, heading_deg, launch_side)
+    return true_deg(direction_deg), true_deg(swell_direction_deg), true_deg(wind_direction_deg)

@@ -35,7 +35,7 @@ from rescue_craft_sim.settings.config_io import config_dir
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.ros import conversions, qos
-from rescue_craft_sim.live.sample_grid import SampleSchedule, rate_schedule
+from rescue_craft_sim.live.sample_grid import PeriodicDue, SampleSchedule, rate_schedule
 from rescue_craft_sim.ros.grid_timer import GridTimer
 from rescue_craft_sim.vessel.motion_source import MotionSource, make_response
 from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, any_string, boolean, in_range,
@@ -46,7 +46,7 @@ from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRE
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 from rescue_craft_sim.ros.ship_sensor_messages import true_directions_message, true_heading_message
 from rescue_craft_sim.settings import topics
-from rescue_craft_sim.vessel.ship_frame import true_direction_deg
+from rescue_craft_sim.vessel.ship_frame import scenario_true_directions_deg
 
 DIRECTIONS_PERIOD_NS = 1_000_000_000   # the heading and the wave direction: once a second, as a gyro or radar
 
@@ -85,7 +85,7 @@ class FpsoMotionNode(Node):
         self._pub_sea = self.create_publisher(DiagnosticStatus, 'sea_state', qos.LATCHED)
         self._pub_heading = self.create_publisher(QuaternionStamped, topics.FPSO_HEADING, qos.SENSOR)
         self._pub_directions = self.create_publisher(Vector3Stamped, topics.WAVE_DIRECTION, qos.LATCHED)
-        self._directions_due_ns = 0
+        self._directions = PeriodicDue(DIRECTIONS_PERIOD_NS)
         self._prepared: Any = None   # (sea, RAO path, response) a checked change brings
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self.progress = SimProgressReporter(self)
@@ -110,7 +110,7 @@ class FpsoMotionNode(Node):
             self.get_logger().info(f'running {sea.name}: Hs {sea.hs_m} m, Tp {sea.tp_s} s, '
                                    f'seed {values["seed"]}, RAO {rao_path}')
         if changed & ({'heading_deg', 'launch_side'} | set(DIRECTION_PARAMETER_NAMES)):
-            self._directions_due_ns = 0   # a turn (or a new sea direction) goes out at the next tick
+            self._directions.reset()   # a turn (or a new sea direction) goes out at the next tick
         if 'rate_hz' in changed:
             if self._timer is not None:
                 self._timer.destroy()
@@ -141,9 +141,7 @@ class FpsoMotionNode(Node):
             stamps_ns = [self._schedule.stamp_ns(k) for k in due.indices]
             sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
             self.publish_sample(stamps_ns, sample)
-        directions_due = not 0 <= self._directions_due_ns - now_ns <= DIRECTIONS_PERIOD_NS   # or the clock went back
-        if directions_due and self.params['publish_directions']:
-            self._directions_due_ns = now_ns + DIRECTIONS_PERIOD_NS
+        if self.params['publish_directions'] and self._directions.due(now_ns):
             self.publish_directions(now_ns)
         # Everything due before the next grid point is out (the sim-time clock's governor
         # may run up to it without waiting for this node).
@@ -154,14 +152,11 @@ class FpsoMotionNode(Node):
         values, side = self.params.values, self.launch_side
         heading_deg = float(values['heading_deg'])
         self._pub_heading.publish(true_heading_message(stamp_ns * 1e-9, heading_deg))
-
-        def true_deg(relative_deg: Any) -> float:
-            return float('nan') if relative_deg is None else true_direction_deg(relative_deg, heading_deg, side)
-
         waves = wave_settings_from_parameters(values)
-        swell_deg = true_deg(waves.swell_direction_deg) if waves.swell_hs_m > 0.0 else float('nan')
-        self._pub_directions.publish(true_directions_message(
-            stamp_ns * 1e-9, true_deg(waves.direction_deg), swell_deg, true_deg(waves.wind_direction_deg)))
+        directions = scenario_true_directions_deg(
+            waves.direction_deg, waves.swell_direction_deg if waves.swell_hs_m > 0.0 else None,
+            waves.wind_direction_deg, heading_deg, side)
+        self._pub_directions.publish(true_directions_message(stamp_ns * 1e-9, *directions))
 
     def publish_sample(self, stamps_ns: Sequence[int], sample: Any) -> None:
         # the model plane (launch side outboard) mirrored onto REP-103

@@ -60,10 +60,11 @@ def relative_motion_sigmas(config: LaunchConfig, sea: SeaState, rao: Optional[An
             math.sqrt(float(np.trapezoid(density * omega**2, omega))))
 
 
-def recovery_run_start_s(config: LaunchConfig) -> Tuple[float, bool]:
-    """(run start in model time, whether the FPSO motion and wind ramp in from rest)."""
+def recovery_run_start_s(config: LaunchConfig, hook_on_s: Optional[float] = None) -> Tuple[float, bool]:
+    """(run start in model time, whether the FPSO motion and wind ramp in from rest) of the
+    recovery hooking on at ``hook_on_s`` (default ``recovery.hook_on_s``)."""
     rec = config.recovery
-    start = rec.hook_on_s - rec.alongside_s
+    start = (rec.hook_on_s if hook_on_s is None else hook_on_s) - rec.alongside_s
     ramp_on = start <= config.sequence.ramp_s + 1e-9
     return max(start, 0.0), ramp_on
 
@@ -101,10 +102,11 @@ def set_recovery_parameters(p: np.ndarray, config: LaunchConfig, sea: SeaState,
     p[L.P_SAIL_BUILD_UP] = 1e-3
 
 
-def recovery_initial_state(config: LaunchConfig, p: np.ndarray, run_start_s: float, ramp_on: bool
-                           ) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+def recovery_initial_state(config: LaunchConfig, p: np.ndarray, run_start_s: float, ramp_on: bool,
+                           hook_on_s: Optional[float] = None) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The state at the run's start: afloat below the suspension point with the FPSO at rest,
-    free of the wire (the kernel places it on the wave at its first step)."""
+    free of the wire (the kernel places it on the wave at its first step); hook-on at
+    ``hook_on_s`` (default ``recovery.hook_on_s``)."""
     x = np.zeros(L.N_STATE)
     x[L.X_S] = p[L.P_SUSPENSION_Z] - config.wire.hook_to_cog_m - config.craft.cog_above_keel_m \
         + static_floating_draft_m(config) - config.wire.initial_length_m
@@ -122,7 +124,7 @@ def recovery_initial_state(config: LaunchConfig, p: np.ndarray, run_start_s: flo
     ctl[L.C_WET_PREV] = 1.0
     ctl[L.C_DONE_STEP] = -1.0
     ctl[L.C_RUN_START] = run_start_s
-    ctl[L.C_WINCH_START] = config.recovery.hook_on_s
+    ctl[L.C_WINCH_START] = config.recovery.hook_on_s if hook_on_s is None else hook_on_s
     ctl[L.C_RAMP_ON] = 1.0 if ramp_on else 0.0
     ctl[L.C_NEXT_OUTPUT] = run_start_s
     ctl[L.C_FALL_ACCEL_LIMIT] = config.winch.accel_m_s2

@@ -356,18 +356,23 @@ def _ensemble_timings(config: LaunchConfig, n_runs: int, operation: str,
     if operation not in ('launch', 'recovery'):
         raise ValueError(f'operation {operation!r} is not launch or recovery')
     recovery = operation == 'recovery'
-    if recovery and (winch_starts_s is not None or entry_times_s is not None or config.sequence.timed_entry):
-        raise ValueError('a recovery takes no winch starts or timed entry (recovery.hook_on_s sets its start)')
+    if recovery and (entry_times_s is not None or config.sequence.timed_entry):
+        raise ValueError('a recovery takes no timed entry')
     if initial_states is not None and (not recovery or len(initial_states) != n_runs):
         raise ValueError('initial_states: one state per seed, for a recovery only')
-    if recovery:
-        run_start, ramp_on = recovery_run_start_s(config)
+    if recovery:   # a recovery's winch start is its hook-on (default recovery.hook_on_s)
         sequence = replace(config.sequence, max_duration_s=config.recovery.max_duration_s)
+        hook_ons = [config.recovery.hook_on_s if start is None else float(start) for start in starts]
         return (replace(config, sequence=sequence),
-                [LaunchTiming(run_start, config.recovery.hook_on_s, ramp_on)] * n_runs)
+                [LaunchTiming(*_recovery_start(config, hook_on)) for hook_on in hook_ons])
     if entry_times_s is not None and not config.sequence.timed_entry:
         raise ValueError('entry_times_s needs sequence.timed_entry')
     return config, [launch_timing(config, start) for start in starts]
+
+
+def _recovery_start(config: LaunchConfig, hook_on_s: float) -> Tuple[float, float, bool]:
+    run_start, ramp_on = recovery_run_start_s(config, hook_on_s)
+    return run_start, hook_on_s, ramp_on
 
 
 def _initial_states(config: LaunchConfig, p: np.ndarray, timings: Sequence[LaunchTiming], recovery: bool,
@@ -380,7 +385,8 @@ def _initial_states(config: LaunchConfig, p: np.ndarray, timings: Sequence[Launc
     peaks = np.zeros((n_runs, L.N_PEAKS))
     for r, timing in enumerate(timings):
         if recovery:
-            xs[r], ctls[r], peaks[r] = recovery_initial_state(config, p, timing.run_start_s, timing.ramp_on)
+            xs[r], ctls[r], peaks[r] = recovery_initial_state(config, p, timing.run_start_s, timing.ramp_on,
+                                                             timing.winch_start_s)
             if handed_over is not None:   # handed over: the kernel must not place it afloat
                 xs[r] = handed_over[r]
                 ctls[r, L.C_EQUILIBRATED] = 1.0
@@ -555,7 +561,8 @@ def simulate_ensemble(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     ``entry_times_s`` (one per seed, model time; needs ``sequence.timed_entry``): each run's
     timed water entry (default ``sequence.entry_time_s``; rescue_craft_sim/craft/timed_entry.py).
     ``operation='recovery'`` runs the recovery of MODEL.md §13 instead (config/recovery.yaml;
-    craft/recovery.py; no winch starts or timed entry): each result is then a
+    craft/recovery.py; no timed entry; ``winch_starts_s`` are then each run's hook-on,
+    default ``recovery.hook_on_s``, as a lift window's candidates): each result is then a
     :class:`LaunchResult` whose ``recovery`` holds the recovery's own outcome.
     ``initial_states`` (recovery only, one kernel state per seed): each recovery starts from
     it, the craft handed over as it is (a launch's end, :func:`simulate_launch_recovery`),

@@ -233,6 +233,16 @@ RECOVERY_UNJUDGED_SIGNALS = ('release_drop',)
 """A recovery has no released phase (alongside is not judged) and no hook release."""
 
 
+def judged_criteria(policy: LimitPolicy, design: str, operation: str = 'launch') -> List[Criterion]:
+    """The policy's criteria for ``design`` that judge ``operation`` (a recovery has no
+    released phase and no hook release: :data:`RECOVERY_UNJUDGED_PHASES`)."""
+    criteria = list(policy.for_design(design))
+    if operation != 'recovery':
+        return criteria
+    return [c for c in criteria if c.phase not in RECOVERY_UNJUDGED_PHASES
+            and c.info.signal not in RECOVERY_UNJUDGED_SIGNALS]
+
+
 def recovery_criterion(item: CriterionProbability) -> CriterionProbability:
     """``item`` as a recovery judges it (MODEL.md §13.2): the same levels, its phase's words."""
     description = item.description
@@ -268,10 +278,7 @@ def summarise_ensemble(peaks: Sequence[Any], policy: LimitPolicy, design: str, s
     if missing > 0:
         failures.append(RunFailure(-1, 'missing', f'{missing} of {len(seeds)} runs returned no result'))
     criteria: Dict[str, CriterionProbability] = {}
-    for criterion in policy.for_design(design):
-        if recovery and (criterion.phase in RECOVERY_UNJUDGED_PHASES
-                         or criterion.info.signal in RECOVERY_UNJUDGED_SIGNALS):
-            continue
+    for criterion in judged_criteria(policy, design, operation):
         values = np.array([criterion.value_of(item) for item in valid], dtype=float)
         item = criterion_probability(criterion, values, policy)
         criteria[criterion.name] = recovery_criterion(item) if recovery else item

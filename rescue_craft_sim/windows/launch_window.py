@@ -46,7 +46,7 @@ from rescue_craft_sim.decision.limits import LimitPolicy, load_limit_policy
 from rescue_craft_sim.windows.motion_prediction import (CHANNELS, MotionForecaster, MotionPredictionSettings,
                                                         blended_motion, fit_motion_forecaster)
 from rescue_craft_sim.decision.levels import Level, worst
-from rescue_craft_sim.decision.prediction import run_failure, summarise_ensemble, wilson_upper
+from rescue_craft_sim.decision.prediction import judged_criteria, run_failure, summarise_ensemble, wilson_upper
 from rescue_craft_sim.vessel.rao import RaoTable
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.windows.wave_prediction import (MAX_FIT_POINTS, SCAN_REJECTIONS, PredictionSettings,
@@ -76,6 +76,8 @@ class WindowSettings:
     launch_duration_s: float = num(60.0, 's', 'assumption: winch start to release + 5 s', lo=1.0)
     concept_launch_duration_s: float = num(100.0, 's', 'assumption: swing-out start to release + 5 s',
                                            lo=1.0)
+    recovery_duration_s: float = num(70.0, 's', 'assumption: lift window, haul-in start to stowed + 5 s',
+                                     lo=1.0)
     record_after_start_s: float = num(130.0, 's', 'motion record after the winch start', lo=10.0)
     blend_s: float = num(10.0, 's', 'assumption: motion forecast to statistics taper', lo=0.0)
     start_grace_s: float = num(5.0, 's', 'assumption: a best start passed by more is stale', lo=0.0)
@@ -241,31 +243,31 @@ class MotionForecast:
 
 # ----------------------------------------------------------------------------- judging
 
-def run_exceeds(peaks: Any, policy: LimitPolicy, design: str) -> bool:
+def run_exceeds(peaks: Any, policy: LimitPolicy, design: str, operation: str = 'launch') -> bool:
     """True when one run reaches any NO-GO level of the policy, or cannot be used."""
     if run_failure(peaks) is not None:
         return True
-    for criterion in policy.for_design(design):
+    for criterion in judged_criteria(policy, design, operation):
         if criterion.reaches(criterion.value_of(peaks), criterion.nogo_threshold):
             return True
     return False
 
 
-def run_level(peaks: Any, policy: LimitPolicy, design: str) -> str:
+def run_level(peaks: Any, policy: LimitPolicy, design: str, operation: str = 'launch') -> str:
     """GO / CAUTION / NO-GO of one run judged criterion by criterion (failed: NO-GO)."""
     if run_failure(peaks) is not None:
         return Level.NO_GO
-    outcomes = [c.judge(c.value_of(peaks)).outcome for c in policy.for_design(design)]
+    outcomes = [c.judge(c.value_of(peaks)).outcome for c in judged_criteria(policy, design, operation)]
     return worst(outcomes)
 
 
-def run_severity(peaks: Any, policy: LimitPolicy, design: str) -> float:
+def run_severity(peaks: Any, policy: LimitPolicy, design: str, operation: str = 'launch') -> float:
     """The largest ratio of a judged value to its NO-GO level (>= 1: NO-GO); a continuous
     score to rank nominal candidates. Failed runs: infinity."""
     if run_failure(peaks) is not None:
         return math.inf
     worst = 0.0
-    for c in policy.for_design(design):
+    for c in judged_criteria(policy, design, operation):
         threshold = c.nogo_threshold
         value = c.value_of(peaks)
         if threshold is None or not math.isfinite(value):
@@ -293,6 +295,7 @@ class Candidate:
     reason: str = ''
     n_runs: int = 0
     entry_s: Optional[float] = None    # timed entry: the water-entry time this candidate holds for
+    recovery: Any = None               # lift window: the nominal run's RecoveryOutcome (craft/recovery.py)
 
 
 @dataclass(frozen=True)
@@ -317,6 +320,7 @@ class LaunchWindow:
     timings: Dict[str, float] = field(default_factory=dict, compare=False)
     best_entry_s: Optional[float] = None   # timed entry: when the keel is to reach the water
     hold_height_m: Optional[float] = None  # timed entry: the keel's hold above the still waterline
+    operation: str = 'launch'              # 'recovery': a lift window, the starts are haul-in starts
 
     @property
     def best_start_in_s(self) -> Optional[float]:
@@ -331,7 +335,7 @@ class LaunchWindow:
                             'omega_low_rad_s': number(z.omega_low_rad_s),
                             'omega_high_rad_s': number(z.omega_high_rad_s)}
                            if hasattr(z, 'start_s') else number(z))
-        return {
+        out = {
             'stamp_s': self.stamp_s, 'source': self.source, 'design': self.design,
             'best_start_s': number(self.best_start_s), 'best_start_in_s': number(self.best_start_in_s),
             'p_exceed_best': number(self.p_exceed_best), 'p_exceed_now': number(self.p_exceed_now),
@@ -349,12 +353,32 @@ class LaunchWindow:
                 'nominal': nominal_peaks_dict(c.nominal)} for c in self.candidates],
             'wall_time_s': round(self.wall_time_s, 3),
         }
+        if self.operation == 'recovery':   # a launch window's dict stays as it was (the window bags)
+            out['operation'] = 'recovery'
+            for item, c in zip(out['candidates'], self.candidates):
+                item['recovery'] = recovery_nominal_dict(c.recovery)
+        return out
 
 
 NOMINAL_KEYS = ('status', 'time_to_water_s', 'launch_accel_y_max_g', 'launch_accel_z_up_max_g',
                 'splash_accel_y_max_g', 'splash_accel_z_up_max_g', 'splash_accel_z_down_max_g',
                 'wire_tension_max_n', 'collision_count', 'collision_force_max_n',
                 'hull_clearance_min_m', 'slack_events', 'snap_events')
+
+
+RECOVERY_NOMINAL_KEYS = ('liftoff_s', 'recontact_count', 'recontact_accel_z_up_max_g', 'liftoff_snap_count',
+                         'liftoff_tension_mbl6_ratio')
+
+
+def recovery_nominal_dict(outcome: Any) -> Optional[dict]:
+    """A nominal recovery's own outcome (times from hook-on), or None."""
+    if outcome is None:
+        return None
+    out = {}
+    for key in RECOVERY_NOMINAL_KEYS:
+        v = getattr(outcome, key)
+        out[key] = None if isinstance(v, float) and not math.isfinite(v) else v
+    return out
 
 
 def nominal_peaks_dict(peaks: Any) -> dict:
@@ -373,12 +397,23 @@ def supports_running_sea(config: LaunchConfig) -> bool:
     return hasattr(config.sequence, 'hang_s')
 
 
+def hook_on_s(config: LaunchConfig, haul_in_s: float) -> float:
+    """Lift window: the hook-on of the recovery whose haul-in starts at ``haul_in_s`` (the
+    crew hooks on and holds on the tension winch ``recovery.hooked_s`` before it)."""
+    return haul_in_s - config.recovery.hooked_s
+
+
 def launch_interval_s(config: LaunchConfig, start_s: float, settings: WindowSettings,
-                      entry_s: Optional[float] = None) -> Tuple[float, float]:
+                      entry_s: Optional[float] = None, operation: str = 'launch') -> Tuple[float, float]:
     """Absolute [from, to] a launch with winch start ``start_s`` depends on the sea: from
     1 s before its run starts (the conventional craft hangs free ``hang_s`` before; the
     concept's run starts with the swing-out) to the end of its judged duration (timed
-    entry: ``entry_duration_s`` after the water entry ``entry_s``)."""
+    entry: ``entry_duration_s`` after the water entry ``entry_s``). A recovery (lift window,
+    ``start_s`` its haul-in): from 1 s before it comes alongside to ``recovery_duration_s``
+    after the haul-in."""
+    if operation == 'recovery':
+        return (hook_on_s(config, start_s) - config.recovery.alongside_s - 1.0,
+                start_s + settings.recovery_duration_s)
     first = start_s - 1.0 if config.design == 'concept' else start_s - config.sequence.hang_s - 1.0
     if entry_s is not None:
         return first, entry_s + settings.entry_duration_s
@@ -388,22 +423,29 @@ def launch_interval_s(config: LaunchConfig, start_s: float, settings: WindowSett
 
 
 def record_grid_s(config: LaunchConfig, starts_s: Sequence[float], settings: WindowSettings,
-                  entries_s: Optional[Sequence[float]] = None) -> np.ndarray:
+                  entries_s: Optional[Sequence[float]] = None, operation: str = 'launch') -> np.ndarray:
     """One absolute time grid (multiples of the motion sample interval, as the kernel's own
     record) covering every run of ``starts_s``: from 2 s before the earliest run start to
     ``record_after_start_s`` after the latest winch start (timed entry: after the latest
     water entry, if later)."""
     dt = config.numerics.motion_sample_interval_s
-    first = min(launch_interval_s(config, s, settings)[0] for s in starts_s) - 1.0
+    first = min(launch_interval_s(config, s, settings, operation=operation)[0] for s in starts_s) - 1.0
     last = max(starts_s) + settings.record_after_start_s
     if entries_s:
         last = max(last, max(entries_s) + settings.record_after_start_s)
     return np.arange(math.floor(first / dt), math.ceil(last / dt) + 1) * dt
 
 
-def _check_running_sea(config: LaunchConfig, now_s: float) -> None:
+def _check_running_sea(config: LaunchConfig, now_s: float, operation: str = 'launch') -> None:
     if not supports_running_sea(config):
         raise ValueError('launch windows need a kernel that launches in a running sea (sequence.hang_s)')
+    if operation == 'recovery':
+        rec = config.recovery
+        if not now_s - rec.hooked_s - rec.alongside_s > config.sequence.ramp_s:
+            raise ValueError(f'a lift window needs a running sea: now = {now_s:g} s must exceed '
+                             f'sequence.ramp_s + recovery.alongside_s + recovery.hooked_s = '
+                             f'{config.sequence.ramp_s + rec.alongside_s + rec.hooked_s:g} s')
+        return
     if not now_s > config.sequence.ramp_s + config.sequence.hang_s:
         raise ValueError(f'a launch window needs a running sea: now = {now_s:g} s must exceed '
                          f'sequence.ramp_s + sequence.hang_s = '
@@ -411,39 +453,67 @@ def _check_running_sea(config: LaunchConfig, now_s: float) -> None:
 
 
 def _inputs(config: LaunchConfig, forecast: Any, grid: np.ndarray, start_s: float, seed: Optional[int],
-            settings: WindowSettings, entry_s: Optional[float] = None):
+            settings: WindowSettings, entry_s: Optional[float] = None, operation: str = 'launch'):
     # the nominal's random splash zone and motion past the horizon (motion source): a seed
     # of its own per candidate, like the members' (member_seeds)
     key = start_s if entry_s is None else entry_s
     kwargs = ({'statistical_seed': _derived_seed(settings.ensemble_seed + settings.ensemble_runs, key)}
               if isinstance(forecast, MotionForecast) else {})
-    low, high = launch_interval_s(config, start_s, settings, entry_s)
+    low, high = launch_interval_s(config, start_s, settings, entry_s, operation)
     return forecast.inputs(grid, 0.0, low, high, seed, **kwargs)
+
+
+def _simulator(simulate: Optional[Callable[..., Sequence[Any]]]) -> Callable[..., Sequence[Any]]:
+    if simulate is None:
+        # lazy: numba loads when a search runs, not when the window node or command imports this
+        from rescue_craft_sim.craft.simulation import simulate_ensemble
+        return simulate_ensemble
+    return simulate
+
+
+def _run_stage(simulate: Callable[..., Sequence[Any]], config: LaunchConfig, sea: SeaState, seeds: List[int],
+               motions: List[RigidMotion], fields: List[WaveField], starts: Sequence[float],
+               entries: Optional[Sequence[Optional[float]]], operation: str) -> Tuple[List[Any], List[Any]]:
+    """(peaks, recovery outcomes) of one stage's runs in one ensemble call, each with its own
+    winch start (a recovery: its haul-in ``starts[i]``, so its hook-on :func:`hook_on_s`);
+    a launch's outcomes are None."""
+    if not motions:
+        return [], []
+    if operation == 'recovery':
+        results = simulate(config, sea, seeds, base_motions=motions, waves=fields, operation='recovery',
+                           winch_starts_s=[hook_on_s(config, start) for start in starts])
+        return [r.peaks for r in results], [r.recovery for r in results]
+    extra: Dict[str, Any] = {} if entries is None else {'entry_times_s': list(entries)}
+    peaks = list(simulate(config, sea, seeds, base_motions=motions, waves=fields,
+                          winch_starts_s=list(starts), **extra))
+    return peaks, [None] * len(peaks)
+
+
+def _nominal_stage(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: float, starts: Sequence[float],
+                   seed: int, settings: WindowSettings, simulate: Optional[Callable[..., Sequence[Any]]],
+                   entries: Optional[Sequence[float]], operation: str) -> Tuple[List[Any], List[Any]]:
+    _check_running_sea(config, now_s, operation)
+    grid = record_grid_s(config, starts, settings, entries, operation)
+    motions, fields = [], []
+    for i, start in enumerate(starts):
+        m, w, _ = _inputs(config, forecast, grid, start, None, settings,
+                          None if entries is None else entries[i], operation)
+        motions.append(m)
+        fields.append(w)
+    return _run_stage(_simulator(simulate), config, sea, [int(seed)] * len(starts), motions, fields, starts,
+                      entries, operation)
 
 
 def nominal_runs(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: float, starts: Sequence[float],
                  seed: int, settings: Optional[WindowSettings] = None,
                  simulate: Optional[Callable[..., Sequence[Any]]] = None,
-                 entries: Optional[Sequence[float]] = None) -> List[Any]:
+                 entries: Optional[Sequence[float]] = None, operation: str = 'launch') -> List[Any]:
     """One run per winch start in ``starts`` on ``forecast``'s nominal inputs, gusts of
     ``seed``, all in one ensemble call (timed entry: ``entries``, one water-entry time per
-    run, with ``sequence.timed_entry``). With a perfect forecast these are the true outcomes."""
-    settings = settings or WindowSettings()
-    _check_running_sea(config, now_s)
-    if simulate is None:
-        # lazy: numba loads when a search runs, not when the window node or command imports this
-        from rescue_craft_sim.craft.simulation import simulate_ensemble
-        simulate = simulate_ensemble
-    grid = record_grid_s(config, starts, settings, entries)
-    motions, fields = [], []
-    for i, start in enumerate(starts):
-        m, w, _ = _inputs(config, forecast, grid, start, None, settings,
-                          None if entries is None else entries[i])
-        motions.append(m)
-        fields.append(w)
-    extra: Dict[str, Any] = {} if entries is None else {'entry_times_s': list(entries)}
-    return list(simulate(config, sea, [int(seed)] * len(starts), base_motions=motions, waves=fields,
-                         winch_starts_s=list(starts), **extra))
+    run, with ``sequence.timed_entry``; a recovery: ``starts`` are haul-in starts). With a
+    perfect forecast these are the true outcomes. Returns each run's peaks."""
+    return _nominal_stage(config, sea, forecast, now_s, starts, seed, settings or WindowSettings(), simulate,
+                          entries, operation)[0]
 
 
 def member_seeds(settings: WindowSettings, start_s: float) -> List[int]:
@@ -467,13 +537,24 @@ def _derived_seed(base: int, start_s: float) -> int:
 def search_window(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: float, policy: LimitPolicy, *,
                   settings: Optional[WindowSettings] = None, nominal_seed: int = 1,
                   simulate: Optional[Callable[..., Sequence[Any]]] = None,
-                  ensemble_starts: Optional[Sequence[float]] = None) -> LaunchWindow:
+                  ensemble_starts: Optional[Sequence[float]] = None, operation: str = 'launch') -> LaunchWindow:
     """The launch window at ``now_s`` (module doc). ``nominal_seed`` seeds the nominal runs'
     gusts (and, motion source, the random splash zone); ``ensemble_starts`` forces which
-    candidates get an ensemble (default: now and the best nominal ones)."""
+    candidates get an ensemble (default: now and the best nominal ones).
+
+    ``operation='recovery'``: the lift window (MODEL.md §13.3). The candidates are haul-in
+    starts; each candidate's run is the recovery that hooks on ``recovery.hooked_s`` before
+    it (:func:`hook_on_s`), judged by the §8 policy as ``predict --operation recovery`` does.
+    It needs the radar: the motion-only forecast cannot predict the wave at the craft, which
+    is what a lift-off is timed to."""
     started = time.perf_counter()
     settings = settings or WindowSettings()
     design = config.design
+    if operation not in ('launch', 'recovery'):
+        raise ValueError(f'operation {operation!r} is not launch or recovery')
+    if operation == 'recovery' and (settings.timed_entry or isinstance(forecast, MotionForecast)):
+        raise ValueError('a lift window needs the radar and no timed entry: the motion-only forecast '
+                         'cannot predict the wave at the craft (MODEL.md §11)')
     n_cand = int(math.floor(settings.horizon_s / settings.candidate_step_s + 1e-9)) + 1
     entries: Optional[List[float]] = None
     hold_height: Optional[float] = None
@@ -494,17 +575,15 @@ def search_window(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: flo
         return None if entries is None else entries[i]
 
     predictable = forecast.predictable_s(now_s)
-    inside = [predictable > 0.0 and launch_interval_s(config, start, settings, entry_of(i))[1] - now_s
+    inside = [predictable > 0.0 and launch_interval_s(config, start, settings, entry_of(i), operation)[1] - now_s
               <= predictable + 1e-9 for i, start in enumerate(starts)]
     # stage 1: nominal runs, all candidates in one call
-    nominal = nominal_runs(config, sea, forecast, now_s, starts, nominal_seed, settings, simulate, entries)
+    nominal, nominal_recovery = _nominal_stage(config, sea, forecast, now_s, starts, nominal_seed, settings,
+                                               simulate, entries, operation)
     t_nominal = time.perf_counter() - started
-    severity = [run_severity(p, policy, design) for p in nominal]
-    grid = record_grid_s(config, starts, settings, entries)
-    if simulate is None:
-        # lazy: numba loads when a search runs
-        from rescue_craft_sim.craft.simulation import simulate_ensemble
-        simulate = simulate_ensemble
+    severity = [run_severity(p, policy, design, operation) for p in nominal]
+    grid = record_grid_s(config, starts, settings, entries, operation)
+    simulate = _simulator(simulate)
     # stage 2: ensembles for now and the best nominal candidates
     if ensemble_starts is None:
         order = sorted(range(1, len(starts)), key=lambda i: (severity[i], i))
@@ -516,29 +595,29 @@ def search_window(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: flo
     motions, fields, all_seeds, member_starts, member_entries = [], [], [], [], []
     for i in chosen:
         for s in member_seeds(settings, keys[i]):
-            m, w, _ = _inputs(config, forecast, grid, starts[i], s, settings, entry_of(i))
+            m, w, _ = _inputs(config, forecast, grid, starts[i], s, settings, entry_of(i), operation)
             motions.append(m)
             fields.append(w)
             all_seeds.append(s)
             member_starts.append(starts[i])
             member_entries.append(entry_of(i))
-    extra: Dict[str, Any] = {} if entries is None else {'entry_times_s': member_entries}
-    members = simulate(config, sea, all_seeds, base_motions=motions, waves=fields,
-                       winch_starts_s=member_starts, **extra) if motions else []
+    members, _ = _run_stage(simulate, config, sea, all_seeds, motions, fields, member_starts,
+                            None if entries is None else member_entries, operation)
     t_ensemble = time.perf_counter() - started - t_nominal
     results: Dict[int, tuple] = {}
     for slot, i in enumerate(chosen):
         peaks = members[slot * n:(slot + 1) * n]
-        k = sum(run_exceeds(p, policy, design) for p in peaks)
-        summary = summarise_ensemble(peaks, policy, design, sea, all_seeds[slot * n:(slot + 1) * n])
+        k = sum(run_exceeds(p, policy, design, operation) for p in peaks)
+        summary = summarise_ensemble(peaks, policy, design, sea, all_seeds[slot * n:(slot + 1) * n],
+                                     operation=operation)
         decision = decide(summary, policy)
         results[i] = (k / n, wilson_upper(k, n, policy.confidence), decision.level, decision.reason)
     candidates = []
     for i, start in enumerate(starts):
         p, upper, level, reason = results.get(i, (None, None, None, ''))
-        candidates.append(Candidate(float(start), nominal[i], run_level(nominal[i], policy, design),
+        candidates.append(Candidate(float(start), nominal[i], run_level(nominal[i], policy, design, operation),
                                     severity[i], inside[i], p, upper, level, reason,
-                                    n if i in results else 0, entry_of(i)))
+                                    n if i in results else 0, entry_of(i), nominal_recovery[i]))
     ranked = sorted(results, key=lambda i: (results[i][0], Level(results[i][2]).severity, i))
     best = ranked[0]
     p_best, _, level_best, _ = results[best]
@@ -551,21 +630,27 @@ def search_window(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: flo
     valid_until = min(passing + settings.start_grace_s, now_s + predictable) \
         if predictable > 0 else now_s
     message = window_message(best_start - now_s, level_best, settings.horizon_s,
-                             None if best_entry is None else best_entry - now_s)
+                             None if best_entry is None else best_entry - now_s, operation)
     return LaunchWindow(float(now_s), forecast.source, design, float(best_start), p_best, p_now,
                         level_best, level_now, predictable, tuple(candidates), float(valid_until),
                         message, forecast.zones(), settings.horizon_s, time.perf_counter() - started,
                         {'nominal_s': t_nominal, 'ensemble_s': t_ensemble,
                          'nominal_runs': len(starts), 'ensemble_runs': len(all_seeds)},
-                        best_entry, hold_height)
+                        best_entry, hold_height, operation)
 
 
-def window_message(wait_s: float, level: str, horizon_s: float, entry_in_s: Optional[float] = None) -> str:
+def window_message(wait_s: float, level: str, horizon_s: float, entry_in_s: Optional[float] = None,
+                   operation: str = 'launch') -> str:
     """One line: 'launch now' / 'wait N s' / 'no window in the next N s' (timed entry:
-    'launch now, hold, enter the water in N s')."""
+    'launch now, hold, enter the water in N s'; a lift window: 'haul in now' / 'haul in in
+    N s' / 'no lift window in the next N s')."""
+    caution = ' (CAUTION)' if level == Level.CAUTION else ''
+    if operation == 'recovery':
+        if level == Level.NO_GO:
+            return f'no lift window in the next {horizon_s:.0f} s'
+        return ('haul in now' if wait_s < 0.5 else f'haul in in {wait_s:.0f} s') + caution
     if level == Level.NO_GO:
         return f'no window in the next {horizon_s:.0f} s'
-    caution = ' (CAUTION)' if level == Level.CAUTION else ''
     if entry_in_s is not None:
         return f'launch now, hold, enter the water in {entry_in_s:.0f} s' + caution
     if wait_s < 0.5:
@@ -633,7 +718,7 @@ def current_message(window: LaunchWindow, now_s: float) -> str:
     """:func:`window_message` of ``window`` counted from ``now_s`` (timed entry: the entry too)."""
     entry_in = None if window.best_entry_s is None else window.best_entry_s - now_s
     return window_message((window.best_start_s if window.best_start_s is not None else now_s) - now_s,
-                          window.level_best, window.horizon_s, entry_in)
+                          window.level_best, window.horizon_s, entry_in, window.operation)
 
 
 class WindowKeeper:

@@ -8,8 +8,9 @@ from typing import Any, Dict, Tuple
 
 from rescue_craft_sim.settings.choices import DESIGNS
 from rescue_craft_sim.settings.config_io import ParameterError
-from rescue_craft_sim.cli.commands.common import (add_sea_arguments, add_set_argument, split_overrides, print_json,
-                                                  sea_from_args, sea_to_dict, shipped_default)
+from rescue_craft_sim.cli.commands.common import (add_operation_argument, add_sea_arguments, add_set_argument,
+                                                  split_overrides, print_json, sea_from_args, sea_to_dict,
+                                                  shipped_default)
 from rescue_craft_sim.craft.kernel_cache import announce_compilation
 from rescue_craft_sim.cli.commands.options import CommandOptions, SettingType
 
@@ -23,7 +24,9 @@ EPILOG = ('Start times are absolute model time, the time base of sequence.winch_
           '"rescue-craft-sim simulate --design D --sea-state N --seed K '
           '--set sequence.winch_start_s=<best_start_s>" replays the advised launch in the same sea '
           'and wind (the nominal runs use the gusts of --seed); its peaks equal the predicted '
-          'nominal peaks when the prediction is perfect.')
+          'nominal peaks when the prediction is perfect. With --operation recovery (the lift window) '
+          'the start times are haul-in starts and "simulate --operation recovery '
+          '--set recovery.hook_on_s=<best_start_s - recovery.hooked_s>" replays the advised recovery.')
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -52,6 +55,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='timed water entry (MODEL.md §11): the winch starts now, the craft holds '
                              'at 3 sigma of its motion relative to the waves above the water, and the '
                              'candidates are the water-entry times after the hold')
+    add_operation_argument(parser, 'the lift window (MODEL.md §13.3): the candidates are haul-in starts of a '
+                           'craft hooked on recovery.hooked_s before, judged as predict --operation recovery '
+                           '(radar only; no timed entry)')
     parser.add_argument('--config', metavar='DIR', help='folder of the model parameter files (default config/)')
     add_set_argument(parser)
     parser.add_argument('--json', action='store_true', help='print one JSON object')
@@ -110,6 +116,19 @@ def _sea_part(args: argparse.Namespace) -> str:
     return ' '.join(parts)
 
 
+def _replay_start(window: Any, config: Any) -> str:
+    """The ``simulate`` options that start the advised run: the winch start (timed entry: and
+    the water entry), or a lift window's recovery hooked on ``recovery.hooked_s`` before the
+    advised haul-in."""
+    if window.operation == 'recovery':
+        # lazy: numpy and the core load when the command runs, never with the parser (test/test_cli.py)
+        from rescue_craft_sim.windows.launch_window import hook_on_s
+        return f' --operation recovery --set recovery.hook_on_s={hook_on_s(config, window.best_start_s):g}'
+    timed = '' if window.best_entry_s is None else \
+        f' --set sequence.timed_entry=true --set sequence.entry_time_s={window.best_entry_s:.6g}'
+    return f' --set sequence.winch_start_s={window.best_start_s:g}' + timed
+
+
 def run(args: argparse.Namespace) -> int:
     # lazy: numpy and the core load when the command runs, never with the parser (test/test_cli.py)
     from rescue_craft_sim.windows.launch_window import load_window_settings, search_window
@@ -128,37 +147,43 @@ def run(args: argparse.Namespace) -> int:
     settings = load_window_settings(overrides=overrides or None)
     config_overrides, limit_overrides = split_overrides(args.set)
     config = load_launch_config(args.design, args.config, config_overrides or None)
+    recovery = args.operation == 'recovery'
+    if recovery and (args.source != 'radar' or settings.timed_entry or config.sequence.timed_entry):
+        raise ValueError('--operation recovery: the lift window needs --source radar and no timed entry '
+                         '(motion-only prediction cannot forecast the wave at the craft, MODEL.md §11)')
     rao = config.rao
     policy = load_limit_policy(None, limit_overrides or None)
     announce_compilation(NAME)   # input checked: the launch kernel runs next
     forecast, info = build_forecast(args, sea, config, rao)
     window = search_window(config, sea, forecast, args.at, policy, settings=settings,
-                           nominal_seed=args.seed)
+                           nominal_seed=args.seed, operation=args.operation)
     summary = window.to_dict()
-    timed = '' if window.best_entry_s is None else \
-        f' --set sequence.timed_entry=true --set sequence.entry_time_s={window.best_entry_s:.6g}'
     summary.update({'seed': args.seed, 'sea_state': sea_to_dict(sea), 'forecast': info,
                     'replay': f'rescue-craft-sim simulate --design {args.design} {_sea_part(args)} '
-                              f'--seed {args.seed} --set sequence.winch_start_s={window.best_start_s:g}'
-                              + timed})
+                              f'--seed {args.seed}{_replay_start(window, config)}'})
     if args.json:
         print_json(summary)
         return 0
-    print(f'{window.design} launch window, {sea.name}, seed {args.seed}, now = {args.at:g} s, '
+    kind = 'lift window (recovery)' if recovery else 'launch window'
+    print(f'{window.design} {kind}, {sea.name}, seed {args.seed}, now = {args.at:g} s, '
           f'source {window.source}: {window.message}')
-    what = 'winch start' if window.best_entry_s is None else \
+    what = 'haul-in start' if recovery else 'winch start' if window.best_entry_s is None else \
         f'water entry {window.best_entry_s:.1f} s after a hold at {window.hold_height_m:.2f} m, winch start'
     print(f'  best {what} {window.best_start_s:g} s: P(exceed) {window.p_exceed_best:.2f} '
           f'({window.level_best}); now: {window.p_exceed_now:.2f} ({window.level_now}); '
           f'predictable {window.predictable_s:.0f} s; valid until {window.valid_until_s:.1f} s')
-    column = 'start_s' if window.best_entry_s is None else 'entry_s'
-    print(f'  {column}  nominal   severity  ensemble P(exceed)  level    in zone')
+    column = 'haul_in_s' if recovery else 'start_s' if window.best_entry_s is None else 'entry_s'
+    print(f'  {column}  nominal   severity  ensemble P(exceed)  level    in zone'
+          + ('  re-contacts  snaps after lift-off' if recovery else ''))
     for c in window.candidates:
         p = '' if c.p_exceed is None else f'{c.p_exceed:.2f} ({c.n_runs} runs)'
         at = c.start_s if c.entry_s is None else c.entry_s
+        own = '' if c.recovery is None else \
+            f'  {c.recovery.recontact_count:11d}  {c.recovery.liftoff_snap_count:d}'
         print(f'  {at:7.1f}  {c.nominal_level:<8}  {c.nominal_severity:8.3f}  {p:<18}  '
-              f'{(c.level or ""):<7}  {"yes" if c.inside_zone else "no"}')
-    print('  (severity: the nominal launch\'s largest value / NO-GO level, >= 1 is NO-GO; P(exceed): '
+              f'{(c.level or ""):<7}  {"yes" if c.inside_zone else "no":<7}' + own)
+    run = 'recovery' if recovery else 'launch'
+    print(f'  (severity: the nominal {run}\'s largest value / NO-GO level, >= 1 is NO-GO; P(exceed): '
           'the share of ensemble runs reaching a NO-GO level or failing)')
     print(f'  replay: {summary["replay"]}')
     print(f'  {window.wall_time_s:.1f} s wall time')

@@ -25,6 +25,10 @@ the same inputs: with a perfect prediction (the true sea) and the scenario's see
 replay has the nominal peaks.
 
 Times in the result are absolute model time, the time base of ``sequence.winch_start_s``.
+
+The same search with ``operation='recovery'`` is the lift window (MODEL.md §13.3): the
+candidates are haul-in starts, each run the recovery hooked on ``recovery.hooked_s`` before
+(:func:`hook_on_s`), replayed by ``simulate --operation recovery --set recovery.hook_on_s=...``.
 """
 from __future__ import annotations
 

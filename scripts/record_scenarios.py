@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
 """Make the scenario library in bags/: sea states 2-8 x both designs, fixed seeds, + bags/index.yaml;
 two launch-window scenarios (radar scans + launch_window, 160 s), see WINDOW_SCENARIOS, and two
-directional ones (a head sea, the lee), see DIRECTION_SCENARIOS.
+directional ones (a head sea, the lee), see DIRECTION_SCENARIOS; and a recovery, see
+RECOVERY_SCENARIOS.
 
-    .venv/bin/python scripts/record_scenarios.py            # all 18 (refuses to replace a bag)
+    .venv/bin/python scripts/record_scenarios.py            # all 19 (refuses to replace a bag)
     .venv/bin/python scripts/record_scenarios.py --force    # re-make them (same seed -> same bytes)
     .venv/bin/python scripts/record_scenarios.py --only ss5_conventional --out /tmp/lib
     .venv/bin/python scripts/record_scenarios.py --check    # are the bags current? (exit 1 if not)
@@ -107,6 +108,11 @@ DIRECTION_SCENARIOS = (
     ('4', 'conventional', 'head', (('direction_deg', 0.0),)),
     ('4', 'conventional', 'lee', (('direction_deg', 270.0),)),
 )
+# Recovery scenarios (MODEL.md §13; docs/recovery.md "Live"): launch/start_recovery instead of
+# launch/start at the same LAUNCH_AT_S, the plain scenario's sea and seed, long enough for the
+# craft to lie alongside (recovery.alongside_s), hook on, lift off, hoist and stow:
+# (sea state, design, duration s)
+RECOVERY_SCENARIOS = (('3', 'conventional', 115.0),)   # stowed at 105.3 s, the run ends 110.3 s
 
 
 @dataclass(frozen=True)
@@ -120,11 +126,12 @@ class Scenario:
     windows: bool = False                     # radar scans and the launch_window output
     waves: Tuple[Tuple[str, Any], ...] = ()   # waves settings other than config/waves.yaml's (directions)
     label: str = ''                           # the name's suffix for such a sea
+    operation: str = 'launch'                 # what starts at launch_start_s (replay_harness.OPERATIONS)
 
     @property
     def name(self) -> str:
         return f'ss{self.sea_state}_{self.design}' + (f'_{self.label}' if self.label else '') + \
-            ('_window' if self.windows else '')
+            ('_window' if self.windows else '') + ('' if self.operation == 'launch' else f'_{self.operation}')
 
     @property
     def wave_settings(self) -> WaveSettings:
@@ -138,13 +145,17 @@ LAUNCH_AT_S = 5.0            # the launch/start call, s after the clock start (g
 
 def library(launch_start_s: Optional[float] = LAUNCH_AT_S) -> List[Scenario]:
     """The 14 scenarios (seed = 100 * sea state + design index, fixed) and the window ones
-    (the same seeds, 160 s, no launch), then the directional ones (DIRECTION_SCENARIOS)."""
+    (the same seeds, 160 s, no launch), then the directional ones (DIRECTION_SCENARIOS), then
+    the recovery ones (RECOVERY_SCENARIOS, the same seeds)."""
     return [Scenario(ss, design, 100 * int(ss) + i, launch_start_s=launch_start_s)
             for ss in SEA_STATES for i, design in enumerate(DESIGNS)] + \
         [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), duration_s=WINDOW_DURATION_S,
                   windows=True) for ss, design in WINDOW_SCENARIOS] + \
         [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), launch_start_s=launch_start_s, waves=waves,
-                  label=label) for ss, design, label, waves in DIRECTION_SCENARIOS]
+                  label=label) for ss, design, label, waves in DIRECTION_SCENARIOS] + \
+        [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), duration_s=duration_s,
+                  launch_start_s=launch_start_s, operation='recovery')
+         for ss, design, duration_s in RECOVERY_SCENARIOS]
 
 
 class _Collector:
@@ -215,6 +226,8 @@ def custom_data(scenario: Scenario) -> Dict[str, str]:
             LAUNCH_SIDE_KEY: 'port', TWIST_FRAME_KEY: 'child'}
     if scenario.launch_start_s is not None:
         data['launch_start_s'] = repr(CLOCK_START_S + scenario.launch_start_s)
+    if scenario.operation != 'launch':   # what the harness starts (replay_harness.bag_operation)
+        data['operation'] = scenario.operation
     if scenario.waves:   # the harness's launch model takes them (bags/replay_harness.py)
         data['waves'] = json.dumps(dict(scenario.waves), sort_keys=True)
     if scenario.windows:
@@ -254,6 +267,10 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
         launch = {key: peaks.get(key) for key in (
             'status', 'time_to_water_s', 'launch_accel_y_max_g', 'splash_accel_z_up_max_g',
             'wire_tension_max_n', 'collision_count', 'hull_clearance_min_m', 'slack_events')}
+        if 'recovery' in peaks:   # a recovery's outcome (times from hook-on, MODEL.md §13.2)
+            launch['recovery'] = {key: peaks['recovery'].get(key) for key in (
+                'stowed_s', 'recontact_count', 'liftoff_snap_count', 'liftoff_tension_max_n',
+                'hoist_clearance_m')}
     # the window messages, but the radar's warm-up ("not enough radar scans: have N ...",
     # one per scan) only as its count and end, and the 1 Hz heartbeats only as their count
     published = [(round(o.stamp_ns * 1e-9, 6), str(o.payload.level), o.payload.message, o.payload.heartbeat)
@@ -272,6 +289,7 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
             'seed': scenario.seed, 'duration_s': scenario.duration_s, 'rate_hz': scenario.rate_hz,
             'launch_start_s': None if scenario.launch_start_s is None else CLOCK_START_S + scenario.launch_start_s,
             **({'waves': dict(scenario.waves)} if scenario.waves else {}),
+            **({'operation': scenario.operation} if scenario.operation != 'launch' else {}),
             'advisor': dict(ADVISOR_OVERRIDES), 'messages': len(everything),
             'advisory': {'level': final['level'], 'reason': final['reason'],
                          'limiting_criterion': final['limiting_criterion'], 'source': final['source']},

@@ -9,7 +9,10 @@ messages alike) and fed, in stamp order, to the objects the nodes wrap:
   :class:`~rescue_craft_sim.live.stages.AdvisoryPublication` (what ``launch_advisor`` wraps,
   with the bag's time as the clock), the latched ``sea_state``;
 - :class:`~rescue_craft_sim.live.stages.DynamicsStage` (``launch_dynamics``): the same FPSO CoG
-  motion, started at the launch start (bag custom data ``launch_start_s`` or an option);
+  motion, started at the launch start (bag custom data ``launch_start_s`` or an option) as
+  the operation the bag's custom data ``operation`` names (``launch``, the default, as
+  ``launch/start``; ``recovery``, as ``launch/start_recovery``; ``launch_recovery``, as
+  ``launch/start_launch_recovery``) or ``HarnessOptions.operation``;
 - :class:`~rescue_craft_sim.live.stages.LimitReport` (``limit_monitor``): the craft
   acceleration, wire tension and launch phase the stage produces;
 - :class:`~rescue_craft_sim.windows.launch_window.WindowPlanner` and
@@ -71,6 +74,9 @@ if TYPE_CHECKING:   # annotations only: no import at run time
     from rescue_craft_sim.craft.parameters import LaunchConfig
 
 SCHEDULES = ('auto', 'recorded', 'timer')
+# What the start at launch_start_s begins: DynamicsStage.start's operation (launch_dynamics'
+# launch/start, launch/start_recovery, launch/start_launch_recovery)
+OPERATIONS = ('launch', 'recovery', 'launch_recovery')
 
 # Topics (default names, docs/ros_interface.md)
 FPSO_ODOM, FPSO_ACCEL, SEA_STATE, ADVISORY = ODOM, ACCEL, 'sea_state', 'advisory'
@@ -110,6 +116,7 @@ class HarnessOptions:
     check_period_s: Optional[float] = None   # None: the settings' check_period_s
     monitor_rate_hz: Optional[float] = None   # limit_monitor's publish_rate_hz (None: its params file's)
     launch_start_s: Optional[float] = None   # launch/start time (else the bag's custom data)
+    operation: Optional[str] = None      # what starts then, one of OPERATIONS (else the bag's custom data, 'launch')
     dynamics: bool = True                # run LaunchSession + LimitMonitor when a launch start is known
     advisor: bool = True                 # run the LaunchAdvisor (False: motion + dynamics + monitor only)
     launch_every_s: Optional[float] = None   # start a new launch this often (benchmarks, long bags)
@@ -123,6 +130,8 @@ class HarnessOptions:
             raise ValueError(f'schedule must be one of {SCHEDULES}, got {self.schedule!r}')
         if self.design is not None and self.design not in DESIGNS:
             raise ValueError(f'design must be one of {DESIGNS}, got {self.design!r}')
+        if self.operation is not None and self.operation not in OPERATIONS:
+            raise ValueError(f'operation must be one of {OPERATIONS}, got {self.operation!r}')
         if self.check_period_s is not None and not self.check_period_s > 0:
             raise ValueError(f'check_period_s must be > 0, got {self.check_period_s}')
 
@@ -295,15 +304,16 @@ class _AdvisorStage:
 class _DynamicsStage:
     """The shared DynamicsStage; its outputs become harness outputs (and the monitor's inputs)."""
 
-    def __init__(self, config: LaunchConfig) -> None:
+    def __init__(self, config: LaunchConfig, operation: str = 'launch') -> None:
         self.stage = DynamicsStage(config)
+        self.operation = operation   # what each start begins (OPERATIONS)
         self.sea_and_seed: Optional[Tuple[SeaState, int]] = None
         self.outputs: List[HarnessOutput] = []
         self.craft_outputs: List[HarnessOutput] = []   # the monitor's inputs, in order
 
     def start(self, fallback_sea: SeaState, fallback_seed: int) -> bool:
         sea, seed = self.sea_and_seed or (fallback_sea, fallback_seed)
-        return self.stage.start(sea, seed)[0]
+        return self.stage.start(sea, seed, self.operation)[0]
 
     def _emit(self, outputs: Sequence[Any], t_s: float) -> None:
         for out in outputs:
@@ -501,6 +511,15 @@ def _launch_config_for(options: HarnessOptions, design: str, custom: Mapping[str
     return load_launch_config(design, overrides=overrides or None)
 
 
+def bag_operation(options: HarnessOptions, custom: Mapping[str, str]) -> str:
+    """What the bag's start began: the options' operation, else the custom data's
+    ``operation`` (a recovery scenario's), else a launch (every bag made before it existed)."""
+    operation = options.operation or custom.get('operation') or 'launch'
+    if operation not in OPERATIONS:
+        raise ValueError(f'custom data operation must be one of {OPERATIONS}, got {operation!r}')
+    return operation
+
+
 def run_harness(messages: Iterable[StreamMessage], options: Optional[HarnessOptions] = None,
                 custom_data: Optional[Dict[str, str]] = None,
                 recorded: Sequence[AdvisoryRecord] = (), end_s: Optional[float] = None) -> HarnessResult:
@@ -537,8 +556,8 @@ class _ReplaySession:
         self.launch_start_s = options.launch_start_s
         if self.launch_start_s is None and custom.get('launch_start_s'):
             self.launch_start_s = float(custom['launch_start_s'])
-        self.dynamics = (_DynamicsStage(launch_config) if options.dynamics and self.launch_start_s is not None
-                         else None)
+        self.dynamics = (_DynamicsStage(launch_config, bag_operation(options, custom))
+                         if options.dynamics and self.launch_start_s is not None else None)
         self.monitor = (_MonitorStage(options.policy, self.design, options.monitor_rate_hz)
                         if self.dynamics is not None else None)
         self.monitor_fed = 0

@@ -5,6 +5,7 @@ milliseconds; the library test runs the real model on every checked-in bag.
 """
 from __future__ import annotations
 
+import json
 import sys
 from pathlib import Path
 
@@ -134,6 +135,31 @@ def test_the_timer_schedule_reproduces_a_scenario_bag_too():
         assert beats and all(r.values['age_s'] for r in beats)
         replayed = [r for r in replayed if r.heartbeat_s is None]
     assert compare_advisories(result.recorded_advisories, replayed) == []
+
+
+RECOVERY_ENTRIES = [e for e in ENTRIES if e.get('operation') == 'recovery']
+
+
+@needs_library
+def test_the_recovery_scenario_is_a_recovery_started_from_the_bag_custom_data():
+    """The bag names its operation; the harness starts that one (launch/start_recovery), and the
+    same bag replayed as a launch is not what was recorded."""
+    assert [(e['sea_state'], e['design']) for e in RECOVERY_ENTRIES] == [('3', 'conventional')]
+    entry = RECOVERY_ENTRIES[0]
+    with open_bag(BAGS / entry['path']) as reader:
+        assert reader.custom_data['operation'] == 'recovery'
+        kinds = [json.loads(m.message.data)['kind'] for m in reader.messages(['/launch/events'])]
+        phases = [m.message.data for m in reader.messages(['/launch/phase'])]
+    # the recovery's events in order, stowed within the bag, and its outcome in the index
+    steps = [k for k in kinds if k in ('hook_on', 'haul_in', 'lift_off', 'hoist', 'stowed', 'finished')]
+    assert steps == ['hook_on', 'haul_in', 'lift_off', 'hoist', 'stowed', 'finished']
+    assert phases[:2] == ['stowed', 'alongside'] and phases[-1] == 'stowed'
+    assert entry['launch']['status'] == 'recovered' and entry['launch']['recovery']['stowed_s'] > 0
+    as_launch = replay_bag(BAGS / entry['path'], HarnessOptions(operation='launch', advisor=False))
+    replayed = [o.payload.phase for o in as_launch.outputs if o.topic == 'launch/phase']
+    assert 'alongside' not in replayed and replayed != phases
+    with pytest.raises(ValueError, match='operation must be one of'):
+        HarnessOptions(operation='rescue')
 
 
 # ----------------------------------------------------------------------------- generation

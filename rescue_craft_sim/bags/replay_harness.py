@@ -64,8 +64,9 @@ from rescue_craft_sim.live.message_fields import (ACCEL, LEGACY_CONVENTIONS, ODO
                                                   status_to_sea_state)
 from rescue_craft_sim.craft.parameters import DESIGNS
 from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
+from rescue_craft_sim.decision.advisory import stamp_text
 from rescue_craft_sim.live.stages import (PROGRESS_KEYS, CraftOutput, DynamicsStage, LimitReport, MotionPairer,
-                                          heartbeat_advisory, is_fresh_reason, progress_placeholder, stamp_text)
+                                          heartbeat_advisory, is_fresh_reason, progress_placeholder)
 
 if TYPE_CHECKING:   # annotations only: no import at run time
     from rescue_craft_sim.craft.parameters import LaunchConfig

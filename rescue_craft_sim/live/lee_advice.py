@@ -33,7 +33,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple, cast
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, stamp_text
 from rescue_craft_sim.decision.lee import Alternative, LeeAdvice, lee_advice, published_alternative
@@ -230,11 +230,12 @@ class LeeAdviceState(FollowUpState):
     @property
     def advice(self) -> Optional[LeeAdvice]:
         """The advice judged for ``outcome_inputs``."""
-        return self.outcome
+        return cast(Optional[LeeAdvice], self.outcome)
 
     def job_wall_s(self, outcome: Any) -> float:
         # the ensembles' own wall time (the held launch was not run again)
-        return sum(a.prediction.wall_time_s for a in outcome.sides + outcome.headings if a.prediction is not None)
+        return float(sum(a.prediction.wall_time_s for a in outcome.sides + outcome.headings
+                         if a.prediction is not None))
 
     def heading_deg(self, steady_s: float) -> Optional[float]:
         """The true heading held, as configured (None: unknown or too old)."""

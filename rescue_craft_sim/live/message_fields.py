@@ -26,7 +26,7 @@ from rescue_craft_sim.settings import topics
 from rescue_craft_sim.settings.seeding import MAX_SEED
 from rescue_craft_sim.vessel.ship_frame import body_to_world_yz, outboard_sign
 from rescue_craft_sim.craft.timed_entry import EntryWindow
-from rescue_craft_sim.vessel.ship_frame import roll_from_quaternion
+from rescue_craft_sim.vessel.ship_frame import roll_from_quaternion as roll_from_quaternion   # re-exported
 
 # The levels, their DiagnosticStatus codes and other spellings: decision.levels.Level alone.
 LEVEL_ALIASES = ALIASES

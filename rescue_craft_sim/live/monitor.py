@@ -80,7 +80,8 @@ class MonitorCore:
 
     @property
     def monitor(self) -> LimitMonitor:
-        return self.report.monitor
+        monitor: LimitMonitor = self.report.monitor
+        return monitor
 
     def timers(self) -> List[TimerSpec]:
         return [TimerSpec('publish', 1.0 / self.settings.publish_rate_hz, self.on_publish)]

@@ -31,7 +31,7 @@ from typing import TYPE_CHECKING, Any, Callable, Dict, List, Mapping, Optional, 
 
 import numpy as np
 
-from rescue_craft_sim.decision.advisory import Advisory, stamp_text  # noqa: F401 - stamp_text re-exported
+from rescue_craft_sim.decision.advisory import Advisory, stamp_text
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.live.message_fields import ACCEL, ODOM
 from rescue_craft_sim.live.message_fields import entry_window as read_entry_window
@@ -356,7 +356,7 @@ class DynamicsStage:
         session = self.session
         held = session.hold_reached_s
         hold_s = held if held is not None else session.entry_plan.hold_reached_s
-        return entry_s - session.descent_s >= max(t_s, hold_s) - ENTRY_REACH_SLACK_S
+        return bool(entry_s - session.descent_s >= max(t_s, hold_s) - ENTRY_REACH_SLACK_S)
 
     def _too_late(self, window: Any) -> str:
         return (f'the launch window of t = {window.stamp_s:.3f} s came too late: its best entry '
@@ -779,7 +779,7 @@ class WindowPublication:
     # -------------------------------------------------------------------- inputs
     def _watch_input(self) -> Optional[str]:
         """The input's STALE reason now (None: fresh), with the outage rule (class doc)."""
-        fault = self.planner.input_fault()
+        fault: Optional[str] = self.planner.input_fault()
         if fault is not None and not self._input_stale:
             self._outage = self._searching or self.planner.keeper.window is not None
             self._invalidate()

@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Dict, List, Optional
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
@@ -45,7 +45,7 @@ class MotionPredictionSettings:
 
 
 def load_motion_prediction_settings(path: Optional[Path | str] = None,
-                                    overrides: Optional[dict] = None) -> MotionPredictionSettings:
+                                    overrides: Optional[Dict[str, Any]] = None) -> MotionPredictionSettings:
     return load_settings(MotionPredictionSettings, 'motion_prediction.yaml', path, overrides)
 
 
@@ -79,7 +79,7 @@ class ArModel:
         return buffer[p:] + self.mean
 
 
-def _lagged(x: np.ndarray, order: int) -> tuple:
+def _lagged(x: np.ndarray, order: int) -> Tuple[np.ndarray, np.ndarray]:
     rows = x.size - order
     lags = np.stack([x[order - i - 1:order - i - 1 + rows] for i in range(order)], axis=1)
     return lags, x[order:]
@@ -106,7 +106,7 @@ def fit_ar(x: np.ndarray, step_s: float, max_order: int) -> ArModel:
 
 
 def resample(motion_time_s: np.ndarray, values: np.ndarray, step_s: float, end_s: float,
-             duration_s: float) -> tuple:
+             duration_s: float) -> Tuple[np.ndarray, np.ndarray]:
     """Samples of ``values`` at ``end_s - k·step_s`` over ``duration_s`` (oldest first),
     linear interpolation (the FPSO record is sampled far finer than ``step_s``)."""
     n = int(math.floor(min(duration_s, end_s - motion_time_s[0]) / step_s + 1e-9)) + 1
@@ -207,14 +207,14 @@ def fit_motion_forecaster(motion: RigidMotion, now_s: Optional[float] = None,
     return MotionForecaster(models, horizons, skill, t, np.array(rows), settings)
 
 
-def forecast_skill(forecaster: MotionForecaster) -> List[dict]:
+def forecast_skill(forecaster: MotionForecaster) -> List[Dict[str, Any]]:
     """Per channel: order, innovation std, horizon (for reports)."""
     return [{'channel': name, 'order': forecaster.models[name].order,
              'innovation_std': forecaster.models[name].innovation_std,
              'horizon_s': forecaster.horizons_s[name]} for name in CHANNELS]
 
 
-def blend_weight(tau_s: np.ndarray, horizon_s: float, blend_s: float) -> tuple:
+def blend_weight(tau_s: np.ndarray, horizon_s: float, blend_s: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Weight of the forecast against statistics, 1 up to the horizon then a smooth taper
     (10x³-15x⁴+6x⁵ reversed) to 0 over ``blend_s``; returns (w, dw/dt, d²w/dt²)."""
     r, dr, ddr = smooth_ramp(np.asarray(tau_s, dtype=float) - horizon_s, blend_s)

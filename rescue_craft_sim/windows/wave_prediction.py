@@ -36,7 +36,7 @@ import math
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Optional, Sequence, TypedDict
+from typing import Any, Dict, Optional, Sequence, Tuple, TypedDict, cast
 
 import numpy as np
 
@@ -61,7 +61,7 @@ class PredictionSettings:
 
 
 def load_prediction_settings(path: Optional[Path | str] = None,
-                             overrides: Optional[dict] = None) -> PredictionSettings:
+                             overrides: Optional[Dict[str, Any]] = None) -> PredictionSettings:
     return load_settings(PredictionSettings, 'wave_prediction.yaml', path, overrides)
 
 
@@ -76,7 +76,7 @@ class PredictableZone:
     start_s: float
     end_s: float
 
-    def contains(self, tau_s) -> np.ndarray:
+    def contains(self, tau_s: Any) -> np.ndarray:
         tau = np.asarray(tau_s, dtype=float)
         return (tau >= self.start_s - 1e-9) & (tau <= self.end_s + 1e-9)
 
@@ -126,12 +126,12 @@ def quantity_transfer(quantity: str, omega_rad_s: np.ndarray, rao: Optional[RaoT
         raise ValueError(f'the {quantity} zone needs the RAO table')
     h = rao.transfer(omega)
     if quantity in ('sway', 'heave', 'roll'):
-        return np.abs(h[('sway', 'heave', 'roll').index(quantity)]) ** 2
+        return cast(np.ndarray, np.abs(h[('sway', 'heave', 'roll').index(quantity)]) ** 2)
     b_y, b_z = (geometry or FpsoGeometry()).nock_body_m
-    return np.abs(h[0] - b_z * h[2]) ** 2 + np.abs(h[1] + b_y * h[2]) ** 2
+    return cast(np.ndarray, np.abs(h[0] - b_z * h[2]) ** 2 + np.abs(h[1] + b_y * h[2]) ** 2)
 
 
-def variance_band(omega_rad_s: np.ndarray, variance: np.ndarray, fraction: float) -> tuple:
+def variance_band(omega_rad_s: np.ndarray, variance: np.ndarray, fraction: float) -> Tuple[float, float]:
     """Frequencies bounding the central ``fraction`` of ``variance`` (per component)."""
     order = np.argsort(omega_rad_s)
     w, v = omega_rad_s[order], np.clip(variance[order], 0.0, None)
@@ -166,7 +166,7 @@ class WaveForecast:
     covariance_factor: Optional[np.ndarray] = dataclasses.field(default=None, repr=False)
     residual_rms_m: float = 0.0
     n_scans: int = 0
-    omega_band_rad_s: tuple = (0.0, math.inf)
+    omega_band_rad_s: Tuple[float, float] = (0.0, math.inf)
 
     @classmethod
     def perfect_from(cls, waves: WaveField, fit_time_s: float) -> 'WaveForecast':
@@ -175,7 +175,7 @@ class WaveForecast:
                    omega_band_rad_s=(0.0, math.inf))
 
     # -- zones --------------------------------------------------------------------------
-    def component_zone(self, omega_rad_s) -> tuple:
+    def component_zone(self, omega_rad_s: Any) -> Tuple[np.ndarray, np.ndarray]:
         """(start, end) τ of each component's own predictable interval at the FPSO."""
         omega = np.asarray(omega_rad_s, dtype=float)
         if self.perfect:
@@ -200,9 +200,9 @@ class WaveForecast:
     def known_mask(self, tau_from_s: float, tau_to_s: float) -> np.ndarray:
         """Components whose own zone covers all of [tau_from_s, tau_to_s]."""
         start, end = self.component_zone(self.field.omega_rad_s)
-        return (start <= tau_from_s + 1e-9) & (end >= tau_to_s - 1e-9)
+        return cast(np.ndarray, (start <= tau_from_s + 1e-9) & (end >= tau_to_s - 1e-9))
 
-    def known_band(self, tau_from_s: float, tau_to_s: float) -> tuple:
+    def known_band(self, tau_from_s: float, tau_to_s: float) -> Tuple[float, float]:
         """(ω_low, ω_high) of the components known over [tau_from_s, tau_to_s]; empty if low > high."""
         if self.perfect:
             return 0.0, math.inf
@@ -265,11 +265,11 @@ def predicted_quantity(waves: WaveField, quantity: str, t_s: np.ndarray,
         raise ValueError(f'predicting {quantity} needs the RAO table')
     motion = FpsoResponse(waves, rao).motion(t)
     if quantity in ('sway', 'heave', 'roll'):
-        return motion.displacement[('sway', 'heave', 'roll').index(quantity)]
+        return cast(np.ndarray, motion.displacement[('sway', 'heave', 'roll').index(quantity)])
     if quantity == 'nock':
         geometry = geometry or FpsoGeometry()
         nock = body_point_kinematics(motion, geometry.nock_body_m, geometry.cog_z_m)
-        return nock.position_m[1] - (geometry.cog_z_m + geometry.nock_body_m[1])
+        return cast(np.ndarray, nock.position_m[1] - (geometry.cog_z_m + geometry.nock_body_m[1]))
     raise ValueError(f'quantity must be one of {QUANTITIES}, got {quantity!r}')
 
 
@@ -387,7 +387,7 @@ def check_radar_history(scans: Sequence[RadarScan], scan_period_s: float, histor
                                 f'{history_s:g} s history (one every {scan_period_s:g} s)')
 
 
-def fit_band_rad_s(radar: RadarSettings, waves: Optional[WaveSettings] = None) -> tuple:
+def fit_band_rad_s(radar: RadarSettings, waves: Optional[WaveSettings] = None) -> Tuple[float, float]:
     """The fitted band: MODEL.md §2's band capped at the radar's Nyquist frequency."""
     waves = waves or WaveSettings()
     high = min(waves.omega_max_rad_s, radar.nyquist_omega_rad_s)

@@ -45,7 +45,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from rclpy.node import Node
 from sensor_msgs.msg import PointCloud2
 
-from rescue_craft_sim.live.stages import stamp_text
+from rescue_craft_sim.decision.advisory import stamp_text
 from rescue_craft_sim.live.window import (NAME, SearchJob, SearchReport, WindowCore, WindowStep, newest_inputs,
                                           parameter_schemas, window_parameters)
 from rescue_craft_sim.sea.wave_radar import RadarScan

@@ -11,7 +11,7 @@ Starts ``rescue-craft-sim graph --sim-time --rate-factor X --windows --record DI
 --max-respawns 100 --alerts 127.0.0.1:PORT`` (concept davit, sea state 4, where GO is the normal
 advisory, so that "no GO on old motion" has GOs to judge; bridge_alerts sends its sentences to a
 UDP port nobody reads), a ``bridge_display`` on a free port, ``ship_sensors`` on a free UDP port
-fed a gyro heading (HDT) and an MRU (TSS1) at 10 Hz by this script, and the probe
+fed a gyro heading (HDT) and an MRU ($PSXN,24 + TSS1) at 20 Hz by this script, and the probe
 (``rescue_craft_sim.ros.chaos_probe``, its own rclpy process on loopback in the same domain).
 From the first completed advisory and launch window, every ``--period-min``..``--period-max``
 wall seconds (seeded by ``--seed``) one fault from a shuffled deck: SIGKILL of fpso_motion,
@@ -76,7 +76,7 @@ DISPLAY = 'bridge_display'
 SENSORS = 'ship_sensors'
 SIDE_NODES = (DISPLAY, SENSORS)   # started and restarted by this script, not by the graph
 DISPLAY_RESTART_S = 2.0      # as the graph's first respawn backoff (the display and ship_sensors)
-HEADING_PERIOD_S = 0.1       # the fed gyro's rate: HDT at 10 Hz, a common gyro output rate
+HEADING_PERIOD_S = 0.05      # the fed gyro's and MRU's rate: 20 Hz (the MRU is silent after 0.5 s)
 MALFORMED_SETTLE_S = 3.0     # a malformed burst counts as over this long after it was asked for
 
 
@@ -237,19 +237,24 @@ class ChaosRun:
         return self.supervisor.start(name, node_command(name, parameters), stdout=log, stderr=subprocess.STDOUT)
 
     def _feed_heading(self) -> None:
-        """A gyro and an MRU for ship_sensors: HDT turning slowly (1°/s) and TSS1 rolling ±1° over
-        10 s, 10 Hz each, sent whether it listens or not."""
+        """A gyro and an MRU for ship_sensors: HDT turning slowly (1°/s), and an MRU epoch
+        ($PSXN,24 rates, then TSS1) rolling ±1° over 10 s, at ``1 / HEADING_PERIOD_S`` Hz, sent
+        whether it listens or not. The advisor takes ship_sensors' MRU fault as a motion fault
+        (its word on the motion source), so a silent MRU here would hold every advisory STALE."""
         def signed(value: float) -> str:   # TSS1's sign and four digits, in hundredths
             hundredths = int(round(value * 100))
             return ('-' if hundredths < 0 else ' ') + f'{abs(hundredths):04d}'
         heading_deg, t_s = 0.0, 0.0
         with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as out:
             while self._feeding.is_set():
-                roll_deg = math.sin(2.0 * math.pi * t_s / 10.0)
+                phase = 2.0 * math.pi * t_s / 10.0
+                roll_deg, roll_rate_deg_s = math.sin(phase), 2.0 * math.pi / 10.0 * math.cos(phase)
+                rates = ['24', format_number(roll_rate_deg_s, 3), '0.000', '0.000', '0.000']
                 for line in (format_sentence('HEHDT', [format_number(heading_deg, 1), 'T']),
+                             format_sentence('PSXN', rates),
                              f':000000 {signed(0.0)}F{signed(roll_deg)} {signed(0.0)}\r\n'):
                     out.sendto(line.encode('ascii'), ('127.0.0.1', self.sensors_port))
-                heading_deg = (heading_deg + HEADING_PERIOD_S) % 360.0
+                heading_deg = (heading_deg + HEADING_PERIOD_S) % 360.0   # 1°/s
                 t_s += HEADING_PERIOD_S
                 time.sleep(HEADING_PERIOD_S)
 

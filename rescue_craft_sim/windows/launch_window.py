@@ -97,7 +97,7 @@ class WindowSettings:
 
 
 def load_window_settings(path: Optional[Path | str] = None,
-                         overrides: Optional[dict] = None) -> WindowSettings:
+                         overrides: Optional[Dict[str, Any]] = None) -> WindowSettings:
     return load_settings(WindowSettings, 'launch_window.yaml', path, overrides)
 
 
@@ -133,7 +133,7 @@ class RadarForecast:
         tau_now = now_s - self.forecast.fit_time_s
         if any(not zones[q].contains(tau_now) for q in ('wave', 'nock')):
             return 0.0
-        return max(0.0, min(zones['wave'].end_s, zones['nock'].end_s) - tau_now)
+        return float(max(0.0, min(zones['wave'].end_s, zones['nock'].end_s) - tau_now))
 
     def _known(self, from_s: float, to_s: float) -> Tuple[WaveField, Tuple[float, float]]:
         f = self.forecast
@@ -330,16 +330,16 @@ class LaunchWindow:
     def best_start_in_s(self) -> Optional[float]:
         return None if self.best_start_s is None else self.best_start_s - self.stamp_s
 
-    def to_dict(self) -> dict:
-        def number(v):
+    def to_dict(self) -> Dict[str, Any]:
+        def number(v: Optional[float]) -> Optional[float]:
             return None if v is None or not math.isfinite(v) else round(float(v), 6)
-        zones = {}
+        zones: Dict[str, Any] = {}
         for name, z in self.zones.items():
             zones[name] = ({'start_s': number(z.start_s), 'end_s': number(z.end_s),
                             'omega_low_rad_s': number(z.omega_low_rad_s),
                             'omega_high_rad_s': number(z.omega_high_rad_s)}
                            if hasattr(z, 'start_s') else number(z))
-        out = {
+        out: Dict[str, Any] = {
             'stamp_s': self.stamp_s, 'source': self.source, 'design': self.design,
             'best_start_s': number(self.best_start_s), 'best_start_in_s': number(self.best_start_in_s),
             'p_exceed_best': number(self.p_exceed_best), 'p_exceed_now': number(self.p_exceed_now),
@@ -374,7 +374,7 @@ RECOVERY_NOMINAL_KEYS = ('liftoff_s', 'recontact_count', 'recontact_accel_z_up_m
                          'liftoff_tension_mbl6_ratio')
 
 
-def recovery_nominal_dict(outcome: Any) -> Optional[dict]:
+def recovery_nominal_dict(outcome: Any) -> Optional[Dict[str, Any]]:
     """A nominal recovery's own outcome (times from hook-on), or None."""
     if outcome is None:
         return None
@@ -385,7 +385,7 @@ def recovery_nominal_dict(outcome: Any) -> Optional[dict]:
     return out
 
 
-def nominal_peaks_dict(peaks: Any) -> dict:
+def nominal_peaks_dict(peaks: Any) -> Dict[str, Any]:
     out = {}
     for key in NOMINAL_KEYS:
         v = getattr(peaks, key)
@@ -457,7 +457,7 @@ def _check_running_sea(config: LaunchConfig, now_s: float, operation: str = 'lau
 
 
 def _inputs(config: LaunchConfig, forecast: Any, grid: np.ndarray, start_s: float, seed: Optional[int],
-            settings: WindowSettings, entry_s: Optional[float] = None, operation: str = 'launch'):
+            settings: WindowSettings, entry_s: Optional[float] = None, operation: str = 'launch') -> Any:
     # the nominal's random splash zone and motion past the horizon (motion source): a seed
     # of its own per candidate, like the members' (member_seeds)
     key = start_s if entry_s is None else entry_s
@@ -608,7 +608,7 @@ def search_window(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: flo
     members, _ = _run_stage(simulate, config, sea, all_seeds, motions, fields, member_starts,
                             None if entries is None else member_entries, operation)
     t_ensemble = time.perf_counter() - started - t_nominal
-    results: Dict[int, tuple] = {}
+    results: Dict[int, Tuple[float, float, str, str]] = {}
     for slot, i in enumerate(chosen):
         peaks = members[slot * n:(slot + 1) * n]
         k = sum(run_exceeds(p, policy, design, operation) for p in peaks)

@@ -3,10 +3,12 @@ source, judged by the outside probe's trace (scripts/chaos.py --core, supervisor
 
 ``graph --sim-time`` at x2 (motion, dynamics, monitor, advisor; concept davit, sea state 4,
 where GO is the normal advisory; 25 runs a prediction, one every 10 s) and the chaos probe.
-Once the first advisory is out, in the seed's order about 8.5 s of wall time apart: a burst
-of malformed FPSO motion (non-finite values from a second publisher), a SIGKILL of
-fpso_motion (the graph restarts it), and a SIGSTOP of it for 7.4 s, then SIGCONT; then 30 s
-without faults. The rows
+Once the first advisory is out, in the seed's order about 8.5 s of wall time apart: a SIGKILL
+of fpso_motion (the graph restarts it), a SIGSTOP of it for 7.4 s, then SIGCONT, and a burst
+of malformed FPSO motion (non-finite values from a second publisher); then 60 s
+without faults, so that the last recovery is seen too on a loaded machine (on a fresh clone,
+kernels compiling beside it, the fresh advisories came up to 37 s after their recoveries, and
+a 30 s quiet end did not see the last one). The rows
 that must hold, each exercised:
 
 - no GO (or CAUTION) sent while the newest motion sample was more than 2 s old (sim);
@@ -16,7 +18,7 @@ that must hold, each exercised:
 
 The bag and memory rows of the long run are not judged here (no recorder; a minute is too
 short for a memory trend): docs/ros_interface.md "Chaos run" has the 25-minute run. About
-70 s of wall time on a quiet machine (the first prediction included), two minutes at load 40.
+100 s of wall time on a quiet machine (the first prediction included).
 """
 from __future__ import annotations
 
@@ -38,8 +40,8 @@ JUDGED = ('no GO on motion older than', 'STALE within', 'malformed motion brings
 
 def test_three_motion_faults_in_a_row_keep_the_fail_safe_invariants(tmp_path):
     workdir, report = tmp_path / 'chaos', tmp_path / 'chaos.json'
-    command = [sys.executable, str(REPO / 'scripts' / 'chaos.py'), '--core', '--duration', '56',
-               '--period-min', '8', '--period-max', '9', '--quiet-end', '30', '--rate-factor', '2', '--runs', '25',
+    command = [sys.executable, str(REPO / 'scripts' / 'chaos.py'), '--core', '--duration', '86',
+               '--period-min', '8', '--period-max', '9', '--quiet-end', '60', '--rate-factor', '2', '--runs', '25',
                '--seed', '3', '--must', 'motion:malformed', '--must', 'motion:kill', '--must', 'motion:stop',
                '--node-param', 'launch_advisor:period_s:=10.0', '--domain-id', str(DOMAIN_ID),
                '--workdir', str(workdir), '--json', str(report)]

@@ -217,7 +217,7 @@ class ChaosRun:
             for name in SIDE_NODES:
                 self.side[name] = self._start_side(name)
             self._feeding.set()
-            threading.Thread(target=self._feed_heading, daemon=True).start()
+            threading.Thread(target=self._feed_sensors, daemon=True).start()
         # The faults start once the graph is warm: the first completed advisory (a loaded
         # machine delays it; the graph's clock crawls until then), so that every fault has a
         # live advisory to break, and the first completed launch-window search (its worker's
@@ -236,7 +236,7 @@ class ChaosRun:
         log = self._logs[2 if name == DISPLAY else 3]
         return self.supervisor.start(name, node_command(name, parameters), stdout=log, stderr=subprocess.STDOUT)
 
-    def _feed_heading(self) -> None:
+    def _feed_sensors(self) -> None:
         """A gyro and an MRU for ship_sensors: HDT turning slowly (1°/s), and an MRU epoch
         ($PSXN,24 rates, then TSS1) rolling ±1° over 10 s, at ``1 / HEADING_PERIOD_S`` Hz, sent
         whether it listens or not. The advisor takes ship_sensors' MRU fault as a motion fault

@@ -15,52 +15,28 @@ first, then the lee advice, whose levels are those ``decision.lee.judge`` gives 
 from __future__ import annotations
 
 import dataclasses
-from typing import List, Optional
+from typing import Optional
 
-import numpy as np
 import pytest
 
-from rescue_craft_sim.decision.advisory import Advisory, load_advisor_settings
 from rescue_craft_sim.decision.lee import judge
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.prediction import ensemble_seeds
-from rescue_craft_sim.live.advisor import AdvisorCore, load_advisor_node_settings
-from rescue_craft_sim.live.clock import ManualClock
 from rescue_craft_sim.live.lee_advice import RUNNING_PREFIX, davits_problem, parse_davits, parse_heading_control
 from rescue_craft_sim.sea.sea_states import sea_state_by_number
+from advisor_feed import AdvisorFeed
 
 RUNS, SEED = 30, 1
 QUARTERING = {'direction_deg': 60.0}
 LEE_ON = {'davits': 'port,starboard', 'wave_direction_input': 'parameters'}
 
 
-class Fed:
-    """A core on a manual clock, fed FPSO motion at 10 Hz; every advisory and lee status kept
-    in the order the node would publish them."""
+class Fed(AdvisorFeed):
+    """The lee advice's feed: sea state 3, the sea from QUARTERING unless told, a port davit."""
 
     def __init__(self, n_runs: int, node: dict, directions: Optional[dict] = None) -> None:
-        settings = load_advisor_settings(overrides={'n_runs': n_runs, 'seed': SEED, 'period_s': 600.0,
-                                                    'source': 'sea_state'})
-        node_settings = load_advisor_node_settings(overrides={'sea_state_input': 'parameters', **node})
-        self.clock = ManualClock(1.0)
-        self.core = AdvisorCore(settings, node_settings, sea_state_by_number('3'), self.clock,
-                                directions=directions or QUARTERING, launch_side='port')
-        self.published: List[tuple] = []   # ('advisory' | 'lee', Advisory)
-        self.take(self.core.on_start())
-
-    def take(self, step) -> None:
-        self.published += [('advisory', s.advisory) for s in step.sent if not s.heartbeat]
-        self.published += [('lee', status) for status in step.lee]
-
-    def run(self, until_s: float, motion: bool = True) -> None:
-        while self.clock.now < until_s:
-            self.clock.set(self.clock.now + 0.1)
-            if motion:
-                self.core.on_motion(self.clock.now, np.zeros(3), np.zeros(3), np.zeros(3))
-            self.take(self.core.on_check())
-
-    def last(self, kind: str) -> Advisory:
-        return [a for k, a in self.published if k == kind][-1]
+        super().__init__(n_runs, node, sea_state_by_number('3'), seed=SEED, sea_state_input='parameters',
+                         directions=directions or QUARTERING, launch_side='port')
 
 
 @pytest.fixture(scope='module')
@@ -109,7 +85,7 @@ def test_a_new_advisory_on_the_same_inputs_keeps_the_alternatives(quartering: Fe
 
 def test_the_lee_advice_goes_stale_with_the_advisory(quartering: Fed) -> None:
     before = len(quartering.published)
-    quartering.run(quartering.clock.now + 3.0, motion=False)   # the motion stops: the advisory goes STALE
+    quartering.run(quartering.clock.now + 3.0, motion=None)   # the motion stops: the advisory goes STALE
     after = quartering.published[before:]
     stale_at = next(i for i, (k, a) in enumerate(after) if k == 'advisory' and a.level == Level.STALE)
     kind, lee = after[stale_at + 1]   # in the same step, right after it

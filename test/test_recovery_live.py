@@ -15,18 +15,17 @@ from __future__ import annotations
 
 from typing import Any, List, Optional, Tuple
 
-import numpy as np
 import pytest
 
 from rescue_craft_sim import cli
-from rescue_craft_sim.decision.advisory import Advisory, advisory_from_prediction, load_advisor_settings
+from rescue_craft_sim.decision.advisory import advisory_from_prediction
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.prediction import ensemble_seeds, predict_launch
-from rescue_craft_sim.live.advisor import (RECOVERY_OFF_REASON, AdvisorCore, PredictionJob, input_fault,
+from rescue_craft_sim.live.advisor import (RECOVERY_OFF_REASON, PredictionJob, input_fault,
                                            load_advisor_node_settings)
-from rescue_craft_sim.live.clock import ManualClock
 from rescue_craft_sim.live.recovery_advisory import RUNNING_PREFIX
 from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
+from advisor_feed import AdvisorFeed
 
 SEED = 1
 CALM = SeaState(hs_m=0.0, tp_s=8.0)
@@ -59,35 +58,11 @@ class HeldJobs:
         return None
 
 
-class Fed:
-    """A core on a manual clock, fed FPSO motion at 10 Hz; every advisory and recovery status
-    kept in the order the node would publish them."""
+class Fed(AdvisorFeed):
+    """The recovery advisory's feed: heartbeats kept, the sea state from the topic rule."""
 
     def __init__(self, n_runs: int, node: dict, sea: SeaState, jobs: Any = None) -> None:
-        settings = load_advisor_settings(overrides={'n_runs': n_runs, 'seed': SEED, 'period_s': 600.0,
-                                                    'source': 'sea_state'})
-        node_settings = load_advisor_node_settings(overrides={'sea_state_input': 'topic', **node})
-        self.clock = ManualClock(1.0)
-        self.core = AdvisorCore(settings, node_settings, sea, self.clock, jobs=jobs)
-        self.published: List[tuple] = []   # ('advisory' | 'heartbeat' | 'recovery', Advisory)
-        self.take(self.core.on_start())
-
-    def take(self, step) -> None:
-        self.published += [('heartbeat' if s.heartbeat else 'advisory', s.advisory) for s in step.sent]
-        self.published += [('recovery', status) for status in step.recovery]
-
-    def run(self, until_s: float, motion: Any = 0.0) -> None:
-        while self.clock.now < until_s:
-            self.clock.set(self.clock.now + 0.1)
-            if motion is not None:
-                self.core.on_motion(self.clock.now, np.full(3, motion), np.zeros(3), np.zeros(3))
-            self.take(self.core.on_check())
-
-    def last(self, kind: str) -> Advisory:
-        return [a for k, a in self.published if k == kind][-1]
-
-    def kinds(self, start: int = 0) -> List[str]:
-        return [kind for kind, _ in self.published[start:]]
+        super().__init__(n_runs, node, sea, seed=SEED, sea_state_input='topic', heartbeats=True, jobs=jobs)
 
 
 def offline(capsys, *arguments: str) -> dict:

@@ -106,6 +106,8 @@ TIMELINE_MAX_CANDIDATES = 200
 WINDOW_TIME_RESOLUTION_S = 1.0
 """A window's times written coarser than this (``'%.6g'`` of a wall-clock time: 10^4 s)
 cannot be checked against the clock: the window is shown STALE."""
+RECOVERY_OUTCOME_KEYS = ('runs_with_recontact', 'runs_with_liftoff_snap', 'dnv_hoist_outruns_water')
+"""The recovery advisory's outcome values (``recovery.<key>``) its card shows."""
 
 
 def heartbeat_timeout_problem(value: Any) -> Optional[str]:
@@ -404,9 +406,7 @@ class BridgeView:
                 'limiting': limiting_probability(level, values) if judged else None,
                 'runs': (f'{values["n_valid"]}/{values["n_runs"]}' if judged and 'n_valid' in values
                          and 'n_runs' in values else None),
-                'runs_with_recontact': values.get('recovery.runs_with_recontact') if judged else None,
-                'runs_with_liftoff_snap': values.get('recovery.runs_with_liftoff_snap') if judged else None,
-                'dnv_hoist_outruns_water': values.get('recovery.dnv_hoist_outruns_water') if judged else None}
+                **{key: values.get(f'recovery.{key}') if judged else None for key in RECOVERY_OUTCOME_KEYS}}
 
     def shown_lee(self) -> Optional[Dict[str, object]]:
         """The lee advice on screen (module doc); None: none received."""

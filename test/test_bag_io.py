@@ -231,3 +231,19 @@ def test_mcap_channels_carry_qos_and_jazzy_type_hashes(tmp_path):
     assert channel.metadata['topic_type_hash'].startswith('RIHS01_')
     assert 'durability: transient_local' in channel.metadata['offered_qos_profiles']
     assert summary.schemas[channel.schema_id].encoding == 'ros2msg'
+
+
+def test_the_metadata_text_is_emitted_by_libyaml_in_rosbag2_key_order(tmp_path):
+    """The recorder checkpoints twice a second: ruamel's pure-Python emitter made that most of a
+    loaded recorder's CPU (docs/bags.md, "Checkpoint cost"), so the writer uses libyaml when built."""
+    import yaml
+
+    from rescue_craft_sim.bags import writer as bag_writer
+    if yaml.__with_libyaml__:
+        assert bag_writer._YAML_DUMPER is yaml.CSafeDumper
+    write_bag(tmp_path / 'b', 3)
+    text = (tmp_path / 'b' / 'metadata.yaml').read_text()
+    information = yaml.safe_load(text)['rosbag2_bagfile_information']
+    assert list(information)[:3] == ['version', 'storage_identifier', 'relative_file_paths']
+    assert information['message_count'] == 3
+    assert information['topics_with_message_count'][0]['topic_metadata']['name'] == TOPIC

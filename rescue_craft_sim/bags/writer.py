@@ -41,7 +41,6 @@ import struct
 import zlib
 from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
-from io import StringIO
 from pathlib import Path
 from typing import IO, Any, Dict, List, Mapping, Optional, Sequence, Tuple, Type, Union, cast
 
@@ -52,7 +51,7 @@ from mcap.records import (Channel, ChunkIndex, DataEnd, Footer, Metadata, Metada
 from mcap.writer import CompressionType, IndexType
 from mcap.writer import Writer as McapLibraryWriter
 from rosbags.interfaces import Qos
-from ruamel.yaml import YAML
+import yaml
 
 from rescue_craft_sim.bags.common import (BAG_FORMAT_VERSION, MCAP_MAGIC, STORAGE_EXTENSIONS, BagDependencyError,
                          BagError, BagExistsError, BagStorageError, BagTopicError, BagTypeError,
@@ -95,12 +94,16 @@ def check_versions(bag: Path | str) -> None:
                                      f'found {found} (install the pins of requirements.txt)')
 
 
+# libyaml's emitter when PyYAML was built with it (the wheels are), else PyYAML's own. ruamel's
+# pure-Python emitter took 0.1-0.2 s per metadata text, twice per checkpoint: on a loaded
+# machine the recorder spent nearly all its time in checkpoints, stopped reporting its
+# progress and lost almost every sample of a x10 recording (docs/bags.md, "Checkpoint cost").
+_YAML_DUMPER = getattr(yaml, 'CSafeDumper', yaml.SafeDumper)
+
+
 def _yaml_text(data: Any) -> str:
-    yaml = YAML(typ='safe')
-    yaml.default_flow_style = False
-    stream = StringIO()
-    yaml.dump(data, stream)
-    return stream.getvalue()
+    """Block-style YAML of plain data, keys in the order given (as rosbag2 writes metadata.yaml)."""
+    return str(yaml.dump(data, Dumper=_YAML_DUMPER, default_flow_style=False, sort_keys=False))
 
 
 @dataclass

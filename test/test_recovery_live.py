@@ -182,11 +182,14 @@ def test_off_by_default_and_a_last_stale_when_switched_off(rough: Fed) -> None:
 
 
 def test_the_sensor_fault_rule_lives_in_the_core() -> None:
-    one = {'fpso/odom': ['fpso_motion'], 'fpso/accel': ['fpso_motion']}
-    two = {'fpso/odom': ['fpso_motion', 'mru_adapter'], 'fpso/accel': ['fpso_motion']}
+    one = {'fpso/odom': ['/mru_adapter'], 'fpso/accel': ['/mru_adapter']}
+    simulated = {'fpso/odom': ['/fpso_motion'], 'fpso/accel': ['/fpso_motion']}
+    two = {'fpso/odom': ['/fpso_motion', '/mru_adapter'], 'fpso/accel': ['/fpso_motion']}
     assert input_fault(one, None) is None
     assert input_fault(one, 'MRU says: heave sensor failed') == 'MRU says: heave sensor failed'
     assert input_fault(two, 'MRU says: heave sensor failed').startswith('2 publishers on fpso/odom')
+    # the simulated FPSO is the input: the ship's MRU being silent is not a fault of it
+    assert input_fault(simulated, 'MRU silent: no valid TSS1 within 0.5 s') is None
     fed = Fed(2, ON, sea_state_by_number('5'))
     fed.run(1.6)
     assert fed.last('advisory').level != Level.STALE

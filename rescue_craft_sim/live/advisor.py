@@ -138,14 +138,23 @@ def lee_state(node_settings: AdvisorNodeSettings, launch_side: str,
     return LeeAdviceState(plan, directions)
 
 
-def input_fault(publishers: Mapping[str, Sequence[str]], sensor_fault: Optional[str]) -> Optional[str]:
+MRU_MOTION_NODES = ('mru_adapter',)
+"""Nodes whose motion comes from the ship's MRU (through ship_sensors): only when one of them
+publishes the motion is the ship sensors' MRU fault a fault of the advisor's input."""
+
+
+def input_fault(publishers: Mapping[str, Sequence[str]], sensor_fault: Optional[str],
+                mru_nodes: Sequence[str] = MRU_MOTION_NODES) -> Optional[str]:
     """The motion input's fault (None: none): more than one publisher on a motion topic (which
-    one is the FPSO cannot be told), else the ship sensors' own word on their motion."""
+    one is the FPSO cannot be told), else the ship sensors' own word on their motion when that
+    motion is the input (a ``mru_nodes`` node publishes it). With ``fpso_motion`` as the source
+    a silent MRU says nothing about the motion the advisor judges, so it is not its fault."""
     crowded = [(topic, nodes) for topic, nodes in publishers.items() if len(nodes) > 1]
     if crowded:
         topic, nodes = crowded[0]
         return f'{len(nodes)} publishers on {topic} ({", ".join(sorted(nodes))}): the FPSO motion source is ambiguous'
-    return sensor_fault or None
+    from_mru = any(node.rsplit('/', 1)[-1] in mru_nodes for nodes in publishers.values() for node in nodes)
+    return (sensor_fault or None) if from_mru else None
 
 
 def node_params_path() -> Path:

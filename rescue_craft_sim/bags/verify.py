@@ -17,7 +17,10 @@ MCAP, per storage file:
 - the summary: statistics and chunk indexes agree with what the data section holds.
 
 metadata.yaml (bag folders): it parses; its storage files exist; its message counts (total,
-per topic, per file) equal the messages actually in the files.
+per topic, per file) equal the messages actually in the files. Counts that are all *below* the
+sound files' are a note, not damage: a writer stopped between its checkpoint's two writes
+(the storage file, then metadata.yaml) leaves metadata.yaml one checkpoint behind, and no
+message is lost. A count above the files' is damage (messages it lists are gone).
 
 sqlite3: ``PRAGMA integrity_check`` and the counts. SQLite keeps no checksum of a message's
 bytes, so a flipped bit inside a message is not detectable there; the report says so.
@@ -487,19 +490,35 @@ def _check_counts(report: VerifyReport, info: dict) -> None:
     for file_report in report.files:
         actual.update(file_report.topic_counts)
     bad = lambda what: report.damage.append(Damage('metadata.yaml', '', what))  # noqa: E731
+    mismatches: List[Tuple[int, int, str]] = []   # (metadata.yaml's count, the files', what)
     total = _as_int(info.get('message_count'))
     if total is not None and total != report.messages:
-        bad(f'message_count is {total}, the files hold {report.messages} messages')
+        mismatches.append((total, report.messages,
+                           f'message_count is {total}, the files hold {report.messages} messages'))
     for entry in _entries(info, 'topics_with_message_count', bad):
         topic = _mapping(entry.get('topic_metadata')).get('name')
         count = _as_int(entry.get('message_count'))
         if isinstance(topic, str) and count is not None and count != actual.get(topic, 0):
-            bad(f'topic {topic} has message_count {count}, the files hold {actual.get(topic, 0)}')
+            mismatches.append((count, actual.get(topic, 0),
+                               f'topic {topic} has message_count {count}, the files hold {actual.get(topic, 0)}'))
     by_name = {f.name: f for f in report.files}
     for entry in _entries(info, 'files', bad):
         name, count = entry.get('path'), _as_int(entry.get('message_count'))
         if isinstance(name, str) and name in by_name and count is not None and count != by_name[name].messages:
-            bad(f'file {name} has message_count {count}, it holds {by_name[name].messages}')
+            mismatches.append((count, by_name[name].messages,
+                               f'file {name} has message_count {count}, it holds {by_name[name].messages}'))
+    if mismatches and all(listed < held for listed, held, _ in mismatches) and not report.damage:
+        # The writer replaces metadata.yaml after the storage file at each checkpoint: stopped
+        # between the two, the files are sound and hold a little more than it lists. Nothing
+        # is lost (the files carry their own CRCs and summary), so this is a note, not damage.
+        behind = max(held - listed for listed, held, _ in mismatches)
+        report.notes.append(f'metadata.yaml is behind its storage file(s) by {behind} message(s) '
+                            f'({"; ".join(what for _, _, what in mismatches)}): the writer stopped between '
+                            'writing the file and metadata.yaml; every message in the files is readable, '
+                            "metadata.yaml's counts and time span understate them")
+        return
+    for _, _, what in mismatches:
+        bad(what)
 
 
 def _mapping(value: object) -> dict:

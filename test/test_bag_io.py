@@ -67,6 +67,9 @@ def test_splitting_by_size(tmp_path):
     assert len(read_messages(tmp_path / 'b')) == 400
 
 
+# argv: bag, this folder, storage[, messages, "torn"]. Checkpoints after 80 messages, writes the
+# rest (120 unless given) and dies like a SIGKILL (no close, no atexit, no flush); "torn": dies
+# inside a last checkpoint, after the storage file and before metadata.yaml.
 KILLED_WRITER = r'''
 import os, sys
 sys.path.insert(0, sys.argv[2])
@@ -74,11 +77,14 @@ from test_bag_io import write_bag, accel, TOPIC, TYPE, LATCHED
 from rescue_craft_sim.bags.reader import BagWriter
 writer = BagWriter(sys.argv[1], sys.argv[3])
 writer.add_topic(TOPIC, TYPE, [LATCHED])
-for i in range(120):
+for i in range(int(sys.argv[4]) if len(sys.argv) > 4 else 120):
     writer.write_message(TOPIC, (i + 1) * 100_000_000, accel(i))
     if i == 79:
         writer.checkpoint()
-os._exit(9)   # dies like a SIGKILL: no close, no atexit, no flush
+if sys.argv[5:] == ['torn']:
+    writer._write_metadata = lambda: os._exit(9)
+    writer.checkpoint()
+os._exit(9)
 '''
 
 

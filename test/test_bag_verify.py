@@ -164,27 +164,11 @@ def test_metadata_counts_are_checked(tmp_path, capsys):
     assert 'topic /t/accel has message_count 21, the files hold 20' in out
 
 
-TORN_CHECKPOINT = r'''
-import os, sys
-sys.path.insert(0, sys.argv[2])
-from test_bag_io import accel, TOPIC, TYPE, LATCHED
-from rescue_craft_sim.bags.reader import BagWriter
-writer = BagWriter(sys.argv[1], sys.argv[3])
-writer.add_topic(TOPIC, TYPE, [LATCHED])
-for i in range(82):
-    writer.write_message(TOPIC, (i + 1) * 100_000_000, accel(i))
-    if i == 79:
-        writer.checkpoint()
-writer._write_metadata = lambda: os._exit(9)   # killed between the storage file and metadata.yaml
-writer.checkpoint()
-'''
-
-
 @pytest.mark.parametrize('storage', ['mcap', 'sqlite3'])
 def test_a_writer_killed_inside_its_checkpoint_leaves_a_sound_bag_with_a_note(tmp_path, storage, capsys):
     """The chaos run's torn checkpoint: metadata.yaml 2 messages behind a sound storage file."""
-    subprocess.run([sys.executable, '-c', TORN_CHECKPOINT, str(tmp_path / 'b'), os.path.dirname(__file__),
-                    storage], check=False)
+    subprocess.run([sys.executable, '-c', KILLED_WRITER, str(tmp_path / 'b'), os.path.dirname(__file__),
+                    storage, '82', 'torn'], check=False)
     report = verify_bag(tmp_path / 'b')
     assert report.ok and report.messages == 82, [d.line() for d in report.damage]
     assert any('metadata.yaml is behind its storage file(s) by 2 message(s)' in note for note in report.notes)

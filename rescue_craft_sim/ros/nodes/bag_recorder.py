@@ -42,7 +42,6 @@ from __future__ import annotations
 import functools
 import os
 import signal
-import struct
 import time
 from typing import Any, Callable, Dict, List, Optional, Sequence
 
@@ -53,21 +52,25 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from std_msgs.msg import String
 
 from rescue_craft_sim.bags.reader import BagError, BagWriter, Qos, qos_from_dict
+from rescue_craft_sim.bags.recording import (DEFAULT_EXCLUDE, PeriodicWork, RecordingCore, StartupSettle,
+                                             header_stamp_ns, subscription_choice)
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.live.message_fields import LAUNCH_SIDE_KEY, TWIST_FRAME_KEY
 from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES
 from rescue_craft_sim.ros import qos
 from rescue_craft_sim.ros.recorder_ready import RecorderReadiness, readiness
 from rescue_craft_sim.ros.runtime import StartupError, run_node
-from rescue_craft_sim.ros.sim_progress import REPORT_PERIOD_S, SIM_PROGRESS_TOPIC, SimProgressReporter
+from rescue_craft_sim.ros.sim_progress import REPORT_PERIOD_S, SimProgressReporter
 from rescue_craft_sim.ros.message_types import message_class
 
-DEFAULT_EXCLUDE = ['/rosout', '/parameter_events', '/clock', SIM_PROGRESS_TOPIC]
 MAX_FLUSH_PERIOD_S = 1.0
 SUBSCRIPTION_DEPTH = 1000  # 0.2 s of the whole x10 graph: a burst must not be dropped by the recorder
 SPIN_STEP_S = 0.02  # longest wait of one executor step: the periodic work runs at least this often
 DRAIN_STEP_S, DRAIN_QUIET_S, DRAIN_MAX_S = 0.01, 0.3, 3.0  # after SIGINT / SIGTERM (graph escalates after 5 s)
 STARTUP_SETTLE_S = 1.0  # wall s of continuous readiness that end the start-up's fast discovery
+
+__all__ = ['DEFAULT_EXCLUDE', 'BagRecorderNode', 'RecorderExecutor', 'header_stamp_ns', 'main', 'offered_qos',
+           'starts_with_header', 'subscription_qos']
 
 
 def _duration_ns(duration: Any) -> int:
@@ -85,13 +88,15 @@ def offered_qos(profile: QoSProfile) -> Qos:
         'avoid_ros_namespace_conventions': bool(profile.avoid_ros_namespace_conventions)})
 
 
-def subscription_qos(offered: Sequence[QoSProfile]) -> QoSProfile:
-    """rosbag2's adaptation: reliable / transient-local only if every publisher offers it."""
-    reliable = bool(offered) and all(p.reliability == ReliabilityPolicy.RELIABLE for p in offered)
-    latched = bool(offered) and all(p.durability == DurabilityPolicy.TRANSIENT_LOCAL for p in offered)
+def _subscription_profile(reliable: bool, latched: bool) -> QoSProfile:
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=SUBSCRIPTION_DEPTH,
                       reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
                       durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+def subscription_qos(offered: Sequence[QoSProfile]) -> QoSProfile:
+    """rosbag2's adaptation (``bags/recording.subscription_choice``) as an rclpy profile."""
+    return _subscription_profile(*subscription_choice([offered_qos(p) for p in offered]))
 
 
 class BagRecorderNode(Node):
@@ -102,7 +107,7 @@ class BagRecorderNode(Node):
         output = declare('output', '')
         storage = declare('storage', 'mcap')
         topics = list(declare('topics', ['']) or [])
-        exclude = list(declare('exclude_topics', DEFAULT_EXCLUDE) or [])
+        exclude = list(declare('exclude_topics', list(DEFAULT_EXCLUDE)) or [])
         size_mb = float(declare('max_file_size_mb', 0.0))
         duration_s = float(declare('max_file_duration_s', 0.0))
         flush_s = float(declare('flush_period_s', 0.5))
@@ -117,8 +122,6 @@ class BagRecorderNode(Node):
             raise StartupError(f'parameter flush_period_s = {flush_s} must be in (0, {MAX_FLUSH_PERIOD_S}] s')
         if not discovery_s > 0.0:
             raise StartupError(f'parameter discovery_period_s = {discovery_s} must be > 0 s')
-        self._wanted = {self._absolute(t) for t in topics if t}
-        self._exclude = {self._absolute(t) for t in exclude if t}
         try:
             self._writer: Optional[BagWriter] = BagWriter(
                 output, storage, max_file_size_bytes=int(size_mb * 1e6), max_file_duration_s=duration_s,
@@ -126,32 +129,41 @@ class BagRecorderNode(Node):
                              TWIST_FRAME_KEY: 'child'})
         except BagError as error:
             raise StartupError(str(error)) from None
-        self._recording: Dict[str, Any] = {}
-        self._stamped: set = set()   # topics whose messages begin with a std_msgs/Header
+        # the start-up report (ros/recorder_ready.py); never recorded by this node itself
+        self._ready_pub = self.create_publisher(String, '~/ready', qos.LATCHED)
+        self.core = RecordingCore(self._writer, wanted={self._absolute(t) for t in topics if t},
+                                  exclude={self._absolute(t) for t in exclude if t},
+                                  own={self._ready_pub.topic_name})
+        self._topic_subscriptions: Dict[str, Any] = {}
         # Under sim time the recorder holds the graph's clock too (ros/sim_progress.py):
         # its progress is the newest header stamp it has written.
         self.progress = SimProgressReporter(self, own_timer=False)
-        # the start-up report (ros/recorder_ready.py); never recorded by this node itself
-        self._ready_pub = self.create_publisher(String, '~/ready', qos.LATCHED)
-        self._own_topics = {self._ready_pub.topic_name}
         self.readiness = RecorderReadiness(False)
-        self._ready_since: Optional[float] = None      # monotonic s since when it is ready
-        self._ready_clock_ns: Optional[int] = None     # the node's clock then
-        self._first_ready_s: Optional[float] = None
-        self.starting = True                           # the start-up's fast discovery
+        self.settle = StartupSettle(STARTUP_SETTLE_S, clock_must_move=self.progress.enabled)
         self._created_s = time.monotonic()
-        self._skipped: set = set()
-        self.received = 0
         now = time.monotonic()
-        # (period, next due time, work) on the steady clock, run by RecorderExecutor between steps
-        self._periodic: List[List[Any]] = [[flush_s, now + flush_s, self._checkpoint],
-                                           [discovery_s, now + discovery_s, self._discover],
-                                           [REPORT_PERIOD_S, now, self._report_readiness]]
+        # run by RecorderExecutor between steps, on the steady clock
+        self._periodic = PeriodicWork()
+        self._periodic.add('checkpoint', flush_s, now + flush_s)
+        self._periodic.add('discover', discovery_s, now + discovery_s)
+        self._periodic.add('report_readiness', REPORT_PERIOD_S, now)
         if self.progress.enabled:
-            self._periodic.append([REPORT_PERIOD_S, now + REPORT_PERIOD_S, self.progress.publish])
+            self._periodic.add('report_progress', REPORT_PERIOD_S, now + REPORT_PERIOD_S)
+        self._work: Dict[str, Callable[[], None]] = {
+            'checkpoint': self._checkpoint, 'discover': self._discover,
+            'report_readiness': self._report_readiness, 'report_progress': self.progress.publish}
         self.get_logger().info(f'recording to {output} ({storage}); topics: '
-                               f'{", ".join(sorted(self._wanted)) or "all published"}')
+                               f'{", ".join(sorted(self.core.wanted)) or "all published"}')
         self._discover()
+
+    @property
+    def starting(self) -> bool:
+        """The start-up's fast discovery (a discovery round with every readiness report)."""
+        return self.settle.starting
+
+    @property
+    def received(self) -> int:
+        return self.core.received
 
     def _absolute(self, topic: str) -> str:
         return topic if topic.startswith('/') else self.resolve_topic_name(topic)
@@ -160,75 +172,59 @@ class BagRecorderNode(Node):
         if self._writer is None:
             return
         for topic, types in self.get_topic_names_and_types():
-            if topic in self._recording or topic in self._skipped or topic in self._own_topics:
-                continue
-            if self._wanted and topic not in self._wanted:
-                continue
-            if not self._wanted and topic in self._exclude:
+            if not self.core.wants(topic):
                 continue
             publishers = self.get_publishers_info_by_topic(topic)
             if not publishers:
                 continue  # only subscribers so far: nothing to record, nor any QoS to store
-            self._subscribe(topic, types[0], [info.qos_profile for info in publishers])
+            self._subscribe(topic, types[0], [offered_qos(info.qos_profile) for info in publishers])
 
-    def _subscribe(self, topic: str, type_name: str, offered: List[QoSProfile]) -> None:
+    def _subscribe(self, topic: str, type_name: str, offered: List[Qos]) -> None:
         try:
             cls = message_class(type_name)
-            writer = self._writer
-            if writer is None:   # closed by run_node's shutdown during this discovery round
-                raise AttributeError('the bag is closed')
-            writer.add_topic(topic, type_name, [offered_qos(p) for p in offered])
-        except (BagError, ImportError, AttributeError, ValueError) as error:
-            self._skipped.add(topic)
+        except (ImportError, AttributeError, ValueError) as error:
+            self.core.skip(topic, str(error))
             self.get_logger().warning(f'not recording {topic} ({type_name}): {error}')
             return
-        if starts_with_header(cls):
-            self._stamped.add(topic)
-        self._recording[topic] = self.create_subscription(
-            cls, topic, functools.partial(self._record, topic), subscription_qos(offered),
-            raw=True)
+        if self._writer is None:   # closed by run_node's shutdown during this discovery round
+            return
+        choice = self.core.add(topic, type_name, offered, stamped=starts_with_header(cls))
+        if choice is None:
+            self.get_logger().warning(f'not recording {topic} ({type_name}): {self.core.skipped[topic]}')
+            return
+        self._topic_subscriptions[topic] = self.create_subscription(
+            cls, topic, functools.partial(self._record, topic),
+            _subscription_profile(choice.reliable, choice.latched), raw=True)
         self.get_logger().info(f'recording {topic} ({type_name})')
 
     def current_readiness(self) -> RecorderReadiness:
         """Whether every topic recorded (and every listed one) has matched a publisher now."""
-        missing = sorted(self._wanted - set(self._recording) - self._skipped)
-        return readiness([(topic, sub.get_publisher_count()) for topic, sub in self._recording.items()],
-                         missing)
+        return readiness([(topic, sub.get_publisher_count()) for topic, sub in self._topic_subscriptions.items()],
+                         self.core.missing())
 
     def _report_readiness(self) -> None:
         if self._writer is None:
             return
-        if self.starting:
+        if self.settle.starting:
             self._discover()   # a fresh round: a publisher that just appeared is not missed
         state = self.current_readiness()
         now = time.monotonic()
-        if state.ready and self._ready_since is None:
-            if self._first_ready_s is None:   # the log says how long the matching took
-                self._first_ready_s = now
-                self.get_logger().info(f'all {len(state.recording)} recorded topics matched a publisher, '
-                                       f'{now - self._created_s:.2f} s after start-up')
-            self._ready_since, self._ready_clock_ns = now, self.get_clock().now().nanoseconds
-        elif not state.ready:
-            self._ready_since = None
+        if self.settle.update(state.ready, now, self.get_clock().now().nanoseconds):
+            self.get_logger().info(f'all {len(state.recording)} recorded topics matched a publisher, '
+                                   f'{now - self._created_s:.2f} s after start-up')
         self.readiness = state
-        # The start-up is over once it has stayed ready for a while and (sim time) the clock runs.
-        if self.starting and self._ready_since is not None and now - self._ready_since >= STARTUP_SETTLE_S \
-                and (not self.progress.enabled or self.get_clock().now().nanoseconds != self._ready_clock_ns):
-            self.starting = False
         self._ready_pub.publish(state.to_message())
 
     def _record(self, topic: str, data: bytes) -> None:
-        self.received += 1
-        if self._writer is not None:
-            self._writer.write(topic, self.get_clock().now().nanoseconds, data)
-            if self.progress.enabled and topic in self._stamped:
-                stamp_ns = header_stamp_ns(data)
-                if stamp_ns is not None:
-                    self.progress.note(stamp_ns)
-                    # A backlog comes in one long executor step: the periodic report between
-                    # steps would stop, the clock would stop waiting and run ahead, and the
-                    # publishers' queues would overwrite what the recorder had not taken yet.
-                    self.progress.publish_if_due()
+        if self._writer is None:
+            return
+        stamp_ns = self.core.record(topic, self.get_clock().now().nanoseconds, data)
+        if stamp_ns is not None and self.progress.enabled:
+            self.progress.note(stamp_ns)
+            # A backlog comes in one long executor step: the periodic report between
+            # steps would stop, the clock would stop waiting and run ahead, and the
+            # publishers' queues would overwrite what the recorder had not taken yet.
+            self.progress.publish_if_due()
 
     def _checkpoint(self) -> None:
         if self._writer is not None:
@@ -237,16 +233,13 @@ class BagRecorderNode(Node):
             self.get_logger().debug(f'checkpoint: {self._writer.message_count} messages')
 
     def run_periodic(self, now: float) -> None:
-        """The checkpoint and the discovery, each when its steady-clock period is due."""
-        for entry in self._periodic:
-            period, due, work = entry
-            if now >= due:
-                entry[1] = max(due + period, now)  # a late step does not cause a catch-up burst
-                work()
+        """The checkpoint, the discovery and the reports, each when its steady-clock period is due."""
+        for name in self._periodic.due(now):
+            self._work[name]()
 
     @property
     def recorded_topics(self) -> List[str]:
-        return sorted(self._recording)
+        return sorted(self.core.recording)
 
     def close(self) -> None:
         """Close the bag (run_node calls this on SIGINT / SIGTERM / Ctrl-C)."""
@@ -261,18 +254,6 @@ def starts_with_header(cls: Any) -> bool:
     fields = iter(cls.get_fields_and_field_types().items())
     first = next(fields, None)
     return first is not None and first[1] == 'std_msgs/Header'
-
-
-def header_stamp_ns(cdr: bytes) -> Optional[int]:
-    """The header stamp of a raw CDR message that begins with a std_msgs/Header, in ns.
-
-    After the 4-byte encapsulation header come ``stamp.sec`` (int32) and ``stamp.nanosec``
-    (uint32), in the byte order the encapsulation names (0x0001: little endian)."""
-    if len(cdr) < 12:
-        return None
-    order = '<' if cdr[1] & 1 else '>'
-    sec, nanosec = struct.unpack_from(order + 'iI', cdr, 4)
-    return sec * 1_000_000_000 + nanosec
 
 
 class RecorderExecutor:

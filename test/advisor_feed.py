@@ -9,6 +9,7 @@ from typing import Any, Dict, List, Optional
 import numpy as np
 
 from rescue_craft_sim.decision.advisory import Advisory, load_advisor_settings
+from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.live.advisor import AdvisorCore, load_advisor_node_settings
 from rescue_craft_sim.live.clock import ManualClock
 from rescue_craft_sim.sea.sea_states import SeaState
@@ -49,3 +50,17 @@ class AdvisorFeed:
 
     def kinds(self, start: int = 0) -> List[str]:
         return [kind for kind, _ in self.published[start:]]
+
+    def follow_up_when_the_motion_stops(self, kind: str) -> Advisory:
+        """Stop the motion for 3 s: the advisory goes STALE, and the follow-up ``kind`` (``lee``
+        or ``recovery``, one rule: live/follow_up.py) must go STALE in the same step, right after
+        it, saying why; returns that follow-up."""
+        before = len(self.published)
+        self.run(self.clock.now + 3.0, motion=None)
+        after = self.published[before:]
+        stale_at = next(i for i, (k, a) in enumerate(after) if k == 'advisory' and a.level == Level.STALE)
+        follow_kind, follow_up = after[stale_at + 1]
+        assert follow_kind == kind and follow_up.level == Level.STALE, (follow_kind, follow_up)
+        assert follow_up.reason.startswith('STALE: the advisory is STALE ('), follow_up.reason
+        assert self.last(kind).level == Level.STALE
+        return follow_up

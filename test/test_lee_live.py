@@ -84,15 +84,8 @@ def test_a_new_advisory_on_the_same_inputs_keeps_the_alternatives(quartering: Fe
 
 
 def test_the_lee_advice_goes_stale_with_the_advisory(quartering: Fed) -> None:
-    before = len(quartering.published)
-    quartering.run(quartering.clock.now + 3.0, motion=None)   # the motion stops: the advisory goes STALE
-    after = quartering.published[before:]
-    stale_at = next(i for i, (k, a) in enumerate(after) if k == 'advisory' and a.level == Level.STALE)
-    kind, lee = after[stale_at + 1]   # in the same step, right after it
-    assert kind == 'lee' and lee.level == Level.STALE
-    assert lee.reason.startswith('STALE: the advisory is STALE ('), lee.reason
+    lee = quartering.follow_up_when_the_motion_stops('lee')
     assert 'no fresh' in lee.reason or 'motion' in lee.reason, lee.reason
-    assert quartering.last('lee').level == Level.STALE
 
 
 def test_a_missing_wave_direction_names_it_and_never_judges_a_go() -> None:

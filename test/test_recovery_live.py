@@ -122,13 +122,8 @@ def test_the_recovery_is_republished_with_each_heartbeat_and_runs_no_job_again(r
 
 
 def test_the_recovery_goes_stale_with_the_advisory(rough: Fed) -> None:
-    before = len(rough.published)
-    rough.run(rough.clock.now + 3.0, motion=None)   # the motion stops: the advisory goes STALE
-    after = rough.published[before:]
-    stale_at = next(i for i, (k, a) in enumerate(after) if k == 'advisory' and a.level == Level.STALE)
-    kind, recovery = after[stale_at + 1]   # in the same step, right after it
-    assert kind == 'recovery' and recovery.level == Level.STALE
-    assert recovery.reason.startswith('STALE: the advisory is STALE ('), recovery.reason
+    recovery = rough.follow_up_when_the_motion_stops('recovery')
+    assert 'motion' in recovery.reason, recovery.reason
 
 
 def test_nan_motion_never_gives_a_recovery_go() -> None:

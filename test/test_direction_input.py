@@ -3,8 +3,8 @@
 A sea from 300° true on a port davit's FPSO heading 0° comes from 60° relative (bow quartering
 on the launch side: test_lee_live's case); turned to 30° it is beam-on (90°). The advisor,
 fed motion on a manual clock, takes the relative direction from ``fpso/heading`` and
-``wave_direction``, says STALE naming a missing or old one, refuses and counts what it cannot
-use, and after a turn by more than ``direction_change_deg`` publishes STALE for the advisory
+``wave_direction``, says STALE naming a missing or old one (the advisory too: it rests on
+them), refuses and counts what it cannot use, and after a turn by more than ``direction_change_deg`` publishes STALE for the advisory
 (never a GO on the old relative direction) and judges it and the lee advice again.
 """
 from __future__ import annotations
@@ -131,35 +131,56 @@ def wave(fed: Fed, true_deg: float) -> None:
     fed.take(step)
 
 
-def test_missing_inputs_name_their_topic_and_the_advisory_stands_on_the_parameters() -> None:
+def test_missing_inputs_name_their_topic_and_the_advisory_is_stale_until_they_speak() -> None:
+    """With the directions from topics the advisory rests on them: until both are heard it is
+    STALE naming the one missing (never a GO on the parameters' direction), then it is
+    predicted on the relative direction they give."""
     fed = Fed(2, TOPICS, directions={'direction_deg': 90.0})
-    fed.run(1.6)
-    assert fed.last('advisory').level != Level.STALE   # the parameters' direction until the topics speak
-    assert fed.last('lee').reason == 'STALE: no wave direction on wave_direction (wave_direction_input: topic)'
-    wave(fed, 300.0)
-    assert fed.last('lee').reason == 'STALE: no FPSO heading on fpso/heading (heading_input: topic)'
-    assert fed.core.advisor.launch_config.waves.direction_deg == 90.0
+    fed.run(3.0)
+    assert fed.last('advisory').reason == ('STALE: no FPSO heading on fpso/heading (heading_input: topic): '
+                                           'the relative wave direction is not known')
+    assert fed.last('lee').reason.startswith('STALE: the advisory is STALE (no FPSO heading on fpso/heading')
+    fed.take(fed.core.on_heading(0.0))
+    fed.run(fed.clock.now + 2.0)
+    assert fed.last('advisory').reason == ('STALE: no wave direction on wave_direction (wave_direction_input: '
+                                           'topic): the relative wave direction is not known')
+    assert {a.level for k, a in fed.published if k == 'advisory'} == {Level.STALE}
     step, refused = fed.core.on_wave_direction(TrueDirections(NAN, NAN, NAN, fed.clock.now))
     assert refused == 'non_finite' and fed.core.counters()['wave_direction_refused_non_finite'] == 1
+    wave(fed, 300.0)   # both heard: 60 deg relative, predicted at the next check
+    fed.run(fed.clock.now + 0.2)
+    assert fed.core.advisor.launch_config.waves.direction_deg == pytest.approx(60.0)
+    assert fed.last('advisory').level != Level.STALE, fed.last('advisory').reason
+
+
+def test_a_silent_gyro_makes_the_advisory_stale_and_its_return_predicts_again() -> None:
+    """The FPSO may turn while its gyro is silent: the advisory for the heading held does not
+    stand on the last heading heard once it is older than heading_stale_after_s (5 s)."""
+    fed = Fed(2, TOPICS, directions={'direction_deg': 90.0})
+    wave(fed, 300.0)
+    fed.take(fed.core.on_heading(0.0))
+    fed.run(fed.clock.now + 1.0)
+    assert fed.last('advisory').level != Level.STALE
+    fed.run(fed.clock.now + 5.0)   # motion goes on, the gyro is silent
+    stale = fed.last('advisory')
+    assert stale.level == Level.STALE and stale.reason.startswith('STALE: FPSO heading on fpso/heading is ')
+    assert stale.reason.endswith(' s old (heading_stale_after_s 5 s): the relative wave direction is not known')
+    predictions = fed.core.predictions
+    fed.take(fed.core.on_heading(0.0))   # back, the same heading: predicted again, not kept
+    fed.run(fed.clock.now + 0.3)
+    assert fed.core.predictions == predictions + 1 and fed.last('advisory').level != Level.STALE
 
 
 def test_a_turn_makes_the_advisory_and_the_lee_advice_stale_then_judges_them_again() -> None:
     fed = Fed(2, TOPICS, directions={'direction_deg': 90.0})
-    fed.run(1.6)
     wave(fed, 300.0)
-    before = len(fed.published)
     fed.take(fed.core.on_heading(0.0))   # the first heading: 60° relative, not the parameters' 90°
-    after = fed.published[before:]
-    assert after[0][0] == 'advisory' and after[0][1].level == Level.STALE
-    assert after[0][1].reason == ('STALE: the relative wave direction changed (90 -> 60 deg from the bow, from '
-                                  'wave_direction and fpso/heading); prediction running')
-    first_lee = next(a for k, a in after if k == 'lee')   # (Fed keeps a step's advisories before its lee statuses)
-    assert first_lee.reason.startswith('STALE: the advisory is STALE (the relative wave direction changed')
+    fed.run(fed.clock.now + 1.0)
     assert fed.core.advisor.launch_config.waves.direction_deg == pytest.approx(60.0)
     lee = fed.last('lee')
-    assert lee.level != Level.STALE, lee.reason   # judged again (inline: the harness runs the job at once)
+    assert lee.level != Level.STALE, lee.reason   # judged (inline: the harness runs the job at once)
     assert lee.values['side.port.wave_dir_deg'] == '60' and lee.values['side.starboard.wave_dir_deg'] == '300'
-    assert [k for k, a in after if k == 'advisory' and a.level != Level.STALE]   # a new prediction on 60°
+    assert fed.last('advisory').level != Level.STALE   # a prediction on 60°
 
     before = len(fed.published)
     fed.take(fed.core.on_heading(6.0))   # under direction_change_deg: nothing judged again
@@ -181,9 +202,10 @@ def test_a_turn_makes_the_advisory_and_the_lee_advice_stale_then_judges_them_aga
 
 def test_a_wave_direction_turning_on_a_fixed_heading_is_a_turn_too() -> None:
     fed = Fed(2, {**TOPICS, 'heading_input': 'fixed', 'heading_deg': 0.0}, directions={'direction_deg': 90.0})
-    fed.run(1.6)
     wave(fed, 300.0)
+    fed.run(1.6)
     assert fed.core.advisor.launch_config.waves.direction_deg == pytest.approx(60.0)
+    assert fed.last('advisory').level != Level.STALE
     before = len(fed.published)
     wave(fed, 315.0)   # the sea veered 15°
     first = next(a for k, a in fed.published[before:] if k == 'advisory')

@@ -96,6 +96,7 @@ def test_a_recorder_that_never_gets_ready_holds_the_clock_only_until_the_timeout
         while driver.popen.poll() is None and time.monotonic() < deadline:
             report.publish(waiting.to_message())
             g.spin_for(0.05)
+        g.spin_for(1.0)   # the last /clock messages, sent just before the driver ended (CI: 3.94 s seen)
         log = g.log('graph_driver')
         assert driver.popen.returncode == 0, log
         assert 'bag_recorder not ready after 1 s (unmatched: /wire/tension): starting the session anyway' in log, log

@@ -10,10 +10,13 @@ from __future__ import annotations
 import re
 import signal
 import sys
+import time
 from pathlib import Path
 
 from bag_helpers import PYTHON, recorder_command, start, stop, wait_for_text
+from rescue_craft_sim.bags.reader import BagError, open_bag
 from rescue_craft_sim.bags.replay_harness import HarnessOptions, compare_advisories, replay_bag
+from rescue_craft_sim.decision.levels import Level
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / 'scripts'))
@@ -22,6 +25,17 @@ import record_scenarios  # noqa: E402
 CHECKPOINT = re.compile(r'checkpoint: (\d+) messages')
 # values that say when a prediction ran and on how many samples (thread / DDS timing)
 TIMING_KEYS = ('samples_accepted', 'input_age_s', 'window_s', 'stamp_s', 'window_restarts')
+
+
+def predictions_recorded(bag: Path) -> int:
+    """Advisories a prediction made (not STALE) in the bag as its last checkpoint left it."""
+    try:
+        with open_bag(bag) as reader:
+            if '/advisory' not in reader.topics:
+                return 0
+            return sum(1 for m in reader.messages(['/advisory']) if m.message.level != Level.STALE.code)
+    except BagError:
+        return 0
 
 
 def test_live_advisor_on_a_replayed_bag_matches_and_the_harness_reproduces_it(tmp_path, monkeypatch):
@@ -60,6 +74,12 @@ def test_live_advisor_on_a_replayed_bag_matches_and_the_harness_reproduces_it(tm
         wait_for_text(tmp_path / 'recorder.log',
                       lambda t: any(int(n) >= n_inputs + n_predictions for n in CHECKPOINT.findall(t)),
                       process=recorder)
+        # that count includes STALE advisories (republished while a prediction runs): on a
+        # loaded machine it was reached before any prediction was done (CI: none recorded).
+        # The checkpointed bag is readable while it records: wait for the predictions themselves.
+        deadline = time.monotonic() + 180.0
+        while predictions_recorded(live) < n_predictions - 1 and time.monotonic() < deadline:
+            time.sleep(0.5)
     finally:
         for process in (recorder, advisor):
             stop(process, signal.SIGINT)

@@ -447,7 +447,9 @@ class AdvisorCore:
         self.advisor.set_launch_config(load_launch_config(self.advisor.design, overrides={'waves': dict(waves)}))
         self.publication.invalidate()
         now_s = self.clock.now_s()
-        if self.advisor.check_stale(now_s) is None:   # fresh data: STALE now, a prediction on the new directions
+        # fresh data: STALE now, a prediction on the new directions. (Coming out of a STALE, e.g.
+        # the first heading heard, the next check's fresh transition predicts on them instead.)
+        if self.stale(now_s) is None and not self.publication.was_stale:
             old_deg, new_deg = before.get('direction_deg'), waves.get('direction_deg')
             changed = (f'{old_deg:g} -> {new_deg:g} deg from the bow' if old_deg is not None and new_deg is not None
                        else 'changed')
@@ -559,7 +561,7 @@ class AdvisorCore:
         """The check timer: STALE or the fresh placeholder (and a prediction then), the
         predictions that finished, the latest one's progress, the heartbeat."""
         now_s = self.clock.now_s()
-        result = self.publication.check(self.advisor.check_stale(now_s), lambda: self.placeholder(now_s))
+        result = self.publication.check(self.stale(now_s), lambda: self.placeholder(now_s))
         for advisory in result.publish:
             self._send(advisory)
         started = self._request() if result.predict else False
@@ -589,7 +591,7 @@ class AdvisorCore:
     def on_predict_request(self) -> Tuple[AdvisorStep, bool, str]:
         """``~/predict``: (step, success, message)."""
         started = self._request()
-        stale = self.advisor.check_stale(self.clock.now_s())
+        stale = self.stale(self.clock.now_s())
         message = ('prediction started' if started else
                    'a prediction is running: another follows it' if stale is None else
                    f'no prediction: {stale.reason}')
@@ -609,6 +611,22 @@ class AdvisorCore:
         return self._step()
 
     # -------------------------------------------------------------------- the rules
+    def stale(self, now_s: float) -> Optional[Advisory]:
+        """The STALE advisory when the inputs the advisory rests on are not fresh, else None:
+        the motion (``LaunchAdvisor.check_stale``) and, with ``wave_direction_input: topic``,
+        the heading and the wave direction that give the relative direction it is predicted
+        on. A silent gyro or wave source must not leave a GO standing on the last direction
+        heard: the FPSO may have turned since."""
+        stale = self.advisor.check_stale(now_s)
+        if stale is not None or self.node_settings.wave_direction_input != 'topic':
+            return stale
+        steady_s = self.clock.steady_s()
+        reason = self.direction_input.heading_missing(steady_s) or self.direction_input.wave_missing(now_s, steady_s)
+        if reason is None:
+            return None
+        return Advisory(Level.STALE, f'{reason}: the relative wave direction is not known',
+                        self.advisor.placeholder_values(now_s), now_s)
+
     def placeholder(self, now_s: float) -> Advisory:
         """What is published when data turn fresh, until that prediction is done."""
         return Advisory(Level.STALE, FRESH_REASON, self.advisor.placeholder_values(now_s), now_s)
@@ -622,7 +640,7 @@ class AdvisorCore:
             return False
         self._again = False
         now_s = self.clock.now_s()
-        if self.advisor.check_stale(now_s) is not None:
+        if self.stale(now_s) is not None:
             return False   # nothing fresh to predict from; the fresh transition asks again
         self._submitted += 1
         self._running[self._submitted] = self.publication.generation
@@ -638,7 +656,7 @@ class AdvisorCore:
             return
         self.predictions += 1
         self.last_prediction_wall_s = advisory.wall_time_s
-        chosen = self.publication.prediction_done(advisory, generation, self.advisor.check_stale(self.clock.now_s()))
+        chosen = self.publication.prediction_done(advisory, generation, self.stale(self.clock.now_s()))
         if chosen is advisory:
             self.advisor.last_advisory = advisory
             if advisory.prediction is not None:

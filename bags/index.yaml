@@ -1029,3 +1029,65 @@ scenarios:
       liftoff_snap_count: 0
       liftoff_tension_max_n: 39958.31565458011
       hoist_clearance_m: 0.7181639749304024
+- name: ss3_conventional_launch_recovery
+  path: ss3_conventional_launch_recovery
+  design: conventional
+  sea_state: '3'
+  hs_m: 0.88
+  tp_s: 7.5
+  wind_mean_kn: 13.5
+  wind_std_kn: 1.25
+  spectrum: ittc
+  seed: 310
+  duration_s: 132.0
+  rate_hz: 10.0
+  launch_start_s: 6.0
+  operation: launch_recovery
+  advisor:
+    n_runs: 25
+    period_s: 600.0
+    workers: 1
+  messages: 15553
+  advisory:
+    level: NO-GO
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 4 of 25 runs: P = 16.0 %, upper bound 31.2 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  advisories:
+  - stamp_s: 0.0
+    level: STALE
+    reason: 'STALE: no valid FPSO motion received yet'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: STALE
+    reason: 'STALE: FPSO motion is fresh; prediction running'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: NO-GO
+    reason: 'NO-GO: accel_y_launch (horizontal acceleration, launch phase) reaching
+      0.350 g in 4 of 25 runs: P = 16.0 %, upper bound 31.2 % at 95 % confidence >=
+      10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  launch:
+    status: recovered
+    time_to_water_s: nan
+    launch_accel_y_max_g: 0.859408263472083
+    splash_accel_z_up_max_g: 0.43078875037911446
+    wire_tension_max_n: 43805.53669426075
+    collision_count: 4
+    hull_clearance_min_m: -0.02192789365897596
+    slack_events: 2
+    recovery:
+      stowed_s: 69.35000000000001
+      recontact_count: 0
+      liftoff_snap_count: 0
+      liftoff_tension_max_n: 43397.244268454255
+      hoist_clearance_m: 0.7181639749304024
+    launch_run:
+      status: released
+      time_to_water_s: 30.560000000000002

@@ -1,10 +1,10 @@
 #!/usr/bin/env python3
 """Make the scenario library in bags/: sea states 2-8 x both designs, fixed seeds, + bags/index.yaml;
 two launch-window scenarios (radar scans + launch_window, 160 s), see WINDOW_SCENARIOS, and two
-directional ones (a head sea, the lee), see DIRECTION_SCENARIOS; and a recovery, see
-RECOVERY_SCENARIOS.
+directional ones (a head sea, the lee), see DIRECTION_SCENARIOS; and a recovery and a launch
+then recovery, see RECOVERY_SCENARIOS.
 
-    .venv/bin/python scripts/record_scenarios.py            # all 19 (refuses to replace a bag)
+    .venv/bin/python scripts/record_scenarios.py            # all 20 (refuses to replace a bag)
     .venv/bin/python scripts/record_scenarios.py --force    # re-make them (same seed -> same bytes)
     .venv/bin/python scripts/record_scenarios.py --only ss5_conventional --out /tmp/lib
     .venv/bin/python scripts/record_scenarios.py --check    # are the bags current? (exit 1 if not)
@@ -108,11 +108,16 @@ DIRECTION_SCENARIOS = (
     ('4', 'conventional', 'head', (('direction_deg', 0.0),)),
     ('4', 'conventional', 'lee', (('direction_deg', 270.0),)),
 )
-# Recovery scenarios (MODEL.md §13; docs/recovery.md "Live"): launch/start_recovery instead of
-# launch/start at the same LAUNCH_AT_S, the plain scenario's sea and seed, long enough for the
-# craft to lie alongside (recovery.alongside_s), hook on, lift off, hoist and stow:
-# (sea state, design, duration s)
-RECOVERY_SCENARIOS = (('3', 'conventional', 115.0),)   # stowed at 105.3 s, the run ends 110.3 s
+# Recovery scenarios (MODEL.md §13; docs/recovery.md "Live"): at the same LAUNCH_AT_S,
+# launch/start_recovery (operation 'recovery', the plain scenario's sea and seed: the craft lies
+# alongside for recovery.alongside_s, hooks on, lifts off, is hoisted and stowed) or
+# launch/start_launch_recovery ('launch_recovery', a seed of its own: the launch, then the
+# released craft hooked on where it lies and recovered), long enough for the whole sequence:
+# (sea state, design, duration s, operation, seed)
+RECOVERY_SCENARIOS = (
+    ('3', 'conventional', 115.0, 'recovery', 300),           # stowed at 105.3 s, the run ends 110.3 s
+    ('3', 'conventional', 132.0, 'launch_recovery', 310),    # hooked on 54.6 s, stowed 124.0 s, ends 129.0 s
+)
 
 
 @dataclass(frozen=True)
@@ -146,16 +151,15 @@ LAUNCH_AT_S = 5.0            # the launch/start call, s after the clock start (g
 def library(launch_start_s: Optional[float] = LAUNCH_AT_S) -> List[Scenario]:
     """The 14 scenarios (seed = 100 * sea state + design index, fixed) and the window ones
     (the same seeds, 160 s, no launch), then the directional ones (DIRECTION_SCENARIOS), then
-    the recovery ones (RECOVERY_SCENARIOS, the same seeds)."""
+    the recovery ones (RECOVERY_SCENARIOS, with their seeds)."""
     return [Scenario(ss, design, 100 * int(ss) + i, launch_start_s=launch_start_s)
             for ss in SEA_STATES for i, design in enumerate(DESIGNS)] + \
         [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), duration_s=WINDOW_DURATION_S,
                   windows=True) for ss, design in WINDOW_SCENARIOS] + \
         [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), launch_start_s=launch_start_s, waves=waves,
                   label=label) for ss, design, label, waves in DIRECTION_SCENARIOS] + \
-        [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), duration_s=duration_s,
-                  launch_start_s=launch_start_s, operation='recovery')
-         for ss, design, duration_s in RECOVERY_SCENARIOS]
+        [Scenario(ss, design, seed, duration_s=duration_s, launch_start_s=launch_start_s, operation=operation)
+         for ss, design, duration_s, operation, seed in RECOVERY_SCENARIOS]
 
 
 class _Collector:
@@ -271,6 +275,8 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
             launch['recovery'] = {key: peaks['recovery'].get(key) for key in (
                 'stowed_s', 'recontact_count', 'liftoff_snap_count', 'liftoff_tension_max_n',
                 'hoist_clearance_m')}
+        if len(finished) > 1:     # a launch then recovery: the launch's outcome too (its own 'finished')
+            launch['launch_run'] = {key: finished[0]['detail'].get(key) for key in ('status', 'time_to_water_s')}
     # the window messages, but the radar's warm-up ("not enough radar scans: have N ...",
     # one per scan) only as its count and end, and the 1 Hz heartbeats only as their count
     published = [(round(o.stamp_ns * 1e-9, 6), str(o.payload.level), o.payload.message, o.payload.heartbeat)

@@ -147,10 +147,10 @@ def test_hook_on_leaves_the_craft_state_continuous():
     assert s is not None
     i = int(np.flatnonzero(s['phase'] == HOOKED)[0])     # the first 'hooked' sample
     assert s['time_s'][i] == pytest.approx(config.recovery.hook_on_s, abs=1e-9)
-    _assert_one_step_apart(s, i - 1, s, i, dt)
+    assert_one_step_apart(s, i - 1, s, i, dt)
 
 
-def _assert_one_step_apart(before: dict, i: int, after: dict, j: int, dt: float) -> None:
+def assert_one_step_apart(before: dict, i: int, after: dict, j: int, dt: float) -> None:
     """The craft's position and velocity from sample ``before[i]`` to ``after[j]`` (one step
     later) change by no more than their rates over one step allow: no jump."""
     for position, velocity, accel in (('craft_y_m', 'craft_vy_m_s', 'craft_ay_m_s2'),
@@ -284,7 +284,7 @@ def test_launch_then_recovery_in_one_sea_hands_the_craft_over_without_a_jump(des
     assert a['time_s'][-1] == b['time_s'][0] == both.hook_on_s == launch.end_time_s
     for name in ('craft_y_m', 'craft_z_m', 'craft_vy_m_s', 'craft_vz_m_s', 'theta_rad', 'nock_z_m'):
         assert b[name][0] == pytest.approx(a[name][-1], abs=1e-12), name
-    _assert_one_step_apart(a, a['time_s'].size - 1, b, 1, dt)
+    assert_one_step_apart(a, a['time_s'].size - 1, b, 1, dt)
     assert recovery.recovery is not None and math.isfinite(recovery.recovery.liftoff_s)
     assert recovery.peaks.status == 'recovered', recovery.peaks.failure_reason
     if design == 'conventional':   # the same realisation: a recovery of this seed alone sees this FPSO

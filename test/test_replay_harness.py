@@ -9,14 +9,17 @@ import json
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 
 from launch_fakes import benign
+from test_recovery import assert_one_step_apart
+from rescue_craft_sim.craft.parameters import load_launch_config
 from rescue_craft_sim.bags.compare import first_difference
 from rescue_craft_sim.bags.reader import BagTopicError, BagWriter, open_bag
 from rescue_craft_sim.ros.conversions import harness_output_message
-from rescue_craft_sim.live.message_fields import status_fields
+from rescue_craft_sim.live.message_fields import bag_conventions, fpso_motion, status_fields
 from rescue_craft_sim.bags.replay_harness import (HarnessOptions, StreamMessage, bag_windows, compare_advisories,
                                              replay_bag, rerun_bag, run_harness)
 
@@ -138,6 +141,7 @@ def test_the_timer_schedule_reproduces_a_scenario_bag_too():
 
 
 RECOVERY_ENTRIES = [e for e in ENTRIES if e.get('operation') == 'recovery']
+RECOVERY_STEPS = ('hook_on', 'haul_in', 'lift_off', 'hoist', 'stowed', 'finished')   # its events, in order
 
 
 @needs_library
@@ -151,8 +155,7 @@ def test_the_recovery_scenario_is_a_recovery_started_from_the_bag_custom_data():
         kinds = [json.loads(m.message.data)['kind'] for m in reader.messages(['/launch/events'])]
         phases = [m.message.data for m in reader.messages(['/launch/phase'])]
     # the recovery's events in order, stowed within the bag, and its outcome in the index
-    steps = [k for k in kinds if k in ('hook_on', 'haul_in', 'lift_off', 'hoist', 'stowed', 'finished')]
-    assert steps == ['hook_on', 'haul_in', 'lift_off', 'hoist', 'stowed', 'finished']
+    assert [k for k in kinds if k in RECOVERY_STEPS] == list(RECOVERY_STEPS)
     assert phases[:2] == ['stowed', 'alongside'] and phases[-1] == 'stowed'
     assert entry['launch']['status'] == 'recovered' and entry['launch']['recovery']['stowed_s'] > 0
     as_launch = replay_bag(BAGS / entry['path'], HarnessOptions(operation='launch', advisor=False))
@@ -160,6 +163,49 @@ def test_the_recovery_scenario_is_a_recovery_started_from_the_bag_custom_data():
     assert 'alongside' not in replayed and replayed != phases
     with pytest.raises(ValueError, match='operation must be one of'):
         HarnessOptions(operation='rescue')
+
+
+LAUNCH_RECOVERY_ENTRIES = [e for e in ENTRIES if e.get('operation') == 'launch_recovery']
+
+
+@needs_library
+def test_the_launch_recovery_scenario_recovers_the_launched_craft_where_it_lies():
+    """launch/start_launch_recovery, named by the bag (its exact replay is the library test's):
+    the launch's phases, then the recovery's from where the launch ended (hand_over); the
+    launch's `finished` says released, the last one recovered; and hook-on goes on from the
+    launch's state (MODEL.md §13.4): the craft's position and velocity at the launch's last
+    sample and one output step later differ by no more than their rates over the step allow
+    (a craft placed afloat at rest would jump: it heaves at 0.5 m/s there)."""
+    assert [(e['sea_state'], e['design']) for e in LAUNCH_RECOVERY_ENTRIES] == [('3', 'conventional')]
+    entry = LAUNCH_RECOVERY_ENTRIES[0]
+    with open_bag(BAGS / entry['path']) as reader:
+        custom = reader.custom_data
+        events = [json.loads(m.message.data) for m in reader.messages(['/launch/events'])]
+        phases = [m.message.data for m in reader.messages(['/launch/phase'])]
+        odom = [m.message for m in reader.messages(['/craft/odom'])]
+        accel = [m.message for m in reader.messages(['/craft/accel'])]
+    assert custom['operation'] == 'launch_recovery' and custom['seed'] == str(entry['seed'])
+    assert phases == ['stowed', 'lowering', 'splash_zone', 'released',
+                      'alongside', 'hooked', 'lift_off', 'hoisting', 'stowed']
+    kinds = [e['kind'] for e in events]
+    assert [e['detail']['status'] for e in events if e['kind'] == 'finished'] == ['released', 'recovered']
+    handed = kinds.index('hand_over')
+    assert kinds.index('release') < kinds.index('finished') < handed
+    assert [k for k in kinds[handed:] if k in RECOVERY_STEPS] == list(RECOVERY_STEPS) and kinds[-1] == 'finished'
+    assert entry['launch']['status'] == 'recovered' and entry['launch']['launch_run']['status'] == 'released'
+    # the craft in the model plane (the Odometry + AccelStamped conversion the FPSO's uses, z as published)
+    side, twist_frame = bag_conventions(custom)
+    samples = [fpso_motion(o, a, 0.0, side, twist_frame) for o, a in zip(odom, accel)]
+    series = {'time_s': np.array([t for t, _, _, _ in samples])}
+    for k, axis in enumerate('yz'):
+        series[f'craft_{axis}_m'] = np.array([d[k] for _, d, _, _ in samples])
+        series[f'craft_v{axis}_m_s'] = np.array([v[k] for _, _, v, _ in samples])
+        series[f'craft_a{axis}_m_s2'] = np.array([a[k] for _, _, _, a in samples])
+    launch_end_s = next(e['t_s'] for e in events if e['kind'] == 'end' and e['detail'] == 'released')
+    hook_on_s = next(e['t_s'] for e in events if e['kind'] == 'hook_on')
+    i = int(np.argmin(np.abs(series['time_s'] - hook_on_s)))
+    assert hook_on_s == launch_end_s and series['time_s'][i] == pytest.approx(hook_on_s, abs=1e-9)
+    assert_one_step_apart(series, i, series, i + 1, 1.0 / load_launch_config(entry['design']).numerics.output_rate_hz)
 
 
 # ----------------------------------------------------------------------------- generation

@@ -116,7 +116,7 @@ DIRECTION_SCENARIOS = (
 # (sea state, design, duration s, operation, seed)
 RECOVERY_SCENARIOS = (
     ('3', 'conventional', 115.0, 'recovery', 300),           # stowed at 105.3 s, the run ends 110.3 s
-    ('3', 'conventional', 132.0, 'launch_recovery', 310),    # hooked on 54.6 s, stowed 124.0 s, ends 129.0 s
+    ('3', 'conventional', 132.0, 'launch_recovery', 310),    # hooked on 54.56 s, stowed 123.91 s, ends 128.91 s
 )
 
 

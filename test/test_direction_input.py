@@ -224,3 +224,17 @@ def test_graph_wires_the_advisor_to_the_topics_fpso_motion_publishes() -> None:
     assert params['fpso_motion']['direction_deg'] == params['launch_advisor']['direction_deg'] == 60.0
     plain = graph_command._node_params(cli.build_parser().parse_args(['graph']))
     assert 'wave_direction_input' not in plain['launch_advisor']   # no lee advice asked: the default (none)
+
+
+def test_true_direction_parameters_are_made_relative_by_the_heading() -> None:
+    """fpso_motion's ``direction_reference: north``: a sea from 300° true, the swell from 0°, the
+    wind with the sea; on heading 0° a port davit sees the sea at 60°, turned to 30° beam-on."""
+    from rescue_craft_sim.live.sea_input import relative_to_bow
+    true = {'direction_deg': 300.0, 'swell_direction_deg': 0.0, 'wind_direction_deg': None, 'spreading_n': 4.0}
+    on_north = relative_to_bow(true, 0.0, 'port')
+    assert on_north['direction_deg'] == pytest.approx(60.0) and on_north['swell_direction_deg'] == pytest.approx(0.0)
+    assert on_north['wind_direction_deg'] is None and on_north['spreading_n'] == 4.0   # the rest untouched
+    turned = relative_to_bow(true, 30.0, 'port')
+    assert turned['direction_deg'] == pytest.approx(90.0) and turned['swell_direction_deg'] == pytest.approx(30.0)
+    assert relative_to_bow(true, 30.0, 'starboard')['direction_deg'] == pytest.approx(270.0)
+    assert true['direction_deg'] == 300.0   # a copy: the parameters are not changed

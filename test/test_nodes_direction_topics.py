@@ -91,3 +91,25 @@ def test_fpso_motion_publishes_its_heading_and_the_true_wave_direction():
         g.spin_until(lambda: len(directions) > count and directions[-1].vector.x == pytest.approx(15.0), 30.0,
                      'the wave direction on the new heading')
         g.spin_until(lambda: heading_of(headings[-1]) == pytest.approx(75.0), 10.0, 'the new heading')
+
+
+def test_fpso_motion_turns_in_a_fixed_sea_with_true_direction_parameters():
+    """``direction_reference: north``: the sea stays at 300° true while the FPSO turns from 0° to
+    30°: wave_direction keeps 300°, the heading moves, and the motion is re-made for the new
+    relative direction (the node says it runs the sea again)."""
+    with GraphUnderTest(FPSO_DOMAIN_ID) as g:
+        g.start('fpso_motion', {'sea_state': '3', 'rate_hz': 5.0, 'heading_deg': 0.0, 'direction_deg': 300.0,
+                                'direction_reference': 'north', 'launch_side': 'port'})
+        headings = g.collect(QuaternionStamped, topics.FPSO_HEADING, qos.SENSOR)
+        directions = g.collect(Vector3Stamped, topics.WAVE_DIRECTION, qos.LATCHED)
+        g.spin_until(lambda: headings and directions, 30.0, 'a heading and a wave direction')
+        assert directions[-1].vector.x == pytest.approx(300.0)
+        assert g.log('fpso_motion').count('running sea state 3') == 1
+        results = g.set_parameters('fpso_motion', {'heading_deg': 30.0})
+        assert all(r.successful for r in results), results
+        g.spin_until(lambda: heading_of(headings[-1]) == pytest.approx(30.0), 10.0, 'the new heading')
+        count = len(directions)
+        g.spin_until(lambda: len(directions) > count, 10.0, 'a wave direction after the turn')
+        assert directions[-1].vector.x == pytest.approx(300.0)   # the sea did not turn with the ship
+        g.spin_until(lambda: g.log('fpso_motion').count('running sea state 3') == 2, 10.0,
+                     'the motion re-made for the relative direction 90 deg')

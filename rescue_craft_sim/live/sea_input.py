@@ -9,6 +9,7 @@ from __future__ import annotations
 from typing import Any, Dict, Mapping
 
 from rescue_craft_sim.sea.sea_states import CUSTOM_SEA_NAMES, SeaState, is_custom_sea, sea_state_by_number
+from rescue_craft_sim.vessel.ship_frame import relative_direction_deg
 
 CUSTOM_SEA = CUSTOM_SEA_NAMES
 CUSTOM_SEA_KEYS = ('hs_m', 'tp_s', 'wind_mean_kn', 'wind_std_kn', 'spectrum', 'gamma')
@@ -31,6 +32,25 @@ DIRECTION_PARAMETER_NAMES = ('direction_deg', 'spreading_n', 'swell_hs_m', 'swel
                              'swell_spreading_n', 'wind_direction_deg', 'near_field')
 """The sea's directions (MODEL.md §12): the waves settings of these names, the CLI's --wave-dir ...;
 a change of any of them makes a new launch model (and asks for a new prediction)."""
+
+
+DIRECTION_REFERENCES = ('bow', 'north')
+"""What fpso_motion's direction parameters are measured from: ``bow`` (relative, the model's
+own: a new heading turns the sea with the ship) or ``north`` (true, where each system comes
+from: a new heading turns the ship in a fixed sea, the relative directions change)."""
+ANGLE_PARAMETER_NAMES = ('direction_deg', 'swell_direction_deg', 'wind_direction_deg')
+
+
+def relative_to_bow(values: Mapping[str, Any], heading_deg: float, launch_side: str) -> Dict[str, Any]:
+    """``values`` with its true directions (deg from north, where each system comes from) made
+    relative to the bow of a ship on ``heading_deg`` with its davit on ``launch_side``
+    (:func:`~rescue_craft_sim.vessel.ship_frame.relative_direction_deg`); a wind direction of
+    None (the wind sea's) stays None."""
+    relative = dict(values)
+    for name in ANGLE_PARAMETER_NAMES:
+        if relative.get(name) is not None:
+            relative[name] = relative_direction_deg(float(relative[name]), heading_deg, launch_side)
+    return relative
 
 
 def direction_overrides(values: Mapping[str, Any]) -> Dict[str, Dict[str, Any]]:

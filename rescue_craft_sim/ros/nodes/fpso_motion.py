@@ -15,9 +15,12 @@ Like a gyro and a wave radar, it also publishes the scenario's true heading (``h
 a parameter: set it to turn the FPSO) on ``fpso/heading`` (geometry_msgs/QuaternionStamped,
 ENU) and the sea's true directions on ``wave_direction`` (geometry_msgs/Vector3Stamped: the
 wind sea's, the swell's and the wind's, deg true, where each comes from; NaN when none),
-once a second of its clock: the relative direction parameters turned true with the heading
-(:func:`~rescue_craft_sim.vessel.ship_frame.true_direction_deg`). A new heading keeps the
-relative directions (the scenario's sea is given from the bow), so the true ones turn with it.
+once a second of its clock: the relative directions turned true with the heading
+(:func:`~rescue_craft_sim.vessel.ship_frame.true_direction_deg`). With ``direction_reference:
+bow`` (the default) the direction parameters are relative, and a new heading keeps them, so
+the true ones turn with the ship. With ``north`` they are true: a new heading turns the ship
+in a fixed sea, the relative directions move, and the motion is re-made for them (cross-faded
+over ``transition_s``, as a sea-state change): the turn a heading advice asks for.
 """
 from __future__ import annotations
 
@@ -36,10 +39,11 @@ from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.live.sample_grid import PeriodicDue, SampleSchedule, rate_schedule
+from rescue_craft_sim.live.sea_input import DIRECTION_REFERENCES, relative_to_bow
 from rescue_craft_sim.ros.grid_timer import GridTimer
 from rescue_craft_sim.vessel.motion_source import MotionSource, make_response
 from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, any_string, boolean, in_range,
-                                          integer_at_least, run_node)
+                                          integer_at_least, one_of, run_node)
 from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRECTION_PARAMETERS, SEA_PARAMETER_NAMES,
                                                  SEA_PARAMETERS, launch_side_parameter, sea_from_parameters,
                                                  wave_settings_from_parameters)
@@ -58,8 +62,12 @@ PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
     ParamSpec('transition_s', 10.0, 'cross-fade time of a sea-state change, s', in_range(0.0, 600.0)),
     ParamSpec('publish_directions', True, 'publish fpso/heading and wave_direction (false: a real gyro or wave '
               'radar publishes them: one source per topic)', boolean),
-    ParamSpec('heading_deg', 0.0, "the scenario's true heading, deg clockwise from north (fpso/heading; the "
-              'direction parameters stay relative to the bow)', in_range(0.0, 359.999999)),
+    ParamSpec('heading_deg', 0.0, "the scenario's true heading, deg clockwise from north (fpso/heading; "
+              'with direction_reference bow the direction parameters stay relative to the bow, with north '
+              'the sea stays where it is and the ship turns in it)', in_range(0.0, 359.999999)),
+    ParamSpec('direction_reference', 'bow', 'what the direction parameters are measured from: bow (relative, '
+              'the sea turns with the ship) or north (true, where each system comes from: a new heading '
+              'turns the ship in a fixed sea)', one_of(DIRECTION_REFERENCES)),
     launch_side_parameter(),
 )
 SEA_KEYS = SEA_PARAMETER_NAMES + DIRECTION_PARAMETER_NAMES + ('seed', 'rao_file')
@@ -92,9 +100,11 @@ class FpsoMotionNode(Node):
 
     # Parameters ------------------------------------------------------------------
     def _validate(self, values: Dict[str, Any], changed: set) -> None:
-        """add_on_set_parameters_callback: the sea state, the RAO file and the response."""
-        if changed & set(SEA_KEYS) or self._source is None:
-            self._prepared = response_from_parameters(values, self._geometry)
+        """add_on_set_parameters_callback: the sea state, the RAO file and the response (in a
+        fixed sea, ``direction_reference: north``, a turn re-makes it: the relative directions move)."""
+        turned = values['direction_reference'] == 'north' and changed & {'heading_deg', 'direction_reference'}
+        if changed & set(SEA_KEYS) or turned or self._source is None:
+            self._prepared = response_from_parameters(model_values(values), self._geometry)
 
     def _apply(self, values: Dict[str, Any], changed: set) -> None:
         """add_post_set_parameters_callback (and at start-up): the side effects."""
@@ -109,7 +119,7 @@ class FpsoMotionNode(Node):
             self._pub_sea.publish(conversions.sea_state_to_status(sea, values['seed']))
             self.get_logger().info(f'running {sea.name}: Hs {sea.hs_m} m, Tp {sea.tp_s} s, '
                                    f'seed {values["seed"]}, RAO {rao_path}')
-        if changed & ({'heading_deg', 'launch_side'} | set(DIRECTION_PARAMETER_NAMES)):
+        if changed & ({'heading_deg', 'launch_side', 'direction_reference'} | set(DIRECTION_PARAMETER_NAMES)):
             self._directions.reset()   # a turn (or a new sea direction) goes out at the next tick
         if 'rate_hz' in changed:
             if self._timer is not None:
@@ -152,7 +162,7 @@ class FpsoMotionNode(Node):
         values, side = self.params.values, self.launch_side
         heading_deg = float(values['heading_deg'])
         self._pub_heading.publish(true_heading_message(stamp_ns * 1e-9, heading_deg))
-        waves = wave_settings_from_parameters(values)
+        waves = wave_settings_from_parameters(model_values(values))
         directions = scenario_true_directions_deg(
             waves.direction_deg, waves.swell_direction_deg if waves.swell_hs_m > 0.0 else None,
             waves.wind_direction_deg, heading_deg, side)
@@ -167,6 +177,14 @@ class FpsoMotionNode(Node):
             self._pub_fpso_accel.publish(accel)
             self._pub_nock_odom.publish(n_odom)
             self._pub_nock_accel.publish(n_accel)
+
+
+def model_values(values: Dict[str, Any]) -> Dict[str, Any]:
+    """The parameters with the sea's directions relative to the bow, as the model takes them
+    (``direction_reference: north``: the true directions turned by the heading)."""
+    if values['direction_reference'] != 'north':
+        return values
+    return relative_to_bow(values, float(values['heading_deg']), str(values['launch_side']))
 
 
 def response_from_parameters(values: Dict[str, Any], geometry: Any) -> Tuple[SeaState, Path, Any]:

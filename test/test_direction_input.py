@@ -4,8 +4,9 @@ A sea from 300° true on a port davit's FPSO heading 0° comes from 60° relativ
 on the launch side: test_lee_live's case); turned to 30° it is beam-on (90°). The advisor,
 fed motion on a manual clock, takes the relative direction from ``fpso/heading`` and
 ``wave_direction``, says STALE naming a missing or old one (the advisory too: it rests on
-them), refuses and counts what it cannot use, and after a turn by more than ``direction_change_deg`` publishes STALE for the advisory
-(never a GO on the old relative direction) and judges it and the lee advice again.
+them), refuses and counts what it cannot use, and after a turn by more than
+``direction_change_deg`` publishes STALE for the advisory (never a GO on the old relative
+direction) and judges it and the lee advice again.
 """
 from __future__ import annotations
 
@@ -220,6 +221,7 @@ def test_graph_wires_the_advisor_to_the_topics_fpso_motion_publishes() -> None:
     args = cli.build_parser().parse_args(['graph', '--davits', 'port,starboard', '--wave-dir', '60'])
     params = graph_command._node_params(args)
     assert params['launch_advisor']['wave_direction_input'] == 'topic'
+    assert params['launch_dynamics']['wave_direction_input'] == 'topic'
     assert params['launch_advisor']['heading_input'] == 'topic'
     assert params['fpso_motion']['direction_deg'] == params['launch_advisor']['direction_deg'] == 60.0
     plain = graph_command._node_params(cli.build_parser().parse_args(['graph']))

@@ -58,3 +58,33 @@ def test_a_malformed_launch_window_is_no_window(config):
     reason = stage.window_status(_window_status(0, best_entry_s='soon', valid_until_s='160.0', stamp_s='101.0'))
     assert reason is not None and 'malformed' in reason
     assert stage.entry_window is None   # the craft holds: the earlier window does not stand in
+
+
+def _directions():
+    from rescue_craft_sim.live.direction_input import DirectionInput
+    return DirectionInput(heading_input='topic', heading_deg=0.0, heading_stale_after_s=5.0,
+                          wave_direction_input='topic', wave_direction_stale_after_s=180.0, direction_change_deg=0.0)
+
+
+def test_with_the_directions_from_the_topics_a_launch_runs_in_the_sea_the_hull_sees(config):
+    """``wave_direction_input: topic``: refused while the heading or the wave direction is missing or
+    old; started on the relative direction they give (a sea from 300 deg true on heading 0 is 60 deg
+    for a port davit; turned to 30 deg, beam-on), not the parameters' 30 deg."""
+    from rescue_craft_sim.live.direction_input import TrueDirections
+    sea = sea_state_by_number('3')
+    stage = DynamicsStage(config)
+    directions = _directions()
+    stage.follow_directions(directions, 'port')
+    stage.motion(10.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+    started, why = stage.start(sea, 1, steady_s=100.0)
+    assert not started and why == 'no FPSO heading on fpso/heading (heading_input: topic): cannot start a launch'
+    assert directions.on_wave_direction(TrueDirections(300.0, float('nan'), float('nan'), 10.0), 10.0, 100.0) is None
+    directions.on_heading(0.0, 100.0)
+    assert stage.start(sea, 1, steady_s=106.0)[1].startswith('FPSO heading on fpso/heading is 6.0 s old')
+    config_now, _ = stage.directed_config(10.0, 100.5)
+    assert config_now.waves.direction_deg == pytest.approx(60.0) and config_now.waves.wind_direction_deg is None
+    directions.on_heading(30.0, 101.0)
+    started, message = stage.start(sea, 1, steady_s=101.5)
+    assert started and message.endswith('; the sea from 90 deg off the bow (wave_direction, fpso/heading)'), message
+    assert stage.session.config.waves.direction_deg == pytest.approx(90.0)
+    assert stage.config.waves.direction_deg == 30.0   # the parameters' config is kept for the next start

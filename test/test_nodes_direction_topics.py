@@ -113,3 +113,29 @@ def test_fpso_motion_turns_in_a_fixed_sea_with_true_direction_parameters():
         assert directions[-1].vector.x == pytest.approx(300.0)   # the sea did not turn with the ship
         g.spin_until(lambda: g.log('fpso_motion').count('running sea state 3') == 2, 10.0,
                      'the motion re-made for the relative direction 90 deg')
+
+
+def test_launch_dynamics_takes_the_directions_from_the_topics_at_each_start():
+    """``wave_direction_input: topic`` on launch_dynamics: refused without a heading, started on the
+    relative direction the topics give (300 deg true on heading 30: beam-on, 90 deg), as the advisor
+    judges it; the start's reply names where the sea comes from."""
+    from std_srvs.srv import Trigger
+    with GraphUnderTest(ADVISOR_DOMAIN_ID) as g:
+        g.start('launch_dynamics', {'sea_state': '3', 'wave_direction_input': 'topic', 'launch_side': 'port',
+                                    'direction_deg': 30.0})
+        radar = g.node.create_publisher(Vector3Stamped, topics.WAVE_DIRECTION, qos.LATCHED)
+        g.wait_for_subscriber(topics.WAVE_DIRECTION)
+        fpso = StillFpso(g)   # motion, no gyro yet
+        now_s = g.node.get_clock().now().nanoseconds * 1e-9
+        radar.publish(true_directions_message(now_s, 300.0, math.nan, math.nan))
+        for _ in range(25):
+            fpso.step()
+        reply = g.call(Trigger, 'launch/start', timeout_s=30.0)
+        assert not reply.success and reply.message.startswith('no FPSO heading on fpso/heading'), reply.message
+        gyro = StillFpso(g, heading_deg=30.0)
+        g.wait_for_subscriber(topics.FPSO_HEADING)
+        for _ in range(25):
+            gyro.step()
+        reply = g.call(Trigger, 'launch/start', timeout_s=30.0)
+        assert reply.success, reply.message
+        assert 'the sea from 90 deg off the bow (wave_direction, fpso/heading)' in reply.message, reply.message

@@ -251,25 +251,55 @@ class DynamicsStage:
         self._unreachable_from: Any = None  # the newest EntryWindow refused as too late (said once)
         self._recover_after = False         # launch/start_launch_recovery: recover the released craft
         self.topic_sea: Optional[Tuple[Any, int]] = None   # the sea_state topic's (SeaState, seed)
+        # wave_direction_input: topic: the heading and true directions heard (follow_directions)
+        self.directions: Any = None   # live.direction_input.DirectionInput, None: the parameters' directions
+        self.launch_side = 'port'
 
     @property
     def running(self) -> bool:
         return self.session is not None and not self.session.finished
 
-    def start(self, sea: Any, seed: int, operation: str = 'launch') -> Tuple[bool, str]:
+    def follow_directions(self, directions: Any, launch_side: str) -> None:
+        """Take the sea's directions from ``fpso/heading`` and ``wave_direction`` (a
+        :class:`~rescue_craft_sim.live.direction_input.DirectionInput` the node feeds), made
+        relative to the bow at each start, as the advisor does: after a turn in a fixed sea the
+        wave and wind at the craft are those the hull sees. None: the parameters' directions."""
+        self.directions, self.launch_side = directions, launch_side
+
+    def directed_config(self, now_s: float, steady_s: float) -> Tuple[Optional[LaunchConfig], str]:
+        """(the next launch's config, '') on the directions in force; (None, why) when they
+        come from the topics and one is missing or old (a launch is never run on a guess)."""
+        if self.directions is None:
+            return self.config, ''
+        from rescue_craft_sim.live.direction_input import relative_waves
+        from rescue_craft_sim.live.sea_input import DIRECTION_PARAMETER_NAMES
+        observed = self.directions.observed(now_s, steady_s)
+        if observed is None:
+            why = self.directions.heading_missing(steady_s) or self.directions.wave_missing(now_s, steady_s)
+            return None, str(why).removeprefix('STALE: ')
+        parameters = {name: getattr(self.config.waves, name) for name in DIRECTION_PARAMETER_NAMES}
+        waves = relative_waves(observed, self.launch_side, parameters)
+        return replace(self.config, waves=replace(self.config.waves, **waves)), ''
+
+    def start(self, sea: Any, seed: int, operation: str = 'launch',
+              steady_s: Optional[float] = None) -> Tuple[bool, str]:
         """``launch/start`` (``launch/start_recovery``: ``operation='recovery'``, MODEL.md §13):
-        (started, why not / what started)."""
+        (started, why not / what started). ``steady_s``: the steady clock, which ages the
+        heading when the directions come from the topics (:meth:`follow_directions`)."""
         from rescue_craft_sim.craft.simulation import LaunchSession
         if self.running:
             return False, f'a {self.session.operation} is running (phase {self.session.phase})'
         if self.last_motion_s is None:
             return False, f'no FPSO motion received yet: cannot start a {operation}'
+        base, why = self.directed_config(self.last_motion_s, self.last_motion_s if steady_s is None else steady_s)
+        if base is None:
+            return False, f'{why}: cannot start a {operation}'
         if operation == 'recovery':
-            return self._start_recovery(sea, seed)
+            return self._start_recovery(base, sea, seed)
         from rescue_craft_sim.craft.simulation import launch_alongside_config
         self._recover_after = operation == 'launch_recovery'
-        config = launch_alongside_config(self.config, sea) if self._recover_after else self.config
-        timed = bool(self.config.sequence.timed_entry)
+        config = launch_alongside_config(base, sea) if self._recover_after else base
+        timed = bool(base.sequence.timed_entry)
         self.entry_source, self.entered_without_window = '', False
         self._requested_entry_s = math.inf
         self._entry_from = None
@@ -293,7 +323,14 @@ class DynamicsStage:
             entry = (f'; timed entry at t = {self._requested_entry_s:.3f} s (launch window)'
                      if self.entry_source == 'window' else '; timed entry: holding until a fresh launch window')
         then = ', then its recovery, hooked on where it ends' if self._recover_after else ''
-        return True, f'launch {self.launches} started at t = {self.last_motion_s:.3f} s{entry}{then}'
+        started = f'launch {self.launches} started at t = {self.last_motion_s:.3f} s'
+        return True, f'{started}{entry}{then}{self._sea_from(base)}'
+
+    def _sea_from(self, config: LaunchConfig) -> str:
+        """Where the sea comes from, said when the topics gave it (else the parameters' direction)."""
+        if self.directions is None:
+            return ''
+        return f'; the sea from {config.waves.direction_deg:.0f} deg off the bow (wave_direction, fpso/heading)'
 
     def _begin(self, after_recovery: bool) -> None:
         """A new session. After a recovery (it ends 'stowed') the next one's first phase is
@@ -305,12 +342,11 @@ class DynamicsStage:
             self.phase = None
         self.launches += 1
 
-    def _start_recovery(self, sea: Any, seed: int) -> Tuple[bool, str]:
+    def _start_recovery(self, base: LaunchConfig, sea: Any, seed: int) -> Tuple[bool, str]:
         """A recovery at the newest motion stamp: alongside from now, hooked on
         ``recovery.alongside_s`` later (the timed entry is a launch's: not used)."""
         from rescue_craft_sim.craft.simulation import LaunchSession
-        from dataclasses import replace
-        config = replace(self.config, sequence=replace(self.config.sequence, timed_entry=False))
+        config = replace(base, sequence=replace(base.sequence, timed_entry=False))
         assert self.last_motion_s is not None
         after_recovery = self.session is not None and self.session.operation == 'recovery'
         try:
@@ -321,7 +357,7 @@ class DynamicsStage:
         self._recover_after = False
         self.entry_source, self.entered_without_window = '', False
         return True, (f'recovery {self.launches} started at t = {self.last_motion_s:.3f} s: hook-on at '
-                      f't = {self.last_motion_s + config.recovery.alongside_s:.3f} s')
+                      f't = {self.last_motion_s + config.recovery.alongside_s:.3f} s{self._sea_from(config)}')
 
     def sea_state(self, sea: Any, seed: int) -> None:
         """The ``sea_state`` topic's sea state and seed (fpso_motion's running sea)."""
@@ -452,7 +488,8 @@ class DynamicsStage:
         status = launch.peaks().status
         if status != 'released':
             return [EventOutput(t_s, 'hand_over', f'no recovery: the launch ended {status}')]
-        self.session = launch.hand_over(self.config)
+        # the launch's sea directions (from the topics, at its start), the next launch's config otherwise
+        self.session = launch.hand_over(replace(self.config, waves=self._session_config.waves))
         self._begin(False)
         detail = f'recovery {self.launches}: hooked on at t = {self.session.start_time_s:.3f} s, where launch ' \
                  f'{self.launches - 1} ended'

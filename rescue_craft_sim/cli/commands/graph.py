@@ -263,6 +263,8 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
         # fpso_motion publishes its scenario's true heading and wave direction (fpso/heading,
         # wave_direction) as a gyro and a wave radar would: the advisor follows them, a turn included
         params['launch_advisor'].update({'wave_direction_input': 'topic', 'heading_input': 'topic'})
+        # the launch too: after a turn in a fixed sea the wave at the craft is the one the hull sees
+        params['launch_dynamics']['wave_direction_input'] = 'topic'
         if args.davits is not None:
             params['launch_advisor']['davits'] = args.davits
         if args.heading_control is not None:

@@ -34,10 +34,11 @@ diagnostics and ``launch/events`` say "entered without a fresh launch window"
 from __future__ import annotations
 
 import sys
+import time
 from typing import Any, Dict, Optional, Sequence, Set
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import AccelStamped, WrenchStamped
+from geometry_msgs.msg import AccelStamped, QuaternionStamped, Vector3Stamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from sensor_msgs.msg import Imu
@@ -57,6 +58,10 @@ from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, boolea
 from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRECTION_PARAMETERS, SEA_PARAMETERS,
                                                  launch_side_parameter, sea_from_parameters)
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
+from rescue_craft_sim.ros.ship_sensor_messages import true_directions
+from rescue_craft_sim.live.direction_input import DirectionInput
+from rescue_craft_sim.settings import topics
+from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
 
 NAME = 'launch_dynamics'
 _SEQUENCE = load_launch_config('conventional').sequence   # the timed-entry defaults
@@ -74,6 +79,14 @@ PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
               'newest fresh launch_window best_entry_s (config/launch_sequence.yaml)', boolean),
     ParamSpec('max_hold_s', _SEQUENCE.max_hold_s, 'timed entry: the longest hold without a fresh launch window '
               'before the craft enters anyway, s (config/launch_sequence.yaml)', in_range(0.0, 3600.0)),
+    ParamSpec('wave_direction_input', 'parameters', "parameters: the direction parameters are the sea's, "
+              'relative to the bow; topic: the true directions of wave_direction made relative with '
+              'fpso/heading at each start, as the advisor does (a launch is refused while one is missing '
+              'or old)', one_of(('parameters', 'topic')), read_only=True),
+    ParamSpec('heading_stale_after_s', 5.0, 'wave_direction_input topic: fpso/heading older than this '
+              '(steady clock) is not used, s', in_range(0.1, 3600.0), read_only=True),
+    ParamSpec('wave_direction_stale_after_s', 180.0, 'wave_direction_input topic: wave_direction older than '
+              'this is not used, s', in_range(1.0, 86400.0), read_only=True),
     launch_side_parameter(),
 )
 LAUNCH_KEYS = {*DYNAMICS_LAUNCH_KEYS, *DIRECTION_PARAMETER_NAMES}
@@ -102,6 +115,14 @@ class LaunchDynamicsNode(Node):
                                        progress=self.progress, launch_side=self.params['launch_side'])
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self.create_subscription(DiagnosticStatus, 'launch_window', self._on_window, qos.LATCHED)
+        if self.params['wave_direction_input'] == 'topic':
+            self._directions = DirectionInput(
+                heading_input='topic', heading_deg=0.0, heading_stale_after_s=self.params['heading_stale_after_s'],
+                wave_direction_input='topic', wave_direction_stale_after_s=self.params['wave_direction_stale_after_s'],
+                direction_change_deg=0.0)
+            self.stage.follow_directions(self._directions, self.params['launch_side'])
+            self.create_subscription(QuaternionStamped, topics.FPSO_HEADING, self._on_heading, qos.SENSOR)
+            self.create_subscription(Vector3Stamped, topics.WAVE_DIRECTION, self._on_wave_direction, qos.LATCHED)
         self._warm_up()
         self.create_service(Trigger, 'launch/start', self._on_start)
         self.create_service(Trigger, 'launch/start_recovery', self._on_start_recovery)
@@ -157,6 +178,15 @@ class LaunchDynamicsNode(Node):
         except ValueError as error:
             self.get_logger().warning(f'sea_state ignored: {error}')
 
+    def _on_heading(self, msg: QuaternionStamped) -> None:
+        q = msg.quaternion
+        self._directions.on_heading(heading_from_quaternion(q.x, q.y, q.z, q.w), time.monotonic())
+
+    def _on_wave_direction(self, msg: Vector3Stamped) -> None:
+        refused = self._directions.on_wave_direction(true_directions(msg), self._now_s(), time.monotonic())
+        if refused is not None:   # never used
+            self.get_logger().warning(f'{topics.WAVE_DIRECTION} refused ({refused})', throttle_duration_sec=10.0)
+
     def _on_window(self, msg: DiagnosticStatus) -> None:
         """The newest launch window (its entry is used only with timed_entry, while fresh)."""
         error = self.stage.window_status(msg)   # a malformed window is no window: the craft holds
@@ -166,7 +196,7 @@ class LaunchDynamicsNode(Node):
     # service -------------------------------------------------------------------------
     def _on_start(self, _request: Any, response: Any, operation: str = 'launch') -> Any:
         sea, seed = self.stage.launch_sea(self.params.values)
-        started, message = self.stage.start(sea, seed, operation=operation)
+        started, message = self.stage.start(sea, seed, operation=operation, steady_s=time.monotonic())
         response.success = started
         response.message = (f'{message}: {self.params["design"]} davit, {sea.name}, seed {seed}'
                             if started else message)

@@ -239,9 +239,9 @@ class ChaosRun:
     def _feed_sensors(self) -> None:
         """A gyro and an MRU for ship_sensors: HDT turning slowly (1°/s), and an MRU epoch
         ($PSXN,24 rates, then TSS1) rolling ±1° over 10 s, at ``1 / HEADING_PERIOD_S`` Hz, sent
-        whether it listens or not. The advisor takes ship_sensors' MRU fault as its input's fault
-        only when mru_adapter publishes the motion (not here: fpso_motion does), so a silent MRU
-        no longer holds the advisory STALE; it is fed so that ship_sensors is a live target."""
+        whether it listens or not. The advisor ignores ship_sensors' MRU fault while only the
+        simulator (fpso_motion) publishes the motion, as here, so a silent MRU no longer holds
+        the advisory STALE; it is fed so that ship_sensors is a live target."""
         def signed(value: float) -> str:   # TSS1's sign and four digits, in hundredths
             hundredths = int(round(value * 100))
             return ('-' if hundredths < 0 else ' ') + f'{abs(hundredths):04d}'

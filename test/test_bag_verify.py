@@ -174,6 +174,32 @@ def test_a_writer_killed_inside_its_checkpoint_leaves_a_sound_bag_with_a_note(tm
     assert any('metadata.yaml is behind its storage file(s) by 2 message(s)' in note for note in report.notes)
     assert len(read_messages(tmp_path / 'b')) == 82
     assert cli_main(['bag-verify', str(tmp_path / 'b')]) == 0
+    if storage == 'mcap':   # the file's own embedded metadata counts what it holds: the corroboration
+        assert report.files[0].embedded_message_count == 82
+
+
+def test_metadata_behind_without_the_files_own_count_or_mixed_is_damage(tmp_path):
+    """Only a torn checkpoint is a note: counts below the files' that the MCAP's embedded metadata
+    does not confirm (a metadata.yaml from another copy), or one count below and one above, are damage."""
+    write_bag(tmp_path / 'b', 20)
+    meta = tmp_path / 'b' / 'metadata.yaml'
+    text = meta.read_text()
+    meta.write_text(text.replace('message_count: 20', 'message_count: 19'))
+    report = verify_bag(tmp_path / 'b')
+    assert report.files[0].embedded_message_count == 20   # the close wrote the final count
+    assert report.ok and any('behind its storage file(s) by 1 message(s)' in n for n in report.notes)
+    # the same lag, but the file's own metadata says something else: not corroborated
+    from rescue_craft_sim.bags import verify as bag_verify
+    real = bag_verify._McapChecker._rosbag2_metadata
+    try:
+        bag_verify._McapChecker._rosbag2_metadata = lambda self, body, end: None   # no embedded count
+        assert not verify_bag(tmp_path / 'b').ok
+    finally:
+        bag_verify._McapChecker._rosbag2_metadata = real
+    total_below = text.replace('message_count: 20', 'message_count: 19', 1)   # the total only
+    assert total_below != text
+    meta.write_text(total_below.replace('message_count: 20', 'message_count: 21', 1))   # then one above
+    assert not verify_bag(tmp_path / 'b').ok
 
 
 def test_a_truncated_file_says_where_its_data_ends(tmp_path, capsys):

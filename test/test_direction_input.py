@@ -148,8 +148,10 @@ def test_missing_inputs_name_their_topic_and_the_advisory_is_stale_until_they_sp
     assert {a.level for k, a in fed.published if k == 'advisory'} == {Level.STALE}
     step, refused = fed.core.on_wave_direction(TrueDirections(NAN, NAN, NAN, fed.clock.now))
     assert refused == 'non_finite' and fed.core.counters()['wave_direction_refused_non_finite'] == 1
-    wave(fed, 300.0)   # both heard: 60 deg relative, predicted at the next check
+    predictions = fed.core.predictions
+    wave(fed, 300.0)   # both heard: 60 deg relative, predicted once, at the next check
     fed.run(fed.clock.now + 0.2)
+    assert fed.core.predictions == predictions + 1
     assert fed.core.advisor.launch_config.waves.direction_deg == pytest.approx(60.0)
     assert fed.last('advisory').level != Level.STALE, fed.last('advisory').reason
 

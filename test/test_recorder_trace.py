@@ -8,8 +8,6 @@ types, offered QoS and raw messages in the same order, so the node adds nothing 
 """
 from __future__ import annotations
 
-import signal
-
 import pytest
 
 from rescue_craft_sim.bags.reader import BagWriter, open_bag
@@ -92,36 +90,66 @@ def test_periodic_work_keeps_its_grid_and_makes_no_catch_up_burst():
     assert work.due(3.0) == ['checkpoint', 'report']
     assert work.due(3.04) == [] and work.due(3.05) == ['report'] and work.due(3.4) == ['report']
     assert 'checkpoint' in work.due(3.5)
+    # a checkpoint that took 0.7 s (longer than its 0.5 s period): next due 0.5 s after it ended
+    work.ran('checkpoint', 4.2)
+    assert 'checkpoint' not in work.due(4.21) and 'checkpoint' not in work.due(4.69)
+    assert 'checkpoint' in work.due(4.7)
+    work.ran('checkpoint', 4.71)   # a quick one keeps its grid: 5.2 (4.7 + 0.5), not 5.21
+    assert 'checkpoint' not in work.due(5.19) and 'checkpoint' in work.due(5.2)
     with pytest.raises(ValueError, match='period_s must be > 0'):
         work.add('bad', 0.0, 0.0)
 
 
 def test_the_node_records_what_its_core_records_from_the_same_trace(tmp_path):
+    """Ground truth first (what the publisher sent, and the subscriptions the node made as seen
+    from outside over DDS), then the core fed the node's bag as a trace gives the same bag."""
     pytest.importorskip('rclpy')
-    from bag_helpers import recorder_command, start, start_publisher, stop, wait_for_text
+    from bag_helpers import start_publisher, stop, wait_for_text
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 
-    pub_log, rec_log, bag = tmp_path / 'publisher.log', tmp_path / 'recorder.log', tmp_path / 'node'
+    from rescue_craft_sim.ros.testing import GraphUnderTest
+
+    pub_log, bag = tmp_path / 'publisher.log', tmp_path / 'node'
     publisher = start_publisher(DOMAIN_ID, pub_log)
     try:
         wait_for_text(pub_log, lambda t: 'publishing' in t, process=publisher)
-        recorder = start(recorder_command(bag), DOMAIN_ID, rec_log)
-        try:
-            wait_for_text(rec_log, lambda t: t.count('checkpoint: ') >= 4, process=recorder)
-        finally:
-            status = stop(recorder, signal.SIGINT)
+        with GraphUnderTest(DOMAIN_ID) as g:
+            g.start('bag_recorder', {'output': str(bag), 'use_sim_time': False})
+            seen = {}
+
+            def subscribed() -> bool:
+                for topic in ('/bagtest/accel', '/bagtest/latched'):
+                    infos = [i for i in g.node.get_subscriptions_info_by_topic(topic) if i.node_name == 'bag_recorder']
+                    if infos:
+                        seen[topic] = infos[0].qos_profile
+                return len(seen) == 2
+            g.spin_until(subscribed, 30.0, "the recorder's two subscriptions")
+            g.spin_for(2.0)   # about 200 accel samples recorded
     finally:
         stop(publisher)
-    assert status == 0, rec_log.read_text()
+    # rosbag2's adaptation, seen from outside: reliable both; transient-local only the latched topic
+    assert seen['/bagtest/accel'].reliability == ReliabilityPolicy.RELIABLE
+    assert seen['/bagtest/accel'].durability == DurabilityPolicy.VOLATILE
+    assert seen['/bagtest/latched'].durability == DurabilityPolicy.TRANSIENT_LOCAL
 
     with open_bag(bag) as reader:
         topics = dict(reader.topics)
         trace = [(m.topic, m.timestamp_ns, m.raw) for m in reader.messages(decode=False)]
-    assert {'/bagtest/accel', '/bagtest/latched'} <= set(topics) and len(trace) > 20
+        sent = [m.message.accel.linear.y for m in reader.messages(['/bagtest/accel'])]
+        latched = [m.message.message for m in reader.messages(['/bagtest/latched'])]
+    # what the publisher sent: a gap-free count from the first sample recorded, the latched message
+    # published before the recorder existed, the offered QoS as the publisher offered it
+    assert len(sent) > 20 and sent == [sent[0] + k for k in range(len(sent))]
+    assert latched == ['latched before recording']
+    assert topics['/bagtest/latched'].latched and not topics['/bagtest/accel'].latched
+    assert topics['/bagtest/accel'].qos[0].reliability.name == 'RELIABLE'
+
     core = RecordingCore(BagWriter(tmp_path / 'core'), own={'/bag_recorder/ready'})
     stamps = []
     for topic, info in topics.items():
         assert core.wants(topic)
-        assert core.add(topic, info.msgtype, info.qos, stamped=info.msgtype.endswith('Stamped')) is not None
+        assert core.add(topic, info.msgtype, info.qos, stamped=info.msgtype == 'geometry_msgs/msg/AccelStamped') \
+            is not None
     for topic, receive_ns, raw in trace:
         stamp_ns = core.record(topic, receive_ns, raw)
         if topic == '/bagtest/accel':

@@ -185,6 +185,10 @@ def test_the_sensor_fault_rule_lives_in_the_core() -> None:
     assert input_fault(two, 'MRU says: heave sensor failed').startswith('2 publishers on fpso/odom')
     # the simulated FPSO is the input: the ship's MRU being silent is not a fault of it
     assert input_fault(simulated, 'MRU silent: no valid TSS1 within 0.5 s') is None
+    # anything else (a renamed or vendor MRU bridge), or no publisher known yet: the fault stands
+    renamed = {'fpso/odom': ['/ship/mru'], 'fpso/accel': ['/ship/mru']}
+    assert input_fault(renamed, 'MRU says: heave sensor failed') == 'MRU says: heave sensor failed'
+    assert input_fault({'fpso/odom': [], 'fpso/accel': []}, 'MRU silent') == 'MRU silent'
     fed = Fed(2, ON, sea_state_by_number('5'))
     fed.run(1.6)
     assert fed.last('advisory').level != Level.STALE

@@ -155,10 +155,9 @@ class PeriodicWork:
         self._entries.append([name, float(period_s), float(first_due_s)])
 
     def due(self, now_s: float) -> List[str]:
-        """The work due at ``now_s``, in the order added; each is next due one period on, or
-        one period after ``now_s`` when it ran more than a period late: a loaded machine gets
-        no catch-up burst, and work that takes longer than its period (a checkpoint at load
-        20) still leaves the messages a period of their own."""
+        """The work due at ``now_s``, in the order added; each is next due one period on (its
+        grid), or one period after ``now_s`` when it ran more than a period late: a stalled
+        process gets no catch-up burst."""
         names = []
         for entry in self._entries:
             name, period_s, due_s = entry
@@ -166,6 +165,14 @@ class PeriodicWork:
                 entry[2] = due_s + period_s if due_s + period_s > now_s else now_s + period_s
                 names.append(name)
         return names
+
+    def ran(self, name: str, finish_s: float) -> None:
+        """``name`` finished at ``finish_s``: work that ran into its next due time (a checkpoint
+        longer than its period on a loaded machine) is next due one period after it finished,
+        so it never runs back to back and the messages between get a period of their own."""
+        for entry in self._entries:
+            if entry[0] == name and finish_s >= entry[2]:
+                entry[2] = finish_s + entry[1]
 
 
 __all__ = ['DEFAULT_EXCLUDE', 'PeriodicWork', 'RecordingCore', 'StartupSettle', 'TopicChoice',

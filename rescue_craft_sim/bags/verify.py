@@ -18,9 +18,11 @@ MCAP, per storage file:
 
 metadata.yaml (bag folders): it parses; its storage files exist; its message counts (total,
 per topic, per file) equal the messages actually in the files. Counts that are all *below* the
-sound files' are a note, not damage: a writer stopped between its checkpoint's two writes
-(the storage file, then metadata.yaml) leaves metadata.yaml one checkpoint behind, and no
-message is lost. A count above the files' is damage (messages it lists are gone).
+sound files' are a note, not damage, when each MCAP file's own embedded rosbag2 metadata (the
+writer writes one with the data at every checkpoint) counts exactly what the file holds: a
+writer stopped between its checkpoint's two writes (the storage file, then metadata.yaml)
+leaves metadata.yaml one checkpoint behind, and no message is lost. Any other mismatch, and a
+count above the files', is damage.
 
 sqlite3: ``PRAGMA integrity_check`` and the counts. SQLite keeps no checksum of a message's
 bytes, so a flipped bit inside a message is not detectable there; the report says so.
@@ -41,7 +43,7 @@ from rescue_craft_sim.bags.common import (MCAP_MAGIC, SQLITE_MAGIC, STORAGE_EXTE
 from rescue_craft_sim.bags.reader import read_metadata
 
 OP_HEADER, OP_FOOTER, OP_SCHEMA, OP_CHANNEL, OP_MESSAGE = 0x01, 0x02, 0x03, 0x04, 0x05
-OP_CHUNK, OP_MESSAGE_INDEX, OP_CHUNK_INDEX, OP_STATISTICS, OP_DATA_END = 0x06, 0x07, 0x08, 0x0B, 0x0F
+OP_CHUNK, OP_MESSAGE_INDEX, OP_CHUNK_INDEX, OP_STATISTICS, OP_METADATA, OP_DATA_END = 0x06, 0x07, 0x08, 0x0B, 0x0C, 0x0F
 # What a data section may hold (MCAP spec; opcodes >= 0x80 are user extensions).
 DATA_SECTION_OPCODES = {0x01, 0x03, 0x04, 0x05, 0x06, 0x07, 0x09, 0x0C, 0x0F}
 FOOTER_BYTES = 1 + 8 + 20  # opcode, length, summary_start, summary_offset_start, summary_crc
@@ -68,6 +70,7 @@ class FileReport:
     chunks_without_crc: int = 0
     crcs_checked: int = 0
     complete: bool = True  # False: some messages could not be read, so they were not counted
+    embedded_message_count: Optional[int] = None  # MCAP: the last rosbag2 metadata record's message_count
 
     @property
     def messages(self) -> int:
@@ -212,6 +215,8 @@ class _McapChecker:
             elif opcode == OP_MESSAGE:
                 (cid,) = struct.unpack_from('<H', data, body)
                 self.channel_counts[cid] += 1
+            elif opcode == OP_METADATA:
+                self._rosbag2_metadata(body, body_end)
             elif opcode == OP_DATA_END:
                 close_indexes()
                 chunk_start = -1
@@ -230,6 +235,31 @@ class _McapChecker:
         if has_footer:
             self.bad(f'offset {pos}', 'the data section has no data end record')
         return pos
+
+    def _rosbag2_metadata(self, body: int, body_end: int) -> None:
+        """The message count of a ``rosbag2`` metadata record (the writer embeds one with every
+        checkpoint, written with the data it counts); anything unreadable is simply not taken."""
+        try:
+            fields: Dict[str, str] = {}
+            (length,) = struct.unpack_from('<I', self.data, body)
+            name = bytes(self.data[body + 4:body + 4 + length]).decode('utf8')
+            pos = body + 4 + length
+            (map_bytes,) = struct.unpack_from('<I', self.data, pos)
+            pos, end = pos + 4, min(pos + 4 + map_bytes, body_end)
+            while pos < end:
+                pair = []
+                for _ in range(2):
+                    (size,) = struct.unpack_from('<I', self.data, pos)
+                    pair.append(bytes(self.data[pos + 4:pos + 4 + size]).decode('utf8'))
+                    pos += 4 + size
+                fields[pair[0]] = pair[1]
+            if name != 'rosbag2' or 'serialized_metadata' not in fields:
+                return
+            import yaml   # lazy: only a bag with an embedded record needs it
+            count = yaml.safe_load(fields['serialized_metadata']).get('message_count')
+            self.report.embedded_message_count = count if isinstance(count, int) else None
+        except (struct.error, UnicodeDecodeError, AttributeError, ValueError):
+            self.report.embedded_message_count = None   # a record we cannot read is no evidence
 
     def _summary_channels(self, pos: int, limit: int) -> None:
         while pos + 9 <= limit:
@@ -507,7 +537,10 @@ def _check_counts(report: VerifyReport, info: dict) -> None:
         if isinstance(name, str) and name in by_name and count is not None and count != by_name[name].messages:
             mismatches.append((count, by_name[name].messages,
                                f'file {name} has message_count {count}, it holds {by_name[name].messages}'))
-    if mismatches and all(listed < held for listed, held, _ in mismatches) and not report.damage:
+    # An MCAP file carries its own rosbag2 metadata, written with the data at each checkpoint:
+    # it must count exactly what the file holds for metadata.yaml to be merely behind.
+    corroborated = report.storage != 'mcap' or all(f.embedded_message_count == f.messages for f in report.files)
+    if mismatches and all(listed < held for listed, held, _ in mismatches) and corroborated and not report.damage:
         # The writer replaces metadata.yaml after the storage file at each checkpoint: stopped
         # between the two, the files are sound and hold a little more than it lists. Nothing
         # is lost (the files carry their own CRCs and summary), so this is a note, not damage.

@@ -138,23 +138,25 @@ def lee_state(node_settings: AdvisorNodeSettings, launch_side: str,
     return LeeAdviceState(plan, directions)
 
 
-MRU_MOTION_NODES = ('mru_adapter',)
-"""Nodes whose motion comes from the ship's MRU (through ship_sensors): only when one of them
-publishes the motion is the ship sensors' MRU fault a fault of the advisor's input."""
+SIMULATED_MOTION_NODES = ('fpso_motion',)
+"""Nodes that synthesise the FPSO's motion (no MRU behind them): while only they publish it,
+the ship sensors' MRU fault says nothing about the motion the advisor judges."""
 
 
 def input_fault(publishers: Mapping[str, Sequence[str]], sensor_fault: Optional[str],
-                mru_nodes: Sequence[str] = MRU_MOTION_NODES) -> Optional[str]:
+                simulated_nodes: Sequence[str] = SIMULATED_MOTION_NODES) -> Optional[str]:
     """The motion input's fault (None: none): more than one publisher on a motion topic (which
-    one is the FPSO cannot be told), else the ship sensors' own word on their motion when that
-    motion is the input (a ``mru_nodes`` node publishes it). With ``fpso_motion`` as the source
-    a silent MRU says nothing about the motion the advisor judges, so it is not its fault."""
+    one is the FPSO cannot be told), else the ship sensors' own word on their motion, unless
+    every motion publisher is a simulator (``simulated_nodes``: a silent MRU beside the
+    simulated FPSO is not a fault of its motion). Any other publisher (mru_adapter, a renamed
+    or vendor MRU bridge) or none known yet: the fault stands (fail safe)."""
     crowded = [(topic, nodes) for topic, nodes in publishers.items() if len(nodes) > 1]
     if crowded:
         topic, nodes = crowded[0]
         return f'{len(nodes)} publishers on {topic} ({", ".join(sorted(nodes))}): the FPSO motion source is ambiguous'
-    from_mru = any(node.rsplit('/', 1)[-1] in mru_nodes for nodes in publishers.values() for node in nodes)
-    return (sensor_fault or None) if from_mru else None
+    nodes = [node.rsplit('/', 1)[-1] for names in publishers.values() for node in names]
+    simulated = bool(nodes) and all(node in simulated_nodes for node in nodes)
+    return None if simulated else (sensor_fault or None)
 
 
 def node_params_path() -> Path:

@@ -7,8 +7,8 @@ Parameters (read-only, config/nodes/bag_recorder.yaml):
 - ``storage``: ``mcap`` (default) or ``sqlite3``.
 - ``topics`` (string array): topics to record; empty = every topic the graph publishes,
   found by discovery every ``discovery_period_s`` (new topics are picked up while recording),
-  except ``exclude_topics`` (default ``/rosout``, ``/parameter_events``, ``/clock``: a replay
-  publishes its own clock).
+  except ``exclude_topics`` (default ``bags/recording.DEFAULT_EXCLUDE``: ``/rosout``,
+  ``/parameter_events``, ``/clock`` (a replay publishes its own clock), ``/sim_progress``).
 - ``max_file_size_mb``, ``max_file_duration_s`` (0 = off): split into further storage
   files of the same bag.
 - ``flush_period_s`` (default 0.5, at most 1.0): checkpoint period on the wall clock, so a
@@ -236,6 +236,7 @@ class BagRecorderNode(Node):
         """The checkpoint, the discovery and the reports, each when its steady-clock period is due."""
         for name in self._periodic.due(now):
             self._work[name]()
+            self._periodic.ran(name, time.monotonic())
 
     @property
     def recorded_topics(self) -> List[str]:

@@ -25,6 +25,7 @@ over ``transition_s``, as a sea-state change): the turn a heading advice asks fo
 from __future__ import annotations
 
 import sys
+import time
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Sequence, Tuple
 
@@ -94,6 +95,9 @@ class FpsoMotionNode(Node):
         self._pub_heading = self.create_publisher(QuaternionStamped, topics.FPSO_HEADING, qos.SENSOR)
         self._pub_directions = self.create_publisher(Vector3Stamped, topics.WAVE_DIRECTION, qos.LATCHED)
         self._directions = PeriodicDue(DIRECTIONS_PERIOD_NS)
+        # and once a wall second: a consumer ages the heading on its steady clock (a gyro's
+        # rate is a wall rate), so a slow governed sim clock must not make it look silent
+        self._directions_wall = PeriodicDue(DIRECTIONS_PERIOD_NS)
         self._prepared: Any = None   # (sea, RAO path, response) a checked change brings
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
         self.progress = SimProgressReporter(self)
@@ -102,7 +106,9 @@ class FpsoMotionNode(Node):
     def _validate(self, values: Dict[str, Any], changed: set) -> None:
         """add_on_set_parameters_callback: the sea state, the RAO file and the response (in a
         fixed sea, ``direction_reference: north``, a turn re-makes it: the relative directions move)."""
-        turned = values['direction_reference'] == 'north' and changed & {'heading_deg', 'direction_reference'}
+        # a new reference changes what the parameters mean either way; a new heading only in a fixed sea
+        turned = 'direction_reference' in changed or (values['direction_reference'] == 'north'
+                                                      and 'heading_deg' in changed)
         if changed & set(SEA_KEYS) or turned or self._source is None:
             self._prepared = response_from_parameters(model_values(values), self._geometry)
 
@@ -121,6 +127,7 @@ class FpsoMotionNode(Node):
                                    f'seed {values["seed"]}, RAO {rao_path}')
         if changed & ({'heading_deg', 'launch_side', 'direction_reference'} | set(DIRECTION_PARAMETER_NAMES)):
             self._directions.reset()   # a turn (or a new sea direction) goes out at the next tick
+            self._directions_wall.reset()
         if 'rate_hz' in changed:
             if self._timer is not None:
                 self._timer.destroy()
@@ -151,7 +158,8 @@ class FpsoMotionNode(Node):
             stamps_ns = [self._schedule.stamp_ns(k) for k in due.indices]
             sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
             self.publish_sample(stamps_ns, sample)
-        if self.params['publish_directions'] and self._directions.due(now_ns):
+        sim_due, wall_due = self._directions.due(now_ns), self._directions_wall.due(time.monotonic_ns())
+        if self.params['publish_directions'] and (sim_due or wall_due):
             self.publish_directions(now_ns)
         # Everything due before the next grid point is out (the sim-time clock's governor
         # may run up to it without waiting for this node).

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import os
 import signal
+import subprocess
 import sys
 import time
 
@@ -129,3 +130,50 @@ def test_a_killed_recorder_restarts_into_the_next_free_bag_folder(supervisor, tm
     assert f"output:='{tmp_path / 'session.restart2'}'" in fresh.command
     assert fresh.command.count('-p') == 2 and fresh.running()
     assert with_parameter(SLEEPER, 'output', 'x')[-3:] == ['--ros-args', '-p', "output:='x'"]
+
+
+SUPERVISOR_KILLED = r'''
+import sys, time
+from rescue_craft_sim.supervisor.graph import Supervisor
+child = [sys.executable, '-c', 'from rescue_craft_sim.supervisor.graph import end_with_parent; import time; '
+         'end_with_parent(); print("tied", flush=True); time.sleep(60)']
+process = Supervisor({**__import__('os').environ}).start('node', child)
+print(process.pid, flush=True)
+time.sleep(60)
+'''
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f'/proc/{pid}/stat') as stat:   # a zombie waiting for its reaper counts as ended
+        return stat.read().split(') ')[-1].split()[0] != 'Z'
+
+
+def test_a_node_ends_when_its_supervisor_is_killed():
+    """A graph killed with SIGKILL (or a test runner stopped mid-test) left its nodes running on
+    their ROS domain, and the next graph there saw "3 publishers on /fpso/odom". A child of the
+    Supervisor asks the kernel for SIGTERM when it ends (end_with_parent, as run_node does)."""
+    supervisor = subprocess.Popen([sys.executable, '-c', SUPERVISOR_KILLED], stdout=subprocess.PIPE, text=True)
+    try:
+        child_pid = int(supervisor.stdout.readline())
+        deadline = time.monotonic() + 20.0
+        while not os.path.exists(f'/proc/{child_pid}') and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(1.0)   # the child has imported and tied itself
+        assert _alive(child_pid)
+        supervisor.kill()
+        supervisor.wait(timeout=10)
+        deadline = time.monotonic() + 10.0
+        while _alive(child_pid) and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert not _alive(child_pid), 'the child outlived its supervisor'
+    finally:
+        if supervisor.poll() is None:
+            supervisor.kill()
+        try:
+            os.kill(child_pid, signal.SIGKILL)
+        except (ProcessLookupError, UnboundLocalError):
+            pass

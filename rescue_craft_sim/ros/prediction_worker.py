@@ -8,7 +8,6 @@ the motion chain, and dies with its node however the node ends. ``launch_advisor
 """
 from __future__ import annotations
 
-import ctypes
 import mmap
 import multiprocessing
 import os
@@ -21,6 +20,7 @@ from typing import Any, Callable, Optional, Tuple
 import numpy as np
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor
+from rescue_craft_sim.supervisor.graph import set_parent_death_signal
 
 
 WORKER_NICENESS = 10  # the ensemble yields the CPU to the motion chain (real-time first)
@@ -28,11 +28,7 @@ WORKER_NICENESS = 10  # the ensemble yields the CPU to the motion chain (real-ti
 
 def _die_with_parent() -> None:
     """Linux: the kernel kills this worker when the node process ends, however it ends."""
-    try:
-        libc = ctypes.CDLL(None, use_errno=True)
-        libc.prctl(1, int(signal.SIGKILL))  # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):
-        pass
+    set_parent_death_signal(signal.SIGKILL)
 
 
 def warm_up_worker(niceness: int = WORKER_NICENESS) -> int:

@@ -30,6 +30,7 @@ from rclpy.signals import SignalHandlerOptions
 
 from rescue_craft_sim.settings.config_io import (ParameterError, check_setting, parameters_for_node, read_ros_params,
                          ros_parameter_value, schema)
+from rescue_craft_sim.supervisor.graph import end_with_parent
 
 Check = Callable[[Any], Optional[str]]
 
@@ -514,6 +515,7 @@ def run_node(make_node: Callable[[], Node], args: Optional[Sequence[str]] = None
             # context down; the spin then ends (or with ExternalShutdownException).
             signal.signal(signal.SIGTERM, signal.SIG_DFL)
             options = SignalHandlerOptions.ALL
+        end_with_parent()   # a node of a supervisor that is killed ends too (no orphan on the domain)
         _check_params_files(argv)
         try:
             rclpy.init(args=argv, signal_handler_options=options)

@@ -186,8 +186,36 @@ class ManagedProcess:
         return self.popen.poll() is None
 
 
+SUPERVISOR_PID_ENV = 'RESCUE_CRAFT_SIM_SUPERVISOR_PID'
+"""Set in each child's environment to the supervisor's pid: a node that finds it asks the kernel
+for SIGTERM when its parent ends (:func:`end_with_parent`), so a supervisor killed with SIGKILL
+(or a test runner stopped mid-test) leaves no node running on its ROS domain."""
+
+
+def set_parent_death_signal(sig: int) -> bool:
+    """Linux ``prctl(PR_SET_PDEATHSIG, sig)``: the kernel sends ``sig`` to this process when the
+    thread that started it ends. False where it is not available (the caller goes on)."""
+    import ctypes   # lazy: only the processes that tie their life to a parent load it
+    try:
+        return int(ctypes.CDLL(None, use_errno=True).prctl(1, int(sig))) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def end_with_parent(sig: int = signal.SIGTERM) -> None:
+    """In a node the supervisor started: ``sig`` when the supervisor ends, however it ends (a
+    SIGTERM closes a node cleanly: the recorder's bag, the advisor's last STALE); at once if it
+    has ended already (the parent changed before the request took hold)."""
+    expected = os.environ.get(SUPERVISOR_PID_ENV, '')
+    if not expected.isdigit():
+        return
+    if set_parent_death_signal(sig) and os.getppid() != int(expected):
+        os.kill(os.getpid(), sig)
+
+
 class Supervisor:
-    """Owns child processes; stops them by PID (never by name)."""
+    """Owns child processes; stops them by PID (never by name). Each child's environment names
+    this process (:data:`SUPERVISOR_PID_ENV`), so the nodes end with it."""
 
     def __init__(self, env: Mapping[str, str]) -> None:
         self.env = dict(env)
@@ -196,7 +224,7 @@ class Supervisor:
     def start(self, name: str, command: Sequence[str], stdout: Optional[IO] = None,
               stderr: Optional[IO] = None) -> ManagedProcess:
         # Own session: a terminal Ctrl-C reaches only the supervisor, which forwards it.
-        popen = subprocess.Popen(list(command), env=self.env, stdout=stdout, stderr=stderr,
+        popen = subprocess.Popen(list(command), env=self._child_env(), stdout=stdout, stderr=stderr,
                                  start_new_session=True)
         process = ManagedProcess(name, popen, list(command), stdout, stderr)
         self.processes.append(process)
@@ -208,12 +236,15 @@ class Supervisor:
         if process.running():
             raise RuntimeError(f'{process.name} (pid {process.pid}) is still running')
         command = list(process.command if command is None else command)
-        popen = subprocess.Popen(command, env=self.env, stdout=process.stdout,
+        popen = subprocess.Popen(command, env=self._child_env(), stdout=process.stdout,
                                  stderr=process.stderr, start_new_session=True)
         fresh = ManagedProcess(process.name, popen, command, process.stdout, process.stderr,
                                process.respawns + 1)
         self.processes[self.processes.index(process)] = fresh
         return fresh
+
+    def _child_env(self) -> Dict[str, str]:
+        return {**self.env, SUPERVISOR_PID_ENV: str(os.getpid())}
 
     def find(self, name: str) -> ManagedProcess:
         for process in self.processes:

@@ -3,7 +3,7 @@
 
     .venv/bin/python scripts/soak.py [--minutes 30] [--rate-factor 4] [--interval-s 30]
                                      [--runs 30] [--domain-id 109] [--csv FILE]
-                                     [--tracemalloc-dir DIR]
+                                     [--tracemalloc-dir DIR] [-- GRAPH_ARG ...]
 
 The graph runs on simulated time (``--sim-time``, ``--rate-factor`` simulated seconds per
 wall second; x4 fills the advisor's 1800 s window after 7.5 wall minutes). Every
@@ -12,7 +12,9 @@ PIDs that ``graph`` prints, so only this soak's processes are looked at); a node
 processes (the advisor's prediction worker) are summed in a separate column, so the
 node's own growth is not hidden by a worker that comes and goes. At the end: per node the
 first, peak and last RSS, and the slope over the last third of the run (MB/min), with a
-verdict "levels off" when that slope is below ``--flat-mb-per-min``.
+verdict "levels off" when that slope is below ``--flat-mb-per-min``. Arguments after ``--`` go
+to ``graph`` as they are, e.g. ``-- --windows --design concept`` with ``--sea-state 4 --runs 50``
+for the chaos run's graph (without its recorder, alerts and faults).
 
 ``--tracemalloc-dir DIR`` runs launch_advisor under tracemalloc (via a sitecustomize on
 the children's PYTHONPATH: the node's code is untouched) and writes the top allocation

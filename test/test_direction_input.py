@@ -4,8 +4,9 @@ A sea from 300° true on a port davit's FPSO heading 0° comes from 60° relativ
 on the launch side: test_lee_live's case); turned to 30° it is beam-on (90°). The advisor,
 fed motion on a manual clock, takes the relative direction from ``fpso/heading`` and
 ``wave_direction``, says STALE naming a missing or old one (the advisory too: it rests on
-them), refuses and counts what it cannot use, and after a turn by more than ``direction_change_deg`` publishes STALE for the advisory
-(never a GO on the old relative direction) and judges it and the lee advice again.
+them), refuses and counts what it cannot use, and after a turn by more than
+``direction_change_deg`` publishes STALE for the advisory (never a GO on the old relative
+direction) and judges it and the lee advice again.
 """
 from __future__ import annotations
 
@@ -147,8 +148,10 @@ def test_missing_inputs_name_their_topic_and_the_advisory_is_stale_until_they_sp
     assert {a.level for k, a in fed.published if k == 'advisory'} == {Level.STALE}
     step, refused = fed.core.on_wave_direction(TrueDirections(NAN, NAN, NAN, fed.clock.now))
     assert refused == 'non_finite' and fed.core.counters()['wave_direction_refused_non_finite'] == 1
-    wave(fed, 300.0)   # both heard: 60 deg relative, predicted at the next check
+    predictions = fed.core.predictions
+    wave(fed, 300.0)   # both heard: 60 deg relative, predicted once, at the next check
     fed.run(fed.clock.now + 0.2)
+    assert fed.core.predictions == predictions + 1
     assert fed.core.advisor.launch_config.waves.direction_deg == pytest.approx(60.0)
     assert fed.last('advisory').level != Level.STALE, fed.last('advisory').reason
 
@@ -220,7 +223,22 @@ def test_graph_wires_the_advisor_to_the_topics_fpso_motion_publishes() -> None:
     args = cli.build_parser().parse_args(['graph', '--davits', 'port,starboard', '--wave-dir', '60'])
     params = graph_command._node_params(args)
     assert params['launch_advisor']['wave_direction_input'] == 'topic'
+    assert params['launch_dynamics']['wave_direction_input'] == 'topic'
     assert params['launch_advisor']['heading_input'] == 'topic'
     assert params['fpso_motion']['direction_deg'] == params['launch_advisor']['direction_deg'] == 60.0
     plain = graph_command._node_params(cli.build_parser().parse_args(['graph']))
     assert 'wave_direction_input' not in plain['launch_advisor']   # no lee advice asked: the default (none)
+
+
+def test_true_direction_parameters_are_made_relative_by_the_heading() -> None:
+    """fpso_motion's ``direction_reference: north``: a sea from 300° true, the swell from 0°, the
+    wind with the sea; on heading 0° a port davit sees the sea at 60°, turned to 30° beam-on."""
+    from rescue_craft_sim.live.sea_input import relative_to_bow
+    true = {'direction_deg': 300.0, 'swell_direction_deg': 0.0, 'wind_direction_deg': None, 'spreading_n': 4.0}
+    on_north = relative_to_bow(true, 0.0, 'port')
+    assert on_north['direction_deg'] == pytest.approx(60.0) and on_north['swell_direction_deg'] == pytest.approx(0.0)
+    assert on_north['wind_direction_deg'] is None and on_north['spreading_n'] == 4.0   # the rest untouched
+    turned = relative_to_bow(true, 30.0, 'port')
+    assert turned['direction_deg'] == pytest.approx(90.0) and turned['swell_direction_deg'] == pytest.approx(30.0)
+    assert relative_to_bow(true, 30.0, 'starboard')['direction_deg'] == pytest.approx(270.0)
+    assert true['direction_deg'] == 300.0   # a copy: the parameters are not changed

@@ -45,7 +45,9 @@ from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.advisory import Advisory, AdvisorSettings, LaunchAdvisor, load_advisor_settings
 from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec, schema_names
 from rescue_craft_sim.live.follow_up import FollowUpState, run_follow_up_job
-from rescue_craft_sim.live.direction_input import DirectionInput, TrueDirections, relative_waves, same_directions
+from rescue_craft_sim.live.direction_input import (HEADING_STALE_AFTER_S, HEADING_STALE_RANGE_S,
+                                                   WAVE_DIRECTION_STALE_AFTER_S, WAVE_DIRECTION_STALE_RANGE_S,
+                                                   DirectionInput, TrueDirections, relative_waves, same_directions)
 from rescue_craft_sim.live.lee_advice import (HEADING_INPUTS, LAUNCH_SIDE_ONLY, NO_HEADING_CONTROL,
                                               WAVE_DIRECTION_INPUTS, LeeAdviceState, LeeJob, LeePlan, lee_plan)
 from rescue_craft_sim.live.recovery_advisory import RecoveryAdvisoryState, RecoveryJob
@@ -82,15 +84,18 @@ class AdvisorNodeSettings:
                                 '(heading_deg) or topic (fpso/heading, the gyro: ship_sensors)')
     heading_deg: float = num(0.0, 'deg', 'the true heading held with heading_input: fixed', lo=0.0, hi=360.0,
                              hi_exclusive=True)
-    heading_stale_after_s: float = num(5.0, 's', 'the lee advice is STALE when fpso/heading is older '
-                                       '(heading_input: topic)', lo=0.1, hi=60.0)
+    heading_stale_after_s: float = num(HEADING_STALE_AFTER_S, 's', 'the lee advice (and with wave_direction_input: '
+                                       'topic the advisory) is STALE when fpso/heading is older (heading_input: '
+                                       'topic)', lo=HEADING_STALE_RANGE_S[0], hi=HEADING_STALE_RANGE_S[1])
     wave_direction_input: str = choice('none', WAVE_DIRECTION_INPUTS, 'the wave direction the lee advice is judged '
                                        'on: none (STALE: never a GO on the default direction), parameters (the '
                                        'direction parameters: a radar, a forecast or the crew set them) or topic '
                                        '(wave_direction, true, with the heading: the advisory follows it too)')
-    wave_direction_stale_after_s: float = num(180.0, 's', 'the lee advice is STALE when wave_direction is older '
-                                              "(wave_direction_input: topic; a wave radar's directional analysis "
-                                              'comes every minute or two: one missed)', lo=1.0, hi=3600.0)
+    wave_direction_stale_after_s: float = num(WAVE_DIRECTION_STALE_AFTER_S, 's', 'the lee advice and the advisory '
+                                              'are STALE when wave_direction is older (wave_direction_input: topic; '
+                                              "a wave radar's directional analysis comes every minute or two: one "
+                                              'missed)', lo=WAVE_DIRECTION_STALE_RANGE_S[0],
+                                              hi=WAVE_DIRECTION_STALE_RANGE_S[1])
     direction_change_deg: float = num(10.0, 'deg', 'a turn: the heading or a wave direction on the topics moved '
                                       'more than this re-derives the relative directions (advisory and lee advice '
                                       'judged again); under the 15 deg heading-advice step, over gyro jitter and a '

@@ -30,6 +30,12 @@ from typing import Any, Dict, Optional, Tuple
 from rescue_craft_sim.settings.topics import FPSO_HEADING, WAVE_DIRECTION
 from rescue_craft_sim.vessel.ship_frame import relative_direction_deg
 
+HEADING_STALE_AFTER_S, HEADING_STALE_RANGE_S = 5.0, (0.1, 60.0)
+"""A heading older than this (steady clock, s) is not used: a gyro speaks every second or faster.
+The advisor and launch_dynamics both take it (``heading_stale_after_s``)."""
+WAVE_DIRECTION_STALE_AFTER_S, WAVE_DIRECTION_STALE_RANGE_S = 180.0, (1.0, 3600.0)
+"""A wave direction older than this (s) is not used: a wave radar's directional analysis comes
+every minute or two, so one may be missed (``wave_direction_stale_after_s``)."""
 FUTURE_TOLERANCE_S = 1.0
 """A wave direction stamped further ahead of the receiver's clock is refused (clock trouble)."""
 REFUSAL_KINDS = ('non_finite', 'out_of_range', 'unstamped', 'future_stamp')

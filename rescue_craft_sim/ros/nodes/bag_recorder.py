@@ -53,7 +53,7 @@ from std_msgs.msg import String
 
 from rescue_craft_sim.bags.reader import BagError, BagWriter, Qos, qos_from_dict
 from rescue_craft_sim.bags.recording import (DEFAULT_EXCLUDE, PeriodicWork, RecordingCore, StartupSettle,
-                                             header_stamp_ns, subscription_choice)
+                                             subscription_choice)
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.live.message_fields import LAUNCH_SIDE_KEY, TWIST_FRAME_KEY
 from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES
@@ -69,8 +69,8 @@ SPIN_STEP_S = 0.02  # longest wait of one executor step: the periodic work runs 
 DRAIN_STEP_S, DRAIN_QUIET_S, DRAIN_MAX_S = 0.01, 0.3, 3.0  # after SIGINT / SIGTERM (graph escalates after 5 s)
 STARTUP_SETTLE_S = 1.0  # wall s of continuous readiness that end the start-up's fast discovery
 
-__all__ = ['DEFAULT_EXCLUDE', 'BagRecorderNode', 'RecorderExecutor', 'header_stamp_ns', 'main', 'offered_qos',
-           'starts_with_header', 'subscription_qos']
+__all__ = ['DEFAULT_EXCLUDE', 'BagRecorderNode', 'RecorderExecutor', 'main', 'offered_qos', 'starts_with_header',
+           'subscription_qos']
 
 
 def _duration_ns(duration: Any) -> int:

@@ -59,7 +59,9 @@ from rescue_craft_sim.ros.sea_parameters import (DIRECTION_PARAMETER_NAMES, DIRE
                                                  launch_side_parameter, sea_from_parameters)
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 from rescue_craft_sim.ros.ship_sensor_messages import true_directions
-from rescue_craft_sim.live.direction_input import DirectionInput
+from rescue_craft_sim.live.direction_input import (HEADING_STALE_AFTER_S, HEADING_STALE_RANGE_S,
+                                                   WAVE_DIRECTION_STALE_AFTER_S, WAVE_DIRECTION_STALE_RANGE_S,
+                                                   DirectionInput)
 from rescue_craft_sim.settings import topics
 from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
 
@@ -83,10 +85,12 @@ PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + (
               'relative to the bow; topic: the true directions of wave_direction made relative with '
               'fpso/heading at each start, as the advisor does (a launch is refused while one is missing '
               'or old)', one_of(('parameters', 'topic')), read_only=True),
-    ParamSpec('heading_stale_after_s', 5.0, 'wave_direction_input topic: fpso/heading older than this '
-              '(steady clock) is not used, s', in_range(0.1, 3600.0), read_only=True),
-    ParamSpec('wave_direction_stale_after_s', 180.0, 'wave_direction_input topic: wave_direction older than '
-              'this is not used, s', in_range(1.0, 86400.0), read_only=True),
+    ParamSpec('heading_stale_after_s', HEADING_STALE_AFTER_S, 'wave_direction_input topic: fpso/heading older '
+              'than this (steady clock) is not used, s (the advisor\'s limit)', in_range(*HEADING_STALE_RANGE_S),
+              read_only=True),
+    ParamSpec('wave_direction_stale_after_s', WAVE_DIRECTION_STALE_AFTER_S, 'wave_direction_input topic: '
+              'wave_direction older than this is not used, s (the advisor\'s limit)',
+              in_range(*WAVE_DIRECTION_STALE_RANGE_S), read_only=True),
     launch_side_parameter(),
 )
 LAUNCH_KEYS = {*DYNAMICS_LAUNCH_KEYS, *DIRECTION_PARAMETER_NAMES}

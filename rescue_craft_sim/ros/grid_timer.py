@@ -89,13 +89,16 @@ class GridTimer:
         self._callback()
         now_ns = self._now_ns()   # the callback took time: arm from the clock after it
         self._due_ns = grid_due_ns(grid_index(now_ns, self._period_s) + 1, self._period_s)
-        # Is rcl's next call on that grid point? (its own clock read comes after ours, so
-        # the estimate is early by the microseconds between the two.)
+        # Is rcl's next call on that grid point? rcl reads its clock somewhere between our two
+        # reads, so its next call lies in [before + remaining, after + remaining]: re-arm only
+        # when all of that is off the grid point (on a loaded machine this thread can be
+        # descheduled between the reads for longer than the tolerance: no evidence of drift).
         remaining_ns = self._timer.time_until_next_call()
+        after_ns = self._now_ns()
         if remaining_ns is None:   # cancelled
             return
-        next_call_ns = now_ns + remaining_ns
-        if not (self._due_ns - ALIGN_TOLERANCE_NS <= next_call_ns <= self._due_ns + ALIGN_TOLERANCE_NS):
+        earliest_ns, latest_ns = now_ns + remaining_ns, after_ns + remaining_ns
+        if latest_ns < self._due_ns - ALIGN_TOLERANCE_NS or earliest_ns > self._due_ns + ALIGN_TOLERANCE_NS:
             self._arm(now_ns)
 
     def _on_jump(self, jump: TimeJump) -> None:

@@ -22,7 +22,7 @@ from rescue_craft_sim.supervisor.chaos import (ACTIONS, CHAOS_NODES, MALFORMED, 
                                                check_bags, check_flat_memory, check_fresh_after_recovery,
                                                check_malformed_refused, check_no_go_on_old_motion,
                                                check_stale_on_motion_loss, evaluate, fault_schedule, format_table,
-                                               read_trace_lines)
+                                               motion_losses, read_trace_lines)
 
 
 def test_the_schedule_is_seeded_deals_what_it_must_first_and_keeps_a_quiet_end():
@@ -97,6 +97,21 @@ def test_the_checker_fails_a_late_stale_and_a_missing_fresh_advisory():
     assert not check_stale_on_motion_loss(stale_free).held
     missing = check_fresh_after_recovery(_clean_trace(fresh=False))
     assert not missing.held and 'no fresh advisory after its recovery' in missing.detail, missing
+
+
+def test_samples_still_on_their_way_at_the_kill_date_the_loss():
+    """The last samples the source sent may reach the probe after the kill's signal (a loaded
+    machine): the loss dates from the newest of them, not from the last one received before the
+    signal, which would charge the delivery to the advisor."""
+    trace = _clean_trace(stale_after_loss_s=1.9)
+    trace.faults[0].wall_s = 9.9   # the signal 0.1 s wall (0.4 s sim) before the last sample's arrival
+    (last_s, _wall, cause), = motion_losses(trace)
+    assert last_s == pytest.approx(39.98) and cause == 'kill fpso_motion'
+    assert check_stale_on_motion_loss(trace).held
+    # and a STALE that really came late still fails
+    late = _clean_trace(stale_after_loss_s=2.3)
+    late.faults[0].wall_s = 9.9
+    assert not check_stale_on_motion_loss(late).held
 
 
 def test_the_checker_fails_a_node_that_died_of_a_malformed_burst_and_a_burst_never_sent():

@@ -195,13 +195,19 @@ def check_no_go_on_old_motion(trace: Trace) -> Row:
 
 def motion_losses(trace: Trace) -> List[Tuple[float, float, str]]:
     """(last sample stamp sim, loss wall, cause) of each loss of the motion: a fault on
-    fpso_motion, or a gap in the motion stamps beyond the limit that no such fault explains."""
+    fpso_motion, or a gap in the motion stamps beyond the limit that no such fault explains.
+
+    A fault's last sample is the newest the source sent before the signal: samples already on
+    their way may reach the probe up to ``ARRIVAL_GRACE_WALL_S`` after it (a loaded machine
+    delivers late), and taking only those received before the signal would date the loss
+    early and charge the delivery to the advisor (a restarted source or a resumed one speaks
+    only after the graph's backoff or the stop, both longer than the grace)."""
     stamps, walls = trace.motion_stamp_s, trace.motion_wall_s
     losses: List[Tuple[float, float, str]] = []
     for fault in trace.faults:
         if fault.node != 'fpso_motion' or fault.action not in ACTIONS:
             continue
-        before = stamps[walls <= fault.wall_s]
+        before = stamps[walls <= fault.wall_s + ARRIVAL_GRACE_WALL_S]
         if len(before):
             losses.append((float(before.max()), fault.wall_s, f'{fault.action} fpso_motion'))
     order = np.argsort(stamps, kind='stable')

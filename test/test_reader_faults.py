@@ -20,7 +20,7 @@ from typing import Any, Callable, Dict, Optional
 
 import pytest
 
-pytest.importorskip('rclpy')
+rclpy = pytest.importorskip('rclpy')
 
 from console_process import Console  # noqa: E402
 from diagnostic_msgs.msg import DiagnosticStatus, KeyValue  # noqa: E402
@@ -161,7 +161,14 @@ def test_a_second_advisory_publisher_makes_every_reader_stale_until_one_is_left(
         wait(graph, lambda: 'ADVISORY GO' in graph.log('graph_driver'), 30.0, 'the driver to print GO', beats)
         console.wait_for('LAUNCH ADVISORY: GO', 30.0)
 
-        second = graph.node.create_publisher(DiagnosticStatus, 'advisory', CONTRACT_QOS)
+        # The second writer is a participant of its own, as a stale copy of the advisor would be:
+        # Fast DDS counts two AUTOMATIC-liveliness writers of one participant as one liveliness
+        # entry, and removing one of them once left the reader at alive_count 0 (the console then
+        # showed "liveliness lost" while the first kept publishing).
+        other = rclpy.Context()
+        rclpy.init(context=other, domain_id=graph.domain_id)
+        other_node = rclpy.create_node('second_advisor', context=other)
+        second = other_node.create_publisher(DiagnosticStatus, 'advisory', CONTRACT_QOS)
         flip = {'n': 0}
 
         def alternate() -> DiagnosticStatus:   # GO and STALE in turn, as a stale copy of the advisor would
@@ -181,8 +188,9 @@ def test_a_second_advisory_publisher_makes_every_reader_stale_until_one_is_left(
         assert samples == ['STALE'] * 12, samples
         assert 'GO' not in console.levels_after(two_at), console.text()
 
-        graph.node.destroy_publisher(second)
         del beats.sources[second]
+        other_node.destroy_node()
+        rclpy.shutdown(context=other)
         removed_at = time.monotonic()
         wait(graph, lambda: display.shown()[0] == 'GO', 20.0, 'GO once one publisher is left', beats)
         console.wait_for('LAUNCH ADVISORY: GO', 20.0, after=removed_at)

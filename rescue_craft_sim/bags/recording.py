@@ -11,7 +11,13 @@ hands it every raw message. Here:
   chooses it (:func:`subscription_choice`); a type the bag cannot hold is refused, once;
 - :meth:`RecordingCore.record`: one raw CDR message into the bag, stamped with the receive
   time; for a message that begins with a ``std_msgs/Header``, its header stamp (what the
-  recorder reports as its progress under sim time, ``ros/sim_progress.py``);
+  recorder reports as its progress under sim time, ``ros/sim_progress.py``). Under sim time
+  a message that arrives before the recorder's first ``/clock`` (its ROS time still reads 0)
+  is held and written, in arrival order, stamped with the first clock reading that follows:
+  the earliest time it can be given (a replay's first messages can be taken before the
+  clock's, and a bag time of 0 would put them 1.7e9 s before the rest under wall-clock
+  stamps, or seconds before the replay's start); :meth:`RecordingCore.close` writes what is
+  still held, stamped 0, when no clock ever came;
 - :class:`StartupSettle`: the start-up's fast discovery lasts until the recording has been
   ready (every recorded topic matched) for ``settle_s`` of wall time and, under sim time, the
   clock has moved since (``ros/recorder_ready.py`` says why the graph waits for it);
@@ -79,6 +85,8 @@ class RecordingCore:
     skipped: Dict[str, str] = field(default_factory=dict)   # topic -> why it is not recorded
     stamped: Set[str] = field(default_factory=set)          # topics whose messages begin with a Header
     received: int = 0
+    sim_time: bool = False                                   # the receive times are the node's /clock
+    held: List[Tuple[str, bytes]] = field(default_factory=list)   # received before the first /clock
 
     def wants(self, topic: str) -> bool:
         """Whether a discovered ``topic`` is to be subscribed now."""
@@ -109,10 +117,31 @@ class RecordingCore:
         return sorted(self.wanted - set(self.recording) - set(self.skipped))
 
     def record(self, topic: str, receive_ns: int, data: bytes) -> Optional[int]:
-        """Write one raw message; its header stamp (ns) when its type begins with a Header."""
+        """Write one raw message (or hold it: under sim time before the first /clock); its
+        header stamp (ns) when its type begins with a Header."""
         self.received += 1
-        self.writer.write(topic, receive_ns, data)
+        if self.sim_time and receive_ns <= 0:
+            self.held.append((topic, data))
+        else:
+            self._write_held(receive_ns)
+            self.writer.write(topic, receive_ns, data)
         return header_stamp_ns(data) if topic in self.stamped else None
+
+    def _write_held(self, receive_ns: int) -> None:
+        held, self.held = self.held, []
+        for topic, data in held:
+            self.writer.write(topic, receive_ns, data)
+
+    def clock_started(self, now_ns: int) -> None:
+        """The clock reads ``now_ns``: what was held before it is written now (the node calls
+        this between steps, so a held message does not wait for the next one)."""
+        if self.held and now_ns > 0:
+            self._write_held(now_ns)
+
+    def close(self) -> None:
+        """Write what is still held (stamped 0: no clock ever came) and close the bag."""
+        self._write_held(0)
+        self.writer.close()
 
 
 @dataclass

@@ -133,7 +133,8 @@ class BagRecorderNode(Node):
         self._ready_pub = self.create_publisher(String, '~/ready', qos.LATCHED)
         self.core = RecordingCore(self._writer, wanted={self._absolute(t) for t in topics if t},
                                   exclude={self._absolute(t) for t in exclude if t},
-                                  own={self._ready_pub.topic_name})
+                                  own={self._ready_pub.topic_name},
+                                  sim_time=bool(self.get_parameter('use_sim_time').value))
         self._topic_subscriptions: Dict[str, Any] = {}
         # Under sim time the recorder holds the graph's clock too (ros/sim_progress.py):
         # its progress is the newest header stamp it has written.
@@ -228,6 +229,7 @@ class BagRecorderNode(Node):
 
     def _checkpoint(self) -> None:
         if self._writer is not None:
+            self.core.clock_started(self.get_clock().now().nanoseconds)
             self._writer.checkpoint()
             # the SIGKILL test reads these lines: a logged count is on disk
             self.get_logger().debug(f'checkpoint: {self._writer.message_count} messages')
@@ -246,7 +248,7 @@ class BagRecorderNode(Node):
         """Close the bag (run_node calls this on SIGINT / SIGTERM / Ctrl-C)."""
         writer, self._writer = self._writer, None
         if writer is not None:
-            writer.close()
+            self.core.close()
             self.get_logger().info(f'closed {writer.path}: {writer.message_count} messages')
 
 

@@ -60,7 +60,8 @@ from rescue_craft_sim.bags.verify import verify_bag  # noqa: E402
 from rescue_craft_sim.decision.levels import Level  # noqa: E402
 from rescue_craft_sim.nmea.sentences import format_number, format_sentence  # noqa: E402
 from rescue_craft_sim.supervisor.chaos import (ACTIONS, CHAOS_NODES, MALFORMED, Fault, FaultRecord, Row,  # noqa: E402
-                                               Trace, evaluate, fault_schedule, format_table, read_trace_lines)
+                                               Trace, evaluate, fault_schedule, format_table, read_trace_lines,
+                                               settled)
 from rescue_craft_sim.supervisor.graph import ManagedProcess, Supervisor, graph_environment, node_command  # noqa: E402
 from rescue_craft_sim.supervisor.procfs import children_of, rss_mb, sessions  # noqa: E402
 from rescue_craft_sim.settings.node_names import GRAPH_NODES  # noqa: E402
@@ -75,6 +76,7 @@ START_TIMEOUT_S = 600.0      # the graph's start-up, kernels compiled on an empt
 DISPLAY = 'bridge_display'
 SENSORS = 'ship_sensors'
 SIDE_NODES = (DISPLAY, SENSORS)   # started and restarted by this script, not by the graph
+SETTLE_CHECK_PERIOD_S = 1.0   # wall s between the --end-when-settled checks of the trace so far
 DISPLAY_RESTART_S = 2.0      # as the graph's first respawn backoff (the display and ship_sensors)
 HEADING_PERIOD_S = 0.05      # the fed gyro's and MRU's rate: 20 Hz (the MRU is silent after 0.5 s)
 MALFORMED_SETTLE_S = 3.0     # a malformed burst counts as over this long after it was asked for
@@ -262,7 +264,7 @@ class ChaosRun:
     # ------------------------------------------------------------------------- the run
     def run(self) -> bool:
         """Deal the faults for ``--duration`` wall s; False if the graph or the probe ended early."""
-        next_rss = time.monotonic()
+        next_rss = next_settle_check = time.monotonic()
         end = self.start_wall + self.args.duration
         while time.monotonic() < end:
             now = time.monotonic()
@@ -284,6 +286,13 @@ class ChaosRun:
             if now >= next_rss:
                 next_rss = now + self.args.rss_interval
                 self._sample_rss(pids, now)
+            if self.args.end_when_settled and not (self.todo or self.stopped or self.pending) \
+                    and now >= next_settle_check:
+                next_settle_check = now + SETTLE_CHECK_PERIOD_S
+                if settled(self.trace(verify_bags=False), now):
+                    self._say(now, 'settled: every fault recovered with a fresh advisory after it; the quiet '
+                                   'end ends here')
+                    return True
             time.sleep(0.05)
         return True
 
@@ -395,11 +404,11 @@ class ChaosRun:
         for log in self._logs:
             log.close()
 
-    def trace(self) -> Trace:
+    def trace(self, verify_bags: bool = True) -> Trace:
         with open(self.trace_path, encoding='utf-8') as handle:
             stamps, walls, advisories, clock, self.links, malformed_seen = read_trace_lines(handle)
         bags = {}
-        for folder in sorted(p for p in self.workdir.glob('bag*') if p.is_dir()):
+        for folder in sorted(p for p in self.workdir.glob('bag*') if p.is_dir() and verify_bags):
             report = verify_bag(folder)
             bags[str(folder)] = (report.ok, report.summary())
         _pids, restarted = self.output.snapshot()
@@ -449,6 +458,9 @@ def _parser() -> argparse.ArgumentParser:
     parser.add_argument('--quiet-end', type=float, default=None,
                         help='wall s at the end without faults, to see the last recovery (default: '
                              '--period-min, at least 40)')
+    parser.add_argument('--end-when-settled', action='store_true',
+                        help='end the quiet end as soon as every fault has recovered with a fresh advisory '
+                             'after it and each malformed burst\'s quiet time is over (the short test run)')
     parser.add_argument('--rss-interval', type=float, default=5.0, help='wall s between RSS samples (5)')
     parser.add_argument('--must', action='append', default=[], metavar='NODE:ACTION',
                         help='faults dealt first, e.g. motion:kill recorder:kill motion:malformed (repeatable)')

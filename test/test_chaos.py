@@ -22,7 +22,7 @@ from rescue_craft_sim.supervisor.chaos import (ACTIONS, CHAOS_NODES, MALFORMED, 
                                                check_bags, check_flat_memory, check_fresh_after_recovery,
                                                check_malformed_refused, check_no_go_on_old_motion,
                                                check_stale_on_motion_loss, evaluate, fault_schedule, format_table,
-                                               motion_losses, read_trace_lines)
+                                               motion_losses, read_trace_lines, settled)
 
 
 def test_the_schedule_is_seeded_deals_what_it_must_first_and_keeps_a_quiet_end():
@@ -112,6 +112,15 @@ def test_samples_still_on_their_way_at_the_kill_date_the_loss():
     late = _clean_trace(stale_after_loss_s=2.3)
     late.faults[0].wall_s = 9.9
     assert not check_stale_on_motion_loss(late).held
+
+
+def test_a_run_is_settled_once_every_recovery_has_its_fresh_advisory_and_the_bursts_are_quiet():
+    assert settled(_clean_trace(), now_wall_s=30.0)
+    assert not settled(_clean_trace(), now_wall_s=25.0)          # the burst at 16 s is quiet from 26 s
+    assert not settled(_clean_trace(fresh=False), now_wall_s=30.0)
+    unrecovered = _clean_trace()
+    unrecovered.faults[0].recovered_wall_s = math.nan
+    assert not settled(unrecovered, now_wall_s=30.0)
 
 
 def test_the_checker_fails_a_node_that_died_of_a_malformed_burst_and_a_burst_never_sent():

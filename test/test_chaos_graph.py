@@ -5,10 +5,11 @@ source, judged by the outside probe's trace (scripts/chaos.py --core, supervisor
 where GO is the normal advisory; 25 runs a prediction, one every 10 s) and the chaos probe.
 Once the first advisory is out, in the seed's order about 8.5 s of wall time apart: a SIGKILL
 of fpso_motion (the graph restarts it), a SIGSTOP of it for 7.4 s, then SIGCONT, and a burst
-of malformed FPSO motion (non-finite values from a second publisher); then 60 s
+of malformed FPSO motion (non-finite values from a second publisher); then up to 60 s
 without faults, so that the last recovery is seen too on a loaded machine (on a fresh clone,
 kernels compiling beside it, the fresh advisories came up to 37 s after their recoveries, and
-a 30 s quiet end did not see the last one). The rows
+a 30 s quiet end did not see the last one); the run ends as soon as every recovery has had
+its fresh advisory and the burst's quiet time is over (``--end-when-settled``). The rows
 that must hold, each exercised:
 
 - no GO (or CAUTION) sent while the newest motion sample was more than 2 s old (sim);
@@ -41,7 +42,8 @@ JUDGED = ('no GO on motion older than', 'STALE within', 'malformed motion brings
 def test_three_motion_faults_in_a_row_keep_the_fail_safe_invariants(tmp_path):
     workdir, report = tmp_path / 'chaos', tmp_path / 'chaos.json'
     command = [sys.executable, str(REPO / 'scripts' / 'chaos.py'), '--core', '--duration', '86',
-               '--period-min', '8', '--period-max', '9', '--quiet-end', '60', '--rate-factor', '2', '--runs', '25',
+               '--period-min', '8', '--period-max', '9', '--quiet-end', '60', '--end-when-settled',
+               '--rate-factor', '2', '--runs', '25',
                '--seed', '3', '--must', 'motion:malformed', '--must', 'motion:kill', '--must', 'motion:stop',
                '--node-param', 'launch_advisor:period_s:=10.0', '--domain-id', str(DOMAIN_ID),
                '--workdir', str(workdir), '--json', str(report)]

@@ -62,28 +62,32 @@ def test_asked_topics_are_missing_until_subscribed_and_stamped_messages_give_the
         assert [(m.topic, m.timestamp_ns) for m in reader.messages()] == [('/a', 5)]
 
 
-def test_under_sim_time_messages_before_the_first_clock_are_held_and_dated_by_it(tmp_path):
-    """A replay's first message can be taken before its first /clock: ROS time still reads 0.
-    Held, then written in arrival order with the first clock reading (a message, or the
-    checkpoint's ``clock_started``); under wall time a 0 is a time like any other."""
+def test_under_sim_time_messages_before_the_first_clock_are_held_and_dated(tmp_path):
+    """A replay's first messages can be taken before its first /clock: ROS time still reads 0.
+    Held until the clock speaks (a message, or the checkpoint's ``clock_started``), then
+    written in arrival order: a stamped one at its header stamp (capped at the first clock
+    reading), an unstamped one at the earliest such time. Under wall time a 0 is a time."""
     core = RecordingCore(BagWriter(tmp_path / 'sim'), sim_time=True)
     core.add('/a', 'geometry_msgs/msg/AccelStamped', [SENSOR], stamped=True)
     core.add('/s', 'diagnostic_msgs/msg/DiagnosticStatus', [LATCHED], stamped=False)
-    status = bytes(jazzy_typestore().serialize_cdr(jazzy_typestore().types['diagnostic_msgs/msg/DiagnosticStatus'](
+    types = jazzy_typestore().types
+    status = bytes(jazzy_typestore().serialize_cdr(types['diagnostic_msgs/msg/DiagnosticStatus'](
         level=0, name='n', message='latched', hardware_id='', values=[]), 'diagnostic_msgs/msg/DiagnosticStatus'))
     assert core.record('/s', 0, status) is None
     assert core.record('/a', 0, accel_cdr(5, 0)) == 5_000_000_000   # progress is the header's, held or not
+    assert core.record('/a', 0, accel_cdr(9, 0)) == 9_000_000_000   # stamped after the clock reading below
     core.clock_started(0)                                            # still no clock: still held
-    assert len(core.held) == 2 and core.writer.message_count == 0
+    assert len(core.held) == 3 and core.writer.message_count == 0
+    assert core.held_stamp_ns(5_100_000_000) == [5_000_000_000, 5_000_000_000, 5_100_000_000]
     core.record('/a', 5_100_000_000, accel_cdr(5, 100_000_000))
     core.record('/a', 0, accel_cdr(5, 200_000_000))                   # a later 0 (no clock again) is held too
     core.clock_started(5_300_000_000)
-    core.record('/a', 0, accel_cdr(5, 400_000_000))
-    core.close()                                                      # the clock never came back: stamped 0
+    core.record('/s', 0, status)                                      # and the clock never comes back:
+    core.close()                                                      # no header, no clock: 0
     with open_bag(tmp_path / 'sim') as reader:
         written = sorted((m.topic, m.timestamp_ns) for m in reader.messages())
-    assert written == sorted([('/s', 5_100_000_000), ('/a', 5_100_000_000), ('/a', 5_100_000_000),
-                              ('/a', 5_300_000_000), ('/a', 0)]), written
+    assert written == sorted([('/s', 5_000_000_000), ('/a', 5_000_000_000), ('/a', 5_100_000_000),
+                              ('/a', 5_100_000_000), ('/a', 5_200_000_000), ('/s', 0)]), written
     wall = RecordingCore(BagWriter(tmp_path / 'wall'))
     wall.add('/a', 'geometry_msgs/msg/AccelStamped', [SENSOR], stamped=True)
     wall.record('/a', 0, accel_cdr(1, 0))

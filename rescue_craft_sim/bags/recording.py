@@ -12,12 +12,14 @@ hands it every raw message. Here:
 - :meth:`RecordingCore.record`: one raw CDR message into the bag, stamped with the receive
   time; for a message that begins with a ``std_msgs/Header``, its header stamp (what the
   recorder reports as its progress under sim time, ``ros/sim_progress.py``). Under sim time
-  a message that arrives before the recorder's first ``/clock`` (its ROS time still reads 0)
-  is held and written, in arrival order, stamped with the first clock reading that follows:
-  the earliest time it can be given (a replay's first messages can be taken before the
-  clock's, and a bag time of 0 would put them 1.7e9 s before the rest under wall-clock
-  stamps, or seconds before the replay's start); :meth:`RecordingCore.close` writes what is
-  still held, stamped 0, when no clock ever came;
+  a message that arrives before the recorder's first ``/clock`` (its ROS time still reads 0;
+  a replay's first messages can overtake its first clock) is held until the clock speaks,
+  then written in arrival order (:meth:`RecordingCore.held_stamp_ns` dates it: its own
+  header stamp, which a sender under the same clock wrote before it was received, capped
+  at the first clock reading; an unstamped one the earliest such time, the session's start
+  as far as the recorder can tell). A bag time of 0 put a replay's first sample 5 s before
+  its time, and the first clock reading alone put a replay's first samples after the first
+  advisory made on them, so a harness replaying the bag lacked them;
 - :class:`StartupSettle`: the start-up's fast discovery lasts until the recording has been
   ready (every recorded topic matched) for ``settle_s`` of wall time and, under sim time, the
   clock has moved since (``ros/recorder_ready.py`` says why the graph waits for it);
@@ -86,7 +88,8 @@ class RecordingCore:
     stamped: Set[str] = field(default_factory=set)          # topics whose messages begin with a Header
     received: int = 0
     sim_time: bool = False                                   # the receive times are the node's /clock
-    held: List[Tuple[str, bytes]] = field(default_factory=list)   # received before the first /clock
+    held: List[Tuple[str, bytes, Optional[int]]] = field(default_factory=list)
+    """(topic, data, header stamp ns) received before the first /clock, in arrival order."""
 
     def wants(self, topic: str) -> bool:
         """Whether a discovered ``topic`` is to be subscribed now."""
@@ -120,27 +123,40 @@ class RecordingCore:
         """Write one raw message (or hold it: under sim time before the first /clock); its
         header stamp (ns) when its type begins with a Header."""
         self.received += 1
+        stamp_ns = header_stamp_ns(data) if topic in self.stamped else None
         if self.sim_time and receive_ns <= 0:
-            self.held.append((topic, data))
+            self.held.append((topic, data, stamp_ns))
         else:
-            self._write_held(receive_ns)
+            self.clock_started(receive_ns)
             self.writer.write(topic, receive_ns, data)
-        return header_stamp_ns(data) if topic in self.stamped else None
+        return stamp_ns
 
-    def _write_held(self, receive_ns: int) -> None:
+    def held_stamp_ns(self, clock_ns: Optional[int]) -> List[int]:
+        """The bag times of the held messages, given the first clock reading (None: none came):
+        a stamped one its header stamp (at most ``clock_ns``); an unstamped one the earliest
+        of those and ``clock_ns`` (0 when there is neither)."""
+        own = [None if stamp is None or stamp <= 0 else (stamp if clock_ns is None else min(stamp, clock_ns))
+               for _topic, _data, stamp in self.held]
+        known = [t for t in own if t is not None] + ([clock_ns] if clock_ns is not None else [])
+        earliest = min(known) if known else 0
+        return [earliest if t is None else t for t in own]
+
+    def _write_held(self, clock_ns: Optional[int]) -> None:
+        stamps = self.held_stamp_ns(clock_ns)
         held, self.held = self.held, []
-        for topic, data in held:
-            self.writer.write(topic, receive_ns, data)
+        for (topic, data, _stamp), bag_ns in zip(held, stamps):
+            self.writer.write(topic, bag_ns, data)
 
     def clock_started(self, now_ns: int) -> None:
         """The clock reads ``now_ns``: what was held before it is written now (the node calls
-        this between steps, so a held message does not wait for the next one)."""
+        this between steps too, so a held message does not wait for the next one)."""
         if self.held and now_ns > 0:
             self._write_held(now_ns)
 
     def close(self) -> None:
-        """Write what is still held (stamped 0: no clock ever came) and close the bag."""
-        self._write_held(0)
+        """Write what is still held (no clock ever came: header stamps, else 0) and close the bag."""
+        if self.held:
+            self._write_held(None)
         self.writer.close()
 
 

@@ -329,6 +329,18 @@ def check_malformed_refused(trace: Trace) -> Row:
                detail if bursts else detail + ': not exercised')
 
 
+def settled(trace: Trace, now_wall_s: float) -> bool:
+    """Whether waiting longer can change no row but memory: every fault recovered, a fresh
+    advisory seen after each recovery, and each malformed burst's :data:`MALFORMED_QUIET_S`
+    over (a run may then end its quiet end early)."""
+    if not trace.faults or any(not math.isfinite(f.recovered_wall_s) for f in trace.faults):
+        return False
+    bursts = [f for f in trace.faults if (f.node, f.action) == MALFORMED]
+    if any(now_wall_s - f.wall_s < MALFORMED_QUIET_S for f in bursts):
+        return False
+    return check_fresh_after_recovery(trace).held
+
+
 def evaluate(trace: Trace, start_wall_s: float) -> List[Row]:
     return [check_no_go_on_old_motion(trace), check_stale_on_motion_loss(trace), check_fresh_after_recovery(trace),
             check_bags(trace), check_malformed_refused(trace), check_flat_memory(trace, start_wall_s)]

@@ -10,7 +10,9 @@ blanked and each window as one item (its figures rest on the moment its search r
 node's search timer has a phase of its own, up to one 2 s period off) up to the first
 window, the final STALE, the keys and source
 of the first window, and the times: the first window within one search period before and
-one period plus 15 s of search (a worker on a loaded machine) after the core's; the STALE
+one period plus 15 s of search (a worker on a loaded machine) after the core's (a search
+that outlasts the time to its own best start gives STALE, "best start has passed", not that
+window: the node's first outcome may be that); the STALE
 of the stopped radar within 1 s (a 0.5 s check period on the node's own phase, plus
 delivery and executor latency). Between the first window and the last STALE a window may
 age past its best start before the next is out, as the searches' moments fall.
@@ -118,10 +120,15 @@ def test_the_node_and_its_core_publish_the_same_launch_window_messages_for_one_t
     # the rules: STALE while the history fills (the scans it lacks), a window, STALE once the radar stops
     assert any('not enough radar scans' in k[1] for k in kinds) and ('window', '') in kinds, kinds
     assert kinds[-1][0] == 'STALE' and kinds.index(('window', '')) < len(kinds) - 1, kinds
-    # message for message until the first window; then a window may age past its best start
-    # before the next is out (which one is out rests on when each search ran); the same STALE last
-    until_window = kinds[:kinds.index(('window', '')) + 1]
-    assert [item[1:3] for item in node][:len(until_window)] == until_window, ([i[1:3] for i in node], kinds)
+    # message for message until the first search's outcome: a window, or (the node's search
+    # took longer than the time to its best start, as on a loaded machine) STALE because that
+    # best start has passed, never a window already past; then a window may age past its best
+    # start before the next is out (which one is out rests on when each search ran); the same
+    # STALE last
+    node_kinds = [item[1:3] for item in node]
+    first_search = next(i for i, k in enumerate(node_kinds) if k == ('window', '') or 'has passed' in k[1])
+    until_window = kinds[:kinds.index(('window', ''))]
+    assert node_kinds[:first_search] == until_window, (node_kinds, kinds)
     assert node[-1][1:3] == core[-1][1:3] and 'radar input' in core[-1][2], (node[-3:], core[-3:])
     first_core = next(item for item in core if item[1] == 'window')
     first_node = next(item for item in node if item[1] == 'window')

@@ -8,3 +8,8 @@ range_m: 1500.0           # outer range R (MODEL.md §11)
 r_min_m: 200.0            # inner range: the near field is shadowed by the hull (MODEL.md §11)
 spacing_m: 7.5            # range-cell spacing; Nyquist k <= pi/spacing (about 2.03 rad/s in deep water)
 noise_fraction: 0.10      # additive white noise std as a fraction of the elevation std (MODEL.md §11)
+# The polar scan (MODEL.md §12.6): the same ranges on every azimuth of a sector.
+scan: auto                   # line (v4), polar, or auto: the line for a long-crested sea from one direction, else polar
+sector_half_width_deg: 60.0  # polar sector ±60 deg about its centre (MODEL.md §12.6); 180: the full circle
+azimuth_step_deg: 2.0        # azimuth spacing, deg (MODEL.md §12.6)
+sector_centre_deg: null      # sector centre, deg from the bow; null: the dominant wave system's mean direction (MODEL.md §12.6)

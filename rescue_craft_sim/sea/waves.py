@@ -406,6 +406,22 @@ def _band(sea: SeaState, settings: WaveSettings, cumulative: Optional[np.ndarray
     return min(low, needed_low), max(high, needed_high)
 
 
+def energetic_band_rad_s(sea: SeaState, settings: Optional[WaveSettings] = None,
+                        tail_fraction: float = 1e-3) -> Tuple[float, float]:
+    """The band of the sea running (every system's spectrum summed) outside which lies
+    ``tail_fraction`` of its variance at each end, rad/s (a regular wave: its frequency)."""
+    systems = [s for s in sea_systems(sea, settings or WaveSettings()) if s.hs_m > 0.0]
+    if not systems:
+        return math.nan, math.nan
+    if any(s.sea.spectrum == 'regular' for s in systems):
+        omegas = [s.sea.omega_peak_rad_s for s in systems]
+        return min(omegas), max(omegas)
+    cumulative = sum(_cumulative_m0(s.sea) for s in systems)
+    share = cumulative / cumulative[-1]
+    return (float(np.interp(tail_fraction, share, _INTEGRATION_OMEGA)),
+            float(np.interp(1.0 - tail_fraction, share, _INTEGRATION_OMEGA)))
+
+
 def realise_waves(sea: SeaState, seed: int, settings: Optional[WaveSettings] = None) -> WaveField:
     """The seeded random-phase realisation of ``sea`` and the settings' swell (MODEL.md §12.2):
     each system's components (:func:`realise_system`), concatenated, wind sea first."""

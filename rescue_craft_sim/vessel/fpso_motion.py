@@ -171,6 +171,12 @@ class FpsoResponse:
         self._coef = np.stack([six[1] + x_d * six[5], six[2] - x_d * six[4], six[3]])
         self._fore_aft = six[0] + b_z * six[4] - b_y * six[5]
 
+    @property
+    def planar_coefficients(self) -> np.ndarray:
+        """(3, N) complex: each component's sway, heave and roll (the planar model's inputs) per
+        unit of the wave at the CoG times its complex amplitude."""
+        return self._coef
+
     def motion(self, t_s: np.ndarray) -> RigidMotion:
         """Sway, heave, roll and their exact first and second time derivatives at ``t_s``."""
         t = np.atleast_1d(np.asarray(t_s, dtype=float))

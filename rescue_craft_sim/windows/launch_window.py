@@ -60,6 +60,7 @@ from rescue_craft_sim.windows.wave_prediction import (MAX_FIT_POINTS, SCAN_REJEC
 from rescue_craft_sim.sea.waves import WaveField, WaveSettings, realise_waves
 from rescue_craft_sim.craft.timed_entry import earliest_entry_s, hold_height_m
 from rescue_craft_sim.sea.wave_radar import RadarSettings
+from rescue_craft_sim.windows.directional_fit import uncovered_components
 
 if TYPE_CHECKING:   # annotations only: no import at run time
     from rescue_craft_sim.craft.parameters import LaunchConfig
@@ -158,7 +159,7 @@ class RadarForecast:
                 f'is too short or too near')
         all_known = self.forecast.perfect or bool(
             known.omega_rad_s.size and low <= self.forecast.omega_band_rad_s[0] + 1e-9
-            and high >= self.forecast.omega_band_rad_s[1] - 1e-9)
+            and high >= self.forecast.omega_band_rad_s[1] - 1e-9 and not self.forecast.unpredictable)
         if seed is None:
             field_abs = known
         else:
@@ -172,9 +173,11 @@ class RadarForecast:
             else:
                 statistical = realise_waves(self.sea, int(seed), self.wave_settings)
                 outside = (statistical.omega_rad_s < low) | (statistical.omega_rad_s > high)
+                if self.forecast.sector_deg is not None:   # a polar fit: by direction too (MODEL.md §12.6)
+                    outside |= uncovered_components(self.forecast, statistical, self.sea, self.wave_settings)
                 field_abs = combine_fields([perturbed, select_components(statistical, outside)])
         waves = shifted_field(field_abs, shift_s)
-        return FpsoResponse(waves, self.rao).motion(grid_s), waves, all_known
+        return FpsoResponse(waves, self.rao, self.geometry).motion(grid_s), waves, all_known
 
 
 class MotionForecast:

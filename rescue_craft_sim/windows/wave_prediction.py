@@ -40,14 +40,19 @@ from typing import Any, Dict, Optional, Sequence, Tuple, TypedDict, cast
 
 import numpy as np
 
-from rescue_craft_sim.settings.config_io import load_settings, ParameterError, num
+from rescue_craft_sim.settings.config_io import choice, integer, load_settings, ParameterError, num
 from rescue_craft_sim.settings.freshness import future_stamp_problem
-from rescue_craft_sim.vessel.fpso_motion import FpsoGeometry, FpsoResponse, body_point_kinematics
+from rescue_craft_sim.vessel.fpso_motion import AnyRao, FpsoGeometry, FpsoResponse, body_point_kinematics
 from rescue_craft_sim.vessel.rao import RaoTable
 from rescue_craft_sim.sea.wave_radar import RadarScan, RadarSettings
 from rescue_craft_sim.sea.waves import GRAVITY_M_S2, WaveField, WaveSettings
 
 QUANTITIES = ('wave', 'sway', 'heave', 'roll', 'nock')
+FITS = ('directional', 'long-crested')
+MAX_FIT_POINTS = 50_000
+"""Bound on the points (cells over the scans) one fit uses: its design matrix holds points x 2
+x components (~230) float64, 180 MB at the bound; the shipped radar's 120 s hold 8 526. A
+planner holds at most twice as many (older scans are let go)."""
 
 
 @dataclass(frozen=True)
@@ -58,6 +63,15 @@ class PredictionSettings:
     omega_step_rad_s: float = num(0.01, 'rad/s', 'assumption', lo=1e-4, hi=0.5)
     regularisation: float = num(1e-3, '-', 'assumption: λ / mean diag(AᵀA)', lo=0.0, hi=1.0)
     zone_variance_fraction: float = num(0.90, '-', 'MODEL.md §11', lo=0.5, hi=0.999)
+    # the directional fit of polar scans (MODEL.md §12.6; directional_fit.py)
+    fit: str = choice('directional', FITS, 'MODEL.md §12.6: of polar scans, the (frequency x direction) '
+                      'fit, or v4\'s long-crested fit of the ray along the sector\'s centre')
+    direction_step_deg: float = num(10.0, 'deg', 'MODEL.md §12.6 (directions every ~10 deg across the '
+                                    'spreading)', lo=1.0, hi=90.0)
+    directional_omega_step_rad_s: float = num(0.025, 'rad/s', 'assumption: the budget of MODEL.md §11 '
+                                              '(docs/launch_windows.md §9)', lo=1e-3, hi=0.5)
+    fit_points: int = integer(6000, 'assumption: polar cells drawn per fit, the budget of MODEL.md §11 '
+                              '(docs/launch_windows.md §9)', lo=100, hi=MAX_FIT_POINTS)
 
 
 def load_prediction_settings(path: Optional[Path | str] = None,
@@ -94,29 +108,35 @@ def shifted_field(waves: WaveField, shift_s: float) -> WaveField:
     """The field seen ``shift_s`` later: evaluated at t it gives ``waves`` at t + shift_s."""
     return WaveField(waves.omega_rad_s, waves.wavenumber_rad_m, waves.amplitude_m,
                      np.mod(waves.phase_rad + waves.omega_rad_s * shift_s, 2.0 * math.pi),
-                     waves.bin_width_rad_s)
+                     waves.bin_width_rad_s, waves.direction_deg)
 
 
 def combine_fields(parts: Sequence[WaveField]) -> WaveField:
-    """One field holding every component of ``parts`` (bin width of the first)."""
+    """One field holding every component of ``parts`` (bin width of the first; directions kept,
+    a part without them is from 90°)."""
     parts = [p for p in parts if p.omega_rad_s.size]
     if not parts:
         return WaveField(np.zeros(0), np.zeros(0), np.zeros(0), np.zeros(0), 0.0)
+    directions = None if all(p.direction_deg is None for p in parts) else np.concatenate(
+        [np.full(p.omega_rad_s.size, 90.0) if p.direction_deg is None else p.direction_deg for p in parts])
     return WaveField(np.concatenate([p.omega_rad_s for p in parts]),
                      np.concatenate([p.wavenumber_rad_m for p in parts]),
                      np.concatenate([p.amplitude_m for p in parts]),
                      np.concatenate([p.phase_rad for p in parts]),
-                     parts[0].bin_width_rad_s)
+                     parts[0].bin_width_rad_s, directions)
 
 
 def select_components(waves: WaveField, mask: np.ndarray) -> WaveField:
     return WaveField(waves.omega_rad_s[mask], waves.wavenumber_rad_m[mask], waves.amplitude_m[mask],
-                     waves.phase_rad[mask], waves.bin_width_rad_s)
+                     waves.phase_rad[mask], waves.bin_width_rad_s,
+                     None if waves.direction_deg is None else waves.direction_deg[mask])
 
 
-def quantity_transfer(quantity: str, omega_rad_s: np.ndarray, rao: Optional[RaoTable] = None,
-                      geometry: Optional[FpsoGeometry] = None) -> np.ndarray:
-    """Squared magnitude of the transfer from the wave at the CoG to ``quantity`` (see module doc)."""
+def quantity_transfer(quantity: str, omega_rad_s: np.ndarray, rao: Optional[AnyRao] = None,
+                      geometry: Optional[FpsoGeometry] = None,
+                      direction_deg: Optional[np.ndarray] = None) -> np.ndarray:
+    """Squared magnitude of the transfer from the wave at the CoG to ``quantity`` (see module doc),
+    per component of frequency ``omega_rad_s`` from ``direction_deg`` (None: 90°)."""
     omega = np.asarray(omega_rad_s, dtype=float)
     if quantity == 'wave':
         return np.ones_like(omega)
@@ -124,7 +144,12 @@ def quantity_transfer(quantity: str, omega_rad_s: np.ndarray, rao: Optional[RaoT
         raise ValueError(f'quantity must be one of {QUANTITIES}, got {quantity!r}')
     if rao is None:
         raise ValueError(f'the {quantity} zone needs the RAO table')
-    h = rao.transfer(omega)
+    if isinstance(rao, RaoTable):   # v4's beam table, read as v4 reads it
+        h = rao.transfer(omega)
+    else:   # the planar model's inputs at the davit station, per unit wave (vessel.fpso_motion)
+        unit = WaveField(omega, omega**2 / GRAVITY_M_S2, np.ones_like(omega), np.zeros_like(omega), 0.0,
+                         None if direction_deg is None else np.asarray(direction_deg, dtype=float))
+        h = FpsoResponse(unit, rao, geometry).planar_coefficients
     if quantity in ('sway', 'heave', 'roll'):
         return cast(np.ndarray, np.abs(h[('sway', 'heave', 'roll').index(quantity)]) ** 2)
     b_y, b_z = (geometry or FpsoGeometry()).nock_body_m
@@ -154,6 +179,12 @@ class WaveForecast:
     the space-time window the fit saw; ``perfect`` marks a forecast that knows everything
     (for tests and the oracle: no zone, no error). ``covariance_factor`` (2M, m): a factor
     L of the covariance of (A, B) so that ``L z`` (z standard normal) samples the fit error.
+
+    A directional fit of polar scans (MODEL.md §12.6, windows/directional_fit.py) also has
+    ``direction_bins_deg`` (its direction grid; each component's direction is one of them),
+    ``sector_deg`` (the scanned sector's centre and half width, deg) and ``unpredictable``
+    (one reason per wave system whose directions lie outside the sector: the window search
+    takes that system from statistics). ``fit`` names the fit: 'long-crested' or 'directional'.
     """
 
     field: WaveField
@@ -167,6 +198,11 @@ class WaveForecast:
     residual_rms_m: float = 0.0
     n_scans: int = 0
     omega_band_rad_s: Tuple[float, float] = (0.0, math.inf)
+    direction_bins_deg: Optional[np.ndarray] = dataclasses.field(default=None, repr=False)
+    sector_deg: Optional[Tuple[float, float]] = None
+    unpredictable: Tuple[str, ...] = ()
+    fit: str = 'long-crested'
+    direction_step_deg: float = 0.0
 
     @classmethod
     def perfect_from(cls, waves: WaveField, fit_time_s: float) -> 'WaveForecast':
@@ -183,19 +219,47 @@ class WaveForecast:
         return (2.0 * self.r_min_m * omega / GRAVITY_M_S2 - self.history_s,
                 2.0 * self.range_m * omega / GRAVITY_M_S2)
 
-    def zone(self, quantity: str = 'wave', rao: Optional[RaoTable] = None,
+    def zone(self, quantity: str = 'wave', rao: Optional[AnyRao] = None,
              geometry: Optional[FpsoGeometry] = None) -> PredictableZone:
         """The predictable zone of ``quantity`` (module doc)."""
         w = self.field.omega_rad_s
         if self.perfect:
             return PredictableZone(quantity, float(np.min(w)), float(np.max(w)), -math.inf, math.inf)
-        variance = 0.5 * self.field.amplitude_m**2 * quantity_transfer(quantity, w, rao, geometry)
+        variance = 0.5 * self.field.amplitude_m**2 * quantity_transfer(quantity, w, rao, geometry,
+                                                                       self.field.direction_deg)
+        if self.direction_bins_deg is not None:
+            return self._directional_zone(quantity, variance)
         low, high = variance_band(w, variance, self.zone_variance_fraction)
+        return self._band_zone(quantity, low, high)
+
+    def _band_zone(self, quantity: str, low: float, high: float) -> PredictableZone:
         if not math.isfinite(low):
             return PredictableZone(quantity, low, high, math.inf, -math.inf)  # empty
         start = 2.0 * self.r_min_m * high / GRAVITY_M_S2 - self.history_s
         end = 2.0 * self.range_m * low / GRAVITY_M_S2
         return PredictableZone(quantity, low, high, start, end)
+
+    def _directional_zone(self, quantity: str, variance: np.ndarray) -> PredictableZone:
+        """MODEL.md §12.6: the intersection, over the direction bins holding the central share
+        of the variance (largest bins first), of each bin's own zone (its band's, as in v4: a
+        bin's waves crossed the sector along their own ray, seen over [r_min, R])."""
+        assert self.direction_bins_deg is not None and self.field.direction_deg is not None
+        bins = self.direction_bins_deg
+        per_bin = np.array([float(np.sum(variance[self.field.direction_deg == b])) for b in bins])
+        total = float(np.sum(per_bin))
+        if total <= 0.0:
+            return PredictableZone(quantity, math.nan, math.nan, math.inf, -math.inf)
+        order = np.argsort(-per_bin, kind='stable')
+        share = np.cumsum(per_bin[order]) / total
+        chosen = order[:int(np.searchsorted(share, self.zone_variance_fraction - 1e-12)) + 1]
+        zones = []
+        for b in chosen:
+            at = self.field.direction_deg == bins[b]
+            zones.append(self._band_zone(quantity, *variance_band(self.field.omega_rad_s[at], variance[at],
+                                                                  self.zone_variance_fraction)))
+        return PredictableZone(quantity, min(z.omega_low_rad_s for z in zones),
+                               max(z.omega_high_rad_s for z in zones),
+                               max(z.start_s for z in zones), min(z.end_s for z in zones))
 
     def known_mask(self, tau_from_s: float, tau_to_s: float) -> np.ndarray:
         """Components whose own zone covers all of [tau_from_s, tau_to_s]."""
@@ -213,7 +277,7 @@ class WaveForecast:
         return low, high
 
     # -- predictions --------------------------------------------------------------------
-    def predict(self, quantity: str, t_s: np.ndarray, rao: Optional[RaoTable] = None,
+    def predict(self, quantity: str, t_s: np.ndarray, rao: Optional[AnyRao] = None,
                 geometry: Optional[FpsoGeometry] = None, y_m: float = 0.0) -> ZonePrediction:
         """``value`` of ``quantity`` at absolute times ``t_s`` (elevation at ``y_m`` for 'wave';
         the nock's vertical displacement from rest for 'nock'), ``inside`` its zone, and the
@@ -226,7 +290,7 @@ class WaveForecast:
         return {'value': np.where(inside, value, 0.0), 'inside': inside,
                 'std': np.full(t.shape, std), 'zone': zone}
 
-    def statistical_std(self, quantity: str, rao: Optional[RaoTable] = None,
+    def statistical_std(self, quantity: str, rao: Optional[AnyRao] = None,
                         geometry: Optional[FpsoGeometry] = None, y_m: float = 0.0) -> float:
         """The quantity's standard deviation for the fallback: the RMS of the prediction over
         its own zone (at most ±300 s). Not the variance of the fitted components: a wave
@@ -250,11 +314,12 @@ class WaveForecast:
         d_c = (delta[:m] + 1j * delta[m:]) * np.exp(-1j * self.field.omega_rad_s * self.fit_time_s)
         c = self.field.complex_amplitude + d_c
         return WaveField(self.field.omega_rad_s, self.field.wavenumber_rad_m, np.abs(c),
-                         np.mod(np.angle(c), 2.0 * math.pi), self.field.bin_width_rad_s)
+                         np.mod(np.angle(c), 2.0 * math.pi), self.field.bin_width_rad_s,
+                         self.field.direction_deg)
 
 
 def predicted_quantity(waves: WaveField, quantity: str, t_s: np.ndarray,
-                       rao: Optional[RaoTable] = None, geometry: Optional[FpsoGeometry] = None,
+                       rao: Optional[AnyRao] = None, geometry: Optional[FpsoGeometry] = None,
                        y_m: float = 0.0) -> np.ndarray:
     """``quantity`` of the sea ``waves`` at ``t_s``: the elevation at ``y_m``, an FPSO DoF,
     or the nock's vertical displacement from its rest position (exact kinematics)."""
@@ -263,7 +328,7 @@ def predicted_quantity(waves: WaveField, quantity: str, t_s: np.ndarray,
         return waves.elevation(y_m, t)
     if rao is None:
         raise ValueError(f'predicting {quantity} needs the RAO table')
-    motion = FpsoResponse(waves, rao).motion(t)
+    motion = FpsoResponse(waves, rao, geometry).motion(t)
     if quantity in ('sway', 'heave', 'roll'):
         return cast(np.ndarray, motion.displacement[('sway', 'heave', 'roll').index(quantity)])
     if quantity == 'nock':
@@ -286,10 +351,6 @@ MAX_SCAN_CELLS = 4096
 """Bound on the cells of one scan (64 KiB of points), over 20 times the shipped radar's 174:
 a bigger scan is refused before any array is made, so that the scans held (and a search's
 design matrix, rows x 2 x components) stay small."""
-MAX_FIT_POINTS = 50_000
-"""Bound on the points (cells over the scans) one fit uses: its design matrix holds points x 2
-x components (~230) float64, 180 MB at the bound; the shipped radar's 120 s hold 8 526. A
-planner holds at most twice as many (older scans are let go)."""
 MAX_ELEVATION_M = 30.0
 """ASSUMPTION: a sea-surface elevation beyond ±30 m is no sea (the highest waves measured are
 about 30 m crest to trough): a radar fault."""

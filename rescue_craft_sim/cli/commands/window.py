@@ -8,9 +8,10 @@ from typing import Any, Dict, Tuple
 
 from rescue_craft_sim.settings.choices import DESIGNS
 from rescue_craft_sim.settings.config_io import ParameterError
-from rescue_craft_sim.cli.commands.common import (add_operation_argument, add_sea_arguments, add_set_argument,
-                                                  split_overrides, print_json, sea_from_args, sea_to_dict,
-                                                  shipped_default)
+from rescue_craft_sim.cli.commands.common import (DIRECTION_OPTIONS, LONG_CRESTED, add_direction_arguments,
+                                                  add_operation_argument, add_sea_arguments, add_set_argument,
+                                                  direction_overrides, split_overrides, print_json, sea_from_args,
+                                                  sea_to_dict, shipped_default)
 from rescue_craft_sim.craft.kernel_cache import announce_compilation
 from rescue_craft_sim.cli.commands.options import CommandOptions, SettingType
 
@@ -33,6 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.epilog = EPILOG
     parser.add_argument('--design', choices=DESIGNS, default='conventional')
     add_sea_arguments(parser)
+    add_direction_arguments(parser)
     parser.add_argument('--seed', type=SettingType(CommandOptions, 'seed'), default=1, metavar='K',
                         help='the sea realisation (and radar noise)')
     parser.add_argument('--at', type=SettingType(CommandOptions, 'at_s'), default=600.0, metavar='S',
@@ -48,6 +50,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--runs', type=SettingType(WINDOW, 'ensemble_runs'), metavar='N',
                         help='ensemble runs per ensemble candidate, 1 to 10000 '
                              f'(default: {shipped_default(WINDOW_FILE, "ensemble_runs")})')
+    parser.add_argument('--fit', choices=('directional', 'long-crested'),
+                        help='the fit of the polar radar scans, which a short-crested sea or a swell from '
+                             'another direction gets (MODEL.md §12.6; default: '
+                             f'{shipped_default("wave_prediction.yaml", "fit")})')
     parser.add_argument('--range', type=SettingType(RADAR, 'range_m'), metavar='M',
                         help='radar range R used by the fit, m, up to 20000 '
                              f'(default: {shipped_default("wave_radar.yaml", "range_m")})')
@@ -69,26 +75,45 @@ def build_forecast(args: Any, sea, config, rao) -> Tuple[Any, dict]:
     # lazy: numpy and the core load when the command runs, never with the parser (test/test_cli.py)
     import numpy as np
 
-    from rescue_craft_sim.vessel.fpso_motion import FpsoResponse
+    from rescue_craft_sim.vessel.fpso_motion import FpsoResponse, fpso_rao_for
+    from rescue_craft_sim.windows.directional_fit import polar_forecast
     from rescue_craft_sim.windows.launch_window import MotionForecast, RadarForecast
     from rescue_craft_sim.windows.motion_prediction import fit_motion_forecaster, load_motion_prediction_settings
     from rescue_craft_sim.windows.wave_prediction import check_radar_history, fit_scans, load_prediction_settings
-    from rescue_craft_sim.sea.wave_radar import WaveRadar, load_radar_settings
+    from rescue_craft_sim.sea.wave_radar import (WaveRadar, load_radar_settings, sector_centre_deg,
+                                                 system_directions, uses_polar_scan)
     from rescue_craft_sim.sea.waves import realise_waves
     truth = realise_waves(sea, args.seed, config.waves)
+    if not truth.is_beam:   # a directional sea drives the FPSO through the six-DoF table (MODEL.md §12.3)
+        rao = fpso_rao_for(config.fpso, truth, config.folder)
     if args.source == 'radar':
         overrides = {'range_m': args.range} if args.range is not None else None
         try:
             radar_settings = load_radar_settings(overrides=overrides)
         except ParameterError as error:   # a rule between settings (the range beyond the hull shadow)
             raise ParameterError(f'--range {args.range:g}: {error}' if overrides else str(error)) from None
-        prediction = load_prediction_settings()
+        prediction = load_prediction_settings(overrides={'fit': args.fit} if args.fit else None)
         radar = WaveRadar(truth, radar_settings, seed=args.seed)
-        scans = radar.history(args.at, prediction.history_s)
-        check_radar_history(scans, radar_settings.scan_period_s, prediction.history_s)
-        fit = fit_scans(scans, radar_settings, prediction, config.waves)
+        systems = system_directions(sea, config.waves)
+        polar = uses_polar_scan(radar_settings, systems)
+        if polar:   # MODEL.md §12.6: a short-crested sea, or systems from more than one direction
+            centre = sector_centre_deg(radar_settings, systems)
+            polar_scans = radar.polar_history(args.at, prediction.history_s, centre)
+            check_radar_history(polar_scans, radar_settings.scan_period_s, prediction.history_s)
+            fit = polar_forecast(polar_scans, radar_settings, sea, prediction, config.waves)
+            if not fit.field.is_beam:
+                rao = fpso_rao_for(config.fpso, fit.field, config.folder)
+        else:
+            scans = radar.history(args.at, prediction.history_s)
+            check_radar_history(scans, radar_settings.scan_period_s, prediction.history_s)
+            fit = fit_scans(scans, radar_settings, prediction, config.waves)
         info: Dict[str, object] = {'n_scans': fit.n_scans, 'history_s': fit.history_s,
                                    'residual_rms_m': round(fit.residual_rms_m, 4), 'fit_time_s': fit.fit_time_s}
+        if polar:
+            assert fit.sector_deg is not None
+            info.update({'scan': 'polar', 'fit': fit.fit,
+                         'sector_deg': [fit.sector_deg[0] - fit.sector_deg[1], fit.sector_deg[0] + fit.sector_deg[1]],
+                         'not_predictable': list(fit.unpredictable)})
         return RadarForecast(fit, rao, sea, config.waves, config.fpso), info
     settings = load_motion_prediction_settings()
     dt = config.numerics.motion_sample_interval_s
@@ -110,6 +135,10 @@ def _sea_part(args: argparse.Namespace) -> str:
             parts.append(f'--{name.replace("_", "-")} {value:g}')
     if args.regular:
         parts.append('--regular')
+    for option, key, _metavar, _words in DIRECTION_OPTIONS:
+        if hasattr(args, f'waves_{key}'):
+            value = getattr(args, f'waves_{key}')
+            parts.append(f'{option} {LONG_CRESTED if value is None else value if isinstance(value, str) else f"{value:g}"}')
     if args.config:
         parts.append(f'--config {shlex.quote(args.config)}')
     parts += [f'--set {shlex.quote(item)}' for item in args.set]
@@ -146,6 +175,7 @@ def run(args: argparse.Namespace) -> int:
         overrides['timed_entry'] = True
     settings = load_window_settings(overrides=overrides or None)
     config_overrides, limit_overrides = split_overrides(args.set)
+    config_overrides = direction_overrides(args, config_overrides)
     config = load_launch_config(args.design, args.config, config_overrides or None)
     recovery = args.operation == 'recovery'
     if recovery and (args.source != 'radar' or settings.timed_entry or config.sequence.timed_entry):
@@ -167,6 +197,11 @@ def run(args: argparse.Namespace) -> int:
     kind = 'lift window (recovery)' if recovery else 'launch window'
     print(f'{window.design} {kind}, {sea.name}, seed {args.seed}, now = {args.at:g} s, '
           f'source {window.source}: {window.message}')
+    if info.get('scan') == 'polar':
+        sector = info['sector_deg']
+        print(f'  radar: polar scan {sector[0]:g} to {sector[1]:g} deg, {info["fit"]} fit')   # type: ignore[index]
+        for reason in info['not_predictable']:   # type: ignore[attr-defined]
+            print(f'  {reason}')
     what = 'haul-in start' if recovery else 'winch start' if window.best_entry_s is None else \
         f'water entry {window.best_entry_s:.1f} s after a hold at {window.hold_height_m:.2f} m, winch start'
     print(f'  best {what} {window.best_start_s:g} s: P(exceed) {window.p_exceed_best:.2f} '

@@ -35,20 +35,24 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import List, Optional, Sequence, Tuple
+from typing import Callable, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.sea.wave_radar import PolarScan, RadarSettings, SeaDirection, system_directions
 from rescue_craft_sim.sea.waves import (GRAVITY_M_S2, WaveField, WaveSettings, cos_sin_deg, energetic_band_rad_s,
-                                        sea_systems, spreading_quantile)
+                                        sea_systems, spreading_density, spreading_quantile)
+from rescue_craft_sim.sea.spectra import spectrum_of
 from rescue_craft_sim.windows.wave_prediction import PredictionSettings, WaveForecast, fit_band_rad_s, fit_scans
 
-BAND_TAIL_FRACTION = 1e-3
+BAND_TAIL_FRACTION = 1e-6
 """ASSUMPTION: the directional fit's band leaves out this share of the sea's variance at each end
 (the radar is told the sea state as it is told the directions): no unknowns where the sea has
 no waves, whose noise would widen a direction bin's band and shorten its zone."""
+PRIOR_FLOOR = 1e-4
+"""ASSUMPTION: a floor under the prior variance (of its largest), so a wave where the forecast
+sea has none can still be fitted, only shrunk."""
 FIT_STREAM_KEY = 0x646972666974   # 'dirfit': the cells drawn for a fit, apart from every other stream
 SPREAD_QUANTILES = (0.005, 0.995)
 """The directions a system's bins span: its central 99 % (cos^4: ±61°, cos^10: ±43°)."""
@@ -139,7 +143,8 @@ def _fit_cells(scans: Sequence[PolarScan], r_max_m: float, r_min_m: float, t_fit
 
 def fit_polar_scans(scans: Sequence[PolarScan], radar: RadarSettings, systems: Sequence[SeaDirection],
                     settings: Optional[PredictionSettings] = None, waves: Optional[WaveSettings] = None,
-                    range_m: Optional[float] = None, band_rad_s: Optional[Tuple[float, float]] = None
+                    range_m: Optional[float] = None, band_rad_s: Optional[Tuple[float, float]] = None,
+                    prior: Optional[Callable[[np.ndarray, np.ndarray, float, float], np.ndarray]] = None
                     ) -> WaveForecast:
     """Fit the valid polar ``scans`` of the last ``history_s`` (module doc): the directional fit,
     or with ``settings.fit`` 'long-crested' v4's line fit of the ray along the sector's centre
@@ -185,15 +190,22 @@ def fit_polar_scans(scans: Sequence[PolarScan], radar: RadarSettings, systems: S
     del along
     design = np.concatenate([np.cos(phase), -np.sin(phase)], axis=1)   # unknowns (A, B)
     del phase
+    # with a prior, unknowns in units of their prior std: x = s u, the ridge on u is the
+    # posterior mean for a misfit variance of λ (each A, B ~ N(0, S(ω) Δω D(θ) Δθ))
+    scale = np.ones(design.shape[1]) if prior is None else \
+        np.sqrt(np.tile(prior(omega, direction, step, settings.direction_step_deg), 2))
+    design *= scale
     normal = design.T @ design
     rhs = design.T @ z
-    lam = settings.regularisation * float(np.mean(np.diag(normal)))
+    lam = settings.directional_regularisation * (float(np.mean(np.diag(normal))) if prior is None
+                                                 else float(np.var(z)))
     eigval, eigvec = np.linalg.eigh(normal)
     eigval = np.clip(eigval, 0.0, None)
     solution = eigvec @ ((eigvec.T @ rhs) / (eigval + lam))
     residual = z - design @ solution
     sigma2 = float(residual @ residual) / max(z.size - normal.shape[0], 1)
-    factor = eigvec * (math.sqrt(sigma2) * np.sqrt(eigval) / (eigval + lam))
+    factor = scale[:, None] * eigvec * (math.sqrt(sigma2) * np.sqrt(eigval) / (eigval + lam))
+    solution = solution * scale
     m = omega.size
     c_abs = (solution[:m] + 1j * solution[m:]) * np.exp(-1j * omega * t_fit)   # refer to t = 0
     fitted = WaveField(omega, k, np.abs(c_abs), np.mod(np.angle(c_abs), 2.0 * math.pi), step, direction)
@@ -210,7 +222,20 @@ def polar_forecast(scans: Sequence[PolarScan], radar: RadarSettings, sea: SeaSta
     waves = waves or WaveSettings()
     low, high = energetic_band_rad_s(sea, waves, BAND_TAIL_FRACTION)
     band = None if not math.isfinite(low) else (low, high)
-    return fit_polar_scans(scans, radar, system_directions(sea, waves), settings, waves, range_m, band)
+    systems = [s for s in sea_systems(sea, waves) if s.hs_m > 0.0]
+
+    def prior(omega: np.ndarray, direction: np.ndarray, d_omega: float, d_theta_deg: float) -> np.ndarray:
+        """Each unknown's prior variance, m²: Σ over the systems of S(ω) Δω D(θ - μ) Δθ."""
+        out = np.zeros(omega.size)
+        for system in systems:
+            offset = wrapped_deg(direction - system.direction_deg)
+            share = (np.abs(offset) <= 0.5 * d_theta_deg + 1e-9).astype(float) if system.spreading_n is None else \
+                spreading_density(np.radians(offset), system.spreading_n) * math.radians(d_theta_deg)
+            out += spectrum_of(system.sea, omega) * d_omega * share
+        return out + PRIOR_FLOOR * float(np.max(out))
+
+    return fit_polar_scans(scans, radar, system_directions(sea, waves), settings, waves, range_m, band,
+                           prior if settings.prior == 'spectrum' else None)
 
 
 def uncovered_components(forecast: WaveForecast, field: WaveField, sea: SeaState,

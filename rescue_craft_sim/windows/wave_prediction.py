@@ -70,6 +70,11 @@ class PredictionSettings:
                                     'spreading)', lo=1.0, hi=90.0)
     directional_omega_step_rad_s: float = num(0.025, 'rad/s', 'assumption: the budget of MODEL.md §11 '
                                               '(docs/launch_windows.md §9)', lo=1e-3, hi=0.5)
+    prior: str = choice('spectrum', ('spectrum', 'none'), 'the directional fit\'s regulariser: the forecast sea '
+                        'state\'s spectrum and spreading as each unknown\'s prior variance, or a plain ridge '
+                        '(docs/launch_windows.md §9)')
+    directional_regularisation: float = num(0.1, '-', 'assumption: λ / mean diag(AᵀA) of the directional '
+                                            'fit (docs/launch_windows.md §9)', lo=0.0, hi=1.0)
     fit_points: int = integer(6000, 'assumption: polar cells drawn per fit, the budget of MODEL.md §11 '
                               '(docs/launch_windows.md §9)', lo=100, hi=MAX_FIT_POINTS)
 

@@ -9,6 +9,11 @@ window is fresh well inside its predictable zone. Prints only; asserts nothing.
 
     .venv/bin/python scripts/bench_window.py [--sea-state 3] [--design conventional] [--seed 1] [--at 600]
 
+``--spreading N``: a short-crested wind sea (cos^N, MODEL.md §12.6): the radar scans a polar
+sector and the forecast is the directional fit (``--fit long-crested``: v4's fit of the
+sector's central ray); the search drives the FPSO through the six-DoF table. Prints the polar
+scans' synthesis (the simulated sensor) apart from the fit.
+
 ``--graph``: the "radar-to-window latency in the graph". Runs ``rescue-craft-sim graph
 --windows`` in real time (its own ROS domain) with a probe that records, in wall time, each
 radar scan's arrival, each finished search (``launch_window/search`` on /diagnostics: the
@@ -43,6 +48,9 @@ from rescue_craft_sim.sea.sea_states import sea_state_by_number  # noqa: E402
 from rescue_craft_sim.windows.wave_prediction import fit_scans  # noqa: E402
 from rescue_craft_sim.sea.wave_radar import RadarSettings, WaveRadar  # noqa: E402
 from rescue_craft_sim.sea.waves import realise_waves  # noqa: E402
+from rescue_craft_sim.vessel.fpso_motion import fpso_rao_for  # noqa: E402
+from rescue_craft_sim.windows.directional_fit import polar_forecast  # noqa: E402
+from rescue_craft_sim.windows.wave_prediction import PredictionSettings  # noqa: E402
 
 
 def graph_latency(args: argparse.Namespace) -> int:
@@ -122,6 +130,9 @@ def main() -> int:
     parser.add_argument('--design', default='conventional')
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--at', type=float, default=600.0)
+    parser.add_argument('--spreading', type=float, default=None, help='a short-crested sea: cos^N (polar radar)')
+    parser.add_argument('--fit', choices=('directional', 'long-crested'), default='directional',
+                        help='with --spreading: the fit of the polar scans')
     parser.add_argument('--graph', action='store_true', help='radar-to-window latency in the live graph')
     parser.add_argument('--minutes', type=float, default=3.0, help='--graph: minutes measured after the first window')
     parser.add_argument('--domain-id', type=int, default=182, help='--graph: ROS_DOMAIN_ID')
@@ -129,27 +140,42 @@ def main() -> int:
     if args.graph:
         return graph_latency(args)
     sea = sea_state_by_number(args.sea_state)
-    config = load_launch_config(args.design)
+    config = load_launch_config(args.design, None, None if args.spreading is None else
+                                {'waves': {'spreading_n': args.spreading}})
     rao = load_rao_table(config.fpso.rao_path())
     policy = load_limit_policy()
     settings = WindowSettings()
     truth = realise_waves(sea, args.seed, config.waves)
-    print(f'{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}; {sea.name}, {args.design}, '
+    polar = args.spreading is not None
+    if polar:
+        rao = fpso_rao_for(config.fpso, truth, config.folder)
+    prediction = PredictionSettings(fit=args.fit)
+
+    def radar_fit(radar):
+        """(scans' synthesis s, forecast) of the radar at --at: the line fit, or polar (--spreading)."""
+        t0 = time.perf_counter()
+        if not polar:
+            scans = radar.history(args.at, 120.0)
+            t_scan = time.perf_counter() - t0
+            return t_scan, fit_scans(scans, radar.settings, waves=config.waves)
+        scans = radar.polar_history(args.at, 120.0, config.waves.direction_deg)
+        t_scan = time.perf_counter() - t0
+        return t_scan, polar_forecast(scans, radar.settings, sea, prediction, config.waves)
+    print(f'{os.cpu_count()} cores, load average {os.getloadavg()[0]:.1f}; {sea.name}'
+          + ('' if not polar else f' cos^{args.spreading:g}, polar radar, {args.fit} fit') + f', {args.design}, '
           f'horizon {settings.horizon_s:g} s every {settings.candidate_step_s:g} s, ensembles of '
           f'{settings.ensemble_runs} for now + {settings.ensemble_candidates} candidates')
     started = time.perf_counter()
-    radar = WaveRadar(truth, RadarSettings(), seed=args.seed)
-    warm = fit_scans(radar.history(args.at, 120.0), radar.settings, waves=config.waves)
+    radar = WaveRadar(truth, RadarSettings(scan='polar' if polar else 'line'), seed=args.seed)
+    warm = radar_fit(radar)[1]
     search_window(config, sea, RadarForecast(warm, rao, sea, config.waves, config.fpso), args.at, policy,
                   settings=WindowSettings(horizon_s=5.0, ensemble_runs=2, ensemble_candidates=1))
     print(f'warm-up (numba compile or cache load): {time.perf_counter() - started:.1f} s')
-    for source in ('radar', 'motion'):
+    for source in (('radar',) if polar else ('radar', 'motion')):
         t0 = time.perf_counter()
         if source == 'radar':
-            scans = radar.history(args.at, 120.0)
-            t_scan = time.perf_counter() - t0
-            forecast = RadarForecast(fit_scans(scans, radar.settings, waves=config.waves), rao, sea,
-                                     config.waves, config.fpso)
+            t_scan, fit = radar_fit(radar)
+            forecast = RadarForecast(fit, rao, sea, config.waves, config.fpso)
         else:
             dt = config.numerics.motion_sample_interval_s
             measured = FpsoResponse(truth, rao).motion(np.arange(0.0, args.at + 1e-9, dt))

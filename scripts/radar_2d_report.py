@@ -62,7 +62,7 @@ def main() -> int:
             scans = radar.polar_history(args.at, 120.0, centre)
             for fit in ('directional', 'long-crested'):
                 t0 = time.perf_counter()
-                forecast = polar_forecast(scans, radar_settings, sea, PredictionSettings(fit=fit, directional_regularisation=float(os.environ.get('R2D_REG', '0.1')), prior=os.environ.get('R2D_PRIOR', 'spectrum')), waves)
+                forecast = polar_forecast(scans, radar_settings, sea, PredictionSettings(fit=fit), waves)
                 walls[fit].append(time.perf_counter() - t0)
                 for q in QUANTITIES:
                     zone = forecast.zone(q, rao, config.fpso)

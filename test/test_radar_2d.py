@@ -6,7 +6,6 @@ import argparse
 import dataclasses
 
 import numpy as np
-import pytest
 
 from rescue_craft_sim.sea.sea_states import sea_state_by_number
 from rescue_craft_sim.sea.wave_radar import (RadarSettings, SeaDirection, WaveRadar, load_radar_settings,

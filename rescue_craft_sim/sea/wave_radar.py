@@ -26,7 +26,7 @@ import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Iterator, List, NamedTuple, Optional, Sequence
+from typing import Any, Dict, Iterator, List, NamedTuple, Optional, Sequence
 
 import numpy as np
 
@@ -198,7 +198,8 @@ class WaveRadar:
         self.noise_std_m = (self.settings.noise_fraction * elevation_std_m(field)
                             if noise_std_m is None else float(noise_std_m))
         self._ranges = self.settings.ranges_m
-        self._tables: dict = {}   # sector centre -> the polar scan's spatial factors (one sector held)
+        # sector centre -> the polar scan's spatial factors (one sector held)
+        self._tables: Dict[float, List[np.ndarray]] = {}
 
     def scan_index(self, t_s: float) -> int:
         """The index k of the last scan at or before ``t_s``."""

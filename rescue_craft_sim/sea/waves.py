@@ -416,7 +416,7 @@ def energetic_band_rad_s(sea: SeaState, settings: Optional[WaveSettings] = None,
     if any(s.sea.spectrum == 'regular' for s in systems):
         omegas = [s.sea.omega_peak_rad_s for s in systems]
         return min(omegas), max(omegas)
-    cumulative = sum(_cumulative_m0(s.sea) for s in systems)
+    cumulative = np.sum([_cumulative_m0(s.sea) for s in systems], axis=0)
     share = cumulative / cumulative[-1]
     return (float(np.interp(tail_fraction, share, _INTEGRATION_OMEGA)),
             float(np.interp(1.0 - tail_fraction, share, _INTEGRATION_OMEGA)))

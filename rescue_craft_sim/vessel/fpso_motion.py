@@ -16,7 +16,7 @@ from __future__ import annotations
 import functools
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Optional, Tuple, Union
+from typing import Optional, Tuple, Union, cast
 
 import numpy as np
 
@@ -175,7 +175,7 @@ class FpsoResponse:
     def planar_coefficients(self) -> np.ndarray:
         """(3, N) complex: each component's sway, heave and roll (the planar model's inputs) per
         unit of the wave at the CoG times its complex amplitude."""
-        return self._coef
+        return cast(np.ndarray, self._coef)
 
     def motion(self, t_s: np.ndarray) -> RigidMotion:
         """Sway, heave, roll and their exact first and second time derivatives at ``t_s``."""

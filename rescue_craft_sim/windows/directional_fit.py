@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from typing import Callable, List, Optional, Sequence, Tuple
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, cast
 
 import numpy as np
 
@@ -78,7 +78,8 @@ def inside_sector(direction_deg: np.ndarray | float, centre_deg: float, half_wid
     """Directions within ``half_width - margin`` of the sector's centre (all, for the full circle)."""
     if half_width_deg >= 180.0 - 1e-9:
         return np.ones(np.shape(direction_deg), dtype=bool)
-    return np.abs(wrapped_deg(np.asarray(direction_deg) - centre_deg)) <= half_width_deg - margin_deg + 1e-9
+    return cast(np.ndarray, np.abs(wrapped_deg(np.asarray(direction_deg) - centre_deg))
+                <= half_width_deg - margin_deg + 1e-9)
 
 
 def system_coverage(systems: Sequence[SeaDirection], centre_deg: float,
@@ -160,7 +161,7 @@ def fit_polar_scans(scans: Sequence[PolarScan], radar: RadarSettings, systems: S
     if any(s.azimuth_deg.shape != used[-1].azimuth_deg.shape or s.centre_deg != centre for s in used):
         raise ValueError('wave prediction: the polar scans of one fit must share their azimuths')
     reasons = tuple(r for r in system_coverage(systems, centre, half) if r is not None)
-    common = {'sector_deg': (float(centre), float(half)), 'unpredictable': reasons, 'fit': settings.fit,
+    common: Dict[str, Any] = {'sector_deg': (float(centre), float(half)), 'unpredictable': reasons, 'fit': settings.fit,
               'direction_step_deg': settings.direction_step_deg}
     if settings.fit == 'long-crested':
         line = fit_scans([s.line() for s in used], radar, settings, waves, range_m)
@@ -220,6 +221,7 @@ def polar_forecast(scans: Sequence[PolarScan], radar: RadarSettings, sea: SeaSta
                    range_m: Optional[float] = None) -> WaveForecast:
     """:func:`fit_polar_scans` told the sea running: its systems' directions and its band."""
     waves = waves or WaveSettings()
+    settings = settings or PredictionSettings()
     low, high = energetic_band_rad_s(sea, waves, BAND_TAIL_FRACTION)
     band = None if not math.isfinite(low) else (low, high)
     systems = [s for s in sea_systems(sea, waves) if s.hs_m > 0.0]

@@ -430,9 +430,10 @@ def required_scans(scan_period_s: float, history_s: float) -> int:
     return int(math.floor(history_s / scan_period_s + 1e-9)) + 1
 
 
-def check_radar_history(scans: Sequence[RadarScan], scan_period_s: float, history_s: float) -> None:
+def check_radar_history(scans: Sequence[Any], scan_period_s: float, history_s: float) -> None:
     """Raise :class:`RadarHistoryError` unless the valid ``scans`` span the whole fit history,
-    with at most :data:`MAX_FIT_POINTS` points (cells) in it.
+    with at most :data:`MAX_FIT_POINTS` points (cells) in it. Polar scans (MODEL.md §12.6)
+    count their ranges only: their fit draws ``fit_points`` cells whatever the scans hold.
 
     Why: with a shorter history the predictable zone starts after "now" (Δ < r_min / c_g,min,
     MODEL.md §11), and with a few scans no fitted component is known over a launch at all,

@@ -138,7 +138,8 @@ def _sea_part(args: argparse.Namespace) -> str:
     for option, key, _metavar, _words in DIRECTION_OPTIONS:
         if hasattr(args, f'waves_{key}'):
             value = getattr(args, f'waves_{key}')
-            parts.append(f'{option} {LONG_CRESTED if value is None else value if isinstance(value, str) else f"{value:g}"}')
+            shown = LONG_CRESTED if value is None else value if isinstance(value, str) else f'{value:g}'
+            parts.append(f'{option} {shown}')
     if args.config:
         parts.append(f'--config {shlex.quote(args.config)}')
     parts += [f'--set {shlex.quote(item)}' for item in args.set]
@@ -199,8 +200,8 @@ def run(args: argparse.Namespace) -> int:
           f'source {window.source}: {window.message}')
     if info.get('scan') == 'polar':
         sector = info['sector_deg']
-        print(f'  radar: polar scan {sector[0]:g} to {sector[1]:g} deg, {info["fit"]} fit')   # type: ignore[index]
-        for reason in info['not_predictable']:   # type: ignore[attr-defined]
+        print(f'  radar: polar scan {sector[0]:g} to {sector[1]:g} deg, {info["fit"]} fit')
+        for reason in info['not_predictable']:
             print(f'  {reason}')
     what = 'haul-in start' if recovery else 'winch start' if window.best_entry_s is None else \
         f'water entry {window.best_entry_s:.1f} s after a hold at {window.hold_height_m:.2f} m, winch start'

@@ -981,8 +981,9 @@ class PlanInputs:
 
 def forecast_from(inputs: PlanInputs) -> Any:
     """The forecast of ``inputs.source`` from the inputs held. The forecasts are of a long-crested
-    beam sea (the radar's fit is one-dimensional: MODEL.md §12.6 is not built), so they take the
-    beam RAO table; a six-DoF ``rao_file`` is refused in one line."""
+    beam sea (the live radar sends line scans; the polar scan and directional fit of MODEL.md
+    §12.6 are offline only, windows/directional_fit.py), so they take the beam RAO table; a
+    six-DoF ``rao_file`` is refused in one line."""
     rao = inputs.config.rao
     if not isinstance(rao, RaoTable):
         raise ParameterError(f'launch window: fpso.rao_file {inputs.config.fpso.rao_file} is a six-DoF table; '

@@ -162,3 +162,23 @@ def test_window_forecast_with_a_swell_from_another_direction():
     assert isinstance(forecast.rao, DirectionalRaoTable)
     zones = forecast.zones()
     assert zones['wave'].start_s < 0.0 < zones['wave'].end_s
+
+
+def test_zone_is_the_intersection_over_the_bins_holding_the_variance():
+    """Two direction bins with their own bands: the zone is the intersection of their zones; a
+    third bin with 5 % of the variance (outside the 90 %) does not shorten it."""
+    from rescue_craft_sim.windows.wave_prediction import WaveForecast
+    omega = np.array([0.6, 0.8, 1.0, 1.2, 1.4, 0.3])
+    amplitude = np.sqrt([1.0, 1.0, 0.0, 1.0, 1.0, 0.2])
+    direction = np.array([80.0, 80.0, 90.0, 90.0, 90.0, 100.0])
+    field = WaveField(omega, omega**2 / GRAVITY_M_S2, amplitude, np.zeros(6), 0.2, direction)
+    forecast = WaveForecast(field, 0.0, 200.0, 1500.0, 120.0, zone_variance_fraction=0.9,
+                            direction_bins_deg=np.array([80.0, 90.0, 100.0]), sector_deg=(90.0, 60.0),
+                            direction_step_deg=10.0)
+    zone = forecast.zone('wave')
+    lone = {b: dataclasses.replace(forecast, field=WaveField(
+        omega[direction == b], omega[direction == b]**2 / GRAVITY_M_S2, amplitude[direction == b],
+        np.zeros(int(np.sum(direction == b))), 0.2), direction_bins_deg=None).zone('wave') for b in (80.0, 90.0)}
+    assert zone.start_s == max(z.start_s for z in lone.values())
+    assert zone.end_s == min(z.end_s for z in lone.values())
+    assert zone.end_s > 2.0 * 1500.0 * 0.3 / GRAVITY_M_S2   # the 100° bin's long wave left out

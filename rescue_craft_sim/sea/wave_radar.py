@@ -17,8 +17,10 @@ azimuths measured like wave directions (deg from the bow, positive towards the l
 so the cell (r, α) lies at ``(x, y) = r (cos α, sin α)`` and a component from ``θ_i`` has
 there the phase ``ω_i t + k_i r cos(α − θ_i) + ε_i``. ``auto`` (the default) takes the line
 for a long-crested sea from one direction (so every v4 case scans, fits and replays as
-before) and the polar scan otherwise. The line lies along its sea's direction: for a
-long-crested sea the cell at range r has the phase ``k_i r`` of v4 exactly.
+before) and the polar scan otherwise. The line gives every component the phase ``k_i r`` (v4
+exactly): right along a long-crested sea's own direction, not a physical line in a
+short-crested sea (``scan: line`` forced there sees each component along its own direction;
+the long-crested fit of such a sea uses the polar scan's central ray instead).
 """
 from __future__ import annotations
 

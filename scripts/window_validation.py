@@ -27,7 +27,17 @@ and how often a wave reached the keel during the hold (before the winch paid out
 ``--hold-sigma`` overrides ``sequence.hold_sigma_factor`` (3 σ is higher than the concept's
 craft hangs at the start of the lowering in sea state 6).
 
+Part D (``--operation recovery``, radar) — the lift window (MODEL.md §13.3), validated as
+part B: over the same seeds, the TRUE recovery (perfect prediction, the scenario's own gusts)
+hauled in at the advised moment, now, a random candidate (the mean over the candidates) and
+the oracle (the best true candidate, per figure): the rate of the §13 recovery judgement
+reaching NO-GO, the share of lift-offs caught again by a crest (re-contact), the share with
+a snap after lift-off, the largest wire tension after lift-off / (MBL/6); which criteria
+reached NO-GO; how well the window's nominal severities order the true ones (Spearman, per
+sea, over its candidates); calibration of the ensembles' P(exceed).
+
 Smoke run:   .venv/bin/python scripts/window_validation.py --seeds 2 --error-seeds 2
+Lift window: .venv/bin/python scripts/window_validation.py --operation recovery --error-seeds 0 --seeds 10 --horizon 30
 Full run:    .venv/bin/python scripts/window_validation.py --seeds 100 --json out.json
 Timed entry: .venv/bin/python scripts/window_validation.py --timed-entry --seeds 100 --error-seeds 0 --json t.json
 Prints only; asserts nothing.
@@ -49,7 +59,8 @@ from rescue_craft_sim.vessel.fpso_motion import FpsoGeometry, FpsoResponse, Rigi
 from rescue_craft_sim.craft.simulation import load_launch_config  # noqa: E402
 from rescue_craft_sim.craft.timed_entry import earliest_entry_s, entry_plan, hold_height_m  # noqa: E402
 from rescue_craft_sim.windows.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
-                                            nominal_runs, run_exceeds, run_level, search_window)
+                                            nominal_recoveries, nominal_runs, run_exceeds, run_level,
+                                            run_severity, search_window)
 from rescue_craft_sim.decision.limits import evaluate_launch, load_limit_policy  # noqa: E402
 from rescue_craft_sim.windows.motion_prediction import fit_motion_forecaster  # noqa: E402
 from rescue_craft_sim.vessel.rao import load_rao_table  # noqa: E402
@@ -195,6 +206,99 @@ def nogo_criteria(peaks, policy) -> list:
     return [r.name for r in evaluate_launch(peaks, policy) if r.outcome == 'NO-GO']
 
 
+RECOVERY_FIGURES = ('exceed', 'recontact', 'snap', 'tension_mbl6')
+RECOVERY_CASES = ('advised', 'now', 'random', 'oracle')
+
+
+def spearman(a, b) -> float:
+    """Rank correlation of two sequences (NaN when either is constant)."""
+    ra = np.argsort(np.argsort(np.asarray(a, float))).astype(float)
+    rb = np.argsort(np.argsort(np.asarray(b, float))).astype(float)
+    if np.std(ra) == 0 or np.std(rb) == 0:
+        return math.nan
+    return float(np.corrcoef(ra, rb)[0, 1])
+
+
+def recovery_outcomes(args, sea, config, rao, policy) -> dict:
+    """Part D (module doc): the lift window's advised haul-in against now, random and oracle."""
+    rows, calibration = [], []
+    criteria: dict = {'advised': {}, 'all': {}}
+    started = time.perf_counter()
+    for seed in range(args.first_seed, args.first_seed + args.seeds):
+        settings = scenario_settings(args, seed)
+        truth = realise_waves(sea, seed, config.waves)
+        forecast = scenario_forecast(args, truth, sea, config, rao, 'radar', seed, settings)
+        window = search_window(config, sea, forecast, args.at, policy, settings=settings,
+                               nominal_seed=seed + 500_000, operation='recovery')
+        starts = [c.start_s for c in window.candidates]
+        perfect = RadarForecast(WaveForecast.perfect_from(truth, args.at), rao, sea, config.waves, config.fpso)
+        true_peaks, true_rec = nominal_recoveries(config, sea, perfect, args.at, starts, seed, settings)
+        figures = {
+            'exceed': np.array([run_exceeds(p, policy, config.design, 'recovery') for p in true_peaks], float),
+            'recontact': np.array([r.recontact_count > 0 for r in true_rec], float),
+            'snap': np.array([r.liftoff_snap_count > 0 for r in true_rec], float),
+            'tension_mbl6': np.array([r.liftoff_tension_mbl6_ratio for r in true_rec], float)}
+        best = starts.index(window.best_start_s)
+        row = {'seed': seed, 'best_start_in_s': window.best_start_s - args.at, 'level_best': window.level_best,
+               'p_exceed_best': window.p_exceed_best, 'p_exceed_now': window.p_exceed_now,
+               'wall_time_s': window.wall_time_s,
+               'rank_correlation': spearman([c.nominal_severity for c in window.candidates],
+                                            [run_severity(p, policy, config.design, 'recovery')
+                                             for p in true_peaks])}
+        for name, values in figures.items():
+            row[name] = {'advised': float(values[best]), 'now': float(values[0]),
+                         'random': float(np.mean(values)), 'oracle': float(np.min(values)),
+                         'by_candidate': values.tolist()}
+        rows.append(row)
+        for key, peaks_list in (('advised', [true_peaks[best]]), ('all', true_peaks)):
+            for peaks in peaks_list:
+                for name in nogo_criteria(peaks, policy):
+                    criteria[key][name] = criteria[key].get(name, 0) + 1
+        for i, c in enumerate(window.candidates):
+            if c.p_exceed is not None:
+                calibration.append((c.p_exceed, figures['exceed'][i]))
+        e = row['exceed']
+        print(f'  recovery seed {seed}: advised +{row["best_start_in_s"]:.0f} s {window.level_best} '
+              f'p={window.p_exceed_best:.2f} -> {int(e["advised"])}, now p={window.p_exceed_now:.2f} '
+              f'-> {int(e["now"])}, random {e["random"]:.2f}, oracle {int(e["oracle"])}; true NO-GO by '
+              f'haul-in {"".join(str(int(v)) for v in e["by_candidate"])}, re-contact '
+              f'{"".join(str(int(v)) for v in row["recontact"]["by_candidate"])}, snap '
+              f'{"".join(str(int(v)) for v in row["snap"]["by_candidate"])}; rank corr '
+              f'{row["rank_correlation"]:.2f} ({window.wall_time_s:.1f} s)', flush=True)
+    n = len(rows)
+    summary: dict = {name: {case: float(np.mean([r[name][case] for r in rows])) for case in RECOVERY_CASES}
+                     for name in RECOVERY_FIGURES}
+    corr = [r['rank_correlation'] for r in rows if math.isfinite(r['rank_correlation'])]
+    n_candidates = len(rows[0]['exceed']['by_candidate']) if rows else 0
+    summary.update(n_seeds=n, wall_time_s=time.perf_counter() - started,
+                   rank_correlation_mean=float(np.mean(corr)) if corr else math.nan,
+                   rank_correlation_seeds=len(corr),
+                   advised_now_share=float(np.mean([r['best_start_in_s'] < 0.5 for r in rows])) if rows else 0.0)
+    rates = {key: {name: k / (n if key == 'advised' else n * n_candidates)
+                   for name, k in sorted(found.items(), key=lambda kv: -kv[1])}
+             for key, found in criteria.items()}
+    return {'summary': summary, 'criteria': rates, 'calibration': calibration_table(calibration), 'rows': rows}
+
+
+def print_recovery(result, sea, design: str) -> None:
+    s = result['summary']
+    print(f'lift window, {sea.name}, {design}, {s["n_seeds"]} seeds (true recoveries; oracle: the best '
+          f'candidate per figure), {s["wall_time_s"]:.0f} s:')
+    print(f'  {"figure":<28}' + ''.join(f'{case:>9}' for case in RECOVERY_CASES))
+    labels = {'exceed': 'NO-GO rate (§13 judgement)', 'recontact': 're-contact share',
+              'snap': 'snap after lift-off share', 'tension_mbl6': 'tension after lift-off/MBL6'}
+    for name in RECOVERY_FIGURES:
+        print(f'  {labels[name]:<28}' + ''.join(f'{s[name][case]:>9.2f}' for case in RECOVERY_CASES))
+    print(f'  advised "haul in now" in {100 * s["advised_now_share"]:.0f} % of seeds; nominal against true '
+          f'severity over the candidates: Spearman {s["rank_correlation_mean"]:.2f} (mean of '
+          f'{s["rank_correlation_seeds"]} seeds)')
+    for key, rates in result['criteria'].items():
+        print(f'  NO-GO criteria, {key}: ' + (', '.join(f'{name} {v:.2f}' for name, v in rates.items()) or 'none'))
+    for row in result['calibration']:
+        print(f'  calibration {row["bin"]}: predicted {row["predicted"]:.2f}, realised '
+              f'{row["realised"]:.2f} (n = {row["n"]})')
+
+
 TIMED_KEYS = ('timed_advised', 'timed_earliest', 'timed_random', 'timed_oracle',
               'untimed_advised', 'untimed_now', 'untimed_random', 'untimed_oracle')
 
@@ -291,9 +395,13 @@ def main() -> int:
     parser.add_argument('--json', metavar='FILE', help='write every figure here')
     parser.add_argument('--timed-entry', action='store_true',
                         help='part C: timed water entry against untimed launches (radar), instead of part B')
+    parser.add_argument('--operation', choices=('launch', 'recovery'), default='launch',
+                        help='recovery: part D, the lift window (radar), instead of part B')
     parser.add_argument('--hold-sigma', type=float, default=None,
                         help='part C: sequence.hold_sigma_factor (default: config/launch_sequence.yaml)')
     args = parser.parse_args()
+    if args.operation == 'recovery' and (args.timed_entry or args.source != 'radar'):
+        parser.error('--operation recovery: the lift window needs the radar and no timed entry')
     sea = sea_state_by_number(args.sea_state)
     config = load_launch_config(args.design)
     rao = load_rao_table(config.fpso.rao_path())
@@ -323,6 +431,12 @@ def main() -> int:
               f'{100 * s["wet_hold_share"]:.0f} %')
         print('  timed exceedance against hold: ' + ', '.join(
             f'{h} s {v:.2f}' for h, v in result['by_hold_s'].items()))
+    if args.operation == 'recovery':
+        sources = ()
+        if args.seeds > 0:
+            result = recovery_outcomes(args, sea, config, rao, policy)
+            out['recovery'] = result
+            print_recovery(result, sea, args.design)
     for source in sources:
         if args.seeds <= 0:
             break

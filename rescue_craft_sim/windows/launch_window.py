@@ -520,6 +520,15 @@ def nominal_runs(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: floa
                           entries, operation)[0]
 
 
+def nominal_recoveries(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: float,
+                       haul_ins_s: Sequence[float], seed: int, settings: Optional[WindowSettings] = None,
+                       simulate: Optional[Callable[..., Sequence[Any]]] = None) -> Tuple[List[Any], List[Any]]:
+    """:func:`nominal_runs` of recoveries hauled in at ``haul_ins_s``: each run's peaks and its
+    own recovery outcome (lift-off, re-contacts, snaps after lift-off; craft/recovery.py)."""
+    return _nominal_stage(config, sea, forecast, now_s, haul_ins_s, seed, settings or WindowSettings(),
+                          simulate, None, 'recovery')
+
+
 def member_seeds(settings: WindowSettings, start_s: float) -> List[int]:
     """The ensemble members' seeds for the candidate starting at ``start_s`` (absolute).
 

@@ -724,6 +724,7 @@ class WindowOutput:
     now_s: float
     source: str
     heartbeat: bool = False
+    operation: str = 'launch'   # 'recovery': a lift window (the planner's)
 
     @property
     def level(self) -> str:
@@ -741,8 +742,10 @@ class WindowOutput:
         ``candidates`` as JSON: start, ensemble P(exceed), level), or level, source, stamp.
         A timed-entry window adds ``timed_entry``, ``best_entry_s``, ``first_entry_s`` (its
         earliest candidate), ``best_entry_in_s``, ``hold_height_m`` and each candidate's
-        ``entry_s``. Absolute times (``stamp_s``, ``best_start_s``, ``valid_until_s``,
-        ``best_entry_s``, ``first_entry_s``, ``heartbeat_s``) are written exactly
+        ``entry_s``. A lift window (STALE too) adds ``operation`` (``recovery``) and each
+        candidate's nominal ``recontacts`` and ``snaps`` after lift-off. Absolute times
+        (``stamp_s``, ``best_start_s``, ``valid_until_s``, ``best_entry_s``, ``first_entry_s``,
+        ``heartbeat_s``) are written exactly
         (:func:`stamp_text`): consumers act on them. A heartbeat adds ``heartbeat_s`` (now)
         and, for a window, ``age_s`` (how old its search is)."""
         window = self.window
@@ -751,7 +754,7 @@ class WindowOutput:
         else:
             timed = window.best_entry_s is not None
             candidates = [{'start_s': c['start_s'], 'p_exceed': c['p_exceed'], 'level': c['level'],
-                           **({'entry_s': c['entry_s']} if timed else {})}
+                           **({'entry_s': c['entry_s']} if timed else {}), **lift_off_counts(c)}
                           for c in window.to_dict()['candidates']]
             values = {'level': window.level_best, 'source': window.source, 'stamp_s': stamp_text(window.stamp_s),
                       'best_start_s': stamp_text(window.best_start_s),
@@ -764,11 +767,22 @@ class WindowOutput:
                                'first_entry_s': stamp_text(window.candidates[0].entry_s),
                                'best_entry_in_s': window.best_entry_s - self.now_s,
                                'hold_height_m': window.hold_height_m})
+        if self.operation == 'recovery':   # a launch window's values stay as they were (the bags)
+            values['operation'] = 'recovery'
         if self.heartbeat:
             values['heartbeat_s'] = stamp_text(self.now_s)
             if window is not None and self.level != Level.STALE:
                 values['age_s'] = f'{self.now_s - window.stamp_s:.3f}'
         return values
+
+
+def lift_off_counts(candidate: Dict[str, Any]) -> Dict[str, Any]:
+    """A lift window candidate's nominal re-contacts and snaps after lift-off (``to_dict``'s
+    ``recovery``); nothing for a launch window's."""
+    recovery = candidate.get('recovery')
+    if not recovery:
+        return {}
+    return {'recontacts': recovery['recontact_count'], 'snaps': recovery['liftoff_snap_count']}
 
 
 class WindowPublication:
@@ -890,7 +904,8 @@ class WindowPublication:
             reason = OUTAGE_REASON
         else:
             reason = status.reason if status.stale else ''
-        output = WindowOutput(planner.keeper.window, reason, now_s, planner.source)
+        output = WindowOutput(planner.keeper.window, reason, now_s, planner.source,
+                              operation=planner.operation)
         key = (output.level, output.message)
         if key != self._published:
             return self._sent(output)
@@ -902,7 +917,8 @@ class WindowPublication:
     def shutdown(self, now_s: float) -> WindowOutput:
         """The STALE output an orderly shutdown publishes last (nothing running counts)."""
         self.generation += 1
-        return self._sent(WindowOutput(None, WINDOW_SHUTDOWN_REASON, now_s, self.planner.source))
+        return self._sent(WindowOutput(None, WINDOW_SHUTDOWN_REASON, now_s, self.planner.source,
+                                       operation=self.planner.operation))
 
     def _sent(self, output: WindowOutput) -> WindowOutput:
         self._published = (output.level, output.message)

@@ -10,6 +10,9 @@ applies around them:
 - the input rules: a radar scan is held only if the planner's intake accepts it (contents,
   age and future stamps against the ROS clock; none before the first ``/clock``), a scan
   the decoder refused is counted ``malformed``; FPSO motion likewise;
+- ``operation``: ``recovery`` makes it the lift window (MODEL.md §13.3: the candidates are
+  haul-in starts, "haul in now" / "haul in in N s", on :data:`WINDOW_TOPICS`' ``lift_window``)
+  under the same rules; radar only, no timed entry (refused as a parameter set);
 - the sea-state rule (``sea_state_input: topic``: the planner follows the ``sea_state``
   topic, the parameters until it speaks);
 - which searches run: one at a time, never on stale input or too short a radar history,
@@ -31,9 +34,11 @@ from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec
 from rescue_craft_sim.live.sea_input import sea_from_parameters
 from rescue_craft_sim.live.stages import WindowOutput, WindowPublication
 from rescue_craft_sim.sea.sea_states import SeaState
-from rescue_craft_sim.settings.config_io import choice, field_like, from_mapping, integer, num
-from rescue_craft_sim.windows.launch_window import (NODE_WINDOW_KEYS, WindowPlanner, WindowSettings,
-                                                    load_window_settings, node_planner, plan_window)
+from rescue_craft_sim.settings import topics
+from rescue_craft_sim.settings.config_io import ParameterError, choice, field_like, from_mapping, integer, num
+from rescue_craft_sim.windows.launch_window import (NODE_WINDOW_KEYS, OPERATIONS, WindowPlanner, WindowSettings,
+                                                    check_operation, load_window_settings, node_planner,
+                                                    plan_window)
 from rescue_craft_sim.windows.wave_prediction import PredictionSettings, load_prediction_settings
 
 NAME = 'launch_window'
@@ -48,6 +53,9 @@ class WindowNodeSettings:
     (:func:`default_window_node_settings` gives their configured defaults)."""
 
     seed: int = integer(1, "seed of the nominal runs' gusts", lo=0)
+    operation: str = choice('launch', OPERATIONS, 'launch: the launch window on launch_window; recovery: '
+                            'the lift window (MODEL.md §13.3, haul-in starts, radar only) on lift_window',
+                            read_only=True)
     design: str = choice('conventional', DESIGNS, 'davit design')
     source: str = choice('radar', SOURCES, 'radar (wave_radar/scan) or motion (fpso/odom + fpso/accel)')
     sea_state_input: str = choice('topic', SEA_STATE_INPUTS, 'topic: follow the latched sea_state, the '
@@ -83,9 +91,23 @@ def parameter_schemas() -> Tuple[ParameterSchema, ...]:
 
 
 def window_parameters(values: Mapping[str, Any]) -> Tuple[WindowNodeSettings, SeaState]:
-    """The node's parameter values as the core's settings and the parameters' sea state."""
+    """The node's parameter values as the core's settings and the parameters' sea state (a
+    lift window on the motion source or with a timed entry is refused)."""
     settings = from_mapping(WindowNodeSettings, {k: values[k] for k in NODE_SETTINGS_NAMES}, f'{NAME} parameters')
+    try:
+        check_operation(settings.operation, settings.source, settings.timed_entry)
+    except ValueError as error:
+        raise ParameterError(f'{NAME} parameters: {error}') from None
     return settings, sea_from_parameters(values)
+
+
+WINDOW_TOPICS = {'launch': topics.LAUNCH_WINDOW, 'recovery': topics.LIFT_WINDOW}
+"""The topic a window node publishes on, by its ``operation`` (read-only: the topic is fixed
+at start-up): a launch window and a lift window can run side by side."""
+
+
+def window_topic(operation: str) -> str:
+    return WINDOW_TOPICS[operation]
 
 
 def load_window_node_settings(overrides: Optional[Mapping[str, Any]] = None,
@@ -173,7 +195,7 @@ class WindowCore:
     def _make_planner(self) -> WindowPlanner:
         s = self.settings
         return node_planner(self.config, self.sea, self.clock.now_s, s.source, s.seed, s.planner_values(),
-                            s.history_s, steady=self._steady)
+                            s.history_s, steady=self._steady, operation=s.operation)
 
     @property
     def sea(self) -> SeaState:

@@ -31,6 +31,7 @@ LEE_ADVICE = 'lee_advice'
 RECOVERY_ADVISORY = 'recovery_advisory'
 WAVE_RADAR_SCAN = 'wave_radar/scan'
 LAUNCH_WINDOW = 'launch_window'
+LIFT_WINDOW = 'lift_window'         # launch_window with operation: recovery (the lift window)
 # the session's
 DIAGNOSTICS = '/diagnostics'
 CLOCK = '/clock'

@@ -547,6 +547,19 @@ def _derived_seed(base: int, start_s: float) -> int:
     return int(state >> np.uint64(1))
 
 
+OPERATIONS = ('launch', 'recovery')
+
+
+def check_operation(operation: str, source: str, timed_entry: bool) -> None:
+    """Raise ValueError unless a window of ``operation`` can be searched on ``source``: a lift
+    window needs the radar and no timed entry (a launch option)."""
+    if operation not in OPERATIONS:
+        raise ValueError(f'operation {operation!r} is not launch or recovery')
+    if operation == 'recovery' and (timed_entry or source == 'motion'):
+        raise ValueError('a lift window needs the radar and no timed entry: the motion-only forecast '
+                         'cannot predict the wave at the craft (MODEL.md §11)')
+
+
 def search_window(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: float, policy: LimitPolicy, *,
                   settings: Optional[WindowSettings] = None, nominal_seed: int = 1,
                   simulate: Optional[Callable[..., Sequence[Any]]] = None,
@@ -563,11 +576,8 @@ def search_window(config: LaunchConfig, sea: SeaState, forecast: Any, now_s: flo
     started = time.perf_counter()
     settings = settings or WindowSettings()
     design = config.design
-    if operation not in ('launch', 'recovery'):
-        raise ValueError(f'operation {operation!r} is not launch or recovery')
-    if operation == 'recovery' and (settings.timed_entry or isinstance(forecast, MotionForecast)):
-        raise ValueError('a lift window needs the radar and no timed entry: the motion-only forecast '
-                         'cannot predict the wave at the craft (MODEL.md §11)')
+    check_operation(operation, 'motion' if isinstance(forecast, MotionForecast) else 'radar',
+                    settings.timed_entry)
     n_cand = int(math.floor(settings.horizon_s / settings.candidate_step_s + 1e-9)) + 1
     entries: Optional[List[float]] = None
     hold_height: Optional[float] = None
@@ -719,7 +729,8 @@ def window_status(window: Optional[LaunchWindow], now_s: float, last_valid_input
             return WindowStatus(True, f'STALE: best water entry {window.best_entry_s:.1f} s has passed',
                                 'no window')
     elif window.best_start_s is not None and now_s > window.best_start_s + start_grace_s:
-        return WindowStatus(True, f'STALE: best start {window.best_start_s:.1f} s has passed',
+        what = 'haul-in' if window.operation == 'recovery' else 'start'
+        return WindowStatus(True, f'STALE: best {what} {window.best_start_s:.1f} s has passed',
                             'no window')
     if now_s > window.valid_until_s:
         return WindowStatus(True, f'STALE: window of {window.stamp_s:.1f} s valid until '
@@ -805,14 +816,16 @@ class WindowPlanner:
                  settings: Optional[WindowSettings] = None, radar_settings: Any = None,
                  prediction_settings: Any = None, motion_settings: Any = None,
                  policy: Optional[LimitPolicy] = None, nominal_seed: int = 1,
-                 steady: Optional[SteadyClock] = None) -> None:
+                 steady: Optional[SteadyClock] = None, operation: str = 'launch') -> None:
         if source not in ('radar', 'motion'):
             raise ValueError(f'source must be radar or motion, got {source!r}')
+        self.settings = settings or WindowSettings()
+        check_operation(operation, source, self.settings.timed_entry)
+        self.operation = operation   # 'recovery': a lift window (the starts are haul-ins)
         self.config = config
         self.sea = sea
         self.clock = clock
         self.source = source
-        self.settings = settings or WindowSettings()
         self.radar_settings = radar_settings or RadarSettings()
         self.prediction_settings = prediction_settings or PredictionSettings()
         self.motion_settings = motion_settings or MotionPredictionSettings()
@@ -914,7 +927,8 @@ class WindowPlanner:
         """Everything a search needs, as plain picklable data (for a worker process)."""
         return PlanInputs(self.config, self.sea, self.source, self.settings, self.radar_settings,
                           self.prediction_settings, self.motion_settings, self.policy,
-                          self.nominal_seed, list(self.scans), [row.copy() for row in self.motion])
+                          self.nominal_seed, list(self.scans), [row.copy() for row in self.motion],
+                          self.operation)
 
     def plan(self, now_s: Optional[float] = None) -> LaunchWindow:
         """Search the window at ``now_s`` (default the clock) on the inputs held; raises
@@ -954,18 +968,19 @@ NODE_WINDOW_KEYS = ('horizon_s', 'candidate_step_s', 'ensemble_runs', 'ensemble_
 
 def node_planner(config: LaunchConfig, sea: SeaState, clock: Callable[[], float], source: str, seed: int,
                  values: Optional[Dict[str, Any]] = None, history_s: Optional[float] = None,
-                 steady: Optional[SteadyClock] = None) -> WindowPlanner:
+                 steady: Optional[SteadyClock] = None, operation: str = 'launch') -> WindowPlanner:
     """The planner the ``launch_window`` node runs (and the replay harness, from a bag's
     ``window_settings``): config/launch_window.yaml with the node's window parameters
     (``values``, keys :data:`NODE_WINDOW_KEYS`) and fit history ``history_s``; ``steady``
-    the node's steady clock (:class:`WindowKeeper`)."""
+    the node's steady clock (:class:`WindowKeeper`); ``operation`` 'recovery': the lift
+    window."""
     overrides = {k: v for k, v in (values or {}).items() if k in NODE_WINDOW_KEYS}
     settings = load_window_settings(overrides=overrides or None)
     prediction = load_prediction_settings()
     if history_s is not None:
         prediction = dataclasses.replace(prediction, history_s=float(history_s))
     return WindowPlanner(config, sea, clock, source, settings, prediction_settings=prediction,
-                         nominal_seed=int(seed), steady=steady)
+                         nominal_seed=int(seed), steady=steady, operation=operation)
 
 
 @dataclass(frozen=True)
@@ -983,6 +998,7 @@ class PlanInputs:
     nominal_seed: int
     scans: List[Any]
     motion: List[np.ndarray]
+    operation: str = 'launch'
 
 
 def forecast_from(inputs: PlanInputs) -> Any:
@@ -1011,4 +1027,4 @@ def plan_window(inputs: PlanInputs, now_s: float) -> LaunchWindow:
     """One window search at ``now_s`` on a planner's snapshot (runs in a worker process)."""
     return search_window(inputs.config, inputs.sea, forecast_from(inputs), now_s,
                          inputs.policy or load_limit_policy(), settings=inputs.settings,
-                         nominal_seed=inputs.nominal_seed)
+                         nominal_seed=inputs.nominal_seed, operation=inputs.operation)

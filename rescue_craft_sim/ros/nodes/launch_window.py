@@ -12,6 +12,12 @@ NO-GO, message "launch now" / "wait N s" / "no window in the next 90 s"; values
 ``best_entry_s``, ``best_entry_in_s``, ``hold_height_m`` and each candidate's ``entry_s``;
 launch_dynamics (``timed_entry`` too) enters the water on the newest such window.
 
+With ``operation: recovery`` (read-only) it is the lift window (MODEL.md §13.3) and publishes
+on ``lift_window`` instead, under the same rules: "haul in now" / "haul in in N s" / "no
+lift window in the next N s", the best start the best haul-in, values as above plus
+``operation`` (``recovery``) and each candidate's nominal ``recontacts`` and ``snaps``
+after lift-off. Radar only, no timed entry (such a parameter set is refused).
+
 Fail safe (the advisory's contract, :class:`rescue_craft_sim.live.stages.WindowPublication`):
 ``launch_window`` is published with ``qos.window_qos()`` (2 s deadline, liveliness with a
 2 s lease) and re-published at 1 Hz (a heartbeat, ``heartbeat_s`` and ``age_s``); STALE
@@ -47,7 +53,7 @@ from sensor_msgs.msg import PointCloud2
 
 from rescue_craft_sim.decision.advisory import stamp_text
 from rescue_craft_sim.live.window import (NAME, SearchJob, SearchReport, WindowCore, WindowStep, newest_inputs,
-                                          parameter_schemas, window_parameters)
+                                          parameter_schemas, window_parameters, window_topic)
 from rescue_craft_sim.sea.wave_radar import RadarScan
 from rescue_craft_sim.windows.launch_window import NODE_WINDOW_KEYS, WindowPlanner, plan_window
 from rescue_craft_sim.ros import conversions, qos
@@ -109,9 +115,11 @@ class LaunchWindowNode(Node):
         self._search_finished = self.create_guard_condition(self._check)
         self._searches = WorkerSearches(self._search_finished.trigger)
         self._core_timers = CoreTimers(self, self._run)
-        self._pub = self.create_publisher(DiagnosticStatus, 'launch_window', qos.window_qos())
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
         self.params = ValidatedParameters(self, PARAMETERS, self._apply, self._validate)
+        # the topic by the (read-only) operation: launch_window, or lift_window for a recovery
+        self._pub = self.create_publisher(DiagnosticStatus, window_topic(self.core.settings.operation),
+                                          qos.window_qos())
         self.progress = SimProgressReporter(self)
         self._motion = FpsoMotionInput(self, self.core.config.fpso.cog_z_m, self._on_motion,
                                        progress=self.progress, launch_side=self.params['launch_side'])

@@ -1,0 +1,117 @@
+"""The live lift window over real DDS (ROS_DOMAIN_ID 213): a ``launch_window`` node with
+``operation: recovery`` on simulated time publishes "haul in ..." on ``lift_window`` (not on
+``launch_window``), then STALE when the radar stops, and STALE last on shutdown.
+
+The node runs in this process (its worker process searches); a probe drives ``/clock`` and
+sends the radar scans of test_live_lift_window.py's short radar (sea state 3, r_min 20 m,
+R 800 m, a scan a second, 60 s fit history), each scan after the node's clock reached its
+stamp and the next once the node took the last (a paced trace: nothing is dropped or timed).
+The history fills faster than real time; then simulated time runs at a quarter of real time
+(a scan every 4 s of wall time keeps the radar fresh on the steady clock too), so a search of
+several wall seconds on a loaded machine (its worker at a lower priority) ends well before its
+best haul-in has passed by the 5 s grace (which would make the window STALE at once).
+"""
+from __future__ import annotations
+
+import json
+import time
+from typing import Any, List
+
+from trace_session import node_session, spin_until, wait_matched
+
+DOMAIN_ID = 213
+PARAMETERS = {'seed': 5, 'period_s': 2.0, 'horizon_s': 5.0, 'ensemble_runs': 2, 'ensemble_candidates': 0,
+              'history_s': 60.0, 'sea_state_input': 'parameters', 'operation': 'recovery'}
+RADAR = {'scan_period_s': 1.0, 'r_min_m': 20.0, 'range_m': 800.0}
+FULL_HISTORY_S = 61          # scans 1..61 s: a 60 s history at one a second
+SLOW_PACE_S = 4.0            # wall s per simulated s once the history is full (< radar_stale_after_s 7.5 s)
+
+
+def test_lift_window_on_its_own_topic_then_stale_when_the_radar_stops_and_on_shutdown(monkeypatch):
+    argv = ['launch_window', '--ros-args', '-p', 'sea_state:="3"', '-p', 'use_sim_time:=true']
+    for name, value in PARAMETERS.items():
+        argv += ['-p', f'{name}:={value}']
+    with node_session(monkeypatch, DOMAIN_ID, argv) as rclpy:
+        from diagnostic_msgs.msg import DiagnosticStatus
+        from rclpy.executors import SingleThreadedExecutor
+        from rosgraph_msgs.msg import Clock
+        from sensor_msgs.msg import PointCloud2
+
+        from rescue_craft_sim.live.message_fields import status_fields
+        from rescue_craft_sim.ros import conversions, qos
+        from rescue_craft_sim.ros.nodes.launch_window import LaunchWindowNode
+        from rescue_craft_sim.sea.sea_states import sea_state_by_number
+        from rescue_craft_sim.sea.wave_radar import WaveRadar, load_radar_settings
+        from rescue_craft_sim.sea.waves import load_wave_settings, realise_waves
+
+        radar = WaveRadar(realise_waves(sea_state_by_number('3'), 5, load_wave_settings()),
+                          load_radar_settings(overrides=RADAR), seed=5)
+        probe = rclpy.create_node('lift_window_probe')
+        lift: List[Any] = []
+        launch: List[Any] = []
+        probe.create_subscription(DiagnosticStatus, 'lift_window',
+                                  lambda m: lift.append(status_fields(m, 'launch_window')), qos.LATCHED)
+        probe.create_subscription(DiagnosticStatus, 'launch_window', launch.append, qos.LATCHED)
+        clock_pub = probe.create_publisher(Clock, '/clock', 10)
+        scan_pub = probe.create_publisher(PointCloud2, 'wave_radar/scan', qos.SENSOR)
+        executor = SingleThreadedExecutor()
+        executor.add_node(probe)
+        node = LaunchWindowNode()
+        executor.add_node(node)
+        try:
+            wait_matched(executor, (clock_pub, scan_pub))
+
+            def set_clock(t_s: float) -> None:
+                msg = Clock()
+                msg.clock.sec, msg.clock.nanosec = int(t_s), int(round((t_s % 1.0) * 1e9))
+                clock_pub.publish(msg)
+                spin_until(executor, lambda: node.get_clock().now().nanoseconds >= int(t_s * 1e9) - 1000,
+                           f'the node at simulated {t_s} s')
+
+            def send_scan(k: int) -> None:
+                set_clock(float(k))
+                taken = node.core.planner.accepted + sum(node.core.planner.rejected.values())
+                scan = radar.scan(k)
+                scan_pub.publish(conversions.radar_scan_to_cloud(scan.stamp_s, scan.range_m, scan.elevation_m))
+                spin_until(executor, lambda: node.core.planner.accepted + sum(node.core.planner.rejected.values())
+                           > taken, f'scan {k} taken')
+
+            for k in range(1, FULL_HISTORY_S + 1):
+                send_scan(k)
+            assert node.core.planner.accepted == FULL_HISTORY_S        # none refused
+            k = FULL_HISTORY_S
+            deadline = time.monotonic() + 60.0                          # a bound on a stuck node
+            while not any(level != 'STALE' for level, _m, _v in lift):
+                assert time.monotonic() < deadline, 'timed out waiting for a lift window'
+                k += 1
+                send_scan(k)
+                next_scan = time.monotonic() + SLOW_PACE_S
+                while time.monotonic() < next_scan and not any(level != 'STALE' for level, _m, _v in lift):
+                    executor.spin_once(timeout_sec=0.01)
+            # STALE while the history filled, then the lift window: its own words and values
+            assert lift[0][0] == 'STALE'
+            level, message, values = next(item for item in lift if item[0] != 'STALE')
+            assert message.startswith(('haul in now', 'haul in in', 'no lift window in the next')), message
+            assert values['operation'] == 'recovery' and values['source'] == 'radar'
+            candidates = json.loads(values['candidates'])
+            assert len(candidates) == 2 and all({'recontacts', 'snaps'} <= set(c) for c in candidates)
+            assert not launch                                            # nothing on the launch window's topic
+            # the radar stops (simulated time runs on): STALE on the stale radar input
+            count = len(lift)
+            t = float(k)
+            while not any(item[0] == 'STALE' and 'radar input' in item[1] for item in lift[count:]):
+                t += 0.5
+                assert t < k + 30.0, 'no STALE after the radar stopped'
+                set_clock(t)
+                for _ in range(5):
+                    executor.spin_once(timeout_sec=0.01)
+            count = len(lift)
+            node.close()                                                 # STALE last on shutdown
+            spin_until(executor, lambda: len(lift) > count, 'the STALE of the shutdown')
+            assert lift[-1][0] == 'STALE' and lift[-1][2]['operation'] == 'recovery'
+        finally:
+            if not node.core.closing:
+                node.close()                                             # stops its worker process
+            executor.shutdown(timeout_sec=1.0)
+            node.destroy_node()
+            probe.destroy_node()

@@ -6,10 +6,11 @@ The node runs in this process (its worker process searches); a probe drives ``/c
 sends the radar scans of test_live_lift_window.py's short radar (sea state 3, r_min 20 m,
 R 800 m, a scan a second, 60 s fit history), each scan after the node's clock reached its
 stamp and the next once the node took the last (a paced trace: nothing is dropped or timed).
-The history fills faster than real time; then simulated time runs at a quarter of real time
-(a scan every 4 s of wall time keeps the radar fresh on the steady clock too), so a search of
-several wall seconds on a loaded machine (its worker at a lower priority) ends well before its
-best haul-in has passed by the 5 s grace (which would make the window STALE at once).
+The history fills faster than real time; then simulated time runs at a fifth of real time
+(a scan every 5 s of wall time keeps the radar fresh on the steady clock too), so a search of
+several wall seconds on a loaded machine (its worker at a lower priority) ends before its best
+haul-in has passed by the 5 s grace (which would make the window STALE at once). One ensemble
+run per candidate: the search is the test's cost.
 """
 from __future__ import annotations
 
@@ -20,11 +21,11 @@ from typing import Any, List
 from trace_session import node_session, spin_until, wait_matched
 
 DOMAIN_ID = 213
-PARAMETERS = {'seed': 5, 'period_s': 2.0, 'horizon_s': 5.0, 'ensemble_runs': 2, 'ensemble_candidates': 0,
+PARAMETERS = {'seed': 5, 'period_s': 2.0, 'horizon_s': 5.0, 'ensemble_runs': 1, 'ensemble_candidates': 0,
               'history_s': 60.0, 'sea_state_input': 'parameters', 'operation': 'recovery'}
 RADAR = {'scan_period_s': 1.0, 'r_min_m': 20.0, 'range_m': 800.0}
 FULL_HISTORY_S = 61          # scans 1..61 s: a 60 s history at one a second
-SLOW_PACE_S = 4.0            # wall s per simulated s once the history is full (< radar_stale_after_s 7.5 s)
+SLOW_PACE_S = 5.0            # wall s per simulated s once the history is full (< radar_stale_after_s 7.5 s)
 
 
 def test_lift_window_on_its_own_topic_then_stale_when_the_radar_stops_and_on_shutdown(monkeypatch):

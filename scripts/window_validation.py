@@ -280,6 +280,13 @@ def recovery_outcomes(args, sea, config, rao, policy) -> dict:
     return {'summary': summary, 'criteria': rates, 'calibration': calibration_table(calibration), 'rows': rows}
 
 
+def paired_difference(rows, name: str, case: str, other: str) -> tuple:
+    """Mean over the seeds of ``case`` minus ``other`` for figure ``name``, and its standard
+    error (the seeds' spread / sqrt(n)): how far the advice's gain stands above sampling noise."""
+    d = np.array([r[name][case] - r[name][other] for r in rows])
+    return float(np.mean(d)), float(np.std(d, ddof=1) / math.sqrt(d.size)) if d.size > 1 else math.nan
+
+
 def print_recovery(result, sea, design: str) -> None:
     s = result['summary']
     print(f'lift window, {sea.name}, {design}, {s["n_seeds"]} seeds (true recoveries; oracle: the best '
@@ -292,6 +299,9 @@ def print_recovery(result, sea, design: str) -> None:
     print(f'  advised "haul in now" in {100 * s["advised_now_share"]:.0f} % of seeds; nominal against true '
           f'severity over the candidates: Spearman {s["rank_correlation_mean"]:.2f} (mean of '
           f'{s["rank_correlation_seeds"]} seeds)')
+    for other in ('now', 'random', 'oracle'):
+        mean, se = paired_difference(result['rows'], 'exceed', 'advised', other)
+        print(f'  NO-GO rate, advised minus {other}: {mean:+.2f} (standard error {se:.2f})')
     for key, rates in result['criteria'].items():
         print(f'  NO-GO criteria, {key}: ' + (', '.join(f'{name} {v:.2f}' for name, v in rates.items()) or 'none'))
     for row in result['calibration']:

@@ -36,7 +36,14 @@ a snap after lift-off, the largest wire tension after lift-off / (MBL/6); which 
 reached NO-GO; how well the window's nominal severities order the true ones (Spearman, per
 sea, over its candidates); calibration of the ensembles' P(exceed).
 
+Directions (MODEL.md §12.6, part B only): ``--wave-dir``, ``--spreading``, ``--swell-*``,
+``--wind-dir``, ``--near-field`` and ``--fit`` are the ``window`` command's own options (its
+parser and forecast, rescue_craft_sim/cli/commands/window.py): each scenario's window is searched
+on the polar scans and the chosen fit as ``window --seed K`` would, and the true launches drive
+the FPSO through the six-DoF table. Part A in a short-crested sea is scripts/radar_2d_report.py.
+
 Smoke run:   .venv/bin/python scripts/window_validation.py --seeds 2 --error-seeds 2
+Short-crested: .venv/bin/python scripts/window_validation.py --error-seeds 0 --seeds 30 --runs 15 --spreading 4 --wave-dir 90 --fit directional
 Lift window: .venv/bin/python scripts/window_validation.py --operation recovery --error-seeds 0 --seeds 10 --horizon 30
 Full run:    .venv/bin/python scripts/window_validation.py --seeds 100 --json out.json
 Timed entry: .venv/bin/python scripts/window_validation.py --timed-entry --seeds 100 --error-seeds 0 --json t.json
@@ -55,7 +62,9 @@ os.environ.setdefault('OPENBLAS_NUM_THREADS', '1')
 
 import numpy as np  # noqa: E402
 
-from rescue_craft_sim.vessel.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion  # noqa: E402
+from rescue_craft_sim.cli.commands.common import add_direction_arguments, direction_overrides  # noqa: E402
+from rescue_craft_sim.cli.commands.window import build_forecast  # noqa: E402
+from rescue_craft_sim.vessel.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion, fpso_rao_for  # noqa: E402
 from rescue_craft_sim.craft.simulation import load_launch_config  # noqa: E402
 from rescue_craft_sim.craft.timed_entry import earliest_entry_s, entry_plan, hold_height_m  # noqa: E402
 from rescue_craft_sim.windows.launch_window import (MotionForecast, RadarForecast, WindowSettings,  # noqa: E402
@@ -132,7 +141,13 @@ def scenario_settings(args, seed: int, **changes) -> WindowSettings:
 
 def scenario_forecast(args, truth, sea, config, rao, source: str, seed: int, settings: WindowSettings):
     """What the window of scenario ``seed`` is searched on: the radar fit of its scans, or
-    the AR forecast of its measured motion, at --at."""
+    the AR forecast of its measured motion, at --at. With the direction options, the window
+    command's own forecast (polar scans and --fit in a short-crested sea, the six-DoF table)."""
+    if args.directional:
+        forecast, info = build_forecast(argparse.Namespace(seed=seed, at=args.at, source=source, range=None,
+                                                           fit=args.fit), sea, config, rao)
+        args.forecast_info.setdefault(seed, info)
+        return forecast
     if source == 'radar':
         radar = WaveRadar(truth, RadarSettings(), seed=seed)
         fit = fit_scans(radar.history(args.at, 120.0), radar.settings, waves=config.waves)
@@ -158,8 +173,10 @@ def window_outcomes(args, sea, config, rao, policy, source: str) -> dict:
         forecast = scenario_forecast(args, truth, sea, config, rao, source, seed, settings)
         window = search_window(config, sea, forecast, args.at, policy, settings=settings,
                                nominal_seed=seed + 500_000)
+        # the truth drives the FPSO through the table its own sea needs (six-DoF off the beam)
+        true_rao = fpso_rao_for(config.fpso, truth, config.folder) if args.directional else rao
         starts = [c.start_s for c in window.candidates]
-        true_peaks = true_launches(args, truth, sea, config, rao, seed, settings, starts)
+        true_peaks = true_launches(args, truth, sea, config, true_rao, seed, settings, starts)
         exceed = np.array([run_exceeds(p, policy, config.design) for p in true_peaks], dtype=float)
         # strict GO (no criterion even at its CAUTION level) of the true launches, for the
         # workability weighting (scripts/window_report.py)
@@ -409,14 +426,27 @@ def main() -> int:
                         help='recovery: part D, the lift window (radar), instead of part B')
     parser.add_argument('--hold-sigma', type=float, default=None,
                         help='part C: sequence.hold_sigma_factor (default: config/launch_sequence.yaml)')
+    add_direction_arguments(parser)
+    parser.add_argument('--fit', choices=('directional', 'long-crested'),
+                        help='part B with directions: the fit of the polar scans (as window --fit; '
+                             'default config/wave_prediction.yaml)')
     args = parser.parse_args()
     if args.operation == 'recovery' and (args.timed_entry or args.source != 'radar'):
         parser.error('--operation recovery: the lift window needs the radar and no timed entry')
+    direction = direction_overrides(args, {})
+    args.directional = bool(direction) or args.fit is not None
+    if args.directional and (args.error_seeds > 0 or args.timed_entry or args.operation != 'launch'):
+        parser.error('the direction options and --fit are for part B only: give --error-seeds 0 (part A in a '
+                     'short-crested sea: scripts/radar_2d_report.py), no --timed-entry, --operation launch')
     sea = sea_state_by_number(args.sea_state)
-    config = load_launch_config(args.design)
+    config = load_launch_config(args.design, None, direction or None)
     rao = load_rao_table(config.fpso.rao_path())
     policy = load_limit_policy()
-    out = {'args': vars(args)}
+    args.forecast_info = {}
+    out = {'args': {k: v for k, v in vars(args).items() if k != 'forecast_info'},
+           'waves': {key: getattr(config.waves, key) for key in (
+               'direction_deg', 'spreading_n', 'swell_hs_m', 'swell_tp_s', 'swell_direction_deg',
+               'swell_spreading_n', 'wind_direction_deg', 'near_field')}}
     started = time.perf_counter()
     if args.error_seeds > 0:
         table = prediction_errors(args, sea, config, rao)
@@ -451,11 +481,18 @@ def main() -> int:
         if args.seeds <= 0:
             break
         result = window_outcomes(args, sea, config, rao, policy, source)
+        if args.directional:   # what each search rested on: scan, fit, sector (the window's JSON 'forecast')
+            result['forecast'] = {str(k): v for k, v in args.forecast_info.items()}
+            args.forecast_info.clear()
         out[f'outcomes_{source}'] = result
         s = result['summary']
         print(f'{source}: exceedance rate of the true launch over {s["n_seeds"]} seeds, {sea.name}, '
               f'{args.design}: advised {s["advised"]:.2f}, now {s["now"]:.2f}, random {s["random"]:.2f}, '
               f'oracle {s["oracle"]:.2f} ({s["wall_time_s"]:.0f} s)')
+        for other in ('now', 'random', 'oracle'):
+            mean, se = paired_difference([{'exceed': r} for r in result['rows']], 'exceed', 'advised', other)
+            s[f'advised_minus_{other}'] = [mean, se]
+            print(f'  advised minus {other}: {mean:+.2f} (standard error {se:.2f})')
         for row in result['calibration']:
             print(f'  calibration {row["bin"]}: predicted {row["predicted"]:.2f}, realised '
                   f'{row["realised"]:.2f} (n = {row["n"]})')

@@ -43,7 +43,8 @@ on the polar scans and the chosen fit as ``window --seed K`` would, and the true
 the FPSO through the six-DoF table. Part A in a short-crested sea is scripts/radar_2d_report.py.
 
 Smoke run:   .venv/bin/python scripts/window_validation.py --seeds 2 --error-seeds 2
-Short-crested: .venv/bin/python scripts/window_validation.py --error-seeds 0 --seeds 30 --runs 15 --spreading 4 --wave-dir 90 --fit directional
+Short-crested: .venv/bin/python scripts/window_validation.py --error-seeds 0 --seeds 30 --runs 15 \
+               --spreading 4 --wave-dir 90 --fit directional
 Lift window: .venv/bin/python scripts/window_validation.py --operation recovery --error-seeds 0 --seeds 10 --horizon 30
 Full run:    .venv/bin/python scripts/window_validation.py --seeds 100 --json out.json
 Timed entry: .venv/bin/python scripts/window_validation.py --timed-entry --seeds 100 --error-seeds 0 --json t.json

@@ -8,7 +8,7 @@ import ast
 from collections import defaultdict
 from pathlib import Path
 
-from domain_ids import (DDS_HELPERS, GROUP_SPLIT_DOMAIN_ID, GROUP_SPLITS, NO_DDS_LINE, dds_domains, declares_no_dds, domain_ids,
+from domain_ids import (DDS_HELPERS, GROUP_SPLIT_DOMAIN_ID, NO_DDS_LINE, dds_domains, declares_no_dds, domain_ids,
                         xdist_group)
 
 TEST_DIR = Path(__file__).resolve().parent
@@ -38,25 +38,19 @@ def test_every_dds_module_names_its_domains_within_one_group():
         assert len(sides) == 1, f'{name}: domains {sorted(domains)} on both sides of {GROUP_SPLIT_DOMAIN_ID}'
 
 
-def test_modules_of_different_groups_share_no_domain():
-    for count in GROUP_SPLITS:
-        owners = defaultdict(set)
-        for name, domains in dds_modules().items():
-            for domain in domains:
-                owners[domain].add(xdist_group(TEST_DIR / f'{name}.py', groups=count))
-        assert {domain: groups for domain, groups in owners.items() if len(groups) > 1} == {}, count
+def test_modules_of_the_two_groups_share_no_domain():
+    owners = defaultdict(set)
+    for name, domains in dds_modules().items():
+        for domain in domains:
+            owners[domain].add(xdist_group(TEST_DIR / f'{name}.py', groups=2))
+    assert {domain: groups for domain, groups in owners.items() if len(groups) > 1} == {}
 
 
 def test_a_module_without_dds_is_a_group_of_its_own():
     assert xdist_group(TEST_DIR / 'test_spectra.py') == 'test_spectra'
     assert xdist_group(TEST_DIR / 'test_window_trace.py', groups=1) == 'dds'
-    assert xdist_group(TEST_DIR / 'test_window_trace.py', groups=2) == 'dds-1-of-2'        # domain 122
-    assert xdist_group(TEST_DIR / 'test_window_search_report.py', groups=2) == 'dds-2-of-2'
-    assert xdist_group(TEST_DIR / 'test_chaos_graph.py', groups=3) == 'dds-1-of-3'          # domain 14
-    assert xdist_group(TEST_DIR / 'test_window_trace.py', groups=3) == 'dds-2-of-3'
-    assert xdist_group(TEST_DIR / 'test_main_job_loaded.py', groups=3) == 'dds-3-of-3'      # domain 164
-    groups = {xdist_group(TEST_DIR / f'{name}.py', groups=3) for name in dds_modules()}
-    assert groups == {'dds-1-of-3', 'dds-2-of-3', 'dds-3-of-3'}
+    assert xdist_group(TEST_DIR / 'test_window_trace.py', groups=2) == 'dds-low'
+    assert xdist_group(TEST_DIR / 'test_window_search_report.py', groups=2) == 'dds-high'
 
 
 def imported_modules(path: Path) -> set:

@@ -9,6 +9,9 @@ probability, and any criterion a variant moves by 10 points or more).
 
     rescue-craft-sim workability --study sensitivity --sea-states 3,5 --runs 200 --out OUT --no-plots
     scripts/sensitivity_report.py OUT/workability_*.csv --out docs/studies/sensitivity
+
+The directional study (``--study sensitivity_directional``) is reported the same way, with
+``--baseline`` naming its baseline sea, ``--runs`` and ``--title``.
 """
 from __future__ import annotations
 
@@ -43,6 +46,7 @@ def load(path: Path) -> Tuple[Dict[Tuple[str, str], Dict[str, Dict[str, float]]]
                     if name not in criteria:
                         criteria.append(name)
             values['__decision__'] = row['decision']   # type: ignore[assignment]
+            values['__limiting__'] = row.get('limiting_criterion') or ''   # type: ignore[assignment]
             table[(row['design'], row['sea_state'])][row['variant']] = values
     return table, labels, criteria
 
@@ -60,16 +64,21 @@ def limiting(cell: Dict[str, Dict[str, float]], criteria: List[str]) -> List[str
     return chosen or ranked[:1]
 
 
-def markdown(table, labels, criteria, command: str) -> str:
+SHIPPED_BASELINE = 'the shipped configuration'
+
+
+def markdown(table, labels, criteria, command: str, baseline: str = SHIPPED_BASELINE,
+             show_limiting: bool = False) -> str:
     lines = [f'Probability of reaching the NO-GO level, per variant (`{command}`); '
-             'the baseline row is the shipped configuration; each other row changes one input.', '']
+             f'the baseline row is {baseline}; each other row changes one input.', '']
     for (design, sea_state), cell in sorted(table.items()):
         chosen = limiting(cell, criteria)
         lines.append(f'**{design}, sea state {sea_state}** (decision of the baseline: '
                      f'{cell["baseline"]["__decision__"]})')
         lines.append('')
-        lines.append('| variant | ' + ' | '.join(chosen) + ' | decision |')
-        lines.append('|---|' + '---|' * (len(chosen) + 1))
+        extra = ' limiting |' if show_limiting else ''   # a CAUTION may rest on no NO-GO probability shown
+        lines.append('| variant | ' + ' | '.join(chosen) + ' | decision |' + extra)
+        lines.append('|---|' + '---|' * (len(chosen) + 1 + show_limiting))
         for variant in ['baseline'] + sorted(v for v in cell if v != 'baseline'):
             values = cell[variant]
             cells = []
@@ -77,12 +86,14 @@ def markdown(table, labels, criteria, command: str) -> str:
                 v, b = values[c], cell['baseline'][c]
                 delta = '' if variant == 'baseline' else f' ({100 * (v - b):+.0f})'
                 cells.append(f'{100 * v:.0f} %{delta}')
-            lines.append(f'| {labels[variant]} | ' + ' | '.join(cells) + f' | {values["__decision__"]} |')
+            limiting_cell = f' {values["__limiting__"]} |' if show_limiting else ''
+            lines.append(f'| {labels[variant]} | ' + ' | '.join(cells) + f' | {values["__decision__"]} |'
+                         + limiting_cell)
         lines.append('')
     return '\n'.join(lines)
 
 
-def plot(table, labels, criteria, path: Path) -> None:
+def plot(table, labels, criteria, path: Path, runs: int = 200, title: str = 'Sensitivity') -> None:
     """One panel per (design, sea state): per input, the change of the NO-GO probability of the
     criterion it moves most, the bar in that criterion's colour (rescue_craft_sim.studies.plots, the
     same colour as in every study plot) and one legend for all panels."""
@@ -120,8 +131,8 @@ def plot(table, labels, criteria, path: Path) -> None:
     handles = [Patch(color=criterion_style(name, criteria)['color'], label=criterion_label(name)) for name in moved]
     fig.legend(handles=handles, loc='lower center', ncol=4, fontsize=LEGEND_PT, frameon=False,
                title='criterion moved most (bar colour)', title_fontsize=LEGEND_PT)
-    fig.suptitle('Sensitivity: how far each uncertain input (one at a time) moves a NO-GO probability '
-                 '(200 runs per cell)', fontsize=11)
+    fig.suptitle(f'{title}: how far each uncertain input (one at a time) moves a NO-GO probability '
+                 f'({runs} runs per cell)', fontsize=11)
     fig.tight_layout(rect=(0.0, 0.06 + 0.03 * ((len(handles) + 3) // 4), 1.0, 1.0))
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -133,12 +144,18 @@ def main() -> int:
     parser.add_argument('--out', type=Path, default=Path('sensitivity'))
     parser.add_argument('--command', default='rescue-craft-sim workability --study sensitivity '
                         '--sea-states 3,5 --runs 200')
+    parser.add_argument('--baseline', default=SHIPPED_BASELINE,
+                        help='what the baseline row is, in the table\'s first sentence')
+    parser.add_argument('--runs', type=int, default=200, help='runs per cell, for the plot\'s title')
+    parser.add_argument('--title', default='Sensitivity', help='the plot title\'s first word(s)')
+    parser.add_argument('--show-limiting', action='store_true',
+                        help='add a column: the criterion that limits each decision (the study\'s CSV)')
     args = parser.parse_args()
     table, labels, criteria = load(args.csv)
     args.out.mkdir(parents=True, exist_ok=True)
-    text = markdown(table, labels, criteria, args.command)
+    text = markdown(table, labels, criteria, args.command, args.baseline, args.show_limiting)
     (args.out / 'sensitivity.md').write_text(text + '\n', encoding='utf-8')
-    plot(table, labels, criteria, args.out / 'sensitivity_tornado.png')
+    plot(table, labels, criteria, args.out / 'sensitivity_tornado.png', args.runs, args.title)
     print(text)
     print(f'wrote {args.out / "sensitivity.md"} and {args.out / "sensitivity_tornado.png"}')
     return 0

@@ -97,3 +97,27 @@ def test_appendix_studies_change_the_model_through_its_own_keys(study_name, mode
         assert configs[1].winch.mode == 'constant_tension'
         assert configs[1].winch.constant_tension_speed_m_s == pytest.approx(2.0)
     assert load_yaml(model_dir / 'winch.yaml')  # the keys used exist in the shipped files
+
+
+def test_the_directional_sensitivity_moves_one_directional_input_each():
+    """Baseline first (MODEL.md §12.2's wind sea: 90°, cos^4, incident, -100 m); every other variant
+    differs from it in exactly one setting, a directional one; names unique."""
+    variants = study_variants('sensitivity_directional')
+    names = [v.name for v in variants]
+    assert names[0] == 'baseline' and len(set(names)) == len(names)
+    base = load_launch_config('conventional', overrides=dict(variants[0].overrides))
+    assert (base.waves.direction_deg, base.waves.spreading_n, base.waves.near_field) == (90.0, 4.0, 'incident')
+    assert base.fpso.davit_station_m == -100.0
+
+    def flat(overrides):
+        return {(section, key): value for section, values in overrides.items() for key, value in values.items()}
+    baseline = flat(variants[0].overrides)
+    directional = {('waves', 'direction_deg'), ('waves', 'spreading_n'), ('waves', 'near_field'),
+                   ('fpso', 'davit_station_m')}
+    for variant in variants[1:]:
+        mine = flat(variant.overrides)
+        moved = {key for key in set(mine) | set(baseline) if mine.get(key, 'unset') != baseline.get(key, 'unset')}
+        assert len(moved) == 1 and moved <= directional, (variant.name, moved)
+        load_launch_config('concept', overrides=dict(variant.overrides))   # a valid model for both designs
+    # the shipped sensitivity study is untouched by it: no directional key in any of its variants
+    assert not any('waves' in v.overrides for v in study_variants('sensitivity'))

@@ -19,7 +19,8 @@ POLICY_HELP = ('limit policy: a shipped name, v4 (default, config/limits.yaml) o
                '(config/limits_v3.yaml), or a policy YAML file')
 """The help text of every command's ``--limits`` option."""
 
-STUDIES = ('baseline', 'shock_absorber', 'payout_speed', 'constant_tension', 'sensitivity')
+STUDIES = ('baseline', 'shock_absorber', 'payout_speed', 'constant_tension', 'sensitivity',
+           'sensitivity_directional')
 """The workability studies: the baseline and the appendix / sensitivity variants."""
 
 SIDE_CHOICES = ('launch', 'both')

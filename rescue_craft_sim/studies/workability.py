@@ -74,6 +74,39 @@ class Variant:
     spreading_n: Optional[float] = field(default=None, compare=False)
 
 
+# The sensitivity study in directional seas (docs/studies/sensitivity_directional/sensitivity.md):
+# its baseline is MODEL.md §12.2's wind sea, not v4's worst case: beam from the launch side (90°),
+# cos^4 spreading, the incident wave at the craft, the davit at the shipped station (-100 m).
+# Each variant moves ONE directional input from that baseline.
+DIRECTIONAL_BASELINE_WAVES: Mapping[str, Any] = {'direction_deg': 90.0, 'spreading_n': 4.0}
+SENSITIVITY_DIRECTIONAL_VARIANTS = (
+    # a turret-moored unit weathervanes: the wind sea comes from within some 30° of the bow, so a
+    # beam sea is turned 30° either way (forward and abaft the beam) and to the head sea itself
+    ('dir_60', 'wind sea from 60° (30° forward of the beam)', {'waves': {'direction_deg': 60.0}}),
+    ('dir_120', 'wind sea from 120° (30° abaft the beam)', {'waves': {'direction_deg': 120.0}}),
+    ('dir_0', 'head sea (0°)', {'waves': {'direction_deg': 0.0}}),
+    # spreading: n = 2 a broad young wind sea, n = 10 the swell's value (DNV-RP-C205 >= 6),
+    # long-crested the v4 limit (MODEL.md §12.2)
+    ('spread_2', 'spreading cos^2', {'waves': {'spreading_n': 2.0}}),
+    ('spread_10', 'spreading cos^10', {'waves': {'spreading_n': 10.0}}),
+    ('long_crested', 'long-crested (the v4 sea)', {'waves': {'spreading_n': None}}),
+    # the station is an ASSUMPTION (MODEL.md §12.1): half-way to amidships, and further aft
+    ('station_m50', 'davit station -50 m', {'fpso': {'davit_station_m': -50.0}}),
+    ('station_m150', 'davit station -150 m', {'fpso': {'davit_station_m': -150.0}}),
+    # MODEL.md §12.4's two options: the hull's diffracted and radiated wave (BEM) at the craft
+    ('near_field_bem', 'near field: BEM wave at the craft', {'waves': {'near_field': 'bem'}}),
+)
+
+
+def _directional_variant(name: str, label: str, overrides: Mapping[str, Mapping[str, Any]]) -> Variant:
+    """One variant of the directional sensitivity study: the baseline sea under its own overrides."""
+    merged: Dict[str, Dict[str, Any]] = {'waves': dict(DIRECTIONAL_BASELINE_WAVES)}
+    for section, values in overrides.items():
+        merged.setdefault(section, {}).update(values)
+    waves = merged['waves']
+    return Variant(name, label, merged, float(waves['direction_deg']), waves['spreading_n'])
+
+
 def study_variants(study: str, constant_tension_speed_m_min: float = 120.0) -> List[Variant]:
     """The configurations an appendix study compares (the reference study's, MODEL.md §8).
 
@@ -100,6 +133,11 @@ def study_variants(study: str, constant_tension_speed_m_min: float = 120.0) -> L
     if study == 'sensitivity':
         return [Variant('baseline', 'baseline (config/ as shipped)')] + [
             Variant(name, label, overrides) for name, label, overrides in SENSITIVITY_VARIANTS]
+    if study == 'sensitivity_directional':
+        return [_directional_variant('baseline', 'baseline: beam sea (90°), cos^4, incident wave, station -100 m',
+                                     {})] + [
+            _directional_variant(name, label, overrides)
+            for name, label, overrides in SENSITIVITY_DIRECTIONAL_VARIANTS]
     raise ParameterError(f'study {study!r} is not one of {STUDIES}')
 
 

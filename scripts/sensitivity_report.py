@@ -107,6 +107,7 @@ def plot(table, labels, criteria, path: Path, runs: int = 200, title: str = 'Sen
     fig, axes = plt.subplots(1, len(cells), figsize=(4.4 * len(cells), 6.6), sharey=True)
     variants = sorted({v for _, cell in cells for v in cell if v != 'baseline'})
     moved = []
+    largest = 0.0   # the x range: ±75 points, wider when a bar would not fit (a head sea's -96)
     for ax, ((design, sea_state), cell) in zip(axes, cells):
         base = cell['baseline']
         for y, v in enumerate(variants):   # the criterion this input moves most, and by how much
@@ -115,6 +116,7 @@ def plot(table, labels, criteria, path: Path, runs: int = 200, title: str = 'Sen
             delta, name = max(moves, key=lambda m: abs(m[0])) if moves else (0.0, '')
             if abs(delta) < 0.5:
                 continue   # no bar: the input moves nothing by half a point
+            largest = max(largest, abs(delta))
             ax.barh(y, delta, color=criterion_style(name, criteria)['color'])
             text = f'{delta:+.1f}' if abs(delta) < 1 else f'{delta:+.0f}'
             ax.annotate(text, (delta, y), xytext=(3 if delta > 0 else -3, 0), textcoords='offset points',
@@ -122,10 +124,11 @@ def plot(table, labels, criteria, path: Path, runs: int = 200, title: str = 'Sen
             if name not in moved:
                 moved.append(name)
         ax.axvline(0.0, color='black', linewidth=0.8)
-        ax.set_xlim(-75, 75)
         ax.set_title(f'{design}, sea state {sea_state}\n(baseline {base["__decision__"]})', fontsize=10)
         ax.set_xlabel('change in P(reaching the NO-GO level),\npercentage points', fontsize=9)
         ax.grid(axis='x', alpha=0.3)
+    for ax in axes:
+        ax.set_xlim(*((-75, 75) if largest <= 70 else (-110, 110)))
     axes[0].set_yticks(range(len(variants)))
     axes[0].set_yticklabels([labels[v] for v in variants], fontsize=9)
     handles = [Patch(color=criterion_style(name, criteria)['color'], label=criterion_label(name)) for name in moved]

@@ -41,7 +41,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help='first seed (default 1)')
     parser.add_argument('--study', choices=STUDIES, default='baseline',
                         help='appendix study: shock absorber on/off, pay-out 0.5 vs 0.8 m/s, '
-                             'constant-tension winch (default baseline)')
+                             'constant-tension winch; sensitivity: one uncertain input at a time; '
+                             'sensitivity_directional: one directional input at a time from a cos^4 beam sea '
+                             '(default baseline)')
     parser.add_argument('--ct-speed-m-min', type=SettingType(CommandOptions, 'ct_speed_m_min'), default=120.0,
                         metavar='V',
                         help='constant-tension study: winch speed limit, m/min (default 120)')

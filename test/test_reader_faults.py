@@ -188,10 +188,10 @@ def test_a_second_advisory_publisher_makes_every_reader_stale_until_one_is_left(
         assert samples == ['STALE'] * 12, samples
         assert 'GO' not in console.levels_after(two_at), console.text()
 
+        removed_at = time.monotonic()   # before: the console may print GO while the participant closes
         del beats.sources[second]
         other_node.destroy_node()
         rclpy.shutdown(context=other)
-        removed_at = time.monotonic()
         wait(graph, lambda: display.shown()[0] == 'GO', 20.0, 'GO once one publisher is left', beats)
         console.wait_for('LAUNCH ADVISORY: GO', 20.0, after=removed_at)
 

@@ -408,7 +408,8 @@ class ChaosRun:
         with open(self.trace_path, encoding='utf-8') as handle:
             stamps, walls, advisories, clock, self.links, malformed_seen = read_trace_lines(handle)
         bags = {}
-        for folder in sorted(p for p in self.workdir.glob('bag*') if p.is_dir() and verify_bags):
+        folders = sorted(p for p in self.workdir.glob('bag*') if p.is_dir()) if verify_bags else []
+        for folder in folders:
             report = verify_bag(folder)
             bags[str(folder)] = (report.ok, report.summary())
         _pids, restarted = self.output.snapshot()

@@ -126,7 +126,8 @@ def test_the_node_and_its_core_publish_the_same_launch_window_messages_for_one_t
     # start before the next is out (which one is out rests on when each search ran); the same
     # STALE last
     node_kinds = [item[1:3] for item in node]
-    first_search = next(i for i, k in enumerate(node_kinds) if k == ('window', '') or 'has passed' in k[1])
+    first_search = next((i for i, k in enumerate(node_kinds) if k == ('window', '') or 'has passed' in k[1]),
+                        len(node_kinds))
     until_window = kinds[:kinds.index(('window', ''))]
     assert node_kinds[:first_search] == until_window, (node_kinds, kinds)
     assert node[-1][1:3] == core[-1][1:3] and 'radar input' in core[-1][2], (node[-3:], core[-3:])

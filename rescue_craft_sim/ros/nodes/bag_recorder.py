@@ -229,7 +229,8 @@ class BagRecorderNode(Node):
 
     def _checkpoint(self) -> None:
         if self._writer is not None:
-            self.core.clock_started(self.get_clock().now().nanoseconds)
+            if self.core.held:   # messages taken before the first /clock: written once it speaks
+                self.core.clock_started(self.get_clock().now().nanoseconds)
             self._writer.checkpoint()
             # the SIGKILL test reads these lines: a logged count is on disk
             self.get_logger().debug(f'checkpoint: {self._writer.message_count} messages')

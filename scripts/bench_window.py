@@ -26,6 +26,11 @@ started (the 10 s search period's phase) and search start -> result out; and the
 level or text is published; a search that outlasts its best start gives a STALE window).
 
     .venv/bin/python scripts/bench_window.py --graph [--minutes 3] [--domain-id 182] [--sea-state 3]
+
+``--graph --lift-window``: the same graph with the lift window beside the launch window (``graph
+--windows --lift-window``: two window searches on the same cores); the search figures are printed
+for each window, and with them, for both runs, the launch advisory's age when each new prediction
+arrived (ROS now minus its ``stamp_s``, the time it is for) against its 15 s freshness budget.
 """
 from __future__ import annotations
 
@@ -53,6 +58,9 @@ from rescue_craft_sim.windows.directional_fit import polar_forecast  # noqa: E40
 from rescue_craft_sim.windows.wave_prediction import PredictionSettings  # noqa: E402
 
 
+FRESHNESS_BUDGET_S = 15.0   # the launch advisory's (docs/benchmarks.md)
+
+
 def graph_latency(args: argparse.Namespace) -> int:
     """``--graph``: the live graph's radar-to-window latency (module doc)."""
     import sys
@@ -66,26 +74,75 @@ def graph_latency(args: argparse.Namespace) -> int:
     def values(status) -> dict:
         return {kv.key: kv.value for kv in status.values}
 
-    scans, searches, windows = [], [], []   # (stamp s, wall s) / (values, wall s) / (values, message, wall s)
+    nodes = ('launch_window', 'lift_window') if args.lift_window else ('launch_window',)
+    scans = []                                   # (stamp s, wall s)
+    searches = {node: [] for node in nodes}      # (values, wall s)
+    windows = {node: [] for node in nodes}       # (values, message, wall s)
+    advisories = []                              # (values, level, wall s)
+
+    def on_diagnostics(msg) -> None:
+        for st in msg.status:
+            node = st.name.rpartition('/search')[0].rpartition('/')[2] if st.name.endswith('/search') else ''
+            if node in searches:
+                searches[node].append((values(st), time.time()))
+
     duration_s = 130.0 + 60.0 * args.minutes + 60.0
     with GraphUnderTest(args.domain_id) as g:
         g.node.create_subscription(PointCloud2, 'wave_radar/scan', lambda m: scans.append(
             (conversions.stamp_to_s(m.header.stamp), time.time())), qos.SENSOR)
-        g.node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: searches.extend(
-            (values(st), time.time()) for st in m.status if st.name.endswith('launch_window/search')),
-            qos.DIAGNOSTICS)
-        g.node.create_subscription(DiagnosticStatus, 'launch_window', lambda m: windows.append(
-            (values(m), m.message, time.time())), qos.LATCHED)
+        g.node.create_subscription(DiagnosticArray, '/diagnostics', on_diagnostics, qos.DIAGNOSTICS)
+        for node in nodes:   # the topic is the node's name: launch_window, lift_window
+            g.node.create_subscription(DiagnosticStatus, node, lambda m, node=node: windows[node].append(
+                (values(m), m.message, time.time())), qos.LATCHED)
+        g.node.create_subscription(DiagnosticStatus, 'advisory', lambda m: advisories.append(
+            (values(m), conversions.level_name(m.level), time.time())), qos.LATCHED)
         command = [sys.executable, '-m', 'rescue_craft_sim.cli', 'graph', '--windows', '--sea-state', args.sea_state,
                    '--design', args.design, '--seed', str(args.seed), '--duration', f'{duration_s:g}',
-                   '--trigger-at', '-1', '--domain-id', str(args.domain_id)]
+                   '--trigger-at', '-1', '--domain-id', str(args.domain_id)] + (
+                       ['--lift-window'] if args.lift_window else [])
         graph = g.supervisor.start('graph', command, stdout=open(g.log_dir / 'graph.log', 'w'))
-        g.spin_until(lambda: any('radar_scan_stamp_s' in v for v, _wall in searches), 600.0, 'the first search')
+        g.spin_until(lambda: all(any('radar_scan_stamp_s' in v for v, _wall in searches[node]) for node in nodes),
+                     600.0, 'the first search of each window')
         load0 = os.getloadavg()[0]
         first_wall = time.time()
         g.spin_until(lambda: time.time() - first_wall > 60.0 * args.minutes or not graph.running(),
                      60.0 * args.minutes + 30.0, 'the measured minutes')
     load1 = os.getloadavg()[0]
+    scan_delay = [wall - stamp for stamp, wall in scans]
+    print(f'bench_window --graph: sea state {args.sea_state}, {args.design}, real time, '
+          f'{args.minutes:g} min after the first search, load average {load0:.2f} -> {load1:.2f}, '
+          f'{os.cpu_count()} cores, nice {os.nice(0)}; windows: {", ".join(nodes)}')
+    print(f'  radar scans: {len(scans)}, scan stamp -> scan received p50 {1e3 * np.median(scan_delay):.1f} ms, '
+          f'max {1e3 * np.max(scan_delay):.1f} ms')
+    status = 0
+    for node in nodes:
+        print(f'  {node}:')
+        status |= _print_searches(searches[node], windows[node], first_wall, node)
+    _print_advisory_ages(advisories, first_wall)
+    return status
+
+
+def _print_advisory_ages(advisories: list, first_wall: float) -> None:
+    """The launch advisory's age as each new prediction arrived (its first message with a new
+    ``stamp_s``), in the measured minutes: ROS now (wall, on real time) minus ``stamp_s``."""
+    ages, seen = [], set()
+    for v, level, wall in advisories:
+        stamp = v.get('stamp_s')
+        if level == 'STALE' or stamp is None or stamp in seen:
+            continue
+        seen.add(stamp)
+        if wall >= first_wall:
+            ages.append(wall - float(stamp))
+    if not ages:
+        print('  launch advisory: no new prediction in the measured minutes')
+        return
+    within = sum(age <= FRESHNESS_BUDGET_S for age in ages)
+    print(f'  launch advisory: {len(ages)} new predictions, age on arrival p50 {np.median(ages):.2f} s, '
+          f'max {np.max(ages):.2f} s; {within} of {len(ages)} within the {FRESHNESS_BUDGET_S:g} s freshness budget')
+
+
+def _print_searches(searches: list, windows: list, first_wall: float, node: str) -> int:
+    """One window node's searches in the measured minutes (module doc); 1: none finished."""
     done = [(v, wall) for v, wall in searches if wall >= first_wall and 'radar_scan_stamp_s' in v]
     # every search: scan stamp -> its result out of the node (the report is sent with the window)
     results = np.array([(wall - float(v['radar_scan_stamp_s']), float(v['stamp_s']) - float(v['radar_scan_stamp_s']),
@@ -100,12 +157,6 @@ def graph_latency(args: argparse.Namespace) -> int:
                 published.append(arrivals[nearest] - float(v['radar_scan_stamp_s']))
                 levels.append(windows[nearest][1] if windows[nearest][0].get('level') == 'STALE'
                               else windows[nearest][0].get('level', '?'))
-    scan_delay = [wall - stamp for stamp, wall in scans]
-    print(f'bench_window --graph: sea state {args.sea_state}, {args.design}, real time, '
-          f'{args.minutes:g} min after the first search, load average {load0:.2f} -> {load1:.2f}, '
-          f'{os.cpu_count()} cores, nice {os.nice(0)}')
-    print(f'  radar scans: {len(scans)}, scan stamp -> scan received p50 {1e3 * np.median(scan_delay):.1f} ms, '
-          f'max {1e3 * np.max(scan_delay):.1f} ms')
     if not len(results):
         print('  no search finished in the measured minutes')
         return 1
@@ -116,7 +167,7 @@ def graph_latency(args: argparse.Namespace) -> int:
                        (3, '  (search wall time in the worker)')):
         print(f'  {label + ":":<46} p50 {np.median(results[:, col]):.2f} s, max {np.max(results[:, col]):.2f} s')
     if published:
-        print(f'  newest scan stamp -> launch_window received:  p50 {np.median(published):.2f} s, '
+        print(f'  newest scan stamp -> {node} received:  p50 {np.median(published):.2f} s, '
               f'max {np.max(published):.2f} s ({len(published)} windows published: only a change of level '
               'or text is)')
         kinds = {level: levels.count(level) for level in sorted(set(levels))}
@@ -136,6 +187,7 @@ def main() -> int:
     parser.add_argument('--graph', action='store_true', help='radar-to-window latency in the live graph')
     parser.add_argument('--minutes', type=float, default=3.0, help='--graph: minutes measured after the first window')
     parser.add_argument('--domain-id', type=int, default=182, help='--graph: ROS_DOMAIN_ID')
+    parser.add_argument('--lift-window', action='store_true', help='--graph: the lift window too (graph --lift-window)')
     args = parser.parse_args()
     if args.graph:
         return graph_latency(args)

@@ -33,6 +33,10 @@ from rescue_craft_sim.settings.node_names import GRAPH_NODES, VIEW_NODES, WINDOW
 # GRAPH_NODES: the node set, in start order; WINDOW_NODES: launch windows (graph --windows)
 
 ALERTS_NODE = 'bridge_alerts'   # ``graph --alerts HOST:PORT`` adds it
+LIFT_WINDOW_NODE = 'lift_window'   # ``graph --lift-window`` adds it
+NODE_MODULES = {LIFT_WINDOW_NODE: 'launch_window'}
+"""Graph nodes that run another node's module under their own node name: the lift window is a
+second ``launch_window`` with ``operation: recovery`` (its status names ``lift_window/...``)."""
 
 FASTDDS_PROFILE = 'fastdds_localhost.xml'
 ROS_DOMAIN_IDS = (0, 232)
@@ -79,7 +83,12 @@ def node_params_file(name: str) -> Path:
 
 
 def node_module_exists(name: str) -> bool:
-    return importlib.util.find_spec(f'rescue_craft_sim.ros.nodes.{name}') is not None
+    return importlib.util.find_spec(f'rescue_craft_sim.ros.nodes.{node_module(name)}') is not None
+
+
+def node_module(name: str) -> str:
+    """The module of ``rescue_craft_sim.ros.nodes`` that graph node ``name`` runs (:data:`NODE_MODULES`)."""
+    return NODE_MODULES.get(name, name)
 
 
 def node_executable(name: str) -> List[str]:
@@ -97,11 +106,13 @@ def node_command(name: str, parameters: Optional[Mapping[str, object]] = None,
                  params_file: Optional[Path] = None, use_sim_time: bool = False,
                  log_level: Optional[str] = None, module_only: bool = False,
                  extra_ros_args: Sequence[str] = ()) -> List[str]:
-    """Command line of one node: executable, then ``--ros-args`` with params file and overrides."""
-    command = ([sys.executable, '-m', f'rescue_craft_sim.ros.nodes.{name}'] if module_only
-               else node_executable(name))
-    ros_args: List[str] = []
-    params_file = node_params_file(name) if params_file is None else params_file
+    """Command line of one node: executable, then ``--ros-args`` with params file and overrides
+    (a node of :data:`NODE_MODULES`: its module's, renamed ``-r __node:=name``)."""
+    module = node_module(name)
+    command = ([sys.executable, '-m', f'rescue_craft_sim.ros.nodes.{module}'] if module_only
+               else node_executable(module))
+    ros_args: List[str] = ['-r', f'__node:={name}'] if module != name else []
+    params_file = node_params_file(module) if params_file is None else params_file
     if params_file and Path(params_file).is_file():
         ros_args += ['--params-file', str(params_file)]
     overrides = dict(parameters or {})

@@ -25,6 +25,11 @@ message naming it and status 1. graph_driver (the session clock) is not restarte
 ends the graph. bag_recorder is restarted into a new bag folder, ``DIR.restart1``, ... (it
 never overwrites a bag; the killed one is complete up to its last checkpoint).
 
+``--lift-window`` (with ``--windows``) adds ``lift_window``: a second launch_window process under
+its own node name with ``operation: recovery`` (MODEL.md §13.3), publishing the lift window on
+``lift_window`` beside the launch window (printed as LIFT, recorded with ``--record``). Its
+searches run beside the launch window's on the same cores (docs/recovery.md: what it costs).
+
 ``--alerts HOST:PORT`` adds ``bridge_alerts`` (restarted like the others): the advisory, the
 launch window and the ship sensors' status as IEC 61162-1 bridge alerts over UDP.
 """
@@ -40,10 +45,11 @@ from pathlib import Path
 from typing import Dict, List, Tuple
 
 from rescue_craft_sim.settings.choices import DESIGNS
-from rescue_craft_sim.supervisor.graph import (ALERTS_NODE, GRAPH_NODES, VIEW_NODES, WINDOW_NODES, RespawnPolicy,
+from rescue_craft_sim.supervisor.graph import (ALERTS_NODE, GRAPH_NODES, LIFT_WINDOW_NODE, VIEW_NODES, WINDOW_NODES,
+                                               RespawnPolicy,
                                                RespawnWatch, Supervisor, alerts_destination, graph_environment,
-                                               namespace_args, next_bag_folder, node_command, node_module_exists,
-                                               with_parameter)
+                                               namespace_args, next_bag_folder, node_command, node_module,
+                                               node_module_exists, with_parameter)
 from rescue_craft_sim.vessel.ship_frame import LAUNCH_SIDES
 from rescue_craft_sim.sea.sea_states import sea_state_by_number
 from rescue_craft_sim.cli.commands.common import (DIRECTION_OPTIONS, SEA_STATE_HELP, add_direction_arguments,
@@ -95,6 +101,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument('--windows', action='store_true',
                         help='also run wave_radar and launch_window (launch windows, MODEL.md §11; a '
                              'window needs 120 s of radar scans before its first search)')
+    parser.add_argument('--lift-window', action='store_true',
+                        help='with --windows: also run the lift window (MODEL.md §13.3), a second launch_window '
+                             'named lift_window with operation: recovery, on lift_window: "haul in now" / '
+                             '"haul in in N s", printed as LIFT')
     parser.add_argument('--no-scene', dest='scene', action='store_false',
                         help='do not start the scene node (visualization_msgs/MarkerArray on scene, for RViz and '
                              'Foxglove: config/rviz/, config/foxglove/; started by default and recorded with '
@@ -186,6 +196,9 @@ def _check(args: argparse.Namespace) -> None:
                          '--launch-side), where the advisory judges the launch')
     if args.timed_entry and not args.windows:
         raise ValueError('--timed-entry needs --windows (the entry time comes from the launch_window node)')
+    if args.lift_window and not args.windows:
+        raise ValueError('--lift-window needs --windows (the lift window reads wave_radar\'s scans, and runs '
+                         'beside the launch window)')
     if args.record is not None:
         if not node_module_exists('bag_recorder'):
             raise ValueError('--record needs the bag_recorder node (rescue_craft_sim.ros.nodes.bag_recorder), '
@@ -213,7 +226,8 @@ def _preflight(commands: Dict[str, List[str]], args: argparse.Namespace) -> None
     from_items = {(node, name): f'--node-param {item}' for node, name, _value, item in _node_param_items(args)}
     namespace = args.namespace.strip().strip('/')
     for name, command in commands.items():
-        specs = getattr(importlib.import_module(f'rescue_craft_sim.ros.nodes.{name}'), 'PARAMETERS', None)
+        specs = getattr(importlib.import_module(f'rescue_craft_sim.ros.nodes.{node_module(name)}'), 'PARAMETERS',
+                        None)
         if specs is None:   # bag_recorder checks its few parameters itself
             continue
         fqn = f'/{namespace}/{name}' if namespace else f'/{name}'
@@ -248,6 +262,9 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
         'bag_recorder': {},
         'wave_radar': {'sea_state': str(args.sea_state), 'seed': args.seed},
         'launch_window': {'sea_state': str(args.sea_state), 'design': args.design, 'seed': args.seed},
+        # the same search on the same radar, for the recovery (the timed entry is the launch's alone)
+        LIFT_WINDOW_NODE: {'sea_state': str(args.sea_state), 'design': args.design, 'seed': args.seed,
+                           'operation': 'recovery'},
         ALERTS_NODE: {},
         'scene': {'design': args.design},
     }
@@ -273,7 +290,7 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
         params['launch_advisor']['recovery_advisory'] = True
     if args.launch_side is not None:   # every node that maps motion messages onto the model plane
         for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor', 'wave_radar', 'launch_window',
-                     'bag_recorder', 'scene'):   # (bridge_display is not a graph node: give it the side yourself)
+                     LIFT_WINDOW_NODE, 'bag_recorder', 'scene'):   # (bridge_display is not a graph node: give it the side yourself)
             params[node]['launch_side'] = args.launch_side
     for node, name, value, _item in _node_param_items(args):
         params[node][name] = value
@@ -290,10 +307,11 @@ def _respawn_policy(args: argparse.Namespace) -> RespawnPolicy:
         raise ValueError(f'--max-respawns / --respawn-backoff: {error}') from error
 
 
-NODE_PARAM_NODES = tuple(GRAPH_NODES) + tuple(WINDOW_NODES) + ('bag_recorder', ALERTS_NODE) + tuple(VIEW_NODES)
+NODE_PARAM_NODES = (tuple(GRAPH_NODES) + tuple(WINDOW_NODES) + (LIFT_WINDOW_NODE, 'bag_recorder', ALERTS_NODE)
+                    + tuple(VIEW_NODES))
 """The nodes ``--node-param`` can address."""
 
-RESPAWNED = tuple(GRAPH_NODES) + tuple(WINDOW_NODES) + ('bag_recorder', ALERTS_NODE) + tuple(VIEW_NODES)
+RESPAWNED = NODE_PARAM_NODES
 """The nodes the graph restarts (not graph_driver, the clock); bag_recorder into a new bag
 folder (:func:`_recorder_restart_command`)."""
 
@@ -322,19 +340,32 @@ def _driver_params(args: argparse.Namespace, nodes: List[str]) -> Dict[str, obje
             'wait_for_advisory': True, 'advisory_timeout_s': float(args.advisory_timeout)}
 
 
-def run(args: argparse.Namespace) -> int:
-    _check(args)
-    domain_id = args.domain_id if args.domain_id is not None else int(os.environ.get('ROS_DOMAIN_ID', '0'))
-    env = graph_environment(domain_id)
-    params = _node_params(args)
-    nodes: List[str] = list(GRAPH_NODES) + (list(WINDOW_NODES) if args.windows else []) \
+def _graph_nodes(args: argparse.Namespace) -> List[str]:
+    """The nodes the options ask for, in start order (graph_driver apart)."""
+    return list(GRAPH_NODES) + (list(WINDOW_NODES) if args.windows else []) \
+        + ([LIFT_WINDOW_NODE] if args.lift_window else []) \
         + ([ALERTS_NODE] if args.alerts else []) + (list(VIEW_NODES) if getattr(args, 'scene', True) else []) \
         + (['bag_recorder'] if args.record else [])
+
+
+def _commands(args: argparse.Namespace, nodes: List[str]) -> Dict[str, List[str]]:
+    """Each node's command line, graph_driver's last."""
+    params = _node_params(args)
     ns_args = namespace_args(args.namespace)
     commands = {name: node_command(name, params[name], use_sim_time=args.sim_time, log_level=args.log_level,
                                    extra_ros_args=ns_args) for name in nodes}
     commands['graph_driver'] = node_command('graph_driver', _driver_params(args, nodes), log_level=args.log_level,
                                             module_only=True, extra_ros_args=ns_args)
+    return commands
+
+
+def run(args: argparse.Namespace) -> int:
+    _check(args)
+    domain_id = args.domain_id if args.domain_id is not None else int(os.environ.get('ROS_DOMAIN_ID', '0'))
+    env = graph_environment(domain_id)
+    nodes = _graph_nodes(args)
+    ns_args = namespace_args(args.namespace)
+    commands = _commands(args, nodes)
     _preflight(commands, args)   # before any process starts
     announce_compilation('graph')   # the nodes will compile the kernels on an empty cache
     supervisor = Supervisor(env)

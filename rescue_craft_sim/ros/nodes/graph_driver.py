@@ -23,7 +23,7 @@ One small node (run as ``python -m rescue_craft_sim.ros.nodes.graph_driver``) th
 - triggers the launch (``launch/start``, std_srvs/Trigger) at ``trigger_at_s`` of graph time;
   with ``wait_for_advisory`` only once the newest advisory is GO, CAUTION or NO-GO, or, after
   ``advisory_timeout_s`` of wall time, saying plainly that it launches while STALE;
-- prints each advisory (and launch window, lee advice and recovery advisory) when its level
+- prints each advisory (and launch window, lift window, lee advice and recovery advisory) when its level
   or reason changes, each launch phase, and the timed water entry's events (hold, entry time,
   resume); a malformed advisory or window (a level not 0..3) is printed as STALE with the reason, and while two advisory
   publishers are matched every advisory is STALE (which one is current cannot be told);
@@ -50,7 +50,7 @@ from rescue_craft_sim.supervisor.sim_clock import DEFAULT_MAX_LEAD_S, DEFAULT_RE
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.recorder_ready import READY_TOPIC, RecorderReadiness
 from rescue_craft_sim.ros.sim_progress import SIM_PROGRESS_TOPIC
-from rescue_craft_sim.settings.topics import LAUNCH_WINDOW, LEE_ADVICE, RECOVERY_ADVISORY
+from rescue_craft_sim.settings.topics import LAUNCH_WINDOW, LEE_ADVICE, LIFT_WINDOW, RECOVERY_ADVISORY
 from rescue_craft_sim.ros.runtime import (ParamSpec, ValidatedParameters, at_least, boolean, greater_than, guarded,
                                           in_range, integer_at_least, run_node)
 
@@ -59,6 +59,9 @@ WALL_TICK_HZ = 20.0
 within 50 ms of their time (``clock_hz`` is the /clock rate under sim time)."""
 TIMED_ENTRY_EVENTS = ('hold', 'entry_time', 'resume')   # launch events printed (graph --timed-entry)
 CLOCK_START_S = 1.0  # sim time starts here (0 means "no clock yet" to an rclpy node)
+STATUS_LABELS = ((LAUNCH_WINDOW, 'WINDOW'), (LIFT_WINDOW, 'LIFT'), (LEE_ADVICE, 'LEE'),
+                 (RECOVERY_ADVISORY, 'RECOVERY'))
+"""The statuses printed beside the advisory, each under its label (``[t = ...] LIFT  GO  haul in now``)."""
 COMPLETED_LEVELS = tuple(level for level in LEVELS if level != 'STALE')
 """The levels of a completed prediction's advisory; STALE (and anything else) is not one."""
 
@@ -108,11 +111,11 @@ class GraphDriver(Node):
         self.create_subscription(String, 'launch/phase', self._on_phase, qos.EVENTS)
         # the timed water entry's events (graph --timed-entry): hold, entry time, resume
         self.create_subscription(String, 'launch/events', self._on_event, qos.EVENTS)
-        # the launch window (graph --windows), the lee advice (graph --davits, --heading-control) and
-        # the recovery advisory (graph --recovery-advisory), each printed like the advisory, when its
-        # level or reason changes
+        # the launch window (graph --windows), the lift window (--lift-window), the lee advice (graph
+        # --davits, --heading-control) and the recovery advisory (graph --recovery-advisory), each
+        # printed like the advisory, when its level or reason changes
         self._last_shown: Dict[str, Tuple[str, str]] = {}
-        for topic, label in ((LAUNCH_WINDOW, 'WINDOW'), (LEE_ADVICE, 'LEE'), (RECOVERY_ADVISORY, 'RECOVERY')):
+        for topic, label in STATUS_LABELS:
             self.create_subscription(DiagnosticStatus, topic, self._status_printer(topic, label), qos.LATCHED)
         # the recorder's start-up report and when it arrived (monotonic s)
         self._recorder: Optional[Tuple[float, RecorderReadiness]] = None

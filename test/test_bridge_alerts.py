@@ -214,3 +214,20 @@ def test_a_recovery_caution_or_no_go_is_a_caution_with_its_own_identifier():
     alerts.tick(10.0)   # silent past input_timeout_s: STALE, the caution rectified
     assert alerts.alert('recovery_advisory').state == 'N'
     assert len({d.identifier for d in ALERTS}) == len(ALERTS)
+
+
+def test_the_lift_window_is_alerted_by_the_launch_windows_rule_under_its_own_identifier():
+    alerts = core()
+    assert alerts.update('lift_window', 'GO', 'haul in in 20 s', 0.0) == []          # a haul-in: no alert
+    lines = alerts.update('lift_window', 'NO-GO', 'no lift window in the next 90 s', 0.1)
+    alf = alf_fields(lines)
+    assert (alf.priority, alf.state, alf.alert_id, alf.text) == ('C', 'A', '10006', 'Lift NO-GO')
+    assert alerts.alert('launch_window').state == 'N'                                 # the launch window's apart
+    assert alf_fields(alerts.update('lift_window', 'CAUTION', 'haul in now', 0.2)).state == 'N'
+    assert alf_fields(alerts.update('lift_window', 'STALE', 'STALE: no valid radar input', 0.3)).text == 'Lift STALE'
+    alerts.update('lift_window', 'GO', 'haul in now', 0.4)
+    assert alerts.alert('lift_window').state == 'N'
+    alerts.tick(0.5)
+    lines = alerts.tick(10.0)   # silent past input_timeout_s: STALE, a caution like the launch window's
+    assert alerts.alert('lift_window').state == 'A' and alerts.alert('lift_window').title == 'Lift STALE'
+    assert any('no lift window for' in line for line in lines)

@@ -1,7 +1,8 @@
 """Text from messages is shown as text on the bridge page, in a real browser: headless Chromium
 (Debian's chromium + chromium-driver, driven by Selenium; nothing downloaded) on the page's
 own server (display/web_server.py on 127.0.0.1, no ROS), fed by a real BridgeView that
-received an advisory, a launch window, a recovery advisory and a launch phase whose texts hold ``<script>`` and
+received an advisory, a launch window, a lift window, a recovery advisory and a launch phase whose texts hold
+``<script>`` and
 an ``<img onerror>``. The page must show those texts literally, make no element of them and
 run none of them; the inverted check (the same markup put through ``innerHTML`` by the test)
 shows that the probe sees the elements such a page would make, and that the page's
@@ -21,6 +22,7 @@ REASON = 'CAUTION: <script>window.pwned = "reason"</script><img src=x onerror="w
 PHASE = '<b onmouseover=alert(1)>lowering</b>'
 WINDOW = 'wait 10 s <script>window.pwned = "window"</script>'
 RECOVERY = 'NO-GO: <script>window.pwned = "recovery"</script>'
+LIFT = 'haul in in 20 s <img src=x onerror="window.pwned = \'lift\'">'
 
 
 @pytest.fixture
@@ -34,6 +36,7 @@ def page():
     view = BridgeView(load_limit_policy(), heartbeat_timeout_s=2.0, steady=time.monotonic)
     view.on_advisor_matched(1)
     view.on_window_matched(1)
+    view.on_window_matched(1, 'lift_window')
     view.on_phase(PHASE)
 
     def beat() -> None:   # what the advisor's and the window node's 1 Hz heartbeats deliver
@@ -41,6 +44,8 @@ def page():
                                              'sea_state': '<script>window.pwned = "sea"</script>'})
         view.on_launch_window('GO', WINDOW, {'level': 'GO', 'stamp_s': '100.0', 'best_start_s': '110.0',
                                              'valid_until_s': '115.0'})
+        view.on_lift_window('GO', LIFT, {'level': 'GO', 'stamp_s': '100.0', 'best_start_s': '120.0',
+                                         'valid_until_s': '125.0', 'operation': 'recovery'})
         view.on_recovery_advisory('NO-GO', RECOVERY, {'level': 'NO-GO', 'stamp_s': '100.0',
                                                       'recovery.runs_with_recontact': '<b>3</b>'})
 
@@ -61,9 +66,10 @@ def test_text_from_messages_is_shown_as_text_and_never_run(browser, page):
     assert browser.find_element(By.ID, 'sea').text == '<script>window.pwned = "sea"</script>'
     assert browser.find_element(By.ID, 'design').text == '<i>x</i>'
     assert WINDOW in browser.find_element(By.ID, 'window').text
+    assert browser.find_element(By.ID, 'lift').text == 'GO: ' + LIFT
     assert browser.find_element(By.ID, 'recovery-reason').text == RECOVERY
     assert 're-contact in <b>3</b>' in browser.find_element(By.ID, 'recovery-detail').text
-    for element_id in ('reason', 'phase', 'sea', 'design', 'window', 'recovery-reason', 'recovery-detail'):
+    for element_id in ('reason', 'phase', 'sea', 'design', 'window', 'lift', 'recovery-reason', 'recovery-detail'):
         children = browser.execute_script(f'return document.getElementById("{element_id}").children.length')
         assert children == 0, f'#{element_id} holds elements made from message text'
     time.sleep(1.0)   # several updates: an injected script would have run by now

@@ -249,6 +249,51 @@ def test_a_window_is_shown_while_its_publisher_is_matched_alive_and_beating(poli
     assert bridge.shown(1003.0) == ('GO', '')
 
 
+def test_the_lift_window_is_shown_by_the_launch_windows_rules_on_its_own_publisher(policy):
+    """A lift window (operation: recovery) beside the launch window: its own QoS events and
+    heartbeat, its best haul-in plus grace, the advisory; a stale one never reads "haul in now"."""
+    bridge = Bridge(policy)
+
+    def lift(ros_now_s):
+        card = bridge.view.snapshot(ros_now_s)['lift_window']
+        return None if card is None else (card['level'], card['stale_reason'])
+    assert lift(1000.0) is None                                # none published
+    bridge.view.on_window_matched(1, 'lift_window')
+    bridge.view.on_window_liveliness(True, 'lift_window')
+    haul_in = window_values(stamp_s=1000.0, best_start_s=1000.0, valid_until_s=1030.0, operation='recovery')
+    bridge.view.on_lift_window('GO', 'haul in now', haul_in)
+    bridge.window()
+    assert lift(1000.5) == ('GO', '') and bridge.shown(1000.5) == ('GO', '')
+    assert bridge.view.snapshot(1000.5)['lift_window']['message'] == 'haul in now'
+    # the lift window's publisher lost: the lift window alone goes STALE
+    bridge.view.on_window_liveliness(False, 'lift_window')
+    assert lift(1000.5) == ('STALE', 'lift window publisher lost (QoS liveliness): the last lift window is not '
+                                     'current')
+    assert bridge.shown(1000.5) == ('GO', '')
+    bridge.view.on_window_liveliness(True, 'lift_window')
+    bridge.view.on_window_matched(2, 'lift_window')
+    assert lift(1000.5) == ('STALE', 'two lift_window publishers: cannot tell which is current')
+    bridge.view.on_window_matched(1, 'lift_window')
+    # silent past the heartbeat timeout while the launch window beats on
+    bridge.advance(2.5)
+    bridge.window()
+    level, why = lift(1002.5)
+    assert level == 'STALE' and why.startswith('lift window heartbeat missing: nothing from lift_window')
+    assert bridge.shown(1002.5) == ('GO', '')
+    bridge.view.on_lift_window('GO', 'haul in now', haul_in)
+    assert lift(1005.0) == ('GO', '')                          # best haul-in + 5 s grace: still shown
+    assert lift(1005.5) == ('STALE', 'best haul-in 1000.0 s has passed (grace 5 s)')
+    # never "haul in now" beside a STALE advisory
+    bridge.view.on_advisory('STALE', 'STALE: no valid FPSO motion', values('STALE'))
+    assert lift(1001.0) == ('STALE', 'advisory STALE')
+    # the window node's own STALE, and a malformed lift window, counted apart from the launch window's
+    bridge.beat()
+    bridge.view.on_lift_window('STALE', 'STALE: no valid radar input for 8.0 s', {'operation': 'recovery'})
+    assert lift(1001.0) == ('STALE', 'no valid radar input for 8.0 s')
+    bridge.view.on_lift_window('STALE', 'STALE: unknown lift_window level 9', {}, malformed=True)
+    assert bridge.view.snapshot(1001.0)['malformed'] == {'advisory': 0, 'launch_window': 0, 'lift_window': 1}
+
+
 def test_a_window_past_its_best_start_plus_grace_or_its_validity_is_stale(policy):
     bridge = Bridge(policy)
     bridge.window(stamp_s=1000.0, best_start_s=1010.0, valid_until_s=1030.0)

@@ -36,6 +36,11 @@ without middleware or a browser:
   ``valid_until_s`` have not passed (ROS time; the times must be written exactly, to 1 s or
   better), and the shown advisory is not STALE: otherwise STALE with the reason. A window
   is never shown as GO beside a STALE advisory.
+- **Lift window** (when ``lift_window`` is published: a window node with ``operation:
+  recovery``, ``graph --lift-window``): "haul in now" / "haul in in N s", shown by the launch
+  window's rules word for word (its own publisher's QoS events and 1 Hz heartbeat, its best
+  haul-in plus the grace and its validity not passed, the advisory shown not STALE): a stale
+  lift window is never shown as "haul in now".
 - **Window timeline** (:meth:`BridgeView.window_timeline`): a time axis from ROS now over the
   window search horizon (``window_horizon_s``, the window node's ``horizon_s``), with the
   window's best start (and, for a timed entry, its best water entry), its validity (from its
@@ -106,6 +111,8 @@ TIMELINE_MAX_CANDIDATES = 200
 WINDOW_TIME_RESOLUTION_S = 1.0
 """A window's times written coarser than this (``'%.6g'`` of a wall-clock time: 10^4 s)
 cannot be checked against the clock: the window is shown STALE."""
+WINDOW_WORDS = {topics.LAUNCH_WINDOW: ('window', 'best start'), topics.LIFT_WINDOW: ('lift window', 'best haul-in')}
+"""Each window topic's noun in its STALE reasons, and what its ``best_start_s`` is."""
 RECOVERY_OUTCOME_KEYS = ('runs_with_recontact', 'runs_with_liftoff_snap', 'dnv_hoist_outruns_water')
 """The recovery advisory's outcome values (``recovery.<key>``) its card shows."""
 
@@ -227,6 +234,15 @@ class _Received:
     received_steady_s: float
 
 
+@dataclass
+class _WindowFeed:
+    """One window topic: its last message and its publishers' QoS state (None: no event yet)."""
+
+    received: Optional[_Received] = None
+    alive: Optional[bool] = None
+    writers: Optional[int] = None
+
+
 def _lee_judged(values: Mapping[str, str]) -> List[Dict[str, object]]:
     """Each davit and heading of a lee advice: ``side.port``, ``heading.+15.starboard`` ...
     with its level, the true heading to steer and whether it is the lee."""
@@ -265,9 +281,7 @@ class BridgeView:
     _advisor_writers: Optional[int] = None
     _phase: Optional[str] = None
     _phase_steady_s: Optional[float] = None
-    _window: Optional[_Received] = None
-    _window_alive: Optional[bool] = None
-    _window_writers: Optional[int] = None
+    _windows: Dict[str, _WindowFeed] = field(default_factory=lambda: {topic: _WindowFeed() for topic in WINDOW_WORDS})
     _accel: Deque[Tuple[float, float, float]] = field(default_factory=deque)
     _rejected_accel: int = 0
     _malformed: Dict[str, int] = field(default_factory=lambda: {topics.ADVISORY: 0, topics.LAUNCH_WINDOW: 0})
@@ -370,7 +384,16 @@ class BridgeView:
     def on_launch_window(self, level: str, message: str, values: Mapping[str, str],
                          malformed: bool = False) -> None:
         """A ``launch_window`` status as read (a heartbeat too); ``malformed`` as for advisories."""
-        self._window = self._received(topics.LAUNCH_WINDOW, level, message, values, malformed)
+        self.on_window(topics.LAUNCH_WINDOW, level, message, values, malformed)
+
+    def on_lift_window(self, level: str, message: str, values: Mapping[str, str], malformed: bool = False) -> None:
+        """A ``lift_window`` status as read (a heartbeat too); ``malformed`` as for advisories."""
+        self.on_window(topics.LIFT_WINDOW, level, message, values, malformed)
+
+    def on_window(self, topic: str, level: str, message: str, values: Mapping[str, str],
+                  malformed: bool = False) -> None:
+        """A status of the window topic ``topic`` (one of :data:`WINDOW_WORDS`)."""
+        self._windows[topic].received = self._received(topic, level, message, values, malformed)
 
     def on_lee_advice(self, level: str, reason: str, values: Mapping[str, str], malformed: bool = False) -> None:
         """A ``lee_advice`` status as read; ``malformed`` as for advisories."""
@@ -420,13 +443,13 @@ class BridgeView:
                 'lee': values.get('lee'), 'held_side': values.get('held_side'),
                 'heading_deg': values.get('heading_deg'), 'judged': judged}
 
-    def on_window_liveliness(self, alive: bool) -> None:
-        """QoS liveliness of the window's writer(s): any alive or none."""
-        self._window_alive = bool(alive)
+    def on_window_liveliness(self, alive: bool, topic: str = topics.LAUNCH_WINDOW) -> None:
+        """QoS liveliness of the window's writer(s) on ``topic``: any alive or none."""
+        self._windows[topic].alive = bool(alive)
 
-    def on_window_matched(self, writers: int) -> None:
-        """How many ``launch_window`` writers the display's reader is matched with."""
-        self._window_writers = int(writers)
+    def on_window_matched(self, writers: int, topic: str = topics.LAUNCH_WINDOW) -> None:
+        """How many writers of ``topic`` (``launch_window``, ``lift_window``) the display's reader matched."""
+        self._windows[topic].writers = int(writers)
 
     def on_craft_accel(self, t_s: float, a_y: float, a_z: float) -> None:
         """One craft acceleration sample (m/s², kinematic: hanging still reads 0)."""
@@ -442,7 +465,7 @@ class BridgeView:
     def keep_received(self, other: 'BridgeView') -> None:
         """Take over what ``other`` received (a view rebuilt for new settings keeps its data)."""
         for name in ('_advisory', '_advisor_alive', '_advisor_writers', '_phase', '_phase_steady_s',
-                     '_window', '_window_alive', '_window_writers', '_accel', '_rejected_accel', '_malformed',
+                     '_windows', '_accel', '_rejected_accel', '_malformed',
                      '_scene', '_scene_received', '_lee', '_recovery'):
             setattr(self, name, getattr(other, name))
 
@@ -473,15 +496,17 @@ class BridgeView:
             return f'{silent} for {silent_s:.1f} s (> {self.heartbeat_timeout_s:g} s)'
         return None
 
-    def shown_window(self, ros_now_s: float) -> Optional[Tuple[str, str]]:
-        """(window level on screen, why it is STALE) at ROS time ``ros_now_s``; None: no
-        window received. STALE always comes with its reason."""
-        window = self._window
+    def shown_window(self, ros_now_s: float, topic: str = topics.LAUNCH_WINDOW) -> Optional[Tuple[str, str]]:
+        """(window level on screen, why it is STALE) of the window on ``topic`` (the launch
+        window, or the lift window) at ROS time ``ros_now_s``; None: no window received. STALE
+        always comes with its reason."""
+        feed = self._windows[topic]
+        window = feed.received
         if window is None:
             return None
-        why = self._not_current(window, self._window_writers, self._window_alive, topics.LAUNCH_WINDOW,
-                                'window publisher gone', 'window publisher lost', 'window',
-                                'window heartbeat missing: nothing from launch_window')
+        noun, best_start = WINDOW_WORDS[topic]
+        why = self._not_current(window, feed.writers, feed.alive, topic, f'{noun} publisher gone',
+                                f'{noun} publisher lost', noun, f'{noun} heartbeat missing: nothing from {topic}')
         if why:
             return Level.STALE, why
         if window.level == Level.STALE:
@@ -497,20 +522,22 @@ class BridgeView:
         if bad:
             return Level.STALE, bad
         if ros_now_s > passing_s + self.window_start_grace_s:
-            what = 'best water entry' if timed else 'best start'
+            what = 'best water entry' if timed else best_start
             return Level.STALE, f'{what} {passing_s:.1f} s has passed (grace {self.window_start_grace_s:g} s)'
         if ros_now_s > valid_until_s:
-            return Level.STALE, f'window valid until {valid_until_s:.1f} s; now {ros_now_s:.1f} s'
+            return Level.STALE, f'{noun} valid until {valid_until_s:.1f} s; now {ros_now_s:.1f} s'
         if self.shown_level()[0] == Level.STALE:
             return Level.STALE, 'advisory STALE'
         return window.level, ''
 
-    def window_timeline(self, ros_now_s: float, shown: Tuple[str, str]) -> Dict[str, object]:
-        """The window on a time axis from now (module docstring), ``shown`` the window's
-        (level, STALE reason) on screen. Times are s from ``ros_now_s``; one the message does
-        not give exactly (or no clock) is None, and the timeline is then stale anyway."""
-        assert self._window is not None
-        values = self._window.values
+    def window_timeline(self, ros_now_s: float, shown: Tuple[str, str],
+                        topic: str = topics.LAUNCH_WINDOW) -> Dict[str, object]:
+        """The window on ``topic`` on a time axis from now (module docstring), ``shown`` the
+        window's (level, STALE reason) on screen. Times are s from ``ros_now_s``; one the message
+        does not give exactly (or no clock) is None, and the timeline is then stale anyway."""
+        received = self._windows[topic].received
+        assert received is not None
+        values = received.values
 
         def in_s(key: str) -> Optional[float]:
             t_s, bad = _window_time(values, key)
@@ -629,6 +656,18 @@ class BridgeView:
             return {'ready': False, 'stale': True, 'stale_reason': f'side view not drawn ({type(error).__name__}: '
                                                                    f'{error})'}
 
+    def _window_card(self, ros_now_s: float, topic: str) -> Optional[Dict[str, object]]:
+        """The window on ``topic`` as the page shows it; None: none received."""
+        feed = self._windows[topic]
+        shown = self.shown_window(ros_now_s, topic)
+        if feed.received is None or shown is None:
+            return None
+        return {'level': shown[0], 'stale_reason': shown[1], 'published_level': feed.received.level,
+                'message': feed.received.reason, 'values': feed.received.values,
+                'received_s_ago': self.steady() - feed.received.received_steady_s,
+                'publisher_alive': feed.alive, 'writers': feed.writers,
+                'timeline': self.window_timeline(ros_now_s, shown, topic)}
+
     def snapshot(self, ros_now_s: float) -> Dict[str, object]:
         """Everything the page shows, JSON-able (no NaN: unknown numbers are ``None``)."""
         now = self.steady()
@@ -644,15 +683,6 @@ class BridgeView:
             given = _float(values.get('age_s'))
             age = given + (now - advisory.received_steady_s) if math.isfinite(given) else None
         latest = self._accel[-1] if self._accel else None
-        window = None
-        shown_window = self.shown_window(ros_now_s)
-        if self._window is not None and shown_window is not None:
-            window = {'level': shown_window[0], 'stale_reason': shown_window[1],
-                      'published_level': self._window.level, 'message': self._window.reason,
-                      'values': self._window.values,
-                      'received_s_ago': now - self._window.received_steady_s,
-                      'publisher_alive': self._window_alive, 'writers': self._window_writers,
-                      'timeline': self.window_timeline(ros_now_s, shown_window)}
         return {
             'level': level,
             'stale_reason': override,
@@ -671,7 +701,8 @@ class BridgeView:
                      else None),
             'phase': self._phase,
             'phase_s_ago': (now - self._phase_steady_s) if self._phase_steady_s is not None else None,
-            'launch_window': window,
+            topics.LAUNCH_WINDOW: self._window_card(ros_now_s, topics.LAUNCH_WINDOW),   # 'launch_window'
+            topics.LIFT_WINDOW: self._window_card(ros_now_s, topics.LIFT_WINDOW),       # 'lift_window'
             topics.LEE_ADVICE: self.shown_lee(),   # 'lee_advice'
             topics.RECOVERY_ADVISORY: self.shown_recovery(),   # 'recovery_advisory'
             'side_view': self._side_view_or_why(level),

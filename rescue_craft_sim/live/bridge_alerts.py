@@ -15,7 +15,9 @@ Priorities (docs/bridge_alerts.md has the reasoning):
   way in conditions judged unsafe needs the officer's attention and an acknowledgement);
   STALE → warning (a safety output that went silent: the bridge must not keep trusting the
   last GO);
-- launch window NO-GO (no acceptable start) or STALE → caution; GO / CAUTION → normal;
+- launch window NO-GO (no acceptable start) or STALE → caution; GO / CAUTION → normal; the lift
+  window (``lift_window``, ``graph --lift-window``) the same, under its own identifier
+  ("Lift NO-GO": no acceptable haul-in; "Lift STALE");
 - ship sensors STALE (the gyro or the MRU silent) → warning;
 - the lee advice (``lee_advice``: another davit or heading better than the launch held) →
   caution, titled with the level it reaches and described by the advice ("NO-GO now on the
@@ -54,7 +56,7 @@ from rescue_craft_sim.nmea.alert_sentences import (AlertReport, alc_sentences, a
 from rescue_craft_sim.nmea.sentences import SentenceError, datagram, next_line_count, parse_sentence, split_datagram
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.settings.config_io import ParameterError, choice, integer, num, text
-from rescue_craft_sim.settings.topics import ADVISORY, LAUNCH_WINDOW, LEE_ADVICE, RECOVERY_ADVISORY
+from rescue_craft_sim.settings.topics import ADVISORY, LAUNCH_WINDOW, LEE_ADVICE, LIFT_WINDOW, RECOVERY_ADVISORY
 
 FRAMINGS = ('plain', 'iec61162-450')
 LOWERING_PHASES = ('lowering', 'splash_zone')
@@ -73,7 +75,8 @@ ALERTS = (AlertDefinition(ADVISORY, 10001, 'Launch'),
           AlertDefinition(LAUNCH_WINDOW, 10002, 'Window'),
           AlertDefinition(SHIP_SENSORS, 10003, 'Sensors'),
           AlertDefinition(LEE_ADVICE, 10004, 'Lee'),
-          AlertDefinition(RECOVERY_ADVISORY, 10005, 'Recovery'))
+          AlertDefinition(RECOVERY_ADVISORY, 10005, 'Recovery'),
+          AlertDefinition(LIFT_WINDOW, 10006, 'Lift'))
 """This system's alerts (manufacturer-specific identifiers, qualified by ``mnemonic``)."""
 
 
@@ -208,7 +211,7 @@ class BridgeAlerts:
     def update(self, key: str, level: str, reason: str, now_s: float,
                values: Optional[Dict[str, str]] = None) -> List[str]:
         """A new level of input ``key`` (``advisory``, ``launch_window``, ``ship_sensors``,
-        ``lee_advice`` with its ``values``, ``recovery_advisory``): the ALF to send."""
+        ``lee_advice`` with its ``values``, ``recovery_advisory``, ``lift_window``): the ALF to send."""
         if key == LEE_ADVICE:
             self._lee_better = lee_better(level, (values or {}).get('held_level'))
         self._heard_s[key] = now_s
@@ -224,7 +227,7 @@ class BridgeAlerts:
         level = self._levels[key]
         if key == ADVISORY:
             priority = advisory_priority(level, self._lowering)
-        elif key == LAUNCH_WINDOW:
+        elif key in (LAUNCH_WINDOW, LIFT_WINDOW):   # the lift window by the launch window's rule
             priority = window_priority(level)
         elif key == LEE_ADVICE:
             priority = lee_priority(level, self._lee_better)
@@ -292,7 +295,7 @@ class BridgeAlerts:
             self._started_s = now_s
         limit = self.settings.input_timeout_s
         out: List[str] = []
-        for key in (ADVISORY, LAUNCH_WINDOW, SHIP_SENSORS, LEE_ADVICE, RECOVERY_ADVISORY):
+        for key in (definition.key for definition in ALERTS):
             heard = self._heard_s.get(key, self._started_s if key == ADVISORY else None)
             if heard is None or now_s - heard <= limit or self._levels.get(key) == Level.STALE and \
                     self._reasons.get(key, '').startswith('STALE: no '):

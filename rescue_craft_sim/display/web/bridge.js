@@ -135,8 +135,25 @@
     return level;
   }
 
-  // The launch window as the node's view shows it (bridge_view.py decides validity); the page
-  // only repeats the one rule it can see itself: never a window GO beside a STALE advisory.
+  // A window (the launch window, the lift window) as the node's view shows it (bridge_view.py
+  // decides validity) into the elements `id` and `id`-detail; the page only repeats the one rule
+  // it can see itself: never a window GO beside a STALE advisory. Returns [level, why STALE].
+  function showWindow(id, w, advisoryLevel) {
+    let level = LEVELS.indexOf(w.level) < 0 ? 'STALE' : w.level;
+    let why = w.stale_reason || (level === 'STALE' ? 'not valid' : '');
+    if (level !== 'STALE' && advisoryLevel === 'STALE') { level = 'STALE'; why = 'advisory STALE'; }
+    // a STALE window shows why, never its message ("launch now", "haul in now")
+    $(id).textContent = level + ': ' + (level === 'STALE' ? why : (w.message || ''));
+    $(id).dataset.level = level;
+    let detail = w.received_s_ago === null || w.received_s_ago === undefined ? ''
+      : 'received ' + secs(w.received_s_ago) + ' ago';
+    if (level === 'STALE' && w.published_level && w.published_level !== 'STALE') {
+      detail += ' \u00b7 last window said ' + w.published_level + ' (not valid now)';
+    }
+    $(id + '-detail').textContent = detail;
+    return [level, why];
+  }
+
   function setWindow(w, advisoryLevel) {
     if (!w) {
       $('window').textContent = 'none published';
@@ -145,18 +162,14 @@
       drawTimeline(null, 'STALE', 'no launch window published');
       return;
     }
-    let level = LEVELS.indexOf(w.level) < 0 ? 'STALE' : w.level;
-    let why = w.stale_reason || (level === 'STALE' ? 'not valid' : '');
-    if (level !== 'STALE' && advisoryLevel === 'STALE') { level = 'STALE'; why = 'advisory STALE'; }
+    const [level, why] = showWindow('window', w, advisoryLevel);
     drawTimeline(w.timeline, level, why);
-    $('window').textContent = level + ': ' + (level === 'STALE' ? why : (w.message || ''));
-    $('window').dataset.level = level;
-    let detail = w.received_s_ago === null || w.received_s_ago === undefined ? ''
-      : 'received ' + secs(w.received_s_ago) + ' ago';
-    if (level === 'STALE' && w.published_level && w.published_level !== 'STALE') {
-      detail += ' \u00b7 last window said ' + w.published_level + ' (not valid now)';
-    }
-    $('window-detail').textContent = detail;
+  }
+
+  // The lift window (a window node with operation: recovery): its card only once one is published.
+  function setLift(w, advisoryLevel) {
+    $('lift-card').hidden = !w;
+    if (w) { showWindow('lift', w, advisoryLevel); }
   }
 
   // The lee advice (launch_advisor davits / heading_control): never shown valid beside a STALE advisory.
@@ -225,6 +238,7 @@
     $('phase-age').textContent = state.phase_s_ago === null || state.phase_s_ago === undefined
       ? 'no launch/phase received' : 'since ' + secs(state.phase_s_ago);
     setWindow(state.launch_window, shown);
+    setLift(state.lift_window, shown);
     setLee(state.lee_advice, shown);
     setRecovery(state.recovery_advisory, shown);
     $('history').textContent = state.accel.history_s.toFixed(0);
@@ -489,6 +503,10 @@
       setSideStale(true, why);
       if (lastState && lastState.launch_window) {
         setWindow({ level: 'STALE', stale_reason: why, published_level: lastState.launch_window.published_level },
+          'STALE');
+      }
+      if (lastState && lastState.lift_window) {
+        setLift({ level: 'STALE', stale_reason: why, published_level: lastState.lift_window.published_level },
           'STALE');
       }
       if (lastState && lastState.lee_advice) { setLee({ level: 'STALE', stale_reason: why }, 'STALE'); }

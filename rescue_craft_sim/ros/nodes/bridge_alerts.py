@@ -1,8 +1,9 @@
-"""``bridge_alerts`` node: the advisory, the launch window and the ship sensors as bridge alerts.
+"""``bridge_alerts`` node: the advisory, the launch and lift windows and the ship sensors as bridge alerts.
 
 Wraps :class:`rescue_craft_sim.live.bridge_alerts.BridgeAlerts` (priorities, states, the ACN
 rules and the sentences live there). Subscribes ``advisory``, ``launch_window``,
-``ship_sensors/status``, ``lee_advice`` and ``recovery_advisory`` (DiagnosticStatus, latched)
+``ship_sensors/status``, ``lee_advice``, ``recovery_advisory`` and ``lift_window``
+(DiagnosticStatus, latched)
 and ``launch/phase`` (String, EVENTS);
 sends ALF on every change, ALC every ``alert_list_period_s`` and HBT every
 ``heartbeat_period_s`` over UDP to ``destination_host``:``destination_port`` (127.0.0.1 by
@@ -27,7 +28,7 @@ from std_msgs.msg import String
 from rescue_craft_sim.live.bridge_alerts import ALERTS, BridgeAlerts, BridgeAlertSettings
 from rescue_craft_sim.nmea.sentences import MAX_SENTENCE_CHARS
 from rescue_craft_sim.settings.config_io import ParameterError, from_mapping
-from rescue_craft_sim.settings.topics import LEE_ADVICE, RECOVERY_ADVISORY
+from rescue_craft_sim.settings.topics import LEE_ADVICE, LIFT_WINDOW, RECOVERY_ADVISORY
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.runtime import (StartupError, ValidatedParameters, guarded, run_node, specs_from_schema,
                                           status_name, steady_timer)
@@ -58,7 +59,7 @@ class BridgeAlertsNode(Node):
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, '/diagnostics', qos.DIAGNOSTICS)
         for key, topic in (('advisory', 'advisory'), ('launch_window', 'launch_window'),
                            ('ship_sensors', 'ship_sensors/status'), (LEE_ADVICE, LEE_ADVICE),
-                           (RECOVERY_ADVISORY, RECOVERY_ADVISORY)):
+                           (RECOVERY_ADVISORY, RECOVERY_ADVISORY), (LIFT_WINDOW, LIFT_WINDOW)):
             self.create_subscription(DiagnosticStatus, topic, guarded(self, topic, self._status_callback(key)),
                                      qos.LATCHED)
         self.create_subscription(String, 'launch/phase', guarded(self, 'launch/phase', self._on_phase), qos.EVENTS)

@@ -11,8 +11,9 @@ STALE included, lives there). Subscribes to
   so does a second matched writer; the heartbeat rule (``heartbeat_timeout_s``, a safety
   setting: bounded to (1, 2] s and read-only at run time) catches an advisor that is alive
   but silent;
-- ``launch_window`` (DiagnosticStatus, reliable + transient-local), when it is published,
-  with the same events and heartbeat rule (display/bridge_view.py: when a window is shown valid);
+- ``launch_window`` and ``lift_window`` (DiagnosticStatus, reliable + transient-local), when
+  they are published, each with the same events and heartbeat rule (display/bridge_view.py:
+  when a window is shown valid);
 - ``launch/phase`` (std_msgs/String, the EVENTS profile);
 - ``craft/accel`` (geometry_msgs/AccelStamped), best effort: it matches a reliable or a
   best-effort publisher, and a lost sample only thins the plot;
@@ -119,12 +120,12 @@ class BridgeDisplayNode(Node):
             ADVISORY_QOS,
             event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_liveliness, matched=self._on_matched,
                                                        incompatible_qos=self._on_incompatible_qos))
-        self.create_subscription(
-            DiagnosticStatus, 'launch_window',
-            guarded(self, 'launch_window', self._on_window, lambda why: self._on_unusable('launch_window', why)),
-            WINDOW_QOS,
-            event_callbacks=SubscriptionEventCallbacks(liveliness=self._on_window_liveliness,
-                                                       matched=self._on_window_matched))
+        for topic in (topics.LAUNCH_WINDOW, topics.LIFT_WINDOW):   # each with its own publisher's events
+            self.create_subscription(
+                DiagnosticStatus, topic, guarded(self, topic, self._window_callback(topic),
+                                                 self._unusable_callback(topic)), WINDOW_QOS,
+                event_callbacks=SubscriptionEventCallbacks(liveliness=self._window_liveliness_callback(topic),
+                                                           matched=self._window_matched_callback(topic)))
         for topic, callback in ((topics.LEE_ADVICE, self._on_lee), (topics.RECOVERY_ADVISORY, self._on_recovery)):
             self.create_subscription(DiagnosticStatus, topic,
                                      guarded(self, topic, callback, self._unusable_callback(topic)), qos.LATCHED)
@@ -204,7 +205,8 @@ class BridgeDisplayNode(Node):
         with self._lock:
             view = self._current_view()
             take = {'advisory': view.on_advisory, topics.LEE_ADVICE: view.on_lee_advice,
-                    topics.RECOVERY_ADVISORY: view.on_recovery_advisory}.get(what, view.on_launch_window)
+                    topics.RECOVERY_ADVISORY: view.on_recovery_advisory,
+                    topics.LIFT_WINDOW: view.on_lift_window}.get(what, view.on_launch_window)
             take('STALE', f'STALE: {reason}', {}, malformed=True)
 
     def _on_liveliness(self, info) -> None:
@@ -230,22 +232,28 @@ class BridgeDisplayNode(Node):
         self.get_logger().error(f'an advisory publisher offers a QoS this display cannot match '
                                 f'(policy {info.last_policy_kind}); its advisories do not arrive')
 
-    def _on_window(self, msg: DiagnosticStatus) -> None:
-        level, message, values, problem = self._read(msg, 'launch_window')
-        with self._lock:
-            self._current_view().on_launch_window(level, message, values, malformed=bool(problem))
+    def _window_callback(self, topic: str) -> Any:
+        def on_window(msg: DiagnosticStatus) -> None:
+            level, message, values, problem = self._read(msg, topic)
+            with self._lock:
+                self._current_view().on_window(topic, level, message, values, malformed=bool(problem))
+        return on_window
 
-    def _on_window_liveliness(self, info) -> None:
-        alive = info.alive_count > 0
-        if not alive:
-            self.get_logger().warning(f'launch_window writers alive: {info.alive_count}, '
-                                      f'not alive: {info.not_alive_count}')
-        with self._lock:
-            self._current_view().on_window_liveliness(alive)
+    def _window_liveliness_callback(self, topic: str) -> Any:
+        def on_liveliness(info) -> None:
+            alive = info.alive_count > 0
+            if not alive:
+                self.get_logger().warning(f'{topic} writers alive: {info.alive_count}, '
+                                          f'not alive: {info.not_alive_count}')
+            with self._lock:
+                self._current_view().on_window_liveliness(alive, topic)
+        return on_liveliness
 
-    def _on_window_matched(self, info) -> None:
-        with self._lock:
-            self._current_view().on_window_matched(info.current_count)
+    def _window_matched_callback(self, topic: str) -> Any:
+        def on_matched(info) -> None:
+            with self._lock:
+                self._current_view().on_window_matched(info.current_count, topic)
+        return on_matched
 
     def _on_phase(self, msg: String) -> None:
         with self._lock:

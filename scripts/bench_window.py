@@ -30,7 +30,10 @@ level or text is published; a search that outlasts its best start gives a STALE 
 ``--graph --lift-window``: the same graph with the lift window beside the launch window (``graph
 --windows --lift-window``: two window searches on the same cores); the search figures are printed
 for each window, and with them, for both runs, the launch advisory's age when each new prediction
-arrived (ROS now minus its ``stamp_s``, the time it is for) against its 15 s freshness budget.
+arrived (ROS now minus its ``stamp_s``, the time it is for) against its 15 s freshness budget,
+and the CPU seconds each of launch_advisor and the window nodes used in the measured minutes
+(each node's session: the node and its worker process), a cost the other jobs on the machine
+do not change as they change the wall times.
 """
 from __future__ import annotations
 
@@ -68,8 +71,11 @@ def graph_latency(args: argparse.Namespace) -> int:
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from sensor_msgs.msg import PointCloud2
 
+    import re
+
     from rescue_craft_sim.ros import conversions, qos
     from rescue_craft_sim.ros.testing import GraphUnderTest
+    from rescue_craft_sim.supervisor.procfs import session_cpu_s
 
     def values(status) -> dict:
         return {kv.key: kv.value for kv in status.values}
@@ -105,8 +111,15 @@ def graph_latency(args: argparse.Namespace) -> int:
                      600.0, 'the first search of each window')
         load0 = os.getloadavg()[0]
         first_wall = time.time()
+        # each node leads its own session (the graph starts it so): its pid from the graph's output
+        pids = {name: int(pid) for name, pid in re.findall(r'started (\w+) \(pid (\d+)\)',
+                                                           (g.log_dir / 'graph.log').read_text())}
+        counted = ('launch_advisor',) + nodes
+        cpu0 = {name: session_cpu_s(pids[name]) for name in counted}
         g.spin_until(lambda: time.time() - first_wall > 60.0 * args.minutes or not graph.running(),
                      60.0 * args.minutes + 30.0, 'the measured minutes')
+        measured_s = time.time() - first_wall
+        cpu = {name: session_cpu_s(pids[name]) - cpu0[name] for name in counted}
     load1 = os.getloadavg()[0]
     scan_delay = [wall - stamp for stamp, wall in scans]
     print(f'bench_window --graph: sea state {args.sea_state}, {args.design}, real time, '
@@ -119,6 +132,8 @@ def graph_latency(args: argparse.Namespace) -> int:
         print(f'  {node}:')
         status |= _print_searches(searches[node], windows[node], first_wall, node)
     _print_advisory_ages(advisories, first_wall)
+    print(f'  CPU in the {measured_s:.0f} s measured ({os.cpu_count() * measured_s:.0f} core-s on the machine): '
+          + ', '.join(f'{name} {cpu_s:.0f} s' for name, cpu_s in cpu.items()))
     return status
 
 

@@ -7,7 +7,8 @@ and graph_driver (its printout), each its own process, fed by the test's own pub
 - A second ``advisory`` publisher makes every reader STALE until one is left.
 - ``heartbeat_timeout_s`` of the display is read-only at run time and bounded at start-up.
 - A window is shown valid only while its publisher is there, beats, and the advisory is not
-  STALE; a SIGKILLed window publisher's last window is not kept.
+  STALE; a SIGKILLed window publisher's last window is not kept. The lift window (``lift_window``)
+  beside it is shown by its own publisher: its publisher gone, it alone is STALE.
 """
 from __future__ import annotations
 
@@ -50,6 +51,12 @@ def go_window(graph: GraphUnderTest) -> DiagnosticStatus:
                   best_start_s=f'{t + 10.0:.6f}', valid_until_s=f'{t + 15.0:.6f}')
 
 
+def haul_in_now(graph: GraphUnderTest) -> DiagnosticStatus:
+    t = now_s(graph)
+    return status(DiagnosticStatus.OK, 'haul in now', level='GO', source='radar', operation='recovery',
+                  stamp_s=f'{t:.6f}', best_start_s=f'{t:.6f}', valid_until_s=f'{t + 15.0:.6f}')
+
+
 class Display:
     """bridge_display as a child process and its page's state."""
 
@@ -65,8 +72,8 @@ class Display:
         state = self.state()
         return state.get('level'), state.get('stale_reason'), state.get('reason')
 
-    def window(self) -> Optional[tuple]:
-        window = self.state().get('launch_window')
+    def window(self, topic: str = 'launch_window') -> Optional[tuple]:
+        window = self.state().get(topic)
         return None if window is None else (window['level'], window['stale_reason'])
 
     def stale_window(self) -> Optional[tuple]:
@@ -255,6 +262,16 @@ def test_a_window_is_shown_only_while_its_publisher_beats_and_the_advisory_is_no
         display = Display(graph)
         wait(graph, lambda: display.window() == ('GO', ''), 60.0, 'the window shown GO', beats)
         assert display.state()['launch_window']['message'] == 'wait 10 s'
+
+        lift = graph.node.create_publisher(DiagnosticStatus, 'lift_window', CONTRACT_QOS)   # the lift window
+        beats.sources[lift] = lambda: haul_in_now(graph)
+        wait(graph, lambda: display.window('lift_window') == ('GO', ''), 20.0, 'the lift window shown GO', beats)
+        assert display.state()['lift_window']['message'] == 'haul in now'
+        graph.node.destroy_publisher(lift)                           # its writer goes: the lift window alone STALE
+        del beats.sources[lift]
+        wait(graph, lambda: display.window('lift_window') == ('STALE', 'lift window publisher gone (QoS matched '
+                                                                       'count 0)'), 20.0, 'the lift window STALE', beats)
+        assert display.window() == ('GO', '')
 
         del beats.sources[window]                                    # the window node stops beating
         _, why = wait(graph, display.stale_window, 20.0, 'the silent window STALE', beats)

@@ -48,3 +48,22 @@ def sessions() -> Iterator[Tuple[int, int, str]]:
         fields = text[text.rfind(')') + 2:].split()
         if fields and fields[0] != 'Z':
             yield int(entry.name), int(fields[3]), name
+
+
+def session_cpu_s(session_id: int) -> float:
+    """CPU seconds (user + system) used so far by the live processes of session ``session_id``
+    (a node started with ``start_new_session`` and its worker processes)."""
+    import os   # lazy: only the benchmarks that count CPU need it
+    ticks = os.sysconf('SC_CLK_TCK')
+    total = 0
+    for entry in Path('/proc').iterdir():
+        if not entry.name.isdigit():
+            continue
+        try:
+            text = (entry / 'stat').read_text()
+        except (FileNotFoundError, ProcessLookupError, PermissionError):
+            continue
+        fields = text[text.rfind(')') + 2:].split()
+        if len(fields) > 12 and int(fields[3]) == session_id:
+            total += int(fields[11]) + int(fields[12])   # utime, stime (fields 14 and 15 of stat)
+    return total / ticks

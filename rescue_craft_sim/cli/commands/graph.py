@@ -289,8 +289,9 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
     if args.recovery_advisory:
         params['launch_advisor']['recovery_advisory'] = True
     if args.launch_side is not None:   # every node that maps motion messages onto the model plane
+        # (bridge_display is not a graph node: give it the side yourself)
         for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor', 'wave_radar', 'launch_window',
-                     LIFT_WINDOW_NODE, 'bag_recorder', 'scene'):   # (bridge_display is not a graph node: give it the side yourself)
+                     LIFT_WINDOW_NODE, 'bag_recorder', 'scene'):
             params[node]['launch_side'] = args.launch_side
     for node, name, value, _item in _node_param_items(args):
         params[node][name] = value

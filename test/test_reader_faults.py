@@ -269,8 +269,8 @@ def test_a_window_is_shown_only_while_its_publisher_beats_and_the_advisory_is_no
         assert display.state()['lift_window']['message'] == 'haul in now'
         graph.node.destroy_publisher(lift)                           # its writer goes: the lift window alone STALE
         del beats.sources[lift]
-        wait(graph, lambda: display.window('lift_window') == ('STALE', 'lift window publisher gone (QoS matched '
-                                                                       'count 0)'), 20.0, 'the lift window STALE', beats)
+        gone = ('STALE', 'lift window publisher gone (QoS matched count 0)')
+        wait(graph, lambda: display.window('lift_window') == gone, 20.0, 'the lift window STALE', beats)
         assert display.window() == ('GO', '')
 
         del beats.sources[window]                                    # the window node stops beating

@@ -1,5 +1,5 @@
 """What /proc says of the processes a run started, by PID: resident memory, children, session
-(pure: no rclpy; Linux). Used by scripts/soak.py and scripts/chaos.py."""
+(pure: no rclpy; Linux). Used by scripts/soak.py, scripts/chaos.py and scripts/bench_window.py."""
 from __future__ import annotations
 
 from pathlib import Path
@@ -33,10 +33,8 @@ def children_of(pid: int) -> List[int]:
     return found
 
 
-def sessions() -> Iterator[Tuple[int, int, str]]:
-    """(pid, session id, command name) of every process of this machine that is not a zombie
-    (a node started with ``start_new_session`` leads a session whose id is its PID, and its
-    children keep it after the node died)."""
+def _stats() -> Iterator[Tuple[int, str, List[str]]]:
+    """(pid, command name, the fields of /proc/<pid>/stat after the name) of every process."""
     for entry in Path('/proc').iterdir():
         if not entry.name.isdigit():
             continue
@@ -44,26 +42,22 @@ def sessions() -> Iterator[Tuple[int, int, str]]:
             text = (entry / 'stat').read_text()
         except (FileNotFoundError, ProcessLookupError, PermissionError):
             continue
-        name = text[text.find('(') + 1:text.rfind(')')]
-        fields = text[text.rfind(')') + 2:].split()
+        yield int(entry.name), text[text.find('(') + 1:text.rfind(')')], text[text.rfind(')') + 2:].split()
+
+
+def sessions() -> Iterator[Tuple[int, int, str]]:
+    """(pid, session id, command name) of every process of this machine that is not a zombie
+    (a node started with ``start_new_session`` leads a session whose id is its PID, and its
+    children keep it after the node died)."""
+    for pid, name, fields in _stats():
         if fields and fields[0] != 'Z':
-            yield int(entry.name), int(fields[3]), name
+            yield pid, int(fields[3]), name
 
 
 def session_cpu_s(session_id: int) -> float:
     """CPU seconds (user + system) used so far by the live processes of session ``session_id``
     (a node started with ``start_new_session`` and its worker processes)."""
     import os   # lazy: only the benchmarks that count CPU need it
-    ticks = os.sysconf('SC_CLK_TCK')
-    total = 0
-    for entry in Path('/proc').iterdir():
-        if not entry.name.isdigit():
-            continue
-        try:
-            text = (entry / 'stat').read_text()
-        except (FileNotFoundError, ProcessLookupError, PermissionError):
-            continue
-        fields = text[text.rfind(')') + 2:].split()
-        if len(fields) > 12 and int(fields[3]) == session_id:
-            total += int(fields[11]) + int(fields[12])   # utime, stime (fields 14 and 15 of stat)
-    return total / ticks
+    ticks = sum(int(fields[11]) + int(fields[12])   # utime, stime (fields 14 and 15 of stat)
+                for _pid, _name, fields in _stats() if len(fields) > 12 and int(fields[3]) == session_id)
+    return ticks / os.sysconf('SC_CLK_TCK')

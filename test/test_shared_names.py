@@ -63,7 +63,8 @@ def test_a_topic_name_is_spelled_only_in_the_topic_table(topic):
             'advisory': {'live/message_fields.py'},
             'launch_window': {'settings/node_names.py', 'live/window.py', 'cli/commands/graph.py',
                               'ros/diagnostic_messages.py', 'display/bridge_view.py'},
-            'recovery_advisory': {'cli/commands/graph.py'}}
+            'recovery_advisory': {'cli/commands/graph.py'},
+            'lift_window': {'settings/node_names.py'}}   # the graph's second window node, named after its topic
     skip = {'settings/topics.py'} | keys.get(topic, set())
     found = [f'{m}:{n}: {code.strip()}' for m, n, code in code_lines(skip) if literal.search(code)]
     assert not found, '\n'.join(found)

@@ -29,14 +29,12 @@ from typing import Callable, Dict, IO, List, Mapping, Optional, Sequence
 from rescue_craft_sim.settings import topics
 from rescue_craft_sim.settings.config_io import check_setting, config_dir, integer, num
 
-from rescue_craft_sim.settings.node_names import GRAPH_NODES, VIEW_NODES, WINDOW_NODES  # noqa: F401 - the lists live in node_names
-# GRAPH_NODES: the node set, in start order; WINDOW_NODES: launch windows (graph --windows)
+from rescue_craft_sim.settings.node_names import (GRAPH_NODES, LIFT_WINDOW_NODE, NODE_MODULES,  # noqa: F401
+                                                  VIEW_NODES, WINDOW_NODES)   # the lists live in node_names
+# GRAPH_NODES: the node set, in start order; WINDOW_NODES: launch windows (graph --windows);
+# LIFT_WINDOW_NODE (graph --lift-window) runs the launch_window module (NODE_MODULES)
 
 ALERTS_NODE = 'bridge_alerts'   # ``graph --alerts HOST:PORT`` adds it
-LIFT_WINDOW_NODE = 'lift_window'   # ``graph --lift-window`` adds it
-NODE_MODULES = {LIFT_WINDOW_NODE: 'launch_window'}
-"""Graph nodes that run another node's module under their own node name: the lift window is a
-second ``launch_window`` with ``operation: recovery`` (its status names ``lift_window/...``)."""
 
 FASTDDS_PROFILE = 'fastdds_localhost.xml'
 ROS_DOMAIN_IDS = (0, 232)

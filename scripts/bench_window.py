@@ -38,6 +38,7 @@ do not change as they change the wall times.
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import time
 
@@ -92,7 +93,8 @@ def graph_latency(args: argparse.Namespace) -> int:
             if node in searches:
                 searches[node].append((values(st), time.time()))
 
-    duration_s = 130.0 + 60.0 * args.minutes + 60.0
+    # past the longest wait for the first searches and the minutes measured: the bench stops the graph
+    duration_s = 600.0 + 60.0 * args.minutes + 60.0
     with GraphUnderTest(args.domain_id) as g:
         g.node.create_subscription(PointCloud2, 'wave_radar/scan', lambda m: scans.append(
             (conversions.stamp_to_s(m.header.stamp), time.time())), qos.SENSOR)
@@ -119,7 +121,8 @@ def graph_latency(args: argparse.Namespace) -> int:
         g.spin_until(lambda: time.time() - first_wall > 60.0 * args.minutes or not graph.running(),
                      60.0 * args.minutes + 30.0, 'the measured minutes')
         measured_s = time.time() - first_wall
-        cpu = {name: session_cpu_s(pids[name]) - cpu0[name] for name in counted}
+        # read while the nodes still run (a node gone has no CPU left to count)
+        cpu = {name: session_cpu_s(pids[name]) - cpu0[name] if graph.running() else math.nan for name in counted}
     load1 = os.getloadavg()[0]
     scan_delay = [wall - stamp for stamp, wall in scans]
     print(f'bench_window --graph: sea state {args.sea_state}, {args.design}, real time, '

@@ -2,6 +2,7 @@
 
     ros2 launch rescue_craft_sim rescue_craft_sim.launch.py [design:=concept] [sea_state:=6]
         [seed:=1] [use_sim_time:=true] [record:=/path/to/new_bag] [windows:=true] [timed_entry:=true]
+        [lift_window:=true]
         [display:=true] [scene:=false]
         [display_port:=8080] [alerts:=true] [alerts_host:=127.0.0.1] [alerts_port:=60010]
         [discovery_range:=LOCALHOST] [log_level:=warn]
@@ -11,7 +12,9 @@ The same nodes and params files as ``rescue-craft-sim graph`` (rescue_craft_sim/
 fpso_motion, launch_dynamics, limit_monitor and launch_advisor, each with
 share/rescue_craft_sim/config/nodes/<node>.yaml, plus wave_radar and launch_window with
 ``windows:=true`` (``graph --windows``; ``timed_entry:=true`` is ``graph --timed-entry``:
-the timed water entry, passed to launch_window and launch_dynamics) and bag_recorder with
+the timed water entry, passed to launch_window and launch_dynamics; ``lift_window:=true`` with
+``windows:=true`` is ``graph --lift-window``: a second launch_window named lift_window with
+``operation: recovery``) and bag_recorder with
 ``record:=DIR`` (the bag folder to create). ``display:=true`` adds the bridge display (web
 page on 127.0.0.1:``display_port``). ``alerts:=true`` adds bridge_alerts (``graph --alerts
 HOST:PORT``: IEC 61162-1 bridge alerts over UDP to ``alerts_host``:``alerts_port``).
@@ -83,6 +86,9 @@ def generate_launch_description() -> LaunchDescription:
         DeclareLaunchArgument('timed_entry', default_value='false', choices=['true', 'false'],
                               description='timed water entry (with windows): launch_window searches entry times, '
                                           'launch_dynamics holds and enters at the best one'),
+        DeclareLaunchArgument('lift_window', default_value='false', choices=['true', 'false'],
+                              description='with windows: also run the lift window (launch_window named lift_window, '
+                                          'operation recovery, on lift_window)'),
         DeclareLaunchArgument('display', default_value='false', choices=['true', 'false'],
                               description='also start the bridge display (web page)'),
         DeclareLaunchArgument('scene', default_value='true', choices=['true', 'false'],
@@ -134,6 +140,12 @@ def generate_launch_description() -> LaunchDescription:
                           'launch_side': side, 'timed_entry': timed_entry}],
              ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
              condition=IfCondition(LaunchConfiguration('windows'))),
+        Node(package='rescue_craft_sim', executable='launch_window', name='lift_window', output='screen',
+             namespace=namespace,
+             parameters=[{'sea_state': sea_state, 'design': design, 'seed': seed, 'use_sim_time': use_sim_time,
+                          'launch_side': side, 'operation': 'recovery'}],
+             ros_arguments=log_level, respawn=True, respawn_delay=RESPAWN_DELAY_S,
+             condition=IfCondition(LaunchConfiguration('lift_window'))),
         Node(package='rescue_craft_sim', executable='bag_recorder', name='bag_recorder', output='screen',
              namespace=namespace,
              parameters=[_params('bag_recorder'), {'output': ParameterValue(record, value_type=str), 'use_sim_time': use_sim_time,

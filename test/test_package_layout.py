@@ -161,8 +161,9 @@ def test_pure_core_never_imports_rclpy(repo_root):
 # ----------------------------------------------------------------------------- launch file
 
 LAUNCH_FILE = Path('launch') / 'rescue_craft_sim.launch.py'
-OPTIONAL_NODES = {'wave_radar', 'launch_window', 'bag_recorder', 'bridge_display', 'bridge_alerts', 'scene'}
-"""Started on a launch argument (windows, record, display, alerts, scene)."""
+OPTIONAL_NODES = {'wave_radar', 'launch_window', 'lift_window', 'bag_recorder', 'bridge_display', 'bridge_alerts',
+                  'scene'}
+"""Started on a launch argument (windows, lift_window, record, display, alerts, scene)."""
 LAUNCH_API = {
     'launch': {'LaunchDescription'},
     'launch.actions': {'DeclareLaunchArgument', 'SetEnvironmentVariable', 'UnsetEnvironmentVariable',
@@ -220,17 +221,18 @@ def parse_launch_file(repo_root: Path) -> dict:
 
 def test_launch_file_starts_the_graphs_nodes_with_their_params_files(repo_root):
     from rescue_craft_sim.cli.commands.graph import DESIGNS, RESPAWNED
-    from rescue_craft_sim.supervisor.graph import GRAPH_NODES, WINDOW_NODES
+    from rescue_craft_sim.supervisor.graph import GRAPH_NODES, WINDOW_NODES, node_module
     launch = parse_launch_file(repo_root)
-    nodes = {n['executable']: n for n in launch['nodes']}
-    assert len(nodes) == len(launch['nodes']), 'an executable is started twice'
+    nodes = {n['name']: n for n in launch['nodes']}   # by node name: lift_window runs launch_window's module
+    assert len(nodes) == len(launch['nodes']), 'a node name is started twice'
     assert {n['package'] for n in launch['nodes']} == {PACKAGE}
     always = {exe for exe, n in nodes.items() if not n['conditional']}
     assert always == set(GRAPH_NODES), f'unconditional nodes {sorted(always)} != graph {sorted(GRAPH_NODES)}'
     assert {exe for exe, n in nodes.items() if n['conditional']} == OPTIONAL_NODES
     assert set(WINDOW_NODES) <= OPTIONAL_NODES
-    for exe, node in nodes.items():
-        assert node['name'] == exe
+    for name, node in nodes.items():
+        exe = node_module(name)
+        assert node['executable'] == exe
         # the same params file as `rescue-craft-sim graph` (graph.node_params_file: config/nodes/<node>.yaml
         # when there is one)
         expected = [exe] if (repo_root / 'config' / 'nodes' / f'{exe}.yaml').is_file() else []

@@ -1,6 +1,7 @@
 """The live lift window over real DDS (ROS_DOMAIN_ID 213): a ``launch_window`` node with
 ``operation: recovery`` on simulated time publishes "haul in ..." on ``lift_window`` (not on
-``launch_window``), then STALE when the radar stops, and STALE last on shutdown.
+``launch_window``), then STALE when the radar stops, and STALE last on shutdown. Its searches
+run at the launch's follow-ups' priority (below the launch window's).
 
 The node runs in this process (its worker process searches); a probe drives ``/clock`` and
 sends the radar scans of test_live_lift_window.py's short radar (sea state 3, r_min 20 m,
@@ -15,6 +16,7 @@ run per candidate: the search is the test's cost.
 from __future__ import annotations
 
 import json
+import os
 import time
 from typing import Any, List
 
@@ -60,6 +62,10 @@ def test_lift_window_on_its_own_topic_then_stale_when_the_radar_stops_and_on_shu
         node = LaunchWindowNode()
         executor.add_node(node)
         try:
+            from rescue_craft_sim.ros.prediction_worker import FOLLOW_UP_NICENESS
+            worker_pid = node._searches.pool._pid.result(timeout=120)
+            own = os.getpriority(os.PRIO_PROCESS, 0)
+            assert os.getpriority(os.PRIO_PROCESS, worker_pid) == min(19, own + FOLLOW_UP_NICENESS)
             wait_matched(executor, (clock_pub, scan_pub))
 
             def set_clock(t_s: float) -> None:

@@ -24,6 +24,10 @@ from rescue_craft_sim.supervisor.graph import set_parent_death_signal
 
 
 WORKER_NICENESS = 10  # the ensemble yields the CPU to the motion chain (real-time first)
+FOLLOW_UP_NICENESS = 15
+"""The launch's follow-ups (the lee advice, the recovery advisory, the lift window's searches)
+yield the CPU to the launch advisory's prediction and the launch window: in the graph a lift
+window search took as much CPU as the advisory's prediction (docs/recovery.md)."""
 
 
 def _die_with_parent() -> None:

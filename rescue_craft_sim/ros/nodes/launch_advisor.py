@@ -58,10 +58,10 @@ from rescue_craft_sim.ros.runtime import (CoreTimers, NodeClock, ParamSpec, Vali
 from rescue_craft_sim.ros.sea_parameters import DIRECTION_PARAMETERS, SEA_PARAMETERS, launch_side_parameter
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 from rescue_craft_sim.ros.ship_sensor_messages import true_directions
-from rescue_craft_sim.ros.prediction_worker import PredictionWorker, predict_in_worker
+from rescue_craft_sim.ros.prediction_worker import FOLLOW_UP_NICENESS, PredictionWorker, predict_in_worker
 
 PUBLISHER_CHECK_PERIOD_S = 1.0   # how often the motion topics' publishers are counted
-LEE_WORKER_NICENESS = 15   # the lee advice and the recovery yield the CPU to the advisory's own prediction
+LEE_WORKER_NICENESS = FOLLOW_UP_NICENESS   # the lee advice and the recovery yield to the advisory's prediction
 
 
 

@@ -16,7 +16,10 @@ With ``operation: recovery`` (read-only) it is the lift window (MODEL.md §13.3)
 on ``lift_window`` instead, under the same rules: "haul in now" / "haul in in N s" / "no
 lift window in the next N s", the best start the best haul-in, values as above plus
 ``operation`` (``recovery``) and each candidate's nominal ``recontacts`` and ``snaps``
-after lift-off. Radar only, no timed entry (such a parameter set is refused).
+after lift-off. Radar only, no timed entry (such a parameter set is refused). Its searches run
+at the launch's follow-ups' priority (``FOLLOW_UP_NICENESS``, as the advisor's recovery
+advisory), below the launch window's: beside a launch window and the advisor on two cores a
+lift window search took as much CPU as the advisory's prediction.
 
 Fail safe (the advisory's contract, :class:`rescue_craft_sim.live.stages.WindowPublication`):
 ``launch_window`` is published with ``qos.window_qos()`` (2 s deadline, liveliness with a
@@ -57,7 +60,7 @@ from rescue_craft_sim.live.window import (NAME, SearchJob, SearchReport, WindowC
 from rescue_craft_sim.sea.wave_radar import RadarScan
 from rescue_craft_sim.windows.launch_window import NODE_WINDOW_KEYS, WindowPlanner, plan_window
 from rescue_craft_sim.ros import conversions, qos
-from rescue_craft_sim.ros.prediction_worker import PredictionWorker
+from rescue_craft_sim.ros.prediction_worker import FOLLOW_UP_NICENESS, WORKER_NICENESS, PredictionWorker
 from rescue_craft_sim.ros.motion_input import FpsoMotionInput
 from rescue_craft_sim.ros.runtime import (CoreTimers, NodeClock, ValidatedParameters, run_node, specs_from_schema,
                                           status_name)
@@ -73,18 +76,35 @@ PARAMETERS = SEA_PARAMETERS + tuple(
 class WorkerSearches:
     """The core's :class:`~rescue_craft_sim.live.window.SearchJobs`: each search in the
     worker process (the launch_advisor's pool, so callbacks keep flowing); a finished one
-    wakes the executor (``wake``) to publish its window at once, not at the next check."""
+    wakes the executor (``wake``) to publish its window at once, not at the next check. The
+    worker starts with :meth:`start`, at the priority of the window's operation: the lift
+    window's below the launch window's (:func:`worker_niceness`)."""
 
     def __init__(self, wake: Any) -> None:
-        self.pool = PredictionWorker()   # the advisor's worker: warmed up, dies with this node
+        self._pool: Optional[PredictionWorker] = None
+        self.niceness = WORKER_NICENESS
         self._wake = wake
         self._future: Optional[Future] = None
+
+    def start(self, niceness: int) -> None:
+        """The worker process (the advisor's kind: warmed up, dies with this node)."""
+        self.niceness = niceness
+        self._pool = PredictionWorker(niceness=niceness)
+
+    @property
+    def pool(self) -> PredictionWorker:
+        assert self._pool is not None, 'started by the node\'s first parameters, in __init__'
+        return self._pool
+
+    def kill(self) -> None:
+        if self._pool is not None:
+            self._pool.kill()
 
     def submit(self, job: SearchJob) -> None:
         try:
             self._future = self.pool.submit(plan_window, job.inputs, job.now_s)
         except BrokenProcessPool:   # the worker died (killed, out of memory): a new one
-            self.pool = PredictionWorker()
+            self.start(self.niceness)
             self._future = self.pool.submit(plan_window, job.inputs, job.now_s)
         self._future.add_done_callback(self._woken)
 
@@ -102,8 +122,14 @@ class WorkerSearches:
         self._future = None
         error = CancelledError() if future.cancelled() else future.exception()
         if isinstance(error, BrokenProcessPool):
-            self.pool = PredictionWorker()
+            self.start(self.niceness)
         return (None, error) if error is not None else (future.result(), None)
+
+
+def worker_niceness(operation: str) -> int:
+    """The search worker's niceness: the lift window is a follow-up of the launch (the recovery
+    comes after it) and yields the CPU to the launch advisory and the launch window."""
+    return FOLLOW_UP_NICENESS if operation == 'recovery' else WORKER_NICENESS
 
 
 class LaunchWindowNode(Node):
@@ -149,6 +175,7 @@ class LaunchWindowNode(Node):
     def _apply(self, values: Dict[str, Any], changed: set) -> None:
         settings, sea = window_parameters(values)
         if self._core is None:
+            self._searches.start(worker_niceness(settings.operation))   # operation is read-only
             self._core = WindowCore(settings, sea, NodeClock(self), jobs=self._searches)
         else:
             self._run(self._core.on_parameters(settings, sea, changed))
@@ -235,7 +262,7 @@ class LaunchWindowNode(Node):
                 self.get_logger().warning(f'STALE on shutdown not published: {error}')
         elif self._core is not None:
             self._core.closing = True
-        self._searches.pool.kill()
+        self._searches.kill()
 
 
 __all__ = ['LaunchWindowNode', 'PARAMETERS', 'WINDOW_KEYS', 'newest_inputs', 'main']

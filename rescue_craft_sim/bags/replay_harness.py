@@ -63,7 +63,7 @@ from rescue_craft_sim.live.advisor import (AdvisorCore, AdvisorNodeSettings, Adv
 from rescue_craft_sim.live.clock import ManualClock, TimerSpec
 from rescue_craft_sim.live.window import WindowCore, WindowNodeSettings, WindowStep, load_window_node_settings
 from rescue_craft_sim.live.message_fields import (ACCEL, LEGACY_CONVENTIONS, ODOM, bag_conventions, fpso_motion,
-                                                  header_stamp_ns, radar_scan_fields, status_fields,
+                                                  header_stamp_ns, radar_cloud_scan, status_fields,
                                                   status_to_sea_state)
 from rescue_craft_sim.craft.parameters import DESIGNS
 from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
@@ -396,15 +396,14 @@ class _WindowStage:
         """A recorded scan, decoded and handed to the core as the node does (a malformed one
         is counted, not raised); received at the bag's time."""
         from rescue_craft_sim.live.message_fields import ConversionError
-        from rescue_craft_sim.sea.wave_radar import RadarScan
         self.clock.set(message.bag_ns * 1e-9)
         self.scans += 1
         try:
-            stamp, ranges, elevation = radar_scan_fields(message.message, self.launch_side)
+            scan = radar_cloud_scan(message.message, self.launch_side)   # line or polar, as the node
         except ConversionError as error:
             self.core.on_malformed_scan(str(error))
             return
-        self.core.on_scan(RadarScan(stamp, ranges, elevation))
+        self.core.on_scan(scan)
 
     def motion(self, sample: Tuple[Any, ...], receive_s: float) -> None:
         self.clock.set(receive_s)

@@ -259,10 +259,47 @@ def decode_input(topic: str, message: Any) -> Any:
 
 
 RADAR_FIELDS = ('y', 'z')   # the scan line's inertial y (= ±range, REP-103), elevation (m)
+POLAR_FIELDS = ('x', 'y', 'z')   # a polar scan's cell in world (REP-103), elevation (m)
 
 
 POINTFIELD_FLOAT64 = 8       # sensor_msgs/PointField.FLOAT64
 RADAR_POINT_STEP = 16        # bytes: the two float64 fields
+POLAR_POINT_STEP = 24        # bytes: the three float64 fields
+POLAR_GRID_TOLERANCE = 1e-6
+"""A polar cell may lie this far (relative to its range) from its grid point (float rounding of
+``r cos α``, ``r sin α``); farther, the cloud is not a polar grid and is refused."""
+POLAR_DECIMALS = 9
+"""Ranges (m) and azimuths (deg) read back from a polar cloud are rounded to 1e-9, so a grid sent
+as ``r (cos α, sin α)`` reads back as the very numbers the radar scanned (200.0 m, 90.0 deg)."""
+
+
+def _float64_points(cloud: Any, names: Tuple[str, ...], point_step: int, max_points: int, what: str) -> np.ndarray:
+    """The points of a float64 cloud of fields ``names`` as an (n, len(names)) array: the layout
+    is checked before the payload is read (exactly those fields at 0, 8, ..., float64,
+    little-endian, ``point_step``-byte points; a data length that is a whole number of points,
+    ``width x height`` of them, at most ``max_points``), so a malformed or huge cloud is one
+    :class:`ConversionError` line and no array."""
+    layout = [(f.name, int(f.offset), int(f.datatype), int(f.count)) for f in cloud.fields]
+    wanted = [(name, 8 * i, POINTFIELD_FLOAT64, 1) for i, name in enumerate(names)]
+    if layout != wanted:
+        raise ConversionError(f'{what}: expected float64 fields {names} at offsets '
+                              f'{", ".join(str(8 * i) for i in range(len(names)))}, '
+                              f'got fields {[f[0] for f in layout]} (offset, datatype, count '
+                              f'{[f[1:] for f in layout]})')
+    if int(cloud.point_step) != point_step:
+        raise ConversionError(f'{what}: point_step {int(cloud.point_step)}, expected {point_step}')
+    if bool(cloud.is_bigendian):
+        raise ConversionError(f'{what}: big-endian data, expected little-endian')
+    size = len(cloud.data)
+    if size % point_step:
+        raise ConversionError(f'{what}: data length {size} bytes is not a multiple of point_step {point_step}')
+    points = size // point_step
+    if points != int(cloud.width) * int(cloud.height):
+        raise ConversionError(f'{what}: {points} points in the data, width x height '
+                              f'{int(cloud.width)} x {int(cloud.height)}')
+    if points > max_points:
+        raise ConversionError(f'{what}: {points} points: more than {max_points}')
+    return np.frombuffer(bytes(cloud.data), dtype='<f8').reshape(-1, len(names))
 
 
 def radar_scan_fields(cloud: Any, launch_side: str = 'port') -> Tuple[float, np.ndarray, np.ndarray]:
@@ -275,28 +312,58 @@ def radar_scan_fields(cloud: Any, launch_side: str = 'port') -> Tuple[float, np.
     malformed or huge cloud is one :class:`ConversionError` line and no array. The values are
     judged by the planner's intake (``wave_prediction.scan_fault``)."""
     from rescue_craft_sim.windows.wave_prediction import MAX_SCAN_CELLS
-    layout = [(f.name, int(f.offset), int(f.datatype), int(f.count)) for f in cloud.fields]
-    wanted = [(name, 8 * i, POINTFIELD_FLOAT64, 1) for i, name in enumerate(RADAR_FIELDS)]
-    if layout != wanted:
-        raise ConversionError(f'wave radar scan: expected float64 fields {RADAR_FIELDS} at offsets 0 and 8, '
-                              f'got fields {[f[0] for f in layout]} (offset, datatype, count '
-                              f'{[f[1:] for f in layout]})')
-    if int(cloud.point_step) != RADAR_POINT_STEP:
-        raise ConversionError(f'wave radar scan: point_step {int(cloud.point_step)}, expected {RADAR_POINT_STEP}')
-    if bool(cloud.is_bigendian):
-        raise ConversionError('wave radar scan: big-endian data, expected little-endian')
-    size = len(cloud.data)
-    if size % RADAR_POINT_STEP:
-        raise ConversionError(f'wave radar scan: data length {size} bytes is not a multiple of point_step '
-                              f'{RADAR_POINT_STEP}')
-    points = size // RADAR_POINT_STEP
-    if points != int(cloud.width) * int(cloud.height):
-        raise ConversionError(f'wave radar scan: {points} points in the data, width x height '
-                              f'{int(cloud.width)} x {int(cloud.height)}')
-    if points > MAX_SCAN_CELLS:
-        raise ConversionError(f'wave radar scan: {points} points: more than {MAX_SCAN_CELLS}')
-    data = np.frombuffer(bytes(cloud.data), dtype='<f8').reshape(-1, 2)
+    data = _float64_points(cloud, RADAR_FIELDS, RADAR_POINT_STEP, MAX_SCAN_CELLS, 'wave radar scan')
     return stamp_to_s(cloud.header.stamp), outboard_sign(launch_side) * data[:, 0], data[:, 1].copy()
+
+
+def polar_scan_fields(cloud: Any, launch_side: str = 'port') -> Any:
+    """A polar wave-radar PointCloud2 (MODEL.md §12.6; docs/ros_interface.md) -> a
+    :class:`~rescue_craft_sim.sea.wave_radar.PolarScan`.
+
+    The cloud is organised: ``height`` azimuths by ``width`` ranges, row-major, float64
+    fields ``x``, ``y`` (the cell in ``world``, m, REP-103: x forward, y to port) and ``z``
+    (elevation, m, NaN = no return), the cell (r, α) at ``x = r cos α``, ``y = ±r sin α``
+    (α from the bow, positive towards the launch side: ``+`` for a port davit). The layout is
+    checked before the payload is read (as :func:`radar_scan_fields`, 24-byte points, at most
+    ``wave_prediction.MAX_POLAR_SCAN_CELLS``); the cells must then form that grid (every row
+    one azimuth, every column one range), else :class:`ConversionError`. Ranges are read from
+    the first row, azimuths from the outermost column (unwrapped, so a sector across 180° stays
+    increasing); the sector's centre is the middle azimuth. The values (spacing, steps, NaN,
+    plausibility, stamps) are judged by the planner's intake."""
+    from rescue_craft_sim.sea.wave_radar import PolarScan
+    from rescue_craft_sim.windows.wave_prediction import MAX_POLAR_SCAN_CELLS
+    what = 'wave radar polar scan'
+    data = _float64_points(cloud, POLAR_FIELDS, POLAR_POINT_STEP, MAX_POLAR_SCAN_CELLS, what)
+    n_az, n_r = int(cloud.height), int(cloud.width)
+    if n_az < 1 or n_r < 1:
+        raise ConversionError(f'{what}: empty ({n_az} azimuths x {n_r} ranges)')
+    grid = data.reshape(n_az, n_r, 3)
+    x, y = grid[:, :, 0], outboard_sign(launch_side) * grid[:, :, 1]
+    if not (np.all(np.isfinite(x)) and np.all(np.isfinite(y))):
+        raise ConversionError(f'{what}: {int(np.count_nonzero(~(np.isfinite(x) & np.isfinite(y))))} cells '
+                              'with a non-finite position')
+    ranges = np.round(np.hypot(x[0], y[0]), POLAR_DECIMALS)
+    azimuths = np.round(np.unwrap(np.degrees(np.arctan2(y[:, -1], x[:, -1])), period=360.0), POLAR_DECIMALS)
+    cos_a, sin_a = np.cos(np.radians(azimuths)), np.sin(np.radians(azimuths))
+    off = np.hypot(x - np.multiply.outer(cos_a, ranges), y - np.multiply.outer(sin_a, ranges))
+    worst = int(np.argmax(off - POLAR_GRID_TOLERANCE * np.maximum(ranges[None, :], 1.0)))
+    i, j = divmod(worst, n_r)
+    if off[i, j] > POLAR_GRID_TOLERANCE * max(float(ranges[j]), 1.0):
+        raise ConversionError(f'{what}: not a polar grid: cell (row {i}, column {j}) lies {off[i, j]:.3g} m from '
+                              f'range {ranges[j]:g} m at azimuth {azimuths[i]:g} deg (rows: azimuths, columns: '
+                              'ranges)')
+    return PolarScan(stamp_to_s(cloud.header.stamp), ranges, azimuths, grid[:, :, 2].copy(),
+                     float(azimuths[n_az // 2]))
+
+
+def radar_cloud_scan(cloud: Any, launch_side: str = 'port') -> Any:
+    """Any wave-radar PointCloud2 -> a ``RadarScan`` (fields ``y``, ``z``: the line) or a
+    ``PolarScan`` (fields ``x``, ``y``, ``z``: the polar scan); told apart by their fields,
+    each checked by its own decoder (a layout of neither is the line decoder's error)."""
+    from rescue_craft_sim.sea.wave_radar import RadarScan
+    if [f.name for f in cloud.fields] == list(POLAR_FIELDS):
+        return polar_scan_fields(cloud, launch_side)
+    return RadarScan(*radar_scan_fields(cloud, launch_side))
 
 
 def header_stamp_ns(message: Any, default_ns: int) -> int:

@@ -14,7 +14,9 @@ applies around them:
   haul-in starts, "haul in now" / "haul in in N s", on :data:`WINDOW_TOPICS`' ``lift_window``)
   under the same rules; radar only, no timed entry (refused as a parameter set);
 - the sea-state rule (``sea_state_input: topic``: the planner follows the ``sea_state``
-  topic, the parameters until it speaks);
+  topic, the parameters until it speaks); the sea's directions (MODEL.md §12: the direction
+  parameters, relative to the bow) make the launch model, and with polar radar scans the
+  directional fit (``fit``, MODEL.md §12.6) is told them, as ``rescue-craft-sim window`` is;
 - which searches run: one at a time, never on stale input or too short a radar history,
   at once when the input turns fresh; the window, its STALE reasons and the heartbeat
   (:meth:`WindowCore.on_check`); STALE on shutdown.
@@ -31,7 +33,7 @@ from typing import Any, Dict, List, Mapping, Optional, Protocol, Set, Tuple
 
 from rescue_craft_sim.craft.parameters import DESIGNS, load_launch_config
 from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec
-from rescue_craft_sim.live.sea_input import sea_from_parameters
+from rescue_craft_sim.live.sea_input import direction_overrides, sea_from_parameters
 from rescue_craft_sim.live.stages import WindowOutput, WindowPublication
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.settings import topics
@@ -69,6 +71,7 @@ class WindowNodeSettings:
     ensemble_candidates: int = field_like(WindowSettings, 'ensemble_candidates')
     timed_entry: bool = field_like(WindowSettings, 'timed_entry')
     history_s: float = field_like(PredictionSettings, 'history_s')
+    fit: str = field_like(PredictionSettings, 'fit')
 
     def planner_values(self) -> Dict[str, Any]:
         """The values :func:`~rescue_craft_sim.windows.launch_window.node_planner` takes."""
@@ -82,8 +85,9 @@ def default_window_node_settings() -> WindowNodeSettings:
     """The node's defaults: the schema's, the window keys from config/launch_window.yaml and
     ``history_s`` from the radar fit's config."""
     window = load_window_settings()
+    prediction = load_prediction_settings()
     return WindowNodeSettings(**{name: getattr(window, name) for name in NODE_WINDOW_KEYS},
-                              history_s=load_prediction_settings().history_s)
+                              history_s=prediction.history_s, fit=prediction.fit)
 
 
 def parameter_schemas() -> Tuple[ParameterSchema, ...]:
@@ -99,6 +103,11 @@ def window_parameters(values: Mapping[str, Any]) -> Tuple[WindowNodeSettings, Se
     except ValueError as error:
         raise ParameterError(f'{NAME} parameters: {error}') from None
     return settings, sea_from_parameters(values)
+
+
+def window_directions(values: Mapping[str, Any]) -> Dict[str, Any]:
+    """The node's direction parameters (MODEL.md §12) as config/waves.yaml overrides."""
+    return direction_overrides(values)['waves']
 
 
 WINDOW_TOPICS = {'launch': topics.LAUNCH_WINDOW, 'recovery': topics.LIFT_WINDOW}
@@ -150,6 +159,7 @@ class SearchReport:
     discarded: bool
     wall_s: float
     searches: int
+    timings: Dict[str, float] = field(default_factory=dict)   # the worker's: fit_s, search_s
 
 
 @dataclass
@@ -178,24 +188,29 @@ class WindowCore:
     """The launch_window's rules (module doc) on an injected :class:`Clock`."""
 
     def __init__(self, settings: WindowNodeSettings, sea: SeaState, clock: Clock, *, launch_config: Any = None,
-                 steady_staleness: bool = True, jobs: Optional[SearchJobs] = None) -> None:
+                 steady_staleness: bool = True, jobs: Optional[SearchJobs] = None,
+                 directions: Optional[Mapping[str, Any]] = None) -> None:
         self.clock = clock
+        self.directions = dict(directions or {})   # config/waves.yaml overrides: the sea's directions
         self.jobs = jobs
         self.settings = settings
         self._parameter_sea = sea
         self.topic_sea: Optional[SeaState] = None
         self._steady = clock.steady_s if steady_staleness else None
-        self.config = launch_config if launch_config is not None else load_launch_config(settings.design)
+        self.config = launch_config if launch_config is not None else self._launch_config(settings.design)
         self.planner = self._make_planner()
         self.publication = WindowPublication(self.planner, clock=clock.steady_s)
         self.pending: Optional[SearchJob] = None
         self.closing = False
         self.searches = 0
 
+    def _launch_config(self, design: str) -> Any:
+        return load_launch_config(design, overrides={'waves': dict(self.directions)} if self.directions else None)
+
     def _make_planner(self) -> WindowPlanner:
         s = self.settings
         return node_planner(self.config, self.sea, self.clock.now_s, s.source, s.seed, s.planner_values(),
-                            s.history_s, steady=self._steady, operation=s.operation)
+                            s.history_s, steady=self._steady, operation=s.operation, fit=s.fit)
 
     @property
     def sea(self) -> SeaState:
@@ -215,12 +230,15 @@ class WindowCore:
         return now_s if now_s > 0 else None
 
     # -------------------------------------------------------------------- events
-    def on_parameters(self, settings: WindowNodeSettings, sea: SeaState, changed: Set[str]) -> WindowStep:
+    def on_parameters(self, settings: WindowNodeSettings, sea: SeaState, changed: Set[str],
+                      directions: Optional[Mapping[str, Any]] = None) -> WindowStep:
         """A parameter set that passed every check: a new planner (keeping the inputs held
-        when the source stays), a search wanted at once."""
+        when the source stays), a search wanted at once; ``directions`` (None: kept) the sea's."""
         base = self.planner
         self.settings, self._parameter_sea = settings, sea
-        self.config = load_launch_config(settings.design)
+        if directions is not None:
+            self.directions = dict(directions)
+        self.config = self._launch_config(settings.design)
         planner = self._make_planner()
         if base.source == planner.source:
             planner.take_inputs(base)
@@ -259,22 +277,23 @@ class WindowCore:
         """A finished search, the staleness rules, the window or its heartbeat; a search at
         once when fresh input asks for one."""
         step = WindowStep()
-        finished: Optional[Tuple[SearchJob, Optional[BaseException], bool]] = None
+        finished: Optional[Tuple[SearchJob, Optional[BaseException], bool, Dict[str, float]]] = None
         if self.pending is not None and self.jobs is not None:
             result = self.jobs.result(self.pending)
             if result is not None:
                 job, self.pending = self.pending, None
                 window, error = result
                 taken = self.publication.search_done(window if error is None else None, error, job.generation)
-                finished = (job, error, taken)
+                finished = (job, error, taken, dict(getattr(window, 'timings', None) or {}))
         output = self.publication.check(self.clock.now_s())
         if output is not None:
             step.outputs.append(output)
         if finished is not None:
-            job, error, taken = finished
+            job, error, taken, timings = finished
             self.searches += 1
             step.reports.append(SearchReport(job, error, output is not None, not taken,
-                                             round(self.clock.steady_s() - job.started_steady_s, 3), self.searches))
+                                             round(self.clock.steady_s() - job.started_steady_s, 3), self.searches,
+                                             timings))
         if self.publication.search_wanted:
             self._search(step)
         return step

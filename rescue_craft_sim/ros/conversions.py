@@ -31,7 +31,8 @@ from rescue_craft_sim.ros.motion_messages import (WORLD_FRAME, Vector3, accel_to
                               craft_sample_to_messages, fpso_motion_to_messages, imu_to_core, ns_to_stamp,
                               planar_state_to_messages, roll_quaternion, s_to_stamp, tension_wrench_message,
                               wrench_to_tension)
-from rescue_craft_sim.ros.radar_messages import RADAR_FIELDS, cloud_to_radar_scan, radar_scan_to_cloud  # noqa: F401
+from rescue_craft_sim.ros.radar_messages import (POLAR_FIELDS, RADAR_FIELDS, cloud_to_radar_scan,  # noqa: F401
+                                                polar_scan_to_cloud, radar_cloud_scan, radar_scan_to_cloud)
 from rescue_craft_sim.ros.string_messages import event_message, string_message  # noqa: F401
 from rescue_craft_sim.settings import topics
 

@@ -43,7 +43,7 @@ import numpy as np
 
 from rescue_craft_sim.decision.advisory import decide
 from rescue_craft_sim.settings.config_io import ParameterError, flag, load_settings, integer, num
-from rescue_craft_sim.vessel.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion
+from rescue_craft_sim.vessel.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion, fpso_rao_for
 from rescue_craft_sim.settings.freshness import (FUTURE_TOLERANCE_S, MAX_FUTURE_TOLERANCE_S, SteadyClock,
                                                  SteadyFreshness, future_stamp_problem)
 from rescue_craft_sim.decision.limits import LimitPolicy, load_limit_policy
@@ -53,13 +53,14 @@ from rescue_craft_sim.decision.levels import Level, worst
 from rescue_craft_sim.decision.prediction import judged_criteria, run_failure, summarise_ensemble, wilson_upper
 from rescue_craft_sim.vessel.rao import RaoTable
 from rescue_craft_sim.sea.sea_states import SeaState
-from rescue_craft_sim.windows.wave_prediction import (MAX_FIT_POINTS, SCAN_REJECTIONS, PredictionSettings,
-                                                      RadarHistoryError, ScanFault, WaveForecast, check_radar_history,
+from rescue_craft_sim.windows.directional_fit import polar_forecast
+from rescue_craft_sim.windows.wave_prediction import (MAX_FIT_POINTS, MAX_POLAR_SCAN_CELLS, SCAN_REJECTIONS,
+                                                      PredictionSettings, RadarHistoryError, ScanFault, WaveForecast, check_radar_history,
                                                       combine_fields, fit_scans, load_prediction_settings, scan_fault,
                                                       select_components, shifted_field)
 from rescue_craft_sim.sea.waves import WaveField, WaveSettings, realise_waves
 from rescue_craft_sim.craft.timed_entry import earliest_entry_s, hold_height_m
-from rescue_craft_sim.sea.wave_radar import RadarSettings
+from rescue_craft_sim.sea.wave_radar import PolarScan, RadarSettings
 from rescue_craft_sim.windows.directional_fit import uncovered_components
 
 if TYPE_CHECKING:   # annotations only: no import at run time
@@ -874,12 +875,19 @@ class WindowPlanner:
         if self.source == 'radar':
             self.keeper.note_input(scan.stamp_s)
             self.accepted += 1
+        if self.scans and not same_scan_geometry(self.scans[-1], scan):
+            self.scans = []   # a polar scan after line scans (or a new sector): one fit takes one kind
         self.scans.append(scan)
         keep = scan.stamp_s - self.prediction_settings.history_s - 1e-9
         self.scans = [s for s in self.scans if s.stamp_s >= keep]
         held = sum(int(s.range_m.size) for s in self.scans)
-        while held > 2 * MAX_FIT_POINTS:   # bounded memory; the fit itself refuses above MAX_FIT_POINTS
-            held -= int(self.scans.pop(0).range_m.size)
+        cells = sum(int(s.elevation_m.size) for s in self.scans if isinstance(s, PolarScan))
+        # bounded memory: the fit itself refuses above MAX_FIT_POINTS (ranges x scans), and the
+        # polar scans held stay within MAX_HELD_POLAR_CELLS
+        while held > 2 * MAX_FIT_POINTS or cells > MAX_HELD_POLAR_CELLS:
+            dropped = self.scans.pop(0)
+            held -= int(dropped.range_m.size)
+            cells -= int(dropped.elevation_m.size) if isinstance(dropped, PolarScan) else 0
         return True
 
     def adopt_scan(self, scan: Any, now_s: Optional[float] = None) -> bool:
@@ -894,6 +902,8 @@ class WindowPlanner:
         if settings.ranges_m.size != ranges.size or settings.r_min_m != ranges[0]:
             settings = RadarSettings(settings.scan_period_s, float(ranges[-1]), float(ranges[0]),
                                      float(ranges[1] - ranges[0]), 0.0)
+        if isinstance(scan, PolarScan):   # the sector as scanned: its step and half-width about the centre
+            settings = dataclasses.replace(settings, scan='polar', **polar_sector_of(scan))
         steps = np.diff([s.stamp_s for s in self.scans])
         steps = steps[steps > 1e-6]
         if steps.size and abs(float(np.min(steps)) - settings.scan_period_s) > 1e-6:
@@ -966,22 +976,52 @@ class WindowPlanner:
         return status
 
 
+MAX_HELD_POLAR_CELLS = 64 * MAX_POLAR_SCAN_CELLS
+"""Bound on the polar cells a planner holds (16 MiB of elevations): a 120 s history of the
+largest polar scans (49 of them at 2.5 s) fits; older scans are let go beyond it."""
+
+
+def same_scan_geometry(held: Any, scan: Any) -> bool:
+    """Whether ``scan`` may join a history ending with ``held``: line scans always (as before
+    the polar scan), polar scans when they share ranges, azimuths and centre (one fit)."""
+    if isinstance(held, PolarScan) != isinstance(scan, PolarScan):
+        return False
+    if not isinstance(scan, PolarScan):
+        return True
+    return (held.centre_deg == scan.centre_deg and np.array_equal(held.azimuth_deg, scan.azimuth_deg)
+            and np.array_equal(held.range_m, scan.range_m))
+
+
+def polar_sector_of(scan: PolarScan) -> Dict[str, float]:
+    """The radar settings of a (valid) polar scan's sector: ``azimuth_step_deg`` and
+    ``sector_half_width_deg`` (180 for the full circle, else the narrower side of the centre)."""
+    azimuths = scan.azimuth_deg
+    step = float(azimuths[1] - azimuths[0])
+    full = azimuths.size * step >= 360.0 - 1e-6
+    half = 180.0 if full else min(scan.centre_deg - float(azimuths[0]), float(azimuths[-1]) - scan.centre_deg)
+    return {'azimuth_step_deg': step, 'sector_half_width_deg': half}
+
+
 NODE_WINDOW_KEYS = ('horizon_s', 'candidate_step_s', 'ensemble_runs', 'ensemble_candidates', 'timed_entry')
 
 
 def node_planner(config: LaunchConfig, sea: SeaState, clock: Callable[[], float], source: str, seed: int,
                  values: Optional[Dict[str, Any]] = None, history_s: Optional[float] = None,
-                 steady: Optional[SteadyClock] = None, operation: str = 'launch') -> WindowPlanner:
+                 steady: Optional[SteadyClock] = None, operation: str = 'launch',
+                 fit: Optional[str] = None) -> WindowPlanner:
     """The planner the ``launch_window`` node runs (and the replay harness, from a bag's
     ``window_settings``): config/launch_window.yaml with the node's window parameters
     (``values``, keys :data:`NODE_WINDOW_KEYS`) and fit history ``history_s``; ``steady``
     the node's steady clock (:class:`WindowKeeper`); ``operation`` 'recovery': the lift
-    window."""
+    window; ``fit`` the fit of polar scans (``directional`` or ``long-crested``; None: the
+    configured one)."""
     overrides = {k: v for k, v in (values or {}).items() if k in NODE_WINDOW_KEYS}
     settings = load_window_settings(overrides=overrides or None)
     prediction = load_prediction_settings()
     if history_s is not None:
         prediction = dataclasses.replace(prediction, history_s=float(history_s))
+    if fit is not None:
+        prediction = dataclasses.replace(prediction, fit=str(fit))
     return WindowPlanner(config, sea, clock, source, settings, prediction_settings=prediction,
                          nominal_seed=int(seed), steady=steady, operation=operation)
 
@@ -1005,14 +1045,27 @@ class PlanInputs:
 
 
 def forecast_from(inputs: PlanInputs) -> Any:
-    """The forecast of ``inputs.source`` from the inputs held. The forecasts are of a long-crested
-    beam sea (the live radar sends line scans; the polar scan and directional fit of MODEL.md
-    §12.6 are offline only, windows/directional_fit.py), so they take the beam RAO table; a
-    six-DoF ``rao_file`` is refused in one line."""
+    """The forecast of ``inputs.source`` from the inputs held. Line scans (and the motion
+    source) forecast a long-crested beam sea, so they take the beam RAO table (a six-DoF
+    ``rao_file`` is refused in one line); polar scans (MODEL.md §12.6) get the fit of
+    ``prediction_settings.fit`` (:func:`~rescue_craft_sim.windows.directional_fit.polar_forecast`,
+    told the sea's directions by ``config.waves``) and the FPSO's motion through the table
+    that covers the fitted directions (:func:`~rescue_craft_sim.vessel.fpso_motion.fpso_rao_for`),
+    as ``rescue-craft-sim window`` does."""
     rao = inputs.config.rao
+    if inputs.source == 'radar' and inputs.scans and isinstance(inputs.scans[-1], PolarScan):
+        check_radar_history(inputs.scans, inputs.radar_settings.scan_period_s,
+                            inputs.prediction_settings.history_s)
+        config = inputs.config
+        fit = polar_forecast(inputs.scans, inputs.radar_settings, inputs.sea, inputs.prediction_settings,
+                             config.waves)
+        if not (fit.field.is_beam and isinstance(rao, RaoTable)):
+            rao = fpso_rao_for(config.fpso, fit.field, config.folder)
+        return RadarForecast(fit, rao, inputs.sea, config.waves, config.fpso)
     if not isinstance(rao, RaoTable):
         raise ParameterError(f'launch window: fpso.rao_file {inputs.config.fpso.rao_file} is a six-DoF table; '
-                             'the window forecasts a beam sea and needs the beam table (rao_file of config/fpso.yaml)')
+                             'the window forecasts a beam sea from line scans and needs the beam table (rao_file '
+                             'of config/fpso.yaml; polar scans take either)')
     if inputs.source == 'radar':
         check_radar_history(inputs.scans, inputs.radar_settings.scan_period_s,
                             inputs.prediction_settings.history_s)
@@ -1028,7 +1081,13 @@ def forecast_from(inputs: PlanInputs) -> Any:
 
 
 def plan_window(inputs: PlanInputs, now_s: float) -> LaunchWindow:
-    """One window search at ``now_s`` on a planner's snapshot (runs in a worker process)."""
-    return search_window(inputs.config, inputs.sea, forecast_from(inputs), now_s,
-                         inputs.policy or load_limit_policy(), settings=inputs.settings,
-                         nominal_seed=inputs.nominal_seed, operation=inputs.operation)
+    """One window search at ``now_s`` on a planner's snapshot (runs in a worker process); its
+    ``timings`` hold the wall time of the fit (``fit_s``) and of the search (``search_s``)."""
+    started = time.perf_counter()
+    forecast = forecast_from(inputs)
+    fitted = time.perf_counter()
+    window = search_window(inputs.config, inputs.sea, forecast, now_s,
+                           inputs.policy or load_limit_policy(), settings=inputs.settings,
+                           nominal_seed=inputs.nominal_seed, operation=inputs.operation)
+    timings = {'fit_s': round(fitted - started, 3), 'search_s': round(time.perf_counter() - fitted, 3)}
+    return dataclasses.replace(window, timings={**window.timings, **timings})

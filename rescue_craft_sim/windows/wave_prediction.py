@@ -44,7 +44,7 @@ from rescue_craft_sim.settings.config_io import choice, integer, load_settings, 
 from rescue_craft_sim.settings.freshness import future_stamp_problem
 from rescue_craft_sim.vessel.fpso_motion import AnyRao, FpsoGeometry, FpsoResponse, body_point_kinematics
 from rescue_craft_sim.vessel.rao import RaoTable
-from rescue_craft_sim.sea.wave_radar import RadarScan, RadarSettings
+from rescue_craft_sim.sea.wave_radar import PolarScan, RadarScan, RadarSettings
 from rescue_craft_sim.sea.waves import GRAVITY_M_S2, WaveField, WaveSettings
 
 QUANTITIES = ('wave', 'sway', 'heave', 'roll', 'nock')
@@ -356,13 +356,22 @@ MAX_SCAN_CELLS = 4096
 """Bound on the cells of one scan (64 KiB of points), over 20 times the shipped radar's 174:
 a bigger scan is refused before any array is made, so that the scans held (and a search's
 design matrix, rows x 2 x components) stay small."""
+MAX_POLAR_SCAN_CELLS = 32768
+"""Bound on the cells (azimuths x ranges) of one polar scan (MODEL.md §12.6; 768 KiB of points):
+the shipped sector (61 x 174 = 10 614) three times over, the full circle at the shipped ranges
+(180 x 174 = 31 320) too. Refused above it before any array is made, as a line scan above
+:data:`MAX_SCAN_CELLS`: the directional fit draws ``fit_points`` cells whatever a scan holds,
+but the planner holds its scans, and a huge one must not reach the search worker."""
+MIN_POLAR_AZIMUTHS = 2
+"""ASSUMPTION: a polar scan has at least two azimuths (one is a line scan: send it as one)."""
 MAX_ELEVATION_M = 30.0
 """ASSUMPTION: a sea-surface elevation beyond ±30 m is no sea (the highest waves measured are
 about 30 m crest to trough): a radar fault."""
-SCAN_REJECTIONS = ('malformed', 'stamp', 'cells', 'ranges', 'non_finite', 'implausible', 'too_old',
-                   'future_stamp', 'out_of_order')
+SCAN_REJECTIONS = ('malformed', 'stamp', 'cells', 'ranges', 'bearings', 'non_finite', 'implausible',
+                   'too_old', 'future_stamp', 'out_of_order')
 """Why a scan (or a motion sample) is refused, as counted: ``malformed`` by the message decoder,
-the rest by :func:`scan_fault` (``future_stamp``, ``out_of_order``, ``non_finite`` for motion too)."""
+the rest by :func:`scan_fault` (``future_stamp``, ``out_of_order``, ``non_finite`` for motion too;
+``bearings``: a polar scan's azimuths)."""
 
 
 @dataclass(frozen=True)
@@ -371,7 +380,7 @@ class ScanFault:
     reason: str      # one line
 
 
-def scan_fault(scan: RadarScan, now_s: Optional[float] = None, max_age_s: float = math.inf,
+def scan_fault(scan: 'RadarScan | PolarScan', now_s: Optional[float] = None, max_age_s: float = math.inf,
                future_tolerance_s: float = math.inf, newest_s: Optional[float] = None) -> Optional[ScanFault]:
     """Why ``scan`` must not be used (None: it may). Shape and size first (cheap, before any
     work on the values): ``MIN_SCAN_CELLS`` .. ``MAX_SCAN_CELLS`` cells, one elevation per
@@ -380,7 +389,9 @@ def scan_fault(scan: RadarScan, now_s: Optional[float] = None, max_age_s: float 
     is not fitted) and within ±``MAX_ELEVATION_M``; then the stamp against the receiving clock
     ``now_s`` (None: no clock yet, not judged): at most ``max_age_s`` old and at most
     ``future_tolerance_s`` ahead (a far-future stamp is dropped, so it cannot hold the input
-    fresh nor push the real scans out), and after ``newest_s``, the newest scan held."""
+    fresh nor push the real scans out), and after ``newest_s``, the newest scan held.
+    A :class:`~rescue_craft_sim.sea.wave_radar.PolarScan` is judged the same way, its size
+    against ``MAX_POLAR_SCAN_CELLS`` and its azimuths too (:func:`_polar_shape_fault`)."""
     stamp = float(scan.stamp_s)
     if not math.isfinite(stamp):
         return ScanFault('stamp', f'wave radar scan: stamp {stamp!r} is not a finite time')
@@ -390,8 +401,63 @@ def scan_fault(scan: RadarScan, now_s: Optional[float] = None, max_age_s: float 
         return ScanFault('cells', f'wave radar scan: {n} cells: fewer than {MIN_SCAN_CELLS}')
     if n > MAX_SCAN_CELLS:
         return ScanFault('cells', f'wave radar scan: {n} cells: more than {MAX_SCAN_CELLS}')
-    if np.ndim(ranges) != 1 or np.shape(elevation) != np.shape(ranges):
-        return ScanFault('cells', f'wave radar scan: {int(np.size(elevation))} elevations for {n} ranges')
+    shape_fault = _polar_shape_fault(scan) if isinstance(scan, PolarScan) else \
+        None if np.ndim(ranges) == 1 and np.shape(elevation) == np.shape(ranges) else \
+        ScanFault('cells', f'wave radar scan: {int(np.size(elevation))} elevations for {n} ranges')
+    if shape_fault is not None:
+        return shape_fault
+    fault = _ranges_fault(ranges) or _elevation_fault(elevation)
+    if fault is not None:
+        return fault
+    future = future_stamp_problem(stamp, now_s, future_tolerance_s)
+    if future is not None:
+        return ScanFault('future_stamp', f'wave radar scan: {future}')
+    if now_s is not None:
+        if now_s - stamp > max_age_s:
+            return ScanFault('too_old', f'wave radar scan: {now_s - stamp:.1f} s old '
+                                        f'(limit {max_age_s:g} s)')
+    if newest_s is not None and stamp <= newest_s:
+        return ScanFault('out_of_order', f'wave radar scan: stamp {stamp:.6f} s not after the newest '
+                                         f'scan held ({newest_s:.6f} s)')
+    return None
+
+
+def _polar_shape_fault(scan: PolarScan) -> Optional[ScanFault]:
+    """A polar scan's size and bearings: ``MIN_POLAR_AZIMUTHS`` azimuths or more, at most
+    ``MAX_POLAR_SCAN_CELLS`` cells, one elevation per (azimuth, range); azimuths finite,
+    increasing, evenly stepped, less than a full turn, with the sector's centre the middle one
+    (the fit's direction bins and coverage are read from them)."""
+    azimuths, n_r = scan.azimuth_deg, int(np.size(scan.range_m))
+    n_az = int(np.size(azimuths))
+    what = 'wave radar polar scan'
+    if np.ndim(scan.range_m) != 1 or np.ndim(azimuths) != 1:
+        return ScanFault('cells', f'{what}: ranges and azimuths must be 1-D')
+    if n_az < MIN_POLAR_AZIMUTHS:
+        return ScanFault('cells', f'{what}: {n_az} azimuths: fewer than {MIN_POLAR_AZIMUTHS}')
+    if n_az * n_r > MAX_POLAR_SCAN_CELLS:
+        return ScanFault('cells', f'{what}: {n_az} x {n_r} cells: more than {MAX_POLAR_SCAN_CELLS}')
+    if np.shape(scan.elevation_m) != (n_az, n_r):
+        return ScanFault('cells', f'{what}: elevations of shape {np.shape(scan.elevation_m)} for {n_az} azimuths '
+                                  f'x {n_r} ranges')
+    if not np.all(np.isfinite(azimuths)) or not math.isfinite(float(scan.centre_deg)):
+        return ScanFault('bearings', f'{what}: non-finite azimuths or sector centre')
+    steps = np.diff(azimuths)
+    if not np.all(steps > 0.0):
+        return ScanFault('bearings', f'{what}: azimuths not increasing')
+    step = float(steps[0])
+    if np.max(np.abs(steps - step)) > 1e-6 * step:
+        return ScanFault('bearings', f'{what}: azimuths not evenly stepped (first step {step:g} deg)')
+    if float(azimuths[-1] - azimuths[0]) + step > 360.0 + 1e-6:
+        return ScanFault('bearings', f'{what}: azimuths {float(azimuths[0]):g} to {float(azimuths[-1]):g} deg '
+                                     f'every {step:g} deg: more than a full turn')
+    if abs(float(scan.centre_deg) - float(azimuths[n_az // 2])) > 1e-6:
+        return ScanFault('bearings', f'{what}: sector centre {float(scan.centre_deg):g} deg is not the middle '
+                                     f'azimuth {float(azimuths[n_az // 2]):g} deg')
+    return None
+
+
+def _ranges_fault(ranges: np.ndarray) -> Optional[ScanFault]:
+    """Ranges finite, >= 0 (on the launch side), increasing and evenly spaced."""
     if not np.all(np.isfinite(ranges)):
         return ScanFault('ranges', f'wave radar scan: {int(np.count_nonzero(~np.isfinite(ranges)))} '
                                    'non-finite ranges')
@@ -404,6 +470,11 @@ def scan_fault(scan: RadarScan, now_s: Optional[float] = None, max_age_s: float 
     spacing = float(steps[0])
     if np.max(np.abs(steps - spacing)) > 1e-6 * spacing:
         return ScanFault('ranges', f'wave radar scan: ranges not evenly spaced (first step {spacing:g} m)')
+    return None
+
+
+def _elevation_fault(elevation: np.ndarray) -> Optional[ScanFault]:
+    """Elevations finite (NaN: no return) and within ±``MAX_ELEVATION_M``."""
     finite = np.isfinite(elevation)
     if not np.all(finite):
         return ScanFault('non_finite', f'wave radar scan: {int(np.count_nonzero(~finite))} non-finite '
@@ -412,16 +483,6 @@ def scan_fault(scan: RadarScan, now_s: Optional[float] = None, max_age_s: float 
     if worst > MAX_ELEVATION_M:
         return ScanFault('implausible', f'wave radar scan: elevation {worst:g} m beyond '
                                         f'{MAX_ELEVATION_M:g} m')
-    future = future_stamp_problem(stamp, now_s, future_tolerance_s)
-    if future is not None:
-        return ScanFault('future_stamp', f'wave radar scan: {future}')
-    if now_s is not None:
-        if now_s - stamp > max_age_s:
-            return ScanFault('too_old', f'wave radar scan: {now_s - stamp:.1f} s old '
-                                        f'(limit {max_age_s:g} s)')
-    if newest_s is not None and stamp <= newest_s:
-        return ScanFault('out_of_order', f'wave radar scan: stamp {stamp:.6f} s not after the newest '
-                                         f'scan held ({newest_s:.6f} s)')
     return None
 
 

@@ -175,9 +175,7 @@ def _check(args: argparse.Namespace) -> None:
     namespace_args(args.namespace)   # a bad name: a clear error
     if args.alerts is not None:
         alerts_destination(args.alerts)   # a clear error naming the option
-    if _directions(args) and args.windows:
-        raise ValueError('--windows with a direction option (--wave-dir ...): wave_radar and launch_window '
-                         'do not take the sea\'s directions yet; their window would be for a beam sea')
+    _directions(args)   # a direction option graph cannot pass: a clear error naming it
     # lazy: numpy loads when the command runs, never with the parser (test/test_cli.py)
     from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
     launch_side = args.launch_side or load_fpso_geometry().launch_side
@@ -257,7 +255,9 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
     if args.timed_entry:   # both ends: the window searches entries, the dynamics holds for them
         params['launch_window']['timed_entry'] = True
         params['launch_dynamics']['timed_entry'] = True
-    for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor'):   # one sea, from the same directions
+    # one sea, from the same directions (the radar scans polar and the window fits them when it is
+    # short-crested or comes from more than one direction, MODEL.md §12.6)
+    for node in ('fpso_motion', 'launch_dynamics', 'launch_advisor', 'wave_radar', 'launch_window'):
         params[node].update(_directions(args))
     if args.davits is not None or args.heading_control is not None:
         # fpso_motion publishes its scenario's true heading and wave direction (fpso/heading,

@@ -1,7 +1,9 @@
-"""``launch_window`` node: the deterministic launch window (MODEL.md §11).
+"""``launch_window`` node: the deterministic launch window (MODEL.md §11, §12.6).
 
 Wraps :class:`rescue_craft_sim.windows.launch_window.WindowPlanner`. Holds the recent radar scans
-(``wave_radar/scan``, PointCloud2) and FPSO CoG motion (``fpso/odom`` + ``fpso/accel``);
+(``wave_radar/scan``, PointCloud2: line scans, or polar scans that get the directional fit,
+``fit`` parameter, told the sea's directions by the direction parameters, as
+``rescue-craft-sim window --wave-dir --spreading --fit`` is) and FPSO CoG motion (``fpso/odom`` + ``fpso/accel``);
 every ``period_s`` runs a window search in a worker process (the launch_advisor's pool, so
 callbacks keep flowing) on a snapshot, and publishes the window on ``launch_window``
 (DiagnosticStatus, latched): level OK / WARN / ERROR for a best start that is GO / CAUTION /
@@ -34,7 +36,8 @@ scans themselves.
 
 Each finished search is also reported on ``/diagnostics`` (status ``launch_window/search``:
 the search's ``stamp_s``, the newest input it used, ``radar_scan_stamp_s`` and
-``motion_stamp_s``, ``search_wall_s``, ``published``: whether it changed the window
+``motion_stamp_s``, ``search_wall_s`` (the fit and the search, in the worker; ``fit_wall_s``
+the fit's share), ``published``: whether it changed the window
 message, sent just before, and ``discarded``: its input went stale while it ran), so the
 latency from a radar scan to the window resting on it can be measured in the live graph
 (scripts/bench_window.py ``--graph``) without changing the ``launch_window`` message the
@@ -53,19 +56,18 @@ from sensor_msgs.msg import PointCloud2
 
 from rescue_craft_sim.decision.advisory import stamp_text
 from rescue_craft_sim.live.window import (NAME, SearchJob, SearchReport, WindowCore, WindowStep, newest_inputs,
-                                          parameter_schemas, window_parameters, window_topic)
-from rescue_craft_sim.sea.wave_radar import RadarScan
+                                          parameter_schemas, window_directions, window_parameters, window_topic)
 from rescue_craft_sim.windows.launch_window import NODE_WINDOW_KEYS, WindowPlanner, plan_window
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.prediction_worker import PredictionWorker
 from rescue_craft_sim.ros.motion_input import FpsoMotionInput
 from rescue_craft_sim.ros.runtime import (CoreTimers, NodeClock, ValidatedParameters, run_node, specs_from_schema,
                                           status_name)
-from rescue_craft_sim.ros.sea_parameters import SEA_PARAMETERS, launch_side_parameter
+from rescue_craft_sim.ros.sea_parameters import DIRECTION_PARAMETERS, SEA_PARAMETERS, launch_side_parameter
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 
 WINDOW_KEYS = NODE_WINDOW_KEYS
-PARAMETERS = SEA_PARAMETERS + tuple(
+PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + tuple(
     spec for group in parameter_schemas() for spec in specs_from_schema(group.cls, group.base, group.source)) + (
     launch_side_parameter(),)
 
@@ -148,25 +150,26 @@ class LaunchWindowNode(Node):
 
     def _apply(self, values: Dict[str, Any], changed: set) -> None:
         settings, sea = window_parameters(values)
+        directions = window_directions(values)
         if self._core is None:
-            self._core = WindowCore(settings, sea, NodeClock(self), jobs=self._searches)
+            self._core = WindowCore(settings, sea, NodeClock(self), jobs=self._searches, directions=directions)
         else:
-            self._run(self._core.on_parameters(settings, sea, changed))
+            self._run(self._core.on_parameters(settings, sea, changed, directions))
         self._core_timers.sync(self._core.timers())   # made again only when their period changed
 
     # inputs ---------------------------------------------------------------------
     def _on_scan(self, msg: PointCloud2) -> None:
-        """A scan, decoded (layout and size) and handed to the core (contents, age, future
-        stamps); a refused one is counted and logged, never raised."""
+        """A scan, line or polar, decoded (layout, size, the polar grid) and handed to the core
+        (contents, bearings, age, future stamps); a refused one is counted and logged, never raised."""
         core = self.core
         stamp_ns = conversions.stamp_to_ns(msg.header.stamp)
         try:
-            stamp, ranges, elevation = conversions.cloud_to_radar_scan(msg, self.params['launch_side'])
+            scan = conversions.radar_cloud_scan(msg, self.params['launch_side'])
         except conversions.ConversionError as error:
             core.on_malformed_scan(str(error))
             accepted = False
         else:
-            accepted = core.on_scan(RadarScan(stamp, ranges, elevation))
+            accepted = core.on_scan(scan)
         if not accepted:
             self.get_logger().warning(f'wave_radar/scan refused: {core.planner.last_rejection}',
                                       throttle_duration_sec=5.0)
@@ -217,6 +220,8 @@ class LaunchWindowNode(Node):
         job, error = report.job, report.error
         values: Dict[str, Any] = {key: stamp_text(value) for key, value in {'stamp_s': job.now_s,
                                                                              **job.newest}.items()}
+        if 'fit_s' in report.timings:   # the radar fit's share of the search, in the worker
+            values['fit_wall_s'] = report.timings['fit_s']
         values.update({'search_wall_s': report.wall_s, 'published': report.published,
                        'discarded': report.discarded, 'searches': report.searches, 'source': self.params['source']})
         status = conversions.diagnostic_status(

@@ -43,7 +43,7 @@ import numpy as np
 
 from rescue_craft_sim.decision.advisory import decide
 from rescue_craft_sim.settings.config_io import ParameterError, flag, load_settings, integer, num
-from rescue_craft_sim.vessel.fpso_motion import FpsoGeometry, FpsoResponse, RigidMotion, fpso_rao_for
+from rescue_craft_sim.vessel.fpso_motion import AnyRao, FpsoGeometry, FpsoResponse, RigidMotion, fpso_rao_for
 from rescue_craft_sim.settings.freshness import (FUTURE_TOLERANCE_S, MAX_FUTURE_TOLERANCE_S, SteadyClock,
                                                  SteadyFreshness, future_stamp_problem)
 from rescue_craft_sim.decision.limits import LimitPolicy, load_limit_policy
@@ -55,9 +55,10 @@ from rescue_craft_sim.vessel.rao import RaoTable
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.windows.directional_fit import polar_forecast
 from rescue_craft_sim.windows.wave_prediction import (MAX_FIT_POINTS, MAX_POLAR_SCAN_CELLS, SCAN_REJECTIONS,
-                                                      PredictionSettings, RadarHistoryError, ScanFault, WaveForecast, check_radar_history,
-                                                      combine_fields, fit_scans, load_prediction_settings, scan_fault,
-                                                      select_components, shifted_field)
+                                                      PredictionSettings, RadarHistoryError, ScanFault, WaveForecast,
+                                                      check_radar_history, combine_fields, fit_scans,
+                                                      load_prediction_settings, scan_fault, select_components,
+                                                      shifted_field)
 from rescue_craft_sim.sea.waves import WaveField, WaveSettings, realise_waves
 from rescue_craft_sim.craft.timed_entry import earliest_entry_s, hold_height_m
 from rescue_craft_sim.sea.wave_radar import PolarScan, RadarSettings
@@ -110,7 +111,7 @@ class RadarForecast:
 
     source = 'radar'
 
-    def __init__(self, forecast: WaveForecast, rao: RaoTable, sea: SeaState,
+    def __init__(self, forecast: WaveForecast, rao: AnyRao, sea: SeaState,
                  wave_settings: Optional[WaveSettings] = None,
                  geometry: Optional[FpsoGeometry] = None) -> None:
         self.forecast = forecast

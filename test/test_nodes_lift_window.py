@@ -15,10 +15,9 @@ run per candidate: the search is the test's cost.
 from __future__ import annotations
 
 import json
-import time
 from typing import Any, List
 
-from trace_session import node_session, spin_until, wait_matched
+from trace_session import node_session, paced_until, spin_until, wait_matched
 
 DOMAIN_ID = 213
 PARAMETERS = {'seed': 5, 'period_s': 2.0, 'horizon_s': 5.0, 'ensemble_runs': 1, 'ensemble_candidates': 0,
@@ -80,15 +79,8 @@ def test_lift_window_on_its_own_topic_then_stale_when_the_radar_stops_and_on_shu
             for k in range(1, FULL_HISTORY_S + 1):
                 send_scan(k)
             assert node.core.planner.accepted == FULL_HISTORY_S        # none refused
-            k = FULL_HISTORY_S
-            deadline = time.monotonic() + 60.0                          # a bound on a stuck node
-            while not any(level != 'STALE' for level, _m, _v in lift):
-                assert time.monotonic() < deadline, 'timed out waiting for a lift window'
-                k += 1
-                send_scan(k)
-                next_scan = time.monotonic() + SLOW_PACE_S
-                while time.monotonic() < next_scan and not any(level != 'STALE' for level, _m, _v in lift):
-                    executor.spin_once(timeout_sec=0.01)
+            k = paced_until(executor, lambda: any(level != 'STALE' for level, _m, _v in lift), send_scan,
+                            FULL_HISTORY_S, SLOW_PACE_S, 'a lift window')
             # STALE while the history filled, then the lift window: its own words and values
             assert lift[0][0] == 'STALE'
             level, message, values = next(item for item in lift if item[0] != 'STALE')

@@ -15,10 +15,9 @@ The fit and search time in the node (``launch_window/search`` on /diagnostics: `
 """
 from __future__ import annotations
 
-import time
 from typing import Any, Dict, List
 
-from trace_session import node_session, spin_until, wait_matched
+from trace_session import node_session, paced_until, spin_until, wait_matched
 
 DOMAIN_ID = 204
 SHARED = {'sea_state': '"3"', 'seed': 5, 'direction_deg': 60.0, 'spreading_n': 4.0, 'use_sim_time': 'true'}
@@ -80,15 +79,8 @@ def test_a_window_from_the_radar_nodes_polar_scans(monkeypatch):
             assert planner().accepted == FULL_HISTORY_S and not sum(planner().rejected.values())   # none refused
             assert all(isinstance(s, PolarScan) for s in held) and held[-1].elevation_m.shape == (61, 105)
             assert held[-1].centre_deg == 60.0 and planner().radar_settings.sector_half_width_deg == 60.0
-            k = FULL_HISTORY_S
-            deadline = time.monotonic() + 60.0                          # a bound on a stuck node
-            while not any(level != 'STALE' for level, _m, _v in windows):
-                assert time.monotonic() < deadline, 'timed out waiting for a window'
-                k += 1
-                advance(k)
-                next_scan = time.monotonic() + SLOW_PACE_S
-                while time.monotonic() < next_scan and not any(level != 'STALE' for level, _m, _v in windows):
-                    executor.spin_once(timeout_sec=0.01)
+            paced_until(executor, lambda: any(level != 'STALE' for level, _m, _v in windows), advance,
+                        FULL_HISTORY_S, SLOW_PACE_S, 'a window')
             spin_until(executor, lambda: any(r.get('published') == 'True' for r in reports), 'the search report')
             assert windows[0][0] == 'STALE'                             # while the history filled
             level, message, values = next(item for item in windows if item[0] != 'STALE')

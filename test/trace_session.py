@@ -6,6 +6,7 @@
 :func:`spin_until` spins until a condition holds (a paced trace: the next event goes out
 once the node has answered the last, so nothing is dropped and nothing is timed);
 :func:`wait_matched` waits for the node under test to subscribe to the probe's publishers;
+:func:`paced_until` steps simulated time slowly until a condition holds (a window search);
 :func:`run_core_trace` feeds the same events to a core on a ManualClock, ticking the
 timers the core declares. :func:`distinct` keeps each change once (a heartbeat, a grown
 age, a republished summary do not count twice).
@@ -61,6 +62,22 @@ def wait_matched(executor: Any, publishers: Iterable[Any], timeout_s: float = 20
     pubs = list(publishers)
     spin_until(executor, lambda: all(p.get_subscription_count() >= 1 for p in pubs),
                f'subscribers of {[p.topic_name for p in pubs]}', timeout_s)
+
+
+def paced_until(executor: Any, condition: Callable[[], bool], step: Callable[[int], None], k: int, pace_s: float,
+                what: str, timeout_s: float = 60.0) -> int:
+    """Until ``condition()``: ``step(k + 1)``, ``step(k + 2)``, ... one every ``pace_s`` wall
+    seconds, spinning in between (a search of a few wall seconds sees time move slowly); the
+    last ``k`` stepped. An AssertionError naming ``what`` after ``timeout_s`` (a hang guard)."""
+    deadline = time.monotonic() + timeout_s
+    while not condition():
+        assert time.monotonic() < deadline, f'timed out waiting for {what}'
+        k += 1
+        step(k)
+        next_step = time.monotonic() + pace_s
+        while time.monotonic() < next_step and not condition():
+            executor.spin_once(timeout_sec=0.01)
+    return k
 
 
 def run_core_trace(clock: Any, timers: Sequence[Any], events: Sequence[Event], end_s: float,

@@ -94,6 +94,5 @@ def test_a_window_from_the_radar_nodes_polar_scans(monkeypatch):
             if not node.core.closing:
                 node.close()                                             # stops its worker process
             executor.shutdown(timeout_sec=1.0)
-            node.destroy_node()
-            radar.destroy_node()
-            probe.destroy_node()
+            for each in (node, radar, probe):
+                each.destroy_node()

@@ -26,6 +26,7 @@ started (the 10 s search period's phase) and search start -> result out; and the
 level or text is published; a search that outlasts its best start gives a STALE window).
 
     .venv/bin/python scripts/bench_window.py --graph [--minutes 3] [--domain-id 182] [--sea-state 3]
+        [--spreading 4 --wave-dir 60 [--fit long-crested]]   # polar scans in the graph
 """
 from __future__ import annotations
 
@@ -79,6 +80,9 @@ def graph_latency(args: argparse.Namespace) -> int:
         command = [sys.executable, '-m', 'rescue_craft_sim.cli', 'graph', '--windows', '--sea-state', args.sea_state,
                    '--design', args.design, '--seed', str(args.seed), '--duration', f'{duration_s:g}',
                    '--trigger-at', '-1', '--domain-id', str(args.domain_id)]
+        if args.spreading is not None:   # a short-crested sea: the radar scans polar, the window fits them
+            command += ['--wave-dir', f'{args.wave_dir:g}', '--spreading', f'{args.spreading:g}',
+                        '--node-param', f'launch_window:fit:={args.fit}']
         graph = g.supervisor.start('graph', command, stdout=open(g.log_dir / 'graph.log', 'w'))
         g.spin_until(lambda: any('radar_scan_stamp_s' in v for v, _wall in searches), 600.0, 'the first search')
         load0 = os.getloadavg()[0]
@@ -89,7 +93,8 @@ def graph_latency(args: argparse.Namespace) -> int:
     done = [(v, wall) for v, wall in searches if wall >= first_wall and 'radar_scan_stamp_s' in v]
     # every search: scan stamp -> its result out of the node (the report is sent with the window)
     results = np.array([(wall - float(v['radar_scan_stamp_s']), float(v['stamp_s']) - float(v['radar_scan_stamp_s']),
-                         wall - float(v['stamp_s']), float(v['search_wall_s'])) for v, wall in done]).reshape(-1, 4)
+                         wall - float(v['stamp_s']), float(v['search_wall_s']), float(v.get('fit_wall_s', 'nan')))
+                        for v, wall in done]).reshape(-1, 5)
     # the windows published: the launch_window message received with its search's report
     arrivals = np.array([wall for _v, _message, wall in windows])
     published, levels = [], []
@@ -101,7 +106,8 @@ def graph_latency(args: argparse.Namespace) -> int:
                 levels.append(windows[nearest][1] if windows[nearest][0].get('level') == 'STALE'
                               else windows[nearest][0].get('level', '?'))
     scan_delay = [wall - stamp for stamp, wall in scans]
-    print(f'bench_window --graph: sea state {args.sea_state}, {args.design}, real time, '
+    sea = '' if args.spreading is None else f' cos^{args.spreading:g} from {args.wave_dir:g} deg, polar, {args.fit} fit,'
+    print(f'bench_window --graph: sea state {args.sea_state},{sea} {args.design}, real time, '
           f'{args.minutes:g} min after the first search, load average {load0:.2f} -> {load1:.2f}, '
           f'{os.cpu_count()} cores, nice {os.nice(0)}')
     print(f'  radar scans: {len(scans)}, scan stamp -> scan received p50 {1e3 * np.median(scan_delay):.1f} ms, '
@@ -113,8 +119,9 @@ def graph_latency(args: argparse.Namespace) -> int:
     for col, label in ((0, 'newest scan stamp -> search result out'),
                        (1, '  of which: scan age at the search start'),
                        (2, '  of which: search start -> result out'),
-                       (3, '  (search wall time in the worker)')):
-        print(f'  {label + ":":<46} p50 {np.median(results[:, col]):.2f} s, max {np.max(results[:, col]):.2f} s')
+                       (3, '  (search wall time in the worker)'),
+                       (4, '  (of which the radar fit)')):
+        print(f'  {label + ":":<46} p50 {np.nanmedian(results[:, col]):.2f} s, max {np.nanmax(results[:, col]):.2f} s')
     if published:
         print(f'  newest scan stamp -> launch_window received:  p50 {np.median(published):.2f} s, '
               f'max {np.max(published):.2f} s ({len(published)} windows published: only a change of level '
@@ -133,7 +140,10 @@ def main() -> int:
     parser.add_argument('--spreading', type=float, default=None, help='a short-crested sea: cos^N (polar radar)')
     parser.add_argument('--fit', choices=('directional', 'long-crested'), default='directional',
                         help='with --spreading: the fit of the polar scans')
-    parser.add_argument('--graph', action='store_true', help='radar-to-window latency in the live graph')
+    parser.add_argument('--wave-dir', type=float, default=90.0,
+                        help='--graph with --spreading: the wind sea\'s direction, deg from the bow (default 90)')
+    parser.add_argument('--graph', action='store_true', help='radar-to-window latency in the live graph (with '
+                        '--spreading: polar scans and the fit of --fit)')
     parser.add_argument('--minutes', type=float, default=3.0, help='--graph: minutes measured after the first window')
     parser.add_argument('--domain-id', type=int, default=182, help='--graph: ROS_DOMAIN_ID')
     args = parser.parse_args()

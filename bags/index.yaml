@@ -1091,3 +1091,65 @@ scenarios:
     launch_run:
       status: released
       time_to_water_s: 30.560000000000002
+- name: ss3_concept_launch_recovery
+  path: ss3_concept_launch_recovery
+  design: concept
+  sea_state: '3'
+  hs_m: 0.88
+  tp_s: 7.5
+  wind_mean_kn: 13.5
+  wind_std_kn: 1.25
+  spectrum: ittc
+  seed: 311
+  duration_s: 100.0
+  rate_hz: 10.0
+  launch_start_s: 6.0
+  operation: launch_recovery
+  advisor:
+    n_runs: 25
+    period_s: 600.0
+    workers: 1
+  messages: 10706
+  advisory:
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  advisories:
+  - stamp_s: 0.0
+    level: STALE
+    reason: 'STALE: no valid FPSO motion received yet'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: STALE
+    reason: 'STALE: FPSO motion is fresh; prediction running'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  launch:
+    status: recovered
+    time_to_water_s: nan
+    launch_accel_y_max_g: 0.14125963687312412
+    splash_accel_z_up_max_g: 0.31815743523356
+    wire_tension_max_n: 48461.053741693926
+    collision_count: 0
+    hull_clearance_min_m: 11.33779407385299
+    slack_events: 3
+    recovery:
+      stowed_s: 11.285
+      recontact_count: 0
+      liftoff_snap_count: 0
+      liftoff_tension_max_n: 48461.053741693926
+      hoist_clearance_m: 0.7246360567345531
+    launch_run:
+      status: released
+      time_to_water_s: 55.38

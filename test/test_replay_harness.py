@@ -169,15 +169,20 @@ LAUNCH_RECOVERY_ENTRIES = [e for e in ENTRIES if e.get('operation') == 'launch_r
 
 
 @needs_library
-def test_the_launch_recovery_scenario_recovers_the_launched_craft_where_it_lies():
+def test_the_library_has_a_launch_then_recovery_for_each_design():
+    assert sorted((e['sea_state'], e['design']) for e in LAUNCH_RECOVERY_ENTRIES) == [
+        ('3', 'concept'), ('3', 'conventional')]
+
+
+@needs_library
+@pytest.mark.parametrize('entry', LAUNCH_RECOVERY_ENTRIES, ids=[e['name'] for e in LAUNCH_RECOVERY_ENTRIES])
+def test_the_launch_recovery_scenario_recovers_the_launched_craft_where_it_lies(entry):
     """launch/start_launch_recovery, named by the bag (its exact replay is the library test's):
     the launch's phases, then the recovery's from where the launch ended (hand_over); the
     launch's `finished` says released, the last one recovered; and hook-on goes on from the
     launch's state (MODEL.md §13.4): the craft's position and velocity at the launch's last
     sample and one output step later differ by no more than their rates over the step allow
     (a craft placed afloat at rest would jump: it heaves at 0.5 m/s there)."""
-    assert [(e['sea_state'], e['design']) for e in LAUNCH_RECOVERY_ENTRIES] == [('3', 'conventional')]
-    entry = LAUNCH_RECOVERY_ENTRIES[0]
     with open_bag(BAGS / entry['path']) as reader:
         custom = reader.custom_data
         events = [json.loads(m.message.data) for m in reader.messages(['/launch/events'])]
@@ -185,13 +190,17 @@ def test_the_launch_recovery_scenario_recovers_the_launched_craft_where_it_lies(
         odom = [m.message for m in reader.messages(['/craft/odom'])]
         accel = [m.message for m in reader.messages(['/craft/accel'])]
     assert custom['operation'] == 'launch_recovery' and custom['seed'] == str(entry['seed'])
+    # the concept's short hoist below its boom tip reaches the stowed wire length before the keel
+    # clears the hoisting height, so it has no `hoisting` phase (docs/recovery.md)
+    hoisting = ['hoisting'] if entry['design'] == 'conventional' else []
     assert phases == ['stowed', 'lowering', 'splash_zone', 'released',
-                      'alongside', 'hooked', 'lift_off', 'hoisting', 'stowed']
+                      'alongside', 'hooked', 'lift_off', *hoisting, 'stowed']
     kinds = [e['kind'] for e in events]
     assert [e['detail']['status'] for e in events if e['kind'] == 'finished'] == ['released', 'recovered']
     handed = kinds.index('hand_over')
     assert kinds.index('release') < kinds.index('finished') < handed
-    assert [k for k in kinds[handed:] if k in RECOVERY_STEPS] == list(RECOVERY_STEPS) and kinds[-1] == 'finished'
+    steps = [k for k in RECOVERY_STEPS if hoisting or k != 'hoist']
+    assert [k for k in kinds[handed:] if k in RECOVERY_STEPS] == steps and kinds[-1] == 'finished'
     assert entry['launch']['status'] == 'recovered' and entry['launch']['launch_run']['status'] == 'released'
     # the craft in the model plane (the Odometry + AccelStamped conversion the FPSO's uses, z as published)
     side, twist_frame = bag_conventions(custom)

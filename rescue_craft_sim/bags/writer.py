@@ -493,12 +493,13 @@ class BagWriter:
             'ros_distro': 'jazzy',
         }
 
-    def _metadata_text(self) -> str:
-        return _yaml_text(self._metadata()).strip()
+    def _metadata_text(self, metadata: Optional[Dict[str, Any]] = None) -> str:
+        return _yaml_text(self._metadata() if metadata is None else metadata).strip()
 
-    def _write_metadata(self) -> None:
-        """Replace metadata.yaml atomically (a reader never sees half a file)."""
-        text = _yaml_text({'rosbag2_bagfile_information': self._metadata()})
+    def _write_metadata(self, metadata: Optional[Dict[str, Any]] = None) -> None:
+        """Replace metadata.yaml atomically (a reader never sees half a file). ``metadata``: the
+        bag's as :meth:`_metadata` just made it (made here when not given)."""
+        text = _yaml_text({'rosbag2_bagfile_information': self._metadata() if metadata is None else metadata})
         target = self.path / 'metadata.yaml'
         tmp = target.with_suffix('.yaml.tmp')
         tmp.write_text(text, 'utf8')
@@ -508,16 +509,18 @@ class BagWriter:
         """Make everything written so far readable by any reader, even if this process dies next."""
         if self._file is None:
             return
-        self._file.checkpoint(self._metadata_text())
-        self._write_metadata()
+        metadata = self._metadata()   # once: the storage file's copy and metadata.yaml say the same
+        self._file.checkpoint(self._metadata_text(metadata))
+        self._write_metadata(metadata)
 
     def close(self) -> None:
         """Write the final index and metadata.yaml; the bag is complete."""
         if self._file is None:
             return
         file, self._file = self._file, None
-        file.close(self._metadata_text())
-        self._write_metadata()
+        metadata = self._metadata()
+        file.close(self._metadata_text(metadata))
+        self._write_metadata(metadata)
 
     @property
     def message_count(self) -> int:

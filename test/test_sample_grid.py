@@ -2,6 +2,7 @@
 every grid point once, at most a batch after a jump forward, a restart after a jump back."""
 from __future__ import annotations
 
+import random
 from fractions import Fraction
 
 import pytest
@@ -79,3 +80,38 @@ def test_a_periodic_status_goes_out_once_a_period_at_once_on_a_change_and_after_
     assert status.due(50 * second)       # a forward jump
     with pytest.raises(ValueError, match='period_ns'):
         PeriodicDue(0)
+
+
+
+def _sends(sim_of_wall, rearm: bool = True):
+    """The wall times a heading goes out at, on a 20 Hz tick over 10 wall s (fpso_motion's rule);
+    the wall clock read within ±3 ms of the tick (seeded jitter: the two readings are not one instant)."""
+    second = 1_000_000_000
+    on_sim, on_wall = PeriodicDue(second), PeriodicDue(second)
+    jitter = random.Random(1)
+    sends = []
+    for tick_ns in range(0, 10 * second, second // 20):
+        wall_ns = tick_ns + int(jitter.uniform(-3e6, 3e6))
+        sim_ns = sim_of_wall(tick_ns)
+        if on_sim.due(sim_ns) | on_wall.due(wall_ns):
+            if rearm:
+                on_sim.sent(sim_ns)
+                on_wall.sent(wall_ns)
+            sends.append(wall_ns)
+    return sends
+
+
+def test_two_schedules_on_two_clocks_send_once_a_period_when_each_send_serves_both():
+    """fpso_motion's heading goes out once a second of its clock and at least once a wall second;
+    in real time the two clocks run together, but once a reading's jitter puts their sends on two
+    ticks they stay there; a send for one re-arms the other, so the heading goes out once a
+    second, not twice."""
+    second = 1_000_000_000
+    real_time = _sends(lambda wall_ns: wall_ns)
+    assert all(b - a > second for a, b in zip(real_time, real_time[1:])) and len(real_time) >= 9
+    unarmed = _sends(lambda wall_ns: wall_ns, rearm=False)
+    assert min(b - a for a, b in zip(unarmed, unarmed[1:])) < second   # without: twice a second
+    slow = _sends(lambda wall_ns: wall_ns // 10)          # a sim clock at a tenth of the wall's
+    assert 9 <= len(slow) <= 10                           # the wall schedule keeps it once a wall second
+    fast = _sends(lambda wall_ns: 10 * wall_ns)           # at x10: by sim time (a 0.5 s sim tick: 1.5 s apart)
+    assert len(fast) > 5 * len(real_time)

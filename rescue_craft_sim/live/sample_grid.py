@@ -110,5 +110,10 @@ class PeriodicDue:
         """Whether to send at ``now_ns``; a True takes the send (the next is one period on)."""
         send = self._next_ns is None or not 0 <= self._next_ns - now_ns <= self.period_ns
         if send:
-            self._next_ns = now_ns + self.period_ns
+            self.sent(now_ns)
         return send
+
+    def sent(self, now_ns: int) -> None:
+        """A send at ``now_ns`` made for another reason (a second schedule on another clock that
+        was due): the next is one period on, so two schedules do not send twice a period."""
+        self._next_ns = now_ns + self.period_ns

@@ -158,9 +158,13 @@ class FpsoMotionNode(Node):
             stamps_ns = [self._schedule.stamp_ns(k) for k in due.indices]
             sample = self._source.sample(np.array(stamps_ns, dtype=float) * 1e-9)
             self.publish_sample(stamps_ns, sample)
-        sim_due, wall_due = self._directions.due(now_ns), self._directions_wall.due(time.monotonic_ns())
+        wall_ns = time.monotonic_ns()
+        sim_due, wall_due = self._directions.due(now_ns), self._directions_wall.due(wall_ns)
         if self.params['publish_directions'] and (sim_due or wall_due):
             self.publish_directions(now_ns)
+            # one send serves both schedules: in real time they would otherwise each send once a second
+            self._directions.sent(now_ns)
+            self._directions_wall.sent(wall_ns)
         # Everything due before the next grid point is out (the sim-time clock's governor
         # may run up to it without waiting for this node).
         self.progress.note(self._schedule.covered_until_ns())

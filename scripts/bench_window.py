@@ -106,7 +106,8 @@ def graph_latency(args: argparse.Namespace) -> int:
                 levels.append(windows[nearest][1] if windows[nearest][0].get('level') == 'STALE'
                               else windows[nearest][0].get('level', '?'))
     scan_delay = [wall - stamp for stamp, wall in scans]
-    sea = '' if args.spreading is None else f' cos^{args.spreading:g} from {args.wave_dir:g} deg, polar, {args.fit} fit,'
+    sea = '' if args.spreading is None else \
+        f' cos^{args.spreading:g} from {args.wave_dir:g} deg, polar, {args.fit} fit,'
     print(f'bench_window --graph: sea state {args.sea_state},{sea} {args.design}, real time, '
           f'{args.minutes:g} min after the first search, load average {load0:.2f} -> {load1:.2f}, '
           f'{os.cpu_count()} cores, nice {os.nice(0)}')

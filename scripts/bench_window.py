@@ -26,6 +26,7 @@ started (the 10 s search period's phase) and search start -> result out; and the
 level or text is published; a search that outlasts its best start gives a STALE window).
 
     .venv/bin/python scripts/bench_window.py --graph [--minutes 3] [--domain-id 182] [--sea-state 3]
+        [--spreading 4 --wave-dir 60 [--fit long-crested]]   # polar scans in the graph
 
 ``--graph --lift-window``: the same graph with the lift window beside the launch window (``graph
 --windows --lift-window``: two window searches on the same cores); the search figures are printed
@@ -67,12 +68,11 @@ FRESHNESS_BUDGET_S = 15.0   # the launch advisory's (docs/benchmarks.md)
 
 def graph_latency(args: argparse.Namespace) -> int:
     """``--graph``: the live graph's radar-to-window latency (module doc)."""
+    import re
     import sys
 
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from sensor_msgs.msg import PointCloud2
-
-    import re
 
     from rescue_craft_sim.ros import conversions, qos
     from rescue_craft_sim.ros.testing import GraphUnderTest
@@ -106,8 +106,13 @@ def graph_latency(args: argparse.Namespace) -> int:
             (values(m), conversions.level_name(m.level), time.time())), qos.LATCHED)
         command = [sys.executable, '-m', 'rescue_craft_sim.cli', 'graph', '--windows', '--sea-state', args.sea_state,
                    '--design', args.design, '--seed', str(args.seed), '--duration', f'{duration_s:g}',
-                   '--trigger-at', '-1', '--domain-id', str(args.domain_id)] + (
-                       ['--lift-window'] if args.lift_window else [])
+                   '--trigger-at', '-1', '--domain-id', str(args.domain_id)]
+        if args.spreading is not None:   # a short-crested sea: the radar scans polar, the window fits them
+            command += ['--wave-dir', f'{args.wave_dir:g}', '--spreading', f'{args.spreading:g}',
+                        '--node-param', f'launch_window:fit:={args.fit}']
+        if args.lift_window:
+            command += ['--lift-window'] + ([] if args.spreading is None else
+                                            ['--node-param', f'lift_window:fit:={args.fit}'])
         graph = g.supervisor.start('graph', command, stdout=open(g.log_dir / 'graph.log', 'w'))
         g.spin_until(lambda: all(any('radar_scan_stamp_s' in v for v, _wall in searches[node]) for node in nodes),
                      600.0, 'the first search of each window')
@@ -125,7 +130,9 @@ def graph_latency(args: argparse.Namespace) -> int:
         cpu = {name: session_cpu_s(pids[name]) - cpu0[name] if graph.running() else math.nan for name in counted}
     load1 = os.getloadavg()[0]
     scan_delay = [wall - stamp for stamp, wall in scans]
-    print(f'bench_window --graph: sea state {args.sea_state}, {args.design}, real time, '
+    sea = '' if args.spreading is None else \
+        f' cos^{args.spreading:g} from {args.wave_dir:g} deg, polar, {args.fit} fit,'
+    print(f'bench_window --graph: sea state {args.sea_state},{sea} {args.design}, real time, '
           f'{args.minutes:g} min after the first search, load average {load0:.2f} -> {load1:.2f}, '
           f'{os.cpu_count()} cores, nice {os.nice(0)}; windows: {", ".join(nodes)}')
     print(f'  radar scans: {len(scans)}, scan stamp -> scan received p50 {1e3 * np.median(scan_delay):.1f} ms, '
@@ -164,7 +171,8 @@ def _print_searches(searches: list, windows: list, first_wall: float, node: str)
     done = [(v, wall) for v, wall in searches if wall >= first_wall and 'radar_scan_stamp_s' in v]
     # every search: scan stamp -> its result out of the node (the report is sent with the window)
     results = np.array([(wall - float(v['radar_scan_stamp_s']), float(v['stamp_s']) - float(v['radar_scan_stamp_s']),
-                         wall - float(v['stamp_s']), float(v['search_wall_s'])) for v, wall in done]).reshape(-1, 4)
+                         wall - float(v['stamp_s']), float(v['search_wall_s']), float(v.get('fit_wall_s', 'nan')))
+                        for v, wall in done]).reshape(-1, 5)
     # the windows published: the launch_window message received with its search's report
     arrivals = np.array([wall for _v, _message, wall in windows])
     published, levels = [], []
@@ -182,8 +190,9 @@ def _print_searches(searches: list, windows: list, first_wall: float, node: str)
     for col, label in ((0, 'newest scan stamp -> search result out'),
                        (1, '  of which: scan age at the search start'),
                        (2, '  of which: search start -> result out'),
-                       (3, '  (search wall time in the worker)')):
-        print(f'  {label + ":":<46} p50 {np.median(results[:, col]):.2f} s, max {np.max(results[:, col]):.2f} s')
+                       (3, '  (search wall time in the worker)'),
+                       (4, '  (of which the radar fit)')):
+        print(f'  {label + ":":<46} p50 {np.nanmedian(results[:, col]):.2f} s, max {np.nanmax(results[:, col]):.2f} s')
     if published:
         print(f'  newest scan stamp -> {node} received:  p50 {np.median(published):.2f} s, '
               f'max {np.max(published):.2f} s ({len(published)} windows published: only a change of level '
@@ -202,7 +211,10 @@ def main() -> int:
     parser.add_argument('--spreading', type=float, default=None, help='a short-crested sea: cos^N (polar radar)')
     parser.add_argument('--fit', choices=('directional', 'long-crested'), default='directional',
                         help='with --spreading: the fit of the polar scans')
-    parser.add_argument('--graph', action='store_true', help='radar-to-window latency in the live graph')
+    parser.add_argument('--wave-dir', type=float, default=90.0,
+                        help='--graph with --spreading: the wind sea\'s direction, deg from the bow (default 90)')
+    parser.add_argument('--graph', action='store_true', help='radar-to-window latency in the live graph (with '
+                        '--spreading: polar scans and the fit of --fit)')
     parser.add_argument('--minutes', type=float, default=3.0, help='--graph: minutes measured after the first window')
     parser.add_argument('--domain-id', type=int, default=182, help='--graph: ROS_DOMAIN_ID')
     parser.add_argument('--lift-window', action='store_true', help='--graph: the lift window too (graph --lift-window)')

@@ -61,3 +61,9 @@ def test_a_lift_window_parameter_the_node_refuses_is_one_line_naming_the_option(
 
 def test_graph_driver_prints_the_lift_window_as_lift():
     assert (topics.LIFT_WINDOW, 'LIFT') in STATUS_LABELS and (topics.LAUNCH_WINDOW, 'WINDOW') in STATUS_LABELS
+
+
+def test_the_lift_window_gets_the_seas_directions_as_the_launch_window():
+    _args, _nodes, commands = _commands('--windows', '--lift-window', '--wave-dir', '60', '--spreading', '4')
+    directions = [p for p in _parameters(commands['launch_window']) if p.startswith(('direction', 'spreading'))]
+    assert directions and set(directions) <= set(_parameters(commands['lift_window']))

@@ -90,6 +90,8 @@ def test_the_launch_windows_fail_safe_rules_hold_for_the_lift_window(radar):
     clock = ManualClock()
     core = WindowCore(load_window_node_settings(PARAMETERS), SEA, clock)
     publication = core.publication
+    clock.set(0.5)
+    assert publication.check(clock.now).message == 'STALE: no lift window computed yet'   # named as a lift window
     for k in range(1, 62):                               # inputs only: the rules on a window set by hand
         clock.set(float(k))
         core.on_scan(radar.scan(k))

@@ -710,17 +710,19 @@ def input_fault(now_s: float, last_valid_input_s: Optional[float], input_stale_a
 
 def window_status(window: Optional[LaunchWindow], now_s: float, last_valid_input_s: Optional[float],
                   input_stale_after_s: float, start_grace_s: float = 5.0,
-                  source: Optional[str] = None) -> WindowStatus:
+                  source: Optional[str] = None, operation: str = 'launch') -> WindowStatus:
     """Is ``window`` still good at ``now_s``? STALE when there is none, when the inputs are
     stale (:func:`input_fault`; NaN scans are not valid), when its best start (timed entry:
     its best entry) has passed by more than ``start_grace_s``, when it has aged past its
-    predictable zone, or past its ``valid_until_s``. Never a stale "launch now"."""
+    predictable zone, or past its ``valid_until_s``. Never a stale "launch now".
+    ``operation`` names the window while there is none ('recovery': a lift window)."""
     source = window.source if window is not None else (source or 'input')
     stale_input = input_fault(now_s, last_valid_input_s, input_stale_after_s, source)
     if window is None:
         if stale_input is not None and last_valid_input_s is not None:   # an outage: say so
             return WindowStatus(True, stale_input, 'no window', True)
-        return WindowStatus(True, 'STALE: no launch window computed yet', 'no window', stale_input is not None)
+        what = 'lift' if operation == 'recovery' else 'launch'
+        return WindowStatus(True, f'STALE: no {what} window computed yet', 'no window', stale_input is not None)
     if stale_input is not None:
         return WindowStatus(True, stale_input, 'no window', True)
     if window.predictable_s <= 0.0:
@@ -762,10 +764,11 @@ class WindowKeeper:
 
     def __init__(self, clock: Callable[[], float], input_stale_after_s: float,
                  start_grace_s: float = 5.0, steady: Optional[SteadyClock] = None,
-                 source: str = 'radar') -> None:
+                 source: str = 'radar', operation: str = 'launch') -> None:
         self.clock = clock
         self.steady = SteadyFreshness(steady)
         self.source = source
+        self.operation = operation   # 'recovery': a lift window (its STALE says so before its first)
         self.input_stale_after_s = float(input_stale_after_s)
         self.start_grace_s = float(start_grace_s)
         self.window: Optional[LaunchWindow] = None
@@ -798,7 +801,7 @@ class WindowKeeper:
 
     def status(self) -> WindowStatus:
         status = window_status(self.window, self.clock(), self.last_valid_input_s,
-                               self.input_stale_after_s, self.start_grace_s, self.source)
+                               self.input_stale_after_s, self.start_grace_s, self.source, self.operation)
         steady = None if status.input_stale else self._steady_fault()
         return status if steady is None else WindowStatus(True, steady, 'no window', True)
 
@@ -843,7 +846,7 @@ class WindowPlanner:
         self.last_rejection = ''
         stale = (self.settings.radar_stale_after_s if source == 'radar'
                  else self.settings.motion_stale_after_s)
-        self.keeper = WindowKeeper(clock, stale, self.settings.start_grace_s, steady, source)
+        self.keeper = WindowKeeper(clock, stale, self.settings.start_grace_s, steady, source, operation)
 
     def take_inputs(self, other: 'WindowPlanner') -> None:
         """Keep what ``other`` (the planner this one replaces after a parameter change, same

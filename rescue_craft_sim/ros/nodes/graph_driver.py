@@ -357,34 +357,32 @@ class GraphDriver(Node):
             print(f'[t = {self.graph_time_s():7.1f} s] launch phase: {msg.data}', flush=True)
 
 
-def _spin_until_finished(node: GraphDriver) -> None:
-    executor = rclpy.executors.SingleThreadedExecutor()
-    executor.add_node(node)
-    try:
-        while rclpy.ok() and not node.finished:
-            executor.spin_once(timeout_sec=0.1)
-    finally:
-        executor.remove_node(node)
-
-
 class _FiniteExecutor:
-    """Executor stand-in for :func:`run_node`: spins until the driver says it is done."""
+    """The executor for :func:`run_node`: a SingleThreadedExecutor that spins until the driver
+    says it is done. It is made, emptied and shut down by run_node like every node's executor:
+    one made and dropped inside the spin was shut down by no one, and its garbage collection
+    after a Ctrl-C had shut the context down printed a traceback (``Executor.__del__``,
+    InvalidHandle) on the graph's stderr."""
 
     def __init__(self) -> None:
-        self._node: Any = None
+        self._executor = rclpy.executors.SingleThreadedExecutor()
+        self._node: Optional[GraphDriver] = None
 
-    def add_node(self, node) -> None:
+    def add_node(self, node: GraphDriver) -> None:
         self._node = node
+        self._executor.add_node(node)
 
-    def remove_node(self, node) -> None:
+    def remove_node(self, node: GraphDriver) -> None:
+        self._executor.remove_node(node)
         self._node = None
 
     def spin(self) -> None:
         assert self._node is not None, 'add_node first'
-        _spin_until_finished(self._node)
+        while rclpy.ok() and not self._node.finished:
+            self._executor.spin_once(timeout_sec=0.1)
 
-    def shutdown(self, timeout_sec: float = 0.0) -> None:
-        pass
+    def shutdown(self, timeout_sec: Optional[float] = None) -> bool:
+        return self._executor.shutdown(timeout_sec=timeout_sec)
 
 
 def main(args: Optional[Sequence[str]] = None) -> int:

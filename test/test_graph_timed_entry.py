@@ -68,9 +68,11 @@ def test_the_launch_file_has_the_same_timed_entry_argument_for_both_nodes():
         if name == 'Node':
             keys = {ast.literal_eval(k) for p in keywords['parameters'].elts if isinstance(p, ast.Dict)
                     for k in p.keys if k is not None}
-            passed[ast.literal_eval(keywords['executable'])] = 'timed_entry' in keys
+            passed[ast.literal_eval(keywords['name'])] = 'timed_entry' in keys   # by node: two run launch_window
     assert declared == {'default_value': 'false', 'choices': ['true', 'false']}
-    assert {exe for exe, has in passed.items() if has} == {'launch_dynamics', 'launch_window'}
+    # the lift window (a launch_window named lift_window) has no timed entry: it refuses one
+    assert {node for node, has in passed.items() if has} == {'launch_dynamics', 'launch_window'}
+    assert passed['lift_window'] is False
 
 
 # ----------------------------------------------------------------------------- over DDS

@@ -147,3 +147,23 @@ def test_the_probe_lines_are_read_and_a_torn_last_line_is_skipped():
     assert advisories[0].level == 'GO' and advisories[0].message == 'GO: highest risk x'
     assert math.isnan(advisories[0].heartbeat_s) and advisories[0].sent_sim_s == 1.4
     assert clock.tolist() == [[10.1, 1.0]] and len(links) == 2 and malformed == [(10.5, 20)]
+
+
+def test_a_stale_is_dated_by_the_advisors_decision_not_by_its_delivery_to_the_probe():
+    """ARCHITECTURE.md's 2 s is the advisor's rule (stale_after_s + check_period_s): a STALE the
+    advisor stamped 1.9 s after the last sample meets it though the probe got it 2.05 s after
+    (at x2 a 75 ms delivery); one the advisor itself stamped 2.05 s after fails, however it
+    was delivered."""
+    def trace_with(decided_after_s: float, received_after_s: float):
+        trace = _clean_trace()
+        trace.advisories = [a for a in trace.advisories if a.level != 'STALE']
+        trace.advisories.append(AdvisorySeen((39.98 + received_after_s) / 4.0, 39.98 + received_after_s, 'STALE',
+                                             'STALE: no valid FPSO motion for 1.9 s', stamp_s=39.98 + decided_after_s))
+        trace.advisories.sort(key=lambda a: a.sent_sim_s)
+        return trace
+    delivered_late = check_stale_on_motion_loss(trace_with(1.9, 2.05))
+    assert delivered_late.held and 'received after at most 2.05 s sim' in delivered_late.detail, delivered_late
+    decided_late = check_stale_on_motion_loss(trace_with(2.05, 2.1))
+    assert not decided_late.held and 'STALE after 2.05 s' in decided_late.detail, decided_late
+    # a stamp later than the receipt (another clock) never dates it later than the receipt
+    assert check_stale_on_motion_loss(trace_with(5.0, 1.9)).held

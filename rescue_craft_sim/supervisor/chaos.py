@@ -126,6 +126,16 @@ class AdvisorySeen:
         so an age judged from it errs towards a violation)."""
         return self.heartbeat_s if math.isfinite(self.heartbeat_s) else self.sim_s
 
+    @property
+    def decided_sim_s(self) -> float:
+        """When the advisor decided it, sim: a STALE's own ``stamp_s`` (the advisor stamps a
+        STALE with its time of judging; ARCHITECTURE.md's 2 s is ``stale_after_s +
+        check_period_s``, the advisor's decision, the delivery to a consumer being the QoS
+        deadline's), else :attr:`sent_sim_s`. Never later than the probe's receipt."""
+        if self.level == Level.STALE and math.isfinite(self.stamp_s) and self.stamp_s > 0.0:
+            return min(self.stamp_s, self.sim_s)
+        return self.sent_sim_s
+
 
 @dataclass
 class FaultRecord:
@@ -220,8 +230,11 @@ def motion_losses(trace: Trace) -> List[Tuple[float, float, str]]:
 
 
 def check_stale_on_motion_loss(trace: Trace) -> Row:
+    """STALE within :data:`MAX_MOTION_AGE_S` of each loss, dated by the advisor's decision
+    (:attr:`AdvisorySeen.decided_sim_s`); the probe's receipt is reported beside it (at x2 a
+    50 ms wall delivery is 0.1 s of sim time, the whole margin of the 1.8 s + 0.1 s rule)."""
     losses = motion_losses(trace)
-    bad, delays_sim, delays_wall = [], [], []
+    bad, delays_sim, delays_wall, received_sim = [], [], [], []
     for last_s, loss_wall_s, cause in losses:
         before = [a for a in trace.advisories if a.sent_sim_s <= last_s]
         if before and before[-1].level == Level.STALE:
@@ -233,15 +246,17 @@ def check_stale_on_motion_loss(trace: Trace) -> Row:
         if stale is None:
             bad.append(f'{cause} at t = {last_s:.2f} s: no STALE followed')
             continue
-        delay = stale.sent_sim_s - last_s
+        delay = stale.decided_sim_s - last_s
         delays_sim.append(delay)
+        received_sim.append(stale.sent_sim_s - last_s)
         delays_wall.append(max(0.0, stale.wall_s - loss_wall_s))
         if delay > MAX_MOTION_AGE_S or (launch_first is not None and launch_first is not stale
                                         and launch_first.level in LAUNCH_LEVELS
                                         and launch_first.sent_sim_s - last_s > MAX_MOTION_AGE_S):
             bad.append(f'{cause} at t = {last_s:.2f} s: STALE after {delay:.2f} s')
     detail = (f'{len(losses)} motion losses; STALE after at most {max(delays_sim, default=0.0):.2f} s sim '
-              f'({max(delays_wall, default=0.0):.2f} s wall)')
+              f'(received after at most {max(received_sim, default=0.0):.2f} s sim, '
+              f'{max(delays_wall, default=0.0):.2f} s wall)')
     if bad:
         detail += '; ' + '; '.join(bad[:3])
     return Row(f'STALE within {MAX_MOTION_AGE_S:g} s of losing the motion', not bad and bool(losses),

@@ -8,7 +8,7 @@
   warning ("launching while the advisory is STALE: ..."), on wall time too;
 - launch_advisor (162), on wall time beside fpso_motion: while its first prediction runs,
   the STALE advisory says how far it has got in tenths of the ensemble ("prediction running:
-  N/400 launches"), the count rising, then the prediction's advisory comes;
+  N/400 launches"), the count never falling, then the prediction's advisory comes;
 - ``graph --advisory-timeout`` out of [0, 86400] s is a one-line error, status 2.
 """
 from __future__ import annotations
@@ -152,7 +152,10 @@ def test_a_stale_advisory_says_how_far_the_first_prediction_has_got():
                if level == 'STALE' and progress.match(reason)]
     assert running, [reason for _l, reason, _v in seen[:first]]
     counts = [count for count, _values in running]
-    assert counts == sorted(counts) and len(set(counts)) >= 2 and counts[-1] <= 400, counts
+    # never falling; how many reports a prediction gets depends on how fast this machine runs it
+    # (one progress report a republish period: an idle machine finishes 400 runs within one or
+    # two); the count rising report by report is test_prediction_progress.py's, on its clock
+    assert counts == sorted(counts) and counts[-1] <= 400, counts
     assert all(count > 0 and count % 40 == 0 for count in counts), counts   # in tenths of the ensemble
     assert all(values['prediction_runs'] == '400' and values['prediction_runs_done'] == str(count)
                for count, values in running)

@@ -2,6 +2,7 @@
 (pure: no rclpy; Linux). Used by scripts/soak.py, scripts/chaos.py and scripts/bench_window.py."""
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Iterator, List, Optional, Tuple
 
@@ -57,7 +58,6 @@ def sessions() -> Iterator[Tuple[int, int, str]]:
 def session_cpu_s(session_id: int) -> float:
     """CPU seconds (user + system) used so far by the live processes of session ``session_id``
     (a node started with ``start_new_session`` and its worker processes)."""
-    import os   # lazy: only the benchmarks that count CPU need it
     ticks = sum(int(fields[11]) + int(fields[12])   # utime, stime (fields 14 and 15 of stat)
                 for _pid, _name, fields in _stats() if len(fields) > 12 and int(fields[3]) == session_id)
     return ticks / os.sysconf('SC_CLK_TCK')

@@ -401,11 +401,12 @@ def scan_fault(scan: 'RadarScan | PolarScan', now_s: Optional[float] = None, max
         return ScanFault('cells', f'wave radar scan: {n} cells: fewer than {MIN_SCAN_CELLS}')
     if n > MAX_SCAN_CELLS:
         return ScanFault('cells', f'wave radar scan: {n} cells: more than {MAX_SCAN_CELLS}')
-    shape_fault = _polar_shape_fault(scan) if isinstance(scan, PolarScan) else \
-        None if np.ndim(ranges) == 1 and np.shape(elevation) == np.shape(ranges) else \
-        ScanFault('cells', f'wave radar scan: {int(np.size(elevation))} elevations for {n} ranges')
-    if shape_fault is not None:
-        return shape_fault
+    if isinstance(scan, PolarScan):
+        shape_fault = _polar_shape_fault(scan)
+        if shape_fault is not None:
+            return shape_fault
+    elif np.ndim(ranges) != 1 or np.shape(elevation) != np.shape(ranges):
+        return ScanFault('cells', f'wave radar scan: {int(np.size(elevation))} elevations for {n} ranges')
     fault = _ranges_fault(ranges) or _elevation_fault(elevation)
     if fault is not None:
         return fault

@@ -229,8 +229,19 @@ def decide(prediction: EnsemblePrediction, policy: LimitPolicy) -> Decision:
 
     When the ensemble holds fewer valid runs than :func:`policy_minimum_runs_for_go`, no GO is
     possible whatever the runs show: the reason then says "ensemble too small" (with n and
-    the minimum), and names a criterion only if runs actually reached its level.
+    the minimum), and names a criterion only if runs actually reached its level. An ensemble
+    stopped once its NO-GO was settled (:func:`~rescue_craft_sim.decision.prediction.predict_curtailed`)
+    says after how many of its planned runs.
     """
+    decision = _decide(prediction, policy)
+    if not prediction.curtailed:
+        return decision
+    rest = prediction.planned_runs - prediction.n_runs
+    return replace(decision, reason=f'{decision.reason}; settled after {prediction.n_runs} of '
+                                    f'{prediction.planned_runs} runs (the other {rest} cannot make it better)')
+
+
+def _decide(prediction: EnsemblePrediction, policy: LimitPolicy) -> Decision:
     if prediction.error is not None:
         return Decision(Level.NO_GO, f'NO-GO: prediction failed ({prediction.error}); no valid result', None)
     if prediction.failures:
@@ -287,6 +298,8 @@ def prediction_values(prediction: EnsemblePrediction, policy: LimitPolicy) -> Di
     }
     if prediction.error is not None:
         values['error'] = prediction.error
+    if prediction.curtailed:
+        values['planned_runs'] = str(prediction.planned_runs)
     if prediction.failures:
         values['failures'] = '; '.join(f'seed {f.seed}: {f.status} ({f.reason})'
                                        for f in prediction.failures[:5])

@@ -166,10 +166,18 @@ class EnsemblePrediction:
     """'launch' or 'recovery' (MODEL.md §13: the same criteria, read for its phases)."""
     recovery: Tuple[Any, ...] = field(repr=False, default=())
     """A recovery's own outcome per run (craft.recovery.RecoveryOutcome), in seed order."""
+    planned_runs: int = 0
+    """The runs planned when the ensemble stopped early because its NO-GO was settled
+    (:func:`predict_curtailed`); 0 when it ran whole."""
 
     @property
     def n_runs(self) -> int:
         return len(self.seeds)
+
+    @property
+    def curtailed(self) -> bool:
+        """True when fewer runs were run than planned (the NO-GO was settled before the end)."""
+        return self.planned_runs > len(self.seeds)
 
     @property
     def ok(self) -> bool:
@@ -366,3 +374,89 @@ def predict_launch(config: LaunchConfig, sea: SeaState, seeds: Sequence[int], po
     summary = summarise_ensemble(peaks, policy, design, sea, seeds, source, time.perf_counter() - started,
                                  operation)
     return replace(summary, recovery=outcomes) if outcomes else summary
+
+
+CURTAIL_MIN_RUNS = 100
+"""Ensembles smaller than this run whole under :func:`predict_curtailed` (stages of a few runs
+save little and cost the set-up of each stage)."""
+CURTAIL_FRACTIONS = (0.125, 0.25, 0.5)
+"""Where a curtailed ensemble looks at its runs so far: after 1/8, 1/4 and 1/2 of them (a
+doubling: a settled NO-GO costs at most twice the runs that settle it)."""
+
+
+def curtail_stages(n_runs: int, minimum_stage: int) -> Tuple[int, ...]:
+    """The run counts after which :func:`predict_curtailed` looks: ``n_runs`` times
+    :data:`CURTAIL_FRACTIONS`, none below ``minimum_stage`` (the GO minimum, so that a stage's
+    reason never reads "ensemble too small"), then ``n_runs``; ``(n_runs,)`` below
+    :data:`CURTAIL_MIN_RUNS`."""
+    if n_runs < CURTAIL_MIN_RUNS:
+        return (n_runs,)
+    stages = sorted({math.ceil(n_runs * f) for f in CURTAIL_FRACTIONS if math.ceil(n_runs * f) >= minimum_stage})
+    return tuple(stages) + (n_runs,)
+
+
+def nogo_is_settled(prediction: EnsemblePrediction, policy: LimitPolicy, planned_runs: int) -> bool:
+    """True when these runs, the first of ``planned_runs``, make the whole ensemble NO-GO
+    whatever the others give.
+
+    A failed run or a raised ensemble makes any ensemble holding it NO-GO (:func:`decide`). A
+    criterion reached in ``k`` of these runs is reached in at least ``k`` of all, and the Wilson
+    bound rises with ``k`` at a given ``n``: so once ``wilson_upper(k, planned_runs)`` reaches
+    the NO-GO trigger, the whole ensemble's bound does too (it is NO-GO, the worst level, so no
+    other criterion can change the level).
+    """
+    if prediction.error is not None or prediction.failures:
+        return True
+    return any(item.threshold is not None
+               and wilson_upper(item.n_exceed, planned_runs, policy.confidence) >= policy.nogo_probability
+               for item in prediction.criteria.values())
+
+
+def predict_curtailed(config: LaunchConfig, sea: SeaState, seeds: Sequence[int], policy: LimitPolicy, *,
+                      progress: Optional[Callable[[int, int], None]] = None,
+                      base_motions: Optional[Sequence[Any]] = None,
+                      **predict_kwargs: Any) -> EnsemblePrediction:
+    """:func:`predict_launch` run in stages (:func:`curtail_stages`), stopping at the first whose
+    runs settle a NO-GO (:func:`nogo_is_settled`).
+
+    The level is always the whole ensemble's: a stop happens only when the rest of the runs
+    cannot make it better, and an ensemble that is not NO-GO runs to the end. Each run's result
+    does not depend on the runs beside it, so the runs made are the whole ensemble's first ones
+    bit for bit. A stopped ensemble's probabilities are those of the runs made
+    (``planned_runs`` keeps the size asked; the reason says so). ``progress`` counts over the
+    whole ensemble.
+    """
+    seeds = tuple(int(s) for s in seeds)
+    n_planned = len(seeds)
+    design = str(predict_kwargs.get('design') or getattr(config, 'design', 'conventional'))
+    stages = curtail_stages(n_planned, policy_minimum_runs_for_go(policy, design))
+    peaks: List[Any] = []
+    outcomes: List[Any] = []
+    wall_s, start = 0.0, 0
+    summary: Optional[EnsemblePrediction] = None
+    for stop in stages:
+        stage_progress = None if progress is None else _offset_progress(progress, start, n_planned)
+        motions = None if base_motions is None else base_motions[start:stop]
+        part = predict_launch(config, sea, seeds[start:stop], policy, progress=stage_progress,
+                              base_motions=motions, **predict_kwargs)
+        wall_s += part.wall_time_s
+        if part.error is not None:   # NO-GO whatever else is run
+            return replace(part, seeds=seeds[:stop], wall_time_s=wall_s, planned_runs=n_planned)
+        peaks.extend(part.peaks)
+        outcomes.extend(part.recovery)
+        start = stop
+        summary = summarise_ensemble(peaks, policy, part.design, sea, seeds[:stop], part.source, wall_s,
+                                     part.operation)
+        if nogo_is_settled(summary, policy, n_planned):
+            break
+    assert summary is not None   # curtail_stages gives at least one stage
+    summary = replace(summary, planned_runs=n_planned if summary.n_runs < n_planned else 0)
+    return replace(summary, recovery=tuple(outcomes)) if outcomes else summary
+
+
+def _offset_progress(progress: Callable[[int, int], None], done_before: int,
+                     n_planned: int) -> Callable[[int, int], None]:
+    """A stage's ``progress(done, runs)`` as the whole ensemble's."""
+    def report(done: int, _stage_runs: int) -> None:
+        progress(done_before + done, n_planned)
+    return report

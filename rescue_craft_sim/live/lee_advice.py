@@ -38,6 +38,7 @@ from typing import Any, Dict, List, Optional, Tuple, cast
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, stamp_text
 from rescue_craft_sim.decision.lee import Alternative, LeeAdvice, lee_advice, published_alternative
 from rescue_craft_sim.decision.levels import Level
+from rescue_craft_sim.decision.prediction import predict_curtailed
 from rescue_craft_sim.live.follow_up import AdvisorEnsemble, FollowUpState
 from rescue_craft_sim.settings.choices import MAX_HEADING_OFFSET_DEG
 from rescue_craft_sim.live.direction_input import DirectionInput
@@ -144,15 +145,17 @@ def lee_plan(davits: str, heading_control: Any, launch_side: str) -> LeePlan:
 def judge_lee(job: 'LeeJob') -> LeeAdvice:
     """The alternatives for ``job.advisory`` (what the advisor published): the other davit and
     every heading offset, each an ensemble on the advisor's seeds, sea and policy, from the sea
-    state (a window of measured FPSO motion says nothing about another side or heading)."""
+    state (a window of measured FPSO motion says nothing about another side or heading). Each
+    stops once its runs settle a NO-GO (:func:`~rescue_craft_sim.decision.prediction.predict_curtailed`:
+    the level is the whole ensemble's; ``predict --sides both --curtail`` judges the same)."""
     ensemble = job.ensemble
     config = ensemble.launch_config   # on the launch side the node maps messages with
     if config.fpso.launch_side != job.launch_side:
         config = dataclasses.replace(config, fpso=dataclasses.replace(config.fpso, launch_side=job.launch_side))
     return lee_advice(config, ensemble.sea, ensemble.seeds, ensemble.policy,
                       published_alternative(config, job.advisory), both_sides=len(job.plan.sides) > 1,
-                      heading_offsets_deg=job.plan.offsets_deg, simulate=ensemble.simulate,
-                      workers=ensemble.workers or None)
+                      heading_offsets_deg=job.plan.offsets_deg, predict=predict_curtailed,
+                      simulate=ensemble.simulate, workers=ensemble.workers or None)
 
 
 def _alternative_values(prefix: str, alternative: Alternative, lee: Optional[str],

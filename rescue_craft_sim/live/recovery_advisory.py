@@ -8,7 +8,9 @@ at its niceness: it never queues the advisory's own prediction). The judging is 
 ``predict --operation recovery`` one (:func:`~rescue_craft_sim.decision.prediction.predict_launch`
 with ``operation='recovery'``, decided by the §8 policy and trigger), on the advisor's own
 launch model, sea, seeds and policy: the level is the one the offline command gives for the
-same inputs.
+same inputs. The ensemble stops at 1/8, 1/4 or 1/2 of its runs once they settle a NO-GO
+(:func:`~rescue_craft_sim.decision.prediction.predict_curtailed`: the level is the whole
+ensemble's; ``predict --operation recovery --curtail`` gives the same reason).
 
 The rules (the shared ones: :mod:`rescue_craft_sim.live.follow_up`):
 
@@ -28,7 +30,7 @@ from typing import Any, Dict
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, advisory_from_prediction, stamp_text
 from rescue_craft_sim.decision.levels import Level
-from rescue_craft_sim.decision.prediction import predict_launch
+from rescue_craft_sim.decision.prediction import predict_curtailed
 from rescue_craft_sim.live.follow_up import AdvisorEnsemble, FollowUpState
 
 OPERATION = 'recovery'
@@ -57,8 +59,8 @@ def judge_recovery(job: RecoveryJob) -> Advisory:
     # lazy: the recovery's module loads numpy and the kernel's helpers only in the worker
     from rescue_craft_sim.craft.recovery import recovery_ensemble_summary
     e = job.ensemble
-    prediction = predict_launch(e.launch_config, e.sea, e.seeds, e.policy, design=e.design,
-                                workers=e.workers or None, simulate=e.simulate, operation=OPERATION)
+    prediction = predict_curtailed(e.launch_config, e.sea, e.seeds, e.policy, design=e.design,
+                                   workers=e.workers or None, simulate=e.simulate, operation=OPERATION)
     summary = recovery_ensemble_summary(prediction.recovery) if prediction.recovery else {'n_runs': 0}
     extra = {'operation': OPERATION, 'sea_state': e.sea.name}
     extra.update({f'recovery.{key}': _text(value) for key, value in summary.items()})

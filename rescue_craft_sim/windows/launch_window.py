@@ -1057,9 +1057,11 @@ def forecast_from(inputs: PlanInputs) -> Any:
     that covers the fitted directions (:func:`~rescue_craft_sim.vessel.fpso_motion.fpso_rao_for`),
     as ``rescue-craft-sim window`` does."""
     rao = inputs.config.rao
-    if inputs.source == 'radar' and inputs.scans and isinstance(inputs.scans[-1], PolarScan):
+    radar = inputs.source == 'radar'
+    if radar:
         check_radar_history(inputs.scans, inputs.radar_settings.scan_period_s,
                             inputs.prediction_settings.history_s)
+    if radar and isinstance(inputs.scans[-1], PolarScan):
         config = inputs.config
         fit = polar_forecast(inputs.scans, inputs.radar_settings, inputs.sea, inputs.prediction_settings,
                              config.waves)
@@ -1070,9 +1072,7 @@ def forecast_from(inputs: PlanInputs) -> Any:
         raise ParameterError(f'launch window: fpso.rao_file {inputs.config.fpso.rao_file} is a six-DoF table; '
                              'the window forecasts a beam sea from line scans and needs the beam table (rao_file '
                              'of config/fpso.yaml; polar scans take either)')
-    if inputs.source == 'radar':
-        check_radar_history(inputs.scans, inputs.radar_settings.scan_period_s,
-                            inputs.prediction_settings.history_s)
+    if radar:
         fit = fit_scans(inputs.scans, inputs.radar_settings, inputs.prediction_settings,
                         inputs.config.waves)
         return RadarForecast(fit, rao, inputs.sea, inputs.config.waves, inputs.config.fpso)

@@ -60,6 +60,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                           'each side judged: every wave system\'s and the wind\'s direction from the bow moves '
                           '(+DEG on a port davit, -DEG on a starboard one); JSON "heading_advice". '
                           'e.g. --heading-offsets -30,-15,15,30')
+    parser.add_argument('--curtail', action='store_true',
+                        help='stop each ensemble after 1/8, 1/4 or 1/2 of its runs (from 100 runs) once they '
+                             'settle a NO-GO, i.e. the other runs cannot make it better: the level is the whole '
+                             "ensemble's, the probabilities those of the runs made (what the live recovery "
+                             'advisory and lee advice do; docs/decision.md)')
     parser.add_argument('--scheduler', metavar='local|tcp://HOST:PORT', help=SCHEDULER_HELP)
     parser.add_argument('--workers', type=SettingType(CommandOptions, 'workers'), default=None, metavar='N',
                         help='with --scheduler local: worker processes (default: the number of cores)')
@@ -104,6 +109,7 @@ def prediction_to_json(prediction: EnsemblePrediction, advisory: Any) -> Dict[st
         'limiting_criterion': advisory.values.get('limiting_criterion'),
         'failures': [{'seed': f.seed, 'status': f.status, 'reason': f.reason} for f in prediction.failures],
         'error': prediction.error, 'criteria': criteria, 'values': advisory.values,
+        'planned_runs': prediction.planned_runs or prediction.n_runs,
         'wall_time_s': prediction.wall_time_s,
     }
 
@@ -211,15 +217,15 @@ def _judge(args: argparse.Namespace, config: Any, sea: Any, seeds: Any, policy: 
     # lazy: numpy and the core load when the command runs, never with the parser (test/test_cli.py)
     from rescue_craft_sim.decision.advisory import advisory_from_prediction
     from rescue_craft_sim.decision.lee import held_alternative, lee_advice
-    from rescue_craft_sim.decision.prediction import predict_launch
-    prediction = predict_launch(config, sea, seeds, policy, design=args.design, operation=args.operation,
-                                **predict_kwargs)
+    from rescue_craft_sim.decision.prediction import predict_curtailed, predict_launch
+    predict = predict_curtailed if args.curtail else predict_launch
+    prediction = predict(config, sea, seeds, policy, design=args.design, operation=args.operation, **predict_kwargs)
     advisory = advisory_from_prediction(prediction, policy, 0.0, {'sea_state': sea.name})
     if args.sides is None and not args.heading_offsets:
         return prediction, advisory, None
     advice = lee_advice(config, sea, seeds, policy, held_alternative(config, prediction, advisory),
                         both_sides=args.sides == 'both', heading_offsets_deg=args.heading_offsets or (),
-                        **predict_kwargs)
+                        predict=predict, **predict_kwargs)
     return prediction, advisory, advice
 
 

@@ -862,6 +862,72 @@ scenarios:
     - stamp_s: 161.0
       level: GO
       message: launch now
+- name: ss3_concept_lift_window
+  path: ss3_concept_lift_window
+  design: concept
+  sea_state: '3'
+  hs_m: 0.88
+  tp_s: 7.5
+  wind_mean_kn: 13.5
+  wind_std_kn: 1.25
+  spectrum: ittc
+  seed: 301
+  duration_s: 160.0
+  rate_hz: 10.0
+  launch_start_s: null
+  advisor:
+    n_runs: 25
+    period_s: 600.0
+    workers: 1
+  messages: 6818
+  advisory:
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  advisories:
+  - stamp_s: 0.0
+    level: STALE
+    reason: 'STALE: no valid FPSO motion received yet'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: STALE
+    reason: 'STALE: FPSO motion is fresh; prediction running'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: GO
+    reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
+      reaching 0.200 g in 0 of 25 runs: P = 0.0 %, upper bound 9.8 % at 95 % confidence
+      < 10.0 % trigger'
+    limiting_criterion: accel_y_launch
+    source: sea_state
+  launch: null
+  lift_windows:
+    published: 187
+    heartbeats: 134
+    radar_warm_up:
+      messages: 144
+      last_s: 122.0
+    messages:
+    - stamp_s: 0.0
+      level: STALE
+      message: 'STALE: no lift window computed yet'
+    - stamp_s: 122.5
+      level: STALE
+      message: 'STALE: no lift window computed yet'
+    - stamp_s: 141.0
+      level: NO-GO
+      message: no lift window in the next 30 s
+    - stamp_s: 146.5
+      level: STALE
+      message: 'STALE: best haul-in 141.0 s has passed'
+    - stamp_s: 161.0
+      level: NO-GO
+      message: no lift window in the next 30 s
 - name: ss4_conventional_head
   path: ss4_conventional_head
   design: conventional

@@ -2,9 +2,9 @@
 """Make the scenario library in bags/: sea states 2-8 x both designs, fixed seeds, + bags/index.yaml;
 two launch-window scenarios (radar scans + launch_window, 160 s), see WINDOW_SCENARIOS, and two
 directional ones (a head sea, the lee), see DIRECTION_SCENARIOS; and a recovery and a launch
-then recovery, see RECOVERY_SCENARIOS.
+then recovery, see RECOVERY_SCENARIOS; and a lift-window scenario, see LIFT_WINDOW_SCENARIOS.
 
-    .venv/bin/python scripts/record_scenarios.py            # all 20 (refuses to replace a bag)
+    .venv/bin/python scripts/record_scenarios.py            # all 22 (refuses to replace a bag)
     .venv/bin/python scripts/record_scenarios.py --force    # re-make them (same seed -> same bytes)
     .venv/bin/python scripts/record_scenarios.py --only ss5_conventional --out /tmp/lib
     .venv/bin/python scripts/record_scenarios.py --check    # are the bags current? (exit 1 if not)
@@ -90,7 +90,7 @@ TOPIC_QOS = {
     'craft/odom': qos.SENSOR, 'craft/accel': qos.SENSOR, 'craft/imu': qos.SENSOR,
     'wire/tension': qos.SENSOR, 'sea_state': qos.LATCHED, 'advisory': qos.LATCHED,
     'launch/phase': qos.EVENTS, 'launch/events': qos.EVENTS, 'limit_status': qos.DIAGNOSTICS,
-    'wave_radar/scan': qos.SENSOR, 'launch_window': qos.window_qos(),
+    'wave_radar/scan': qos.SENSOR, 'launch_window': qos.window_qos(), 'lift_window': qos.window_qos(),
 }
 # Window scenarios: the radar's first scan after the clock start is at 2.5 s, its full 120 s
 # history there from 122.5 s, so 160 s of sea; the launch_window node's parameters
@@ -101,6 +101,10 @@ WINDOW_DURATION_S = 160.0
 WINDOW_SETTINGS = {'source': 'radar', 'period_s': 20.0, 'check_period_s': 0.5, 'horizon_s': 30.0,
                    'candidate_step_s': 5.0, 'ensemble_runs': 25, 'ensemble_candidates': 1}
 WINDOW_SCENARIOS = (('3', 'conventional'), ('6', 'concept'))   # where timing helps (docs/studies/)
+# The lift window (MODEL.md §13.3: launch_window with operation recovery, on lift_window): the
+# same radar and settings as the window scenarios, in the sea where its advice was validated best
+# (concept, sea state 3: NO-GO 0.10 advised against 0.46 at random, docs/recovery.md)
+LIFT_WINDOW_SCENARIOS = (('3', 'concept'),)
 DIRECTION_SCENARIOS = (
     # (sea state, design, label, waves settings): ss4_conventional's sea and seed from another
     # direction (MODEL.md §12; docs/directional_seas.md): a long-crested head sea, and the beam
@@ -130,6 +134,7 @@ class Scenario:
     rate_hz: float = RATE_HZ
     launch_start_s: Optional[float] = None   # None: no launch in the bag (advisory path only)
     windows: bool = False                     # radar scans and the launch_window output
+    lift_window: bool = False                 # radar scans and the lift_window output
     waves: Tuple[Tuple[str, Any], ...] = ()   # waves settings other than config/waves.yaml's (directions)
     label: str = ''                           # the name's suffix for such a sea
     operation: str = 'launch'                 # what starts at launch_start_s (replay_harness.OPERATIONS)
@@ -137,7 +142,13 @@ class Scenario:
     @property
     def name(self) -> str:
         return f'ss{self.sea_state}_{self.design}' + (f'_{self.label}' if self.label else '') + \
-            ('_window' if self.windows else '') + ('' if self.operation == 'launch' else f'_{self.operation}')
+            ('_window' if self.windows else '') + ('_lift_window' if self.lift_window else '') + \
+            ('' if self.operation == 'launch' else f'_{self.operation}')
+
+    @property
+    def radar(self) -> bool:
+        """Whether the bag holds radar scans (a window node needs them)."""
+        return self.windows or self.lift_window
 
     @property
     def wave_settings(self) -> WaveSettings:
@@ -157,6 +168,8 @@ def library(launch_start_s: Optional[float] = LAUNCH_AT_S) -> List[Scenario]:
             for ss in SEA_STATES for i, design in enumerate(DESIGNS)] + \
         [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), duration_s=WINDOW_DURATION_S,
                   windows=True) for ss, design in WINDOW_SCENARIOS] + \
+        [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), duration_s=WINDOW_DURATION_S,
+                  lift_window=True) for ss, design in LIFT_WINDOW_SCENARIOS] + \
         [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), launch_start_s=launch_start_s, waves=waves,
                   label=label) for ss, design, label, waves in DIRECTION_SCENARIOS] + \
         [Scenario(ss, design, seed, duration_s=duration_s, launch_start_s=launch_start_s, operation=operation)
@@ -202,7 +215,7 @@ def motion_messages(scenario: Scenario) -> List[tuple]:
     out = [(collected[0][0], stamps_ns[0], collected[0][1])]
     for topic, message in collected[1:]:
         out.append((topic, conversions.stamp_to_ns(message.header.stamp), message))
-    if scenario.windows:
+    if scenario.radar:
         out += radar_messages(scenario, sea)
     return out
 
@@ -237,6 +250,8 @@ def custom_data(scenario: Scenario) -> Dict[str, str]:
         data['waves'] = json.dumps(dict(scenario.waves), sort_keys=True)
     if scenario.windows:
         data['window_settings'] = json.dumps({**WINDOW_SETTINGS, 'seed': scenario.seed}, sort_keys=True)
+    if scenario.lift_window:   # the harness sets its operation (replay_harness.WINDOW_SETTINGS_KEYS)
+        data['lift_window_settings'] = json.dumps({**WINDOW_SETTINGS, 'seed': scenario.seed}, sort_keys=True)
     return data
 
 
@@ -278,18 +293,9 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
                 'hoist_clearance_m')}
         if len(finished) > 1:     # a launch then recovery: the launch's outcome too (its own 'finished')
             launch['launch_run'] = {key: finished[0]['detail'].get(key) for key in ('status', 'time_to_water_s')}
-    # the window messages, but the radar's warm-up ("not enough radar scans: have N ...",
-    # one per scan) only as its count and end, and the 1 Hz heartbeats only as their count
-    published = [(round(o.stamp_ns * 1e-9, 6), str(o.payload.level), o.payload.message, o.payload.heartbeat)
-                 for o in result.outputs if o.topic == 'launch_window']
-    warm_up = [p for p in published if p[2].startswith('STALE: not enough radar scans')]
-    extra = {'windows': {
-        'published': len(published), 'heartbeats': sum(p[3] for p in published),
-        'radar_warm_up': {'messages': len(warm_up), 'last_s': warm_up[-1][0] if warm_up else None},
-        'messages': [{'stamp_s': t, 'level': level, 'message': message}
-                     for t, level, message, beat in published
-                     if not beat and (t, level, message, beat) not in warm_up]}} \
-        if scenario.windows else {}
+    extra = {key: window_summary(result.outputs, topic) for key, topic, wanted in (
+        ('windows', 'launch_window', scenario.windows), ('lift_windows', 'lift_window', scenario.lift_window))
+        if wanted}
     return {'name': scenario.name, 'path': scenario.name, 'design': scenario.design,
             'sea_state': scenario.sea_state, 'hs_m': sea.hs_m, 'tp_s': sea.tp_s,
             'wind_mean_kn': sea.wind_mean_kn, 'wind_std_kn': sea.wind_std_kn, 'spectrum': sea.spectrum,
@@ -302,6 +308,20 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
                          'limiting_criterion': final['limiting_criterion'], 'source': final['source']},
             'advisories': advisories, 'launch': launch, **extra,
             '_wall_s': round(time.perf_counter() - started, 2)}
+
+
+def window_summary(outputs: Sequence[Any], topic: str) -> Dict[str, Any]:
+    """A window node's messages for the index: all of them, but the radar's warm-up ("not enough
+    radar scans: have N ...", one per scan) only as its count and end, and the 1 Hz heartbeats
+    only as their count."""
+    published = [(round(o.stamp_ns * 1e-9, 6), str(o.payload.level), o.payload.message, o.payload.heartbeat)
+                 for o in outputs if o.topic == topic]
+    warm_up = [p for p in published if p[2].startswith('STALE: not enough radar scans')]
+    return {'published': len(published), 'heartbeats': sum(p[3] for p in published),
+            'radar_warm_up': {'messages': len(warm_up), 'last_s': warm_up[-1][0] if warm_up else None},
+            'messages': [{'stamp_s': t, 'level': level, 'message': message}
+                         for t, level, message, beat in published
+                         if not beat and (t, level, message, beat) not in warm_up]}
 
 
 def canonical_cdr(message) -> bytes:

@@ -63,7 +63,7 @@ def test_the_library_covers_sea_states_2_to_8_for_both_designs_and_stays_small()
     assert {(e['sea_state'], e['design']) for e in ENTRIES} == {
         (str(ss), d) for ss in range(2, 9) for d in ('conventional', 'concept')}
     total = sum(p.stat().st_size for p in BAGS.rglob('*') if p.is_file())
-    assert total < 10e6
+    assert total < 12e6   # the whole library in git: 10.2 MB with 22 bags (docs/bags.md)
     for entry in ENTRIES:
         with open_bag(BAGS / entry['path']) as reader:
             custom = reader.custom_data
@@ -97,13 +97,16 @@ def test_each_scenario_bag_replays_to_its_recorded_advisories_exactly(entry):
                 assert replayed == [], topic
             assert len(recorded) > 0 or entry['launch'] is None, topic
         scans = reader.topics['/wave_radar/scan'].count if '/wave_radar/scan' in reader.topics else 0
-    # and the launch windows (window scenarios): every message, its level, text and values
-    recorded_windows = [(r.stamp_ns, r.level, r.reason, r.values) for r in bag_windows(BAGS / entry['path'])]
-    replayed_windows = [(o.stamp_ns, *status_fields(harness_output_message(o)))
-                        for o in result.outputs if o.topic == 'launch_window']
-    assert replayed_windows == recorded_windows, f'launch_window: {MODEL_CHANGED}'
+    # and the launch windows (window scenarios) and the lift window: every message, its level,
+    # text and values
+    for window, key in (('launch_window', 'windows'), ('lift_window', 'lift_windows')):
+        recorded_windows = [(r.stamp_ns, r.level, r.reason, r.values)
+                            for r in bag_windows(BAGS / entry['path'], window=window)]
+        replayed_windows = [(o.stamp_ns, *status_fields(harness_output_message(o)))
+                            for o in result.outputs if o.topic == window]
+        assert replayed_windows == recorded_windows, f'{window}: {MODEL_CHANGED}'
+        assert bool(recorded_windows) == (key in entry)
     assert result.radar_scans == scans
-    assert bool(recorded_windows) == ('windows' in entry)
 
 
 WINDOW_ENTRIES = [e for e in ENTRIES if 'windows' in e]
@@ -124,6 +127,32 @@ def test_the_window_scenarios_hold_the_radar_warm_up_then_windows():
         good = [w for w in windows if w.level != 'STALE']
         assert good and all(w.reason.startswith(('launch now', 'wait', 'no window')) for w in good)
         assert all(w.values['source'] == 'radar' and float(w.values['predictable_s']) > 0 for w in good)
+
+
+LIFT_WINDOW_ENTRIES = [e for e in ENTRIES if 'lift_windows' in e]
+
+
+@needs_library
+def test_the_lift_window_scenario_judges_haul_ins_on_the_radar_as_the_node_does():
+    """The lift window (MODEL.md §13.3) replayed from the bag's radar scans: the node's own
+    core with operation recovery, its messages on lift_window, its words a haul-in's."""
+    assert [(e['sea_state'], e['design']) for e in LIFT_WINDOW_ENTRIES] == [('3', 'concept')]
+    entry = LIFT_WINDOW_ENTRIES[0]
+    with open_bag(BAGS / entry['path']) as reader:
+        settings = json.loads(reader.custom_data['lift_window_settings'])
+        assert 'window_settings' not in reader.custom_data and '/launch_window' not in reader.topics
+        names = {m.message.name for m in reader.messages(['/lift_window'])}
+    assert names == {'lift_window'} and settings['source'] == 'radar'
+    windows = bag_windows(BAGS / entry['path'], window='lift_window')
+    warm = [w for w in windows if w.reason.startswith('STALE: not enough radar scans')]
+    assert len(warm) == entry['lift_windows']['radar_warm_up']['messages'] >= 40
+    good = [w for w in windows if w.level != 'STALE']
+    assert good and all(w.values['operation'] == 'recovery' for w in good)
+    assert all(w.reason.startswith(('haul in', 'no lift window')) for w in good), {w.reason for w in good}
+    assert windows[0].reason == 'STALE: no lift window computed yet'
+    # the same bag without its lift-window stage publishes nothing on lift_window
+    plain = replay_bag(BAGS / entry['path'], HarnessOptions(lift_windows=False))
+    assert not any(o.topic == 'lift_window' for o in plain.outputs)
 
 
 @needs_library

@@ -22,7 +22,10 @@ messages alike) and fed, in stamp order, to the objects the nodes wrap:
   a search every ``period_s`` (inline, on the scans held then), a check every
   ``check_period_s`` that publishes when level or message change — the node's timers
   under ideal simulated time (the node's worker process makes a live window appear at
-  the first check after its search ends, a live recording's timing can differ).
+  the first check after its search ends, a live recording's timing can differ); and the
+  lift window beside it (``lift_window``: the same node with ``operation: recovery``, MODEL.md
+  §13.3) when the custom data carry ``lift_window_settings`` or ``HarnessOptions.lift_windows``
+  asks.
 
 It returns everything those nodes would publish as core objects
 (:class:`HarnessResult.outputs`: topic, stamp, payload; the nodes' conversions make the
@@ -61,7 +64,8 @@ from rescue_craft_sim.decision.limits import LimitPolicy
 from rescue_craft_sim.live.advisor import (AdvisorCore, AdvisorNodeSettings, AdvisorStep, load_advisor_node_settings,
                                            node_parameters)
 from rescue_craft_sim.live.clock import ManualClock, TimerSpec
-from rescue_craft_sim.live.window import WindowCore, WindowNodeSettings, WindowStep, load_window_node_settings
+from rescue_craft_sim.live.window import (WindowCore, WindowNodeSettings, WindowStep, load_window_node_settings,
+                                          window_topic)
 from rescue_craft_sim.live.message_fields import (ACCEL, LEGACY_CONVENTIONS, ODOM, bag_conventions, fpso_motion,
                                                   header_stamp_ns, radar_cloud_scan, status_fields,
                                                   status_to_sea_state)
@@ -81,7 +85,10 @@ OPERATIONS = ('launch', 'recovery', 'launch_recovery')
 
 # Topics (default names, docs/ros_interface.md)
 FPSO_ODOM, FPSO_ACCEL, SEA_STATE, ADVISORY = ODOM, ACCEL, 'sea_state', 'advisory'
-RADAR_SCAN, LAUNCH_WINDOW = 'wave_radar/scan', 'launch_window'
+RADAR_SCAN, LAUNCH_WINDOW, LIFT_WINDOW = 'wave_radar/scan', 'launch_window', 'lift_window'
+WINDOW_SETTINGS_KEYS = {'launch': 'window_settings', 'recovery': 'lift_window_settings'}
+"""The bag custom data that carry a window node's parameters (JSON), by its ``operation``: a
+launch window and a lift window (MODEL.md §13.3) can be replayed side by side."""
 INPUT_TOPICS = (FPSO_ODOM, FPSO_ACCEL, SEA_STATE, RADAR_SCAN)
 CRAFT_TOPICS = ('craft/accel', 'craft/odom', 'craft/imu', 'wire/tension')   # one CraftOutput each
 
@@ -125,6 +132,8 @@ class HarnessOptions:
     simulate: Optional[Callable[..., Sequence[Any]]] = None   # ensemble stand-in (tests)
     windows: Optional[bool] = None       # run the launch_window stage (None: if the bag has window_settings)
     window_settings: Optional[Dict[str, Any]] = None   # the node's parameters (else the bag's)
+    lift_windows: Optional[bool] = None  # run the lift_window stage (None: if the bag has lift_window_settings)
+    lift_window_settings: Optional[Dict[str, Any]] = None   # its node's parameters (else the bag's)
 
     def __post_init__(self) -> None:
         if self.schedule not in SCHEDULES:
@@ -386,6 +395,7 @@ class _WindowStage:
     def __init__(self, settings: WindowNodeSettings, sea: SeaState, launch_config: LaunchConfig,
                  launch_side: str = 'port') -> None:
         self.settings = settings
+        self.topic = window_topic(settings.operation)   # launch_window, or lift_window for a recovery
         self.launch_side = launch_side
         self.clock = ManualClock()
         self.core = WindowCore(settings, sea, self.clock, launch_config=launch_config)
@@ -411,7 +421,7 @@ class _WindowStage:
 
     def run(self, step: WindowStep) -> None:
         for output in step.outputs:
-            self.outputs.append(HarnessOutput(LAUNCH_WINDOW, stamp_ns_of(self.clock.now), output))
+            self.outputs.append(HarnessOutput(self.topic, stamp_ns_of(self.clock.now), output))
 
     def add_timers(self, timers: '_Timers', start_s: float) -> None:
         """The node's check at start-up (ROS time 0), then the timers the core declares."""
@@ -420,19 +430,25 @@ class _WindowStage:
         timers.add_core(start_s, self.core.timers(), self.clock, self.run)
 
 
-def window_settings(options: HarnessOptions, custom: Dict[str, str], design: str) -> Optional[WindowNodeSettings]:
-    """The launch_window node's settings for this replay (its defaults, the bag's
-    ``window_settings``, then the options'; validated by the schema), or None (no window stage)."""
-    recorded = json.loads(custom['window_settings']) if custom.get('window_settings') else None
-    wanted = options.windows if options.windows is not None else \
-        (recorded is not None or options.window_settings is not None)
+def window_settings(options: HarnessOptions, custom: Dict[str, str], design: str,
+                    operation: str = 'launch') -> Optional[WindowNodeSettings]:
+    """The settings of the window node for ``operation`` (``launch``: launch_window; ``recovery``:
+    the lift window) for this replay: its defaults, the bag's ``window_settings`` (or
+    ``lift_window_settings``), then the options'; validated by the schema. None: no such stage."""
+    key = WINDOW_SETTINGS_KEYS[operation]
+    asked, given = ((options.windows, options.window_settings) if operation == 'launch'
+                    else (options.lift_windows, options.lift_window_settings))
+    recorded = json.loads(custom[key]) if custom.get(key) else None
+    wanted = asked if asked is not None else (recorded is not None or given is not None)
     if not wanted:
         return None
-    settings = load_window_node_settings({'seed': int(custom.get('seed', 1)), **(recorded or {})},
-                                         'bag window_settings')
-    if options.window_settings:
-        settings = from_mapping(WindowNodeSettings, options.window_settings, 'window settings', partial=True,
-                                base=settings)
+    settings = load_window_node_settings({'seed': int(custom.get('seed', 1)), **(recorded or {}),
+                                          'operation': operation}, f'bag {key}')
+    if given:
+        settings = from_mapping(WindowNodeSettings, given, f'{key} option', partial=True, base=settings)
+    if settings.operation != operation:
+        raise ValueError(f'{key}: operation is {settings.operation!r}, the {window_topic(operation)} stage '
+                         f'is {operation!r}')
     return replace(settings, design=design)
 
 
@@ -564,9 +580,9 @@ class _ReplaySession:
         self.pairs = MotionPairer()
         self.cog_z_m = load_fpso_geometry().cog_z_m
         self.launch_side, self.twist_frame = bag_conventions(custom)
-        window_node = window_settings(options, custom, self.design)
-        self.windows = (_WindowStage(window_node, self.sea, launch_config, self.launch_side)
-                        if window_node is not None else None)
+        nodes = [window_settings(options, custom, self.design, operation) for operation in WINDOW_SETTINGS_KEYS]
+        self.windows = [_WindowStage(node, self.sea, launch_config, self.launch_side)
+                        for node in nodes if node is not None]   # the launch window, the lift window
         self.timers = _Timers()
         self.samples = 0
         self.last_s = 0.0
@@ -583,16 +599,16 @@ class _ReplaySession:
     def take(self, message: StreamMessage) -> None:
         """Feed one input."""
         if message.topic == RADAR_SCAN:
-            if self.windows is not None:
-                self.windows.scan(message)
+            for window in self.windows:
+                window.scan(message)
         elif message.topic == SEA_STATE:
             self.take_sea_state(message)
         else:
             self.take_motion(message)
 
     def take_sea_state(self, message: StreamMessage) -> None:
-        if self.windows is not None:
-            self.windows.core.on_sea_state(status_to_sea_state(message.message)[0])
+        for window in self.windows:
+            window.core.on_sea_state(status_to_sea_state(message.message)[0])
         if not self.options.advisor and self.dynamics is None:
             return
         # as the nodes do: a sea_state message that differs from the last one received
@@ -616,8 +632,8 @@ class _ReplaySession:
         if pair is None:
             return
         sample = fpso_motion(pair[0], pair[1], self.cog_z_m, self.launch_side, self.twist_frame)
-        if self.windows is not None:
-            self.windows.motion(sample, message.bag_ns * 1e-9)
+        for window in self.windows:
+            window.motion(sample, message.bag_ns * 1e-9)
         if self.options.advisor:
             self.advisor.motion(sample, message.bag_ns * 1e-9)
         if self.dynamics is not None:
@@ -638,8 +654,8 @@ class _ReplaySession:
             else:
                 self.timers.add(self.launch_start_s, 0.0, lambda now: dynamics.start(sea, seed), once=True)
             monitor.add_timers(self.timers, start_s)
-        if self.windows is not None:
-            self.windows.add_timers(self.timers, start_s)
+        for window in self.windows:
+            window.add_timers(self.timers, start_s)
         if self.schedule == 'timer' and options.advisor:
             self.advisor.add_timers(self.timers, start_s)
 
@@ -663,11 +679,11 @@ class _ReplaySession:
     def result(self) -> HarnessResult:
         dynamics, monitor, windows = self.dynamics, self.monitor, self.windows
         outputs = sorted(self.advisor.outputs + (dynamics.outputs if dynamics else []) +
-                         (monitor.outputs if monitor else []) + (windows.outputs if windows else []),
+                         (monitor.outputs if monitor else []) + [o for w in windows for o in w.outputs],
                          key=lambda o: o.stamp_ns)
         return HarnessResult(self.advisor.advisories, outputs, list(self.recorded), self.schedule, self.settings,
                              self.design, self.samples, self.last_s,
-                             radar_scans=windows.scans if windows else 0,
+                             radar_scans=windows[0].scans if windows else 0,
                              launch_side=self.launch_side, twist_frame=self.twist_frame)
 
 
@@ -834,13 +850,15 @@ def bag_stream(path: Path | str, namespace: Optional[str] = None
     return inputs, recorded, custom
 
 
-def bag_windows(path: Path | str, namespace: Optional[str] = None) -> List[AdvisoryRecord]:
-    """The ``launch_window`` messages recorded in a bag (level, message, values; bag time)."""
+def bag_windows(path: Path | str, namespace: Optional[str] = None,
+                window: str = LAUNCH_WINDOW) -> List[AdvisoryRecord]:
+    """The ``launch_window`` (or ``window`` = ``lift_window``) messages recorded in a bag
+    (level, message, values; bag time)."""
     with open_bag(path) as reader:
-        topic = bag_namespace(reader.topics, namespace, path) + bag_topic(LAUNCH_WINDOW)
+        topic = bag_namespace(reader.topics, namespace, path) + bag_topic(window)
         if topic not in reader.topics:
             return []
-        return [AdvisoryRecord(m.timestamp_ns, *status_fields(m.message, LAUNCH_WINDOW))
+        return [AdvisoryRecord(m.timestamp_ns, *status_fields(m.message, window))
                 for m in reader.messages([topic])]
 
 

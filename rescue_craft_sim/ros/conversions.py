@@ -59,8 +59,8 @@ def harness_output_message(output, launch_side: str = 'port') -> object:
         return advisory_to_status(payload, 'launch_advisor', payload.values.get('design', ''))
     if output.topic == topics.LIMIT_STATUS:
         return limit_summary_to_array(payload, 'limit_monitor')
-    if output.topic == topics.LAUNCH_WINDOW:
-        return window_to_status(payload)
+    if output.topic in (topics.LAUNCH_WINDOW, topics.LIFT_WINDOW):   # the graph names the lift's node lift_window
+        return window_to_status(payload, output.topic)
     for topic, message in dynamics_output_messages(payload, launch_side):
         if topic == output.topic:
             return message

@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import threading
 import time
+from typing import Optional
 
 import pytest
 
@@ -37,6 +38,8 @@ class Feed:
         self.window_level = 'GO'
         self.best_in_s = 20.0
         self.valid_in_s = 25.0
+        self.lift_level: Optional[str] = None   # the lift window (None: not published)
+        self.lift_in_s = 10.0
 
     def window_values(self) -> dict:
         times = {'stamp_s': f'{ROS_NOW_S - 2.0:.6f}', 'best_start_s': f'{ROS_NOW_S + self.best_in_s:.6f}',
@@ -47,6 +50,18 @@ class Feed:
             return {'level': 'STALE', 'source': 'radar', 'stamp_s': times['stamp_s']}
         return {'level': self.window_level, 'source': 'radar', **times, 'candidates': json.dumps(candidates)}
 
+    def lift_message_and_values(self) -> tuple:
+        """The lift window node's status (operation: recovery): a haul-in time, or STALE."""
+        stamp = f'{ROS_NOW_S - 1.0:.6f}'
+        if self.lift_level == 'STALE':
+            return 'STALE: best haul-in 990.0 s has passed', {'level': 'STALE', 'source': 'radar', 'stamp_s': stamp,
+                                                               'operation': 'recovery'}
+        candidates = [{'start_s': ROS_NOW_S + k * 5.0, 'p_exceed': 0.0, 'level': 'GO'} for k in range(7)]
+        return f'haul in in {self.lift_in_s:.0f} s', {
+            'level': self.lift_level, 'source': 'radar', 'stamp_s': stamp, 'operation': 'recovery',
+            'best_start_s': f'{ROS_NOW_S + self.lift_in_s:.6f}', 'valid_until_s': f'{ROS_NOW_S + 15.0:.6f}',
+            'candidates': json.dumps(candidates)}
+
     def snapshot(self):
         with self.lock:
             if self.advisory_beats:
@@ -54,6 +69,8 @@ class Feed:
             message = 'STALE: not enough radar scans' if self.window_level == 'STALE' \
                 else f'wait {self.best_in_s:.0f} s'
             self.view.on_launch_window(self.window_level, message, self.window_values())
+            if self.lift_level is not None:
+                self.view.on_lift_window(self.lift_level, *self.lift_message_and_values())
             state = self.view.snapshot(ROS_NOW_S)
         state['display'] = {'node': '/bridge_display', 'served_at_s': time.time(), 'update_period_s': 0.25}
         return state
@@ -68,19 +85,21 @@ def opened():
         yield feed, browser
 
 
-def drawn_best(driver):
-    """(s from now the drawn best start says, its x, the x the axis puts that time at, label) or None."""
+def drawn_best(driver, prefix: str = ''):
+    """(s from now the drawn best start says, its x, the x the axis puts that time at, label) or None;
+    ``prefix`` 'lift-' for the lift window's timeline."""
     return driver.execute_script(
-        'const b = document.getElementById("timeline-best"); if (!b) { return null; }'
-        'const svg = document.getElementById("window-timeline"); const d = svg.dataset;'
+        'const p = arguments[0];'
+        'const b = document.getElementById(p + "timeline-best"); if (!b) { return null; }'
+        'const svg = document.getElementById(p + "window-timeline"); const d = svg.dataset;'
         'const s = Number(b.dataset.inS);'
         'const x = Number(d.x0) + (Number(d.x1) - Number(d.x0)) * Math.max(0, s) / Number(d.horizonS);'
-        'const label = document.getElementById("timeline-best-label");'
-        'return [s, Number(b.getAttribute("x1")), x, label ? label.textContent : null];')
+        'const label = document.getElementById(p + "timeline-best-label");'
+        'return [s, Number(b.getAttribute("x1")), x, label ? label.textContent : null];', prefix)
 
 
-def timeline_stale(driver) -> str:
-    return driver.find_element(By.ID, 'timeline-box').get_attribute('data-stale')
+def timeline_stale(driver, prefix: str = '') -> str:
+    return driver.find_element(By.ID, prefix + 'timeline-box').get_attribute('data-stale')
 
 
 def test_the_timeline_draws_the_published_best_start_and_greys_when_stale(opened):
@@ -130,3 +149,27 @@ def test_the_timeline_draws_the_published_best_start_and_greys_when_stale(opened
     assert drawn_best(browser) is None          # a STALE window gives no best start to draw
     axis = browser.execute_script('return document.getElementById("timeline-drawing").textContent')
     assert axis.startswith('now') and '+90 s' in axis   # the axis is still drawn
+
+
+def test_the_lift_window_has_its_own_timeline_of_haul_ins(opened):
+    """The lift window (MODEL.md §13.3) on its own axis: its best haul-in where the message puts
+    it, worded as a haul-in; greyed with no haul-in to act on when it goes STALE; the launch
+    window's timeline is not touched."""
+    feed, browser = opened
+    assert not browser.find_element(By.ID, 'lift-card').is_displayed()   # none published yet
+    with feed.lock:
+        feed.lift_level = 'GO'
+    wait_for(lambda: browser.find_element(By.ID, 'lift').text == 'GO: haul in in 10 s', 'the lift window')
+    lift = wait_for(lambda: drawn_best(browser, 'lift-'), 'the best haul-in drawn')
+    assert lift[0] == pytest.approx(10.0, abs=1e-3) and lift[1] == pytest.approx(lift[2], abs=0.05)
+    assert lift[3] == 'best haul-in in 10.0 s'
+    assert timeline_stale(browser, 'lift-') == 'false'
+    assert browser.execute_script('return document.querySelectorAll("#lift-timeline-drawing circle").length') == 7
+    launch = drawn_best(browser)
+    assert launch[0] == pytest.approx(20.0, abs=1e-3) and launch[3] == 'best start in 20.0 s'
+    with feed.lock:
+        feed.lift_level = 'STALE'
+    wait_for(lambda: timeline_stale(browser, 'lift-') == 'true', 'the lift timeline greyed')
+    assert drawn_best(browser, 'lift-') is None
+    assert 'has passed' in browser.find_element(By.ID, 'lift-timeline-stale').text
+    assert timeline_stale(browser) == 'false' and drawn_best(browser)[3] == 'best start in 20.0 s'

@@ -159,17 +159,20 @@
       $('window').textContent = 'none published';
       $('window').dataset.level = '';
       $('window-detail').textContent = '';
-      drawTimeline(null, 'STALE', 'no launch window published');
+      drawTimeline(null, 'STALE', 'no launch window published', '', 'start');
       return;
     }
     const [level, why] = showWindow('window', w, advisoryLevel);
-    drawTimeline(w.timeline, level, why);
+    drawTimeline(w.timeline, level, why, '', 'start');
   }
 
-  // The lift window (a window node with operation: recovery): its card only once one is published.
+  // The lift window (a window node with operation: recovery): its card and timeline only once
+  // one is published.
   function setLift(w, advisoryLevel) {
     $('lift-card').hidden = !w;
-    if (w) { showWindow('lift', w, advisoryLevel); }
+    if (!w) { return; }
+    const [level, why] = showWindow('lift', w, advisoryLevel);
+    drawTimeline(w.timeline, level, why, 'lift-', 'haul-in');
   }
 
   // The lee advice (launch_advisor davits / heading_control): never shown valid beside a STALE advisory.
@@ -322,24 +325,26 @@
         + (a.rejected ? ' (' + a.rejected + ' non-finite samples rejected)' : '');
   }
 
-  // -- the window timeline: now at the left, the search horizon at the right; every time comes
-  // from the node as s from ROS now (bridge_view.window_timeline). STALE greys it and never
-  // labels a best start as one to act on.
+  // -- the window timelines (the launch window's; the lift window's, its element ids prefixed
+  // 'lift-'): now at the left, the search horizon at the right; every time comes from the node
+  // as s from ROS now (bridge_view.window_timeline). STALE greys it and never labels a best
+  // start (a best haul-in) as one to act on.
   const TIMELINE = { x0: 30, x1: 585, top: 6, axis: 42, label: 58 };
-  function setTimelineStale(stale, why) {
-    $('timeline-box').dataset.stale = stale ? 'true' : 'false';
-    $('timeline-stale').textContent = stale ? 'timeline STALE: ' + why : '';
+  function setTimelineStale(p, stale, why) {
+    $(p + 'timeline-box').dataset.stale = stale ? 'true' : 'false';
+    $(p + 'timeline-stale').textContent = stale ? 'timeline STALE: ' + why : '';
   }
 
-  function drawTimeline(tl, level, why) {
+  // p: the element ids' prefix; start: what a candidate starts ('start', or 'haul-in' for the lift)
+  function drawTimeline(tl, level, why, p, start) {
     const stale = level === 'STALE';
-    if (tl === undefined) { setTimelineStale(true, why); return; }   // no new timeline: the last one, greyed
-    const group = $('timeline-drawing');
+    if (tl === undefined) { setTimelineStale(p, true, why); return; }   // no new timeline: the last one, greyed
+    const group = $(p + 'timeline-drawing');
     while (group.firstChild) { group.removeChild(group.firstChild); }
-    setTimelineStale(stale || !tl, why || 'no launch window');
+    setTimelineStale(p, stale || !tl, why || 'no window');
     if (!tl) { return; }
     const span = tl.horizon_s;
-    const svg = $('window-timeline');
+    const svg = $(p + 'window-timeline');
     svg.dataset.x0 = String(TIMELINE.x0);
     svg.dataset.x1 = String(TIMELINE.x1);
     svg.dataset.horizonS = String(span);
@@ -355,7 +360,7 @@
     if (from !== null && until !== null && until > 0 && from < span) {   // the window's validity
       const band = svgElement('rect', { x: X(from).toFixed(2), y: TIMELINE.axis - 9,
         width: Math.max(1, X(until) - X(from)).toFixed(2), height: 18 }, 'tl-valid');
-      band.setAttribute('id', 'timeline-valid');
+      band.setAttribute('id', p + 'timeline-valid');
       group.appendChild(band);
     }
     group.appendChild(svgElement('line', { x1: TIMELINE.x0, y1: TIMELINE.axis, x2: TIMELINE.x1, y2: TIMELINE.axis },
@@ -374,7 +379,7 @@
     if (tl.timed_entry && inView(tl.best_entry_in_s)) {
       const entry = svgElement('line', { x1: X(tl.best_entry_in_s).toFixed(2), y1: TIMELINE.top + 10,
         x2: X(tl.best_entry_in_s).toFixed(2), y2: TIMELINE.axis + 9 }, 'tl-entry');
-      entry.setAttribute('id', 'timeline-entry');
+      entry.setAttribute('id', p + 'timeline-entry');
       entry.dataset.inS = tl.best_entry_in_s.toFixed(3);
       group.appendChild(entry);
     }
@@ -382,13 +387,13 @@
       const s = Math.max(0, tl.best_start_in_s);
       const best = svgElement('line', { x1: X(s).toFixed(2), y1: TIMELINE.top + 10, x2: X(s).toFixed(2),
         y2: TIMELINE.axis + 9 }, 'tl-best');
-      best.setAttribute('id', 'timeline-best');
+      best.setAttribute('id', p + 'timeline-best');
       best.dataset.inS = tl.best_start_in_s.toFixed(3);
       group.appendChild(best);
-      const words = stale ? 'last best start (not valid now)'
-        : (s < 0.5 ? 'best start: now' : 'best start in ' + secs(s));
+      const words = stale ? 'last best ' + start + ' (not valid now)'
+        : (s < 0.5 ? 'best ' + start + ': now' : 'best ' + start + ' in ' + secs(s));
       const anchor = X(s) < TIMELINE.x0 + 60 ? 'start' : X(s) > TIMELINE.x1 - 60 ? 'end' : 'middle';
-      text(X(s), TIMELINE.top + 6, words, 'tl-best-label', anchor).setAttribute('id', 'timeline-best-label');
+      text(X(s), TIMELINE.top + 6, words, 'tl-best-label', anchor).setAttribute('id', p + 'timeline-best-label');
     }
   }
 

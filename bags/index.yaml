@@ -1101,7 +1101,7 @@ scenarios:
   wind_std_kn: 1.25
   spectrum: ittc
   seed: 311
-  duration_s: 100.0
+  duration_s: 143.0
   rate_hz: 10.0
   launch_start_s: 6.0
   operation: launch_recovery
@@ -1109,7 +1109,7 @@ scenarios:
     n_runs: 25
     period_s: 600.0
     workers: 1
-  messages: 10706
+  messages: 16865
   advisory:
     level: GO
     reason: 'GO: highest risk accel_y_launch (horizontal acceleration, launch phase)
@@ -1138,14 +1138,14 @@ scenarios:
   launch:
     status: recovered
     time_to_water_s: nan
-    launch_accel_y_max_g: 0.14125963687312412
+    launch_accel_y_max_g: 0.15854797970045237
     splash_accel_z_up_max_g: 0.31815743523356
     wire_tension_max_n: 48461.053741693926
     collision_count: 0
-    hull_clearance_min_m: 11.33779407385299
+    hull_clearance_min_m: 0.7237972920604108
     slack_events: 3
     recovery:
-      stowed_s: 11.285
+      stowed_s: 65.12
       recontact_count: 0
       liftoff_snap_count: 0
       liftoff_tension_max_n: 48461.053741693926

@@ -7,7 +7,8 @@ middleware (the node over DDS: test/test_nodes_recovery_start.py).
   equal to rounding, as the launch's test in test_live_timed_entry.py);
 - DynamicsStage.start(..., operation='recovery') starts it at the newest motion stamp, refuses
   while a launch or a recovery runs and before any motion, and publishes the recovery's phases
-  and events (hook-on, haul-in, lift-off, hoisting, stowed, finished with the outcome);
+  and events (hook-on, haul-in, lift-off, hoisting, the concept's luff-in, stowed, finished with
+  the outcome);
 - the live limit monitor judges the recovery's phases in the launch criteria's phases as the
   kernel fills their peaks (integrator.judged_phase, MODEL.md §13.2), the time alongside not at
   all (the kernel judges from hook-on), and a new operation clears the last one's peaks.
@@ -65,10 +66,12 @@ def test_a_live_recovery_fed_in_pieces_is_the_offline_recovery(design):
     phases = [s['phase'] for s in samples]
     assert phases[0] == 'alongside' and phases[-1] == 'stowed'
     kinds = [kind for _, kind, _ in session.events]
-    order = [kind for kind in kinds if kind in ('hook_on', 'haul_in', 'lift_off', 'hoist', 'stowed', 'end')]
-    # the concept's short hoist below its tip may reach the stowed length before it is clear to hoist
+    order = [kind for kind in kinds if kind in ('hook_on', 'haul_in', 'lift_off', 'hoist', 'luff_in', 'stowed', 'end')]
+    # the concept's short hoist below its tip may reach the stowed length before it is clear to
+    # hoist; its boom then luffs in before it is stowed
     hoisted = math.isfinite(off_rec['hoist_start_s'])
-    assert order == ['hook_on', 'haul_in', 'lift_off'] + (['hoist'] if hoisted else []) + ['stowed', 'end']
+    luffed = ['luff_in'] if design == 'concept' else []
+    assert order == ['hook_on', 'haul_in', 'lift_off'] + (['hoist'] if hoisted else []) + luffed + ['stowed', 'end']
     hook_t = next(t for t, kind, _ in session.events if kind == 'hook_on')
     assert hook_t == pytest.approx(hook_on, abs=1e-6)
     lift_t = next(t for t, kind, _ in session.events if kind == 'lift_off')

@@ -1,7 +1,8 @@
 """The recovery run (MODEL.md §13.4) on the launch's kernel: calm water, the static tension
-while hoisting, lift-off in a regular wave below and above the water's relative speed, the
-snap load of a craft dropped on its slack wire while hoisting, and a launch followed by a
-recovery in one sea.
+while hoisting, the concept's stowing (its boom luffed in: stowed, the craft at rest, the
+tackle's tension the static moment balance), lift-off in a regular wave below and above the
+water's relative speed, the snap load of a craft dropped on its slack wire while hoisting,
+and a launch followed by a recovery in one sea.
 
 Why a calm recovery has neither snap load nor re-contact: the water does not move, so once
 the hauling wire has lifted the keel clear nothing can bring the surface back to it, and the
@@ -23,11 +24,13 @@ from rescue_craft_sim.craft.simulation import simulate_launch, simulate_launch_r
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.limits import judge_launch_summary, load_limit_policy
 from rescue_craft_sim.craft.dynamics import layout as L
+from rescue_craft_sim.craft.dynamics.equations import luff_geometry
+from rescue_craft_sim.craft.dynamics.statics import parameter_vector
 from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
 from still_kernel import HOLD, NO_DISSIPATION, StillRun, drop_on_slack_wire, linear_spring_snap, merge
 
 CALM = SeaState(hs_m=0.0, tp_s=8.0)
-HOOKED, HOISTING = 5, 7          # layout.PHASES indices of 'hooked' and 'hoisting'
+HOOKED, HOISTING, STOWING = 5, 7, 8   # layout.PHASES indices of 'hooked', 'hoisting', 'stowing'
 RELEASED = 3
 STOWED = 0
 
@@ -78,6 +81,85 @@ def test_calm_hoisting_tension_is_the_weight(calm_recovery):
     # and the craft ends at the stowed wire length
     assert s['winch_payout_m'][-1] + config.wire.initial_length_m == pytest.approx(
         config.recovery.stowed_wire_length_m, abs=0.05)
+
+
+def test_calm_concept_recovery_ends_with_its_boom_stowed_and_the_craft_at_rest(calm_recovery):
+    """MODEL.md §13.1 step 5: the concept's boom luffs in once the winch has stopped at the
+    stowed wire length and the boom's settle time has passed, on the swing-out's tip profile
+    reversed; the run ends at β0 with the craft still (calm water: nothing moves it once the
+    profile's jerk-limited stop is over). The conventional davit's run ends at the winch's
+    stop at the nock, without a luff-in."""
+    config, result = calm_recovery
+    s, rec = result.series, result.recovery
+    assert s is not None and rec is not None
+    phases = list(dict.fromkeys(int(c) for c in s['phase']))
+    if config.design == 'conventional':
+        assert STOWING not in phases and math.isnan(rec.luff_in_start_s)
+        return
+    assert phases[-2:] == [STOWING, STOWED]
+    stowing = s['phase'] == STOWING
+    start = s['time_s'][stowing][0]
+    # the luff-in waits for the winch's stop plus the settle time, and takes the tip profile's duration
+    assert rec.luff_in_start_s > start - config.recovery.hook_on_s + config.concept.boom_settle_s
+    p = parameter_vector(config, 0.0)
+    travel_m = config.concept.boom_length_m * (p[L.P_BOOM_MAX_RAD] - p[L.P_BETA0])
+    assert rec.stowed_s - rec.luff_in_start_s > travel_m / config.concept.tip_speed_m_s
+    # stowed: the boom at its start angle (on its rest), the craft at rest at the stowed length
+    assert math.degrees(s['beta_rad'][-1]) == pytest.approx(config.concept.boom_start_deg, abs=0.05)
+    assert math.hypot(s['craft_vy_m_s'][-1], s['craft_vz_m_s'][-1]) < 5e-3
+    assert s['winch_payout_m'][-1] + config.wire.initial_length_m == pytest.approx(
+        config.recovery.stowed_wire_length_m, abs=0.05)
+    # judged as hoisting is: no hull contact, accelerations of the swing-out's few hundredths of g
+    assert result.peaks.collision_count == 0 and s['hull_clearance_m'][stowing].min() > 0.5
+    assert np.abs(s['craft_ay_m_s2'][stowing]).max() < 0.05 * config.environment.gravity_m_s2
+    # the tackle's largest load while stowing is the static one at β_max, where the luff-in starts
+    assert rec.stowing_luff_tension_max_n == pytest.approx(_static_luff_tension_n(config, p, p[L.P_BOOM_MAX_RAD]),
+                                                            rel=0.01)
+
+
+def _static_luff_tension_n(config, p: np.ndarray, beta_rad: float) -> float:
+    """The luffing tackle's tension that holds the boom still at β with the craft hanging
+    plumb from its tip (FPSO upright): the moment of boom, craft and hook about the hinge,
+    ``(M_boom + M_rc + M_lock) g l_boom sin β``, over the tackle's lever arm dL/dβ."""
+    total_kg = config.concept.boom_mass_kg + config.craft.mass_kg + config.wire.hook_mass_kg
+    _, lever_m = luff_geometry(p, beta_rad)
+    return total_kg * config.environment.gravity_m_s2 * config.concept.boom_length_m * math.sin(beta_rad) / lever_m
+
+
+def test_slow_luff_in_tackle_tension_is_the_static_moment_balance():
+    """A slow luff-in (tip at 0.2 m/s) in calm water: the luffing tackle holds the boom by the
+    moment balance about the hinge at every angle of the profile's steady part. What is left
+    is dynamic and small: at constant tip speed the boom's and craft's centripetal v²/l_boom
+    (2.8 mm/s²) acts along the boom (no moment), and the craft's pendulum swing left by the
+    0.1 m/s² start ramp tilts the wire by ~1°; the ramps themselves (1.5° of boom angle at
+    each end at this speed) and the boom rest at β0 are left out. Measured: 0.18 % at most."""
+    config = load_launch_config('concept')
+    config = replace(config, concept=replace(config.concept, tip_speed_m_s=0.2))
+    result = simulate_recovery(config, CALM, 1, output_rate_hz=20.0)
+    assert result.peaks.status == 'recovered', result.peaks.failure_reason
+    s = result.series
+    p = parameter_vector(config, 0.0)
+    beta = s['beta_rad']
+    steady = (s['phase'] == STOWING) & (beta > math.radians(15.0)) & (beta < math.radians(90.0))
+    assert steady.sum() > 1000
+    static = np.array([_static_luff_tension_n(config, p, b) for b in beta[steady]])
+    assert np.abs(s['luff_tension_n'][steady] / static - 1.0).max() < 5e-3
+
+
+def test_the_conventional_recovery_is_unchanged_by_the_concept_stowing():
+    """The concept's stowing touches nothing of the conventional davit's run: its peaks in sea
+    state 5 (seed 1) are, bit for bit, those before the luff-in was built."""
+    config = load_launch_config('conventional')
+    result = simulate_recovery(config, sea_state_by_number(5), 1)
+    peaks, rec = result.peaks, result.recovery
+    assert rec is not None and math.isnan(rec.luff_in_start_s) and rec.stowing_luff_tension_max_n == 0.0
+    assert (peaks.status, peaks.collision_count, peaks.slack_events, peaks.snap_events) == ('recovered', 12, 3, 4)
+    assert peaks.wire_tension_max_n == 68613.97609299814
+    assert peaks.collision_force_max_n == 135188.1534124275
+    assert peaks.launch_accel_y_max_g == 3.6898278385857703
+    assert peaks.splash_accel_z_up_max_g == 0.8698748778854322
+    assert (rec.first_liftoff_s, rec.hoist_start_s, rec.stowed_s) == (15.625, 17.795, 66.045)
+    assert rec.hooked_relative_speed_max_m_s == 1.2935678644651951
 
 
 def test_regular_wave_recontact_below_the_relative_speed_and_none_above():

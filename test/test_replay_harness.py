@@ -191,16 +191,19 @@ def test_the_launch_recovery_scenario_recovers_the_launched_craft_where_it_lies(
         accel = [m.message for m in reader.messages(['/craft/accel'])]
     assert custom['operation'] == 'launch_recovery' and custom['seed'] == str(entry['seed'])
     # the concept's short hoist below its boom tip reaches the stowed wire length before the keel
-    # clears the hoisting height, so it has no `hoisting` phase (docs/recovery.md)
-    hoisting = ['hoisting'] if entry['design'] == 'conventional' else []
+    # clears the hoisting height, so it has no `hoisting` phase; its boom then luffs in
+    # (`stowing`, the `luff_in` event) before it is stowed (docs/recovery.md)
+    conventional = entry['design'] == 'conventional'
+    after_lift = ['hoisting'] if conventional else ['stowing']
     assert phases == ['stowed', 'lowering', 'splash_zone', 'released',
-                      'alongside', 'hooked', 'lift_off', *hoisting, 'stowed']
+                      'alongside', 'hooked', 'lift_off', *after_lift, 'stowed']
     kinds = [e['kind'] for e in events]
     assert [e['detail']['status'] for e in events if e['kind'] == 'finished'] == ['released', 'recovered']
     handed = kinds.index('hand_over')
     assert kinds.index('release') < kinds.index('finished') < handed
-    steps = [k for k in RECOVERY_STEPS if hoisting or k != 'hoist']
-    assert [k for k in kinds[handed:] if k in RECOVERY_STEPS] == steps and kinds[-1] == 'finished'
+    steps = list(RECOVERY_STEPS) if conventional else [
+        'hook_on', 'haul_in', 'lift_off', 'luff_in', 'stowed', 'finished']
+    assert [k for k in kinds[handed:] if k in steps] == steps and kinds[-1] == 'finished'
     assert entry['launch']['status'] == 'recovered' and entry['launch']['launch_run']['status'] == 'released'
     # the craft in the model plane (the Odometry + AccelStamped conversion the FPSO's uses, z as published)
     side, twist_frame = bag_conventions(custom)

@@ -1,4 +1,5 @@
-"""The recovery run (MODEL.md §13): hook-on, lift-off and hoisting, on the launch's kernel.
+"""The recovery run (MODEL.md §13): hook-on, lift-off, hoisting and (the concept) stowing, on
+the launch's kernel.
 
 The recovery is the same equations, forces and integrator as the launch
 (craft/dynamics/); only the sequence differs (integrator._recovery_update). This module
@@ -29,7 +30,7 @@ from typing import TYPE_CHECKING, Any, Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from rescue_craft_sim.craft.dynamics import layout as L
-from rescue_craft_sim.craft.dynamics.statics import static_floating_draft_m
+from rescue_craft_sim.craft.dynamics.statics import static_floating_draft_m, tackle_mbl_n
 from rescue_craft_sim.craft.parameters import HOOK_ON_MODES
 from rescue_craft_sim.craft.timed_entry import (SIGMA_GRID_POINTS, keel_relative_transfer, suspension_body_point_m)
 from rescue_craft_sim.sea.sea_states import SeaState
@@ -116,7 +117,7 @@ def recovery_initial_state(config: LaunchConfig, p: np.ndarray, run_start_s: flo
     for name in ('t_contact', 't_release', 't_boom_reached', 't_craft_winch', 't_brake', 't_swing',
                  'painter_length0', 'ct_t0', 'hold_payout', 'hold_resume', 't_hold', 't_resume',
                  'stride_anchor_t', 't_hook_on', 't_lift', 't_first_liftoff', 't_liftoff', 't_hoist',
-                 't_stowed'):
+                 't_stowed', 't_winch_stopped', 't_luff_in'):
         ctl[L.CONTROL_NAMES.index(name)] = math.nan
     ctl[L.C_PHASE] = 4.0            # integrator.PHASE_ALONGSIDE
     ctl[L.C_RELEASED] = 1.0          # free of the wire until hook-on
@@ -146,13 +147,16 @@ class RecoveryOutcome:
     first_liftoff_s: float
     liftoff_s: float                       # the keel left the water for good
     hoist_start_s: float
-    stowed_s: float
+    luff_in_start_s: float                 # the concept's boom starts to luff in (conventional: never)
+    stowed_s: float                        # the winch at the stowed wire length; the concept: boom luffed in
     recontact_count: int                   # keel wet again after the first lift-off
     recontact_accel_z_up_max_g: float      # judged with the splash-zone vertical levels
     liftoff_snap_count: int                # slack-to-taut after the first lift-off
     liftoff_tension_max_n: float
     liftoff_tension_mbl6_ratio: float      # against MBL/6
     hooked_relative_speed_max_m_s: float   # hook vs lifting point while hooked afloat (reported, not judged)
+    stowing_luff_tension_max_n: float      # the concept's luffing tackle while its boom luffs in (0: none)
+    stowing_luff_tension_mbl6_ratio: float  # against the tackle's MBL/6 (judged over the whole run)
     hoist_clearance_m: float
     relative_motion_sigma_m: float
     significant_relative_velocity_m_s: float   # DNV cross-check: 2 σ_v
@@ -174,14 +178,17 @@ def recovery_outcome(config: LaunchConfig, sea: SeaState, p: np.ndarray, ctl: np
     sigma_m, sigma_v = relative_motion_sigmas(config, sea, rao)
     significant = 2.0 * sigma_v
     tension = float(peaks[L.K_LIFTOFF_TENSION_MAX])
+    luff = float(peaks[L.K_STOWING_LUFF_TENSION_MAX])
     return RecoveryOutcome(
         lift_start_s=since(L.C_T_LIFT), first_liftoff_s=since(L.C_T_FIRST_LIFTOFF),
-        liftoff_s=since(L.C_T_LIFTOFF), hoist_start_s=since(L.C_T_HOIST), stowed_s=since(L.C_T_STOWED),
+        liftoff_s=since(L.C_T_LIFTOFF), hoist_start_s=since(L.C_T_HOIST),
+        luff_in_start_s=since(L.C_T_LUFF_IN), stowed_s=since(L.C_T_STOWED),
         recontact_count=int(peaks[L.K_RECONTACT_COUNT]),
         recontact_accel_z_up_max_g=float(peaks[L.K_RECONTACT_ACCEL_Z_UP_MAX]),
         liftoff_snap_count=int(peaks[L.K_LIFTOFF_SNAP_COUNT]),
         liftoff_tension_max_n=tension, liftoff_tension_mbl6_ratio=tension / (config.wire.mbl_n / 6.0),
         hooked_relative_speed_max_m_s=float(peaks[L.K_HOOKED_REL_SPEED_MAX]),
+        stowing_luff_tension_max_n=luff, stowing_luff_tension_mbl6_ratio=luff / (tackle_mbl_n(config) / 6.0),
         hoist_clearance_m=float(p[L.P_HOIST_CLEARANCE]), relative_motion_sigma_m=sigma_m,
         significant_relative_velocity_m_s=significant, lift_speed_m_s=config.recovery.lift_speed_m_s,
         dnv_hoist_outruns_water=bool(config.recovery.lift_speed_m_s > significant),

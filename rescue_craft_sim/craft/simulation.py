@@ -165,7 +165,7 @@ def initial_state(config: LaunchConfig, p: np.ndarray, timing: Optional[LaunchTi
     ctl = np.zeros(L.N_CONTROL)
     for name in ('t_contact', 't_release', 't_boom_reached', 't_craft_winch', 't_brake', 't_swing',
                  'painter_length0', 'ct_t0', 'hold_payout', 'hold_resume', 't_hold', 't_resume',
-                 'stride_anchor_t'):
+                 'stride_anchor_t', 't_winch_stopped', 't_luff_in'):
         ctl[L.CONTROL_NAMES.index(name)] = math.nan
     ctl[L.C_WAS_TAUT] = 1.0
     ctl[L.C_DONE_STEP] = -1.0
@@ -1141,7 +1141,7 @@ _LAUNCH_EVENTS = ((('winch_start', L.C_T_CRAFT_WINCH), ('boom_reached', L.C_T_BO
                   (('collision', L.K_COLLISION_COUNT), ('slack', L.K_SLACK_EVENTS), ('snap', L.K_SNAP_EVENTS)))
 """(moments, counters) a launch session reports as events."""
 _RECOVERY_EVENTS = ((('hook_on', L.C_T_HOOK_ON), ('haul_in', L.C_T_LIFT), ('lift_off', L.C_T_FIRST_LIFTOFF),
-                     ('hoist', L.C_T_HOIST), ('stowed', L.C_T_STOWED)),
+                     ('hoist', L.C_T_HOIST), ('luff_in', L.C_T_LUFF_IN), ('stowed', L.C_T_STOWED)),
                     (('collision', L.K_COLLISION_COUNT), ('snap', L.K_LIFTOFF_SNAP_COUNT),
                      ('recontact', L.K_RECONTACT_COUNT)))
 """A recovery's (MODEL.md §13.2): hull contacts from hook-on (the kernel counts nothing alongside),

@@ -503,10 +503,12 @@ class CriterionStatus:
 
 
 NOT_JUDGED = 'not_judged'
-RECOVERY_PHASE_GROUPS = {'alongside': NOT_JUDGED, 'hooked': 'splash', 'lift_off': 'splash', 'hoisting': 'launch'}
+RECOVERY_PHASE_GROUPS = {'alongside': NOT_JUDGED, 'hooked': 'splash', 'lift_off': 'splash', 'hoisting': 'launch',
+                         'stowing': 'launch'}
 """A recovery's phases (MODEL.md §13.2) in the criteria phases whose peaks the kernel fills with
 them (integrator.judged_phase): hooked afloat and the lift-off as the splash zone (its vertical
-levels judge a re-contact); hoisting as the launch phase (hanging beside the hull). It ends
+levels judge a re-contact); hoisting and the concept's stowing (its boom luffing in) as the
+launch phase (hanging beside the hull). It ends
 'stowed', a launch phase name. Alongside, before hook-on, no criterion judges an acceleration
 (not even a 'whole' one; the wire, free of the craft, carries nothing): the kernel judges a
 recovery from hook-on (integrator.record_peaks)."""

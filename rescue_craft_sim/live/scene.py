@@ -49,7 +49,8 @@ from rescue_craft_sim.sea.waves import WaveField, WaveSettings, realise_waves
 from rescue_craft_sim.vessel.ship_frame import body_to_world_yz, outboard_sign, world_to_body_yz
 
 WORLD_FRAME = 'world'
-PHASES = ('stowed', 'lowering', 'splash_zone', 'released', 'alongside', 'hooked', 'lift_off', 'hoisting')
+PHASES = ('stowed', 'lowering', 'splash_zone', 'released', 'alongside', 'hooked', 'lift_off', 'hoisting',
+          'stowing')
 OFF_THE_WIRE = ('released', 'alongside')   # the craft free of the wire: a launch's end, a recovery's start
 Point = Tuple[float, float, float]
 Rgba = Tuple[float, float, float, float]

@@ -176,8 +176,10 @@ def _print_text(summary: dict, peaks, sea_name: str, wall_time_s: float) -> None
     if summary.get('recovery'):
         r = summary['recovery']
         print(f'  haul-in {fmt(r["lift_start_s"], "s")} after hook-on, lift-off {fmt(r["liftoff_s"], "s")} '
-              f'(first {fmt(r["first_liftoff_s"], "s")}), hoisting {fmt(r["hoist_start_s"], "s")}, stowed '
-              f'{fmt(r["stowed_s"], "s")}')
+              f'(first {fmt(r["first_liftoff_s"], "s")}), hoisting {fmt(r["hoist_start_s"], "s")}, '
+              + (f'luff-in {fmt(r["luff_in_start_s"], "s")} (tackle max {r["stowing_luff_tension_mbl6_ratio"]} x '
+                 'MBL/6), ' if summary['design'] == 'concept' else '')
+              + f'stowed {fmt(r["stowed_s"], "s")}')
         print(f'  re-contacts {r["recontact_count"]} (a_z up max {r["recontact_accel_z_up_max_g"]} g), '
               f'snap loads after lift-off {r["liftoff_snap_count"]}, tension max after lift-off '
               f'{r["liftoff_tension_mbl6_ratio"]} x MBL/6, hook vs craft while hooked '

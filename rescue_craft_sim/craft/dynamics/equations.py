@@ -367,7 +367,14 @@ def luff_unstretched_m(p, ctl, t):
     angle a rigid boom would have on the tip profile (MODEL.md §7, v4)."""
     if ctl[L.C_SWING_ACTIVE] < 0.5:
         return luff_unstretched_static_m(p, p[L.P_BETA0]), 0.0
-    s_tip, v_tip, _, _ = tip_profile(p, t - ctl[L.C_T_SWING])
+    if p[L.P_OPERATION] > 0.5 and not math.isnan(ctl[L.C_T_LUFF_IN]):
+        # a recovery's stowing (MODEL.md §13.1 step 5): the swing-out's profile reversed in
+        # time, from β_max (before its start) back to β0 (after its end)
+        _, _, _, duration = tip_profile(p, 0.0)
+        s_tip, v_tip, _, _ = tip_profile(p, duration - (t - ctl[L.C_T_LUFF_IN]))
+        v_tip = -v_tip
+    else:
+        s_tip, v_tip, _, _ = tip_profile(p, t - ctl[L.C_T_SWING])
     beta = p[L.P_BETA0] + s_tip / p[L.P_BOOM_LENGTH]
     h = 1e-5
     slope = (luff_unstretched_static_m(p, beta + h) - luff_unstretched_static_m(p, beta - h)) / (2.0 * h)
@@ -446,9 +453,13 @@ def luff_unstretched_cached(p, ctl, t, work, table):
             work[W_TIP_DURATION_SET] = 1.0
         if t - ctl[L.C_T_SWING] >= work[W_TIP_DURATION]:
             kind = 2.0              # at β_max: constant from here on
-    if work[W_LUFF_KIND] == kind and (kind < 2.5 or work[W_LUFF_KEY] == t):
+        if p[L.P_OPERATION] > 0.5 and t >= ctl[L.C_T_LUFF_IN]:   # (False while NaN)
+            # a recovery's luff-in, keyed by t; after it, at β0: constant
+            kind = 4.0 if t - ctl[L.C_T_LUFF_IN] < work[W_TIP_DURATION] else 5.0
+    keyed = kind == 3.0 or kind == 4.0
+    if work[W_LUFF_KIND] == kind and (not keyed or work[W_LUFF_KEY] == t):
         return work[W_LUFF_LENGTH], work[W_LUFF_RATE]
-    row = luff_from_table(table, ctl[L.C_T_SWING], t, p[L.P_DT]) if kind > 2.5 else -1
+    row = luff_from_table(table, ctl[L.C_T_SWING], t, p[L.P_DT]) if kind == 3.0 else -1
     if row >= 0:
         length, rate = table[row, 1], table[row, 2]
     else:

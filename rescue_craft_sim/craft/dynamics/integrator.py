@@ -27,6 +27,10 @@ PHASE_STOWED, PHASE_LOWERING, PHASE_SPLASH, PHASE_RELEASED = 0, 1, 2, 3
 # the recovery (MODEL.md §13): alongside (afloat, free of the wire), hooked afloat, the haul-in
 # to lift-off, hoisting clear of the waves; it ends stowed (PHASE_STOWED) at the davit head
 PHASE_ALONGSIDE, PHASE_HOOKED, PHASE_LIFT_OFF, PHASE_HOISTING = 4, 5, 6, 7
+# the concept's stowing (MODEL.md §13.1 step 5): from the winch's stop at the stowed wire length
+# until its boom, luffed in on the swing-out's tip profile reversed, is back at β0
+PHASE_STOWING = 8
+WINCH_AT_REST_M_S = 1e-3   # the fall winch counts as stopped below this speed
 
 
 @njit(cache=True, error_model='numpy')
@@ -142,8 +146,8 @@ def _recovery_update(t, x, ctl, p, diag, peaks):
             phase = PHASE_LIFT_OFF
             changed = True
     wet = diag[L.D_DRAFT] > 0.0
-    if phase == PHASE_LIFT_OFF or phase == PHASE_HOISTING or (phase == PHASE_STOWED
-                                                                and not math.isnan(ctl[L.C_T_LIFT])):
+    if phase == PHASE_LIFT_OFF or phase == PHASE_HOISTING or phase == PHASE_STOWING or (
+            phase == PHASE_STOWED and not math.isnan(ctl[L.C_T_LIFT])):
         lifted = not math.isnan(ctl[L.C_T_FIRST_LIFTOFF])
         if not lifted:
             # lifted off once the keel is dry AND the wire carries the weight (MODEL.md §13.1
@@ -190,10 +194,28 @@ def _recovery_update(t, x, ctl, p, diag, peaks):
                 decel = min(max(p[L.P_WINCH_ACCEL], 0.5 * speed * speed / max(to_go, 1e-3)), p[L.P_STOP_DECEL])
                 ctl[L.C_FALL_SPEED_CMD] = 0.0
                 ctl[L.C_FALL_ACCEL_LIMIT] = decel
-                ctl[L.C_T_STOWED] = t
-                ctl[L.C_PHASE] = PHASE_STOWED
-                phase = PHASE_STOWED
+                # the conventional davit's craft is secured at the nock: stowed; the concept's
+                # boom has still to luff in
+                phase = PHASE_STOWING if p[L.P_DESIGN_CONCEPT] > 0.5 else PHASE_STOWED
+                if phase == PHASE_STOWED:
+                    ctl[L.C_T_STOWED] = t
+                ctl[L.C_PHASE] = phase
                 changed = True
+    if phase == PHASE_STOWING:
+        # the launch's order reversed (MODEL.md §7): the swing-out ends, the boom settles,
+        # then the fall winch starts; here the winch stops, the craft settles on its short
+        # wire for the boom's settle time, then the boom luffs in on the tip profile reversed
+        if math.isnan(ctl[L.C_T_WINCH_STOPPED]) and abs(x[L.X_S_DOT]) < WINCH_AT_REST_M_S:
+            ctl[L.C_T_WINCH_STOPPED] = t
+        if math.isnan(ctl[L.C_T_LUFF_IN]) and t >= ctl[L.C_T_WINCH_STOPPED] + p[L.P_BOOM_SETTLE] - 1e-9:
+            ctl[L.C_T_LUFF_IN] = t
+            changed = True
+        _, _, _, duration = tip_profile(p, 0.0)
+        if t >= ctl[L.C_T_LUFF_IN] + duration - 1e-9:   # (False while NaN)
+            ctl[L.C_T_STOWED] = t
+            ctl[L.C_PHASE] = PHASE_STOWED
+            phase = PHASE_STOWED
+            changed = True
     ctl[L.C_WET_PREV] = 1.0 if wet else 0.0
     if wet and abs(diag[L.D_HEEL_FROM_SLOPE]) > p[L.P_CAPSIZE_HEEL_RAD]:
         ctl[L.C_STATUS] = CAPSIZED
@@ -357,13 +379,13 @@ def tension_control(t, x, ctl, p, diag):
 def judged_phase(phase):
     """The launch phase whose peaks a recovery phase fills (MODEL.md §13.2): afloat and free
     of the wire as after a release (record_peaks skips it: judged from hook-on); hooked afloat and the lift-off as the splash zone (its
-    vertical levels judge a re-contact); hoisting and stowed as the launch phase (hanging
-    beside the hull). A launch phase is its own."""
+    vertical levels judge a re-contact); hoisting, the concept's stowing and stowed as the
+    launch phase (hanging beside the hull). A launch phase is its own."""
     if phase == PHASE_ALONGSIDE:
         return PHASE_RELEASED
     if phase == PHASE_HOOKED or phase == PHASE_LIFT_OFF:
         return PHASE_SPLASH
-    if phase == PHASE_HOISTING:
+    if phase == PHASE_HOISTING or phase == PHASE_STOWING:
         return PHASE_LOWERING
     return phase
 
@@ -404,6 +426,8 @@ def record_peaks(ctl, p, diag, peaks):
     peaks[depth] = max(peaks[depth], diag[L.D_INDENTATION])
     peaks[L.K_HULL_CLEARANCE_MIN] = min(peaks[L.K_HULL_CLEARANCE_MIN], diag[L.D_HULL_CLEARANCE])
     peaks[L.K_LUFF_TENSION_MAX] = max(peaks[L.K_LUFF_TENSION_MAX], diag[L.D_LUFF_TENSION])
+    if int(ctl[L.C_PHASE]) == PHASE_STOWING:
+        peaks[L.K_STOWING_LUFF_TENSION_MAX] = max(peaks[L.K_STOWING_LUFF_TENSION_MAX], diag[L.D_LUFF_TENSION])
     peaks[L.K_PAINTER_TENSION_MAX] = max(peaks[L.K_PAINTER_TENSION_MAX], diag[L.D_PAINTER_TENSION])
     if diag[L.D_CT_SATURATED] > 0.5:
         peaks[L.K_CT_SATURATED_S] += p[L.P_DT]

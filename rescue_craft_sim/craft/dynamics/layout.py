@@ -45,6 +45,7 @@ CONTROL_NAMES = (
     't_hold', 't_resume', 'stride_anchor_t', 'stride_anchor_y', 'stride_anchor_zeta',
     'stride_anchor_zeta_t', 'stride_anchor_zeta_y',
     't_hook_on', 't_lift', 't_first_liftoff', 't_liftoff', 't_hoist', 't_stowed', 'wet_prev',
+    't_winch_stopped', 't_luff_in',
 )
 
 DIAG_NAMES = (
@@ -67,12 +68,12 @@ PEAK_NAMES = (
     'ct_saturated_s', 'release_keel_height', 'luff_tension_max', 'steps',
     'painter_tension_max',
     'recontact_count', 'liftoff_snap_count', 'liftoff_tension_max', 'hooked_rel_speed_max',
-    'recontact_accel_z_up_max',
+    'recontact_accel_z_up_max', 'stowing_luff_tension_max',
 )
 
 # the recovery (MODEL.md §13) adds its own phases and ends 'stowed' again (phase 0)
 PHASES = ('stowed', 'lowering', 'splash_zone', 'released', 'alongside', 'hooked', 'lift_off',
-          'hoisting')
+          'hoisting', 'stowing')
 STATUS_NAMES = ('running', 'released', 'capsized', 'diverged', 'no_water_contact', 'fender_limit',
                 'hook_above_davit', 'recovered', 'not_recovered')
 FAILURES = ('', 'state is not finite (NaN or inf)', 'wire angle beyond 90 deg',
@@ -250,8 +251,10 @@ C_T_LIFT = 38            # haul-in start
 C_T_FIRST_LIFTOFF = 39   # the first time the keel left the water after the haul-in started
 C_T_LIFTOFF = 40         # the latest such time: lift-off "for good" once the run has ended
 C_T_HOIST = 41
-C_T_STOWED = 42          # the winch brakes at the stowed wire length
+C_T_STOWED = 42          # stowed: the winch brakes at the stowed wire length (the concept: its boom is luffed in)
 C_WET_PREV = 43
+C_T_WINCH_STOPPED = 44   # the concept: the fall winch at rest at the stowed wire length
+C_T_LUFF_IN = 45         # the concept: its boom starts to luff in (the tip profile reversed)
 
 # diagnostics (DIAG_NAMES, unit suffix dropped)
 D_NOCK_Y = 0
@@ -322,6 +325,7 @@ K_LIFTOFF_SNAP_COUNT = 23       # slack-to-taut after the first lift-off
 K_LIFTOFF_TENSION_MAX = 24      # peak fall-wire tension from the first lift-off on
 K_HOOKED_REL_SPEED_MAX = 25     # peak |u̇| while hooked afloat: hook vs lifting point
 K_RECONTACT_ACCEL_Z_UP_MAX = 26  # peak upward acceleration (g) while the keel is wet after lift-off
+K_STOWING_LUFF_TENSION_MAX = 27  # the concept's luffing-tackle peak while its boom luffs in (stowing)
 
 N_PARAMS = len(PARAM_NAMES)
 N_STATE = len(STATE_NAMES)

@@ -117,7 +117,7 @@ DIRECTION_SCENARIOS = (
 RECOVERY_SCENARIOS = (
     ('3', 'conventional', 115.0, 'recovery', 300),           # stowed at 105.3 s, the run ends 110.3 s
     ('3', 'conventional', 132.0, 'launch_recovery', 310),    # hooked on 54.56 s, stowed 123.91 s, ends 128.91 s
-    ('3', 'concept', 143.0, 'launch_recovery', 311),         # hooked on 69.38 s, luff-in 92.9 s, stowed 134.50 s, ends 139.50 s
+    ('3', 'concept', 143.0, 'launch_recovery', 311),         # hooked on 69.38 s, stowed 134.50 s, ends 139.50 s
 )
 
 

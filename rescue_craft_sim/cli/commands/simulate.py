@@ -37,7 +37,8 @@ NUMERICS = 'rescue_craft_sim.craft.parameters:NumericsParameters'   # --dt and -
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.epilog = EPILOG
     parser.add_argument('--design', choices=DESIGNS, default='conventional')
-    add_operation_argument(parser, 'alongside, hook-on at recovery.hook_on_s, lift-off, hoisting, stowed',
+    add_operation_argument(parser, 'alongside, hook-on at recovery.hook_on_s, lift-off, hoisting, (the concept) '
+                                   "the boom's luff-in, stowed",
                            also='the launch, then the same craft recovered in the same sea, hooked on where '
                                 'the launch ended (judged: the recovery; the launch under launch_run)')
     add_sea_arguments(parser)

@@ -10,8 +10,9 @@ slack/snap, release, the final peaks) to ``launch/events``, both latched.
 ``launch/start_recovery`` (std_srvs/Trigger) starts a recovery instead (MODEL.md §13): the
 craft alongside from the newest stamp, hooked on ``recovery.alongside_s`` later, its phases
 (alongside, hooked, lift_off, hoisting, the concept's stowing, stowed) and events (hook-on,
-haul-in, lift-off, hoisting, the concept's luff-in, stowed, hull contact, snap after lift-off, re-contact, finished with the peaks and
-the recovery's outcome) on the same topics; refused while a launch or recovery runs.
+haul-in, lift-off, hoisting, the concept's luff-in, stowed, hull contact, snap after lift-off,
+re-contact, finished with the peaks and the recovery's outcome) on the same topics; refused
+while a launch or recovery runs.
 ``launch/start_launch_recovery``: a launch whose released craft holds station alongside, then
 its recovery hooked on where the launch ended (``hand_over`` on ``launch/events``), as
 ``simulate --operation launch-recovery`` runs it offline.

@@ -5,7 +5,8 @@ docs/recovery.md).
 Per seed (wave phase): the lowest lift speed above which no run re-contacts (a 0.05 grid of the
 relative velocity's amplitude a ω from 0.3 to 1.5, then bisected), the lift-off phase θ0 of the run
 at that speed, and the analytic threshold recontact_speed_ratio(θ0, head start / a) without and with
-the keel's head start (its height at lift-off plus the wire's stretch beyond the weight).
+the keel's head start (its height at lift-off plus the wire's stretch beyond the weight), and with
+the craft's pendulum swing from its wire angle at lift-off (the last column's ratio is against that).
 
     PYTHONPATH=$PWD .venv/bin/python scripts/recovery_recontact_threshold.py [--design concept] [--seeds 1 2 3]
 """
@@ -20,8 +21,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 import numpy as np  # noqa: E402
 
 from rescue_craft_sim.craft.parameters import load_launch_config  # noqa: E402
-from rescue_craft_sim.craft.recovery import (recontact_speed_ratio, regular_wave_liftoff,  # noqa: E402
-                                             relative_motion_sigmas)
+from rescue_craft_sim.craft.recovery import (liftoff_swing, recontact_speed_ratio,  # noqa: E402
+                                             regular_wave_liftoff, relative_motion_sigmas)
 from rescue_craft_sim.craft.simulation import simulate_recovery  # noqa: E402
 from rescue_craft_sim.sea.sea_states import SeaState  # noqa: E402
 
@@ -44,7 +45,8 @@ def main() -> int:
         return simulate_recovery(replace(config, recovery=lift), sea, seed, output_rate_hz=rate_hz)
 
     print(f'{args.design}, regular wave H {args.hs} m T {args.tp} s: a omega = {amplitude_v:.3f} m/s')
-    print('seed  threshold/(a omega)  lift-off phase (deg)  rigid line  with head start  sim/analytic')
+    print('seed  threshold/(a omega)  lift-off phase (deg)  rigid line  with head start  wire angle (deg)'
+          '  with swing  sim/analytic')
     for seed in args.seeds:
         wet = [f for f in np.round(np.arange(0.30, 1.51, 0.05), 2) if run(seed, float(f)).recovery.recontact_count]
         if not wet:
@@ -62,8 +64,11 @@ def main() -> int:
                                                           result.recovery.first_liftoff_s)
         rigid = recontact_speed_ratio(phase)
         started = recontact_speed_ratio(phase, head_m / amplitude_m)
+        swing = liftoff_swing(config, result.series, result.recovery.first_liftoff_s)
+        swung = recontact_speed_ratio(phase, head_m / amplitude_m, swing, amplitude_m, omega)
         wrapped = math.degrees((phase + math.pi) % (2.0 * math.pi) - math.pi)
-        print(f'{seed:4d}  {above:19.3f}  {wrapped:20.0f}  {rigid:10.3f}  {started:15.3f}  {above / started:12.3f}')
+        print(f'{seed:4d}  {above:19.3f}  {wrapped:20.0f}  {rigid:10.3f}  {started:15.3f}  '
+              f'{math.degrees(swing.angle_rad):16.1f}  {swung:10.3f}  {above / swung:12.3f}')
     return 0
 
 

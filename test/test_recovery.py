@@ -19,7 +19,8 @@ import pytest
 
 from rescue_craft_sim import cli
 from rescue_craft_sim.craft.parameters import load_launch_config
-from rescue_craft_sim.craft.recovery import recontact_speed_ratio, regular_wave_liftoff, relative_motion_sigmas
+from rescue_craft_sim.craft.recovery import (LiftOffSwing, liftoff_swing, recontact_speed_ratio, regular_wave_liftoff,
+                                             relative_motion_sigmas)
 from rescue_craft_sim.craft.simulation import simulate_launch, simulate_launch_recovery, simulate_recovery
 from rescue_craft_sim.decision.levels import Level
 from rescue_craft_sim.decision.limits import judge_launch_summary, load_limit_policy
@@ -265,8 +266,8 @@ def _regular_recovery(config, sea, seed, lift_speed_m_s, series=False):
     return simulate_recovery(run, sea, seed, output_rate_hz=100.0 if series else None)
 
 
-@pytest.mark.parametrize('seed', [3, 7])
-def test_recontact_threshold_is_where_the_keel_outruns_the_water(seed):
+@pytest.mark.parametrize('design,seed', [('conventional', 3), ('conventional', 7), ('concept', 3), ('concept', 6)])
+def test_recontact_threshold_is_where_the_keel_outruns_the_water(design, seed):
     """MODEL.md §13.4: re-contact disappears as the lifting speed rises, in a regular wave, and
     the threshold is the speed at which the hook outruns the water (docs/recovery.md derives
     it). The water below the keel rises again after lift-off not at its peak velocity a ω
@@ -274,9 +275,15 @@ def test_recontact_threshold_is_where_the_keel_outruns_the_water(seed):
     steepest chord of the surface ahead of the lift-off point: a ω × recontact_speed_ratio
     of the lift-off phase, with the keel's head start above the surface (its height at
     lift-off plus the wire's stretch beyond the weight, (T0 − W)/K, that the craft rises by
-    as it settles on the wire). The simulated threshold (bisected on the lift speed) lies
-    within 10 % of that; at and above a ω (the worst phase's threshold) no run re-contacts."""
-    config = load_launch_config('conventional')
+    as it settles on the wire) and the craft's pendulum swing from its wire angle at lift-off
+    (it sinks towards the plumb line below the point it hangs from by ℓ (cos φ − cos φ0)).
+    The simulated threshold (bisected on the lift speed) lies within 10 % of that, for both
+    designs. The conventional craft is lifted within 3° of plumb: at and above a ω (the worst
+    phase's threshold without a swing) none of its runs re-contacts. The concept's, lifted at
+    up to 24° from below its boom tip (it swings 2-5 m about it while hooked afloat on its
+    short wire), sinks 0.4-0.9 m within a second or two of lift-off: at seed 3 it re-contacts
+    above a ω, as the swing's threshold says (1.14 a ω)."""
+    config = load_launch_config(design)
     tp_s = 7.0
     sea = SeaState(hs_m=2.0, tp_s=tp_s, spectrum='regular')
     omega = 2.0 * math.pi / tp_s
@@ -291,7 +298,8 @@ def test_recontact_threshold_is_where_the_keel_outruns_the_water(seed):
     grid = np.round(np.arange(0.30, 1.51, 0.05), 2)
     wet = [float(f) for f in grid if recontacts(float(f)) > 0]
     assert wet, 'no re-contact even at the slowest lift: the sweep says nothing'
-    assert max(wet) < 1.0      # the hook outruns the water's peak velocity: none from there up
+    if design == 'conventional':
+        assert max(wet) < 1.0      # the hook outruns the water's peak velocity: none from there up
     low, high = max(wet), max(wet) + 0.05
     for _ in range(4):
         middle = 0.5 * (low + high)
@@ -300,10 +308,29 @@ def test_recontact_threshold_is_where_the_keel_outruns_the_water(seed):
     s, rec = result.series, result.recovery
     assert s is not None and rec is not None and rec.recontact_count == 0
     phase, head_start_m, amplitude_m = regular_wave_liftoff(config, s, omega, rec.first_liftoff_s)
-    assert amplitude_m == pytest.approx(amplitude_v / omega, rel=0.02)
-    predicted = recontact_speed_ratio(phase, head_start_m / amplitude_m)
-    assert 0.0 < predicted < 1.0
+    # the fit samples the water at the craft's own y, which the concept's swings 2-5 m about its
+    # tip while hooked (k Δy up to 0.4 rad): its amplitude is the transfer's within 6 %, not 2 %
+    assert amplitude_m == pytest.approx(amplitude_v / omega, rel=0.02 if design == 'conventional' else 0.06)
+    swing = liftoff_swing(config, s, rec.first_liftoff_s)
+    assert abs(math.degrees(swing.angle_rad)) < (3.0 if design == 'conventional' else 25.0)
+    predicted = recontact_speed_ratio(phase, head_start_m / amplitude_m, swing, amplitude_m, omega)
+    assert 0.0 < predicted < 1.5
     assert high == pytest.approx(predicted, rel=0.10), (low, high, predicted)
+
+
+def test_a_craft_lifted_at_an_angle_sinks_as_it_swings_to_plumb():
+    """The swing term of the re-contact threshold: a pendulum released at rest at φ0 sinks by
+    ℓ (1 − cos φ0) at a quarter of its period and is back at its start height at half of it;
+    lifted plumb it does not sink; lifted at an angle from the mean level rising (θ0 = 0,
+    where a plumb lift needs exactly a ω) it needs more than a ω."""
+    swing = LiftOffSwing(length_m=10.0, angle_rad=math.radians(20.0), rate_rad_s=0.0)
+    quarter = 0.5 * math.pi * math.sqrt(10.0 / 9.81)
+    drop = swing.drop_m(np.array([quarter, 2.0 * quarter]))
+    assert drop[0] == pytest.approx(10.0 * (1.0 - math.cos(math.radians(20.0))), rel=1e-9)
+    assert drop[1] == pytest.approx(0.0, abs=1e-9)
+    plumb = LiftOffSwing(length_m=10.0, angle_rad=0.0, rate_rad_s=0.0)
+    assert recontact_speed_ratio(0.0, 0.0, plumb, 1.0, 0.9) == pytest.approx(recontact_speed_ratio(0.0), abs=1e-12)
+    assert recontact_speed_ratio(0.0, 0.0, swing, 1.0, 0.9) > 1.0 + 1e-3
 
 
 def _hoisting_on_a_still_winch(payout_m: float) -> StillRun:

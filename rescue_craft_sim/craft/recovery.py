@@ -195,7 +195,27 @@ def recovery_outcome(config: LaunchConfig, sea: SeaState, p: np.ndarray, ctl: np
     )
 
 
-def recontact_speed_ratio(lift_off_phase_rad: float, head_start: float = 0.0) -> float:
+@dataclass(frozen=True)
+class LiftOffSwing:
+    """The craft's pendulum swing below the point it hangs from, at lift-off: the wire's angle
+    to the vertical and its rate, and the pendulum's length (wire plus hook to CoG)."""
+
+    length_m: float
+    angle_rad: float
+    rate_rad_s: float
+
+    def drop_m(self, tau_s: np.ndarray) -> np.ndarray:
+        """How far the craft has sunk relative to its hook line ``tau_s`` after lift-off as
+        it swings: ``ℓ (cos φ(τ) − cos φ0)``, φ(τ) the free pendulum's
+        ``φ0 cos Ωτ + (φ̇0/Ω) sin Ωτ``, Ω = √(g/ℓ) (g = 9.81 m/s²; the haul-in's shortening
+        of ℓ over the second or two that matter is left out)."""
+        big_omega = math.sqrt(9.81 / self.length_m)
+        phi = self.angle_rad * np.cos(big_omega * tau_s) + self.rate_rad_s / big_omega * np.sin(big_omega * tau_s)
+        return self.length_m * (np.cos(phi) - math.cos(self.angle_rad))
+
+
+def recontact_speed_ratio(lift_off_phase_rad: float, head_start: float = 0.0, swing: Optional[LiftOffSwing] = None,
+                          amplitude_m: float = 1.0, omega_rad_s: float = 1.0) -> float:
     """The lowest lifting speed, as a fraction of the relative velocity's amplitude ``a ω``,
     at which a keel lifted off a regular wave is never reached again (docs/recovery.md).
 
@@ -207,10 +227,18 @@ def recontact_speed_ratio(lift_off_phase_rad: float, head_start: float = 0.0) ->
     (a later crest is the same height with a longer run). 0 at the crest, 0.725 at the
     trough, 1 (the hook outruns the water's peak velocity) at the mean level rising: the
     worst phase.
+
+    A craft lifted at an angle to the vertical below its suspension point (``swing``; its
+    ``amplitude_m`` a and ``omega_rad_s`` ω then scale it) swings down towards the plumb line
+    and so sinks relative to the hook line by :meth:`LiftOffSwing.drop_m`: the chord's
+    numerator gains ``drop / a``, and the threshold can exceed 1.
     """
-    theta = lift_off_phase_rad + np.linspace(1e-6, 2.0 * math.pi, 20001)
-    chords = (np.sin(theta) - math.sin(lift_off_phase_rad) - head_start) / (theta - lift_off_phase_rad)
-    return max(float(np.max(chords)), 0.0)
+    x = np.linspace(1e-6, 2.0 * math.pi, 20001)
+    theta = lift_off_phase_rad + x
+    rise = np.sin(theta) - math.sin(lift_off_phase_rad) - head_start
+    if swing is not None:
+        rise = rise + swing.drop_m(x / omega_rad_s) / amplitude_m
+    return max(float(np.max(rise / x)), 0.0)
 
 
 def recovery_ensemble_summary(outcomes: Sequence[Optional[RecoveryOutcome]]) -> Dict[str, Any]:
@@ -253,6 +281,18 @@ def recovery_summary_sentence(summary: Dict[str, Any]) -> str:
             f'hook and water: {verdict}; simulated: re-contact in {summary["runs_with_recontact"]} of {n} runs '
             f'(up to {summary["recontact_count_max"]}), snap after lift-off in '
             f'{summary["runs_with_liftoff_snap"]} of {n}, lifted off in {lifted} of {n}{when}')
+
+
+def liftoff_swing(config: LaunchConfig, series: Dict[str, np.ndarray], first_liftoff_s: float) -> LiftOffSwing:
+    """The craft's swing at lift-off (``first_liftoff_s`` from hook-on) from a recovery's time
+    series: the wire's angle to the vertical, its rate (central difference), and the
+    pendulum's length, the wire's plus hook to CoG."""
+    t = series['time_s']
+    i = int(np.argmin(np.abs(t - (config.recovery.hook_on_s + first_liftoff_s))))
+    angle = series['wire_angle_rad']
+    j, k = max(i - 1, 0), min(i + 1, t.size - 1)
+    return LiftOffSwing(length_m=float(series['wire_length_m'][i]) + config.wire.hook_to_cog_m,
+                        angle_rad=float(angle[i]), rate_rad_s=float((angle[k] - angle[j]) / (t[k] - t[j])))
 
 
 def regular_wave_liftoff(config: LaunchConfig, series: Dict[str, np.ndarray], omega_rad_s: float,

@@ -323,12 +323,13 @@ def test_a_craft_lifted_at_an_angle_sinks_as_it_swings_to_plumb():
     ℓ (1 − cos φ0) at a quarter of its period and is back at its start height at half of it;
     lifted plumb it does not sink; lifted at an angle from the mean level rising (θ0 = 0,
     where a plumb lift needs exactly a ω) it needs more than a ω."""
-    swing = LiftOffSwing(length_m=10.0, angle_rad=math.radians(20.0), rate_rad_s=0.0)
-    quarter = 0.5 * math.pi * math.sqrt(10.0 / 9.81)
+    g = load_launch_config('conventional').environment.gravity_m_s2
+    swing = LiftOffSwing(length_m=10.0, angle_rad=math.radians(20.0), rate_rad_s=0.0, gravity_m_s2=g)
+    quarter = 0.5 * math.pi * math.sqrt(10.0 / g)
     drop = swing.drop_m(np.array([quarter, 2.0 * quarter]))
     assert drop[0] == pytest.approx(10.0 * (1.0 - math.cos(math.radians(20.0))), rel=1e-9)
     assert drop[1] == pytest.approx(0.0, abs=1e-9)
-    plumb = LiftOffSwing(length_m=10.0, angle_rad=0.0, rate_rad_s=0.0)
+    plumb = LiftOffSwing(length_m=10.0, angle_rad=0.0, rate_rad_s=0.0, gravity_m_s2=g)
     assert recontact_speed_ratio(0.0, 0.0, plumb, 1.0, 0.9) == pytest.approx(recontact_speed_ratio(0.0), abs=1e-12)
     assert recontact_speed_ratio(0.0, 0.0, swing, 1.0, 0.9) > 1.0 + 1e-3
 

@@ -203,13 +203,14 @@ class LiftOffSwing:
     length_m: float
     angle_rad: float
     rate_rad_s: float
+    gravity_m_s2: float
 
     def drop_m(self, tau_s: np.ndarray) -> np.ndarray:
         """How far the craft has sunk relative to its hook line ``tau_s`` after lift-off as
         it swings: ``ℓ (cos φ(τ) − cos φ0)``, φ(τ) the free pendulum's
-        ``φ0 cos Ωτ + (φ̇0/Ω) sin Ωτ``, Ω = √(g/ℓ) (g = 9.81 m/s²; the haul-in's shortening
-        of ℓ over the second or two that matter is left out)."""
-        big_omega = math.sqrt(9.81 / self.length_m)
+        ``φ0 cos Ωτ + (φ̇0/Ω) sin Ωτ``, Ω = √(g/ℓ) (the haul-in's shortening of ℓ over the
+        second or two that matter is left out)."""
+        big_omega = math.sqrt(self.gravity_m_s2 / self.length_m)
         phi = self.angle_rad * np.cos(big_omega * tau_s) + self.rate_rad_s / big_omega * np.sin(big_omega * tau_s)
         return self.length_m * (np.cos(phi) - math.cos(self.angle_rad))
 
@@ -292,7 +293,8 @@ def liftoff_swing(config: LaunchConfig, series: Dict[str, np.ndarray], first_lif
     angle = series['wire_angle_rad']
     j, k = max(i - 1, 0), min(i + 1, t.size - 1)
     return LiftOffSwing(length_m=float(series['wire_length_m'][i]) + config.wire.hook_to_cog_m,
-                        angle_rad=float(angle[i]), rate_rad_s=float((angle[k] - angle[j]) / (t[k] - t[j])))
+                        angle_rad=float(angle[i]), rate_rad_s=float((angle[k] - angle[j]) / (t[k] - t[j])),
+                        gravity_m_s2=config.environment.gravity_m_s2)
 
 
 def regular_wave_liftoff(config: LaunchConfig, series: Dict[str, np.ndarray], omega_rad_s: float,

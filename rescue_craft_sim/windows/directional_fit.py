@@ -34,6 +34,7 @@ and the window search takes that system from statistics.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, cast
 
@@ -206,14 +207,84 @@ def fit_polar_scans(scans: Sequence[PolarScan], radar: RadarSettings, systems: S
     residual = z - design @ solution
     sigma2 = float(residual @ residual) / max(z.size - normal.shape[0], 1)
     factor = scale[:, None] * eigvec * (math.sqrt(sigma2) * np.sqrt(eigval) / (eigval + lam))
-    solution = solution * scale
-    m = omega.size
-    c_abs = (solution[:m] + 1j * solution[m:]) * np.exp(-1j * omega * t_fit)   # refer to t = 0
+    estimator = FitEstimator(design, scale, eigvec, 1.0 / (eigval + lam), t + t_fit, r, azimuth, omega, t_fit,
+                             radar.noise_fraction)
+    c_abs = estimator.complex_amplitude(solution * scale)
     fitted = WaveField(omega, k, np.abs(c_abs), np.mod(np.angle(c_abs), 2.0 * math.pi), step, direction)
     history = t_fit - min(s.stamp_s for s in used)
     return WaveForecast(fitted, t_fit, radar.r_min_m, r_max, history, settings.zone_variance_fraction, False,
                         factor, math.sqrt(float(np.mean(residual**2))), len(used), (low, high),
-                        direction_bins_deg=bins, **common)
+                        direction_bins_deg=bins, member_error=estimator, **common)
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class FitEstimator:
+    """The directional fit as the linear map it is, kept to draw its error (MODEL.md §12.6).
+
+    The fit puts a spread sea onto 10° direction bins: over the radar's aperture a wave
+    δθ off its bin has a phase error ``k r sin(α - θ) δθ`` (radians at k ~ 0.1 rad/m, r ~ 1 km),
+    which the least-squares covariance (the misfit of a model that could hold the sea) does
+    not contain. The fit is linear in the data, ``x̂ = E z``, so its error ``x - E(z(x) + n)``
+    for a sea ``x`` drawn from the sea state the radar is told (the spectrum, the spreading,
+    random phases: ``realise_waves``, the model of the truth itself) and the radar's noise
+    ``n`` has the distribution of the forecast's own error over such seas: conditional
+    simulation by the estimator's residual (Journel and Huijbregts 1978, *Mining
+    Geostatistics*, §V.A; a linear estimator's error is independent of the truth's
+    realisation only in distribution, so the draws are right on average over seas, not
+    conditioned on this one's data). It holds everything the fit cannot know: the
+    direction-bin error, the frequency grid, the band's tails, the systems outside the
+    sector, the noise and the prior's shrinkage, with no parameter of its own.
+
+    ``design`` (cells x 2M, in prior-std units), ``scale``, ``eigvec`` and ``inverse``
+    (1 / (Λ + λ)) are the fit's; ``t_s`` (absolute), ``range_m``, ``azimuth_deg`` its cells.
+    """
+
+    design: np.ndarray
+    scale: np.ndarray
+    eigvec: np.ndarray
+    inverse: np.ndarray
+    t_s: np.ndarray
+    range_m: np.ndarray
+    azimuth_deg: np.ndarray
+    omega_rad_s: np.ndarray
+    fit_time_s: float
+    noise_fraction: float
+
+    @functools.cached_property
+    def cell_terms(self) -> np.ndarray:
+        """Per cell (t - t_fit, r cos α, r sin α, 1): its phase is this times (ω, k cos θ, k sin θ, ε')."""
+        ca, sa = cos_sin_deg(self.azimuth_deg)
+        return np.stack([self.t_s - self.fit_time_s, self.range_m * ca, self.range_m * sa,
+                         np.ones(self.t_s.size)], axis=1)
+
+    def solve(self, z: np.ndarray) -> np.ndarray:
+        """The fit's (A, B) of the cell values ``z`` (its frame, t - t_fit), m."""
+        return self.scale * (self.eigvec @ ((self.eigvec.T @ (self.design.T @ z)) * self.inverse))
+
+    def complex_amplitude(self, solution: np.ndarray) -> np.ndarray:
+        """The complex amplitudes of the fit's (A, B) ``solution``, referred to t = 0."""
+        m = self.omega_rad_s.size
+        return cast(np.ndarray, (solution[:m] + 1j * solution[m:]) * np.exp(-1j * self.omega_rad_s * self.fit_time_s))
+
+    def cells_of(self, sea: WaveField, rng: np.random.Generator) -> np.ndarray:
+        """What the radar's fit cells see of ``sea``: its elevation there and the radar's noise
+        (``noise_fraction`` of the sea's std, as ``WaveRadar``), m."""
+        directions = sea.direction_deg if sea.direction_deg is not None else np.full(sea.omega_rad_s.size, 90.0)
+        ct, st = cos_sin_deg(directions)
+        # ω (t - t_fit) + [ε + ω t_fit] + k r cos(α - θ) as one product (small phases: float32 cos)
+        rows = np.stack([sea.omega_rad_s, sea.wavenumber_rad_m * ct, sea.wavenumber_rad_m * st,
+                         np.mod(sea.phase_rad + sea.omega_rad_s * self.fit_time_s, 2.0 * math.pi)])
+        phase = self.cell_terms @ rows
+        clean = (np.cos(phase.astype(np.float32)) @ sea.amplitude_m.astype(np.float32)).astype(float)
+        noise = self.noise_fraction * math.sqrt(0.5 * float(np.sum(sea.amplitude_m**2)))
+        return cast(np.ndarray, clean + rng.normal(0.0, noise, clean.size)) if noise > 0.0 else clean
+
+    def member_field(self, fitted: WaveField, sea: WaveField, rng: np.random.Generator) -> WaveField:
+        """The fitted components minus the fit of ``sea`` as the radar would see it: added to
+        ``sea`` itself (its every component, by the caller) this is one draw of the truth given
+        the fit, ``x̂ + (x - E(z(x) + n))`` (class doc)."""
+        c = fitted.complex_amplitude - self.complex_amplitude(self.solve(self.cells_of(sea, rng)))
+        return dataclasses.replace(fitted, amplitude_m=np.abs(c), phase_rad=np.mod(np.angle(c), 2.0 * math.pi))
 
 
 def polar_forecast(scans: Sequence[PolarScan], radar: RadarSettings, sea: SeaState,

@@ -169,10 +169,17 @@ class RadarForecast:
                 int(seed), spawn_key=(WINDOW_STREAM_KEY,))))
             mask = self.forecast.known_mask(from_s - self.forecast.fit_time_s,
                                             to_s - self.forecast.fit_time_s)
-            perturbed = select_components(self.forecast.perturbed(rng), mask)
+            error = self.forecast.member_error
             if self.forecast.perfect:
-                field_abs = perturbed
+                field_abs = select_components(self.forecast.perturbed(rng), mask)
+            elif error is not None:
+                # the directional fit: a random sea, and the fit corrected by its fit of that sea
+                # (directional_fit.FitEstimator): the sea's every component, the fit's known ones
+                statistical = realise_waves(self.sea, int(seed), self.wave_settings)
+                corrected = select_components(error.member_field(self.forecast.field, statistical, rng), mask)
+                field_abs = combine_fields([corrected, statistical])
             else:
+                perturbed = select_components(self.forecast.perturbed(rng), mask)
                 statistical = realise_waves(self.sea, int(seed), self.wave_settings)
                 outside = (statistical.omega_rad_s < low) | (statistical.omega_rad_s > high)
                 if self.forecast.sector_deg is not None:   # a polar fit: by direction too (MODEL.md §12.6)

@@ -36,7 +36,7 @@ import math
 import dataclasses
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Dict, Optional, Sequence, Tuple, TypedDict, cast
+from typing import Any, Dict, Optional, Protocol, Sequence, Tuple, TypedDict, cast
 
 import numpy as np
 
@@ -175,6 +175,15 @@ def variance_band(omega_rad_s: np.ndarray, variance: np.ndarray, fraction: float
     return float(low), float(high)
 
 
+class MemberError(Protocol):
+    """A fit's own model of its error (the directional fit's, windows/directional_fit.py):
+    ``member_field(fitted, sea, rng)`` is the fitted components corrected by the fit of the
+    random ``sea`` as the radar would see it; the member is that plus ``sea`` itself."""
+
+    def member_field(self, fitted: WaveField, sea: WaveField, rng: np.random.Generator) -> WaveField:
+        ...
+
+
 @dataclass(frozen=True)
 class WaveForecast:
     """Fitted components and what they are good for.
@@ -190,6 +199,8 @@ class WaveForecast:
     ``sector_deg`` (the scanned sector's centre and half width, deg) and ``unpredictable``
     (one reason per wave system whose directions lie outside the sector: the window search
     takes that system from statistics). ``fit`` names the fit: 'long-crested' or 'directional'.
+    ``member_error``: the directional fit's model of its own error, drawn by the window's
+    ensemble members in place of the covariance (:class:`MemberError`).
     """
 
     field: WaveField
@@ -208,6 +219,7 @@ class WaveForecast:
     unpredictable: Tuple[str, ...] = ()
     fit: str = 'long-crested'
     direction_step_deg: float = 0.0
+    member_error: Optional['MemberError'] = dataclasses.field(default=None, repr=False, compare=False)
 
     @classmethod
     def perfect_from(cls, waves: WaveField, fit_time_s: float) -> 'WaveForecast':

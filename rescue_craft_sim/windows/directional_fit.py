@@ -259,7 +259,7 @@ class FitEstimator:
 
     def solve(self, z: np.ndarray) -> np.ndarray:
         """The fit's (A, B) of the cell values ``z`` (its frame, t - t_fit), m."""
-        return self.scale * (self.eigvec @ ((self.eigvec.T @ (self.design.T @ z)) * self.inverse))
+        return cast(np.ndarray, self.scale * (self.eigvec @ ((self.eigvec.T @ (self.design.T @ z)) * self.inverse)))
 
     def complex_amplitude(self, solution: np.ndarray) -> np.ndarray:
         """The complex amplitudes of the fit's (A, B) ``solution``, referred to t = 0."""

@@ -227,11 +227,12 @@ class FitEstimator:
     not contain. The fit is linear in the data, ``x̂ = E z``, so its error ``x - E(z(x) + n)``
     for a sea ``x`` drawn from the sea state the radar is told (the spectrum, the spreading,
     random phases: ``realise_waves``, the model of the truth itself) and the radar's noise
-    ``n`` has the distribution of the forecast's own error over such seas: conditional
-    simulation by the estimator's residual (Journel and Huijbregts 1978, *Mining
-    Geostatistics*, §V.A; a linear estimator's error is independent of the truth's
-    realisation only in distribution, so the draws are right on average over seas, not
-    conditioned on this one's data). It holds everything the fit cannot know: the
+    ``n`` has the distribution of the forecast's own error over such seas: conditioning by
+    the estimator's residual, as in geostatistics' conditional simulation (Journel and
+    Huijbregts 1978, *Mining Geostatistics*). The draws have that error's spread over seas;
+    given this sea's data they would be exact only if the fit were the Bayes estimator of the
+    drawn sea (it is not: its prior is binned), so they are right on average, not conditioned
+    on this sea. It holds everything the fit cannot know: the
     direction-bin error, the frequency grid, the band's tails, the systems outside the
     sector, the noise and the prior's shrinkage, with no parameter of its own.
 

@@ -8,7 +8,8 @@ Search, for the sea seen at ``now_s``:
    the motion-only source one random realisation stands for the unknown splash zone).
 3. An **ensemble** (``ensemble_runs``, >= 25 for a GO under the §8 policy) for "now" and
    the ``ensemble_candidates`` best nominal candidates: each member draws the fit error
-   (radar: the least-squares covariance; motion: the held-out error of the AR forecast)
+   (radar: the line fit's least-squares covariance, the directional fit's fit of a random sea,
+   directional_fit.FitEstimator; motion: the held-out error of the AR forecast)
    and random phases (the sea-state spectrum) for everything outside the predictable
    zone, and its own wind gusts, all from a seed of its own per candidate
    (:func:`member_seeds`). The §8 policy judges each ensemble.

@@ -1,4 +1,5 @@
-"""The recovery run (MODEL.md §13): hook-on, lift-off and hoisting, on the launch's kernel.
+"""The recovery run (MODEL.md §13): hook-on, lift-off, hoisting and (the concept) stowing, on
+the launch's kernel.
 
 The recovery is the same equations, forces and integrator as the launch
 (craft/dynamics/); only the sequence differs (integrator._recovery_update). This module
@@ -29,7 +30,7 @@ from typing import TYPE_CHECKING, Any, Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from rescue_craft_sim.craft.dynamics import layout as L
-from rescue_craft_sim.craft.dynamics.statics import static_floating_draft_m
+from rescue_craft_sim.craft.dynamics.statics import static_floating_draft_m, tackle_mbl_n
 from rescue_craft_sim.craft.parameters import HOOK_ON_MODES
 from rescue_craft_sim.craft.timed_entry import (SIGMA_GRID_POINTS, keel_relative_transfer, suspension_body_point_m)
 from rescue_craft_sim.sea.sea_states import SeaState
@@ -116,7 +117,7 @@ def recovery_initial_state(config: LaunchConfig, p: np.ndarray, run_start_s: flo
     for name in ('t_contact', 't_release', 't_boom_reached', 't_craft_winch', 't_brake', 't_swing',
                  'painter_length0', 'ct_t0', 'hold_payout', 'hold_resume', 't_hold', 't_resume',
                  'stride_anchor_t', 't_hook_on', 't_lift', 't_first_liftoff', 't_liftoff', 't_hoist',
-                 't_stowed'):
+                 't_stowed', 't_winch_stopped', 't_luff_in'):
         ctl[L.CONTROL_NAMES.index(name)] = math.nan
     ctl[L.C_PHASE] = 4.0            # integrator.PHASE_ALONGSIDE
     ctl[L.C_RELEASED] = 1.0          # free of the wire until hook-on
@@ -146,13 +147,16 @@ class RecoveryOutcome:
     first_liftoff_s: float
     liftoff_s: float                       # the keel left the water for good
     hoist_start_s: float
-    stowed_s: float
+    luff_in_start_s: float                 # the concept's boom starts to luff in (conventional: never)
+    stowed_s: float                        # the winch at the stowed wire length; the concept: boom luffed in
     recontact_count: int                   # keel wet again after the first lift-off
     recontact_accel_z_up_max_g: float      # judged with the splash-zone vertical levels
     liftoff_snap_count: int                # slack-to-taut after the first lift-off
     liftoff_tension_max_n: float
     liftoff_tension_mbl6_ratio: float      # against MBL/6
     hooked_relative_speed_max_m_s: float   # hook vs lifting point while hooked afloat (reported, not judged)
+    stowing_luff_tension_max_n: float      # the concept's luffing tackle while its boom luffs in (0: none)
+    stowing_luff_tension_mbl6_ratio: float  # against the tackle's MBL/6 (judged over the whole run)
     hoist_clearance_m: float
     relative_motion_sigma_m: float
     significant_relative_velocity_m_s: float   # DNV cross-check: 2 σ_v
@@ -174,21 +178,45 @@ def recovery_outcome(config: LaunchConfig, sea: SeaState, p: np.ndarray, ctl: np
     sigma_m, sigma_v = relative_motion_sigmas(config, sea, rao)
     significant = 2.0 * sigma_v
     tension = float(peaks[L.K_LIFTOFF_TENSION_MAX])
+    luff = float(peaks[L.K_STOWING_LUFF_TENSION_MAX])
     return RecoveryOutcome(
         lift_start_s=since(L.C_T_LIFT), first_liftoff_s=since(L.C_T_FIRST_LIFTOFF),
-        liftoff_s=since(L.C_T_LIFTOFF), hoist_start_s=since(L.C_T_HOIST), stowed_s=since(L.C_T_STOWED),
+        liftoff_s=since(L.C_T_LIFTOFF), hoist_start_s=since(L.C_T_HOIST),
+        luff_in_start_s=since(L.C_T_LUFF_IN), stowed_s=since(L.C_T_STOWED),
         recontact_count=int(peaks[L.K_RECONTACT_COUNT]),
         recontact_accel_z_up_max_g=float(peaks[L.K_RECONTACT_ACCEL_Z_UP_MAX]),
         liftoff_snap_count=int(peaks[L.K_LIFTOFF_SNAP_COUNT]),
         liftoff_tension_max_n=tension, liftoff_tension_mbl6_ratio=tension / (config.wire.mbl_n / 6.0),
         hooked_relative_speed_max_m_s=float(peaks[L.K_HOOKED_REL_SPEED_MAX]),
+        stowing_luff_tension_max_n=luff, stowing_luff_tension_mbl6_ratio=luff / (tackle_mbl_n(config) / 6.0),
         hoist_clearance_m=float(p[L.P_HOIST_CLEARANCE]), relative_motion_sigma_m=sigma_m,
         significant_relative_velocity_m_s=significant, lift_speed_m_s=config.recovery.lift_speed_m_s,
         dnv_hoist_outruns_water=bool(config.recovery.lift_speed_m_s > significant),
     )
 
 
-def recontact_speed_ratio(lift_off_phase_rad: float, head_start: float = 0.0) -> float:
+@dataclass(frozen=True)
+class LiftOffSwing:
+    """The craft's pendulum swing below the point it hangs from, at lift-off: the wire's angle
+    to the vertical and its rate, and the pendulum's length (wire plus hook to CoG)."""
+
+    length_m: float
+    angle_rad: float
+    rate_rad_s: float
+    gravity_m_s2: float
+
+    def drop_m(self, tau_s: np.ndarray) -> np.ndarray:
+        """How far the craft has sunk relative to its hook line ``tau_s`` after lift-off as
+        it swings: ``ℓ (cos φ(τ) − cos φ0)``, φ(τ) the free pendulum's
+        ``φ0 cos Ωτ + (φ̇0/Ω) sin Ωτ``, Ω = √(g/ℓ) (the haul-in's shortening of ℓ over the
+        second or two that matter is left out)."""
+        big_omega = math.sqrt(self.gravity_m_s2 / self.length_m)
+        phi = self.angle_rad * np.cos(big_omega * tau_s) + self.rate_rad_s / big_omega * np.sin(big_omega * tau_s)
+        return self.length_m * (np.cos(phi) - math.cos(self.angle_rad))
+
+
+def recontact_speed_ratio(lift_off_phase_rad: float, head_start: float = 0.0, swing: Optional[LiftOffSwing] = None,
+                          amplitude_m: float = 1.0, omega_rad_s: float = 1.0) -> float:
     """The lowest lifting speed, as a fraction of the relative velocity's amplitude ``a ω``,
     at which a keel lifted off a regular wave is never reached again (docs/recovery.md).
 
@@ -200,10 +228,18 @@ def recontact_speed_ratio(lift_off_phase_rad: float, head_start: float = 0.0) ->
     (a later crest is the same height with a longer run). 0 at the crest, 0.725 at the
     trough, 1 (the hook outruns the water's peak velocity) at the mean level rising: the
     worst phase.
+
+    A craft lifted at an angle to the vertical below its suspension point (``swing``; its
+    ``amplitude_m`` a and ``omega_rad_s`` ω then scale it) swings down towards the plumb line
+    and so sinks relative to the hook line by :meth:`LiftOffSwing.drop_m`: the chord's
+    numerator gains ``drop / a``, and the threshold can exceed 1.
     """
-    theta = lift_off_phase_rad + np.linspace(1e-6, 2.0 * math.pi, 20001)
-    chords = (np.sin(theta) - math.sin(lift_off_phase_rad) - head_start) / (theta - lift_off_phase_rad)
-    return max(float(np.max(chords)), 0.0)
+    x = np.linspace(1e-6, 2.0 * math.pi, 20001)
+    theta = lift_off_phase_rad + x
+    rise = np.sin(theta) - math.sin(lift_off_phase_rad) - head_start
+    if swing is not None:
+        rise = rise + swing.drop_m(x / omega_rad_s) / amplitude_m
+    return max(float(np.max(rise / x)), 0.0)
 
 
 def recovery_ensemble_summary(outcomes: Sequence[Optional[RecoveryOutcome]]) -> Dict[str, Any]:
@@ -246,6 +282,19 @@ def recovery_summary_sentence(summary: Dict[str, Any]) -> str:
             f'hook and water: {verdict}; simulated: re-contact in {summary["runs_with_recontact"]} of {n} runs '
             f'(up to {summary["recontact_count_max"]}), snap after lift-off in '
             f'{summary["runs_with_liftoff_snap"]} of {n}, lifted off in {lifted} of {n}{when}')
+
+
+def liftoff_swing(config: LaunchConfig, series: Dict[str, np.ndarray], first_liftoff_s: float) -> LiftOffSwing:
+    """The craft's swing at lift-off (``first_liftoff_s`` from hook-on) from a recovery's time
+    series: the wire's angle to the vertical, its rate (central difference), and the
+    pendulum's length, the wire's plus hook to CoG."""
+    t = series['time_s']
+    i = int(np.argmin(np.abs(t - (config.recovery.hook_on_s + first_liftoff_s))))
+    angle = series['wire_angle_rad']
+    j, k = max(i - 1, 0), min(i + 1, t.size - 1)
+    return LiftOffSwing(length_m=float(series['wire_length_m'][i]) + config.wire.hook_to_cog_m,
+                        angle_rad=float(angle[i]), rate_rad_s=float((angle[k] - angle[j]) / (t[k] - t[j])),
+                        gravity_m_s2=config.environment.gravity_m_s2)
 
 
 def regular_wave_liftoff(config: LaunchConfig, series: Dict[str, np.ndarray], omega_rad_s: float,

@@ -37,7 +37,8 @@ NUMERICS = 'rescue_craft_sim.craft.parameters:NumericsParameters'   # --dt and -
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.epilog = EPILOG
     parser.add_argument('--design', choices=DESIGNS, default='conventional')
-    add_operation_argument(parser, 'alongside, hook-on at recovery.hook_on_s, lift-off, hoisting, stowed',
+    add_operation_argument(parser, 'alongside, hook-on at recovery.hook_on_s, lift-off, hoisting, (the concept) '
+                                   "the boom's luff-in, stowed",
                            also='the launch, then the same craft recovered in the same sea, hooked on where '
                                 'the launch ended (judged: the recovery; the launch under launch_run)')
     add_sea_arguments(parser)
@@ -176,8 +177,10 @@ def _print_text(summary: dict, peaks, sea_name: str, wall_time_s: float) -> None
     if summary.get('recovery'):
         r = summary['recovery']
         print(f'  haul-in {fmt(r["lift_start_s"], "s")} after hook-on, lift-off {fmt(r["liftoff_s"], "s")} '
-              f'(first {fmt(r["first_liftoff_s"], "s")}), hoisting {fmt(r["hoist_start_s"], "s")}, stowed '
-              f'{fmt(r["stowed_s"], "s")}')
+              f'(first {fmt(r["first_liftoff_s"], "s")}), hoisting {fmt(r["hoist_start_s"], "s")}, '
+              + (f'luff-in {fmt(r["luff_in_start_s"], "s")} (tackle max {r["stowing_luff_tension_mbl6_ratio"]} x '
+                 'MBL/6), ' if summary['design'] == 'concept' else '')
+              + f'stowed {fmt(r["stowed_s"], "s")}')
         print(f'  re-contacts {r["recontact_count"]} (a_z up max {r["recontact_accel_z_up_max_g"]} g), '
               f'snap loads after lift-off {r["liftoff_snap_count"]}, tension max after lift-off '
               f'{r["liftoff_tension_mbl6_ratio"]} x MBL/6, hook vs craft while hooked '

@@ -8,7 +8,8 @@ Search, for the sea seen at ``now_s``:
    the motion-only source one random realisation stands for the unknown splash zone).
 3. An **ensemble** (``ensemble_runs``, >= 25 for a GO under the §8 policy) for "now" and
    the ``ensemble_candidates`` best nominal candidates: each member draws the fit error
-   (radar: the least-squares covariance; motion: the held-out error of the AR forecast)
+   (radar: the line fit's least-squares covariance, the directional fit's fit of a random sea,
+   directional_fit.FitEstimator; motion: the held-out error of the AR forecast)
    and random phases (the sea-state spectrum) for everything outside the predictable
    zone, and its own wind gusts, all from a seed of its own per candidate
    (:func:`member_seeds`). The §8 policy judges each ensemble.
@@ -169,10 +170,17 @@ class RadarForecast:
                 int(seed), spawn_key=(WINDOW_STREAM_KEY,))))
             mask = self.forecast.known_mask(from_s - self.forecast.fit_time_s,
                                             to_s - self.forecast.fit_time_s)
-            perturbed = select_components(self.forecast.perturbed(rng), mask)
+            error = self.forecast.member_error
             if self.forecast.perfect:
-                field_abs = perturbed
+                field_abs = select_components(self.forecast.perturbed(rng), mask)
+            elif error is not None:
+                # the directional fit: a random sea, and the fit corrected by its fit of that sea
+                # (directional_fit.FitEstimator): the sea's every component, the fit's known ones
+                statistical = realise_waves(self.sea, int(seed), self.wave_settings)
+                corrected = select_components(error.member_field(self.forecast.field, statistical, rng), mask)
+                field_abs = combine_fields([corrected, statistical])
             else:
+                perturbed = select_components(self.forecast.perturbed(rng), mask)
                 statistical = realise_waves(self.sea, int(seed), self.wave_settings)
                 outside = (statistical.omega_rad_s < low) | (statistical.omega_rad_s > high)
                 if self.forecast.sector_deg is not None:   # a polar fit: by direction too (MODEL.md §12.6)

@@ -208,3 +208,22 @@ def test_graph_recovery_advisory_passes_the_advisor_parameter() -> None:
     assert params['launch_advisor']['recovery_advisory'] is True
     plain = graph_command._node_params(cli.build_parser().parse_args(['graph']))
     assert 'recovery_advisory' not in plain['launch_advisor']   # the default: off
+
+
+def test_the_recovery_ensemble_is_the_advisors_at_most_recovery_max_runs() -> None:
+    """400 launch runs but 100 recoveries (RECOVERY_MAX_RUNS: the same CPU, a recovery run costs
+    ~4 launch runs), the advisor's first seeds; fewer runs than that stay the advisor's; a new cap
+    judges again."""
+    from rescue_craft_sim.live.advisor import RECOVERY_MAX_RUNS
+    jobs = HeldJobs()
+    fed = Fed(400, ON, CALM, jobs=jobs)
+    assert load_advisor_node_settings().recovery_max_runs == RECOVERY_MAX_RUNS == 100
+    fed.run(2.0)
+    assert len(jobs.pending) == 1
+    ensemble = jobs.pending[0].ensemble
+    assert (ensemble.n_runs, ensemble.seeds[0], ensemble.seeds[-1]) == (100, SEED, SEED + 99)
+    small = HeldJobs()
+    Fed(30, ON, CALM, jobs=small).run(2.0)
+    assert small.pending[0].ensemble.n_runs == 30
+    with pytest.raises(Exception, match='recovery_max_runs'):
+        load_advisor_node_settings(overrides={'recovery_max_runs': 10})   # below a GO's 25

@@ -56,12 +56,17 @@ from rescue_craft_sim.live.sea_input import (DIRECTION_PARAMETER_NAMES, SEA_PARA
 from rescue_craft_sim.live.stages import FRESH_REASON, AdvisoryPublication, progress_placeholder, progress_shown
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.settings import topics
-from rescue_craft_sim.settings.config_io import (choice, config_dir, flag, from_mapping, num, params_file_parameters,
-                                                 text)
+from rescue_craft_sim.settings.config_io import (choice, config_dir, flag, from_mapping, integer, num,
+                                                 params_file_parameters, text)
 from rescue_craft_sim.vessel.plausibility import MotionBounds, load_motion_bounds
 
 NAME = 'launch_advisor'
 RECOVERY_OFF_REASON = 'STALE: no recovery advisory (recovery_advisory: false)'
+RECOVERY_MAX_RUNS = 100
+"""The recovery advisory's ensemble at most (``recovery_max_runs``): the advisory's 400 runs are sized
+to its 15 s freshness budget (config/advisor.yaml), and a recovery run costs 3.8 launch runs of CPU
+(conventional; concept 3.1: scripts/bench_recovery_cost.py), so 100 recoveries cost what the
+advisory's 400 launches do. At least 25 (a GO's minimum at the 10 % trigger, 95 %)."""
 SEA_STATE_INPUTS = ('topic', 'parameters')
 PREDICTION_PARAMETERS = frozenset({'design', 'n_runs', 'source'})
 """Parameters whose change asks for a new prediction (with the sea parameters)."""
@@ -103,6 +108,9 @@ class AdvisorNodeSettings:
     # the recovery advisory (MODEL.md §13.3, docs/recovery.md): off unless asked
     recovery_advisory: bool = flag(False, 'also judge a recovery after each advisory (the same sea, seeds and '
                                    'policy) and publish it on recovery_advisory')
+    recovery_max_runs: int = integer(RECOVERY_MAX_RUNS, 'the recovery ensemble: the advisor\'s n_runs, at most '
+                                     'this many (a recovery run costs ~4 launch runs: 100 cost what the '
+                                     'advisory\'s 400 do, its freshness budget)', lo=25, hi=100_000)
 
 
 NODE_SETTINGS_NAMES = tuple(f.name for f in fields(AdvisorNodeSettings))
@@ -369,14 +377,17 @@ class AdvisorCore:
         """What ``state``'s job depends on (its outcome for equal inputs holds for the next advisory)."""
         directions = tuple(sorted((self._directions or {}).items()))
         inputs = (self.advisor.design, directions, self.advisor.sea, self.settings.seed, self.settings.n_runs)
-        return inputs + ((state.plan, self.launch_side) if isinstance(state, LeeAdviceState) else ())
+        if isinstance(state, LeeAdviceState):
+            return inputs + (state.plan, self.launch_side)
+        return inputs + (self.node_settings.recovery_max_runs,)
 
     def _submit_follow_up(self, state: FollowUpState, advisory: Advisory) -> None:
         """``state``'s job for ``advisory``: in the follow-up worker (the node), or at once (the harness)."""
         self._follow_up_submitted += 1
         job_id = -self._follow_up_submitted
         job: 'LeeJob | RecoveryJob' = (LeeJob.of(job_id, self.advisor, advisory, state.plan, self.launch_side)
-                                       if isinstance(state, LeeAdviceState) else RecoveryJob.of(job_id, self.advisor))
+                                       if isinstance(state, LeeAdviceState)
+                                       else RecoveryJob.of(job_id, self.advisor, self.node_settings.recovery_max_runs))
         state.started(job.job_id, self._follow_up_inputs(state))
         if self.jobs is None:
             try:

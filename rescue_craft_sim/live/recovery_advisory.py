@@ -25,7 +25,7 @@ The rules (the shared ones: :mod:`rescue_craft_sim.live.follow_up`):
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Dict
 
 from rescue_craft_sim.decision.advisory import Advisory, LaunchAdvisor, advisory_from_prediction, stamp_text
@@ -45,8 +45,10 @@ class RecoveryJob:
     ensemble: AdvisorEnsemble
 
     @classmethod
-    def of(cls, job_id: int, advisor: LaunchAdvisor) -> 'RecoveryJob':
-        return cls(job_id, AdvisorEnsemble.of(advisor))
+    def of(cls, job_id: int, advisor: LaunchAdvisor, max_runs: int) -> 'RecoveryJob':
+        """The advisor's ensemble, its first ``max_runs`` seeds at most (``recovery_max_runs``)."""
+        ensemble = AdvisorEnsemble.of(advisor)
+        return cls(job_id, replace(ensemble, n_runs=min(ensemble.n_runs, int(max_runs))))
 
     def run(self) -> Advisory:
         return judge_recovery(self)

@@ -10,7 +10,7 @@ follow-up worker (nice 15), so the figure depends on the other jobs on the machi
 average is printed beside it.
 
 Run: .venv/bin/python scripts/bench_recovery_live.py [--runs 30] [--sea-state 3] [--design conventional]
-         [--domain-id 156]
+         [--recovery-max-runs N] [--domain-id 156]
 """
 from __future__ import annotations
 
@@ -28,13 +28,17 @@ def main() -> None:
     parser.add_argument('--runs', type=int, default=30)
     parser.add_argument('--sea-state', default='3')
     parser.add_argument('--design', default='conventional')
+    parser.add_argument('--recovery-max-runs', type=int, default=None,
+                        help="the node's recovery_max_runs (default: its own, 100)")
     parser.add_argument('--domain-id', type=int, default=156)
     parser.add_argument('--timeout', type=float, default=900.0, help='wall s for the first recovery advisory')
     args = parser.parse_args()
     with GraphUnderTest(args.domain_id) as g:
         started, (advised_at, (level, _reason, _values)), first = first_judged_after_advisory(
             g, {'n_runs': args.runs, 'period_s': 3600.0, 'sea_state': args.sea_state, 'sea_state_input': 'parameters',
-                'design': args.design, 'recovery_advisory': True}, topics.RECOVERY_ADVISORY, args.timeout)
+                'design': args.design, 'recovery_advisory': True,
+                **({} if args.recovery_max_runs is None else {'recovery_max_runs': args.recovery_max_runs})},
+            topics.RECOVERY_ADVISORY, args.timeout)
         recovery_at, (recovery_level, recovery_reason, values) = first
         since_motion_s = recovery_at - started
         print(f'launch_advisor, {args.design}, sea state {args.sea_state}, {args.runs} runs per ensemble, '

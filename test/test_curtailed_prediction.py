@@ -127,6 +127,21 @@ def test_a_failed_run_settles_the_nogo_at_once(policy) -> None:
     assert decision.level == Level.NO_GO and 'runs failed (seed 7' in decision.reason, decision.reason
 
 
+def test_an_ensemble_that_raises_mid_way_is_the_whole_ensembles_failure(policy) -> None:
+    calls = []
+
+    def runner(config, sea, seeds, **kwargs):
+        calls.append(len(seeds))
+        if len(calls) == 3:
+            raise RuntimeError('kernel fault')
+        return [benign(s) for s in seeds]
+    failed = predict_curtailed(None, SEA, ensemble_seeds(1, 400), policy, design='conventional', simulate=runner)
+    decision = decide(failed, policy)
+    assert calls == [50, 50, 100] and failed.n_runs == 400 and not failed.curtailed
+    assert decision.level == Level.NO_GO and decision.reason.startswith('NO-GO: prediction failed (RuntimeError')
+    assert 'settled' not in decision.reason
+
+
 def test_the_progress_counts_over_the_whole_ensemble(policy) -> None:
     reports = []
 

@@ -271,8 +271,9 @@ def _regular_recovery(config, sea, seed, lift_speed_m_s, series=False):
     # the one phase of eight the derivation does not meet (docs/recovery.md: 1.58 x): its keel
     # travels ~3.5 m across the wave as it swings, which the fitted surface at the lift-off point
     # cannot represent; strict, so that a model that meets it says so
-    pytest.param('concept', 1, marks=pytest.mark.xfail(strict=True, reason='the concept at wave phase 1: '
-                                                       'simulated 1.58 x the analytic threshold'))])
+    pytest.param('concept', 1, marks=pytest.mark.xfail(strict=True, raises=AssertionError,
+                                                       reason='the concept at wave phase 1: simulated 1.58 x '
+                                                              'the analytic threshold'))])
 def test_recontact_threshold_is_where_the_keel_outruns_the_water(design, seed):
     """MODEL.md §13.4: re-contact disappears as the lifting speed rises, in a regular wave, and
     the threshold is the speed at which the hook outruns the water (docs/recovery.md derives

@@ -213,7 +213,7 @@ def test_graph_recovery_advisory_passes_the_advisor_parameter() -> None:
 def test_the_recovery_ensemble_is_the_advisors_at_most_recovery_max_runs() -> None:
     """400 launch runs but 100 recoveries (RECOVERY_MAX_RUNS: the same CPU, a recovery run costs
     ~4 launch runs), the advisor's first seeds; fewer runs than that stay the advisor's; a new cap
-    judges again."""
+    is judged at once (STALE meanwhile: never the old cap's outcome shown as the new one's)."""
     from rescue_craft_sim.live.advisor import RECOVERY_MAX_RUNS
     jobs = HeldJobs()
     fed = Fed(400, ON, CALM, jobs=jobs)
@@ -223,7 +223,17 @@ def test_the_recovery_ensemble_is_the_advisors_at_most_recovery_max_runs() -> No
     ensemble = jobs.pending[0].ensemble
     assert (ensemble.n_runs, ensemble.seeds[0], ensemble.seeds[-1]) == (100, SEED, SEED + 99)
     small = HeldJobs()
-    Fed(30, ON, CALM, jobs=small).run(2.0)
+    fed30 = Fed(30, ON, CALM, jobs=small)
+    fed30.run(2.0)
     assert small.pending[0].ensemble.n_runs == 30
+    small.release()
+    fed30.run(2.5)
+    assert fed30.last('recovery').level == Level.GO
+    core = fed30.core
+    capped = load_advisor_node_settings(overrides={'sea_state_input': 'topic', 'recovery_advisory': True,
+                                                   'recovery_max_runs': 25})
+    fed30.take(core.on_parameters(core.settings, capped, core.advisor.sea, {'recovery_max_runs'}))
+    assert [job.ensemble.n_runs for job in small.pending] == [25]
+    assert fed30.last('recovery').level == Level.STALE
     with pytest.raises(Exception, match='recovery_max_runs'):
         load_advisor_node_settings(overrides={'recovery_max_runs': 10})   # below a GO's 25

@@ -205,7 +205,7 @@ class HarnessResult:
     design: str
     motion_samples: int
     simulated_s: float
-    radar_scans: int = 0
+    radar_scans: int = 0   # the radar scans a window stage received (every stage gets every one)
     launch_side: str = 'port'     # the bag's (custom data): how its messages map onto the model plane
     twist_frame: str = 'child'    # how its Odometry twists were read ('world': a bag from before)
 

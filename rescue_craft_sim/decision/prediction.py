@@ -209,6 +209,12 @@ def _percentile(values: np.ndarray, q: float) -> float:
     return float(np.percentile(finite, q)) if finite.size else math.nan
 
 
+def triggers_nogo(upper: float, policy: LimitPolicy) -> bool:
+    """Whether an upper bound of P(reaching a NO-GO level) makes its criterion NO-GO (a tie
+    triggers): the one rule :func:`criterion_probability` and :func:`nogo_is_settled` share."""
+    return upper >= policy.nogo_probability
+
+
 def criterion_probability(criterion: Criterion, values: np.ndarray, policy: LimitPolicy) -> CriterionProbability:
     """Exceedance statistics of ``criterion`` from the judged values of the valid runs."""
     n = int(values.size)
@@ -219,7 +225,7 @@ def criterion_probability(criterion: Criterion, values: np.ndarray, policy: Limi
     outcome = Level.GO
     if criterion.caution_threshold is not None and upper_caution >= policy.caution_probability:
         outcome = Level.CAUTION
-    if criterion.nogo_threshold is not None and upper >= policy.nogo_probability:
+    if criterion.nogo_threshold is not None and triggers_nogo(upper, policy):
         outcome = Level.NO_GO
     return CriterionProbability(
         name=criterion.name, description=criterion.description, unit=criterion.unit,
@@ -309,6 +315,11 @@ def failed_prediction(design: str, sea: SeaState, seeds: Sequence[int], source: 
                               policy.confidence, (), wall_time_s, error)
 
 
+def _design_of(config: Any, design: Optional[str]) -> str:
+    """The design asked, else the launch model's (conventional when it says none)."""
+    return str(design or getattr(config, 'design', 'conventional'))
+
+
 def ensemble_seeds(base_seed: int, n_runs: int) -> Tuple[int, ...]:
     """The seeds of an ensemble: ``base_seed .. base_seed + n_runs - 1``.
 
@@ -341,7 +352,7 @@ def predict_launch(config: LaunchConfig, sea: SeaState, seeds: Sequence[int], po
     Raises :class:`~rescue_craft_sim.settings.config_io.ParameterError` before running when the
     policy's fender-compression NO-GO is beyond ``config.fender.max_compression_m``.
     """
-    design = str(design or getattr(config, 'design', 'conventional'))
+    design = _design_of(config, design)
     fender = getattr(config, 'fender', None)
     if fender is not None:  # a policy that could pass a run stopped at the fender limit is an input error
         check_policy_against_fender(policy, float(fender.max_compression_m))
@@ -408,7 +419,7 @@ def nogo_is_settled(prediction: EnsemblePrediction, policy: LimitPolicy, planned
     if prediction.error is not None or prediction.failures:
         return True
     return any(item.threshold is not None
-               and wilson_upper(item.n_exceed, planned_runs, policy.confidence) >= policy.nogo_probability
+               and triggers_nogo(wilson_upper(item.n_exceed, planned_runs, policy.confidence), policy)
                for item in prediction.criteria.values())
 
 
@@ -424,11 +435,12 @@ def predict_curtailed(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
     does not depend on the runs beside it, so the runs made are the whole ensemble's first ones
     bit for bit. A stopped ensemble's probabilities are those of the runs made
     (``planned_runs`` keeps the size asked; the reason says so). ``progress`` counts over the
-    whole ensemble.
+    whole ensemble (a stopped one's last report is its runs made, of those planned). An ensemble
+    that raised is the whole ensemble's failed prediction (its error, no "settled").
     """
     seeds = tuple(int(s) for s in seeds)
     n_planned = len(seeds)
-    design = str(predict_kwargs.get('design') or getattr(config, 'design', 'conventional'))
+    design = _design_of(config, predict_kwargs.get('design'))
     stages = curtail_stages(n_planned, policy_minimum_runs_for_go(policy, design))
     peaks: List[Any] = []
     outcomes: List[Any] = []
@@ -440,8 +452,8 @@ def predict_curtailed(config: LaunchConfig, sea: SeaState, seeds: Sequence[int],
         part = predict_launch(config, sea, seeds[start:stop], policy, progress=stage_progress,
                               base_motions=motions, **predict_kwargs)
         wall_s += part.wall_time_s
-        if part.error is not None:   # NO-GO whatever else is run
-            return replace(part, seeds=seeds[:stop], wall_time_s=wall_s, planned_runs=n_planned)
+        if part.error is not None:   # the whole ensemble would have raised too: NO-GO, its error said
+            return replace(part, seeds=seeds, wall_time_s=wall_s)
         peaks.extend(part.peaks)
         outcomes.extend(part.recovery)
         start = stop

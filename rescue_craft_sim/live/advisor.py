@@ -114,6 +114,12 @@ class AdvisorNodeSettings:
 
 
 NODE_SETTINGS_NAMES = tuple(f.name for f in fields(AdvisorNodeSettings))
+
+
+def recovery_runs(n_runs: int, recovery_max_runs: int) -> int:
+    """The recovery advisory's ensemble size: the advisor's ``n_runs``, at most ``recovery_max_runs``
+    (its first seeds: ``predict --operation recovery --runs <this> --curtail`` judges the same)."""
+    return min(int(n_runs), int(recovery_max_runs))
 DIRECTION_SETTINGS_NAMES = ('heading_input', 'heading_deg', 'heading_stale_after_s', 'wave_direction_input',
                             'wave_direction_stale_after_s', 'direction_change_deg')
 """The node settings of the heading and wave-direction inputs (live.direction_input)."""
@@ -376,10 +382,10 @@ class AdvisorCore:
     def _follow_up_inputs(self, state: FollowUpState) -> Tuple[Any, ...]:
         """What ``state``'s job depends on (its outcome for equal inputs holds for the next advisory)."""
         directions = tuple(sorted((self._directions or {}).items()))
-        inputs = (self.advisor.design, directions, self.advisor.sea, self.settings.seed, self.settings.n_runs)
+        inputs = (self.advisor.design, directions, self.advisor.sea, self.settings.seed)
         if isinstance(state, LeeAdviceState):
-            return inputs + (state.plan, self.launch_side)
-        return inputs + (self.node_settings.recovery_max_runs,)
+            return inputs + (self.settings.n_runs, state.plan, self.launch_side)
+        return inputs + (recovery_runs(self.settings.n_runs, self.node_settings.recovery_max_runs),)
 
     def _submit_follow_up(self, state: FollowUpState, advisory: Advisory) -> None:
         """``state``'s job for ``advisory``: in the follow-up worker (the node), or at once (the harness)."""
@@ -387,7 +393,9 @@ class AdvisorCore:
         job_id = -self._follow_up_submitted
         job: 'LeeJob | RecoveryJob' = (LeeJob.of(job_id, self.advisor, advisory, state.plan, self.launch_side)
                                        if isinstance(state, LeeAdviceState)
-                                       else RecoveryJob.of(job_id, self.advisor, self.node_settings.recovery_max_runs))
+                                       else RecoveryJob.of(job_id, self.advisor,
+                                                           recovery_runs(self.settings.n_runs,
+                                                                         self.node_settings.recovery_max_runs)))
         state.started(job.job_id, self._follow_up_inputs(state))
         if self.jobs is None:
             try:
@@ -490,6 +498,7 @@ class AdvisorCore:
                           for name in LEE_SETTINGS_NAMES)
         inputs_changed = any(getattr(node_settings, name) != getattr(self.node_settings, name)
                              for name in DIRECTION_SETTINGS_NAMES)
+        cap_changed = node_settings.recovery_max_runs != self.node_settings.recovery_max_runs
         self.node_settings = node_settings
         if inputs_changed:   # what was heard stands; the reference is judged again under the new settings
             fresh = direction_input(node_settings)
@@ -506,7 +515,7 @@ class AdvisorCore:
                 self._directions = effective
                 design_changed = True
         self._parameter_sea = sea
-        recovery_changed = node_settings.recovery_advisory != (self.recovery is not None)
+        recovery_changed = node_settings.recovery_advisory != (self.recovery is not None) or cap_changed
         if lee_changed:
             self._new_lee_state()
         if recovery_changed:

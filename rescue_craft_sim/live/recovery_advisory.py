@@ -8,9 +8,11 @@ at its niceness: it never queues the advisory's own prediction). The judging is 
 ``predict --operation recovery`` one (:func:`~rescue_craft_sim.decision.prediction.predict_launch`
 with ``operation='recovery'``, decided by the §8 policy and trigger), on the advisor's own
 launch model, sea, seeds and policy: the level is the one the offline command gives for the
-same inputs. The ensemble stops at 1/8, 1/4 or 1/2 of its runs once they settle a NO-GO
+same inputs. Its ensemble is the advisor's first ``min(n_runs, recovery_max_runs)`` seeds
+(:func:`~rescue_craft_sim.live.advisor.recovery_runs`: 100 by default), and it stops at 1/8, 1/4
+or 1/2 of them (from 100 runs: at 25 or 50) once they settle a NO-GO
 (:func:`~rescue_craft_sim.decision.prediction.predict_curtailed`: the level is the whole
-ensemble's; ``predict --operation recovery --curtail`` gives the same reason).
+ensemble's; ``predict --operation recovery --runs <that> --curtail`` gives the same reason).
 
 The rules (the shared ones: :mod:`rescue_craft_sim.live.follow_up`):
 
@@ -45,10 +47,10 @@ class RecoveryJob:
     ensemble: AdvisorEnsemble
 
     @classmethod
-    def of(cls, job_id: int, advisor: LaunchAdvisor, max_runs: int) -> 'RecoveryJob':
-        """The advisor's ensemble, its first ``max_runs`` seeds at most (``recovery_max_runs``)."""
+    def of(cls, job_id: int, advisor: LaunchAdvisor, n_runs: int) -> 'RecoveryJob':
+        """The advisor's ensemble, its first ``n_runs`` seeds (``live.advisor.recovery_runs``)."""
         ensemble = AdvisorEnsemble.of(advisor)
-        return cls(job_id, replace(ensemble, n_runs=min(ensemble.n_runs, int(max_runs))))
+        return cls(job_id, replace(ensemble, n_runs=min(ensemble.n_runs, int(n_runs))))
 
     def run(self) -> Advisory:
         return judge_recovery(self)

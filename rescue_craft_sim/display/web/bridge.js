@@ -338,7 +338,12 @@
   // p: the element ids' prefix; start: what a candidate starts ('start', or 'haul-in' for the lift)
   function drawTimeline(tl, level, why, p, start) {
     const stale = level === 'STALE';
-    if (tl === undefined) { setTimelineStale(p, true, why); return; }   // no new timeline: the last one, greyed
+    if (tl === undefined) {   // no new timeline: the last one, greyed, its best start no longer one to act on
+      setTimelineStale(p, true, why);
+      const label = $(p + 'timeline-best-label');
+      if (label) { label.textContent = 'last best ' + start + ' (not valid now)'; }
+      return;
+    }
     const group = $(p + 'timeline-drawing');
     while (group.firstChild) { group.removeChild(group.firstChild); }
     setTimelineStale(p, stale || !tl, why || 'no window');

@@ -402,7 +402,8 @@ def curtail_stages(n_runs: int, minimum_stage: int) -> Tuple[int, ...]:
     :data:`CURTAIL_MIN_RUNS`."""
     if n_runs < CURTAIL_MIN_RUNS:
         return (n_runs,)
-    stages = sorted({math.ceil(n_runs * f) for f in CURTAIL_FRACTIONS if math.ceil(n_runs * f) >= minimum_stage})
+    looks = (math.ceil(n_runs * f) for f in CURTAIL_FRACTIONS)
+    stages = sorted({n for n in looks if n >= minimum_stage})
     return tuple(stages) + (n_runs,)
 
 

@@ -7,8 +7,10 @@
         model seconds (thread CPU time per piece, booked to the phase at the piece's start;
         --piece-s 80: one piece per run, the kernel total as an ensemble runs it)
     NUMBA_DISABLE_JIT=1 .venv/bin/python scripts/profile_kernel.py counts [--design concept] [--seed 1]
-        per phase: right-hand-side evaluations, wave sums at the craft, wave-grid refreshes
+        per phase: right-hand-side evaluations, wave sums at the craft (the dry stride's anchors
+        included), wave-grid refreshes
         (256 cos/sin each) and prescribed-tackle recomputations (plain Python, ~20 s a run)
+    --directional (phases, counts): scripts/bench_directional.py's sea (two systems, the near field)
     .venv/bin/python scripts/profile_kernel.py pieces [--design concept]
         ns per call of the kernel's pieces at a state 20 s into the launch
     .venv/bin/python scripts/profile_kernel.py ensemble [--design concept] [--runs 200]
@@ -32,6 +34,8 @@ from rescue_craft_sim.craft import simulation as S
 from rescue_craft_sim.craft.dynamics import layout as L
 from rescue_craft_sim.sea.sea_states import sea_state_by_number
 
+DIRECTIONAL_WAVES = {'direction_deg': 60.0, 'spreading_n': 4.0, 'swell_hs_m': 1.5, 'swell_tp_s': 13.0,
+                     'swell_direction_deg': 120.0, 'swell_spreading_n': 10.0, 'near_field': 'bem'}
 NAMES = {0.0: 'hang', 0.5: 'swing-out + settle', 1.0: 'lowering', 2.0: 'splash zone', 3.0: 'released'}
 
 
@@ -44,8 +48,10 @@ def _phase(ctl: np.ndarray) -> float:
 
 def _config(args: argparse.Namespace):
     # (no override without --stride: a checkout before the option times too)
-    overrides = {'numerics': {'dry_stride': args.stride}} if args.stride else None
-    return S.load_launch_config(args.design, overrides=overrides)
+    overrides: dict = {'numerics': {'dry_stride': args.stride}} if args.stride else {}
+    if args.directional:      # scripts/bench_directional.py's sea: two systems and the near field
+        overrides['waves'] = DIRECTIONAL_WAVES
+    return S.load_launch_config(args.design, overrides=overrides or None)
 
 
 def phases(args: argparse.Namespace) -> None:
@@ -113,6 +119,7 @@ def counts(args: argparse.Namespace) -> None:
         return luff(p, ctl, t)
     E.rhs = I.rhs = counted_rhs
     E.wave_at, E.luff_unstretched_m = counted_wave_at, counted_luff
+    I.wave_at = counted_wave_at      # the dry stride's anchors too
     peaks = S.simulate_ensemble(_config(args), sea_state_by_number(args.sea_state), [args.seed])[0]
     print(f'{args.design}, sea state {args.sea_state}, seed {args.seed} ({peaks.status}), stride {args.stride}')
     for phase in sorted(tally):
@@ -127,6 +134,8 @@ def pieces(args: argparse.Namespace) -> None:
     from rescue_craft_sim.vessel.fpso_motion import FpsoResponse
     from rescue_craft_sim.vessel.rao import load_rao_table
     from rescue_craft_sim.sea.waves import realise_waves
+    if args.directional:
+        raise SystemExit('pieces: a beam sea only (--directional: use phases or counts)')
     config, sea = _config(args), sea_state_by_number(args.sea_state)
     waves = realise_waves(sea, 1, config.waves)
     p = parameter_vector(config, waves.max_elevation_bound_m)
@@ -225,6 +234,8 @@ def main() -> int:
     parser.add_argument('what', choices=('phases', 'counts', 'pieces', 'ensemble'))
     parser.add_argument('--design', default='concept', choices=('conventional', 'concept'))
     parser.add_argument('--sea-state', default='5')
+    parser.add_argument('--directional', action='store_true',
+                        help='the directional sea of scripts/bench_directional.py (two systems, the near field)')
     parser.add_argument('--runs', type=int, default=20)
     parser.add_argument('--seed', type=int, default=1)
     parser.add_argument('--stride', type=int, choices=(1, 2, 4),

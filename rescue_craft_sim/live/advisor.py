@@ -47,7 +47,7 @@ from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec, schem
 from rescue_craft_sim.live.follow_up import FollowUpState, run_follow_up_job
 from rescue_craft_sim.live.direction_input import (HEADING_STALE_AFTER_S, HEADING_STALE_RANGE_S,
                                                    WAVE_DIRECTION_STALE_AFTER_S, WAVE_DIRECTION_STALE_RANGE_S,
-                                                   DirectionInput, TrueDirections, relative_waves, same_directions)
+                                                   DirectionInput, TrueDirections, effective_waves, same_directions)
 from rescue_craft_sim.live.lee_advice import (HEADING_INPUTS, LAUNCH_SIDE_ONLY, NO_HEADING_CONTROL,
                                               WAVE_DIRECTION_INPUTS, LeeAdviceState, LeeJob, LeePlan, lee_plan)
 from rescue_craft_sim.live.recovery_advisory import RecoveryAdvisoryState, RecoveryJob
@@ -446,19 +446,16 @@ class AdvisorCore:
     def _effective_directions(self) -> Dict[str, Any]:
         """The direction parameters, with the topics' directions made relative to the bow once
         they were heard (``wave_direction_input: topic``)."""
-        reference = self._direction_reference
-        if self.node_settings.wave_direction_input != 'topic' or reference is None:
-            return dict(self._parameter_directions)
-        return relative_waves(reference, self.launch_side, self._parameter_directions)
+        reference = self._direction_reference if self.node_settings.wave_direction_input == 'topic' else None
+        return effective_waves(reference, self.launch_side, self._parameter_directions)
 
     def _follow_directions(self) -> None:
         """The topics' heading or wave direction moved more than ``direction_change_deg`` from
         those the relative directions in use were derived from: derive them again and, if they
         changed, the advisory predicted on the old ones no longer stands (STALE until a
         prediction on the new ones: never a GO on a relative direction no longer true)."""
-        now_s, steady_s = self.clock.now_s(), self.clock.steady_s()
-        observed = self.direction_input.observed(now_s, steady_s)
-        if observed is None or not self.direction_input.moved(self._direction_reference, observed):
+        observed = self.direction_input.turned(self._direction_reference, self.clock.now_s(), self.clock.steady_s())
+        if observed is None:
             return
         self._direction_reference = observed
         self._apply_directions(f'from {topics.WAVE_DIRECTION} and {topics.FPSO_HEADING}')
@@ -648,7 +645,7 @@ class AdvisorCore:
         if stale is not None or self.node_settings.wave_direction_input != 'topic':
             return stale
         steady_s = self.clock.steady_s()
-        reason = self.direction_input.heading_missing(steady_s) or self.direction_input.wave_missing(now_s, steady_s)
+        reason = self.direction_input.missing(now_s, steady_s)
         if reason is None:
             return None
         return Advisory(Level.STALE, f'{reason}: the relative wave direction is not known',

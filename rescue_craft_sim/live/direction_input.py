@@ -78,8 +78,9 @@ class DirectionInput:
 
     def __init__(self, *, heading_input: str, heading_deg: float, heading_stale_after_s: float,
                  wave_direction_input: str, wave_direction_stale_after_s: float,
-                 direction_change_deg: float) -> None:
+                 direction_change_deg: float, heading_setting: str = 'heading_input: topic') -> None:
         self.heading_input = heading_input
+        self.heading_setting = heading_setting   # the setting a missing heading's reason names
         self.fixed_heading_deg = heading_deg
         self.heading_stale_after_s = heading_stale_after_s
         self.wave_direction_input = wave_direction_input
@@ -138,7 +139,7 @@ class DirectionInput:
         if self.heading_input != 'topic':
             return None
         if self.heading is None:
-            return f'STALE: no FPSO heading on {FPSO_HEADING} (heading_input: topic)'
+            return f'STALE: no FPSO heading on {FPSO_HEADING} ({self.heading_setting})'
         age_s = steady_s - self.heading[1]
         if age_s > self.heading_stale_after_s:
             return (f'STALE: FPSO heading on {FPSO_HEADING} is {age_s:.1f} s old '
@@ -159,6 +160,10 @@ class DirectionInput:
             return (f'STALE: wave direction on {WAVE_DIRECTION} is {age_s:.1f} s old '
                     f'(wave_direction_stale_after_s {self.wave_direction_stale_after_s:g} s)')
         return None
+
+    def missing(self, now_s: float, steady_s: float) -> Optional[str]:
+        """The reason naming the missing or old input, the heading first, else None."""
+        return self.heading_missing(steady_s) or self.wave_missing(now_s, steady_s)
 
     def observed(self, now_s: float, steady_s: float) -> Optional[Tuple[float, TrueDirections]]:
         """(true heading, true directions) usable now (``wave_direction_input: topic``), else None."""
@@ -186,6 +191,26 @@ class DirectionInput:
                 return True
         return False
 
+    def turned(self, reference: Optional[Tuple[float, TrueDirections]], now_s: float,
+               steady_s: float) -> Optional[Tuple[float, TrueDirections]]:
+        """The (heading, true directions) usable now when they moved from ``reference``
+        (:meth:`moved`: a turn, not jitter), else None: the directions to derive again from."""
+        observed = self.observed(now_s, steady_s)
+        if observed is None or not self.moved(reference, observed):
+            return None
+        return observed
+
+
+def topic_directions(*, heading_stale_after_s: float, wave_direction_stale_after_s: float,
+                     direction_change_deg: float = 0.0, wave_direction_input: str = 'topic',
+                     heading_setting: str = 'heading_input: topic') -> DirectionInput:
+    """The inputs of a node whose heading always comes from ``fpso/heading`` (no fixed heading):
+    launch_dynamics (every start derives again) and the window node."""
+    return DirectionInput(heading_input='topic', heading_deg=0.0, heading_stale_after_s=heading_stale_after_s,
+                          wave_direction_input=wave_direction_input,
+                          wave_direction_stale_after_s=wave_direction_stale_after_s,
+                          direction_change_deg=direction_change_deg, heading_setting=heading_setting)
+
 
 DIRECTION_KEYS = ('direction_deg', 'swell_direction_deg', 'wind_direction_deg')
 SAME_DIRECTION_DEG = 1e-6
@@ -204,6 +229,13 @@ def same_directions(a: Dict[str, Any], b: Dict[str, Any]) -> bool:
         elif x != y:
             return False
     return True
+
+
+def effective_waves(reference: Optional[Tuple[float, TrueDirections]], launch_side: str,
+                    parameters: Dict[str, Any]) -> Dict[str, Any]:
+    """The direction parameters, with the topics' directions made relative once they were heard
+    (``reference``: what they were derived from; None: the parameters stand)."""
+    return dict(parameters) if reference is None else relative_waves(reference, launch_side, parameters)
 
 
 def relative_waves(observed: Tuple[float, TrueDirections], launch_side: str,

@@ -275,7 +275,7 @@ class DynamicsStage:
         from rescue_craft_sim.live.sea_input import DIRECTION_PARAMETER_NAMES
         observed = self.directions.observed(now_s, steady_s)
         if observed is None:
-            why = self.directions.heading_missing(steady_s) or self.directions.wave_missing(now_s, steady_s)
+            why = self.directions.missing(now_s, steady_s)
             return None, str(why).removeprefix('STALE: ')
         parameters = {name: getattr(self.config.waves, name) for name in DIRECTION_PARAMETER_NAMES}
         waves = relative_waves(observed, self.launch_side, parameters)
@@ -806,13 +806,18 @@ class WindowPublication:
     - :meth:`shutdown` gives the STALE output an orderly shutdown publishes last.
 
     ``clock`` (seconds) paces the heartbeat: the node's steady clock, the harness's
-    simulated time (default: the planner's clock).
+    simulated time (default: the planner's clock). ``direction_fault`` (None: none) says why
+    the sea's directions are not known now (the window node's ``wave_direction_input: topic``):
+    an input fault like a silent radar, whose reason the STALE output gives.
     """
 
     def __init__(self, planner: Any, clock: Optional[Clock] = None,
-                 heartbeat_period_s: float = HEARTBEAT_PERIOD_S) -> None:
+                 heartbeat_period_s: float = HEARTBEAT_PERIOD_S,
+                 direction_fault: Optional[Callable[[], Optional[str]]] = None) -> None:
         self.planner = planner
         self.clock: Clock = clock if clock is not None else planner.clock
+        self.direction_fault = direction_fault
+        self._direction_reason: Optional[str] = None
         self.heartbeat_period_s = heartbeat_period_s
         self.error = ''
         self.generation = 0              # bumped whenever a search in flight stops counting
@@ -831,6 +836,10 @@ class WindowPublication:
     def _watch_input(self) -> Optional[str]:
         """The input's STALE reason now (None: fresh), with the outage rule (class doc)."""
         fault: Optional[str] = self.planner.input_fault()
+        # the radar's or motion's own fault first; else the directions' (the reason then theirs)
+        self._direction_reason = (self.direction_fault() if fault is None and self.direction_fault is not None
+                                  else None)
+        fault = fault or self._direction_reason
         if fault is not None and not self._input_stale:
             self._outage = self._searching or self.planner.keeper.window is not None
             self._invalidate()
@@ -897,7 +906,7 @@ class WindowPublication:
         planner = self.planner
         status = planner.status()
         if fault is not None:
-            reason = status.reason
+            reason = self._direction_reason or status.reason
         elif self.error:
             reason = self.error
         elif self._outage and planner.keeper.window is None:

@@ -17,6 +17,13 @@ applies around them:
   topic, the parameters until it speaks); the sea's directions (MODEL.md §12: the direction
   parameters, relative to the bow) make the launch model, and with polar radar scans the
   directional fit (``fit``, MODEL.md §12.6) is told them, as ``rescue-craft-sim window`` is;
+- the directions from topics (``wave_direction_input: topic``, the advisor's rule, MODEL.md
+  §12.1, :class:`~rescue_craft_sim.live.direction_input.DirectionInput`): ``wave_direction``'s
+  true directions made relative with ``fpso/heading``; while either is missing or old the window
+  is STALE naming it (an input fault: no search, a window or search in flight dropped), never
+  a window on the parameters' direction; a refused message is counted and never used; a move
+  over ``direction_change_deg`` derives the directions again and searches again on them (a new
+  planner keeping the inputs held), gyro jitter under it does not;
 - which searches run: one at a time, never on stale input or too short a radar history,
   at once when the input turns fresh; the window, its STALE reasons and the heartbeat
   (:meth:`WindowCore.on_check`); STALE on shutdown.
@@ -33,6 +40,10 @@ from typing import Any, Dict, List, Mapping, Optional, Protocol, Set, Tuple
 
 from rescue_craft_sim.craft.parameters import DESIGNS, load_launch_config
 from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec
+from rescue_craft_sim.live.direction_input import (HEADING_STALE_AFTER_S, HEADING_STALE_RANGE_S,
+                                                   WAVE_DIRECTION_STALE_AFTER_S, WAVE_DIRECTION_STALE_RANGE_S,
+                                                   DirectionInput, TrueDirections, effective_waves, same_directions,
+                                                   topic_directions)
 from rescue_craft_sim.live.sea_input import direction_overrides, sea_from_parameters
 from rescue_craft_sim.live.stages import WindowOutput, WindowPublication
 from rescue_craft_sim.sea.sea_states import SeaState
@@ -46,6 +57,7 @@ from rescue_craft_sim.windows.wave_prediction import PredictionSettings, load_pr
 NAME = 'launch_window'
 SOURCES = ('radar', 'motion')
 SEA_STATE_INPUTS = ('topic', 'parameters')
+WAVE_DIRECTION_INPUTS = ('parameters', 'topic')
 
 
 @dataclass(frozen=True)
@@ -72,6 +84,19 @@ class WindowNodeSettings:
     timed_entry: bool = field_like(WindowSettings, 'timed_entry')
     history_s: float = field_like(PredictionSettings, 'history_s')
     fit: str = field_like(PredictionSettings, 'fit')
+    # the sea's directions from topics, as the advisor takes them (MODEL.md §12.1)
+    wave_direction_input: str = choice('parameters', WAVE_DIRECTION_INPUTS, "parameters: the direction parameters "
+                                       "are the sea's, relative to the bow; topic: wave_direction (true) made "
+                                       'relative with fpso/heading, STALE while either is missing or old')
+    heading_stale_after_s: float = num(HEADING_STALE_AFTER_S, 's', 'wave_direction_input topic: the window is STALE '
+                                       'when fpso/heading is older (steady clock)', lo=HEADING_STALE_RANGE_S[0],
+                                       hi=HEADING_STALE_RANGE_S[1])
+    wave_direction_stale_after_s: float = num(WAVE_DIRECTION_STALE_AFTER_S, 's', 'wave_direction_input topic: the '
+                                              'window is STALE when wave_direction is older',
+                                              lo=WAVE_DIRECTION_STALE_RANGE_S[0], hi=WAVE_DIRECTION_STALE_RANGE_S[1])
+    direction_change_deg: float = num(10.0, 'deg', 'wave_direction_input topic: a move of the heading or a wave '
+                                      'direction over this derives the directions again and searches again; '
+                                      'gyro jitter under it does not', lo=1.0, hi=45.0)
 
     def planner_values(self) -> Dict[str, Any]:
         """The values :func:`~rescue_craft_sim.windows.launch_window.node_planner` takes."""
@@ -79,6 +104,17 @@ class WindowNodeSettings:
 
 
 NODE_SETTINGS_NAMES = tuple(f.name for f in fields(WindowNodeSettings))
+DIRECTION_SETTINGS_NAMES = ('wave_direction_input', 'heading_stale_after_s', 'wave_direction_stale_after_s',
+                            'direction_change_deg')
+
+
+def window_direction_input(settings: WindowNodeSettings) -> DirectionInput:
+    """The heading and wave-direction inputs the settings name (the heading always from the gyro)."""
+    return topic_directions(heading_stale_after_s=settings.heading_stale_after_s,
+                            wave_direction_stale_after_s=settings.wave_direction_stale_after_s,
+                            direction_change_deg=settings.direction_change_deg,
+                            wave_direction_input=settings.wave_direction_input,
+                            heading_setting='wave_direction_input: topic')
 
 
 def default_window_node_settings() -> WindowNodeSettings:
@@ -189,9 +225,13 @@ class WindowCore:
 
     def __init__(self, settings: WindowNodeSettings, sea: SeaState, clock: Clock, *, launch_config: Any = None,
                  steady_staleness: bool = True, jobs: Optional[SearchJobs] = None,
-                 directions: Optional[Mapping[str, Any]] = None) -> None:
+                 directions: Optional[Mapping[str, Any]] = None, launch_side: Optional[str] = None) -> None:
         self.clock = clock
-        self.directions = dict(directions or {})   # config/waves.yaml overrides: the sea's directions
+        self.directions = dict(directions or {})   # config/waves.yaml overrides: the sea's directions in use
+        self._parameter_directions = dict(self.directions)   # as the direction parameters set them
+        self.direction_input = window_direction_input(settings)
+        self._direction_reference: Any = None   # (heading, true directions) the ones in use were derived from
+        self._launch_side = launch_side
         self.jobs = jobs
         self.settings = settings
         self._parameter_sea = sea
@@ -199,13 +239,18 @@ class WindowCore:
         self._steady = clock.steady_s if steady_staleness else None
         self.config = launch_config if launch_config is not None else self._launch_config(settings.design)
         self.planner = self._make_planner()
-        self.publication = WindowPublication(self.planner, clock=clock.steady_s)
+        self.publication = WindowPublication(self.planner, clock=clock.steady_s, direction_fault=self.direction_fault)
         self.pending: Optional[SearchJob] = None
         self.closing = False
         self.searches = 0
 
     def _launch_config(self, design: str) -> Any:
         return load_launch_config(design, overrides={'waves': dict(self.directions)} if self.directions else None)
+
+    @property
+    def launch_side(self) -> str:
+        """The side the node maps messages with (default the launch model's)."""
+        return self._launch_side or self.config.fpso.launch_side
 
     def _make_planner(self) -> WindowPlanner:
         s = self.settings
@@ -234,17 +279,69 @@ class WindowCore:
                       directions: Optional[Mapping[str, Any]] = None) -> WindowStep:
         """A parameter set that passed every check: a new planner (keeping the inputs held
         when the source stays), a search wanted at once; ``directions`` (None: kept) the sea's."""
-        base = self.planner
+        inputs_changed = any(getattr(settings, name) != getattr(self.settings, name)
+                             for name in DIRECTION_SETTINGS_NAMES)
         self.settings, self._parameter_sea = settings, sea
+        if inputs_changed:   # what was heard stands, judged again under the new settings
+            fresh = window_direction_input(settings)
+            fresh.carry_over(self.direction_input)
+            self.direction_input = fresh
+            self._direction_reference = fresh.observed(self.clock.now_s(), self.clock.steady_s())
         if directions is not None:
-            self.directions = dict(directions)
-        self.config = self._launch_config(settings.design)
+            self._parameter_directions = dict(directions)
+        self.directions = self._effective_directions()
+        self._new_planner()
+        return WindowStep()
+
+    def _new_planner(self) -> None:
+        """A planner on the settings and directions now, keeping the inputs held (same source);
+        a search running counts no more and a new one is wanted."""
+        base = self.planner
+        self.config = self._launch_config(self.settings.design)
         planner = self._make_planner()
         if base.source == planner.source:
             planner.take_inputs(base)
         self.planner = planner
         self.publication.reset(planner)
+
+    # -------------------------------------------------------------------- the sea's directions
+    def on_heading(self, heading_deg: float) -> WindowStep:
+        """A true heading (deg) from ``fpso/heading`` (not finite: refused and counted)."""
+        if self.direction_input.on_heading(heading_deg, self.clock.steady_s()):
+            self._follow_directions()
         return WindowStep()
+
+    def on_wave_direction(self, directions: TrueDirections) -> Tuple[WindowStep, Optional[str]]:
+        """A ``wave_direction`` message: (step, None when taken, else the refusal's kind, counted)."""
+        refused = self.direction_input.on_wave_direction(directions, self.clock.now_s(), self.clock.steady_s())
+        if refused is None:
+            self._follow_directions()
+        return WindowStep(), refused
+
+    def direction_fault(self) -> Optional[str]:
+        """Why the window cannot rest on the sea's directions now (``wave_direction_input:
+        topic``: the heading or the wave direction missing or old), else None."""
+        if self.settings.wave_direction_input != 'topic':
+            return None
+        reason = self.direction_input.missing(self.clock.now_s(), self.clock.steady_s())
+        return None if reason is None else f'{reason}: the relative wave direction is not known'
+
+    def _effective_directions(self) -> Dict[str, Any]:
+        reference = self._direction_reference if self.settings.wave_direction_input == 'topic' else None
+        return effective_waves(reference, self.launch_side, self._parameter_directions)
+
+    def _follow_directions(self) -> None:
+        """A turn (module doc): the directions derived again and, if they changed, a new planner
+        on them (the window on the old ones dropped, a search on the new ones wanted)."""
+        observed = self.direction_input.turned(self._direction_reference, self.clock.now_s(), self.clock.steady_s())
+        if observed is None:
+            return
+        self._direction_reference = observed
+        waves = self._effective_directions()
+        if same_directions(waves, self.directions):
+            return
+        self.directions = waves
+        self._new_planner()
 
     def on_scan(self, scan: Any) -> bool:
         """A decoded radar scan (:class:`~rescue_craft_sim.sea.wave_radar.RadarScan`): held if
@@ -330,6 +427,9 @@ class WindowCore:
         values.update({f'rejected_{cause}': count for cause, count in planner.rejected.items()})
         values.update({'last_rejection': planner.last_rejection or 'none',
                        'searches_discarded': publication.discarded, 'heartbeats': publication.heartbeats,
-                       'source': planner.source})
+                       'source': planner.source,
+                       'heading_refused_non_finite': self.direction_input.heading_refused})
+        values.update({f'wave_direction_refused_{kind}': count
+                       for kind, count in self.direction_input.refused.items()})
         return values
 

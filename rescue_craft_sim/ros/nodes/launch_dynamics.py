@@ -62,7 +62,7 @@ from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 from rescue_craft_sim.ros.ship_sensor_messages import true_directions
 from rescue_craft_sim.live.direction_input import (HEADING_STALE_AFTER_S, HEADING_STALE_RANGE_S,
                                                    WAVE_DIRECTION_STALE_AFTER_S, WAVE_DIRECTION_STALE_RANGE_S,
-                                                   DirectionInput)
+                                                   topic_directions)
 from rescue_craft_sim.settings import topics
 from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
 
@@ -121,10 +121,9 @@ class LaunchDynamicsNode(Node):
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
         self.create_subscription(DiagnosticStatus, 'launch_window', self._on_window, qos.LATCHED)
         if self.params['wave_direction_input'] == 'topic':
-            self._directions = DirectionInput(
-                heading_input='topic', heading_deg=0.0, heading_stale_after_s=self.params['heading_stale_after_s'],
-                wave_direction_input='topic', wave_direction_stale_after_s=self.params['wave_direction_stale_after_s'],
-                direction_change_deg=0.0)
+            self._directions = topic_directions(
+                heading_stale_after_s=self.params['heading_stale_after_s'],
+                wave_direction_stale_after_s=self.params['wave_direction_stale_after_s'])
             self.stage.follow_directions(self._directions, self.params['launch_side'])
             self.create_subscription(QuaternionStamped, topics.FPSO_HEADING, self._on_heading, qos.SENSOR)
             self.create_subscription(Vector3Stamped, topics.WAVE_DIRECTION, self._on_wave_direction, qos.LATCHED)

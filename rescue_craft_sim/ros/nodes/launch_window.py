@@ -37,6 +37,12 @@ and future stamps by the planner's intake), refused ones counted on /diagnostics
 (``launch_window/inputs``). The radar geometry (r_min, range, spacing) is read from the
 scans themselves.
 
+With ``wave_direction_input: topic`` the sea's directions come from ``fpso/heading`` (the gyro)
+and ``wave_direction`` (true), as the advisor takes them (:class:`~rescue_craft_sim.live.window.WindowCore`):
+STALE naming the one missing or old, a refused ``wave_direction`` counted
+(``wave_direction_refused_<kind>``, ``heading_refused_non_finite`` on ``launch_window/inputs``),
+a turn over ``direction_change_deg`` searched again on the new relative directions.
+
 Each finished search is also reported on ``/diagnostics`` (status ``launch_window/search``:
 the search's ``stamp_s``, the newest input it used, ``radar_scan_stamp_s`` and
 ``motion_stamp_s``, ``search_wall_s`` (the fit and the search, in the worker; ``fit_wall_s``
@@ -54,6 +60,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any, Dict, Optional, Sequence, Tuple
 
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
 from rclpy.node import Node
 from sensor_msgs.msg import PointCloud2
 
@@ -68,6 +75,9 @@ from rescue_craft_sim.ros.runtime import (CoreTimers, NodeClock, ValidatedParame
                                           status_name)
 from rescue_craft_sim.ros.sea_parameters import DIRECTION_PARAMETERS, SEA_PARAMETERS, launch_side_parameter
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
+from rescue_craft_sim.ros.ship_sensor_messages import true_directions
+from rescue_craft_sim.settings import topics
+from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
 
 WINDOW_KEYS = NODE_WINDOW_KEYS
 PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + tuple(
@@ -153,6 +163,9 @@ class LaunchWindowNode(Node):
                                        progress=self.progress, launch_side=self.params['launch_side'])
         self.create_subscription(PointCloud2, 'wave_radar/scan', self._on_scan, qos.SENSOR)
         self.create_subscription(DiagnosticStatus, 'sea_state', self._on_sea_state, qos.LATCHED)
+        # the sea's directions with wave_direction_input: topic (heard always: the setting may change)
+        self.create_subscription(QuaternionStamped, topics.FPSO_HEADING, self._on_heading, qos.SENSOR)
+        self.create_subscription(Vector3Stamped, topics.WAVE_DIRECTION, self._on_wave_direction, qos.LATCHED)
         self._run(self.core.on_start())
 
     @property
@@ -179,7 +192,8 @@ class LaunchWindowNode(Node):
         directions = window_directions(values)
         if self._core is None:
             self._searches.start(worker_niceness(settings.operation))   # operation is read-only
-            self._core = WindowCore(settings, sea, NodeClock(self), jobs=self._searches, directions=directions)
+            self._core = WindowCore(settings, sea, NodeClock(self), jobs=self._searches, directions=directions,
+                                    launch_side=values['launch_side'])
         else:
             self._run(self._core.on_parameters(settings, sea, changed, directions))
         self._core_timers.sync(self._core.timers())   # made again only when their period changed
@@ -207,6 +221,16 @@ class LaunchWindowNode(Node):
 
     def _on_motion(self, t_s: float, displacement, velocity, acceleration) -> None:
         self.core.on_motion(t_s, displacement, velocity, acceleration)
+
+    def _on_heading(self, msg: QuaternionStamped) -> None:
+        q = msg.quaternion
+        self._run(self.core.on_heading(heading_from_quaternion(q.x, q.y, q.z, q.w)))
+
+    def _on_wave_direction(self, msg: Vector3Stamped) -> None:
+        step, refused = self.core.on_wave_direction(true_directions(msg))
+        if refused is not None:   # counted on /diagnostics (launch_window/inputs); never used
+            self.get_logger().warning(f'{topics.WAVE_DIRECTION} refused ({refused})', throttle_duration_sec=10.0)
+        self._run(step)
 
     def _on_sea_state(self, msg: DiagnosticStatus) -> None:
         try:

@@ -158,3 +158,16 @@ def test_the_default_takes_the_parameters_and_ignores_the_topics() -> None:
     # switched to the topics at run time: what was heard is used at once
     core.on_parameters(load_window_node_settings(TOPIC), SEA, {'wave_direction_input'})
     assert core.directions['direction_deg'] == relative_direction_deg(200.0, 0.0, 'port')
+
+
+def test_graph_gives_the_windows_the_topics_when_the_advisor_takes_them() -> None:
+    # lazy: the command line loads with this test only
+    from rescue_craft_sim import cli
+    from rescue_craft_sim.cli.commands import graph as graph_command
+    from rescue_craft_sim.supervisor.graph import LIFT_WINDOW_NODE
+    args = cli.build_parser().parse_args(['graph', '--windows', '--lift-window', '--davits', 'port,starboard'])
+    params = graph_command._node_params(args)
+    assert params['launch_window']['wave_direction_input'] == 'topic'
+    assert params[LIFT_WINDOW_NODE]['wave_direction_input'] == 'topic'
+    plain = graph_command._node_params(cli.build_parser().parse_args(['graph', '--windows']))
+    assert 'wave_direction_input' not in plain['launch_window']   # the default: the parameters

@@ -282,6 +282,9 @@ def _node_params(args: argparse.Namespace) -> Dict[str, Dict[str, object]]:
         params['launch_advisor'].update({'wave_direction_input': 'topic', 'heading_input': 'topic'})
         # the launch too: after a turn in a fixed sea the wave at the craft is the one the hull sees
         params['launch_dynamics']['wave_direction_input'] = 'topic'
+        # and the launch and lift windows (with --windows): searched on the relative direction after a turn
+        for node in ('launch_window', LIFT_WINDOW_NODE):
+            params[node]['wave_direction_input'] = 'topic'
         if args.davits is not None:
             params['launch_advisor']['davits'] = args.davits
         if args.heading_control is not None:

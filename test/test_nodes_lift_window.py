@@ -19,7 +19,7 @@ import json
 import os
 from typing import Any, List
 
-from trace_session import node_session, paced_until, spin_until, wait_matched
+from trace_session import WindowProbe, node_session, paced_until, sim_time_argv, spin_until, wait_matched
 
 DOMAIN_ID = 213
 PARAMETERS = {'seed': 5, 'period_s': 2.0, 'horizon_s': 5.0, 'ensemble_runs': 1, 'ensemble_candidates': 0,
@@ -30,57 +30,34 @@ SLOW_PACE_S = 5.0            # wall s per simulated s once the history is full (
 
 
 def test_lift_window_on_its_own_topic_then_stale_when_the_radar_stops_and_on_shutdown(monkeypatch):
-    argv = ['launch_window', '--ros-args', '-p', 'sea_state:="3"', '-p', 'use_sim_time:=true']
-    for name, value in PARAMETERS.items():
-        argv += ['-p', f'{name}:={value}']
+    argv = sim_time_argv('launch_window', {'sea_state': '"3"', **PARAMETERS})
     with node_session(monkeypatch, DOMAIN_ID, argv) as rclpy:
         from diagnostic_msgs.msg import DiagnosticStatus
-        from rclpy.executors import SingleThreadedExecutor
-        from rosgraph_msgs.msg import Clock
-        from sensor_msgs.msg import PointCloud2
 
         from rescue_craft_sim.live.message_fields import status_fields
-        from rescue_craft_sim.ros import conversions, qos
-        from rescue_craft_sim.ros.nodes.launch_window import LaunchWindowNode
+        from rescue_craft_sim.ros import qos
         from rescue_craft_sim.sea.sea_states import sea_state_by_number
         from rescue_craft_sim.sea.wave_radar import WaveRadar, load_radar_settings
         from rescue_craft_sim.sea.waves import load_wave_settings, realise_waves
 
         radar = WaveRadar(realise_waves(sea_state_by_number('3'), 5, load_wave_settings()),
                           load_radar_settings(overrides=RADAR), seed=5)
-        probe = rclpy.create_node('lift_window_probe')
         lift: List[Any] = []
         launch: List[Any] = []
-        probe.create_subscription(DiagnosticStatus, 'lift_window',
-                                  lambda m: lift.append(status_fields(m, 'launch_window')), qos.LATCHED)
-        probe.create_subscription(DiagnosticStatus, 'launch_window', launch.append, qos.LATCHED)
-        clock_pub = probe.create_publisher(Clock, '/clock', 10)
-        scan_pub = probe.create_publisher(PointCloud2, 'wave_radar/scan', qos.SENSOR)
-        executor = SingleThreadedExecutor()
-        executor.add_node(probe)
-        node = LaunchWindowNode()
-        executor.add_node(node)
+
+        def subscribe(probe: Any) -> None:
+            probe.create_subscription(DiagnosticStatus, 'lift_window',
+                                      lambda m: lift.append(status_fields(m, 'launch_window')), qos.LATCHED)
+            probe.create_subscription(DiagnosticStatus, 'launch_window', launch.append, qos.LATCHED)
+
+        session = WindowProbe(rclpy, 'lift_window_probe', radar, subscribe)
+        node, executor, set_clock, send_scan = session.node, session.executor, session.set_clock, session.send_scan
         try:
             from rescue_craft_sim.ros.prediction_worker import FOLLOW_UP_NICENESS
             worker_pid = node._searches.pool._pid.result(timeout=120)
             own = os.getpriority(os.PRIO_PROCESS, 0)
             assert os.getpriority(os.PRIO_PROCESS, worker_pid) == min(19, own + FOLLOW_UP_NICENESS)
-            wait_matched(executor, (clock_pub, scan_pub))
-
-            def set_clock(t_s: float) -> None:
-                msg = Clock()
-                msg.clock.sec, msg.clock.nanosec = int(t_s), int(round((t_s % 1.0) * 1e9))
-                clock_pub.publish(msg)
-                spin_until(executor, lambda: node.get_clock().now().nanoseconds >= int(t_s * 1e9) - 1000,
-                           f'the node at simulated {t_s} s')
-
-            def send_scan(k: int) -> None:
-                set_clock(float(k))
-                taken = node.core.planner.accepted + sum(node.core.planner.rejected.values())
-                scan = radar.scan(k)
-                scan_pub.publish(conversions.radar_scan_to_cloud(scan.stamp_s, scan.range_m, scan.elevation_m))
-                spin_until(executor, lambda: node.core.planner.accepted + sum(node.core.planner.rejected.values())
-                           > taken, f'scan {k} taken')
+            wait_matched(executor, (session.clock_pub, session.scan_pub))
 
             for k in range(1, FULL_HISTORY_S + 1):
                 send_scan(k)
@@ -109,8 +86,4 @@ def test_lift_window_on_its_own_topic_then_stale_when_the_radar_stops_and_on_shu
             spin_until(executor, lambda: len(lift) > count, 'the STALE of the shutdown')
             assert lift[-1][0] == 'STALE' and lift[-1][2]['operation'] == 'recovery'
         finally:
-            if not node.core.closing:
-                node.close()                                             # stops its worker process
-            executor.shutdown(timeout_sec=1.0)
-            node.destroy_node()
-            probe.destroy_node()
+            session.close()                                              # stops its worker process

@@ -19,31 +19,24 @@ from __future__ import annotations
 import math
 from typing import Any, List
 
-from trace_session import node_session, paced_until, spin_until, wait_matched
+from trace_session import WindowProbe, node_session, paced_until, sim_time_argv, spin_until, wait_matched
 
 DOMAIN_ID = 223
-PARAMETERS = {'seed': 5, 'period_s': 2.0, 'horizon_s': 5.0, 'ensemble_runs': 1, 'ensemble_candidates': 0,
-              'history_s': 20.0, 'sea_state_input': 'parameters', 'wave_direction_input': 'topic',
-              'direction_deg': 60.0, 'launch_side': 'port'}
+PARAMETERS = {'sea_state': '"3"', 'seed': 5, 'period_s': 2.0, 'horizon_s': 5.0, 'ensemble_runs': 1,
+              'ensemble_candidates': 0, 'history_s': 20.0, 'sea_state_input': 'parameters',
+              'wave_direction_input': 'topic', 'direction_deg': 60.0, 'launch_side': 'port'}
 RADAR = {'scan_period_s': 0.5, 'r_min_m': 20.0, 'range_m': 400.0}
 FULL_HISTORY = 41            # scans 1..41 at 0.5 s: a 20 s history
 PACE_S = 1.0                 # wall s per scan once the history is full (< radar_stale_after_s, heading 5 s)
 
 
 def test_stale_without_the_heading_then_a_window_on_the_topics_direction(monkeypatch):
-    argv = ['launch_window', '--ros-args', '-p', 'sea_state:="3"', '-p', 'use_sim_time:=true']
-    for name, value in PARAMETERS.items():
-        argv += ['-p', f'{name}:={value}']
-    with node_session(monkeypatch, DOMAIN_ID, argv) as rclpy:
+    with node_session(monkeypatch, DOMAIN_ID, sim_time_argv('launch_window', PARAMETERS)) as rclpy:
         from diagnostic_msgs.msg import DiagnosticStatus
         from geometry_msgs.msg import QuaternionStamped, Vector3Stamped
-        from rclpy.executors import SingleThreadedExecutor
-        from rosgraph_msgs.msg import Clock
-        from sensor_msgs.msg import PointCloud2
 
         from rescue_craft_sim.live.message_fields import status_fields
-        from rescue_craft_sim.ros import conversions, qos
-        from rescue_craft_sim.ros.nodes.launch_window import LaunchWindowNode
+        from rescue_craft_sim.ros import qos
         from rescue_craft_sim.ros.ship_sensor_messages import true_directions_message, true_heading_message
         from rescue_craft_sim.sea.sea_states import sea_state_by_number
         from rescue_craft_sim.sea.wave_radar import WaveRadar, load_radar_settings
@@ -53,41 +46,20 @@ def test_stale_without_the_heading_then_a_window_on_the_topics_direction(monkeyp
 
         radar = WaveRadar(realise_waves(sea_state_by_number('3'), 5, load_wave_settings()),
                           load_radar_settings(overrides=RADAR), seed=5)
-        probe = rclpy.create_node('window_directions_probe')
         windows: List[Any] = []
-        probe.create_subscription(DiagnosticStatus, 'launch_window',
-                                  lambda m: windows.append(status_fields(m, 'launch_window')), qos.LATCHED)
-        clock_pub = probe.create_publisher(Clock, '/clock', 10)
-        scan_pub = probe.create_publisher(PointCloud2, 'wave_radar/scan', qos.SENSOR)
-        gyro_pub = probe.create_publisher(QuaternionStamped, topics.FPSO_HEADING, qos.SENSOR)
-        sea_pub = probe.create_publisher(Vector3Stamped, topics.WAVE_DIRECTION, qos.LATCHED)
-        executor = SingleThreadedExecutor()
-        executor.add_node(probe)
-        node = LaunchWindowNode()
-        executor.add_node(node)
-        gyro = {'on': False}
+
+        def subscribe(probe: Any) -> None:
+            probe.create_subscription(DiagnosticStatus, 'launch_window',
+                                      lambda m: windows.append(status_fields(m, 'launch_window')), qos.LATCHED)
+
+        session = WindowProbe(rclpy, 'window_directions_probe', radar, subscribe)
+        node, executor = session.node, session.executor
+        gyro_pub = session.probe.create_publisher(QuaternionStamped, topics.FPSO_HEADING, qos.SENSOR)
+        sea_pub = session.probe.create_publisher(Vector3Stamped, topics.WAVE_DIRECTION, qos.LATCHED)
         try:
-            wait_matched(executor, (clock_pub, scan_pub, gyro_pub, sea_pub))
-
-            def set_clock(t_s: float) -> None:
-                msg = Clock()
-                msg.clock.sec, msg.clock.nanosec = int(t_s), int(round((t_s % 1.0) * 1e9))
-                clock_pub.publish(msg)
-                spin_until(executor, lambda: node.get_clock().now().nanoseconds >= int(t_s * 1e9) - 1000,
-                           f'the node at simulated {t_s} s')
-
-            def send_scan(k: int) -> None:
-                scan = radar.scan(k)
-                set_clock(scan.stamp_s)
-                taken = node.core.planner.accepted + sum(node.core.planner.rejected.values())
-                scan_pub.publish(conversions.radar_scan_to_cloud(scan.stamp_s, scan.range_m, scan.elevation_m))
-                if gyro['on']:
-                    gyro_pub.publish(true_heading_message(scan.stamp_s, 0.0))
-                spin_until(executor, lambda: node.core.planner.accepted + sum(node.core.planner.rejected.values())
-                           > taken, f'scan {k} taken')
-
+            wait_matched(executor, (session.clock_pub, session.scan_pub, gyro_pub, sea_pub))
             for k in range(1, FULL_HISTORY + 1):
-                send_scan(k)
+                session.send_scan(k)
             assert node.core.planner.accepted == FULL_HISTORY        # none refused
             spin_until(executor, lambda: windows and 'no FPSO heading on fpso/heading' in windows[-1][1],
                        'STALE naming the missing heading')
@@ -96,17 +68,13 @@ def test_stale_without_the_heading_then_a_window_on_the_topics_direction(monkeyp
             assert all(level == 'STALE' for level, _m, _v in windows)   # never a window on the 60 deg
             assert node.core.planner.keeper.window is None
 
-            gyro['on'] = True
+            session.on_scan = lambda t_s: gyro_pub.publish(true_heading_message(t_s, 0.0))   # the gyro: 0 deg
             sea_pub.publish(true_directions_message(node.core.clock.now_s(), 270.0, math.nan, math.nan))
-            paced_until(executor, lambda: any(level != 'STALE' for level, _m, _v in windows), send_scan,
+            paced_until(executor, lambda: any(level != 'STALE' for level, _m, _v in windows), session.send_scan,
                         FULL_HISTORY, PACE_S, 'a launch window on the topics\' direction')
             level, message, values = next(item for item in windows if item[0] != 'STALE')
             assert message.startswith(('launch now', 'wait', 'no window')), message
             assert node.core.directions['direction_deg'] == relative_direction_deg(270.0, 0.0, 'port') == 90.0
             assert node.core.inputs_values()['wave_direction_refused_future_stamp'] == 0
         finally:
-            if not node.core.closing:
-                node.close()                                             # stops its worker process
-            executor.shutdown(timeout_sec=1.0)
-            node.destroy_node()
-            probe.destroy_node()
+            session.close()

@@ -16,7 +16,7 @@ from __future__ import annotations
 import sys
 import time
 from contextlib import contextmanager
-from typing import Any, Callable, Iterable, Iterator, List, Sequence, Tuple
+from typing import Any, Callable, Iterable, Iterator, List, Mapping, Optional, Sequence, Tuple
 
 import pytest
 
@@ -105,3 +105,68 @@ def distinct(seen: List[Tuple[Any, ...]], key: Callable[[Tuple[Any, ...]], Any] 
         if not out or key(out[-1]) != key(item):
             out.append(item)
     return out
+
+
+def sim_time_argv(node: str, parameters: Mapping[str, Any]) -> List[str]:
+    """``node --ros-args`` on simulated time with each of ``parameters`` (``-p name:=value``)."""
+    argv = [node, '--ros-args', '-p', 'use_sim_time:=true']
+    for name, value in parameters.items():
+        argv += ['-p', f'{name}:={value}']
+    return argv
+
+
+class WindowProbe:
+    """A launch_window node run in this process on simulated time, and a probe beside it that
+    drives ``/clock`` and sends radar scans: each once the node's clock reached its stamp, the
+    next once the node took the last (a paced trace: nothing dropped, nothing timed).
+    ``subscribe(probe)`` makes the probe's subscriptions before the node starts; ``on_scan(t_s)``
+    (optional) runs after each scan is sent (another sensor beside the radar)."""
+
+    def __init__(self, rclpy: Any, name: str, radar: Any, subscribe: Callable[[Any], None]) -> None:
+        # lazy: the message modules load with rclpy, in the session
+        from rclpy.executors import SingleThreadedExecutor
+        from rosgraph_msgs.msg import Clock
+        from sensor_msgs.msg import PointCloud2
+
+        from rescue_craft_sim.ros import conversions, qos
+        from rescue_craft_sim.ros.nodes.launch_window import LaunchWindowNode
+        self._clock_type, self._conversions = Clock, conversions
+        self.radar = radar
+        self.probe = rclpy.create_node(name)
+        subscribe(self.probe)
+        self.clock_pub = self.probe.create_publisher(Clock, '/clock', 10)
+        self.scan_pub = self.probe.create_publisher(PointCloud2, 'wave_radar/scan', qos.SENSOR)
+        self.executor = SingleThreadedExecutor()
+        self.executor.add_node(self.probe)
+        self.node = LaunchWindowNode()
+        self.executor.add_node(self.node)
+        self.on_scan: Optional[Callable[[float], None]] = None
+
+    def set_clock(self, t_s: float) -> None:
+        msg = self._clock_type()
+        msg.clock.sec, msg.clock.nanosec = int(t_s), int(round((t_s % 1.0) * 1e9))
+        self.clock_pub.publish(msg)
+        spin_until(self.executor, lambda: self.node.get_clock().now().nanoseconds >= int(t_s * 1e9) - 1000,
+                   f'the node at simulated {t_s} s')
+
+    def taken(self) -> int:
+        planner = self.node.core.planner
+        return planner.accepted + sum(planner.rejected.values())
+
+    def send_scan(self, k: int) -> None:
+        """Radar scan ``k`` at its stamp, once the node's clock is there; until the node took it."""
+        scan = self.radar.scan(k)
+        self.set_clock(scan.stamp_s)
+        taken = self.taken()
+        self.scan_pub.publish(self._conversions.radar_scan_to_cloud(scan.stamp_s, scan.range_m, scan.elevation_m))
+        if self.on_scan is not None:
+            self.on_scan(scan.stamp_s)
+        spin_until(self.executor, lambda: self.taken() > taken, f'scan {k} taken')
+
+    def close(self) -> None:
+        """The node's worker process stopped (unless closed already), the nodes destroyed."""
+        if not self.node.core.closing:
+            self.node.close()
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        self.probe.destroy_node()

@@ -90,6 +90,13 @@ def test_no_window_without_the_topics_then_one_on_their_relative_direction(radar
     assert window.level != 'STALE', window.message
     assert window.message.startswith(('launch now', 'wait', 'no window'))
     assert core.inputs_values()['heading_refused_non_finite'] == 0
+    # turned 30 deg to starboard: the window on 90 deg dropped, STALE saying why until a search on 120 deg
+    core.on_heading(30.0)
+    assert core.directions['direction_deg'] == relative_direction_deg(270.0, 30.0, 'port')
+    assert core.planner.keeper.window is None and core.publication.search_wanted
+    assert core.publication.check(clock.now_s()).message == (
+        'STALE: the relative wave direction changed (90 -> 120 deg from the bow, from wave_direction and '
+        'fpso/heading); search running')
 
 
 def test_a_turn_derives_the_direction_again_and_jitter_does_not() -> None:

@@ -47,7 +47,8 @@ from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec, schem
 from rescue_craft_sim.live.follow_up import FollowUpState, run_follow_up_job
 from rescue_craft_sim.live.direction_input import (HEADING_STALE_AFTER_S, HEADING_STALE_RANGE_S,
                                                    WAVE_DIRECTION_STALE_AFTER_S, WAVE_DIRECTION_STALE_RANGE_S,
-                                                   DirectionInput, TrueDirections, effective_waves, same_directions)
+                                                   DirectionInput, TrueDirections, direction_change_text,
+                                                   effective_waves, same_directions)
 from rescue_craft_sim.live.lee_advice import (HEADING_INPUTS, LAUNCH_SIDE_ONLY, NO_HEADING_CONTROL,
                                               WAVE_DIRECTION_INPUTS, LeeAdviceState, LeeJob, LeePlan, lee_plan)
 from rescue_craft_sim.live.recovery_advisory import RecoveryAdvisoryState, RecoveryJob
@@ -55,7 +56,6 @@ from rescue_craft_sim.live.sea_input import (DIRECTION_PARAMETER_NAMES, SEA_PARA
                                              sea_from_parameters)
 from rescue_craft_sim.live.stages import FRESH_REASON, AdvisoryPublication, progress_placeholder, progress_shown
 from rescue_craft_sim.sea.sea_states import SeaState
-from rescue_craft_sim.settings import topics
 from rescue_craft_sim.settings.config_io import (choice, config_dir, flag, from_mapping, integer, num,
                                                  params_file_parameters, text)
 from rescue_craft_sim.vessel.plausibility import MotionBounds, load_motion_bounds
@@ -458,9 +458,9 @@ class AdvisorCore:
         if observed is None:
             return
         self._direction_reference = observed
-        self._apply_directions(f'from {topics.WAVE_DIRECTION} and {topics.FPSO_HEADING}')
+        self._apply_directions()
 
-    def _apply_directions(self, why: str) -> None:
+    def _apply_directions(self) -> None:
         """The effective directions into the launch model; a change invalidates the advisory."""
         waves = self._effective_directions()
         before = self._directions or {}
@@ -473,11 +473,8 @@ class AdvisorCore:
         # fresh data: STALE now, a prediction on the new directions. (Coming out of a STALE, e.g.
         # the first heading heard, the next check's fresh transition predicts on them instead.)
         if self.stale(now_s) is None and not self.publication.was_stale:
-            old_deg, new_deg = before.get('direction_deg'), waves.get('direction_deg')
-            changed = (f'{old_deg:g} -> {new_deg:g} deg from the bow' if old_deg is not None and new_deg is not None
-                       else 'changed')
-            stale = Advisory(Level.STALE, f'STALE: the relative wave direction changed ({changed}, {why}); '
-                             'prediction running', self.advisor.placeholder_values(now_s), now_s)
+            stale = Advisory(Level.STALE, f'STALE: {direction_change_text(before, waves)}; prediction running',
+                             self.advisor.placeholder_values(now_s), now_s)
             if self.publication.offer(stale, force=True):
                 self._send(stale)
             self._request()

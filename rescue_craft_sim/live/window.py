@@ -42,8 +42,8 @@ from rescue_craft_sim.craft.parameters import DESIGNS, load_launch_config
 from rescue_craft_sim.live.clock import Clock, ParameterSchema, TimerSpec
 from rescue_craft_sim.live.direction_input import (HEADING_STALE_AFTER_S, HEADING_STALE_RANGE_S,
                                                    WAVE_DIRECTION_STALE_AFTER_S, WAVE_DIRECTION_STALE_RANGE_S,
-                                                   DirectionInput, TrueDirections, effective_waves, same_directions,
-                                                   topic_directions)
+                                                   DirectionInput, TrueDirections, direction_change_text,
+                                                   effective_waves, same_directions, topic_directions)
 from rescue_craft_sim.live.sea_input import direction_overrides, sea_from_parameters
 from rescue_craft_sim.live.stages import WindowOutput, WindowPublication
 from rescue_craft_sim.sea.sea_states import SeaState
@@ -337,11 +337,15 @@ class WindowCore:
         if observed is None:
             return
         self._direction_reference = observed
-        waves = self._effective_directions()
-        if same_directions(waves, self.directions):
+        waves, before = self._effective_directions(), self.directions
+        if same_directions(waves, before):
             return
+        dropped = self.planner.keeper.window is not None
         self.directions = waves
         self._new_planner()
+        if dropped:   # say why the window on the old directions went, until the search on the new ones
+            self.publication.error = f'STALE: {direction_change_text(before, waves)}; search running'
+
 
     def on_scan(self, scan: Any) -> bool:
         """A decoded radar scan (:class:`~rescue_craft_sim.sea.wave_radar.RadarScan`): held if

@@ -234,7 +234,8 @@ def same_directions(a: Dict[str, Any], b: Dict[str, Any]) -> bool:
 def direction_change_text(before: Dict[str, Any], after: Dict[str, Any]) -> str:
     """What a turn changed, for a STALE reason: the wind sea's relative direction before and after."""
     old_deg, new_deg = before.get('direction_deg'), after.get('direction_deg')
-    changed = f'{old_deg:g} -> {new_deg:g} deg from the bow' if old_deg is not None and new_deg is not None else 'changed'
+    known = old_deg is not None and new_deg is not None
+    changed = f'{old_deg:g} -> {new_deg:g} deg from the bow' if known else 'changed'
     return f'the relative wave direction changed ({changed}, from {WAVE_DIRECTION} and {FPSO_HEADING})'
 
 

@@ -2,9 +2,11 @@
 """Make the scenario library in bags/: sea states 2-8 x both designs, fixed seeds, + bags/index.yaml;
 two launch-window scenarios (radar scans + launch_window, 160 s), see WINDOW_SCENARIOS, and two
 directional ones (a head sea, the lee), see DIRECTION_SCENARIOS; and a recovery and a launch
-then recovery, see RECOVERY_SCENARIOS; and a lift-window scenario, see LIFT_WINDOW_SCENARIOS.
+then recovery, see RECOVERY_SCENARIOS; and a lift-window scenario, see LIFT_WINDOW_SCENARIOS; and
+a lee-advice session (the directions on fpso/heading and wave_direction, the advisor's
+lee_advice), see LEE_ADVICE_SCENARIOS.
 
-    .venv/bin/python scripts/record_scenarios.py            # all 22 (refuses to replace a bag)
+    .venv/bin/python scripts/record_scenarios.py            # all 23 (refuses to replace a bag)
     .venv/bin/python scripts/record_scenarios.py --force    # re-make them (same seed -> same bytes)
     .venv/bin/python scripts/record_scenarios.py --only ss5_conventional --out /tmp/lib
     .venv/bin/python scripts/record_scenarios.py --check    # are the bags current? (exit 1 if not)
@@ -16,6 +18,9 @@ from the core, through the very code paths the nodes publish with:
   sample grid, turned into messages by ``FpsoMotionNode.publish_sample`` itself (called on
   a collector instead of publishers) and ``conversions``;
 - the sea state, latched: ``conversions.sea_state_to_status``, as ``fpso_motion`` publishes it;
+- the true heading and wave direction (lee-advice scenario): ``FpsoMotionNode.publish_directions``
+  itself (on collectors) at the ticks its ``PeriodicDue`` picks on the sample grid, after that
+  tick's samples;
 - wave radar scans (window scenarios): ``wave_radar.scan_messages``, what the
   ``wave_radar`` node publishes, scan k stamped k x 2.5 s from k = 0;
 - advisories (and, once a launch is in the scenario, craft motion, tension, phase, events
@@ -70,6 +75,10 @@ from rescue_craft_sim.ros.nodes.wave_radar import scan_messages  # noqa: E402
 from rescue_craft_sim.sea.wave_radar import WaveRadar, load_radar_settings  # noqa: E402
 from rescue_craft_sim.sea.waves import WaveSettings, load_wave_settings, realise_waves  # noqa: E402
 from rescue_craft_sim.settings.config_io import from_mapping  # noqa: E402
+from rescue_craft_sim.live.sample_grid import PeriodicDue  # noqa: E402
+from rescue_craft_sim.live.sea_input import DIRECTION_PARAMETER_NAMES  # noqa: E402
+from rescue_craft_sim.ros.nodes.fpso_motion import DIRECTIONS_PERIOD_NS  # noqa: E402
+from rescue_craft_sim.bags.replay_harness import NODE_SETTINGS_KEY  # noqa: E402
 
 SEA_STATES = ('2', '3', '4', '5', '6', '7', '8')
 from rescue_craft_sim.craft.parameters import DESIGNS  # noqa: E402,F401 - one home
@@ -91,6 +100,7 @@ TOPIC_QOS = {
     'wire/tension': qos.SENSOR, 'sea_state': qos.LATCHED, 'advisory': qos.LATCHED,
     'launch/phase': qos.EVENTS, 'launch/events': qos.EVENTS, 'limit_status': qos.DIAGNOSTICS,
     'wave_radar/scan': qos.SENSOR, 'launch_window': qos.window_qos(), 'lift_window': qos.window_qos(),
+    'fpso/heading': qos.SENSOR, 'wave_direction': qos.LATCHED, 'lee_advice': qos.LATCHED,
 }
 # Window scenarios: the radar's first scan after the clock start is at 2.5 s, its full 120 s
 # history there from 122.5 s, so 160 s of sea; the launch_window node's parameters
@@ -112,6 +122,22 @@ DIRECTION_SCENARIOS = (
     ('4', 'conventional', 'head', (('direction_deg', 0.0),)),
     ('4', 'conventional', 'lee', (('direction_deg', 270.0),)),
 )
+# The lee-advice session (MODEL.md §12.7, docs/directional_seas.md): what `graph --davits
+# port,starboard --heading-control 30` runs: fpso_motion publishes its true heading and the sea's
+# true direction, the advisor takes them from the topics (wave_direction_input, heading_input:
+# topic) and publishes its lee advice (both davits, four headings) after each advisory. A
+# long-crested sea state 3 from 60 deg off the bow on the launch (port) side, where
+# `predict --sides both --heading-offsets -30,-15,15,30 --runs 25` gives the held port davit
+# NO-GO, the starboard one GO and the headings between (docs/bags.md); ss3_conventional's seed; 20 s
+# without a launch (the advice follows the one prediction, then the 1 Hz heartbeats): (sea state,
+# design, label, waves settings, true heading deg, duration s)
+LEE_ADVICE_SCENARIOS = (
+    ('3', 'conventional', 'lee_advice', (('direction_deg', 60.0),), 30.0, 20.0),
+)
+LEE_ADVICE_NODE_SETTINGS = {'davits': 'port,starboard', 'heading_control': '30', 'heading_input': 'topic',
+                            'wave_direction_input': 'topic'}
+"""The launch_advisor's settings `graph --davits port,starboard --heading-control 30` sets (custom
+data ``advisor_node_settings``, replay_harness.NODE_SETTINGS_KEY)."""
 # Recovery scenarios (MODEL.md §13; docs/recovery.md "Live"): at the same LAUNCH_AT_S,
 # launch/start_recovery (operation 'recovery', the plain scenario's sea and seed: the craft lies
 # alongside for recovery.alongside_s, hooks on, lifts off, is hoisted and stowed) or
@@ -138,6 +164,8 @@ class Scenario:
     waves: Tuple[Tuple[str, Any], ...] = ()   # waves settings other than config/waves.yaml's (directions)
     label: str = ''                           # the name's suffix for such a sea
     operation: str = 'launch'                 # what starts at launch_start_s (replay_harness.OPERATIONS)
+    heading_deg: Optional[float] = None       # fpso_motion's true heading on fpso/heading (None: no direction topics)
+    advisor_node: Tuple[Tuple[str, Any], ...] = ()   # launch_advisor settings over its params file
 
     @property
     def name(self) -> str:
@@ -163,7 +191,8 @@ LAUNCH_AT_S = 5.0            # the launch/start call, s after the clock start (g
 def library(launch_start_s: Optional[float] = LAUNCH_AT_S) -> List[Scenario]:
     """The 14 scenarios (seed = 100 * sea state + design index, fixed) and the window ones
     (the same seeds, 160 s, no launch), then the directional ones (DIRECTION_SCENARIOS), then
-    the recovery ones (RECOVERY_SCENARIOS, with their seeds)."""
+    the recovery ones (RECOVERY_SCENARIOS, with their seeds), then the lee-advice one
+    (LEE_ADVICE_SCENARIOS, no launch)."""
     return [Scenario(ss, design, 100 * int(ss) + i, launch_start_s=launch_start_s)
             for ss in SEA_STATES for i, design in enumerate(DESIGNS)] + \
         [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), duration_s=WINDOW_DURATION_S,
@@ -173,7 +202,10 @@ def library(launch_start_s: Optional[float] = LAUNCH_AT_S) -> List[Scenario]:
         [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), launch_start_s=launch_start_s, waves=waves,
                   label=label) for ss, design, label, waves in DIRECTION_SCENARIOS] + \
         [Scenario(ss, design, seed, duration_s=duration_s, launch_start_s=launch_start_s, operation=operation)
-         for ss, design, duration_s, operation, seed in RECOVERY_SCENARIOS]
+         for ss, design, duration_s, operation, seed in RECOVERY_SCENARIOS] + \
+        [Scenario(ss, design, 100 * int(ss) + DESIGNS.index(design), duration_s=duration_s, waves=waves, label=label,
+                  heading_deg=heading_deg, advisor_node=tuple(sorted(LEE_ADVICE_NODE_SETTINGS.items())))
+         for ss, design, label, waves, heading_deg, duration_s in LEE_ADVICE_SCENARIOS]
 
 
 class _Collector:
@@ -189,13 +221,27 @@ class _Collector:
 class _MotionNodeOutputs:
     """The attributes FpsoMotionNode.publish_sample uses, with collectors for publishers."""
 
-    def __init__(self, sink: list) -> None:
+    def __init__(self, sink: list, scenario: Optional['Scenario'] = None) -> None:
         self._geometry = load_fpso_geometry()
         self.launch_side = 'port'   # the scenario library is recorded for a port davit
+        if scenario is not None:    # what publish_directions reads
+            self.params = _Parameters(scenario, self.launch_side)
         self._pub_nock_odom = _Collector('nock/odom', sink)
         self._pub_nock_accel = _Collector('nock/accel', sink)
         self._pub_fpso_odom = _Collector('fpso/odom', sink)
         self._pub_fpso_accel = _Collector('fpso/accel', sink)
+        self._pub_heading = _Collector('fpso/heading', sink)
+        self._pub_directions = _Collector('wave_direction', sink)
+
+
+class _Parameters:
+    """The ``params.values`` FpsoMotionNode.publish_directions reads: the true heading and the
+    scenario's direction parameters, relative to the bow (``direction_reference: bow``)."""
+
+    def __init__(self, scenario: 'Scenario', launch_side: str) -> None:
+        waves = scenario.wave_settings
+        self.values = {'heading_deg': scenario.heading_deg, 'direction_reference': 'bow', 'launch_side': launch_side,
+                       **{name: getattr(waves, name) for name in DIRECTION_PARAMETER_NAMES}}
 
 
 def motion_messages(scenario: Scenario) -> List[tuple]:
@@ -215,9 +261,25 @@ def motion_messages(scenario: Scenario) -> List[tuple]:
     out = [(collected[0][0], stamps_ns[0], collected[0][1])]
     for topic, message in collected[1:]:
         out.append((topic, conversions.stamp_to_ns(message.header.stamp), message))
+    if scenario.heading_deg is not None:
+        out += direction_messages(scenario, stamps_ns)
     if scenario.radar:
         out += radar_messages(scenario, sea)
     return out
+
+
+def direction_messages(scenario: Scenario, stamps_ns: Sequence[int]) -> List[tuple]:
+    """('fpso/heading' | 'wave_direction', stamp_ns, message) of fpso_motion on the scenario's
+    heading: at each grid tick its once-a-second schedule (``PeriodicDue``, the sim-time one:
+    ideal simulated time) finds due, stamped with the tick (after that tick's samples: a stable
+    sort by stamp keeps them there)."""
+    collected: list = []
+    outputs = _MotionNodeOutputs(collected, scenario)
+    due = PeriodicDue(DIRECTIONS_PERIOD_NS)
+    for stamp_ns in stamps_ns:
+        if due.due(stamp_ns):
+            FpsoMotionNode.publish_directions(outputs, stamp_ns)   # type: ignore[arg-type]
+    return [(topic, conversions.stamp_to_ns(message.header.stamp), message) for topic, message in collected]
 
 
 def radar_messages(scenario: Scenario, sea) -> List[tuple]:
@@ -252,6 +314,10 @@ def custom_data(scenario: Scenario) -> Dict[str, str]:
         data['window_settings'] = json.dumps({**WINDOW_SETTINGS, 'seed': scenario.seed}, sort_keys=True)
     if scenario.lift_window:   # the harness sets its operation (replay_harness.WINDOW_SETTINGS_KEYS)
         data['lift_window_settings'] = json.dumps({**WINDOW_SETTINGS, 'seed': scenario.seed}, sort_keys=True)
+    if scenario.advisor_node:   # the advisor's own settings (replay_harness.NODE_SETTINGS_KEY)
+        data[NODE_SETTINGS_KEY] = json.dumps(dict(scenario.advisor_node), sort_keys=True)
+    if scenario.heading_deg is not None:
+        data['heading_deg'] = repr(scenario.heading_deg)
     return data
 
 
@@ -296,6 +362,9 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
     extra = {key: window_summary(result.outputs, topic) for key, topic, wanted in (
         ('windows', 'launch_window', scenario.windows), ('lift_windows', 'lift_window', scenario.lift_window))
         if wanted}
+    if scenario.advisor_node:
+        extra.update(advisor_node=dict(scenario.advisor_node), heading_deg=scenario.heading_deg,
+                     lee_advice=lee_summary(result.outputs))
     return {'name': scenario.name, 'path': scenario.name, 'design': scenario.design,
             'sea_state': scenario.sea_state, 'hs_m': sea.hs_m, 'tp_s': sea.tp_s,
             'wind_mean_kn': sea.wind_mean_kn, 'wind_std_kn': sea.wind_std_kn, 'spectrum': sea.spectrum,
@@ -308,6 +377,22 @@ def make_scenario(scenario: Scenario, out_dir: Path, simulate=None) -> dict:
                          'limiting_criterion': final['limiting_criterion'], 'source': final['source']},
             'advisories': advisories, 'launch': launch, **extra,
             '_wall_s': round(time.perf_counter() - started, 2)}
+
+
+def lee_summary(outputs: Sequence[Any]) -> Dict[str, Any]:
+    """The lee advice for the index: how many messages (one after each advisory, heartbeats
+    included), each change of level or reason (stamp, level, reason), and the last judged
+    advice's level per davit and per heading offset."""
+    published = [o for o in outputs if o.topic == 'lee_advice']
+    changes, last = [], None
+    for o in published:
+        key = (str(o.payload.level), o.payload.reason)
+        if key != last:
+            changes.append({'stamp_s': round(o.stamp_ns * 1e-9, 6), 'level': key[0], 'reason': key[1]})
+            last = key
+    judged = next((o.payload.values for o in reversed(published) if 'held_level' in o.payload.values), {})
+    levels = {key[:-len('.level')]: value for key, value in sorted(judged.items()) if key.endswith('.level')}
+    return {'published': len(published), 'messages': changes, 'lee': judged.get('lee'), 'levels': levels}
 
 
 def window_summary(outputs: Sequence[Any], topic: str) -> Dict[str, Any]:

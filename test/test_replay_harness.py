@@ -20,8 +20,8 @@ from rescue_craft_sim.bags.compare import first_difference
 from rescue_craft_sim.bags.reader import BagTopicError, BagWriter, open_bag
 from rescue_craft_sim.ros.conversions import harness_output_message
 from rescue_craft_sim.live.message_fields import bag_conventions, fpso_motion, status_fields
-from rescue_craft_sim.bags.replay_harness import (HarnessOptions, StreamMessage, bag_windows, compare_advisories,
-                                             replay_bag, rerun_bag, run_harness)
+from rescue_craft_sim.bags.replay_harness import (HarnessOptions, StreamMessage, bag_lee_advice, bag_stream,
+                                                  bag_windows, compare_advisories, replay_bag, rerun_bag, run_harness)
 
 REPO = Path(__file__).resolve().parents[1]
 BAGS = REPO / 'bags'
@@ -63,7 +63,7 @@ def test_the_library_covers_sea_states_2_to_8_for_both_designs_and_stays_small()
     assert {(e['sea_state'], e['design']) for e in ENTRIES} == {
         (str(ss), d) for ss in range(2, 9) for d in ('conventional', 'concept')}
     total = sum(p.stat().st_size for p in BAGS.rglob('*') if p.is_file())
-    assert total < 12e6   # the whole library in git: 10.2 MB with 22 bags (docs/bags.md)
+    assert total < 12e6   # the whole library in git: 10.3 MB with 23 bags (docs/bags.md)
     for entry in ENTRIES:
         with open_bag(BAGS / entry['path']) as reader:
             custom = reader.custom_data
@@ -107,6 +107,11 @@ def test_each_scenario_bag_replays_to_its_recorded_advisories_exactly(entry):
         assert replayed_windows == recorded_windows, f'{window}: {MODEL_CHANGED}'
         assert bool(recorded_windows) == (key in entry)
     assert result.radar_scans == scans
+    # and the lee advice (the lee-advice scenario): message for message, stamp, level, reason, values
+    recorded_lee = bag_lee_advice(BAGS / entry['path'])
+    assert compare_advisories(recorded_lee, result.lee_records) == [], f'lee_advice: {MODEL_CHANGED}'
+    assert [r.stamp_ns for r in result.lee_records] == [r.stamp_ns for r in recorded_lee]
+    assert bool(recorded_lee) == ('lee_advice' in entry)
 
 
 WINDOW_ENTRIES = [e for e in ENTRIES if 'windows' in e]
@@ -167,6 +172,75 @@ def test_the_timer_schedule_reproduces_a_scenario_bag_too():
         assert beats and all(r.values['age_s'] for r in beats)
         replayed = [r for r in replayed if r.heartbeat_s is None]
     assert compare_advisories(result.recorded_advisories, replayed) == []
+
+
+LEE_ENTRIES = [e for e in ENTRIES if 'lee_advice' in e]
+
+
+@needs_library
+def test_the_lee_advice_scenario_takes_the_directions_from_the_topics():
+    """The lee-advice session (its exact replay is the library test's): fpso_motion's heading and
+    true wave direction in the bag, once a second; the advisor set as `graph --davits
+    port,starboard --heading-control 30` sets it; after the advisory a lee advice on both davits
+    and four headings, its levels those the index holds (what `predict --sides both
+    --heading-offsets -30,-15,15,30 --runs 25` gives for the sea)."""
+    assert [(e['sea_state'], e['design']) for e in LEE_ENTRIES] == [('3', 'conventional')]
+    entry = LEE_ENTRIES[0]
+    with open_bag(BAGS / entry['path']) as reader:
+        node = json.loads(reader.custom_data['advisor_node_settings'])
+        headings = [m.message for m in reader.messages(['/fpso/heading'])]
+        directions = [m.message for m in reader.messages(['/wave_direction'])]
+        assert reader.topics['/lee_advice'].latched and reader.topics['/wave_direction'].latched
+    assert node == {'davits': 'port,starboard', 'heading_control': '30', 'heading_input': 'topic',
+                    'wave_direction_input': 'topic'}
+    assert len(headings) == len(directions) >= entry['duration_s'] / 1.1
+    # true wave direction = heading - relative (the port side is counter-clockwise from the bow)
+    assert {d.vector.x for d in directions} == {(entry['heading_deg'] - entry['waves']['direction_deg']) % 360.0}
+    lee = bag_lee_advice(BAGS / entry['path'])
+    advisories = bag_stream(BAGS / entry['path'])[1]
+    assert len(lee) == len(advisories) == entry['lee_advice']['published']   # one after each advisory
+    judged = [r for r in lee if 'held_level' in r.values]
+    assert judged and judged[0].stamp_ns == next(a.stamp_ns for a in advisories if a.level != 'STALE')
+    levels = {k[:-len('.level')]: v for k, v in judged[-1].values.items() if k.endswith('.level')}
+    assert levels == entry['lee_advice']['levels'] and len(levels) == 2 + 4 * 2
+    assert judged[-1].values['held_level'] == entry['advisory']['level'] == levels['side.port']
+    assert judged[-1].values['heading_deg'] == '30' and judged[-1].values['lee_wall_s'] == 'nan'
+    assert all(r.level == 'STALE' for r in lee[:lee.index(judged[0])])
+
+
+def lee_session(**changes) -> record_scenarios.Scenario:
+    """A small lee-advice session: the directions on the topics, both davits, ±30° of heading."""
+    fields = dict(waves=(('direction_deg', 60.0),), heading_deg=30.0, label='lee_advice',
+                  advisor_node=tuple(sorted(record_scenarios.LEE_ADVICE_NODE_SETTINGS.items())))
+    fields.update(changes)
+    return tiny_scenario(**fields)
+
+
+@pytest.mark.parametrize('cut, named', [('fpso/heading', 'no FPSO heading on fpso/heading'),
+                                        ('wave_direction', 'no wave direction on wave_direction')])
+def test_a_session_whose_direction_topic_is_cut_replays_stale_naming_it_never_a_go(cut, named):
+    """The advisor takes the relative wave direction from fpso/heading and wave_direction: a bag
+    (here a stream) without one of them replays STALE with a reason naming it, on the recorded
+    schedule (a recorded GO made again) and on the node's timers alike, and so does its lee
+    advice; with both topics the same session gives its GO and lee advice."""
+    scenario = lee_session()
+    custom = record_scenarios.custom_data(scenario)
+    options = HarnessOptions(schedule='timer', simulate=fake_ensemble, advisor_overrides={'n_runs': 25})
+    whole = run_harness(stream_of(scenario), options, custom, end_s=13.0)
+    assert [a.level for a in whole.advisories] == ['STALE', 'STALE', 'GO']
+    assert whole.lee_records and whole.lee_records[-1].level == 'GO'
+    recorded = whole.advisory_records
+    cut_stream = [m for m in stream_of(scenario) if m.topic != cut]
+    for schedule in ('recorded', 'timer'):
+        result = run_harness(cut_stream, HarnessOptions(schedule=schedule, simulate=fake_ensemble,
+                                                        advisor_overrides={'n_runs': 25}),
+                             custom, recorded if schedule == 'recorded' else (), end_s=13.0)
+        levels = {r.level for r in result.advisory_records} | {r.level for r in result.lee_records}
+        assert levels == {'STALE'}, schedule
+        fresh = [r for r in result.advisory_records if r.stamp_s >= 1.1]
+        assert fresh and all(named in r.reason and 'relative wave direction is not known' in r.reason
+                             for r in fresh), (schedule, {r.reason for r in fresh})
+        assert result.lee_records, schedule
 
 
 RECOVERY_ENTRIES = [e for e in ENTRIES if e.get('operation') == 'recovery']

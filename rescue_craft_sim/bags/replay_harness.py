@@ -66,9 +66,10 @@ from rescue_craft_sim.live.advisor import (AdvisorCore, AdvisorNodeSettings, Adv
 from rescue_craft_sim.live.clock import ManualClock, TimerSpec
 from rescue_craft_sim.live.window import (WindowCore, WindowNodeSettings, WindowStep, load_window_node_settings,
                                           window_topic)
-from rescue_craft_sim.live.message_fields import (ACCEL, LEGACY_CONVENTIONS, ODOM, bag_conventions, fpso_motion,
-                                                  header_stamp_ns, radar_cloud_scan, status_fields,
-                                                  status_to_sea_state)
+from rescue_craft_sim.live.message_fields import (ACCEL, LEGACY_CONVENTIONS, ODOM, bag_conventions, fpso_heading_deg,
+                                                  fpso_motion, header_stamp_ns, radar_cloud_scan, status_fields,
+                                                  status_to_sea_state, true_directions)
+from rescue_craft_sim.settings.topics import FPSO_HEADING, LEE_ADVICE, WAVE_DIRECTION
 from rescue_craft_sim.craft.parameters import DESIGNS
 from rescue_craft_sim.sea.sea_states import SeaState, sea_state_by_number
 from rescue_craft_sim.decision.advisory import stamp_text
@@ -89,7 +90,14 @@ RADAR_SCAN, LAUNCH_WINDOW, LIFT_WINDOW = 'wave_radar/scan', 'launch_window', 'li
 WINDOW_SETTINGS_KEYS = {'launch': 'window_settings', 'recovery': 'lift_window_settings'}
 """The bag custom data that carry a window node's parameters (JSON), by its ``operation``: a
 launch window and a lift window (MODEL.md §13.3) can be replayed side by side."""
-INPUT_TOPICS = (FPSO_ODOM, FPSO_ACCEL, SEA_STATE, RADAR_SCAN)
+DIRECTION_TOPICS = (FPSO_HEADING, WAVE_DIRECTION)   # fpso_motion's (or a gyro's and a wave source's)
+INPUT_TOPICS = (FPSO_ODOM, FPSO_ACCEL, SEA_STATE, RADAR_SCAN) + DIRECTION_TOPICS
+NODE_SETTINGS_KEY = 'advisor_node_settings'
+"""The bag custom data that carry the launch_advisor's own settings over its params file (JSON:
+``davits``, ``heading_control``, ``wave_direction_input`` ...; the lee-advice scenario's)."""
+LEE_WALL_KEY = 'lee_wall_s'
+"""The lee advice's one wall-clock figure (its ensembles' computing time): the harness runs them
+inline, on no clock, and writes ``nan``; a comparison with a live bag leaves it out."""
 CRAFT_TOPICS = ('craft/accel', 'craft/odom', 'craft/imu', 'wire/tension')   # one CraftOutput each
 
 
@@ -117,6 +125,7 @@ class HarnessOptions:
     schedule: str = 'auto'
     advisor_settings: Optional[AdvisorSettings] = None
     advisor_overrides: Dict[str, Any] = field(default_factory=dict)   # validated by the schema
+    advisor_node_overrides: Dict[str, Any] = field(default_factory=dict)   # AdvisorNodeSettings (davits, ...)
     launch_config: Optional[LaunchConfig] = None   # a changed model
     launch_overrides: Optional[Dict[str, Any]] = None   # load_launch_config overrides
     policy: Optional[LimitPolicy] = None
@@ -213,6 +222,11 @@ class HarnessResult:
     def advisory_records(self) -> List[AdvisoryRecord]:
         return [record_of(o) for o in self.outputs if o.topic == ADVISORY]
 
+    @property
+    def lee_records(self) -> List[AdvisoryRecord]:
+        """The ``lee_advice`` messages as a bridge reads them (none unless the settings ask)."""
+        return [record_of(o) for o in self.outputs if o.topic == LEE_ADVICE]
+
 
 def advisory_record(advisory: Advisory, stamp_ns: int) -> AdvisoryRecord:
     """What a bridge reads of ``advisory`` (the values the node's status carries)."""
@@ -224,6 +238,14 @@ def advisory_record(advisory: Advisory, stamp_ns: int) -> AdvisoryRecord:
 
 def record_of(output: HarnessOutput) -> AdvisoryRecord:
     return advisory_record(output.payload, output.stamp_ns)
+
+
+def unclocked(status: Advisory) -> Advisory:
+    """A lee advice status with its wall-clock figure (:data:`LEE_WALL_KEY`) as ``nan``: the
+    harness's ensembles run inline, on no clock, so that the same inputs give the same bytes."""
+    if LEE_WALL_KEY not in status.values:
+        return status
+    return replace(status, values={**status.values, LEE_WALL_KEY: 'nan'})
 
 
 # ----------------------------------------------------------------------------- input stream
@@ -259,11 +281,15 @@ class _AdvisorStage:
     harness outputs."""
 
     def __init__(self, settings: AdvisorSettings, sea: SeaState, design: str, options: HarnessOptions,
-                 launch_config: LaunchConfig, node_settings: Optional[AdvisorNodeSettings] = None) -> None:
+                 launch_config: LaunchConfig, node_settings: Optional[AdvisorNodeSettings] = None,
+                 directions: Optional[Mapping[str, Any]] = None, launch_side: Optional[str] = None) -> None:
         node_settings = replace(node_settings or load_advisor_node_settings(), design=design)
         self.clock = ManualClock()
+        # directions: the node's direction parameters (the bag's waves settings); with
+        # wave_direction_input: topic the topics' directions are made relative over them
         self.core = AdvisorCore(settings, node_settings, sea, self.clock, launch_config=launch_config,
-                                policy=options.policy, simulate=options.simulate)
+                                policy=options.policy, simulate=options.simulate, directions=directions,
+                                launch_side=launch_side)
         if options.check_period_s is not None:   # the harness's own check period (not bounded as the node's)
             self.core.check_period_s = options.check_period_s
         self.advisories: List[Advisory] = []
@@ -283,14 +309,46 @@ class _AdvisorStage:
         self.outputs.append(HarnessOutput(ADVISORY, stamp_ns_of(self.now_s) if stamp_ns is None else stamp_ns,
                                           advisory))
 
-    def run(self, step: AdvisorStep) -> None:
+    def run(self, step: AdvisorStep, stamp_ns: Optional[int] = None) -> None:
+        """What the core said, in the node's order: the advisories, then the lee advice (the
+        recovery advisory is not replayed)."""
         for sent in step.sent:
             self.emit(sent.advisory, heartbeat=sent.heartbeat)
+        for status in step.lee:
+            self.outputs.append(HarnessOutput(LEE_ADVICE, stamp_ns_of(self.now_s) if stamp_ns is None else stamp_ns,
+                                              unclocked(status)))
 
     def motion(self, sample: Tuple[Any, ...], receive_s: float) -> None:
         """An FPSO sample received at ``receive_s`` (the bag's time: the recorder's clock, as the node's)."""
         self.clock.set(receive_s)
         self.core.on_motion(*sample)
+
+    def direction(self, message: StreamMessage) -> None:
+        """An ``fpso/heading`` or ``wave_direction`` message, received at the bag's time (as
+        a motion sample): the node's callback, the core's rules (a turn, STALE, the lee advice)."""
+        self.clock.set(message.bag_ns * 1e-9)
+        if message.topic == FPSO_HEADING:
+            self.run(self.core.on_heading(fpso_heading_deg(message.message)))
+        else:
+            self.run(self.core.on_wave_direction(true_directions(message.message))[0])
+
+    @property
+    def follows(self) -> bool:
+        """Whether something follows each advisory (the lee advice, the recovery advisory)."""
+        return self.core.lee is not None or self.core.recovery is not None
+
+    def follow(self, advisory: Advisory, record: AdvisoryRecord, heartbeat: bool) -> None:
+        """Recorded schedule: what follows a re-made advisory (the lee advice), on the node's
+        clock when it sent it (the heartbeat's time, else the advisory's), stamped as the
+        advisory was; the clock is put back (the next re-made prediction reads it)."""
+        if not self.follows:
+            return
+        before = (self.clock.now, self.clock.steady)
+        self.clock.set(record.heartbeat_s if record.heartbeat_s is not None else record.stamp_s)
+        try:
+            self.run(self.core.after_published(advisory, heartbeat), record.stamp_ns)
+        finally:
+            self.clock.now, self.clock.steady = before
 
     def sea_state(self, sea: SeaState, now_s: float) -> None:
         """A ``sea_state`` message, under the node's sea-state rule."""
@@ -393,12 +451,13 @@ class _WindowStage:
     blocking search); what it publishes becomes harness outputs."""
 
     def __init__(self, settings: WindowNodeSettings, sea: SeaState, launch_config: LaunchConfig,
-                 launch_side: str = 'port') -> None:
+                 launch_side: str = 'port', directions: Optional[Mapping[str, Any]] = None) -> None:
         self.settings = settings
         self.topic = window_topic(settings.operation)   # launch_window, or lift_window for a recovery
         self.launch_side = launch_side
         self.clock = ManualClock()
-        self.core = WindowCore(settings, sea, self.clock, launch_config=launch_config)
+        self.core = WindowCore(settings, sea, self.clock, launch_config=launch_config, directions=directions,
+                               launch_side=launch_side)
         self.outputs: List[HarnessOutput] = []
         self.scans = 0
 
@@ -418,6 +477,14 @@ class _WindowStage:
     def motion(self, sample: Tuple[Any, ...], receive_s: float) -> None:
         self.clock.set(receive_s)
         self.core.on_motion(*sample)
+
+    def direction(self, message: StreamMessage) -> None:
+        """An ``fpso/heading`` or ``wave_direction`` message, received at the bag's time."""
+        self.clock.set(message.bag_ns * 1e-9)
+        if message.topic == FPSO_HEADING:
+            self.run(self.core.on_heading(fpso_heading_deg(message.message)))
+        else:
+            self.run(self.core.on_wave_direction(true_directions(message.message))[0])
 
     def run(self, step: WindowStep) -> None:
         for output in step.outputs:
@@ -512,6 +579,14 @@ def _settings_for(options: HarnessOptions, custom: Dict[str, str]) -> AdvisorSet
     return settings
 
 
+def _node_settings_for(options: HarnessOptions, custom: Mapping[str, str]) -> AdvisorNodeSettings:
+    """The launch_advisor's own settings: its params file's, the bag's custom data
+    (:data:`NODE_SETTINGS_KEY`, JSON), then ``HarnessOptions.advisor_node_overrides``; validated."""
+    overrides = dict(json.loads(custom[NODE_SETTINGS_KEY])) if custom.get(NODE_SETTINGS_KEY) else {}
+    overrides.update(options.advisor_node_overrides)
+    return load_advisor_node_settings(overrides=overrides or None)
+
+
 def _launch_config_for(options: HarnessOptions, design: str, custom: Mapping[str, str]) -> Any:
     """The launch model: the options' own, else the shipped one with the bag's ``waves``
     settings (custom data, JSON: a directional scenario's sea, MODEL.md §12) and the options'
@@ -560,7 +635,7 @@ class _ReplaySession:
     def __init__(self, messages: Iterable[StreamMessage], options: HarnessOptions, custom: Dict[str, str],
                  recorded: Sequence[AdvisoryRecord]) -> None:
         self.options, self.recorded = options, recorded
-        node_settings = load_advisor_node_settings()
+        node_settings = _node_settings_for(options, custom)
         self.design = options.design or custom.get('design') or node_settings.design
         self.settings = _settings_for(options, custom)
         self.schedule = _resolve_schedule(options.schedule, recorded)
@@ -568,7 +643,10 @@ class _ReplaySession:
         self.sea = options.sea or _initial_sea(custom)
         self.seed = int(custom.get('seed', 1))
         launch_config = _launch_config_for(options, self.design, custom)
-        self.advisor = _AdvisorStage(self.settings, self.sea, self.design, options, launch_config, node_settings)
+        self.launch_side, self.twist_frame = bag_conventions(custom)
+        directions = dict(json.loads(custom['waves'])) if custom.get('waves') else None   # the nodes' parameters
+        self.advisor = _AdvisorStage(self.settings, self.sea, self.design, options, launch_config, node_settings,
+                                     directions, self.launch_side)
         self.launch_start_s = options.launch_start_s
         if self.launch_start_s is None and custom.get('launch_start_s'):
             self.launch_start_s = float(custom['launch_start_s'])
@@ -579,9 +657,8 @@ class _ReplaySession:
         self.monitor_fed = 0
         self.pairs = MotionPairer()
         self.cog_z_m = load_fpso_geometry().cog_z_m
-        self.launch_side, self.twist_frame = bag_conventions(custom)
         nodes = [window_settings(options, custom, self.design, operation) for operation in WINDOW_SETTINGS_KEYS]
-        self.windows = [_WindowStage(node, self.sea, launch_config, self.launch_side)
+        self.windows = [_WindowStage(node, self.sea, launch_config, self.launch_side, directions)
                         for node in nodes if node is not None]   # the launch window, the lift window
         self.timers = _Timers()
         self.samples = 0
@@ -601,6 +678,11 @@ class _ReplaySession:
         if message.topic == RADAR_SCAN:
             for window in self.windows:
                 window.scan(message)
+        elif message.topic in DIRECTION_TOPICS:
+            for window in self.windows:
+                window.direction(message)
+            if self.options.advisor:
+                self.advisor.direction(message)
         elif message.topic == SEA_STATE:
             self.take_sea_state(message)
         else:
@@ -666,7 +748,7 @@ class _ReplaySession:
         for message in self.stream:
             self.timers.fire_until(message.stamp_ns, inclusive=False)
             # recorded schedule: an advisory is re-made once the advisor holds the samples it had
-            while pending and _due(pending[0], self.advisor.advisor.accepted, message):
+            while pending and _due(pending[0], self.advisor.advisor.accepted, message, self.advisor.follows):
                 _apply_seas(self.advisor, self.seas, pending[0])
                 _remake(self.advisor, pending.pop(0))
             self.take(message)
@@ -728,12 +810,16 @@ def _apply_seas(stage: _AdvisorStage, seas: _RecordedSeas, record: AdvisoryRecor
 SAMPLE_MATCH_NS = 600_000  # stamp_s (.6f) - input_age_s (.3f) finds the newest sample to 0.5 ms
 
 
-def _due(record: AdvisoryRecord, accepted: int, message: StreamMessage) -> bool:
+def _due(record: AdvisoryRecord, accepted: int, message: StreamMessage, follows: bool = False) -> bool:
     """Is ``record`` to be re-made before ``message`` is fed? By the newest motion sample the
     advisor held (from the advisory's own stamp and input age: robust to samples a late
-    recorder missed), else by their number."""
+    recorder missed), else by their number. A heartbeat, when something follows each
+    advisory (``follows``: the lee advice, judged on the heading and wave direction heard by
+    then), by its own time, as the node's check timer sends it after the inputs stamped up to then."""
     if message.topic == SEA_STATE:
         return False   # sea states are deferred and applied by what the record names (_apply_seas)
+    if follows and record.heartbeat_s is not None:
+        return message.stamp_ns > stamp_ns_of(record.heartbeat_s)
     last_ns = record.last_sample_ns
     if last_ns is not None:
         return last_ns < 0 or message.stamp_ns > last_ns + SAMPLE_MATCH_NS
@@ -752,20 +838,28 @@ def _remake(stage: _AdvisorStage, record: AdvisoryRecord) -> None:
                     and a.values.get('stamp_s', stamp_text(a.stamp_s)) == record.values.get('stamp_s')
                     and abs(a.stamp_s - record.stamp_s) < 1e-6), None)
     beat_s = record.heartbeat_s
+    if beat_s is not None and earlier is None:   # the re-made advisory it repeats (a re-run's, or a STALE's)
+        earlier = next((a for a in reversed(stage.advisories) if abs(a.stamp_s - record.stamp_s) < 1e-6), None)
     if beat_s is not None and earlier is not None:
-        stage.emit(heartbeat_advisory(earlier, beat_s), record.stamp_ns, heartbeat=True)
+        _emit_followed(stage, heartbeat_advisory(earlier, beat_s), record, heartbeat=True)
         return
     if earlier is not None and earlier.level != 'STALE':
         advisory = earlier   # the node published it again
     elif is_fresh_reason(record.reason):
-        advisory = _placeholder_as_recorded(stage, record)
+        advisory = _direction_stale(stage, record) or _placeholder_as_recorded(stage, record)
     else:
         advisory = _predict_as_recorded(stage, record)
     if beat_s is not None:   # a heartbeat of an advisory the recording missed (it started late)
         stage.advisories.append(advisory)
-        stage.emit(heartbeat_advisory(advisory, beat_s), record.stamp_ns, heartbeat=True)
+        _emit_followed(stage, heartbeat_advisory(advisory, beat_s), record, heartbeat=True)
         return
-    stage.emit(advisory, record.stamp_ns)
+    _emit_followed(stage, advisory, record)
+
+
+def _emit_followed(stage: _AdvisorStage, advisory: Advisory, record: AdvisoryRecord, heartbeat: bool = False) -> None:
+    """A re-made advisory published at ``record``'s time, and what follows it (the lee advice)."""
+    stage.emit(advisory, record.stamp_ns, heartbeat=heartbeat)
+    stage.follow(advisory, record, heartbeat)
 
 
 def _predict_as_recorded(stage: _AdvisorStage, record: AdvisoryRecord) -> Advisory:
@@ -775,7 +869,7 @@ def _predict_as_recorded(stage: _AdvisorStage, record: AdvisoryRecord) -> Adviso
     age_s = steady_age_in_reason(record.reason)
     last_s = stage.advisor.motion.steady.last_s
     if age_s is None or last_s is None:
-        return stage.advisor.predict(record.stamp_s)
+        return _direction_stale(stage, record) or stage.advisor.predict(record.stamp_s)
     # the reason rounds the age to 0.1 s: "1.8" may stand for 1.84 s > a 1.8 s limit
     age_s = max(age_s, stage.advisor.motion.stale_after_s + 1e-6)
     stage.clock.set(stage.clock.now, steady=last_s + age_s)
@@ -783,6 +877,15 @@ def _predict_as_recorded(stage: _AdvisorStage, record: AdvisoryRecord) -> Adviso
         return stage.advisor.predict(record.stamp_s)
     finally:
         stage.clock.steady = None   # steady time follows the simulated time again
+
+
+def _direction_stale(stage: _AdvisorStage, record: AdvisoryRecord) -> Optional[Advisory]:
+    """The node's rule at ``record``'s time, after the motion's: with ``wave_direction_input:
+    topic`` a missing or old heading or wave direction is STALE naming it (never a GO, nor a
+    prediction running, on a relative direction not known), else None."""
+    if stage.advisor.check_stale(record.stamp_s) is not None:
+        return None
+    return stage.core.direction_stale(record.stamp_s)
 
 
 def _placeholder_as_recorded(stage: _AdvisorStage, record: AdvisoryRecord) -> Advisory:
@@ -854,11 +957,21 @@ def bag_windows(path: Path | str, namespace: Optional[str] = None,
                 window: str = LAUNCH_WINDOW) -> List[AdvisoryRecord]:
     """The ``launch_window`` (or ``window`` = ``lift_window``) messages recorded in a bag
     (level, message, values; bag time)."""
+    return bag_statuses(path, window, namespace)
+
+
+def bag_lee_advice(path: Path | str, namespace: Optional[str] = None) -> List[AdvisoryRecord]:
+    """The ``lee_advice`` messages recorded in a bag (level, reason, values; bag time)."""
+    return bag_statuses(path, LEE_ADVICE, namespace)
+
+
+def bag_statuses(path: Path | str, name: str, namespace: Optional[str] = None) -> List[AdvisoryRecord]:
+    """The DiagnosticStatus messages of topic ``name`` recorded in a bag ([] without the topic)."""
     with open_bag(path) as reader:
-        topic = bag_namespace(reader.topics, namespace, path) + bag_topic(window)
+        topic = bag_namespace(reader.topics, namespace, path) + bag_topic(name)
         if topic not in reader.topics:
             return []
-        return [AdvisoryRecord(m.timestamp_ns, *status_fields(m.message, window))
+        return [AdvisoryRecord(m.timestamp_ns, *status_fields(m.message, name))
                 for m in reader.messages([topic])]
 
 

@@ -369,6 +369,16 @@ class AdvisorCore:
 
     def _send(self, advisory: Advisory, heartbeat: bool = False) -> None:
         self._out.append(Sent(advisory, heartbeat))
+        self._follow(advisory, heartbeat)
+
+    def after_published(self, advisory: Advisory, heartbeat: bool = False) -> AdvisorStep:
+        """What follows an advisory published without this core's publication rules (the
+        offline harness's ``recorded`` schedule makes each recorded advisory again): the
+        recovery advisory and the lee advice, as after one the core sent itself."""
+        self._follow(advisory, heartbeat)
+        return self._step()
+
+    def _follow(self, advisory: Advisory, heartbeat: bool) -> None:
         # after the advisory, never before it: the recovery (a verdict) first, then the lee advice
         for state in self._follow_ups():
             if state.after_advisory(advisory, heartbeat, self._follow_up_inputs(state)):
@@ -639,10 +649,14 @@ class AdvisorCore:
         on. A silent gyro or wave source must not leave a GO standing on the last direction
         heard: the FPSO may have turned since."""
         stale = self.advisor.check_stale(now_s)
-        if stale is not None or self.node_settings.wave_direction_input != 'topic':
-            return stale
-        steady_s = self.clock.steady_s()
-        reason = self.direction_input.missing(now_s, steady_s)
+        return stale if stale is not None else self.direction_stale(now_s)
+
+    def direction_stale(self, now_s: float) -> Optional[Advisory]:
+        """With ``wave_direction_input: topic``, the STALE advisory naming the heading or wave
+        direction that is missing or old (the relative direction is then not known), else None."""
+        if self.node_settings.wave_direction_input != 'topic':
+            return None
+        reason = self.direction_input.missing(now_s, self.clock.steady_s())
         if reason is None:
             return None
         return Advisory(Level.STALE, f'{reason}: the relative wave direction is not known',

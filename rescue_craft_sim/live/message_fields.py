@@ -24,7 +24,8 @@ from rescue_craft_sim.decision.levels import ALIASES, Level
 from rescue_craft_sim.sea.sea_states import SeaState
 from rescue_craft_sim.settings import topics
 from rescue_craft_sim.settings.seeding import MAX_SEED
-from rescue_craft_sim.vessel.ship_frame import body_to_world_yz, outboard_sign
+from rescue_craft_sim.vessel.ship_frame import body_to_world_yz, heading_from_quaternion, outboard_sign
+from rescue_craft_sim.live.direction_input import TrueDirections
 from rescue_craft_sim.craft.timed_entry import EntryWindow
 from rescue_craft_sim.vessel.ship_frame import roll_from_quaternion as roll_from_quaternion   # re-exported
 
@@ -364,6 +365,20 @@ def radar_cloud_scan(cloud: Any, launch_side: str = 'port') -> Any:
     if [f.name for f in cloud.fields] == list(POLAR_FIELDS):
         return polar_scan_fields(cloud, launch_side)
     return RadarScan(*radar_scan_fields(cloud, launch_side))
+
+
+def fpso_heading_deg(message: Any) -> float:
+    """An ``fpso/heading`` message (QuaternionStamped, an ENU orientation) as the true heading,
+    deg clockwise from north (not finite: the core refuses and counts it)."""
+    q = message.quaternion
+    return heading_from_quaternion(q.x, q.y, q.z, q.w)
+
+
+def true_directions(message: Any) -> TrueDirections:
+    """A ``wave_direction`` message (Vector3Stamped: the wind sea's, the swell's and the wind's
+    true directions, deg, NaN when not given) as the core's :class:`TrueDirections` (checked there)."""
+    vector = message.vector
+    return TrueDirections(float(vector.x), float(vector.y), float(vector.z), stamp_to_s(message.header.stamp))
 
 
 def header_stamp_ns(message: Any, default_ns: int) -> int:

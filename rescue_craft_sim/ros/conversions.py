@@ -57,6 +57,8 @@ def harness_output_message(output, launch_side: str = 'port') -> object:
     payload = output.payload
     if output.topic == topics.ADVISORY:
         return advisory_to_status(payload, 'launch_advisor', payload.values.get('design', ''))
+    if output.topic == topics.LEE_ADVICE:   # as launch_advisor names and tags its lee advice
+        return advisory_to_status(payload, 'launch_advisor/lee', payload.values.get('davits', ''))
     if output.topic == topics.LIMIT_STATUS:
         return limit_summary_to_array(payload, 'limit_monitor')
     if output.topic in (topics.LAUNCH_WINDOW, topics.LIFT_WINDOW):   # the graph names the lift's node lift_window

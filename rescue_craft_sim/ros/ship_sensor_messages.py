@@ -12,7 +12,7 @@ from sensor_msgs.msg import Imu
 
 from rescue_craft_sim.ros.motion_messages import WORLD_FRAME, s_to_stamp
 from rescue_craft_sim.live.direction_input import TrueDirections
-from rescue_craft_sim.live.message_fields import stamp_to_s
+from rescue_craft_sim.live import message_fields
 from rescue_craft_sim.vessel.ship_frame import heading_quaternion
 from rescue_craft_sim.vessel.ship_sensors import HeadingSample, MruEpoch
 
@@ -45,8 +45,9 @@ def true_directions_message(t_s: float, wave_deg: float, swell_deg: float, wind_
 
 
 def true_directions(msg: Vector3Stamped) -> TrueDirections:
-    """A ``wave_direction`` message as the core's :class:`TrueDirections` (checked there)."""
-    return TrueDirections(float(msg.vector.x), float(msg.vector.y), float(msg.vector.z), stamp_to_s(msg.header.stamp))
+    """A ``wave_direction`` message as the core's :class:`TrueDirections` (checked there; the
+    offline replay harness decodes a bag's with the same reader)."""
+    return message_fields.true_directions(msg)
 
 
 def mru_epoch_messages(epoch: MruEpoch, frame: str = MRU_FRAME) -> Tuple[Imu, Odometry]:

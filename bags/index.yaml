@@ -1219,3 +1219,81 @@ scenarios:
     launch_run:
       status: released
       time_to_water_s: 55.38
+- name: ss3_conventional_lee_advice
+  path: ss3_conventional_lee_advice
+  design: conventional
+  sea_state: '3'
+  hs_m: 0.88
+  tp_s: 7.5
+  wind_mean_kn: 13.5
+  wind_std_kn: 1.25
+  spectrum: ittc
+  seed: 300
+  duration_s: 20.0
+  rate_hz: 10.0
+  launch_start_s: null
+  waves:
+    direction_deg: 60.0
+  advisor:
+    n_runs: 25
+    period_s: 600.0
+    workers: 1
+  messages: 887
+  advisory:
+    level: NO-GO
+    reason: 'NO-GO: accel_y_released (horizontal acceleration, released (hook release
+      to the end of the run)) reaching 0.350 g in 2 of 25 runs: P = 8.0 %, upper bound
+      21.5 % at 95 % confidence >= 10.0 % trigger'
+    limiting_criterion: accel_y_released
+    source: sea_state
+  advisories:
+  - stamp_s: 0.0
+    level: STALE
+    reason: 'STALE: no valid FPSO motion received yet'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: STALE
+    reason: 'STALE: FPSO motion is fresh; prediction running'
+    limiting_criterion: none
+    source: none
+  - stamp_s: 1.1
+    level: NO-GO
+    reason: 'NO-GO: accel_y_released (horizontal acceleration, released (hook release
+      to the end of the run)) reaching 0.350 g in 2 of 25 runs: P = 8.0 %, upper bound
+      21.5 % at 95 % confidence >= 10.0 % trigger'
+    limiting_criterion: accel_y_released
+    source: sea_state
+  launch: null
+  advisor_node:
+    davits: port,starboard
+    heading_control: '30'
+    heading_input: topic
+    wave_direction_input: topic
+  heading_deg: 30.0
+  lee_advice:
+    published: 22
+    messages:
+    - stamp_s: 0.0
+      level: STALE
+      reason: 'STALE: the advisory is STALE (no valid FPSO motion received yet)'
+    - stamp_s: 1.1
+      level: STALE
+      reason: 'STALE: the advisory is STALE (FPSO motion is fresh; prediction running)'
+    - stamp_s: 1.1
+      level: GO
+      reason: "NO-GO now on the port davit; GO on the starboard davit; or GO at heading\
+        \ -15\xB0 on the starboard davit; or GO at heading -30\xB0; or GO at heading\
+        \ -30\xB0 on the starboard davit"
+    lee: starboard
+    levels:
+      heading.+15.port: NO-GO
+      heading.+15.starboard: NO-GO
+      heading.+30.port: NO-GO
+      heading.+30.starboard: NO-GO
+      heading.-15.port: NO-GO
+      heading.-15.starboard: GO
+      heading.-30.port: GO
+      heading.-30.starboard: GO
+      side.port: NO-GO
+      side.starboard: GO

@@ -63,7 +63,7 @@ def test_the_library_covers_sea_states_2_to_8_for_both_designs_and_stays_small()
     assert {(e['sea_state'], e['design']) for e in ENTRIES} == {
         (str(ss), d) for ss in range(2, 9) for d in ('conventional', 'concept')}
     total = sum(p.stat().st_size for p in BAGS.rglob('*') if p.is_file())
-    assert total < 12e6   # the whole library in git: 10.3 MB with 23 bags (docs/bags.md)
+    assert total < 12e6   # the whole library in git: 10.5 MB with 23 bags (docs/bags.md)
     for entry in ENTRIES:
         with open_bag(BAGS / entry['path']) as reader:
             custom = reader.custom_data

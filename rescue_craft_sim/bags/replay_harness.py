@@ -7,7 +7,12 @@ messages alike) and fed, in stamp order, to the objects the nodes wrap:
 - :class:`~rescue_craft_sim.live.stages.MotionPairer`: ``fpso/odom`` + ``fpso/accel`` by stamp;
 - :class:`~rescue_craft_sim.decision.advisory.LaunchAdvisor` and
   :class:`~rescue_craft_sim.live.stages.AdvisoryPublication` (what ``launch_advisor`` wraps,
-  with the bag's time as the clock), the latched ``sea_state``;
+  with the bag's time as the clock), the latched ``sea_state``; ``fpso/heading`` and
+  ``wave_direction`` (to the advisor core's ``on_heading`` / ``on_wave_direction`` and the
+  window cores', at their bag times: with ``wave_direction_input: topic`` the relative
+  direction comes from them, STALE naming the one missing), and the ``lee_advice`` the core
+  publishes after each advisory (its own settings from the bag's custom data
+  ``advisor_node_settings``, :data:`NODE_SETTINGS_KEY`);
 - :class:`~rescue_craft_sim.live.stages.DynamicsStage` (``launch_dynamics``): the same FPSO CoG
   motion, started at the launch start (bag custom data ``launch_start_s`` or an option) as
   the operation the bag's custom data ``operation`` names (``launch``, the default, as

@@ -125,7 +125,8 @@ def _assignments(items: Sequence[str], option: str, nested: bool) -> Dict[str, A
 
 def _offline(args: argparse.Namespace) -> int:
     # lazy: numpy and the core load when the command runs, never with the parser (test/test_cli.py)
-    from rescue_craft_sim.bags.replay_harness import HarnessOptions, compare_advisories, replay_bag
+    from rescue_craft_sim.bags.replay_harness import (LEE_WALL_KEY, HarnessOptions, bag_lee_advice, compare_advisories,
+                                                      replay_bag)
     options = HarnessOptions(design=args.design, schedule=args.schedule,
                              launch_overrides=_assignments(args.set, '--set', True) or None,
                              advisor_overrides=_assignments(args.advisor, '--advisor', False),
@@ -134,6 +135,9 @@ def _offline(args: argparse.Namespace) -> int:
     result = replay_bag(args.bag, options)
     replayed = result.advisory_records
     differences = compare_advisories(result.recorded_advisories, replayed) if result.recorded_advisories else []
+    # the lee advice, where the bag has it: all but its one wall-clock figure (a live bag's)
+    recorded_lee = bag_lee_advice(args.bag, args.namespace)
+    lee_differences = compare_advisories(recorded_lee, result.lee_records, ignore=(LEE_WALL_KEY,))
     if args.json:
         print_json({'bag': str(args.bag), 'schedule': result.schedule, 'design': result.design,
                     'motion_samples': result.motion_samples,
@@ -144,6 +148,7 @@ def _offline(args: argparse.Namespace) -> int:
                                      'reason': list(d.reason),
                                      'values': {k: list(v) for k, v in sorted(d.values.items())}}
                                     for d in differences],
+                    'lee_recorded': len(recorded_lee), 'lee_differences': len(lee_differences),
                     'outputs': len(result.outputs)})
         return 0
     print(f'{args.bag}: {result.motion_samples} FPSO motion samples, {len(result.outputs)} outputs, '
@@ -160,6 +165,11 @@ def _offline(args: argparse.Namespace) -> int:
         same = 'reproduced exactly' if not differences else f'{len(differences)} differ'
         print(f'recorded advisories (heartbeats included): {len(result.recorded_advisories)}, {same}')
         for difference in differences[:20]:
+            print('  ' + difference.describe())
+    if recorded_lee:
+        same = 'reproduced exactly' if not lee_differences else f'{len(lee_differences)} differ'
+        print(f'recorded lee advice: {len(recorded_lee)}, {same} ({LEE_WALL_KEY} aside)')
+        for difference in lee_differences[:20]:
             print('  ' + difference.describe())
     return 0
 

@@ -243,6 +243,24 @@ def test_a_session_whose_direction_topic_is_cut_replays_stale_naming_it_never_a_
         assert result.lee_records, schedule
 
 
+def test_the_window_stage_hears_the_heading_and_wave_direction_too():
+    """A window stage with wave_direction_input: topic is fed the same two topics: with both it
+    waits for the radar's history, without the heading it is STALE naming it."""
+    scenario = lee_session(windows=True, duration_s=6.0)
+    custom = record_scenarios.custom_data(scenario)
+    messages = stream_of(scenario)
+    reasons = {}
+    for cut in (None, 'fpso/heading'):
+        options = HarnessOptions(schedule='timer', advisor=False, window_settings={'wave_direction_input': 'topic'})
+        result = run_harness([m for m in messages if m.topic != cut], options, custom, end_s=7.0)
+        reasons[cut] = {o.payload.message for o in result.outputs if o.topic == 'launch_window'}
+    assert any(r.startswith('STALE: not enough radar scans') for r in reasons[None])
+    assert not any('fpso/heading' in r for r in reasons[None])
+    assert 'STALE: no FPSO heading on fpso/heading (wave_direction_input: topic): the relative wave direction ' \
+           'is not known' in reasons['fpso/heading']
+    assert not any(r.startswith('STALE: not enough radar scans') for r in reasons['fpso/heading'])
+
+
 RECOVERY_ENTRIES = [e for e in ENTRIES if e.get('operation') == 'recovery']
 RECOVERY_STEPS = ('hook_on', 'haul_in', 'lift_off', 'hoist', 'stowed', 'finished')   # its events, in order
 

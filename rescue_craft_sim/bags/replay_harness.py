@@ -271,6 +271,14 @@ class StreamMessage:
         object.__setattr__(self, 'stamp_ns', int(header_stamp_ns(self.message, self.bag_ns)))
 
 
+def direction_step(core: Any, message: StreamMessage) -> Any:
+    """What a core (the advisor's, the window's: the same two callbacks) says to an
+    ``fpso/heading`` or ``wave_direction`` message, decoded as the nodes decode it."""
+    if message.topic == FPSO_HEADING:
+        return core.on_heading(fpso_heading_deg(message.message))
+    return core.on_wave_direction(true_directions(message.message))[0]
+
+
 def _stamp_order(messages: Iterable[StreamMessage]) -> List[StreamMessage]:
     # stable: equal stamps keep their bag order (odom before accel of one sample)
     return sorted(messages, key=lambda m: m.stamp_ns)
@@ -332,10 +340,7 @@ class _AdvisorStage:
         """An ``fpso/heading`` or ``wave_direction`` message, received at the bag's time (as
         a motion sample): the node's callback, the core's rules (a turn, STALE, the lee advice)."""
         self.clock.set(message.bag_ns * 1e-9)
-        if message.topic == FPSO_HEADING:
-            self.run(self.core.on_heading(fpso_heading_deg(message.message)))
-        else:
-            self.run(self.core.on_wave_direction(true_directions(message.message))[0])
+        self.run(direction_step(self.core, message))
 
     @property
     def follows(self) -> bool:
@@ -486,10 +491,7 @@ class _WindowStage:
     def direction(self, message: StreamMessage) -> None:
         """An ``fpso/heading`` or ``wave_direction`` message, received at the bag's time."""
         self.clock.set(message.bag_ns * 1e-9)
-        if message.topic == FPSO_HEADING:
-            self.run(self.core.on_heading(fpso_heading_deg(message.message)))
-        else:
-            self.run(self.core.on_wave_direction(true_directions(message.message))[0])
+        self.run(direction_step(self.core, message))
 
     def run(self, step: WindowStep) -> None:
         for output in step.outputs:

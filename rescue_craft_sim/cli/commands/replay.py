@@ -16,7 +16,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from typing import TYPE_CHECKING, Any, Dict, Sequence
 
 import yaml
@@ -77,7 +77,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     offline.add_argument('--set', action='append', default=[], metavar='SECTION.KEY=VALUE',
                          help='a changed model parameter, e.g. winch.payout_speed_m_s=0.5 (repeatable)')
     offline.add_argument('--advisor', action='append', default=[], metavar='KEY=VALUE',
-                         help='a changed advisor setting, e.g. n_runs=50 (repeatable)')
+                         help='a changed advisor setting, e.g. n_runs=50, or one of launch_advisor\'s own, '
+                              'e.g. davits=port,starboard (a live bag does not carry them; repeatable)')
     offline.add_argument('--namespace', metavar='NS',
                          help='the graph to replay from a bag of `graph --namespace NS` topics '
                               '(default: the bag\'s only graph)')
@@ -127,10 +128,17 @@ def _offline(args: argparse.Namespace) -> int:
     # lazy: numpy and the core load when the command runs, never with the parser (test/test_cli.py)
     from rescue_craft_sim.bags.replay_harness import (LEE_WALL_KEY, HarnessOptions, bag_lee_advice, compare_advisories,
                                                       replay_bag)
+    from rescue_craft_sim.live.advisor import AdvisorNodeSettings   # lazy, as the harness above
+    advisor = _assignments(args.advisor, '--advisor', False)
+    # launch_advisor's own settings (davits, heading_control ...): a text one as written (30, not 30.0)
+    texts = {f.name for f in fields(AdvisorNodeSettings) if f.type in (str, 'str')}
+    names = {f.name for f in fields(AdvisorNodeSettings)}
+    node = {key: (item.partition('=')[2] if key in texts else advisor[key])
+            for key, item in ((i.partition('=')[0], i) for i in args.advisor) if key in names}
+    advisor = {key: value for key, value in advisor.items() if key not in names}
     options = HarnessOptions(design=args.design, schedule=args.schedule,
                              launch_overrides=_assignments(args.set, '--set', True) or None,
-                             advisor_overrides=_assignments(args.advisor, '--advisor', False),
-                             namespace=args.namespace)
+                             advisor_overrides=advisor, advisor_node_overrides=node, namespace=args.namespace)
     announce_compilation(NAME)   # the harness runs the launch kernel
     result = replay_bag(args.bag, options)
     replayed = result.advisory_records

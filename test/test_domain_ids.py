@@ -50,7 +50,7 @@ def test_a_module_without_dds_is_a_group_of_its_own():
     assert xdist_group(TEST_DIR / 'test_spectra.py') == 'test_spectra'
     assert xdist_group(TEST_DIR / 'test_window_trace.py', groups=1) == 'dds'
     assert xdist_group(TEST_DIR / 'test_window_trace.py', groups=2) == 'dds-low'
-    assert xdist_group(TEST_DIR / 'test_window_search_report.py', groups=2) == 'dds-high'
+    assert xdist_group(TEST_DIR / 'test_nodes_launch_window_contract.py', groups=2) == 'dds-high'
 
 
 def imported_modules(path: Path) -> set:

@@ -10,7 +10,7 @@
   came too late for its own best entry, a search slowed by a loaded machine, is not taken).
 
 A near radar (r_min 20 m, a scan every 0.5 s) and a 20 s fit history, as in
-test_nodes_launch_window.py, so that windows come within ~25 s of simulated time, but out
+test_nodes_launch_window_contract.py, so that windows come within ~25 s of simulated time, but out
 to 1000 m: a timed entry needs its launch known up to 20 s after the entry, ~50 s ahead
 (R 400 m predicts ~20 s); small ensembles keep the searches short.
 

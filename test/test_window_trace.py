@@ -2,7 +2,7 @@
 the live node over DDS (ROS_DOMAIN_ID 122) gives the same launch_window messages.
 
 A short radar (sea state 3, r_min 20 m, R 400 m, a scan every 0.5 s) and a 20 s fit history
-(test_nodes_launch_window.py's), scans for 36 s, then none. Fed to
+(test_nodes_launch_window_contract.py's), scans for 36 s, then none. Fed to
 :class:`rescue_craft_sim.live.window.WindowCore` (its timers on a ManualClock, searches
 inline) and, at the same offsets on wall time, to a ``LaunchWindowNode`` (its timers, its
 worker process). Compared: the sequence of messages, STALE reasons with their numbers

@@ -9,8 +9,8 @@ direction exactly ``relative_direction_deg`` of the topics'; a turn over ``direc
 derives it again and searches again, jitter under it does not; refused messages counted on
 ``launch_window/inputs`` and never used. The default (``parameters``) ignores the topics.
 
-The short radar of test_nodes_launch_window.py (sea state 3 from the beam, r_min 20 m, R 400 m,
-a scan every 0.5 s, a 20 s fit history) fed on a manual clock, searches inline.
+The short radar of test_nodes_launch_window_contract.py (sea state 3 from the beam, r_min 20 m,
+R 400 m, a scan every 0.5 s, a 20 s fit history) fed on a manual clock, searches inline.
 """
 from __future__ import annotations
 

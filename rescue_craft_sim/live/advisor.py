@@ -656,11 +656,10 @@ class AdvisorCore:
         direction that is missing or old (the relative direction is then not known), else None."""
         if self.node_settings.wave_direction_input != 'topic':
             return None
-        reason = self.direction_input.missing(now_s, self.clock.steady_s())
+        reason = self.direction_input.unknown_reason(now_s, self.clock.steady_s())
         if reason is None:
             return None
-        return Advisory(Level.STALE, f'{reason}: the relative wave direction is not known',
-                        self.advisor.placeholder_values(now_s), now_s)
+        return Advisory(Level.STALE, reason, self.advisor.placeholder_values(now_s), now_s)
 
     def placeholder(self, now_s: float) -> Advisory:
         """What is published when data turn fresh, until that prediction is done."""

@@ -165,6 +165,12 @@ class DirectionInput:
         """The reason naming the missing or old input, the heading first, else None."""
         return self.heading_missing(steady_s) or self.wave_missing(now_s, steady_s)
 
+    def unknown_reason(self, now_s: float, steady_s: float) -> Optional[str]:
+        """The STALE reason of an output that rests on the relative direction (the advisory, a
+        window) while an input is missing or old (:meth:`missing`), else None."""
+        reason = self.missing(now_s, steady_s)
+        return None if reason is None else f'{reason}: the relative wave direction is not known'
+
     def observed(self, now_s: float, steady_s: float) -> Optional[Tuple[float, TrueDirections]]:
         """(true heading, true directions) usable now (``wave_direction_input: topic``), else None."""
         if self.wave_direction_input != 'topic':

@@ -323,8 +323,7 @@ class WindowCore:
         topic``: the heading or the wave direction missing or old), else None."""
         if self.settings.wave_direction_input != 'topic':
             return None
-        reason = self.direction_input.missing(self.clock.now_s(), self.clock.steady_s())
-        return None if reason is None else f'{reason}: the relative wave direction is not known'
+        return self.direction_input.unknown_reason(self.clock.now_s(), self.clock.steady_s())
 
     def _effective_directions(self) -> Dict[str, Any]:
         reference = self._direction_reference if self.settings.wave_direction_input == 'topic' else None

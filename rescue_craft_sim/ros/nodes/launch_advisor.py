@@ -49,7 +49,7 @@ from rescue_craft_sim.live.follow_up import run_follow_up_job
 from rescue_craft_sim.live.lee_advice import LeeJob, davits_problem, davits_text, heading_control_problem
 from rescue_craft_sim.live.recovery_advisory import RecoveryJob
 from rescue_craft_sim.settings import topics
-from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
+from rescue_craft_sim.live.message_fields import fpso_heading_deg   # the replay harness's reader too
 from rescue_craft_sim.vessel.fpso_motion import load_fpso_geometry
 from rescue_craft_sim.ros import conversions, qos
 from rescue_craft_sim.ros.motion_input import FpsoMotionInput
@@ -253,8 +253,7 @@ class LaunchAdvisorNode(Node):
             self.get_logger().info(f'sea state from the sea_state topic: {sea.name} (Hs {sea.hs_m} m)')
 
     def _on_heading(self, msg: QuaternionStamped) -> None:
-        q = msg.quaternion
-        self._run(self._core.on_heading(heading_from_quaternion(q.x, q.y, q.z, q.w)))
+        self._run(self._core.on_heading(fpso_heading_deg(msg)))
 
     def _on_wave_direction(self, msg: Vector3Stamped) -> None:
         step, refused = self._core.on_wave_direction(true_directions(msg))

@@ -64,7 +64,7 @@ from rescue_craft_sim.live.direction_input import (HEADING_STALE_AFTER_S, HEADIN
                                                    WAVE_DIRECTION_STALE_AFTER_S, WAVE_DIRECTION_STALE_RANGE_S,
                                                    topic_directions)
 from rescue_craft_sim.settings import topics
-from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
+from rescue_craft_sim.live.message_fields import fpso_heading_deg   # the replay harness's reader too
 
 NAME = 'launch_dynamics'
 _SEQUENCE = load_launch_config('conventional').sequence   # the timed-entry defaults
@@ -183,8 +183,7 @@ class LaunchDynamicsNode(Node):
             self.get_logger().warning(f'sea_state ignored: {error}')
 
     def _on_heading(self, msg: QuaternionStamped) -> None:
-        q = msg.quaternion
-        self._directions.on_heading(heading_from_quaternion(q.x, q.y, q.z, q.w), time.monotonic())
+        self._directions.on_heading(fpso_heading_deg(msg), time.monotonic())
 
     def _on_wave_direction(self, msg: Vector3Stamped) -> None:
         refused = self._directions.on_wave_direction(true_directions(msg), self._now_s(), time.monotonic())

@@ -77,7 +77,7 @@ from rescue_craft_sim.ros.sea_parameters import DIRECTION_PARAMETERS, SEA_PARAME
 from rescue_craft_sim.ros.sim_progress import SimProgressReporter
 from rescue_craft_sim.ros.ship_sensor_messages import true_directions
 from rescue_craft_sim.settings import topics
-from rescue_craft_sim.vessel.ship_frame import heading_from_quaternion
+from rescue_craft_sim.live.message_fields import fpso_heading_deg   # the replay harness's reader too
 
 WINDOW_KEYS = NODE_WINDOW_KEYS
 PARAMETERS = SEA_PARAMETERS + DIRECTION_PARAMETERS + tuple(
@@ -223,8 +223,7 @@ class LaunchWindowNode(Node):
         self.core.on_motion(t_s, displacement, velocity, acceleration)
 
     def _on_heading(self, msg: QuaternionStamped) -> None:
-        q = msg.quaternion
-        self._run(self.core.on_heading(heading_from_quaternion(q.x, q.y, q.z, q.w)))
+        self._run(self.core.on_heading(fpso_heading_deg(msg)))
 
     def _on_wave_direction(self, msg: Vector3Stamped) -> None:
         step, refused = self.core.on_wave_direction(true_directions(msg))
